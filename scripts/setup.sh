@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian packages hopper needs (only the missing ones), then configures and
+# builds a Release tree in build/. Idempotent: quiet when everything is present.
+# Usage: scripts/setup.sh            (packages + build)
+#        SKIP_BUILD=1 scripts/setup.sh (packages only)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(build-essential cmake pkg-config
+          libeigen3-dev libboost-dev libboost-math-dev
+          libnlopt-cxx-dev libnlopt-dev libpagmo-dev libtbb-dev
+          libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if [ "${SKIP_BUILD:-0}" != "1" ]; then
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j "$(nproc)" 2>&1 | grep -E "error|warning: unused|Error" || true
+  test -x build/hopper || { echo "setup: build failed (run: cmake --build build)" >&2; exit 1; }
+fi

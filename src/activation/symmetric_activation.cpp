@@ -1,0 +1,80 @@
+#include "activation/symmetric_activation.hpp"
+
+#include <algorithm>
+
+#include "common/errors.hpp"
+
+namespace hopper {
+
+namespace {
+IntegratorTolerances reference_tolerances() {
+  IntegratorTolerances tol;
+  tol.abs_tol = 1e-13;
+  tol.rel_tol = 1e-12;
+  tol.max_step = 0.005;
+  return tol;
+}
+}  // namespace
+
+SymmetricActivation::SymmetricActivation(const HopperModel& model, double y0, double kappa,
+                                         int half_intervals, Extension extension)
+    : Activation(0.0, 1.0, extension), half_intervals_(half_intervals) {
+  if (half_intervals < 4) throw InputError("a_S table needs at least 4 intervals per half");
+  if (!(kappa > 0)) throw InputError("kappa must be positive");
+  ref_ = compute_reference_orbit(model, y0, kappa, half_intervals, reference_tolerances());
+  if (!ref_.reverses) {
+    throw ComputationError("the conservative reference stance from y0 = " + std::to_string(y0) +
+                           " m with kappa = " + std::to_string(kappa) +
+                           " does not stop the fall: the muscle is too weak to hop");
+  }
+  // Nodes j = 0..2n over [t_TD, t_TO]; node n is the bottom. Mirror the compression half.
+  const int n = half_intervals;
+  const ForceVelocityRelation& fv = model.fv();
+  std::vector<double> v(2 * n + 1), dl(2 * n + 1), dr(2 * n + 1);
+  auto a_and_slope = [&](double ydot, double yddot, Branch b, double& a, double& da) {
+    const double f = fv.value(ydot, b);
+    a = 1.0 / (kappa * f);
+    da = -fv.derivative(ydot, b) * yddot / (kappa * f * f);
+  };
+  for (int j = 0; j <= n; ++j) {
+    double a, da;
+    a_and_slope(ref_.ydot[j], ref_.yddot[j], Branch::compression, a, da);
+    v[j] = a;
+    dl[j] = dr[j] = da;
+    // Mirror: ydot(t_b + s) = -ydot(t_b - s), yddot(t_b + s) = yddot(t_b - s).
+    double am, dam;
+    a_and_slope(-ref_.ydot[j], ref_.yddot[j], Branch::extension, am, dam);
+    v[2 * n - j] = am;
+    dl[2 * n - j] = dr[2 * n - j] = dam;
+  }
+  // The bottom node: left slope from compression, right slope from extension.
+  {
+    double a, da;
+    a_and_slope(0.0, ref_.yddot[n], Branch::compression, a, da);
+    dl[n] = da;
+    a_and_slope(0.0, ref_.yddot[n], Branch::extension, a, da);
+    dr[n] = da;
+    v[n] = a;
+  }
+  table_ = HermiteTable(ref_.t_touchdown, ref_.h, std::move(v), std::move(dl), std::move(dr));
+  set_window(ref_.t_touchdown, ref_.t_takeoff);  // known only after the reference orbit
+  if (model.fv_kind() == ForceVelocity::hill) kinks_ = {ref_.t_bottom};
+  // max a_S = 1 / (kappa min f_v) with the slowest f_v at the fastest upward speed.
+  max_value_ = std::max(*std::max_element(table_.values().begin(), table_.values().end()),
+                        1.0 / (kappa * fv.value(ref_.v_up_max, Branch::extension)));
+}
+
+nlohmann::json SymmetricActivation::to_json() const {
+  nlohmann::json j = window_json();
+  j["kind"] = kind();
+  j["kappa"] = ref_.kappa;
+  j["y0_m"] = ref_.y0;
+  j["half_intervals"] = half_intervals_;
+  j["reference"] = {{"t_touchdown_s", ref_.t_touchdown}, {"t_bottom_s", ref_.t_bottom},
+                    {"t_takeoff_s", ref_.t_takeoff},     {"period_s", ref_.period},
+                    {"y_bottom_m", ref_.y_bottom},       {"v_up_max_mps", ref_.v_up_max}};
+  j["max_activation"] = max_value_;
+  return j;
+}
+
+}  // namespace hopper

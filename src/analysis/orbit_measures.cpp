@@ -1,0 +1,63 @@
+#include "analysis/orbit_measures.hpp"
+
+#include "analysis/elasticity.hpp"
+#include "analysis/performance.hpp"
+
+namespace hopper {
+namespace {
+
+/// Collects the force-contraction loop of one stance.
+class LoopSink : public TrajectorySink {
+ public:
+  LoopSink(double l0, double dt) : l0_(l0) { sample_dt = dt; }
+  void add(double, const State& z, Phase phase, double, double force) override {
+    if (phase == Phase::stance) samples.push_back({l0_ - z.y, force, z.ydot <= 0});
+  }
+  std::vector<ForceContractionSample> samples;
+
+ private:
+  double l0_;
+};
+
+}  // namespace
+
+OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation,
+                            double y_start, const OrbitAnalysisOptions& options) {
+  OrbitAnalysis out;
+  out.orbit = find_periodic_orbit(model, activation, y_start, options.fixed_point);
+  if (!out.orbit.converged) {
+    out.message = "no periodic orbit found from y0 = " + std::to_string(y_start) +
+                  " m: " + out.orbit.message;
+    return out;
+  }
+  const double y = out.orbit.y;
+  const Parameters& p = model.params();
+  out.monodromy = compute_monodromy(model, activation, y, options.fixed_point.simulation);
+  if (!out.monodromy.ok) {
+    out.message = "monodromy failed: " + out.monodromy.message;
+    return out;
+  }
+  LoopSink sink(p.l0, options.loop_sample_dt);
+  const Hop hop = next_apex(model, activation, State{y, 0.0, 0.0}, options.fixed_point.simulation, &sink);
+  OrbitMeasures& m = out.measures;
+  m.y_max = y;
+  m.period = hop.duration;
+  m.frequency = 1.0 / hop.duration;
+  m.floquet = out.monodromy.floquet;
+  m.W_CE = hop.work_ce;
+  m.P_H = performance_height(y, hop.duration);
+  m.P_W = performance_work(p.m, p.g, y, p.l0, hop.work_ce);
+  const Elasticity el = elasticity_coefficient(sink.samples);
+  m.C_EL = el.ok ? el.C_EL : 0.0;
+  if (!el.ok) out.message = "C_EL undefined: the stance is not a single loading/unloading loop";
+  out.ok = true;
+  return out;
+}
+
+nlohmann::json to_json(const OrbitMeasures& m) {
+  return {{"y_max", m.y_max}, {"frequency", m.frequency}, {"period", m.period},
+          {"floquet", m.floquet}, {"C_EL", m.C_EL},       {"W_CE", m.W_CE},
+          {"P_H", m.P_H},         {"P_W", m.P_W},         {"stable", m.stable()}};
+}
+
+}  // namespace hopper

@@ -1,0 +1,101 @@
+#include "analysis/periodic_orbit.hpp"
+
+#include <boost/math/tools/roots.hpp>
+#include <cmath>
+
+namespace hopper {
+
+FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activation,
+                               double y_start, const FixedPointOptions& options) {
+  FixedPoint fp;
+  const double l0 = model.params().l0;
+  double y = y_start;
+  auto fail = [&](const std::string& why) {
+    fp.converged = false;
+    fp.message = why;
+    fp.y = y;
+    return fp;
+  };
+  for (int i = 0; i < options.warmup_iterations; ++i) {
+    const ApexReturn r = apex_return(model, activation, y, options.simulation);
+    if (!r.ok) return fail("return map failed during warm-up at y = " + std::to_string(y) +
+                           " m (" + to_string(r.status) + ")");
+    y = r.next_apex;
+  }
+  ApexReturn r0 = apex_return(model, activation, y, options.simulation);
+  if (!r0.ok) return fail("no apex return from y = " + std::to_string(y) + " m (" +
+                          to_string(r0.status) + ")");
+  double y_prev = y, f_prev = r0.next_apex - y;
+  if (std::abs(f_prev) <= options.tolerance) {
+    fp.converged = true;
+    fp.y = y;
+    fp.period = r0.period;
+    return fp;
+  }
+  y = r0.next_apex;  // the first secant point is one iteration of P
+  double slope = 0;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    fp.iterations = it;
+    if (!(y > l0)) return fail("secant iterate left the section (y <= l0)");
+    const ApexReturn r = apex_return(model, activation, y, options.simulation);
+    if (!r.ok) return fail("no apex return from y = " + std::to_string(y) + " m (" +
+                           to_string(r.status) + ")");
+    const double f = r.next_apex - y;
+    if (std::abs(f) <= options.tolerance) {
+      fp.converged = true;
+      fp.y = y;
+      fp.period = r.period;
+      fp.slope = slope + 1;
+      return fp;
+    }
+    const double denom = f - f_prev;
+    if (denom == 0) return fail("secant stalled (flat P(y) - y)");
+    slope = denom / (y - y_prev);
+    double step = -f * (y - y_prev) / denom;
+    step = std::clamp(step, -0.2, 0.2);  // keep the iterate near the section's scale
+    y_prev = y;
+    f_prev = f;
+    y += step;
+  }
+  return fail("secant did not converge in " + std::to_string(options.max_iterations) +
+              " iterations");
+}
+
+std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activation& activation,
+                                          double y_lo, double y_hi, int points,
+                                          const FixedPointOptions& options) {
+  const ReturnMapScan scan =
+      scan_return_map(model, activation, y_lo, y_hi, points, options.simulation);
+  std::vector<FixedPoint> out;
+  for (std::size_t i = 0; i + 1 < scan.y0.size(); ++i) {
+    const ApexReturn &a = scan.returns[i], &b = scan.returns[i + 1];
+    if (!a.ok || !b.ok) continue;
+    const double fa = a.next_apex - scan.y0[i], fb = b.next_apex - scan.y0[i + 1];
+    if (fa == 0) {
+      out.push_back({true, "", scan.y0[i], a.period, 0, 0});
+      continue;
+    }
+    if (!(fa * fb < 0)) continue;
+    bool failed = false;
+    auto g = [&](double y) {
+      const ApexReturn r = apex_return(model, activation, y, options.simulation);
+      if (!r.ok) failed = true;
+      return r.ok ? r.next_apex - y : fa;
+    };
+    boost::uintmax_t iters = 100;
+    auto stop = [&](double lo, double hi) { return hi - lo <= 1e-13; };
+    const auto br = boost::math::tools::toms748_solve(g, scan.y0[i], scan.y0[i + 1], fa, fb, stop, iters);
+    FixedPoint fp;
+    fp.y = 0.5 * (br.first + br.second);
+    const ApexReturn r = apex_return(model, activation, fp.y, options.simulation);
+    fp.converged = !failed && r.ok && std::abs(r.next_apex - fp.y) < 1e-9;
+    fp.period = r.period;
+    fp.iterations = static_cast<int>(iters);
+    fp.slope = (fb + scan.y0[i + 1] - fa - scan.y0[i]) / (scan.y0[i + 1] - scan.y0[i]);
+    if (!fp.converged) fp.message = "bracketed root did not converge";
+    out.push_back(fp);
+  }
+  return out;
+}
+
+}  // namespace hopper

@@ -1,0 +1,112 @@
+#include "model/parameters.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "common/errors.hpp"
+
+namespace hopper {
+namespace {
+
+double* field(Parameters& p, const std::string& name) {
+  if (name == "l0") return &p.l0;
+  if (name == "m") return &p.m;
+  if (name == "g") return &p.g;
+  if (name == "Fmax") return &p.Fmax;
+  if (name == "lopt") return &p.lopt;
+  if (name == "w") return &p.w;
+  if (name == "vmax") return &p.vmax;
+  if (name == "K") return &p.K;
+  if (name == "N") return &p.N;
+  if (name == "k") return &p.k;
+  if (name == "mu") return &p.mu;
+  return nullptr;
+}
+
+std::string known_names() {
+  std::string s;
+  for (const auto& n : Parameters::names()) s += (s.empty() ? "" : " ") + n;
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& Parameters::names() {
+  static const std::vector<std::string> kNames = {"l0", "m",    "g", "Fmax", "lopt", "w",
+                                                  "vmax", "K", "N", "k",    "mu"};
+  return kNames;
+}
+
+double Parameters::hill_curvature() const {
+  return std::log(0.8) / std::pow(std::abs((l0 - lopt) / w), 3);
+}
+
+void Parameters::validate() const {
+  for (const auto& n : names()) {
+    if (!std::isfinite(get(n))) throw InputError("parameter " + n + " is not a finite number");
+  }
+  const std::pair<const char*, double> positive[] = {{"l0", l0}, {"m", m}, {"g", g},
+                                                     {"Fmax", Fmax}, {"w", w}, {"K", K},
+                                                     {"N", N}, {"k", k}, {"lopt", lopt}};
+  for (const auto& [name, value] : positive) {
+    if (!(value > 0)) {
+      std::ostringstream os;
+      os << "parameter " << name << " must be positive (got " << value << ")";
+      throw InputError(os.str());
+    }
+  }
+  if (!(vmax < 0)) {
+    std::ostringstream os;
+    os << "parameter vmax must be negative (paper convention, Table 1: -3.5 m/s; got " << vmax
+       << ")";
+    throw InputError(os.str());
+  }
+  if (!(mu >= 0)) throw InputError("parameter mu must be non-negative");
+  if (lopt == l0) throw InputError("parameter lopt must differ from l0 (the Hill f_l curvature "
+                                   "is fixed by f_l(l0) = 0.8)");
+}
+
+void Parameters::set(const std::string& name, double value) {
+  double* f = field(*this, name);
+  if (!f) throw InputError("unknown parameter '" + name + "' (known: " + known_names() + ")");
+  *f = value;
+}
+
+double Parameters::get(const std::string& name) const {
+  double* f = field(const_cast<Parameters&>(*this), name);
+  if (!f) throw InputError("unknown parameter '" + name + "' (known: " + known_names() + ")");
+  return *f;
+}
+
+void Parameters::apply_assignment(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--param expects name=value, got '" + assignment + "'");
+  }
+  const std::string name = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  field(*this, name) ? void() : set(name, 0.0);  // unknown name -> InputError
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(value)) {
+    throw InputError("parameter " + name + ": '" + text + "' is not a finite number");
+  }
+  set(name, value);
+}
+
+void Parameters::apply_json(const nlohmann::json& object) {
+  if (!object.is_object()) throw InputError("parameter config must be a JSON object");
+  for (const auto& [name, value] : object.items()) {
+    if (!value.is_number()) throw InputError("parameter " + name + " in config is not a number");
+    set(name, value.get<double>());
+  }
+}
+
+nlohmann::json Parameters::to_json() const {
+  nlohmann::json j;
+  for (const auto& n : names()) j[n] = get(n);
+  return j;
+}
+
+}  // namespace hopper
