@@ -1,1 +1,62 @@
-int main() { return 0; }
+// `hopper <command> [options]`: dynamics and control of muscle-driven vertical hopping.
+// Every subcommand lives in its own apps/cmd_*.cpp and registers itself (cli_common.hpp).
+#include <iostream>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <hopper/version.hpp>
+
+#include "cli_common.hpp"
+#include "common/errors.hpp"
+
+int main(int argc, char** argv) {
+  using namespace hopper;
+  auto logger = spdlog::stderr_color_mt("hopper");
+  logger->set_pattern("[%l] %v");
+  spdlog::set_default_logger(logger);
+
+  CLI::App app{"hopper: dynamics, control and comparison of muscle-driven vertical hopping\n"
+               "(Patko & Zelei 2024 model; see README.md). Every command has --help."};
+  app.set_version_flag("--version", std::string(kVersion) + " (" + kGitCommit + ")");
+  app.require_subcommand(1, 1);
+  auto& flags = cli::global_flags();
+  app.add_flag("--json", flags.json, "print exactly one JSON object on stdout");
+  app.add_flag("-v,--verbose", flags.verbose, "debug logging on stderr");
+  app.add_flag("-q,--quiet", flags.quiet, "only errors on stderr");
+
+  std::vector<std::pair<CLI::App*, cli::Runner>> runners;
+  for (auto& spec : cli::command_registry()) {
+    CLI::App* sub = app.add_subcommand(spec.name, spec.description);
+    sub->fallthrough();  // global flags may follow the subcommand
+    runners.emplace_back(sub, spec.setup(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  spdlog::set_level(flags.quiet ? spdlog::level::err
+                                : flags.verbose ? spdlog::level::debug : spdlog::level::info);
+  try {
+    for (auto& [sub, run] : runners) {
+      if (sub->parsed()) return run();
+    }
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const ComputationError& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", e.what());
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,62 @@
+// `hopper symmetric`: design the symmetric controller a_S (section 2.2) and report its
+// measures; --out saves the profile for the other commands.
+#include <cstdio>
+#include <spdlog/spdlog.h>
+
+#include "cli_common.hpp"
+#include "common/errors.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct SymmetricArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+  std::string out;
+};
+
+int run_symmetric(const SymmetricArgs& args) {
+  Controller c = resolve_controller(args.system, args.controller);
+  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
+  if (!an.ok) throw ComputationError(an.message);
+  nlohmann::json result = {{"system", to_json(c.system)},
+                           {"kappa", c.design["kappa"]},
+                           {"y0", c.design["y0"]},
+                           {"max_activation", c.design["max_activation"]}};
+  result.update(to_json(an.measures));
+  if (!args.out.empty()) {
+    nlohmann::json doc = profile_document(*c.activation, c.system);
+    doc["orbit"] = to_json(an.measures);
+    write_json_file(args.out, doc);
+    spdlog::info("profile written to {}", args.out);
+    result["profile"] = args.out;
+  }
+  if (global_flags().json) {
+    print_json(result);
+    return 0;
+  }
+  const auto& m = an.measures;
+  std::printf("symmetric a_S for %s (f_l-f_v)\n", c.model->name().c_str());
+  std::printf("  kappa      %.6f\n  y0         %.6f m\n", c.design["kappa"].get<double>(),
+              c.design["y0"].get<double>());
+  std::printf("  y_max      %.6f m\n  frequency  %.4f Hz\n  period     %.6f s\n", m.y_max,
+              m.frequency, m.period);
+  std::printf("  floquet    %.4f (%s)\n  C_EL       %.5f\n  W_CE       %.2f J\n", m.floquet,
+              m.stable() ? "asymptotically stable" : "not asymptotically stable", m.C_EL, m.W_CE);
+  std::printf("  P_H        %.4f\n  P_W        %.4f\n", m.P_H, m.P_W);
+  return 0;
+}
+
+const CommandRegistrar reg("symmetric", "design the symmetric activation a_S and report its measures",
+                           [](CLI::App& sub) -> Runner {
+                             auto args = std::make_shared<SymmetricArgs>();
+                             args->system.add_to(sub);
+                             sub.add_option("--y0", args->controller.y0,
+                                            "fix the apex height of the design [m] (default: "
+                                            "maximise P_H)");
+                             sub.add_option("--out", args->out, "save the profile as JSON");
+                             return [args] { return run_symmetric(*args); };
+                           });
+
+}  // namespace
+}  // namespace hopper::cli
