@@ -46,25 +46,10 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   const auto values = es.eigenvalues();
   const auto vectors = es.eigenvectors();
   for (int i = 0; i < 3; ++i) out.multipliers.push_back(values(i));
-  // Trivial multipliers: 0 from the t_a reset, 1 with eigenvector along f(z0+) = [0, -g, 1].
-  int zero = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::abs(values(i)) < std::abs(values(zero))) zero = i;
-  const Eigen::Vector3d flow(0.0, -p.g, 1.0);
-  int best = -1;
-  double best_alignment = -1;
-  for (int i = 0; i < 3; ++i) {
-    if (i == zero) continue;
-    const Eigen::Vector3d v = vectors.col(i).real().normalized();
-    const double alignment = std::abs(v.dot(flow.normalized()));
-    if (alignment > best_alignment) {
-      best_alignment = alignment;
-      best = i;
-    }
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (i != zero && i != best) out.floquet = values(i).real();
-  }
+  // The trivial multipliers are 1 (along the flow) and 0 (the t_a reset), so the single
+  // non-trivial one is trace(M) - 1. This stays exact in the conservative case, where mu = 1
+  // is a double (defective) eigenvalue that an eigen-solver splits into 1 +- sqrt(eps).
+  out.floquet = out.matrix.trace() - 1.0;
   out.ok = true;
   return out;
 }

@@ -1,6 +1,7 @@
 #include "analysis/periodic_orbit.hpp"
 
 #include <boost/math/tools/roots.hpp>
+#include <algorithm>
 #include <cmath>
 
 namespace hopper {
@@ -49,8 +50,18 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
       return fp;
     }
     const double denom = f - f_prev;
-    if (denom == 0) return fail("secant stalled (flat P(y) - y)");
     slope = denom / (y - y_prev);
+    if (std::abs(slope) < 1e-6 && std::abs(f) < 1e-8) {
+      // P'(y) = 1: a marginally stable family (constant f_v, a conservative hopper) where
+      // every height is periodic up to integration noise; the secant would only chase noise.
+      fp.converged = true;
+      fp.y = y;
+      fp.period = r.period;
+      fp.slope = 1.0;
+      fp.message = "marginal: P'(y) = 1 (a family of periodic orbits)";
+      return fp;
+    }
+    if (denom == 0) return fail("secant stalled (flat P(y) - y)");
     double step = -f * (y - y_prev) / denom;
     step = std::clamp(step, -0.2, 0.2);  // keep the iterate near the section's scale
     y_prev = y;

@@ -11,12 +11,12 @@ struct FixedPointOptions {
   SimulationOptions simulation;
   int warmup_iterations = 0;  ///< plain iterations of P before the secant (for stable orbits)
   int max_iterations = 60;    ///< secant iterations
-  double tolerance = 1e-11;   ///< |P(y) - y| [m] accepted as a fixed point
+  double tolerance = 1e-10;   ///< |P(y) - y| [m] accepted (the default integration error)
 };
 
 struct FixedPoint {
   bool converged = false;
-  std::string message;  ///< why it did not converge
+  std::string message;  ///< why it did not converge (or a note such as "marginal")
   double y = 0;         ///< apex height [m]
   double period = 0;    ///< [s]
   double slope = 0;     ///< secant estimate of P'(y*) (the monodromy gives the exact one)

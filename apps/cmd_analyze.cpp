@@ -1,0 +1,51 @@
+// `hopper analyze`: periodic orbit, Floquet multipliers and every measure of a controller.
+#include <cstdio>
+
+#include "cli_common.hpp"
+#include "common/errors.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct AnalyzeArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+};
+
+int run_analyze(const AnalyzeArgs& args) {
+  Controller c = resolve_controller(args.system, args.controller);
+  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
+  if (!an.ok) throw ComputationError(c.label + ": " + an.message);
+  nlohmann::json mult = nlohmann::json::array();
+  for (const auto& z : an.monodromy.multipliers) mult.push_back({z.real(), z.imag()});
+  nlohmann::json result = {{"controller", c.label}, {"system", to_json(c.system)},
+                           {"multipliers", mult}, {"activation", c.activation->kind()}};
+  if (!c.design.is_null()) result.update(c.design);
+  result.update(to_json(an.measures));
+  if (global_flags().json) {
+    print_json(result);
+    return 0;
+  }
+  const auto& m = an.measures;
+  std::printf("%s on %s (f_l-f_v)\n", c.label.c_str(), c.model->name().c_str());
+  std::printf("  periodic orbit  y* = %.6f m, T = %.6f s (f = %.4f Hz)\n", m.y_max, m.period,
+              m.frequency);
+  std::printf("  multipliers    ");
+  for (const auto& z : an.monodromy.multipliers) std::printf(" %.5f%+.5fi", z.real(), z.imag());
+  std::printf("\n  floquet         %.5f (%s)\n", m.floquet,
+              m.stable() ? "asymptotically stable" : "not asymptotically stable");
+  std::printf("  C_EL %.4f   W_CE %.2f J   P_H %.4f   P_W %.4f\n", m.C_EL, m.W_CE, m.P_H, m.P_W);
+  return 0;
+}
+
+const CommandRegistrar reg("analyze", "periodic orbit, Floquet multipliers and measures",
+                           [](CLI::App& sub) -> Runner {
+                             auto args = std::make_shared<AnalyzeArgs>();
+                             args->system.add_to(sub);
+                             args->controller.add_to(
+                                 sub, "start height of the periodic-orbit search [m]");
+                             return [args] { return run_analyze(*args); };
+                           });
+
+}  // namespace
+}  // namespace hopper::cli

@@ -1,0 +1,90 @@
+// `hopper returnmap`: the apex return map P on a height range as CSV (y0_m, next_apex_m,
+// status) and every fixed point in that range with its Floquet multiplier.
+#include <cstdio>
+#include <fstream>
+#include <spdlog/spdlog.h>
+
+#include "cli_common.hpp"
+#include "common/errors.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct ReturnMapArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+  std::vector<double> range;
+  int points = 400;
+  std::string out;
+};
+
+int run_returnmap(const ReturnMapArgs& args) {
+  if (args.points < 2 || args.points > 1000000) throw InputError("--points must be in [2, 1e6]");
+  Controller c = resolve_controller(args.system, args.controller);
+  const double l0 = c.system.parameters.l0;
+  double lo = l0 + 1e-4, hi = c.start_height + 0.15;
+  if (!args.range.empty()) {
+    if (args.range.size() != 2 || !(args.range[1] > args.range[0])) {
+      throw InputError("--range expects two heights lo hi with hi > lo");
+    }
+    lo = args.range[0];
+    hi = args.range[1];
+  }
+  if (!(lo > l0)) throw InputError("--range must lie above l0 (apex heights are in flight)");
+
+  const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
+  if (!args.out.empty()) {
+    const std::string tmp = args.out + ".tmp";
+    std::ofstream f(tmp);
+    if (!f) throw InputError("cannot write '" + args.out + "'");
+    f.precision(12);
+    f << "y0_m,next_apex_m,period_s,status\n";
+    for (std::size_t i = 0; i < scan.y0.size(); ++i) {
+      const auto& r = scan.returns[i];
+      f << scan.y0[i] << ',';
+      if (r.ok) f << r.next_apex << ',' << r.period;
+      else f << ',';
+      f << ',' << to_string(r.status) << '\n';
+    }
+    f.close();
+    if (std::rename(tmp.c_str(), args.out.c_str()) != 0) throw InputError("cannot write '" + args.out + "'");
+    spdlog::info("return map written to {}", args.out);
+  }
+  const auto fps = find_fixed_points(*c.model, *c.activation, lo, hi, args.points);
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& fp : fps) {
+    const Monodromy m = compute_monodromy(*c.model, *c.activation, fp.y);
+    list.push_back({{"y", fp.y},
+                    {"period", fp.period},
+                    {"floquet", m.ok ? m.floquet : fp.slope},
+                    {"stable", m.ok && std::abs(m.floquet) < 1}});
+  }
+  if (global_flags().json) {
+    print_json({{"controller", c.label}, {"range", {lo, hi}}, {"points", args.points},
+                {"fixed_points", list}, {"out", args.out}});
+    return 0;
+  }
+  std::printf("%s: %zu fixed point(s) in [%.5f, %.5f] m\n", c.label.c_str(), list.size(), lo, hi);
+  for (const auto& fp : list) {
+    std::printf("  y* = %.6f m  T = %.5f s  floquet = %+.5f  %s\n", fp["y"].get<double>(),
+                fp["period"].get<double>(), fp["floquet"].get<double>(),
+                fp["stable"].get<bool>() ? "stable" : "unstable");
+  }
+  return 0;
+}
+
+const CommandRegistrar reg(
+    "returnmap", "scan the apex return map and list its fixed points",
+    [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<ReturnMapArgs>();
+      args->system.add_to(sub);
+      args->controller.add_to(sub, "apex height of the controller's orbit [m]");
+      sub.add_option("--range", args->range, "heights lo hi [m] (default: l0 .. y* + 0.15)")
+          ->expected(2);
+      sub.add_option("--points", args->points, "grid points")->capture_default_str();
+      sub.add_option("--out", args->out, "CSV file (y0_m, next_apex_m, period_s, status)");
+      return [args] { return run_returnmap(*args); };
+    });
+
+}  // namespace
+}  // namespace hopper::cli

@@ -1,0 +1,135 @@
+// The command line as a user meets it: bad input gives one clear line and exit 2, a
+// computation that cannot deliver exits 1, --json prints exactly one JSON object.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int status;
+  std::string out;
+  std::string err;
+};
+
+RunResult run(const std::string& args) {
+  const std::string err_file = ::testing::TempDir() + "hopper_cli_stderr.txt";
+  const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + err_file;
+  RunResult r{-1, "", ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  return r;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expect_input_error(const std::string& args, const std::string& message_part) {
+  const RunResult r = run(args);
+  EXPECT_EQ(r.status, 2) << args << "\nstderr: " << r.err;
+  EXPECT_NE(r.err.find(message_part), std::string::npos) << args << "\nstderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << args;
+}
+
+}  // namespace
+
+TEST(CliBadInput, EachValidatedInputExitsTwoWithAMessage) {
+  expect_input_error("symmetric --fl foo --fv linear", "unknown force-length relation 'foo'");
+  expect_input_error("symmetric --fv bar", "unknown force-velocity relation 'bar'");
+  expect_input_error("symmetric --param nope=1", "unknown parameter 'nope'");
+  expect_input_error("symmetric --param m=abc", "not a finite number");
+  expect_input_error("symmetric --param Fmax", "expects name=value");
+  for (const char* p : {"m", "g", "l0", "Fmax", "w", "K", "N", "k"}) {
+    expect_input_error(std::string("symmetric --param ") + p + "=0", "must be positive");
+    expect_input_error(std::string("symmetric --param ") + p + "=-1", "must be positive");
+  }
+  expect_input_error("symmetric --param vmax=0", "vmax must be negative");
+  expect_input_error("symmetric --param vmax=2", "vmax must be negative");
+  expect_input_error("symmetric --y0 0.9", "--y0 must exceed l0");
+  expect_input_error("no-such-command", "");
+  expect_input_error("simulate --hops 0", "--hops");
+  expect_input_error("returnmap --range 1.1 1.0", "--range");
+  expect_input_error("symmetric --config /nonexistent/config.json", "cannot open config file");
+  expect_input_error("symmetric --config " + write_temp("bad_config.json", "{\"m\": \"x\"}"),
+                     "not a number");
+}
+
+TEST(CliBadInput, MalformedProfileFilesAreRejected) {
+  expect_input_error("analyze --activation /nonexistent.json", "cannot open profile file");
+  expect_input_error("analyze --activation " + write_temp("p1.json", "{ not json"),
+                     "not valid JSON");
+  expect_input_error("analyze --activation " + write_temp("p2.json", "{\"format\": \"other\"}"),
+                     "not a hopper profile");
+  expect_input_error(
+      "analyze --activation " +
+          write_temp("p3.json", R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"}})"),
+      "\"activation\" missing");
+  expect_input_error(
+      "analyze --activation " +
+          write_temp("p4.json", R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
+                      "activation":{"kind":"warp"}})"),
+      "unknown activation kind 'warp'");
+  expect_input_error(
+      "analyze --activation " +
+          write_temp("p5.json", R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
+                      "activation":{"kind":"symmetric","kappa":"big","y0_m":1.08}})"),
+      "\"kappa\" is missing or not a number");
+  expect_input_error(
+      "analyze --activation " +
+          write_temp("p6.json", R"({"format":"hopper-profile","system":{"fl":"cubic","fv":"linear"},
+                      "activation":{"kind":"symmetric","kappa":1.5,"y0_m":1.08}})"),
+      "unknown force-length relation");
+}
+
+TEST(CliComputation, ImpossibleDesignExitsOne) {
+  const RunResult r = run("symmetric --param Fmax=500");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("cannot stop the fall"), std::string::npos) << r.err;
+}
+
+TEST(CliJson, SymmetricRoundTripsThroughAProfileFile) {
+  const std::string profile = ::testing::TempDir() + "cl_profile.json";
+  const RunResult r = run("symmetric --fl constant --fv linear --json --out " + profile);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object on stdout
+  for (const char* key : {"y_max", "frequency", "period", "floquet", "C_EL", "W_CE", "P_H",
+                          "P_W", "kappa", "y0"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_NEAR(j["y_max"].get<double>(), 1.086, 0.002);
+  const RunResult a = run("analyze --json --activation " + profile);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto k = nlohmann::json::parse(a.out);
+  EXPECT_NEAR(k["floquet"].get<double>(), j["floquet"].get<double>(), 1e-9);
+  EXPECT_NEAR(k["P_W"].get<double>(), j["P_W"].get<double>(), 1e-9);
+}
+
+TEST(CliSimulate, WritesTidyCsv) {
+  const std::string csv = ::testing::TempDir() + "traj.csv";
+  const RunResult r = run("simulate --fl hill --fv hill --hops 3 --dt 0.01 --json --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["hops"].get<int>(), 3);
+  EXPECT_EQ(j["status"].get<std::string>(), "apex");
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t_s,y_m,ydot_mps,ta_s,a,force_N,phase");
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, j["rows"].get<int>());
+  EXPECT_GT(rows, 140);  // 1.5 s at 0.01 s
+}
