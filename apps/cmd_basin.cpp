@@ -1,0 +1,152 @@
+// `hopper basin`: brute-force basin of attraction of the stable periodic orbit on a 1-D (y)
+// or 2-D (y-t_a, y-ydot) grid, and the radius of the largest converging circle around the
+// fixed point (the truth for the LIM, docs/lim.md).
+#include <cstdio>
+#include <spdlog/spdlog.h>
+
+#include "analysis/basin.hpp"
+#include "analysis/periodic_orbit.hpp"
+#include "cli_common.hpp"
+#include "common/errors.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct BasinArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+  std::string plane = "y-ta";
+  std::string grid = "201x201";
+  std::string y_range, v_range;
+  std::string out;
+  int threads = 0;
+  int max_hops = 500;
+};
+
+/// "NxM" (or "N" for plane y) -> (N, M).
+std::pair<int, int> parse_grid(const std::string& s, bool one_d) {
+  auto number = [&](const std::string& t) {
+    if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("malformed --grid '" + s + "' (expected e.g. 201x201" +
+                       std::string(one_d ? " or 201" : "") + ")");
+    return std::stoi(t);
+  };
+  const auto x = s.find('x');
+  if (x == std::string::npos) {
+    if (!one_d) throw InputError("malformed --grid '" + s + "' (expected NxM, e.g. 201x201)");
+    return {number(s), 1};
+  }
+  return {number(s.substr(0, x)), number(s.substr(x + 1))};
+}
+
+/// "lo:hi" -> (lo, hi).
+std::pair<double, double> parse_range(const std::string& s, const std::string& flag) {
+  const auto c = s.find(':');
+  try {
+    if (c == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t n1 = 0, n2 = 0;
+    const std::string a = s.substr(0, c), b = s.substr(c + 1);
+    const double lo = std::stod(a, &n1), hi = std::stod(b, &n2);
+    if (n1 != a.size() || n2 != b.size() || !(hi > lo)) throw std::invalid_argument("order");
+    return {lo, hi};
+  } catch (const std::exception&) {
+    throw InputError("malformed " + flag + " '" + s + "' (expected lo:hi with lo < hi)");
+  }
+}
+
+int run_basin(const BasinArgs& args) {
+  BasinOptions opt;
+  opt.plane = parse_basin_plane(args.plane);
+  const bool one_d = opt.plane == BasinPlane::y;
+  const auto [nx, ny] = parse_grid(args.grid, one_d);
+  opt.nx = nx;
+  opt.ny = one_d ? 1 : ny;
+  if (one_d && ny != 1) throw InputError("--plane y takes a 1-D grid (e.g. --grid 701 or 701x1)");
+  if (!args.y_range.empty()) std::tie(opt.y_lo, opt.y_hi) = parse_range(args.y_range, "--y-range");
+  if (!args.v_range.empty()) {
+    if (one_d) throw InputError("--v-range needs a 2-D plane (y-ta or y-ydot)");
+    std::tie(opt.v_lo, opt.v_hi) = parse_range(args.v_range, "--v-range");
+  }
+  if (!args.y_range.empty() && opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
+  opt.threads = args.threads;
+  opt.max_hops = args.max_hops;
+  opt.validate();
+  if (!args.out.empty()) {  // fail before the computation if --out cannot be written
+    std::FILE* f = std::fopen(args.out.c_str(), "a");
+    if (!f) throw InputError("cannot write --out '" + args.out + "'");
+    std::fclose(f);
+  }
+
+  Controller c = resolve_controller(args.system, args.controller);
+  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
+  if (!fp.converged) throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) + " m: " + fp.message);
+  spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny, c.label, fp.y);
+  const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
+  if (!r.ok) throw ComputationError(r.message);
+  if (!args.out.empty()) {
+    r.write_csv(args.out);
+    spdlog::info("basin written to {}", args.out);
+  }
+  nlohmann::json result = {{"system", to_json(c.system)},
+                           {"controller", c.label},
+                           {"plane", args.plane},
+                           {"grid", {r.nx, r.ny}},
+                           {"y_star", fp.y},
+                           {"radius", r.radius},
+                           {"radius_limited_by_grid", r.radius_limited_by_grid},
+                           {"converging_points", r.converging},
+                           {"points", r.points.size()},
+                           {"apex_returns", r.apex_returns},
+                           {"neighbourhood_m", r.neighbourhood},
+                           {"threads", r.threads}};
+  if (!r.radius_limited_by_grid)
+    result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
+                                       {"ta_s", r.closest_nonconverging.ta},
+                                       {"ydot_mps", r.closest_nonconverging.ydot},
+                                       {"reason", to_string(r.closest_nonconverging.fate)}};
+  if (r.has_interval)
+    result["interval"] = {{"lower_m", r.interval.lower},     {"upper_m", r.interval.upper},
+                          {"radius", r.interval.radius},      {"lower_limit", r.interval.lower_limit},
+                          {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+  if (!args.out.empty()) result["out"] = args.out;
+  if (global_flags().json) {
+    print_json(result);
+    return 0;
+  }
+  std::printf("basin (%s, %dx%d) for %s, fixed point y* = %.6f m\n", args.plane.c_str(), r.nx, r.ny,
+              c.label.c_str(), fp.y);
+  std::printf("  converging points  %d of %zu\n", r.converging, r.points.size());
+  std::printf("  radius             %.5f%s\n", r.radius, r.radius_limited_by_grid ? " (limited by the grid)" : "");
+  if (!r.radius_limited_by_grid)
+    std::printf("  closest non-converging point y = %.5f m, t_a = %.5f s, ydot = %.5f m/s (%s)\n",
+                r.closest_nonconverging.y, r.closest_nonconverging.ta, r.closest_nonconverging.ydot,
+                to_string(r.closest_nonconverging.fate).c_str());
+  if (r.has_interval)
+    std::printf("  basin interval     [%.6f (%s), %.6f (%s)] m, radius %.5f\n", r.interval.lower,
+                r.interval.lower_limit.c_str(), r.interval.upper, r.interval.upper_limit.c_str(),
+                r.interval.radius);
+  return 0;
+}
+
+const CommandRegistrar reg("basin", "brute-force basin of attraction on a grid and its radius",
+                           [](CLI::App& sub) -> Runner {
+                             auto args = std::make_shared<BasinArgs>();
+                             args->system.add_to(sub);
+                             args->controller.add_to(sub, "start apex height of the periodic-orbit search "
+                                                          "(for a_S: fix the design apex height) [m]");
+                             sub.add_option("--plane", args->plane, "y | y-ta | y-ydot")->capture_default_str();
+                             sub.add_option("--grid", args->grid, "points NxM (along y x second axis); N for --plane y")
+                                 ->capture_default_str();
+                             sub.add_option("--y-range", args->y_range, "lo:hi of y [m] (default Table 3 box)");
+                             sub.add_option("--v-range", args->v_range,
+                                            "lo:hi of t_a [s] or ydot [m/s] (default Table 3 box)");
+                             sub.add_option("--out", args->out, "write the grid as tidy CSV");
+                             sub.add_option("--threads", args->threads, "worker threads (0 = all cores)")
+                                 ->capture_default_str();
+                             sub.add_option("--hops", args->max_hops, "hops per trajectory before it counts as diverging")
+                                 ->capture_default_str();
+                             return [args] { return run_basin(*args); };
+                           });
+
+}  // namespace
+}  // namespace hopper::cli

@@ -1,0 +1,123 @@
+// `hopper lim`: the local integrity measure LIM1/LIM2/LIM3 of the stable periodic orbit by
+// Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
+#include <cstdio>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include "analysis/lim.hpp"
+#include "analysis/periodic_orbit.hpp"
+#include "cli_common.hpp"
+#include "common/errors.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct LimArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+  int dim = 1;
+  int iterations = 0;
+  int cells = 701;
+  long long seed = 1;
+  std::string scheme = "bisection";
+  std::string history;
+  CLI::Option* iterations_opt = nullptr;
+};
+
+int run_lim(const LimArgs& args) {
+  LimOptions opt;
+  opt.dimension = args.dim;
+  opt.cells = args.cells;
+  opt.iterations = args.iterations;
+  if (args.seed < 0) throw InputError("--seed must be >= 0");
+  opt.seed = static_cast<std::uint64_t>(args.seed);
+  if (args.scheme == "bisection") opt.scheme = LimScheme::bisection;
+  else if (args.scheme == "random") opt.scheme = LimScheme::random;
+  else throw InputError("--scheme must be bisection or random (got '" + args.scheme + "')");
+  opt.validate();  // before the (slower) controller design
+
+  Controller c = resolve_controller(args.system, args.controller);
+  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
+  if (!fp.converged) throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) + " m: " + fp.message);
+  if (!(std::abs(fp.slope) < 1))
+    spdlog::warn("the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point", fp.y, std::abs(fp.slope));
+
+  const bool tty = isatty(fileno(stderr)) && !global_flags().quiet;
+  const int total = opt.effective_iterations();
+  opt.progress = [&](const LimIteration& it, int n) {
+    if (tty) {
+      if (it.iteration % 50 == 0 || it.iteration == n)
+        std::fprintf(stderr, "\rLIM%d  %d/%d  R = %.5f%s", args.dim, it.iteration, n, it.R,
+                     it.iteration == n ? "\n" : "");
+    } else if (it.iteration % 250 == 0 || it.iteration == n) {
+      spdlog::log(it.iteration == n ? spdlog::level::info : spdlog::level::debug, "LIM{} iteration {}/{}: R = {:.5f}", args.dim, it.iteration, n, it.R);
+    }
+  };
+  spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
+  const LimResult r = compute_lim(*c.model, *c.activation, fp.y, opt);
+  if (!r.ok) throw ComputationError(r.message);
+  if (!args.history.empty()) {
+    r.write_history_csv(args.history);
+    spdlog::info("LIM history written to {}", args.history);
+  }
+  const std::string key = "LIM" + std::to_string(args.dim);
+  nlohmann::json result = {{"system", to_json(c.system)},
+                           {"controller", c.label},
+                           {key, r.lim},
+                           {"y_star", fp.y},
+                           {"dimension", args.dim},
+                           {"R_initial", r.R_initial},
+                           {"trajectories", r.trajectories},
+                           {"converging_trajectories", r.converging_trajectories},
+                           {"apex_returns", r.apex_returns},
+                           {"converging_cells", r.converging_cells},
+                           {"diverging_cells", r.diverging_cells},
+                           {"cells", opt.cells},
+                           {"seed", opt.seed},
+                           {"scheme", args.scheme}};
+  if (r.has_diverging)
+    result["closest_diverging"] = {{"y_m", r.closest_diverging[0]},
+                                   {"ta_s", r.closest_diverging[1]},
+                                   {"ydot_mps", r.closest_diverging[2]}};
+  if (!args.history.empty()) result["history"] = args.history;
+  if (global_flags().json) {
+    print_json(result);
+    return 0;
+  }
+  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
+  std::printf("  %s       %.5f\n", key.c_str(), r.lim);
+  std::printf("  trajectories %d (%d converging), %ld apex returns\n", r.trajectories,
+              r.converging_trajectories, r.apex_returns);
+  if (r.has_diverging)
+    std::printf("  closest diverging point y = %.5f m, t_a = %.5f s, ydot = %.5f m/s\n",
+                r.closest_diverging[0], r.closest_diverging[1], r.closest_diverging[2]);
+  else
+    std::printf("  no diverging trajectory: LIM = distance to the box boundary\n");
+  return 0;
+}
+
+const CommandRegistrar reg("lim", "local integrity measure LIM1/2/3 by the DynIn iterative algorithm",
+                           [](CLI::App& sub) -> Runner {
+                             auto args = std::make_shared<LimArgs>();
+                             args->system.add_to(sub);
+                             args->controller.add_to(sub, "start apex height of the periodic-orbit search "
+                                                          "(for a_S: fix the design apex height) [m]");
+                             sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
+                                 ->capture_default_str();
+                             args->iterations_opt = sub.add_option("--iterations", args->iterations,
+                                            "trajectories (default 500 for --dim 1, else 1000)");
+                             sub.add_option("--cells", args->cells, "cells per dimension")->capture_default_str();
+                             sub.add_option("--seed", args->seed, "random seed")->capture_default_str();
+                             sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
+                                 ->capture_default_str();
+                             sub.add_option("--history", args->history, "write R per iteration as CSV");
+                             return [args] {
+                               if (args->iterations_opt->count() > 0 && args->iterations <= 0)
+                                 throw InputError("--iterations must be positive (got " +
+                                                  std::to_string(args->iterations) + ")");
+                               return run_lim(*args);
+                             };
+                           });
+
+}  // namespace
+}  // namespace hopper::cli

@@ -1,0 +1,277 @@
+#include "analysis/basin.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "analysis/periodic_orbit.hpp"
+#include "common/errors.hpp"
+
+namespace hopper {
+
+std::string to_string(BasinPlane p) {
+  switch (p) {
+    case BasinPlane::y: return "y";
+    case BasinPlane::y_ta: return "y-ta";
+    case BasinPlane::y_ydot: return "y-ydot";
+  }
+  return "?";
+}
+
+BasinPlane parse_basin_plane(const std::string& s) {
+  if (s == "y") return BasinPlane::y;
+  if (s == "y-ta") return BasinPlane::y_ta;
+  if (s == "y-ydot") return BasinPlane::y_ydot;
+  throw InputError("unknown basin plane '" + s + "' (expected y, y-ta or y-ydot)");
+}
+
+TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation& activation,
+                                      const State& start, const BasinCriteria& c) {
+  TrajectoryOutcome out;
+  State z = start;
+  double prev1 = std::numeric_limits<double>::quiet_NaN(), prev2 = prev1;
+  for (int n = 0; n < c.max_hops; ++n) {
+    const Hop hop = next_apex(model, activation, z, c.simulation);
+    ++out.hops;
+    out.last_y = hop.end.y;
+    if (hop.status != HopStatus::apex) {
+      out.fate = hop.status == HopStatus::fell               ? TrajectoryFate::fell
+                 : hop.status == HopStatus::stuck_in_stance ? TrajectoryFate::stuck_in_stance
+                                                             : TrajectoryFate::integration_failure;
+      return out;
+    }
+    const double y = hop.end.y;
+    const double e = std::abs(y - c.y_star);
+    if (e <= c.tolerance || e < c.neighbourhood) {
+      out.fate = TrajectoryFate::converged;
+      return out;
+    }
+    if (y > c.escape_height) {
+      out.fate = TrajectoryFate::left_box;
+      return out;
+    }
+    // Another fixed point or 2-cycle of P, away from y*.
+    if (std::abs(y - prev1) < 1e-10 || std::abs(y - prev2) < 1e-10) {
+      out.fate = TrajectoryFate::other_attractor;
+      return out;
+    }
+    if (y < model.params().l0 + c.dying_hop_height && y < prev1 && prev1 < prev2) {
+      out.fate = TrajectoryFate::other_attractor;  // hops dying out at the touch-down limit
+      return out;
+    }
+    prev2 = prev1;
+    prev1 = y;
+    z = State{y, 0.0, 0.0};  // apex reset (eq. 12)
+  }
+  out.fate = TrajectoryFate::sample_limit;
+  return out;
+}
+
+BasinInterval basin_interval(const HopperModel& model, const Activation& activation, double y_star,
+                             const BasinIntervalOptions& options) {
+  BasinInterval r;
+  r.y_star = y_star;
+  const double l0 = model.params().l0;
+  if (options.cells < 3 || !(options.y_hi > y_star) || !(y_star > l0)) {
+    r.message = "basin interval needs l0 < y* < y_hi and cells >= 3";
+    return r;
+  }
+  BasinCriteria c = options.criteria;
+  c.y_star = y_star;
+  c.neighbourhood = 0;
+  auto converges = [&](double y) {
+    const TrajectoryOutcome o = classify_trajectory(model, activation, State{y, 0.0, 0.0}, c);
+    r.apex_returns += o.hops;
+    return converged(o.fate);
+  };
+  const double h = (options.y_hi - l0) / options.cells;
+  // One end: walk from y* in steps of h towards `limit` (exclusive), then refine.
+  auto walk = [&](double dir, double limit, std::string& why) {
+    double good = y_star;
+    for (int k = 1;; ++k) {
+      const double y = y_star + dir * k * h;
+      if (dir < 0 ? !(y > limit) : !(y < limit)) {  // reached the end of the section
+        // Close the gap to the limit by bisection as well (the limit itself is excluded).
+        double bad = limit;
+        for (int s = 0; s < options.refine_steps; ++s) {
+          const double mid = 0.5 * (good + bad);
+          if (mid == good || mid == bad) break;
+          (converges(mid) ? good : bad) = mid;
+        }
+        why = dir < 0 ? "touch-down l0" : "box";
+        return std::abs(bad - limit) < 1e-9 ? limit : 0.5 * (good + bad);
+      }
+      if (converges(y)) {
+        good = y;
+        continue;
+      }
+      double bad = y;
+      for (int s = 0; s < options.refine_steps; ++s) {
+        const double mid = 0.5 * (good + bad);
+        if (mid == good || mid == bad) break;
+        (converges(mid) ? good : bad) = mid;
+      }
+      why = "diverging point";
+      return 0.5 * (good + bad);
+    }
+  };
+  r.lower = walk(-1.0, l0, r.lower_limit);
+  r.upper = walk(+1.0, options.y_hi, r.upper_limit);
+  r.radius = std::min(y_star - r.lower, r.upper - y_star);
+
+  FixedPointOptions fpo;
+  fpo.simulation = c.simulation;
+  const auto fps = find_fixed_points(model, activation, l0 + 1e-6, options.y_hi, 600, fpo);
+  for (const auto& fp : fps) {
+    if (!fp.converged) continue;
+    r.fixed_points.push_back(fp.y);
+    if (r.lower_limit == "diverging point" && std::abs(fp.y - r.lower) < 1e-6) r.lower_limit = "unstable fixed point";
+    if (r.upper_limit == "diverging point" && std::abs(fp.y - r.upper) < 1e-6) r.upper_limit = "unstable fixed point";
+  }
+  r.ok = true;
+  return r;
+}
+
+std::string BasinOptions::check() const {
+  if (nx < 2) return "basin grid needs at least 2 points along y";
+  if (plane != BasinPlane::y && ny < 2) return "basin grid needs at least 2 points along the second axis";
+  if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > 50'000'000LL)
+    return "basin grid too large (more than 5e7 points)";
+  if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "basin y range is empty";
+  if (!(weight_y > 0 && weight_v > 0)) return "basin weights must be positive";
+  if (!(tolerance > 0)) return "basin tolerance must be positive";
+  if (max_hops < 1) return "basin max hops must be >= 1";
+  if (threads < 0) return "basin threads must be >= 0";
+  return {};
+}
+
+void BasinOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
+}
+
+void BasinResult::write_csv(const std::string& path) const {
+  std::ofstream out(path);
+  if (!out) throw InputError("cannot write the basin to '" + path + "'");
+  out.precision(10);
+  out << "y_m,ta_s,ydot_mps,converged,hops,reason\n";
+  for (const auto& p : points)
+    out << p.y << ',' << p.ta << ',' << p.ydot << ',' << (converged(p.fate) ? 1 : 0) << ','
+        << p.hops << ',' << to_string(p.fate) << '\n';
+  if (!out) throw InputError("error while writing the basin to '" + path + "'");
+}
+
+BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
+                          const BasinOptions& opt) {
+  opt.validate();
+  BasinResult res;
+  res.plane = opt.plane;
+  res.y_star = y_star;
+  const double l0 = model.params().l0;
+  const bool one_d = opt.plane == BasinPlane::y;
+  res.nx = opt.nx;
+  res.ny = one_d ? 1 : opt.ny;
+  double y_lo = opt.y_lo >= 0 ? opt.y_lo : (one_d ? l0 : 0.0);
+  double v_lo = opt.v_lo, v_hi = opt.v_hi;
+  if (!(v_hi > v_lo)) {
+    v_lo = opt.plane == BasinPlane::y_ydot ? -1.1 : -2.01;
+    v_hi = opt.plane == BasinPlane::y_ydot ? 1.0 : 2.01;
+  }
+  if (one_d) v_lo = v_hi = 0;
+
+  BasinCriteria crit;
+  crit.y_star = y_star;
+  crit.tolerance = opt.tolerance;
+  crit.escape_height = opt.escape_height;
+  crit.max_hops = opt.max_hops;
+  crit.dying_hop_height = opt.dying_hop_height;
+  crit.simulation = opt.simulation;
+
+  if (one_d || opt.neighbourhood < 0) {
+    BasinIntervalOptions io;
+    io.criteria = crit;
+    io.y_hi = opt.escape_height;
+    res.interval = basin_interval(model, activation, y_star, io);
+    res.apex_returns += res.interval.apex_returns;
+    res.has_interval = one_d && res.interval.ok;
+  }
+  crit.neighbourhood = opt.neighbourhood >= 0 ? opt.neighbourhood
+                       : res.interval.ok      ? 0.5 * res.interval.radius
+                                              : 0.0;
+  res.neighbourhood = crit.neighbourhood;
+
+  // The grid. On plane y a point at exactly l0 is not on the section: start just above.
+  const int nx = res.nx, ny = res.ny;
+  res.points.resize(static_cast<std::size_t>(nx) * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      BasinPoint& p = res.points[static_cast<std::size_t>(j) * nx + i];
+      p.y = y_lo + (opt.y_hi - y_lo) * i / (nx - 1);
+      if (one_d && p.y <= l0) p.y = l0 + 1e-9;
+      const double v = ny > 1 ? v_lo + (v_hi - v_lo) * j / (ny - 1) : 0.0;
+      (opt.plane == BasinPlane::y_ydot ? p.ydot : p.ta) = one_d ? 0.0 : v;
+    }
+
+  // Parallel classification: every point is independent, so any thread count gives the same.
+  unsigned threads = opt.threads > 0 ? static_cast<unsigned>(opt.threads)
+                                     : std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(res.points.size()));
+  res.threads = static_cast<int>(threads);
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> apex{0};
+  constexpr std::size_t chunk = 64;
+  auto work = [&] {
+    long local = 0;
+    for (;;) {
+      const std::size_t begin = next.fetch_add(chunk);
+      if (begin >= res.points.size()) break;
+      const std::size_t end = std::min(begin + chunk, res.points.size());
+      for (std::size_t k = begin; k < end; ++k) {
+        BasinPoint& p = res.points[k];
+        const TrajectoryOutcome o =
+            classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
+        p.fate = o.fate;
+        p.hops = o.hops;
+        local += o.hops;
+      }
+    }
+    apex += local;
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  res.apex_returns += apex.load();
+
+  // Radius of the largest weighted circle around (y*, 0) holding only converging points.
+  const double wy = opt.weight_y, wv = opt.weight_v;
+  auto dist = [&](const BasinPoint& p) {
+    const double dv = opt.plane == BasinPlane::y_ydot ? p.ydot : p.ta;
+    return std::sqrt(wy * (p.y - y_star) * (p.y - y_star) + wv * dv * dv);
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& p : res.points) {
+    if (converged(p.fate)) {
+      ++res.converging;
+      continue;
+    }
+    const double dp = dist(p);
+    if (dp < best) {
+      best = dp;
+      res.closest_nonconverging = p;
+    }
+  }
+  double grid_bound = std::min(std::sqrt(wy) * (y_star - y_lo), std::sqrt(wy) * (opt.y_hi - y_star));
+  if (!one_d) grid_bound = std::min({grid_bound, std::sqrt(wv) * (0.0 - v_lo), std::sqrt(wv) * v_hi});
+  res.radius_limited_by_grid = !(best < grid_bound);
+  res.radius = std::min(best, grid_bound);
+  res.ok = true;
+  res.message = std::to_string(res.converging) + " of " + std::to_string(res.points.size()) +
+                " grid points converge";
+  return res;
+}
+
+}  // namespace hopper

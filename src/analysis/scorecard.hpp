@@ -1,0 +1,33 @@
+#pragma once
+// Every measure of one controller in one place: the orbit measures of Table 2 plus, on
+// request, LIM1-3. This is what `hopper compare` ranks.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/lim.hpp"
+#include "analysis/orbit_measures.hpp"
+
+namespace hopper {
+
+/// Measure keys in table order (DESIGN.md "Command line contract").
+const std::vector<std::string>& scorecard_keys();
+
+struct ScorecardOptions {
+  OrbitAnalysisOptions orbit;
+  std::vector<int> lim_dimensions = {1, 2, 3};  ///< empty: no LIM
+  LimOptions lim;                                ///< dimension is set per entry
+};
+
+struct Scorecard {
+  bool ok = false;
+  std::string message;                    ///< why a measure is missing
+  std::map<std::string, double> values;   ///< key -> value (keys of scorecard_keys())
+  long apex_returns = 0;                  ///< spent on LIM
+  bool has(const std::string& key) const { return values.count(key) > 0; }
+};
+
+Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,
+                           const ScorecardOptions& options = {});
+
+}  // namespace hopper
