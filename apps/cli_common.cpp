@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/errors.hpp"
+#include "analysis/lim.hpp"
 #include "optim/symmetric_design.hpp"
 
 namespace hopper::cli {
@@ -110,5 +111,19 @@ std::vector<std::pair<ForceLength, ForceVelocity>> paper_systems() {
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
+                            std::uint64_t seed) {
+  nlohmann::json out;
+  for (int dim = 1; dim <= 3; ++dim) {
+    LimOptions o;
+    o.dimension = dim;
+    o.seed = seed;
+    const LimResult r = compute_lim(model, activation, y_star, o);
+    if (!r.ok) throw ComputationError("LIM" + std::to_string(dim) + ": " + r.message);
+    out["LIM" + std::to_string(dim)] = r.lim;
+  }
+  return out;
+}
 
 }  // namespace hopper::cli

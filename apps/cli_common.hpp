@@ -76,4 +76,9 @@ std::vector<std::pair<ForceLength, ForceVelocity>> paper_systems();
 
 void print_json(const nlohmann::json& j);
 
+/// LIM1-3 (Table 3 settings, the given seed) of the stable fixed point y_star, as
+/// {"LIM1": .., "LIM2": .., "LIM3": ..}; used by `--lim` of symmetric and analyze.
+nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
+                            std::uint64_t seed);
+
 }  // namespace hopper::cli

@@ -10,6 +10,8 @@ namespace {
 struct AnalyzeArgs {
   SystemOptions system;
   ControllerOptions controller;
+  bool lim = false;
+  std::uint64_t seed = 1;
 };
 
 int run_analyze(const AnalyzeArgs& args) {
@@ -22,6 +24,10 @@ int run_analyze(const AnalyzeArgs& args) {
                            {"multipliers", mult}, {"activation", c.activation->kind()}};
   if (!c.design.is_null()) result.update(c.design);
   result.update(to_json(an.measures));
+  if (args.lim) {
+    if (!an.measures.stable()) throw ComputationError("--lim needs an asymptotically stable orbit");
+    result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
+  }
   if (global_flags().json) {
     print_json(result);
     return 0;
@@ -35,6 +41,10 @@ int run_analyze(const AnalyzeArgs& args) {
   std::printf("\n  floquet         %.5f (%s)\n", m.floquet,
               m.stable() ? "asymptotically stable" : "not asymptotically stable");
   std::printf("  C_EL %.4f   W_CE %.2f J   P_H %.4f   P_W %.4f\n", m.C_EL, m.W_CE, m.P_H, m.P_W);
+  if (args.lim) {
+    std::printf("  LIM1 %.4f   LIM2 %.4f   LIM3 %.4f\n", result["LIM1"].get<double>(),
+                result["LIM2"].get<double>(), result["LIM3"].get<double>());
+  }
   return 0;
 }
 
@@ -44,6 +54,9 @@ const CommandRegistrar reg("analyze", "periodic orbit, Floquet multipliers and m
                              args->system.add_to(sub);
                              args->controller.add_to(
                                  sub, "start height of the periodic-orbit search [m]");
+                             sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
+                             sub.add_option("--seed", args->seed, "seed of the LIM runs")
+                                 ->capture_default_str();
                              return [args] { return run_analyze(*args); };
                            });
 

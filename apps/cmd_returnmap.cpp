@@ -1,11 +1,12 @@
 // `hopper returnmap`: the apex return map P on a height range as CSV (y0_m, next_apex_m,
 // status) and every fixed point in that range with its Floquet multiplier.
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
 #include "common/errors.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -34,9 +35,7 @@ int run_returnmap(const ReturnMapArgs& args) {
 
   const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
   if (!args.out.empty()) {
-    const std::string tmp = args.out + ".tmp";
-    std::ofstream f(tmp);
-    if (!f) throw InputError("cannot write '" + args.out + "'");
+    std::ostringstream f;
     f.precision(12);
     f << "y0_m,next_apex_m,period_s,status\n";
     for (std::size_t i = 0; i < scan.y0.size(); ++i) {
@@ -46,8 +45,7 @@ int run_returnmap(const ReturnMapArgs& args) {
       else f << ',';
       f << ',' << to_string(r.status) << '\n';
     }
-    f.close();
-    if (std::rename(tmp.c_str(), args.out.c_str()) != 0) throw InputError("cannot write '" + args.out + "'");
+    write_text_file(args.out, f.str());
     spdlog::info("return map written to {}", args.out);
   }
   const auto fps = find_fixed_points(*c.model, *c.activation, lo, hi, args.points);

@@ -13,6 +13,8 @@ struct SymmetricArgs {
   SystemOptions system;
   ControllerOptions controller;
   std::string out;
+  bool lim = false;
+  std::uint64_t seed = 1;
 };
 
 int run_symmetric(const SymmetricArgs& args) {
@@ -24,6 +26,7 @@ int run_symmetric(const SymmetricArgs& args) {
                            {"y0", c.design["y0"]},
                            {"max_activation", c.design["max_activation"]}};
   result.update(to_json(an.measures));
+  if (args.lim) result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
   if (!args.out.empty()) {
     nlohmann::json doc = profile_document(*c.activation, c.system);
     doc["orbit"] = to_json(an.measures);
@@ -44,6 +47,11 @@ int run_symmetric(const SymmetricArgs& args) {
   std::printf("  floquet    %.4f (%s)\n  C_EL       %.5f\n  W_CE       %.2f J\n", m.floquet,
               m.stable() ? "asymptotically stable" : "not asymptotically stable", m.C_EL, m.W_CE);
   std::printf("  P_H        %.4f\n  P_W        %.4f\n", m.P_H, m.P_W);
+  if (args.lim) {
+    std::printf("  LIM1       %.4f\n  LIM2       %.4f\n  LIM3       %.4f\n",
+                result["LIM1"].get<double>(), result["LIM2"].get<double>(),
+                result["LIM3"].get<double>());
+  }
   return 0;
 }
 
@@ -55,6 +63,9 @@ const CommandRegistrar reg("symmetric", "design the symmetric activation a_S and
                                             "fix the apex height of the design [m] (default: "
                                             "maximise P_H)");
                              sub.add_option("--out", args->out, "save the profile as JSON");
+                             sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
+                             sub.add_option("--seed", args->seed, "seed of the LIM runs")
+                                 ->capture_default_str();
                              return [args] { return run_symmetric(*args); };
                            });
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
 
 namespace {
 
@@ -17,7 +18,8 @@ struct RunResult {
 };
 
 RunResult run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "hopper_cli_stderr.txt";
+  static int calls = 0;  // ctest runs tests in parallel processes: one file per call
+  const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + err_file;
   RunResult r{-1, "", ""};
   FILE* pipe = popen(cmd.c_str(), "r");

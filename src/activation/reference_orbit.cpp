@@ -7,6 +7,14 @@
 
 namespace hopper {
 
+IntegratorTolerances reference_orbit_tolerances() {
+  IntegratorTolerances tol;
+  tol.abs_tol = 1e-13;
+  tol.rel_tol = 1e-12;
+  tol.max_step = 0.005;
+  return tol;
+}
+
 ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, double kappa,
                                        int samples, const IntegratorTolerances& tol) {
   const Parameters& p = model.params();

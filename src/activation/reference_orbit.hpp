@@ -24,6 +24,10 @@ struct ReferenceOrbit {
   double h = 0;
 };
 
+/// Tolerances for the reference orbit and the design built on it (rel 1e-12): the a_S
+/// table and kappa inherit their accuracy from this integration.
+IntegratorTolerances reference_orbit_tolerances();
+
 /// Integrates the reference orbit. With `samples` > 0 the compression half is also sampled
 /// at `samples` + 1 equally spaced times (touch-down to bottom, both included).
 ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, double kappa,

@@ -6,22 +6,12 @@
 
 namespace hopper {
 
-namespace {
-IntegratorTolerances reference_tolerances() {
-  IntegratorTolerances tol;
-  tol.abs_tol = 1e-13;
-  tol.rel_tol = 1e-12;
-  tol.max_step = 0.005;
-  return tol;
-}
-}  // namespace
-
 SymmetricActivation::SymmetricActivation(const HopperModel& model, double y0, double kappa,
                                          int half_intervals, Extension extension)
     : Activation(0.0, 1.0, extension), half_intervals_(half_intervals) {
   if (half_intervals < 4) throw InputError("a_S table needs at least 4 intervals per half");
   if (!(kappa > 0)) throw InputError("kappa must be positive");
-  ref_ = compute_reference_orbit(model, y0, kappa, half_intervals, reference_tolerances());
+  ref_ = compute_reference_orbit(model, y0, kappa, half_intervals, reference_orbit_tolerances());
   if (!ref_.reverses) {
     throw ComputationError("the conservative reference stance from y0 = " + std::to_string(y0) +
                            " m with kappa = " + std::to_string(kappa) +

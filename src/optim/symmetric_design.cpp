@@ -9,18 +9,9 @@
 
 namespace hopper {
 namespace {
-
-IntegratorTolerances design_tolerances() {
-  IntegratorTolerances tol;
-  tol.abs_tol = 1e-13;
-  tol.rel_tol = 1e-12;
-  tol.max_step = 0.005;
-  return tol;
-}
-
 /// kappa f_v(v_up,max) - 1: >= 0 iff max a_S <= 1. NaN if the reference stance fails.
 double admissibility(const HopperModel& model, double y0, double kappa) {
-  const ReferenceOrbit ref = compute_reference_orbit(model, y0, kappa, 0, design_tolerances());
+  const ReferenceOrbit ref = compute_reference_orbit(model, y0, kappa, 0, reference_orbit_tolerances());
   if (!ref.reverses) return std::nan("");
   return kappa * model.fv().value(ref.v_up_max, Branch::extension) - 1.0;
 }
@@ -66,7 +57,7 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
     Candidate c;
     const auto kappa = minimal_kappa(model, y0, options.kappa_tolerance);
     if (!kappa) return c;
-    const ReferenceOrbit ref = compute_reference_orbit(model, y0, *kappa, 0, design_tolerances());
+    const ReferenceOrbit ref = compute_reference_orbit(model, y0, *kappa, 0, reference_orbit_tolerances());
     if (!ref.reverses) return c;
     c.ok = true;
     c.kappa = *kappa;

@@ -1,0 +1,132 @@
+// `hopper compare` and `hopper figures` end to end through the command line.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "analysis/orbit_measures.hpp"
+#include "optim/symmetric_design.hpp"
+
+namespace fs = std::filesystem;
+using namespace hopper;
+
+namespace {
+
+int run_cli(const std::string& args, std::string* out = nullptr, std::string* err = nullptr) {
+  static int calls = 0;  // ctest runs tests in parallel processes: one file per call
+  const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
+  const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + err_file;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buf;
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) text += buf.data();
+  const int raw = pipe ? pclose(pipe) : -1;
+  if (out) *out = text;
+  if (err) {
+    std::ifstream e(err_file);
+    err->assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  }
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + name;
+  fs::remove_all(d);
+  return d;
+}
+
+const std::string kActivations = std::string(HOPPER_SOURCE_DIR) + "/results/activations";
+
+}  // namespace
+
+TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
+  const std::string dir = fresh_dir("compare_two");
+  std::string out, err;
+  const int rc = run_cli("compare --json --systems constant-linear,hill-hill --lim-iterations 60 "
+                         "--out-dir " + dir + " --activations-dir " + kActivations, &out, &err);
+  ASSERT_EQ(rc, 0) << err;
+  const auto doc = nlohmann::json::parse(out);
+  ASSERT_EQ(doc["controllers"].size(), 4u);  // symmetric + asymmetric for two systems
+  EXPECT_TRUE(doc["provenance"].contains("version"));
+  EXPECT_EQ(doc["options"]["seed"].get<int>(), 1);
+
+  // Files: the same content as stdout, a tidy CSV with 4 controllers x 10 measures.
+  for (const char* f : {"table2.md", "table2.csv", "table2.json"}) {
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+    EXPECT_FALSE(fs::exists(dir + "/" + f + ".tmp")) << f;
+  }
+  std::ifstream csv(dir + "/table2.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 40);
+
+  // Symmetric values equal the core analysis, and the paper columns are Table 2's.
+  for (const auto& c : doc["controllers"]) {
+    if (c["controller"] != "symmetric") continue;
+    const bool cl = c["system"] == "constant-linear";
+    const HopperModel model(Parameters{}, cl ? ForceLength::constant : ForceLength::hill,
+                            cl ? ForceVelocity::linear : ForceVelocity::hill);
+    const SymmetricDesign d = design_symmetric(model);
+    const OrbitAnalysis an = analyze_orbit(model, *d.activation, d.y0);
+    const auto& m = c["measures"];
+    EXPECT_NEAR(m["y_max"]["value"].get<double>(), an.measures.y_max, 1e-12);
+    EXPECT_NEAR(m["floquet"]["value"].get<double>(), an.measures.floquet, 1e-12);
+    EXPECT_NEAR(m["W_CE"]["value"].get<double>(), an.measures.W_CE, 1e-9);
+    EXPECT_NEAR(m["P_W"]["value"].get<double>(), an.measures.P_W, 1e-12);
+    EXPECT_EQ(m["P_H"]["paper"].get<double>(), cl ? 1.086 : 1.042);
+    EXPECT_NEAR(m["P_H"]["difference"].get<double>(), an.measures.P_H - (cl ? 1.086 : 1.042), 1e-12);
+    EXPECT_TRUE(m["LIM2"]["value"].is_number());
+  }
+  // Ranked by P_H, descending.
+  double prev = 1e9;
+  for (const auto& c : doc["controllers"]) {
+    const double v = c["measures"]["P_H"]["value"].get<double>();
+    EXPECT_LE(v, prev);
+    prev = v;
+  }
+}
+
+TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
+  const std::string dir = fresh_dir("compare_bad");
+  std::string err;
+  EXPECT_EQ(run_cli("compare --rank-by speed --out-dir " + dir, nullptr, &err), 2);
+  EXPECT_NE(err.find("unknown measure 'speed'"), std::string::npos) << err;
+  EXPECT_EQ(run_cli("compare --only P_H,foo --out-dir " + dir, nullptr, &err), 2);
+  EXPECT_NE(err.find("unknown measure 'foo'"), std::string::npos) << err;
+  EXPECT_EQ(run_cli("compare --systems quadratic-linear --out-dir " + dir, nullptr, &err), 2);
+  EXPECT_EQ(run_cli("compare --activation /nonexistent.json --out-dir " + dir, nullptr, &err), 2);
+  EXPECT_NE(err.find("cannot open profile file"), std::string::npos) << err;
+  const std::string bad = ::testing::TempDir() + "malformed_profile.json";
+  std::ofstream(bad) << "{\"format\": \"hopper-profile\", \"system\": 3}";
+  EXPECT_EQ(run_cli("compare --activation " + bad + " --out-dir " + dir, nullptr, &err), 2);
+  EXPECT_FALSE(fs::exists(dir + "/table2.csv"));
+  // An output folder that cannot be created.
+  EXPECT_EQ(run_cli("compare --no-lim --out-dir /proc/hopper-no-such/dir", nullptr, &err), 2);
+  EXPECT_NE(err.find("cannot be created or is not writable"), std::string::npos) << err;
+}
+
+TEST(FiguresCli, WritesDataAndNonEmptyImages) {
+  const std::string dir = fresh_dir("figures");
+  std::string err;
+  ASSERT_EQ(run_cli("figures -q --out-dir " + dir + " --activations-dir " + kActivations, nullptr, &err), 0) << err;
+  EXPECT_GT(fs::file_size(dir + "/data/cycle_constant-linear_sym.csv"), 1000u);
+  EXPECT_GT(fs::file_size(dir + "/data/returnmap_hill-hill_asym.csv"), 1000u);
+  EXPECT_TRUE(fs::exists(dir + "/manifest.json"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  for (const char* fig : {"fig5_cycles", "fig6_return_maps", "fig7_force_contraction",
+                          "fig8_hysteresis", "fig9_lim_projection", "fig10_lim2_trajectories"}) {
+    for (const char* ext : {".png", ".svg"}) {
+      const std::string f = dir + "/" + fig + ext;
+      ASSERT_TRUE(fs::exists(f)) << f;
+      EXPECT_GT(fs::file_size(f), 5000u) << f;
+    }
+  }
+}
