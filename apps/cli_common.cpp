@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/errors.hpp"
+#include "activation/tabulated_profile.hpp"
 #include "analysis/lim.hpp"
 #include "optim/symmetric_design.hpp"
 
@@ -64,12 +65,22 @@ SystemSpec SystemOptions::resolve(const SystemSpec* base) const {
 
 void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
   app.add_option("--activation", activation_file,
-                 "saved profile (JSON); without it the symmetric a_S is designed on the fly");
+                 "saved profile (JSON), or a CSV with columns t_s,a; without it the symmetric "
+                 "a_S is designed on the fly");
   app.add_option("--y0", y0, y0_help);
 }
 
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
   Controller c;
+  if (!ctl.activation_file.empty() && is_csv_path(ctl.activation_file)) {
+    // A CSV profile (t_s, a) carries no system: it runs on the one named by the options.
+    c.system = sys.resolve();
+    c.model = std::make_shared<HopperModel>(c.system.model());
+    c.activation = load_activation_csv(ctl.activation_file);
+    c.label = ctl.activation_file;
+    c.start_height = ctl.y0 ? *ctl.y0 : c.system.parameters.l0 + 0.08;
+    return c;
+  }
   if (!ctl.activation_file.empty()) {
     const LoadedProfile file = read_profile_file(ctl.activation_file);
     c.system = sys.resolve(&file.system);

@@ -66,7 +66,8 @@ struct Controller {
   nlohmann::json design;         ///< kappa, y0 for a_S designed on the fly
 };
 
-/// Loads --activation FILE (its system, unless --fl/--fv/--param override it) or designs a_S
+/// Loads --activation FILE (its system, unless --fl/--fv/--param override it; a .csv file
+/// of t_s,a rows runs on the named system from --y0 or l0 + 0.08 m) or designs a_S
 /// for the named system (with --y0 fixing its apex height). Throws InputError /
 /// ComputationError.
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl);

@@ -32,7 +32,7 @@ void CoreApexReturnHillHill(benchmark::State& state) {
   }
   state.SetLabel("rel_tol 1e-" + std::to_string(state.range(0)));
 }
-BENCHMARK(CoreApexReturnHillHill)->Arg(8)->Arg(9)->Arg(10)->Arg(12)->Unit(benchmark::kMicrosecond);
+BENCHMARK(CoreApexReturnHillHill)->Arg(7)->Arg(8)->Arg(9)->Arg(10)->Arg(12)->Unit(benchmark::kMicrosecond);
 
 void CoreMonodromyHillHill(benchmark::State& state) {
   const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);

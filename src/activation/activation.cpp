@@ -29,8 +29,7 @@ void Activation::set_window(double t_start, double t_end) {
   t_end_ = t_end;
 }
 
-double Activation::to_window(double ta) const {
-  if (extension_ == Extension::hold) return std::clamp(ta, t_start_, t_end_);
+double Activation::periodic_window(double ta) const {
   const double period = t_end_ - t_start_;
   double r = std::fmod(ta - t_start_, period);
   if (r < 0) r += period;

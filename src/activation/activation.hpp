@@ -44,8 +44,13 @@ class Activation {
   /// Kinks strictly inside the window, ascending.
   virtual const std::vector<double>& interior_breakpoints() const = 0;
 
-  /// Maps any t_a into the window according to the extension rule.
-  double to_window(double ta) const;
+  /// Maps any t_a into the window according to the extension rule (inline: the stance
+  /// right-hand side calls it several times per step).
+  double to_window(double ta) const {
+    if (extension_ == Extension::hold) return ta < t_start_ ? t_start_ : (ta > t_end_ ? t_end_ : ta);
+    return periodic_window(ta);
+  }
+  double periodic_window(double ta) const;
   nlohmann::json window_json() const;
   /// For profiles whose window is known only after construction work (a_S).
   void set_window(double t_start, double t_end);

@@ -6,7 +6,9 @@
 #include <fstream>
 #include <hopper/version.hpp>
 
+#include "activation/nodal_profile.hpp"
 #include "activation/symmetric_activation.hpp"
+#include "activation/tabulated_profile.hpp"
 #include "common/errors.hpp"
 
 namespace hopper {
@@ -84,6 +86,8 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a, const 
   if (kind == "constant") {
     return std::make_shared<ConstantActivation>(number_field(a, "a"));
   }
+  if (kind == "nodal") return NodalProfile::from_json(a);
+  if (kind == "tabulated") return TabulatedProfile::from_json(a);
   throw InputError("unknown activation kind '" + kind + "'");
 }
 

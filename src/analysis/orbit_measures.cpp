@@ -1,25 +1,10 @@
 #include "analysis/orbit_measures.hpp"
 
 #include "analysis/elasticity.hpp"
+#include "analysis/force_contraction_recorder.hpp"
 #include "analysis/performance.hpp"
 
 namespace hopper {
-namespace {
-
-/// Collects the force-contraction loop of one stance.
-class LoopSink : public TrajectorySink {
- public:
-  LoopSink(double l0, double dt) : l0_(l0) { sample_dt = dt; }
-  void add(double, const State& z, Phase phase, double, double force) override {
-    if (phase == Phase::stance) samples.push_back({l0_ - z.y, force, z.ydot <= 0});
-  }
-  std::vector<ForceContractionSample> samples;
-
- private:
-  double l0_;
-};
-
-}  // namespace
 
 OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation,
                             double y_start, const OrbitAnalysisOptions& options) {
@@ -37,7 +22,7 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
     out.message = "monodromy failed: " + out.monodromy.message;
     return out;
   }
-  LoopSink sink(p.l0, options.loop_sample_dt);
+  ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
   const Hop hop = next_apex(model, activation, State{y, 0.0, 0.0}, options.fixed_point.simulation, &sink);
   OrbitMeasures& m = out.measures;
   m.y_max = y;

@@ -39,6 +39,7 @@ struct SegmentOutcome {
   double t = 0;    ///< time at the end of the segment
   std::array<double, N> x{};
   std::size_t steps = 0;
+  double next_step = 0;  ///< the step the controller proposes next [s] (a hint for a restart)
 };
 
 /// Observer that ignores everything (the default).
@@ -76,6 +77,8 @@ SegmentOutcome<N> integrate_until_event(System& sys, const std::array<double, N>
   auto near = [](double a, double b) { return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b)); };
   double t = t0;
   double kink = next_breakpoint(t0);
+  // A continuing integration (the next branch of a stance) passes its last step size in
+  // tol.initial_step, which saves the ramp-up from a tiny first step.
   double dt_natural = tol.initial_step;
   stepper.initialize(x0, t0, std::min(dt_natural, t_end - t0));
   if (!(t_end > t0)) {
@@ -107,6 +110,7 @@ SegmentOutcome<N> integrate_until_event(System& sys, const std::array<double, N>
     }
     ++out.steps;
     dt_natural = stepper.current_time_step();
+    out.next_step = dt_natural;
     const double t_old = span.first, t_new = span.second;
     const State& x_new = stepper.current_state();
 

@@ -95,6 +95,7 @@ StanceOutcome<N> run_stance(const HopperModel& model, const Activation& activati
       (void)xs;
     }
   };
+  IntegratorTolerances piece_tol = tol;
   for (int piece = 0; piece <= max_reversals; ++piece) {
     StanceRhs<N> rhs{&model, &activation, branch};
     const Branch b = branch;
@@ -109,8 +110,9 @@ StanceOutcome<N> run_stance(const HopperModel& model, const Activation& activati
       observe(t_from, t_to, dense, b);
     };
     const double e_start = energy(x);
-    const auto seg = integrate_until_event<N>(rhs, x, ta, ta_end, events, 3, next_bp, tol, jump, obs);
+    const auto seg = integrate_until_event<N>(rhs, x, ta, ta_end, events, 3, next_bp, piece_tol, jump, obs);
     out.steps += seg.steps;
+    if (seg.next_step > 0) piece_tol.initial_step = std::min(seg.next_step, tol.max_step);
     x = seg.x;
     ta = seg.t;
     out.work += std::abs(energy(x) - e_start);  // F >= 0 and ydot keeps its sign on a branch
