@@ -21,13 +21,12 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Version stamp: project version plus the git commit when the tree is a checkout.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE HOPPER_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT HOPPER_GIT_COMMIT)
-  set(HOPPER_GIT_COMMIT "unknown")
-endif()
-configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/hopper/version.hpp @ONLY)
+# Version stamp: project version plus the git commit, refreshed at every build.
+set(HOPPER_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/hopper/version.hpp)
+add_custom_target(hopper_version_stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT_FILE=${HOPPER_VERSION_HEADER}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version_stamp.cmake
+  BYPRODUCTS ${HOPPER_VERSION_HEADER} COMMENT "version stamp")
 
 # One library with every source folder; new files are picked up on the next configure.
 file(GLOB_RECURSE HOPPER_CORE_SOURCES CONFIGURE_DEPENDS
@@ -39,6 +38,7 @@ target_include_directories(hopper_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BI
 target_link_libraries(hopper_core PUBLIC Eigen3::Eigen Boost::boost NLopt::nlopt Pagmo::pagmo
                       spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(hopper_core PRIVATE -Wall -Wextra)
+add_dependencies(hopper_core hopper_version_stamp)
 
 file(GLOB HOPPER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
 add_executable(hopper ${HOPPER_APP_SOURCES})

@@ -24,7 +24,13 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ "${SKIP_BUILD:-0}" != "1" ]; then
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j "$(nproc)" 2>&1 | grep -E "error|warning: unused|Error" || true
-  test -x build/hopper || { echo "setup: build failed (run: cmake --build build)" >&2; exit 1; }
+  mkdir -p build
+  if ! cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >build/configure.log 2>&1; then
+    tail -n 30 build/configure.log >&2; echo "setup: configure failed (build/configure.log)" >&2; exit 1
+  fi
+  echo "setup: building (Release, $(nproc) jobs)..." >&2
+  if ! cmake --build build -j "$(nproc)" >build/build.log 2>&1; then
+    grep -E "error|Error" build/build.log | head -n 30 >&2
+    echo "setup: build failed (build/build.log)" >&2; exit 1
+  fi
 fi
