@@ -1,6 +1,7 @@
 // LIM (DynIn iterative algorithm) against brute-force basins (docs/lim.md). Runtime: about
-// 9 s in Release on 2 cores; the 2-D basins use a 101x101 grid on a window around the
-// fixed point, except constant-Hill (201x201), whose basin radius (0.029) is the smallest.
+// 15 s in Release on 2 cores; the 2-D basins use a 201x201 grid on a window around the
+// fixed point (finer than 201x201 over the whole Table 3 box, whose 0.015 m spacing would
+// only bound the radius from above).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -26,12 +27,12 @@ struct Case {
 };
 
 const Case kCases[] = {
-    {ForceLength::constant, ForceVelocity::linear, "constant-linear", 0.12, 101},
-    {ForceLength::linear, ForceVelocity::linear, "linear-linear", 0.20, 101},
-    {ForceLength::hill, ForceVelocity::linear, "hill-linear", 0.15, 101},
+    {ForceLength::constant, ForceVelocity::linear, "constant-linear", 0.12, 201},
+    {ForceLength::linear, ForceVelocity::linear, "linear-linear", 0.20, 201},
+    {ForceLength::hill, ForceVelocity::linear, "hill-linear", 0.15, 201},
     {ForceLength::constant, ForceVelocity::hill, "constant-hill", 0.10, 201},
-    {ForceLength::linear, ForceVelocity::hill, "linear-hill", 0.08, 101},
-    {ForceLength::hill, ForceVelocity::hill, "hill-hill", 0.30, 101},
+    {ForceLength::linear, ForceVelocity::hill, "linear-hill", 0.08, 201},
+    {ForceLength::hill, ForceVelocity::hill, "hill-hill", 0.30, 201},
 };
 
 struct System {
