@@ -12,6 +12,7 @@
 
 #include "analysis/paper_reference.hpp"
 #include "cli_common.hpp"
+#include "ga_options.hpp"
 #include "common/errors.hpp"
 #include "optim/genetic_search.hpp"
 
@@ -126,18 +127,7 @@ const CommandRegistrar reg(
       auto& o = args->ga;
       sub.add_option("--out-dir", args->out_dir, "folder for asym_<fl>-<fv>.json")
           ->capture_default_str();
-      sub.add_option("--seed", o.seed, "master seed")->capture_default_str();
-      sub.add_option("--population", o.population, "individuals per island")->capture_default_str();
-      sub.add_option("--generations", o.generations, "sga generations")->capture_default_str();
-      sub.add_option("--islands", o.islands, "independent islands")->capture_default_str();
-      sub.add_option("--threads", o.threads, "worker threads (0: one per core)")
-          ->capture_default_str();
-      sub.add_option("--nodes", o.nodes, "number of nodes n")->capture_default_str();
-      sub.add_option("--window", o.window, "activation window T_w [s]")->capture_default_str();
-      sub.add_option("--interpolation", args->interpolation, "pchip | linear")
-          ->capture_default_str();
-      sub.add_option("--nlopt-evals", o.nlopt_max_evaluations, "NLopt refinement budget per island")
-          ->capture_default_str();
+      add_ga_budget_options(sub, o, args->interpolation);
       sub.add_option("--param", args->system.params,
                      "override a Table 1 parameter for all six systems, name=value")
           ->take_all();

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "cli_common.hpp"
+#include "ga_options.hpp"
 #include "common/errors.hpp"
 #include "optim/genetic_search.hpp"
 #include "optim/pareto_search.hpp"
@@ -183,25 +184,13 @@ const CommandRegistrar reg(
       auto args = std::make_shared<GaArgs>();
       args->system.add_to(sub);
       auto& o = args->ga;
-      sub.add_option("--seed", o.seed, "master seed (islands derive theirs)")
-          ->capture_default_str();
-      sub.add_option("--population", o.population, "individuals per island")->capture_default_str();
-      sub.add_option("--generations", o.generations, "sga generations")->capture_default_str();
-      sub.add_option("--islands", o.islands, "independent islands")->capture_default_str();
-      sub.add_option("--threads", o.threads, "worker threads (0: one per core)")
-          ->capture_default_str();
-      sub.add_option("--nodes", o.nodes, "number of nodes n")->capture_default_str();
-      sub.add_option("--window", o.window, "activation window T_w [s]")->capture_default_str();
-      sub.add_option("--interpolation", args->interpolation, "pchip | linear")
-          ->capture_default_str();
+      add_ga_budget_options(sub, o, args->interpolation);
       sub.add_option("--extension", args->extension, "outside the window: hold | periodic")
           ->capture_default_str();
       sub.add_option("--objective", args->objective, "P_H | P_W | weighted")->capture_default_str();
       sub.add_option("--weights", args->weights,
                      "weighted objective: name=value,... over y_max frequency period floquet "
                      "abs_floquet C_EL W_CE P_H P_W");
-      sub.add_option("--nlopt-evals", o.nlopt_max_evaluations, "NLopt refinement budget per island")
-          ->capture_default_str();
       sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
           ->capture_default_str();
       sub.add_option("--start", args->start_profile, "seed every island with this nodal profile");
