@@ -97,7 +97,7 @@ int run_figures(const FiguresArgs& args) {
   // Fig. 5: cycles (rows y, F, a; columns the six systems).
   std::ostringstream f5;
   f5 << "set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t "
-        "(solid symmetric a_S, dashed asymmetric a_H)'\nset grid\n";
+        "(solid symmetric a_S, dashed asymmetric a_H)'\nset grid\nset xtics 0.1\n";
   const char* rows5[3][2] = {{"2", "y [m]"}, {"($3/1000)", "F [kN]"}, {"4", "a [1]"}};
   for (auto& r : rows5) {
     for (const auto& [fl, fv] : paper_systems()) {
