@@ -4,6 +4,7 @@ set terminal pngcairo size 2100,1000 font 'Sans,10'
 set output 'fig5_cycles.png'
 set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t (solid symmetric a_S, dashed asymmetric a_H)'
 set grid
+set xtics 0.1
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
@@ -82,6 +83,7 @@ set terminal svg size 2100,1000 font 'Sans,10'
 set output 'fig5_cycles.svg'
 set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t (solid symmetric a_S, dashed asymmetric a_H)'
 set grid
+set xtics 0.1
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
