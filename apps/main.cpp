@@ -30,6 +30,20 @@ int main(int argc, char** argv) {
     sub->fallthrough();  // global flags may follow the subcommand
     runners.emplace_back(sub, spec.setup(*sub));
   }
+  // A mistyped command deserves its own message (CLI11 would only say one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto& spec : cli::command_registry()) {
+      known = known || spec.name == argv[1];
+      names += " " + spec.name;
+    }
+    if (!known) {
+      std::cerr << "[error] unknown command '" << argv[1] << "' (commands:" << names
+                << "; see hopper --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
