@@ -3,6 +3,7 @@
 // node, so that a kink can sit on a node (the a_S breakpoint under a Hill f_v). O(1) lookup:
 // the stance integrator evaluates it several times per step.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -15,22 +16,27 @@ class HermiteTable {
   /// values[j], left/right derivatives at nodes t0 + j*h, j = 0..n (n = values.size()-1).
   HermiteTable(double t0, double h, std::vector<double> values, std::vector<double> d_left,
                std::vector<double> d_right)
-      : t0_(t0), h_(h), v_(std::move(values)), dl_(std::move(d_left)), dr_(std::move(d_right)) {}
+      : t0_(t0), h_(h), inv_h_(1.0 / h), v_(std::move(values)) {
+    // Per-interval cubic in the local coordinate s in [0, 1]: c0 + c1 s + c2 s^2 + c3 s^3,
+    // from the end values and the one-sided end slopes (scaled by h).
+    const std::size_t n = v_.size() - 1;
+    coef_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double p0 = v_[i], p1 = v_[i + 1], m0 = h * d_right[i], m1 = h * d_left[i + 1];
+      coef_[i] = {p0, m0, 3 * (p1 - p0) - 2 * m0 - m1, 2 * (p0 - p1) + m0 + m1};
+    }
+  }
 
   double value(double t) const {
     double s;
-    const std::size_t i = locate(t, s);
-    const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
-    const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
-    return h00 * v_[i] + h10 * h_ * dr_[i] + h01 * v_[i + 1] + h11 * h_ * dl_[i + 1];
+    const auto& c = coef_[locate(t, s)];
+    return ((c[3] * s + c[2]) * s + c[1]) * s + c[0];
   }
 
   double derivative(double t) const {
     double s;
-    const std::size_t i = locate(t, s);
-    const double d00 = 6 * s * (s - 1), d10 = (1 - s) * (1 - 3 * s);
-    const double d01 = -6 * s * (s - 1), d11 = s * (3 * s - 2);
-    return (d00 * v_[i] + d01 * v_[i + 1]) / h_ + d10 * dr_[i] + d11 * dl_[i + 1];
+    const auto& c = coef_[locate(t, s)];
+    return ((3 * c[3] * s + 2 * c[2]) * s + c[1]) * inv_h_;
   }
 
   double start() const { return t0_; }
@@ -41,15 +47,16 @@ class HermiteTable {
  private:
   /// Interval index and local coordinate s in [0, 1].
   std::size_t locate(double t, double& s) const {
-    const double u = (t - t0_) / h_;
+    const double u = (t - t0_) * inv_h_;
     const double n = static_cast<double>(v_.size() - 1);
     const double fi = std::clamp(std::floor(u), 0.0, n - 1);
     s = std::clamp(u - fi, 0.0, 1.0);
     return static_cast<std::size_t>(fi);
   }
 
-  double t0_ = 0, h_ = 1;
-  std::vector<double> v_, dl_, dr_;
+  double t0_ = 0, h_ = 1, inv_h_ = 1;
+  std::vector<double> v_;                     ///< node values
+  std::vector<std::array<double, 4>> coef_;  ///< per-interval cubic coefficients
 };
 
 }  // namespace hopper
