@@ -55,7 +55,7 @@ int run_returnmap(const ReturnMapArgs& args) {
     list.push_back({{"y", fp.y},
                     {"period", fp.period},
                     {"floquet", m.ok ? m.floquet : fp.slope},
-                    {"stable", m.ok && std::abs(m.floquet) < 1}});
+                    {"stable", m.ok && is_asymptotically_stable(m.floquet)}});
   }
   if (global_flags().json) {
     print_json({{"controller", c.label}, {"range", {lo, hi}}, {"points", args.points},

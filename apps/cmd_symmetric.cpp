@@ -26,7 +26,10 @@ int run_symmetric(const SymmetricArgs& args) {
                            {"y0", c.design["y0"]},
                            {"max_activation", c.design["max_activation"]}};
   result.update(to_json(an.measures));
-  if (args.lim) result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
+  if (args.lim) {
+    if (!an.measures.stable()) throw ComputationError("--lim needs an asymptotically stable orbit");
+    result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
+  }
   if (!args.out.empty()) {
     nlohmann::json doc = profile_document(*c.activation, c.system);
     doc["orbit"] = to_json(an.measures);

@@ -100,6 +100,10 @@ TEST(CliComputation, ImpossibleDesignExitsOne) {
   const RunResult r = run("symmetric --param Fmax=500");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("cannot stop the fall"), std::string::npos) << r.err;
+  // Constant f_v is only marginally stable (mu = 1): no LIM for it.
+  const RunResult m = run("symmetric --fl hill --fv constant --lim");
+  EXPECT_EQ(m.status, 1);
+  EXPECT_NE(m.err.find("needs an asymptotically stable orbit"), std::string::npos) << m.err;
 }
 
 TEST(CliJson, SymmetricRoundTripsThroughAProfileFile) {

@@ -62,9 +62,10 @@ TEST_P(FloquetAllSystems, SaltationMultiplierEqualsReturnMapSlope) {
   if (GetParam().fv == ForceVelocity::constant) {
     // Conservative system: marginally stable.
     EXPECT_NEAR(std::abs(m.floquet), 1.0, 1e-6);
+    EXPECT_FALSE(is_asymptotically_stable(m.floquet));
     EXPECT_NEAR(d.kappa, 1.0, 1e-12);
   } else {
-    EXPECT_LT(std::abs(m.floquet), 1.0);
+    EXPECT_TRUE(is_asymptotically_stable(m.floquet));
   }
 }
 

@@ -42,9 +42,8 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   out.period = st.ta + t_up;
   out.next_apex = p.l0 + v_to * v_to / (2 * p.g);
 
-  Eigen::EigenSolver<Eigen::Matrix3d> es(out.matrix);
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(out.matrix, /*computeEigenvectors=*/false);
   const auto values = es.eigenvalues();
-  const auto vectors = es.eigenvectors();
   for (int i = 0; i < 3; ++i) out.multipliers.push_back(values(i));
   // The trivial multipliers are 1 (along the flow) and 0 (the t_a reset), so the single
   // non-trivial one is trace(M) - 1. This stays exact in the conservative case, where mu = 1

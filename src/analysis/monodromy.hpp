@@ -5,6 +5,7 @@
 // along the stance. Its eigenvalues are the Floquet multipliers: the trivial 1 (along the
 // flow), the trivial 0 (t_a reset) and one non-trivial multiplier mu = P'(y*).
 #include <Eigen/Dense>
+#include <cmath>
 #include <complex>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ struct Monodromy {
   double period = 0;    ///< [s]
   double next_apex = 0; ///< apex height after one period [m] (= y* on a periodic orbit)
 };
+
+/// Asymptotic stability from the non-trivial multiplier: |mu| < 1 with a margin of 1e-6, far
+/// above the ~1e-10 accuracy of mu, so that a marginally stable orbit (constant f_v, mu = 1)
+/// is never called stable.
+inline bool is_asymptotically_stable(double mu) { return std::abs(mu) < 1.0 - 1e-6; }
 
 /// M for the orbit through the apex (y_apex, 0, 0). On a non-periodic start it is the
 /// Jacobian of the one-period flow map, still useful as the linearised return.

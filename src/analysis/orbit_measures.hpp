@@ -18,7 +18,7 @@ struct OrbitMeasures {
   double W_CE = 0;       ///< muscle work per period [J], eq. (22)
   double P_H = 0;        ///< eq. (21)
   double P_W = 0;        ///< eq. (23)
-  bool stable() const { return std::abs(floquet) < 1; }
+  bool stable() const { return is_asymptotically_stable(floquet); }
 };
 
 struct OrbitAnalysis {

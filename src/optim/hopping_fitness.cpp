@@ -258,7 +258,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
       note(2, 0.95, "monodromy failed: " + mono.message);
       continue;
     }
-    if (!(std::abs(mono.floquet) < 1.0)) {
+    if (!is_asymptotically_stable(mono.floquet)) {
       note(1, unit(1.0 / std::abs(mono.floquet)),
            "orbit at y = " + std::to_string(fp.y) +
                " m is unstable (mu = " + std::to_string(mono.floquet) + ")");
