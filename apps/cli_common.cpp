@@ -1,5 +1,6 @@
 #include "cli_common.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <spdlog/spdlog.h>
@@ -47,6 +48,10 @@ SystemSpec SystemOptions::resolve(const SystemSpec* base) const {
   if (!base || (fl_opt && fl_opt->count() > 0)) s.fl = parse_force_length(fl);
   if (!base || (fv_opt && fv_opt->count() > 0)) s.fv = parse_force_velocity(fv);
   if (!config.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(config, ec) && !std::filesystem::is_regular_file(config, ec)) {
+      throw InputError("config file '" + config + "' is not a regular file");
+    }
     std::ifstream in(config);
     if (!in) throw InputError("cannot open config file '" + config + "'");
     nlohmann::json j;

@@ -71,6 +71,8 @@ TEST(CliBadInput, EachValidatedInputExitsTwoWithAMessage) {
 
 TEST(CliBadInput, MalformedProfileFilesAreRejected) {
   expect_input_error("analyze --activation /nonexistent.json", "cannot open profile file");
+  expect_input_error("analyze --activation " + ::testing::TempDir(), "is not a regular file");
+  expect_input_error("analyze --activation /tmp/", "is not a regular file");
   expect_input_error("analyze --activation " + write_temp("p1.json", "{ not json"),
                      "not valid JSON");
   expect_input_error("analyze --activation " + write_temp("p2.json", "{\"format\": \"other\"}"),

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <hopper/version.hpp>
 
@@ -92,6 +93,10 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a, const 
 }
 
 LoadedProfile read_profile_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError("profile file '" + path + "' is not a regular file");
+  }
   std::ifstream in(path);
   if (!in) throw InputError("cannot open profile file '" + path + "'");
   LoadedProfile out;

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -92,6 +93,10 @@ std::vector<std::string> split_fields(const std::string& line) {
 }  // namespace
 
 CsvTable read_activation_csv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError("activation CSV '" + path + "' is not a regular file");
+  }
   std::ifstream in(path);
   if (!in) throw InputError("cannot open activation CSV '" + path + "'");
   auto fail = [&](int line, const std::string& why) -> InputError {
