@@ -114,11 +114,14 @@ SegmentOutcome<N> integrate_until_event(System& sys, const std::array<double, N>
     const double t_old = span.first, t_new = span.second;
     const State& x_new = stepper.current_state();
 
+    // Event values at the step end, used both to detect a crossing and to arm events.
+    std::array<double, 4> g_new{};
+    for (int i = 0; i < n_events; ++i) g_new[i] = events(i, t_new, x_new);
     // Earliest armed event whose function became <= 0 within the step.
     int fired = -1;
     double t_fire = t_new;
     for (int i = 0; i < n_events; ++i) {
-      if (!armed[i] || events(i, t_new, x_new) > 0) continue;
+      if (!armed[i] || g_new[i] > 0) continue;
       State xs;
       auto g = [&](double tt) {
         stepper.calc_state(tt, xs);
@@ -148,7 +151,7 @@ SegmentOutcome<N> integrate_until_event(System& sys, const std::array<double, N>
     }
     observe(t_old, t_new, stepper);
     for (int i = 0; i < n_events; ++i) {
-      if (!armed[i] && events(i, t_new, x_new) > 0) armed[i] = true;
+      if (!armed[i] && g_new[i] > 0) armed[i] = true;
     }
     if (t_new >= t_end || near(t_new, t_end)) {
       out.end = SegmentEnd::time_limit;
