@@ -7,7 +7,7 @@
 
 #include "common/errors.hpp"
 #include "activation/tabulated_profile.hpp"
-#include "analysis/lim.hpp"
+#include "analysis/scorecard.hpp"
 #include "optim/symmetric_design.hpp"
 
 namespace hopper::cli {
@@ -130,16 +130,11 @@ void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; 
 
 nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
                             std::uint64_t seed) {
-  nlohmann::json out;
-  for (int dim = 1; dim <= 3; ++dim) {
-    LimOptions o;
-    o.dimension = dim;
-    o.seed = seed;
-    const LimResult r = compute_lim(model, activation, y_star, o);
-    if (!r.ok) throw ComputationError("LIM" + std::to_string(dim) + ": " + r.message);
-    out["LIM" + std::to_string(dim)] = r.lim;
-  }
-  return out;
+  LimOptions base;
+  base.seed = seed;
+  const LimValues lims = compute_lims(model, activation, y_star, {1, 2, 3}, base);
+  if (!lims.message.empty()) throw ComputationError(lims.message);
+  return nlohmann::json(lims.values);
 }
 
 }  // namespace hopper::cli

@@ -9,6 +9,24 @@ const std::vector<std::string>& scorecard_keys() {
   return kKeys;
 }
 
+LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
+                       const std::vector<int>& dimensions, const LimOptions& base) {
+  LimValues out;
+  for (int dim : dimensions) {
+    LimOptions lo = base;
+    lo.dimension = dim;
+    const LimResult r = compute_lim(model, activation, y_star, lo);
+    out.apex_returns += r.apex_returns;
+    const std::string key = "LIM" + std::to_string(dim);
+    if (r.ok) {
+      out.values[key] = r.lim;
+    } else {
+      out.message += (out.message.empty() ? "" : "; ") + key + ": " + r.message;
+    }
+  }
+  return out;
+}
+
 Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,
                            const ScorecardOptions& options) {
   Scorecard s;
@@ -26,17 +44,10 @@ Scorecard score_controller(const HopperModel& model, const Activation& activatio
     s.message = "orbit not asymptotically stable: no LIM";
     return s;
   }
-  for (int dim : options.lim_dimensions) {
-    LimOptions lo = options.lim;
-    lo.dimension = dim;
-    const LimResult r = compute_lim(model, activation, m.y_max, lo);
-    s.apex_returns += r.apex_returns;
-    if (r.ok) {
-      s.values["LIM" + std::to_string(dim)] = r.lim;
-    } else {
-      s.message += (s.message.empty() ? "" : "; ") + ("LIM" + std::to_string(dim) + ": " + r.message);
-    }
-  }
+  const LimValues lims = compute_lims(model, activation, m.y_max, options.lim_dimensions, options.lim);
+  s.values.insert(lims.values.begin(), lims.values.end());
+  s.message = lims.message;
+  s.apex_returns = lims.apex_returns;
   return s;
 }
 
