@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(hopper VERSION 0.1.0 LANGUAGES CXX)
+project(hopper VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -8,59 +8,117 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static layers also go into the Python module
 
 option(HOPPER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HOPPER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# ccache, when present, makes rebuilds across build trees cheap; it changes no output.
+find_program(HOPPER_CCACHE ccache)
+if(HOPPER_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${HOPPER_CCACHE})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Pagmo REQUIRED)
-find_package(spdlog REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)
+set(HOPPER_WARNINGS -Wall -Wextra -Wshadow)
+
 # Version stamp: project version plus the git commit, refreshed at every build.
-set(HOPPER_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/hopper/version.hpp)
+set(HOPPER_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+set(HOPPER_VERSION_HEADER ${HOPPER_GENERATED_DIR}/hopper/version.hpp)
 add_custom_target(hopper_version_stamp
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT_FILE=${HOPPER_VERSION_HEADER}
           -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version_stamp.cmake
   BYPRODUCTS ${HOPPER_VERSION_HEADER} COMMENT "version stamp")
 
-# One library with every source folder; new files are picked up on the next configure.
-file(GLOB_RECURSE HOPPER_CORE_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/src/model/*.cpp ${CMAKE_SOURCE_DIR}/src/activation/*.cpp
-     ${CMAKE_SOURCE_DIR}/src/analysis/*.cpp ${CMAKE_SOURCE_DIR}/src/optim/*.cpp
-     ${CMAKE_SOURCE_DIR}/src/common/*.cpp)
-add_library(hopper_core STATIC ${HOPPER_CORE_SOURCES})
-target_include_directories(hopper_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(hopper_core PUBLIC Eigen3::Eigen Boost::boost NLopt::nlopt Pagmo::pagmo
-                      spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_options(hopper_core PRIVATE -Wall -Wextra)
-add_dependencies(hopper_core hopper_version_stamp)
+# One static library per layer (DESIGN.md "Layout"); dependencies point one way:
+#   model <- activation <- analysis <- optim <- experiments.
+# A layer's sources are src/<layer>/*.cpp, its public headers include/hopper/<layer>/*.hpp.
+function(hopper_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(hopper_${name} STATIC ${L_SOURCES})
+  add_library(hopper::${name} ALIAS hopper_${name})
+  set_target_properties(hopper_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(hopper_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${HOPPER_GENERATED_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(hopper_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  target_compile_options(hopper_${name} PRIVATE ${HOPPER_WARNINGS})
+  add_dependencies(hopper_${name} hopper_version_stamp)
+endfunction()
 
-file(GLOB HOPPER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cpp)
+file(GLOB HOPPER_MODEL_SOURCES CONFIGURE_DEPENDS src/common/*.cpp src/model/*.cpp)
+file(GLOB HOPPER_ACTIVATION_SOURCES CONFIGURE_DEPENDS src/activation/*.cpp)
+file(GLOB HOPPER_ANALYSIS_SOURCES CONFIGURE_DEPENDS src/analysis/*.cpp)
+file(GLOB HOPPER_OPTIM_SOURCES CONFIGURE_DEPENDS src/optim/*.cpp)
+file(GLOB HOPPER_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS src/experiments/*.cpp)
+
+hopper_layer(model SOURCES ${HOPPER_MODEL_SOURCES}
+             PUBLIC Boost::boost nlohmann_json::nlohmann_json)
+hopper_layer(activation SOURCES ${HOPPER_ACTIVATION_SOURCES} PUBLIC hopper_model)
+hopper_layer(analysis SOURCES ${HOPPER_ANALYSIS_SOURCES}
+             PUBLIC hopper_activation Eigen3::Eigen PRIVATE Threads::Threads)
+hopper_layer(optim SOURCES ${HOPPER_OPTIM_SOURCES}
+             PUBLIC hopper_analysis PRIVATE Pagmo::pagmo NLopt::nlopt Threads::Threads)
+hopper_layer(experiments SOURCES ${HOPPER_EXPERIMENTS_SOURCES} PUBLIC hopper_optim)
+
+# hopper::hopper: everything, for consumers that do not care about the layers.
+add_library(hopper_all INTERFACE)
+add_library(hopper::hopper ALIAS hopper_all)
+set_target_properties(hopper_all PROPERTIES EXPORT_NAME hopper)
+target_link_libraries(hopper_all INTERFACE hopper_experiments)
+
+# The command line.
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+file(GLOB HOPPER_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(hopper ${HOPPER_APP_SOURCES})
-target_link_libraries(hopper PRIVATE hopper_core CLI11::CLI11)
-target_compile_options(hopper PRIVATE -Wall -Wextra)
+target_link_libraries(hopper PRIVATE hopper::hopper CLI11::CLI11 spdlog::spdlog)
+target_compile_options(hopper PRIVATE ${HOPPER_WARNINGS})
+
+# Package: `find_package(hopper)` then `target_link_libraries(app PRIVATE hopper::hopper)`.
+include(CMakePackageConfigHelpers)
+set(HOPPER_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hopper)
+install(TARGETS hopper_model hopper_activation hopper_analysis hopper_optim hopper_experiments
+                hopper_all EXPORT hopperTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS hopper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/hopper DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${HOPPER_VERSION_HEADER} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hopper)
+install(EXPORT hopperTargets NAMESPACE hopper:: DESTINATION ${HOPPER_CMAKE_DIR})
+configure_package_config_file(cmake/hopperConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/hopperConfig.cmake INSTALL_DESTINATION ${HOPPER_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/hopperConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/hopperConfig.cmake ${CMAKE_BINARY_DIR}/hopperConfigVersion.cmake
+        DESTINATION ${HOPPER_CMAKE_DIR})
 
 if(HOPPER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB HOPPER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  file(GLOB HOPPER_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(hopper_tests ${HOPPER_TEST_SOURCES})
-  target_link_libraries(hopper_tests PRIVATE hopper_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(hopper_tests PRIVATE hopper::hopper GTest::gtest GTest::gtest_main)
+  target_compile_options(hopper_tests PRIVATE ${HOPPER_WARNINGS})
   target_compile_definitions(hopper_tests PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"
                              HOPPER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(hopper_tests hopper)
   gtest_discover_tests(hopper_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  include(cmake/project_tests.cmake)
 endif()
 
 if(HOPPER_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  file(GLOB HOPPER_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+  file(GLOB HOPPER_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
   add_executable(hopper_bench ${HOPPER_BENCH_SOURCES})
-  target_link_libraries(hopper_bench PRIVATE hopper_core benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(hopper_bench PRIVATE hopper::hopper benchmark::benchmark
+                        benchmark::benchmark_main)
 endif()

@@ -1,14 +1,15 @@
 #include "cli_common.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <spdlog/spdlog.h>
 
-#include "common/errors.hpp"
-#include "activation/tabulated_profile.hpp"
-#include "analysis/scorecard.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/scorecard.hpp"
 
 namespace hopper::cli {
 

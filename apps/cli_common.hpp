@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "activation/profile_io.hpp"
-#include "analysis/orbit_measures.hpp"
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
 
 namespace hopper::cli {
 
@@ -61,9 +61,9 @@ struct Controller {
   SystemSpec system;
   std::shared_ptr<HopperModel> model;
   std::shared_ptr<Activation> activation;
-  std::string label;             ///< e.g. "symmetric constant-linear" or the file name
-  double start_height = 0;       ///< where the periodic-orbit search starts [m]
-  nlohmann::json design;         ///< kappa, y0 for a_S designed on the fly
+  std::string label;        ///< e.g. "symmetric constant-linear" or the file name
+  double start_height = 0;  ///< where the periodic-orbit search starts [m]
+  nlohmann::json design;    ///< kappa, y0 for a_S designed on the fly
 };
 
 /// Loads --activation FILE (its system, unless --fl/--fv/--param override it; a .csv file

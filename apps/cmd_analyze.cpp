@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "cli_common.hpp"
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -20,8 +20,10 @@ int run_analyze(const AnalyzeArgs& args) {
   if (!an.ok) throw ComputationError(c.label + ": " + an.message);
   nlohmann::json mult = nlohmann::json::array();
   for (const auto& z : an.monodromy.multipliers) mult.push_back({z.real(), z.imag()});
-  nlohmann::json result = {{"controller", c.label}, {"system", to_json(c.system)},
-                           {"multipliers", mult}, {"activation", c.activation->kind()}};
+  nlohmann::json result = {{"controller", c.label},
+                           {"system", to_json(c.system)},
+                           {"multipliers", mult},
+                           {"activation", c.activation->kind()}};
   if (!c.design.is_null()) result.update(c.design);
   result.update(to_json(an.measures));
   if (args.lim) {
@@ -48,17 +50,15 @@ int run_analyze(const AnalyzeArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg("analyze", "periodic orbit, Floquet multipliers and measures",
-                           [](CLI::App& sub) -> Runner {
-                             auto args = std::make_shared<AnalyzeArgs>();
-                             args->system.add_to(sub);
-                             args->controller.add_to(
-                                 sub, "start height of the periodic-orbit search [m]");
-                             sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
-                             sub.add_option("--seed", args->seed, "seed of the LIM runs")
-                                 ->capture_default_str();
-                             return [args] { return run_analyze(*args); };
-                           });
+const CommandRegistrar reg(
+    "analyze", "periodic orbit, Floquet multipliers and measures", [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<AnalyzeArgs>();
+      args->system.add_to(sub);
+      args->controller.add_to(sub, "start height of the periodic-orbit search [m]");
+      sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
+      sub.add_option("--seed", args->seed, "seed of the LIM runs")->capture_default_str();
+      return [args] { return run_analyze(*args); };
+    });
 
 }  // namespace
 }  // namespace hopper::cli

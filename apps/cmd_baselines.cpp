@@ -10,11 +10,11 @@
 #include <cstdio>
 #include <fstream>
 
-#include "analysis/paper_reference.hpp"
 #include "cli_common.hpp"
 #include "ga_options.hpp"
-#include "common/errors.hpp"
-#include "optim/genetic_search.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/paper_reference.hpp"
+#include "hopper/optim/genetic_search.hpp"
 
 namespace hopper::cli {
 namespace {

@@ -1,13 +1,14 @@
 // `hopper basin`: brute-force basin of attraction of the stable periodic orbit on a 1-D (y)
 // or 2-D (y-t_a, y-ydot) grid, and the radius of the largest converging circle around the
 // fixed point (the truth for the LIM, docs/lim.md).
-#include <cstdio>
 #include <spdlog/spdlog.h>
 
-#include "analysis/basin.hpp"
-#include "analysis/periodic_orbit.hpp"
+#include <cstdio>
+
 #include "cli_common.hpp"
-#include "common/errors.hpp"
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -79,8 +80,11 @@ int run_basin(const BasinArgs& args) {
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.converged) throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) + " m: " + fp.message);
-  spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny, c.label, fp.y);
+  if (!fp.converged)
+    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
+                           " m: " + fp.message);
+  spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
+               c.label, fp.y);
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
   if (!r.ok) throw ComputationError(r.message);
   if (!args.out.empty()) {
@@ -105,9 +109,10 @@ int run_basin(const BasinArgs& args) {
                                        {"ydot_mps", r.closest_nonconverging.ydot},
                                        {"reason", to_string(r.closest_nonconverging.fate)}};
   if (r.has_interval)
-    result["interval"] = {{"lower_m", r.interval.lower},     {"upper_m", r.interval.upper},
-                          {"radius", r.interval.radius},      {"lower_limit", r.interval.lower_limit},
-                          {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+    result["interval"] = {
+        {"lower_m", r.interval.lower},           {"upper_m", r.interval.upper},
+        {"radius", r.interval.radius},           {"lower_limit", r.interval.lower_limit},
+        {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
   if (!args.out.empty()) result["out"] = args.out;
   if (global_flags().json) {
     print_json(result);
@@ -116,7 +121,8 @@ int run_basin(const BasinArgs& args) {
   std::printf("basin (%s, %dx%d) for %s, fixed point y* = %.6f m\n", args.plane.c_str(), r.nx, r.ny,
               c.label.c_str(), fp.y);
   std::printf("  converging points  %d of %zu\n", r.converging, r.points.size());
-  std::printf("  radius             %.5f%s\n", r.radius, r.radius_limited_by_grid ? " (limited by the grid)" : "");
+  std::printf("  radius             %.5f%s\n", r.radius,
+              r.radius_limited_by_grid ? " (limited by the grid)" : "");
   if (!r.radius_limited_by_grid)
     std::printf("  closest non-converging point y = %.5f m, t_a = %.5f s, ydot = %.5f m/s (%s)\n",
                 r.closest_nonconverging.y, r.closest_nonconverging.ta, r.closest_nonconverging.ydot,
@@ -128,25 +134,27 @@ int run_basin(const BasinArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg("basin", "brute-force basin of attraction on a grid and its radius",
-                           [](CLI::App& sub) -> Runner {
-                             auto args = std::make_shared<BasinArgs>();
-                             args->system.add_to(sub);
-                             args->controller.add_to(sub, "start apex height of the periodic-orbit search "
-                                                          "(for a_S: fix the design apex height) [m]");
-                             sub.add_option("--plane", args->plane, "y | y-ta | y-ydot")->capture_default_str();
-                             sub.add_option("--grid", args->grid, "points NxM (along y x second axis); N for --plane y")
-                                 ->capture_default_str();
-                             sub.add_option("--y-range", args->y_range, "lo:hi of y [m] (default Table 3 box)");
-                             sub.add_option("--v-range", args->v_range,
-                                            "lo:hi of t_a [s] or ydot [m/s] (default Table 3 box)");
-                             sub.add_option("--out", args->out, "write the grid as tidy CSV");
-                             sub.add_option("--threads", args->threads, "worker threads (0 = all cores)")
-                                 ->capture_default_str();
-                             sub.add_option("--hops", args->max_hops, "hops per trajectory before it counts as diverging")
-                                 ->capture_default_str();
-                             return [args] { return run_basin(*args); };
-                           });
+const CommandRegistrar reg(
+    "basin", "brute-force basin of attraction on a grid and its radius",
+    [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<BasinArgs>();
+      args->system.add_to(sub);
+      args->controller.add_to(sub,
+                              "start apex height of the periodic-orbit search "
+                              "(for a_S: fix the design apex height) [m]");
+      sub.add_option("--plane", args->plane, "y | y-ta | y-ydot")->capture_default_str();
+      sub.add_option("--grid", args->grid, "points NxM (along y x second axis); N for --plane y")
+          ->capture_default_str();
+      sub.add_option("--y-range", args->y_range, "lo:hi of y [m] (default Table 3 box)");
+      sub.add_option("--v-range", args->v_range,
+                     "lo:hi of t_a [s] or ydot [m/s] (default Table 3 box)");
+      sub.add_option("--out", args->out, "write the grid as tidy CSV");
+      sub.add_option("--threads", args->threads, "worker threads (0 = all cores)")
+          ->capture_default_str();
+      sub.add_option("--hops", args->max_hops, "hops per trajectory before it counts as diverging")
+          ->capture_default_str();
+      return [args] { return run_basin(*args); };
+    });
 
 }  // namespace
 }  // namespace hopper::cli

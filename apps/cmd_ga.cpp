@@ -9,9 +9,9 @@
 
 #include "cli_common.hpp"
 #include "ga_options.hpp"
-#include "common/errors.hpp"
-#include "optim/genetic_search.hpp"
-#include "optim/pareto_search.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/optim/genetic_search.hpp"
+#include "hopper/optim/pareto_search.hpp"
 
 namespace hopper::cli {
 namespace {

@@ -1,13 +1,14 @@
 // `hopper lim`: the local integrity measure LIM1/LIM2/LIM3 of the stable periodic orbit by
 // Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
-#include <cstdio>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include "analysis/lim.hpp"
-#include "analysis/periodic_orbit.hpp"
+#include <cstdio>
+
 #include "cli_common.hpp"
-#include "common/errors.hpp"
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -31,16 +32,23 @@ int run_lim(const LimArgs& args) {
   opt.iterations = args.iterations;
   if (args.seed < 0) throw InputError("--seed must be >= 0");
   opt.seed = static_cast<std::uint64_t>(args.seed);
-  if (args.scheme == "bisection") opt.scheme = LimScheme::bisection;
-  else if (args.scheme == "random") opt.scheme = LimScheme::random;
-  else throw InputError("--scheme must be bisection or random (got '" + args.scheme + "')");
+  if (args.scheme == "bisection")
+    opt.scheme = LimScheme::bisection;
+  else if (args.scheme == "random")
+    opt.scheme = LimScheme::random;
+  else
+    throw InputError("--scheme must be bisection or random (got '" + args.scheme + "')");
   opt.validate();  // before the (slower) controller design
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.converged) throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) + " m: " + fp.message);
+  if (!fp.converged)
+    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
+                           " m: " + fp.message);
   if (!(std::abs(fp.slope) < 1))
-    spdlog::warn("the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point", fp.y, std::abs(fp.slope));
+    spdlog::warn(
+        "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
+        fp.y, std::abs(fp.slope));
 
   const bool tty = isatty(fileno(stderr)) && !global_flags().quiet;
   const int total = opt.effective_iterations();
@@ -50,7 +58,8 @@ int run_lim(const LimArgs& args) {
         std::fprintf(stderr, "\rLIM%d  %d/%d  R = %.5f%s", args.dim, it.iteration, n, it.R,
                      it.iteration == n ? "\n" : "");
     } else if (it.iteration % 250 == 0 || it.iteration == n) {
-      spdlog::log(it.iteration == n ? spdlog::level::info : spdlog::level::debug, "LIM{} iteration {}/{}: R = {:.5f}", args.dim, it.iteration, n, it.R);
+      spdlog::log(it.iteration == n ? spdlog::level::info : spdlog::level::debug,
+                  "LIM{} iteration {}/{}: R = {:.5f}", args.dim, it.iteration, n, it.R);
     }
   };
   spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
@@ -96,28 +105,30 @@ int run_lim(const LimArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg("lim", "local integrity measure LIM1/2/3 by the DynIn iterative algorithm",
-                           [](CLI::App& sub) -> Runner {
-                             auto args = std::make_shared<LimArgs>();
-                             args->system.add_to(sub);
-                             args->controller.add_to(sub, "start apex height of the periodic-orbit search "
-                                                          "(for a_S: fix the design apex height) [m]");
-                             sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
-                                 ->capture_default_str();
-                             args->iterations_opt = sub.add_option("--iterations", args->iterations,
+const CommandRegistrar reg(
+    "lim", "local integrity measure LIM1/2/3 by the DynIn iterative algorithm",
+    [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<LimArgs>();
+      args->system.add_to(sub);
+      args->controller.add_to(sub,
+                              "start apex height of the periodic-orbit search "
+                              "(for a_S: fix the design apex height) [m]");
+      sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
+          ->capture_default_str();
+      args->iterations_opt = sub.add_option("--iterations", args->iterations,
                                             "trajectories (default 500 for --dim 1, else 1000)");
-                             sub.add_option("--cells", args->cells, "cells per dimension")->capture_default_str();
-                             sub.add_option("--seed", args->seed, "random seed")->capture_default_str();
-                             sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
-                                 ->capture_default_str();
-                             sub.add_option("--history", args->history, "write R per iteration as CSV");
-                             return [args] {
-                               if (args->iterations_opt->count() > 0 && args->iterations <= 0)
-                                 throw InputError("--iterations must be positive (got " +
-                                                  std::to_string(args->iterations) + ")");
-                               return run_lim(*args);
-                             };
-                           });
+      sub.add_option("--cells", args->cells, "cells per dimension")->capture_default_str();
+      sub.add_option("--seed", args->seed, "random seed")->capture_default_str();
+      sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
+          ->capture_default_str();
+      sub.add_option("--history", args->history, "write R per iteration as CSV");
+      return [args] {
+        if (args->iterations_opt->count() > 0 && args->iterations <= 0)
+          throw InputError("--iterations must be positive (got " +
+                           std::to_string(args->iterations) + ")");
+        return run_lim(*args);
+      };
+    });
 
 }  // namespace
 }  // namespace hopper::cli

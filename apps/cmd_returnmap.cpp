@@ -1,11 +1,12 @@
 // `hopper returnmap`: the apex return map P on a height range as CSV (y0_m, next_apex_m,
 // status) and every fixed point in that range with its Floquet multiplier.
-#include <cstdio>
-#include <sstream>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+#include <sstream>
+
 #include "cli_common.hpp"
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 #include "output_files.hpp"
 
 namespace hopper::cli {
@@ -41,8 +42,10 @@ int run_returnmap(const ReturnMapArgs& args) {
     for (std::size_t i = 0; i < scan.y0.size(); ++i) {
       const auto& r = scan.returns[i];
       f << scan.y0[i] << ',';
-      if (r.ok) f << r.next_apex << ',' << r.period;
-      else f << ',';
+      if (r.ok)
+        f << r.next_apex << ',' << r.period;
+      else
+        f << ',';
       f << ',' << to_string(r.status) << '\n';
     }
     write_text_file(args.out, f.str());
@@ -58,8 +61,11 @@ int run_returnmap(const ReturnMapArgs& args) {
                     {"stable", m.ok && is_asymptotically_stable(m.floquet)}});
   }
   if (global_flags().json) {
-    print_json({{"controller", c.label}, {"range", {lo, hi}}, {"points", args.points},
-                {"fixed_points", list}, {"out", args.out}});
+    print_json({{"controller", c.label},
+                {"range", {lo, hi}},
+                {"points", args.points},
+                {"fixed_points", list},
+                {"out", args.out}});
     return 0;
   }
   std::printf("%s: %zu fixed point(s) in [%.5f, %.5f] m\n", c.label.c_str(), list.size(), lo, hi);
@@ -72,8 +78,7 @@ int run_returnmap(const ReturnMapArgs& args) {
 }
 
 const CommandRegistrar reg(
-    "returnmap", "scan the apex return map and list its fixed points",
-    [](CLI::App& sub) -> Runner {
+    "returnmap", "scan the apex return map and list its fixed points", [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<ReturnMapArgs>();
       args->system.add_to(sub);
       args->controller.add_to(sub, "apex height of the controller's orbit [m]");

@@ -1,13 +1,14 @@
 // `hopper simulate`: a trajectory of any controller as tidy CSV
 // (t_s, y_m, ydot_mps, ta_s, a, force_N, phase).
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <spdlog/spdlog.h>
 
 #include "cli_common.hpp"
-#include "common/errors.hpp"
-#include "model/simulator.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/model/simulator.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -66,7 +67,8 @@ int run_simulate(const SimulateArgs& args) {
   const Simulation sim = simulate(*c.model, *c.activation, start, args.hops, opt, &sink);
   if (!args.out.empty()) {
     file.close();
-    if (std::rename(tmp.c_str(), args.out.c_str()) != 0) throw InputError("cannot write '" + args.out + "'");
+    if (std::rename(tmp.c_str(), args.out.c_str()) != 0)
+      throw InputError("cannot write '" + args.out + "'");
   }
   nlohmann::json apexes = nlohmann::json::array();
   for (const auto& h : sim.hops)

@@ -1,10 +1,11 @@
 // `hopper symmetric`: design the symmetric controller a_S (section 2.2) and report its
 // measures; --out saves the profile for the other commands.
-#include <cstdio>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+
 #include "cli_common.hpp"
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -58,19 +59,19 @@ int run_symmetric(const SymmetricArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg("symmetric", "design the symmetric activation a_S and report its measures",
-                           [](CLI::App& sub) -> Runner {
-                             auto args = std::make_shared<SymmetricArgs>();
-                             args->system.add_to(sub);
-                             sub.add_option("--y0", args->controller.y0,
-                                            "fix the apex height of the design [m] (default: "
-                                            "maximise P_H)");
-                             sub.add_option("--out", args->out, "save the profile as JSON");
-                             sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
-                             sub.add_option("--seed", args->seed, "seed of the LIM runs")
-                                 ->capture_default_str();
-                             return [args] { return run_symmetric(*args); };
-                           });
+const CommandRegistrar reg(
+    "symmetric", "design the symmetric activation a_S and report its measures",
+    [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<SymmetricArgs>();
+      args->system.add_to(sub);
+      sub.add_option("--y0", args->controller.y0,
+                     "fix the apex height of the design [m] (default: "
+                     "maximise P_H)");
+      sub.add_option("--out", args->out, "save the profile as JSON");
+      sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
+      sub.add_option("--seed", args->seed, "seed of the LIM runs")->capture_default_str();
+      return [args] { return run_symmetric(*args); };
+    });
 
 }  // namespace
 }  // namespace hopper::cli

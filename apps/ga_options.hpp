@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "optim/genetic_search.hpp"
+#include "hopper/optim/genetic_search.hpp"
 
 namespace hopper::cli {
 

@@ -1,13 +1,13 @@
 // `hopper <command> [options]`: dynamics and control of muscle-driven vertical hopping.
 // Every subcommand lives in its own apps/cmd_*.cpp and registers itself (cli_common.hpp).
-#include <iostream>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <hopper/version.hpp>
+#include <iostream>
 
 #include "cli_common.hpp"
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace hopper;
@@ -15,8 +15,9 @@ int main(int argc, char** argv) {
   logger->set_pattern("[%l] %v");
   spdlog::set_default_logger(logger);
 
-  CLI::App app{"hopper: dynamics, control and comparison of muscle-driven vertical hopping\n"
-               "(Patko & Zelei 2024 model; see README.md). Every command has --help."};
+  CLI::App app{
+      "hopper: dynamics, control and comparison of muscle-driven vertical hopping\n"
+      "(Patko & Zelei 2024 model; see README.md). Every command has --help."};
   app.set_version_flag("--version", std::string(kVersion) + " (" + kGitCommit + ")");
   app.require_subcommand(1, 1);
   auto& flags = cli::global_flags();
@@ -56,8 +57,9 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
-  spdlog::set_level(flags.quiet ? spdlog::level::err
-                                : flags.verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_level(flags.quiet     ? spdlog::level::err
+                    : flags.verbose ? spdlog::level::debug
+                                    : spdlog::level::info);
   try {
     for (auto& [sub, run] : runners) {
       if (sub->parsed()) return run();

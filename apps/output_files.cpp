@@ -1,11 +1,12 @@
 #include "output_files.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper::cli {
 

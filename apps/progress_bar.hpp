@@ -13,7 +13,10 @@ namespace hopper::cli {
 class ProgressBar {
  public:
   ProgressBar(std::string what, int total, bool enabled)
-      : what_(std::move(what)), total_(total), enabled_(enabled), tty_(stderr_is_terminal()),
+      : what_(std::move(what)),
+        total_(total),
+        enabled_(enabled),
+        tty_(stderr_is_terminal()),
         start_(std::chrono::steady_clock::now()) {}
 
   void step(const std::string& label) {

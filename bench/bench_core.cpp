@@ -2,9 +2,9 @@
 // design of all six systems). Run: build/hopper_bench --benchmark_filter=Core
 #include <benchmark/benchmark.h>
 
-#include "analysis/monodromy.hpp"
-#include "analysis/orbit_measures.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/monodromy.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
 
 using namespace hopper;
 
@@ -32,7 +32,13 @@ void CoreApexReturnHillHill(benchmark::State& state) {
   }
   state.SetLabel("rel_tol 1e-" + std::to_string(state.range(0)));
 }
-BENCHMARK(CoreApexReturnHillHill)->Arg(7)->Arg(8)->Arg(9)->Arg(10)->Arg(12)->Unit(benchmark::kMicrosecond);
+BENCHMARK(CoreApexReturnHillHill)
+    ->Arg(7)
+    ->Arg(8)
+    ->Arg(9)
+    ->Arg(10)
+    ->Arg(12)
+    ->Unit(benchmark::kMicrosecond);
 
 void CoreMonodromyHillHill(benchmark::State& state) {
   const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "optim/genetic_search.hpp"
-#include "optim/hopping_fitness.hpp"
+#include "hopper/optim/genetic_search.hpp"
+#include "hopper/optim/hopping_fitness.hpp"
 
 namespace {
 

@@ -3,11 +3,11 @@
 // grid of the Table 3 y-t_a box. Run: hopper_bench --benchmark_filter='Lim|Basin|Apex'.
 #include <benchmark/benchmark.h>
 
-#include "analysis/basin.hpp"
-#include "analysis/lim.hpp"
-#include "analysis/periodic_orbit.hpp"
-#include "analysis/return_map.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/return_map.hpp"
 
 namespace {
 
@@ -15,7 +15,8 @@ using namespace hopper;
 
 struct System {
   explicit System(ForceLength fl, ForceVelocity fv)
-      : model(Parameters{}, fl, fv), design(design_symmetric(model)),
+      : model(Parameters{}, fl, fv),
+        design(design_symmetric(model)),
         y_star(find_periodic_orbit(model, *design.activation, design.y0).y) {}
   HopperModel model;
   SymmetricDesign design;
@@ -48,7 +49,13 @@ void BM_Lim(benchmark::State& state) {
   state.counters["apex_returns"] = static_cast<double>(apex);
 }
 // Args: dimension, system (0 constant-linear, 1 hill-hill).
-BENCHMARK(BM_Lim)->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({1, 1})->Args({2, 1})->Args({3, 1})
+BENCHMARK(BM_Lim)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({3, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({3, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Basin201(benchmark::State& state) {

@@ -10,7 +10,7 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libboost-dev libboost-math-dev
           libnlopt-cxx-dev libnlopt-dev libpagmo-dev libtbb-dev
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox)
+          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,13 +1,13 @@
 // The command line as a user meets it: bad input gives one clear line and exit 2, a
 // computation that cannot deliver exits 1, --json prints exactly one JSON object.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <unistd.h>
 
 namespace {
 
@@ -19,7 +19,8 @@ struct RunResult {
 
 RunResult run(const std::string& args) {
   static int calls = 0;  // ctest runs tests in parallel processes: one file per call
-  const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
+  const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" +
+                               std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + err_file;
   RunResult r{-1, "", ""};
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -79,16 +80,19 @@ TEST(CliBadInput, MalformedProfileFilesAreRejected) {
                      "not a hopper profile");
   expect_input_error(
       "analyze --activation " +
-          write_temp("p3.json", R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"}})"),
+          write_temp("p3.json",
+                     R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"}})"),
       "\"activation\" missing");
   expect_input_error(
       "analyze --activation " +
-          write_temp("p4.json", R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
+          write_temp("p4.json",
+                     R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
                       "activation":{"kind":"warp"}})"),
       "unknown activation kind 'warp'");
   expect_input_error(
       "analyze --activation " +
-          write_temp("p5.json", R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
+          write_temp("p5.json",
+                     R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
                       "activation":{"kind":"symmetric","kappa":"big","y0_m":1.08}})"),
       "\"kappa\" is missing or not a number");
   expect_input_error(
@@ -113,8 +117,8 @@ TEST(CliJson, SymmetricRoundTripsThroughAProfileFile) {
   const RunResult r = run("symmetric --fl constant --fv linear --json --out " + profile);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object on stdout
-  for (const char* key : {"y_max", "frequency", "period", "floquet", "C_EL", "W_CE", "P_H",
-                          "P_W", "kappa", "y0"}) {
+  for (const char* key :
+       {"y_max", "frequency", "period", "floquet", "C_EL", "W_CE", "P_H", "P_W", "kappa", "y0"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_NEAR(j["y_max"].get<double>(), 1.086, 0.002);

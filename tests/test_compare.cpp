@@ -1,5 +1,6 @@
 // `hopper compare` and `hopper figures` end to end through the command line.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -7,10 +8,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
-#include "analysis/orbit_measures.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
 
 namespace fs = std::filesystem;
 using namespace hopper;
@@ -19,7 +19,8 @@ namespace {
 
 int run_cli(const std::string& args, std::string* out = nullptr, std::string* err = nullptr) {
   static int calls = 0;  // ctest runs tests in parallel processes: one file per call
-  const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
+  const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" +
+                               std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + err_file;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string text;
@@ -47,8 +48,11 @@ const std::string kActivations = std::string(HOPPER_SOURCE_DIR) + "/results/acti
 TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   const std::string dir = fresh_dir("compare_two");
   std::string out, err;
-  const int rc = run_cli("compare --json --systems constant-linear,hill-hill --lim-iterations 60 "
-                         "--out-dir " + dir + " --activations-dir " + kActivations, &out, &err);
+  const int rc = run_cli(
+      "compare --json --systems constant-linear,hill-hill --lim-iterations 60 "
+      "--out-dir " +
+          dir + " --activations-dir " + kActivations,
+      &out, &err);
   ASSERT_EQ(rc, 0) << err;
   const auto doc = nlohmann::json::parse(out);
   ASSERT_EQ(doc["controllers"].size(), 4u);  // symmetric + asymmetric for two systems
@@ -82,7 +86,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
     EXPECT_NEAR(m["W_CE"]["value"].get<double>(), an.measures.W_CE, 1e-9);
     EXPECT_NEAR(m["P_W"]["value"].get<double>(), an.measures.P_W, 1e-12);
     EXPECT_EQ(m["P_H"]["paper"].get<double>(), cl ? 1.086 : 1.042);
-    EXPECT_NEAR(m["P_H"]["difference"].get<double>(), an.measures.P_H - (cl ? 1.086 : 1.042), 1e-12);
+    EXPECT_NEAR(m["P_H"]["difference"].get<double>(), an.measures.P_H - (cl ? 1.086 : 1.042),
+                1e-12);
     EXPECT_TRUE(m["LIM2"]["value"].is_number());
   }
   // Ranked by P_H, descending.
@@ -116,11 +121,15 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
 TEST(FiguresCli, WritesDataAndNonEmptyImages) {
   const std::string dir = fresh_dir("figures");
   std::string err;
-  ASSERT_EQ(run_cli("figures -q --out-dir " + dir + " --activations-dir " + kActivations, nullptr, &err), 0) << err;
+  ASSERT_EQ(
+      run_cli("figures -q --out-dir " + dir + " --activations-dir " + kActivations, nullptr, &err),
+      0)
+      << err;
   EXPECT_GT(fs::file_size(dir + "/data/cycle_constant-linear_sym.csv"), 1000u);
   EXPECT_GT(fs::file_size(dir + "/data/returnmap_hill-hill_asym.csv"), 1000u);
   EXPECT_TRUE(fs::exists(dir + "/manifest.json"));
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "gnuplot not installed";
   for (const char* fig : {"fig5_cycles", "fig6_return_maps", "fig7_force_contraction",
                           "fig8_hysteresis", "fig9_lim_projection", "fig10_lim2_trajectories"}) {
     for (const char* ext : {".png", ".svg"}) {

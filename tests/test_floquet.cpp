@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "analysis/monodromy.hpp"
-#include "analysis/orbit_measures.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/monodromy.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
 
 using namespace hopper;
 
@@ -82,14 +82,13 @@ TEST_P(FloquetAllSystems, JacobianMatchesSlopeAwayFromTheOrbit) {
       << model.name();
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    NineSystems, FloquetAllSystems,
-    ::testing::Values(System{ForceLength::constant, ForceVelocity::constant},
-                      System{ForceLength::linear, ForceVelocity::constant},
-                      System{ForceLength::hill, ForceVelocity::constant},
-                      System{ForceLength::constant, ForceVelocity::linear},
-                      System{ForceLength::linear, ForceVelocity::linear},
-                      System{ForceLength::hill, ForceVelocity::linear},
-                      System{ForceLength::constant, ForceVelocity::hill},
-                      System{ForceLength::linear, ForceVelocity::hill},
-                      System{ForceLength::hill, ForceVelocity::hill}));
+INSTANTIATE_TEST_SUITE_P(NineSystems, FloquetAllSystems,
+                         ::testing::Values(System{ForceLength::constant, ForceVelocity::constant},
+                                           System{ForceLength::linear, ForceVelocity::constant},
+                                           System{ForceLength::hill, ForceVelocity::constant},
+                                           System{ForceLength::constant, ForceVelocity::linear},
+                                           System{ForceLength::linear, ForceVelocity::linear},
+                                           System{ForceLength::hill, ForceVelocity::linear},
+                                           System{ForceLength::constant, ForceVelocity::hill},
+                                           System{ForceLength::linear, ForceVelocity::hill},
+                                           System{ForceLength::hill, ForceVelocity::hill}));

@@ -13,12 +13,12 @@
 #include <string>
 #include <thread>
 
-#include "activation/nodal_profile.hpp"
-#include "activation/profile_io.hpp"
-#include "common/errors.hpp"
-#include "optim/genetic_search.hpp"
-#include "optim/hopping_fitness.hpp"
-#include "optim/pareto_search.hpp"
+#include "hopper/activation/nodal_profile.hpp"
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/optim/genetic_search.hpp"
+#include "hopper/optim/hopping_fitness.hpp"
+#include "hopper/optim/pareto_search.hpp"
 
 namespace hopper {
 namespace {
@@ -239,7 +239,9 @@ TEST(Ga, ParetoFrontIsNonDominatedAndWritten) {
   ASSERT_FALSE(pr.front.empty());
   for (std::size_t i = 0; i < pr.front.size(); ++i) {
     EXPECT_TRUE(pr.front[i].measures.stable());
-    if (i > 0) EXPECT_GE(pr.front[i - 1].measures.P_H, pr.front[i].measures.P_H);
+    if (i > 0) {
+      EXPECT_GE(pr.front[i - 1].measures.P_H, pr.front[i].measures.P_H);
+    }
   }
   const std::string path = ::testing::TempDir() + "hopper_pareto_test.csv";
   write_pareto_csv(path, pr);

@@ -9,11 +9,11 @@
 #include <map>
 #include <string>
 
-#include "analysis/basin.hpp"
-#include "analysis/lim.hpp"
-#include "analysis/periodic_orbit.hpp"
-#include "common/errors.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 namespace {
@@ -98,17 +98,24 @@ TEST(Lim1, MatchesReturnMapBasinIntervalForAllSixSystems) {
     const LimResult r = lim(s, 1);
     ASSERT_TRUE(r.ok) << c.name;
     const double cell = (3.0 - s.model.params().l0) / 701;
-    EXPECT_NEAR(r.lim, iv.radius, cell) << c.name << " interval [" << iv.lower << ", " << iv.upper << "]";
+    EXPECT_NEAR(r.lim, iv.radius, cell)
+        << c.name << " interval [" << iv.lower << ", " << iv.upper << "]";
     EXPECT_EQ(r.trajectories, 500);
   }
 }
 
 // Known unstable orbits bound the 1-D basins of three systems (section 3.3).
 TEST(BasinInterval, LimitedByUnstableOrbitsOrTouchDown) {
-  const struct { int i; double lower; const char* why; } expect[] = {
-      {0, 1.02794, "unstable fixed point"}, {2, 1.01001, "unstable fixed point"},
-      {3, 1.01650, "unstable fixed point"}, {1, 1.0, "touch-down l0"},
-      {4, 1.0, "touch-down l0"},            {5, 1.0, "touch-down l0"}};
+  const struct {
+    int i;
+    double lower;
+    const char* why;
+  } expect[] = {{0, 1.02794, "unstable fixed point"},
+                {2, 1.01001, "unstable fixed point"},
+                {3, 1.01650, "unstable fixed point"},
+                {1, 1.0, "touch-down l0"},
+                {4, 1.0, "touch-down l0"},
+                {5, 1.0, "touch-down l0"}};
   for (const auto& e : expect) {
     const System& s = system_for(kCases[e.i]);
     const BasinInterval iv = basin_interval(s.model, *s.design.activation, s.y_star);

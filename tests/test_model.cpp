@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "activation/activation.hpp"
-#include "common/errors.hpp"
-#include "model/simulator.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/model/activation.hpp"
+#include "hopper/model/simulator.hpp"
 
 using namespace hopper;
 
@@ -42,7 +42,8 @@ TEST(ModelForceLength, DerivativesMatchFiniteDifferences) {
   for (auto kind : {ForceLength::constant, ForceLength::linear, ForceLength::hill}) {
     const ForceLengthRelation f(kind, p);
     for (double y : {0.5, 0.85, 0.93, 0.99}) {
-      EXPECT_NEAR(f.derivative(y), central_difference([&](double v) { return f.value(v); }, y), 1e-7)
+      EXPECT_NEAR(f.derivative(y), central_difference([&](double v) { return f.value(v); }, y),
+                  1e-7)
           << to_string(kind) << " y=" << y;
     }
   }
@@ -195,8 +196,8 @@ TEST(ModelActivation, HoldAndPeriodicExtensions) {
   ConstantActivation c(0.3);
   EXPECT_EQ(c.value(-5.0), 0.3);
   EXPECT_EQ(c.derivative(7.0), 0.0);
-  EXPECT_EQ(c.next_breakpoint(-1.0), 0.0);   // window start
-  EXPECT_EQ(c.next_breakpoint(0.5), 1.0);    // window end
+  EXPECT_EQ(c.next_breakpoint(-1.0), 0.0);  // window start
+  EXPECT_EQ(c.next_breakpoint(0.5), 1.0);   // window end
   EXPECT_TRUE(std::isinf(c.next_breakpoint(1.5)));
   c.set_extension(Extension::periodic);
   EXPECT_NEAR(c.next_breakpoint(2.5), 3.0, 1e-15);

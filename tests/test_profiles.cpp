@@ -8,10 +8,10 @@
 #include <random>
 #include <string>
 
-#include "activation/nodal_profile.hpp"
-#include "activation/profile_io.hpp"
-#include "activation/tabulated_profile.hpp"
-#include "common/errors.hpp"
+#include "hopper/activation/nodal_profile.hpp"
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 namespace {
@@ -148,7 +148,9 @@ TEST_F(TabulatedCsv, LoadsAndInterpolates) {
     EXPECT_DOUBLE_EQ(p->window_end(), 0.3);
     EXPECT_NEAR(p->value(0.1), 1.0, 1e-15);
     EXPECT_DOUBLE_EQ(p->value(1.0), 0.5);  // held
-    if (interp == Interpolation::linear) EXPECT_NEAR(p->value(0.05), 0.5, 1e-15);
+    if (interp == Interpolation::linear) {
+      EXPECT_NEAR(p->value(0.05), 0.5, 1e-15);
+    }
     EXPECT_NEAR(p->next_breakpoint(0.0), 0.1, 1e-15);
   }
 }

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "analysis/orbit_measures.hpp"
-#include "analysis/paper_reference.hpp"
-#include "common/errors.hpp"
-#include "optim/symmetric_design.hpp"
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/paper_reference.hpp"
 
 using namespace hopper;
 
@@ -106,8 +106,8 @@ TEST(SymmetricFixedPoints, UnstableOrbitsExactlyWhereThePaperSaysSo) {
     const Designed& d = designed(i);
     ASSERT_TRUE(d.design.ok);
     const double l0 = d.model.params().l0;
-    const auto fps = find_fixed_points(d.model, *d.design.activation, l0 + 1e-4,
-                                       d.design.y0 - 2e-3, 300);
+    const auto fps =
+        find_fixed_points(d.model, *d.design.activation, l0 + 1e-4, d.design.y0 - 2e-3, 300);
     const auto fl = d.model.fl_kind();
     const auto fv = d.model.fv_kind();
     const bool expect_unstable = (fl == ForceLength::constant && fv == ForceVelocity::linear) ||
@@ -123,7 +123,8 @@ TEST(SymmetricFixedPoints, UnstableOrbitsExactlyWhereThePaperSaysSo) {
   }
   // DESIGN.md: for constant-linear the unstable orbit sits 0.0580 below the stable one.
   const Designed& cl = designed(0);
-  const auto fps = find_fixed_points(cl.model, *cl.design.activation, 1.0001, cl.design.y0 - 2e-3, 300);
+  const auto fps =
+      find_fixed_points(cl.model, *cl.design.activation, 1.0001, cl.design.y0 - 2e-3, 300);
   ASSERT_EQ(fps.size(), 1u);
   EXPECT_NEAR(cl.design.y0 - fps[0].y, 0.0580, 5e-4);
 }

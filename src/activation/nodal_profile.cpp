@@ -1,4 +1,4 @@
-#include "activation/nodal_profile.hpp"
+#include "hopper/activation/nodal_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@ using std::isnan;
 #include <boost/math/interpolators/cubic_hermite.hpp>
 #include <boost/math/interpolators/pchip.hpp>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 

@@ -1,16 +1,16 @@
-#include "activation/profile_io.hpp"
+#include "hopper/activation/profile_io.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <hopper/version.hpp>
 
-#include "activation/nodal_profile.hpp"
-#include "activation/symmetric_activation.hpp"
-#include "activation/tabulated_profile.hpp"
-#include "common/errors.hpp"
+#include "hopper/activation/nodal_profile.hpp"
+#include "hopper/activation/symmetric_activation.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/version.hpp"
 
 namespace hopper {
 
@@ -35,8 +35,8 @@ nlohmann::json provenance(const nlohmann::json& extra) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  nlohmann::json p = {{"tool", "hopper"}, {"version", kVersion}, {"commit", kGitCommit},
-                      {"written_utc", buf}};
+  nlohmann::json p = {
+      {"tool", "hopper"}, {"version", kVersion}, {"commit", kGitCommit}, {"written_utc", buf}};
   if (extra.is_object()) p.update(extra);
   return p;
 }
@@ -59,12 +59,14 @@ double number_field(const nlohmann::json& j, const char* key) {
 }
 Extension extension_field(const nlohmann::json& j) {
   if (!j.contains("extension")) return Extension::hold;
-  if (!j["extension"].is_string()) throw InputError("activation field \"extension\" must be a string");
+  if (!j["extension"].is_string())
+    throw InputError("activation field \"extension\" must be a string");
   return parse_extension(j["extension"].get<std::string>());
 }
 }  // namespace
 
-std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a, const HopperModel& model) {
+std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
+                                                 const HopperModel& model) {
   if (!a.is_object() || !a.contains("kind") || !a["kind"].is_string()) {
     throw InputError("\"activation\" must be an object with a string \"kind\"");
   }

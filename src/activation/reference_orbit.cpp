@@ -1,9 +1,9 @@
-#include "activation/reference_orbit.hpp"
+#include "hopper/activation/reference_orbit.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 
@@ -44,7 +44,8 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
                                       none, tol);
   if (seg.end == SegmentEnd::event && seg.event == 2) {
     ref.v_up_max = std::max(ref.v_up_max, -seg.x[1]);
-    seg = integrate_until_event<2>(rhs, seg.x, seg.t, ref.t_touchdown + t_max, events, 2, none, tol);
+    seg =
+        integrate_until_event<2>(rhs, seg.x, seg.t, ref.t_touchdown + t_max, events, 2, none, tol);
   }
   if (seg.end != SegmentEnd::event || seg.event != 0) return ref;  // fell or never stopped
   ref.reverses = true;
@@ -70,8 +71,8 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
   };
   auto bottom_only = [&](int, double, const std::array<double, 2>& s) { return -s[1]; };
   integrate_until_event<2>(rhs, std::array<double, 2>{p.l0, -ref.v_touchdown}, ref.t_touchdown,
-                           ref.t_touchdown + t_max, bottom_only, 1, none, tol,
-                           NoBreakpointAction(), sample);
+                           ref.t_touchdown + t_max, bottom_only, 1, none, tol, NoBreakpointAction(),
+                           sample);
   for (; next <= samples; ++next) {  // the bottom itself (and any rounding leftovers)
     ref.ydot[next] = 0.0;
     ref.yddot[next] = acc(ref.y_bottom);

@@ -1,8 +1,8 @@
-#include "activation/symmetric_activation.hpp"
+#include "hopper/activation/symmetric_activation.hpp"
 
 #include <algorithm>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 

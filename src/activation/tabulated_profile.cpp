@@ -1,4 +1,4 @@
-#include "activation/tabulated_profile.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 

@@ -1,4 +1,4 @@
-#include "analysis/basin.hpp"
+#include "hopper/analysis/basin.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -7,16 +7,19 @@
 #include <limits>
 #include <thread>
 
-#include "analysis/periodic_orbit.hpp"
-#include "common/errors.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 
 std::string to_string(BasinPlane p) {
   switch (p) {
-    case BasinPlane::y: return "y";
-    case BasinPlane::y_ta: return "y-ta";
-    case BasinPlane::y_ydot: return "y-ydot";
+    case BasinPlane::y:
+      return "y";
+    case BasinPlane::y_ta:
+      return "y-ta";
+    case BasinPlane::y_ydot:
+      return "y-ydot";
   }
   return "?";
 }
@@ -38,9 +41,9 @@ TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation
     ++out.hops;
     out.last_y = hop.end.y;
     if (hop.status != HopStatus::apex) {
-      out.fate = hop.status == HopStatus::fell               ? TrajectoryFate::fell
+      out.fate = hop.status == HopStatus::fell              ? TrajectoryFate::fell
                  : hop.status == HopStatus::stuck_in_stance ? TrajectoryFate::stuck_in_stance
-                                                             : TrajectoryFate::integration_failure;
+                                                            : TrajectoryFate::integration_failure;
       return out;
     }
     const double y = hop.end.y;
@@ -128,8 +131,10 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
   for (const auto& fp : fps) {
     if (!fp.converged) continue;
     r.fixed_points.push_back(fp.y);
-    if (r.lower_limit == "diverging point" && std::abs(fp.y - r.lower) < 1e-6) r.lower_limit = "unstable fixed point";
-    if (r.upper_limit == "diverging point" && std::abs(fp.y - r.upper) < 1e-6) r.upper_limit = "unstable fixed point";
+    if (r.lower_limit == "diverging point" && std::abs(fp.y - r.lower) < 1e-6)
+      r.lower_limit = "unstable fixed point";
+    if (r.upper_limit == "diverging point" && std::abs(fp.y - r.upper) < 1e-6)
+      r.upper_limit = "unstable fixed point";
   }
   r.ok = true;
   return r;
@@ -137,7 +142,8 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
 
 std::string BasinOptions::check() const {
   if (nx < 2) return "basin grid needs at least 2 points along y";
-  if (plane != BasinPlane::y && ny < 2) return "basin grid needs at least 2 points along the second axis";
+  if (plane != BasinPlane::y && ny < 2)
+    return "basin grid needs at least 2 points along the second axis";
   if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > 50'000'000LL)
     return "basin grid too large (more than 5e7 points)";
   if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "basin y range is empty";
@@ -264,8 +270,10 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
       res.closest_nonconverging = p;
     }
   }
-  double grid_bound = std::min(std::sqrt(wy) * (y_star - y_lo), std::sqrt(wy) * (opt.y_hi - y_star));
-  if (!one_d) grid_bound = std::min({grid_bound, std::sqrt(wv) * (0.0 - v_lo), std::sqrt(wv) * v_hi});
+  double grid_bound =
+      std::min(std::sqrt(wy) * (y_star - y_lo), std::sqrt(wy) * (opt.y_hi - y_star));
+  if (!one_d)
+    grid_bound = std::min({grid_bound, std::sqrt(wv) * (0.0 - v_lo), std::sqrt(wv) * v_hi});
   res.radius_limited_by_grid = !(best < grid_bound);
   res.radius = std::min(best, grid_bound);
   res.ok = true;

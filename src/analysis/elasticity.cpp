@@ -1,4 +1,4 @@
-#include "analysis/elasticity.hpp"
+#include "hopper/analysis/elasticity.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "analysis/lim.hpp"
+#include "hopper/analysis/lim.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,21 +7,29 @@
 #include <random>
 #include <unordered_map>
 
-#include "analysis/lim_random.hpp"
-#include "common/errors.hpp"
+#include "hopper/analysis/lim_random.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 
 std::string to_string(TrajectoryFate f) {
   switch (f) {
-    case TrajectoryFate::converged: return "converged";
-    case TrajectoryFate::diverging_cell: return "diverging_cell";
-    case TrajectoryFate::left_box: return "left_box";
-    case TrajectoryFate::fell: return "fell";
-    case TrajectoryFate::stuck_in_stance: return "stuck_in_stance";
-    case TrajectoryFate::integration_failure: return "integration_failure";
-    case TrajectoryFate::other_attractor: return "other_attractor";
-    case TrajectoryFate::sample_limit: return "sample_limit";
+    case TrajectoryFate::converged:
+      return "converged";
+    case TrajectoryFate::diverging_cell:
+      return "diverging_cell";
+    case TrajectoryFate::left_box:
+      return "left_box";
+    case TrajectoryFate::fell:
+      return "fell";
+    case TrajectoryFate::stuck_in_stance:
+      return "stuck_in_stance";
+    case TrajectoryFate::integration_failure:
+      return "integration_failure";
+    case TrajectoryFate::other_attractor:
+      return "other_attractor";
+    case TrajectoryFate::sample_limit:
+      return "sample_limit";
   }
   return "?";
 }
@@ -38,9 +46,11 @@ int LimOptions::effective_iterations() const {
 std::string LimOptions::check() const {
   if (dimension < 1 || dimension > 3)
     return "LIM dimension must be 1, 2 or 3 (got " + std::to_string(dimension) + ")";
-  if (cells < 3) return "LIM needs at least 3 cells per dimension (got " + std::to_string(cells) + ")";
+  if (cells < 3)
+    return "LIM needs at least 3 cells per dimension (got " + std::to_string(cells) + ")";
   if (cells > 2000000) return "LIM cells per dimension must be <= 2000000";
-  if (iterations < 0) return "LIM iterations must be positive (got " + std::to_string(iterations) + ")";
+  if (iterations < 0)
+    return "LIM iterations must be positive (got " + std::to_string(iterations) + ")";
   if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "LIM box: y_hi must exceed y_lo";
   if (dimension >= 2 && !(ta_hi > ta_lo)) return "LIM box: ta_hi must exceed ta_lo";
   if (dimension >= 3 && !(ydot_hi > ydot_lo)) return "LIM box: ydot_hi must exceed ydot_lo";
@@ -137,9 +147,9 @@ class Runner {
       const Hop hop = next_apex(model_, act_, z, opt_.simulation);
       ++apex_returns;
       if (hop.status != HopStatus::apex) {
-        tr.fate = hop.status == HopStatus::fell               ? TrajectoryFate::fell
+        tr.fate = hop.status == HopStatus::fell              ? TrajectoryFate::fell
                   : hop.status == HopStatus::stuck_in_stance ? TrajectoryFate::stuck_in_stance
-                                                              : TrajectoryFate::integration_failure;
+                                                             : TrajectoryFate::integration_failure;
         return;
       }
       const LimPoint p{hop.end.y, 0.0, 0.0};  // sample after the apex reset (eq. 12)
@@ -152,7 +162,8 @@ class Runner {
       tr.cells.push_back(c);
       const auto it = cells.find(c);
       if (it != cells.end()) {
-        tr.fate = it->second == kConverging ? TrajectoryFate::converged : TrajectoryFate::diverging_cell;
+        tr.fate =
+            it->second == kConverging ? TrajectoryFate::converged : TrajectoryFate::diverging_cell;
         return;
       }
       // Repetition of one cell without converging: another attractor (DynIn rep_fix_point,
@@ -334,7 +345,8 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     x0 = next;
   }
 
-  for (const auto& kv : run.cells) (kv.second == kConverging ? res.converging_cells : res.diverging_cells)++;
+  for (const auto& kv : run.cells)
+    (kv.second == kConverging ? res.converging_cells : res.diverging_cells)++;
   res.apex_returns = run.apex_returns;
   res.lim = R;
   res.ok = true;

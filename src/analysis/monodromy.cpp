@@ -1,14 +1,14 @@
-#include "analysis/monodromy.hpp"
+#include "hopper/analysis/monodromy.hpp"
 
 #include <cmath>
 
-#include "analysis/saltation.hpp"
-#include "model/stance_phase.hpp"
+#include "hopper/analysis/saltation.hpp"
+#include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
 
-Monodromy compute_monodromy(const HopperModel& model, const Activation& activation,
-                            double y_apex, const SimulationOptions& options) {
+Monodromy compute_monodromy(const HopperModel& model, const Activation& activation, double y_apex,
+                            const SimulationOptions& options) {
   Monodromy out;
   const Parameters& p = model.params();
   if (!(y_apex > p.l0)) {
@@ -18,7 +18,8 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   // Downward flight from the apex to touch-down.
   const double t_td = std::sqrt(2 * (y_apex - p.l0) / p.g);
   const double v_td = -p.g * t_td;
-  const double a_td = model.force(p.l0, v_td, activation.value(t_td), Branch::compression) / p.m - p.g;
+  const double a_td =
+      model.force(p.l0, v_td, activation.value(t_td), Branch::compression) / p.m - p.g;
 
   // Stance with the variational equation: x = [y, ydot, Phi (row-major 3x3 = I)].
   std::array<double, 11> x0{p.l0, v_td, 1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -33,12 +34,12 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) phi_s(r, c) = st.x[2 + 3 * r + c];
   const double v_to = st.x[1];
-  const double a_to = model.force(p.l0, v_to, activation.value(st.ta), Branch::extension) / p.m - p.g;
+  const double a_to =
+      model.force(p.l0, v_to, activation.value(st.ta), Branch::extension) / p.m - p.g;
   const double t_up = v_to / p.g;
 
-  out.matrix = saltation_apex(p.g) * flight_fundamental(t_up) *
-               saltation_takeoff(v_to, p.g, a_to) * phi_s *
-               saltation_touchdown(v_td, p.g, a_td) * flight_fundamental(t_td);
+  out.matrix = saltation_apex(p.g) * flight_fundamental(t_up) * saltation_takeoff(v_to, p.g, a_to) *
+               phi_s * saltation_touchdown(v_td, p.g, a_td) * flight_fundamental(t_td);
   out.period = st.ta + t_up;
   out.next_apex = p.l0 + v_to * v_to / (2 * p.g);
 

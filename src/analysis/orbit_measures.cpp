@@ -1,18 +1,18 @@
-#include "analysis/orbit_measures.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
 
-#include "analysis/elasticity.hpp"
-#include "analysis/force_contraction_recorder.hpp"
-#include "analysis/performance.hpp"
+#include "hopper/analysis/elasticity.hpp"
+#include "hopper/analysis/force_contraction_recorder.hpp"
+#include "hopper/model/performance.hpp"
 
 namespace hopper {
 
-OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation,
-                            double y_start, const OrbitAnalysisOptions& options) {
+OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation, double y_start,
+                            const OrbitAnalysisOptions& options) {
   OrbitAnalysis out;
   out.orbit = find_periodic_orbit(model, activation, y_start, options.fixed_point);
   if (!out.orbit.converged) {
-    out.message = "no periodic orbit found from y0 = " + std::to_string(y_start) +
-                  " m: " + out.orbit.message;
+    out.message =
+        "no periodic orbit found from y0 = " + std::to_string(y_start) + " m: " + out.orbit.message;
     return out;
   }
   const double y = out.orbit.y;
@@ -23,7 +23,8 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
     return out;
   }
   ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
-  const Hop hop = next_apex(model, activation, State{y, 0.0, 0.0}, options.fixed_point.simulation, &sink);
+  const Hop hop =
+      next_apex(model, activation, State{y, 0.0, 0.0}, options.fixed_point.simulation, &sink);
   OrbitMeasures& m = out.measures;
   m.y_max = y;
   m.period = hop.duration;
@@ -40,9 +41,11 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
 }
 
 nlohmann::json to_json(const OrbitMeasures& m) {
-  return {{"y_max", m.y_max}, {"frequency", m.frequency}, {"period", m.period},
-          {"floquet", m.floquet}, {"C_EL", m.C_EL},       {"W_CE", m.W_CE},
-          {"P_H", m.P_H},         {"P_W", m.P_W},         {"stable", m.stable()}};
+  return {{"y_max", m.y_max},    {"frequency", m.frequency},
+          {"period", m.period},  {"floquet", m.floquet},
+          {"C_EL", m.C_EL},      {"W_CE", m.W_CE},
+          {"P_H", m.P_H},        {"P_W", m.P_W},
+          {"stable", m.stable()}};
 }
 
 }  // namespace hopper

@@ -1,7 +1,7 @@
-#include "analysis/periodic_orbit.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
 
-#include <boost/math/tools/roots.hpp>
 #include <algorithm>
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 
 namespace hopper {
@@ -19,13 +19,15 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
   };
   for (int i = 0; i < options.warmup_iterations; ++i) {
     const ApexReturn r = apex_return(model, activation, y, options.simulation);
-    if (!r.ok) return fail("return map failed during warm-up at y = " + std::to_string(y) +
-                           " m (" + to_string(r.status) + ")");
+    if (!r.ok)
+      return fail("return map failed during warm-up at y = " + std::to_string(y) + " m (" +
+                  to_string(r.status) + ")");
     y = r.next_apex;
   }
   ApexReturn r0 = apex_return(model, activation, y, options.simulation);
-  if (!r0.ok) return fail("no apex return from y = " + std::to_string(y) + " m (" +
-                          to_string(r0.status) + ")");
+  if (!r0.ok)
+    return fail("no apex return from y = " + std::to_string(y) + " m (" + to_string(r0.status) +
+                ")");
   double y_prev = y, f_prev = r0.next_apex - y;
   if (std::abs(f_prev) <= options.tolerance) {
     fp.converged = true;
@@ -39,8 +41,9 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
     fp.iterations = it;
     if (!(y > l0)) return fail("secant iterate left the section (y <= l0)");
     const ApexReturn r = apex_return(model, activation, y, options.simulation);
-    if (!r.ok) return fail("no apex return from y = " + std::to_string(y) + " m (" +
-                           to_string(r.status) + ")");
+    if (!r.ok)
+      return fail("no apex return from y = " + std::to_string(y) + " m (" + to_string(r.status) +
+                  ")");
     const double f = r.next_apex - y;
     if (std::abs(f) <= options.tolerance) {
       fp.converged = true;
@@ -95,7 +98,8 @@ std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activa
     };
     boost::uintmax_t iters = 100;
     auto stop = [&](double lo, double hi) { return hi - lo <= 1e-13; };
-    const auto br = boost::math::tools::toms748_solve(g, scan.y0[i], scan.y0[i + 1], fa, fb, stop, iters);
+    const auto br =
+        boost::math::tools::toms748_solve(g, scan.y0[i], scan.y0[i + 1], fa, fb, stop, iters);
     FixedPoint fp;
     fp.y = 0.5 * (br.first + br.second);
     const ApexReturn r = apex_return(model, activation, fp.y, options.simulation);

@@ -1,6 +1,6 @@
-#include "analysis/return_map.hpp"
+#include "hopper/analysis/return_map.hpp"
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 
@@ -19,10 +19,10 @@ ApexReturn apex_return(const HopperModel& model, const Activation& activation, d
   return r;
 }
 
-ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activation,
-                              double y_lo, double y_hi, int points,
-                              const SimulationOptions& options) {
-  if (points < 2 || !(y_hi > y_lo)) throw InputError("return-map scan needs y_hi > y_lo and >= 2 points");
+ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activation, double y_lo,
+                              double y_hi, int points, const SimulationOptions& options) {
+  if (points < 2 || !(y_hi > y_lo))
+    throw InputError("return-map scan needs y_hi > y_lo and >= 2 points");
   ReturnMapScan scan;
   for (int i = 0; i < points; ++i) {
     const double y = y_lo + (y_hi - y_lo) * i / (points - 1);

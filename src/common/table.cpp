@@ -1,4 +1,4 @@
-#include "common/table.hpp"
+#include "hopper/common/table.hpp"
 
 #include <sstream>
 

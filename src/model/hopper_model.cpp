@@ -1,4 +1,4 @@
-#include "model/hopper_model.hpp"
+#include "hopper/model/hopper_model.hpp"
 
 namespace hopper {
 

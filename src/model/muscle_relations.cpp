@@ -1,7 +1,7 @@
 // Name parsing for the f_l and f_v variants.
-#include "common/errors.hpp"
-#include "model/force_length.hpp"
-#include "model/force_velocity.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/model/force_length.hpp"
+#include "hopper/model/force_velocity.hpp"
 
 namespace hopper {
 
@@ -15,9 +15,12 @@ ForceLength parse_force_length(const std::string& name) {
 
 std::string to_string(ForceLength fl) {
   switch (fl) {
-    case ForceLength::constant: return "constant";
-    case ForceLength::linear: return "linear";
-    case ForceLength::hill: return "hill";
+    case ForceLength::constant:
+      return "constant";
+    case ForceLength::linear:
+      return "linear";
+    case ForceLength::hill:
+      return "hill";
   }
   return "?";
 }
@@ -32,9 +35,12 @@ ForceVelocity parse_force_velocity(const std::string& name) {
 
 std::string to_string(ForceVelocity fv) {
   switch (fv) {
-    case ForceVelocity::constant: return "constant";
-    case ForceVelocity::linear: return "linear";
-    case ForceVelocity::hill: return "hill";
+    case ForceVelocity::constant:
+      return "constant";
+    case ForceVelocity::linear:
+      return "linear";
+    case ForceVelocity::hill:
+      return "hill";
   }
   return "?";
 }

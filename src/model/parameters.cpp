@@ -1,10 +1,10 @@
-#include "model/parameters.hpp"
+#include "hopper/model/parameters.hpp"
 
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 namespace {
@@ -33,7 +33,7 @@ std::string known_names() {
 }  // namespace
 
 const std::vector<std::string>& Parameters::names() {
-  static const std::vector<std::string> kNames = {"l0", "m",    "g", "Fmax", "lopt", "w",
+  static const std::vector<std::string> kNames = {"l0",   "m", "g", "Fmax", "lopt", "w",
                                                   "vmax", "K", "N", "k",    "mu"};
   return kNames;
 }
@@ -46,9 +46,9 @@ void Parameters::validate() const {
   for (const auto& n : names()) {
     if (!std::isfinite(get(n))) throw InputError("parameter " + n + " is not a finite number");
   }
-  const std::pair<const char*, double> positive[] = {{"l0", l0}, {"m", m}, {"g", g},
+  const std::pair<const char*, double> positive[] = {{"l0", l0},     {"m", m}, {"g", g},
                                                      {"Fmax", Fmax}, {"w", w}, {"K", K},
-                                                     {"N", N}, {"k", k}, {"lopt", lopt}};
+                                                     {"N", N},       {"k", k}, {"lopt", lopt}};
   for (const auto& [name, value] : positive) {
     if (!(value > 0)) {
       std::ostringstream os;
@@ -63,8 +63,10 @@ void Parameters::validate() const {
     throw InputError(os.str());
   }
   if (!(mu >= 0)) throw InputError("parameter mu must be non-negative");
-  if (lopt == l0) throw InputError("parameter lopt must differ from l0 (the Hill f_l curvature "
-                                   "is fixed by f_l(l0) = 0.8)");
+  if (lopt == l0)
+    throw InputError(
+        "parameter lopt must differ from l0 (the Hill f_l curvature "
+        "is fixed by f_l(l0) = 0.8)");
 }
 
 void Parameters::set(const std::string& name, double value) {

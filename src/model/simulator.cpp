@@ -1,26 +1,33 @@
-#include "model/simulator.hpp"
+#include "hopper/model/simulator.hpp"
 
 #include <cmath>
 
-#include "model/stance_phase.hpp"
+#include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
 
 std::string to_string(Phase p) {
   switch (p) {
-    case Phase::flight_up: return "flight_up";
-    case Phase::flight_down: return "flight_down";
-    case Phase::stance: return "stance";
+    case Phase::flight_up:
+      return "flight_up";
+    case Phase::flight_down:
+      return "flight_down";
+    case Phase::stance:
+      return "stance";
   }
   return "?";
 }
 
 std::string to_string(HopStatus s) {
   switch (s) {
-    case HopStatus::apex: return "apex";
-    case HopStatus::fell: return "fell";
-    case HopStatus::stuck_in_stance: return "stuck_in_stance";
-    case HopStatus::integration_failure: return "integration_failure";
+    case HopStatus::apex:
+      return "apex";
+    case HopStatus::fell:
+      return "fell";
+    case HopStatus::stuck_in_stance:
+      return "stuck_in_stance";
+    case HopStatus::integration_failure:
+      return "integration_failure";
   }
   return "?";
 }

@@ -1,4 +1,4 @@
-#include "optim/genetic_search.hpp"
+#include "hopper/optim/genetic_search.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -14,7 +14,7 @@
 #include <pagmo/types.hpp>
 #include <thread>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 
@@ -190,13 +190,13 @@ std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vecto
     opt.set_initial_step(initial_step);
     opt.set_max_objective(
         [](unsigned, const double* x, double*, void* d) -> double {
-          auto* data = static_cast<Data*>(d);
-          std::vector<double> v(x, x + data->best_x.size());
-          const double f = data->fit->evaluate(v).fitness;
-          ++data->evals;
-          if (f > data->best_f) {
-            data->best_f = f;
-            data->best_x = v;
+          auto* state = static_cast<Data*>(d);
+          std::vector<double> v(x, x + state->best_x.size());
+          const double f = state->fit->evaluate(v).fitness;
+          ++state->evals;
+          if (f > state->best_f) {
+            state->best_f = f;
+            state->best_x = v;
           }
           return f;
         },

@@ -1,15 +1,15 @@
-#include "optim/hopping_fitness.hpp"
+#include "hopper/optim/hopping_fitness.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "analysis/elasticity.hpp"
-#include "analysis/force_contraction_recorder.hpp"
-#include "analysis/monodromy.hpp"
-#include "analysis/performance.hpp"
-#include "analysis/periodic_orbit.hpp"
-#include "common/errors.hpp"
+#include "hopper/analysis/elasticity.hpp"
+#include "hopper/analysis/force_contraction_recorder.hpp"
+#include "hopper/analysis/monodromy.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/model/performance.hpp"
 
 namespace hopper {
 

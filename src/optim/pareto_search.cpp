@@ -1,4 +1,4 @@
-#include "optim/pareto_search.hpp"
+#include "hopper/optim/pareto_search.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -13,7 +13,7 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/utils/multi_objective.hpp>
 
-#include "common/errors.hpp"
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 

@@ -1,0 +1,17 @@
+# Tests of the project as a whole (not GoogleTest): the installed package builds a consumer
+# project, and every source follows the checked-in .clang-format.
+
+# cmake --install into a scratch prefix, then configure, build and run tests/consumer.
+add_test(NAME package.consumer_builds_against_install
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_SOURCE_DIR}/cmake/consumer_test.cmake)
+set_tests_properties(package.consumer_builds_against_install PROPERTIES TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "floquet 0\\.7486")
+
+# clang-format --dry-run -Werror over every tracked C++ file (skipped without clang-format).
+find_program(HOPPER_CLANG_FORMAT NAMES clang-format clang-format-14)
+add_test(NAME format.clang_format_clean
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${HOPPER_CLANG_FORMAT}
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(format.clang_format_clean PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,88 @@
+#pragma once
+// The asymmetric controller a_H(t) of Haeufle et al. (paper section 2.6, DESIGN.md
+// "Activations"): n node values in [0, 1] at equally spaced times over the window
+// [0, T_w] (defaults n = 12, T_w = 0.5 s), interpolated by a shape-preserving cubic
+// (Boost.Math PCHIP) or linearly, and extended outside the window by the base-class rule
+// (hold by default, periodic selectable).
+//
+// PCHIP (Fritsch-Butland slopes, one-sided secant slopes at the ends) is shape preserving:
+// on every interval the interpolant stays between its two node values, so node values in
+// [0, 1] give a(t) in [0, 1] up to rounding; values are clamped to [0, 1] after
+// interpolation to absorb that rounding. The nodes are the profile's breakpoints for both
+// interpolations (linear: kinks; PCHIP: only C1, the second derivative jumps).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hopper/model/activation.hpp"
+
+namespace boost::math::interpolators {
+template <class RandomAccessContainer>
+class pchip;
+template <class RandomAccessContainer>
+class cubic_hermite;
+}  // namespace boost::math::interpolators
+
+namespace hopper {
+
+enum class Interpolation { pchip, linear };
+Interpolation parse_interpolation(const std::string& name);  ///< throws InputError
+std::string to_string(Interpolation i);
+
+/// A curve through points (t_i, a_i), t strictly increasing, a in [0, 1], interpolated by
+/// PCHIP or linearly; evaluated for t in [t_0, t_last] only. Immutable after construction,
+/// so const calls are safe from many threads. Shared by NodalProfile and TabulatedProfile.
+class InterpolatedCurve {
+ public:
+  InterpolatedCurve() = default;
+  /// Throws InputError unless >= 2 points, t strictly increasing, finite a in [0, 1].
+  InterpolatedCurve(std::vector<double> t, std::vector<double> a, Interpolation interpolation);
+
+  double value(double t) const;       ///< clamped to [0, 1]
+  double derivative(double t) const;  ///< zero where the value is clamped
+  const std::vector<double>& times() const { return t_; }
+  const std::vector<double>& values() const { return a_; }
+  Interpolation interpolation() const { return interpolation_; }
+
+ private:
+  std::size_t interval(double t) const;  ///< i with t in [t_i, t_{i+1}]
+  std::vector<double> t_, a_;
+  Interpolation interpolation_ = Interpolation::linear;
+  /// Boost's pchip needs >= 4 points; with 2 or 3 the same Fritsch-Butland slopes are
+  /// computed here and evaluated by Boost's cubic_hermite (identical construction).
+  std::shared_ptr<const boost::math::interpolators::pchip<std::vector<double>>> pchip_;
+  std::shared_ptr<const boost::math::interpolators::cubic_hermite<std::vector<double>>> hermite_;
+};
+
+class NodalProfile final : public Activation {
+ public:
+  /// `nodes`: n >= 2 values in [0, 1] at t_i = i T_w / (n - 1). Throws InputError.
+  explicit NodalProfile(std::vector<double> nodes, double window = 0.5,
+                        Interpolation interpolation = Interpolation::pchip,
+                        Extension extension = Extension::hold);
+
+  std::string kind() const override { return "nodal"; }
+  /// {"kind": "nodal", "nodes": [...], "window_s": T_w, "interpolation": ..., window fields}
+  nlohmann::json to_json() const override;
+  /// Inverse of to_json (throws InputError naming the bad field).
+  static std::shared_ptr<NodalProfile> from_json(const nlohmann::json& j);
+
+  const std::vector<double>& nodes() const { return curve_.values(); }
+  const std::vector<double>& node_times() const { return curve_.times(); }
+  double window() const { return window_end() - window_start(); }
+  Interpolation interpolation() const { return curve_.interpolation(); }
+
+ protected:
+  double value_inside(double t) const override { return curve_.value(t); }
+  double derivative_inside(double t) const override { return curve_.derivative(t); }
+  const std::vector<double>& interior_breakpoints() const override { return kinks_; }
+
+ private:
+  InterpolatedCurve curve_;
+  std::vector<double> kinks_;
+};
+
+/// Node times t_i = i T_w / (n - 1), the last one exactly T_w.
+std::vector<double> equally_spaced_times(std::size_t n, double window);
+
+}  // namespace hopper

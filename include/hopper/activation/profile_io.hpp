@@ -1,0 +1,53 @@
+#pragma once
+// Saving and loading controllers (activation profiles) as JSON, with their provenance:
+// the system they were made for (f_l, f_v, Table 1 parameters), the tool version and any
+// extra fields the producer adds (seed, budget, objective, ...).
+//
+// File layout (format "hopper-profile", version 1):
+//   { "format": "hopper-profile", "format_version": 1,
+//     "system": {"fl": "...", "fv": "...", "parameters": {...}},
+//     "activation": { "kind": "symmetric" | ..., kind-specific fields },
+//     "provenance": { "tool": "hopper", "version": "...", "commit": "...", ... } }
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hopper/model/activation.hpp"
+#include "hopper/model/hopper_model.hpp"
+
+namespace hopper {
+
+struct SystemSpec {
+  ForceLength fl = ForceLength::constant;
+  ForceVelocity fv = ForceVelocity::linear;
+  Parameters parameters;
+  HopperModel model() const { return HopperModel(parameters, fl, fv); }
+};
+
+nlohmann::json to_json(const SystemSpec& s);
+SystemSpec system_from_json(const nlohmann::json& j);  ///< throws InputError
+
+/// The document written for a profile (activation + system + provenance).
+nlohmann::json profile_document(const Activation& activation, const SystemSpec& system,
+                                const nlohmann::json& provenance_extra = nlohmann::json::object());
+
+/// Rebuilds an activation from its "activation" object; `model` is the system it is used
+/// with (a_S is regenerated from kappa and y0 on that system). Throws InputError.
+std::shared_ptr<Activation> activation_from_json(const nlohmann::json& activation,
+                                                 const HopperModel& model);
+
+struct LoadedProfile {
+  SystemSpec system;        ///< the system recorded in the file
+  nlohmann::json document;  ///< the whole file
+};
+
+/// Reads and checks a profile file (throws InputError naming the file and the problem).
+LoadedProfile read_profile_file(const std::string& path);
+
+/// Writes JSON atomically (temporary file + rename); throws InputError if not writable.
+void write_json_file(const std::string& path, const nlohmann::json& doc);
+
+/// Provenance block: tool name, version, commit, UTC time of writing.
+nlohmann::json provenance(const nlohmann::json& extra = nlohmann::json::object());
+
+}  // namespace hopper

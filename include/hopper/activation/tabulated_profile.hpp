@@ -1,0 +1,63 @@
+#pragma once
+// A profile given as a table of points (t_s, a), e.g. a measured or hand-made activation
+// loaded from CSV. Window = [t_first, t_last]; interpolated linearly (default) or by PCHIP;
+// extended outside the window by the base-class rule (hold by default).
+//
+// CSV format (STYLE.md 11): a header row naming the columns, at least `t_s` and `a` (other
+// columns are ignored), then one row per point: times strictly increasing, values in
+// [0, 1], finite numbers, at least two rows. Empty lines and lines starting with '#' are
+// skipped. Every violation is an InputError naming the file and the line.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hopper/activation/nodal_profile.hpp"
+#include "hopper/model/activation.hpp"
+
+namespace hopper {
+
+class TabulatedProfile final : public Activation {
+ public:
+  /// Throws InputError (fewer than two points, unsorted times, values outside [0, 1]).
+  TabulatedProfile(std::vector<double> t, std::vector<double> a,
+                   Interpolation interpolation = Interpolation::linear,
+                   Extension extension = Extension::hold, std::string source = "");
+
+  std::string kind() const override { return "tabulated"; }
+  /// {"kind": "tabulated", "points": {"t_s": [...], "a": [...]}, "interpolation": ...,
+  ///  "source": file name, window fields}
+  nlohmann::json to_json() const override;
+  static std::shared_ptr<TabulatedProfile> from_json(const nlohmann::json& j);
+
+  const std::vector<double>& times() const { return curve_.times(); }
+  const std::vector<double>& values() const { return curve_.values(); }
+  Interpolation interpolation() const { return curve_.interpolation(); }
+  const std::string& source() const { return source_; }
+
+ protected:
+  double value_inside(double t) const override { return curve_.value(t); }
+  double derivative_inside(double t) const override { return curve_.derivative(t); }
+  const std::vector<double>& interior_breakpoints() const override { return kinks_; }
+
+ private:
+  InterpolatedCurve curve_;
+  std::vector<double> kinks_;
+  std::string source_;
+};
+
+/// Points of a CSV table (see the format above); throws InputError "file:line: problem".
+struct CsvTable {
+  std::vector<double> t, a;
+};
+CsvTable read_activation_csv(const std::string& path);
+
+/// A profile from a CSV file (read_activation_csv + TabulatedProfile).
+std::shared_ptr<TabulatedProfile> load_activation_csv(
+    const std::string& path, Interpolation interpolation = Interpolation::linear,
+    Extension extension = Extension::hold);
+
+/// True if `path` ends in ".csv" (case-insensitive): callers loading a profile can route
+/// such paths to load_activation_csv instead of read_profile_file.
+bool is_csv_path(const std::string& path);
+
+}  // namespace hopper

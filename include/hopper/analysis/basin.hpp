@@ -1,0 +1,124 @@
+#pragma once
+// Brute-force basins of attraction of the stable periodic orbit (the truth the DynIn LIM
+// estimate is checked against, DESIGN.md "LIM"): every point of a 1-D (y) or 2-D (y-t_a or
+// y-ydot) grid is simulated hop by hop and classified; the radius of the largest weighted
+// circle around the fixed point holding only converging grid points follows. On the
+// section (plane y) also the basin interval of the 1-D return map. docs/lim.md.
+#include <string>
+#include <vector>
+
+#include "hopper/analysis/lim.hpp"
+
+namespace hopper {
+
+enum class BasinPlane { y, y_ta, y_ydot };
+std::string to_string(BasinPlane p);                 ///< "y", "y-ta", "y-ydot"
+BasinPlane parse_basin_plane(const std::string& s);  ///< throws InputError
+
+/// How one brute-force trajectory is judged. Samples are the apex heights after the reset,
+/// i.e. points (y_n, 0, 0) of the section; it converges when |y_n - y*| <= tolerance or
+/// |y_n - y*| < neighbourhood.
+struct BasinCriteria {
+  double y_star = 0;           ///< the stable fixed point [m]
+  double tolerance = 1e-4;     ///< [m]
+  double neighbourhood = 0;    ///< [m] radius around y* on the section known to converge
+  double escape_height = 3.0;  ///< an apex above this leaves the box [m] (Table 3)
+  int max_hops = 500;          ///< more hops without a decision: sample_limit (diverging)
+  /// Three decreasing apex heights below l0 + this: the hops die out towards the touch-down
+  /// limit (P(y) -> l0, a slow approach that never falls) -> other_attractor [m].
+  double dying_hop_height = 1e-3;
+  SimulationOptions simulation;
+};
+
+struct TrajectoryOutcome {
+  TrajectoryFate fate = TrajectoryFate::sample_limit;
+  int hops = 0;       ///< apex returns simulated
+  double last_y = 0;  ///< last apex height (or where it stopped) [m]
+};
+
+/// Runs from `start` apex to apex until a decision (bounded by max_hops).
+TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation& activation,
+                                      const State& start, const BasinCriteria& criteria);
+
+struct BasinIntervalOptions {
+  BasinCriteria criteria;  ///< neighbourhood is ignored (set to 0): plain convergence
+  double y_hi = 3.0;       ///< upper end of the section searched [m]
+  int cells = 701;         ///< walking step (y_hi - l0) / cells, as a LIM1 cell [m]
+  int refine_steps = 40;   ///< bisection steps on each end
+};
+
+/// Maximal interval (lower, upper) around y* on the section (y > l0) whose points converge:
+/// walked outwards in steps of one LIM1 cell, each end refined by bisection. Bounded below by
+/// the touch-down limit l0, above by y_hi, and by the first non-converging point (typically an
+/// unstable fixed point, listed in unstable_fixed_points).
+struct BasinInterval {
+  bool ok = false;
+  std::string message;
+  double y_star = 0, lower = 0, upper = 0;
+  double radius = 0;  ///< min(y* - lower, upper - y*) [m]
+  std::string lower_limit,
+      upper_limit;  ///< "touch-down l0" | "box" | "unstable fixed point" | "diverging point"
+  std::vector<double> fixed_points;  ///< every fixed point of P in (l0, y_hi]
+  long apex_returns = 0;
+};
+BasinInterval basin_interval(const HopperModel& model, const Activation& activation, double y_star,
+                             const BasinIntervalOptions& options = {});
+
+struct BasinOptions {
+  BasinPlane plane = BasinPlane::y_ta;
+  int nx = 201;  ///< grid points along y
+  int ny = 201;  ///< grid points along t_a or ydot (ignored for plane y)
+  /// y range; y_lo < 0 means default: l0 (just above, on the section) for plane y, 0 otherwise.
+  double y_lo = -1, y_hi = 3.0;
+  /// Range of the second axis; lo >= hi means the Table 3 box: t_a in [-2.01, 2.01] s,
+  /// ydot in [-1.1, 1] m/s.
+  double v_lo = 0, v_hi = 0;
+  double weight_y = 1, weight_v = 1;  ///< distance weights as for the LIM [1/m^2, 1/s^2 or s^2/m^2]
+  double tolerance = 1e-4;            ///< see BasinCriteria
+  /// [m] radius on the section treated as converging; < 0: automatic, half the basin
+  /// interval radius (itself brute-forced first); 0: none (tolerance only).
+  double neighbourhood = -1;
+  double escape_height = 3.0;
+  int max_hops = 500;
+  double dying_hop_height = 1e-3;  ///< see BasinCriteria
+  int threads = 0;                 ///< 0 = std::thread::hardware_concurrency()
+  SimulationOptions simulation;
+
+  std::string check() const;  ///< empty if valid
+  void validate() const;      ///< throws InputError
+};
+
+struct BasinPoint {
+  double y = 0, ta = 0, ydot = 0;  ///< start [m, s, m/s]
+  TrajectoryFate fate = TrajectoryFate::sample_limit;
+  int hops = 0;
+};
+
+struct BasinResult {
+  bool ok = false;
+  std::string message;
+  BasinPlane plane = BasinPlane::y_ta;
+  int nx = 0, ny = 0;
+  double y_star = 0;
+  std::vector<BasinPoint> points;  ///< row-major, index = j * nx + i (i along y)
+  int converging = 0;
+  long apex_returns = 0;
+  double neighbourhood = 0;  ///< the neighbourhood used [m]
+  /// Weighted distance from (y*, 0) to the closest non-converging grid point; if every grid
+  /// point converges, the distance to the grid boundary (radius_limited_by_grid).
+  double radius = 0;
+  bool radius_limited_by_grid = false;
+  BasinPoint closest_nonconverging;
+  bool has_interval = false;  ///< plane y: the return map's basin interval
+  BasinInterval interval;
+  int threads = 1;
+
+  /// Tidy CSV: y_m, ta_s, ydot_mps, converged, hops, reason. Throws InputError.
+  void write_csv(const std::string& path) const;
+};
+
+/// Classifies every grid point, in parallel; the result does not depend on the thread count.
+BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
+                          const BasinOptions& options);
+
+}  // namespace hopper

@@ -1,0 +1,113 @@
+#pragma once
+// Dynamical robustness: the local integrity measure LIM (section 2.5, Table 3) estimated by
+// Habib's DynIn iterative algorithm (Nonlinear Dyn. 106, 2021; MATLAB DynIn toolbox,
+// compute_LIM_FP with type_x0 = 2 "bisection + random border" or 3 "random"), applied to
+// the fixed point of the apex return map (docs/lim.md).
+//
+// Phase-space points are p = (y [m], t_a [s], ydot [m/s]); a LIM of dimension d uses the
+// first d coordinates, the others are 0 (LIM1: (y), LIM2: (y, t_a), LIM3: (y, t_a, ydot)).
+// A point maps to the hopper state State{y, ydot, t_a}. A trajectory is sampled at its
+// start and then after every apex reset, i.e. at (y_apex, 0, 0) on the Poincare section.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hopper/model/activation.hpp"
+#include "hopper/model/simulator.hpp"
+
+namespace hopper {
+
+using LimPoint = std::array<double, 3>;  ///< (y [m], t_a [s], ydot [m/s])
+
+/// Maps a phase-space point of the LIM box to a hopper state.
+inline State lim_state(const LimPoint& p) { return State{p[0], p[2], p[1]}; }
+
+/// How one trajectory was classified (converged is the only "good" fate).
+enum class TrajectoryFate {
+  converged,            ///< a sample entered a converging cell / the fixed point's neighbourhood
+  diverging_cell,       ///< a sample entered a cell already known to diverge
+  left_box,             ///< a sample left the phase-space box
+  fell,                 ///< the mass reached y <= 0
+  stuck_in_stance,      ///< no apex within SimulationOptions::max_stance_time
+  integration_failure,  ///< the stance integrator gave up
+  other_attractor,      ///< samples repeated one cell without converging
+  sample_limit          ///< no decision within the sample limit (counted as diverging)
+};
+std::string to_string(TrajectoryFate f);
+inline bool converged(TrajectoryFate f) { return f == TrajectoryFate::converged; }
+
+/// How new initial conditions are chosen (DynIn type_x0).
+enum class LimScheme {
+  bisection,  ///< type_x0 = 2: bisection towards the closest diverging point (<= bisection_steps
+              ///< steps), otherwise a random point on the sphere of radius 1.1 R
+  random      ///< type_x0 = 3: a random point inside the ball of radius 1.1 R
+};
+
+struct LimIteration;
+
+struct LimOptions {
+  int dimension = 1;   ///< 1, 2 or 3
+  int cells = 701;     ///< cells per dimension (Table 3)
+  int iterations = 0;  ///< trajectories; 0 = Table 3 default (500 / 1000 / 1000)
+  /// Box (Table 3). y_lo < 0 means "default": l0 for dimension 1, 0 m otherwise.
+  double y_lo = -1, y_hi = 3.0;
+  double ta_lo = -2.01, ta_hi = 2.01;
+  double ydot_lo = -1.1, ydot_hi = 1.0;
+  /// Distance weights: d^2 = w_y dy^2 + w_ta dta^2 + w_ydot dydot^2 [1/m^2, 1/s^2, s^2/m^2].
+  double weight_y = 1, weight_ta = 1, weight_ydot = 1;
+  std::uint64_t seed = 1;  ///< std::mt19937_64 seed; same seed -> same result
+  LimScheme scheme = LimScheme::bisection;
+  int bisection_steps = 5;           ///< DynIn bis_iter_max
+  int cells_around_fixed_point = 3;  ///< cells within this Chebyshev distance start converging
+  int max_samples = 300;             ///< apex samples per trajectory before it counts as diverging
+  int repeat_fixed_point = 40;       ///< consecutive samples in one cell -> another fixed point
+  int repeat_periodic = 10;          ///< non-consecutive returns to one cell -> another cycle
+  SimulationOptions simulation = default_simulation();
+  /// Called after every trajectory (for progress display only; the log is LimResult::history).
+  std::function<void(const LimIteration&, int total)> progress;
+
+  /// The simulation settings of the LIM runs: the core defaults (docs/lim.md, decision 6).
+  static SimulationOptions default_simulation();
+  int effective_iterations() const;
+  /// Empty if valid, otherwise what is wrong (Ceres-style IsValid).
+  std::string check() const;
+  /// Throws InputError with check()'s message.
+  void validate() const;
+};
+
+/// One trajectory of the iterative algorithm (the log, STYLE.md 5).
+struct LimIteration {
+  int iteration = 0;
+  LimPoint start{};  ///< initial condition
+  TrajectoryFate fate = TrajectoryFate::converged;
+  int samples = 0;  ///< samples including the start
+  double R = 0;     ///< LIM estimate after this trajectory
+};
+
+struct LimResult {
+  bool ok = false;      ///< the run delivered a LIM
+  std::string message;  ///< why not (or a short summary)
+  int dimension = 1;
+  double lim = 0;        ///< final R [1]
+  double R_initial = 0;  ///< distance of the fixed point to the box boundary
+  LimPoint fixed_point{};
+  bool has_diverging = false;    ///< some trajectory diverged
+  LimPoint closest_diverging{};  ///< sample that set the final R (if has_diverging)
+  int trajectories = 0;
+  int converging_trajectories = 0;
+  long apex_returns = 0;  ///< next_apex calls
+  std::size_t converging_cells = 0, diverging_cells = 0;
+  std::vector<LimIteration> history;
+
+  /// Tidy CSV of the history: iteration, R, fate, samples, y0_m, ta0_s, ydot0_mps.
+  void write_history_csv(const std::string& path) const;  ///< throws InputError
+};
+
+/// LIM of the fixed point (y_star, ydot = 0, t_a = 0) of the apex return map.
+/// Throws InputError for invalid options.
+LimResult compute_lim(const HopperModel& model, const Activation& activation, double y_star,
+                      const LimOptions& options);
+
+}  // namespace hopper

@@ -1,0 +1,44 @@
+#pragma once
+// All measures of one controller on its periodic orbit (Table 2): y_max, frequency, period,
+// the Floquet multiplier, C_EL, W_CE, P_H and P_W.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hopper/analysis/monodromy.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+
+namespace hopper {
+
+struct OrbitMeasures {
+  double y_max = 0;      ///< apex height [m]
+  double period = 0;     ///< [s]
+  double frequency = 0;  ///< 1 / period [Hz]
+  double floquet = 0;    ///< non-trivial Floquet multiplier mu [1]
+  double C_EL = 0;       ///< elasticity coefficient [1], eq. (4)
+  double W_CE = 0;       ///< muscle work per period [J], eq. (22)
+  double P_H = 0;        ///< eq. (21)
+  double P_W = 0;        ///< eq. (23)
+  bool stable() const { return is_asymptotically_stable(floquet); }
+};
+
+struct OrbitAnalysis {
+  bool ok = false;
+  std::string message;  ///< why the analysis failed
+  FixedPoint orbit;
+  Monodromy monodromy;
+  OrbitMeasures measures;
+};
+
+struct OrbitAnalysisOptions {
+  FixedPointOptions fixed_point;
+  double loop_sample_dt = 1e-5;  ///< [s] sampling of the force-contraction loop for C_EL
+};
+
+/// Finds the periodic orbit from the start height and evaluates every measure on it.
+OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation, double y_start,
+                            const OrbitAnalysisOptions& options = {});
+
+/// Measures as JSON with the contract's keys (DESIGN.md "Command line contract").
+nlohmann::json to_json(const OrbitMeasures& m);
+
+}  // namespace hopper

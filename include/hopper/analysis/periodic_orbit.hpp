@@ -1,0 +1,36 @@
+#pragma once
+// Periodic orbits = fixed points y* = P(y*) of the apex return map.
+#include <string>
+#include <vector>
+
+#include "hopper/analysis/return_map.hpp"
+
+namespace hopper {
+
+struct FixedPointOptions {
+  SimulationOptions simulation;
+  int warmup_iterations = 0;  ///< plain iterations of P before the secant (for stable orbits)
+  int max_iterations = 60;    ///< secant iterations
+  double tolerance = 1e-10;   ///< |P(y) - y| [m] accepted (the default integration error)
+};
+
+struct FixedPoint {
+  bool converged = false;
+  std::string message;  ///< why it did not converge (or a note such as "marginal")
+  double y = 0;         ///< apex height [m]
+  double period = 0;    ///< [s]
+  double slope = 0;     ///< secant estimate of P'(y*) (the monodromy gives the exact one)
+  int iterations = 0;
+};
+
+/// Secant iteration on P(y) - y from y_start (after optional warm-up iterations of P).
+FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activation,
+                               double y_start, const FixedPointOptions& options = {});
+
+/// Every fixed point in [y_lo, y_hi]: sign changes of P(y) - y on a grid of `points`,
+/// each refined with a bracketing root finder (TOMS748). Ascending in y.
+std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activation& activation,
+                                          double y_lo, double y_hi, int points,
+                                          const FixedPointOptions& options = {});
+
+}  // namespace hopper

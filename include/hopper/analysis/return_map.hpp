@@ -1,0 +1,31 @@
+#pragma once
+// The apex return map P (section 2.4): apex height -> next apex height, starting at the
+// Poincare section h_U2D (ydot = 0) with the controller timer reset, z = [y0, 0, 0].
+#include <vector>
+
+#include "hopper/model/activation.hpp"
+#include "hopper/model/simulator.hpp"
+
+namespace hopper {
+
+struct ApexReturn {
+  bool ok = false;  ///< the next apex was reached
+  HopStatus status = HopStatus::apex;
+  double next_apex = 0;  ///< P(y0) [m]
+  double period = 0;     ///< apex-to-apex time [s]
+};
+
+/// P(y0). Heights at or below l0 are not on the section: ok = false, status fell.
+ApexReturn apex_return(const HopperModel& model, const Activation& activation, double y0,
+                       const SimulationOptions& options = {});
+
+struct ReturnMapScan {
+  std::vector<double> y0;           ///< [m]
+  std::vector<ApexReturn> returns;  ///< P at each y0
+};
+
+/// P on `points` equally spaced heights in [y_lo, y_hi].
+ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activation, double y_lo,
+                              double y_hi, int points, const SimulationOptions& options = {});
+
+}  // namespace hopper

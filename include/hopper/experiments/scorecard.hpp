@@ -1,0 +1,43 @@
+#pragma once
+// Every measure of one controller in one place: the orbit measures of Table 2 plus, on
+// request, LIM1-3. This is what `hopper compare` ranks.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
+
+namespace hopper {
+
+/// Measure keys in table order (DESIGN.md "Command line contract").
+const std::vector<std::string>& scorecard_keys();
+
+struct ScorecardOptions {
+  OrbitAnalysisOptions orbit;
+  std::vector<int> lim_dimensions = {1, 2, 3};  ///< empty: no LIM
+  LimOptions lim;                               ///< dimension is set per entry
+};
+
+struct Scorecard {
+  bool ok = false;
+  std::string message;                   ///< why a measure is missing
+  std::map<std::string, double> values;  ///< key -> value (keys of scorecard_keys())
+  long apex_returns = 0;                 ///< spent on LIM
+  bool has(const std::string& key) const { return values.count(key) > 0; }
+};
+
+/// LIM of the given dimensions ("LIM1".. keys) from `base` options (dimension set per entry);
+/// dimensions that failed are left out and named in `message`.
+struct LimValues {
+  std::map<std::string, double> values;
+  std::string message;
+  long apex_returns = 0;
+};
+LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
+                       const std::vector<int>& dimensions, const LimOptions& base);
+
+Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,
+                           const ScorecardOptions& options = {});
+
+}  // namespace hopper

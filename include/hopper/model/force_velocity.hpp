@@ -1,0 +1,63 @@
+#pragma once
+// Force-velocity relation f_v(ydot), eq. (3). ydot > 0 is upward motion = concentric
+// contraction of the inverted muscle; ydot < 0 is eccentric (force enhancement).
+// The Hill relation has a kink at ydot = 0, so each side is exposed as a smooth branch
+// that the stance integrator can evaluate slightly past zero while it locates the switch.
+#include <string>
+
+#include "hopper/model/parameters.hpp"
+
+namespace hopper {
+
+enum class ForceVelocity { constant, linear, hill };
+
+ForceVelocity parse_force_velocity(const std::string& name);  ///< throws InputError
+std::string to_string(ForceVelocity fv);
+
+/// Which side of ydot = 0 the formula is taken from.
+enum class Branch { compression /* ydot <= 0, mass moving down */, extension /* ydot > 0 */ };
+
+inline Branch branch_of(double ydot) { return ydot > 0 ? Branch::extension : Branch::compression; }
+
+struct ForceVelocityRelation {
+  ForceVelocity kind = ForceVelocity::constant;
+  double mu = 0.25, vmax = -3.5, K = 1.5, N = 1.5;
+
+  ForceVelocityRelation() = default;
+  ForceVelocityRelation(ForceVelocity variant, const Parameters& p)
+      : kind(variant), mu(p.mu), vmax(p.vmax), K(p.K), N(p.N) {}
+
+  double value(double v, Branch b) const {
+    switch (kind) {
+      case ForceVelocity::constant:
+        return 1.0;
+      case ForceVelocity::linear:
+        return 1.0 - mu * v;
+      case ForceVelocity::hill:
+        if (b == Branch::extension) return (vmax + v) / (vmax - K * v);
+        return N + (N - 1.0) * (vmax - v) / (-7.56 * K * v - vmax);
+    }
+    return 0.0;
+  }
+  double value(double v) const { return value(v, branch_of(v)); }
+
+  double derivative(double v, Branch b) const {
+    switch (kind) {
+      case ForceVelocity::constant:
+        return 0.0;
+      case ForceVelocity::linear:
+        return -mu;
+      case ForceVelocity::hill:
+        if (b == Branch::extension) {
+          const double d = vmax - K * v;
+          return vmax * (1.0 + K) / (d * d);
+        } else {
+          const double d = -7.56 * K * v - vmax;
+          return (N - 1.0) * (-d + 7.56 * K * (vmax - v)) / (d * d);
+        }
+    }
+    return 0.0;
+  }
+};
+
+}  // namespace hopper

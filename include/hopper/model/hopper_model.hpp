@@ -1,0 +1,59 @@
+#pragma once
+// The hopper as a plain value: Table 1 parameters plus the choice of f_l and f_v
+// (STYLE.md 1). Force law eq. (1); equations of motion eq. (8). No solver state inside.
+#include <string>
+
+#include "hopper/model/force_length.hpp"
+#include "hopper/model/force_velocity.hpp"
+#include "hopper/model/parameters.hpp"
+
+namespace hopper {
+
+/// State on the hybrid orbit, z = [y, ydot, t_a] (eq. 10).
+/// y: height of the mass above ground = muscle length [m]; ydot > 0 is upward [m/s];
+/// ta: controller time since the last apex [s] (reset to 0 at each apex, eq. 12).
+struct State {
+  double y = 0, ydot = 0, ta = 0;
+};
+
+class HopperModel {
+ public:
+  /// Validates the parameters (throws InputError).
+  HopperModel(const Parameters& params, ForceLength fl, ForceVelocity fv);
+
+  const Parameters& params() const { return params_; }
+  ForceLength fl_kind() const { return fl_.kind; }
+  ForceVelocity fv_kind() const { return fv_.kind; }
+  const ForceLengthRelation& fl() const { return fl_; }
+  const ForceVelocityRelation& fv() const { return fv_; }
+
+  /// "f_l-f_v", e.g. "constant-linear" (the paper's naming order).
+  std::string name() const;
+
+  /// Muscle force F = Fmax a f_l(y) f_v(ydot) [N], eq. (1), with f_v taken from `branch`.
+  /// The muscle can only pull: a negative product (only reachable at upward speeds beyond
+  /// |vmax|, or for linear f_l above l0) is clipped to zero.
+  double force(double y, double ydot, double a, Branch branch) const {
+    const double f = params_.Fmax * a * fl_.value(y) * fv_.value(ydot, branch);
+    return f > 0 ? f : 0.0;
+  }
+  double force(double y, double ydot, double a) const { return force(y, ydot, a, branch_of(ydot)); }
+
+  /// Partial derivatives of the force with respect to y, ydot and a (zero where clipped).
+  struct ForceGradient {
+    double dy = 0, dydot = 0, da = 0;
+  };
+  ForceGradient force_gradient(double y, double ydot, double a, Branch branch) const {
+    const double fl = fl_.value(y), fv = fv_.value(ydot, branch);
+    if (params_.Fmax * a * fl * fv <= 0) return {};
+    return {params_.Fmax * a * fl_.derivative(y) * fv,
+            params_.Fmax * a * fl * fv_.derivative(ydot, branch), params_.Fmax * fl * fv};
+  }
+
+ private:
+  Parameters params_;
+  ForceLengthRelation fl_;
+  ForceVelocityRelation fv_;
+};
+
+}  // namespace hopper

@@ -1,0 +1,73 @@
+#include "hopper/model/activation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hopper/common/errors.hpp"
+
+namespace hopper {
+
+Extension parse_extension(const std::string& name) {
+  if (name == "hold") return Extension::hold;
+  if (name == "periodic") return Extension::periodic;
+  throw InputError("unknown extension rule '" + name + "' (expected hold or periodic)");
+}
+
+std::string to_string(Extension e) { return e == Extension::hold ? "hold" : "periodic"; }
+
+Activation::Activation(double t_start, double t_end, Extension extension) : extension_(extension) {
+  set_window(t_start, t_end);
+}
+
+void Activation::set_window(double t_start, double t_end) {
+  if (!(t_end > t_start) || !std::isfinite(t_start) || !std::isfinite(t_end)) {
+    throw InputError("activation window must satisfy t_start < t_end");
+  }
+  t_start_ = t_start;
+  t_end_ = t_end;
+}
+
+double Activation::periodic_window(double ta) const {
+  const double period = t_end_ - t_start_;
+  double r = std::fmod(ta - t_start_, period);
+  if (r < 0) r += period;
+  return t_start_ + r;
+}
+
+double Activation::derivative(double ta) const {
+  if (extension_ == Extension::hold && (ta < t_start_ || ta > t_end_)) return 0.0;
+  return derivative_inside(to_window(ta));
+}
+
+double Activation::next_breakpoint(double ta) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto& inner = interior_breakpoints();
+  if (extension_ == Extension::hold) {
+    if (ta < t_start_) return t_start_;
+    auto it = std::upper_bound(inner.begin(), inner.end(), ta);
+    if (it != inner.end()) return *it;
+    return ta < t_end_ ? t_end_ : inf;
+  }
+  // Periodic: in local time within the current period the breakpoints are 0, the interior
+  // ones (shifted by t_start) and the period itself.
+  const double period = t_end_ - t_start_;
+  const double base = t_start_ + std::floor((ta - t_start_) / period) * period;
+  const double local = ta - base;
+  for (double b : inner) {
+    if (b - t_start_ > local) return base + (b - t_start_);
+  }
+  return base + period;
+}
+
+nlohmann::json Activation::window_json() const {
+  return {{"t_start_s", t_start_}, {"t_end_s", t_end_}, {"extension", to_string(extension_)}};
+}
+
+ConstantActivation::ConstantActivation(double a) : Activation(0.0, 1.0, Extension::hold), a_(a) {
+  if (!(a >= 0 && a <= 1)) throw InputError("constant activation must lie in [0, 1]");
+}
+
+nlohmann::json ConstantActivation::to_json() const { return {{"kind", kind()}, {"a", a_}}; }
+
+}  // namespace hopper
