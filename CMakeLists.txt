@@ -61,10 +61,10 @@ file(GLOB HOPPER_OPTIM_SOURCES CONFIGURE_DEPENDS src/optim/*.cpp)
 file(GLOB HOPPER_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS src/experiments/*.cpp)
 
 hopper_layer(model SOURCES ${HOPPER_MODEL_SOURCES}
-             PUBLIC Boost::boost nlohmann_json::nlohmann_json)
+             PUBLIC Boost::boost Eigen3::Eigen nlohmann_json::nlohmann_json)
 hopper_layer(activation SOURCES ${HOPPER_ACTIVATION_SOURCES} PUBLIC hopper_model)
 hopper_layer(analysis SOURCES ${HOPPER_ANALYSIS_SOURCES}
-             PUBLIC hopper_activation Eigen3::Eigen PRIVATE Threads::Threads)
+             PUBLIC hopper_activation PRIVATE Threads::Threads)
 hopper_layer(optim SOURCES ${HOPPER_OPTIM_SOURCES}
              PUBLIC hopper_analysis PRIVATE Pagmo::pagmo NLopt::nlopt Threads::Threads)
 hopper_layer(experiments SOURCES ${HOPPER_EXPERIMENTS_SOURCES} PUBLIC hopper_optim)

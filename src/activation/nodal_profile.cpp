@@ -9,7 +9,6 @@
 namespace boost::math::interpolators {
 using std::isnan;
 }  // namespace boost::math::interpolators
-#include <boost/math/interpolators/cubic_hermite.hpp>
 #include <boost/math/interpolators/pchip.hpp>
 
 #include "hopper/common/errors.hpp"
@@ -76,53 +75,32 @@ InterpolatedCurve::InterpolatedCurve(std::vector<double> t, std::vector<double> 
                        ")");
     }
   }
-  if (interpolation_ == Interpolation::pchip) {
-    namespace bi = boost::math::interpolators;
-    std::vector<double> x = t_, y = a_;
-    if (t_.size() >= 4) {
-      pchip_ = std::make_shared<const bi::pchip<std::vector<double>>>(std::move(x), std::move(y));
-    } else {
-      std::vector<double> s = pchip_slopes(x, y);
-      hermite_ = std::make_shared<const bi::cubic_hermite<std::vector<double>>>(
-          std::move(x), std::move(y), std::move(s));
-    }
+  if (interpolation_ == Interpolation::linear) {
+    curve_ = PiecewiseCubic::linear(t_, a_);
+    return;
   }
-}
-
-std::size_t InterpolatedCurve::interval(double t) const {
-  auto it = std::upper_bound(t_.begin(), t_.end(), t);
-  std::size_t i = static_cast<std::size_t>(std::distance(t_.begin(), it));
-  i = i == 0 ? 0 : i - 1;
-  return std::min(i, t_.size() - 2);
-}
-
-double InterpolatedCurve::value(double t) const {
-  t = std::clamp(t, t_.front(), t_.back());
-  double v;
-  if (pchip_) {
-    v = (*pchip_)(t);
-  } else if (hermite_) {
-    v = (*hermite_)(t);
+  // Boost.Math's PCHIP slopes (it needs >= 4 points; with 2 or 3 the same Fritsch-Butland
+  // slopes are computed here); the cubic Hermite pieces through them are Boost's pchip.
+  std::vector<double> slopes;
+  if (t_.size() >= 4) {
+    const boost::math::interpolators::pchip<std::vector<double>> pchip{std::vector<double>(t_),
+                                                                       std::vector<double>(a_)};
+    slopes.resize(t_.size());
+    for (std::size_t i = 0; i < t_.size(); ++i) slopes[i] = pchip.prime(t_[i]);
   } else {
-    const std::size_t i = interval(t);
-    const double s = (t - t_[i]) / (t_[i + 1] - t_[i]);
-    v = a_[i] + s * (a_[i + 1] - a_[i]);
+    slopes = pchip_slopes(t_, a_);
   }
-  // Shape preservation keeps v within the node range; clamping only absorbs rounding.
-  return std::clamp(v, 0.0, 1.0);
+  curve_ = PiecewiseCubic::hermite(t_, a_, slopes);
 }
 
-double InterpolatedCurve::derivative(double t) const {
-  t = std::clamp(t, t_.front(), t_.back());
-  if (pchip_ || hermite_) {
-    const double v = pchip_ ? (*pchip_)(t) : (*hermite_)(t);
-    if (v < 0 || v > 1) return 0.0;
-    return pchip_ ? pchip_->prime(t) : hermite_->prime(t);
-  }
-  // Linear: the slope of the interval to the right of t (the integrator restarts at nodes).
-  const std::size_t i = interval(t);
-  return (a_[i + 1] - a_[i]) / (t_[i + 1] - t_[i]);
+std::vector<double> InterpolatedCurve::interior_kinks() const {
+  if (interpolation_ == Interpolation::pchip) return {};
+  return std::vector<double>(t_.begin() + 1, t_.end() - 1);
 }
+
+double InterpolatedCurve::value(double t) const { return std::clamp(curve_.value(t), 0.0, 1.0); }
+
+double InterpolatedCurve::derivative(double t) const { return curve_.derivative(t); }
 
 NodalProfile::NodalProfile(std::vector<double> nodes, double window, Interpolation interpolation,
                            Extension extension)
@@ -137,7 +115,9 @@ NodalProfile::NodalProfile(std::vector<double> nodes, double window, Interpolati
   } catch (const InputError& e) {
     throw InputError(std::string("nodal ") + e.what());
   }
-  kinks_.assign(curve_.times().begin() + 1, curve_.times().end() - 1);
+  nodes_inside_.assign(curve_.times().begin() + 1, curve_.times().end() - 1);
+  kinks_ = curve_.interior_kinks();
+  set_curve(curve_.piecewise(), /*clamp=*/true);
 }
 
 nlohmann::json NodalProfile::to_json() const {

@@ -1,9 +1,10 @@
 #include "hopper/activation/reference_orbit.hpp"
 
 #include <cmath>
-#include <limits>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/model/flight.hpp"
+#include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
 
@@ -22,32 +23,38 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
   ReferenceOrbit ref;
   ref.y0 = y0;
   ref.kappa = kappa;
-  ref.v_touchdown = std::sqrt(2 * p.g * (y0 - p.l0));
-  ref.t_touchdown = ref.v_touchdown / p.g;
-  const double gain = p.Fmax / (kappa * p.m);
-  const ForceLengthRelation fl = model.fl();
-  auto acc = [&](double y) { return gain * fl.value(y) - p.g; };
-  auto rhs = [&](const std::array<double, 2>& x, std::array<double, 2>& dx, double) {
-    dx[0] = x[1];
-    dx[1] = acc(x[0]);
-  };
-  auto none = [](double) { return std::numeric_limits<double>::infinity(); };
-  // Events: 0 lowest point (ydot reaches 0), 1 fall (y reaches 0), 2 fastest fall (yddot = 0).
-  auto events = [&](int i, double, const std::array<double, 2>& x) {
-    return i == 0 ? -x[1] : i == 1 ? x[0] : -acc(x[0]);
-  };
-  const double t_max = 10.0;  // a conservative stance longer than this does not reverse
-  std::array<double, 2> x{p.l0, -ref.v_touchdown};
-  ref.v_up_max = ref.v_touchdown;
-  // Pass 1: the fastest point (if it lies inside stance), then the bottom.
-  auto seg = integrate_until_event<2>(rhs, x, ref.t_touchdown, ref.t_touchdown + t_max, events, 3,
-                                      none, tol);
-  if (seg.end == SegmentEnd::event && seg.event == 2) {
-    ref.v_up_max = std::max(ref.v_up_max, -seg.x[1]);
-    seg =
-        integrate_until_event<2>(rhs, seg.x, seg.t, ref.t_touchdown + t_max, events, 2, none, tol);
+  // The conservative system: same f_l, f_v = 1, a = 1 / kappa. Designs have kappa >= 1; an
+  // inadmissible kappa < 1 (a > 1) is folded into Fmax, which gives the same force.
+  Parameters pc = p;
+  double a = 1.0 / kappa;
+  if (a > 1) {
+    pc.Fmax *= a;
+    a = 1.0;
   }
-  if (seg.end != SegmentEnd::event || seg.event != 0) return ref;  // fell or never stopped
+  const HopperModel conservative(pc, model.fl_kind(), ForceVelocity::constant);
+  const ConstantActivation a_ref(a);
+  const HybridSystem system(conservative, a_ref);
+  const State apex{y0, 0.0, 0.0};
+  ref.t_touchdown = flight_time_to_touchdown(apex, p.l0, p.g);
+  ref.v_touchdown = -flight_state(apex, ref.t_touchdown, p.g).ydot;
+  const StanceField field{&system, Branch::compression};
+  const double t_max = ref.t_touchdown + 10.0;  // a conservative stance this long never reverses
+  const StanceField::Vector x0{p.l0, -ref.v_touchdown};
+
+  // Pass 1: the fastest point (yddot = 0, if it lies inside the stance), then the bottom.
+  Dopri5Stepper<2> stepper(tol, 2);
+  stepper.restart(field, x0, ref.t_touchdown, tol.initial_step);
+  const std::array<Guard, 3> guards{system.velocity_zero_guard(Branch::compression),
+                                    system.fall_guard(), system.zero_acceleration_guard()};
+  ref.v_up_max = ref.v_touchdown;
+  auto seg = integrate_until_guard(stepper, field, t_max, guards, tol);
+  if (seg.end == SegmentEnd::guard && seg.guard == 2) {
+    ref.v_up_max = std::max(ref.v_up_max, -seg.x[1]);
+    stepper.restart(field, seg.x, seg.t, stepper.suggested_step());
+    const std::array<Guard, 2> rest{guards[0], guards[1]};
+    seg = integrate_until_guard(stepper, field, t_max, rest, tol);
+  }
+  if (seg.end != SegmentEnd::guard || seg.guard != 0) return ref;  // fell or never stopped
   ref.reverses = true;
   ref.t_bottom = seg.t;
   ref.y_bottom = seg.x[0];
@@ -60,22 +67,22 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
   ref.ydot.assign(samples + 1, 0.0);
   ref.yddot.assign(samples + 1, 0.0);
   int next = 0;
-  auto sample = [&](double, double t_to, const auto& dense) {
-    std::array<double, 2> xs;
+  auto sample = [&](double, double t_to, const Dopri5Stepper<2>& dense) {
+    StanceField::Vector xs;
     while (next < samples && ref.t_touchdown + next * ref.h <= t_to) {
-      dense.calc_state(ref.t_touchdown + next * ref.h, xs);
+      const double t = ref.t_touchdown + next * ref.h;
+      dense.calc_state(t, xs);
       ref.ydot[next] = xs[1];
-      ref.yddot[next] = acc(xs[0]);
+      ref.yddot[next] = field.acceleration(xs, t);
       ++next;
     }
   };
-  auto bottom_only = [&](int, double, const std::array<double, 2>& s) { return -s[1]; };
-  integrate_until_event<2>(rhs, std::array<double, 2>{p.l0, -ref.v_touchdown}, ref.t_touchdown,
-                           ref.t_touchdown + t_max, bottom_only, 1, none, tol, NoBreakpointAction(),
-                           sample);
+  stepper.restart(field, x0, ref.t_touchdown, tol.initial_step);
+  const std::array<Guard, 1> bottom{guards[0]};
+  integrate_until_guard(stepper, field, t_max, bottom, tol, sample);
   for (; next <= samples; ++next) {  // the bottom itself (and any rounding leftovers)
     ref.ydot[next] = 0.0;
-    ref.yddot[next] = acc(ref.y_bottom);
+    ref.yddot[next] = field.acceleration(StanceField::Vector{ref.y_bottom, 0.0}, ref.t_bottom);
   }
   return ref;
 }

@@ -46,12 +46,15 @@ SymmetricActivation::SymmetricActivation(const HopperModel& model, double y0, do
     dr[n] = da;
     v[n] = a;
   }
-  table_ = HermiteTable(ref_.t_touchdown, ref_.h, std::move(v), std::move(dl), std::move(dr));
+  std::vector<double> knots(2 * n + 1);
+  for (int j = 0; j <= 2 * n; ++j) knots[j] = ref_.t_touchdown + j * ref_.h;
+  knots[2 * n] = ref_.t_takeoff;
+  // max a_S = 1 / (kappa min f_v) with the slowest f_v at the fastest upward speed.
+  max_value_ = std::max(*std::max_element(v.begin(), v.end()),
+                        1.0 / (kappa * fv.value(ref_.v_up_max, Branch::extension)));
+  set_curve(PiecewiseCubic::hermite(std::move(knots), v, dl, dr));
   set_window(ref_.t_touchdown, ref_.t_takeoff);  // known only after the reference orbit
   if (model.fv_kind() == ForceVelocity::hill) kinks_ = {ref_.t_bottom};
-  // max a_S = 1 / (kappa min f_v) with the slowest f_v at the fastest upward speed.
-  max_value_ = std::max(*std::max_element(table_.values().begin(), table_.values().end()),
-                        1.0 / (kappa * fv.value(ref_.v_up_max, Branch::extension)));
 }
 
 nlohmann::json SymmetricActivation::to_json() const {

@@ -24,7 +24,9 @@ TabulatedProfile::TabulatedProfile(std::vector<double> t, std::vector<double> a,
   } catch (const InputError& e) {
     throw InputError(std::string("tabulated ") + e.what());
   }
-  kinks_.assign(curve_.times().begin() + 1, curve_.times().end() - 1);
+  nodes_inside_.assign(curve_.times().begin() + 1, curve_.times().end() - 1);
+  kinks_ = curve_.interior_kinks();
+  set_curve(curve_.piecewise(), /*clamp=*/true);
 }
 
 nlohmann::json TabulatedProfile::to_json() const {

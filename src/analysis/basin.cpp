@@ -67,7 +67,7 @@ TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation
     }
     prev2 = prev1;
     prev1 = y;
-    z = State{y, 0.0, 0.0};  // apex reset (eq. 12)
+    z = apex_reset(hop.end);
   }
   out.fate = TrajectoryFate::sample_limit;
   return out;
@@ -86,7 +86,7 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
   c.y_star = y_star;
   c.neighbourhood = 0;
   auto converges = [&](double y) {
-    const TrajectoryOutcome o = classify_trajectory(model, activation, State{y, 0.0, 0.0}, c);
+    const TrajectoryOutcome o = classify_trajectory(model, activation, section_state(y), c);
     r.apex_returns += o.hops;
     return converged(o.fate);
   };

@@ -152,7 +152,8 @@ class Runner {
                                                              : TrajectoryFate::integration_failure;
         return;
       }
-      const LimPoint p{hop.end.y, 0.0, 0.0};  // sample after the apex reset (eq. 12)
+      const State reset = apex_reset(hop.end);  // the sample is taken after the reset
+      const LimPoint p{reset.y, reset.ta, reset.ydot};
       tr.samples.push_back(p);
       if (!grid_.inside(p)) {
         tr.fate = TrajectoryFate::left_box;
@@ -178,7 +179,7 @@ class Runner {
         tr.fate = TrajectoryFate::other_attractor;
         return;
       }
-      z = State{p[0], 0.0, 0.0};
+      z = reset;
     }
     tr.fate = TrajectoryFate::sample_limit;
   }

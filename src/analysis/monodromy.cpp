@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "hopper/analysis/saltation.hpp"
+#include "hopper/model/flight.hpp"
+#include "hopper/model/saltation.hpp"
 #include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
@@ -15,33 +16,32 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
     out.message = "apex height must exceed l0";
     return out;
   }
-  // Downward flight from the apex to touch-down.
-  const double t_td = std::sqrt(2 * (y_apex - p.l0) / p.g);
-  const double v_td = -p.g * t_td;
-  const double a_td =
-      model.force(p.l0, v_td, activation.value(t_td), Branch::compression) / p.m - p.g;
+  const HybridSystem system(model, activation);
+  // Downward flight from the apex (after its reset, eq. 12) to touch-down (eq. 17).
+  const State apex = section_state(y_apex);
+  const double t_td = flight_time_to_touchdown(apex, p.l0, p.g);
+  State touchdown = flight_state(apex, t_td, p.g);
+  touchdown.y = p.l0;
 
   // Stance with the variational equation: x = [y, ydot, Phi (row-major 3x3 = I)].
-  std::array<double, 11> x0{p.l0, v_td, 1, 0, 0, 0, 1, 0, 0, 0, 1};
-  auto no_observer = [](double, double, const auto&, Branch) {};
-  const auto st = run_stance<11>(model, activation, x0, t_td, options.max_stance_time,
-                                 options.tolerances, no_observer);
+  const VariationalStanceField::Vector x0{p.l0, touchdown.ydot, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const auto st = run_stance<VariationalStanceField>(
+      system, x0, touchdown.ta, options.max_stance_time, options.tolerances, NoStanceObserver());
   if (st.end != StanceEnd::take_off) {
     out.message = "the stance did not end in a take-off";
     return out;
   }
-  Eigen::Matrix3d phi_s;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) phi_s(r, c) = st.x[2 + 3 * r + c];
-  const double v_to = st.x[1];
-  const double a_to =
-      model.force(p.l0, v_to, activation.value(st.ta), Branch::extension) / p.m - p.g;
-  const double t_up = v_to / p.g;
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi_s(st.x.data() + 2);
+  const State takeoff{p.l0, st.x[1], st.ta};
+  const double t_up = flight_time_to_apex(takeoff, p.g);
+  const State next = flight_apex(takeoff, p.g);
 
-  out.matrix = saltation_apex(p.g) * flight_fundamental(t_up) * saltation_takeoff(v_to, p.g, a_to) *
-               phi_s * saltation_touchdown(v_td, p.g, a_td) * flight_fundamental(t_td);
-  out.period = st.ta + t_up;
-  out.next_apex = p.l0 + v_to * v_to / (2 * p.g);
+  // Eq. (20): M = S_U2D Phi_U S_S2U Phi_S S_D2S Phi_D.
+  out.matrix = apex_saltation(system, next) * flight_fundamental(t_up) *
+               takeoff_saltation(system, takeoff) * phi_s * touchdown_saltation(system, touchdown) *
+               flight_fundamental(t_td);
+  out.period = next.ta;
+  out.next_apex = next.y;
 
   const Eigen::EigenSolver<Eigen::Matrix3d> es(out.matrix, /*computeEigenvectors=*/false);
   const auto values = es.eigenvalues();

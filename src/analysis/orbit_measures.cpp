@@ -24,7 +24,7 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
   }
   ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
   const Hop hop =
-      next_apex(model, activation, State{y, 0.0, 0.0}, options.fixed_point.simulation, &sink);
+      next_apex(model, activation, section_state(y), options.fixed_point.simulation, &sink);
   OrbitMeasures& m = out.measures;
   m.y_max = y;
   m.period = hop.duration;

@@ -11,7 +11,7 @@ ApexReturn apex_return(const HopperModel& model, const Activation& activation, d
     r.status = HopStatus::fell;
     return r;
   }
-  const Hop hop = next_apex(model, activation, State{y0, 0.0, 0.0}, options);
+  const Hop hop = next_apex(model, activation, section_state(y0), options);
   r.status = hop.status;
   r.ok = hop.status == HopStatus::apex;
   r.next_apex = hop.end.y;

@@ -34,7 +34,7 @@ Table hop_cycle_table(const HopperModel& model, const Activation& activation, do
       make_sink(t, dt, [](Table& tb, double time, const State& z, Phase ph, double a, double f) {
         tb.add({time, z.y, f, a, ph == Phase::stance ? 1.0 : 0.0});
       });
-  next_apex(model, activation, State{y_star, 0, 0}, {}, &sink);
+  next_apex(model, activation, section_state(y_star), {}, &sink);
   return t;
 }
 
@@ -65,7 +65,7 @@ Table force_contraction_table(const HopperModel& model, const Activation& activa
   auto sink = make_sink(t, dt, [l0](Table& tb, double, const State& z, Phase ph, double, double f) {
     if (ph == Phase::stance) tb.add({l0 - z.y, f});
   });
-  next_apex(model, activation, State{y_star, 0, 0}, {}, &sink);
+  next_apex(model, activation, section_state(y_star), {}, &sink);
   return t;
 }
 
@@ -73,7 +73,7 @@ Table successive_loops_table(const HopperModel& model, const Activation& activat
                              int hops, double dt) {
   const double l0 = model.params().l0;
   Table t{{"hop", "x_m", "force_N"}, {}};
-  State z{y_start, 0, 0};
+  State z = section_state(y_start);
   for (int h = 1; h <= hops; ++h) {
     auto sink =
         make_sink(t, dt, [l0, h](Table& tb, double, const State& s, Phase ph, double, double f) {
@@ -81,7 +81,7 @@ Table successive_loops_table(const HopperModel& model, const Activation& activat
         });
     const Hop hop = next_apex(model, activation, z, {}, &sink);
     if (hop.status != HopStatus::apex) break;
-    z = {hop.end.y, 0, 0};
+    z = apex_reset(hop.end);
   }
   return t;
 }

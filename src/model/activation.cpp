@@ -35,14 +35,8 @@ double Activation::periodic_window(double ta) const {
   return t_start_ + r;
 }
 
-double Activation::derivative(double ta) const {
-  if (extension_ == Extension::hold && (ta < t_start_ || ta > t_end_)) return 0.0;
-  return derivative_inside(to_window(ta));
-}
-
-double Activation::next_breakpoint(double ta) const {
+double Activation::next_of(double ta, const std::vector<double>& inner) const {
   const double inf = std::numeric_limits<double>::infinity();
-  const auto& inner = interior_breakpoints();
   if (extension_ == Extension::hold) {
     if (ta < t_start_) return t_start_;
     auto it = std::upper_bound(inner.begin(), inner.end(), ta);
@@ -66,6 +60,7 @@ nlohmann::json Activation::window_json() const {
 
 ConstantActivation::ConstantActivation(double a) : Activation(0.0, 1.0, Extension::hold), a_(a) {
   if (!(a >= 0 && a <= 1)) throw InputError("constant activation must lie in [0, 1]");
+  set_curve(PiecewiseCubic::constant(0.0, 1.0, a));
 }
 
 nlohmann::json ConstantActivation::to_json() const { return {{"kind", kind()}, {"a", a_}}; }

@@ -2,21 +2,10 @@
 
 #include <cmath>
 
+#include "hopper/model/flight.hpp"
 #include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
-
-std::string to_string(Phase p) {
-  switch (p) {
-    case Phase::flight_up:
-      return "flight_up";
-    case Phase::flight_down:
-      return "flight_down";
-    case Phase::stance:
-      return "stance";
-  }
-  return "?";
-}
 
 std::string to_string(HopStatus s) {
   switch (s) {
@@ -38,19 +27,20 @@ namespace {
 void sample_flight(TrajectorySink* sink, const Activation& act, double t0, const State& z,
                    double tau, double g, Phase phase) {
   if (!sink) return;
-  const int n = static_cast<int>(std::floor(tau / sink->sample_dt));
-  for (int i = 0; i <= n; ++i) {
-    const double s = i * sink->sample_dt;
-    const State zi{z.y + z.ydot * s - 0.5 * g * s * s, z.ydot - g * s, z.ta + s};
+  const long n = static_cast<long>(std::floor(tau / sink->sample_dt));
+  for (long i = 0; i <= n; ++i) {
+    const double s = static_cast<double>(i) * sink->sample_dt;
+    const State zi = flight_state(z, s, g);
     sink->add(t0 + s, zi, phase, act.value(zi.ta), 0.0);
   }
 }
 
 }  // namespace
 
-Hop next_apex(const HopperModel& model, const Activation& activation, const State& start,
-              const SimulationOptions& options, TrajectorySink* sink, double t0) {
-  const Parameters& p = model.params();
+Hop next_apex(const HybridSystem& system, const State& start, const SimulationOptions& options,
+              TrajectorySink* sink, double t0) {
+  const Parameters& p = system.params();
+  const Activation& activation = system.activation();
   Hop hop;
   hop.start = start;
   hop.min_y = start.y;
@@ -58,40 +48,41 @@ Hop next_apex(const HopperModel& model, const Activation& activation, const Stat
   double t = 0;
 
   const bool in_flight = z.y > p.l0 || (z.y == p.l0 && z.ydot > 0);
-  if (in_flight && z.ydot > 0) {  // rising: the next apex ends this flight
-    const double tau = z.ydot / p.g;
+  if (in_flight && z.ydot > 0) {  // rising: the next apex ends this flight (eq. 16)
+    const double tau = flight_time_to_apex(z, p.g);
     sample_flight(sink, activation, t0, z, tau, p.g, Phase::flight_up);
-    hop.end = {z.y + z.ydot * z.ydot / (2 * p.g), 0.0, z.ta + tau};
+    hop.end = flight_apex(z, p.g);
     hop.duration = tau;
     return hop;
   }
   if (in_flight) {  // falling: analytic touch-down (eq. 17)
-    const double tau = (z.ydot + std::sqrt(z.ydot * z.ydot + 2 * p.g * (z.y - p.l0))) / p.g;
+    const double tau = flight_time_to_touchdown(z, p.l0, p.g);
     sample_flight(sink, activation, t0, z, tau, p.g, Phase::flight_down);
-    z = {p.l0, z.ydot - p.g * tau, z.ta + tau};
+    z = flight_state(z, tau, p.g);
+    z.y = p.l0;  // on the guard exactly
     t = tau;
   }
   hop.touchdown_time = t;
 
   // Stance, sampled on a regular grid of the global time through the dense output.
   const double ta_offset = t - z.ta;  // global time = ta + ta_offset during this stance
-  double next_sample = sink ? t : 0.0;
+  double next_sample = t;
   auto observe = [&](double ta_from, double ta_to, const auto& dense, Branch b) {
     if (!sink) return;
-    std::array<double, 2> xs;
+    StanceField::Vector xs;
     while (next_sample - ta_offset <= ta_to) {
       const double ta = std::max(next_sample - ta_offset, ta_from);
       dense.calc_state(ta, xs);
       const double a = activation.value(ta);
       sink->add(t0 + next_sample, {xs[0], xs[1], ta}, Phase::stance, a,
-                model.force(xs[0], xs[1], a, b));
+                system.model().force(xs[0], xs[1], a, b));
       next_sample += sink->sample_dt;
     }
   };
-  const std::array<double, 2> x0{z.y, z.ydot};
-  const auto st = run_stance<2>(model, activation, x0, z.ta, options.max_stance_time,
-                                options.tolerances, observe);
+  const auto st = run_stance<StanceField>(system, {z.y, z.ydot}, z.ta, options.max_stance_time,
+                                          options.tolerances, observe);
   hop.steps = st.steps;
+  hop.rejected = st.rejected;
   hop.work_ce = st.work;
   hop.reversals = st.reversals;
   hop.min_y = std::min(hop.min_y, std::min(st.min_y, st.x[0]));
@@ -108,28 +99,52 @@ Hop next_apex(const HopperModel& model, const Activation& activation, const Stat
   hop.takeoff_time = t;
   if (sink) {
     const double a = activation.value(z.ta);
-    sink->add(t0 + t, z, Phase::stance, a, model.force(z.y, z.ydot, a, Branch::extension));
+    sink->add(t0 + t, z, Phase::stance, a, system.model().force(z.y, z.ydot, a, Branch::extension));
   }
   // Upward flight to the apex (eq. 16).
-  const double tau = std::max(z.ydot, 0.0) / p.g;
+  const double tau = flight_time_to_apex(z, p.g);
   sample_flight(sink, activation, t0 + t, z, tau, p.g, Phase::flight_up);
-  hop.end = {z.y + z.ydot * z.ydot / (2 * p.g), 0.0, z.ta + tau};
+  hop.end = flight_apex(z, p.g);
   hop.duration = t + tau;
   return hop;
+}
+
+Hop next_apex(const HopperModel& model, const Activation& activation, const State& start,
+              const SimulationOptions& options, TrajectorySink* sink, double t0) {
+  return next_apex(HybridSystem(model, activation), start, options, sink, t0);
+}
+
+SimulationSummary simulate_hops(const HopperModel& model, const Activation& activation,
+                                const State& start, long max_hops, const SimulationOptions& options,
+                                const HopCallback& on_hop, TrajectorySink* sink) {
+  const HybridSystem system(model, activation);
+  SimulationSummary sum;
+  State z = start;
+  for (long i = 0; i < max_hops; ++i) {
+    const Hop hop = next_apex(system, z, options, sink, sum.time);
+    const double t_start = sum.time;
+    sum.time += hop.duration;
+    sum.status = hop.status;
+    ++sum.hops;
+    const bool more = !on_hop || on_hop(hop, t_start);
+    if (hop.status != HopStatus::apex || !more) break;
+    z = apex_reset(hop.end);
+  }
+  return sum;
 }
 
 Simulation simulate(const HopperModel& model, const Activation& activation, const State& start,
                     int max_hops, const SimulationOptions& options, TrajectorySink* sink) {
   Simulation sim;
-  State z = start;
-  for (int i = 0; i < max_hops; ++i) {
-    Hop hop = next_apex(model, activation, z, options, sink, sim.time);
-    sim.time += hop.duration;
-    sim.status = hop.status;
-    sim.hops.push_back(hop);
-    if (hop.status != HopStatus::apex) break;
-    z = {hop.end.y, 0.0, 0.0};  // the apex reset g_U2D (eq. 12)
-  }
+  const SimulationSummary sum = simulate_hops(
+      model, activation, start, max_hops, options,
+      [&](const Hop& hop, double) {
+        sim.hops.push_back(hop);
+        return true;
+      },
+      sink);
+  sim.status = sum.status;
+  sim.time = sum.time;
   return sim;
 }
 

@@ -210,7 +210,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     int made = 0;
     bool failed = false;
     for (int i = 0; i < options_.warmup_hops; ++i) {
-      const Hop hop = next_apex(model, act, State{y, 0.0, 0.0}, sim);
+      const Hop hop = next_apex(model, act, section_state(y), sim);
       ++e.hops;
       if (hop.status != HopStatus::apex || !(hop.end.y > p.l0)) {
         if (made == 0) {
@@ -229,7 +229,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
         break;
       }
       ++made;
-      y = hop.end.y;
+      y = apex_reset(hop.end).y;
     }
     if (failed) continue;
 
@@ -277,8 +277,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
       const bool need_loop =
           options_.objective == Objective::weighted && options_.weights.C_EL != 0;
       ForceContractionRecorder sink(p.l0, options_.c_el_sample_dt);
-      const Hop hop =
-          next_apex(model, act, State{fp.y, 0.0, 0.0}, sim, need_loop ? &sink : nullptr);
+      const Hop hop = next_apex(model, act, section_state(fp.y), sim, need_loop ? &sink : nullptr);
       ++e.hops;
       if (hop.status == HopStatus::apex) {
         m.period = hop.duration;

@@ -16,13 +16,6 @@
 
 #include "hopper/model/activation.hpp"
 
-namespace boost::math::interpolators {
-template <class RandomAccessContainer>
-class pchip;
-template <class RandomAccessContainer>
-class cubic_hermite;
-}  // namespace boost::math::interpolators
-
 namespace hopper {
 
 enum class Interpolation { pchip, linear };
@@ -30,8 +23,9 @@ Interpolation parse_interpolation(const std::string& name);  ///< throws InputEr
 std::string to_string(Interpolation i);
 
 /// A curve through points (t_i, a_i), t strictly increasing, a in [0, 1], interpolated by
-/// PCHIP or linearly; evaluated for t in [t_0, t_last] only. Immutable after construction,
-/// so const calls are safe from many threads. Shared by NodalProfile and TabulatedProfile.
+/// PCHIP (Boost.Math's slopes) or linearly, held as a PiecewiseCubic; evaluated for t in
+/// [t_0, t_last] only. Immutable after construction, so const calls are safe from many
+/// threads. Shared by NodalProfile and TabulatedProfile.
 class InterpolatedCurve {
  public:
   InterpolatedCurve() = default;
@@ -39,19 +33,18 @@ class InterpolatedCurve {
   InterpolatedCurve(std::vector<double> t, std::vector<double> a, Interpolation interpolation);
 
   double value(double t) const;       ///< clamped to [0, 1]
-  double derivative(double t) const;  ///< zero where the value is clamped
+  double derivative(double t) const;  ///< right-sided at a node
   const std::vector<double>& times() const { return t_; }
   const std::vector<double>& values() const { return a_; }
   Interpolation interpolation() const { return interpolation_; }
+  const PiecewiseCubic& piecewise() const { return curve_; }
+  /// Interior nodes where the curve has a kink (linear: all; PCHIP: none).
+  std::vector<double> interior_kinks() const;
 
  private:
-  std::size_t interval(double t) const;  ///< i with t in [t_i, t_{i+1}]
   std::vector<double> t_, a_;
   Interpolation interpolation_ = Interpolation::linear;
-  /// Boost's pchip needs >= 4 points; with 2 or 3 the same Fritsch-Butland slopes are
-  /// computed here and evaluated by Boost's cubic_hermite (identical construction).
-  std::shared_ptr<const boost::math::interpolators::pchip<std::vector<double>>> pchip_;
-  std::shared_ptr<const boost::math::interpolators::cubic_hermite<std::vector<double>>> hermite_;
+  PiecewiseCubic curve_;
 };
 
 class NodalProfile final : public Activation {
@@ -73,13 +66,12 @@ class NodalProfile final : public Activation {
   Interpolation interpolation() const { return curve_.interpolation(); }
 
  protected:
-  double value_inside(double t) const override { return curve_.value(t); }
-  double derivative_inside(double t) const override { return curve_.derivative(t); }
-  const std::vector<double>& interior_breakpoints() const override { return kinks_; }
+  const std::vector<double>& interior_breakpoints() const override { return nodes_inside_; }
+  const std::vector<double>& interior_kinks() const override { return kinks_; }
 
  private:
   InterpolatedCurve curve_;
-  std::vector<double> kinks_;
+  std::vector<double> nodes_inside_, kinks_;
 };
 
 /// Node times t_i = i T_w / (n - 1), the last one exactly T_w.

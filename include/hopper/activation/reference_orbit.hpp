@@ -1,11 +1,13 @@
 #pragma once
 // The conservative reference orbit of eq. (7): the same hopper with f_v = 1 and a = 1/kappa,
-// dropped from the apex height y0. It is symmetric in time about its lowest point, so only
-// the compression half is integrated; the extension half is its mirror image.
+// dropped from the apex height y0, integrated with the stance vector field of the
+// HybridSystem (model with ForceVelocity::constant, ConstantActivation). It is symmetric in
+// time about its lowest point, so only the compression half is integrated; the extension
+// half is its mirror image.
 #include <vector>
 
-#include "hopper/model/event_integrator.hpp"
 #include "hopper/model/hopper_model.hpp"
+#include "hopper/model/integrator_options.hpp"
 
 namespace hopper {
 

@@ -2,11 +2,10 @@
 // The semi-closed-form symmetric activation a_S(t) = 1 / (kappa f_v(ydot_ref(t))), eq. (5),
 // built on the conservative reference orbit of eq. (7). It is defined on the reference
 // orbit's stance window [t_TD, t_TO] (the only part where activation acts on the orbit) and
-// held outside it (DESIGN.md). Stored as a cubic Hermite table of value and derivative
-// (error ~1e-12 with the default 512 intervals).
+// held outside it (DESIGN.md). Stored as a cubic Hermite table of value and derivative on a
+// uniform grid (error ~1e-12 with the default 512 intervals), evaluated by the base class.
 #include <memory>
 
-#include "hopper/activation/hermite_table.hpp"
 #include "hopper/activation/reference_orbit.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/hopper_model.hpp"
@@ -30,13 +29,10 @@ class SymmetricActivation final : public Activation {
   double max_value() const { return max_value_; }
 
  protected:
-  double value_inside(double t) const override { return table_.value(t); }
-  double derivative_inside(double t) const override { return table_.derivative(t); }
   const std::vector<double>& interior_breakpoints() const override { return kinks_; }
 
  private:
   ReferenceOrbit ref_;
-  HermiteTable table_;
   std::vector<double> kinks_;
   double max_value_ = 0;
   int half_intervals_;

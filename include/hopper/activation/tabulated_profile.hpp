@@ -35,13 +35,12 @@ class TabulatedProfile final : public Activation {
   const std::string& source() const { return source_; }
 
  protected:
-  double value_inside(double t) const override { return curve_.value(t); }
-  double derivative_inside(double t) const override { return curve_.derivative(t); }
-  const std::vector<double>& interior_breakpoints() const override { return kinks_; }
+  const std::vector<double>& interior_breakpoints() const override { return nodes_inside_; }
+  const std::vector<double>& interior_kinks() const override { return kinks_; }
 
  private:
   InterpolatedCurve curve_;
-  std::vector<double> kinks_;
+  std::vector<double> nodes_inside_, kinks_;
   std::string source_;
 };
 

@@ -3,11 +3,15 @@
 // Every profile is defined on a window [t_start, t_end] and extended outside it by a rule
 // (DESIGN.md "Activations"): `hold` keeps the end values (the default; matters for
 // perturbed states with negative or late t_a), `periodic` repeats the window.
-// Subclasses implement the profile inside the window only.
+// Subclasses implement the profile inside the window only; a profile that is a piecewise
+// cubic (all of the library's) hands that curve to the base class, which then evaluates it
+// inline without a virtual call (the stance right-hand side asks for a(t_a) at every stage).
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "hopper/model/piecewise_cubic.hpp"
 
 namespace hopper {
 
@@ -20,12 +24,35 @@ class Activation {
   virtual ~Activation() = default;
 
   /// a(t_a) in [0, 1].
-  double value(double ta) const { return value_inside(to_window(ta)); }
+  double value(double ta) const {
+    const double t = to_window(ta);
+    return curve_.empty() ? value_inside(t) : clamp_unit(curve_.value(t));
+  }
   /// da/dt_a (zero outside the window under `hold`).
-  double derivative(double ta) const;
-  /// Smallest t_a > ta at which a(t_a) is not smooth (window ends, interior kinks such as
-  /// node times); +inf if none. The stance integrator never steps across one.
-  double next_breakpoint(double ta) const;
+  double derivative(double ta) const {
+    if (extension_ == Extension::hold && (ta < t_start_ || ta > t_end_)) return 0.0;
+    const double t = to_window(ta);
+    return curve_.empty() ? derivative_inside(t) : curve_.derivative(t);
+  }
+  /// a and da/dt_a together (one lookup).
+  void evaluate(double ta, double& a, double& da) const {
+    if (curve_.empty()) {
+      a = value(ta);
+      da = derivative(ta);
+      return;
+    }
+    curve_.evaluate(to_window(ta), a, da);
+    a = clamp_unit(a);
+    if (extension_ == Extension::hold && (ta < t_start_ || ta > t_end_)) da = 0.0;
+  }
+  /// Smallest t_a > ta at which a(t_a) is not smooth (window ends, interior nodes of the
+  /// profile); +inf if none.
+  double next_breakpoint(double ta) const { return next_of(ta, interior_breakpoints()); }
+  /// Smallest t_a > ta at which a or da/dt_a jumps (window ends, node times of a linear
+  /// profile, the a_S breakpoint under a Hill f_v); +inf if none. The stance integrator
+  /// never steps across one; the C1 nodes of a cubic (PCHIP, the a_S table) need no
+  /// restart and are not kinks.
+  double next_kink(double ta) const { return next_of(ta, interior_kinks()); }
 
   double window_start() const { return t_start_; }
   double window_end() const { return t_end_; }
@@ -39,10 +66,20 @@ class Activation {
 
  protected:
   Activation(double t_start, double t_end, Extension extension);
-  virtual double value_inside(double t) const = 0;       ///< t in [t_start, t_end]
-  virtual double derivative_inside(double t) const = 0;  ///< t in [t_start, t_end]
-  /// Kinks strictly inside the window, ascending.
+  /// a and a' for t in [t_start, t_end]; needed only by a profile without a curve (the
+  /// defaults evaluate the curve).
+  virtual double value_inside(double t) const { return curve_.value(t); }
+  virtual double derivative_inside(double t) const { return curve_.derivative(t); }
+  /// Non-smooth points strictly inside the window, ascending.
   virtual const std::vector<double>& interior_breakpoints() const = 0;
+  /// The subset of them where a or a' jumps (default: all).
+  virtual const std::vector<double>& interior_kinks() const { return interior_breakpoints(); }
+  /// Lets the base class evaluate the profile itself (inside the window); `clamp` keeps
+  /// values in [0, 1] against rounding of a shape-preserving interpolant.
+  void set_curve(PiecewiseCubic curve, bool clamp = false) {
+    curve_ = std::move(curve);
+    clamp_ = clamp;
+  }
 
   /// Maps any t_a into the window according to the extension rule (inline: the stance
   /// right-hand side calls it several times per step).
@@ -52,6 +89,8 @@ class Activation {
     return periodic_window(ta);
   }
   double periodic_window(double ta) const;
+  double next_of(double ta, const std::vector<double>& inner) const;
+  double clamp_unit(double a) const { return clamp_ ? (a < 0 ? 0.0 : (a > 1 ? 1.0 : a)) : a; }
   nlohmann::json window_json() const;
   /// For profiles whose window is known only after construction work (a_S).
   void set_window(double t_start, double t_end);
@@ -59,6 +98,8 @@ class Activation {
  private:
   double t_start_, t_end_;
   Extension extension_;
+  PiecewiseCubic curve_;  ///< empty: the subclass evaluates (value_inside)
+  bool clamp_ = false;
 };
 
 /// a(t_a) = constant: the conservative reference system (eq. 7) and closed-form tests.

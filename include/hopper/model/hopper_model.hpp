@@ -6,15 +6,9 @@
 #include "hopper/model/force_length.hpp"
 #include "hopper/model/force_velocity.hpp"
 #include "hopper/model/parameters.hpp"
+#include "hopper/model/state.hpp"
 
 namespace hopper {
-
-/// State on the hybrid orbit, z = [y, ydot, t_a] (eq. 10).
-/// y: height of the mass above ground = muscle length [m]; ydot > 0 is upward [m/s];
-/// ta: controller time since the last apex [s] (reset to 0 at each apex, eq. 12).
-struct State {
-  double y = 0, ydot = 0, ta = 0;
-};
 
 class HopperModel {
  public:
@@ -46,11 +40,30 @@ class HopperModel {
   ForceGradient force_gradient(double y, double ydot, double a, Branch branch) const {
     const double fl = fl_.value(y), fv = fv_.value(ydot, branch);
     if (params_.Fmax * a * fl * fv <= 0) return {};
+    return unclipped_gradient(y, ydot, a, branch, fl, fv);
+  }
+
+  /// The force as the stance integrator sees it: clipped at 0 only inside the stance
+  /// (y < l0). Past the take-off guard (y >= l0, where a linear f_l turns negative) the
+  /// product is continued smoothly, so a step may cross y = l0 on a smooth field and the
+  /// take-off is located on it; the solution up to the guard is the same.
+  double stance_force(double y, double ydot, double a, Branch branch) const {
+    const double f = params_.Fmax * a * fl_.value(y) * fv_.value(ydot, branch);
+    return (f > 0 || y >= params_.l0) ? f : 0.0;
+  }
+  ForceGradient stance_force_gradient(double y, double ydot, double a, Branch branch) const {
+    const double fl = fl_.value(y), fv = fv_.value(ydot, branch);
+    if (params_.Fmax * a * fl * fv <= 0 && y < params_.l0) return {};
+    return unclipped_gradient(y, ydot, a, branch, fl, fv);
+  }
+
+ private:
+  ForceGradient unclipped_gradient(double y, double ydot, double a, Branch branch, double fl,
+                                   double fv) const {
     return {params_.Fmax * a * fl_.derivative(y) * fv,
             params_.Fmax * a * fl * fv_.derivative(ydot, branch), params_.Fmax * fl * fv};
   }
 
- private:
   Parameters params_;
   ForceLengthRelation fl_;
   ForceVelocityRelation fv_;

@@ -1,19 +1,19 @@
 #pragma once
-// Hybrid simulation, apex to apex: analytic flight (eqs. 15-17), integrated stance, exact
-// events (touch-down D2S and take-off S2U at y = l0, apex U2D at ydot = 0 with the reset
-// t_a -> 0 of eq. 12). Every run is bounded in hops and in time and says why it ended.
+// Hybrid simulation, apex to apex: analytic flight (flight.hpp, eqs. 15-17), integrated
+// stance (stance_phase.hpp), exact events (touch-down D2S and take-off S2U at y = l0, apex
+// U2D at ydot = 0 with the reset t_a -> 0 of eq. 12, apex_reset). Every run is bounded in
+// hops and in time and says why it ended.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "hopper/model/activation.hpp"
-#include "hopper/model/event_integrator.hpp"
 #include "hopper/model/hopper_model.hpp"
+#include "hopper/model/hybrid_system.hpp"
+#include "hopper/model/integrator_options.hpp"
 
 namespace hopper {
-
-enum class Phase { flight_up, flight_down, stance };
-std::string to_string(Phase p);
 
 /// Why a hop ended.
 enum class HopStatus {
@@ -50,14 +50,34 @@ struct Hop {
   int reversals = 0;           ///< ydot sign changes in stance (1 on a normal hop)
   double min_y = 0;            ///< lowest height [m]
   std::size_t steps = 0;       ///< accepted integrator steps
+  std::size_t rejected = 0;    ///< rejected trial steps
 };
 
 /// Runs from `start` to the next apex. From an apex (ydot = 0, y > l0) the next apex is the
 /// one after the following stance; from a rising flight state it is the top of that flight.
 /// `t0` offsets the times given to the sink.
+Hop next_apex(const HybridSystem& system, const State& start, const SimulationOptions& options = {},
+              TrajectorySink* sink = nullptr, double t0 = 0.0);
 Hop next_apex(const HopperModel& model, const Activation& activation, const State& start,
               const SimulationOptions& options = {}, TrajectorySink* sink = nullptr,
               double t0 = 0.0);
+
+/// How a hop-by-hop run ended, without the hops themselves.
+struct SimulationSummary {
+  long hops = 0;  ///< hops simulated (the last one may have failed)
+  HopStatus status = HopStatus::apex;
+  double time = 0;  ///< total simulated time [s]
+};
+
+/// Called after every hop with the hop and the time at which it started [s]; returning
+/// false stops the run.
+using HopCallback = std::function<bool(const Hop& hop, double t_start)>;
+
+/// Up to `max_hops` hops, applying the apex reset (eq. 12) between them; stops at the first
+/// failed hop. Streams: nothing is stored per hop.
+SimulationSummary simulate_hops(const HopperModel& model, const Activation& activation,
+                                const State& start, long max_hops, const SimulationOptions& options,
+                                const HopCallback& on_hop, TrajectorySink* sink = nullptr);
 
 struct Simulation {
   std::vector<Hop> hops;  ///< every hop, the last one may have failed
@@ -65,8 +85,7 @@ struct Simulation {
   double time = 0;  ///< total simulated time [s]
 };
 
-/// Up to `max_hops` hops, resetting t_a = 0 at each apex (eq. 12); stops at the first
-/// failed hop.
+/// simulate_hops, keeping every hop.
 Simulation simulate(const HopperModel& model, const Activation& activation, const State& start,
                     int max_hops, const SimulationOptions& options = {},
                     TrajectorySink* sink = nullptr);

@@ -1,43 +1,63 @@
 #pragma once
-// The stance phase (y < l0): eq. (8), ydd = F/m - g, integrated on the controller time t_a.
-// The Hill f_v has a kink at ydot = 0, so the stance is split into monotone branches
-// (compression ydot < 0, extension ydot > 0); each branch integrates the smooth formula of
-// its own side and the switch is an event. Kinks of a(t_a) are integration breakpoints.
-// N = 2 integrates [y, ydot]; N = 11 adds the 3x3 fundamental matrix Phi (row-major) of the
-// variational equation (eq. 18) for z = [y, ydot, t_a].
+// The stance phase (y < l0): eq. (8), yddot = F/m - g, integrated on the controller time
+// t_a with the vector field of the HybridSystem. The stance is split into monotone branches
+// at ydot = 0 (compression ydot < 0, extension ydot > 0): the Hill f_v has its kink there,
+// each branch integrates the smooth formula of its own side, and W_CE is exact per branch.
+// Kinks of a(t_a) are never stepped across; the C1 nodes of a cubic activation need no
+// restart (Activation::next_kink).
+//
+// StanceField integrates x = [y, ydot]; VariationalStanceField appends the 3x3 fundamental
+// matrix Phi (row-major) of the variational equation (eq. 18), Phi' = (df/dz) Phi with
+// df/dz from HybridSystem::jacobian, for z = [y, ydot, t_a].
+#include <Eigen/Dense>
 #include <array>
 #include <cmath>
 #include <cstddef>
 
-#include "hopper/model/activation.hpp"
+#include "hopper/model/bulirsch_stoer_stepper.hpp"
+#include "hopper/model/dopri5_stepper.hpp"
 #include "hopper/model/event_integrator.hpp"
-#include "hopper/model/hopper_model.hpp"
+#include "hopper/model/fehlberg78_stepper.hpp"
+#include "hopper/model/hybrid_system.hpp"
+#include "hopper/model/saltation.hpp"
 
 namespace hopper {
 
-template <std::size_t N>
-struct StanceRhs {
-  static_assert(N == 2 || N == 11, "stance state is [y, ydot] or [y, ydot, Phi]");
-  const HopperModel* model;
-  const Activation* activation;
+/// x = [y, ydot]: x' = [ydot, yddot].
+struct StanceField {
+  static constexpr std::size_t kSize = 2;
+  using Vector = std::array<double, kSize>;
+  const HybridSystem* system;
   Branch branch;
 
-  void operator()(const std::array<double, N>& x, std::array<double, N>& dx, double ta) const {
-    const Parameters& p = model->params();
-    const double a = activation->value(ta);
+  void operator()(const Vector& x, Vector& dx, double ta) const {
     dx[0] = x[1];
-    dx[1] = model->force(x[0], x[1], a, branch) / p.m - p.g;
-    if constexpr (N == 11) {
-      // Phi' = A Phi with A = [[0,1,0],[F_y/m, F_ydot/m, F_a a'(t_a)/m],[0,0,0]].
-      const auto grad = model->force_gradient(x[0], x[1], a, branch);
-      const double r0 = grad.dy / p.m, r1 = grad.dydot / p.m;
-      const double r2 = grad.da * activation->derivative(ta) / p.m;
-      for (int j = 0; j < 3; ++j) {
-        dx[2 + j] = x[5 + j];
-        dx[5 + j] = r0 * x[2 + j] + r1 * x[5 + j] + r2 * x[8 + j];
-        dx[8 + j] = 0.0;
-      }
-    }
+    dx[1] = system->stance_acceleration(x[0], x[1], ta, branch);
+  }
+  double acceleration(const Vector& x, double ta) const {
+    return system->stance_acceleration(x[0], x[1], ta, branch);
+  }
+};
+
+/// x = [y, ydot, Phi]: eq. (18) along the stance.
+struct VariationalStanceField {
+  static constexpr std::size_t kSize = 11;
+  using Vector = std::array<double, kSize>;
+  const HybridSystem* system;
+  Branch branch;
+
+  void operator()(const Vector& x, Vector& dx, double ta) const {
+    Eigen::Vector3d f;
+    Eigen::Matrix3d jac;
+    system->linearize(Phase::stance, State{x[0], x[1], ta}, branch, f, jac);
+    dx[0] = f[0];
+    dx[1] = f[1];
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi(x.data() + 2);
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> dphi(dx.data() + 2);
+    dphi.noalias() = jac * phi;
+  }
+  double acceleration(const Vector& x, double ta) const {
+    return system->stance_acceleration(x[0], x[1], ta, branch);
   }
 };
 
@@ -51,101 +71,132 @@ struct StanceOutcome {
   double work = 0;            ///< integral of |F ydot| dt over the stance [J]
   int reversals = 0;          ///< number of ydot sign changes
   double min_y = 0;           ///< lowest height reached (at a reversal) [m]
-  std::size_t steps = 0;
+  std::size_t steps = 0;      ///< accepted steps
+  std::size_t rejected = 0;   ///< rejected trial steps
 };
 
-/// Runs one stance from x0 at controller time ta0 until take-off (y = l0, rising), a fall
-/// (y <= 0), or `max_time` seconds of stance. `observe(t_from, t_to, dense, branch)` sees
-/// every accepted piece.
-template <std::size_t N, class Observer>
-StanceOutcome<N> run_stance(const HopperModel& model, const Activation& activation,
-                            const std::array<double, N>& x0, double ta0, double max_time,
-                            const IntegratorTolerances& tol, Observer&& observe,
-                            int max_reversals = 64) {
-  const Parameters& p = model.params();
-  auto energy = [&](const std::array<double, N>& x) {
+namespace detail {
+
+template <class Field, class Stepper, class Observer>
+StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
+                                            const typename Field::Vector& x0, double ta0,
+                                            double max_time, const IntegratorTolerances& tol,
+                                            Observer& observe, int max_reversals) {
+  constexpr bool kVariational = Field::kSize > 2;
+  const Parameters& p = system.params();
+  const Activation& act = system.activation();
+  auto energy = [&](const typename Field::Vector& x) {
     return 0.5 * p.m * x[1] * x[1] + p.m * p.g * x[0];
   };
-  // Branch from the sign of ydot; at rest from the sign of the acceleration.
-  Branch branch = Branch::compression;
-  if (x0[1] > 0) {
-    branch = Branch::extension;
-  } else if (x0[1] == 0) {
-    const double acc = model.force(x0[0], 0.0, activation.value(ta0)) / p.m - p.g;
-    branch = acc > 0 ? Branch::extension : Branch::compression;
-  }
-  StanceOutcome<N> out;
+  StanceOutcome<Field::kSize> out;
   out.min_y = x0[0];
-  std::array<double, N> x = x0;
-  double ta = ta0;
+  out.x = x0;
+  out.ta = ta0;
+  Field field{&system, system.stance_branch(State{x0[0], x0[1], ta0})};
   const double ta_end = ta0 + max_time;
-  auto next_bp = [&](double t) { return activation.next_breakpoint(t); };
-  auto jump = [&](double tk, std::array<double, N>& xs) {
-    if constexpr (N == 11) {
-      // A jump of a(t_a) at tk (periodic rule with unequal ends) is a switching surface
-      // t_a = tk: saltation S = I + (f+ - f-) e3^T acts on the third column of Phi.
-      const double da = activation.value(tk + 1e-12) - activation.value(tk - 1e-12);
-      if (std::abs(da) > 1e-12) {
-        const double dF = model.force(xs[0], xs[1], activation.value(tk + 1e-12), branch) -
-                          model.force(xs[0], xs[1], activation.value(tk - 1e-12), branch);
-        for (int j = 0; j < 3; ++j) xs[5 + j] += dF / p.m * xs[8 + j];
-      }
-    } else {
-      (void)tk;
-      (void)xs;
-    }
-  };
-  IntegratorTolerances piece_tol = tol;
-  for (int piece = 0; piece <= max_reversals; ++piece) {
-    StanceRhs<N> rhs{&model, &activation, branch};
-    const Branch b = branch;
-    auto events = [&](int i, double, const std::array<double, N>& s) {
-      switch (i) {
-        case 0:
-          return p.l0 - s[0];  // take-off
-        case 1:
-          return b == Branch::compression ? -s[1] : s[1];  // ydot changes sign
-        default:
-          return s[0];  // fell to the ground
-      }
-    };
-    auto obs = [&](double t_from, double t_to, const auto& dense) {
+  Stepper stepper(tol, kVariational && !tol.control_variational ? 2 : Field::kSize);
+  stepper.restart(field, x0, ta0, tol.initial_step);
+  double e_start = energy(x0);
+  // Bounded: every segment takes at least one step (tol.max_steps in all) and at most
+  // max_reversals + 1 branches are integrated.
+  while (true) {
+    const std::array<Guard, 3> guards{system.take_off_guard(), system.fall_guard(),
+                                      system.velocity_zero_guard(field.branch)};
+    const double t_stop = std::min(act.next_kink(out.ta), ta_end);
+    const Branch b = field.branch;
+    auto obs = [&](double t_from, double t_to, const Stepper& dense) {
       observe(t_from, t_to, dense, b);
     };
-    const double e_start = energy(x);
-    const auto seg =
-        integrate_until_event<N>(rhs, x, ta, ta_end, events, 3, next_bp, piece_tol, jump, obs);
+    const auto seg = integrate_until_guard(stepper, field, t_stop, guards, tol, obs);
     out.steps += seg.steps;
-    if (seg.next_step > 0) piece_tol.initial_step = std::min(seg.next_step, tol.max_step);
-    x = seg.x;
-    ta = seg.t;
-    out.work += std::abs(energy(x) - e_start);  // F >= 0 and ydot keeps its sign on a branch
-    out.x = x;
-    out.ta = ta;
-    if (seg.end == SegmentEnd::time_limit) {
+    out.x = seg.x;
+    out.ta = seg.t;
+    const bool at_time_limit =
+        seg.end == SegmentEnd::stop_time && seg.t >= ta_end - 1e-13 * std::max(1.0, ta_end);
+    if (seg.end == SegmentEnd::stop_time && !at_time_limit) {
+      if (out.steps >= tol.max_steps) {
+        out.end = StanceEnd::failure;
+        break;
+      }
+      // A kink of a(t_a): restart there. A jump of a (periodic rule with unequal ends) is a
+      // switching surface t_a = t_k with saltation S = I + (f+ - f-) e3^T (eq. 19).
+      if constexpr (kVariational) {
+        const double eps = 1e-12 * std::max(1.0, std::abs(seg.t));
+        const double a_minus = act.value(seg.t - eps), a_plus = act.value(seg.t + eps);
+        if (std::abs(a_plus - a_minus) > 1e-12) {
+          const Eigen::Matrix3d s = activation_kink_saltation(
+              system, State{seg.x[0], seg.x[1], seg.t}, a_minus, a_plus, field.branch);
+          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi(out.x.data() + 2);
+          phi = (s * phi).eval();
+        }
+      }
+      stepper.restart(field, out.x, out.ta, stepper.suggested_step());
+      continue;
+    }
+    out.work += std::abs(energy(out.x) - e_start);  // F >= 0 and ydot keeps its sign
+    if (at_time_limit) {
       out.end = StanceEnd::timeout;
-      return out;
+      break;
     }
-    if (seg.end == SegmentEnd::step_failure) {
+    if (seg.end != SegmentEnd::guard) {
       out.end = StanceEnd::failure;
-      return out;
+      break;
     }
-    if (seg.event == 0) {
-      out.x[0] = p.l0;  // on the guard exactly (the bracket is ~1e-14 s wide)
+    const GuardId fired = guards[static_cast<std::size_t>(seg.guard)].id;
+    if (fired == GuardId::take_off) {
+      out.x[0] = p.l0;  // on the guard exactly
       out.end = StanceEnd::take_off;
-      return out;
+      break;
     }
-    if (seg.event == 2) {
+    if (fired == GuardId::fall) {
       out.end = StanceEnd::fell;
-      return out;
+      break;
     }
+    // ydot = 0: the lowest (or highest) point. The vector field is continuous there
+    // (f_v(0) = 1 on both branches), so Phi needs no saltation (S = I exactly).
     ++out.reversals;
-    out.min_y = std::min(out.min_y, x[0]);
-    x[1] = 0.0;  // on the switching surface
-    branch = branch == Branch::compression ? Branch::extension : Branch::compression;
+    out.min_y = std::min(out.min_y, out.x[0]);
+    if (out.reversals > max_reversals) {
+      out.end = StanceEnd::timeout;  // oscillating in stance without taking off
+      break;
+    }
+    out.x[1] = 0.0;
+    field.branch = field.branch == Branch::compression ? Branch::extension : Branch::compression;
+    e_start = energy(out.x);
+    stepper.restart(field, out.x, out.ta, stepper.suggested_step());
   }
-  out.end = StanceEnd::timeout;  // oscillating in stance without taking off
+  out.rejected = stepper.rejected();
   return out;
 }
+
+}  // namespace detail
+
+/// Runs one stance from x0 at controller time ta0 until take-off (y = l0, rising), a fall
+/// (y <= 0), `max_time` seconds of stance, or more than `max_reversals` velocity reversals.
+/// `observe(t_from, t_to, dense, branch)` sees every accepted piece; dense.calc_state(t, x).
+template <class Field, class Observer>
+StanceOutcome<Field::kSize> run_stance(const HybridSystem& system, const typename Field::Vector& x0,
+                                       double ta0, double max_time, const IntegratorTolerances& tol,
+                                       Observer&& observe, int max_reversals = 64) {
+  constexpr std::size_t N = Field::kSize;
+  switch (tol.stepper) {
+    case StepperKind::fehlberg78:
+      return detail::run_stance_with<Field, Fehlberg78Stepper<N>>(system, x0, ta0, max_time, tol,
+                                                                  observe, max_reversals);
+    case StepperKind::bulirsch_stoer:
+      return detail::run_stance_with<Field, BulirschStoerStepper<N>>(system, x0, ta0, max_time, tol,
+                                                                     observe, max_reversals);
+    case StepperKind::dopri5:
+      break;
+  }
+  return detail::run_stance_with<Field, Dopri5Stepper<N>>(system, x0, ta0, max_time, tol, observe,
+                                                          max_reversals);
+}
+
+/// Observer for run_stance that ignores everything.
+struct NoStanceObserver {
+  template <class Dense>
+  void operator()(double, double, const Dense&, Branch) const {}
+};
 
 }  // namespace hopper

@@ -1,0 +1,104 @@
+#pragma once
+// Runge-Kutta-Fehlberg 7(8) from Boost.Odeint (runge_kutta_fehlberg78 under
+// controlled_runge_kutta with the ScaledErrorChecker), one accepted step at a time; the
+// stepper interface is described in dopri5_stepper.hpp. The method has no dense output of
+// its own: calc_state is the cubic Hermite interpolant of the step's ends (for sampling and
+// a first guess of an event time) and exact_state re-takes one step of the method from the
+// step's start, which event location uses to polish the guard time.
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <cstddef>
+
+#include "hopper/model/integrator_options.hpp"
+#include "hopper/model/scaled_error_checker.hpp"
+
+namespace hopper {
+
+template <std::size_t N>
+class Fehlberg78Stepper {
+ public:
+  using Vector = std::array<double, N>;
+  static constexpr bool kExactDenseOutput = false;
+
+// odeint's generic RK copies its default-constructed stage buffers here (harmless: they
+// are written before they are read), which GCC reports as uninitialized.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+  Fehlberg78Stepper(const IntegratorTolerances& tol, std::size_t controlled)
+      : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, controlled),
+                    boost::numeric::odeint::default_step_adjuster<double, double>(tol.max_step)),
+        max_step_(tol.max_step) {}
+#pragma GCC diagnostic pop
+
+  template <class Field>
+  void restart(const Field& field, const Vector& x, double t, double dt) {
+    x_ = x;
+    t_ = t;
+    dt_ = std::min(dt, max_step_);
+    field(x_, dxdt_, t_);
+  }
+
+  template <class Field>
+  bool advance(const Field& field, double t_limit) {
+    namespace odeint = boost::numeric::odeint;
+    for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
+      const double room = t_limit - t_;
+      const bool cut = dt_ >= room;
+      double dt = cut ? room : dt_;
+      double t = t_;
+      if (controller_.try_step(field, x_, dxdt_, t, x_new_, dt) == odeint::success) {
+        x_old_ = x_;
+        dxdt_old_ = dxdt_;
+        t_old_ = t_;
+        x_ = x_new_;
+        t_ = cut ? t_limit : t;
+        field(x_, dxdt_, t_);  // the next step's first stage, and the Hermite end slope
+        dt_ = cut ? std::max(dt, dt_) : dt;
+        return true;
+      }
+      ++rejected_;
+      dt_ = dt;
+      if (!(dt_ > 1e-14 * std::max(1.0, std::abs(t_)))) return false;
+    }
+    return false;
+  }
+
+  double time() const { return t_; }
+  const Vector& state() const { return x_; }
+  double previous_time() const { return t_old_; }
+  const Vector& previous_state() const { return x_old_; }
+  double suggested_step() const { return dt_; }
+  std::size_t rejected() const { return rejected_; }
+
+  /// Cubic Hermite interpolation between the ends of the last step.
+  void calc_state(double t, Vector& x) const {
+    const double h = t_ - t_old_;
+    const double s = (t - t_old_) / h, s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * h;
+    const double h01 = -2 * s3 + 3 * s2, h11 = (s3 - s2) * h;
+    for (std::size_t i = 0; i < N; ++i)
+      x[i] = h00 * x_old_[i] + h10 * dxdt_old_[i] + h01 * x_[i] + h11 * dxdt_[i];
+  }
+  /// One step of the method from the last step's start to t (inside the last step).
+  template <class Field>
+  void exact_state(const Field& field, double t, Vector& x) {
+    controller_.stepper().do_step(field, x_old_, dxdt_old_, t_old_, x, t - t_old_);
+  }
+
+ private:
+  static constexpr int kMaxAttempts = 60;
+  using Controlled = boost::numeric::odeint::controlled_runge_kutta<
+      boost::numeric::odeint::runge_kutta_fehlberg78<Vector>, ScaledErrorChecker,
+      boost::numeric::odeint::default_step_adjuster<double, double>,
+      boost::numeric::odeint::initially_resizer,
+      boost::numeric::odeint::explicit_error_stepper_tag>;
+  Controlled controller_;
+  double max_step_;
+  Vector x_{}, dxdt_{}, x_old_{}, dxdt_old_{}, x_new_{};
+  double t_ = 0, t_old_ = 0, dt_ = 0;
+  std::size_t rejected_ = 0;
+};
+
+}  // namespace hopper

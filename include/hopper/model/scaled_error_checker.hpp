@@ -1,0 +1,33 @@
+#pragma once
+// The error checker handed to odeint's controlled steppers (it replaces
+// odeint::default_error_checker): each component's error estimate is measured against
+// abs + rel * max(|x_i|, 1), and only the first `controlled` components count (the state,
+// not the fundamental matrix riding along, unless asked). Max norm.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace hopper {
+
+class ScaledErrorChecker {
+ public:
+  ScaledErrorChecker(double eps_abs, double eps_rel, std::size_t controlled)
+      : eps_abs_(eps_abs), eps_rel_(eps_rel), controlled_(controlled) {}
+
+  /// The interface odeint's controlled_runge_kutta calls (x_old: the step's start).
+  template <class Algebra, class State, class Deriv, class Err, class Time>
+  double error(Algebra&, const State& x_old, const Deriv&, Err& x_err, Time) const {
+    double worst = 0;
+    for (std::size_t i = 0; i < controlled_; ++i) {
+      const double scale = eps_abs_ + eps_rel_ * std::max(std::abs(x_old[i]), 1.0);
+      worst = std::max(worst, std::abs(x_err[i]) / scale);
+    }
+    return worst;
+  }
+
+ private:
+  double eps_abs_, eps_rel_;
+  std::size_t controlled_;
+};
+
+}  // namespace hopper
