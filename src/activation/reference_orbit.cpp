@@ -1,6 +1,7 @@
 #include "hopper/activation/reference_orbit.hpp"
 
 #include <cmath>
+#include <tuple>
 
 #include "hopper/common/errors.hpp"
 #include "hopper/model/flight.hpp"
@@ -37,22 +38,36 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
   const State apex{y0, 0.0, 0.0};
   ref.t_touchdown = flight_time_to_touchdown(apex, p.l0, p.g);
   ref.v_touchdown = -flight_state(apex, ref.t_touchdown, p.g).ydot;
-  const StanceField field{&system, Branch::compression};
+  const State touchdown{p.l0, -ref.v_touchdown, ref.t_touchdown};
+  StanceField field{&system, system.stance_mode(Branch::compression, touchdown)};
   const double t_max = ref.t_touchdown + 10.0;  // a conservative stance this long never reverses
   const StanceField::Vector x0{p.l0, -ref.v_touchdown};
+  Dopri5Stepper<2> stepper(tol, 2);
+  // Runs to the first of `targets` (the last entry is filled with the y = lopt guard, where
+  // the Hill f_l switches to the other side's formula and the integration goes on).
+  auto run_to = [&](auto targets, auto&& observe) {
+    constexpr std::size_t last = std::tuple_size<decltype(targets)>::value - 1;
+    for (;;) {
+      targets[last] = system.optimal_length_guard(field.mode.side);
+      const auto seg = integrate_until_guard(stepper, field, t_max, targets, tol, observe);
+      if (seg.end != SegmentEnd::guard || seg.guard != static_cast<int>(last)) return seg;
+      field.mode.side = field.mode.side == LengthSide::above_optimum ? LengthSide::below_optimum
+                                                                     : LengthSide::above_optimum;
+      stepper.restart(field, {p.lopt, seg.x[1]}, seg.t, stepper.suggested_step());
+    }
+  };
+  const Guard bottom = system.velocity_zero_guard(Branch::compression);
 
   // Pass 1: the fastest point (yddot = 0, if it lies inside the stance), then the bottom.
-  Dopri5Stepper<2> stepper(tol, 2);
   stepper.restart(field, x0, ref.t_touchdown, tol.initial_step);
-  const std::array<Guard, 3> guards{system.velocity_zero_guard(Branch::compression),
-                                    system.fall_guard(), system.zero_acceleration_guard()};
   ref.v_up_max = ref.v_touchdown;
-  auto seg = integrate_until_guard(stepper, field, t_max, guards, tol);
+  auto seg = run_to(
+      std::array<Guard, 4>{bottom, system.fall_guard(), system.zero_acceleration_guard(), Guard{}},
+      NoStepObserver());
   if (seg.end == SegmentEnd::guard && seg.guard == 2) {
     ref.v_up_max = std::max(ref.v_up_max, -seg.x[1]);
     stepper.restart(field, seg.x, seg.t, stepper.suggested_step());
-    const std::array<Guard, 2> rest{guards[0], guards[1]};
-    seg = integrate_until_guard(stepper, field, t_max, rest, tol);
+    seg = run_to(std::array<Guard, 3>{bottom, system.fall_guard(), Guard{}}, NoStepObserver());
   }
   if (seg.end != SegmentEnd::guard || seg.guard != 0) return ref;  // fell or never stopped
   ref.reverses = true;
@@ -77,9 +92,9 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
       ++next;
     }
   };
+  field.mode = system.stance_mode(Branch::compression, touchdown);
   stepper.restart(field, x0, ref.t_touchdown, tol.initial_step);
-  const std::array<Guard, 1> bottom{guards[0]};
-  integrate_until_guard(stepper, field, t_max, bottom, tol, sample);
+  run_to(std::array<Guard, 2>{bottom, Guard{}}, sample);
   for (; next <= samples; ++next) {  // the bottom itself (and any rounding leftovers)
     ref.ydot[next] = 0.0;
     ref.yddot[next] = field.acceleration(StanceField::Vector{ref.y_bottom, 0.0}, ref.t_bottom);

@@ -16,6 +16,8 @@ std::string to_string(GuardId id) {
       return "apex";
     case GuardId::zero_acceleration:
       return "zero_acceleration";
+    case GuardId::optimal_length:
+      return "optimal_length";
     case GuardId::activation_kink:
       return "activation_kink";
   }

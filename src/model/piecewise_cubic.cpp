@@ -50,7 +50,11 @@ void PiecewiseCubic::finish() {
   const std::size_t n = coef_.size();
   inv_width_.resize(n);
   for (std::size_t i = 0; i < n; ++i) inv_width_[i] = 1.0 / (knots_[i + 1] - knots_[i]);
-  const double span = knots_.back() - knots_.front();
+  t0_ = knots_.front();
+  t1_ = knots_.back();
+  last_ = n - 1;
+  last_index_ = static_cast<std::int64_t>(last_);
+  const double span = t1_ - t0_;
   // Uniform if every knot sits on t_0 + i h to within rounding.
   const double h = span / static_cast<double>(n);
   uniform_ = true;

@@ -24,25 +24,26 @@ class Activation {
   virtual ~Activation() = default;
 
   /// a(t_a) in [0, 1].
-  double value(double ta) const {
+  [[gnu::always_inline]] double value(double ta) const {
     const double t = to_window(ta);
-    return curve_.empty() ? value_inside(t) : clamp_unit(curve_.value(t));
+    if (has_curve_) return clamp_ ? clamp_unit(curve_.value_within(t)) : curve_.value_within(t);
+    return value_inside(t);
   }
   /// da/dt_a (zero outside the window under `hold`).
   double derivative(double ta) const {
     if (extension_ == Extension::hold && (ta < t_start_ || ta > t_end_)) return 0.0;
     const double t = to_window(ta);
-    return curve_.empty() ? derivative_inside(t) : curve_.derivative(t);
+    return has_curve_ ? curve_.derivative(t) : derivative_inside(t);
   }
   /// a and da/dt_a together (one lookup).
   void evaluate(double ta, double& a, double& da) const {
-    if (curve_.empty()) {
+    if (!has_curve_) {
       a = value(ta);
       da = derivative(ta);
       return;
     }
     curve_.evaluate(to_window(ta), a, da);
-    a = clamp_unit(a);
+    if (clamp_) a = clamp_unit(a);
     if (extension_ == Extension::hold && (ta < t_start_ || ta > t_end_)) da = 0.0;
   }
   /// Smallest t_a > ta at which a(t_a) is not smooth (window ends, interior nodes of the
@@ -78,6 +79,7 @@ class Activation {
   /// values in [0, 1] against rounding of a shape-preserving interpolant.
   void set_curve(PiecewiseCubic curve, bool clamp = false) {
     curve_ = std::move(curve);
+    has_curve_ = !curve_.empty();
     clamp_ = clamp;
   }
 
@@ -90,7 +92,7 @@ class Activation {
   }
   double periodic_window(double ta) const;
   double next_of(double ta, const std::vector<double>& inner) const;
-  double clamp_unit(double a) const { return clamp_ ? (a < 0 ? 0.0 : (a > 1 ? 1.0 : a)) : a; }
+  static double clamp_unit(double a) { return a < 0 ? 0.0 : (a > 1 ? 1.0 : a); }
   nlohmann::json window_json() const;
   /// For profiles whose window is known only after construction work (a_S).
   void set_window(double t_start, double t_end);
@@ -99,6 +101,7 @@ class Activation {
   double t_start_, t_end_;
   Extension extension_;
   PiecewiseCubic curve_;  ///< empty: the subclass evaluates (value_inside)
+  bool has_curve_ = false;
   bool clamp_ = false;
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 // Dormand-Prince 5(4) from Boost.Odeint (runge_kutta_dopri5 under controlled_runge_kutta
-// with the ScaledErrorChecker), driven one accepted step at a time so that a step can be
-// cut to end exactly on a kink without restarting the FSAL derivative, with the method's
-// own dense output between the ends of the last step.
+// with the ScaledErrorChecker and the PiStepAdjuster), driven one accepted step at a time so that a
+// step can be cut to end exactly on a kink without restarting the FSAL derivative, with the
+// method's own dense output between the ends of the last step.
 //
 // The stepper interface shared by dopri5_stepper.hpp, fehlberg78_stepper.hpp and
 // bulirsch_stoer_stepper.hpp (used by event_integrator.hpp):
@@ -19,6 +19,7 @@
 #include <cstddef>
 
 #include "hopper/model/integrator_options.hpp"
+#include "hopper/model/pi_step_adjuster.hpp"
 #include "hopper/model/scaled_error_checker.hpp"
 
 namespace hopper {
@@ -31,7 +32,7 @@ class Dopri5Stepper {
 
   Dopri5Stepper(const IntegratorTolerances& tol, std::size_t controlled)
       : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, controlled),
-                    boost::numeric::odeint::default_step_adjuster<double, double>(tol.max_step)),
+                    PiStepAdjuster(tol.max_step)),
         max_step_(tol.max_step) {}
 
   template <class Field>
@@ -86,8 +87,7 @@ class Dopri5Stepper {
  private:
   static constexpr int kMaxAttempts = 60;  ///< rejections per step before giving up
   using Controlled = boost::numeric::odeint::controlled_runge_kutta<
-      boost::numeric::odeint::runge_kutta_dopri5<Vector>, ScaledErrorChecker,
-      boost::numeric::odeint::default_step_adjuster<double, double>,
+      boost::numeric::odeint::runge_kutta_dopri5<Vector>, ScaledErrorChecker, PiStepAdjuster,
       boost::numeric::odeint::initially_resizer,
       boost::numeric::odeint::explicit_error_stepper_fsal_tag>;
   Controlled controller_;

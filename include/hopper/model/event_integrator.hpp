@@ -51,7 +51,7 @@ SegmentOutcome<std::tuple_size<typename Stepper::Vector>::value> integrate_until
   for (std::size_t k = 0; k < K; ++k) {
     h_prev[k] = guards[k].oriented(
         guard_quantity(field, guards[k].quantity, stepper.state(), stepper.time()));
-    armed[k] = h_prev[k] < 0;  // a guard we start on is armed once we have left it
+    armed[k] = guards[k].active && h_prev[k] < 0;  // a guard we start on: armed once left
   }
   const double stop_slack = 1e-13 * std::max(1.0, std::abs(t_stop));
   while (out.steps < tol.max_steps) {
@@ -79,7 +79,7 @@ SegmentOutcome<std::tuple_size<typename Stepper::Vector>::value> integrate_until
           x_fire = xk;
         }
       }
-      if (h < 0) armed[k] = true;
+      if (h < 0 && guards[k].active) armed[k] = true;
       h_prev[k] = h;
     }
     if (fired >= 0) {

@@ -1,10 +1,10 @@
 #pragma once
 // Locates the time at which a guard fires inside the last accepted step (STYLE.md 6): a
 // secant start, then Newton steps on the stepper's dense output, with dh/dt from the
-// vector field (y' = ydot, ydot' = yddot) and the step's bracket as a safeguard (secant or
-// bisection when Newton would leave it). For a stepper whose dense output is only an
-// interpolant (kExactDenseOutput false) the root is then polished by Newton steps on
-// states re-computed by the method itself. Bounded: at most kMaxDenseIterations and
+// vector field (y' = ydot, ydot' = yddot; a guard without a cheap rate uses secant steps)
+// and the step's bracket as a safeguard (bisection when Newton would leave it). For a stepper whose
+// dense output is only an interpolant (kExactDenseOutput false) the root is then polished by Newton
+// steps on states re-computed by the method itself. Bounded: at most kMaxDenseIterations and
 // kMaxExactIterations evaluations; a root that does not converge to tol is still bracketed
 // to the last iterate, never outside the step.
 #include <algorithm>
@@ -77,8 +77,9 @@ double locate_guard(Stepper& stepper, const Field& field, const Guard& guard, do
     (h > 0 ? h_hi : h_lo) = h;
     const double rate = sign * guard_rate(field, guard.quantity, x, t);
     double next = (std::isfinite(rate) && rate != 0) ? t - h / rate : secant();
-    if (!(next > t_lo && next < t_hi)) next = secant();
     if (std::abs(next - t) <= tol || t_hi - t_lo <= tol) break;  // x stays the state at t
+    // Newton leaving the bracket (far from the root): halve the bracket instead.
+    if (!(next > t_lo && next < t_hi)) next = 0.5 * (t_lo + t_hi);
     t = next;
     x_is_at_t = false;
   }

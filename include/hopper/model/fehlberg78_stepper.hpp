@@ -1,16 +1,17 @@
 #pragma once
 // Runge-Kutta-Fehlberg 7(8) from Boost.Odeint (runge_kutta_fehlberg78 under
-// controlled_runge_kutta with the ScaledErrorChecker), one accepted step at a time; the
-// stepper interface is described in dopri5_stepper.hpp. The method has no dense output of
-// its own: calc_state is the cubic Hermite interpolant of the step's ends (for sampling and
-// a first guess of an event time) and exact_state re-takes one step of the method from the
-// step's start, which event location uses to polish the guard time.
+// controlled_runge_kutta with the ScaledErrorChecker and the PiStepAdjuster), one accepted step at
+// a time; the stepper interface is described in dopri5_stepper.hpp. The method has no dense output
+// of its own: calc_state is the cubic Hermite interpolant of the step's ends (for sampling and a
+// first guess of an event time) and exact_state re-takes one step of the method from the step's
+// start, which event location uses to polish the guard time.
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstddef>
 
 #include "hopper/model/integrator_options.hpp"
+#include "hopper/model/pi_step_adjuster.hpp"
 #include "hopper/model/scaled_error_checker.hpp"
 
 namespace hopper {
@@ -28,7 +29,7 @@ class Fehlberg78Stepper {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   Fehlberg78Stepper(const IntegratorTolerances& tol, std::size_t controlled)
       : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, controlled),
-                    boost::numeric::odeint::default_step_adjuster<double, double>(tol.max_step)),
+                    PiStepAdjuster(tol.max_step)),
         max_step_(tol.max_step) {}
 #pragma GCC diagnostic pop
 
@@ -90,8 +91,7 @@ class Fehlberg78Stepper {
  private:
   static constexpr int kMaxAttempts = 60;
   using Controlled = boost::numeric::odeint::controlled_runge_kutta<
-      boost::numeric::odeint::runge_kutta_fehlberg78<Vector>, ScaledErrorChecker,
-      boost::numeric::odeint::default_step_adjuster<double, double>,
+      boost::numeric::odeint::runge_kutta_fehlberg78<Vector>, ScaledErrorChecker, PiStepAdjuster,
       boost::numeric::odeint::initially_resizer,
       boost::numeric::odeint::explicit_error_stepper_tag>;
   Controlled controller_;

@@ -10,6 +10,12 @@ namespace hopper {
 
 enum class ForceLength { constant, linear, hill };
 
+/// Which side of the optimal length lopt the formula is taken from. The Hill f_l,
+/// exp(c |s|^3) with s = (y - lopt) / w, is only C2 at s = 0 (its third derivative jumps),
+/// so each side is exposed as its own analytic formula, exp(+-c s^3), that the stance
+/// integrator can evaluate slightly past lopt while it locates the crossing.
+enum class LengthSide { above_optimum, below_optimum };
+
 ForceLength parse_force_length(const std::string& name);  ///< throws InputError
 std::string to_string(ForceLength fl);
 
@@ -22,21 +28,37 @@ struct ForceLengthRelation {
   ForceLengthRelation(ForceLength variant, const Parameters& p)
       : kind(variant), l0(p.l0), k(p.k), lopt(p.lopt), w(p.w), c(p.hill_curvature()) {}
 
-  double value(double y) const {
+  LengthSide side_of(double y) const {
+    return y >= lopt ? LengthSide::above_optimum : LengthSide::below_optimum;
+  }
+
+  /// The formula of variant V on `side` (the stance kernel picks V at compile time).
+  template <ForceLength V>
+  double value_of(double y, LengthSide side) const {
+    if constexpr (V == ForceLength::constant) {
+      return 1.0;
+    } else if constexpr (V == ForceLength::linear) {
+      return k * (l0 - y);
+    } else {
+      const double s = (y - lopt) / w;
+      const double cube = s * s * s;  // |s|^3 = +-s^3 on the two sides
+      return std::exp(side == LengthSide::above_optimum ? c * cube : -c * cube);
+    }
+  }
+  double value(double y, LengthSide side) const {
     switch (kind) {
       case ForceLength::constant:
-        return 1.0;
+        return value_of<ForceLength::constant>(y, side);
       case ForceLength::linear:
-        return k * (l0 - y);
-      case ForceLength::hill: {
-        const double s = std::abs((y - lopt) / w);
-        return std::exp(c * s * s * s);
-      }
+        return value_of<ForceLength::linear>(y, side);
+      case ForceLength::hill:
+        return value_of<ForceLength::hill>(y, side);
     }
     return 0.0;
   }
+  double value(double y) const { return value(y, side_of(y)); }
 
-  double derivative(double y) const {
+  double derivative(double y, LengthSide side) const {
     switch (kind) {
       case ForceLength::constant:
         return 0.0;
@@ -44,11 +66,13 @@ struct ForceLengthRelation {
         return -k;
       case ForceLength::hill: {
         const double s = (y - lopt) / w;
-        return value(y) * c * 3.0 * s * std::abs(s) / w;
+        const double d = value(y, side) * c * 3.0 * s * s / w;
+        return side == LengthSide::above_optimum ? d : -d;
       }
     }
     return 0.0;
   }
+  double derivative(double y) const { return derivative(y, side_of(y)); }
 };
 
 }  // namespace hopper

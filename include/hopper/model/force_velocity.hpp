@@ -27,15 +27,26 @@ struct ForceVelocityRelation {
   ForceVelocityRelation(ForceVelocity variant, const Parameters& p)
       : kind(variant), mu(p.mu), vmax(p.vmax), K(p.K), N(p.N) {}
 
+  /// The formula of variant V (the stance kernel picks V at compile time).
+  template <ForceVelocity V>
+  double value_of(double v, Branch b) const {
+    if constexpr (V == ForceVelocity::constant) {
+      return 1.0;
+    } else if constexpr (V == ForceVelocity::linear) {
+      return 1.0 - mu * v;
+    } else {
+      if (b == Branch::extension) return (vmax + v) / (vmax - K * v);
+      return N + (N - 1.0) * (vmax - v) / (-7.56 * K * v - vmax);
+    }
+  }
   double value(double v, Branch b) const {
     switch (kind) {
       case ForceVelocity::constant:
-        return 1.0;
+        return value_of<ForceVelocity::constant>(v, b);
       case ForceVelocity::linear:
-        return 1.0 - mu * v;
+        return value_of<ForceVelocity::linear>(v, b);
       case ForceVelocity::hill:
-        if (b == Branch::extension) return (vmax + v) / (vmax - K * v);
-        return N + (N - 1.0) * (vmax - v) / (-7.56 * K * v - vmax);
+        return value_of<ForceVelocity::hill>(v, b);
     }
     return 0.0;
   }

@@ -18,6 +18,7 @@ enum class GuardId {
   fall,               ///< y falls to 0: the hopper hit the ground
   apex,               ///< U2D: ydot falls to 0 in flight, the Poincare section (eq. 12)
   zero_acceleration,  ///< yddot = 0 (the fastest point of a stance)
+  optimal_length,     ///< y = lopt in stance: the C2 point of the Hill f_l
   activation_kink     ///< t_a reaches a kink of a(t_a)
 };
 std::string to_string(GuardId id);
@@ -32,6 +33,7 @@ struct Guard {
   Quantity quantity = Quantity::y;
   double level = 0;
   Crossing crossing = Crossing::rising;
+  bool active = true;  ///< an inactive entry of a guard list never fires
 
   /// h oriented so that the guard fires where it goes from < 0 to >= 0.
   double oriented(double q) const { return crossing == Crossing::rising ? q - level : level - q; }

@@ -47,17 +47,26 @@ class HopperModel {
   /// (y < l0). Past the take-off guard (y >= l0, where a linear f_l turns negative) the
   /// product is continued smoothly, so a step may cross y = l0 on a smooth field and the
   /// take-off is located on it; the solution up to the guard is the same.
-  double stance_force(double y, double ydot, double a, Branch branch) const {
-    const double f = params_.Fmax * a * fl_.value(y) * fv_.value(ydot, branch);
-    return (f > 0 || y >= params_.l0) ? f : 0.0;
+  /// f_v comes from `branch` and f_l from `side` (both smooth formulas, see LengthSide).
+  double stance_force(double y, double ydot, double a, Branch branch, LengthSide side) const {
+    return clip_in_stance(y, params_.Fmax * a * fl_.value(y, side) * fv_.value(ydot, branch));
   }
-  ForceGradient stance_force_gradient(double y, double ydot, double a, Branch branch) const {
-    const double fl = fl_.value(y), fv = fv_.value(ydot, branch);
+  /// The same with the variants fixed at compile time (they must be fl_kind(), fv_kind()).
+  template <ForceLength FL, ForceVelocity FV>
+  double stance_force_of(double y, double ydot, double a, Branch branch, LengthSide side) const {
+    return clip_in_stance(y, params_.Fmax * a * fl_.template value_of<FL>(y, side) *
+                                 fv_.template value_of<FV>(ydot, branch));
+  }
+  ForceGradient stance_force_gradient(double y, double ydot, double a, Branch branch,
+                                      LengthSide side) const {
+    const double fl = fl_.value(y, side), fv = fv_.value(ydot, branch);
     if (params_.Fmax * a * fl * fv <= 0 && y < params_.l0) return {};
-    return unclipped_gradient(y, ydot, a, branch, fl, fv);
+    return {params_.Fmax * a * fl_.derivative(y, side) * fv,
+            params_.Fmax * a * fl * fv_.derivative(ydot, branch), params_.Fmax * fl * fv};
   }
 
  private:
+  double clip_in_stance(double y, double f) const { return (f > 0 || y >= params_.l0) ? f : 0.0; }
   ForceGradient unclipped_gradient(double y, double ydot, double a, Branch branch, double fl,
                                    double fv) const {
     return {params_.Fmax * a * fl_.derivative(y) * fv,

@@ -19,6 +19,13 @@ namespace hopper {
 enum class Phase { flight_up, flight_down, stance };
 std::string to_string(Phase p);
 
+/// The smooth piece of the stance vector field: the f_v branch (sign of ydot, for the kink
+/// of the Hill f_v at 0) and the f_l side (of lopt, for the C2 point of the Hill f_l).
+struct StanceMode {
+  Branch branch = Branch::compression;
+  LengthSide side = LengthSide::above_optimum;
+};
+
 /// The apex reset g_U2D of eq. (12): t_a -> 0 on the Poincare section ydot = 0. The one
 /// place that starts a new hop; every hop-by-hop loop calls it.
 inline State apex_reset(const State& apex) { return {apex.y, apex.ydot, 0.0}; }
@@ -40,22 +47,46 @@ class HybridSystem {
 
   // --- vector field (eq. 8 in stance, free fall in flight) and Jacobian ---------------
 
-  /// Stance acceleration yddot = F / m - g with f_v taken from branch b.
-  /// (The force is continued smoothly past the take-off guard, HopperModel::stance_force.)
-  double stance_acceleration(double y, double ydot, double ta, Branch b) const {
-    return model_.stance_force(y, ydot, activation_->value(ta), b) * inv_m_ - g_;
+  /// The smooth piece a stance state is on: f_v branch from the sign of ydot (at rest the
+  /// sign of yddot), f_l side from y against lopt.
+  StanceMode stance_mode(const State& z) const;
+  /// Branch b with the f_l side of z.
+  StanceMode stance_mode(Branch b, const State& z) const { return {b, model_.fl().side_of(z.y)}; }
+
+  /// Stance acceleration yddot = F / m - g on the smooth piece `mode`. (The force is
+  /// continued smoothly past the take-off guard, HopperModel::stance_force.)
+  [[gnu::always_inline]] double stance_acceleration(double y, double ydot, double ta,
+                                                    StanceMode mode) const {
+    return model_.stance_force(y, ydot, activation_->value(ta), mode.branch, mode.side) * inv_m_ -
+           g_;
+  }
+  /// The same with f_l and f_v fixed at compile time (they must match the model's):
+  /// the hot loop of every apex return runs on this one.
+  template <ForceLength FL, ForceVelocity FV>
+  [[gnu::always_inline]] double stance_acceleration_of(double y, double ydot, double ta,
+                                                       StanceMode mode) const {
+    return model_.template stance_force_of<FL, FV>(y, ydot, activation_->value(ta), mode.branch,
+                                                   mode.side) *
+               inv_m_ -
+           g_;
   }
   /// The same with a given activation value (for the one-sided limits at a jump of a).
-  double stance_acceleration_at(double y, double ydot, double a, Branch b) const {
-    return model_.stance_force(y, ydot, a, b) * inv_m_ - g_;
+  double stance_acceleration_at(double y, double ydot, double a, StanceMode mode) const {
+    return model_.stance_force(y, ydot, a, mode.branch, mode.side) * inv_m_ - g_;
   }
-  /// f(z) = [ydot, yddot, 1] in a phase (the branch matters in stance only).
-  Eigen::Vector3d field(Phase phase, const State& z, Branch b = Branch::compression) const;
-  /// df/dz (the branch matters in stance only).
-  Eigen::Matrix3d jacobian(Phase phase, const State& z, Branch b = Branch::compression) const;
+  /// f(z) = [ydot, yddot, 1] in a phase (the mode matters in stance only).
+  Eigen::Vector3d field(Phase phase, const State& z, StanceMode mode) const;
+  Eigen::Vector3d field(Phase phase, const State& z) const {
+    return field(phase, z, stance_mode(z));
+  }
+  /// df/dz (the mode matters in stance only).
+  Eigen::Matrix3d jacobian(Phase phase, const State& z, StanceMode mode) const;
+  Eigen::Matrix3d jacobian(Phase phase, const State& z) const {
+    return jacobian(phase, z, stance_mode(z));
+  }
 
   /// f(z) and df/dz together, from one evaluation of a, f_l and f_v.
-  void linearize(Phase phase, const State& z, Branch b, Eigen::Vector3d& f,
+  void linearize(Phase phase, const State& z, StanceMode mode, Eigen::Vector3d& f,
                  Eigen::Matrix3d& jac) const {
     jac.setZero();
     jac(0, 1) = 1.0;  // y' = ydot; t_a' = 1 is constant
@@ -63,7 +94,7 @@ class HybridSystem {
       f = {z.ydot, -g_, 1.0};
       return;
     }
-    const StanceLinearization lin = stance_linearization(z.y, z.ydot, z.ta, b);
+    const StanceLinearization lin = stance_linearization(z.y, z.ydot, z.ta, mode);
     f = {z.ydot, lin.acceleration, 1.0};
     jac(1, 0) = lin.d_y;
     jac(1, 1) = lin.d_ydot;
@@ -76,12 +107,13 @@ class HybridSystem {
     double acceleration = 0;
     double d_y = 0, d_ydot = 0, d_ta = 0;
   };
-  StanceLinearization stance_linearization(double y, double ydot, double ta, Branch b) const {
+  StanceLinearization stance_linearization(double y, double ydot, double ta,
+                                           StanceMode mode) const {
     double a, da;
     activation_->evaluate(ta, a, da);
-    const auto grad = model_.stance_force_gradient(y, ydot, a, b);
-    return {model_.stance_force(y, ydot, a, b) * inv_m_ - g_, grad.dy * inv_m_, grad.dydot * inv_m_,
-            grad.da * da * inv_m_};
+    const auto grad = model_.stance_force_gradient(y, ydot, a, mode.branch, mode.side);
+    return {model_.stance_force(y, ydot, a, mode.branch, mode.side) * inv_m_ - g_, grad.dy * inv_m_,
+            grad.dydot * inv_m_, grad.da * da * inv_m_};
   }
 
   // --- guards -------------------------------------------------------------------------
@@ -106,12 +138,21 @@ class HybridSystem {
   Guard kink_guard(double t_kink) const {
     return {GuardId::activation_kink, Quantity::ta, t_kink, Crossing::rising};
   }
+  /// y = lopt leaving side `side`: the C2 point of the Hill f_l. Inactive for the other f_l,
+  /// which are smooth there.
+  Guard optimal_length_guard(LengthSide side) const {
+    Guard g{GuardId::optimal_length, Quantity::y, params().lopt,
+            side == LengthSide::above_optimum ? Crossing::falling : Crossing::rising};
+    g.active = kink_at_optimal_length();
+    return g;
+  }
 
   /// True when the stance vector field has a kink at ydot = 0 (Hill f_v): the stance is
   /// split there and restarted on the other branch. Other f_v are smooth across it.
   bool kink_at_zero_velocity() const { return model_.fv_kind() == ForceVelocity::hill; }
-  /// The branch a stance starts on: the sign of ydot; at rest, the sign of yddot.
-  Branch stance_branch(const State& z) const;
+  /// True when f_l is only C2 at y = lopt (Hill f_l): the stance restarts there on the
+  /// other side's formula.
+  bool kink_at_optimal_length() const { return model_.fl_kind() == ForceLength::hill; }
 
   // --- resets -------------------------------------------------------------------------
 

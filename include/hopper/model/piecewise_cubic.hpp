@@ -40,20 +40,24 @@ class PiecewiseCubic {
   bool uniform() const { return uniform_; }
 
   /// Value at t; t is clamped to [start, end].
-  double value(double t) const {
+  double value(double t) const { return value_within(t < t0_ ? t0_ : (t > t1_ ? t1_ : t)); }
+  /// Value for t already in [start, end] (outside it the end pieces are extended).
+  [[gnu::always_inline]] double value_within(double t) const {
     double s;
     const auto& c = coef_[locate(t, s)];
     return ((c[3] * s + c[2]) * s + c[1]) * s + c[0];
   }
-  /// da/dt at t (right-sided at a knot).
+  /// da/dt at t (right-sided at a knot); t is clamped to [start, end].
   double derivative(double t) const {
+    t = t < t0_ ? t0_ : (t > t1_ ? t1_ : t);
     double s;
     const std::size_t i = locate(t, s);
     const auto& c = coef_[i];
     return ((3 * c[3] * s + 2 * c[2]) * s + c[1]) * inv_width_[i];
   }
-  /// Both at once (the variational equation needs both).
+  /// Both at once (the variational equation needs both); t is clamped to [start, end].
   void evaluate(double t, double& value, double& derivative) const {
+    t = t < t0_ ? t0_ : (t > t1_ ? t1_ : t);
     double s;
     const std::size_t i = locate(t, s);
     const auto& c = coef_[i];
@@ -65,29 +69,34 @@ class PiecewiseCubic {
   void finish();  ///< widths, uniformity, bucket table
 
   /// Interval i with t in [t_i, t_{i+1}) (the last one closed) and s = (t - t_i) / w_i.
-  std::size_t locate(double t, double& s) const {
-    const std::size_t last = coef_.size() - 1;
-    t = std::clamp(t, knots_.front(), knots_.back());
-    const double u = (t - knots_.front()) * inv_bucket_;
-    std::size_t i = u > 0 ? std::min(static_cast<std::size_t>(u), buckets_ - 1) : 0;
+  [[gnu::always_inline]] std::size_t locate(double t, double& s) const {
+    const double u = (t - t0_) * inv_bucket_;
     if (uniform_) {
-      // Rounding of u may land one interval early exactly on a knot: the right side wins.
-      if (i < last && t >= knots_[i + 1]) ++i;
-    } else {
-      // The intervals of bucket i run from the one holding its start to the one holding
-      // the next bucket's start (one more allowed for rounding).
-      const std::size_t stop = std::min<std::size_t>(bucket_[i + 1] + 1, last);
-      i = bucket_[i];
-      if (stop - i > 8) {
-        i = static_cast<std::size_t>(
-                std::upper_bound(knots_.begin() + i + 1, knots_.begin() + stop + 1, t) -
-                knots_.begin()) -
-            1;
-      } else {
-        while (i < stop && t >= knots_[i + 1]) ++i;
-      }
+      // The index straight from the time; u is nudged up by 1e-9 of an interval so that a
+      // knot hit exactly (up to the rounding of u) takes the interval to its right. (Signed
+      // conversions: one instruction each way, unlike those of size_t.)
+      std::int64_t i = u > 0 ? static_cast<std::int64_t>(u + 1e-9) : 0;
+      if (i > last_index_) i = last_index_;
+      s = u - static_cast<double>(i);
+      return static_cast<std::size_t>(i);
     }
+    const std::size_t i =
+        search(t, u > 0 ? std::min(static_cast<std::size_t>(u), buckets_ - 1) : 0);
     s = (t - knots_[i]) * inv_width_[i];
+    return i;
+  }
+  /// Non-uniform knots: the intervals of bucket k run from the one holding its start to the
+  /// one holding the next bucket's start (one more allowed for rounding).
+  std::size_t search(double t, std::size_t k) const {
+    const std::size_t stop = std::min<std::size_t>(bucket_[k + 1] + 1, last_);
+    std::size_t i = bucket_[k];
+    if (stop - i > 8) {
+      return static_cast<std::size_t>(
+                 std::upper_bound(knots_.begin() + i + 1, knots_.begin() + stop + 1, t) -
+                 knots_.begin()) -
+             1;
+    }
+    while (i < stop && t >= knots_[i + 1]) ++i;
     return i;
   }
 
@@ -95,6 +104,9 @@ class PiecewiseCubic {
   std::vector<std::array<double, 4>> coef_;  ///< c0 + c1 s + c2 s^2 + c3 s^3, s in [0, 1]
   std::vector<double> inv_width_;            ///< 1 / (t_{i+1} - t_i)
   bool uniform_ = false;
+  double t0_ = 0, t1_ = 0;  ///< first and last knot
+  std::size_t last_ = 0;    ///< index of the last interval
+  std::int64_t last_index_ = 0;
   double inv_bucket_ = 1;              ///< buckets per second (uniform: intervals per second)
   std::size_t buckets_ = 1;            ///< number of buckets (uniform: of intervals)
   std::vector<std::uint32_t> bucket_;  ///< interval holding each bucket start (+ sentinel)

@@ -21,14 +21,14 @@ inline Eigen::Matrix3d saltation_matrix(const Eigen::Vector3d& f_minus,
 inline Eigen::Matrix3d touchdown_saltation(const HybridSystem& s, const State& z) {
   const Guard h = s.touch_down_guard();
   return saltation_matrix(s.field(Phase::flight_down, z),
-                          s.field(Phase::stance, z, Branch::compression), s.reset_jacobian(h.id),
-                          h.gradient());
+                          s.field(Phase::stance, z, s.stance_mode(Branch::compression, z)),
+                          s.reset_jacobian(h.id), h.gradient());
 }
 
 /// Take-off S2U at z (y = l0, ydot > 0): stance (extension) -> flight.
 inline Eigen::Matrix3d takeoff_saltation(const HybridSystem& s, const State& z) {
   const Guard h = s.take_off_guard();
-  return saltation_matrix(s.field(Phase::stance, z, Branch::extension),
+  return saltation_matrix(s.field(Phase::stance, z, s.stance_mode(Branch::extension, z)),
                           s.field(Phase::flight_up, z), s.reset_jacobian(h.id), h.gradient());
 }
 
@@ -46,6 +46,19 @@ inline Eigen::Matrix3d apex_saltation(const HybridSystem& s, const State& z) {
 inline Eigen::Matrix3d velocity_zero_saltation(const HybridSystem& s, const State& z, Branch from) {
   const Branch to = from == Branch::compression ? Branch::extension : Branch::compression;
   const Guard h = s.velocity_zero_guard(from);
+  return saltation_matrix(s.field(Phase::stance, z, s.stance_mode(from, z)),
+                          s.field(Phase::stance, z, s.stance_mode(to, z)), s.reset_jacobian(h.id),
+                          h.gradient());
+}
+
+/// Crossing y = lopt in stance at z from side `from` to the other: the Hill f_l is C2 there
+/// (|s|^3 and its first two derivatives vanish at s = 0), so this is the identity too.
+inline Eigen::Matrix3d optimal_length_saltation(const HybridSystem& s, const State& z,
+                                                StanceMode from) {
+  StanceMode to = from;
+  to.side = from.side == LengthSide::above_optimum ? LengthSide::below_optimum
+                                                   : LengthSide::above_optimum;
+  const Guard h = s.optimal_length_guard(from.side);
   return saltation_matrix(s.field(Phase::stance, z, from), s.field(Phase::stance, z, to),
                           s.reset_jacobian(h.id), h.gradient());
 }
@@ -53,10 +66,10 @@ inline Eigen::Matrix3d velocity_zero_saltation(const HybridSystem& s, const Stat
 /// A kink of a(t_a) at t_a = z.ta where a jumps from a_minus to a_plus (only the periodic
 /// rule with unequal end values jumps; a continuous kink gives the identity).
 inline Eigen::Matrix3d activation_kink_saltation(const HybridSystem& s, const State& z,
-                                                 double a_minus, double a_plus, Branch b) {
+                                                 double a_minus, double a_plus, StanceMode mode) {
   const Guard h = s.kink_guard(z.ta);
-  const Eigen::Vector3d f_minus{z.ydot, s.stance_acceleration_at(z.y, z.ydot, a_minus, b), 1.0};
-  const Eigen::Vector3d f_plus{z.ydot, s.stance_acceleration_at(z.y, z.ydot, a_plus, b), 1.0};
+  const Eigen::Vector3d f_minus{z.ydot, s.stance_acceleration_at(z.y, z.ydot, a_minus, mode), 1.0};
+  const Eigen::Vector3d f_plus{z.ydot, s.stance_acceleration_at(z.y, z.ydot, a_plus, mode), 1.0};
   return saltation_matrix(f_minus, f_plus, s.reset_jacobian(h.id), h.gradient());
 }
 

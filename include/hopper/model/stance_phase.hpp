@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "hopper/model/bulirsch_stoer_stepper.hpp"
 #include "hopper/model/dopri5_stepper.hpp"
@@ -28,14 +29,32 @@ struct StanceField {
   static constexpr std::size_t kSize = 2;
   using Vector = std::array<double, kSize>;
   const HybridSystem* system;
-  Branch branch;
+  StanceMode mode;
 
   void operator()(const Vector& x, Vector& dx, double ta) const {
     dx[0] = x[1];
-    dx[1] = system->stance_acceleration(x[0], x[1], ta, branch);
+    dx[1] = system->stance_acceleration(x[0], x[1], ta, mode);
   }
   double acceleration(const Vector& x, double ta) const {
-    return system->stance_acceleration(x[0], x[1], ta, branch);
+    return system->stance_acceleration(x[0], x[1], ta, mode);
+  }
+};
+
+/// StanceField with f_l and f_v fixed at compile time (no dispatch per evaluation); what
+/// run_stance integrates an apex return with under the default stepper.
+template <ForceLength FL, ForceVelocity FV>
+struct StanceFieldOf {
+  static constexpr std::size_t kSize = 2;
+  using Vector = std::array<double, kSize>;
+  const HybridSystem* system;
+  StanceMode mode;
+
+  void operator()(const Vector& x, Vector& dx, double ta) const {
+    dx[0] = x[1];
+    dx[1] = system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
+  }
+  double acceleration(const Vector& x, double ta) const {
+    return system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
   }
 };
 
@@ -44,12 +63,12 @@ struct VariationalStanceField {
   static constexpr std::size_t kSize = 11;
   using Vector = std::array<double, kSize>;
   const HybridSystem* system;
-  Branch branch;
+  StanceMode mode;
 
   void operator()(const Vector& x, Vector& dx, double ta) const {
     Eigen::Vector3d f;
     Eigen::Matrix3d jac;
-    system->linearize(Phase::stance, State{x[0], x[1], ta}, branch, f, jac);
+    system->linearize(Phase::stance, State{x[0], x[1], ta}, mode, f, jac);
     dx[0] = f[0];
     dx[1] = f[1];
     Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi(x.data() + 2);
@@ -57,7 +76,7 @@ struct VariationalStanceField {
     dphi.noalias() = jac * phi;
   }
   double acceleration(const Vector& x, double ta) const {
-    return system->stance_acceleration(x[0], x[1], ta, branch);
+    return system->stance_acceleration(x[0], x[1], ta, mode);
   }
 };
 
@@ -92,7 +111,7 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
   out.min_y = x0[0];
   out.x = x0;
   out.ta = ta0;
-  Field field{&system, system.stance_branch(State{x0[0], x0[1], ta0})};
+  Field field{&system, system.stance_mode(State{x0[0], x0[1], ta0})};
   const double ta_end = ta0 + max_time;
   Stepper stepper(tol, kVariational && !tol.control_variational ? 2 : Field::kSize);
   stepper.restart(field, x0, ta0, tol.initial_step);
@@ -100,10 +119,11 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
   // Bounded: every segment takes at least one step (tol.max_steps in all) and at most
   // max_reversals + 1 branches are integrated.
   while (true) {
-    const std::array<Guard, 3> guards{system.take_off_guard(), system.fall_guard(),
-                                      system.velocity_zero_guard(field.branch)};
+    const std::array<Guard, 4> guards{system.take_off_guard(), system.fall_guard(),
+                                      system.velocity_zero_guard(field.mode.branch),
+                                      system.optimal_length_guard(field.mode.side)};
     const double t_stop = std::min(act.next_kink(out.ta), ta_end);
-    const Branch b = field.branch;
+    const Branch b = field.mode.branch;
     auto obs = [&](double t_from, double t_to, const Stepper& dense) {
       observe(t_from, t_to, dense, b);
     };
@@ -125,7 +145,7 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
         const double a_minus = act.value(seg.t - eps), a_plus = act.value(seg.t + eps);
         if (std::abs(a_plus - a_minus) > 1e-12) {
           const Eigen::Matrix3d s = activation_kink_saltation(
-              system, State{seg.x[0], seg.x[1], seg.t}, a_minus, a_plus, field.branch);
+              system, State{seg.x[0], seg.x[1], seg.t}, a_minus, a_plus, field.mode);
           Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi(out.x.data() + 2);
           phi = (s * phi).eval();
         }
@@ -152,6 +172,20 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
       out.end = StanceEnd::fell;
       break;
     }
+    if (fired == GuardId::optimal_length) {
+      // y = lopt: the Hill f_l is C2 there, so Phi needs no saltation (S = I); continue on
+      // the other side's formula.
+      out.x[0] = p.lopt;
+      e_start = energy(out.x);  // the work so far is counted; the branch goes on
+      field.mode.side = field.mode.side == LengthSide::above_optimum ? LengthSide::below_optimum
+                                                                     : LengthSide::above_optimum;
+      if (out.steps >= tol.max_steps) {
+        out.end = StanceEnd::failure;
+        break;
+      }
+      stepper.restart(field, out.x, out.ta, stepper.suggested_step());
+      continue;
+    }
     // ydot = 0: the lowest (or highest) point. The vector field is continuous there
     // (f_v(0) = 1 on both branches), so Phi needs no saltation (S = I exactly).
     ++out.reversals;
@@ -161,12 +195,46 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
       break;
     }
     out.x[1] = 0.0;
-    field.branch = field.branch == Branch::compression ? Branch::extension : Branch::compression;
+    field.mode.branch =
+        field.mode.branch == Branch::compression ? Branch::extension : Branch::compression;
     e_start = energy(out.x);
     stepper.restart(field, out.x, out.ta, stepper.suggested_step());
   }
   out.rejected = stepper.rejected();
   return out;
+}
+
+template <class T>
+struct TypeTag {
+  using type = T;
+};
+
+/// run(TypeTag<StanceFieldOf<FL, FV>>{}) for the system's f_l and f_v.
+template <class Run>
+auto run_with_fixed_laws(const HybridSystem& system, Run&& run) {
+  const ForceLength fl = system.model().fl_kind();
+  const ForceVelocity fv = system.model().fv_kind();
+  auto with_fv = [&](auto fl_tag) {
+    constexpr ForceLength FL = decltype(fl_tag)::value;
+    switch (fv) {
+      case ForceVelocity::constant:
+        return run(TypeTag<StanceFieldOf<FL, ForceVelocity::constant>>{});
+      case ForceVelocity::linear:
+        return run(TypeTag<StanceFieldOf<FL, ForceVelocity::linear>>{});
+      case ForceVelocity::hill:
+        break;
+    }
+    return run(TypeTag<StanceFieldOf<FL, ForceVelocity::hill>>{});
+  };
+  switch (fl) {
+    case ForceLength::constant:
+      return with_fv(std::integral_constant<ForceLength, ForceLength::constant>{});
+    case ForceLength::linear:
+      return with_fv(std::integral_constant<ForceLength, ForceLength::linear>{});
+    case ForceLength::hill:
+      break;
+  }
+  return with_fv(std::integral_constant<ForceLength, ForceLength::hill>{});
 }
 
 }  // namespace detail
@@ -179,6 +247,15 @@ StanceOutcome<Field::kSize> run_stance(const HybridSystem& system, const typenam
                                        double ta0, double max_time, const IntegratorTolerances& tol,
                                        Observer&& observe, int max_reversals = 64) {
   constexpr std::size_t N = Field::kSize;
+  if constexpr (std::is_same_v<Field, StanceField>) {
+    if (tol.stepper == StepperKind::dopri5) {
+      return detail::run_with_fixed_laws(system, [&](auto fixed) {
+        using Fixed = typename decltype(fixed)::type;
+        return detail::run_stance_with<Fixed, Dopri5Stepper<N>>(system, x0, ta0, max_time, tol,
+                                                                observe, max_reversals);
+      });
+    }
+  }
   switch (tol.stepper) {
     case StepperKind::fehlberg78:
       return detail::run_stance_with<Field, Fehlberg78Stepper<N>>(system, x0, ta0, max_time, tol,
