@@ -1,10 +1,14 @@
 // `hopper simulate`: a trajectory of any controller as tidy CSV
-// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase).
+// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase), or with --apex-only one row per apex
+// (hop, t_s, y_m, period_s, status), streamed without sampling the hops.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
@@ -17,10 +21,11 @@ struct SimulateArgs {
   SystemOptions system;
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
-  int hops = 5;
+  long hops = 5;
   double dt = 1e-3;
   double max_stance_time = 3.0;
   std::string out;
+  bool apex_only = false;
 };
 
 class CsvSink : public TrajectorySink {
@@ -41,8 +46,33 @@ class CsvSink : public TrajectorySink {
   std::ostream& os_;
 };
 
+/// One CSV row per hop, formatted into a buffer that is flushed in large blocks.
+class ApexRows {
+ public:
+  explicit ApexRows(std::ostream& os) : os_(os) { os_ << "hop,t_s,y_m,period_s,status\n"; }
+  ~ApexRows() { flush(); }
+  void add(long hop, double t_end, const Hop& h) {
+    fmt::format_to(std::back_inserter(buf_), "{},{:.10g},{:.10g},{:.10g},{}\n", hop, t_end, h.end.y,
+                   h.duration, to_string(h.status));
+    ++rows;
+    if (buf_.size() > (1 << 16)) flush();
+  }
+  void flush() {
+    os_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+  long rows = 0;
+
+ private:
+  std::ostream& os_;
+  fmt::memory_buffer buf_;
+};
+
 int run_simulate(const SimulateArgs& args) {
-  if (args.hops < 1 || args.hops > 100000) throw InputError("--hops must be in [1, 100000]");
+  const long max_hops = args.apex_only ? 100000000L : 100000L;
+  if (args.hops < 1 || args.hops > max_hops)
+    throw InputError("--hops must be in [1, " + std::to_string(max_hops) + "]" +
+                     (args.apex_only ? "" : " (up to 1e8 with --apex-only)"));
   if (!(args.dt > 0 && args.dt <= 0.1)) throw InputError("--dt must be in (0, 0.1] s");
   if (!(args.max_stance_time > 0)) throw InputError("--max-stance-time must be positive");
   if (!args.start.empty() && args.start.size() != 3) {
@@ -63,29 +93,48 @@ int run_simulate(const SimulateArgs& args) {
   } else if (global_flags().json) {
     throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
   }
-  CsvSink sink(args.out.empty() ? std::cout : file, args.dt);
-  const Simulation sim = simulate(*c.model, *c.activation, start, args.hops, opt, &sink);
+  std::ostream& os = args.out.empty() ? std::cout : file;
+  long rows = 0;
+  SimulationSummary sim;
+  std::vector<double> apex_heights;
+  if (args.apex_only) {
+    ApexRows table(os);
+    sim = simulate_hops(*c.model, *c.activation, start, args.hops, opt,
+                        [&](const Hop& hop, double t_start) {
+                          table.add(sim.hops + 1, t_start + hop.duration, hop);
+                          return true;
+                        });
+    table.flush();
+    rows = table.rows;
+  } else {
+    CsvSink sink(os, args.dt);
+    sim = simulate_hops(
+        *c.model, *c.activation, start, args.hops, opt,
+        [&](const Hop& hop, double) {
+          if (hop.status == HopStatus::apex) apex_heights.push_back(hop.end.y);
+          return true;
+        },
+        &sink);
+    rows = sink.rows;
+  }
   if (!args.out.empty()) {
     file.close();
     if (std::rename(tmp.c_str(), args.out.c_str()) != 0)
       throw InputError("cannot write '" + args.out + "'");
   }
-  nlohmann::json apexes = nlohmann::json::array();
-  for (const auto& h : sim.hops)
-    if (h.status == HopStatus::apex) apexes.push_back(h.end.y);
   nlohmann::json summary = {{"controller", c.label},
                             {"system", to_json(c.system)},
                             {"start", {{"y", start.y}, {"ydot", start.ydot}, {"ta", start.ta}}},
-                            {"hops", sim.hops.size()},
+                            {"hops", sim.hops},
                             {"status", to_string(sim.status)},
                             {"time_s", sim.time},
-                            {"apex_heights_m", apexes},
-                            {"rows", sink.rows}};
+                            {"rows", rows}};
+  if (!args.apex_only) summary["apex_heights_m"] = apex_heights;  // the CSV has them otherwise
   if (!args.out.empty()) summary["out"] = args.out;
   if (global_flags().json) {
     print_json(summary);
   } else {
-    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops.size(), sim.time,
+    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops, sim.time,
                  to_string(sim.status), args.out.empty() ? "" : ", written to " + args.out);
   }
   return sim.status == HopStatus::apex ? 0 : 1;
@@ -105,6 +154,8 @@ const CommandRegistrar reg(
                      "a stance longer than this [s] ends the run as stuck")
           ->capture_default_str();
       sub.add_option("--out", args->out, "CSV file (default: stdout)");
+      sub.add_flag("--apex-only", args->apex_only,
+                   "one CSV row per apex (hop, t_s, y_m, period_s, status) instead of samples");
       return [args] { return run_simulate(*args); };
     });
 
