@@ -99,9 +99,10 @@ int run_simulate(const SimulateArgs& args) {
   std::vector<double> apex_heights;
   if (args.apex_only) {
     ApexRows table(os);
+    long hop_index = 0;
     sim = simulate_hops(*c.model, *c.activation, start, args.hops, opt,
                         [&](const Hop& hop, double t_start) {
-                          table.add(sim.hops + 1, t_start + hop.duration, hop);
+                          table.add(++hop_index, t_start + hop.duration, hop);
                           return true;
                         });
     table.flush();
