@@ -23,16 +23,17 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   State touchdown = flight_state(apex, t_td, p.g);
   touchdown.y = p.l0;
 
-  // Stance with the variational equation: x = [y, ydot, Phi (row-major 3x3 = I)].
-  const VariationalStanceField::Vector x0{p.l0, touchdown.ydot, 1, 0, 0, 0, 1, 0, 0, 0, 1};
-  const auto st = run_stance<VariationalStanceField>(
-      system, x0, touchdown.ta, options.max_stance_time, options.tolerances, NoStanceObserver());
+  // Stance with the variational equation (eq. 18) for the (y, ydot) block of Phi.
+  const auto st = run_stance<VariationalStanceField>(system, variational_start(touchdown),
+                                                     touchdown.ta, options.max_stance_time,
+                                                     options.tolerances, NoStanceObserver());
   if (st.end != StanceEnd::take_off) {
     out.message = "the stance did not end in a take-off";
     return out;
   }
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi_s(st.x.data() + 2);
   const State takeoff{p.l0, st.x[1], st.ta};
+  const Eigen::Matrix3d phi_s = stance_fundamental_matrix(
+      system, touchdown, system.stance_mode(touchdown), takeoff, st.mode, st.x);
   const double t_up = flight_time_to_apex(takeoff, p.g);
   const State next = flight_apex(takeoff, p.g);
 

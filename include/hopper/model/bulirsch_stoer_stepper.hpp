@@ -19,7 +19,7 @@ class BulirschStoerStepper {
   using Vector = std::array<double, N>;
   static constexpr bool kExactDenseOutput = true;
 
-  BulirschStoerStepper(const IntegratorTolerances& tol, std::size_t /*controlled*/)
+  BulirschStoerStepper(const IntegratorTolerances& tol, std::size_t /*state*/)
       : stepper_(tol.abs_tol, tol.rel_tol, 1.0, 0.0, tol.max_step), max_step_(tol.max_step) {}
 
   template <class Field>

@@ -30,8 +30,10 @@ class Dopri5Stepper {
   using Vector = std::array<double, N>;
   static constexpr bool kExactDenseOutput = true;
 
-  Dopri5Stepper(const IntegratorTolerances& tol, std::size_t controlled)
-      : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, controlled),
+  /// `state`: how many leading components are the state (the rest is a fundamental-matrix
+  /// block, controlled as IntegratorTolerances::variational_factor says).
+  Dopri5Stepper(const IntegratorTolerances& tol, std::size_t state)
+      : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, state, tol.variational_factor),
                     PiStepAdjuster(tol.max_step)),
         max_step_(tol.max_step) {}
 

@@ -27,8 +27,8 @@ class Fehlberg78Stepper {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-  Fehlberg78Stepper(const IntegratorTolerances& tol, std::size_t controlled)
-      : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, controlled),
+  Fehlberg78Stepper(const IntegratorTolerances& tol, std::size_t state)
+      : controller_(ScaledErrorChecker(tol.abs_tol, tol.rel_tol, state, tol.variational_factor),
                     PiStepAdjuster(tol.max_step)),
         max_step_(tol.max_step) {}
 #pragma GCC diagnostic pop

@@ -58,19 +58,37 @@ struct ForceLengthRelation {
   }
   double value(double y) const { return value(y, side_of(y)); }
 
-  double derivative(double y, LengthSide side) const {
+  /// f_l and df_l/dy of variant V together (one exp for the Hill f_l).
+  template <ForceLength V>
+  void evaluate_of(double y, LengthSide side, double& f, double& df) const {
+    if constexpr (V == ForceLength::constant) {
+      f = 1.0;
+      df = 0.0;
+    } else if constexpr (V == ForceLength::linear) {
+      f = k * (l0 - y);
+      df = -k;
+    } else {
+      const double s = (y - lopt) / w;
+      const double sign = side == LengthSide::above_optimum ? 1.0 : -1.0;
+      f = std::exp(sign * c * s * s * s);
+      df = f * sign * 3.0 * c * s * s / w;
+    }
+  }
+  void evaluate(double y, LengthSide side, double& f, double& df) const {
+    f = df = 0.0;
     switch (kind) {
       case ForceLength::constant:
-        return 0.0;
+        return evaluate_of<ForceLength::constant>(y, side, f, df);
       case ForceLength::linear:
-        return -k;
-      case ForceLength::hill: {
-        const double s = (y - lopt) / w;
-        const double d = value(y, side) * c * 3.0 * s * s / w;
-        return side == LengthSide::above_optimum ? d : -d;
-      }
+        return evaluate_of<ForceLength::linear>(y, side, f, df);
+      case ForceLength::hill:
+        return evaluate_of<ForceLength::hill>(y, side, f, df);
     }
-    return 0.0;
+  }
+  double derivative(double y, LengthSide side) const {
+    double f, df;
+    evaluate(y, side, f, df);
+    return df;
   }
   double derivative(double y) const { return derivative(y, side_of(y)); }
 };

@@ -52,22 +52,40 @@ struct ForceVelocityRelation {
   }
   double value(double v) const { return value(v, branch_of(v)); }
 
-  double derivative(double v, Branch b) const {
+  /// f_v and df_v/dydot of variant V together.
+  template <ForceVelocity V>
+  void evaluate_of(double v, Branch b, double& f, double& df) const {
+    if constexpr (V == ForceVelocity::constant) {
+      f = 1.0;
+      df = 0.0;
+    } else if constexpr (V == ForceVelocity::linear) {
+      f = 1.0 - mu * v;
+      df = -mu;
+    } else if (b == Branch::extension) {
+      const double d = vmax - K * v;
+      f = (vmax + v) / d;
+      df = vmax * (1.0 + K) / (d * d);
+    } else {
+      const double d = -7.56 * K * v - vmax;
+      f = N + (N - 1.0) * (vmax - v) / d;
+      df = (N - 1.0) * (-d + 7.56 * K * (vmax - v)) / (d * d);
+    }
+  }
+  void evaluate(double v, Branch b, double& f, double& df) const {
+    f = df = 0.0;
     switch (kind) {
       case ForceVelocity::constant:
-        return 0.0;
+        return evaluate_of<ForceVelocity::constant>(v, b, f, df);
       case ForceVelocity::linear:
-        return -mu;
+        return evaluate_of<ForceVelocity::linear>(v, b, f, df);
       case ForceVelocity::hill:
-        if (b == Branch::extension) {
-          const double d = vmax - K * v;
-          return vmax * (1.0 + K) / (d * d);
-        } else {
-          const double d = -7.56 * K * v - vmax;
-          return (N - 1.0) * (-d + 7.56 * K * (vmax - v)) / (d * d);
-        }
+        return evaluate_of<ForceVelocity::hill>(v, b, f, df);
     }
-    return 0.0;
+  }
+  double derivative(double v, Branch b) const {
+    double f, df;
+    evaluate(v, b, f, df);
+    return df;
   }
 };
 

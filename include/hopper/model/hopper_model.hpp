@@ -57,15 +57,34 @@ class HopperModel {
     return clip_in_stance(y, params_.Fmax * a * fl_.template value_of<FL>(y, side) *
                                  fv_.template value_of<FV>(ydot, branch));
   }
-  ForceGradient stance_force_gradient(double y, double ydot, double a, Branch branch,
-                                      LengthSide side) const {
-    const double fl = fl_.value(y, side), fv = fv_.value(ydot, branch);
-    if (params_.Fmax * a * fl * fv <= 0 && y < params_.l0) return {};
-    return {params_.Fmax * a * fl_.derivative(y, side) * fv,
-            params_.Fmax * a * fl * fv_.derivative(ydot, branch), params_.Fmax * fl * fv};
+  /// The stance force and its gradient from one evaluation of f_l, f_v and their
+  /// derivatives (what the variational equation needs at every stage).
+  struct ForceAndGradient {
+    double force = 0;
+    ForceGradient gradient;
+  };
+  ForceAndGradient stance_force_and_gradient(double y, double ydot, double a, Branch branch,
+                                             LengthSide side) const {
+    double fl, dfl, fv, dfv;
+    fl_.evaluate(y, side, fl, dfl);
+    fv_.evaluate(ydot, branch, fv, dfv);
+    return combine(y, a, fl, dfl, fv, dfv);
+  }
+  template <ForceLength FL, ForceVelocity FV>
+  ForceAndGradient stance_force_and_gradient_of(double y, double ydot, double a, Branch branch,
+                                                LengthSide side) const {
+    double fl, dfl, fv, dfv;
+    fl_.template evaluate_of<FL>(y, side, fl, dfl);
+    fv_.template evaluate_of<FV>(ydot, branch, fv, dfv);
+    return combine(y, a, fl, dfl, fv, dfv);
   }
 
  private:
+  ForceAndGradient combine(double y, double a, double fl, double dfl, double fv, double dfv) const {
+    const double f = params_.Fmax * a * fl * fv;
+    if (!(f > 0 || y >= params_.l0)) return {};  // clipped inside the stance
+    return {f, {params_.Fmax * a * dfl * fv, params_.Fmax * a * fl * dfv, params_.Fmax * fl * fv}};
+  }
   double clip_in_stance(double y, double f) const { return (f > 0 || y >= params_.l0) ? f : 0.0; }
   ForceGradient unclipped_gradient(double y, double ydot, double a, Branch branch, double fl,
                                    double fv) const {

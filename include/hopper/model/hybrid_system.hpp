@@ -111,9 +111,17 @@ class HybridSystem {
                                            StanceMode mode) const {
     double a, da;
     activation_->evaluate(ta, a, da);
-    const auto grad = model_.stance_force_gradient(y, ydot, a, mode.branch, mode.side);
-    return {model_.stance_force(y, ydot, a, mode.branch, mode.side) * inv_m_ - g_, grad.dy * inv_m_,
-            grad.dydot * inv_m_, grad.da * da * inv_m_};
+    return linearization(model_.stance_force_and_gradient(y, ydot, a, mode.branch, mode.side), da);
+  }
+  /// The same with f_l and f_v fixed at compile time (they must match the model's).
+  template <ForceLength FL, ForceVelocity FV>
+  StanceLinearization stance_linearization_of(double y, double ydot, double ta,
+                                              StanceMode mode) const {
+    double a, da;
+    activation_->evaluate(ta, a, da);
+    return linearization(
+        model_.template stance_force_and_gradient_of<FL, FV>(y, ydot, a, mode.branch, mode.side),
+        da);
   }
 
   // --- guards -------------------------------------------------------------------------
@@ -162,6 +170,11 @@ class HybridSystem {
   Eigen::Matrix3d reset_jacobian(GuardId id) const;
 
  private:
+  StanceLinearization linearization(const HopperModel::ForceAndGradient& fg, double da) const {
+    return {fg.force * inv_m_ - g_, fg.gradient.dy * inv_m_, fg.gradient.dydot * inv_m_,
+            fg.gradient.da * da * inv_m_};
+  }
+
   HopperModel model_;
   const Activation* activation_;
   double inv_m_, g_;

@@ -28,11 +28,10 @@ struct IntegratorTolerances {
   double event_time_tol = 1e-13;   ///< a guard's time is refined until the update is below this [s]
   std::size_t max_steps = 200000;  ///< hard bound on accepted steps per smooth segment
   StepperKind stepper = StepperKind::dopri5;
-  /// Also control the error of the fundamental matrix in the variational stance (eq. 18).
-  /// Needed: the t_a column of Phi is driven by a'(t_a), one derivative rougher than what
-  /// the state sees (the C1 nodes of a cubic a(t) are C0 nodes of a'), so steps chosen for
-  /// [y, ydot] alone leave it ~1e-4 off.
-  bool control_variational = true;
+  /// The fundamental-matrix block of the variational stance (eq. 18) is held to this many
+  /// times the state's error bounds (0: not controlled, it rides on the state's steps).
+  /// Measured (docs/decisions.md): mu to 8e-9 at 10, 2e-9 at 1, 6e-7 uncontrolled.
+  double variational_factor = 10.0;
 };
 
 }  // namespace hopper

@@ -6,9 +6,10 @@
 // Kinks of a(t_a) are never stepped across; the C1 nodes of a cubic activation need no
 // restart (Activation::next_kink).
 //
-// StanceField integrates x = [y, ydot]; VariationalStanceField appends the 3x3 fundamental
-// matrix Phi (row-major) of the variational equation (eq. 18), Phi' = (df/dz) Phi with
-// df/dz from HybridSystem::jacobian, for z = [y, ydot, t_a].
+// StanceField integrates x = [y, ydot]; VariationalStanceField appends the (y, ydot) block
+// of the fundamental matrix Phi of the variational equation (eq. 18), Phi' = (df/dz) Phi
+// with df/dz from the HybridSystem, for z = [y, ydot, t_a]; stance_fundamental_matrix
+// completes Phi.
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
@@ -58,27 +59,83 @@ struct StanceFieldOf {
   }
 };
 
-/// x = [y, ydot, Phi]: eq. (18) along the stance.
+/// x = [y, ydot, Phi_yy, Phi_y,ydot, Phi_ydot,y, Phi_ydot,ydot]: eq. (18) along the stance
+/// for the (y, ydot) block of the fundamental matrix, Phi' = (df/dz) Phi with df/dz from
+/// HybridSystem::stance_linearization (the stance row of HybridSystem::jacobian). The block is all
+/// the integration needs: the t_a row of Phi stays [0 0 1] (t_a' = 1), and the t_a column follows
+/// from the flow identity of the autonomous field, Phi f(z0) = f(z1) (stance_fundamental_matrix).
+/// That column is driven by a'(t_a), one derivative rougher than anything the state sees (the C1
+/// nodes of a cubic a(t) are C0 nodes of a'); integrating it would cost many more steps for the
+/// same accuracy.
 struct VariationalStanceField {
-  static constexpr std::size_t kSize = 11;
+  static constexpr std::size_t kSize = 6;
   using Vector = std::array<double, kSize>;
   const HybridSystem* system;
   StanceMode mode;
 
   void operator()(const Vector& x, Vector& dx, double ta) const {
-    Eigen::Vector3d f;
-    Eigen::Matrix3d jac;
-    system->linearize(Phase::stance, State{x[0], x[1], ta}, mode, f, jac);
-    dx[0] = f[0];
-    dx[1] = f[1];
-    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi(x.data() + 2);
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> dphi(dx.data() + 2);
-    dphi.noalias() = jac * phi;
+    // The (y, ydot) rows of df/dz are [0 1 0] and [d_y d_ydot d_ta] (HybridSystem::jacobian).
+    const auto lin = system->stance_linearization(x[0], x[1], ta, mode);
+    dx[0] = x[1];
+    dx[1] = lin.acceleration;
+    dx[2] = x[4];
+    dx[3] = x[5];
+    dx[4] = lin.d_y * x[2] + lin.d_ydot * x[4];
+    dx[5] = lin.d_y * x[3] + lin.d_ydot * x[5];
   }
   double acceleration(const Vector& x, double ta) const {
     return system->stance_acceleration(x[0], x[1], ta, mode);
   }
 };
+
+/// VariationalStanceField with f_l and f_v fixed at compile time (what run_stance integrates
+/// under the default stepper); the same equations, df/dz from stance_linearization_of.
+template <ForceLength FL, ForceVelocity FV>
+struct VariationalStanceFieldOf {
+  static constexpr std::size_t kSize = 6;
+  using Vector = std::array<double, kSize>;
+  const HybridSystem* system;
+  StanceMode mode;
+
+  void operator()(const Vector& x, Vector& dx, double ta) const {
+    // The (y, ydot) rows of df/dz are [0 1 0] and [d_y d_ydot d_ta].
+    const auto lin = system->template stance_linearization_of<FL, FV>(x[0], x[1], ta, mode);
+    dx[0] = x[1];
+    dx[1] = lin.acceleration;
+    dx[2] = x[4];
+    dx[3] = x[5];
+    dx[4] = lin.d_y * x[2] + lin.d_ydot * x[4];
+    dx[5] = lin.d_y * x[3] + lin.d_ydot * x[5];
+  }
+  double acceleration(const Vector& x, double ta) const {
+    return system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
+  }
+};
+
+/// The start of a variational stance: [y, ydot, I].
+inline VariationalStanceField::Vector variational_start(const State& z) {
+  return {z.y, z.ydot, 1.0, 0.0, 0.0, 1.0};
+}
+
+/// The 3x3 fundamental matrix of a stance from z0 (on piece mode0) to z1 (on piece mode1),
+/// given the integrated (y, ydot) block in x: the t_a column from Phi f(z0) = f(z1), which
+/// holds across every continuous kink on the way (velocity reversal, y = lopt, kinks of a)
+/// and across a jump of a (its saltation maps f- to f+).
+inline Eigen::Matrix3d stance_fundamental_matrix(const HybridSystem& system, const State& z0,
+                                                 StanceMode mode0, const State& z1,
+                                                 StanceMode mode1,
+                                                 const VariationalStanceField::Vector& x) {
+  const Eigen::Vector3d f0 = system.field(Phase::stance, z0, mode0);
+  const Eigen::Vector3d f1 = system.field(Phase::stance, z1, mode1);
+  Eigen::Matrix3d phi = Eigen::Matrix3d::Zero();
+  phi(0, 0) = x[2];
+  phi(0, 1) = x[3];
+  phi(1, 0) = x[4];
+  phi(1, 1) = x[5];
+  phi(2, 2) = 1.0;
+  for (int r = 0; r < 2; ++r) phi(r, 2) = f1[r] - f0[0] * phi(r, 0) - f0[1] * phi(r, 1);
+  return phi;
+}
 
 enum class StanceEnd { take_off, fell, timeout, failure };
 
@@ -92,6 +149,7 @@ struct StanceOutcome {
   double min_y = 0;           ///< lowest height reached (at a reversal) [m]
   std::size_t steps = 0;      ///< accepted steps
   std::size_t rejected = 0;   ///< rejected trial steps
+  StanceMode mode;            ///< the smooth piece the stance ended on
 };
 
 namespace detail {
@@ -101,7 +159,6 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
                                             const typename Field::Vector& x0, double ta0,
                                             double max_time, const IntegratorTolerances& tol,
                                             Observer& observe, int max_reversals) {
-  constexpr bool kVariational = Field::kSize > 2;
   const Parameters& p = system.params();
   const Activation& act = system.activation();
   auto energy = [&](const typename Field::Vector& x) {
@@ -113,7 +170,7 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
   out.ta = ta0;
   Field field{&system, system.stance_mode(State{x0[0], x0[1], ta0})};
   const double ta_end = ta0 + max_time;
-  Stepper stepper(tol, kVariational && !tol.control_variational ? 2 : Field::kSize);
+  Stepper stepper(tol, 2);
   stepper.restart(field, x0, ta0, tol.initial_step);
   double e_start = energy(x0);
   // Bounded: every segment takes at least one step (tol.max_steps in all) and at most
@@ -139,17 +196,8 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
         break;
       }
       // A kink of a(t_a): restart there. A jump of a (periodic rule with unequal ends) is a
-      // switching surface t_a = t_k with saltation S = I + (f+ - f-) e3^T (eq. 19).
-      if constexpr (kVariational) {
-        const double eps = 1e-12 * std::max(1.0, std::abs(seg.t));
-        const double a_minus = act.value(seg.t - eps), a_plus = act.value(seg.t + eps);
-        if (std::abs(a_plus - a_minus) > 1e-12) {
-          const Eigen::Matrix3d s = activation_kink_saltation(
-              system, State{seg.x[0], seg.x[1], seg.t}, a_minus, a_plus, field.mode);
-          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> phi(out.x.data() + 2);
-          phi = (s * phi).eval();
-        }
-      }
+      // switching surface t_a = t_k with saltation S = I + (f+ - f-) e3^T (eq. 19), which
+      // leaves the integrated (y, ydot) block of Phi unchanged (its t_a row is zero).
       stepper.restart(field, out.x, out.ta, stepper.suggested_step());
       continue;
     }
@@ -201,6 +249,7 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
     stepper.restart(field, out.x, out.ta, stepper.suggested_step());
   }
   out.rejected = stepper.rejected();
+  out.mode = field.mode;
   return out;
 }
 
@@ -209,8 +258,22 @@ struct TypeTag {
   using type = T;
 };
 
-/// run(TypeTag<StanceFieldOf<FL, FV>>{}) for the system's f_l and f_v.
-template <class Run>
+/// The compile-time-law counterpart of a field.
+template <class Field>
+struct FixedLawOf;
+template <>
+struct FixedLawOf<StanceField> {
+  template <ForceLength FL, ForceVelocity FV>
+  using type = StanceFieldOf<FL, FV>;
+};
+template <>
+struct FixedLawOf<VariationalStanceField> {
+  template <ForceLength FL, ForceVelocity FV>
+  using type = VariationalStanceFieldOf<FL, FV>;
+};
+
+/// run(TypeTag<FieldOf<FL, FV>>{}) for the system's f_l and f_v.
+template <template <ForceLength, ForceVelocity> class FieldOf, class Run>
 auto run_with_fixed_laws(const HybridSystem& system, Run&& run) {
   const ForceLength fl = system.model().fl_kind();
   const ForceVelocity fv = system.model().fv_kind();
@@ -218,13 +281,13 @@ auto run_with_fixed_laws(const HybridSystem& system, Run&& run) {
     constexpr ForceLength FL = decltype(fl_tag)::value;
     switch (fv) {
       case ForceVelocity::constant:
-        return run(TypeTag<StanceFieldOf<FL, ForceVelocity::constant>>{});
+        return run(TypeTag<FieldOf<FL, ForceVelocity::constant>>{});
       case ForceVelocity::linear:
-        return run(TypeTag<StanceFieldOf<FL, ForceVelocity::linear>>{});
+        return run(TypeTag<FieldOf<FL, ForceVelocity::linear>>{});
       case ForceVelocity::hill:
         break;
     }
-    return run(TypeTag<StanceFieldOf<FL, ForceVelocity::hill>>{});
+    return run(TypeTag<FieldOf<FL, ForceVelocity::hill>>{});
   };
   switch (fl) {
     case ForceLength::constant:
@@ -247,13 +310,15 @@ StanceOutcome<Field::kSize> run_stance(const HybridSystem& system, const typenam
                                        double ta0, double max_time, const IntegratorTolerances& tol,
                                        Observer&& observe, int max_reversals = 64) {
   constexpr std::size_t N = Field::kSize;
-  if constexpr (std::is_same_v<Field, StanceField>) {
+  if constexpr (std::is_same_v<Field, StanceField> ||
+                std::is_same_v<Field, VariationalStanceField>) {
     if (tol.stepper == StepperKind::dopri5) {
-      return detail::run_with_fixed_laws(system, [&](auto fixed) {
-        using Fixed = typename decltype(fixed)::type;
-        return detail::run_stance_with<Fixed, Dopri5Stepper<N>>(system, x0, ta0, max_time, tol,
-                                                                observe, max_reversals);
-      });
+      return detail::run_with_fixed_laws<detail::FixedLawOf<Field>::template type>(
+          system, [&](auto fixed) {
+            using Fixed = typename decltype(fixed)::type;
+            return detail::run_stance_with<Fixed, Dopri5Stepper<N>>(system, x0, ta0, max_time, tol,
+                                                                    observe, max_reversals);
+          });
     }
   }
   switch (tol.stepper) {
