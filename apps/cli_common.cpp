@@ -2,11 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 
-#include "hopper/activation/symmetric_design.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/scorecard.hpp"
@@ -44,28 +41,21 @@ bool SystemOptions::given() const {
          !config.empty();
 }
 
-SystemSpec SystemOptions::resolve(const SystemSpec* base) const {
-  SystemSpec s = base ? *base : SystemSpec{};
-  if (!base || (fl_opt && fl_opt->count() > 0)) s.fl = parse_force_length(fl);
-  if (!base || (fv_opt && fv_opt->count() > 0)) s.fv = parse_force_velocity(fv);
-  if (!config.empty()) {
-    std::error_code ec;
-    if (std::filesystem::exists(config, ec) && !std::filesystem::is_regular_file(config, ec)) {
-      throw InputError("config file '" + config + "' is not a regular file");
-    }
-    std::ifstream in(config);
-    if (!in) throw InputError("cannot open config file '" + config + "'");
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError("config file '" + config + "' is not valid JSON: " + e.what());
-    }
-    if (j.contains("parameters")) j = j["parameters"];
-    s.parameters.apply_json(j);
+SystemOverrides SystemOptions::overrides() const {
+  SystemOverrides o;
+  if (fl_opt && fl_opt->count() > 0) o.fl = parse_force_length(fl);
+  if (fv_opt && fv_opt->count() > 0) o.fv = parse_force_velocity(fv);
+  if (!config.empty()) o.parameters = read_parameter_config(config);
+  for (const auto& a : params) {
+    o.parameters.push_back(with_option("--param", [&] { return Parameters::parse_assignment(a); }));
   }
-  for (const auto& a : params) s.parameters.apply_assignment(a);
-  s.parameters.validate();
+  return o;
+}
+
+SystemSpec SystemOptions::base() const {
+  SystemSpec s;
+  s.fl = parse_force_length(fl);
+  s.fv = parse_force_velocity(fv);
   return s;
 }
 
@@ -77,54 +67,14 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
 }
 
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
-  Controller c;
-  if (!ctl.activation_file.empty() && is_csv_path(ctl.activation_file)) {
-    // A CSV profile (t_s, a) carries no system: it runs on the one named by the options.
-    c.system = sys.resolve();
-    c.model = std::make_shared<HopperModel>(c.system.model());
-    c.activation = load_activation_csv(ctl.activation_file);
-    c.label = ctl.activation_file;
-    c.start_height = ctl.y0 ? *ctl.y0 : c.system.parameters.l0 + 0.08;
-    return c;
+  if (ctl.activation_file.empty()) {
+    spdlog::debug("designing a_S");
+    return symmetric_controller(sys.resolve(), ctl.y0);
   }
-  if (!ctl.activation_file.empty()) {
-    const LoadedProfile file = read_profile_file(ctl.activation_file);
-    c.system = sys.resolve(&file.system);
-    if (sys.given()) spdlog::warn("using the profile on the system named on the command line");
-    c.model = std::make_shared<HopperModel>(c.system.model());
-    c.activation = activation_from_json(file.document["activation"], *c.model);
-    c.label = ctl.activation_file;
-    const auto& d = file.document;
-    const double l0 = c.system.parameters.l0;
-    c.start_height = l0 + 0.08;
-    if (d.contains("orbit") && d["orbit"].contains("y_max") && d["orbit"]["y_max"].is_number()) {
-      c.start_height = d["orbit"]["y_max"].get<double>();
-    } else if (d["activation"].contains("y0_m") && d["activation"]["y0_m"].is_number()) {
-      c.start_height = d["activation"]["y0_m"].get<double>();
-    }
-    if (ctl.y0) c.start_height = *ctl.y0;
-    return c;
+  if (sys.given() && !is_csv_path(ctl.activation_file)) {
+    spdlog::warn("using the profile on the system named on the command line");
   }
-  c.system = sys.resolve();
-  c.model = std::make_shared<HopperModel>(c.system.model());
-  SymmetricDesignOptions opt;
-  opt.y0 = ctl.y0;
-  spdlog::debug("designing a_S for {}", c.model->name());
-  const SymmetricDesign d = design_symmetric(*c.model, opt);
-  if (!d.ok) throw ComputationError("symmetric design for " + c.model->name() + ": " + d.message);
-  c.activation = d.activation;
-  c.label = "symmetric " + c.model->name();
-  c.start_height = d.y0;
-  c.design = {{"kappa", d.kappa}, {"y0", d.y0}, {"max_activation", d.activation->max_value()}};
-  return c;
-}
-
-std::vector<std::pair<ForceLength, ForceVelocity>> paper_systems() {
-  std::vector<std::pair<ForceLength, ForceVelocity>> out;
-  for (auto fv : {ForceVelocity::linear, ForceVelocity::hill})
-    for (auto fl : {ForceLength::constant, ForceLength::linear, ForceLength::hill})
-      out.emplace_back(fl, fv);
-  return out;
+  return controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0);
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }

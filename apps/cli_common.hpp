@@ -10,8 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "hopper/activation/profile_io.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/controller.hpp"
 
 namespace hopper::cli {
 
@@ -37,6 +38,17 @@ struct CommandRegistrar {
   CommandRegistrar(std::string name, std::string description, Setup setup);
 };
 
+/// Runs `f`, prefixing an InputError's message with the option it concerns (library
+/// messages do not name CLI flags); returns what `f` returns.
+template <class F>
+auto with_option(const char* option, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(std::string(option) + ": " + e.what());
+  }
+}
+
 /// --fl, --fv, --param name=value (repeatable), --config FILE.
 struct SystemOptions {
   std::string fl = "constant", fv = "linear", config;
@@ -45,8 +57,12 @@ struct SystemOptions {
   void add_to(CLI::App& app);
   /// True if the user named the system explicitly (overriding a profile's own system).
   bool given() const;
-  /// The system: `base` (e.g. from a profile file) or the defaults, with the options applied.
-  SystemSpec resolve(const SystemSpec* base = nullptr) const;
+  /// What the options change (--config values first, then each --param in order).
+  SystemOverrides overrides() const;
+  /// The named f_l-f_v (default constant-linear) with Table 1 parameters, no overrides.
+  SystemSpec base() const;
+  /// base() with the overrides applied.
+  SystemSpec resolve() const { return overrides().apply(base()); }
 };
 
 /// --activation FILE and --y0 H.
@@ -56,24 +72,10 @@ struct ControllerOptions {
   void add_to(CLI::App& app, const std::string& y0_help);
 };
 
-/// A controller ready to analyse.
-struct Controller {
-  SystemSpec system;
-  std::shared_ptr<HopperModel> model;
-  std::shared_ptr<Activation> activation;
-  std::string label;        ///< e.g. "symmetric constant-linear" or the file name
-  double start_height = 0;  ///< where the periodic-orbit search starts [m]
-  nlohmann::json design;    ///< kappa, y0 for a_S designed on the fly
-};
-
-/// Loads --activation FILE (its system, unless --fl/--fv/--param override it; a .csv file
-/// of t_s,a rows runs on the named system from --y0 or l0 + 0.08 m) or designs a_S
-/// for the named system (with --y0 fixing its apex height). Throws InputError /
-/// ComputationError.
+/// Loads --activation FILE (a JSON profile on its own system, with --fl/--fv/--param
+/// overriding it; a CSV of t_s,a rows on the named system) or designs a_S for the named
+/// system (with --y0 fixing its apex height). Throws InputError / ComputationError.
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl);
-
-/// The six systems of the paper, f_v-major as in Table 2: (fl, fv) pairs.
-std::vector<std::pair<ForceLength, ForceVelocity>> paper_systems();
 
 void print_json(const nlohmann::json& j);
 

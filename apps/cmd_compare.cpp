@@ -6,21 +6,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <mutex>
-#include <set>
 #include <sstream>
-#include <thread>
 
 #include "cli_common.hpp"
-#include "hopper/activation/symmetric_design.hpp"
 #include "hopper/common/errors.hpp"
-#include "hopper/experiments/paper_reference.hpp"
-#include "hopper/experiments/scorecard.hpp"
-#include "hopper/optim/genetic_search.hpp"
+#include "hopper/experiments/table2.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
 
@@ -42,16 +33,6 @@ struct CompareArgs {
   int threads = 0;
 };
 
-struct Entry {
-  std::string system, controller, source;
-  SystemSpec spec;
-  std::shared_ptr<HopperModel> model;
-  std::shared_ptr<Activation> activation;
-  double start_height = 0;
-  std::optional<PaperColumn> paper;
-  Scorecard score;
-};
-
 std::vector<std::string> split_keys(const std::vector<std::string>& items) {
   std::vector<std::string> out;
   for (const auto& item : items) {
@@ -62,221 +43,57 @@ std::vector<std::string> split_keys(const std::vector<std::string>& items) {
   return out;
 }
 
-void check_key(const std::string& key, const char* option) {
-  const auto& keys = scorecard_keys();
-  if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-    std::string known;
-    for (const auto& k : keys) known += " " + k;
-    throw InputError(std::string(option) + ": unknown measure '" + key + "' (known:" + known + ")");
-  }
-}
-
-/// The asymmetric baseline of a system: its profile file, or a GA run that writes it.
-void load_or_regenerate_asymmetric(Entry& e, const std::string& dir, std::uint64_t seed) {
-  const std::string file = dir + "/asym_" + e.system + ".json";
-  if (std::filesystem::exists(file)) {
-    const LoadedProfile p = read_profile_file(file);
-    e.activation = activation_from_json(p.document["activation"], *e.model);
-    const auto& d = p.document;
-    e.start_height = d.contains("orbit") && d["orbit"].contains("y_max")
-                         ? d["orbit"]["y_max"].get<double>()
-                         : e.spec.parameters.l0 + 0.1;
-    e.source = file;
-    return;
-  }
-  spdlog::info("{} missing: regenerating the asymmetric baseline with the GA", file);
-  GeneticSearchOptions ga;
-  ga.seed = static_cast<unsigned>(seed);
-  const GeneticSearchResult r = genetic_search(*e.model, ga);
-  if (!r.converged)
-    throw ComputationError("GA for " + e.system + " found no stable orbit: " + r.message);
-  ensure_writable_folder(dir);
-  nlohmann::json doc =
-      profile_document(*r.champion, e.spec,
-                       {{"generator", "hopper compare (regenerated missing baseline)"},
-                        {"seed", ga.seed},
-                        {"budget", ga.to_json()}});
-  doc["orbit"] = to_json(r.analysis.measures);
-  write_json_file(file, doc);
-  e.activation = r.champion;
-  e.start_height = r.analysis.measures.y_max;
-  e.source = file + " (regenerated)";
-}
-
-std::string format_value(double v) {
-  char buf[32];
-  if (std::abs(v) >= 100)
-    std::snprintf(buf, sizeof buf, "%.1f", v);
-  else
-    std::snprintf(buf, sizeof buf, "%.4f", v);
-  return buf;
-}
-
-int run_compare(CompareArgs& args) {
-  // Validate everything before any long computation.
-  check_key(args.rank_by, "--rank-by");
+/// The measures to show: --only (checked), without LIMs under --no-lim.
+std::vector<std::string> shown_keys(const CompareArgs& args) {
   std::vector<std::string> keys = split_keys(args.only);
-  for (const auto& k : keys) check_key(k, "--only");
-  if (keys.empty()) keys = scorecard_keys();
+  for (const auto& k : keys) with_option("--only", [&] { check_comparison_key(k); });
+  if (keys.empty()) keys = comparison_keys();
   if (args.no_lim) {
     keys.erase(std::remove_if(keys.begin(), keys.end(),
                               [](const std::string& k) { return k.rfind("LIM", 0) == 0; }),
                keys.end());
   }
-  if (args.lim_iterations < 0) throw InputError("--lim-iterations must be >= 0");
-  if (!args.no_files) ensure_writable_folder(args.out_dir);
-  for (const auto& f : args.activation_files) read_profile_file(f);  // fails early if malformed
-  const SystemSpec base = args.system.resolve();
+  return keys;
+}
 
-  std::set<std::string> wanted;
-  for (const auto& s : split_keys(args.systems)) wanted.insert(s);
-  std::vector<Entry> entries;
-  for (const auto& [fl, fv] : paper_systems()) {
-    SystemSpec spec = base;
-    spec.fl = fl;
-    spec.fv = fv;
-    auto model = std::make_shared<HopperModel>(spec.model());
-    if (!wanted.empty() && !wanted.count(model->name())) continue;
-    wanted.erase(model->name());
-    const auto paper = paper_system(fl, fv);
-    entries.push_back({model->name(),
-                       "symmetric",
-                       "designed",
-                       spec,
-                       model,
-                       nullptr,
-                       0,
-                       paper ? std::optional<PaperColumn>(paper->symmetric) : std::nullopt,
-                       {}});
-    if (!args.no_asymmetric) {
-      entries.push_back({model->name(),
-                         "asymmetric",
-                         "",
-                         spec,
-                         model,
-                         nullptr,
-                         0,
-                         paper ? std::optional<PaperColumn>(paper->asymmetric) : std::nullopt,
-                         {}});
-    }
-  }
-  if (!wanted.empty()) {
-    throw InputError("--systems: '" + *wanted.begin() +
-                     "' is not one of the paper's six (fl-fv, e.g. constant-linear)");
-  }
+int run_compare(CompareArgs& args) {
+  // Validate everything before any long computation.
+  ComparisonOptions opt;
+  opt.rank_by = args.rank_by;
+  opt.ascending = args.ascending;
+  opt.systems = split_keys(args.systems);
+  opt.asymmetric = !args.no_asymmetric;
+  opt.activations_dir = args.activations_dir;
+  if (args.no_lim) opt.scoring.lim_dimensions.clear();
+  if (args.lim_iterations < 0) throw InputError("--lim-iterations must be >= 0");
+  opt.scoring.lim.iterations = args.lim_iterations;
+  opt.scoring.lim.seed = args.seed;
+  opt.ga_seed = args.seed;
+  opt.threads = args.threads;
+  with_option("--rank-by", [&] { check_comparison_key(opt.rank_by); });
+  for (const auto& name : opt.systems) with_option("--systems", [&] { check_paper_system(name); });
+  const std::vector<std::string> keys = shown_keys(args);
+  if (!args.no_files) ensure_writable_folder(args.out_dir);
+  opt.parameters = args.system.resolve().parameters;
   for (const auto& f : args.activation_files) {
     ControllerOptions ctl;
     ctl.activation_file = f;
-    Controller c = resolve_controller(args.system, ctl);
-    entries.push_back({c.model->name(),
-                       std::filesystem::path(f).filename().string(),
-                       f,
-                       c.system,
-                       c.model,
-                       c.activation,
-                       c.start_height,
-                       std::nullopt,
-                       {}});
-  }
-  if (entries.empty()) throw InputError("nothing to compare");
-
-  // Controllers: design a_S, load (or regenerate) a_H.
-  for (auto& e : entries) {
-    if (e.activation) continue;
-    if (e.controller == "symmetric") {
-      const SymmetricDesign d = design_symmetric(*e.model);
-      if (!d.ok) throw ComputationError(e.system + ": " + d.message);
-      e.activation = d.activation;
-      e.start_height = d.y0;
-    } else {
-      load_or_regenerate_asymmetric(e, args.activations_dir, args.seed);
-    }
+    opt.extra.push_back(resolve_controller(args.system, ctl));
   }
 
-  // Score in parallel; each task is independent and seeded the same way, so the result
-  // does not depend on the number of threads.
-  ScorecardOptions so;
-  if (args.no_lim) so.lim_dimensions.clear();
-  so.lim.iterations = args.lim_iterations;
-  so.lim.seed = args.seed;
-  ProgressBar bar("compare", static_cast<int>(entries.size()), !global_flags().quiet);
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < entries.size();) {
-      Entry& e = entries[i];
-      e.score = score_controller(*e.model, *e.activation, e.start_height, so);
-      bar.step(e.controller + " " + e.system);
-    }
-  };
-  const int n_threads = std::max(
-      1, args.threads > 0 ? args.threads : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(n_threads, static_cast<int>(entries.size())); ++t)
-    pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  for (const auto& e : entries) {
-    if (!e.score.ok || !e.score.message.empty()) {
-      spdlog::warn("{} {}: {}", e.controller, e.system,
-                   e.score.ok ? e.score.message : e.score.message);
-    }
+  const int total =
+      (opt.symmetric + opt.asymmetric) *
+          static_cast<int>(opt.systems.empty() ? paper_table2().size() : opt.systems.size()) +
+      static_cast<int>(opt.extra.size());
+  ProgressBar bar("compare", total, !global_flags().quiet);
+  opt.progress = [&bar](const std::string& label) { bar.step(label); };
+  opt.note = [](const std::string& text) { spdlog::info("{}", text); };
+  const Comparison result = run_comparison(opt);
+  for (const auto& e : result.entries) {
+    if (!e.score.message.empty())
+      spdlog::warn("{} {}: {}", e.controller, e.system, e.score.message);
   }
 
-  // Rank.
-  std::vector<std::size_t> order(entries.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    const auto &sa = entries[a].score, &sb = entries[b].score;
-    if (sa.has(args.rank_by) != sb.has(args.rank_by)) return sa.has(args.rank_by);
-    if (!sa.has(args.rank_by)) return false;
-    const double va = sa.values.at(args.rank_by), vb = sb.values.at(args.rank_by);
-    return args.ascending ? va < vb : va > vb;
-  });
-
-  // Documents.
-  nlohmann::json rows = nlohmann::json::array();
-  std::ostringstream csv, md;
-  csv.precision(10);
-  csv << "rank,system,controller,measure,value,paper,difference\n";
-  md << "# Table 2, regenerated by `hopper compare`\n\nRanked by " << args.rank_by
-     << (args.ascending ? " (ascending)" : " (descending)")
-     << ". Each cell: measured value (paper value, difference).\n\n| rank | f_l-f_v | controller |";
-  for (const auto& k : keys) md << ' ' << k << " |";
-  md << "\n|---|---|---|";
-  for (std::size_t i = 0; i < keys.size(); ++i) md << "---|";
-  md << '\n';
-  for (std::size_t r = 0; r < order.size(); ++r) {
-    const Entry& e = entries[order[r]];
-    nlohmann::json row = {{"rank", r + 1},      {"system", e.system}, {"controller", e.controller},
-                          {"source", e.source}, {"ok", e.score.ok},   {"message", e.score.message}};
-    md << "| " << r + 1 << " | " << e.system << " | " << e.controller << " |";
-    for (const auto& k : keys) {
-      const bool has = e.score.has(k);
-      const std::optional<double> reference = e.paper ? paper_value(*e.paper, k) : std::nullopt;
-      const bool has_paper = reference.has_value();
-      const double paper = reference.value_or(0.0);
-      const double value = has ? e.score.values.at(k) : 0.0;
-      nlohmann::json cell = {{"value", has ? nlohmann::json(value) : nlohmann::json()},
-                             {"paper", has_paper ? nlohmann::json(paper) : nlohmann::json()}};
-      if (has && has_paper) cell["difference"] = value - paper;
-      row["measures"][k] = cell;
-      csv << r + 1 << ',' << e.system << ',' << e.controller << ',' << k << ',';
-      if (has) csv << value;
-      csv << ',';
-      if (has_paper) csv << paper;
-      csv << ',';
-      if (has && has_paper) csv << value - paper;
-      csv << '\n';
-      md << ' ' << (has ? format_value(value) : std::string("–"));
-      if (has_paper) {
-        md << " (" << format_value(paper);
-        if (has) md << ", " << format_value(value - paper);
-        md << ")";
-      }
-      md << " |";
-    }
-    md << '\n';
-    rows.push_back(row);
-  }
   nlohmann::json options = {
       {"rank_by", args.rank_by},
       {"ascending", args.ascending},
@@ -284,19 +101,17 @@ int run_compare(CompareArgs& args) {
       {"lim", !args.no_lim},
       {"lim_iterations",
        args.lim_iterations == 0 ? nlohmann::json("Table 3") : nlohmann::json(args.lim_iterations)},
-      {"lim_cells", so.lim.cells},
+      {"lim_cells", opt.scoring.lim.cells},
       {"seed", args.seed},
-      {"parameters", base.parameters.to_json()},
+      {"parameters", opt.parameters.to_json()},
       {"activations_dir", args.activations_dir}};
   const nlohmann::json doc = {{"provenance", provenance({{"command", "hopper compare"}})},
                               {"options", options},
-                              {"controllers", rows}};
-  md << "\nProduced by hopper " << doc["provenance"]["version"].get<std::string>() << " ("
-     << doc["provenance"]["commit"].get<std::string>() << "), seed " << args.seed
-     << "; parameters, options and provenance in table2.json.\n";
+                              {"controllers", comparison_json(result, keys)}};
   if (!args.no_files) {
-    write_text_file(args.out_dir + "/table2.md", md.str());
-    write_text_file(args.out_dir + "/table2.csv", csv.str());
+    write_text_file(args.out_dir + "/table2.md",
+                    comparison_markdown(result, keys, doc["provenance"], args.seed));
+    write_text_file(args.out_dir + "/table2.csv", comparison_csv(result, keys));
     write_json_file(args.out_dir + "/table2.json", doc);
     spdlog::info("wrote {0}/table2.md, {0}/table2.csv, {0}/table2.json", args.out_dir);
   }
@@ -307,13 +122,13 @@ int run_compare(CompareArgs& args) {
   std::printf("%-4s %-16s %-11s", "rank", "f_l-f_v", "controller");
   for (const auto& k : keys) std::printf(" %17s", k.c_str());
   std::printf("\n");
-  for (std::size_t r = 0; r < order.size(); ++r) {
-    const Entry& e = entries[order[r]];
+  for (std::size_t r = 0; r < result.entries.size(); ++r) {
+    const ComparisonEntry& e = result.entries[r];
     std::printf("%-4zu %-16s %-11s", r + 1, e.system.c_str(), e.controller.substr(0, 11).c_str());
     for (const auto& k : keys) {
-      std::string cell = e.score.has(k) ? format_value(e.score.values.at(k)) : "-";
+      std::string cell = e.score.has(k) ? format_measure(e.score.values.at(k)) : "-";
       const auto paper = e.paper ? paper_value(*e.paper, k) : std::nullopt;
-      if (paper) cell += " (" + format_value(*paper) + ")";
+      if (paper) cell += " (" + format_measure(*paper) + ")";
       std::printf(" %17s", cell.c_str());
     }
     std::printf("\n");

@@ -137,13 +137,12 @@ int run_ga(GaArgs& args) {
     result["history_file"] = args.history;
   }
   if (r.converged && !args.out.empty()) {
-    nlohmann::json doc = profile_document(*r.champion, system,
-                                          {{"generator", "hopper ga"},
-                                           {"seed", o.seed},
-                                           {"budget", o.to_json()},
-                                           {"result", to_json(r, false)}});
-    doc["orbit"] = to_json(r.analysis.measures);
-    write_json_file(args.out, doc);
+    save_profile(args.out, *r.champion, system,
+                 {{"generator", "hopper ga"},
+                  {"seed", o.seed},
+                  {"budget", o.to_json()},
+                  {"result", to_json(r, false)}},
+                 to_json(r.analysis.measures));
     spdlog::info("profile written to {}", args.out);
     result["profile"] = args.out;
   }

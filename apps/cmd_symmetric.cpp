@@ -32,9 +32,8 @@ int run_symmetric(const SymmetricArgs& args) {
     result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
   }
   if (!args.out.empty()) {
-    nlohmann::json doc = profile_document(*c.activation, c.system);
-    doc["orbit"] = to_json(an.measures);
-    write_json_file(args.out, doc);
+    save_profile(args.out, *c.activation, c.system, {{"generator", "hopper symmetric"}},
+                 to_json(an.measures));
     spdlog::info("profile written to {}", args.out);
     result["profile"] = args.out;
   }

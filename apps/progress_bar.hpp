@@ -19,6 +19,12 @@ class ProgressBar {
         tty_(stderr_is_terminal()),
         start_(std::chrono::steady_clock::now()) {}
 
+  /// Changes the number of steps (when it is known only once the work has started).
+  void set_total(int total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    total_ = total;
+  }
+
   void step(const std::string& label) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;

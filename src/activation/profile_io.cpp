@@ -10,6 +10,7 @@
 #include "hopper/activation/symmetric_activation.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
 #include "hopper/version.hpp"
 
 namespace hopper {
@@ -48,6 +49,13 @@ nlohmann::json profile_document(const Activation& activation, const SystemSpec& 
           {"system", to_json(system)},
           {"activation", activation.to_json()},
           {"provenance", provenance(provenance_extra)}};
+}
+
+void save_profile(const std::string& path, const Activation& activation, const SystemSpec& system,
+                  const nlohmann::json& provenance_extra, const nlohmann::json& orbit) {
+  nlohmann::json doc = profile_document(activation, system, provenance_extra);
+  if (!orbit.is_null()) doc["orbit"] = orbit;
+  write_json_file(path, doc);
 }
 
 namespace {
@@ -95,18 +103,8 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
 }
 
 LoadedProfile read_profile_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-    throw InputError("profile file '" + path + "' is not a regular file");
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open profile file '" + path + "'");
   LoadedProfile out;
-  try {
-    out.document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("profile file '" + path + "' is not valid JSON: " + e.what());
-  }
+  out.document = read_json_file(path, "profile file");
   const auto& d = out.document;
   try {
     if (!d.is_object() || d.value("format", "") != "hopper-profile") {

@@ -355,4 +355,22 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
   return res;
 }
 
+LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
+                       const std::vector<int>& dimensions, const LimOptions& base) {
+  LimValues out;
+  for (int dim : dimensions) {
+    LimOptions lo = base;
+    lo.dimension = dim;
+    const LimResult r = compute_lim(model, activation, y_star, lo);
+    out.apex_returns += r.apex_returns;
+    const std::string key = "LIM" + std::to_string(dim);
+    if (r.ok) {
+      out.values[key] = r.lim;
+    } else {
+      out.message += (out.message.empty() ? "" : "; ") + key + ": " + r.message;
+    }
+  }
+  return out;
+}
+
 }  // namespace hopper

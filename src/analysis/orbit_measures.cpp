@@ -40,12 +40,46 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
   return out;
 }
 
+namespace {
+
+/// The one map between measure keys and OrbitMeasures fields.
+struct Field {
+  const char* key;
+  double OrbitMeasures::*member;
+};
+constexpr Field kFields[] = {
+    {"y_max", &OrbitMeasures::y_max},   {"frequency", &OrbitMeasures::frequency},
+    {"period", &OrbitMeasures::period}, {"floquet", &OrbitMeasures::floquet},
+    {"C_EL", &OrbitMeasures::C_EL},     {"W_CE", &OrbitMeasures::W_CE},
+    {"P_H", &OrbitMeasures::P_H},       {"P_W", &OrbitMeasures::P_W}};
+
+}  // namespace
+
+const std::vector<std::string>& orbit_measure_keys() {
+  static const std::vector<std::string> kKeys = [] {
+    std::vector<std::string> k;
+    for (const Field& f : kFields) k.emplace_back(f.key);
+    return k;
+  }();
+  return kKeys;
+}
+
+MeasureValues measure_values(const OrbitMeasures& m) {
+  MeasureValues v;
+  for (const Field& f : kFields) v[f.key] = m.*f.member;
+  return v;
+}
+
+std::optional<double> measure_value(const OrbitMeasures& m, const std::string& key) {
+  for (const Field& f : kFields)
+    if (key == f.key) return m.*f.member;
+  return std::nullopt;
+}
+
 nlohmann::json to_json(const OrbitMeasures& m) {
-  return {{"y_max", m.y_max},    {"frequency", m.frequency},
-          {"period", m.period},  {"floquet", m.floquet},
-          {"C_EL", m.C_EL},      {"W_CE", m.W_CE},
-          {"P_H", m.P_H},        {"P_W", m.P_W},
-          {"stable", m.stable()}};
+  nlohmann::json j(measure_values(m));
+  j["stable"] = m.stable();
+  return j;
 }
 
 }  // namespace hopper

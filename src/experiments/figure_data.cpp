@@ -86,15 +86,15 @@ Table successive_loops_table(const HopperModel& model, const Activation& activat
   return t;
 }
 
-Table trajectory_table(const HopperModel& model, const Activation& activation, const State& start,
-                       int hops, HopStatus* fate, double dt) {
-  Table t{{"t_s", "y_m", "ta_s"}, {}};
-  auto sink = make_sink(t, dt, [](Table& tb, double time, const State& z, Phase, double, double) {
-    tb.add({time, z.y, z.ta});
-  });
-  const Simulation sim = simulate(model, activation, start, hops, {}, &sink);
-  if (fate) *fate = sim.status;
-  return t;
+TrajectoryTable trajectory_table(const HopperModel& model, const Activation& activation,
+                                 const State& start, int hops, double dt) {
+  TrajectoryTable out{{{"t_s", "y_m", "ta_s"}, {}}, HopStatus::apex};
+  auto sink =
+      make_sink(out.table, dt, [](Table& tb, double time, const State& z, Phase, double, double) {
+        tb.add({time, z.y, z.ta});
+      });
+  out.fate = simulate(model, activation, start, hops, {}, &sink).status;
+  return out;
 }
 
 }  // namespace hopper

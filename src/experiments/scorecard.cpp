@@ -8,24 +8,6 @@ const std::vector<std::string>& scorecard_keys() {
   return kKeys;
 }
 
-LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
-                       const std::vector<int>& dimensions, const LimOptions& base) {
-  LimValues out;
-  for (int dim : dimensions) {
-    LimOptions lo = base;
-    lo.dimension = dim;
-    const LimResult r = compute_lim(model, activation, y_star, lo);
-    out.apex_returns += r.apex_returns;
-    const std::string key = "LIM" + std::to_string(dim);
-    if (r.ok) {
-      out.values[key] = r.lim;
-    } else {
-      out.message += (out.message.empty() ? "" : "; ") + key + ": " + r.message;
-    }
-  }
-  return out;
-}
-
 Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,
                            const ScorecardOptions& options) {
   Scorecard s;
@@ -35,9 +17,7 @@ Scorecard score_controller(const HopperModel& model, const Activation& activatio
     return s;
   }
   const OrbitMeasures& m = an.measures;
-  s.values = {{"y_max", m.y_max}, {"frequency", m.frequency}, {"floquet", m.floquet},
-              {"C_EL", m.C_EL},   {"W_CE", m.W_CE},           {"P_H", m.P_H},
-              {"P_W", m.P_W}};
+  s.values = measure_values(m);
   s.ok = true;
   if (!m.stable()) {
     s.message = "orbit not asymptotically stable: no LIM";

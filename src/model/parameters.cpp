@@ -81,28 +81,40 @@ double Parameters::get(const std::string& name) const {
   return *f;
 }
 
-void Parameters::apply_assignment(const std::string& assignment) {
+std::pair<std::string, double> Parameters::parse_assignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError("--param expects name=value, got '" + assignment + "'");
+    throw InputError("a parameter assignment expects name=value, got '" + assignment + "'");
   }
   const std::string name = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  field(*this, name) ? void() : set(name, 0.0);  // unknown name -> InputError
+  Parameters{}.set(name, 0.0);  // unknown name -> InputError naming the known ones
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(value)) {
     throw InputError("parameter " + name + ": '" + text + "' is not a finite number");
   }
+  return {name, value};
+}
+
+std::vector<std::pair<std::string, double>> Parameters::assignments(const nlohmann::json& object) {
+  if (!object.is_object()) throw InputError("parameter config must be a JSON object");
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [name, value] : object.items()) {
+    if (!value.is_number()) throw InputError("parameter " + name + " in config is not a number");
+    Parameters{}.set(name, 0.0);  // unknown name -> InputError naming the known ones
+    out.emplace_back(name, value.get<double>());
+  }
+  return out;
+}
+
+void Parameters::apply_assignment(const std::string& assignment) {
+  const auto [name, value] = parse_assignment(assignment);
   set(name, value);
 }
 
 void Parameters::apply_json(const nlohmann::json& object) {
-  if (!object.is_object()) throw InputError("parameter config must be a JSON object");
-  for (const auto& [name, value] : object.items()) {
-    if (!value.is_number()) throw InputError("parameter " + name + " in config is not a number");
-    set(name, value.get<double>());
-  }
+  for (const auto& [name, value] : assignments(object)) set(name, value);
 }
 
 nlohmann::json Parameters::to_json() const {

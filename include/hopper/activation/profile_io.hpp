@@ -31,6 +31,12 @@ SystemSpec system_from_json(const nlohmann::json& j);  ///< throws InputError
 nlohmann::json profile_document(const Activation& activation, const SystemSpec& system,
                                 const nlohmann::json& provenance_extra = nlohmann::json::object());
 
+/// Writes profile_document(activation, system, provenance_extra) to `path` atomically, with
+/// `orbit` (the measures of its periodic orbit, if known) under the key "orbit".
+void save_profile(const std::string& path, const Activation& activation, const SystemSpec& system,
+                  const nlohmann::json& provenance_extra = nlohmann::json::object(),
+                  const nlohmann::json& orbit = nlohmann::json());
+
 /// Rebuilds an activation from its "activation" object; `model` is the system it is used
 /// with (a_S is regenerated from kappa and y0 on that system). Throws InputError.
 std::shared_ptr<Activation> activation_from_json(const nlohmann::json& activation,

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -109,5 +110,15 @@ struct LimResult {
 /// Throws InputError for invalid options.
 LimResult compute_lim(const HopperModel& model, const Activation& activation, double y_star,
                       const LimOptions& options);
+
+/// LIM of the given dimensions ("LIM1".. keys) from `base` options (dimension set per entry);
+/// dimensions that failed are left out and named in `message`.
+struct LimValues {
+  std::map<std::string, double> values;  ///< "LIM1".. -> value
+  std::string message;
+  long apex_returns = 0;
+};
+LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
+                       const std::vector<int>& dimensions, const LimOptions& base);
 
 }  // namespace hopper

@@ -1,8 +1,11 @@
 #pragma once
 // All measures of one controller on its periodic orbit (Table 2): y_max, frequency, period,
 // the Floquet multiplier, C_EL, W_CE, P_H and P_W.
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
@@ -38,7 +41,17 @@ struct OrbitAnalysisOptions {
 OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation, double y_start,
                             const OrbitAnalysisOptions& options = {});
 
-/// Measures as JSON with the contract's keys (DESIGN.md "Command line contract").
+/// Measure values by key (the contract's keys, DESIGN.md "Command line contract").
+using MeasureValues = std::map<std::string, double>;
+
+/// The keys of OrbitMeasures in Table 2 order: y_max frequency period floquet C_EL W_CE P_H P_W.
+const std::vector<std::string>& orbit_measure_keys();
+/// m as key -> value (every key of orbit_measure_keys()).
+MeasureValues measure_values(const OrbitMeasures& m);
+/// One measure by key; nullopt for a key that is not an orbit measure.
+std::optional<double> measure_value(const OrbitMeasures& m, const std::string& key);
+
+/// Measures as JSON with the contract's keys, plus "stable".
 nlohmann::json to_json(const OrbitMeasures& m);
 
 }  // namespace hopper

@@ -27,8 +27,12 @@ Table successive_loops_table(const HopperModel& model, const Activation& activat
                              int hops, double dt = 2e-4);
 
 /// Fig. 10: time history of a trajectory from any start state: t_s, y_m, ta_s; at most
-/// `hops` hops. `fate` receives why the run ended.
-Table trajectory_table(const HopperModel& model, const Activation& activation, const State& start,
-                       int hops, HopStatus* fate, double dt = 2e-3);
+/// `hops` hops, and why the run ended.
+struct TrajectoryTable {
+  Table table;
+  HopStatus fate = HopStatus::apex;
+};
+TrajectoryTable trajectory_table(const HopperModel& model, const Activation& activation,
+                                 const State& start, int hops, double dt = 2e-3);
 
 }  // namespace hopper

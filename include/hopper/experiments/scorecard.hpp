@@ -27,16 +27,6 @@ struct Scorecard {
   bool has(const std::string& key) const { return values.count(key) > 0; }
 };
 
-/// LIM of the given dimensions ("LIM1".. keys) from `base` options (dimension set per entry);
-/// dimensions that failed are left out and named in `message`.
-struct LimValues {
-  std::map<std::string, double> values;
-  std::string message;
-  long apex_returns = 0;
-};
-LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
-                       const std::vector<int>& dimensions, const LimOptions& base);
-
 Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,
                            const ScorecardOptions& options = {});
 

@@ -3,6 +3,7 @@
 // name-based overrides (`--param name=value`, `--config FILE`).
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hopper {
@@ -34,6 +35,11 @@ struct Parameters {
   void apply_assignment(const std::string& assignment);
   /// Applies every key of a JSON object (numbers only).
   void apply_json(const nlohmann::json& object);
+
+  /// "name=value" as a pair (known name, finite number); throws InputError.
+  static std::pair<std::string, double> parse_assignment(const std::string& assignment);
+  /// The name-value pairs of a JSON object {"Fmax": 2000, ...}; throws InputError.
+  static std::vector<std::pair<std::string, double>> assignments(const nlohmann::json& object);
 
   nlohmann::json to_json() const;
   static const std::vector<std::string>& names();

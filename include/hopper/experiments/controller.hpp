@@ -1,0 +1,61 @@
+#pragma once
+// A controller ready to analyse: the system it runs on, its activation profile and the
+// height where the search for its periodic orbit starts. Built either by designing the
+// symmetric a_S for a system or from a saved profile (JSON with its system, or a CSV table
+// t_s,a that runs on the system it is given). This is what every command, the Python module
+// and the experiments start from, so they all analyse the same thing.
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/model/activation.hpp"
+#include "hopper/model/hopper_model.hpp"
+
+namespace hopper {
+
+/// Changes to a system named by the user: each set field replaces the base's.
+struct SystemOverrides {
+  std::optional<ForceLength> fl;
+  std::optional<ForceVelocity> fv;
+  /// Parameter overrides applied in order (a config file's values first, then name=value).
+  std::vector<std::pair<std::string, double>> parameters;
+
+  bool empty() const { return !fl && !fv && parameters.empty(); }
+  /// `base` with the overrides applied and validated; throws InputError.
+  SystemSpec apply(SystemSpec base) const;
+};
+
+/// The parameter overrides of a config file: a JSON object {"Fmax": 2000, ...}, or such an
+/// object under the key "parameters". Throws InputError naming the file.
+std::vector<std::pair<std::string, double>> read_parameter_config(const std::string& path);
+
+/// Start height of the periodic-orbit search when nothing better is known [m]: l0 + 0.08,
+/// inside the basin of every stable orbit of the paper's controllers (their apexes lie at
+/// l0 + 0.01 ... l0 + 0.12).
+double default_start_height(const Parameters& p);
+
+struct Controller {
+  SystemSpec system;
+  std::shared_ptr<const HopperModel> model;
+  std::shared_ptr<const Activation> activation;
+  std::string label;          ///< "symmetric constant-linear", or the file name
+  double start_height = 0;    ///< where the periodic-orbit search starts [m]
+  nlohmann::json design;      ///< kappa, y0, max_activation of an a_S designed here
+  nlohmann::json provenance;  ///< the file's provenance block, if loaded from a file
+};
+
+/// Designs a_S for `system` (κ by bracketing, y0 maximising P_H unless fixed).
+/// Throws ComputationError when no admissible design exists.
+Controller symmetric_controller(const SystemSpec& system, std::optional<double> y0 = {});
+
+/// Loads a profile file: JSON (the system recorded in it, with `overrides` applied) or CSV
+/// (t_s,a rows, run on `csv_system`). The search starts at `y0` if given, else at the
+/// orbit recorded in the file, else at default_start_height. Throws InputError.
+Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
+                                const SystemSpec& csv_system, std::optional<double> y0 = {});
+
+}  // namespace hopper

@@ -1,0 +1,73 @@
+#pragma once
+// What `hopper figures` computes: the data behind the analogues of the paper's figures 5-10
+// for the twelve paper controllers (a_S designed, a_H from the baseline files), with the
+// perturbations and ranges the figures use. Rendering (gnuplot scripts) is the CLI's job;
+// every table is named by the path it is written to, relative to the figure folder.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hopper/analysis/lim.hpp"
+#include "hopper/common/table.hpp"
+#include "hopper/experiments/controller.hpp"
+
+namespace hopper {
+
+struct FigureSetOptions {
+  std::string activations_dir = "results/activations";
+  std::uint64_t seed = 1;  ///< of the LIM runs (figures 9 and 10)
+  /// Progress after each step (label, steps done, steps in all), for display only.
+  std::function<void(const std::string&, int, int)> progress;
+  /// Notes worth telling the user (a missing baseline).
+  std::function<void(const std::string&)> note;
+};
+
+/// The perturbations and ranges of the figures (the paper's choices where it states them).
+struct FigurePolicy {
+  static constexpr double return_map_low_rise = 1e-4;  ///< map from l0 + this [m] ...
+  static constexpr double return_map_above = 0.1;      ///< ... to y* + this [m]
+  static constexpr int return_map_points = 300;
+  static constexpr double hysteresis_above = 0.04;  ///< fig. 8 starts at y* + this [m] ...
+  static constexpr double hysteresis_below = 0.02;  ///< ... and at y* - this [m]
+  static constexpr int hysteresis_hops = 6;
+  /// Fig. 10: the inside start lies this fraction of the way to the closest diverging point.
+  static constexpr double lim2_inside_fraction = 0.9;
+  static constexpr int lim2_trajectory_hops = 12;
+};
+
+struct FigureController {
+  std::string system;      ///< "fl-fv"
+  std::string controller;  ///< "sym" (a_S) or "asym" (a_H)
+  Controller ctl;
+  double y_star = 0;  ///< its periodic orbit [m]
+};
+
+/// Fig. 10: a trajectory from inside and one from outside the LIM2 circle.
+struct Lim2Panel {
+  std::string system, controller;
+  double lim2 = 0;
+  LimPoint fixed_point{}, inside{}, outside{};
+  HopStatus fate_inside = HopStatus::apex, fate_outside = HopStatus::apex;
+  std::string data_prefix;  ///< "data/lim2_<system>_<controller>"
+};
+
+struct FigureSet {
+  std::vector<FigureController> controllers;          ///< Table 2 order, a_S then a_H per system
+  std::vector<std::pair<std::string, Table>> tables;  ///< relative path -> data, write order
+  std::string hysteresis_label;  ///< "constant-linear asym" (fig. 8's controller)
+  std::vector<Lim2Panel> lim2_panels;
+  std::string lim_projection_legend;  ///< "index: controller system" lines (fig. 9)
+
+  bool has_table(const std::string& path) const;
+};
+
+/// "data/<kind>_<system>_<controller>.csv"
+std::string figure_data_path(const std::string& kind, const std::string& system,
+                             const std::string& controller);
+
+/// Computes every table of figures 5-10. Throws ComputationError if an a_S design fails.
+FigureSet compute_figure_set(const FigureSetOptions& options);
+
+}  // namespace hopper

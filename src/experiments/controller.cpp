@@ -1,0 +1,86 @@
+#include "hopper/experiments/controller.hpp"
+
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+
+namespace hopper {
+
+SystemSpec SystemOverrides::apply(SystemSpec base) const {
+  if (fl) base.fl = *fl;
+  if (fv) base.fv = *fv;
+  for (const auto& [name, value] : parameters) base.parameters.set(name, value);
+  base.parameters.validate();
+  return base;
+}
+
+std::vector<std::pair<std::string, double>> read_parameter_config(const std::string& path) {
+  const nlohmann::json j = read_json_file(path, "config file");
+  try {
+    return Parameters::assignments(j.contains("parameters") ? j["parameters"] : j);
+  } catch (const InputError& e) {
+    throw InputError("config file '" + path + "': " + e.what());
+  }
+}
+
+double default_start_height(const Parameters& p) { return p.l0 + 0.08; }
+
+Controller symmetric_controller(const SystemSpec& system, std::optional<double> y0) {
+  Controller c;
+  c.system = system;
+  auto model = std::make_shared<HopperModel>(system.model());
+  SymmetricDesignOptions opt;
+  opt.y0 = y0;
+  const SymmetricDesign d = design_symmetric(*model, opt);
+  if (!d.ok) throw ComputationError("symmetric design for " + model->name() + ": " + d.message);
+  c.label = "symmetric " + model->name();
+  c.start_height = d.y0;
+  c.design = {{"kappa", d.kappa}, {"y0", d.y0}, {"max_activation", d.activation->max_value()}};
+  c.activation = d.activation;
+  c.model = std::move(model);
+  return c;
+}
+
+namespace {
+
+/// The apex height a profile file records for its orbit, if any.
+std::optional<double> recorded_start_height(const nlohmann::json& document) {
+  const auto orbit = document.find("orbit");
+  if (orbit != document.end() && orbit->is_object()) {
+    const auto y = orbit->find("y_max");
+    if (y != orbit->end() && y->is_number()) return y->get<double>();
+  }
+  const auto& activation = document["activation"];
+  const auto y0 = activation.find("y0_m");
+  if (y0 != activation.end() && y0->is_number()) return y0->get<double>();
+  return std::nullopt;
+}
+
+}  // namespace
+
+Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
+                                const SystemSpec& csv_system, std::optional<double> y0) {
+  Controller c;
+  c.label = path;
+  if (is_csv_path(path)) {
+    c.system = overrides.apply(csv_system);
+    auto model = std::make_shared<HopperModel>(c.system.model());
+    c.activation = load_activation_csv(path);
+    c.start_height = y0.value_or(default_start_height(c.system.parameters));
+    c.model = std::move(model);
+    return c;
+  }
+  const LoadedProfile file = read_profile_file(path);
+  c.system = overrides.apply(file.system);
+  auto model = std::make_shared<HopperModel>(c.system.model());
+  c.activation = activation_from_json(file.document["activation"], *model);
+  c.start_height =
+      y0 ? *y0
+         : recorded_start_height(file.document).value_or(default_start_height(c.system.parameters));
+  if (file.document.contains("provenance")) c.provenance = file.document["provenance"];
+  c.model = std::move(model);
+  return c;
+}
+
+}  // namespace hopper

@@ -1,0 +1,147 @@
+#include "hopper/experiments/figure_set.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/figure_data.hpp"
+#include "hopper/experiments/paper_reference.hpp"
+
+namespace hopper {
+
+bool FigureSet::has_table(const std::string& path) const {
+  for (const auto& t : tables)
+    if (t.first == path) return true;
+  return false;
+}
+
+std::string figure_data_path(const std::string& kind, const std::string& system,
+                             const std::string& controller) {
+  return "data/" + kind + "_" + system + "_" + controller + ".csv";
+}
+
+namespace {
+
+/// The twelve controllers on their periodic orbits (a_H only where its file exists).
+std::vector<FigureController> paper_controllers(const FigureSetOptions& options) {
+  std::vector<FigureController> out;
+  for (const PaperSystem& p : paper_table2()) {
+    const SystemSpec system{p.fl, p.fv, Parameters{}};
+    Controller sym = symmetric_controller(system);
+    const std::string name = sym.model->name();
+    out.push_back({name, "sym", sym, sym.start_height});
+    const std::string file = baseline_path(options.activations_dir, p.fl, p.fv);
+    if (!std::filesystem::exists(file)) {
+      if (options.note) {
+        options.note(file +
+                     " missing (run `hopper baselines`): figures show the symmetric "
+                     "controller only");
+      }
+      continue;
+    }
+    Controller asym = baseline_controller(system, options.activations_dir, nullptr);
+    const FixedPoint fp = find_periodic_orbit(*asym.model, *asym.activation, asym.start_height);
+    if (fp.converged) out.push_back({name, "asym", asym, fp.y});
+  }
+  return out;
+}
+
+}  // namespace
+
+FigureSet compute_figure_set(const FigureSetOptions& options) {
+  using P = FigurePolicy;
+  FigureSet set;
+  set.controllers = paper_controllers(options);
+  auto save = [&](std::string path, Table t) {
+    set.tables.emplace_back(std::move(path), std::move(t));
+  };
+  const int steps = static_cast<int>(set.controllers.size()) + 2;
+  int done = 0;
+  auto step = [&](const std::string& label) {
+    if (options.progress) options.progress(label, ++done, steps);
+  };
+
+  // Per controller: cycle (fig. 5), return map + fixed points (fig. 6), loop (fig. 7), LIM1-3.
+  Table lims{{"index", "y_star_m", "LIM1", "LIM2", "LIM3", "asymmetric"}, {}};
+  std::vector<LimResult> lim2(set.controllers.size());
+  for (std::size_t i = 0; i < set.controllers.size(); ++i) {
+    const FigureController& c = set.controllers[i];
+    const HopperModel& model = *c.ctl.model;
+    const Activation& act = *c.ctl.activation;
+    const double lo = model.params().l0 + P::return_map_low_rise,
+                 hi = c.y_star + P::return_map_above;
+    save(figure_data_path("cycle", c.system, c.controller), hop_cycle_table(model, act, c.y_star));
+    save(figure_data_path("returnmap", c.system, c.controller),
+         return_map_table(model, act, lo, hi, P::return_map_points));
+    save(figure_data_path("fixedpoints", c.system, c.controller),
+         fixed_point_table(model, act, lo, hi, P::return_map_points));
+    save(figure_data_path("loop", c.system, c.controller),
+         force_contraction_table(model, act, c.y_star));
+    std::vector<double> row = {static_cast<double>(i), c.y_star};
+    for (int dim = 1; dim <= 3; ++dim) {
+      LimOptions lo_opt;
+      lo_opt.dimension = dim;
+      lo_opt.seed = options.seed;
+      const LimResult r = compute_lim(model, act, c.y_star, lo_opt);
+      row.push_back(r.ok ? r.lim : std::nan(""));
+      if (dim == 2) lim2[i] = r;
+    }
+    row.push_back(c.controller == "asym" ? 1.0 : 0.0);
+    lims.add(row);
+    set.lim_projection_legend += std::to_string(i) + ": " + c.controller + " " + c.system + "\n";
+    step(c.controller + " " + c.system);
+  }
+  save("data/lim_projection.csv", lims);
+
+  // Fig. 8: hysteresis over successive cycles from a perturbed apex (constant-linear, a_H
+  // if present, as the paper).
+  const FigureController* c8 = &set.controllers.front();
+  for (const auto& c : set.controllers)
+    if (c.system == "constant-linear" && c.controller == "asym") c8 = &c;
+  set.hysteresis_label = c8->system + " " + c8->controller;
+  save("data/hysteresis_above.csv",
+       successive_loops_table(*c8->ctl.model, *c8->ctl.activation, c8->y_star + P::hysteresis_above,
+                              P::hysteresis_hops));
+  save("data/hysteresis_below.csv",
+       successive_loops_table(*c8->ctl.model, *c8->ctl.activation, c8->y_star - P::hysteresis_below,
+                              P::hysteresis_hops));
+  step("fig. 8");
+
+  // Fig. 10: trajectories from inside and outside the LIM2 circle (the paper's two cases).
+  for (const auto& [system, controller] :
+       {std::pair<std::string, std::string>{"linear-hill", "sym"}, {"hill-linear", "asym"}}) {
+    for (std::size_t k = 0; k < set.controllers.size(); ++k) {
+      const FigureController& c = set.controllers[k];
+      if (c.system != system || c.controller != controller) continue;
+      if (!lim2[k].ok || !lim2[k].has_diverging) continue;
+      Lim2Panel panel;
+      panel.system = system;
+      panel.controller = controller;
+      panel.lim2 = lim2[k].lim;
+      panel.fixed_point = lim2[k].fixed_point;
+      panel.outside = lim2[k].closest_diverging;
+      const double f = P::lim2_inside_fraction;
+      panel.inside = {panel.fixed_point[0] + f * (panel.outside[0] - panel.fixed_point[0]),
+                      panel.fixed_point[1] + f * (panel.outside[1] - panel.fixed_point[1]), 0.0};
+      panel.data_prefix = "data/lim2_" + system + "_" + controller;
+      const int hops = P::lim2_trajectory_hops;
+      TrajectoryTable in =
+          trajectory_table(*c.ctl.model, *c.ctl.activation, lim_state(panel.inside), hops);
+      TrajectoryTable out =
+          trajectory_table(*c.ctl.model, *c.ctl.activation, lim_state(panel.outside), hops);
+      panel.fate_inside = in.fate;
+      panel.fate_outside = out.fate;
+      save(panel.data_prefix + "_inside.csv", std::move(in.table));
+      save(panel.data_prefix + "_outside.csv", std::move(out.table));
+      save(panel.data_prefix + "_starts.csv", Table{{"y_m", "ta_s", "inside"},
+                                                    {{panel.inside[0], panel.inside[1], 1.0},
+                                                     {panel.outside[0], panel.outside[1], 0.0}}});
+      set.lim2_panels.push_back(panel);
+    }
+  }
+  step("fig. 10");
+  return set;
+}
+
+}  // namespace hopper
