@@ -69,7 +69,9 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
   if (ctl.activation_file.empty()) {
     spdlog::debug("designing a_S");
-    return symmetric_controller(sys.resolve(), ctl.y0);
+    const SystemSpec system = sys.resolve();
+    if (!ctl.y0) return symmetric_controller(system);
+    return with_option("--y0", [&] { return symmetric_controller(system, ctl.y0); });
   }
   if (sys.given() && !is_csv_path(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");

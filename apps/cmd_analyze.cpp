@@ -17,7 +17,7 @@ struct AnalyzeArgs {
 int run_analyze(const AnalyzeArgs& args) {
   Controller c = resolve_controller(args.system, args.controller);
   const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  if (!an.ok) throw ComputationError(c.label + ": " + an.message);
+  if (!an.ok()) throw ComputationError(c.label + ": " + an.message);
   nlohmann::json mult = nlohmann::json::array();
   for (const auto& z : an.monodromy.multipliers) mult.push_back({z.real(), z.imag()});
   nlohmann::json result = {{"controller", c.label},

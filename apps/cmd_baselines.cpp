@@ -27,8 +27,7 @@ struct BaselineArgs {
 int run_baselines(BaselineArgs& args) {
   GeneticSearchOptions& o = args.ga;
   o.interpolation = parse_interpolation(args.interpolation);
-  std::string error;
-  if (!o.validate(&error)) throw InputError(error);
+  o.validate();
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       access(args.out_dir.c_str(), W_OK) != 0) {
@@ -83,7 +82,7 @@ int run_baselines(BaselineArgs& args) {
       const PaperSystem* paper_entry = &*paper;
       std::printf("%-16s %-7s %8.4f %7.3f %7.3f %7.3f %7.1f %8.4f %7.3f%s\n", name.c_str(), "GA",
                   m.y_max, m.frequency, m.floquet, m.C_EL, m.W_CE, m.P_H, m.P_W,
-                  r.converged ? "" : "  (FAILED)");
+                  r.ok() ? "" : "  (FAILED)");
       std::printf("%-16s %-7s %8.3f %7.2f %7.2f %7.3f %7.0f %8.3f %7.3f   dP_H %+.4f\n", "",
                   "paper", paper_entry->asymmetric.y_max, paper_entry->asymmetric.frequency,
                   paper_entry->asymmetric.floquet, paper_entry->asymmetric.C_EL,

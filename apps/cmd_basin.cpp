@@ -63,12 +63,16 @@ int run_basin(const BasinArgs& args) {
   opt.nx = nx;
   opt.ny = one_d ? 1 : ny;
   if (one_d && ny != 1) throw InputError("--plane y takes a 1-D grid (e.g. --grid 701 or 701x1)");
-  if (!args.y_range.empty()) std::tie(opt.y_lo, opt.y_hi) = parse_range(args.y_range, "--y-range");
+  if (!args.y_range.empty()) {
+    const auto [lo, hi] = parse_range(args.y_range, "--y-range");
+    opt.y_lo = lo;
+    opt.y_hi = hi;
+  }
   if (!args.v_range.empty()) {
     if (one_d) throw InputError("--v-range needs a 2-D plane (y-ta or y-ydot)");
-    std::tie(opt.v_lo, opt.v_hi) = parse_range(args.v_range, "--v-range");
+    opt.v_range = parse_range(args.v_range, "--v-range");
   }
-  if (!args.y_range.empty() && opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
+  if (opt.y_lo && *opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
   opt.threads = args.threads;
   opt.max_hops = args.max_hops;
   opt.validate();
@@ -80,13 +84,13 @@ int run_basin(const BasinArgs& args) {
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.converged)
+  if (!fp.ok())
     throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
                            " m: " + fp.message);
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
-  if (!r.ok) throw ComputationError(r.message);
+  if (!r.ok()) throw ComputationError(r.message);
   if (!args.out.empty()) {
     r.write_csv(args.out);
     spdlog::info("basin written to {}", args.out);

@@ -66,7 +66,7 @@ int run_compare(CompareArgs& args) {
   opt.activations_dir = args.activations_dir;
   if (args.no_lim) opt.scoring.lim_dimensions.clear();
   if (args.lim_iterations < 0) throw InputError("--lim-iterations must be >= 0");
-  opt.scoring.lim.iterations = args.lim_iterations;
+  if (args.lim_iterations > 0) opt.scoring.lim.iterations = args.lim_iterations;
   opt.scoring.lim.seed = args.seed;
   opt.ga_seed = args.seed;
   opt.threads = args.threads;

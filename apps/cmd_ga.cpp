@@ -99,8 +99,7 @@ int run_ga(GaArgs& args) {
   }
   if (!args.start_profile.empty())
     o.initial_guesses.push_back(nodes_from_profile(args.start_profile));
-  std::string error;
-  if (!o.validate(&error)) throw InputError(error);
+  o.validate();
   ParetoOptions po;
   if (!args.pareto.empty()) {
     po.population = args.pareto_population;
@@ -111,7 +110,7 @@ int run_ga(GaArgs& args) {
     po.interpolation = o.interpolation;
     po.extension = o.extension;
     po.fitness = o.fitness;
-    if (!po.validate(&error)) throw InputError(error);
+    po.validate();
   }
   check_writable(args.out, "profile");
   check_writable(args.pareto, "Pareto CSV");
@@ -136,7 +135,7 @@ int run_ga(GaArgs& args) {
     }
     result["history_file"] = args.history;
   }
-  if (r.converged && !args.out.empty()) {
+  if (r.ok() && !args.out.empty()) {
     save_profile(args.out, *r.champion, system,
                  {{"generator", "hopper ga"},
                   {"seed", o.seed},
@@ -157,7 +156,7 @@ int run_ga(GaArgs& args) {
                         {"evaluations", pr.evaluations},
                         {"wall_time_s", pr.wall_time_s}};
   }
-  if (!r.converged) throw ComputationError("ga " + model.name() + ": " + r.message);
+  if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
 
   if (global_flags().json) {
     print_json(result);

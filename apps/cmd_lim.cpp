@@ -29,7 +29,7 @@ int run_lim(const LimArgs& args) {
   LimOptions opt;
   opt.dimension = args.dim;
   opt.cells = args.cells;
-  opt.iterations = args.iterations;
+  if (args.iterations_opt->count() > 0) opt.iterations = args.iterations;
   if (args.seed < 0) throw InputError("--seed must be >= 0");
   opt.seed = static_cast<std::uint64_t>(args.seed);
   if (args.scheme == "bisection")
@@ -42,7 +42,7 @@ int run_lim(const LimArgs& args) {
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.converged)
+  if (!fp.ok())
     throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
                            " m: " + fp.message);
   if (!(std::abs(fp.slope) < 1))
@@ -64,7 +64,7 @@ int run_lim(const LimArgs& args) {
   };
   spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
   const LimResult r = compute_lim(*c.model, *c.activation, fp.y, opt);
-  if (!r.ok) throw ComputationError(r.message);
+  if (!r.ok()) throw ComputationError(r.message);
   if (!args.history.empty()) {
     r.write_history_csv(args.history);
     spdlog::info("LIM history written to {}", args.history);

@@ -57,8 +57,8 @@ int run_returnmap(const ReturnMapArgs& args) {
     const Monodromy m = compute_monodromy(*c.model, *c.activation, fp.y);
     list.push_back({{"y", fp.y},
                     {"period", fp.period},
-                    {"floquet", m.ok ? m.floquet : fp.slope},
-                    {"stable", m.ok && is_asymptotically_stable(m.floquet)}});
+                    {"floquet", m.ok() ? m.floquet : fp.slope},
+                    {"stable", m.ok() && is_asymptotically_stable(m.floquet)}});
   }
   if (global_flags().json) {
     print_json({{"controller", c.label},

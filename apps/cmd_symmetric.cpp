@@ -21,7 +21,7 @@ struct SymmetricArgs {
 int run_symmetric(const SymmetricArgs& args) {
   Controller c = resolve_controller(args.system, args.controller);
   const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  if (!an.ok) throw ComputationError(an.message);
+  if (!an.ok()) throw ComputationError(an.message);
   nlohmann::json result = {{"system", to_json(c.system)},
                            {"kappa", c.design["kappa"]},
                            {"y0", c.design["y0"]},

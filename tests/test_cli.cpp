@@ -61,7 +61,7 @@ TEST(CliBadInput, EachValidatedInputExitsTwoWithAMessage) {
   }
   expect_input_error("symmetric --param vmax=0", "vmax must be negative");
   expect_input_error("symmetric --param vmax=2", "vmax must be negative");
-  expect_input_error("symmetric --y0 0.9", "--y0 must exceed l0");
+  expect_input_error("symmetric --y0 0.9", "must exceed l0");
   expect_input_error("no-such-command", "unknown command 'no-such-command'");
   expect_input_error("simulate --hops 0", "--hops");
   expect_input_error("returnmap --range 1.1 1.0", "--range");

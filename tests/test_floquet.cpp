@@ -45,14 +45,14 @@ TEST_P(FloquetAllSystems, SaltationMultiplierEqualsReturnMapSlope) {
   const HopperModel model(Parameters{}, GetParam().fl, GetParam().fv);
   SCOPED_TRACE(model.name());
   const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok) << d.message;
+  ASSERT_TRUE(d.ok()) << d.message;
   FixedPointOptions fpo;
   fpo.simulation = tight();
   fpo.tolerance = 1e-13;
   const FixedPoint fp = find_periodic_orbit(model, *d.activation, d.y0, fpo);
-  ASSERT_TRUE(fp.converged) << fp.message;
+  ASSERT_TRUE(fp.ok()) << fp.message;
   const Monodromy m = compute_monodromy(model, *d.activation, fp.y, tight());
-  ASSERT_TRUE(m.ok) << m.message;
+  ASSERT_TRUE(m.ok()) << m.message;
   const double fd = return_map_slope(model, *d.activation, fp.y, 2e-4);
   EXPECT_NEAR(m.floquet, fd, 1e-5);
   // Eigenvalues: trivial 1 and 0 besides mu (trace = 1 + mu).
@@ -74,10 +74,10 @@ TEST_P(FloquetAllSystems, SaltationMultiplierEqualsReturnMapSlope) {
 TEST_P(FloquetAllSystems, JacobianMatchesSlopeAwayFromTheOrbit) {
   const HopperModel model(Parameters{}, GetParam().fl, GetParam().fv);
   const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok);
+  ASSERT_TRUE(d.ok());
   const double y = d.y0 + 0.01;
   const Monodromy m = compute_monodromy(model, *d.activation, y, tight());
-  ASSERT_TRUE(m.ok);
+  ASSERT_TRUE(m.ok());
   EXPECT_NEAR(m.matrix(0, 0), return_map_slope(model, *d.activation, y, 2e-4), 1e-5)
       << model.name();
 }

@@ -52,7 +52,7 @@ TEST(Fitness, GoodProfileScoresItsStableOrbit) {
   // Same value as the full analysis at the default (tighter) tolerances.
   const auto profile = fit.profile(good_nodes());
   const OrbitAnalysis an = analyze_orbit(model, *profile, e.measures.y_max);
-  ASSERT_TRUE(an.ok) << an.message;
+  ASSERT_TRUE(an.ok()) << an.message;
   EXPECT_NEAR(an.measures.P_H, e.fitness, 1e-6);
   EXPECT_NEAR(an.measures.floquet, e.measures.floquet, 1e-4);
 }
@@ -158,7 +158,7 @@ TEST(Ga, EndToEndReducedBudgetFindsStableHighHopper) {
     last_gen = p.generation;
   };
   const GeneticSearchResult r = genetic_search(model, o);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(r.analysis.measures.stable());
   EXPECT_GT(r.analysis.measures.P_H, 1.09);
   EXPECT_NEAR(r.analysis.measures.P_H, r.fitness, 1e-6);
@@ -296,7 +296,7 @@ TEST(Ga, CliSmallRunWritesALoadableProfile) {
   ASSERT_TRUE(f.document.contains("orbit"));
   const double y = f.document["orbit"]["y_max"].get<double>();
   const OrbitAnalysis an = analyze_orbit(model, *act, y);
-  ASSERT_TRUE(an.ok);
+  ASSERT_TRUE(an.ok());
   EXPECT_NEAR(an.measures.P_H, f.document["orbit"]["P_H"].get<double>(), 1e-9);
   EXPECT_EQ(f.document["provenance"]["seed"], 3);
   std::remove(out.c_str());

@@ -47,9 +47,9 @@ const System& system_for(const Case& c) {
   if (it == cache.end()) {
     HopperModel m(Parameters{}, c.fl, c.fv);
     SymmetricDesign d = design_symmetric(m);
-    EXPECT_TRUE(d.ok) << c.name;
+    EXPECT_TRUE(d.ok()) << c.name;
     const FixedPoint fp = find_periodic_orbit(m, *d.activation, d.y0);
-    EXPECT_TRUE(fp.converged) << c.name;
+    EXPECT_TRUE(fp.ok()) << c.name;
     it = cache.emplace(c.name, System{m, d, fp.y}).first;
   }
   return it->second;
@@ -75,7 +75,7 @@ TEST(LimOptions, RejectsBadInput) {
   o.cells = 701;
   o.iterations = -1;
   EXPECT_THROW(o.validate(), InputError);
-  o.iterations = 0;
+  o.iterations.reset();
   EXPECT_TRUE(o.check().empty());
   EXPECT_EQ(o.effective_iterations(), 1000);
 }
@@ -85,7 +85,7 @@ TEST(LimOptions, FixedPointOutsideBoxIsReported) {
   LimOptions o;
   o.y_hi = 1.05;  // below y* = 1.0858
   const LimResult r = compute_lim(s.model, *s.design.activation, s.y_star, o);
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.ok());
   EXPECT_NE(r.message.find("outside"), std::string::npos);
 }
 
@@ -94,9 +94,9 @@ TEST(Lim1, MatchesReturnMapBasinIntervalForAllSixSystems) {
   for (const Case& c : kCases) {
     const System& s = system_for(c);
     const BasinInterval iv = basin_interval(s.model, *s.design.activation, s.y_star);
-    ASSERT_TRUE(iv.ok) << c.name << ": " << iv.message;
+    ASSERT_TRUE(iv.ok()) << c.name << ": " << iv.message;
     const LimResult r = lim(s, 1);
-    ASSERT_TRUE(r.ok) << c.name;
+    ASSERT_TRUE(r.ok()) << c.name;
     const double cell = (3.0 - s.model.params().l0) / 701;
     EXPECT_NEAR(r.lim, iv.radius, cell)
         << c.name << " interval [" << iv.lower << ", " << iv.upper << "]";
@@ -137,10 +137,9 @@ TEST(Lim2, WithinTenPercentOfBruteForceBasin) {
     o.nx = o.ny = c.grid;
     o.y_lo = s.y_star - c.half_window;
     o.y_hi = s.y_star + c.half_window;
-    o.v_lo = -c.half_window;
-    o.v_hi = c.half_window;
+    o.v_range = std::pair{-c.half_window, c.half_window};
     const BasinResult b = compute_basin(s.model, *s.design.activation, s.y_star, o);
-    ASSERT_TRUE(b.ok) << c.name;
+    ASSERT_TRUE(b.ok()) << c.name;
     EXPECT_FALSE(b.radius_limited_by_grid) << c.name << ": widen the window";
     const LimResult r = lim(s, 2);
     EXPECT_NEAR(r.lim, b.radius, 0.10 * b.radius)
@@ -153,7 +152,7 @@ TEST(Lim3, CloseToLim2) {  // paper: "no significant differences between LIM2 an
   for (int i : {0, 2, 5}) {
     const System& s = system_for(kCases[i]);
     const LimResult r2 = lim(s, 2), r3 = lim(s, 3);
-    ASSERT_TRUE(r3.ok);
+    ASSERT_TRUE(r3.ok());
     EXPECT_EQ(r3.trajectories, 1000);
     EXPECT_NEAR(r3.lim, r2.lim, 0.05 * r2.lim) << kCases[i].name;
     EXPECT_LT(r3.converging_cells + r3.diverging_cells, 1000000u);  // sparse bookkeeping

@@ -25,7 +25,7 @@ const Designed& designed(int index) {
     for (const auto& s : paper_table2()) {
       HopperModel model(Parameters{}, s.fl, s.fv);
       SymmetricDesign d = design_symmetric(model);
-      OrbitAnalysis an = d.ok ? analyze_orbit(model, *d.activation, d.y0) : OrbitAnalysis{};
+      OrbitAnalysis an = d.ok() ? analyze_orbit(model, *d.activation, d.y0) : OrbitAnalysis{};
       v.push_back({model, d, an});
     }
     return v;
@@ -41,8 +41,8 @@ TEST_P(SymmetricTable2, ReproducesThePaper) {
   const auto& ref = paper_table2()[GetParam()];
   const Designed& d = designed(GetParam());
   SCOPED_TRACE(d.model.name());
-  ASSERT_TRUE(d.design.ok) << d.design.message;
-  ASSERT_TRUE(d.analysis.ok) << d.analysis.message;
+  ASSERT_TRUE(d.design.ok()) << d.design.message;
+  ASSERT_TRUE(d.analysis.ok()) << d.analysis.message;
   const OrbitMeasures& m = d.analysis.measures;
   const PaperColumn& p = ref.symmetric;
   EXPECT_NEAR(m.y_max, p.y_max, 0.002);
@@ -57,7 +57,7 @@ TEST_P(SymmetricTable2, ReproducesThePaper) {
 
 TEST_P(SymmetricTable2, KappaIsTheSmallestAdmissibleOne) {
   const Designed& d = designed(GetParam());
-  ASSERT_TRUE(d.design.ok);
+  ASSERT_TRUE(d.design.ok());
   // max a_S = 1 exactly at the smallest admissible kappa (within the bracket width).
   EXPECT_LE(d.design.activation->max_value(), 1.0 + 1e-9);
   EXPECT_GE(d.design.activation->max_value(), 1.0 - 1e-9);
@@ -68,7 +68,7 @@ TEST_P(SymmetricTable2, KappaIsTheSmallestAdmissibleOne) {
 
 TEST_P(SymmetricTable2, DesignOrbitIsPeriodicAndForceIsSymmetricInTime) {
   const Designed& d = designed(GetParam());
-  ASSERT_TRUE(d.analysis.ok);
+  ASSERT_TRUE(d.analysis.ok());
   // The real system (with its f_v) reproduces the conservative reference orbit.
   EXPECT_NEAR(d.analysis.orbit.y, d.design.y0, 1e-8);
   EXPECT_NEAR(d.analysis.measures.period, d.design.activation->reference().period, 1e-8);
@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(SixSystems, SymmetricTable2, ::testing::Range(0, 6));
 TEST(SymmetricFixedPoints, UnstableOrbitsExactlyWhereThePaperSaysSo) {
   for (int i = 0; i < 6; ++i) {
     const Designed& d = designed(i);
-    ASSERT_TRUE(d.design.ok);
+    ASSERT_TRUE(d.design.ok());
     const double l0 = d.model.params().l0;
     const auto fps =
         find_fixed_points(d.model, *d.design.activation, l0 + 1e-4, d.design.y0 - 2e-3, 300);
@@ -117,7 +117,7 @@ TEST(SymmetricFixedPoints, UnstableOrbitsExactlyWhereThePaperSaysSo) {
     ASSERT_EQ(fps.size(), expect_unstable ? 1u : 0u);
     if (expect_unstable) {
       const Monodromy m = compute_monodromy(d.model, *d.design.activation, fps[0].y);
-      ASSERT_TRUE(m.ok);
+      ASSERT_TRUE(m.ok());
       EXPECT_GT(m.floquet, 1.0);
     }
   }
@@ -134,7 +134,7 @@ TEST(SymmetricDesignInput, FixedApexHeightAndImpossibleDesigns) {
   SymmetricDesignOptions opt;
   opt.y0 = 1.05;
   const SymmetricDesign d = design_symmetric(model, opt);
-  ASSERT_TRUE(d.ok);
+  ASSERT_TRUE(d.ok());
   EXPECT_EQ(d.y0, 1.05);
   // Constant f_l: kappa = 1 / f_v(v_TO) in closed form.
   EXPECT_NEAR(d.kappa, 1.0 / (1.0 - 0.25 * std::sqrt(2 * 10 * 0.05)), 1e-10);
@@ -146,6 +146,6 @@ TEST(SymmetricDesignInput, FixedApexHeightAndImpossibleDesigns) {
   weak.Fmax = 500;  // below m g: no symmetric hop exists
   const HopperModel weak_model(weak, ForceLength::hill, ForceVelocity::hill);
   const SymmetricDesign none = design_symmetric(weak_model);
-  EXPECT_FALSE(none.ok);
+  EXPECT_FALSE(none.ok());
   EXPECT_NE(none.message.find("cannot stop the fall"), std::string::npos);
 }

@@ -3,6 +3,7 @@
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "hopper/common/errors.hpp"
 #include "hopper/model/performance.hpp"
@@ -47,7 +48,32 @@ std::optional<double> minimal_kappa(const HopperModel& model, double y0, double 
   return br.second;  // the admissible side
 }
 
+std::string SymmetricDesign::brief() const {
+  if (!ok()) return "no symmetric design: " + message;
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "a_S with kappa = %.6f, y0 = %.6f m (P_H %.4f)", kappa, y0, P_H);
+  return buf;
+}
+
+std::string SymmetricDesignOptions::check() const {
+  if (y0 && !std::isfinite(*y0)) return "the design apex height y0 must be a finite number";
+  if (!(y0_min_rise > 0 && y0_max_rise > y0_min_rise && std::isfinite(y0_max_rise)))
+    return "the y0 search range needs 0 < min_rise < max_rise";
+  if (scan_points < 3 || scan_points > 100000) return "the y0 scan needs 3 to 100000 points";
+  if (half_intervals < 4 || half_intervals > 1000000)
+    return "the a_S table needs 4 to 1000000 intervals per stance half";
+  if (!(kappa_tolerance > 0 && kappa_tolerance < 1e-2))
+    return "the kappa tolerance must lie in (0, 0.01)";
+  return {};
+}
+
+void SymmetricDesignOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
+}
+
 SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesignOptions& options) {
+  options.validate();
   SymmetricDesign d;
   const Parameters& p = model.params();
   struct Candidate {
@@ -71,12 +97,8 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
   double y0 = 0;
   if (options.y0) {
     y0 = *options.y0;
-    if (!(y0 > p.l0)) throw InputError("--y0 must exceed l0 (the apex is in flight)");
+    if (!(y0 > p.l0)) throw InputError("y0 must exceed l0 (the apex is in flight)");
   } else {
-    if (!(options.y0_max_rise > options.y0_min_rise) || options.y0_min_rise <= 0 ||
-        options.scan_points < 3) {
-      throw InputError("symmetric design: invalid y0 search range");
-    }
     const double lo = p.l0 + options.y0_min_rise, hi = p.l0 + options.y0_max_rise;
     int best = -1;
     std::vector<double> ys, ph;
@@ -86,8 +108,8 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
       if (ph.back() >= 0 && (best < 0 || ph.back() > ph[best])) best = i;
     }
     if (best < 0) {
-      d.message = "no apex height in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                  "] m admits a symmetric hop: the muscle cannot stop the fall within a <= 1";
+      d.fail("no apex height in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+             "] m admits a symmetric hop: the muscle cannot stop the fall within a <= 1");
       return d;
     }
     const double a = ys[std::max(best - 1, 0)];
@@ -110,11 +132,11 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
   }
   const Candidate c = evaluate(y0);
   if (!c.ok) {
-    d.message = "no admissible kappa for y0 = " + std::to_string(y0) +
-                " m: the muscle cannot stop the fall with a_S <= 1";
+    d.fail("no admissible kappa for y0 = " + std::to_string(y0) +
+           " m: the muscle cannot stop the fall with a_S <= 1");
     return d;
   }
-  d.ok = true;
+  d.termination = Termination::converged;
   d.kappa = c.kappa;
   d.y0 = y0;
   d.period = c.period;

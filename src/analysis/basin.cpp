@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <thread>
@@ -29,6 +30,23 @@ BasinPlane parse_basin_plane(const std::string& s) {
   if (s == "y-ta") return BasinPlane::y_ta;
   if (s == "y-ydot") return BasinPlane::y_ydot;
   throw InputError("unknown basin plane '" + s + "' (expected y, y-ta or y-ydot)");
+}
+
+std::string BasinInterval::brief() const {
+  if (!ok()) return "no basin interval: " + message;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "basin interval [%.6f (%s), %.6f (%s)] m, radius %.5f", lower,
+                lower_limit.c_str(), upper, upper_limit.c_str(), radius);
+  return buf;
+}
+
+std::string BasinResult::brief() const {
+  if (!ok()) return "no basin: " + message;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%dx%d basin (%s): %d of %zu points converge, radius %.5f%s", nx,
+                ny, to_string(plane).c_str(), converging, points.size(), radius,
+                radius_limited_by_grid ? " (limited by the grid)" : "");
+  return buf;
 }
 
 TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation& activation,
@@ -79,7 +97,7 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
   r.y_star = y_star;
   const double l0 = model.params().l0;
   if (options.cells < 3 || !(options.y_hi > y_star) || !(y_star > l0)) {
-    r.message = "basin interval needs l0 < y* < y_hi and cells >= 3";
+    r.fail("basin interval needs l0 < y* < y_hi and cells >= 3");
     return r;
   }
   BasinCriteria c = options.criteria;
@@ -129,14 +147,14 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
   fpo.simulation = c.simulation;
   const auto fps = find_fixed_points(model, activation, l0 + 1e-6, options.y_hi, 600, fpo);
   for (const auto& fp : fps) {
-    if (!fp.converged) continue;
+    if (!fp.ok()) continue;
     r.fixed_points.push_back(fp.y);
     if (r.lower_limit == "diverging point" && std::abs(fp.y - r.lower) < 1e-6)
       r.lower_limit = "unstable fixed point";
     if (r.upper_limit == "diverging point" && std::abs(fp.y - r.upper) < 1e-6)
       r.upper_limit = "unstable fixed point";
   }
-  r.ok = true;
+  r.termination = Termination::converged;
   return r;
 }
 
@@ -146,7 +164,10 @@ std::string BasinOptions::check() const {
     return "basin grid needs at least 2 points along the second axis";
   if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > 50'000'000LL)
     return "basin grid too large (more than 5e7 points)";
-  if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "basin y range is empty";
+  if (y_lo && !(*y_lo >= 0)) return "basin y range must start at y >= 0";
+  if (!(y_hi > y_lo.value_or(0.0))) return "basin y range is empty";
+  if (v_range && !(v_range->second > v_range->first)) return "basin second-axis range is empty";
+  if (neighbourhood && !(*neighbourhood >= 0)) return "basin neighbourhood must be >= 0";
   if (!(weight_y > 0 && weight_v > 0)) return "basin weights must be positive";
   if (!(tolerance > 0)) return "basin tolerance must be positive";
   if (max_hops < 1) return "basin max hops must be >= 1";
@@ -180,13 +201,10 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
   const bool one_d = opt.plane == BasinPlane::y;
   res.nx = opt.nx;
   res.ny = one_d ? 1 : opt.ny;
-  double y_lo = opt.y_lo >= 0 ? opt.y_lo : (one_d ? l0 : 0.0);
-  double v_lo = opt.v_lo, v_hi = opt.v_hi;
-  if (!(v_hi > v_lo)) {
-    v_lo = opt.plane == BasinPlane::y_ydot ? -1.1 : -2.01;
-    v_hi = opt.plane == BasinPlane::y_ydot ? 1.0 : 2.01;
-  }
-  if (one_d) v_lo = v_hi = 0;
+  const double y_lo = opt.y_lo.value_or(one_d ? l0 : 0.0);
+  const auto table3 =
+      opt.plane == BasinPlane::y_ydot ? std::pair{-1.1, 1.0} : std::pair{-2.01, 2.01};
+  auto [v_lo, v_hi] = one_d ? std::pair{0.0, 0.0} : opt.v_range.value_or(table3);
 
   BasinCriteria crit;
   crit.y_star = y_star;
@@ -196,17 +214,17 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
   crit.dying_hop_height = opt.dying_hop_height;
   crit.simulation = opt.simulation;
 
-  if (one_d || opt.neighbourhood < 0) {
+  if (one_d || !opt.neighbourhood) {
     BasinIntervalOptions io;
     io.criteria = crit;
     io.y_hi = opt.escape_height;
     res.interval = basin_interval(model, activation, y_star, io);
     res.apex_returns += res.interval.apex_returns;
-    res.has_interval = one_d && res.interval.ok;
+    res.has_interval = one_d && res.interval.ok();
   }
-  crit.neighbourhood = opt.neighbourhood >= 0 ? opt.neighbourhood
-                       : res.interval.ok      ? 0.5 * res.interval.radius
-                                              : 0.0;
+  crit.neighbourhood = opt.neighbourhood   ? *opt.neighbourhood
+                       : res.interval.ok() ? 0.5 * res.interval.radius
+                                           : 0.0;
   res.neighbourhood = crit.neighbourhood;
 
   // The grid. On plane y a point at exactly l0 is not on the section: start just above.
@@ -276,9 +294,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     grid_bound = std::min({grid_bound, std::sqrt(wv) * (0.0 - v_lo), std::sqrt(wv) * v_hi});
   res.radius_limited_by_grid = !(best < grid_bound);
   res.radius = std::min(best, grid_bound);
-  res.ok = true;
-  res.message = std::to_string(res.converging) + " of " + std::to_string(res.points.size()) +
-                " grid points converge";
+  res.termination = Termination::converged;
   return res;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -39,8 +40,7 @@ SimulationOptions LimOptions::default_simulation() {
 }
 
 int LimOptions::effective_iterations() const {
-  if (iterations > 0) return iterations;
-  return dimension == 1 ? 500 : 1000;
+  return iterations.value_or(dimension == 1 ? 500 : 1000);
 }
 
 std::string LimOptions::check() const {
@@ -49,9 +49,10 @@ std::string LimOptions::check() const {
   if (cells < 3)
     return "LIM needs at least 3 cells per dimension (got " + std::to_string(cells) + ")";
   if (cells > 2000000) return "LIM cells per dimension must be <= 2000000";
-  if (iterations < 0)
-    return "LIM iterations must be positive (got " + std::to_string(iterations) + ")";
-  if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "LIM box: y_hi must exceed y_lo";
+  if (iterations && *iterations < 1)
+    return "LIM iterations must be positive (got " + std::to_string(*iterations) + ")";
+  if (y_lo && !(*y_lo >= 0)) return "LIM box: y_lo must be >= 0";
+  if (!(y_hi > y_lo.value_or(0.0))) return "LIM box: y_hi must exceed y_lo";
   if (dimension >= 2 && !(ta_hi > ta_lo)) return "LIM box: ta_hi must exceed ta_lo";
   if (dimension >= 3 && !(ydot_hi > ydot_lo)) return "LIM box: ydot_hi must exceed ydot_lo";
   if (!(weight_y > 0 && weight_ta > 0 && weight_ydot > 0)) return "LIM weights must be positive";
@@ -65,6 +66,14 @@ std::string LimOptions::check() const {
 void LimOptions::validate() const {
   const std::string e = check();
   if (!e.empty()) throw InputError(e);
+}
+
+std::string LimResult::brief() const {
+  if (!ok()) return "no LIM" + std::to_string(dimension) + ": " + message;
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "LIM%d = %.5f after %d trajectories (%ld apex returns)", dimension,
+                lim, trajectories, apex_returns);
+  return buf;
 }
 
 void LimResult::write_history_csv(const std::string& path) const {
@@ -202,18 +211,18 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
   Grid grid;
   grid.dim = d;
   grid.cells = opt.cells;
-  grid.lo = {opt.y_lo >= 0 ? opt.y_lo : (d == 1 ? model.params().l0 : 0.0), opt.ta_lo, opt.ydot_lo};
+  grid.lo = {opt.y_lo.value_or(d == 1 ? model.params().l0 : 0.0), opt.ta_lo, opt.ydot_lo};
   grid.hi = {opt.y_hi, opt.ta_hi, opt.ydot_hi};
   grid.w = {opt.weight_y, opt.weight_ta, opt.weight_ydot};
   for (int i = 0; i < 3; ++i) grid.h[i] = (grid.hi[i] - grid.lo[i]) / opt.cells;
   const LimPoint xe{y_star, 0.0, 0.0};
   res.fixed_point = xe;
   if (!(grid.hi[0] > grid.lo[0])) {
-    res.message = "empty y range of the LIM box";
+    res.fail("empty y range of the LIM box");
     return res;
   }
   if (!grid.inside(xe)) {
-    res.message = "the fixed point y* = " + std::to_string(y_star) + " m lies outside the LIM box";
+    res.fail("the fixed point y* = " + std::to_string(y_star) + " m lies outside the LIM box");
     return res;
   }
 
@@ -349,9 +358,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     (kv.second == kConverging ? res.converging_cells : res.diverging_cells)++;
   res.apex_returns = run.apex_returns;
   res.lim = R;
-  res.ok = true;
-  res.message = "LIM" + std::to_string(d) + " after " + std::to_string(res.trajectories) +
-                " trajectories (" + std::to_string(res.apex_returns) + " apex returns)";
+  res.termination = Termination::converged;
   return res;
 }
 
@@ -364,7 +371,7 @@ LimValues compute_lims(const HopperModel& model, const Activation& activation, d
     const LimResult r = compute_lim(model, activation, y_star, lo);
     out.apex_returns += r.apex_returns;
     const std::string key = "LIM" + std::to_string(dim);
-    if (r.ok) {
+    if (r.ok()) {
       out.values[key] = r.lim;
     } else {
       out.message += (out.message.empty() ? "" : "; ") + key + ": " + r.message;

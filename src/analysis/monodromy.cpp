@@ -1,18 +1,27 @@
 #include "hopper/analysis/monodromy.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "hopper/analysis/saltation.hpp"
 #include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
 
+std::string Monodromy::brief() const {
+  if (!ok()) return "monodromy failed: " + message;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "floquet %.5f (%s), T = %.5f s", floquet,
+                is_asymptotically_stable(floquet) ? "stable" : "not stable", period);
+  return buf;
+}
+
 Monodromy compute_monodromy(const HopperModel& model, const Activation& activation, double y_apex,
                             const SimulationOptions& options) {
   Monodromy out;
   const Parameters& p = model.params();
   if (!(y_apex > p.l0)) {
-    out.message = "apex height must exceed l0";
+    out.fail("apex height must exceed l0");
     return out;
   }
   // Downward flight from the apex to touch-down.
@@ -27,7 +36,7 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   const auto st = run_stance<11>(model, activation, x0, t_td, options.max_stance_time,
                                  options.tolerances, no_observer);
   if (st.end != StanceEnd::take_off) {
-    out.message = "the stance did not end in a take-off";
+    out.fail("the stance did not end in a take-off");
     return out;
   }
   Eigen::Matrix3d phi_s;
@@ -50,7 +59,7 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
   // non-trivial one is trace(M) - 1. This stays exact in the conservative case, where mu = 1
   // is a double (defective) eigenvalue that an eigen-solver splits into 1 +- sqrt(eps).
   out.floquet = out.matrix.trace() - 1.0;
-  out.ok = true;
+  out.termination = Termination::converged;
   return out;
 }
 

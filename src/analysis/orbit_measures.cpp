@@ -1,25 +1,37 @@
 #include "hopper/analysis/orbit_measures.hpp"
 
+#include <cstdio>
+
 #include "hopper/analysis/elasticity.hpp"
 #include "hopper/analysis/force_contraction_recorder.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
 
+std::string OrbitAnalysis::brief() const {
+  if (!ok()) return message;
+  const OrbitMeasures& m = measures;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "y* = %.6f m, f = %.4f Hz, floquet %.4f (%s), P_H %.4f", m.y_max,
+                m.frequency, m.floquet, m.stable() ? "stable" : "not stable", m.P_H);
+  return buf + (message.empty() ? std::string() : "; " + message);
+}
+
 OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation, double y_start,
                             const OrbitAnalysisOptions& options) {
   OrbitAnalysis out;
   out.orbit = find_periodic_orbit(model, activation, y_start, options.fixed_point);
-  if (!out.orbit.converged) {
-    out.message =
-        "no periodic orbit found from y0 = " + std::to_string(y_start) + " m: " + out.orbit.message;
+  if (!out.orbit.ok()) {
+    out.fail(
+        "no periodic orbit found from y0 = " + std::to_string(y_start) + " m: " + out.orbit.message,
+        out.orbit.termination);
     return out;
   }
   const double y = out.orbit.y;
   const Parameters& p = model.params();
   out.monodromy = compute_monodromy(model, activation, y, options.fixed_point.simulation);
-  if (!out.monodromy.ok) {
-    out.message = "monodromy failed: " + out.monodromy.message;
+  if (!out.monodromy.ok()) {
+    out.fail("monodromy failed: " + out.monodromy.message, out.monodromy.termination);
     return out;
   }
   ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
@@ -36,7 +48,7 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
   const Elasticity el = elasticity_coefficient(sink.samples);
   m.C_EL = el.ok ? el.C_EL : 0.0;
   if (!el.ok) out.message = "C_EL undefined: the stance is not a single loading/unloading loop";
-  out.ok = true;
+  out.termination = Termination::converged;
   return out;
 }
 

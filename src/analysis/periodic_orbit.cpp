@@ -3,17 +3,42 @@
 #include <algorithm>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <cstdio>
+
+#include "hopper/common/errors.hpp"
 
 namespace hopper {
 
+std::string FixedPointOptions::check() const {
+  if (warmup_iterations < 0 || warmup_iterations > 100000)
+    return "warm-up iterations must lie in [0, 100000]";
+  if (max_iterations < 1 || max_iterations > 100000)
+    return "secant iterations must lie in [1, 100000]";
+  if (!(tolerance > 0 && tolerance < 1)) return "the fixed-point tolerance must lie in (0, 1) m";
+  return {};
+}
+
+void FixedPointOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
+}
+
+std::string FixedPoint::brief() const {
+  if (!ok()) return "no periodic orbit: " + message;
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "periodic orbit y* = %.6f m, T = %.5f s (%d iterations)", y,
+                period, iterations);
+  return buf + (message.empty() ? std::string() : "; " + message);
+}
+
 FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activation,
                                double y_start, const FixedPointOptions& options) {
+  options.validate();
   FixedPoint fp;
   const double l0 = model.params().l0;
   double y = y_start;
-  auto fail = [&](const std::string& why) {
-    fp.converged = false;
-    fp.message = why;
+  auto fail = [&](const std::string& why, Termination t = Termination::failure) {
+    fp.fail(why, t);
     fp.y = y;
     return fp;
   };
@@ -30,7 +55,7 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
                 ")");
   double y_prev = y, f_prev = r0.next_apex - y;
   if (std::abs(f_prev) <= options.tolerance) {
-    fp.converged = true;
+    fp.termination = Termination::converged;
     fp.y = y;
     fp.period = r0.period;
     return fp;
@@ -46,7 +71,7 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
                   ")");
     const double f = r.next_apex - y;
     if (std::abs(f) <= options.tolerance) {
-      fp.converged = true;
+      fp.termination = Termination::converged;
       fp.y = y;
       fp.period = r.period;
       fp.slope = slope + 1;
@@ -57,7 +82,7 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
     if (std::abs(slope) < 1e-6 && std::abs(f) < 1e-8) {
       // P'(y) = 1: a marginally stable family (constant f_v, a conservative hopper) where
       // every height is periodic up to integration noise; the secant would only chase noise.
-      fp.converged = true;
+      fp.termination = Termination::converged;
       fp.y = y;
       fp.period = r.period;
       fp.slope = 1.0;
@@ -71,8 +96,9 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
     f_prev = f;
     y += step;
   }
-  return fail("secant did not converge in " + std::to_string(options.max_iterations) +
-              " iterations");
+  return fail(
+      "secant did not converge in " + std::to_string(options.max_iterations) + " iterations",
+      Termination::no_convergence);
 }
 
 std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activation& activation,
@@ -86,7 +112,11 @@ std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activa
     if (!a.ok || !b.ok) continue;
     const double fa = a.next_apex - scan.y0[i], fb = b.next_apex - scan.y0[i + 1];
     if (fa == 0) {
-      out.push_back({true, "", scan.y0[i], a.period, 0, 0});
+      FixedPoint exact;
+      exact.termination = Termination::converged;
+      exact.y = scan.y0[i];
+      exact.period = a.period;
+      out.push_back(exact);
       continue;
     }
     if (!(fa * fb < 0)) continue;
@@ -103,11 +133,14 @@ std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activa
     FixedPoint fp;
     fp.y = 0.5 * (br.first + br.second);
     const ApexReturn r = apex_return(model, activation, fp.y, options.simulation);
-    fp.converged = !failed && r.ok && std::abs(r.next_apex - fp.y) < 1e-9;
+    if (!failed && r.ok && std::abs(r.next_apex - fp.y) < 1e-9) {
+      fp.termination = Termination::converged;
+    } else {
+      fp.fail("bracketed root did not converge", Termination::no_convergence);
+    }
     fp.period = r.period;
     fp.iterations = static_cast<int>(iters);
     fp.slope = (fb + scan.y0[i + 1] - fa - scan.y0[i]) / (scan.y0[i + 1] - scan.y0[i]);
-    if (!fp.converged) fp.message = "bracketed root did not converge";
     out.push_back(fp);
   }
   return out;

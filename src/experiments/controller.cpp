@@ -33,7 +33,7 @@ Controller symmetric_controller(const SystemSpec& system, std::optional<double> 
   SymmetricDesignOptions opt;
   opt.y0 = y0;
   const SymmetricDesign d = design_symmetric(*model, opt);
-  if (!d.ok) throw ComputationError("symmetric design for " + model->name() + ": " + d.message);
+  if (!d.ok()) throw ComputationError("symmetric design for " + model->name() + ": " + d.message);
   c.label = "symmetric " + model->name();
   c.start_height = d.y0;
   c.design = {{"kappa", d.kappa}, {"y0", d.y0}, {"max_activation", d.activation->max_value()}};

@@ -52,7 +52,7 @@ Table fixed_point_table(const HopperModel& model, const Activation& activation, 
   Table t{{"y_m", "floquet", "stable"}, {}};
   for (const auto& fp : find_fixed_points(model, activation, y_lo, y_hi, points)) {
     const Monodromy m = compute_monodromy(model, activation, fp.y);
-    const double mu = m.ok ? m.floquet : fp.slope;
+    const double mu = m.ok() ? m.floquet : fp.slope;
     t.add({fp.y, mu, is_asymptotically_stable(mu) ? 1.0 : 0.0});
   }
   return t;

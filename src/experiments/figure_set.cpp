@@ -42,7 +42,7 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
     }
     Controller asym = baseline_controller(system, options.activations_dir, nullptr);
     const FixedPoint fp = find_periodic_orbit(*asym.model, *asym.activation, asym.start_height);
-    if (fp.converged) out.push_back({name, "asym", asym, fp.y});
+    if (fp.ok()) out.push_back({name, "asym", asym, fp.y});
   }
   return out;
 }
@@ -84,7 +84,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
       lo_opt.dimension = dim;
       lo_opt.seed = options.seed;
       const LimResult r = compute_lim(model, act, c.y_star, lo_opt);
-      row.push_back(r.ok ? r.lim : std::nan(""));
+      row.push_back(r.ok() ? r.lim : std::nan(""));
       if (dim == 2) lim2[i] = r;
     }
     row.push_back(c.controller == "asym" ? 1.0 : 0.0);
@@ -114,7 +114,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
     for (std::size_t k = 0; k < set.controllers.size(); ++k) {
       const FigureController& c = set.controllers[k];
       if (c.system != system || c.controller != controller) continue;
-      if (!lim2[k].ok || !lim2[k].has_diverging) continue;
+      if (!lim2[k].ok() || !lim2[k].has_diverging) continue;
       Lim2Panel panel;
       panel.system = system;
       panel.controller = controller;

@@ -8,17 +8,22 @@ const std::vector<std::string>& scorecard_keys() {
   return kKeys;
 }
 
+std::string Scorecard::brief() const {
+  if (!ok()) return message;
+  return std::to_string(values.size()) + " measures" + (message.empty() ? "" : "; " + message);
+}
+
 Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,
                            const ScorecardOptions& options) {
   Scorecard s;
   const OrbitAnalysis an = analyze_orbit(model, activation, y_start, options.orbit);
-  if (!an.ok) {
-    s.message = an.message;
+  if (!an.ok()) {
+    s.fail(an.message, an.termination);
     return s;
   }
   const OrbitMeasures& m = an.measures;
   s.values = measure_values(m);
-  s.ok = true;
+  s.termination = Termination::converged;
   if (!m.stable()) {
     s.message = "orbit not asymptotically stable: no LIM";
     return s;

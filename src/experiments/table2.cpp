@@ -41,7 +41,7 @@ void check_paper_system(const std::string& name) {
 void ComparisonOptions::validate() const {
   check_comparison_key(rank_by);
   for (const auto& s : systems) check_paper_system(s);
-  if (scoring.lim.iterations < 0) throw InputError("LIM iterations must be >= 0");
+  scoring.lim.validate();
 }
 
 std::string format_measure(double v) {
@@ -182,7 +182,7 @@ nlohmann::json comparison_json(const Comparison& c, const std::vector<std::strin
   for (std::size_t r = 0; r < c.entries.size(); ++r) {
     const ComparisonEntry& e = c.entries[r];
     nlohmann::json row = {{"rank", r + 1},      {"system", e.system}, {"controller", e.controller},
-                          {"source", e.source}, {"ok", e.score.ok},   {"message", e.score.message}};
+                          {"source", e.source}, {"ok", e.score.ok()}, {"message", e.score.message}};
     for (const auto& k : keys) {
       const Cell x = cell(e, k);
       nlohmann::json j = {{"value", x.value ? nlohmann::json(*x.value) : nlohmann::json()},

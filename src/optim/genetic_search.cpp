@@ -26,17 +26,12 @@ unsigned derive_seed(unsigned master, unsigned index) {
   return static_cast<unsigned>(z & 0xffffffffu);
 }
 
-bool GeneticSearchOptions::validate(std::string* error) const {
-  auto bad = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (nodes < 2) return bad("a profile needs at least 2 nodes (--nodes)");
-  if (!(window > 0) || !std::isfinite(window))
-    return bad("the window T_w must be positive (--window)");
-  if (population < 4)
-    return bad("the sga population must hold at least 4 individuals (--population)");
-  if (generations < 1) return bad("at least one generation is needed (--generations)");
+std::string GeneticSearchOptions::check() const {
+  auto bad = [](const std::string& m) { return m; };
+  if (nodes < 2) return bad("a profile needs at least 2 nodes");
+  if (!(window > 0) || !std::isfinite(window)) return bad("the window T_w must be positive");
+  if (population < 4) return bad("the sga population must hold at least 4 individuals");
+  if (generations < 1) return bad("at least one generation is needed");
   if (islands < 1) return bad("at least one island is needed (--islands)");
   if (islands > 256) return bad("at most 256 islands");
   if (threads < 0) return bad("threads must be >= 0");
@@ -55,7 +50,12 @@ bool GeneticSearchOptions::validate(std::string* error) const {
   }
   if (!(nlopt_initial_step > 0 && nlopt_initial_step <= 0.5))
     return bad("NLopt initial step must lie in (0, 0.5]");
-  return true;
+  return {};
+}
+
+void GeneticSearchOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
 }
 
 nlohmann::json GeneticSearchOptions::to_json() const {
@@ -94,9 +94,19 @@ std::string format_progress(const GaProgress& p) {
   return buf;
 }
 
+std::string GeneticSearchResult::brief() const {
+  if (!ok()) return "no stable champion: " + message;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "stable champion: P_H %.4f (floquet %.3f), %lld evaluations, %.1f s",
+                analysis.measures.P_H, analysis.measures.floquet, evaluations, wall_time_s);
+  return buf;
+}
+
 nlohmann::json to_json(const GeneticSearchResult& r, bool with_history) {
   nlohmann::json j = to_json(r.analysis.measures);
-  j["converged"] = r.converged;
+  j["converged"] = r.ok();
+  j["termination"] = to_string(r.termination);
   j["message"] = r.message;
   j["nodes"] = r.champion_nodes;
   j["objective_value"] = r.objective;
@@ -170,10 +180,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
-                                 const std::string& algorithm, int max_evaluations,
-                                 double initial_step, double xtol, double* best_fitness,
-                                 long long* evaluations, std::string* result) {
+Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
+                        const std::string& algorithm, int max_evaluations, double initial_step,
+                        double xtol) {
+  Refinement out;
   struct Data {
     const HoppingFitness* fit;
     std::vector<double> best_x;
@@ -206,22 +216,22 @@ std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vecto
     double f = 0;
     try {
       const nlopt::result r = opt.optimize(x, f);
-      if (result) *result = nlopt_result_to_string(static_cast<nlopt_result>(r));
+      out.result = nlopt_result_to_string(static_cast<nlopt_result>(r));
     } catch (const std::exception& e) {
       // Roundoff-limited or similar: keep the best point seen.
-      if (result) *result = std::string("stopped: ") + e.what();
+      out.result = std::string("stopped: ") + e.what();
     }
-  } else if (result) {
-    *result = "disabled";
+  } else {
+    out.result = "disabled";
   }
-  if (best_fitness) *best_fitness = data.best_f;
-  if (evaluations) *evaluations = data.evals;
-  return data.best_x;
+  out.nodes = std::move(data.best_x);
+  out.fitness = data.best_f;
+  out.evaluations = data.evals;
+  return out;
 }
 
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& opt) {
-  std::string error;
-  if (!opt.validate(&error)) throw InputError(error);
+  opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   GeneticSearchResult res;
 
@@ -305,9 +315,12 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
         std::lock_guard<std::mutex> lock(mutex);
         ga_end_time = std::max(ga_end_time, seconds_since(t0));
       }
-      out.x = refine_nodes(*fit, out.x, opt.nlopt_algorithm, opt.nlopt_max_evaluations,
-                           opt.nlopt_initial_step, opt.nlopt_xtol, &out.fitness,
-                           &out.nlopt_evaluations, &out.nlopt_result);
+      Refinement refined = refine_nodes(*fit, out.x, opt.nlopt_algorithm, opt.nlopt_max_evaluations,
+                                        opt.nlopt_initial_step, opt.nlopt_xtol);
+      out.x = std::move(refined.nodes);
+      out.fitness = refined.fitness;
+      out.nlopt_evaluations = refined.evaluations;
+      out.nlopt_result = std::move(refined.result);
       if (!std::isfinite(out.fitness) || out.fitness < out.ga_fitness) out.fitness = out.ga_fitness;
     } catch (...) {
       // Reported after the join; the generations this island did not finish are simply
@@ -356,15 +369,13 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   OrbitAnalysisOptions aopt;
   aopt.fixed_point.warmup_iterations = 0;
   res.analysis = analyze_orbit(model, *res.champion, y_start, aopt);
-  if (!res.analysis.ok) {
-    res.converged = false;
-    res.message = "champion re-analysis failed: " + res.analysis.message;
+  if (!res.analysis.ok()) {
+    res.fail("champion re-analysis failed: " + res.analysis.message);
   } else if (!res.analysis.measures.stable()) {
-    res.converged = false;
-    res.message = "champion orbit is not asymptotically stable (mu = " +
-                  std::to_string(res.analysis.measures.floquet) + ")";
+    res.fail("champion orbit is not asymptotically stable (mu = " +
+             std::to_string(res.analysis.measures.floquet) + ")");
   } else {
-    res.converged = true;
+    res.termination = Termination::converged;
     res.message = "stable champion found";
   }
   const OrbitMeasures& m = res.analysis.measures;

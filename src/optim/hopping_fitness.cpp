@@ -241,7 +241,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     fpo.tolerance = options_.tolerance;
     const FixedPoint fp = find_periodic_orbit(model, act, y, fpo);
     e.hops += fp.iterations + 1;
-    if (!fp.converged || !(fp.y > p.l0)) {
+    if (!fp.ok() || !(fp.y > p.l0)) {
       if (options_.warmup_hops == 0 && fp.iterations == 0) {
         note(3, 0.0, "no apex return: " + fp.message);
       } else {
@@ -254,7 +254,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     // 3. Stability from the monodromy matrix.
     const Monodromy mono = compute_monodromy(model, act, fp.y, sim);
     ++e.hops;
-    if (!mono.ok || !std::isfinite(mono.floquet)) {
+    if (!mono.ok() || !std::isfinite(mono.floquet)) {
       note(2, 0.95, "monodromy failed: " + mono.message);
       continue;
     }

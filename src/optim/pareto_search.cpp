@@ -17,24 +17,25 @@
 
 namespace hopper {
 
-bool ParetoOptions::validate(std::string* error) const {
-  auto bad = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (nodes < 2) return bad("a profile needs at least 2 nodes (--nodes)");
-  if (!(window > 0) || !std::isfinite(window))
-    return bad("the window T_w must be positive (--window)");
+std::string ParetoOptions::check() const {
+  auto bad = [](const std::string& m) { return m; };
+  if (nodes < 2) return bad("a profile needs at least 2 nodes");
+  if (!(window > 0) || !std::isfinite(window)) return bad("the window T_w must be positive");
   if (population < 8 || population % 4 != 0) {
-    return bad("nsga2 needs a population that is a multiple of 4 and at least 8 (--population)");
+    return bad("nsga2 needs a population that is a multiple of 4 and at least 8");
   }
-  if (generations < 1) return bad("at least one generation is needed (--generations)");
+  if (generations < 1) return bad("at least one generation is needed");
   if (!(crossover_probability >= 0 && crossover_probability < 1))
     return bad("nsga2 crossover probability must lie in [0, 1)");
   if (!(eta_c >= 1 && eta_c < 100) || !(eta_m >= 1 && eta_m <= 100))
     return bad("nsga2 distribution indices must lie in [1, 100)");
   if (mutation_probability > 1) return bad("mutation probability must lie in [0, 1]");
-  return true;
+  return {};
+}
+
+void ParetoOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
 }
 
 nlohmann::json ParetoOptions::to_json() const {
@@ -76,8 +77,7 @@ struct ParetoProblem {
 }  // namespace
 
 ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
-  std::string error;
-  if (!opt.validate(&error)) throw InputError(error);
+  opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   FitnessOptions fo = opt.fitness;
   fo.objective = Objective::P_H;
@@ -137,7 +137,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
     const FitnessEvaluation e = fit->evaluate(*profile);
     pt.measures = e.measures;
     const OrbitAnalysis an = analyze_orbit(model, *profile, e.measures.y_max);
-    if (an.ok) {
+    if (an.ok()) {
       pt.measures = an.measures;
       pt.analysed = true;
     }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hopper/activation/symmetric_activation.hpp"
+#include "hopper/common/termination.hpp"
 
 namespace hopper {
 
@@ -18,16 +19,20 @@ struct SymmetricDesignOptions {
   int scan_points = 40;            ///< coarse scan of P_H(y0) before the local refinement
   int half_intervals = 256;        ///< a_S table resolution per stance half
   double kappa_tolerance = 1e-13;  ///< relative width of the final kappa bracket
+
+  std::string check() const;  ///< empty if valid, otherwise what is wrong
+  void validate() const;      ///< throws InputError with check()'s message
 };
 
-struct SymmetricDesign {
-  bool ok = false;
-  std::string message;  ///< why no design exists (e.g. the muscle cannot stop the fall)
+/// The design (termination converged) or why none exists (e.g. the muscle cannot stop the fall).
+struct SymmetricDesign : Outcome {
   double kappa = 0;
   double y0 = 0;      ///< apex height of the design orbit [m]
   double period = 0;  ///< of the reference orbit [s]
   double P_H = 0;     ///< of the reference orbit
   std::shared_ptr<SymmetricActivation> activation;
+  /// "a_S with kappa = 1.234567, y0 = 1.042312 m (P_H 1.0423)" or why none.
+  std::string brief() const;
 };
 
 /// Smallest admissible kappa for apex height y0; nullopt if no kappa lets the muscle both

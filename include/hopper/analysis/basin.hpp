@@ -4,7 +4,9 @@
 // y-ydot) grid is simulated hop by hop and classified; the radius of the largest weighted
 // circle around the fixed point holding only converging grid points follows. On the
 // section (plane y) also the basin interval of the 1-D return map. docs/lim.md.
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hopper/analysis/lim.hpp"
@@ -51,15 +53,15 @@ struct BasinIntervalOptions {
 /// walked outwards in steps of one LIM1 cell, each end refined by bisection. Bounded below by
 /// the touch-down limit l0, above by y_hi, and by the first non-converging point (typically an
 /// unstable fixed point, listed in unstable_fixed_points).
-struct BasinInterval {
-  bool ok = false;
-  std::string message;
+struct BasinInterval : Outcome {
   double y_star = 0, lower = 0, upper = 0;
   double radius = 0;  ///< min(y* - lower, upper - y*) [m]
   std::string lower_limit,
       upper_limit;  ///< "touch-down l0" | "box" | "unstable fixed point" | "diverging point"
   std::vector<double> fixed_points;  ///< every fixed point of P in (l0, y_hi]
   long apex_returns = 0;
+  /// "basin interval [1.0101, 1.2034] m, radius 0.05812" or why none.
+  std::string brief() const;
 };
 BasinInterval basin_interval(const HopperModel& model, const Activation& activation, double y_star,
                              const BasinIntervalOptions& options = {});
@@ -68,16 +70,17 @@ struct BasinOptions {
   BasinPlane plane = BasinPlane::y_ta;
   int nx = 201;  ///< grid points along y
   int ny = 201;  ///< grid points along t_a or ydot (ignored for plane y)
-  /// y range; y_lo < 0 means default: l0 (just above, on the section) for plane y, 0 otherwise.
-  double y_lo = -1, y_hi = 3.0;
-  /// Range of the second axis; lo >= hi means the Table 3 box: t_a in [-2.01, 2.01] s,
+  /// y range; y_lo defaults to l0 (just above, on the section) for plane y, 0 otherwise.
+  std::optional<double> y_lo;
+  double y_hi = 3.0;
+  /// Range (lo, hi) of the second axis; default the Table 3 box: t_a in [-2.01, 2.01] s,
   /// ydot in [-1.1, 1] m/s.
-  double v_lo = 0, v_hi = 0;
+  std::optional<std::pair<double, double>> v_range;
   double weight_y = 1, weight_v = 1;  ///< distance weights as for the LIM [1/m^2, 1/s^2 or s^2/m^2]
   double tolerance = 1e-4;            ///< see BasinCriteria
-  /// [m] radius on the section treated as converging; < 0: automatic, half the basin
-  /// interval radius (itself brute-forced first); 0: none (tolerance only).
-  double neighbourhood = -1;
+  /// [m] radius on the section treated as converging; default: half the basin interval
+  /// radius (itself brute-forced first); 0: none (tolerance only).
+  std::optional<double> neighbourhood;
   double escape_height = 3.0;
   int max_hops = 500;
   double dying_hop_height = 1e-3;  ///< see BasinCriteria
@@ -94,9 +97,7 @@ struct BasinPoint {
   int hops = 0;
 };
 
-struct BasinResult {
-  bool ok = false;
-  std::string message;
+struct BasinResult : Outcome {
   BasinPlane plane = BasinPlane::y_ta;
   int nx = 0, ny = 0;
   double y_star = 0;
@@ -113,6 +114,8 @@ struct BasinResult {
   BasinInterval interval;
   int threads = 1;
 
+  /// "201x201 basin (y-ta): 12034 of 40401 points converge, radius 0.16010" or why none.
+  std::string brief() const;
   /// Tidy CSV: y_m, ta_s, ydot_mps, converged, hops, reason. Throws InputError.
   void write_csv(const std::string& path) const;
 };

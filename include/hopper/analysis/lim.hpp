@@ -12,9 +12,11 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hopper/common/termination.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/simulator.hpp"
 
@@ -49,11 +51,12 @@ enum class LimScheme {
 struct LimIteration;
 
 struct LimOptions {
-  int dimension = 1;   ///< 1, 2 or 3
-  int cells = 701;     ///< cells per dimension (Table 3)
-  int iterations = 0;  ///< trajectories; 0 = Table 3 default (500 / 1000 / 1000)
-  /// Box (Table 3). y_lo < 0 means "default": l0 for dimension 1, 0 m otherwise.
-  double y_lo = -1, y_hi = 3.0;
+  int dimension = 1;              ///< 1, 2 or 3
+  int cells = 701;                ///< cells per dimension (Table 3)
+  std::optional<int> iterations;  ///< trajectories; default Table 3 (500 / 1000 / 1000)
+  /// Box (Table 3); y_lo defaults to l0 for dimension 1 (the section), 0 m otherwise.
+  std::optional<double> y_lo;
+  double y_hi = 3.0;
   double ta_lo = -2.01, ta_hi = 2.01;
   double ydot_lo = -1.1, ydot_hi = 1.0;
   /// Distance weights: d^2 = w_y dy^2 + w_ta dta^2 + w_ydot dydot^2 [1/m^2, 1/s^2, s^2/m^2].
@@ -87,9 +90,8 @@ struct LimIteration {
   double R = 0;     ///< LIM estimate after this trajectory
 };
 
-struct LimResult {
-  bool ok = false;      ///< the run delivered a LIM
-  std::string message;  ///< why not (or a short summary)
+/// The LIM estimate (termination converged once every trajectory ran) or why there is none.
+struct LimResult : Outcome {
   int dimension = 1;
   double lim = 0;        ///< final R [1]
   double R_initial = 0;  ///< distance of the fixed point to the box boundary
@@ -102,6 +104,8 @@ struct LimResult {
   std::size_t converging_cells = 0, diverging_cells = 0;
   std::vector<LimIteration> history;
 
+  /// "LIM2 = 0.16160 after 1000 trajectories (41234 apex returns)" or why none.
+  std::string brief() const;
   /// Tidy CSV of the history: iteration, R, fate, samples, y0_m, ta0_s, ydot0_mps.
   void write_history_csv(const std::string& path) const;  ///< throws InputError
 };

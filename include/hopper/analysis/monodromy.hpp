@@ -10,19 +10,20 @@
 #include <string>
 #include <vector>
 
+#include "hopper/common/termination.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/simulator.hpp"
 
 namespace hopper {
 
-struct Monodromy {
-  bool ok = false;
-  std::string message;
+struct Monodromy : Outcome {
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Zero();
   std::vector<std::complex<double>> multipliers;  ///< all three eigenvalues
   double floquet = 0;                             ///< the non-trivial multiplier mu
   double period = 0;                              ///< [s]
   double next_apex = 0;  ///< apex height after one period [m] (= y* on a periodic orbit)
+  /// "floquet 0.74861 (stable), T = 0.50000 s" or why the monodromy failed.
+  std::string brief() const;
 };
 
 /// Asymptotic stability from the non-trivial multiplier: |mu| < 1 with a margin of 1e-6, far

@@ -24,12 +24,12 @@ struct OrbitMeasures {
   bool stable() const { return is_asymptotically_stable(floquet); }
 };
 
-struct OrbitAnalysis {
-  bool ok = false;
-  std::string message;  ///< why the analysis failed
+struct OrbitAnalysis : Outcome {
   FixedPoint orbit;
   Monodromy monodromy;
   OrbitMeasures measures;
+  /// "y* = 1.042312 m, f = 2.0000 Hz, floquet 0.7486 (stable), P_H 1.0423" or why it failed.
+  std::string brief() const;
 };
 
 struct OrbitAnalysisOptions {

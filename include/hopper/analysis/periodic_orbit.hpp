@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "hopper/analysis/return_map.hpp"
+#include "hopper/common/termination.hpp"
 
 namespace hopper {
 
@@ -12,15 +13,19 @@ struct FixedPointOptions {
   int warmup_iterations = 0;  ///< plain iterations of P before the secant (for stable orbits)
   int max_iterations = 60;    ///< secant iterations
   double tolerance = 1e-10;   ///< |P(y) - y| [m] accepted (the default integration error)
+
+  std::string check() const;  ///< empty if valid, otherwise what is wrong
+  void validate() const;      ///< throws InputError with check()'s message
 };
 
-struct FixedPoint {
-  bool converged = false;
-  std::string message;  ///< why it did not converge (or a note such as "marginal")
-  double y = 0;         ///< apex height [m]
-  double period = 0;    ///< [s]
-  double slope = 0;     ///< secant estimate of P'(y*) (the monodromy gives the exact one)
+/// A periodic orbit found (termination converged) or why not (message).
+struct FixedPoint : Outcome {
+  double y = 0;       ///< apex height [m]
+  double period = 0;  ///< [s]
+  double slope = 0;   ///< secant estimate of P'(y*) (the monodromy gives the exact one)
   int iterations = 0;
+  /// "periodic orbit y* = 1.042312 m, T = 0.50000 s (4 iterations)" or why none was found.
+  std::string brief() const;
 };
 
 /// Secant iteration on P(y) - y from y_start (after optional warm-up iterations of P).

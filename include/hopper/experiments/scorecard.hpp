@@ -19,12 +19,14 @@ struct ScorecardOptions {
   LimOptions lim;                               ///< dimension is set per entry
 };
 
-struct Scorecard {
-  bool ok = false;
-  std::string message;                   ///< why a measure is missing
+/// Every measure of one controller; converged once its orbit is analysed (LIMs of an unstable
+/// orbit, or that failed, are left out and named in `message`).
+struct Scorecard : Outcome {
   std::map<std::string, double> values;  ///< key -> value (keys of scorecard_keys())
   long apex_returns = 0;                 ///< spent on LIM
   bool has(const std::string& key) const { return values.count(key) > 0; }
+  /// "10 measures; LIM3: ..." or why the orbit analysis failed.
+  std::string brief() const;
 };
 
 Scorecard score_controller(const HopperModel& model, const Activation& activation, double y_start,

@@ -19,6 +19,7 @@
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/common/termination.hpp"
 #include "hopper/optim/hopping_fitness.hpp"
 
 namespace hopper {
@@ -77,14 +78,15 @@ struct GeneticSearchOptions {
   std::vector<std::vector<double>> initial_guesses;
   GaProgressCallback progress;
 
-  /// Ceres-style validation: false with a message for an invalid combination.
-  bool validate(std::string* error) const;
+  /// Empty if valid, otherwise what is wrong (Ceres-style IsValid).
+  std::string check() const;
+  /// Throws InputError with check()'s message.
+  void validate() const;
   nlohmann::json to_json() const;  ///< the effective configuration (for provenance)
 };
 
-struct GeneticSearchResult {
-  bool converged = false;  ///< the champion has an asymptotically stable orbit
-  std::string message;     ///< why not / summary
+/// Converged when the champion has an asymptotically stable orbit; otherwise why not.
+struct GeneticSearchResult : Outcome {
   std::vector<double> champion_nodes;
   std::shared_ptr<NodalProfile> champion;
   double ga_fitness = 0;  ///< best GA fitness before the NLopt refinement
@@ -98,6 +100,8 @@ struct GeneticSearchResult {
   std::string nlopt_result;
   double wall_time_s = 0;
   double ga_time_s = 0;
+  /// "stable champion: P_H 1.0708 (floquet -0.317), 25600 evaluations, 8.2 s" or why not.
+  std::string brief() const;
 };
 
 /// The result as JSON: measures (contract keys), nodes, fitness, counts, times, history.
@@ -109,11 +113,17 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
 /// Derives the seed of task `index` from a master seed (splitmix64), STYLE.md 4.
 unsigned derive_seed(unsigned master, unsigned index);
 
-/// Local refinement alone: NLopt (bounded [0, 1], derivative-free) from `start` on
-/// `fitness`; returns the best nodes seen and fills fitness / evaluations / result text.
-std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
-                                 const std::string& algorithm, int max_evaluations,
-                                 double initial_step, double xtol, double* best_fitness,
-                                 long long* evaluations, std::string* result);
+/// What a local refinement found: the best nodes seen and their fitness.
+struct Refinement {
+  std::vector<double> nodes;
+  double fitness = 0;
+  long long evaluations = 0;
+  std::string result;  ///< NLopt's result code as text ("disabled" for a zero budget)
+};
+
+/// Local refinement alone: NLopt (bounded [0, 1], derivative-free) from `start` on `fitness`.
+Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
+                        const std::string& algorithm, int max_evaluations, double initial_step,
+                        double xtol);
 
 }  // namespace hopper

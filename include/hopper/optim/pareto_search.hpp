@@ -27,7 +27,8 @@ struct ParetoOptions {
   double eta_m = 20.0;
   bool parallel = true;  ///< thread_bfe batch evaluation
   GaProgressCallback progress;
-  bool validate(std::string* error) const;
+  std::string check() const;  ///< empty if valid, otherwise what is wrong
+  void validate() const;      ///< throws InputError with check()'s message
   nlohmann::json to_json() const;
 };
 

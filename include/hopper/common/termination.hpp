@@ -1,0 +1,31 @@
+#pragma once
+// The one result vocabulary of the library (the Ceres habit, STYLE.md 2): every algorithm
+// returns a result that says how it ended (a Termination), why (a message) and, in one line,
+// what it found (brief()). Non-convergence is a result, not an exception.
+#include <string>
+
+namespace hopper {
+
+enum class Termination {
+  converged,       ///< delivered what was asked, within its tolerances
+  no_convergence,  ///< stopped at its iteration or time limit before meeting its tolerance
+  failure,         ///< the computation cannot deliver (e.g. the muscle cannot stop the fall)
+  interrupted      ///< stopped on request (SIGINT/SIGTERM) before it finished
+};
+
+std::string to_string(Termination t);
+
+/// The fields every result carries; results derive from it and add brief().
+struct Outcome {
+  Termination termination = Termination::failure;
+  std::string message;  ///< why it ended so (empty or a short note when it converged)
+
+  bool ok() const { return termination == Termination::converged; }
+  /// Marks the result as failed (or not converged) with a reason.
+  void fail(std::string why, Termination t = Termination::failure) {
+    termination = t;
+    message = std::move(why);
+  }
+};
+
+}  // namespace hopper
