@@ -1,0 +1,17 @@
+#pragma once
+// A request to stop a long computation early: SIGINT/SIGTERM in the CLI, KeyboardInterrupt in
+// Python, a scheduler's shutdown. The caller owns the flag and sets it (from a signal handler
+// too: it is a lock-free atomic); long loops (LIM trajectories, basin points, GA generations,
+// sweep points) poll it between work items and end with Termination::interrupted, keeping
+// what they finished. Algorithms hold no global state, so the flag travels in their options.
+#include <atomic>
+
+namespace hopper {
+
+struct Interrupt {
+  const std::atomic<bool>* flag = nullptr;  ///< not owned; nullptr: never interrupted
+
+  bool requested() const { return flag && flag->load(std::memory_order_relaxed); }
+};
+
+}  // namespace hopper
