@@ -62,7 +62,12 @@ SystemSpec SystemOptions::base() const {
 void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
   app.add_option("--activation", activation_file,
                  "saved profile (JSON), or a CSV with columns t_s,a; without it the symmetric "
-                 "a_S is designed on the fly");
+                 "a_S is designed on the fly. The profile's signal a(t_a) is frozen: a symmetric "
+                 "profile is the a_S designed at its own recorded parameters, also when "
+                 "--fl/--fv/--param change the system (see --redesign)");
+  app.add_flag("--redesign", redesign,
+               "with --activation of a symmetric profile and a changed system: rebuild a_S from "
+               "its stored kappa and y0 on that system instead of freezing the signal");
   app.add_option("--y0", y0, y0_help);
 }
 
@@ -76,7 +81,8 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
   if (sys.given() && !is_csv_path(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");
   }
-  return controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0);
+  return controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0,
+                              ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen);
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }

@@ -65,9 +65,10 @@ struct SystemOptions {
   SystemSpec resolve() const { return overrides().apply(base()); }
 };
 
-/// --activation FILE and --y0 H.
+/// --activation FILE, --redesign and --y0 H.
 struct ControllerOptions {
   std::string activation_file;
+  bool redesign = false;  ///< a symmetric profile is rebuilt on the system named here
   std::optional<double> y0;
   void add_to(CLI::App& app, const std::string& y0_help);
 };

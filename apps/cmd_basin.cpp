@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cli_common.hpp"
+#include "distribution.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
@@ -76,7 +77,25 @@ int run_basin(const BasinArgs& args) {
   opt.threads = args.threads;
   opt.max_hops = args.max_hops;
   opt.validate();
-  if (!args.out.empty()) {  // fail before the computation if --out cannot be written
+  // Under mpirun the grid points are handed out by rank 0 (only it writes and prints).
+  auto scheduler = make_scheduler(args.threads);
+  if (launched_by_mpi_launcher()) {
+    opt.map_points = [&](std::size_t n, const std::function<TrajectoryOutcome(std::size_t)>& f) {
+      const auto bytes = map_items(*scheduler, n, [&](std::size_t k) {
+        const TrajectoryOutcome o = f(k);
+        return std::to_string(static_cast<int>(o.fate)) + " " + std::to_string(o.hops);
+      });
+      std::vector<TrajectoryOutcome> out(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        int fate = 0;
+        std::sscanf(bytes[k].c_str(), "%d %d", &fate, &out[k].hops);
+        out[k].fate = static_cast<TrajectoryFate>(fate);
+      }
+      return out;
+    };
+  }
+  if (!args.out.empty() &&
+      scheduler->is_root()) {  // fail before the computation if --out cannot be written
     std::FILE* f = std::fopen(args.out.c_str(), "a");
     if (!f) throw InputError("cannot write --out '" + args.out + "'");
     std::fclose(f);
@@ -91,6 +110,7 @@ int run_basin(const BasinArgs& args) {
                c.label, fp.y);
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
   if (!r.ok()) throw ComputationError(r.message);
+  if (!scheduler->is_root()) return 0;
   if (!args.out.empty()) {
     r.write_csv(args.out);
     spdlog::info("basin written to {}", args.out);
@@ -106,7 +126,8 @@ int run_basin(const BasinArgs& args) {
                            {"points", r.points.size()},
                            {"apex_returns", r.apex_returns},
                            {"neighbourhood_m", r.neighbourhood},
-                           {"threads", r.threads}};
+                           {"threads", r.threads},
+                           {"scheduler", scheduler->name()}};
   if (!r.radius_limited_by_grid)
     result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
                                        {"ta_s", r.closest_nonconverging.ta},

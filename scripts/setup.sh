@@ -10,7 +10,8 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libboost-dev libboost-math-dev
           libnlopt-cxx-dev libnlopt-dev libpagmo-dev libtbb-dev
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache)
+          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache
+          openmpi-bin libopenmpi-dev)
 
 missing=()
 for p in "${packages[@]}"; do

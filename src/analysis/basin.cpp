@@ -240,34 +240,46 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     }
 
   // Parallel classification: every point is independent, so any thread count gives the same.
-  unsigned threads = opt.threads > 0 ? static_cast<unsigned>(opt.threads)
-                                     : std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(res.points.size()));
-  res.threads = static_cast<int>(threads);
-  std::atomic<std::size_t> next{0};
-  std::atomic<long> apex{0};
-  constexpr std::size_t chunk = 64;
-  auto work = [&] {
-    long local = 0;
-    for (;;) {
-      const std::size_t begin = next.fetch_add(chunk);
-      if (begin >= res.points.size()) break;
-      const std::size_t end = std::min(begin + chunk, res.points.size());
-      for (std::size_t k = begin; k < end; ++k) {
-        BasinPoint& p = res.points[k];
-        const TrajectoryOutcome o =
-            classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
-        p.fate = o.fate;
-        p.hops = o.hops;
-        local += o.hops;
-      }
-    }
-    apex += local;
+  auto classify = [&](std::size_t k) {
+    const BasinPoint& p = res.points[k];
+    return classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  std::atomic<long> apex{0};
+  if (opt.map_points) {
+    const std::vector<TrajectoryOutcome> outcomes = opt.map_points(res.points.size(), classify);
+    for (std::size_t k = 0; k < res.points.size() && k < outcomes.size(); ++k) {
+      res.points[k].fate = outcomes[k].fate;
+      res.points[k].hops = outcomes[k].hops;
+      apex += outcomes[k].hops;
+    }
+    res.threads = 1;
+  } else {
+    unsigned threads = opt.threads > 0 ? static_cast<unsigned>(opt.threads)
+                                       : std::max(1u, std::thread::hardware_concurrency());
+    threads = std::min<unsigned>(threads, static_cast<unsigned>(res.points.size()));
+    res.threads = static_cast<int>(threads);
+    std::atomic<std::size_t> next{0};
+    constexpr std::size_t chunk = 64;
+    auto work = [&] {
+      long local = 0;
+      for (;;) {
+        const std::size_t begin = next.fetch_add(chunk);
+        if (begin >= res.points.size()) break;
+        const std::size_t end = std::min(begin + chunk, res.points.size());
+        for (std::size_t k = begin; k < end; ++k) {
+          const TrajectoryOutcome o = classify(k);
+          res.points[k].fate = o.fate;
+          res.points[k].hops = o.hops;
+          local += o.hops;
+        }
+      }
+      apex += local;
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
   res.apex_returns += apex.load();
 
   // Radius of the largest weighted circle around (y*, 0) holding only converging points.

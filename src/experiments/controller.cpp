@@ -60,7 +60,8 @@ std::optional<double> recorded_start_height(const nlohmann::json& document) {
 }  // namespace
 
 Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
-                                const SystemSpec& csv_system, std::optional<double> y0) {
+                                const SystemSpec& csv_system, std::optional<double> y0,
+                                ProfileReading reading) {
   Controller c;
   c.label = path;
   if (is_csv_path(path)) {
@@ -74,7 +75,11 @@ Controller controller_from_file(const std::string& path, const SystemOverrides& 
   const LoadedProfile file = read_profile_file(path);
   c.system = overrides.apply(file.system);
   auto model = std::make_shared<HopperModel>(c.system.model());
-  c.activation = activation_from_json(file.document["activation"], *model);
+  // Frozen: the profile is built on its own system, so a recipe (a_S) gives the signal it
+  // gave where it was designed; redesign: the recipe is re-run on the overridden system.
+  c.activation = reading == ProfileReading::frozen
+                     ? activation_from_json(file.document["activation"], file.system.model())
+                     : activation_from_json(file.document["activation"], *model);
   c.start_height =
       y0 ? *y0
          : recorded_start_height(file.document).value_or(default_start_height(c.system.parameters));

@@ -4,6 +4,7 @@
 // y-ydot) grid is simulated hop by hop and classified; the radius of the largest weighted
 // circle around the fixed point holding only converging grid points follows. On the
 // section (plane y) also the basin interval of the 1-D return map. docs/lim.md.
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -86,6 +87,13 @@ struct BasinOptions {
   double dying_hop_height = 1e-3;  ///< see BasinCriteria
   int threads = 0;                 ///< 0 = std::thread::hardware_concurrency()
   SimulationOptions simulation;
+  /// Where the grid points are classified: called with the point count and the
+  /// classification of point k, returns the outcomes in index order. Empty: threads of this
+  /// process (`threads`). A scheduler may run them elsewhere (experiments/scheduler.hpp:
+  /// MPI ranks); the outcomes do not depend on where they ran.
+  std::function<std::vector<TrajectoryOutcome>(
+      std::size_t n, const std::function<TrajectoryOutcome(std::size_t)>& classify)>
+      map_points;
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError

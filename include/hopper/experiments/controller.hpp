@@ -52,10 +52,23 @@ struct Controller {
 /// Throws ComputationError when no admissible design exists.
 Controller symmetric_controller(const SystemSpec& system, std::optional<double> y0 = {});
 
+/// How a profile file that stores a recipe rather than a table (a_S: kappa and y0) is read
+/// on a system other than its own.
+enum class ProfileReading {
+  /// The signal a(t_a) is frozen: a_S is built on the system recorded in the file (where it
+  /// was designed) and then runs unchanged on the overridden system.
+  frozen,
+  /// a_S is rebuilt from the stored kappa and y0 on the overridden system (its reference
+  /// orbit changes with the parameters, which keeps y* at y0).
+  redesign
+};
+
 /// Loads a profile file: JSON (the system recorded in it, with `overrides` applied) or CSV
 /// (t_s,a rows, run on `csv_system`). The search starts at `y0` if given, else at the
-/// orbit recorded in the file, else at default_start_height. Throws InputError.
+/// orbit recorded in the file, else at default_start_height. `reading` matters only for a
+/// symmetric profile with overrides. Throws InputError.
 Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
-                                const SystemSpec& csv_system, std::optional<double> y0 = {});
+                                const SystemSpec& csv_system, std::optional<double> y0 = {},
+                                ProfileReading reading = ProfileReading::frozen);
 
 }  // namespace hopper

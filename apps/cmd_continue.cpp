@@ -1,0 +1,258 @@
+// `hopper continue`: pseudo-arclength continuation of the periodic orbits (fixed points of
+// the apex map) of a FIXED feed-forward signal in one parameter; folds and period doublings
+// located; branch CSV, JSON and the figure bifurcation_<name>.png.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "distribution.hpp"
+#include "gnuplot_render.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/continuation.hpp"
+#include "output_files.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct ContinueArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+  std::string vary = "Fmax";
+  std::optional<double> from, to;
+  std::vector<double> range;
+  bool lim = false;
+  std::vector<int> lim_dims;
+  std::optional<int> lim_iterations;
+  unsigned seed = 1;
+  int threads = 0;
+  double max_step = 0.04;
+  std::string out, figures;
+  bool no_render = false;
+};
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
+/// Branch points as tidy CSV (header without '#', for --out) or as gnuplot blocks: one block
+/// per run of equal stability, each run ending on the first point of the next.
+std::string branch_table(const ContinuationResult& r, const std::vector<int>& lims, bool blocks) {
+  std::ostringstream s;
+  s << (blocks ? "# " : "") << "branch,point," << r.parameter << ",y_m,floquet,period_s,stable";
+  for (int d : lims) s << ",LIM" << d;
+  s << "\n";
+  for (std::size_t b = 0; b < r.branches.size(); ++b) {
+    const auto& pts = r.branches[b].points;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      auto row = [&](const BranchPoint& p, std::size_t idx, bool stable) {
+        s << b << ',' << idx << ',' << number(p.parameter) << ',' << number(p.y) << ','
+          << number(p.floquet) << ',' << number(p.period) << ',' << (stable ? 1 : 0);
+        for (int d : lims) {
+          const auto it = p.lim.find("LIM" + std::to_string(d));
+          s << ',' << (it != p.lim.end() ? number(it->second) : "");
+        }
+        s << "\n";
+      };
+      row(pts[i], i, pts[i].stable);
+      if (blocks && i + 1 < pts.size() && pts[i + 1].stable != pts[i].stable) {
+        row(pts[i + 1], i + 1, pts[i].stable);
+        s << "\n\n";
+      }
+    }
+    if (blocks) s << "\n\n";
+  }
+  return s.str();
+}
+
+void write_figure(const std::string& dir, const std::string& name, const ContinuationResult& r,
+                  const std::string& title, bool render) {
+  ensure_writable_folder(dir);
+  write_text_file(dir + "/" + name + "_branches.csv", branch_table(r, {}, true));
+  std::ostringstream pts;
+  pts << "# type," << r.parameter << ",y_m,floquet\n";
+  for (const auto& b : r.bifurcations)
+    pts << b.type << ',' << number(b.parameter) << ',' << number(b.y) << ',' << number(b.floquet)
+        << "\n";
+  write_text_file(dir + "/" + name + "_points.csv", pts.str());
+  const std::string data = "'" + name + "_branches.csv'", marks = "'" + name + "_points.csv'";
+  std::ostringstream b;
+  b << "set multiplot layout 2,1 title '" << title << "' noenhanced\nset grid\n"
+    << "set xlabel '" << r.parameter << "' noenhanced\nset ylabel 'y* [m]'\n"
+    << "plot " << data
+    << " using 3:($7==1?$4:1/0) with lines lw 2 lc rgb '#1f77b4' title 'stable', " << data
+    << " using 3:($7==0?$4:1/0) with lines lw 2 dt 2 lc rgb '#d62728' title 'unstable', " << marks
+    << " using 2:(strcol(1) eq 'fold'?$3:1/0) with points pt 7 ps 1.5 lc rgb 'black' title 'fold', "
+    << marks
+    << " using 2:(strcol(1) eq 'period_doubling'?$3:1/0) with points pt 5 ps 1.5 lc rgb '#2ca02c' "
+       "title 'period doubling'\n"
+    << "set ylabel 'floquet multiplier {/Symbol m}'\n"
+    << "plot " << data
+    << " using 3:($7==1?$5:1/0) with lines lw 2 lc rgb '#1f77b4' title 'stable', " << data
+    << " using 3:($7==0?$5:1/0) with lines lw 2 dt 2 lc rgb '#d62728' title 'unstable', "
+    << "1 with lines lc rgb 'gray' dt 3 notitle, -1 with lines lc rgb 'gray' dt 3 notitle, "
+    << marks << " using 2:4 with points pt 7 ps 1.2 lc rgb 'black' notitle\n";
+  render_figure(dir, name, b.str(), 1000, 900, render);
+}
+
+int run_continue(const ContinueArgs& a) {
+  if (a.threads < 0) throw InputError("--threads must be >= 0");
+  Controller c = [&] {
+    if (a.controller.activation_file.empty()) {
+      const SystemSpec s = a.system.resolve();
+      return with_option("--y0", [&] { return symmetric_controller(s, a.controller.y0); });
+    }
+    return controller_from_file(a.controller.activation_file, a.system.overrides(), a.system.base(),
+                                a.controller.y0, ProfileReading::frozen);
+  }();
+  ContinuationOptions o;
+  o.parameter = a.vary;
+  const double base = with_option("--vary", [&] { return c.system.parameters.get(a.vary); });
+  o.from = a.from.value_or(std::min(0.5 * base, 1.5 * base));
+  o.to = a.to.value_or(std::max(0.5 * base, 1.5 * base));
+  if (!(o.from < o.to)) throw InputError("--from/--to: the range needs from < to");
+  if (base < o.from || base > o.to)
+    throw InputError("--from/--to: the base value " + a.vary + " = " + number(base) +
+                     " must lie in the range");
+  if (!a.range.empty()) {
+    if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
+      throw InputError("--range expects two heights lo hi with hi > lo");
+    o.start_range = std::pair{a.range[0], a.range[1]};
+  }
+  if (a.lim) o.lim = {1, 2, 3};
+  for (int d : a.lim_dims)
+    if (std::find(o.lim.begin(), o.lim.end(), d) == o.lim.end()) o.lim.push_back(d);
+  std::sort(o.lim.begin(), o.lim.end());
+  if (a.lim_iterations) {
+    if (*a.lim_iterations < 1) throw InputError("--lim-iterations must be >= 1");
+    o.lim_options.iterations = a.lim_iterations;
+  }
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.max_step = a.max_step;
+  o.initial_step = std::min(o.initial_step, o.max_step);
+  o.min_step = std::min(o.min_step, o.initial_step);
+  const auto& stop = install_stop_handlers();
+  o.interrupt = Interrupt{&stop};
+  {
+    const std::string e = o.check();
+    if (!e.empty()) throw InputError(e);
+  }
+  if (!a.out.empty()) write_text_file(a.out, "");  // fail early if it cannot be written
+
+  spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, a.vary,
+               number(o.from), number(o.to), number(base));
+  const ContinuationResult r = continue_fixed_points(c.system, *c.activation, c.start_height, o);
+  if (!r.ok()) throw ComputationError(c.label + ": " + r.message);
+  spdlog::info("{}", r.brief());
+
+  if (!a.out.empty()) {
+    write_text_file(a.out, branch_table(r, o.lim, false));
+    spdlog::info("branch points written to {}", a.out);
+  }
+  const std::string name =
+      "bifurcation_" + to_string(c.system.fl) + "-" + to_string(c.system.fv) + "_" + a.vary;
+  if (!a.figures.empty()) {
+    write_figure(a.figures, name, r, c.label + ": orbits of the frozen signal against " + a.vary,
+                 !a.no_render && gnuplot_available());
+    spdlog::info("figure {}/{}.png", a.figures, name);
+  }
+
+  nlohmann::json branches = nlohmann::json::array();
+  for (const auto& b : r.branches) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : b.points) {
+      nlohmann::json j = {{a.vary, p.parameter},
+                          {"y_m", p.y},
+                          {"floquet", p.floquet},
+                          {"period", p.period},
+                          {"stable", p.stable}};
+      for (const auto& [k, v] : p.lim) j[k] = v;
+      pts.push_back(j);
+    }
+    branches.push_back({{"points", pts}, {"ends", {b.start_end, b.finish_end}}});
+  }
+  nlohmann::json bifs = nlohmann::json::array();
+  for (const auto& b : r.bifurcations)
+    bifs.push_back({{"type", b.type},
+                    {"parameter", a.vary},
+                    {"value", b.parameter},
+                    {a.vary, b.parameter},
+                    {"y_m", b.y},
+                    {"floquet", b.floquet},
+                    {"branch", b.branch},
+                    {"bracket", b.bracket}});
+  if (global_flags().json) {
+    nlohmann::json j = {{"controller", c.label},
+                        {"system", to_json(c.system)},
+                        {"signal", "frozen"},
+                        {"parameter", a.vary},
+                        {"base_value", base},
+                        {"range", {o.from, o.to}},
+                        {"branches", branches},
+                        {"bifurcations", bifs},
+                        {"apex_returns", r.apex_returns},
+                        {"rejected_steps", r.rejected_steps}};
+    if (!a.out.empty()) j["out"] = a.out;
+    if (!a.figures.empty()) j["figure"] = a.figures + "/" + name + ".png";
+    print_json(j);
+    return 0;
+  }
+  std::printf("%s, frozen signal, %s in [%s, %s] (base %s)\n", c.label.c_str(), a.vary.c_str(),
+              number(o.from).c_str(), number(o.to).c_str(), number(base).c_str());
+  for (std::size_t i = 0; i < r.branches.size(); ++i) {
+    const auto& b = r.branches[i];
+    std::printf("  branch %zu: %zu points, ends: %s / %s\n", i, b.points.size(),
+                b.start_end.c_str(), b.finish_end.c_str());
+  }
+  for (const auto& b : r.bifurcations)
+    std::printf("  %-15s %s = %.8g  y* = %.6f m  floquet = %+.6f\n", b.type.c_str(), a.vary.c_str(),
+                b.parameter, b.y, b.floquet);
+  if (r.bifurcations.empty()) std::printf("  no fold or period doubling in the range\n");
+  return 0;
+}
+
+const CommandRegistrar reg(
+    "continue", "continue the periodic orbits of a fixed signal in one parameter (folds, PD)",
+    [](CLI::App& sub) -> Runner {
+      auto a = std::make_shared<ContinueArgs>();
+      sub.footer(
+          "The feed-forward signal a(t_a) is frozen (never redesigned): --activation FILE as "
+          "recorded (a symmetric profile is the a_S designed at its own parameters), default "
+          "the a_S designed at the base parameters (--fl/--fv/--param). Pseudo-arclength "
+          "continuation; see docs/sweeps.md.");
+      a->system.add_to(sub);
+      sub.add_option("--activation", a->controller.activation_file,
+                     "the frozen signal: a saved profile (JSON) or CSV t_s,a (default: a_S "
+                     "designed at the base parameters)");
+      sub.add_option("--y0", a->controller.y0,
+                     "a_S: fix the design apex height; a profile: start of the orbit search [m]");
+      sub.add_option("--vary", a->vary, "the Table 1 parameter continued")->capture_default_str();
+      sub.add_option("--from", a->from, "range start (default 0.5 x the base value)");
+      sub.add_option("--to", a->to, "range end (default 1.5 x the base value)");
+      sub.add_option("--range", a->range,
+                     "apex heights lo hi searched for the starting orbits [m] (default l0 .. y* + "
+                     "0.15)")
+          ->expected(2);
+      sub.add_option("--max-step", a->max_step, "largest scaled arclength step")
+          ->capture_default_str();
+      sub.add_flag("--lim", a->lim, "add LIM1-3 at every stable branch point");
+      sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
+          ->take_all();
+      sub.add_option("--lim-iterations", a->lim_iterations, "trajectories per LIM");
+      sub.add_option("--seed", a->seed, "master seed of the LIM runs")->capture_default_str();
+      sub.add_option("--threads", a->threads, "threads of the LIM pass (0: one per core)")
+          ->capture_default_str();
+      sub.add_option("--out", a->out, "CSV of the branch points");
+      sub.add_option("--figures", a->figures, "folder for bifurcation_<system>_<parameter>.png");
+      sub.add_flag("--no-render", a->no_render, "write the gnuplot script and data only");
+      return [a] { return run_continue(*a); };
+    });
+
+}  // namespace
+}  // namespace hopper::cli

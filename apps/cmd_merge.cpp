@@ -1,0 +1,48 @@
+// `hopper merge`: joins the shard files of a sweep (`hopper sweep --shard K/N`) into the
+// full result, refusing gaps, duplicates and files of different sweeps.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "cli_common.hpp"
+#include "hopper/experiments/sweep_store.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+int run_merge(const MergeArgs& a) {
+  for (const auto& in : a.inputs)
+    if (in == a.out) throw InputError("--out must not be one of the shard files");
+  const MergeSummary s = merge_sweep_files(a.inputs, a.out);
+  const SweepFiles f = SweepFiles::for_csv(a.out);
+  spdlog::info("merged {} file(s) of sweep {} into {}", s.files, s.fingerprint, a.out);
+  if (global_flags().json) {
+    print_json({{"csv", f.csv},
+                {"manifest", f.manifest},
+                {"sweep", s.fingerprint},
+                {"files", s.files},
+                {"points", s.points},
+                {"rows", s.rows}});
+  } else {
+    std::printf("merged %zu shard file(s): %zu points, %zu rows -> %s\n", s.files, s.points, s.rows,
+                f.csv.c_str());
+  }
+  return 0;
+}
+
+const CommandRegistrar reg(
+    "merge", "join the shard files of a sweep into the full result", [](CLI::App& sub) -> Runner {
+      auto a = std::make_shared<MergeArgs>();
+      sub.add_option("files", a->inputs, "shard CSV files (their manifests .json beside them)")
+          ->required();
+      sub.add_option("--out", a->out, "merged CSV (its manifest is written beside it)")->required();
+      return [a] { return run_merge(*a); };
+    });
+
+}  // namespace
+}  // namespace hopper::cli

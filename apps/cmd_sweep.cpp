@@ -1,0 +1,233 @@
+// `hopper sweep`: a grid over one or two Table 1 parameters; at every point a controller,
+// every fixed point of its return map with all measures (and LIM); tidy CSV + manifest.
+// Runs on threads, under mpirun (rank 0 hands out points), or as one shard of a job array.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli_common.hpp"
+#include "distribution.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/sweep_store.hpp"
+#include "output_files.hpp"
+#include "progress_bar.hpp"
+
+namespace hopper::cli {
+namespace {
+
+struct SweepArgs {
+  SystemOptions system;
+  ControllerOptions controller;
+  std::vector<std::string> grids;
+  std::string controller_kind = "symmetric";
+  std::vector<double> range;
+  int scan_points = 200;
+  bool lim = false;
+  std::vector<int> lim_dims;
+  std::optional<int> lim_iterations;
+  unsigned seed = 1;
+  GeneticSearchOptions ga;
+  std::string out = "sweep.csv";
+  std::string shard;
+  bool resume = false, yes = false;
+  int threads = 0;
+};
+
+SweepOptions build_options(const SweepArgs& a) {
+  SweepOptions o;
+  for (const auto& g : a.grids)
+    o.axes.push_back(with_option("--grid", [&] { return GridAxis::parse(g); }));
+  if (o.axes.size() > 2) throw InputError("--grid: at most two grid axes");
+  o.base = a.system.base();
+  o.overrides = a.system.overrides();
+  o.controller =
+      with_option("--controller", [&] { return parse_sweep_controller(a.controller_kind); });
+  if (!a.controller.activation_file.empty()) {
+    if (o.controller == SweepController::ga)
+      throw InputError("--activation and --controller ga exclude each other");
+    o.controller = SweepController::profile;
+    o.profile_path = a.controller.activation_file;
+    with_option("--activation", [&] {
+      if (!is_csv_path(o.profile_path)) read_profile_file(o.profile_path);
+      return 0;
+    });
+  } else if (o.controller == SweepController::profile) {
+    throw InputError("--controller profile needs --activation FILE");
+  }
+  if (a.controller.redesign && o.controller != SweepController::profile)
+    throw InputError("--redesign needs --activation FILE");
+  o.reading = a.controller.redesign ? ProfileReading::redesign : ProfileReading::frozen;
+  o.y0 = a.controller.y0;
+  if (!a.range.empty()) {
+    if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
+      throw InputError("--range expects two heights lo hi with hi > lo");
+    o.range = std::pair{a.range[0], a.range[1]};
+  }
+  o.scan_points = a.scan_points;
+  if (a.lim) o.lim = {1, 2, 3};
+  for (int d : a.lim_dims)
+    if (std::find(o.lim.begin(), o.lim.end(), d) == o.lim.end()) o.lim.push_back(d);
+  std::sort(o.lim.begin(), o.lim.end());
+  if (a.lim_iterations) {
+    if (*a.lim_iterations < 1) throw InputError("--lim-iterations must be >= 1");
+    o.lim_options.iterations = a.lim_iterations;
+  }
+  o.seed = a.seed;
+  o.ga = a.ga;
+  o.allow_large = a.yes;
+  const std::string e = o.check();
+  if (!e.empty()) {
+    if (e.find("confirm to run it") != std::string::npos)
+      throw InputError("--grid: " + e.substr(0, e.find("; confirm")) + "; add --yes to run it");
+    throw InputError(e);
+  }
+  return o;
+}
+
+int run_sweep(const SweepArgs& args) {
+  const SweepOptions opt = build_options(args);
+  const Shard shard = args.shard.empty()
+                          ? Shard{}
+                          : with_option("--shard", [&] { return Shard::parse(args.shard); });
+  if (args.threads < 0) throw InputError("--threads must be >= 0");
+  const SweepFiles files = SweepFiles::for_csv(args.out);
+  auto scheduler = make_scheduler(args.threads);
+  const bool root = scheduler->is_root();
+  const std::string fingerprint = opt.fingerprint();
+
+  std::unique_ptr<SweepJournal> journal;
+  std::vector<std::size_t> items;
+  std::size_t owned = 0;
+  if (root) {
+    ensure_writable_folder(std::filesystem::path(files.csv).parent_path().empty()
+                               ? "."
+                               : std::filesystem::path(files.csv).parent_path().string());
+    journal = std::make_unique<SweepJournal>(files.journal, fingerprint, shard, args.resume);
+    for (std::size_t k : shard_items(opt.size(), shard)) {
+      ++owned;
+      if (!journal->finished().count(k)) items.push_back(k);
+    }
+    spdlog::info(
+        "sweep {}: {} grid point(s){}, {} to compute on {}{}", fingerprint, opt.size(),
+        shard.whole() ? "" : " (shard " + shard.to_string() + ": " + std::to_string(owned) + ")",
+        items.size(), scheduler->name(),
+        args.resume ? ", " + std::to_string(owned - items.size()) + " resumed" : "");
+  }
+  const auto& stop = install_stop_handlers();
+  ProgressBar bar("sweep", static_cast<int>(items.size()), root && !global_flags().quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  scheduler->run(
+      items, [&](std::size_t k) { return to_json(compute_sweep_point(opt, k)).dump(); },
+      [&](std::size_t k, std::string bytes) {
+        const SweepPoint p = sweep_point_from_json(nlohmann::json::parse(bytes));
+        journal->append(p);
+        bar.step("point " + std::to_string(k) + " " + p.status);
+      },
+      Interrupt{&stop});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!root) return 0;
+  const auto& done = journal->finished();
+  std::size_t present = 0;
+  for (std::size_t k : shard_items(opt.size(), shard)) present += done.count(k);
+  if (present < owned) {
+    throw ComputationError("sweep interrupted: " + std::to_string(present) + " of " +
+                           std::to_string(owned) + " points done (journal " + files.journal +
+                           "); rerun with --resume");
+  }
+  write_sweep_outputs(files, opt, shard, done,
+                      {{"scheduler", scheduler->name()}, {"compute_seconds", seconds}});
+  journal->remove();
+  std::size_t rows = 0, failures = 0;
+  for (const auto& [k, p] : done) {
+    if (!shard.owns(k)) continue;
+    rows += std::max<std::size_t>(1, p.fixed_points.size());
+    failures += p.status != "ok";
+  }
+  spdlog::info("sweep written to {} ({} rows) and {}", files.csv, rows, files.manifest);
+  if (global_flags().json) {
+    print_json({{"csv", files.csv},
+                {"manifest", files.manifest},
+                {"sweep", fingerprint},
+                {"shard", shard.to_string()},
+                {"points", owned},
+                {"rows", rows},
+                {"points_without_orbit", failures},
+                {"scheduler", scheduler->name()},
+                {"compute_seconds", seconds}});
+  } else {
+    std::printf(
+        "sweep of %zu point(s) written to %s (%zu rows, %zu point(s) without orbit or "
+        "controller), %.1f s on %s\n",
+        owned, files.csv.c_str(), rows, failures, seconds, scheduler->name().c_str());
+  }
+  return 0;
+}
+
+const CommandRegistrar reg(
+    "sweep", "grid over one or two parameters: fixed points, measures and LIM per point",
+    [](CLI::App& sub) -> Runner {
+      auto a = std::make_shared<SweepArgs>();
+      sub.footer(
+          "Runs on threads; under `mpirun -np N hopper sweep ...` rank 0 hands out grid points "
+          "to all ranks (output identical for any N). For job arrays: --shard K/N per job, "
+          "then `hopper merge`. A killed sweep continues with --resume. See docs/sweeps.md.");
+      a->system.add_to(sub);
+      sub.add_option("--grid", a->grids,
+                     "name=lo:hi:points, e.g. Fmax=1500:3000:31; repeat for a second axis")
+          ->required()
+          ->take_all();
+      sub.add_option("--controller", a->controller_kind,
+                     "symmetric (a_S designed at every point) | profile (--activation FILE) | ga "
+                     "(a GA baseline regenerated at every point, seed from the point index)")
+          ->capture_default_str();
+      sub.add_option("--activation", a->controller.activation_file,
+                     "one profile for every point. Its signal is frozen: a symmetric profile is "
+                     "the a_S designed at its own recorded parameters (see --redesign)");
+      sub.add_flag("--redesign", a->controller.redesign,
+                   "with a symmetric --activation: rebuild a_S from its kappa and y0 at every "
+                   "point instead of freezing the signal");
+      sub.add_option("--y0", a->controller.y0,
+                     "a_S: fix the design apex height; profile: start of the orbit search [m]");
+      sub.add_option("--range", a->range,
+                     "apex heights lo hi searched for fixed points [m] (default l0 .. y* + 0.15)")
+          ->expected(2);
+      sub.add_option("--scan-points", a->scan_points, "return-map grid of that search")
+          ->capture_default_str();
+      sub.add_flag("--lim", a->lim, "add LIM1-3 of every stable fixed point (Table 3 settings)");
+      sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
+          ->take_all();
+      sub.add_option("--lim-iterations", a->lim_iterations,
+                     "trajectories per LIM (default Table 3: 500 / 1000 / 1000)");
+      sub.add_option("--seed", a->seed, "master seed; GA and LIM seeds derive from (seed, point)")
+          ->capture_default_str();
+      sub.add_option("--ga-population", a->ga.population, "--controller ga: individuals per island")
+          ->capture_default_str();
+      sub.add_option("--ga-generations", a->ga.generations, "--controller ga: generations")
+          ->capture_default_str();
+      sub.add_option("--ga-islands", a->ga.islands, "--controller ga: islands")
+          ->capture_default_str();
+      sub.add_option("--ga-nodes", a->ga.nodes, "--controller ga: profile nodes")
+          ->capture_default_str();
+      sub.add_option("--ga-nlopt-evals", a->ga.nlopt_max_evaluations,
+                     "--controller ga: NLopt refinement budget per island")
+          ->capture_default_str();
+      sub.add_option("--out", a->out,
+                     "CSV file; the manifest is written beside it (.json), the journal "
+                     "(.journal) while it runs")
+          ->capture_default_str();
+      sub.add_option("--shard", a->shard, "compute only points k with k % N == K (K in 0..N-1)");
+      sub.add_flag("--resume", a->resume,
+                   "reuse the finished points of a killed run (its journal)");
+      sub.add_flag("--yes", a->yes, "run grids of more than 1e6 points");
+      sub.add_option("--threads", a->threads, "worker threads without MPI (0: one per core)")
+          ->capture_default_str();
+      return [a] { return run_sweep(*a); };
+    });
+
+}  // namespace
+}  // namespace hopper::cli

@@ -1,0 +1,78 @@
+#pragma once
+// The files of a sweep, all written from here (one place to switch writers):
+//  - <out>.csv: tidy CSV, one row per (grid point, fixed point), rows in point order:
+//      point, <axis names>, fixed_point, y_fixed_m, stable, <measure columns>, status
+//    (a point without fixed point has one row with empty measure cells);
+//  - the manifest <out without .csv>.json: configuration, fingerprint, shard, the points in
+//    this file, failures, provenance (version, commit, seed, parameters);
+//  - the journal <out>.journal while the sweep runs: a header line, then one JSON line per
+//    finished point, each written with one write() and fsync'ed, so a killed run loses at
+//    most the line being written (an incomplete last line is ignored on --resume).
+// `merge` joins shard files into the full sweep, refusing gaps, duplicates and files of
+// different sweeps.
+#include <cstddef>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hopper/experiments/scheduler.hpp"
+#include "hopper/experiments/sweep.hpp"
+
+namespace hopper {
+
+struct SweepFiles {
+  std::string csv, manifest, journal;
+  /// From the CSV path: manifest = path without ".csv" + ".json", journal = path + ".journal".
+  static SweepFiles for_csv(const std::string& csv_path);
+};
+
+std::string sweep_csv_header(const SweepOptions& options);
+/// The CSV rows of one point (each ending in '\n'), numbers with 15 significant digits.
+std::string sweep_csv_rows(const SweepOptions& options, const SweepPoint& point);
+
+/// The points a shard owns, ascending.
+std::vector<std::size_t> shard_items(std::size_t total, const Shard& shard);
+
+/// The journal of a running sweep (root process only).
+class SweepJournal {
+ public:
+  /// Starts a new journal at `path` (replacing any), or with `resume` reopens it and loads
+  /// its finished points; throws InputError if there is none or it belongs to another sweep
+  /// (fingerprint) or shard.
+  SweepJournal(const std::string& path, const std::string& fingerprint, const Shard& shard,
+               bool resume);
+  ~SweepJournal();
+  SweepJournal(const SweepJournal&) = delete;
+  SweepJournal& operator=(const SweepJournal&) = delete;
+
+  /// Appends one finished point (one write, then fsync); throws InputError on I/O errors.
+  void append(const SweepPoint& point);
+  const std::map<std::size_t, SweepPoint>& finished() const { return finished_; }
+  /// Removes the journal file (after the outputs are written).
+  void remove();
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::map<std::size_t, SweepPoint> finished_;
+};
+
+/// Writes the CSV and the manifest (atomically: temporary file + rename) for the points of
+/// `shard` (all present in `points`); `extra` is merged into the manifest (scheduler, timing).
+void write_sweep_outputs(const SweepFiles& files, const SweepOptions& options, const Shard& shard,
+                         const std::map<std::size_t, SweepPoint>& points,
+                         const nlohmann::json& extra = nlohmann::json::object());
+
+struct MergeSummary {
+  std::size_t points = 0, rows = 0, files = 0;
+  std::string fingerprint;
+};
+
+/// Joins the shard CSVs (each with its manifest beside it) into `out_csv` and its manifest.
+/// Throws InputError: a file or manifest missing or malformed, files of different sweeps,
+/// a point missing or present in more than one file.
+MergeSummary merge_sweep_files(const std::vector<std::string>& shard_csvs,
+                               const std::string& out_csv);
+
+}  // namespace hopper

@@ -1,0 +1,280 @@
+#include "hopper/experiments/sweep_store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+
+namespace hopper {
+
+namespace {
+
+/// The one text writer of the sweep files: temporary file + rename.
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw InputError("cannot write '" + path + "' (is the folder there and writable?)");
+    out << text;
+    out.flush();
+    if (!out) throw InputError("writing '" + path + "' failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError("cannot move the finished file to '" + path + "'");
+  }
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
+}  // namespace
+
+SweepFiles SweepFiles::for_csv(const std::string& csv_path) {
+  SweepFiles f;
+  f.csv = csv_path;
+  const std::string ext = ".csv";
+  const bool has_ext =
+      csv_path.size() > ext.size() && csv_path.compare(csv_path.size() - 4, 4, ext) == 0;
+  f.manifest = (has_ext ? csv_path.substr(0, csv_path.size() - 4) : csv_path) + ".json";
+  f.journal = csv_path + ".journal";
+  return f;
+}
+
+std::string sweep_csv_header(const SweepOptions& o) {
+  std::string h = "point";
+  for (const auto& a : o.axes) h += "," + a.name;
+  h += ",fixed_point,y_fixed_m,stable";
+  for (const auto& c : o.measure_columns()) h += "," + c;
+  return h + ",status\n";
+}
+
+std::string sweep_csv_rows(const SweepOptions& o, const SweepPoint& p) {
+  const auto columns = o.measure_columns();
+  std::string prefix = std::to_string(p.index);
+  for (double v : p.values) prefix += "," + number(v);
+  std::string out;
+  if (p.fixed_points.empty()) {
+    out += prefix + ",,,";
+    for (std::size_t i = 0; i < columns.size(); ++i) out += ",";
+    return out + "," + p.status + "\n";
+  }
+  for (std::size_t i = 0; i < p.fixed_points.size(); ++i) {
+    const SweepFixedPoint& f = p.fixed_points[i];
+    out += prefix + "," + std::to_string(i) + "," + number(f.y) + "," + (f.stable ? "1" : "0");
+    for (const auto& c : columns) {
+      const auto it = f.values.find(c);
+      out += ",";
+      if (it != f.values.end()) out += number(it->second);
+    }
+    out += std::string(",") + (f.analysed ? p.status : "no_analysis") + "\n";
+  }
+  return out;
+}
+
+std::vector<std::size_t> shard_items(std::size_t total, const Shard& shard) {
+  std::vector<std::size_t> items;
+  for (std::size_t k = static_cast<std::size_t>(shard.index); k < total;
+       k += static_cast<std::size_t>(shard.count))
+    items.push_back(k);
+  return items;
+}
+
+SweepJournal::SweepJournal(const std::string& path, const std::string& fingerprint,
+                           const Shard& shard, bool resume)
+    : path_(path) {
+  const nlohmann::json header = {
+      {"journal", "hopper-sweep"}, {"sweep", fingerprint}, {"shard", shard.to_string()}};
+  if (resume) {
+    std::ifstream in(path);
+    if (!in) throw InputError("nothing to resume: no journal '" + path + "'");
+    std::string line;
+    if (!std::getline(in, line)) throw InputError("journal '" + path + "' is empty");
+    nlohmann::json h = nlohmann::json::parse(line, nullptr, false);
+    if (h.is_discarded() || h.value("journal", "") != "hopper-sweep")
+      throw InputError("'" + path + "' is not a sweep journal");
+    if (h.value("sweep", "") != fingerprint || h.value("shard", "") != shard.to_string())
+      throw InputError("journal '" + path +
+                       "' belongs to a different sweep or shard (configuration changed)");
+    std::size_t good_bytes = line.size() + 1;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // no newline: the line being written when the run was killed
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded()) break;
+      SweepPoint p = sweep_point_from_json(j);
+      finished_[p.index] = std::move(p);
+      good_bytes += line.size() + 1;
+    }
+    in.close();
+    fd_ = ::open(path.c_str(), O_WRONLY);
+    if (fd_ < 0 || ::ftruncate(fd_, static_cast<off_t>(good_bytes)) != 0 ||
+        ::lseek(fd_, 0, SEEK_END) < 0)
+      throw InputError("cannot reopen journal '" + path + "'");
+    return;
+  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd_ < 0) throw InputError("cannot write journal '" + path + "'");
+  const std::string text = header.dump() + "\n";
+  if (::write(fd_, text.data(), text.size()) != static_cast<ssize_t>(text.size()) ||
+      ::fsync(fd_) != 0)
+    throw InputError("writing journal '" + path + "' failed");
+}
+
+SweepJournal::~SweepJournal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void SweepJournal::append(const SweepPoint& p) {
+  const std::string text = to_json(p).dump() + "\n";
+  if (::write(fd_, text.data(), text.size()) != static_cast<ssize_t>(text.size()) ||
+      ::fsync(fd_) != 0)
+    throw InputError("writing journal '" + path_ + "' failed");
+  finished_[p.index] = p;
+}
+
+void SweepJournal::remove() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  std::remove(path_.c_str());
+}
+
+void write_sweep_outputs(const SweepFiles& files, const SweepOptions& o, const Shard& shard,
+                         const std::map<std::size_t, SweepPoint>& points,
+                         const nlohmann::json& extra) {
+  std::string csv = sweep_csv_header(o);
+  nlohmann::json failures = nlohmann::json::array();
+  std::vector<std::size_t> indices;
+  std::size_t rows = 0;
+  for (const auto& [k, p] : points) {
+    if (!shard.owns(k)) continue;
+    const std::string r = sweep_csv_rows(o, p);
+    csv += r;
+    rows += static_cast<std::size_t>(std::count(r.begin(), r.end(), '\n'));
+    indices.push_back(k);
+    if (p.status != "ok" || !p.message.empty())
+      failures.push_back({{"point", k}, {"status", p.status}, {"message", p.message}});
+  }
+  nlohmann::json m = {
+      {"format", "hopper-sweep-manifest"},
+      {"format_version", 1},
+      {"sweep", o.fingerprint()},
+      {"configuration", o.to_json()},
+      {"csv", files.csv},
+      {"shard", shard.to_string()},
+      {"points_total", o.size()},
+      {"points_in_file", indices.size()},
+      {"rows", rows},
+      {"points", indices},
+      {"failures", failures},
+      {"provenance", provenance({{"generator", "hopper sweep"}, {"seed", o.seed}})}};
+  if (extra.is_object()) m.update(extra);
+  write_file_atomically(files.csv, csv);
+  write_file_atomically(files.manifest, m.dump(2) + "\n");
+}
+
+MergeSummary merge_sweep_files(const std::vector<std::string>& shard_csvs,
+                               const std::string& out_csv) {
+  if (shard_csvs.empty()) throw InputError("no shard files to merge");
+  MergeSummary s;
+  nlohmann::json configuration;
+  std::string header;
+  std::size_t total = 0;
+  std::map<std::size_t, std::string> rows_of;  // point -> its CSV rows
+  std::map<std::size_t, std::string> file_of;
+  nlohmann::json failures = nlohmann::json::array(), sources = nlohmann::json::array();
+  for (const auto& path : shard_csvs) {
+    const SweepFiles f = SweepFiles::for_csv(path);
+    const nlohmann::json m = read_json_file(f.manifest, "sweep manifest");
+    if (m.value("format", "") != "hopper-sweep-manifest" || !m.contains("points") ||
+        !m.contains("sweep") || !m.contains("points_total"))
+      throw InputError("'" + f.manifest + "' is not a sweep manifest");
+    const std::string fp = m["sweep"].get<std::string>();
+    if (s.fingerprint.empty()) {
+      s.fingerprint = fp;
+      configuration = m["configuration"];
+      total = m["points_total"].get<std::size_t>();
+    } else if (fp != s.fingerprint) {
+      throw InputError("'" + path + "' belongs to a different sweep (fingerprint " + fp +
+                       ", expected " + s.fingerprint + ")");
+    }
+    std::ifstream in(path);
+    if (!in) throw InputError("cannot open shard file '" + path + "'");
+    std::string line, h;
+    std::getline(in, h);
+    if (header.empty()) header = h;
+    if (h != header) throw InputError("'" + path + "' has a different CSV header");
+    std::set<std::size_t> listed;
+    for (const auto& k : m["points"]) listed.insert(k.get<std::size_t>());
+    std::set<std::size_t> seen;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      std::size_t k = 0;
+      try {
+        k = std::stoull(line.substr(0, line.find(',')));
+      } catch (const std::exception&) {
+        throw InputError("'" + path + "': malformed row '" + line.substr(0, 40) + "'");
+      }
+      if (!listed.count(k))
+        throw InputError("'" + path + "': point " + std::to_string(k) +
+                         " is not listed in its manifest");
+      if (!seen.count(k)) {
+        if (file_of.count(k))
+          throw InputError("point " + std::to_string(k) + " is in both '" + file_of[k] + "' and '" +
+                           path + "'");
+        file_of[k] = path;
+        seen.insert(k);
+      }
+      rows_of[k] += line + "\n";
+      ++s.rows;
+    }
+    if (seen != listed)
+      throw InputError("'" + path + "' lacks rows of points its manifest lists (truncated?)");
+    for (const auto& fl : m.value("failures", nlohmann::json::array())) failures.push_back(fl);
+    sources.push_back({{"csv", path}, {"shard", m.value("shard", "")}});
+    ++s.files;
+  }
+  for (std::size_t k = 0; k < total; ++k)
+    if (!rows_of.count(k))
+      throw InputError("point " + std::to_string(k) + " of " + std::to_string(total) +
+                       " is missing (no shard file has it)");
+  if (rows_of.size() != total)
+    throw InputError("the shard files hold points beyond the sweep's " + std::to_string(total));
+  std::string csv = header + "\n";
+  std::vector<std::size_t> indices;
+  for (const auto& [k, r] : rows_of) {
+    csv += r;
+    indices.push_back(k);
+  }
+  s.points = total;
+  const SweepFiles out = SweepFiles::for_csv(out_csv);
+  nlohmann::json m = {{"format", "hopper-sweep-manifest"},
+                      {"format_version", 1},
+                      {"sweep", s.fingerprint},
+                      {"configuration", configuration},
+                      {"csv", out.csv},
+                      {"shard", "0/1"},
+                      {"points_total", total},
+                      {"points_in_file", total},
+                      {"rows", s.rows},
+                      {"points", indices},
+                      {"failures", failures},
+                      {"merged_from", sources},
+                      {"provenance", provenance({{"generator", "hopper merge"},
+                                                 {"seed", configuration.value("seed", 0u)}})}};
+  write_file_atomically(out.csv, csv);
+  write_file_atomically(out.manifest, m.dump(2) + "\n");
+  return s;
+}
+
+}  // namespace hopper
