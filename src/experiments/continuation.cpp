@@ -14,6 +14,13 @@
 
 namespace hopper {
 
+SimulationOptions ContinuationOptions::default_simulation() {
+  SimulationOptions s;
+  s.tolerances.abs_tol = 1e-13;
+  s.tolerances.rel_tol = 1e-12;
+  return s;
+}
+
 std::string ContinuationOptions::check() const {
   const auto& names = Parameters::names();
   if (std::find(names.begin(), names.end(), parameter) == names.end())
@@ -145,7 +152,7 @@ class Curve {
       u += du;
       v += dv;
       if (!std::isfinite(u) || !std::isfinite(v)) return std::nullopt;
-      if (std::abs(*g) <= o_.residual_tolerance && std::abs(du) < 1e-9 && std::abs(dv) < 1e-9) {
+      if (std::abs(*g) <= o_.residual_tolerance && std::abs(du) < 1e-8 && std::abs(dv) < 1e-8) {
         const auto g2 = G(u * ys_, v * ps_);
         if (!g2 || std::abs(*g2) > 10 * o_.residual_tolerance) return std::nullopt;
         CurvePoint c;

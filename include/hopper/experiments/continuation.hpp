@@ -39,7 +39,7 @@ struct ContinuationOptions {
   int max_steps = 3000;   ///< accepted steps per direction of a branch
   // Corrector (Newton on G = 0 and the arclength hyperplane).
   int max_corrector_iterations = 10;
-  double residual_tolerance = 1e-11;  ///< |P(y) - y| [m]
+  double residual_tolerance = 1e-10;  ///< |P(y) - y| [m], with Newton steps below 1e-8 (scaled)
   double fd_step_y = 1e-6;            ///< central differences of G in y [m]
   double fd_step_p = 1e-7;            ///< ... and in p, relative to |to - from|
   // Location of folds and period doublings.
@@ -48,7 +48,10 @@ struct ContinuationOptions {
   /// Branches end at y <= l0 + min_rise (hops die out at the touch-down limit) or y >= y_max.
   double min_rise = 1e-4;  ///< [m]
   double y_max = 3.0;      ///< [m]
-  SimulationOptions simulation;
+  /// Tighter than the core default (abs 1e-13, rel 1e-12): with the default 1e-9 relative
+  /// tolerance P carries noise of a few 1e-9 m on some systems, above the residual tolerance.
+  SimulationOptions simulation = default_simulation();
+  static SimulationOptions default_simulation();
   /// LIM dimensions computed at every stable branch point (none by default).
   std::vector<int> lim;
   LimOptions lim_options;  ///< their settings; the seed derives from (seed, point ordinal)
