@@ -31,7 +31,7 @@ void SystemOptions::add_to(CLI::App& app) {
                ->capture_default_str();
   app.add_option("--param", params,
                  "override a Table 1 parameter, name=value (l0 m g Fmax lopt w vmax K N k mu); "
-                 "repeatable")
+                 "repeatable. w has no effect: c is fixed by f_l(l0) = 0.8, which cancels w")
       ->take_all();
   app.add_option("--config", config, "JSON file of parameter overrides {\"Fmax\": 2000, ...}");
 }
@@ -48,6 +48,14 @@ SystemOverrides SystemOptions::overrides() const {
   if (!config.empty()) o.parameters = read_parameter_config(config);
   for (const auto& a : params) {
     o.parameters.push_back(with_option("--param", [&] { return Parameters::parse_assignment(a); }));
+  }
+  for (const auto& [name, value] : o.parameters) {
+    if (name == "w") {
+      spdlog::warn(
+          "parameter w has no effect: the Hill f_l curvature c is fixed by f_l(l0) = 0.8, "
+          "which makes f_l independent of w");
+      break;
+    }
   }
   return o;
 }

@@ -15,3 +15,11 @@ add_test(NAME format.clang_format_clean
          COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${HOPPER_CLANG_FORMAT}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(format.clang_format_clean PROPERTIES SKIP_RETURN_CODE 77)
+
+# The README's tables are generated from results/ (scripts/update_readme.py): fail when the
+# committed README and the committed results disagree.
+find_program(HOPPER_PYTHON_FOR_SCRIPTS NAMES python3)
+if(HOPPER_PYTHON_FOR_SCRIPTS)
+  add_test(NAME docs.readme_tables_match_results
+           COMMAND ${HOPPER_PYTHON_FOR_SCRIPTS} ${CMAKE_SOURCE_DIR}/scripts/update_readme.py --check)
+endif()

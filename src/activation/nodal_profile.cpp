@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 // Boost 1.74's pchip.hpp calls isnan unqualified on a double (no ADL match): make std::isnan
 // visible to it by ordinary lookup.
@@ -18,11 +20,34 @@ namespace hopper {
 
 Interpolation parse_interpolation(const std::string& name) {
   if (name == "pchip") return Interpolation::pchip;
+  if (name == "pchip-matlab") return Interpolation::pchip_matlab;
   if (name == "linear") return Interpolation::linear;
-  throw InputError("unknown interpolation '" + name + "' (expected pchip or linear)");
+  throw InputError("unknown interpolation '" + name + "' (expected pchip, pchip-matlab or linear)");
 }
 
-std::string to_string(Interpolation i) { return i == Interpolation::pchip ? "pchip" : "linear"; }
+std::string to_string(Interpolation i) {
+  switch (i) {
+    case Interpolation::pchip:
+      return "pchip";
+    case Interpolation::pchip_matlab:
+      return "pchip-matlab";
+    case Interpolation::linear:
+      return "linear";
+  }
+  return "?";
+}
+
+std::string end_slope_rule(Interpolation i) {
+  switch (i) {
+    case Interpolation::pchip:
+      return "one-sided secant (Boost.Math pchip)";
+    case Interpolation::pchip_matlab:
+      return "three-point shape-preserving (MATLAB pchip, SciPy PchipInterpolator)";
+    case Interpolation::linear:
+      return "none (piecewise linear)";
+  }
+  return "?";
+}
 
 std::vector<double> equally_spaced_times(std::size_t n, double window) {
   std::vector<double> t(n);
@@ -35,13 +60,36 @@ std::vector<double> equally_spaced_times(std::size_t n, double window) {
 
 namespace {
 
-/// Boost's PCHIP slopes (pchip.hpp): one-sided secants at the ends, the weighted harmonic
-/// mean of the neighbouring secants inside, zero at local extrema.
-std::vector<double> pchip_slopes(const std::vector<double>& x, const std::vector<double>& y) {
+/// MATLAB's (and SciPy's) end slope from the two end intervals (h0, d0 nearest the end):
+/// the three-point estimate, zeroed if it points against d0 and limited to 3 d0 where the
+/// data turn (Moler, Numerical Computing with MATLAB, pchipslopes).
+double three_point_end_slope(double h0, double d0, double h1, double d1) {
+  double s = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+  if ((s > 0) != (d0 > 0) || s == 0 || d0 == 0) return 0.0;
+  if ((d0 > 0) != (d1 > 0) && std::abs(s) > std::abs(3 * d0)) s = 3 * d0;
+  return s;
+}
+
+/// End slopes of the two PCHIP rules (for n >= 3 points; two points are a straight line).
+std::pair<double, double> pchip_end_slopes(const std::vector<double>& x,
+                                           const std::vector<double>& y, Interpolation rule) {
+  const std::size_t n = x.size();
+  const double d_first = (y[1] - y[0]) / (x[1] - x[0]);
+  const double d_last = (y[n - 1] - y[n - 2]) / (x[n - 1] - x[n - 2]);
+  if (rule != Interpolation::pchip_matlab || n < 3) return {d_first, d_last};
+  const double d_second = (y[2] - y[1]) / (x[2] - x[1]);
+  const double d_before_last = (y[n - 2] - y[n - 3]) / (x[n - 2] - x[n - 3]);
+  return {three_point_end_slope(x[1] - x[0], d_first, x[2] - x[1], d_second),
+          three_point_end_slope(x[n - 1] - x[n - 2], d_last, x[n - 2] - x[n - 3], d_before_last)};
+}
+
+/// PCHIP slopes as Boost computes them (pchip.hpp): the weighted harmonic mean of the
+/// neighbouring secants inside, zero at local extrema, the rule's slopes at the ends.
+std::vector<double> pchip_slopes(const std::vector<double>& x, const std::vector<double>& y,
+                                 Interpolation rule) {
   const std::size_t n = x.size();
   std::vector<double> s(n, 0.0);
-  s[0] = (y[1] - y[0]) / (x[1] - x[0]);
-  s[n - 1] = (y[n - 1] - y[n - 2]) / (x[n - 1] - x[n - 2]);
+  std::tie(s[0], s[n - 1]) = pchip_end_slopes(x, y, rule);
   for (std::size_t k = 1; k + 1 < n; ++k) {
     const double hkm1 = x[k] - x[k - 1], dkm1 = (y[k] - y[k - 1]) / hkm1;
     const double hk = x[k + 1] - x[k], dk = (y[k + 1] - y[k]) / hk;
@@ -76,13 +124,16 @@ InterpolatedCurve::InterpolatedCurve(std::vector<double> t, std::vector<double> 
                        ")");
     }
   }
-  if (interpolation_ == Interpolation::pchip) {
+  if (interpolation_ != Interpolation::linear) {
     namespace bi = boost::math::interpolators;
     std::vector<double> x = t_, y = a_;
     if (t_.size() >= 4) {
-      pchip_ = std::make_shared<const bi::pchip<std::vector<double>>>(std::move(x), std::move(y));
+      // Boost's own one-sided ends, or the MATLAB ends handed to it as end derivatives.
+      const auto [left, right] = pchip_end_slopes(x, y, interpolation_);
+      pchip_ = std::make_shared<const bi::pchip<std::vector<double>>>(std::move(x), std::move(y),
+                                                                      left, right);
     } else {
-      std::vector<double> s = pchip_slopes(x, y);
+      std::vector<double> s = pchip_slopes(x, y, interpolation_);
       hermite_ = std::make_shared<const bi::cubic_hermite<std::vector<double>>>(
           std::move(x), std::move(y), std::move(s));
     }
@@ -146,6 +197,7 @@ nlohmann::json NodalProfile::to_json() const {
   j["nodes"] = nodes();
   j["window_s"] = window();
   j["interpolation"] = to_string(interpolation());
+  j["end_slopes"] = end_slope_rule(interpolation());
   return j;
 }
 

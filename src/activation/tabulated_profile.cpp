@@ -32,6 +32,7 @@ nlohmann::json TabulatedProfile::to_json() const {
   j["kind"] = kind();
   j["points"] = {{"t_s", times()}, {"a", values()}};
   j["interpolation"] = to_string(interpolation());
+  j["end_slopes"] = end_slope_rule(interpolation());
   if (!source_.empty()) j["source"] = source_;
   return j;
 }

@@ -8,6 +8,37 @@
 
 namespace hopper {
 
+MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation& activation,
+                                     double y_star, double floquet,
+                                     const OrbitMeasureOptions& options) {
+  const Parameters& p = model.params();
+  MeasuredOrbit out;
+  OrbitMeasures& m = out.measures;
+  m.y_max = y_star;
+  m.floquet = floquet;
+  m.period = options.period.value_or(0.0);
+  if (options.work || options.loop || !options.period) {
+    ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
+    const Hop hop = next_apex(model, activation, State{y_star, 0.0, 0.0}, options.simulation,
+                              options.loop ? &sink : nullptr);
+    if (hop.status == HopStatus::apex) {
+      m.period = hop.duration;
+      if (options.work) m.W_CE = hop.work_ce;
+    } else {
+      out.note = "the orbit's hop did not reach an apex (" + to_string(hop.status) + ")";
+    }
+    if (options.loop) {
+      const Elasticity el = elasticity_coefficient(sink.samples);
+      m.C_EL = el.ok ? el.C_EL : 0.0;
+      if (!el.ok) out.note = "C_EL undefined: the stance is not a single loading/unloading loop";
+    }
+  }
+  m.frequency = m.period > 0 ? 1.0 / m.period : 0.0;
+  m.P_H = performance_height(m.y_max, m.period);
+  m.P_W = performance_work(p.m, p.g, m.y_max, p.l0, m.W_CE);
+  return out;
+}
+
 std::string OrbitAnalysis::brief() const {
   if (!ok()) return message;
   const OrbitMeasures& m = measures;
@@ -28,26 +59,17 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
     return out;
   }
   const double y = out.orbit.y;
-  const Parameters& p = model.params();
   out.monodromy = compute_monodromy(model, activation, y, options.fixed_point.simulation);
   if (!out.monodromy.ok()) {
     out.fail("monodromy failed: " + out.monodromy.message, out.monodromy.termination);
     return out;
   }
-  ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
-  const Hop hop =
-      next_apex(model, activation, State{y, 0.0, 0.0}, options.fixed_point.simulation, &sink);
-  OrbitMeasures& m = out.measures;
-  m.y_max = y;
-  m.period = hop.duration;
-  m.frequency = 1.0 / hop.duration;
-  m.floquet = out.monodromy.floquet;
-  m.W_CE = hop.work_ce;
-  m.P_H = performance_height(y, hop.duration);
-  m.P_W = performance_work(p.m, p.g, y, p.l0, hop.work_ce);
-  const Elasticity el = elasticity_coefficient(sink.samples);
-  m.C_EL = el.ok ? el.C_EL : 0.0;
-  if (!el.ok) out.message = "C_EL undefined: the stance is not a single loading/unloading loop";
+  OrbitMeasureOptions mo;
+  mo.loop_sample_dt = options.loop_sample_dt;
+  mo.simulation = options.fixed_point.simulation;
+  MeasuredOrbit measured = measure_periodic_orbit(model, activation, y, out.monodromy.floquet, mo);
+  out.measures = measured.measures;
+  out.message = std::move(measured.note);
   out.termination = Termination::converged;
   return out;
 }

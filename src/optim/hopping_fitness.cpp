@@ -266,32 +266,16 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     }
 
     // 4. Score the stable orbit.
-    OrbitMeasures& m = e.measures;
-    m.y_max = fp.y;
-    m.period = fp.period > 0 ? fp.period : mono.period;
-    m.floquet = mono.floquet;
-    const bool need_work = options_.objective != Objective::P_H || options_.weights.W_CE != 0 ||
-                           options_.weights.P_W != 0 || options_.weights.C_EL != 0 ||
-                           options_.measure_work;
-    if (need_work) {
-      const bool need_loop =
-          options_.objective == Objective::weighted && options_.weights.C_EL != 0;
-      ForceContractionRecorder sink(p.l0, options_.c_el_sample_dt);
-      const Hop hop =
-          next_apex(model, act, State{fp.y, 0.0, 0.0}, sim, need_loop ? &sink : nullptr);
-      ++e.hops;
-      if (hop.status == HopStatus::apex) {
-        m.period = hop.duration;
-        m.W_CE = hop.work_ce;
-      }
-      if (need_loop) {
-        const Elasticity el = elasticity_coefficient(sink.samples);
-        m.C_EL = el.ok ? el.C_EL : 0.0;
-      }
-    }
-    m.frequency = m.period > 0 ? 1.0 / m.period : 0.0;
-    m.P_H = performance_height(m.y_max, m.period);
-    m.P_W = performance_work(p.m, p.g, m.y_max, p.l0, m.W_CE);
+    OrbitMeasureOptions mo;
+    mo.work = options_.objective != Objective::P_H || options_.weights.W_CE != 0 ||
+              options_.weights.P_W != 0 || options_.weights.C_EL != 0 || options_.measure_work;
+    mo.loop = options_.objective == Objective::weighted && options_.weights.C_EL != 0;
+    mo.loop_sample_dt = options_.c_el_sample_dt;
+    mo.period = fp.period > 0 ? fp.period : mono.period;
+    mo.simulation = sim;
+    e.measures = measure_periodic_orbit(model, act, fp.y, mono.floquet, mo).measures;
+    if (mo.work || mo.loop) ++e.hops;
+    const OrbitMeasures& m = e.measures;
     switch (options_.objective) {
       case Objective::P_H:
         e.fitness = m.P_H;

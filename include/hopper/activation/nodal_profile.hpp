@@ -25,9 +25,17 @@ class cubic_hermite;
 
 namespace hopper {
 
-enum class Interpolation { pchip, linear };
+/// How a profile's points are joined. Both PCHIP variants use the Fritsch-Carlson weighted
+/// harmonic-mean slopes inside; they differ at the two end points:
+///  pchip         Boost.Math's one-sided secant slopes (the library default);
+///  pchip-matlab  the three-point, shape-preserving end slopes of MATLAB's pchip and SciPy's
+///                PchipInterpolator, so a profile exported there means the same curve (the
+///                two rules differ by up to ~0.1 in a(t) next to the window ends).
+enum class Interpolation { pchip, pchip_matlab, linear };
 Interpolation parse_interpolation(const std::string& name);  ///< throws InputError
 std::string to_string(Interpolation i);
+/// The end-slope rule of an interpolation, as recorded in profile files.
+std::string end_slope_rule(Interpolation i);
 
 /// A curve through points (t_i, a_i), t strictly increasing, a in [0, 1], interpolated by
 /// PCHIP or linearly; evaluated for t in [t_0, t_last] only. Immutable after construction,

@@ -37,6 +37,28 @@ struct OrbitAnalysisOptions {
   double loop_sample_dt = 1e-5;  ///< [s] sampling of the force-contraction loop for C_EL
 };
 
+/// What to measure on a known periodic orbit besides y_max, the period and the multiplier.
+struct OrbitMeasureOptions {
+  bool work = true;              ///< W_CE and P_W (one more hop)
+  bool loop = true;              ///< C_EL from the sampled force-contraction loop
+  double loop_sample_dt = 1e-5;  ///< [s] sampling of the loop
+  std::optional<double> period;  ///< [s] known period: without work and loop, no hop at all
+  SimulationOptions simulation;
+};
+
+/// The measures of a periodic orbit and a note when one is undefined (C_EL of a stance that
+/// is not one loading and one unloading branch).
+struct MeasuredOrbit {
+  OrbitMeasures measures;
+  std::string note;
+};
+
+/// Every measure of the periodic orbit through the apex (y_star, 0, 0) whose non-trivial
+/// multiplier is `floquet`, from one apex-to-apex hop (the one place measures are computed).
+MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation& activation,
+                                     double y_star, double floquet,
+                                     const OrbitMeasureOptions& options);
+
 /// Finds the periodic orbit from the start height and evaluates every measure on it.
 OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation, double y_start,
                             const OrbitAnalysisOptions& options = {});

@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Regenerates the README's generated sections from results/ (never typed by hand).
+
+A generated section sits between two markers:
+    <!-- generated:NAME begin -->
+    ...
+    <!-- generated:NAME end -->
+NAME is one of
+    table2:CONTROLLER   rows of results/table2.csv for that controller (symmetric, asymmetric,
+                        ...), one per system in Table 2 order, "value (paper)" per measure
+    bench:FILE[:FILTER] a Google Benchmark JSON file under results/bench/ (benchmarks whose
+                        name contains FILTER), as a table of times
+    text:FILE           the contents of a Markdown file under results/ (e.g. a generated table)
+
+Usage: scripts/update_readme.py            rewrite README.md in place
+       scripts/update_readme.py --check    exit 1 (and name the sections) if README.md differs
+Standard library only, so any python3 runs it.
+"""
+import csv
+import json
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SYSTEMS = ["constant-linear", "linear-linear", "hill-linear",
+           "constant-hill", "linear-hill", "hill-hill"]
+MEASURES = ["y_max", "frequency", "floquet", "C_EL", "W_CE", "P_H", "P_W", "LIM1", "LIM2", "LIM3"]
+MARKER = re.compile(r"(<!-- generated:(?P<name>[^ ]+) begin -->\n)(?P<body>.*?)(<!-- generated:(?P=name) end -->)",
+                    re.S)
+
+
+def fmt(v):
+    """As the tables of `hopper compare` print a measure: one decimal from 100 up, else four."""
+    return "%.1f" % v if abs(v) >= 100 else "%.4f" % v
+
+
+def table2(controller):
+    path = os.path.join(ROOT, "results", "table2.csv")
+    cells = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["controller"] != controller:
+                continue
+            text = fmt(float(row["value"])) if row["value"] else "–"
+            if row["paper"]:
+                text += " (%s)" % fmt(float(row["paper"]))
+            cells[(row["system"], row["measure"])] = text
+    systems = [s for s in SYSTEMS if any((s, m) in cells for m in MEASURES)]
+    if not systems:
+        raise SystemExit("update_readme: no %s rows in %s" % (controller, path))
+    lines = ["| f_l–f_v | " + " | ".join(MEASURES) + " |",
+             "|---" * (len(MEASURES) + 1) + "|"]
+    for s in systems:
+        lines.append("| %s | " % s + " | ".join(cells.get((s, m), "–") for m in MEASURES) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def bench(spec):
+    file, _, name_filter = spec.partition(":")
+    path = os.path.join(ROOT, "results", "bench", file)
+    with open(path) as f:
+        doc = json.load(f)
+    lines = ["| benchmark | time | CPU time |", "|---|---|---|"]
+    for b in doc.get("benchmarks", []):
+        if name_filter and name_filter not in b["name"]:
+            continue
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        unit = b.get("time_unit", "ns")
+        lines.append("| %s | %.3g %s | %.3g %s |" % (b["name"], b["real_time"], unit, b["cpu_time"], unit))
+    ctx = doc.get("context", {})
+    lines.append("")
+    lines.append("(%s, %s CPUs, %s build; from results/bench/%s)"
+                 % (ctx.get("date", "?"), ctx.get("num_cpus", "?"), ctx.get("library_build_type", "?"), file))
+    return "\n".join(lines) + "\n"
+
+
+def text(file):
+    with open(os.path.join(ROOT, "results", file)) as f:
+        body = f.read()
+    return body if body.endswith("\n") else body + "\n"
+
+
+def generate(name):
+    kind, _, arg = name.partition(":")
+    if kind == "table2":
+        return table2(arg)
+    if kind == "bench":
+        return bench(arg)
+    if kind == "text":
+        return text(arg)
+    raise SystemExit("update_readme: unknown generated section '%s'" % name)
+
+
+def main():
+    check = "--check" in sys.argv[1:]
+    readme = os.path.join(ROOT, "README.md")
+    with open(readme) as f:
+        old = f.read()
+    stale = []
+
+    def replace(m):
+        body = generate(m.group("name"))
+        if body != m.group("body"):
+            stale.append(m.group("name"))
+        return m.group(1) + body + m.group(4)
+
+    new = MARKER.sub(replace, old)
+    if check:
+        if stale:
+            print("README.md is out of date in: " + ", ".join(stale) +
+                  " (run scripts/update_readme.py after regenerating results/)")
+            return 1
+        print("README.md generated sections match results/")
+        return 0
+    if new != old:
+        with open(readme, "w") as f:
+            f.write(new)
+    print("README.md: %d section(s) regenerated" % len(stale))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
