@@ -24,7 +24,7 @@ int run_returnmap(const ReturnMapArgs& args) {
   if (args.points < 2 || args.points > 1000000) throw InputError("--points must be in [2, 1e6]");
   Controller c = resolve_controller(args.system, args.controller);
   const double l0 = c.system.parameters.l0;
-  double lo = l0 + 1e-4, hi = c.start_height + 0.15;
+  auto [lo, hi] = default_return_map_range(c.system.parameters, c.start_height);
   if (!args.range.empty()) {
     if (args.range.size() != 2 || !(args.range[1] > args.range[0])) {
       throw InputError("--range expects two heights lo hi with hi > lo");

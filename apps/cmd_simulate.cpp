@@ -18,8 +18,8 @@ struct SimulateArgs {
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
   int hops = 5;
-  double dt = 1e-3;
-  double max_stance_time = 3.0;
+  double dt = 1e-3;  // output sampling [s] (presentation, not physics)
+  double max_stance_time = SimulationOptions{}.max_stance_time;
   std::string out;
 };
 

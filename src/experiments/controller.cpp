@@ -26,6 +26,10 @@ std::vector<std::pair<std::string, double>> read_parameter_config(const std::str
 
 double default_start_height(const Parameters& p) { return p.l0 + 0.08; }
 
+std::pair<double, double> default_return_map_range(const Parameters& p, double start_height) {
+  return {p.l0 + 1e-4, start_height + 0.15};
+}
+
 Controller symmetric_controller(const SystemSpec& system, std::optional<double> y0) {
   Controller c;
   c.system = system;

@@ -38,6 +38,12 @@ std::vector<std::pair<std::string, double>> read_parameter_config(const std::str
 /// l0 + 0.01 ... l0 + 0.12).
 double default_start_height(const Parameters& p);
 
+/// Where `returnmap` (and a sweep's search for every fixed point) scans the apex map by
+/// default [m]: from just above the touch-down height, l0 + 1e-4, to 0.15 m above the
+/// controller's start height — wide enough for the unstable orbits below the stable ones
+/// and for the stable ones of perturbed parameters.
+std::pair<double, double> default_return_map_range(const Parameters& p, double start_height);
+
 struct Controller {
   SystemSpec system;
   std::shared_ptr<const HopperModel> model;
