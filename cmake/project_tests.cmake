@@ -23,3 +23,6 @@ if(HOPPER_PYTHON_FOR_SCRIPTS)
   add_test(NAME docs.readme_tables_match_results
            COMMAND ${HOPPER_PYTHON_FOR_SCRIPTS} ${CMAKE_SOURCE_DIR}/scripts/update_readme.py --check)
 endif()
+
+# Library layers include only layers below them (no include cycle between src/ folders).
+add_test(NAME layers.include_only_lower_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh)
