@@ -10,6 +10,7 @@
 #include "hopper/analysis/return_map.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/experiments/controller.hpp"
 #include "hopper/optim/genetic_search.hpp"
 
 namespace hopper {
@@ -381,8 +382,8 @@ ContinuationResult continue_fixed_points(const SystemSpec& base, const Activatio
   std::vector<double> starts;
   const FixedPoint own = find_periodic_orbit(model, activation, y_start, fpo);
   if (own.ok()) starts.push_back(own.y);
-  const double lo = o.start_range ? o.start_range->first : l0 + 1e-4;
-  const double hi = o.start_range ? o.start_range->second : y_start + 0.15;
+  const auto [lo, hi] =
+      o.start_range ? *o.start_range : default_return_map_range(base.parameters, y_start);
   if (hi > lo && lo > l0)
     for (const auto& f : find_fixed_points(model, activation, lo, hi, o.scan_points, fpo))
       if (f.ok() && std::none_of(starts.begin(), starts.end(),

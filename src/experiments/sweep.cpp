@@ -331,8 +331,8 @@ SweepPoint compute_sweep_point(const SweepOptions& o, std::size_t k) {
   }
   const Controller& c = *pc.controller;
   const double l0 = c.system.parameters.l0;
-  const double lo = o.range ? o.range->first : l0 + 1e-4;
-  const double hi = o.range ? o.range->second : c.start_height + 0.15;
+  const auto [lo, hi] =
+      o.range ? *o.range : default_return_map_range(c.system.parameters, c.start_height);
 
   // The controller's own orbit (as `hopper analyze` finds it), then every other fixed point
   // of the return map in the range.
