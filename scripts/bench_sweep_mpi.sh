@@ -3,7 +3,8 @@
 # against `mpirun -np 2`, REPEATS times each (median reported). Writes
 # results/bench/sweep_mpi.json (wall and compute times, speed-ups, command lines, version,
 # commit, seed, machine load) and checks that both CSVs are identical.
-# Usage: scripts/bench_sweep_mpi.sh [build-dir]  (POINTS=200 LIM_ITERATIONS=1000 REPEATS=3)
+# Usage: scripts/bench_sweep_mpi.sh [build-dir]  (POINTS=200 LIM_ITERATIONS=1000 REPEATS=3
+#        SYSTEM="--fl hill --fv hill")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -16,7 +17,9 @@ out=results/bench
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$out"
-args=(sweep --grid "Fmax=1500:3500:$points" --lim-dim 2 --lim-iterations "$lim_iterations"
+system=${SYSTEM:-"--fl hill --fv hill"}
+# shellcheck disable=SC2206
+args=(sweep $system --grid "Fmax=1500:3500:$points" --lim-dim 2 --lim-iterations "$lim_iterations"
       --seed "$seed")
 load_before=$(cut -d" " -f1-3 /proc/loadavg)
 : >"$work/times"
