@@ -389,3 +389,83 @@ TEST(ContinueCli, ProfilesAreFrozenUnlessRedesigned) {
   EXPECT_NEAR(redesigned["y_max"].get<double>(), base["y_max"].get<double>(), 1e-8);
   EXPECT_GT(std::abs(frozen["y_max"].get<double>() - base["y_max"].get<double>()), 1e-3);
 }
+
+namespace {
+
+/// Roots of P(P(y)) - y in [lo, hi] by sign changes on a grid: the fixed points of P and
+/// the points of its 2-cycles.
+int two_cycle_roots(const HopperModel& model, const Activation& a, double lo, double hi) {
+  SimulationOptions tight;
+  tight.tolerances.abs_tol = 1e-13;
+  tight.tolerances.rel_tol = 1e-12;
+  auto g = [&](double y) {
+    const ApexReturn r1 = apex_return(model, a, y, tight);
+    if (!r1.ok) return std::nan("");
+    const ApexReturn r2 = apex_return(model, a, r1.next_apex, tight);
+    return r2.ok ? r2.next_apex - y : std::nan("");
+  };
+  int roots = 0;
+  const int n = 800;
+  double prev = g(lo);
+  for (int i = 1; i <= n; ++i) {
+    const double cur = g(lo + (hi - lo) * i / n);
+    if (std::isfinite(prev) && std::isfinite(cur) && prev * cur < 0) ++roots;
+    prev = cur;
+  }
+  return roots;
+}
+
+}  // namespace
+
+TEST(Continuation, PeriodDoublingOfAnAsymmetricBaselineShowsATwoCycleOnOneSide) {
+  // The GA baseline of hill-linear (floquet -0.53 at Fmax = 2500), frozen, loses stability
+  // through mu = -1 as the muscle weakens.
+  const std::string path =
+      std::string(HOPPER_SOURCE_DIR) + "/results/activations/asym_hill-linear.json";
+  const Controller c = controller_from_file(path, {}, SystemSpec{});
+  ContinuationOptions o;
+  o.from = 1250;
+  o.to = 3750;
+  const ContinuationResult r = continue_fixed_points(c.system, *c.activation, c.start_height, o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Bifurcation* pd = nullptr;
+  for (const auto& b : r.bifurcations)
+    if (b.type == "period_doubling") pd = &b;
+  ASSERT_NE(pd, nullptr) << r.brief();
+  EXPECT_LE(std::abs(pd->floquet + 1.0), 1e-6);
+  EXPECT_LE(pd->bracket, 1e-6);
+  // Brute force at 0.1 % of the distance to the base value on either side (at 1 % the
+  // 2-cycle is already ~5 mm wide and meets other roots of P o P): within 2 mm of y*, P o P
+  // has the fixed point alone on the base side and the fixed point plus a 2-cycle (3 roots)
+  // beyond, where mu < -1 (a supercritical flip).
+  const double d = 0.001 * std::abs(2500.0 - pd->parameter);
+  auto roots_at = [&](double p) {
+    SystemSpec s = c.system;
+    s.parameters.Fmax = p;
+    return two_cycle_roots(s.model(), *c.activation, pd->y - 0.002, pd->y + 0.002);
+  };
+  const double towards_base = pd->parameter + (pd->parameter < 2500 ? d : -d);
+  const double beyond = pd->parameter + (pd->parameter < 2500 ? -d : d);
+  EXPECT_EQ(roots_at(towards_base), 1) << "PD at Fmax = " << pd->parameter;
+  EXPECT_EQ(roots_at(beyond), 3) << "PD at Fmax = " << pd->parameter;
+}
+
+TEST(ContinueCli, LimAlongTheBranchAndTheFigureFiles) {
+  const std::string dir = temp("fig"), csv = temp("branch.csv");
+  const auto j = run_hopper_json(
+      "continue --vary Fmax --from 2300 --to 2600 --lim-dim 1 "
+      "--lim-iterations 40 --max-step 0.1 --no-render --figures " +
+      dir + " --out " + csv);
+  int with_lim = 0, stable = 0;
+  for (const auto& b : j["branches"])
+    for (const auto& p : b["points"]) {
+      stable += p["stable"].get<bool>();
+      with_lim += p.contains("LIM1") && p["LIM1"].get<double>() > 0;
+      EXPECT_EQ(p.contains("LIM1"), p["stable"].get<bool>());
+    }
+  EXPECT_GT(stable, 3);
+  EXPECT_EQ(with_lim, stable);
+  EXPECT_TRUE(std::ifstream(dir + "/bifurcation_constant-linear_Fmax.gp").good());
+  EXPECT_NE(read_file(csv).find("branch,point,Fmax,y_m,floquet,period_s,stable,LIM1"),
+            std::string::npos);
+}
