@@ -81,13 +81,4 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
-nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
-                            std::uint64_t seed) {
-  LimOptions base;
-  base.seed = seed;
-  const LimValues lims = compute_lims(model, activation, y_star, {1, 2, 3}, base);
-  if (!lims.message.empty()) throw ComputationError(lims.message);
-  return nlohmann::json(lims.values);
-}
-
 }  // namespace hopper::cli

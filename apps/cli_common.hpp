@@ -13,6 +13,7 @@
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/reports.hpp"
 
 namespace hopper::cli {
 
@@ -78,10 +79,5 @@ struct ControllerOptions {
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl);
 
 void print_json(const nlohmann::json& j);
-
-/// LIM1-3 (Table 3 settings, the given seed) of the stable fixed point y_star, as
-/// {"LIM1": .., "LIM2": .., "LIM3": ..}; used by `--lim` of symmetric and analyze.
-nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
-                            std::uint64_t seed);
 
 }  // namespace hopper::cli

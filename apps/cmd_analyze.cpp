@@ -16,20 +16,9 @@ struct AnalyzeArgs {
 
 int run_analyze(const AnalyzeArgs& args) {
   Controller c = resolve_controller(args.system, args.controller);
-  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  if (!an.ok()) throw ComputationError(c.label + ": " + an.message);
-  nlohmann::json mult = nlohmann::json::array();
-  for (const auto& z : an.monodromy.multipliers) mult.push_back({z.real(), z.imag()});
-  nlohmann::json result = {{"controller", c.label},
-                           {"system", to_json(c.system)},
-                           {"multipliers", mult},
-                           {"activation", c.activation->kind()}};
-  if (!c.design.is_null()) result.update(c.design);
-  result.update(to_json(an.measures));
-  if (args.lim) {
-    if (!an.measures.stable()) throw ComputationError("--lim needs an asymptotically stable orbit");
-    result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
-  }
+  const OrbitReport report = analyze_report(c, args.lim, args.seed);
+  const OrbitAnalysis& an = report.analysis;
+  const nlohmann::json& result = report.json;
   if (global_flags().json) {
     print_json(result);
     return 0;

@@ -83,10 +83,7 @@ int run_basin(const BasinArgs& args) {
   }
 
   Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.ok())
-    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
-                           " m: " + fp.message);
+  const FixedPoint fp = controller_orbit(c);
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
@@ -95,28 +92,7 @@ int run_basin(const BasinArgs& args) {
     r.write_csv(args.out);
     spdlog::info("basin written to {}", args.out);
   }
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"controller", c.label},
-                           {"plane", args.plane},
-                           {"grid", {r.nx, r.ny}},
-                           {"y_star", fp.y},
-                           {"radius", r.radius},
-                           {"radius_limited_by_grid", r.radius_limited_by_grid},
-                           {"converging_points", r.converging},
-                           {"points", r.points.size()},
-                           {"apex_returns", r.apex_returns},
-                           {"neighbourhood_m", r.neighbourhood},
-                           {"threads", r.threads}};
-  if (!r.radius_limited_by_grid)
-    result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
-                                       {"ta_s", r.closest_nonconverging.ta},
-                                       {"ydot_mps", r.closest_nonconverging.ydot},
-                                       {"reason", to_string(r.closest_nonconverging.fate)}};
-  if (r.has_interval)
-    result["interval"] = {
-        {"lower_m", r.interval.lower},           {"upper_m", r.interval.upper},
-        {"radius", r.interval.radius},           {"lower_limit", r.interval.lower_limit},
-        {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+  nlohmann::json result = basin_report(c, r);
   if (!args.out.empty()) result["out"] = args.out;
   if (global_flags().json) {
     print_json(result);

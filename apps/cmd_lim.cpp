@@ -32,19 +32,11 @@ int run_lim(const LimArgs& args) {
   if (args.iterations_opt->count() > 0) opt.iterations = args.iterations;
   if (args.seed < 0) throw InputError("--seed must be >= 0");
   opt.seed = static_cast<std::uint64_t>(args.seed);
-  if (args.scheme == "bisection")
-    opt.scheme = LimScheme::bisection;
-  else if (args.scheme == "random")
-    opt.scheme = LimScheme::random;
-  else
-    throw InputError("--scheme must be bisection or random (got '" + args.scheme + "')");
+  opt.scheme = with_option("--scheme", [&] { return parse_lim_scheme(args.scheme); });
   opt.validate();  // before the (slower) controller design
 
   Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.ok())
-    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
-                           " m: " + fp.message);
+  const FixedPoint fp = controller_orbit(c);
   if (!(std::abs(fp.slope) < 1))
     spdlog::warn(
         "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
@@ -70,24 +62,7 @@ int run_lim(const LimArgs& args) {
     spdlog::info("LIM history written to {}", args.history);
   }
   const std::string key = "LIM" + std::to_string(args.dim);
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"controller", c.label},
-                           {key, r.lim},
-                           {"y_star", fp.y},
-                           {"dimension", args.dim},
-                           {"R_initial", r.R_initial},
-                           {"trajectories", r.trajectories},
-                           {"converging_trajectories", r.converging_trajectories},
-                           {"apex_returns", r.apex_returns},
-                           {"converging_cells", r.converging_cells},
-                           {"diverging_cells", r.diverging_cells},
-                           {"cells", opt.cells},
-                           {"seed", opt.seed},
-                           {"scheme", args.scheme}};
-  if (r.has_diverging)
-    result["closest_diverging"] = {{"y_m", r.closest_diverging[0]},
-                                   {"ta_s", r.closest_diverging[1]},
-                                   {"ydot_mps", r.closest_diverging[2]}};
+  nlohmann::json result = lim_report(c, fp, opt, r);
   if (!args.history.empty()) result["history"] = args.history;
   if (global_flags().json) {
     print_json(result);

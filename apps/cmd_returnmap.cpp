@@ -24,7 +24,7 @@ int run_returnmap(const ReturnMapArgs& args) {
   if (args.points < 2 || args.points > 1000000) throw InputError("--points must be in [2, 1e6]");
   Controller c = resolve_controller(args.system, args.controller);
   const double l0 = c.system.parameters.l0;
-  double lo = l0 + 1e-4, hi = c.start_height + 0.15;
+  auto [lo, hi] = default_return_map_range(c);
   if (!args.range.empty()) {
     if (args.range.size() != 2 || !(args.range[1] > args.range[0])) {
       throw InputError("--range expects two heights lo hi with hi > lo");
@@ -51,21 +51,11 @@ int run_returnmap(const ReturnMapArgs& args) {
     write_text_file(args.out, f.str());
     spdlog::info("return map written to {}", args.out);
   }
-  const auto fps = find_fixed_points(*c.model, *c.activation, lo, hi, args.points);
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& fp : fps) {
-    const Monodromy m = compute_monodromy(*c.model, *c.activation, fp.y);
-    list.push_back({{"y", fp.y},
-                    {"period", fp.period},
-                    {"floquet", m.ok() ? m.floquet : fp.slope},
-                    {"stable", m.ok() && is_asymptotically_stable(m.floquet)}});
-  }
+  nlohmann::json report = return_map_report(c, lo, hi, args.points);
+  const nlohmann::json& list = report["fixed_points"];
   if (global_flags().json) {
-    print_json({{"controller", c.label},
-                {"range", {lo, hi}},
-                {"points", args.points},
-                {"fixed_points", list},
-                {"out", args.out}});
+    report["out"] = args.out;
+    print_json(report);
     return 0;
   }
   std::printf("%s: %zu fixed point(s) in [%.5f, %.5f] m\n", c.label.c_str(), list.size(), lo, hi);

@@ -70,17 +70,7 @@ int run_simulate(const SimulateArgs& args) {
     if (std::rename(tmp.c_str(), args.out.c_str()) != 0)
       throw InputError("cannot write '" + args.out + "'");
   }
-  nlohmann::json apexes = nlohmann::json::array();
-  for (const auto& h : sim.hops)
-    if (h.status == HopStatus::apex) apexes.push_back(h.end.y);
-  nlohmann::json summary = {{"controller", c.label},
-                            {"system", to_json(c.system)},
-                            {"start", {{"y", start.y}, {"ydot", start.ydot}, {"ta", start.ta}}},
-                            {"hops", sim.hops.size()},
-                            {"status", to_string(sim.status)},
-                            {"time_s", sim.time},
-                            {"apex_heights_m", apexes},
-                            {"rows", sink.rows}};
+  nlohmann::json summary = simulation_report(c, start, sim, sink.rows);
   if (!args.out.empty()) summary["out"] = args.out;
   if (global_flags().json) {
     print_json(summary);

@@ -20,17 +20,9 @@ struct SymmetricArgs {
 
 int run_symmetric(const SymmetricArgs& args) {
   Controller c = resolve_controller(args.system, args.controller);
-  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  if (!an.ok()) throw ComputationError(an.message);
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"kappa", c.design["kappa"]},
-                           {"y0", c.design["y0"]},
-                           {"max_activation", c.design["max_activation"]}};
-  result.update(to_json(an.measures));
-  if (args.lim) {
-    if (!an.measures.stable()) throw ComputationError("--lim needs an asymptotically stable orbit");
-    result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
-  }
+  OrbitReport report = symmetric_report(c, args.lim, args.seed);
+  const OrbitAnalysis& an = report.analysis;
+  nlohmann::json& result = report.json;
   if (!args.out.empty()) {
     save_profile(args.out, *c.activation, c.system, {{"generator", "hopper symmetric"}},
                  to_json(an.measures));

@@ -1,0 +1,84 @@
+#pragma once
+// What the commands report: the `--json` object of `hopper symmetric`, `analyze`, `returnmap`,
+// `simulate`, `lim` and `basin`, built in one place from a Controller, so that the command
+// line and the Python module compute through the same calls with the same defaults (start
+// heights, tolerances, LIM settings) and return the same keys and the same numbers.
+// Keys follow DESIGN.md "Command line contract"; units are in the key names where they are
+// not the contract's measure keys.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/experiments/controller.hpp"
+#include "hopper/model/simulator.hpp"
+
+namespace hopper {
+
+/// LIM1-3 with the Table 3 settings and the given seed, of the stable fixed point y_star, as
+/// {"LIM1": .., "LIM2": .., "LIM3": ..} (`--lim` of symmetric and analyze). Throws
+/// ComputationError naming the dimensions that failed.
+nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
+                            std::uint64_t seed);
+
+/// A controller's periodic orbit with every measure, and the report built from it.
+struct OrbitReport {
+  OrbitAnalysis analysis;
+  nlohmann::json json;
+};
+
+/// `hopper analyze`: {"controller", "system", "multipliers" ([re, im] of all three),
+/// "activation" (kind), the design fields of an a_S designed here (kappa, y0, max_activation),
+/// every orbit measure and "stable"; with `lim` also LIM1-3}. Throws ComputationError when no
+/// periodic orbit is found from c.start_height, or (lim) the orbit is not asymptotically stable.
+OrbitReport analyze_report(const Controller& c, bool lim = false, std::uint64_t seed = 1);
+
+/// `hopper symmetric` (without the "profile" path of --out): {"system", "kappa", "y0",
+/// "max_activation", every orbit measure, "stable"; with `lim` also LIM1-3}. `c` is an a_S
+/// controller from symmetric_controller. Throws ComputationError as analyze_report.
+OrbitReport symmetric_report(const Controller& c, bool lim = false, std::uint64_t seed = 1);
+
+/// The periodic orbit that `lim` and `basin` start from: find_periodic_orbit from
+/// c.start_height with the default options. Throws ComputationError when there is none.
+FixedPoint controller_orbit(const Controller& c);
+
+/// Default height range of `hopper returnmap` [m]: (l0 + 1e-4, c.start_height + 0.15).
+std::pair<double, double> default_return_map_range(const Controller& c);
+
+/// Every fixed point of P in [lo, hi] found on `points` grid points, ascending:
+/// [{"y" [m], "period" [s], "floquet" (monodromy; secant slope if it failed), "stable"}].
+nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
+                                 double hi, int points);
+
+/// `hopper returnmap` (without the "out" path): {"controller", "range": [lo, hi], "points",
+/// "fixed_points"}.
+nlohmann::json return_map_report(const Controller& c, double lo, double hi, int points);
+
+/// `hopper simulate` summary: {"controller", "system", "start": {y, ydot, ta}, "hops",
+/// "status", "time_s", "apex_heights_m", "rows"} (rows: samples delivered to the sink).
+nlohmann::json simulation_report(const Controller& c, const State& start, const Simulation& sim,
+                                 long rows);
+
+/// "bisection" | "random".
+std::string to_string(LimScheme s);
+/// Throws InputError "scheme must be bisection or random (got '...')".
+LimScheme parse_lim_scheme(const std::string& name);
+
+/// `hopper lim` (without the "history" path): {"system", "controller", "LIM<d>", "y_star",
+/// "dimension", "R_initial", "trajectories", "converging_trajectories", "apex_returns",
+/// "converging_cells", "diverging_cells", "cells", "seed", "scheme", and if some trajectory
+/// diverged "closest_diverging": {y_m, ta_s, ydot_mps}}.
+nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const LimOptions& options,
+                          const LimResult& r);
+
+/// `hopper basin` (without the "out" path): {"system", "controller", "plane", "grid": [nx, ny],
+/// "y_star", "radius", "radius_limited_by_grid", "converging_points", "points", "apex_returns",
+/// "neighbourhood_m", "threads", "closest_nonconverging" (unless limited by the grid),
+/// "interval" (plane y)}.
+nlohmann::json basin_report(const Controller& c, const BasinResult& r);
+
+}  // namespace hopper

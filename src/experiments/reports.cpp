@@ -1,0 +1,165 @@
+#include "hopper/experiments/reports.hpp"
+
+#include "hopper/analysis/monodromy.hpp"
+#include "hopper/common/errors.hpp"
+
+namespace hopper {
+
+nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
+                            std::uint64_t seed) {
+  LimOptions base;
+  base.seed = seed;
+  const LimValues lims = compute_lims(model, activation, y_star, {1, 2, 3}, base);
+  if (!lims.message.empty()) throw ComputationError(lims.message);
+  return nlohmann::json(lims.values);
+}
+
+namespace {
+
+/// The measures (and with `lim` LIM1-3) of an analysed orbit into `json`.
+void add_measures(nlohmann::json& json, const Controller& c, const OrbitAnalysis& an, bool lim,
+                  std::uint64_t seed) {
+  json.update(to_json(an.measures));
+  if (lim) {
+    if (!an.measures.stable())
+      throw ComputationError("the LIM needs an asymptotically stable orbit (floquet " +
+                             std::to_string(an.measures.floquet) + ")");
+    json.update(lim_measures(*c.model, *c.activation, an.measures.y_max, seed));
+  }
+}
+
+}  // namespace
+
+OrbitReport analyze_report(const Controller& c, bool lim, std::uint64_t seed) {
+  OrbitReport r;
+  r.analysis = analyze_orbit(*c.model, *c.activation, c.start_height);
+  const OrbitAnalysis& an = r.analysis;
+  if (!an.ok()) throw ComputationError(c.label + ": " + an.message);
+  nlohmann::json mult = nlohmann::json::array();
+  for (const auto& z : an.monodromy.multipliers) mult.push_back({z.real(), z.imag()});
+  r.json = {{"controller", c.label},
+            {"system", to_json(c.system)},
+            {"multipliers", mult},
+            {"activation", c.activation->kind()}};
+  if (!c.design.is_null()) r.json.update(c.design);
+  add_measures(r.json, c, an, lim, seed);
+  return r;
+}
+
+OrbitReport symmetric_report(const Controller& c, bool lim, std::uint64_t seed) {
+  OrbitReport r;
+  r.analysis = analyze_orbit(*c.model, *c.activation, c.start_height);
+  if (!r.analysis.ok()) throw ComputationError(r.analysis.message);
+  r.json = {{"system", to_json(c.system)},
+            {"kappa", c.design["kappa"]},
+            {"y0", c.design["y0"]},
+            {"max_activation", c.design["max_activation"]}};
+  add_measures(r.json, c, r.analysis, lim, seed);
+  return r;
+}
+
+FixedPoint controller_orbit(const Controller& c) {
+  FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
+  if (!fp.ok())
+    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
+                           " m: " + fp.message);
+  return fp;
+}
+
+std::pair<double, double> default_return_map_range(const Controller& c) {
+  return {c.system.parameters.l0 + 1e-4, c.start_height + 0.15};
+}
+
+nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
+                                 double hi, int points) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& fp : find_fixed_points(model, activation, lo, hi, points)) {
+    const Monodromy m = compute_monodromy(model, activation, fp.y);
+    list.push_back({{"y", fp.y},
+                    {"period", fp.period},
+                    {"floquet", m.ok() ? m.floquet : fp.slope},
+                    {"stable", m.ok() && is_asymptotically_stable(m.floquet)}});
+  }
+  return list;
+}
+
+nlohmann::json return_map_report(const Controller& c, double lo, double hi, int points) {
+  return {{"controller", c.label},
+          {"range", {lo, hi}},
+          {"points", points},
+          {"fixed_points", fixed_points_json(*c.model, *c.activation, lo, hi, points)}};
+}
+
+nlohmann::json simulation_report(const Controller& c, const State& start, const Simulation& sim,
+                                 long rows) {
+  nlohmann::json apexes = nlohmann::json::array();
+  for (const auto& h : sim.hops)
+    if (h.status == HopStatus::apex) apexes.push_back(h.end.y);
+  return {{"controller", c.label},
+          {"system", to_json(c.system)},
+          {"start", {{"y", start.y}, {"ydot", start.ydot}, {"ta", start.ta}}},
+          {"hops", sim.hops.size()},
+          {"status", to_string(sim.status)},
+          {"time_s", sim.time},
+          {"apex_heights_m", apexes},
+          {"rows", rows}};
+}
+
+std::string to_string(LimScheme s) { return s == LimScheme::random ? "random" : "bisection"; }
+
+LimScheme parse_lim_scheme(const std::string& name) {
+  if (name == "bisection") return LimScheme::bisection;
+  if (name == "random") return LimScheme::random;
+  throw InputError("scheme must be bisection or random (got '" + name + "')");
+}
+
+nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const LimOptions& options,
+                          const LimResult& r) {
+  nlohmann::json result = {{"system", to_json(c.system)},
+                           {"controller", c.label},
+                           {"LIM" + std::to_string(options.dimension), r.lim},
+                           {"y_star", orbit.y},
+                           {"dimension", options.dimension},
+                           {"R_initial", r.R_initial},
+                           {"trajectories", r.trajectories},
+                           {"converging_trajectories", r.converging_trajectories},
+                           {"apex_returns", r.apex_returns},
+                           {"converging_cells", r.converging_cells},
+                           {"diverging_cells", r.diverging_cells},
+                           {"cells", options.cells},
+                           {"seed", options.seed},
+                           {"scheme", to_string(options.scheme)}};
+  if (r.has_diverging)
+    result["closest_diverging"] = {{"y_m", r.closest_diverging[0]},
+                                   {"ta_s", r.closest_diverging[1]},
+                                   {"ydot_mps", r.closest_diverging[2]}};
+  return result;
+}
+
+nlohmann::json basin_report(const Controller& c, const BasinResult& r) {
+  nlohmann::json result = {{"system", to_json(c.system)},
+                           {"controller", c.label},
+                           {"plane", to_string(r.plane)},
+                           {"grid", {r.nx, r.ny}},
+                           {"y_star", r.y_star},
+                           {"radius", r.radius},
+                           {"radius_limited_by_grid", r.radius_limited_by_grid},
+                           {"converging_points", r.converging},
+                           {"points", r.points.size()},
+                           {"apex_returns", r.apex_returns},
+                           {"neighbourhood_m", r.neighbourhood},
+                           {"threads", r.threads}};
+  if (!r.radius_limited_by_grid)
+    result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
+                                       {"ta_s", r.closest_nonconverging.ta},
+                                       {"ydot_mps", r.closest_nonconverging.ydot},
+                                       {"reason", to_string(r.closest_nonconverging.fate)}};
+  if (r.has_interval)
+    result["interval"] = {
+        {"lower_m", r.interval.lower},           {"upper_m", r.interval.upper},
+        {"radius", r.interval.radius},           {"lower_limit", r.interval.lower_limit},
+        {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+  return result;
+}
+
+}  // namespace hopper
