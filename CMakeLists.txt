@@ -12,6 +12,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static layers also go into the Py
 
 option(HOPPER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HOPPER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HOPPER_BUILD_PYTHON "Build the Python module (when pybind11, Python and NumPy are found)" ON)
 
 # ccache, when present, makes rebuilds across build trees cheap; it changes no output.
 find_program(HOPPER_CCACHE ccache)
@@ -100,8 +101,17 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/hopperConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/hopperConfig.cmake ${CMAKE_BINARY_DIR}/hopperConfigVersion.cmake
         DESTINATION ${HOPPER_CMAKE_DIR})
 
+# The Python module `hopper` (python/): built into build/python when pybind11, the Python
+# development files and NumPy are found for the interpreter (Debian's /usr/bin/python3 by
+# default: the `python3` on PATH may be another interpreter without NumPy).
 if(HOPPER_BUILD_TESTS)
   enable_testing()
+endif()
+if(HOPPER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(HOPPER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB HOPPER_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)

@@ -10,7 +10,8 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libboost-dev libboost-math-dev
           libnlopt-cxx-dev libnlopt-dev libpagmo-dev libtbb-dev
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache)
+          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,7 +26,10 @@ fi
 
 if [ "${SKIP_BUILD:-0}" != "1" ]; then
   mkdir -p build
-  if ! cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >build/configure.log 2>&1; then
+  # The Python module is built for Debian's interpreter (it has python3-numpy); the python3
+  # first on PATH may be another one.
+  if ! cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 \
+      >build/configure.log 2>&1; then
     tail -n 30 build/configure.log >&2; echo "setup: configure failed (build/configure.log)" >&2; exit 1
   fi
   echo "setup: building (Release, $(nproc) jobs)..." >&2

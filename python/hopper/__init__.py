@@ -1,0 +1,62 @@
+"""hopper: dynamics and control of muscle-driven vertical hopping.
+
+Python interface to the `hopper` C++ library (Patko & Zelei 2024, after Haeufle et al.
+2010): a point mass on one Hill-type muscle, F = Fmax a(t_a) f_l(y) f_v(ydot). The
+functions mirror the command-line tool: same names, same defaults, and the same keys as
+each command's ``--json`` output, with NumPy arrays for what the CLI writes as CSV.
+
+    import hopper
+    s = hopper.System("hill", "hill")          # f_l, f_v, Table 1 parameters
+    design = hopper.symmetric(s)              # a_S, kappa, y0 and every measure
+    r = hopper.analyze(s, design["profile"])  # periodic orbit and measures
+    r["floquet"]                              # 0.7486...
+
+Functions: System, symmetric, analyze, return_map, simulate, lim, basin, ga, load_profile,
+save_profile, tabulated, nodal, constant. Units: SI, in the key names where they are not
+the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
+ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
+(hopper.ComputationError). Long calls release the GIL; Ctrl-C raises KeyboardInterrupt.
+See docs/python.md.
+"""
+
+from ._core import (  # noqa: F401
+    MEASURE_KEYS,
+    ComputationError,
+    InputError,
+    Profile,
+    System,
+    __commit__,
+    __version__,
+    analyze,
+    basin,
+    constant,
+    ga,
+    lim,
+    load_profile,
+    nodal,
+    return_map,
+    save_profile,
+    simulate,
+    symmetric,
+    tabulated,
+)
+
+__all__ = [
+    "MEASURE_KEYS",
+    "ComputationError",
+    "InputError",
+    "Profile",
+    "System",
+    "analyze",
+    "basin",
+    "constant",
+    "ga",
+    "lim",
+    "load_profile",
+    "nodal",
+    "return_map",
+    "save_profile",
+    "simulate",
+    "symmetric",
+    "tabulated",
+]

@@ -1,0 +1,124 @@
+#pragma once
+// Shared pieces of the Python module (STYLE.md 14: convert at the boundary). The Python
+// types wrap library values: System a SystemSpec, Profile an activation with the system it
+// was made for. Conversions between nlohmann::json and Python objects, NumPy helpers and the
+// runner of long calls (GIL released, Ctrl-C turned into a stop request) live here.
+#include <pybind11/complex.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/experiments/controller.hpp"
+#include "hopper/model/activation.hpp"
+
+namespace hopper::python {
+
+namespace py = pybind11;
+
+/// hopper.System: f_l, f_v and the Table 1 parameters.
+struct PySystem {
+  SystemSpec spec;
+};
+
+bool same_system(const SystemSpec& a, const SystemSpec& b);
+
+/// hopper.Profile: an activation a(t_a) as the profile files store it, the system it was made
+/// for (if known) and what is known about its orbit.
+struct PyProfile {
+  std::shared_ptr<const Activation> activation;
+  nlohmann::json activation_json;      ///< activation->to_json(): rebuilt on another system
+  std::optional<SystemSpec> system;    ///< recorded system (files, designs, GA champions)
+  std::string label;                   ///< "symmetric hill-hill", a file name, "tabulated", ...
+  std::optional<double> start_height;  ///< where orbit searches start [m]
+  nlohmann::json design;               ///< kappa, y0, max_activation of an a_S designed here
+  nlohmann::json orbit;                ///< measures of its periodic orbit on `system`, if known
+  nlohmann::json provenance;           ///< the file's provenance block, if loaded
+  nlohmann::json provenance_extra = nlohmann::json::object();  ///< written by save()
+};
+
+PyProfile profile_from_controller(const Controller& c);
+
+/// What a command runs on, taken from the Python arguments (with the GIL held): `profile` (a
+/// Profile, a path, or None: the a_S of `system`, designed with y0 fixing its apex height if
+/// given) on `system` (None: the profile's own system); y0 otherwise is the start height of
+/// the periodic-orbit search. Mirrors the CLI's --activation, --fl/--fv/--param and --y0.
+struct ControllerRequest {
+  std::optional<SystemSpec> system;
+  std::optional<PyProfile> profile;
+  std::optional<double> y0;
+};
+ControllerRequest controller_request(const py::object& system, const py::object& profile,
+                                     std::optional<double> y0);
+/// Builds the controller (designs a_S if no profile was given); needs no GIL.
+Controller build_controller(const ControllerRequest& request);
+
+/// Loads a profile file (JSON with its system, or CSV t_s,a). Throws InputError.
+PyProfile load_profile(const std::string& path, const std::optional<SystemSpec>& system);
+
+// ---- conversions -----------------------------------------------------------------------
+py::object to_python(const nlohmann::json& j);
+nlohmann::json to_json_value(const py::handle& o);  ///< dict/list/str/number/bool/None
+py::array_t<double> to_array(const std::vector<double>& v);
+py::array_t<long long> to_int_array(const std::vector<long long>& v);
+py::array strings_array(const std::vector<std::string>& v);  ///< NumPy array of str
+/// A 1-D array of finite doubles from any sequence or array; `what` names it in errors.
+std::vector<double> to_vector(const py::handle& o, const char* what);
+std::string path_string(const py::handle& o);  ///< str or os.PathLike
+
+// ---- long calls ------------------------------------------------------------------------
+/// The stop flag a long call hands to the library, and the Python error (Ctrl-C, or an
+/// exception in a progress callback) that ended it.
+class CallState {
+ public:
+  const std::atomic<bool>* flag() const { return &stop_; }
+  bool stop_requested() const { return stop_.load(); }
+  void request_stop() { stop_ = true; }
+  /// Called with the GIL held from a callback that raised: remembers the first error.
+  void remember_python_error(py::error_already_set& e);
+  bool has_python_error() const { return static_cast<bool>(error_); }
+  void restore_python_error();  ///< GIL held: throws the remembered error
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::shared_ptr<py::error_already_set> error_;
+};
+
+/// Runs `body` on a worker thread with the GIL released while the calling thread checks for
+/// Python signals every 50 ms. On Ctrl-C (or an error raised by a progress callback) the stop
+/// flag is set, the call waits for `body` to end (library loops poll the flag between work
+/// items) and the Python exception is raised. C++ exceptions of `body` propagate (the module's
+/// translators map InputError to ValueError, ComputationError to RuntimeError).
+void run_released(CallState& state, const std::function<void()>& body);
+
+/// Gives the library's options struct the stop flag, if it has an `interrupt` member
+/// (common/interrupt.hpp); returns whether it could.
+template <class Options, class = void>
+struct has_interrupt_member : std::false_type {};
+template <class Options>
+struct has_interrupt_member<Options, std::void_t<decltype(std::declval<Options&>().interrupt)>>
+    : std::true_type {};
+template <class Options>
+bool attach_interrupt(Options& options, const CallState& state) {
+  if constexpr (has_interrupt_member<Options>::value) {
+    options.interrupt.flag = state.flag();
+    return true;
+  } else {
+    (void)options;
+    (void)state;
+    return false;
+  }
+}
+
+void bind_types(py::module_& m);
+void bind_commands(py::module_& m);
+
+}  // namespace hopper::python

@@ -1,0 +1,615 @@
+// The commands: hopper.symmetric, analyze, return_map, simulate, lim, basin and ga. Each
+// mirrors the CLI command of the same name: it builds the same controller, calls the same
+// library functions with the same defaults and returns the keys of its --json object (from
+// experiments/reports.hpp), plus NumPy arrays for what the CLI writes as CSV.
+#include <cmath>
+#include <limits>
+
+#include "bindings.hpp"
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/lim.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/reports.hpp"
+#include "hopper/model/simulator.hpp"
+#include "hopper/optim/genetic_search.hpp"
+
+namespace hopper::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+/// Seeds are non-negative integers (Python ints are unbounded).
+std::uint64_t seed_value(const py::int_& seed, const char* what) {
+  if (py::int_(0) > seed) throw InputError(std::string(what) + " must be >= 0");
+  try {
+    return seed.cast<std::uint64_t>();
+  } catch (const py::cast_error&) {
+    throw InputError(std::string(what) + " must be < 2^64");
+  }
+}
+
+/// A Python progress callable (or None) as a C++ callback that may run on any thread: it
+/// takes the GIL, and an exception it raises stops the call (CallState) and is re-raised.
+/// The callable is held by pointer (it outlives the call) so that copies of the callback
+/// made by the library without the GIL do not touch reference counts.
+template <class Arg, class Convert>
+std::function<void(const Arg&)> python_callback(const py::object& callable, CallState& state,
+                                                Convert convert) {
+  if (callable.is_none()) return {};
+  const py::object* f = &callable;
+  CallState* s = &state;
+  return [f, s, convert](const Arg& arg) {
+    if (s->has_python_error()) return;
+    py::gil_scoped_acquire gil;
+    try {
+      (*f)(convert(arg));
+    } catch (py::error_already_set& e) {
+      s->remember_python_error(e);
+    }
+  };
+}
+
+void check_callable(const py::object& f, const char* what) {
+  if (!f.is_none() && !PyCallable_Check(f.ptr()))
+    throw InputError(std::string(what) + " must be callable or None");
+}
+
+py::dict result_dict(const nlohmann::json& j) { return to_python(j).cast<py::dict>(); }
+
+// ---- symmetric, analyze ----------------------------------------------------------------
+
+py::dict symmetric(const py::object& system, std::optional<double> y0, bool lim,
+                   const py::int_& seed) {
+  if (system.is_none()) throw InputError("symmetric needs a system (hopper.System)");
+  const ControllerRequest req = controller_request(system, py::none(), y0);
+  const std::uint64_t s = seed_value(seed, "seed");
+  CallState state;
+  Controller c;
+  OrbitReport rep;
+  run_released(state, [&] {
+    c = build_controller(req);
+    rep = symmetric_report(c, lim, s);
+  });
+  py::dict d = result_dict(rep.json);
+  PyProfile p = profile_from_controller(c);
+  p.orbit = to_json(rep.analysis.measures);
+  p.provenance_extra = {{"generator", "hopper.symmetric (Python)"}};
+  d["profile"] = py::cast(std::move(p));
+  return d;
+}
+
+py::dict analyze(const py::object& system, const py::object& profile, bool lim,
+                 const py::int_& seed, std::optional<double> y0) {
+  const ControllerRequest req = controller_request(system, profile, y0);
+  const std::uint64_t s = seed_value(seed, "seed");
+  CallState state;
+  OrbitReport rep;
+  run_released(state, [&] { rep = analyze_report(build_controller(req), lim, s); });
+  py::dict d = result_dict(rep.json);
+  const auto& mult = rep.analysis.monodromy.multipliers;
+  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(mult.size()));
+  for (std::size_t i = 0; i < mult.size(); ++i)
+    mu.mutable_at(static_cast<py::ssize_t>(i)) = mult[i];
+  d["multipliers"] = mu;
+  return d;
+}
+
+// ---- return map ------------------------------------------------------------------------
+
+py::dict return_map(const py::object& system, const py::object& profile, std::optional<double> lo,
+                    std::optional<double> hi, int n, std::optional<double> y0) {
+  if (n < 2 || n > 1000000) throw InputError("n must be in [2, 1e6]");
+  const ControllerRequest req = controller_request(system, profile, y0);
+  CallState state;
+  Controller c;
+  ReturnMapScan scan;
+  nlohmann::json rep;
+  double y_lo = 0, y_hi = 0;
+  run_released(state, [&] {
+    c = build_controller(req);
+    const auto range = default_return_map_range(c);
+    y_lo = lo.value_or(range.first);
+    y_hi = hi.value_or(range.second);
+    if (!(y_hi > y_lo)) throw InputError("the range needs hi > lo");
+    if (!(y_lo > c.system.parameters.l0))
+      throw InputError("the range must lie above l0 (apex heights are in flight)");
+    scan = scan_return_map(*c.model, *c.activation, y_lo, y_hi, n);
+    rep = return_map_report(c, y_lo, y_hi, n);
+  });
+  py::dict d = result_dict(rep);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> next(scan.y0.size()), period(scan.y0.size());
+  std::vector<std::string> status(scan.y0.size());
+  for (std::size_t i = 0; i < scan.y0.size(); ++i) {
+    const ApexReturn& r = scan.returns[i];
+    next[i] = r.ok ? r.next_apex : nan;
+    period[i] = r.ok ? r.period : nan;
+    status[i] = to_string(r.status);
+  }
+  d["y0_m"] = to_array(scan.y0);
+  d["next_apex_m"] = to_array(next);
+  d["period_s"] = to_array(period);
+  d["status"] = strings_array(status);
+  return d;
+}
+
+// ---- simulate --------------------------------------------------------------------------
+
+class ArraySink : public TrajectorySink {
+ public:
+  explicit ArraySink(double dt) { sample_dt = dt; }
+  void add(double t, const State& z, Phase phase, double a, double force) override {
+    t_.push_back(t);
+    y_.push_back(z.y);
+    ydot_.push_back(z.ydot);
+    ta_.push_back(z.ta);
+    a_.push_back(a);
+    force_.push_back(force);
+    phase_.push_back(to_string(phase));
+  }
+  long rows() const { return static_cast<long>(t_.size()); }
+  void into(py::dict& d) const {
+    d["t_s"] = to_array(t_);
+    d["y_m"] = to_array(y_);
+    d["ydot_mps"] = to_array(ydot_);
+    d["ta_s"] = to_array(ta_);
+    d["a"] = to_array(a_);
+    d["force_N"] = to_array(force_);
+    d["phase"] = strings_array(phase_);
+  }
+
+ private:
+  std::vector<double> t_, y_, ydot_, ta_, a_, force_;
+  std::vector<std::string> phase_;
+};
+
+py::dict simulate(const py::object& system, const py::object& profile, int hops, double dt,
+                  const py::object& start, double max_stance_time, std::optional<double> y0) {
+  if (hops < 1 || hops > 100000) throw InputError("hops must be in [1, 100000]");
+  if (!(dt > 0 && dt <= 0.1)) throw InputError("dt must be in (0, 0.1] s");
+  if (!(max_stance_time > 0)) throw InputError("max_stance_time must be positive");
+  std::optional<State> start_state;
+  if (!start.is_none()) {
+    const std::vector<double> s = to_vector(start, "start");
+    if (s.size() != 3) throw InputError("start expects three numbers: y ydot ta");
+    start_state = State{s[0], s[1], s[2]};
+  }
+  const ControllerRequest req = controller_request(system, profile, y0);
+  CallState state;
+  Controller c;
+  State z0;
+  ArraySink sink(dt);
+  Simulation sim;
+  run_released(state, [&] {
+    c = build_controller(req);
+    z0 = start_state.value_or(State{c.start_height, 0.0, 0.0});
+    if (!(z0.y > 0)) throw InputError("the start height must be above the ground (y > 0)");
+    SimulationOptions opt;
+    opt.max_stance_time = max_stance_time;
+    sim = simulate(*c.model, *c.activation, z0, hops, opt, &sink);
+  });
+  py::dict d = result_dict(simulation_report(c, z0, sim, sink.rows()));
+  sink.into(d);
+  return d;
+}
+
+// ---- lim -------------------------------------------------------------------------------
+
+py::dict lim(const py::object& system, const py::object& profile, int dim, const py::int_& seed,
+             std::optional<int> iterations, int cells, const std::string& scheme,
+             std::optional<double> y0, const py::object& progress) {
+  check_callable(progress, "progress");
+  LimOptions opt;
+  opt.dimension = dim;
+  opt.cells = cells;
+  if (iterations) {
+    if (*iterations <= 0)
+      throw InputError("iterations must be positive (got " + std::to_string(*iterations) + ")");
+    opt.iterations = *iterations;
+  }
+  opt.seed = seed_value(seed, "seed");
+  opt.scheme = parse_lim_scheme(scheme);
+  opt.validate();  // before the (slower) controller design, as the CLI
+  const ControllerRequest req = controller_request(system, profile, y0);
+  CallState state;
+  attach_interrupt(opt, state);
+  const auto report = python_callback<LimIteration>(progress, state, [](const LimIteration& it) {
+    return py::dict("iteration"_a = it.iteration, "R"_a = it.R, "fate"_a = to_string(it.fate),
+                    "samples"_a = it.samples);
+  });
+  if (report) opt.progress = [report](const LimIteration& it, int) { report(it); };
+  Controller c;
+  FixedPoint fp;
+  LimResult r;
+  run_released(state, [&] {
+    c = build_controller(req);
+    fp = controller_orbit(c);
+    r = compute_lim(*c.model, *c.activation, fp.y, opt);
+  });
+  if (!r.ok()) throw ComputationError(r.message);
+  if (!(std::abs(fp.slope) < 1)) {
+    const std::string w = "the periodic orbit at y* = " + std::to_string(fp.y) +
+                          " m has |P'| >= 1: not a stable fixed point";
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) < 0) throw py::error_already_set();
+  }
+  py::dict d = result_dict(lim_report(c, fp, opt, r));
+  const std::size_t n = r.history.size();
+  std::vector<long long> iteration(n), samples(n);
+  std::vector<double> R(n), y(n), ta(n), ydot(n);
+  std::vector<std::string> fate(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const LimIteration& h = r.history[i];
+    iteration[i] = h.iteration;
+    samples[i] = h.samples;
+    R[i] = h.R;
+    fate[i] = to_string(h.fate);
+    y[i] = h.start[0];
+    ta[i] = h.start[1];
+    ydot[i] = h.start[2];
+  }
+  d["history"] =
+      py::dict("iteration"_a = to_int_array(iteration), "R"_a = to_array(R),
+               "fate"_a = strings_array(fate), "samples"_a = to_int_array(samples),
+               "y0_m"_a = to_array(y), "ta0_s"_a = to_array(ta), "ydot0_mps"_a = to_array(ydot));
+  return d;
+}
+
+// ---- basin -----------------------------------------------------------------------------
+
+std::pair<int, int> grid_size(const py::object& grid, bool one_d) {
+  auto positive = [](long long v) {
+    if (v < 1 || v > 10000000) throw InputError("grid sizes must be positive integers");
+    return static_cast<int>(v);
+  };
+  if (py::isinstance<py::int_>(grid)) {
+    if (!one_d) throw InputError("a 2-D plane takes grid=(nx, ny), e.g. (201, 201)");
+    return {positive(grid.cast<long long>()), 1};
+  }
+  if (py::isinstance<py::str>(grid)) {
+    const std::string s = grid.cast<std::string>();
+    const auto x = s.find('x');
+    auto number = [&](const std::string& t) {
+      if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError("malformed grid '" + s + "' (expected e.g. '201x201')");
+      return positive(std::stoll(t));
+    };
+    if (x == std::string::npos) {
+      if (!one_d) throw InputError("malformed grid '" + s + "' (expected NxM, e.g. '201x201')");
+      return {number(s), 1};
+    }
+    return {number(s.substr(0, x)), number(s.substr(x + 1))};
+  }
+  if (py::isinstance<py::sequence>(grid)) {
+    const auto seq = grid.cast<py::sequence>();
+    if (seq.size() == 2 && py::isinstance<py::int_>(seq[0]) && py::isinstance<py::int_>(seq[1]))
+      return {positive(seq[0].cast<long long>()), positive(seq[1].cast<long long>())};
+  }
+  throw InputError("grid must be (nx, ny), 'NxM' or (plane y) an integer");
+}
+
+std::optional<std::pair<double, double>> range_value(const py::object& r, const char* what) {
+  if (r.is_none()) return std::nullopt;
+  const std::vector<double> v = to_vector(r, what);
+  if (v.size() != 2 || !(v[1] > v[0]))
+    throw InputError(std::string(what) + " must be (lo, hi) with lo < hi");
+  return std::pair{v[0], v[1]};
+}
+
+py::dict basin(const py::object& system, const py::object& profile, const std::string& plane,
+               const py::object& grid, const py::object& y_range, const py::object& v_range,
+               int threads, int hops, std::optional<double> y0) {
+  BasinOptions opt;
+  opt.plane = parse_basin_plane(plane);
+  const bool one_d = opt.plane == BasinPlane::y;
+  const auto [nx, ny] = grid_size(grid, one_d);
+  if (one_d && ny != 1) throw InputError("plane y takes a 1-D grid (e.g. grid=701)");
+  opt.nx = nx;
+  opt.ny = ny;
+  if (const auto yr = range_value(y_range, "y_range")) {
+    opt.y_lo = yr->first;
+    opt.y_hi = yr->second;
+  }
+  if (const auto vr = range_value(v_range, "v_range")) {
+    if (one_d) throw InputError("v_range needs a 2-D plane (y-ta or y-ydot)");
+    opt.v_range = vr;
+  }
+  if (opt.y_lo && *opt.y_lo < 0) throw InputError("y_range must start at y >= 0");
+  opt.threads = threads;
+  opt.max_hops = hops;
+  opt.validate();
+  const ControllerRequest req = controller_request(system, profile, y0);
+  CallState state;
+  attach_interrupt(opt, state);
+  Controller c;
+  BasinResult r;
+  run_released(state, [&] {
+    c = build_controller(req);
+    const FixedPoint fp = controller_orbit(c);
+    r = compute_basin(*c.model, *c.activation, fp.y, opt);
+  });
+  if (!r.ok()) throw ComputationError(r.message);
+  py::dict d = result_dict(basin_report(c, r));
+  const py::ssize_t rows = r.ny, cols = r.nx;
+  py::array_t<bool> conv(std::vector<py::ssize_t>{rows, cols});
+  py::array_t<int> hop_count(std::vector<py::ssize_t>{rows, cols});
+  std::vector<std::string> reason(r.points.size());
+  std::vector<double> y_axis(static_cast<std::size_t>(cols)),
+      v_axis(static_cast<std::size_t>(rows));
+  auto cv = conv.mutable_unchecked<2>();
+  auto hv = hop_count.mutable_unchecked<2>();
+  for (py::ssize_t j = 0; j < rows; ++j) {
+    for (py::ssize_t i = 0; i < cols; ++i) {
+      const BasinPoint& p = r.points[static_cast<std::size_t>(j * cols + i)];
+      cv(j, i) = converged(p.fate);
+      hv(j, i) = p.hops;
+      reason[static_cast<std::size_t>(j * cols + i)] = to_string(p.fate);
+      if (j == 0) y_axis[static_cast<std::size_t>(i)] = p.y;
+      if (i == 0)
+        v_axis[static_cast<std::size_t>(j)] = opt.plane == BasinPlane::y_ydot ? p.ydot : p.ta;
+    }
+  }
+  d["y_m"] = to_array(y_axis);
+  d[opt.plane == BasinPlane::y_ydot ? "ydot_mps" : "ta_s"] = to_array(v_axis);
+  d["converged"] = conv;
+  d["hops"] = hop_count;
+  d["reason"] = strings_array(reason).attr("reshape")(rows, cols);
+  return d;
+}
+
+// ---- ga --------------------------------------------------------------------------------
+
+std::vector<double> start_nodes(const py::object& start) {
+  if (py::isinstance<PyProfile>(start) || py::isinstance<py::str>(start) ||
+      py::hasattr(start, "__fspath__")) {
+    const PyProfile p = py::isinstance<PyProfile>(start)
+                            ? start.cast<const PyProfile&>()
+                            : load_profile(path_string(start), std::nullopt);
+    const auto& a = p.activation_json;
+    if (a.value("kind", "") != "nodal" || !a.contains("nodes") || !a["nodes"].is_array())
+      throw InputError("start '" + p.label + "' is not a nodal profile");
+    return a["nodes"].get<std::vector<double>>();
+  }
+  return to_vector(start, "start");
+}
+
+py::dict ga(const py::object& system, const py::int_& seed, int population, int generations,
+            int islands, int threads, int nodes, double window, const std::string& interpolation,
+            const std::string& extension, const std::string& objective, const py::object& weights,
+            const std::string& nlopt_algorithm, int nlopt_evals, const py::object& start,
+            const py::object& progress) {
+  check_callable(progress, "progress");
+  if (system.is_none() || !py::isinstance<PySystem>(system))
+    throw InputError("ga needs a system (hopper.System)");
+  const SystemSpec spec = system.cast<const PySystem&>().spec;
+  GeneticSearchOptions o;
+  const std::uint64_t s = seed_value(seed, "seed");
+  if (s > std::numeric_limits<unsigned>::max()) throw InputError("seed must be < 2^32");
+  o.seed = static_cast<unsigned>(s);
+  o.population = population;
+  o.generations = generations;
+  o.islands = islands;
+  o.threads = threads;
+  o.nodes = nodes;
+  o.window = window;
+  o.interpolation = parse_interpolation(interpolation);
+  o.extension = parse_extension(extension);
+  o.fitness.objective = parse_objective(objective);
+  o.nlopt_algorithm = nlopt_algorithm;
+  o.nlopt_max_evaluations = nlopt_evals;
+  if (!weights.is_none()) {
+    if (o.fitness.objective != Objective::weighted)
+      throw InputError("weights need objective='weighted'");
+    std::string text;
+    if (py::isinstance<py::dict>(weights)) {
+      for (const auto& [k, v] : weights.cast<py::dict>())
+        text += (text.empty() ? "" : ",") + std::string(py::str(k)) + "=" +
+                std::string(py::repr(py::float_(py::reinterpret_borrow<py::object>(v))));
+    } else {
+      text = weights.cast<std::string>();
+    }
+    o.fitness.weights = ObjectiveWeights::parse(text);
+  } else if (o.fitness.objective == Objective::weighted) {
+    throw InputError("objective='weighted' needs weights, e.g. {'P_H': 1, 'W_CE': -0.0005}");
+  }
+  if (!start.is_none()) o.initial_guesses.push_back(start_nodes(start));
+  o.validate();
+  CallState state;
+  attach_interrupt(o, state);
+  o.progress = python_callback<GaProgress>(progress, state, [](const GaProgress& p) {
+    return py::dict("generation"_a = p.generation, "generations"_a = p.generations,
+                    "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
+                    "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
+                    "eta_s"_a = p.eta_s);
+  });
+  GeneticSearchResult r;
+  const HopperModel model = spec.model();
+  run_released(state, [&] { r = genetic_search(model, o); });
+  if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
+  nlohmann::json result = to_json(r, false);
+  result["system"] = to_json(spec);
+  result["options"] = o.to_json();
+  py::dict d = result_dict(result);
+  PyProfile p;
+  p.activation = r.champion;
+  p.activation_json = r.champion->to_json();
+  p.system = spec;
+  p.label = "ga " + model.name();
+  p.start_height = r.analysis.measures.y_max;
+  p.orbit = to_json(r.analysis.measures);
+  p.provenance_extra = {{"generator", "hopper.ga (Python)"},
+                        {"seed", o.seed},
+                        {"budget", o.to_json()},
+                        {"result", to_json(r, false)}};
+  d["profile"] = py::cast(std::move(p));
+  const std::size_t n = r.history.size();
+  std::vector<long long> gen(n), evals(n);
+  std::vector<double> best(n), mean(n), elapsed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    gen[i] = r.history[i].generation;
+    evals[i] = r.history[i].evaluations;
+    best[i] = r.history[i].best_fitness;
+    mean[i] = r.history[i].mean_fitness;
+    elapsed[i] = r.history[i].elapsed_s;
+  }
+  d["history"] = py::dict("generation"_a = to_int_array(gen), "best_fitness"_a = to_array(best),
+                          "mean_fitness"_a = to_array(mean), "evaluations"_a = to_int_array(evals),
+                          "elapsed_s"_a = to_array(elapsed));
+  return d;
+}
+
+}  // namespace
+
+void bind_commands(py::module_& m) {
+  m.def("symmetric", &symmetric, "system"_a, "y0"_a = py::none(), "lim"_a = false,
+        "seed"_a = py::int_(1), R"doc(
+Designs the symmetric controller a_S for `system` and reports its orbit, as
+`hopper symmetric --json` (section 2.2: kappa by bracketing as the smallest kappa with
+max a_S <= 1, y0 maximising P_H unless given).
+
+Parameters
+  system : hopper.System
+  y0     : fix the design apex height [m] (default: maximise P_H, eq. 21)
+  lim    : also LIM1-3 (Table 3 settings; about a second)
+  seed   : seed of the LIM runs
+
+Returns a dict with the CLI's keys: system, kappa [1], y0 [m], max_activation [1], y_max [m],
+frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [m], P_W, stable and
+(lim) LIM1-3; plus "profile": the designed hopper.Profile (save() writes what
+`hopper symmetric --out` writes). ValueError for bad input, RuntimeError when no admissible
+design or orbit exists.
+)doc");
+  m.def("analyze", &analyze, "system"_a, "profile"_a = py::none(), "lim"_a = false,
+        "seed"_a = py::int_(1), "y0"_a = py::none(), R"doc(
+The periodic orbit of a controller, its Floquet multipliers and every measure, as
+`hopper analyze --json`.
+
+Parameters
+  system  : hopper.System, or None to use the profile's own system
+  profile : hopper.Profile, a profile file path (JSON or CSV), or None: the symmetric a_S
+            of `system` designed on the fly (then y0 fixes its apex height)
+  lim     : also LIM1-3 (Table 3 settings; needs an asymptotically stable orbit)
+  seed    : seed of the LIM runs
+  y0      : start height of the periodic-orbit search [m] (default: the profile's orbit, else
+            l0 + 0.08 m)
+
+Returns a dict with the CLI's keys: controller, system, activation (kind), multipliers (NumPy
+complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period [s],
+floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [m]
+(eq. 21), P_W (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
+max_activation for an a_S designed in this call or by hopper.symmetric.
+
+Example
+  s = hopper.System("hill", "hill")
+  hopper.analyze(s, hopper.symmetric(s)["profile"])["floquet"]   # 0.7486...
+)doc");
+
+  m.def("return_map", &return_map, "system"_a, "profile"_a = py::none(), "lo"_a = py::none(),
+        "hi"_a = py::none(), "n"_a = 400, "y0"_a = py::none(), R"doc(
+The apex return map P: y_n -> y_{n+1} on n equally spaced apex heights in [lo, hi] [m], and
+every fixed point in that range, as `hopper returnmap --json --out map.csv`.
+
+Parameters
+  system, profile, y0 : as for analyze (y0: the controller's orbit height)
+  lo, hi : height range [m] (default: l0 + 1e-4 .. start height + 0.15); lo > l0
+  n      : grid points, 2 .. 1e6
+
+Returns a dict with the CLI's keys controller, range [m], points, fixed_points (list of
+{y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y0_m, next_apex_m
+(NaN where no next apex was reached), period_s, status ("apex", "fell", "stuck_in_stance",
+"integration_failure").
+)doc");
+
+  m.def("simulate", &simulate, "system"_a, "profile"_a = py::none(), "hops"_a = 5, "dt"_a = 1e-3,
+        "start"_a = py::none(), "max_stance_time"_a = 3.0, "y0"_a = py::none(), R"doc(
+Simulates a controller apex to apex, as `hopper simulate --json --out traj.csv`.
+
+Parameters
+  system, profile : as for analyze
+  hops   : number of apex-to-apex hops, 1 .. 100000
+  dt     : sampling interval of the arrays [s], (0, 0.1] (events are always sampled)
+  start  : start state (y [m], ydot [m/s], t_a [s]) instead of the apex (y0, 0, 0)
+  max_stance_time : a stance longer than this [s] ends the run as stuck_in_stance
+  y0     : start apex height [m] (default: the profile's orbit, else l0 + 0.08 m)
+
+Returns a dict with the CLI's summary keys (controller, system, start, hops, status, time_s,
+apex_heights_m, rows) and the trajectory as NumPy arrays t_s [s], y_m [m] (height = muscle
+length), ydot_mps [m/s] (> 0 upward), ta_s [s] (controller time), a [1], force_N [N] and
+phase ("flight_up", "flight_down", "stance"). A run that falls or sticks is a result
+(status says why), not an error.
+)doc");
+
+  m.def("lim", &lim, "system"_a, "profile"_a = py::none(), "dim"_a = 1, "seed"_a = py::int_(1),
+        "iterations"_a = py::none(), "cells"_a = 701, "scheme"_a = "bisection", "y0"_a = py::none(),
+        "progress"_a = py::none(), R"doc(
+The local integrity measure LIM1/2/3 of the stable periodic orbit by Habib's DynIn iterative
+algorithm (section 2.5, Table 3), as `hopper lim --json --history h.csv`.
+
+Parameters
+  system, profile, y0 : as for analyze
+  dim        : 1 (y), 2 (y, t_a) or 3 (y, t_a, ydot)
+  seed       : random seed (same seed, same result)
+  iterations : trajectories (default 500 for dim 1, else 1000)
+  cells      : cells per dimension (701)
+  scheme     : "bisection" or "random" initial conditions
+  progress   : None or a callable receiving {iteration, R, fate, samples} after every
+               trajectory (called from a worker thread with the GIL held)
+
+Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
+y_star [m], dimension, R_initial, trajectories, converging_trajectories, apex_returns,
+converging_cells, diverging_cells, cells, seed, scheme, closest_diverging {y_m, ta_s,
+ydot_mps}) and "history": NumPy arrays iteration, R, fate, samples, y0_m, ta0_s, ydot0_mps.
+The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library polls it.
+)doc");
+
+  m.def("basin", &basin, "system"_a, "profile"_a = py::none(), "plane"_a = "y-ta",
+        "grid"_a = py::make_tuple(201, 201), "y_range"_a = py::none(), "v_range"_a = py::none(),
+        "threads"_a = 0, "hops"_a = 500, "y0"_a = py::none(), R"doc(
+Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
+the largest converging circle around the fixed point, as `hopper basin --json --out b.csv`.
+
+Parameters
+  system, profile, y0 : as for analyze
+  plane   : "y" (1-D, on the section), "y-ta" or "y-ydot"
+  grid    : (nx, ny) points along y and the second axis, or "NxM"; an integer for plane y
+  y_range : (lo, hi) of y [m] (default Table 3 box: plane y l0 .. 3, else 0 .. 3)
+  v_range : (lo, hi) of t_a [s] (default -2.01 .. 2.01) or ydot [m/s] (-1.1 .. 1)
+  threads : worker threads (0: all cores; the result does not depend on it)
+  hops    : hops per trajectory before it counts as diverging
+
+Returns a dict with the CLI's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
+converging_points, points, apex_returns, neighbourhood_m, threads, closest_nonconverging,
+interval for plane y) and NumPy arrays: axes y_m (nx) and ta_s or ydot_mps (ny); converged
+(ny, nx) bool, hops (ny, nx) int, reason (ny, nx) str, where [j, i] is the start
+(y_m[i], second axis[j]) (plane y: ny = 1, ta_s = [0]). The same points as the CSV of
+`hopper basin --out`. The GIL is released; Ctrl-C stops the call once the library polls it.
+)doc");
+
+  m.def("ga", &ga, "system"_a, py::kw_only(), "seed"_a = py::int_(20240601), "population"_a = 64,
+        "generations"_a = 200, "islands"_a = 2, "threads"_a = 0, "nodes"_a = 12, "window"_a = 0.5,
+        "interpolation"_a = "pchip", "extension"_a = "hold", "objective"_a = "P_H",
+        "weights"_a = py::none(), "nlopt_algorithm"_a = "LN_SBPLX", "nlopt_evals"_a = 1000,
+        "start"_a = py::none(), "progress"_a = py::none(), R"doc(
+Genetic search for a nodal activation profile a_H (pagmo2 sga on independent islands, then
+NLopt refinement and a full re-analysis of the champion), as `hopper ga --json`; options
+have the CLI's names and defaults (docs/ga.md).
+
+Parameters (keywords)
+  seed, population (per island), generations, islands, threads (0: one per core)
+  nodes (n), window (T_w [s]), interpolation ("pchip" | "linear"), extension ("hold" |
+  "periodic"), objective ("P_H" | "P_W" | "weighted"), weights (objective "weighted": a dict
+  {"P_H": 1, "W_CE": -0.0005} or the CLI's "P_H=1,W_CE=-0.0005"), nlopt_algorithm,
+  nlopt_evals (NLopt budget per island; 0 disables), start (a nodal Profile, a file or node
+  values seeding every island), progress (None or a callable receiving {generation,
+  generations, best_fitness, evaluations, elapsed_s, evaluations_per_s, eta_s} after every
+  generation, from a worker thread with the GIL held).
+
+Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness,
+counts, times, system, options), "profile": the champion hopper.Profile and "history":
+NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s. RuntimeError
+when the champion has no asymptotically stable orbit. The GIL is released; Ctrl-C stops
+the search (KeyboardInterrupt) once the library polls it.
+)doc");
+}
+
+}  // namespace hopper::python

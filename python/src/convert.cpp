@@ -1,0 +1,169 @@
+// Conversions at the boundary (JSON <-> Python, vectors <-> NumPy) and the runner of long
+// calls.
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "bindings.hpp"
+#include "hopper/common/errors.hpp"
+
+namespace hopper::python {
+
+using namespace pybind11::literals;
+
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null:
+    case nlohmann::json::value_t::discarded:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<long long>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<unsigned long long>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& x : j) l.append(to_python(x));
+      return std::move(l);
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+      return std::move(d);
+    }
+    case nlohmann::json::value_t::binary:
+      break;
+  }
+  return py::none();
+}
+
+nlohmann::json to_json_value(const py::handle& o) {
+  if (o.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(o)) return o.cast<bool>();
+  if (py::isinstance<py::int_>(o)) return o.cast<long long>();
+  if (py::isinstance<py::float_>(o)) return o.cast<double>();
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  if (py::isinstance<py::dict>(o)) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [k, v] : o.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(k)) throw InputError("dictionary keys must be strings");
+      j[k.cast<std::string>()] = to_json_value(v);
+    }
+    return j;
+  }
+  if (py::isinstance<py::list>(o) || py::isinstance<py::tuple>(o)) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& v : o) j.push_back(to_json_value(v));
+    return j;
+  }
+  if (py::hasattr(o, "__index__"))
+    return py::int_(py::reinterpret_borrow<py::object>(o)).cast<long long>();
+  if (py::hasattr(o, "__float__"))
+    return py::float_(py::reinterpret_borrow<py::object>(o)).cast<double>();
+  throw InputError("cannot store a " + std::string(py::str(o.get_type().attr("__name__"))) +
+                   " in JSON");
+}
+
+py::array_t<double> to_array(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::array_t<long long> to_int_array(const std::vector<long long>& v) {
+  py::array_t<long long> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::array strings_array(const std::vector<std::string>& v) {
+  return py::module_::import("numpy").attr("array")(py::cast(v), "dtype"_a = "str");
+}
+
+std::vector<double> to_vector(const py::handle& o, const char* what) {
+  // ensure() returns a null array (error cleared) when `o` cannot become a float array.
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a || a.ndim() != 1)
+    throw InputError(std::string(what) + " must be a 1-D sequence of numbers");
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+std::string path_string(const py::handle& o) {
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  const py::object fspath = py::module_::import("os").attr("fspath");
+  try {
+    return py::str(fspath(o)).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    throw InputError("a path must be a str or os.PathLike (got " +
+                     std::string(py::str(o.get_type().attr("__name__"))) + ")");
+  }
+}
+
+// ---- long calls ------------------------------------------------------------------------
+
+void CallState::remember_python_error(py::error_already_set& e) {
+  if (!error_) error_ = std::make_shared<py::error_already_set>(std::move(e));
+  request_stop();
+}
+
+void CallState::restore_python_error() {
+  const py::error_already_set e = *error_;
+  error_.reset();
+  throw e;
+}
+
+void run_released(CallState& state, const std::function<void()>& body) {
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  bool interrupted = false;
+  PyObject *type = nullptr, *value = nullptr, *trace = nullptr;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        body();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        done = true;
+      }
+      cv.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      if (interrupted) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        // Signal handlers run only on the main thread; elsewhere this returns 0.
+        if (PyErr_CheckSignals() != 0) {
+          PyErr_Fetch(&type, &value, &trace);
+          interrupted = true;
+          state.request_stop();
+        }
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupted) {
+    PyErr_Restore(type, value, trace);
+    throw py::error_already_set();
+  }
+  if (state.has_python_error()) state.restore_python_error();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace hopper::python
