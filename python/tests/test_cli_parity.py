@@ -1,0 +1,166 @@
+"""Python and the CLI compute the same thing: every key of each command's --json is in the
+Python result with the same value (numbers to 1e-12), and the arrays equal the CSV files the
+CLI writes (to the CSV's printed precision)."""
+
+import csv
+
+import numpy as np
+import pytest
+
+import hopper
+from conftest import assert_same, baseline, run_cli
+
+SYSTEMS = ["constant-linear", "linear-linear", "hill-linear", "constant-hill", "linear-hill",
+           "hill-hill"]
+
+
+def system_of(name):
+    fl, fv = name.split("-")
+    return hopper.System(fl, fv)
+
+
+def cli_system(name):
+    fl, fv = name.split("-")
+    return ["--fl", fl, "--fv", fv]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def column(rows, key):
+    return np.array([float(r[key]) if r[key] != "" else np.nan for r in rows])
+
+
+def same_multipliers(py, cli):
+    assert len(py["multipliers"]) == len(cli["multipliers"])
+    for z, (re, im) in zip(py["multipliers"], cli["multipliers"]):
+        assert z.real == pytest.approx(re, abs=1e-12) and z.imag == pytest.approx(im, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", SYSTEMS)
+def test_symmetric_and_analyze_match_the_cli(name):
+    s = system_of(name)
+    py_sym = hopper.symmetric(s)
+    assert_same(py_sym, run_cli("symmetric", *cli_system(name)))
+    py = hopper.analyze(s, py_sym["profile"])
+    cli = run_cli("analyze", *cli_system(name))  # a_S designed on the fly, as in Python
+    same_multipliers(py, cli)
+    assert_same(py, cli, skip=("multipliers",))
+    assert set(py) - {"multipliers"} == set(cli) - {"multipliers"}
+
+
+def test_lim_measures_match_the_cli_with_parameters():
+    s = hopper.System("constant", "linear", Fmax=2600, m=78)
+    args = ["--fl", "constant", "--fv", "linear", "--param", "Fmax=2600", "--param", "m=78"]
+    assert_same(hopper.symmetric(s, lim=True, seed=2),
+                run_cli("symmetric", *args, "--lim", "--seed", 2))
+    py = hopper.analyze(s, lim=True, seed=2)
+    cli = run_cli("analyze", *args, "--lim", "--seed", 2)
+    assert_same(py, cli, skip=("multipliers",))
+    assert {"LIM1", "LIM2", "LIM3"} <= set(py)
+
+
+@pytest.mark.parametrize("name", ["constant-hill", "hill-hill"])
+def test_saved_profiles_analyze_alike(name):
+    path = baseline(name)
+    py = hopper.analyze(None, hopper.load_profile(path), lim=True)
+    cli = run_cli("analyze", "--activation", path, "--lim")
+    same_multipliers(py, cli)
+    assert_same(py, cli, skip=("multipliers",))
+    # The profile on another system: rebuilt there as the CLI does with --param.
+    other = hopper.load_profile(path).system.replace(m=82)
+    assert_same(hopper.analyze(other, path),
+                run_cli("analyze", "--activation", path, "--param", "m=82"),
+                skip=("multipliers",))
+
+
+def test_return_map_matches_the_cli_and_its_csv(tmp_path):
+    out = tmp_path / "map.csv"
+    cli = run_cli("returnmap", "--fl", "constant", "--fv", "linear", "--points", 80,
+                  "--out", out)
+    py = hopper.return_map(hopper.System("constant", "linear"), n=80)
+    assert_same(py, cli, skip=("out",))
+    # The stable orbit and the unstable one below it (fig. 6, README).
+    assert [f["stable"] for f in py["fixed_points"]] == [False, True]
+    assert py["fixed_points"][0]["y"] == pytest.approx(1.0279, abs=1e-4)
+    rows = read_csv(out)
+    assert len(rows) == 80
+    np.testing.assert_allclose(py["y0_m"], column(rows, "y0_m"), rtol=1e-11)
+    np.testing.assert_allclose(py["next_apex_m"], column(rows, "next_apex_m"), rtol=1e-11)
+    np.testing.assert_allclose(py["period_s"], column(rows, "period_s"), rtol=1e-11)
+    assert list(py["status"]) == [r["status"] for r in rows]
+
+
+def test_simulate_matches_the_cli_csv(tmp_path):
+    out = tmp_path / "traj.csv"
+    start = ["--start", 1.1, -0.5, 0.05]
+    cli = run_cli("simulate", "--fl", "linear", "--fv", "hill", "--hops", 3, "--dt", 2e-3,
+                  *start, "--out", out)
+    py = hopper.simulate(hopper.System("linear", "hill"), hops=3, dt=2e-3, start=(1.1, -0.5, 0.05))
+    assert_same(py, cli, skip=("out",))
+    rows = read_csv(out)
+    assert len(rows) == len(py["t_s"]) == py["rows"]
+    for key in ("t_s", "y_m", "ydot_mps", "ta_s", "a", "force_N"):
+        np.testing.assert_allclose(py[key], column(rows, key), rtol=1e-9, atol=1e-9, err_msg=key)
+    assert list(py["phase"]) == [r["phase"] for r in rows]
+
+
+def test_lim_matches_the_cli_and_its_history(tmp_path):
+    hist = tmp_path / "h.csv"
+    cli = run_cli("lim", "--fl", "hill", "--fv", "linear", "--dim", 3, "--iterations", 80,
+                  "--seed", 7, "--scheme", "random", "--history", hist)
+    py = hopper.lim(hopper.System("hill", "linear"), dim=3, iterations=80, seed=7,
+                    scheme="random")
+    assert_same(py, cli, skip=("history",))
+    rows = read_csv(hist)
+    h = py["history"]
+    assert len(rows) == len(h["R"]) == 80
+    np.testing.assert_allclose(h["R"], column(rows, "R"), rtol=1e-9)
+    for key in ("y0_m", "ta0_s", "ydot0_mps"):
+        np.testing.assert_allclose(h[key], column(rows, key), rtol=1e-9, atol=1e-9)
+    assert list(h["fate"]) == [r["fate"] for r in rows]
+    assert list(h["samples"]) == [int(r["samples"]) for r in rows]
+
+
+@pytest.mark.parametrize("plane,grid,cli_grid", [("y-ta", (13, 9), "13x9"),
+                                                  ("y-ydot", (7, 11), "7x11"),
+                                                  ("y", 25, "25")])
+def test_basin_array_equals_the_cli_csv(tmp_path, plane, grid, cli_grid):
+    out = tmp_path / "basin.csv"
+    s = hopper.System("constant", "linear")
+    cli = run_cli("basin", "--plane", plane, "--grid", cli_grid, "--threads", 2, "--out", out)
+    py = hopper.basin(s, plane=plane, grid=grid, threads=2)
+    assert_same(py, cli, skip=("out", "threads"))
+    rows = read_csv(out)
+    ny, nx = py["converged"].shape
+    assert len(rows) == nx * ny
+    second = "ydot_mps" if plane == "y-ydot" else "ta_s"
+    conv = np.array([int(r["converged"]) for r in rows], dtype=bool).reshape(ny, nx)
+    hops = np.array([int(r["hops"]) for r in rows]).reshape(ny, nx)
+    reason = np.array([r["reason"] for r in rows]).reshape(ny, nx)
+    np.testing.assert_array_equal(py["converged"], conv)
+    np.testing.assert_array_equal(py["hops"], hops)
+    np.testing.assert_array_equal(py["reason"], reason)
+    ys = column(rows, "y_m").reshape(ny, nx)
+    vs = column(rows, second).reshape(ny, nx)
+    np.testing.assert_allclose(ys, np.broadcast_to(py["y_m"], (ny, nx)), rtol=1e-9)
+    np.testing.assert_allclose(vs, np.broadcast_to(py[second][:, None], (ny, nx)), rtol=1e-9,
+                               atol=1e-12)
+
+
+def test_ga_matches_the_cli(tmp_path):
+    budget = dict(seed=11, population=8, generations=4, islands=2, threads=2, nodes=8,
+                  window=0.45, nlopt_evals=30)
+    args = []
+    for k, v in budget.items():
+        args += ["--" + k.replace("_", "-"), v]
+    out = tmp_path / "ga.json"
+    cli = run_cli("ga", "--fl", "hill", "--fv", "hill", *args, "--out", out)
+    py = hopper.ga(hopper.System("hill", "hill"), **budget)
+    times = ("wall_time_s", "ga_time_s", "profile", "options")
+    assert_same(py, cli, skip=times)
+    assert_same(py["options"], cli["options"])
+    # The champion saved by the CLI is the Python champion.
+    assert_same(hopper.load_profile(str(out)).to_dict(), py["profile"].to_dict())
