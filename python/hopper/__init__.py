@@ -11,7 +11,7 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
     r = hopper.analyze(s, design["profile"])  # periodic orbit and measures
     r["floquet"]                              # 0.7486...
 
-Functions: System, symmetric, analyze, return_map, simulate, lim, basin, ga, load_profile,
+Functions: System, symmetric, analyze, return_map, simulate, lim, basin, ga, pareto, load_profile,
 save_profile, tabulated, nodal, constant. Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
@@ -34,6 +34,7 @@ from ._core import (  # noqa: F401
     lim,
     load_profile,
     nodal,
+    pareto,
     return_map,
     save_profile,
     simulate,
@@ -54,6 +55,7 @@ __all__ = [
     "lim",
     "load_profile",
     "nodal",
+    "pareto",
     "return_map",
     "save_profile",
     "simulate",

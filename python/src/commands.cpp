@@ -12,6 +12,7 @@
 #include "hopper/experiments/reports.hpp"
 #include "hopper/model/simulator.hpp"
 #include "hopper/optim/genetic_search.hpp"
+#include "hopper/optim/pareto_search.hpp"
 
 namespace hopper::python {
 
@@ -359,6 +360,13 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
 
 // ---- ga --------------------------------------------------------------------------------
 
+py::dict ga_progress_dict(const GaProgress& p) {
+  return py::dict("generation"_a = p.generation, "generations"_a = p.generations,
+                  "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
+                  "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
+                  "eta_s"_a = p.eta_s);
+}
+
 std::vector<double> start_nodes(const py::object& start) {
   if (py::isinstance<PyProfile>(start) || py::isinstance<py::str>(start) ||
       py::hasattr(start, "__fspath__")) {
@@ -416,12 +424,7 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   o.validate();
   CallState state;
   attach_interrupt(o, state);
-  o.progress = python_callback<GaProgress>(progress, state, [](const GaProgress& p) {
-    return py::dict("generation"_a = p.generation, "generations"_a = p.generations,
-                    "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
-                    "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
-                    "eta_s"_a = p.eta_s);
-  });
+  o.progress = python_callback<GaProgress>(progress, state, ga_progress_dict);
   GeneticSearchResult r;
   const HopperModel model = spec.model();
   run_released(state, [&] { r = genetic_search(model, o); });
@@ -458,6 +461,76 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   return d;
 }
 
+// ---- pareto ----------------------------------------------------------------------------
+
+py::dict pareto(const py::object& system, const py::int_& seed, int population, int generations,
+                int nodes, double window, const std::string& interpolation,
+                const std::string& extension, const py::object& progress) {
+  check_callable(progress, "progress");
+  if (system.is_none() || !py::isinstance<PySystem>(system))
+    throw InputError("pareto needs a system (hopper.System)");
+  const SystemSpec spec = system.cast<const PySystem&>().spec;
+  ParetoOptions o;
+  const std::uint64_t s = seed_value(seed, "seed");
+  if (s > std::numeric_limits<unsigned>::max()) throw InputError("seed must be < 2^32");
+  o.seed = static_cast<unsigned>(s);
+  o.population = population;
+  o.generations = generations;
+  o.nodes = nodes;
+  o.window = window;
+  o.interpolation = parse_interpolation(interpolation);
+  o.extension = parse_extension(extension);
+  o.validate();
+  CallState state;
+  attach_interrupt(o, state);
+  o.progress = python_callback<GaProgress>(progress, state, ga_progress_dict);
+  ParetoResult r;
+  const HopperModel model = spec.model();
+  run_released(state, [&] { r = pareto_search(model, o); });
+  py::dict d;
+  d["system"] = to_python(to_json(spec));
+  d["options"] = to_python(o.to_json());
+  d["evaluations"] = r.evaluations;
+  d["wall_time_s"] = r.wall_time_s;
+  const std::size_t k = r.front.size();
+  py::dict front;
+  for (const auto& key : orbit_measure_keys()) {
+    std::vector<double> v(k);
+    for (std::size_t i = 0; i < k; ++i) v[i] = *measure_value(r.front[i].measures, key);
+    front[py::str(key)] = to_array(v);
+  }
+  py::array_t<bool> stable(static_cast<py::ssize_t>(k)), analysed(static_cast<py::ssize_t>(k));
+  py::array_t<double> node_values(
+      std::vector<py::ssize_t>{static_cast<py::ssize_t>(k), static_cast<py::ssize_t>(nodes)});
+  py::list profiles;
+  for (std::size_t i = 0; i < k; ++i) {
+    const ParetoPoint& pt = r.front[i];
+    stable.mutable_at(static_cast<py::ssize_t>(i)) = pt.measures.stable();
+    analysed.mutable_at(static_cast<py::ssize_t>(i)) = pt.analysed;
+    for (std::size_t j = 0; j < pt.nodes.size() && j < static_cast<std::size_t>(nodes); ++j)
+      node_values.mutable_at(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) =
+          pt.nodes[j];
+    PyProfile p;
+    auto act = std::make_shared<NodalProfile>(pt.nodes, o.window, o.interpolation, o.extension);
+    p.activation_json = act->to_json();
+    p.activation = std::move(act);
+    p.system = spec;
+    p.label = "pareto " + model.name() + " #" + std::to_string(i);
+    if (pt.analysed) {
+      p.start_height = pt.measures.y_max;
+      p.orbit = to_json(pt.measures);
+    }
+    p.provenance_extra = {{"generator", "hopper.pareto (Python)"}, {"options", o.to_json()}};
+    profiles.append(py::cast(std::move(p)));
+  }
+  front["stable"] = stable;
+  front["analysed"] = analysed;
+  front["nodes"] = node_values;
+  d["front"] = front;
+  d["profiles"] = profiles;
+  return d;
+}
+
 }  // namespace
 
 void bind_commands(py::module_& m) {
@@ -474,7 +547,7 @@ Parameters
   seed   : seed of the LIM runs
 
 Returns a dict with the CLI's keys: system, kappa [1], y0 [m], max_activation [1], y_max [m],
-frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [m], P_W, stable and
+frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [1], P_W, stable and
 (lim) LIM1-3; plus "profile": the designed hopper.Profile (save() writes what
 `hopper symmetric --out` writes). ValueError for bad input, RuntimeError when no admissible
 design or orbit exists.
@@ -495,8 +568,8 @@ Parameters
 
 Returns a dict with the CLI's keys: controller, system, activation (kind), multipliers (NumPy
 complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period [s],
-floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [m]
-(eq. 21), P_W (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
+floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [1]
+(eq. 21), P_W [1] (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
 max_activation for an a_S designed in this call or by hopper.symmetric.
 
 Example
@@ -609,6 +682,21 @@ counts, times, system, options), "profile": the champion hopper.Profile and "his
 NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s. RuntimeError
 when the champion has no asymptotically stable orbit. The GIL is released; Ctrl-C stops
 the search (KeyboardInterrupt) once the library polls it.
+)doc");
+
+  m.def("pareto", &pareto, "system"_a, py::kw_only(), "seed"_a = py::int_(20240601),
+        "population"_a = 48, "generations"_a = 100, "nodes"_a = 12, "window"_a = 0.5,
+        "interpolation"_a = "pchip", "extension"_a = "hold", "progress"_a = py::none(), R"doc(
+The Pareto front of hopping performance against muscle work: pagmo2 nsga2 over nodal
+profiles, maximising P_H (eq. 21) and minimising W_CE [J] (eq. 22) on each profile's
+asymptotically stable orbit, as `hopper ga --pareto front.csv` (same options and defaults:
+--pareto-population, --pareto-generations, --seed, --nodes, --window, --interpolation,
+--extension).
+
+Returns a dict: "front": NumPy arrays over the non-dominated stable profiles (P_H
+descending) with the measure keys y_max [m], frequency [Hz], period [s], floquet, C_EL,
+W_CE [J], P_H, P_W, plus stable, analysed (bool) and nodes (k x n); "profiles": a
+hopper.Profile per front point; evaluations, wall_time_s, system, options.
 )doc");
 }
 

@@ -5,6 +5,7 @@
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/optim/genetic_search.hpp"
+#include "hopper/optim/pareto_search.hpp"
 #include "hopper/version.hpp"
 
 PYBIND11_MODULE(_core, m) {
@@ -33,6 +34,7 @@ PYBIND11_MODULE(_core, m) {
   if (python::has_interrupt_member<LimOptions>::value) stoppable.append("lim");
   if (python::has_interrupt_member<BasinOptions>::value) stoppable.append("basin");
   if (python::has_interrupt_member<GeneticSearchOptions>::value) stoppable.append("ga");
+  if (python::has_interrupt_member<ParetoOptions>::value) stoppable.append("pareto");
   m.attr("_STOPPABLE") = py::tuple(stoppable);
   m.attr("__version__") = kVersion;
   m.attr("__commit__") = kGitCommit;

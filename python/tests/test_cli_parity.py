@@ -164,3 +164,24 @@ def test_ga_matches_the_cli(tmp_path):
     assert_same(py["options"], cli["options"])
     # The champion saved by the CLI is the Python champion.
     assert_same(hopper.load_profile(str(out)).to_dict(), py["profile"].to_dict())
+
+
+def test_pareto_front_equals_the_cli_csv(tmp_path):
+    front = tmp_path / "front.csv"
+    run_cli("ga", "--fl", "constant", "--fv", "hill", "--seed", 4, "--population", 8,
+            "--generations", 1, "--islands", 1, "--nlopt-evals", 0, "--pareto", front,
+            "--pareto-population", 8, "--pareto-generations", 3)
+    py = hopper.pareto(hopper.System("constant", "hill"), seed=4, population=8, generations=3)
+    rows = read_csv(front)
+    f = py["front"]
+    assert len(rows) == len(f["P_H"]) == len(py["profiles"]) > 0
+    for key, col in [("P_H", "P_H"), ("W_CE", "W_CE_J"), ("y_max", "y_max_m"),
+                     ("frequency", "frequency_Hz"), ("period", "period_s"),
+                     ("floquet", "floquet"), ("C_EL", "C_EL"), ("P_W", "P_W")]:
+        np.testing.assert_allclose(f[key], column(rows, col), rtol=1e-9, atol=1e-12,
+                                   err_msg=key)
+    assert list(f["stable"]) == [r["stable"] == "1" for r in rows]
+    nodes = np.array([[float(r["node_%d" % i]) for i in range(12)] for r in rows])
+    np.testing.assert_allclose(f["nodes"], nodes, rtol=1e-9, atol=1e-12)
+    p = py["profiles"][0]
+    assert p.kind == "nodal" and p.orbit["P_H"] == f["P_H"][0]

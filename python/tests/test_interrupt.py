@@ -24,6 +24,8 @@ try:
         hopper.basin(s, p, grid=sys.argv[2], threads=2)
     elif call == "lim":
         hopper.lim(s, p, dim=3, iterations=int(sys.argv[2]))
+    elif call == "pareto":
+        hopper.pareto(s, population=16, generations=int(sys.argv[2]))
     else:
         hopper.ga(s, population=16, generations=int(sys.argv[2]), islands=2, nlopt_evals=0)
     print("finished", flush=True)
@@ -34,7 +36,8 @@ except KeyboardInterrupt:
 """
 
 # (call, a budget of a few seconds, a budget of minutes)
-CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "10000000"), ("ga", "150", "100000")]
+CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "10000000"), ("ga", "150", "100000"),
+         ("pareto", "150", "100000")]
 
 
 def interrupt_child(call, budget, delay):
