@@ -109,7 +109,7 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
   double y_lo = 0, y_hi = 0;
   run_released(state, [&] {
     c = build_controller(req);
-    const auto range = default_return_map_range(c);
+    const auto range = default_return_map_range(c.system.parameters, c.start_height);
     y_lo = lo.value_or(range.first);
     y_hi = hi.value_or(range.second);
     if (!(y_hi > y_lo)) throw InputError("the range needs hi > lo");
@@ -669,7 +669,8 @@ have the CLI's names and defaults (docs/ga.md).
 
 Parameters (keywords)
   seed, population (per island), generations, islands, threads (0: one per core)
-  nodes (n), window (T_w [s]), interpolation ("pchip" | "linear"), extension ("hold" |
+  nodes (n), window (T_w [s]), interpolation ("pchip" | "pchip-matlab" | "linear"),
+  extension ("hold" |
   "periodic"), objective ("P_H" | "P_W" | "weighted"), weights (objective "weighted": a dict
   {"P_H": 1, "W_CE": -0.0005} or the CLI's "P_H=1,W_CE=-0.0005"), nlopt_algorithm,
   nlopt_evals (NLopt budget per island; 0 disables), start (a nodal Profile, a file or node

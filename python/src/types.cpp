@@ -106,11 +106,8 @@ Controller build_controller(const ControllerRequest& r) {
 
 namespace {
 
-SystemSpec make_system(const std::string& fl, const std::string& fv, const py::object& config,
-                       const py::kwargs& params) {
-  SystemSpec base;
-  base.fl = parse_force_length(fl);
-  base.fv = parse_force_velocity(fv);
+/// `base` with a config file's overrides and then the keyword overrides applied, validated.
+SystemSpec apply_parameters(SystemSpec base, const py::object& config, const py::kwargs& params) {
   SystemOverrides o;
   if (!config.is_none()) o.parameters = read_parameter_config(path_string(config));
   for (const auto& [key, value] : params) {
@@ -125,7 +122,25 @@ SystemSpec make_system(const std::string& fl, const std::string& fv, const py::o
     base.parameters.get(name);  // unknown names fail here, before anything else
     o.parameters.emplace_back(name, v);
   }
+  for (const auto& [name, value] : o.parameters) {
+    if (name == "w") {  // as the CLI's --param w
+      if (PyErr_WarnEx(PyExc_UserWarning,
+                       "parameter w has no effect: the Hill f_l curvature c is fixed by "
+                       "f_l(l0) = 0.8, which makes f_l independent of w",
+                       1) < 0)
+        throw py::error_already_set();
+      break;
+    }
+  }
   return o.apply(base);
+}
+
+SystemSpec make_system(const std::string& fl, const std::string& fv, const py::object& config,
+                       const py::kwargs& params) {
+  SystemSpec base;
+  base.fl = parse_force_length(fl);
+  base.fv = parse_force_velocity(fv);
+  return apply_parameters(base, config, params);
 }
 
 py::dict parameters_dict(const Parameters& p) {
@@ -213,7 +228,8 @@ config : path of a JSON file of parameter overrides {"Fmax": 2000, ...} (as --co
     applied before ``params``.
 params : Table 1 overrides by name (as --param name=value):
     l0 [m] leg rest length, m [kg] mass, g [m/s^2], Fmax [N] maximal muscle force,
-    lopt [m] optimal muscle length, w [1] Hill f_l width, vmax [m/s] maximal contraction
+    lopt [m] optimal muscle length, w [1] Hill f_l width (no effect: the curvature fixed by
+    f_l(l0) = 0.8 cancels it; warns), vmax [m/s] maximal contraction
     velocity (negative), K [1] and N [1] Hill f_v curvature and eccentric enhancement,
     k [1/m] linear f_l slope, mu [s/m] linear f_v slope.
 
@@ -241,12 +257,10 @@ Example: ``hopper.System("hill", "hill", m=90)``.
           "replace",
           [](const PySystem& s, const py::object& fl, const py::object& fv,
              const py::kwargs& params) {
-            py::kwargs all;
-            for (const auto& n : Parameters::names()) all[py::str(n)] = s.spec.parameters.get(n);
-            for (const auto& [k, v] : params) all[k] = v;
-            return PySystem{make_system(
-                fl.is_none() ? to_string(s.spec.fl) : fl.cast<std::string>(),
-                fv.is_none() ? to_string(s.spec.fv) : fv.cast<std::string>(), py::none(), all)};
+            SystemSpec base = s.spec;
+            if (!fl.is_none()) base.fl = parse_force_length(fl.cast<std::string>());
+            if (!fv.is_none()) base.fv = parse_force_velocity(fv.cast<std::string>());
+            return PySystem{apply_parameters(base, py::none(), params)};
           },
           "fl"_a = py::none(), "fv"_a = py::none(),
           "A copy with other relations and/or parameters: s.replace(fv='linear', m=90).")
@@ -364,7 +378,8 @@ commands). Bad files raise ValueError with the CLI's message.
       },
       "t"_a, "a"_a, "interpolation"_a = "linear", "extension"_a = "hold", R"doc(
 A profile from arrays (as a CSV t_s,a table): times t [s] strictly increasing, values a in
-[0, 1], at least two points, finite. interpolation: "linear" | "pchip"; extension outside
+[0, 1], at least two points, finite. interpolation: "linear" | "pchip" | "pchip-matlab"
+(MATLAB/SciPy end slopes); extension outside
 [t[0], t[-1]]: "hold" | "periodic". Violations raise ValueError naming the point.
 )doc");
   m.def(
@@ -378,7 +393,8 @@ A profile from arrays (as a CSV t_s,a table): times t [s] strictly increasing, v
       },
       "nodes"_a, "window"_a = 0.5, "interpolation"_a = "pchip", "extension"_a = "hold", R"doc(
 The nodal profile a_H of the GA: n node values in [0, 1] at equally spaced times over the
-window [0, window] [s], interpolated by PCHIP (or "linear"), held outside the window.
+window [0, window] [s], interpolated by PCHIP ("pchip": Boost end slopes; "pchip-matlab":
+MATLAB/SciPy end slopes) or "linear", held outside the window.
 )doc");
   m.def(
       "constant",

@@ -158,6 +158,8 @@ def test_system_is_a_value(hill):
     assert hopper.System.from_dict(s.to_dict()) == s
     assert eval(repr(s), {"hopper": hopper}) == s
     assert hopper.System().name == "hill-hill"
+    with pytest.warns(UserWarning, match="w has no effect"):  # as the CLI's --param w
+        assert hopper.System(w=0.5).parameters["w"] == 0.5
 
 
 def test_help_texts_name_units():

@@ -66,10 +66,6 @@ FixedPoint controller_orbit(const Controller& c) {
   return fp;
 }
 
-std::pair<double, double> default_return_map_range(const Controller& c) {
-  return {c.system.parameters.l0 + 1e-4, c.start_height + 0.15};
-}
-
 nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
                                  double hi, int points) {
   nlohmann::json list = nlohmann::json::array();

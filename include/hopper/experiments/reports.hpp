@@ -46,9 +46,6 @@ OrbitReport symmetric_report(const Controller& c, bool lim = false, std::uint64_
 /// c.start_height with the default options. Throws ComputationError when there is none.
 FixedPoint controller_orbit(const Controller& c);
 
-/// Default height range of `hopper returnmap` [m]: (l0 + 1e-4, c.start_height + 0.15).
-std::pair<double, double> default_return_map_range(const Controller& c);
-
 /// Every fixed point of P in [lo, hi] found on `points` grid points, ascending:
 /// [{"y" [m], "period" [s], "floquet" (monodromy; secant slope if it failed), "stable"}].
 nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
