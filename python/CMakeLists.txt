@@ -64,11 +64,13 @@ if(HOPPER_BUILD_TESTS)
     message(STATUS "Python tests not registered: pytest missing for ${Python3_EXECUTABLE} "
                    "(Debian: python3-pytest)")
   else()
+    file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/python_tests)  # pytest's --basetemp parent
     file(GLOB HOPPER_PYTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
     foreach(test_file ${HOPPER_PYTESTS})
       get_filename_component(name ${test_file} NAME_WE)
       add_test(NAME python.${name}
-               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                       --basetemp=${CMAKE_BINARY_DIR}/python_tests/${name} ${test_file}
                WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
       set_tests_properties(python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
         "PYTHONPATH=${HOPPER_PYTHON_DIR};HOPPER_CLI=$<TARGET_FILE:hopper>;HOPPER_SOURCE_DIR=${CMAKE_SOURCE_DIR};HOPPER_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
