@@ -62,7 +62,7 @@ ControllerRequest controller_request(const py::object& system, const py::object&
 Controller build_controller(const ControllerRequest& request);
 
 /// Loads a profile file (JSON with its system, or CSV t_s,a). Throws InputError.
-PyProfile load_profile(const std::string& path, const std::optional<SystemSpec>& system);
+PyProfile load_profile(const std::string& path);
 
 // ---- conversions -----------------------------------------------------------------------
 py::object to_python(const nlohmann::json& j);

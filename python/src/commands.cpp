@@ -370,9 +370,8 @@ py::dict ga_progress_dict(const GaProgress& p) {
 std::vector<double> start_nodes(const py::object& start) {
   if (py::isinstance<PyProfile>(start) || py::isinstance<py::str>(start) ||
       py::hasattr(start, "__fspath__")) {
-    const PyProfile p = py::isinstance<PyProfile>(start)
-                            ? start.cast<const PyProfile&>()
-                            : load_profile(path_string(start), std::nullopt);
+    const PyProfile p = py::isinstance<PyProfile>(start) ? start.cast<const PyProfile&>()
+                                                         : load_profile(path_string(start));
     const auto& a = p.activation_json;
     if (a.value("kind", "") != "nodal" || !a.contains("nodes") || !a["nodes"].is_array())
       throw InputError("start '" + p.label + "' is not a nodal profile");

@@ -42,24 +42,14 @@ PyProfile profile_from_activation(std::shared_ptr<const Activation> a, std::stri
 
 }  // namespace
 
-PyProfile load_profile(const std::string& path, const std::optional<SystemSpec>& system) {
-  if (is_csv_path(path)) {
-    PyProfile p = profile_from_activation(load_activation_csv(path), path);
-    p.system = system;
-    return p;
-  }
-  SystemOverrides overrides;
-  if (system) {
-    overrides.fl = system->fl;
-    overrides.fv = system->fv;
-    for (const auto& n : Parameters::names())
-      overrides.parameters.emplace_back(n, system->parameters.get(n));
-  }
-  PyProfile p = profile_from_controller(controller_from_file(path, overrides, SystemSpec{}));
+PyProfile load_profile(const std::string& path) {
+  if (is_csv_path(path)) return profile_from_activation(load_activation_csv(path), path);
+  // controller_from_file: the recorded system, the activation rebuilt on it and the start
+  // height the CLI uses (the recorded orbit, else l0 + 0.08 m).
+  PyProfile p = profile_from_controller(controller_from_file(path, {}, SystemSpec{}));
   const LoadedProfile file = read_profile_file(path);
-  if (file.document.contains("orbit") && file.document["orbit"].is_object() && !system)
+  if (file.document.contains("orbit") && file.document["orbit"].is_object())
     p.orbit = file.document["orbit"];
-  p.design = nullptr;  // as the CLI: design fields only for an a_S designed in this call
   return p;
 }
 
@@ -77,7 +67,7 @@ ControllerRequest controller_request(const py::object& system, const py::object&
   } else if (py::isinstance<PyProfile>(profile)) {
     r.profile = profile.cast<const PyProfile&>();
   } else {
-    r.profile = load_profile(path_string(profile), std::nullopt);
+    r.profile = load_profile(path_string(profile));
   }
   if (r.profile && !r.system && !r.profile->system)
     throw InputError("the profile '" + r.profile->label +
@@ -353,8 +343,7 @@ activation, provenance and, if known for that system, the orbit. Written atomica
       .def("__repr__", &profile_repr);
 
   m.def(
-      "load_profile",
-      [](const py::object& path) { return load_profile(path_string(path), std::nullopt); },
+      "load_profile", [](const py::object& path) { return load_profile(path_string(path)); },
       "path"_a, R"doc(
 Loads a profile file, as the CLI's --activation FILE: a JSON profile (format
 "hopper-profile", written by `hopper symmetric/ga/baselines --out` or Profile.save; it
