@@ -137,10 +137,16 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
 
 // ---- simulate --------------------------------------------------------------------------
 
+/// Samples into vectors, up to kMaxRows (beyond, the arrays would take gigabytes: refused).
 class ArraySink : public TrajectorySink {
  public:
+  static constexpr long kMaxRows = 10000000;
   explicit ArraySink(double dt) { sample_dt = dt; }
   void add(double t, const State& z, Phase phase, double a, double force) override {
+    if (rows() >= kMaxRows) {
+      overflow_ = true;
+      return;
+    }
     t_.push_back(t);
     y_.push_back(z.y);
     ydot_.push_back(z.ydot);
@@ -150,6 +156,7 @@ class ArraySink : public TrajectorySink {
     phase_.push_back(to_string(phase));
   }
   long rows() const { return static_cast<long>(t_.size()); }
+  bool overflow() const { return overflow_; }
   void into(py::dict& d) const {
     d["t_s"] = to_array(t_);
     d["y_m"] = to_array(y_);
@@ -163,6 +170,7 @@ class ArraySink : public TrajectorySink {
  private:
   std::vector<double> t_, y_, ydot_, ta_, a_, force_;
   std::vector<std::string> phase_;
+  bool overflow_ = false;
 };
 
 py::dict simulate(const py::object& system, const py::object& profile, int hops, double dt,
@@ -190,6 +198,8 @@ py::dict simulate(const py::object& system, const py::object& profile, int hops,
     opt.max_stance_time = max_stance_time;
     sim = simulate(*c.model, *c.activation, z0, hops, opt, &sink);
   });
+  if (sink.overflow())
+    throw InputError("the trajectory has more than 1e7 samples: raise dt or lower hops");
   py::dict d = result_dict(simulation_report(c, z0, sim, sink.rows()));
   sink.into(d);
   return d;
@@ -608,7 +618,7 @@ Returns a dict with the CLI's summary keys (controller, system, start, hops, sta
 apex_heights_m, rows) and the trajectory as NumPy arrays t_s [s], y_m [m] (height = muscle
 length), ydot_mps [m/s] (> 0 upward), ta_s [s] (controller time), a [1], force_N [N] and
 phase ("flight_up", "flight_down", "stance"). A run that falls or sticks is a result
-(status says why), not an error.
+(status says why), not an error; more than 1e7 samples raise ValueError.
 )doc");
 
   m.def("lim", &lim, "system"_a, "profile"_a = py::none(), "dim"_a = 1, "seed"_a = py::int_(1),

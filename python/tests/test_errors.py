@@ -137,6 +137,11 @@ def test_bad_options(hill):
         assert str(e.value), i
 
 
+def test_too_long_trajectories_are_refused_not_swapped(hill):
+    with pytest.raises(ValueError, match="more than 1e7 samples"):
+        hopper.simulate(hill, hops=30000, dt=1e-3)  # 1.5e7 samples
+
+
 def test_computations_that_cannot_deliver_raise_runtime_error():
     weak = hopper.System("hill", "hill", Fmax=300)  # cannot stop the fall
     with pytest.raises(RuntimeError) as e:
