@@ -191,3 +191,14 @@ def test_long_calls_release_the_gil(hill, hill_design):
     t.join()
     assert elapsed > 0.1
     assert ticks[0] > 0.3 * elapsed / 0.0015  # the counter ran while the basin was computed
+
+
+def test_calls_from_several_threads_give_the_serial_results():
+    from concurrent.futures import ThreadPoolExecutor
+
+    systems = [hopper.System(fl, fv) for fl in ("constant", "linear", "hill")
+               for fv in ("linear", "hill")]
+    serial = [hopper.analyze(s)["floquet"] for s in systems]
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        threaded = list(pool.map(lambda s: hopper.analyze(s)["floquet"], systems))
+    assert threaded == serial
