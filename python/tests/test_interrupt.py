@@ -35,9 +35,9 @@ except KeyboardInterrupt:
     print("after", round(hopper.analyze(s, p)["floquet"], 4), flush=True)
 """
 
-# (call, a budget of a few seconds, a budget of minutes)
-CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "10000000"), ("ga", "150", "100000"),
-         ("pareto", "150", "100000")]
+# (call, a budget of a few seconds, a budget of about a minute whose work items stay short)
+CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "1000000"), ("ga", "150", "2000"),
+         ("pareto", "150", "2000")]
 
 
 def interrupt_child(call, budget, delay):
