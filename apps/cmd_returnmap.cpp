@@ -51,21 +51,11 @@ int run_returnmap(const ReturnMapArgs& args) {
     write_text_file(args.out, f.str());
     spdlog::info("return map written to {}", args.out);
   }
-  const auto fps = find_fixed_points(*c.model, *c.activation, lo, hi, args.points);
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& fp : fps) {
-    const Monodromy m = compute_monodromy(*c.model, *c.activation, fp.y);
-    list.push_back({{"y", fp.y},
-                    {"period", fp.period},
-                    {"floquet", m.ok() ? m.floquet : fp.slope},
-                    {"stable", m.ok() && is_asymptotically_stable(m.floquet)}});
-  }
+  nlohmann::json report = return_map_report(c, lo, hi, args.points);
+  const nlohmann::json& list = report["fixed_points"];
   if (global_flags().json) {
-    print_json({{"controller", c.label},
-                {"range", {lo, hi}},
-                {"points", args.points},
-                {"fixed_points", list},
-                {"out", args.out}});
+    report["out"] = args.out;
+    print_json(report);
     return 0;
   }
   std::printf("%s: %zu fixed point(s) in [%.5f, %.5f] m\n", c.label.c_str(), list.size(), lo, hi);
