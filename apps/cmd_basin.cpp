@@ -113,7 +113,7 @@ int run_basin(const BasinArgs& args) {
     spdlog::info("basin written to {}", args.out);
   }
   nlohmann::json result = basin_report(c, r);
-  result["scheduler"] = scheduler->name();
+  if (launched_by_mpi_launcher()) result["scheduler"] = scheduler->name();  // only under MPI
   if (!args.out.empty()) result["out"] = args.out;
   if (global_flags().json) {
     print_json(result);
