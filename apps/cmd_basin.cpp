@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "cli_common.hpp"
+#include "distribution.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
@@ -63,56 +64,56 @@ int run_basin(const BasinArgs& args) {
   opt.nx = nx;
   opt.ny = one_d ? 1 : ny;
   if (one_d && ny != 1) throw InputError("--plane y takes a 1-D grid (e.g. --grid 701 or 701x1)");
-  if (!args.y_range.empty()) std::tie(opt.y_lo, opt.y_hi) = parse_range(args.y_range, "--y-range");
+  if (!args.y_range.empty()) {
+    const auto [lo, hi] = parse_range(args.y_range, "--y-range");
+    opt.y_lo = lo;
+    opt.y_hi = hi;
+  }
   if (!args.v_range.empty()) {
     if (one_d) throw InputError("--v-range needs a 2-D plane (y-ta or y-ydot)");
-    std::tie(opt.v_lo, opt.v_hi) = parse_range(args.v_range, "--v-range");
+    opt.v_range = parse_range(args.v_range, "--v-range");
   }
-  if (!args.y_range.empty() && opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
+  if (opt.y_lo && *opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
   opt.threads = args.threads;
   opt.max_hops = args.max_hops;
   opt.validate();
-  if (!args.out.empty()) {  // fail before the computation if --out cannot be written
+  // Under mpirun the grid points are handed out by rank 0 (only it writes and prints).
+  auto scheduler = make_scheduler(args.threads);
+  if (launched_by_mpi_launcher()) {
+    opt.map_points = [&](std::size_t n, const std::function<TrajectoryOutcome(std::size_t)>& f) {
+      const auto bytes = map_items(*scheduler, n, [&](std::size_t k) {
+        const TrajectoryOutcome o = f(k);
+        return std::to_string(static_cast<int>(o.fate)) + " " + std::to_string(o.hops);
+      });
+      std::vector<TrajectoryOutcome> out(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        int fate = 0;
+        std::sscanf(bytes[k].c_str(), "%d %d", &fate, &out[k].hops);
+        out[k].fate = static_cast<TrajectoryFate>(fate);
+      }
+      return out;
+    };
+  }
+  if (!args.out.empty() &&
+      scheduler->is_root()) {  // fail before the computation if --out cannot be written
     std::FILE* f = std::fopen(args.out.c_str(), "a");
     if (!f) throw InputError("cannot write --out '" + args.out + "'");
     std::fclose(f);
   }
 
   Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.converged)
-    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
-                           " m: " + fp.message);
+  const FixedPoint fp = controller_orbit(c);
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
-  if (!r.ok) throw ComputationError(r.message);
+  if (!r.ok()) throw ComputationError(r.message);
+  if (!scheduler->is_root()) return 0;
   if (!args.out.empty()) {
     r.write_csv(args.out);
     spdlog::info("basin written to {}", args.out);
   }
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"controller", c.label},
-                           {"plane", args.plane},
-                           {"grid", {r.nx, r.ny}},
-                           {"y_star", fp.y},
-                           {"radius", r.radius},
-                           {"radius_limited_by_grid", r.radius_limited_by_grid},
-                           {"converging_points", r.converging},
-                           {"points", r.points.size()},
-                           {"apex_returns", r.apex_returns},
-                           {"neighbourhood_m", r.neighbourhood},
-                           {"threads", r.threads}};
-  if (!r.radius_limited_by_grid)
-    result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
-                                       {"ta_s", r.closest_nonconverging.ta},
-                                       {"ydot_mps", r.closest_nonconverging.ydot},
-                                       {"reason", to_string(r.closest_nonconverging.fate)}};
-  if (r.has_interval)
-    result["interval"] = {
-        {"lower_m", r.interval.lower},           {"upper_m", r.interval.upper},
-        {"radius", r.interval.radius},           {"lower_limit", r.interval.lower_limit},
-        {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+  nlohmann::json result = basin_report(c, r);
+  if (launched_by_mpi_launcher()) result["scheduler"] = scheduler->name();  // only under MPI
   if (!args.out.empty()) result["out"] = args.out;
   if (global_flags().json) {
     print_json(result);

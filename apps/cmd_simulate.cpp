@@ -1,6 +1,6 @@
 // `hopper simulate`: a trajectory of any controller as tidy CSV
 // (t_s, y_m, ydot_mps, ta_s, a, force_N, phase), or with --apex-only one row per apex
-// (hop, t_s, y_m, period_s, status), streamed without sampling the hops.
+// (hop, t_s, y_m, period_s, status), streamed without sampling or storing the hops.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -8,7 +8,6 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <vector>
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
@@ -22,8 +21,8 @@ struct SimulateArgs {
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
   long hops = 5;
-  double dt = 1e-3;
-  double max_stance_time = 3.0;
+  double dt = 1e-3;  // output sampling [s] (presentation, not physics)
+  double max_stance_time = SimulationOptions{}.max_stance_time;
   std::string out;
   bool apex_only = false;
 };
@@ -94,51 +93,46 @@ int run_simulate(const SimulateArgs& args) {
     throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
   }
   std::ostream& os = args.out.empty() ? std::cout : file;
-  long rows = 0;
-  SimulationSummary sim;
-  std::vector<double> apex_heights;
+  nlohmann::json summary;
+  HopStatus status = HopStatus::apex;
   if (args.apex_only) {
     ApexRows table(os);
     long hop_index = 0;
-    sim = simulate_hops(*c.model, *c.activation, start, args.hops, opt,
-                        [&](const Hop& hop, double t_start) {
-                          table.add(++hop_index, t_start + hop.duration, hop);
-                          return true;
-                        });
+    const SimulationSummary sum = simulate_hops(
+        *c.model, *c.activation, start, args.hops, opt, [&](const Hop& hop, double t_start) {
+          table.add(++hop_index, t_start + hop.duration, hop);
+          return true;
+        });
     table.flush();
-    rows = table.rows;
+    // The report of a sampled run without its list of apex heights (they are the CSV).
+    Simulation none;
+    none.status = sum.status;
+    none.time = sum.time;
+    summary = simulation_report(c, start, none, table.rows);
+    summary.erase("apex_heights_m");
+    summary["hops"] = sum.hops;
+    status = sum.status;
   } else {
     CsvSink sink(os, args.dt);
-    sim = simulate_hops(
-        *c.model, *c.activation, start, args.hops, opt,
-        [&](const Hop& hop, double) {
-          if (hop.status == HopStatus::apex) apex_heights.push_back(hop.end.y);
-          return true;
-        },
-        &sink);
-    rows = sink.rows;
+    const Simulation sim =
+        simulate(*c.model, *c.activation, start, static_cast<int>(args.hops), opt, &sink);
+    summary = simulation_report(c, start, sim, sink.rows);
+    status = sim.status;
   }
   if (!args.out.empty()) {
     file.close();
     if (std::rename(tmp.c_str(), args.out.c_str()) != 0)
       throw InputError("cannot write '" + args.out + "'");
   }
-  nlohmann::json summary = {{"controller", c.label},
-                            {"system", to_json(c.system)},
-                            {"start", {{"y", start.y}, {"ydot", start.ydot}, {"ta", start.ta}}},
-                            {"hops", sim.hops},
-                            {"status", to_string(sim.status)},
-                            {"time_s", sim.time},
-                            {"rows", rows}};
-  if (!args.apex_only) summary["apex_heights_m"] = apex_heights;  // the CSV has them otherwise
   if (!args.out.empty()) summary["out"] = args.out;
   if (global_flags().json) {
     print_json(summary);
   } else {
-    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops, sim.time,
-                 to_string(sim.status), args.out.empty() ? "" : ", written to " + args.out);
+    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", summary["hops"].get<long>(),
+                 summary["time_s"].get<double>(), to_string(status),
+                 args.out.empty() ? "" : ", written to " + args.out);
   }
-  return sim.status == HopStatus::apex ? 0 : 1;
+  return status == HopStatus::apex ? 0 : 1;
 }
 
 const CommandRegistrar reg(

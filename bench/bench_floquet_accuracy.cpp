@@ -29,7 +29,7 @@ void FloquetAccuracy(benchmark::State& state) {
   const HopperModel model(Parameters{}, static_cast<ForceLength>(state.range(0)),
                           static_cast<ForceVelocity>(state.range(1)));
   const SymmetricDesign d = design_symmetric(model);
-  if (!d.ok) {
+  if (!d.ok()) {
     state.SkipWithError(d.message.c_str());
     return;
   }
