@@ -94,7 +94,7 @@ TEST(CliBadInput, MalformedProfileFilesAreRejected) {
           write_temp("p5.json",
                      R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},
                       "activation":{"kind":"symmetric","kappa":"big","y0_m":1.08}})"),
-      "\"kappa\" is missing or not a number");
+      "activation.kappa must be a number");
   expect_input_error(
       "analyze --activation " +
           write_temp("p6.json", R"({"format":"hopper-profile","system":{"fl":"cubic","fv":"linear"},

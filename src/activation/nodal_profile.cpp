@@ -13,13 +13,15 @@ using std::isnan;
 #include <boost/math/interpolators/pchip.hpp>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
 Interpolation parse_interpolation(const std::string& name) {
   if (name == "pchip") return Interpolation::pchip;
   if (name == "linear") return Interpolation::linear;
-  throw InputError("unknown interpolation '" + name + "' (expected pchip or linear)");
+  throw InputError("unknown interpolation " + quote_input(name) + " (expected pchip or linear)");
 }
 
 std::string to_string(Interpolation i) { return i == Interpolation::pchip ? "pchip" : "linear"; }
@@ -151,35 +153,12 @@ nlohmann::json NodalProfile::to_json() const {
 
 std::shared_ptr<NodalProfile> NodalProfile::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw InputError("nodal activation must be an object");
-  if (!j.contains("nodes") || !j["nodes"].is_array()) {
-    throw InputError("nodal activation needs an array \"nodes\"");
-  }
-  std::vector<double> nodes;
-  for (const auto& v : j["nodes"]) {
-    if (!v.is_number()) throw InputError("nodal activation: \"nodes\" must hold numbers");
-    nodes.push_back(v.get<double>());
-  }
-  double window = 0.5;
-  if (j.contains("window_s")) {
-    if (!j["window_s"].is_number())
-      throw InputError("nodal activation: \"window_s\" must be a number");
-    window = j["window_s"].get<double>();
-  } else if (j.contains("t_end_s") && j["t_end_s"].is_number()) {
-    window = j["t_end_s"].get<double>();
-  }
-  Interpolation interp = Interpolation::pchip;
-  if (j.contains("interpolation")) {
-    if (!j["interpolation"].is_string()) {
-      throw InputError("nodal activation: \"interpolation\" must be a string");
-    }
-    interp = parse_interpolation(j["interpolation"].get<std::string>());
-  }
-  Extension ext = Extension::hold;
-  if (j.contains("extension")) {
-    if (!j["extension"].is_string())
-      throw InputError("nodal activation: \"extension\" must be a string");
-    ext = parse_extension(j["extension"].get<std::string>());
-  }
+  std::vector<double> nodes = json_numbers(j, "activation", "nodes", 0.0, 1.0, kMaxNodes);
+  double window = json_number_or(j, "activation", "t_end_s", 0.0, kMaxWindow, 0.5);
+  window = json_number_or(j, "activation", "window_s", 0.0, kMaxWindow, window);
+  const Interpolation interp =
+      parse_interpolation(json_string_or(j, "activation", "interpolation", "pchip"));
+  const Extension ext = parse_extension(json_string_or(j, "activation", "extension", "hold"));
   return std::make_shared<NodalProfile>(std::move(nodes), window, interp, ext);
 }
 

@@ -1,15 +1,15 @@
 #include "hopper/activation/profile_io.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <ctime>
-#include <filesystem>
-#include <fstream>
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/symmetric_activation.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/version.hpp"
 
 namespace hopper {
@@ -19,15 +19,18 @@ nlohmann::json to_json(const SystemSpec& s) {
 }
 
 SystemSpec system_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("\"system\" must be an object");
+  if (!j.is_object()) throw InputError("system must be an object (got " + describe_json(j) + ")");
   SystemSpec s;
-  if (!j.contains("fl") || !j["fl"].is_string() || !j.contains("fv") || !j["fv"].is_string()) {
-    throw InputError("\"system\" needs string fields \"fl\" and \"fv\"");
+  s.fl = parse_force_length(json_string_or(j, "system", "fl", ""));
+  s.fv = parse_force_velocity(json_string_or(j, "system", "fv", ""));
+  if (const nlohmann::json* p = json_object_or_null(j, "system", "parameters")) {
+    try {
+      s.parameters.apply_json(*p);
+      s.parameters.validate();
+    } catch (const InputError& e) {
+      throw InputError(std::string("system.parameters: ") + e.what());
+    }
   }
-  s.fl = parse_force_length(j["fl"].get<std::string>());
-  s.fv = parse_force_velocity(j["fv"].get<std::string>());
-  if (j.contains("parameters")) s.parameters.apply_json(j["parameters"]);
-  s.parameters.validate();
   return s;
 }
 
@@ -51,35 +54,25 @@ nlohmann::json profile_document(const Activation& activation, const SystemSpec& 
 }
 
 namespace {
-double number_field(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) {
-    throw InputError(std::string("activation field \"") + key + "\" is missing or not a number");
-  }
-  return j[key].get<double>();
-}
-Extension extension_field(const nlohmann::json& j) {
-  if (!j.contains("extension")) return Extension::hold;
-  if (!j["extension"].is_string())
-    throw InputError("activation field \"extension\" must be a string");
-  return parse_extension(j["extension"].get<std::string>());
+Extension extension_field(const nlohmann::json& a) {
+  return parse_extension(json_string_or(a, "activation", "extension", "hold"));
 }
 }  // namespace
 
 std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
                                                  const HopperModel& model) {
-  if (!a.is_object() || !a.contains("kind") || !a["kind"].is_string()) {
-    throw InputError("\"activation\" must be an object with a string \"kind\"");
-  }
-  const std::string kind = a["kind"].get<std::string>();
+  if (!a.is_object())
+    throw InputError("activation must be an object (got " + describe_json(a) + ")");
+  const std::string kind = json_string_or(a, "activation", "kind", "");
   if (kind == "symmetric") {
-    const double kappa = number_field(a, "kappa");
-    const double y0 = number_field(a, "y0_m");
-    const int n = a.contains("half_intervals") && a["half_intervals"].is_number_integer()
-                      ? a["half_intervals"].get<int>()
-                      : 256;
-    if (!(kappa >= 1.0) || !(y0 > model.params().l0)) {
-      throw InputError("symmetric activation needs kappa >= 1 and y0_m > l0");
-    }
+    // Ranges (documented in profile_io.hpp) bound the work and memory a file can ask for.
+    const double l0 = model.params().l0;
+    const double kappa =
+        json_number(a, "activation", "kappa", kSymmetricKappaMin, kSymmetricKappaMax);
+    const double y0 = json_number(a, "activation", "y0_m", l0, l0 + kMaxApexRise);
+    if (!(y0 > l0)) throw InputError("activation.y0_m must exceed l0 = " + short_number(l0) + " m");
+    const int n = static_cast<int>(
+        json_integer_or(a, "activation", "half_intervals", 4, kSymmetricMaxHalfIntervals, 256));
     try {
       return std::make_shared<SymmetricActivation>(model, y0, kappa, n, extension_field(a));
     } catch (const ComputationError& e) {
@@ -87,52 +80,33 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
     }
   }
   if (kind == "constant") {
-    return std::make_shared<ConstantActivation>(number_field(a, "a"));
+    return std::make_shared<ConstantActivation>(json_number(a, "activation", "a", 0.0, 1.0));
   }
   if (kind == "nodal") return NodalProfile::from_json(a);
   if (kind == "tabulated") return TabulatedProfile::from_json(a);
-  throw InputError("unknown activation kind '" + kind + "'");
+  throw InputError("unknown activation kind " + quote_input(kind) +
+                   " (expected symmetric, constant, nodal or tabulated)");
 }
 
 LoadedProfile read_profile_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-    throw InputError("profile file '" + path + "' is not a regular file");
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open profile file '" + path + "'");
   LoadedProfile out;
-  try {
-    out.document = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("profile file '" + path + "' is not valid JSON: " + e.what());
-  }
+  out.document = read_json_file(path, "profile file");
   const auto& d = out.document;
   try {
-    if (!d.is_object() || d.value("format", "") != "hopper-profile") {
+    if (!d.is_object() || !d.contains("format") || d["format"] != "hopper-profile") {
       throw InputError("not a hopper profile (\"format\": \"hopper-profile\" missing)");
     }
     if (!d.contains("system")) throw InputError("\"system\" missing");
     if (!d.contains("activation")) throw InputError("\"activation\" missing");
     out.system = system_from_json(d["system"]);
   } catch (const InputError& e) {
-    throw InputError("profile file '" + path + "': " + e.what());
+    throw InputError("profile file " + quote_input(path) + ": " + e.what());
   }
   return out;
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& doc) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("cannot write '" + path + "' (is the folder there and writable?)");
-    out << doc.dump(2) << "\n";
-    if (!out) throw InputError("writing '" + path + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("cannot move the finished file to '" + path + "'");
-  }
+  write_file_atomically(path, doc.dump(2) + "\n");
 }
 
 }  // namespace hopper

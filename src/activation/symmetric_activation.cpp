@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -13,8 +14,8 @@ SymmetricActivation::SymmetricActivation(const HopperModel& model, double y0, do
   if (!(kappa > 0)) throw InputError("kappa must be positive");
   ref_ = compute_reference_orbit(model, y0, kappa, half_intervals, reference_orbit_tolerances());
   if (!ref_.reverses) {
-    throw ComputationError("the conservative reference stance from y0 = " + std::to_string(y0) +
-                           " m with kappa = " + std::to_string(kappa) +
+    throw ComputationError("the conservative reference stance from y0 = " + short_number(y0) +
+                           " m with kappa = " + short_number(kappa) +
                            " does not stop the fall: the muscle is too weak to hop");
   }
   // Nodes j = 0..2n over [t_TD, t_TO]; node n is the bottom. Mirror the compression half.

@@ -4,7 +4,9 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 
+#include "hopper/activation/profile_io.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
@@ -72,6 +74,9 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
   if (options.y0) {
     y0 = *options.y0;
     if (!(y0 > p.l0)) throw InputError("--y0 must exceed l0 (the apex is in flight)");
+    if (!(y0 <= p.l0 + kMaxApexRise))
+      throw InputError("--y0 must lie at most " + short_number(kMaxApexRise) + " m above l0 (got " +
+                       short_number(y0) + " m)");
   } else {
     if (!(options.y0_max_rise > options.y0_min_rise) || options.y0_min_rise <= 0 ||
         options.scan_points < 3) {
@@ -86,7 +91,7 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
       if (ph.back() >= 0 && (best < 0 || ph.back() > ph[best])) best = i;
     }
     if (best < 0) {
-      d.message = "no apex height in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+      d.message = "no apex height in [" + short_number(lo) + ", " + short_number(hi) +
                   "] m admits a symmetric hop: the muscle cannot stop the fall within a <= 1";
       return d;
     }
@@ -110,7 +115,7 @@ SymmetricDesign design_symmetric(const HopperModel& model, const SymmetricDesign
   }
   const Candidate c = evaluate(y0);
   if (!c.ok) {
-    d.message = "no admissible kappa for y0 = " + std::to_string(y0) +
+    d.message = "no admissible kappa for y0 = " + short_number(y0) +
                 " m: the muscle cannot stop the fall with a_S <= 1";
     return d;
   }

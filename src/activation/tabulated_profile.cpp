@@ -1,15 +1,20 @@
 #include "hopper/activation/tabulated_profile.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -37,39 +42,19 @@ nlohmann::json TabulatedProfile::to_json() const {
 }
 
 std::shared_ptr<TabulatedProfile> TabulatedProfile::from_json(const nlohmann::json& j) {
-  if (!j.is_object() || !j.contains("points") || !j["points"].is_object()) {
-    throw InputError("tabulated activation needs an object \"points\" with arrays t_s and a");
-  }
-  const auto& p = j["points"];
-  auto numbers = [&](const char* key) {
-    if (!p.contains(key) || !p[key].is_array()) {
-      throw InputError(std::string("tabulated activation: \"points.") + key +
-                       "\" must be an array");
-    }
-    std::vector<double> v;
-    for (const auto& x : p[key]) {
-      if (!x.is_number()) {
-        throw InputError(std::string("tabulated activation: \"points.") + key +
-                         "\" must hold numbers");
-      }
-      v.push_back(x.get<double>());
-    }
-    return v;
-  };
-  Interpolation interp = Interpolation::linear;
-  if (j.contains("interpolation")) {
-    if (!j["interpolation"].is_string())
-      throw InputError("tabulated activation: bad \"interpolation\"");
-    interp = parse_interpolation(j["interpolation"].get<std::string>());
-  }
-  Extension ext = Extension::hold;
-  if (j.contains("extension")) {
-    if (!j["extension"].is_string()) throw InputError("tabulated activation: bad \"extension\"");
-    ext = parse_extension(j["extension"].get<std::string>());
-  }
-  std::string source =
-      j.contains("source") && j["source"].is_string() ? j["source"].get<std::string>() : "";
-  return std::make_shared<TabulatedProfile>(numbers("t_s"), numbers("a"), interp, ext, source);
+  if (!j.is_object()) throw InputError("tabulated activation must be an object");
+  const nlohmann::json* p = json_object_or_null(j, "activation", "points");
+  if (!p) throw InputError("activation.points must be an object with arrays t_s and a");
+  std::vector<double> t =
+      json_numbers(*p, "activation.points", "t_s", -kMaxTableTime, kMaxTableTime, kMaxTablePoints);
+  std::vector<double> a = json_numbers(*p, "activation.points", "a", 0.0, 1.0, kMaxTablePoints);
+  const Interpolation interp =
+      parse_interpolation(json_string_or(j, "activation", "interpolation", "linear"));
+  const Extension ext = parse_extension(json_string_or(j, "activation", "extension", "hold"));
+  const std::string source = j.contains("source") && j["source"].is_string()
+                                 ? j["source"].get<std::string>()
+                                 : std::string();
+  return std::make_shared<TabulatedProfile>(std::move(t), std::move(a), interp, ext, source);
 }
 
 namespace {
@@ -92,24 +77,25 @@ std::vector<std::string> split_fields(const std::string& line) {
 
 }  // namespace
 
-CsvTable read_activation_csv(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-    throw InputError("activation CSV '" + path + "' is not a regular file");
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open activation CSV '" + path + "'");
+CsvTable parse_activation_csv(std::string_view text, const std::string& source) {
   auto fail = [&](int line, const std::string& why) -> InputError {
-    return InputError(path + ":" + std::to_string(line) + ": " + why);
+    return InputError(source + ":" + std::to_string(line) + ": " + why);
   };
+  constexpr std::string_view bom = "\xEF\xBB\xBF";
+  if (text.substr(0, bom.size()) == bom) text.remove_prefix(bom.size());
   CsvTable table;
-  std::string raw;
   int line_no = 0;
   int col_t = -1, col_a = -1;
   std::size_t n_cols = 0;
   bool have_header = false;
-  while (std::getline(in, raw)) {
+  while (!text.empty()) {
+    const std::size_t eol = std::min(text.find('\n'), text.size());
+    std::string raw(text.substr(0, eol));
+    text.remove_prefix(std::min(eol + 1, text.size()));
     ++line_no;
+    if (raw.size() > 4096)
+      throw fail(line_no,
+                 "line longer than 4096 bytes (not a CSV text file?): " + quote_input(raw));
     if (!raw.empty() && raw.back() == '\r') raw.pop_back();
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
@@ -120,7 +106,8 @@ CsvTable read_activation_csv(const std::string& path) {
         if (fields[i] == "a") col_a = static_cast<int>(i);
       }
       if (col_t < 0 || col_a < 0) {
-        throw fail(line_no, "the header must name the columns t_s and a (found '" + line + "')");
+        throw fail(line_no,
+                   "the header must name the columns t_s and a (found " + quote_input(line) + ")");
       }
       n_cols = fields.size();
       have_header = true;
@@ -133,38 +120,54 @@ CsvTable read_activation_csv(const std::string& path) {
     auto number = [&](int col, const char* name) {
       const std::string& f = fields[static_cast<std::size_t>(col)];
       char* end = nullptr;
-      errno = 0;
       const double v = f.empty() ? 0.0 : std::strtod(f.c_str(), &end);
       if (f.empty() || end != f.c_str() + f.size()) {
-        throw fail(line_no, std::string("column ") + name + ": '" + f + "' is not a number");
+        throw fail(line_no,
+                   std::string("column ") + name + ": " + quote_input(f) + " is not a number");
       }
-      if (!std::isfinite(v)) {
-        throw fail(line_no, std::string("column ") + name + ": '" + f + "' is not finite");
+      if (!std::isfinite(v) || std::abs(v) > kMaxTableTime) {
+        throw fail(line_no, std::string("column ") + name + ": " + quote_input(f) +
+                                " is not a finite number of at most 1e6");
       }
       return v;
     };
     const double t = number(col_t, "t_s");
     const double a = number(col_a, "a");
     if (a < 0 || a > 1) {
-      std::ostringstream os;
-      os << "activation a = " << a << " is outside [0, 1]";
-      throw fail(line_no, os.str());
+      throw fail(line_no, "activation a = " + short_number(a) + " is outside [0, 1]");
     }
     if (!table.t.empty() && !(t > table.t.back())) {
-      std::ostringstream os;
-      os << "times must be strictly increasing (t_s = " << t << " after " << table.t.back() << ")";
-      throw fail(line_no, os.str());
+      throw fail(line_no, "times must be strictly increasing (t_s = " + short_number(t) +
+                              " after " + short_number(table.t.back()) + ")");
     }
+    if (table.t.size() >= kMaxTablePoints)
+      throw fail(line_no, "more than " + std::to_string(kMaxTablePoints) + " data rows");
     table.t.push_back(t);
     table.a.push_back(a);
   }
   if (!have_header)
-    throw InputError(path + ": empty file (a header t_s,a and data rows are needed)");
+    throw InputError(source + ": empty file (a header t_s,a and data rows are needed)");
   if (table.t.size() < 2) {
-    throw InputError(path + ": at least two data rows are needed, found " +
+    throw InputError(source + ": at least two data rows are needed, found " +
                      std::to_string(table.t.size()));
   }
   return table;
+}
+
+CsvTable read_activation_csv(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError("cannot open activation CSV " + quote_input(path) + ": " +
+                     std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw InputError("activation CSV " + quote_input(path) + " is not a regular file");
+  if (static_cast<std::size_t>(st.st_size) > kJsonMaxBytes)
+    throw InputError("activation CSV " + quote_input(path) + " is larger than " +
+                     std::to_string(kJsonMaxBytes >> 20) + " MB");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open activation CSV " + quote_input(path));
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return parse_activation_csv(text, path);
 }
 
 std::shared_ptr<TabulatedProfile> load_activation_csv(const std::string& path,

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <fstream>
 #include <limits>
+#include <mutex>
 #include <thread>
 
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -28,7 +30,7 @@ BasinPlane parse_basin_plane(const std::string& s) {
   if (s == "y") return BasinPlane::y;
   if (s == "y-ta") return BasinPlane::y_ta;
   if (s == "y-ydot") return BasinPlane::y_ydot;
-  throw InputError("unknown basin plane '" + s + "' (expected y, y-ta or y-ydot)");
+  throw InputError("unknown basin plane " + quote_input(s) + " (expected y, y-ta or y-ydot)");
 }
 
 TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation& activation,
@@ -144,13 +146,13 @@ std::string BasinOptions::check() const {
   if (nx < 2) return "basin grid needs at least 2 points along y";
   if (plane != BasinPlane::y && ny < 2)
     return "basin grid needs at least 2 points along the second axis";
-  if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > 50'000'000LL)
+  if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > kBasinMaxPoints)
     return "basin grid too large (more than 5e7 points)";
   if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "basin y range is empty";
   if (!(weight_y > 0 && weight_v > 0)) return "basin weights must be positive";
   if (!(tolerance > 0)) return "basin tolerance must be positive";
   if (max_hops < 1) return "basin max hops must be >= 1";
-  if (threads < 0) return "basin threads must be >= 0";
+  if (threads < 0 || threads > 1024) return "basin threads must lie in [0, 1024]";
   return {};
 }
 
@@ -160,14 +162,14 @@ void BasinOptions::validate() const {
 }
 
 void BasinResult::write_csv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write the basin to '" + path + "'");
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out.precision(10);
   out << "y_m,ta_s,ydot_mps,converged,hops,reason\n";
   for (const auto& p : points)
     out << p.y << ',' << p.ta << ',' << p.ydot << ',' << (converged(p.fate) ? 1 : 0) << ','
         << p.hops << ',' << to_string(p.fate) << '\n';
-  if (!out) throw InputError("error while writing the basin to '" + path + "'");
+  file.commit();
 }
 
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
@@ -228,10 +230,13 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
   res.threads = static_cast<int>(threads);
   std::atomic<std::size_t> next{0};
   std::atomic<long> apex{0};
+  std::mutex progress_mutex;
+  std::size_t done = 0;
   constexpr std::size_t chunk = 64;
   auto work = [&] {
     long local = 0;
     for (;;) {
+      if (opt.stop.requested()) break;
       const std::size_t begin = next.fetch_add(chunk);
       if (begin >= res.points.size()) break;
       const std::size_t end = std::min(begin + chunk, res.points.size());
@@ -243,6 +248,11 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
         p.hops = o.hops;
         local += o.hops;
       }
+      if (opt.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        done += end - begin;
+        opt.progress(done, res.points.size());
+      }
     }
     apex += local;
   };
@@ -250,6 +260,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  opt.stop.throw_if_requested("basin");
   res.apex_returns += apex.load();
 
   // Radius of the largest weighted circle around (y*, 0) holding only converging points.

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <random>
 #include <unordered_map>
 
 #include "hopper/analysis/lim_random.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -48,9 +49,12 @@ std::string LimOptions::check() const {
     return "LIM dimension must be 1, 2 or 3 (got " + std::to_string(dimension) + ")";
   if (cells < 3)
     return "LIM needs at least 3 cells per dimension (got " + std::to_string(cells) + ")";
-  if (cells > 2000000) return "LIM cells per dimension must be <= 2000000";
-  if (iterations < 0)
-    return "LIM iterations must be positive (got " + std::to_string(iterations) + ")";
+  if (cells > kLimMaxCells)
+    return "LIM cells per dimension must be at most " + std::to_string(kLimMaxCells) + " (got " +
+           std::to_string(cells) + ")";
+  if (iterations < 0 || iterations > kLimMaxIterations)
+    return "LIM iterations must lie in [1, " + std::to_string(kLimMaxIterations) + "] (got " +
+           std::to_string(iterations) + ")";
   if (!(y_hi > (y_lo < 0 ? 0.0 : y_lo))) return "LIM box: y_hi must exceed y_lo";
   if (dimension >= 2 && !(ta_hi > ta_lo)) return "LIM box: ta_hi must exceed ta_lo";
   if (dimension >= 3 && !(ydot_hi > ydot_lo)) return "LIM box: ydot_hi must exceed ydot_lo";
@@ -68,14 +72,14 @@ void LimOptions::validate() const {
 }
 
 void LimResult::write_history_csv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write LIM history to '" + path + "'");
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out.precision(10);
   out << "iteration,R,fate,samples,y0_m,ta0_s,ydot0_mps\n";
   for (const auto& h : history)
     out << h.iteration << ',' << h.R << ',' << to_string(h.fate) << ',' << h.samples << ','
         << h.start[0] << ',' << h.start[1] << ',' << h.start[2] << '\n';
-  if (!out) throw InputError("error while writing LIM history to '" + path + "'");
+  file.commit();
 }
 
 namespace {
@@ -213,7 +217,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     return res;
   }
   if (!grid.inside(xe)) {
-    res.message = "the fixed point y* = " + std::to_string(y_star) + " m lies outside the LIM box";
+    res.message = "the fixed point y* = " + short_number(y_star) + " m lies outside the LIM box";
     return res;
   }
 
@@ -302,6 +306,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     }
     res.history.push_back({it + 1, x0, tr.fate, static_cast<int>(tr.samples.size()), R});
     if (opt.progress) opt.progress(res.history.back(), iterations);
+    opt.stop.throw_if_requested("LIM" + std::to_string(d));
     if (it + 1 == iterations) break;
 
     // Next initial condition.

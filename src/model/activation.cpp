@@ -5,13 +5,14 @@
 #include <limits>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
 Extension parse_extension(const std::string& name) {
   if (name == "hold") return Extension::hold;
   if (name == "periodic") return Extension::periodic;
-  throw InputError("unknown extension rule '" + name + "' (expected hold or periodic)");
+  throw InputError("unknown extension rule " + quote_input(name) + " (expected hold or periodic)");
 }
 
 std::string to_string(Extension e) { return e == Extension::hold ? "hold" : "periodic"; }

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 namespace {
@@ -71,20 +73,22 @@ void Parameters::validate() const {
 
 void Parameters::set(const std::string& name, double value) {
   double* f = field(*this, name);
-  if (!f) throw InputError("unknown parameter '" + name + "' (known: " + known_names() + ")");
+  if (!f)
+    throw InputError("unknown parameter " + quote_input(name) + " (known: " + known_names() + ")");
   *f = value;
 }
 
 double Parameters::get(const std::string& name) const {
   double* f = field(const_cast<Parameters&>(*this), name);
-  if (!f) throw InputError("unknown parameter '" + name + "' (known: " + known_names() + ")");
+  if (!f)
+    throw InputError("unknown parameter " + quote_input(name) + " (known: " + known_names() + ")");
   return *f;
 }
 
 void Parameters::apply_assignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError("--param expects name=value, got '" + assignment + "'");
+    throw InputError("--param expects name=value, got " + quote_input(assignment));
   }
   const std::string name = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
@@ -92,7 +96,7 @@ void Parameters::apply_assignment(const std::string& assignment) {
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(value)) {
-    throw InputError("parameter " + name + ": '" + text + "' is not a finite number");
+    throw InputError("parameter " + name + ": " + quote_input(text) + " is not a finite number");
   }
   set(name, value);
 }
@@ -100,7 +104,8 @@ void Parameters::apply_assignment(const std::string& assignment) {
 void Parameters::apply_json(const nlohmann::json& object) {
   if (!object.is_object()) throw InputError("parameter config must be a JSON object");
   for (const auto& [name, value] : object.items()) {
-    if (!value.is_number()) throw InputError("parameter " + name + " in config is not a number");
+    if (!value.is_number())
+      throw InputError("parameter " + name + " is not a number (got " + describe_json(value) + ")");
     set(name, value.get<double>());
   }
 }

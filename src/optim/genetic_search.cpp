@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -26,20 +27,35 @@ unsigned derive_seed(unsigned master, unsigned index) {
   return static_cast<unsigned>(z & 0xffffffffu);
 }
 
+double GeneticSearchOptions::estimated_bytes() const {
+  // Per island: the population and sga's working copies (x and f of every individual, ~4
+  // copies); per generation: the history record and two per-island values.
+  const double individuals = static_cast<double>(islands) * population;
+  const double per_individual = 4.0 * (8.0 * (nodes + 1) + 64.0);
+  const double per_generation = sizeof(GenerationRecord) + islands * 16.0 + sizeof(int);
+  return individuals * per_individual + static_cast<double>(generations) * per_generation;
+}
+
 bool GeneticSearchOptions::validate(std::string* error) const {
   auto bad = [&](const std::string& m) {
     if (error) *error = m;
     return false;
   };
-  if (nodes < 2) return bad("a profile needs at least 2 nodes (--nodes)");
-  if (!(window > 0) || !std::isfinite(window))
-    return bad("the window T_w must be positive (--window)");
-  if (population < 4)
-    return bad("the sga population must hold at least 4 individuals (--population)");
-  if (generations < 1) return bad("at least one generation is needed (--generations)");
-  if (islands < 1) return bad("at least one island is needed (--islands)");
-  if (islands > 256) return bad("at most 256 islands");
-  if (threads < 0) return bad("threads must be >= 0");
+  const auto range = [](long long lo, long long hi) {
+    return " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  };
+  if (nodes < 2 || nodes > static_cast<int>(kMaxNodes))
+    return bad("the number of nodes must lie" + range(2, kMaxNodes));
+  if (!(window > 0) || !(window <= kMaxWindow))
+    return bad("the window T_w must lie in (0, " + short_number(kMaxWindow) + "] s");
+  if (population < 4 || population > kGaMaxPopulation)
+    return bad("the sga population must lie" + range(4, kGaMaxPopulation));
+  if (generations < 1 || generations > kGaMaxGenerations)
+    return bad("the number of generations must lie" + range(1, kGaMaxGenerations));
+  if (islands < 1 || islands > kGaMaxIslands)
+    return bad("the number of islands must lie" + range(1, kGaMaxIslands));
+  if (threads < 0 || threads > kGaMaxThreads)
+    return bad("the number of threads must lie" + range(0, kGaMaxThreads));
   if (!(crossover_probability >= 0 && crossover_probability <= 1))
     return bad("crossover probability must lie in [0, 1]");
   if (!(eta_c >= 1 && eta_c <= 100)) return bad("eta_c must lie in [1, 100]");
@@ -47,14 +63,19 @@ bool GeneticSearchOptions::validate(std::string* error) const {
   if (tournament_size < 1 || static_cast<int>(tournament_size) > population) {
     return bad("tournament size must lie in [1, population]");
   }
-  if (nlopt_max_evaluations < 0) return bad("the NLopt budget must be >= 0");
+  if (nlopt_max_evaluations < 0 || nlopt_max_evaluations > kGaMaxNloptEvaluations)
+    return bad("the NLopt budget must lie" + range(0, kGaMaxNloptEvaluations));
   if (nlopt_algorithm.rfind("LN_", 0) != 0 ||
       nlopt_algorithm_from_string(nlopt_algorithm.c_str()) < 0) {
-    return bad("unknown local NLopt algorithm '" + nlopt_algorithm +
-               "' (use a derivative-free LN_*)");
+    return bad("unknown local NLopt algorithm " + quote_input(nlopt_algorithm) +
+               " (use a derivative-free LN_*)");
   }
   if (!(nlopt_initial_step > 0 && nlopt_initial_step <= 0.5))
     return bad("NLopt initial step must lie in (0, 0.5]");
+  if (estimated_bytes() > kGaMaxBytes)
+    return bad("the GA budget needs about " + short_number(estimated_bytes() / 1e9) +
+               " GB (islands x population x nodes and generations), above the " +
+               short_number(kGaMaxBytes / 1e9) + " GB limit");
   return true;
 }
 
@@ -290,6 +311,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
       out.best_per_generation.assign(static_cast<std::size_t>(opt.generations), 0.0);
       out.mean_per_generation.assign(static_cast<std::size_t>(opt.generations), 0.0);
       for (int g = 0; g < opt.generations; ++g) {
+        opt.stop.throw_if_requested("the GA");
         pop = algo.evolve(pop);
         double mean = 0;
         for (const auto& f : pop.get_f()) mean += -f[0];
@@ -362,7 +384,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   } else if (!res.analysis.measures.stable()) {
     res.converged = false;
     res.message = "champion orbit is not asymptotically stable (mu = " +
-                  std::to_string(res.analysis.measures.floquet) + ")";
+                  short_number(res.analysis.measures.floquet) + ")";
   } else {
     res.converged = true;
     res.message = "stable champion found";

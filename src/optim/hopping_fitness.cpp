@@ -9,6 +9,7 @@
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
@@ -17,7 +18,7 @@ Objective parse_objective(const std::string& name) {
   if (name == "P_H") return Objective::P_H;
   if (name == "P_W") return Objective::P_W;
   if (name == "weighted") return Objective::weighted;
-  throw InputError("unknown objective '" + name + "' (expected P_H, P_W or weighted)");
+  throw InputError("unknown objective " + quote_input(name) + " (expected P_H, P_W or weighted)");
 }
 
 std::string to_string(Objective o) {
@@ -57,12 +58,14 @@ ObjectiveWeights ObjectiveWeights::parse(const std::string& text) {
   while (std::getline(is, item, ',')) {
     if (item.empty()) continue;
     const auto eq = item.find('=');
-    if (eq == std::string::npos) throw InputError("weight '" + item + "' is not name=value");
+    if (eq == std::string::npos)
+      throw InputError("weight " + quote_input(item) + " is not name=value");
     const std::string key = item.substr(0, eq), val = item.substr(eq + 1);
     char* end = nullptr;
     const double v = std::strtod(val.c_str(), &end);
     if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v)) {
-      throw InputError("weight '" + item + "': '" + val + "' is not a finite number");
+      throw InputError("weight " + quote_input(item) + ": " + quote_input(val) +
+                       " is not a finite number");
     }
     double* slot = key == "y_max"         ? &w.y_max
                    : key == "frequency"   ? &w.frequency
@@ -75,8 +78,8 @@ ObjectiveWeights ObjectiveWeights::parse(const std::string& text) {
                    : key == "P_W"         ? &w.P_W
                                           : nullptr;
     if (!slot) {
-      throw InputError("unknown weight '" + key +
-                       "' (y_max frequency period floquet abs_floquet C_EL W_CE P_H P_W)");
+      throw InputError("unknown weight " + quote_input(key) +
+                       " (y_max frequency period floquet abs_floquet C_EL W_CE P_H P_W)");
     }
     *slot = v;
     any = true;

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/batch_evaluators/thread_bfe.hpp>
 #include <pagmo/bfe.hpp>
@@ -13,6 +12,7 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/utils/multi_objective.hpp>
 
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 
 namespace hopper {
@@ -22,13 +22,18 @@ bool ParetoOptions::validate(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (nodes < 2) return bad("a profile needs at least 2 nodes (--nodes)");
-  if (!(window > 0) || !std::isfinite(window))
-    return bad("the window T_w must be positive (--window)");
-  if (population < 8 || population % 4 != 0) {
-    return bad("nsga2 needs a population that is a multiple of 4 and at least 8 (--population)");
+  if (nodes < 2 || nodes > static_cast<int>(kMaxNodes))
+    return bad("the number of nodes must lie in [2, " + std::to_string(kMaxNodes) + "]");
+  if (!(window > 0) || !(window <= kMaxWindow))
+    return bad("the window T_w must lie in (0, " + std::to_string(static_cast<int>(kMaxWindow)) +
+               "] s");
+  if (population < 8 || population % 4 != 0 || population > kGaMaxPopulation) {
+    return bad("nsga2 needs a population that is a multiple of 4 in [8, " +
+               std::to_string(kGaMaxPopulation) + "]");
   }
-  if (generations < 1) return bad("at least one generation is needed (--generations)");
+  if (generations < 1 || generations > kGaMaxGenerations)
+    return bad("the number of nsga2 generations must lie in [1, " +
+               std::to_string(kGaMaxGenerations) + "]");
   if (!(crossover_probability >= 0 && crossover_probability < 1))
     return bad("nsga2 crossover probability must lie in [0, 1)");
   if (!(eta_c >= 1 && eta_c < 100) || !(eta_m >= 1 && eta_m <= 100))
@@ -102,6 +107,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
                     derive_seed(seed, 2u));
   if (opt.parallel) algo.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
   for (int g = 0; g < opt.generations; ++g) {
+    opt.stop.throw_if_requested("the Pareto search");
     *pop = algo.evolve(*pop);
     if (opt.progress) {
       GaProgress p;
@@ -152,36 +158,29 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
 }
 
 void write_pareto_csv(const std::string& path, const ParetoResult& result) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("cannot write '" + path + "' (is the folder there and writable?)");
-    const std::size_t n = result.front.empty() ? 0 : result.front.front().nodes.size();
-    out << "P_H,W_CE_J,y_max_m,frequency_Hz,period_s,floquet,C_EL,P_W,stable,analysed";
-    for (std::size_t i = 0; i < n; ++i) out << ",node_" << i;
-    out << "\n";
-    char buf[64];
-    for (const auto& p : result.front) {
-      const auto& m = p.measures;
-      std::snprintf(buf, sizeof buf, "%.10g", m.P_H);
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  const std::size_t n = result.front.empty() ? 0 : result.front.front().nodes.size();
+  out << "P_H,W_CE_J,y_max_m,frequency_Hz,period_s,floquet,C_EL,P_W,stable,analysed";
+  for (std::size_t i = 0; i < n; ++i) out << ",node_" << i;
+  out << "\n";
+  char buf[64];
+  for (const auto& p : result.front) {
+    const auto& m = p.measures;
+    std::snprintf(buf, sizeof buf, "%.10g", m.P_H);
+    out << buf;
+    for (double v : {m.W_CE, m.y_max, m.frequency, m.period, m.floquet, m.C_EL, m.P_W}) {
+      std::snprintf(buf, sizeof buf, ",%.10g", v);
       out << buf;
-      for (double v : {m.W_CE, m.y_max, m.frequency, m.period, m.floquet, m.C_EL, m.P_W}) {
-        std::snprintf(buf, sizeof buf, ",%.10g", v);
-        out << buf;
-      }
-      out << "," << (m.stable() ? 1 : 0) << "," << (p.analysed ? 1 : 0);
-      for (double v : p.nodes) {
-        std::snprintf(buf, sizeof buf, ",%.10g", v);
-        out << buf;
-      }
-      out << "\n";
     }
-    if (!out) throw InputError("writing '" + path + "' failed");
+    out << "," << (m.stable() ? 1 : 0) << "," << (p.analysed ? 1 : 0);
+    for (double v : p.nodes) {
+      std::snprintf(buf, sizeof buf, ",%.10g", v);
+      out << buf;
+    }
+    out << "\n";
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("cannot move the finished file to '" + path + "'");
-  }
+  file.commit();
 }
 
 }  // namespace hopper

@@ -10,6 +10,7 @@
 // [0, 1] give a(t) in [0, 1] up to rounding; values are clamped to [0, 1] after
 // interpolation to absorb that rounding. The nodes are the profile's breakpoints for both
 // interpolations (linear: kinks; PCHIP: only C1, the second derivative jumps).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,11 @@ class cubic_hermite;
 }  // namespace boost::math::interpolators
 
 namespace hopper {
+
+/// Limits of a nodal profile (GA --nodes, --window and profile files): they bound the size
+/// of a profile and of a search over it.
+constexpr std::size_t kMaxNodes = 1000;
+constexpr double kMaxWindow = 100.0;  ///< T_w [s]
 
 enum class Interpolation { pchip, linear };
 Interpolation parse_interpolation(const std::string& name);  ///< throws InputError

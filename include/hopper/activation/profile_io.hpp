@@ -8,6 +8,12 @@
 //     "system": {"fl": "...", "fv": "...", "parameters": {...}},
 //     "activation": { "kind": "symmetric" | ..., kind-specific fields },
 //     "provenance": { "tool": "hopper", "version": "...", "commit": "...", ... } }
+// Field ranges checked on reading (they bound the work and memory a file can ask for):
+//   symmetric: kappa in [1, 100], y0_m in (l0, l0 + 100 m], half_intervals integer in
+//   [4, 65536] (default 256); constant: a in [0, 1]; nodal: 2..1000 nodes in [0, 1],
+//   window_s in (0, 100] s; tabulated: 2..10^6 points. Files: JSON of at most 256 MB,
+//   nested at most 64 levels (json_file.hpp). Errors name the file and the field
+//   ("profile file 'x.json': activation.kappa must be a number in [1, 100] (got 1e+308)").
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,6 +22,11 @@
 #include "hopper/model/hopper_model.hpp"
 
 namespace hopper {
+
+constexpr double kSymmetricKappaMin = 1.0, kSymmetricKappaMax = 100.0;
+constexpr int kSymmetricMaxHalfIntervals = 65536;
+/// Apex heights (profiles, --y0, start states) lie at most this far above l0 [m].
+constexpr double kMaxApexRise = 100.0;
 
 struct SystemSpec {
   ForceLength fl = ForceLength::constant;

@@ -6,15 +6,21 @@
 // CSV format (STYLE.md 11): a header row naming the columns, at least `t_s` and `a` (other
 // columns are ignored), then one row per point: times strictly increasing, values in
 // [0, 1], finite numbers, at least two rows. Empty lines and lines starting with '#' are
-// skipped. Every violation is an InputError naming the file and the line.
+// skipped; a UTF-8 byte-order mark is accepted. At most kMaxTablePoints rows and lines of at
+// most 4096 bytes. Every violation is an InputError naming the file and the line, with any
+// quoted text from the file clipped to 80 printable characters.
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
 
 namespace hopper {
+
+constexpr std::size_t kMaxTablePoints = 1000000;
+constexpr double kMaxTableTime = 1e6;  ///< |t_s| [s]
 
 class TabulatedProfile final : public Activation {
  public:
@@ -50,6 +56,8 @@ struct CsvTable {
   std::vector<double> t, a;
 };
 CsvTable read_activation_csv(const std::string& path);
+/// The same from the text of a file; `source` names it in messages.
+CsvTable parse_activation_csv(std::string_view text, const std::string& source);
 
 /// A profile from a CSV file (read_activation_csv + TabulatedProfile).
 std::shared_ptr<TabulatedProfile> load_activation_csv(

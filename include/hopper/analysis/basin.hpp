@@ -4,10 +4,13 @@
 // y-ydot) grid is simulated hop by hop and classified; the radius of the largest weighted
 // circle around the fixed point holding only converging grid points follows. On the
 // section (plane y) also the basin interval of the 1-D return map. docs/lim.md.
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "hopper/analysis/lim.hpp"
+#include "hopper/common/stop_token.hpp"
 
 namespace hopper {
 
@@ -81,8 +84,12 @@ struct BasinOptions {
   double escape_height = 3.0;
   int max_hops = 500;
   double dying_hop_height = 1e-3;  ///< see BasinCriteria
-  int threads = 0;                 ///< 0 = std::thread::hardware_concurrency()
+  int threads = 0;                 ///< 0 = std::thread::hardware_concurrency(), at most 1024
   SimulationOptions simulation;
+  /// Called (serialised, from the worker threads) after every finished chunk of grid points.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+  /// Polled between chunks of grid points: compute_basin throws Interrupted when it is set.
+  StopToken stop;
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError
@@ -117,7 +124,11 @@ struct BasinResult {
   void write_csv(const std::string& path) const;
 };
 
+/// At most this many grid points (~40 bytes each in memory, ~60 bytes of CSV).
+constexpr long long kBasinMaxPoints = 50'000'000;
+
 /// Classifies every grid point, in parallel; the result does not depend on the thread count.
+/// Throws InputError for invalid options, Interrupted when options.stop is set.
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& options);
 

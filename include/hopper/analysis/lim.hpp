@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hopper/common/stop_token.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/simulator.hpp"
 
@@ -47,10 +48,15 @@ enum class LimScheme {
 
 struct LimIteration;
 
+/// At most this many trajectories: the history and the cell map grow with them (up to
+/// ~15 kB per trajectory), so this bounds a run's memory to ~1.5 GB.
+constexpr int kLimMaxIterations = 100000;
+constexpr int kLimMaxCells = 2000000;  ///< cells per dimension
+
 struct LimOptions {
   int dimension = 1;   ///< 1, 2 or 3
-  int cells = 701;     ///< cells per dimension (Table 3)
-  int iterations = 0;  ///< trajectories; 0 = Table 3 default (500 / 1000 / 1000)
+  int cells = 701;     ///< cells per dimension (Table 3), in [3, kLimMaxCells]
+  int iterations = 0;  ///< trajectories, <= kLimMaxIterations; 0 = Table 3 (500 / 1000 / 1000)
   /// Box (Table 3). y_lo < 0 means "default": l0 for dimension 1, 0 m otherwise.
   double y_lo = -1, y_hi = 3.0;
   double ta_lo = -2.01, ta_hi = 2.01;
@@ -67,6 +73,8 @@ struct LimOptions {
   SimulationOptions simulation = default_simulation();
   /// Called after every trajectory (for progress display only; the log is LimResult::history).
   std::function<void(const LimIteration&, int total)> progress;
+  /// Polled after every trajectory: compute_lim throws Interrupted when it is set.
+  StopToken stop;
 
   /// The simulation settings of the LIM runs: the core defaults (docs/lim.md, decision 6).
   static SimulationOptions default_simulation();
@@ -106,7 +114,7 @@ struct LimResult {
 };
 
 /// LIM of the fixed point (y_star, ydot = 0, t_a = 0) of the apex return map.
-/// Throws InputError for invalid options.
+/// Throws InputError for invalid options, Interrupted when options.stop is set.
 LimResult compute_lim(const HopperModel& model, const Activation& activation, double y_star,
                       const LimOptions& options);
 

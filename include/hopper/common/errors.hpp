@@ -1,7 +1,8 @@
 #pragma once
-// Two kinds of runtime failure, mapped by the CLI to exit codes (DESIGN.md "Command line
-// contract"): bad input from the user (exit 2) and a computation that could not deliver
-// (exit 1). Both carry a message that says what and where.
+// Three kinds of runtime failure, mapped by the CLI to exit codes (DESIGN.md "Command line
+// contract"): bad input from the user (exit 2), a computation that could not deliver
+// (exit 1), and a run stopped on request (SIGINT/SIGTERM: 128 + signal). All carry a message
+// that says what and where.
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,12 @@ class InputError : public std::runtime_error {
 class ComputationError : public std::runtime_error {
  public:
   explicit ComputationError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// A long computation stopped because its StopToken was set (stop_token.hpp).
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
 };
 
 }  // namespace hopper

@@ -19,6 +19,7 @@
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/common/stop_token.hpp"
 #include "hopper/optim/hopping_fitness.hpp"
 
 namespace hopper {
@@ -45,16 +46,25 @@ struct GenerationRecord {
   double elapsed_s = 0;
 };
 
+/// Budget limits of the GA and Pareto searches (validate() refuses more). Together with
+/// kGaMaxBytes they bound the memory a search can ask for.
+constexpr int kGaMaxPopulation = 100000;
+constexpr int kGaMaxGenerations = 1000000;
+constexpr int kGaMaxIslands = 256;
+constexpr int kGaMaxThreads = 1024;
+constexpr int kGaMaxNloptEvaluations = 10000000;
+constexpr double kGaMaxBytes = 4e9;  ///< estimated memory of a search [bytes]
+
 struct GeneticSearchOptions {
   // Budget.
-  int population = 64;  ///< per island (sga needs >= 2; we require >= 4)
-  int generations = 200;
-  int islands = 2;
-  int threads = 0;  ///< 0: min(islands, hardware threads)
+  int population = 64;    ///< per island, in [4, kGaMaxPopulation]
+  int generations = 200;  ///< in [1, kGaMaxGenerations]
+  int islands = 2;        ///< in [1, kGaMaxIslands]
+  int threads = 0;        ///< 0: min(islands, hardware threads); at most kGaMaxThreads
   unsigned seed = 20240601u;
   // The profile.
-  int nodes = 12;
-  double window = 0.5;  ///< T_w [s]
+  int nodes = 12;       ///< in [2, kMaxNodes]
+  double window = 0.5;  ///< T_w [s], in (0, kMaxWindow]
   Interpolation interpolation = Interpolation::pchip;
   Extension extension = Extension::hold;
   // The objective.
@@ -76,9 +86,14 @@ struct GeneticSearchOptions {
   // resampled to `nodes` values if needed), e.g. a previous champion.
   std::vector<std::vector<double>> initial_guesses;
   GaProgressCallback progress;
+  /// Polled after every generation: genetic_search throws Interrupted when it is set.
+  StopToken stop;
 
-  /// Ceres-style validation: false with a message for an invalid combination.
+  /// Ceres-style validation: false with a message for an invalid combination (including a
+  /// budget whose estimated_bytes() exceed kGaMaxBytes).
   bool validate(std::string* error) const;
+  /// Memory the search needs, estimated from the declared sizes [bytes].
+  double estimated_bytes() const;
   nlohmann::json to_json() const;  ///< the effective configuration (for provenance)
 };
 
@@ -103,7 +118,8 @@ struct GeneticSearchResult {
 /// The result as JSON: measures (contract keys), nodes, fitness, counts, times, history.
 nlohmann::json to_json(const GeneticSearchResult& r, bool with_history = true);
 
-/// Runs the GA on `model`. Throws InputError for invalid options.
+/// Runs the GA on `model`. Throws InputError for invalid options, Interrupted when
+/// options.stop is set.
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& options);
 
 /// Derives the seed of task `index` from a master seed (splitmix64), STYLE.md 4.

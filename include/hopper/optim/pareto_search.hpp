@@ -13,8 +13,8 @@
 namespace hopper {
 
 struct ParetoOptions {
-  int population = 48;  ///< nsga2 needs a multiple of 4, >= 8
-  int generations = 100;
+  int population = 48;    ///< nsga2 needs a multiple of 4 in [8, kGaMaxPopulation]
+  int generations = 100;  ///< in [1, kGaMaxGenerations]
   unsigned seed = 20240601u;
   int nodes = 12;
   double window = 0.5;
@@ -27,6 +27,8 @@ struct ParetoOptions {
   double eta_m = 20.0;
   bool parallel = true;  ///< thread_bfe batch evaluation
   GaProgressCallback progress;
+  /// Polled after every generation: pareto_search throws Interrupted when it is set.
+  StopToken stop;
   bool validate(std::string* error) const;
   nlohmann::json to_json() const;
 };
@@ -43,7 +45,7 @@ struct ParetoResult {
   double wall_time_s = 0;
 };
 
-/// Throws InputError for invalid options.
+/// Throws InputError for invalid options, Interrupted when options.stop is set.
 ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& options);
 
 /// One row per profile: its measures and its nodes. Throws InputError if not writable.
