@@ -10,6 +10,8 @@
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/scorecard.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
 
 namespace hopper::cli {
 
@@ -73,7 +75,7 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
   app.add_option("--activation", activation_file,
                  "saved profile (JSON), or a CSV with columns t_s,a; without it the symmetric "
                  "a_S is designed on the fly");
-  app.add_option("--y0", y0, y0_help);
+  app.add_option("--y0", y0, y0_help + "; in (l0, l0 + 100 m]")->check(number_in(0, 1000, true));
 }
 
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
@@ -133,6 +135,7 @@ nlohmann::json lim_measures(const HopperModel& model, const Activation& activati
                             std::uint64_t seed) {
   LimOptions base;
   base.seed = seed;
+  base.stop = stop_token();
   const LimValues lims = compute_lims(model, activation, y_star, {1, 2, 3}, base);
   if (!lims.message.empty()) throw ComputationError(lims.message);
   return nlohmann::json(lims.values);

@@ -13,8 +13,10 @@
 #include "cli_common.hpp"
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/paper_reference.hpp"
 #include "hopper/optim/genetic_search.hpp"
+#include "interrupt.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -28,12 +30,13 @@ struct BaselineArgs {
 int run_baselines(BaselineArgs& args) {
   GeneticSearchOptions& o = args.ga;
   o.interpolation = parse_interpolation(args.interpolation);
+  o.stop = stop_token();
   std::string error;
   if (!o.validate(&error)) throw InputError(error);
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       access(args.out_dir.c_str(), W_OK) != 0) {
-    throw InputError("--out-dir '" + args.out_dir + "' is not a writable folder");
+    throw InputError("--out-dir: " + quote_input(args.out_dir) + " is not a writable folder");
   }
   const SystemSpec base = args.system.resolve();
   const auto t0 = std::chrono::steady_clock::now();

@@ -3,12 +3,18 @@
 // fixed point (the truth for the LIM, docs/lim.md).
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "cli_common.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
+#include "progress_line.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -28,19 +34,21 @@ struct BasinArgs {
 std::pair<int, int> parse_grid(const std::string& s, bool one_d) {
   auto number = [&](const std::string& t) {
     if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError("malformed --grid '" + s + "' (expected e.g. 201x201" +
+      throw InputError("--grid: malformed grid " + quote_input(s) + " (expected e.g. 201x201" +
                        std::string(one_d ? " or 201" : "") + ")");
     return std::stoi(t);
   };
   const auto x = s.find('x');
   if (x == std::string::npos) {
-    if (!one_d) throw InputError("malformed --grid '" + s + "' (expected NxM, e.g. 201x201)");
+    if (!one_d)
+      throw InputError("--grid: malformed grid " + quote_input(s) +
+                       " (expected NxM, e.g. 201x201)");
     return {number(s), 1};
   }
   return {number(s.substr(0, x)), number(s.substr(x + 1))};
 }
 
-/// "lo:hi" -> (lo, hi).
+/// "lo:hi" -> (lo, hi), finite, |lo|, |hi| <= 1000.
 std::pair<double, double> parse_range(const std::string& s, const std::string& flag) {
   const auto c = s.find(':');
   try {
@@ -48,16 +56,23 @@ std::pair<double, double> parse_range(const std::string& s, const std::string& f
     std::size_t n1 = 0, n2 = 0;
     const std::string a = s.substr(0, c), b = s.substr(c + 1);
     const double lo = std::stod(a, &n1), hi = std::stod(b, &n2);
-    if (n1 != a.size() || n2 != b.size() || !(hi > lo)) throw std::invalid_argument("order");
+    if (n1 != a.size() || n2 != b.size() || !(hi > lo) || !(std::abs(lo) <= 1000) ||
+        !(std::abs(hi) <= 1000))
+      throw std::invalid_argument("order");
     return {lo, hi};
   } catch (const std::exception&) {
-    throw InputError("malformed " + flag + " '" + s + "' (expected lo:hi with lo < hi)");
+    throw InputError(flag + ": malformed range " + quote_input(s) +
+                     " (expected lo:hi with lo < hi, finite, within [-1000, 1000])");
   }
 }
 
 int run_basin(const BasinArgs& args) {
   BasinOptions opt;
-  opt.plane = parse_basin_plane(args.plane);
+  try {
+    opt.plane = parse_basin_plane(args.plane);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--plane: ") + e.what());
+  }
   const bool one_d = opt.plane == BasinPlane::y;
   const auto [nx, ny] = parse_grid(args.grid, one_d);
   opt.nx = nx;
@@ -71,20 +86,23 @@ int run_basin(const BasinArgs& args) {
   if (!args.y_range.empty() && opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
   opt.threads = args.threads;
   opt.max_hops = args.max_hops;
+  opt.stop = stop_token();
+  if (opt.nx < 2 || (!one_d && opt.ny < 2) ||
+      static_cast<long long>(opt.nx) * opt.ny > kBasinMaxPoints)
+    throw InputError("--grid: " + quote_input(args.grid) +
+                     " needs at least 2 points per axis and at most 5e7 points in all");
   opt.validate();
-  if (!args.out.empty()) {  // fail before the computation if --out cannot be written
-    std::FILE* f = std::fopen(args.out.c_str(), "a");
-    if (!f) throw InputError("cannot write --out '" + args.out + "'");
-    std::fclose(f);
-  }
+  check_output_option("--out", args.out);  // before the computation, creating nothing
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
   if (!fp.converged)
-    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
+    throw ComputationError("no periodic orbit from y0 = " + short_number(c.start_height) +
                            " m: " + fp.message);
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
+  ThrottledProgress progress("basin grid points", !global_flags().quiet);
+  opt.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
   if (!r.ok) throw ComputationError(r.message);
   if (!args.out.empty()) {
@@ -143,16 +161,20 @@ const CommandRegistrar reg(
                               "start apex height of the periodic-orbit search "
                               "(for a_S: fix the design apex height) [m]");
       sub.add_option("--plane", args->plane, "y | y-ta | y-ydot")->capture_default_str();
-      sub.add_option("--grid", args->grid, "points NxM (along y x second axis); N for --plane y")
+      sub.add_option("--grid", args->grid,
+                     "points NxM (along y x second axis), each >= 2, at most 5e7 points in all; "
+                     "N for --plane y")
           ->capture_default_str();
       sub.add_option("--y-range", args->y_range, "lo:hi of y [m] (default Table 3 box)");
       sub.add_option("--v-range", args->v_range,
                      "lo:hi of t_a [s] or ydot [m/s] (default Table 3 box)");
       sub.add_option("--out", args->out, "write the grid as tidy CSV");
       sub.add_option("--threads", args->threads, "worker threads (0 = all cores)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(0, 1024));
       sub.add_option("--hops", args->max_hops, "hops per trajectory before it counts as diverging")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, 100000));
       return [args] { return run_basin(*args); };
     });
 

@@ -5,13 +5,16 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -23,19 +26,6 @@ struct GaArgs {
   std::string out, pareto, history, start_profile;
   int pareto_population = 48, pareto_generations = 100;
 };
-
-/// Fails early (InputError) if `path` cannot be written, before any long computation.
-void check_writable(const std::string& path, const char* what) {
-  if (path.empty()) return;
-  const std::string probe = path + ".probe";
-  {
-    std::ofstream f(probe);
-    if (!f)
-      throw InputError(std::string("cannot write the ") + what + " '" + path +
-                       "' (is the folder there and writable?)");
-  }
-  std::remove(probe.c_str());
-}
 
 /// Progress on stderr: one line rewritten in place on a terminal, every ~10% otherwise.
 class ProgressLine {
@@ -113,9 +103,10 @@ int run_ga(GaArgs& args) {
     po.fitness = o.fitness;
     if (!po.validate(&error)) throw InputError(error);
   }
-  check_writable(args.out, "profile");
-  check_writable(args.pareto, "Pareto CSV");
-  check_writable(args.history, "history CSV");
+  check_output_option("--out", args.out);
+  check_output_option("--pareto", args.pareto);
+  check_output_option("--history", args.history);
+  o.stop = po.stop = stop_token();
 
   ProgressLine line("ga " + model.name());
   o.progress = [&line](const GaProgress& p) { line(p); };
@@ -127,13 +118,13 @@ int run_ga(GaArgs& args) {
   result["system"] = to_json(system);
   result["options"] = o.to_json();
   if (!args.history.empty()) {
-    std::ofstream h(args.history);
-    if (!h) throw InputError("cannot write '" + args.history + "'");
+    std::ostringstream h;
     h << "generation,best_fitness,mean_fitness,evaluations,elapsed_s\n";
     for (const auto& g : r.history) {
       h << g.generation << "," << g.best_fitness << "," << g.mean_fitness << "," << g.evaluations
         << "," << g.elapsed_s << "\n";
     }
+    write_text_file(args.history, h.str());
     result["history_file"] = args.history;
   }
   if (r.converged && !args.out.empty()) {
@@ -197,9 +188,11 @@ const CommandRegistrar reg(
       sub.add_option("--pareto", args->pareto, "also run nsga2 (max P_H, min W_CE); front as CSV");
       sub.add_option("--pareto-population", args->pareto_population,
                      "nsga2 population (multiple of 4)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(8, kGaMaxPopulation, 4));
       sub.add_option("--pareto-generations", args->pareto_generations, "nsga2 generations")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, kGaMaxGenerations));
       sub.add_option("--history", args->history, "write the per-generation history as CSV");
       sub.add_option("--out", args->out, "save the champion profile as JSON");
       return [args] { return run_ga(*args); };

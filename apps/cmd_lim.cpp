@@ -1,7 +1,6 @@
 // `hopper lim`: the local integrity measure LIM1/LIM2/LIM3 of the stable periodic orbit by
 // Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <cstdio>
 
@@ -9,6 +8,11 @@
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
+#include "progress_line.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -22,7 +26,6 @@ struct LimArgs {
   long long seed = 1;
   std::string scheme = "bisection";
   std::string history;
-  CLI::Option* iterations_opt = nullptr;
 };
 
 int run_lim(const LimArgs& args) {
@@ -30,8 +33,8 @@ int run_lim(const LimArgs& args) {
   opt.dimension = args.dim;
   opt.cells = args.cells;
   opt.iterations = args.iterations;
-  if (args.seed < 0) throw InputError("--seed must be >= 0");
   opt.seed = static_cast<std::uint64_t>(args.seed);
+  opt.stop = stop_token();
   if (args.scheme == "bisection")
     opt.scheme = LimScheme::bisection;
   else if (args.scheme == "random")
@@ -39,28 +42,25 @@ int run_lim(const LimArgs& args) {
   else
     throw InputError("--scheme must be bisection or random (got '" + args.scheme + "')");
   opt.validate();  // before the (slower) controller design
+  check_output_option("--history", args.history);
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
   if (!fp.converged)
-    throw ComputationError("no periodic orbit from y0 = " + std::to_string(c.start_height) +
+    throw ComputationError("no periodic orbit from y0 = " + short_number(c.start_height) +
                            " m: " + fp.message);
   if (!(std::abs(fp.slope) < 1))
     spdlog::warn(
         "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
         fp.y, std::abs(fp.slope));
 
-  const bool tty = isatty(fileno(stderr)) && !global_flags().quiet;
   const int total = opt.effective_iterations();
+  ThrottledProgress progress("LIM" + std::to_string(args.dim) + " trajectories",
+                             !global_flags().quiet);
   opt.progress = [&](const LimIteration& it, int n) {
-    if (tty) {
-      if (it.iteration % 50 == 0 || it.iteration == n)
-        std::fprintf(stderr, "\rLIM%d  %d/%d  R = %.5f%s", args.dim, it.iteration, n, it.R,
-                     it.iteration == n ? "\n" : "");
-    } else if (it.iteration % 250 == 0 || it.iteration == n) {
-      spdlog::log(it.iteration == n ? spdlog::level::info : spdlog::level::debug,
-                  "LIM{} iteration {}/{}: R = {:.5f}", args.dim, it.iteration, n, it.R);
-    }
+    char r[32];
+    std::snprintf(r, sizeof r, "R = %.5f", it.R);
+    progress.update(static_cast<std::size_t>(it.iteration), static_cast<std::size_t>(n), r);
   };
   spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
   const LimResult r = compute_lim(*c.model, *c.activation, fp.y, opt);
@@ -114,20 +114,21 @@ const CommandRegistrar reg(
                               "start apex height of the periodic-orbit search "
                               "(for a_S: fix the design apex height) [m]");
       sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
-          ->capture_default_str();
-      args->iterations_opt = sub.add_option("--iterations", args->iterations,
-                                            "trajectories (default 500 for --dim 1, else 1000)");
-      sub.add_option("--cells", args->cells, "cells per dimension")->capture_default_str();
-      sub.add_option("--seed", args->seed, "random seed")->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, 3));
+      sub.add_option("--iterations", args->iterations,
+                     "trajectories (default 500 for --dim 1, else 1000)")
+          ->check(integer_in(1, kLimMaxIterations));
+      sub.add_option("--cells", args->cells, "cells per dimension")
+          ->capture_default_str()
+          ->check(integer_in(3, kLimMaxCells));
+      sub.add_option("--seed", args->seed, "random seed")
+          ->capture_default_str()
+          ->check(seed_range());
       sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
           ->capture_default_str();
       sub.add_option("--history", args->history, "write R per iteration as CSV");
-      return [args] {
-        if (args->iterations_opt->count() > 0 && args->iterations <= 0)
-          throw InputError("--iterations must be positive (got " +
-                           std::to_string(args->iterations) + ")");
-        return run_lim(*args);
-      };
+      return [args] { return run_lim(*args); };
     });
 
 }  // namespace

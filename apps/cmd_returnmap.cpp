@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "option_checks.hpp"
 #include "output_files.hpp"
 
 namespace hopper::cli {
@@ -21,7 +22,7 @@ struct ReturnMapArgs {
 };
 
 int run_returnmap(const ReturnMapArgs& args) {
-  if (args.points < 2 || args.points > 1000000) throw InputError("--points must be in [2, 1e6]");
+  check_output_option("--out", args.out);
   Controller c = resolve_controller(args.system, args.controller);
   const double l0 = c.system.parameters.l0;
   double lo = l0 + 1e-4, hi = c.start_height + 0.15;
@@ -83,8 +84,11 @@ const CommandRegistrar reg(
       args->system.add_to(sub);
       args->controller.add_to(sub, "apex height of the controller's orbit [m]");
       sub.add_option("--range", args->range, "heights lo hi [m] (default: l0 .. y* + 0.15)")
-          ->expected(2);
-      sub.add_option("--points", args->points, "grid points")->capture_default_str();
+          ->expected(2)
+          ->check(number_in(0, 1000, true));
+      sub.add_option("--points", args->points, "grid points")
+          ->capture_default_str()
+          ->check(integer_in(2, 1000000));
       sub.add_option("--out", args->out, "CSV file (y0_m, next_apex_m, period_s, status)");
       return [args] { return run_returnmap(*args); };
     });

@@ -2,16 +2,24 @@
 // (t_s, y_m, ydot_mps, ta_s, a, force_N, phase).
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-#include <fstream>
+#include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "cli_common.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/model/simulator.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
+
+constexpr double kMaxStartSpeed = 100.0;  ///< |ydot| of a --start state [m/s]
+constexpr double kMaxStartTime = 100.0;   ///< |ta| of a --start state [s]
 
 struct SimulateArgs {
   SystemOptions system;
@@ -23,6 +31,9 @@ struct SimulateArgs {
   std::string out;
 };
 
+/// At most this many CSV rows (~4 GB): a bound on what one run may write.
+constexpr long kMaxRows = 50'000'000;
+
 class CsvSink : public TrajectorySink {
  public:
   CsvSink(std::ostream& os, double dt) : os_(os) {
@@ -31,45 +42,60 @@ class CsvSink : public TrajectorySink {
     os_.precision(10);
   }
   void add(double t, const State& z, Phase phase, double a, double force) override {
+    if (++rows > kMaxRows)
+      throw InputError("the trajectory exceeds " + std::to_string(kMaxRows) +
+                       " rows (~4 GB): raise --dt or lower --hops");
+    if (rows % 4096 == 0) stop_.throw_if_requested("simulate");
     os_ << t << ',' << z.y << ',' << z.ydot << ',' << z.ta << ',' << a << ',' << force << ','
         << to_string(phase) << '\n';
-    ++rows;
   }
   long rows = 0;
 
  private:
   std::ostream& os_;
+  StopToken stop_ = stop_token();
 };
 
+/// The start state, checked against the system: finite and within the documented box.
+State start_state(const SimulateArgs& args, const Controller& c) {
+  const double l0 = c.system.parameters.l0;
+  if (args.start.empty()) return State{c.start_height, 0.0, 0.0};
+  const double y = args.start[0], ydot = args.start[1], ta = args.start[2];
+  if (!(y > 0 && y <= l0 + kMaxApexRise))
+    throw InputError("--start: y must lie in (0, l0 + " + short_number(kMaxApexRise) + " m] (got " +
+                     short_number(y) + ")");
+  if (!(std::abs(ydot) <= kMaxStartSpeed))
+    throw InputError("--start: ydot must lie in [-" + short_number(kMaxStartSpeed) + ", " +
+                     short_number(kMaxStartSpeed) + "] m/s (got " + short_number(ydot) + ")");
+  if (!(std::abs(ta) <= kMaxStartTime))
+    throw InputError("--start: ta must lie in [-" + short_number(kMaxStartTime) + ", " +
+                     short_number(kMaxStartTime) + "] s (got " + short_number(ta) + ")");
+  return State{y, ydot, ta};
+}
+
 int run_simulate(const SimulateArgs& args) {
-  if (args.hops < 1 || args.hops > 100000) throw InputError("--hops must be in [1, 100000]");
-  if (!(args.dt > 0 && args.dt <= 0.1)) throw InputError("--dt must be in (0, 0.1] s");
-  if (!(args.max_stance_time > 0)) throw InputError("--max-stance-time must be positive");
-  if (!args.start.empty() && args.start.size() != 3) {
-    throw InputError("--start expects three numbers: y ydot ta");
-  }
+  if (global_flags().json && args.out.empty())
+    throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
+  check_output_option("--out", args.out);
   Controller c = resolve_controller(args.system, args.controller);
-  State start{c.start_height, 0.0, 0.0};
-  if (!args.start.empty()) start = {args.start[0], args.start[1], args.start[2]};
-  if (!(start.y > 0)) throw InputError("the start height must be above the ground (y > 0)");
+  const State start = start_state(args, c);
 
   SimulationOptions opt;
   opt.max_stance_time = args.max_stance_time;
-  std::ofstream file;
-  const std::string tmp = args.out + ".tmp";
-  if (!args.out.empty()) {
-    file.open(tmp);
-    if (!file) throw InputError("cannot write '" + args.out + "'");
-  } else if (global_flags().json) {
-    throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
-  }
-  CsvSink sink(args.out.empty() ? std::cout : file, args.dt);
+  // Refuse up front what would surely exceed the row limit: the first hop's length times
+  // the hops (a run whose later hops grow is stopped by the sink at the limit).
+  const Hop first = next_apex(*c.model, *c.activation, start, opt);
+  const double rows_estimate = first.duration * args.hops / args.dt;
+  if (rows_estimate > kMaxRows)
+    throw InputError("--hops " + std::to_string(args.hops) + " at --dt " + short_number(args.dt) +
+                     " s would write about " + short_number(rows_estimate) + " rows, above " +
+                     std::to_string(kMaxRows) + " (~4 GB): raise --dt or lower --hops");
+
+  std::optional<AtomicFile> file;
+  if (!args.out.empty()) file.emplace(args.out);
+  CsvSink sink(file ? file->stream() : std::cout, args.dt);
   const Simulation sim = simulate(*c.model, *c.activation, start, args.hops, opt, &sink);
-  if (!args.out.empty()) {
-    file.close();
-    if (std::rename(tmp.c_str(), args.out.c_str()) != 0)
-      throw InputError("cannot write '" + args.out + "'");
-  }
+  if (file) file->commit();
   nlohmann::json apexes = nlohmann::json::array();
   for (const auto& h : sim.hops)
     if (h.status == HopStatus::apex) apexes.push_back(h.end.y);
@@ -82,13 +108,17 @@ int run_simulate(const SimulateArgs& args) {
                             {"apex_heights_m", apexes},
                             {"rows", sink.rows}};
   if (!args.out.empty()) summary["out"] = args.out;
-  if (global_flags().json) {
-    print_json(summary);
-  } else {
-    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops.size(), sim.time,
-                 to_string(sim.status), args.out.empty() ? "" : ", written to " + args.out);
+  if (global_flags().json) print_json(summary);
+  if (sim.status != HopStatus::apex) {
+    // Exit 1 with its one line on stderr, also under --json and -q.
+    throw ComputationError("the simulation ended: " + to_string(sim.status) + " in hop " +
+                           std::to_string(sim.hops.size()) + " at t = " + short_number(sim.time) +
+                           " s" + (args.out.empty() ? "" : "; trajectory so far in " + args.out));
   }
-  return sim.status == HopStatus::apex ? 0 : 1;
+  if (!global_flags().json)
+    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops.size(), short_number(sim.time),
+                 to_string(sim.status), args.out.empty() ? "" : ", written to " + args.out);
+  return 0;
 }
 
 const CommandRegistrar reg(
@@ -97,13 +127,22 @@ const CommandRegistrar reg(
       auto args = std::make_shared<SimulateArgs>();
       args->system.add_to(sub);
       args->controller.add_to(sub, "start apex height [m] (default: the design/profile orbit)");
-      sub.add_option("--start", args->start, "start state instead of an apex: y ydot ta")
-          ->expected(3);
-      sub.add_option("--hops", args->hops, "number of apex-to-apex hops")->capture_default_str();
-      sub.add_option("--dt", args->dt, "sampling interval of the CSV [s]")->capture_default_str();
+      sub.add_option("--start", args->start,
+                     "start state instead of an apex: y ydot ta (y in (0, l0 + 100] m, |ydot| "
+                     "<= 100 m/s, |ta| <= 100 s)")
+          ->expected(3)
+          ->check(number_in(-1e3, 1e3));
+      sub.add_option("--hops", args->hops, "number of apex-to-apex hops")
+          ->capture_default_str()
+          ->check(integer_in(1, 100000));
+      sub.add_option("--dt", args->dt,
+                     "sampling interval of the CSV [s]; at most 5e7 rows (~4 GB) are written")
+          ->capture_default_str()
+          ->check(number_in(1e-6, 0.1));
       sub.add_option("--max-stance-time", args->max_stance_time,
                      "a stance longer than this [s] ends the run as stuck")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(number_in(0, 100, true));
       sub.add_option("--out", args->out, "CSV file (default: stdout)");
       return [args] { return run_simulate(*args); };
     });

@@ -6,6 +6,8 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -19,6 +21,7 @@ struct SymmetricArgs {
 };
 
 int run_symmetric(const SymmetricArgs& args) {
+  check_output_option("--out", args.out);
   Controller c = resolve_controller(args.system, args.controller);
   const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
   if (!an.ok) throw ComputationError(an.message);
@@ -65,11 +68,14 @@ const CommandRegistrar reg(
       auto args = std::make_shared<SymmetricArgs>();
       args->system.add_to(sub);
       sub.add_option("--y0", args->controller.y0,
-                     "fix the apex height of the design [m] (default: "
-                     "maximise P_H)");
+                     "fix the apex height of the design [m], in (l0, l0 + 100 m] (default: "
+                     "maximise P_H)")
+          ->check(number_in(0, 1000, true));
       sub.add_option("--out", args->out, "save the profile as JSON");
       sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
-      sub.add_option("--seed", args->seed, "seed of the LIM runs")->capture_default_str();
+      sub.add_option("--seed", args->seed, "seed of the LIM runs")
+          ->capture_default_str()
+          ->check(seed_range());
       return [args] { return run_symmetric(*args); };
     });
 

@@ -7,13 +7,16 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/version.hpp"
+#include "interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace hopper;
   auto logger = spdlog::stderr_color_mt("hopper");
   logger->set_pattern("[%l] %v");
   spdlog::set_default_logger(logger);
+  cli::install_stop_handlers();
 
   CLI::App app{
       "hopper: dynamics, control and comparison of muscle-driven vertical hopping\n"
@@ -40,7 +43,7 @@ int main(int argc, char** argv) {
       names += " " + spec.name;
     }
     if (!known) {
-      std::cerr << "[error] unknown command '" << argv[1] << "' (commands:" << names
+      std::cerr << "[error] unknown command " << quote_input(argv[1]) << " (commands:" << names
                 << "; see hopper --help)\n";
       return 2;
     }
@@ -54,24 +57,39 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line (CLI11's own exit() adds a second): the problem and where to read more.
+    std::string where = "hopper";
+    for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
+    std::cerr << "[error] " << one_line(e.what()) << " (see " << where << " --help)\n";
     return 2;
   }
   spdlog::set_level(flags.quiet     ? spdlog::level::err
                     : flags.verbose ? spdlog::level::debug
                                     : spdlog::level::info);
+  // Every failure is exactly one line on stderr, also under -q and --json.
   try {
     for (auto& [sub, run] : runners) {
-      if (sub->parsed()) return run();
+      if (!sub->parsed()) continue;
+      const int status = run();
+      if (status == 0 && cli::stop_signal() != 0) {
+        spdlog::error("{} arrived after the computation; its outputs are complete",
+                      cli::stop_signal_name());
+        return 128 + cli::stop_signal();
+      }
+      return status;
     }
   } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
+    spdlog::error("{}", one_line(e.what()));
     return 2;
   } catch (const ComputationError& e) {
-    spdlog::error("{}", e.what());
+    spdlog::error("{}", one_line(e.what()));
     return 1;
+  } catch (const Interrupted& e) {
+    spdlog::error("{} ({}); unfinished outputs were not written", one_line(e.what()),
+                  cli::stop_signal_name());
+    return 128 + (cli::stop_signal() != 0 ? cli::stop_signal() : 2);
   } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
+    spdlog::error("internal error: {}", one_line(e.what()));
     return 1;
   }
   return 2;

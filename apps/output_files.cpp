@@ -4,9 +4,10 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper::cli {
 
@@ -14,22 +15,21 @@ void ensure_writable_folder(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
-    throw InputError("output folder '" + dir + "' cannot be created or is not writable");
+    throw InputError("output folder " + quote_input(dir) + " cannot be created or is not writable");
+  }
+}
+
+void check_output_option(const std::string& flag, const std::string& path) {
+  if (path.empty()) return;
+  try {
+    check_output_path(path);
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.what());
   }
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("cannot write '" + path + "'");
-    out << text;
-    if (!out) throw InputError("writing '" + path + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("cannot move the finished file to '" + path + "'");
-  }
+  write_file_atomically(path, text);
 }
 
 bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }

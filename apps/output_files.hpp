@@ -1,6 +1,7 @@
 #pragma once
-// Writing result files safely: every file is written to a temporary name and renamed, so a
-// failed run leaves nothing half-written; output folders are checked before long runs.
+// Writing result files safely (hopper/common/atomic_file.hpp): every file goes to a unique
+// temporary and is renamed, so a failed or killed run leaves the old file or the new one;
+// output paths are checked before long runs, without creating anything.
 #include <string>
 
 namespace hopper::cli {
@@ -8,7 +9,11 @@ namespace hopper::cli {
 /// Creates `dir` (and parents) if needed and checks it is writable; throws InputError.
 void ensure_writable_folder(const std::string& dir);
 
-/// Writes `text` to `path` atomically (temporary file + rename); throws InputError.
+/// check_output_path(path) for the option `flag`: InputError "<flag>: cannot write ...".
+/// An empty path (option not given) passes.
+void check_output_option(const std::string& flag, const std::string& path);
+
+/// Writes `text` to `path` atomically; throws InputError.
 void write_text_file(const std::string& path, const std::string& text);
 
 bool stderr_is_terminal();

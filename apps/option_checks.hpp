@@ -1,0 +1,20 @@
+#pragma once
+// Range checks of numeric options, attached with CLI11's ->check(): they run before any
+// work, their description documents the range in --help ("INT:[1, 100000]"), and a failure
+// is one line naming the option ("--hops: must be an integer in [1, 100000] (got '0')").
+// Non-finite numbers (nan, inf) never pass.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace hopper::cli {
+
+/// An integer in [lo, hi]; `multiple_of` > 1 also requires divisibility.
+CLI::Validator integer_in(long long lo, long long hi, long long multiple_of = 1);
+/// A finite number in [lo, hi], or (lo, hi] with `open_low`.
+CLI::Validator number_in(double lo, double hi, bool open_low = false);
+/// Seeds: an integer in [0, 4294967295] (the same range for every command).
+CLI::Validator seed_range();
+
+constexpr unsigned long long kMaxSeed = 4294967295ULL;
+
+}  // namespace hopper::cli
