@@ -104,14 +104,24 @@ if(HOPPER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # The command-line tests drive the binary only (no library): a tree of its own, e.g. the
+  # sanitizer build (cmake/sanitize_test.cmake), needs just `hopper` and `hopper_cli_tests`.
+  set(HOPPER_CLI_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_cli.cpp
+                              ${CMAKE_SOURCE_DIR}/tests/test_hostile.cpp)
   file(GLOB HOPPER_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  list(REMOVE_ITEM HOPPER_TEST_SOURCES ${HOPPER_CLI_TEST_SOURCES})
   add_executable(hopper_tests ${HOPPER_TEST_SOURCES})
   target_link_libraries(hopper_tests PRIVATE hopper::hopper GTest::gtest GTest::gtest_main)
-  target_compile_options(hopper_tests PRIVATE ${HOPPER_WARNINGS})
-  target_compile_definitions(hopper_tests PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"
-                             HOPPER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_dependencies(hopper_tests hopper)
-  gtest_discover_tests(hopper_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  add_executable(hopper_cli_tests ${HOPPER_CLI_TEST_SOURCES})
+  target_link_libraries(hopper_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                        GTest::gtest_main)
+  foreach(t hopper_tests hopper_cli_tests)
+    target_compile_options(${t} PRIVATE ${HOPPER_WARNINGS})
+    target_compile_definitions(${t} PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"
+                               HOPPER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_dependencies(${t} hopper)
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
   include(cmake/project_tests.cmake)
 endif()
 

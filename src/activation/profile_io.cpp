@@ -99,6 +99,9 @@ LoadedProfile read_profile_file(const std::string& path) {
     if (!d.contains("system")) throw InputError("\"system\" missing");
     if (!d.contains("activation")) throw InputError("\"activation\" missing");
     out.system = system_from_json(d["system"]);
+    // Build the activation once on the file's own system, so that every field is checked
+    // here, with the file's name, before a caller starts any work.
+    activation_from_json(d["activation"], out.system.model());
   } catch (const InputError& e) {
     throw InputError("profile file " + quote_input(path) + ": " + e.what());
   }

@@ -1,0 +1,474 @@
+// Hostile input and interrupted runs (issue 8): one case per row of the issue's table. Each
+// asserts the exit code, the single line on stderr and that the working folder holds no
+// torn, empty or stale file afterwards; the kill cases stop a child mid-run or mid-write.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli_child.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using hopper::test::CliChild;
+using hopper::test::Finished;
+using hopper::test::lines_of;
+using hopper::test::read_file;
+using hopper::test::run_cli;
+
+const std::string kProfileHead =
+    R"({"format":"hopper-profile","system":{"fl":"constant","fv":"linear"},"activation":)";
+
+std::string symmetric_profile(const std::string& fields) {
+  return kProfileHead + R"({"kind":"symmetric","kappa":1.5,"y0_m":1.08)" + fields + "}}";
+}
+
+/// Input files every case may use, written into a fresh folder per test.
+void write_inputs(const std::string& dir) {
+  auto put = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << text;
+  };
+  const std::string nest(200000, '[');
+  put("deep_profile.json", kProfileHead.substr(0, kProfileHead.find("\"system\"")) +
+                               R"("system":{"fl":"constant","fv":"linear","parameters":)" + nest +
+                               std::string(200000, ']') +
+                               R"(},"activation":{"kind":"constant","a":0.5}})");
+  put("half_2e7.json", symmetric_profile(R"(,"half_intervals":20000000)"));
+  put("half_1e8.json", symmetric_profile(R"(,"half_intervals":1e8)"));
+  put("half_1.5e9.json", symmetric_profile(R"(,"half_intervals":1.5e9)"));
+  put("kappa_big.json", kProfileHead + R"({"kind":"symmetric","kappa":1e308,"y0_m":1.08}})");
+  put("zero.json", kProfileHead + R"({"kind":"constant","a":0}})");
+  const std::string table = "t_s,a\n0,0.2\n0.1,0.9\n0.25,1\n0.4,0.3\n0.5,0.2\n";
+  put("plain.csv", table);
+  put("bom.csv", "\xEF\xBB\xBF" + table);
+  std::string garbage;
+  for (int i = 0; i < 20000; ++i) garbage += static_cast<char>(0x80 + (i * 37) % 127);
+  put("garbage.csv", garbage);
+  put("old.csv", "old\n");
+}
+
+std::set<std::string> listing(const std::string& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
+  return out;
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+    s.replace(p, from.size(), to);
+  return s;
+}
+
+class Scratch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // Short names: messages quote paths clipped to 80 characters.
+    static int serial = 0;
+    dir_ = (fs::path(::testing::TempDir()) /
+            ("h8_" + std::to_string(getpid()) + "_" + std::to_string(++serial)))
+               .string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write_inputs(dir_);
+    inputs_ = listing(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string dir_;
+  std::set<std::string> inputs_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Bad input: exit code and exactly one stderr line, no file left behind.
+
+struct BadInput {
+  const char* name;               ///< test name (row of the issue's table first)
+  std::vector<std::string> args;  ///< "{dir}" is the test's folder (also the working folder)
+  int exit_code;
+  std::string line;                       ///< the stderr line; a trailing '*' matches a prefix
+  std::vector<std::string> outputs = {};  ///< files the run may create (complete ones)
+};
+
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
+class HostileInput : public Scratch, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(HostileInput, ExitsWithOneLineAndLeavesNoFile) {
+  const BadInput& c = GetParam();
+  std::vector<std::string> args;
+  for (const auto& a : c.args) args.push_back(replace_all(a, "{dir}", dir_));
+  const Finished r = run_cli(args, dir_);
+  EXPECT_EQ(r.signal, 0) << r.err;
+  EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  const auto lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), 1u) << "stderr:\n" << r.err;
+  std::string expected = replace_all(c.line, "{dir}", dir_);
+  if (!expected.empty() && expected.back() == '*') {
+    expected.pop_back();
+    EXPECT_EQ(lines[0].substr(0, expected.size()), expected);
+  } else {
+    EXPECT_EQ(lines[0], expected);
+  }
+  EXPECT_LE(lines[0].size(), 400u);
+  std::set<std::string> allowed = inputs_;
+  for (const auto& o : c.outputs) allowed.insert(o);
+  for (const auto& f : listing(dir_)) EXPECT_TRUE(allowed.count(f)) << "left behind: " << f;
+  for (const auto& o : c.outputs) {
+    if (fs::exists(dir_ + "/" + o)) {
+      EXPECT_GT(fs::file_size(dir_ + "/" + o), 0u) << o;
+    }
+  }
+  EXPECT_EQ(read_file(dir_ + "/old.csv"), "old\n");
+}
+
+const std::string kGaHelp = " (see hopper ga --help)";
+
+INSTANTIATE_TEST_SUITE_P(
+    Issue8, HostileInput,
+    ::testing::Values(
+        // 1: deeply nested JSON is refused by the reader, without recursion.
+        BadInput{"row01_deep_profile",
+                 {"analyze", "--activation", "{dir}/deep_profile.json"},
+                 2,
+                 "[error] profile file '{dir}/deep_profile.json' is not valid JSON here: nested "
+                 "deeper than 64 levels"},
+        // 2: the start state is finite and bounded.
+        BadInput{"row02_start_nan_ydot",
+                 {"simulate", "--start", "1.1", "nan", "0"},
+                 2,
+                 "[error] --start: must be a finite number in [-1000, 1000] (got 'nan') (see "
+                 "hopper simulate --help)"},
+        BadInput{"row02_start_nan_ta",
+                 {"simulate", "--start", "1.1", "0", "nan"},
+                 2,
+                 "[error] --start: must be a finite number in [-1000, 1000] (got 'nan') (see "
+                 "hopper simulate --help)"},
+        BadInput{"row02_start_huge_ydot",
+                 {"simulate", "--start", "1.1", "1e200", "0"},
+                 2,
+                 "[error] --start: must be a finite number in [-1000, 1000] (got '1e200') (see "
+                 "hopper simulate --help)"},
+        BadInput{"row02_start_inf_ydot",
+                 {"simulate", "--start", "1.1", "inf", "0"},
+                 2,
+                 "[error] --start: must be a finite number in [-1000, 1000] (got 'inf') (see "
+                 "hopper simulate --help)"},
+        BadInput{"row02_start_fast_ydot",
+                 {"simulate", "--start", "1.1", "500", "0"},
+                 2,
+                 "[error] --start: ydot must lie in [-100, 100] m/s (got 500)"},
+        // 3: a profile cannot ask for unbounded work.
+        BadInput{"row03_half_intervals_2e7",
+                 {"analyze", "--activation", "{dir}/half_2e7.json"},
+                 2,
+                 "[error] profile file '{dir}/half_2e7.json': activation.half_intervals must be an "
+                 "integer in [4, 65536] (got 2e+07)"},
+        BadInput{"row03_half_intervals_1e8_simulate",
+                 {"simulate", "--activation", "{dir}/half_1e8.json"},
+                 2,
+                 "[error] profile file '{dir}/half_1e8.json': activation.half_intervals must be an "
+                 "integer in [4, 65536] (got 1e+08)"},
+        BadInput{"row03_half_intervals_1_5e9",
+                 {"lim", "--activation", "{dir}/half_1.5e9.json"},
+                 2,
+                 "[error] profile file '{dir}/half_1.5e9.json': activation.half_intervals must be "
+                 "an integer in [4, 65536] (got 1.5e+09)"},
+        // 4: GA budgets are bounded, also in combination (memory estimate).
+        BadInput{"row04_ga_generations",
+                 {"ga", "--generations", "100000000"},
+                 2,
+                 "[error] --generations: must be an integer in [1, 1000000] (got '100000000')" +
+                     kGaHelp},
+        BadInput{
+            "row04_ga_population",
+            {"ga", "--population", "100000000"},
+            2,
+            "[error] --population: must be an integer in [4, 100000] (got '100000000')" + kGaHelp},
+        BadInput{"row04_ga_nodes",
+                 {"ga", "--nodes", "100000000"},
+                 2,
+                 "[error] --nodes: must be an integer in [2, 1000] (got '100000000')" + kGaHelp},
+        BadInput{"row04_ga_pareto_generations",
+                 {"ga", "--pareto", "{dir}/front.csv", "--pareto-generations", "1000000000"},
+                 2,
+                 "[error] --pareto-generations: must be an integer in [1, 1000000] (got "
+                 "'1000000000')" +
+                     kGaHelp},
+        BadInput{"row04_ga_memory",
+                 {"ga", "--islands", "256", "--population", "100000", "--nodes", "100"},
+                 2,
+                 "[error] the GA budget needs about 89.2936 GB (islands x population x nodes and "
+                 "generations), above the 4 GB limit"},
+        // 5: LIM iterations are bounded.
+        BadInput{"row05_lim_iterations",
+                 {"lim", "--iterations", "100000000"},
+                 2,
+                 "[error] --iterations: must be an integer in [1, 100000] (got '100000000') (see "
+                 "hopper lim --help)"},
+        // 6: dt has a lower bound and the rows an upper one; nothing is written.
+        BadInput{"row06_dt_tiny",
+                 {"simulate", "--dt", "1e-300", "--out", "{dir}/f.csv"},
+                 2,
+                 "[error] --dt: must be a finite number in [1e-06, 0.1] (got '1e-300') (see hopper "
+                 "simulate --help)"},
+        BadInput{"row06_too_many_rows",
+                 {"simulate", "--hops", "100000", "--dt", "1e-6", "--out", "{dir}/f.csv"},
+                 2,
+                 "[error] --hops 100000 at --dt 1e-06 s would write about *"},
+        // 7: a failing run leaves no (empty) output file.
+        BadInput{"row07_basin_fails",
+                 {"basin", "--activation", "{dir}/zero.json", "--grid", "5x5", "--out",
+                  "{dir}/basin.csv"},
+                 1,
+                 "[error] no periodic orbit from y0 = *"},
+        // 10: a simulation that falls says so in one line, also under --json and -q.
+        BadInput{"row10_fell_json",
+                 {"simulate", "--json", "--activation", "{dir}/zero.json", "--out", "{dir}/f.csv"},
+                 1,
+                 "[error] the simulation ended: fell in hop 1 at t = *",
+                 {"f.csv"}},
+        BadInput{"row10_fell_quiet",
+                 {"-q", "simulate", "--activation", "{dir}/zero.json", "--out", "{dir}/f.csv"},
+                 1,
+                 "[error] the simulation ended: fell in hop 1 at t = *",
+                 {"f.csv"}},
+        // 11: --out naming a folder fails before anything is written.
+        BadInput{"row11_out_is_folder",
+                 {"simulate", "--out", "{dir}"},
+                 2,
+                 "[error] --out: cannot write '{dir}': it is a folder"},
+        // 12: bad values and unwritable outputs are caught before the computation.
+        BadInput{"row12_ga_window",
+                 {"ga", "--window", "1e308"},
+                 2,
+                 "[error] --window: must be a finite number in (0, 100] (got '1e308')" + kGaHelp},
+        BadInput{"row12_ga_history_path",
+                 {"ga", "--history", "{dir}/missing/h.csv"},
+                 2,
+                 "[error] --history: cannot write '{dir}/missing/h.csv': folder '{dir}/missing' "
+                 "does not exist"},
+        BadInput{"row12_lim_history_path",
+                 {"lim", "--history", "{dir}/missing/h.csv"},
+                 2,
+                 "[error] --history: cannot write '{dir}/missing/h.csv': folder '{dir}/missing' "
+                 "does not exist"},
+        BadInput{"row12_returnmap_out_path",
+                 {"returnmap", "--out", "{dir}/missing/r.csv"},
+                 2,
+                 "[error] --out: cannot write '{dir}/missing/r.csv': folder '{dir}/missing' does "
+                 "not exist"},
+        // 13: huge numbers are bad input, printed with at most 6 digits.
+        BadInput{"row13_y0_inf",
+                 {"symmetric", "--y0", "inf"},
+                 2,
+                 "[error] --y0: must be a finite number in (0, 1000] (got 'inf') (see hopper "
+                 "symmetric --help)"},
+        BadInput{"row13_y0_1e308",
+                 {"analyze", "--y0", "1e308"},
+                 2,
+                 "[error] --y0: must be a finite number in (0, 1000] (got '1e308') (see hopper "
+                 "analyze --help)"},
+        BadInput{"row13_y0_far_above_l0",
+                 {"symmetric", "--y0", "500"},
+                 2,
+                 "[error] --y0 must lie at most 100 m above l0 (got 500 m)"},
+        BadInput{
+            "row13_kappa_1e308",
+            {"analyze", "--activation", "{dir}/kappa_big.json"},
+            2,
+            "[error] profile file '{dir}/kappa_big.json': activation.kappa must be a number in "
+            "[1, 100] (got 1e+308)"},
+        // 14: negative seeds and thread counts are refused the same way everywhere.
+        BadInput{"row14_seed_symmetric",
+                 {"symmetric", "--seed", "-1"},
+                 2,
+                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
+                 "symmetric --help)"},
+        BadInput{"row14_seed_analyze",
+                 {"analyze", "--seed", "-1"},
+                 2,
+                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
+                 "analyze --help)"},
+        BadInput{"row14_seed_lim",
+                 {"lim", "--seed", "-1"},
+                 2,
+                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
+                 "lim --help)"},
+        BadInput{"row14_seed_ga",
+                 {"ga", "--seed", "-1"},
+                 2,
+                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1')" + kGaHelp},
+        BadInput{
+            "row14_seed_too_large",
+            {"ga", "--seed", "4294967296"},
+            2,
+            "[error] --seed: must be an integer in [0, 4294967295] (got '4294967296')" + kGaHelp},
+        BadInput{"row14_threads_basin",
+                 {"basin", "--threads", "-1"},
+                 2,
+                 "[error] --threads: must be an integer in [0, 1024] (got '-1') (see hopper basin "
+                 "--help)"},
+        BadInput{"row14_threads_ga",
+                 {"ga", "--threads", "-1"},
+                 2,
+                 "[error] --threads: must be an integer in [0, 1024] (got '-1')" + kGaHelp},
+        // 15: option-parsing errors are one line with the usual prefix.
+        BadInput{"row15_unknown_option",
+                 {"simulate", "--bogus"},
+                 2,
+                 "[error] The following argument was not expected: --bogus (see hopper simulate "
+                 "--help)"},
+        BadInput{"row15_missing_value",
+                 {"simulate", "--hops"},
+                 2,
+                 "[error] --hops: 1 required INT:[1, 100000] missing (see hopper simulate --help)"},
+        BadInput{"row15_option_twice",
+                 {"simulate", "--fl", "linear", "--fl", "hill"},
+                 2,
+                 "[error] --fl: At Most 1 required but received 2 (see hopper simulate --help)"},
+        BadInput{"row15_not_a_number",
+                 {"lim", "--dim", "two"},
+                 2,
+                 "[error] --dim: must be an integer in [1, 3] (got 'two') (see hopper lim --help)"},
+        BadInput{"row15_unknown_command_garbage",
+                 {std::string(300, 'x') + "\x01"},
+                 2,
+                 "[error] unknown command '" + std::string(80, 'x') + "'... (301 bytes) *"},
+        // 16: binary garbage as CSV: the quoted part is clipped.
+        BadInput{"row16_garbage_csv",
+                 {"analyze", "--activation", "{dir}/garbage.csv"},
+                 2,
+                 "[error] {dir}/garbage.csv:1: line longer than 4096 bytes (not a CSV text file?): "
+                 "'\\x80*"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
+
+// 16: a byte-order mark changes nothing.
+TEST_F(Scratch, Row16CsvWithAByteOrderMarkReadsLikeWithout) {
+  const Finished plain = run_cli({"--json", "simulate", "--activation", "plain.csv", "--hops", "2",
+                                  "--dt", "0.01", "--out", "plain_traj.csv"},
+                                 dir_);
+  const Finished bom = run_cli({"--json", "simulate", "--activation", "bom.csv", "--hops", "2",
+                                "--dt", "0.01", "--out", "bom_traj.csv"},
+                               dir_);
+  EXPECT_EQ(bom.exit_code, plain.exit_code);
+  EXPECT_EQ(bom.err, replace_all(plain.err, "plain_traj.csv", "bom_traj.csv"));
+  EXPECT_EQ(read_file(dir_ + "/bom_traj.csv"), read_file(dir_ + "/plain_traj.csv"));
+  EXPECT_GT(read_file(dir_ + "/bom_traj.csv").size(), 100u);
+}
+
+// ---------------------------------------------------------------------------------------
+// Interrupted runs: a child stopped mid-run or mid-write leaves the old file or none, and
+// (unless SIGKILLed) no temporary; SIGINT/SIGTERM end with 130/143 and one error line.
+
+/// Every stderr line except the last is progress or information; the last is `error`.
+void expect_progress_then_error(const std::string& err, const std::string& error) {
+  const auto lines = lines_of(err);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back(), error) << err;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i)
+    EXPECT_EQ(lines[i].find("[error]"), std::string::npos) << lines[i];
+}
+
+std::vector<std::string> temporaries(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& f : listing(dir))
+    if (f.find(".tmp.") != std::string::npos) out.push_back(f);
+  return out;
+}
+
+bool temporary_bigger_than(const std::string& dir, std::uintmax_t bytes) {
+  for (const auto& f : temporaries(dir)) {
+    std::error_code ec;
+    if (fs::file_size(dir + "/" + f, ec) > bytes && !ec) return true;
+  }
+  return false;
+}
+
+TEST_F(Scratch, Row06SimulateKilledMidWriteLeavesTheOldFile) {
+  std::ofstream(dir_ + "/traj.csv") << "old\n";
+  CliChild child({"simulate", "--hops", "5000", "--dt", "1e-4", "--out", "traj.csv"}, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return temporary_bigger_than(dir_, 1 << 20); }))
+      << child.finish().err;
+  child.send(SIGKILL);
+  const Finished r = child.finish();
+  EXPECT_EQ(r.signal, SIGKILL);
+  EXPECT_EQ(read_file(dir_ + "/traj.csv"), "old\n");
+  // Only a SIGKILL leaves the temporary behind: one, under the documented name.
+  const auto tmp = temporaries(dir_);
+  ASSERT_EQ(tmp.size(), 1u);
+  EXPECT_EQ(tmp[0].rfind("traj.csv.tmp.", 0), 0u) << tmp[0];
+}
+
+TEST_F(Scratch, Row06SimulateInterruptedMidWriteLeavesTheOldFileAndNoTemporary) {
+  std::ofstream(dir_ + "/traj.csv") << "old\n";
+  CliChild child({"simulate", "--hops", "5000", "--dt", "1e-4", "--out", "traj.csv"}, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return temporary_bigger_than(dir_, 1 << 20); }))
+      << child.finish().err;
+  child.send(SIGINT);
+  const Finished r = child.finish();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_EQ(r.err,
+            "[error] simulate stopped on request (SIGINT); unfinished outputs were not written\n");
+  EXPECT_EQ(read_file(dir_ + "/traj.csv"), "old\n");
+  EXPECT_TRUE(temporaries(dir_).empty());
+}
+
+TEST_F(Scratch, Row19LargeBasinShowsProgressAndStopsOnSigint) {
+  std::ofstream(dir_ + "/basin.csv") << "old\n";
+  CliChild child({"basin", "--grid", "5000x5000", "--out", "basin.csv"}, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("basin grid points"); }))
+      << child.finish().err;
+  child.send(SIGINT);
+  const Finished r = child.finish();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  expect_progress_then_error(
+      r.err, "[error] basin stopped on request (SIGINT); unfinished outputs were not written");
+  EXPECT_EQ(read_file(dir_ + "/basin.csv"), "old\n");
+  EXPECT_TRUE(temporaries(dir_).empty());
+}
+
+TEST_F(Scratch, Row07BasinKilledLeavesTheOldFile) {
+  std::ofstream(dir_ + "/basin.csv") << "old\n";
+  CliChild child({"basin", "--grid", "5000x5000", "--out", "basin.csv"}, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("basin grid points"); }))
+      << child.finish().err;
+  child.send(SIGKILL);
+  EXPECT_EQ(child.finish().signal, SIGKILL);
+  EXPECT_EQ(read_file(dir_ + "/basin.csv"), "old\n");  // written only at the end, atomically
+  EXPECT_TRUE(temporaries(dir_).empty());
+}
+
+TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
+  CliChild child({"lim", "--dim", "3", "--iterations", "100000", "--history", "h.csv"}, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("LIM3 trajectories"); }))
+      << child.finish().err;
+  child.send(SIGTERM);
+  const Finished r = child.finish();
+  EXPECT_EQ(r.exit_code, 143) << r.err;
+  expect_progress_then_error(
+      r.err, "[error] LIM3 stopped on request (SIGTERM); unfinished outputs were not written");
+  EXPECT_EQ(listing(dir_), inputs_);
+}
+
+TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
+  CliChild child({"ga", "--generations", "100000", "--history", "h.csv", "--out", "p.json"}, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("gen 1/100000"); }))
+      << child.finish().err;
+  child.send(SIGINT);
+  const Finished r = child.finish();
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  expect_progress_then_error(
+      r.err, "[error] the GA stopped on request (SIGINT); unfinished outputs were not written");
+  EXPECT_EQ(listing(dir_), inputs_);
+}
+
+}  // namespace
