@@ -89,8 +89,7 @@ int run_ga(GaArgs& args) {
   }
   if (!args.start_profile.empty())
     o.initial_guesses.push_back(nodes_from_profile(args.start_profile));
-  std::string error;
-  if (!o.validate(&error)) throw InputError(error);
+  o.validate();
   ParetoOptions po;
   if (!args.pareto.empty()) {
     po.population = args.pareto_population;
@@ -101,18 +100,19 @@ int run_ga(GaArgs& args) {
     po.interpolation = o.interpolation;
     po.extension = o.extension;
     po.fitness = o.fitness;
-    if (!po.validate(&error)) throw InputError(error);
+    po.validate();
   }
   check_output_option("--out", args.out);
   check_output_option("--pareto", args.pareto);
   check_output_option("--history", args.history);
-  o.stop = po.stop = stop_token();
+  o.interrupt = po.interrupt = interrupt_flag();
 
   ProgressLine line("ga " + model.name());
   o.progress = [&line](const GaProgress& p) { line(p); };
   spdlog::info("ga {}: {} island(s) x {} individuals x {} generations, seed {}", model.name(),
                o.islands, o.population, o.generations, o.seed);
   const GeneticSearchResult r = genetic_search(model, o);
+  throw_if_interrupted(r);
 
   nlohmann::json result = to_json(r, false);
   result["system"] = to_json(system);
@@ -127,14 +127,13 @@ int run_ga(GaArgs& args) {
     write_text_file(args.history, h.str());
     result["history_file"] = args.history;
   }
-  if (r.converged && !args.out.empty()) {
-    nlohmann::json doc = profile_document(*r.champion, system,
-                                          {{"generator", "hopper ga"},
-                                           {"seed", o.seed},
-                                           {"budget", o.to_json()},
-                                           {"result", to_json(r, false)}});
-    doc["orbit"] = to_json(r.analysis.measures);
-    write_json_file(args.out, doc);
+  if (r.ok() && !args.out.empty()) {
+    save_profile(args.out, *r.champion, system,
+                 {{"generator", "hopper ga"},
+                  {"seed", o.seed},
+                  {"budget", o.to_json()},
+                  {"result", to_json(r, false)}},
+                 to_json(r.analysis.measures));
     spdlog::info("profile written to {}", args.out);
     result["profile"] = args.out;
   }
@@ -142,6 +141,7 @@ int run_ga(GaArgs& args) {
     ProgressLine pline("nsga2 " + model.name());
     po.progress = [&pline](const GaProgress& p) { pline(p); };
     const ParetoResult pr = pareto_search(model, po);
+    throw_if_interrupted(pr);
     write_pareto_csv(args.pareto, pr);
     spdlog::info("Pareto front ({} profiles) written to {}", pr.front.size(), args.pareto);
     result["pareto"] = {{"file", args.pareto},
@@ -149,7 +149,7 @@ int run_ga(GaArgs& args) {
                         {"evaluations", pr.evaluations},
                         {"wall_time_s", pr.wall_time_s}};
   }
-  if (!r.converged) throw ComputationError("ga " + model.name() + ": " + r.message);
+  if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
 
   if (global_flags().json) {
     print_json(result);

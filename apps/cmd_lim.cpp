@@ -26,15 +26,16 @@ struct LimArgs {
   long long seed = 1;
   std::string scheme = "bisection";
   std::string history;
+  CLI::Option* iterations_opt = nullptr;
 };
 
 int run_lim(const LimArgs& args) {
   LimOptions opt;
   opt.dimension = args.dim;
   opt.cells = args.cells;
-  opt.iterations = args.iterations;
+  if (args.iterations_opt->count() > 0) opt.iterations = args.iterations;
   opt.seed = static_cast<std::uint64_t>(args.seed);
-  opt.stop = stop_token();
+  opt.interrupt = interrupt_flag();
   if (args.scheme == "bisection")
     opt.scheme = LimScheme::bisection;
   else if (args.scheme == "random")
@@ -46,7 +47,7 @@ int run_lim(const LimArgs& args) {
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.converged)
+  if (!fp.ok())
     throw ComputationError("no periodic orbit from y0 = " + short_number(c.start_height) +
                            " m: " + fp.message);
   if (!(std::abs(fp.slope) < 1))
@@ -64,7 +65,8 @@ int run_lim(const LimArgs& args) {
   };
   spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
   const LimResult r = compute_lim(*c.model, *c.activation, fp.y, opt);
-  if (!r.ok) throw ComputationError(r.message);
+  throw_if_interrupted(r);
+  if (!r.ok()) throw ComputationError(r.message);
   if (!args.history.empty()) {
     r.write_history_csv(args.history);
     spdlog::info("LIM history written to {}", args.history);
@@ -116,9 +118,9 @@ const CommandRegistrar reg(
       sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
           ->capture_default_str()
           ->check(integer_in(1, 3));
-      sub.add_option("--iterations", args->iterations,
-                     "trajectories (default 500 for --dim 1, else 1000)")
-          ->check(integer_in(1, kLimMaxIterations));
+      args->iterations_opt = sub.add_option("--iterations", args->iterations,
+                                            "trajectories (default 500 for --dim 1, else 1000)")
+                                 ->check(integer_in(1, kLimMaxIterations));
       sub.add_option("--cells", args->cells, "cells per dimension")
           ->capture_default_str()
           ->check(integer_in(3, kLimMaxCells));

@@ -45,7 +45,8 @@ class CsvSink : public TrajectorySink {
     if (++rows > kMaxRows)
       throw InputError("the trajectory exceeds " + std::to_string(kMaxRows) +
                        " rows (~4 GB): raise --dt or lower --hops");
-    if (rows % 4096 == 0) stop_.throw_if_requested("simulate");
+    if (rows % 4096 == 0 && interrupt_.requested())
+      throw Interrupted("simulate interrupted after " + std::to_string(rows) + " rows");
     os_ << t << ',' << z.y << ',' << z.ydot << ',' << z.ta << ',' << a << ',' << force << ','
         << to_string(phase) << '\n';
   }
@@ -53,7 +54,7 @@ class CsvSink : public TrajectorySink {
 
  private:
   std::ostream& os_;
-  StopToken stop_ = stop_token();
+  Interrupt interrupt_ = interrupt_flag();
 };
 
 /// The start state, checked against the system: finite and within the documented box.

@@ -24,7 +24,7 @@ int run_symmetric(const SymmetricArgs& args) {
   check_output_option("--out", args.out);
   Controller c = resolve_controller(args.system, args.controller);
   const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  if (!an.ok) throw ComputationError(an.message);
+  if (!an.ok()) throw ComputationError(an.message);
   nlohmann::json result = {{"system", to_json(c.system)},
                            {"kappa", c.design["kappa"]},
                            {"y0", c.design["y0"]},
@@ -35,9 +35,8 @@ int run_symmetric(const SymmetricArgs& args) {
     result.update(lim_measures(*c.model, *c.activation, an.measures.y_max, args.seed));
   }
   if (!args.out.empty()) {
-    nlohmann::json doc = profile_document(*c.activation, c.system);
-    doc["orbit"] = to_json(an.measures);
-    write_json_file(args.out, doc);
+    save_profile(args.out, *c.activation, c.system, {{"generator", "hopper symmetric"}},
+                 to_json(an.measures));
     spdlog::info("profile written to {}", args.out);
     result["profile"] = args.out;
   }

@@ -26,7 +26,11 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-StopToken stop_token() { return StopToken{&g_stop}; }
+Interrupt interrupt_flag() { return Interrupt{&g_stop}; }
+
+void throw_if_interrupted(const Outcome& result) {
+  if (result.termination == Termination::interrupted) throw Interrupted(result.message);
+}
 
 int stop_signal() { return g_signal; }
 

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   } catch (const ComputationError& e) {
     spdlog::error("{}", one_line(e.what()));
     return 1;
-  } catch (const Interrupted& e) {
+  } catch (const cli::Interrupted& e) {
     spdlog::error("{} ({}); unfinished outputs were not written", one_line(e.what()),
                   cli::stop_signal_name());
     return 128 + (cli::stop_signal() != 0 ? cli::stop_signal() : 2);

@@ -19,6 +19,14 @@ void ensure_writable_folder(const std::string& dir) {
   }
 }
 
+void ensure_output_folder(const std::string& flag, const std::string& dir) {
+  try {
+    ensure_writable_folder(dir);
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.what());
+  }
+}
+
 void check_output_option(const std::string& flag, const std::string& path) {
   if (path.empty()) return;
   try {

@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -41,6 +44,17 @@ void write_inputs(const std::string& dir) {
                                R"("system":{"fl":"constant","fv":"linear","parameters":)" + nest +
                                std::string(200000, ']') +
                                R"(},"activation":{"kind":"constant","a":0.5}})");
+  put("deep_config.json", R"({"parameters":)" + nest + std::string(200000, ']') + "}");
+  // A baseline folder whose constant-linear a_H records a non-number orbit height.
+  fs::create_directories(dir + "/bad_baselines");
+  {
+    std::string baseline = read_file(std::string(HOPPER_SOURCE_DIR) +
+                                     "/results/activations/asym_constant-linear.json");
+    const auto at = baseline.find("\"y_max\"", baseline.find("\"orbit\""));
+    const auto end = baseline.find_first_of(",}", at);
+    baseline.replace(at, end - at, "\"y_max\": \"high\"");
+    put("bad_baselines/asym_constant-linear.json", baseline);
+  }
   put("half_2e7.json", symmetric_profile(R"(,"half_intervals":20000000)"));
   put("half_1e8.json", symmetric_profile(R"(,"half_intervals":1e8)"));
   put("half_1.5e9.json", symmetric_profile(R"(,"half_intervals":1.5e9)"));
@@ -123,8 +137,11 @@ TEST_P(HostileInput, ExitsWithOneLineAndLeavesNoFile) {
   for (const auto& o : c.outputs) allowed.insert(o);
   for (const auto& f : listing(dir_)) EXPECT_TRUE(allowed.count(f)) << "left behind: " << f;
   for (const auto& o : c.outputs) {
-    if (fs::exists(dir_ + "/" + o)) {
-      EXPECT_GT(fs::file_size(dir_ + "/" + o), 0u) << o;
+    const std::string path = dir_ + "/" + o;
+    if (fs::is_directory(path)) {
+      EXPECT_TRUE(fs::is_empty(path)) << o;  // an output folder made ready, nothing in it
+    } else if (fs::exists(path)) {
+      EXPECT_GT(fs::file_size(path), 0u) << o;
     }
   }
   EXPECT_EQ(read_file(dir_ + "/old.csv"), "old\n");
@@ -141,7 +158,16 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] profile file '{dir}/deep_profile.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
-        // 2: the start state is finite and bounded.
+        BadInput{"row01_deep_config_symmetric",
+                 {"symmetric", "--config", "{dir}/deep_config.json"},
+                 2,
+                 "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
+                 "deeper than 64 levels"},
+        BadInput{"row01_deep_config_analyze",
+                 {"analyze", "--config", "{dir}/deep_config.json"},
+                 2,
+                 "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
+                 "deeper than 64 levels"},
         BadInput{"row02_start_nan_ydot",
                  {"simulate", "--start", "1.1", "nan", "0"},
                  2,
@@ -214,7 +240,6 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --iterations: must be an integer in [1, 100000] (got '100000000') (see "
                  "hopper lim --help)"},
-        // 6: dt has a lower bound and the rows an upper one; nothing is written.
         BadInput{"row06_dt_tiny",
                  {"simulate", "--dt", "1e-300", "--out", "{dir}/f.csv"},
                  2,
@@ -230,7 +255,6 @@ INSTANTIATE_TEST_SUITE_P(
                   "{dir}/basin.csv"},
                  1,
                  "[error] no periodic orbit from y0 = *"},
-        // 10: a simulation that falls says so in one line, also under --json and -q.
         BadInput{"row10_fell_json",
                  {"simulate", "--json", "--activation", "{dir}/zero.json", "--out", "{dir}/f.csv"},
                  1,
@@ -266,7 +290,6 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --out: cannot write '{dir}/missing/r.csv': folder '{dir}/missing' does "
                  "not exist"},
-        // 13: huge numbers are bad input, printed with at most 6 digits.
         BadInput{"row13_y0_inf",
                  {"symmetric", "--y0", "inf"},
                  2,
@@ -280,7 +303,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"row13_y0_far_above_l0",
                  {"symmetric", "--y0", "500"},
                  2,
-                 "[error] --y0 must lie at most 100 m above l0 (got 500 m)"},
+                 "[error] --y0: y0 must lie at most 100 m above l0 (got 500 m)"},
         BadInput{
             "row13_kappa_1e308",
             {"analyze", "--activation", "{dir}/kappa_big.json"},
@@ -369,11 +392,12 @@ TEST_F(Scratch, Row16CsvWithAByteOrderMarkReadsLikeWithout) {
 // Interrupted runs: a child stopped mid-run or mid-write leaves the old file or none, and
 // (unless SIGKILLed) no temporary; SIGINT/SIGTERM end with 130/143 and one error line.
 
-/// Every stderr line except the last is progress or information; the last is `error`.
+/// Every stderr line except the last is progress or information; the last matches `error`
+/// (a regular expression).
 void expect_progress_then_error(const std::string& err, const std::string& error) {
   const auto lines = lines_of(err);
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(lines.back(), error) << err;
+  EXPECT_TRUE(std::regex_match(lines.back(), std::regex(error))) << err;
   for (std::size_t i = 0; i + 1 < lines.size(); ++i)
     EXPECT_EQ(lines[i].find("[error]"), std::string::npos) << lines[i];
 }
@@ -416,8 +440,9 @@ TEST_F(Scratch, Row06SimulateInterruptedMidWriteLeavesTheOldFileAndNoTemporary) 
   child.send(SIGINT);
   const Finished r = child.finish();
   EXPECT_EQ(r.exit_code, 130) << r.err;
-  EXPECT_EQ(r.err,
-            "[error] simulate stopped on request (SIGINT); unfinished outputs were not written\n");
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  expect_progress_then_error(r.err, R"(\[error\] simulate interrupted after \d+ rows \(SIGINT\); )"
+                                    "unfinished outputs were not written");
   EXPECT_EQ(read_file(dir_ + "/traj.csv"), "old\n");
   EXPECT_TRUE(temporaries(dir_).empty());
 }
@@ -431,7 +456,8 @@ TEST_F(Scratch, Row19LargeBasinShowsProgressAndStopsOnSigint) {
   const Finished r = child.finish();
   EXPECT_EQ(r.exit_code, 130) << r.err;
   expect_progress_then_error(
-      r.err, "[error] basin stopped on request (SIGINT); unfinished outputs were not written");
+      r.err, R"(\[error\] basin interrupted after \d+ of 25000000 grid points \(SIGINT\); )"
+             "unfinished outputs were not written");
   EXPECT_EQ(read_file(dir_ + "/basin.csv"), "old\n");
   EXPECT_TRUE(temporaries(dir_).empty());
 }
@@ -455,7 +481,8 @@ TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
   const Finished r = child.finish();
   EXPECT_EQ(r.exit_code, 143) << r.err;
   expect_progress_then_error(
-      r.err, "[error] LIM3 stopped on request (SIGTERM); unfinished outputs were not written");
+      r.err, R"(\[error\] LIM3 interrupted after \d+ of 100000 trajectories \(SIGTERM\); )"
+             "unfinished outputs were not written");
   EXPECT_EQ(listing(dir_), inputs_);
 }
 
@@ -467,7 +494,8 @@ TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
   const Finished r = child.finish();
   EXPECT_EQ(r.exit_code, 130) << r.err;
   expect_progress_then_error(
-      r.err, "[error] the GA stopped on request (SIGINT); unfinished outputs were not written");
+      r.err, R"(\[error\] the GA interrupted after \d+ of 100000 generations \(SIGINT\); )"
+             "unfinished outputs were not written");
   EXPECT_EQ(listing(dir_), inputs_);
 }
 

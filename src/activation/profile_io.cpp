@@ -53,6 +53,13 @@ nlohmann::json profile_document(const Activation& activation, const SystemSpec& 
           {"provenance", provenance(provenance_extra)}};
 }
 
+void save_profile(const std::string& path, const Activation& activation, const SystemSpec& system,
+                  const nlohmann::json& provenance_extra, const nlohmann::json& orbit) {
+  nlohmann::json doc = profile_document(activation, system, provenance_extra);
+  if (!orbit.is_null()) doc["orbit"] = orbit;
+  write_json_file(path, doc);
+}
+
 namespace {
 Extension extension_field(const nlohmann::json& a) {
   return parse_extension(json_string_or(a, "activation", "extension", "hold"));

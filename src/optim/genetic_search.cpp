@@ -36,11 +36,8 @@ double GeneticSearchOptions::estimated_bytes() const {
   return individuals * per_individual + static_cast<double>(generations) * per_generation;
 }
 
-bool GeneticSearchOptions::validate(std::string* error) const {
-  auto bad = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+std::string GeneticSearchOptions::check() const {
+  auto bad = [](const std::string& m) { return m; };
   const auto range = [](long long lo, long long hi) {
     return " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   };
@@ -76,7 +73,12 @@ bool GeneticSearchOptions::validate(std::string* error) const {
     return bad("the GA budget needs about " + short_number(estimated_bytes() / 1e9) +
                " GB (islands x population x nodes and generations), above the " +
                short_number(kGaMaxBytes / 1e9) + " GB limit");
-  return true;
+  return {};
+}
+
+void GeneticSearchOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
 }
 
 nlohmann::json GeneticSearchOptions::to_json() const {
@@ -115,9 +117,19 @@ std::string format_progress(const GaProgress& p) {
   return buf;
 }
 
+std::string GeneticSearchResult::brief() const {
+  if (!ok()) return "no stable champion: " + message;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "stable champion: P_H %.4f (floquet %.3f), %lld evaluations, %.1f s",
+                analysis.measures.P_H, analysis.measures.floquet, evaluations, wall_time_s);
+  return buf;
+}
+
 nlohmann::json to_json(const GeneticSearchResult& r, bool with_history) {
   nlohmann::json j = to_json(r.analysis.measures);
-  j["converged"] = r.converged;
+  j["converged"] = r.ok();
+  j["termination"] = to_string(r.termination);
   j["message"] = r.message;
   j["nodes"] = r.champion_nodes;
   j["objective_value"] = r.objective;
@@ -183,6 +195,7 @@ struct IslandOutcome {
   std::string nlopt_result;
   std::vector<double> best_per_generation, mean_per_generation;
   std::exception_ptr error;
+  bool interrupted = false;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -191,10 +204,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
-                                 const std::string& algorithm, int max_evaluations,
-                                 double initial_step, double xtol, double* best_fitness,
-                                 long long* evaluations, std::string* result) {
+Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
+                        const std::string& algorithm, int max_evaluations, double initial_step,
+                        double xtol) {
+  Refinement out;
   struct Data {
     const HoppingFitness* fit;
     std::vector<double> best_x;
@@ -227,22 +240,22 @@ std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vecto
     double f = 0;
     try {
       const nlopt::result r = opt.optimize(x, f);
-      if (result) *result = nlopt_result_to_string(static_cast<nlopt_result>(r));
+      out.result = nlopt_result_to_string(static_cast<nlopt_result>(r));
     } catch (const std::exception& e) {
       // Roundoff-limited or similar: keep the best point seen.
-      if (result) *result = std::string("stopped: ") + e.what();
+      out.result = std::string("stopped: ") + e.what();
     }
-  } else if (result) {
-    *result = "disabled";
+  } else {
+    out.result = "disabled";
   }
-  if (best_fitness) *best_fitness = data.best_f;
-  if (evaluations) *evaluations = data.evals;
-  return data.best_x;
+  out.nodes = std::move(data.best_x);
+  out.fitness = data.best_f;
+  out.evaluations = data.evals;
+  return out;
 }
 
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& opt) {
-  std::string error;
-  if (!opt.validate(&error)) throw InputError(error);
+  opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   GeneticSearchResult res;
 
@@ -311,7 +324,10 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
       out.best_per_generation.assign(static_cast<std::size_t>(opt.generations), 0.0);
       out.mean_per_generation.assign(static_cast<std::size_t>(opt.generations), 0.0);
       for (int g = 0; g < opt.generations; ++g) {
-        opt.stop.throw_if_requested("the GA");
+        if (opt.interrupt.requested()) {
+          out.interrupted = true;
+          break;
+        }
         pop = algo.evolve(pop);
         double mean = 0;
         for (const auto& f : pop.get_f()) mean += -f[0];
@@ -323,13 +339,17 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
       }
       out.x = pop.champion_x();
       out.ga_fitness = -pop.champion_f()[0];
+      if (out.interrupted) return;
       {
         std::lock_guard<std::mutex> lock(mutex);
         ga_end_time = std::max(ga_end_time, seconds_since(t0));
       }
-      out.x = refine_nodes(*fit, out.x, opt.nlopt_algorithm, opt.nlopt_max_evaluations,
-                           opt.nlopt_initial_step, opt.nlopt_xtol, &out.fitness,
-                           &out.nlopt_evaluations, &out.nlopt_result);
+      Refinement refined = refine_nodes(*fit, out.x, opt.nlopt_algorithm, opt.nlopt_max_evaluations,
+                                        opt.nlopt_initial_step, opt.nlopt_xtol);
+      out.x = std::move(refined.nodes);
+      out.fitness = refined.fitness;
+      out.nlopt_evaluations = refined.evaluations;
+      out.nlopt_result = std::move(refined.result);
       if (!std::isfinite(out.fitness) || out.fitness < out.ga_fitness) out.fitness = out.ga_fitness;
     } catch (...) {
       // Reported after the join; the generations this island did not finish are simply
@@ -348,6 +368,16 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   for (auto& th : pool) th.join();
   for (const auto& o : outcome) {
     if (o.error) std::rethrow_exception(o.error);
+  }
+  if (std::any_of(outcome.begin(), outcome.end(), [](const auto& o) { return o.interrupted; })) {
+    history.resize(static_cast<std::size_t>(reported));
+    res.history = std::move(history);
+    res.evaluations = counter->load();
+    res.wall_time_s = seconds_since(t0);
+    res.fail("the GA interrupted after " + std::to_string(reported) + " of " +
+                 std::to_string(opt.generations) + " generations",
+             Termination::interrupted);
+    return res;
   }
 
   // The champion: the best refined island champion (ties: lowest island index).
@@ -378,15 +408,13 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   OrbitAnalysisOptions aopt;
   aopt.fixed_point.warmup_iterations = 0;
   res.analysis = analyze_orbit(model, *res.champion, y_start, aopt);
-  if (!res.analysis.ok) {
-    res.converged = false;
-    res.message = "champion re-analysis failed: " + res.analysis.message;
+  if (!res.analysis.ok()) {
+    res.fail("champion re-analysis failed: " + res.analysis.message);
   } else if (!res.analysis.measures.stable()) {
-    res.converged = false;
-    res.message = "champion orbit is not asymptotically stable (mu = " +
-                  short_number(res.analysis.measures.floquet) + ")";
+    res.fail("champion orbit is not asymptotically stable (mu = " +
+             short_number(res.analysis.measures.floquet) + ")");
   } else {
-    res.converged = true;
+    res.termination = Termination::converged;
     res.message = "stable champion found";
   }
   const OrbitMeasures& m = res.analysis.measures;

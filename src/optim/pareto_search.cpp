@@ -17,11 +17,8 @@
 
 namespace hopper {
 
-bool ParetoOptions::validate(std::string* error) const {
-  auto bad = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+std::string ParetoOptions::check() const {
+  auto bad = [](const std::string& m) { return m; };
   if (nodes < 2 || nodes > static_cast<int>(kMaxNodes))
     return bad("the number of nodes must lie in [2, " + std::to_string(kMaxNodes) + "]");
   if (!(window > 0) || !(window <= kMaxWindow))
@@ -39,7 +36,12 @@ bool ParetoOptions::validate(std::string* error) const {
   if (!(eta_c >= 1 && eta_c < 100) || !(eta_m >= 1 && eta_m <= 100))
     return bad("nsga2 distribution indices must lie in [1, 100)");
   if (mutation_probability > 1) return bad("mutation probability must lie in [0, 1]");
-  return true;
+  return {};
+}
+
+void ParetoOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
 }
 
 nlohmann::json ParetoOptions::to_json() const {
@@ -81,8 +83,7 @@ struct ParetoProblem {
 }  // namespace
 
 ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
-  std::string error;
-  if (!opt.validate(&error)) throw InputError(error);
+  opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   FitnessOptions fo = opt.fitness;
   fo.objective = Objective::P_H;
@@ -107,7 +108,13 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
                     derive_seed(seed, 2u));
   if (opt.parallel) algo.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
   for (int g = 0; g < opt.generations; ++g) {
-    opt.stop.throw_if_requested("the Pareto search");
+    if (opt.interrupt.requested()) {
+      ParetoResult stopped;
+      stopped.fail("the Pareto search interrupted after " + std::to_string(g) + " of " +
+                       std::to_string(opt.generations) + " generations",
+                   Termination::interrupted);
+      return stopped;
+    }
     *pop = algo.evolve(*pop);
     if (opt.progress) {
       GaProgress p;
@@ -143,7 +150,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
     const FitnessEvaluation e = fit->evaluate(*profile);
     pt.measures = e.measures;
     const OrbitAnalysis an = analyze_orbit(model, *profile, e.measures.y_max);
-    if (an.ok) {
+    if (an.ok()) {
       pt.measures = an.measures;
       pt.analysed = true;
     }
@@ -154,6 +161,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   });
   res.evaluations = counter->load();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.termination = Termination::converged;
   return res;
 }
 

@@ -19,7 +19,8 @@
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
-#include "hopper/common/stop_token.hpp"
+#include "hopper/common/interrupt.hpp"
+#include "hopper/common/termination.hpp"
 #include "hopper/optim/hopping_fitness.hpp"
 
 namespace hopper {
@@ -86,20 +87,22 @@ struct GeneticSearchOptions {
   // resampled to `nodes` values if needed), e.g. a previous champion.
   std::vector<std::vector<double>> initial_guesses;
   GaProgressCallback progress;
-  /// Polled after every generation: genetic_search throws Interrupted when it is set.
-  StopToken stop;
+  /// Polled before every generation: the search ends early with Termination::interrupted,
+  /// keeping the history of the generations every island finished (no refinement).
+  Interrupt interrupt;
 
-  /// Ceres-style validation: false with a message for an invalid combination (including a
-  /// budget whose estimated_bytes() exceed kGaMaxBytes).
-  bool validate(std::string* error) const;
+  /// Empty if valid, otherwise what is wrong (Ceres-style IsValid), including a budget
+  /// whose estimated_bytes() exceed kGaMaxBytes.
+  std::string check() const;
+  /// Throws InputError with check()'s message.
+  void validate() const;
   /// Memory the search needs, estimated from the declared sizes [bytes].
   double estimated_bytes() const;
   nlohmann::json to_json() const;  ///< the effective configuration (for provenance)
 };
 
-struct GeneticSearchResult {
-  bool converged = false;  ///< the champion has an asymptotically stable orbit
-  std::string message;     ///< why not / summary
+/// Converged when the champion has an asymptotically stable orbit; otherwise why not.
+struct GeneticSearchResult : Outcome {
   std::vector<double> champion_nodes;
   std::shared_ptr<NodalProfile> champion;
   double ga_fitness = 0;  ///< best GA fitness before the NLopt refinement
@@ -113,23 +116,30 @@ struct GeneticSearchResult {
   std::string nlopt_result;
   double wall_time_s = 0;
   double ga_time_s = 0;
+  /// "stable champion: P_H 1.0708 (floquet -0.317), 25600 evaluations, 8.2 s" or why not.
+  std::string brief() const;
 };
 
 /// The result as JSON: measures (contract keys), nodes, fitness, counts, times, history.
 nlohmann::json to_json(const GeneticSearchResult& r, bool with_history = true);
 
-/// Runs the GA on `model`. Throws InputError for invalid options, Interrupted when
-/// options.stop is set.
+/// Runs the GA on `model`. Throws InputError for invalid options.
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& options);
 
 /// Derives the seed of task `index` from a master seed (splitmix64), STYLE.md 4.
 unsigned derive_seed(unsigned master, unsigned index);
 
-/// Local refinement alone: NLopt (bounded [0, 1], derivative-free) from `start` on
-/// `fitness`; returns the best nodes seen and fills fitness / evaluations / result text.
-std::vector<double> refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
-                                 const std::string& algorithm, int max_evaluations,
-                                 double initial_step, double xtol, double* best_fitness,
-                                 long long* evaluations, std::string* result);
+/// What a local refinement found: the best nodes seen and their fitness.
+struct Refinement {
+  std::vector<double> nodes;
+  double fitness = 0;
+  long long evaluations = 0;
+  std::string result;  ///< NLopt's result code as text ("disabled" for a zero budget)
+};
+
+/// Local refinement alone: NLopt (bounded [0, 1], derivative-free) from `start` on `fitness`.
+Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
+                        const std::string& algorithm, int max_evaluations, double initial_step,
+                        double xtol);
 
 }  // namespace hopper

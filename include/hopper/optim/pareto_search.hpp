@@ -27,9 +27,10 @@ struct ParetoOptions {
   double eta_m = 20.0;
   bool parallel = true;  ///< thread_bfe batch evaluation
   GaProgressCallback progress;
-  /// Polled after every generation: pareto_search throws Interrupted when it is set.
-  StopToken stop;
-  bool validate(std::string* error) const;
+  /// Polled after every generation: the search ends early with Termination::interrupted.
+  Interrupt interrupt;
+  std::string check() const;  ///< empty if valid, otherwise what is wrong
+  void validate() const;      ///< throws InputError with check()'s message
   nlohmann::json to_json() const;
 };
 
@@ -39,13 +40,14 @@ struct ParetoPoint {
   bool analysed = false;   ///< the re-analysis succeeded
 };
 
-struct ParetoResult {
+/// Converged when every generation ran; interrupted (front empty) when stopped on request.
+struct ParetoResult : Outcome {
   std::vector<ParetoPoint> front;  ///< non-dominated stable profiles, P_H descending
   long long evaluations = 0;
   double wall_time_s = 0;
 };
 
-/// Throws InputError for invalid options, Interrupted when options.stop is set.
+/// Throws InputError for invalid options.
 ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& options);
 
 /// One row per profile: its measures and its nodes. Throws InputError if not writable.
