@@ -7,11 +7,16 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/table2.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
 
@@ -65,20 +70,33 @@ int run_compare(CompareArgs& args) {
   opt.asymmetric = !args.no_asymmetric;
   opt.activations_dir = args.activations_dir;
   if (args.no_lim) opt.scoring.lim_dimensions.clear();
-  if (args.lim_iterations < 0) throw InputError("--lim-iterations must be >= 0");
   if (args.lim_iterations > 0) opt.scoring.lim.iterations = args.lim_iterations;
+  opt.scoring.lim.interrupt = interrupt_flag();
   opt.scoring.lim.seed = args.seed;
   opt.ga_seed = args.seed;
   opt.threads = args.threads;
   with_option("--rank-by", [&] { check_comparison_key(opt.rank_by); });
   for (const auto& name : opt.systems) with_option("--systems", [&] { check_paper_system(name); });
   const std::vector<std::string> keys = shown_keys(args);
-  if (!args.no_files) ensure_writable_folder(args.out_dir);
   opt.parameters = args.system.resolve().parameters;
   for (const auto& f : args.activation_files) {
     ControllerOptions ctl;
     ctl.activation_file = f;
     opt.extra.push_back(resolve_controller(args.system, ctl));
+  }
+
+  // Output folders are made ready once the inputs are checked, before any work: the table
+  // folder, and the baselines' folder when one is missing (a GA regenerates it there).
+  if (!args.no_files) ensure_output_folder("--out-dir", args.out_dir);
+  if (opt.asymmetric) {
+    for (const PaperSystem& paper : paper_table2()) {
+      const std::string name = to_string(paper.fl) + "-" + to_string(paper.fv);
+      const bool wanted = opt.systems.empty() || std::find(opt.systems.begin(), opt.systems.end(),
+                                                           name) != opt.systems.end();
+      if (wanted &&
+          !std::filesystem::exists(baseline_path(args.activations_dir, paper.fl, paper.fv)))
+        ensure_output_folder("--activations-dir", args.activations_dir);
+    }
   }
 
   const int total =
@@ -89,6 +107,10 @@ int run_compare(CompareArgs& args) {
   opt.progress = [&bar](const std::string& label) { bar.step(label); };
   opt.note = [](const std::string& text) { spdlog::info("{}", text); };
   const Comparison result = run_comparison(opt);
+  for (const auto& e : result.entries) {
+    if (e.score.termination == Termination::interrupted)
+      throw Interrupted("compare interrupted while scoring " + e.controller + " " + e.system);
+  }
   for (const auto& e : result.entries) {
     if (!e.score.message.empty())
       spdlog::warn("{} {}: {}", e.controller, e.system, e.score.message);
@@ -109,10 +131,16 @@ int run_compare(CompareArgs& args) {
                               {"options", options},
                               {"controllers", comparison_json(result, keys)}};
   if (!args.no_files) {
-    write_text_file(args.out_dir + "/table2.md",
-                    comparison_markdown(result, keys, doc["provenance"], args.seed));
-    write_text_file(args.out_dir + "/table2.csv", comparison_csv(result, keys));
-    write_json_file(args.out_dir + "/table2.json", doc);
+    // All three to unique temporaries first, then renamed in sequence (commit_all): a failure
+    // or SIGINT/SIGTERM leaves the old set; only a SIGKILL between the renames can mix them.
+    std::vector<AtomicFile> files;
+    files.emplace_back(args.out_dir + "/table2.md");
+    files.back().stream() << comparison_markdown(result, keys, doc["provenance"], args.seed);
+    files.emplace_back(args.out_dir + "/table2.csv");
+    files.back().stream() << comparison_csv(result, keys);
+    files.emplace_back(args.out_dir + "/table2.json");
+    files.back().stream() << doc.dump(2) << "\n";
+    commit_all(files);
     spdlog::info("wrote {0}/table2.md, {0}/table2.csv, {0}/table2.json", args.out_dir);
   }
   if (global_flags().json) {
@@ -158,10 +186,13 @@ const CommandRegistrar reg(
       sub.add_flag("--no-files", args->no_files, "print only, write nothing");
       sub.add_option("--lim-iterations", args->lim_iterations,
                      "LIM trajectories per dimension (0: Table 3, 500/1000/1000)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(0, kLimMaxIterations));
       sub.add_option("--seed", args->seed, "seed of the LIM (and of a GA regeneration)")
-          ->capture_default_str();
-      sub.add_option("--threads", args->threads, "worker threads (0: all cores)");
+          ->capture_default_str()
+          ->check(seed_range());
+      sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
+          ->check(integer_in(0, 1024));
       return [args] { return run_compare(*args); };
     });
 

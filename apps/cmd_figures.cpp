@@ -10,6 +10,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/figure_set.hpp"
 #include "hopper/experiments/paper_reference.hpp"
+#include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
 
@@ -24,8 +25,8 @@ struct FiguresArgs {
 };
 
 int run_figures(const FiguresArgs& args) {
-  ensure_writable_folder(args.out_dir);
-  ensure_writable_folder(args.out_dir + "/data");
+  ensure_output_folder("--out-dir", args.out_dir);
+  ensure_output_folder("--out-dir", args.out_dir + "/data");
   const bool render = !args.no_render && gnuplot_available();
   if (!args.no_render && !render) {
     spdlog::warn(
@@ -190,7 +191,9 @@ const CommandRegistrar reg(
                      "folder of the asymmetric baselines asym_<fl>-<fv>.json")
           ->capture_default_str();
       sub.add_flag("--no-render", args->no_render, "write data and scripts, do not run gnuplot");
-      sub.add_option("--seed", args->seed, "seed of the LIM runs")->capture_default_str();
+      sub.add_option("--seed", args->seed, "seed of the LIM runs")
+          ->capture_default_str()
+          ->check(seed_range());
       return [args] { return run_figures(*args); };
     });
 

@@ -115,7 +115,10 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
   EXPECT_FALSE(fs::exists(dir + "/table2.csv"));
   // An output folder that cannot be created.
   EXPECT_EQ(run_cli("compare --no-lim --out-dir /proc/hopper-no-such/dir", nullptr, &err), 2);
-  EXPECT_NE(err.find("cannot be created or is not writable"), std::string::npos) << err;
+  EXPECT_NE(err.find("--out-dir: output folder '/proc/hopper-no-such/dir' cannot be created or is "
+                     "not writable"),
+            std::string::npos)
+      << err;
 }
 
 TEST(FiguresCli, WritesDataAndNonEmptyImages) {

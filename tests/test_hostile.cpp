@@ -168,6 +168,13 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
+        BadInput{"row01_deep_config_compare",
+                 {"compare", "--config", "{dir}/deep_config.json", "--out-dir", "{dir}/out"},
+                 2,
+                 "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
+                 "deeper than 64 levels",
+                 {"out"}},
+        // 2: the start state is finite and bounded.
         BadInput{"row02_start_nan_ydot",
                  {"simulate", "--start", "1.1", "nan", "0"},
                  2,
@@ -240,6 +247,12 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --iterations: must be an integer in [1, 100000] (got '100000000') (see "
                  "hopper lim --help)"},
+        BadInput{"row05_compare_lim_iterations",
+                 {"compare", "--lim-iterations", "100000000"},
+                 2,
+                 "[error] --lim-iterations: must be an integer in [0, 100000] (got '100000000') "
+                 "(see hopper compare --help)"},
+        // 6: dt has a lower bound and the rows an upper one; nothing is written.
         BadInput{"row06_dt_tiny",
                  {"simulate", "--dt", "1e-300", "--out", "{dir}/f.csv"},
                  2,
@@ -255,6 +268,15 @@ INSTANTIATE_TEST_SUITE_P(
                   "{dir}/basin.csv"},
                  1,
                  "[error] no periodic orbit from y0 = *"},
+        // 9: a baseline's type error names the file and the field.
+        BadInput{"row09_baseline_field_type",
+                 {"compare", "--systems", "constant-linear", "--no-lim", "--activations-dir",
+                  "{dir}/bad_baselines", "--out-dir", "{dir}/out"},
+                 2,
+                 "[error] profile file '{dir}/bad_baselines/asym_constant-linear.json': "
+                 "orbit.y_max must be a number in [0, 101] (got the string 'high')",
+                 {"out"}},
+        // 10: a simulation that falls says so in one line, also under --json and -q.
         BadInput{"row10_fell_json",
                  {"simulate", "--json", "--activation", "{dir}/zero.json", "--out", "{dir}/f.csv"},
                  1,
@@ -290,6 +312,14 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --out: cannot write '{dir}/missing/r.csv': folder '{dir}/missing' does "
                  "not exist"},
+        BadInput{"row12_unwritable_activations_dir",
+                 {"compare", "--systems", "hill-hill", "--no-lim", "--activations-dir",
+                  "/proc/hopper-none", "--out-dir", "{dir}/out"},
+                 2,
+                 "[error] --activations-dir: output folder '/proc/hopper-none' cannot be created "
+                 "or is not writable",
+                 {"out"}},
+        // 13: huge numbers are bad input, printed with at most 6 digits.
         BadInput{"row13_y0_inf",
                  {"symmetric", "--y0", "inf"},
                  2,
@@ -335,6 +365,16 @@ INSTANTIATE_TEST_SUITE_P(
             {"ga", "--seed", "4294967296"},
             2,
             "[error] --seed: must be an integer in [0, 4294967295] (got '4294967296')" + kGaHelp},
+        BadInput{"row14_seed_compare",
+                 {"compare", "--seed", "-1"},
+                 2,
+                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
+                 "compare --help)"},
+        BadInput{"row14_threads_compare",
+                 {"compare", "--threads", "-2"},
+                 2,
+                 "[error] --threads: must be an integer in [0, 1024] (got '-2') (see hopper "
+                 "compare --help)"},
         BadInput{"row14_threads_basin",
                  {"basin", "--threads", "-1"},
                  2,
@@ -498,5 +538,73 @@ TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
              "unfinished outputs were not written");
   EXPECT_EQ(listing(dir_), inputs_);
 }
+
+}  // namespace
+
+namespace {
+
+// 17: compare accepts a CSV profile like every other command.
+TEST_F(Scratch, Row17CompareAcceptsACsvActivation) {
+  const Finished r = run_cli({"-q", "compare", "--systems", "constant-linear", "--no-asymmetric",
+                              "--no-lim", "--activation", "plain.csv", "--out-dir", "out"},
+                             dir_);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const std::string csv = read_file(dir_ + "/out/table2.csv");
+  EXPECT_NE(csv.find(",plain.csv,y_max,"), std::string::npos) << csv;
+}
+
+// 8: two compares writing one folder at once: unique temporaries, both succeed, the files
+// are complete and no temporary is left.
+TEST_F(Scratch, Row08TwoComparesInOneFolder) {
+  const std::vector<std::string> args = {
+      "-q", "compare", "--systems", "hill-hill", "--no-asymmetric", "--out-dir", "out"};
+  fs::create_directories(dir_ + "/out");
+  std::vector<std::unique_ptr<CliChild>> runs;
+  for (int i = 0; i < 4; ++i) runs.push_back(std::make_unique<CliChild>(args, dir_));
+  for (auto& c : runs) {
+    const Finished r = c->finish();
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+  }
+  EXPECT_EQ(listing(dir_ + "/out"),
+            (std::set<std::string>{"table2.csv", "table2.json", "table2.md"}));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir_ + "/out/table2.json")).contains("controllers"));
+  EXPECT_NE(read_file(dir_ + "/out/table2.md").find("Produced by hopper"), std::string::npos);
+}
+
+// 18: compare stopped while scoring leaves the previous table2 files untouched and no
+// temporary, whether by SIGINT (exit 130, one line) or SIGKILL.
+class CompareStopped : public Scratch, public ::testing::WithParamInterface<int> {};
+
+TEST_P(CompareStopped, LeavesThePreviousFiles) {
+  fs::create_directories(dir_ + "/out");
+  for (const char* f : {"table2.md", "table2.csv", "table2.json"})
+    std::ofstream(dir_ + "/out/" + f) << "old " << f << "\n";
+  CliChild child({"compare", "--systems", "constant-linear,hill-hill", "--no-asymmetric",
+                  "--threads", "1", "--lim-iterations", "50000", "--out-dir", "out"},
+                 dir_);
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("compare 1/2"); }))
+      << child.finish().err;
+  child.send(GetParam());
+  const Finished r = child.finish();
+  if (GetParam() == SIGKILL) {
+    EXPECT_EQ(r.signal, SIGKILL);
+  } else {
+    EXPECT_EQ(r.exit_code, 130) << r.err;
+    expect_progress_then_error(r.err,
+                               R"(\[error\] compare interrupted while scoring symmetric hill-hill )"
+                               R"(\(SIGINT\); unfinished outputs were not written)");
+  }
+  for (const char* f : {"table2.md", "table2.csv", "table2.json"})
+    EXPECT_EQ(read_file(dir_ + "/out/" + f), std::string("old ") + f + "\n");
+  EXPECT_EQ(listing(dir_ + "/out"),
+            (std::set<std::string>{"table2.csv", "table2.json", "table2.md"}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Row18, CompareStopped, ::testing::Values(SIGINT, SIGKILL),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::string(p.param == SIGINT ? "sigint" : "sigkill");
+                         });
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -16,11 +17,13 @@ SystemSpec SystemOverrides::apply(SystemSpec base) const {
 }
 
 std::vector<std::pair<std::string, double>> read_parameter_config(const std::string& path) {
-  const nlohmann::json j = read_json_file(path, "config file");
+  const nlohmann::json j = read_json_file(path, "config file");  // depth-limited
   try {
-    return Parameters::assignments(j.contains("parameters") ? j["parameters"] : j);
+    // By reference: the document is never copied (it was nested arbitrarily deep, issue 8).
+    const nlohmann::json& parameters = j.contains("parameters") ? j["parameters"] : j;
+    return Parameters::assignments(parameters);
   } catch (const InputError& e) {
-    throw InputError("config file '" + path + "': " + e.what());
+    throw InputError("config file " + quote_input(path) + ": " + e.what());
   }
 }
 
@@ -44,16 +47,16 @@ Controller symmetric_controller(const SystemSpec& system, std::optional<double> 
 
 namespace {
 
-/// The apex height a profile file records for its orbit, if any.
-std::optional<double> recorded_start_height(const nlohmann::json& document) {
-  const auto orbit = document.find("orbit");
-  if (orbit != document.end() && orbit->is_object()) {
-    const auto y = orbit->find("y_max");
-    if (y != orbit->end() && y->is_number()) return y->get<double>();
+/// The apex height a profile file records for its orbit, if any; a recorded value of the
+/// wrong type or out of range is an InputError naming the field.
+std::optional<double> recorded_start_height(const nlohmann::json& document, double l0) {
+  const double hi = l0 + kMaxApexRise;
+  if (const nlohmann::json* orbit = json_object_or_null(document, "", "orbit")) {
+    if (orbit->contains("y_max")) return json_number(*orbit, "orbit", "y_max", 0.0, hi);
   }
-  const auto& activation = document["activation"];
-  const auto y0 = activation.find("y0_m");
-  if (y0 != activation.end() && y0->is_number()) return y0->get<double>();
+  const nlohmann::json& activation = document.at("activation");
+  if (activation.is_object() && activation.contains("y0_m"))
+    return json_number(activation, "activation", "y0_m", 0.0, hi);
   return std::nullopt;
 }
 
@@ -75,9 +78,13 @@ Controller controller_from_file(const std::string& path, const SystemOverrides& 
   c.system = overrides.apply(file.system);
   auto model = std::make_shared<HopperModel>(c.system.model());
   c.activation = activation_from_json(file.document["activation"], *model);
-  c.start_height =
-      y0 ? *y0
-         : recorded_start_height(file.document).value_or(default_start_height(c.system.parameters));
+  try {
+    const std::optional<double> recorded =
+        recorded_start_height(file.document, c.system.parameters.l0);
+    c.start_height = y0 ? *y0 : recorded.value_or(default_start_height(c.system.parameters));
+  } catch (const InputError& e) {
+    throw InputError("profile file " + quote_input(path) + ": " + e.what());
+  }
   if (file.document.contains("provenance")) c.provenance = file.document["provenance"];
   c.model = std::move(model);
   return c;

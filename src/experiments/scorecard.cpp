@@ -33,6 +33,7 @@ Scorecard score_controller(const HopperModel& model, const Activation& activatio
   s.values.insert(lims.values.begin(), lims.values.end());
   s.message = lims.message;
   s.apex_returns = lims.apex_returns;
+  if (lims.interrupted) s.termination = Termination::interrupted;
   return s;
 }
 
