@@ -12,6 +12,16 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static layers also go into the Py
 
 option(HOPPER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HOPPER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# libFuzzer targets for the input readers (docs/fuzzing.md): a clang tree of its own, every
+# library instrumented for coverage, ASan and UBSan. Not part of the default build.
+option(HOPPER_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(HOPPER_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HOPPER_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ccache, when present, makes rebuilds across build trees cheap; it changes no output.
 find_program(HOPPER_CCACHE ccache)
@@ -82,6 +92,8 @@ file(GLOB HOPPER_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(hopper ${HOPPER_APP_SOURCES})
 target_link_libraries(hopper PRIVATE hopper::hopper CLI11::CLI11 spdlog::spdlog)
 target_compile_options(hopper PRIVATE ${HOPPER_WARNINGS})
+# Each subcommand file defines its own `reg` in an anonymous namespace: never one unity TU.
+set_target_properties(hopper PROPERTIES UNITY_BUILD OFF)
 
 # Package: `find_package(hopper)` then `target_link_libraries(app PRIVATE hopper::hopper)`.
 include(CMakePackageConfigHelpers)
@@ -123,6 +135,14 @@ if(HOPPER_BUILD_TESTS)
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
   include(cmake/project_tests.cmake)
+endif()
+
+if(HOPPER_BUILD_FUZZ)
+  foreach(target config profile activation_csv)
+    add_executable(fuzz_${target} tests/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE hopper_activation)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 if(HOPPER_BUILD_BENCH)

@@ -1,5 +1,6 @@
 # Tests of the project as a whole (not GoogleTest): the installed package builds a consumer
-# project, and every source follows the checked-in .clang-format.
+# project, every source follows the checked-in .clang-format, and the CLI/hostile-input tests
+# pass under AddressSanitizer + UndefinedBehaviorSanitizer.
 
 # cmake --install into a scratch prefix, then configure, build and run tests/consumer.
 add_test(NAME package.consumer_builds_against_install
@@ -15,3 +16,22 @@ add_test(NAME format.clang_format_clean
          COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${HOPPER_CLANG_FORMAT}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(format.clang_format_clean PROPERTIES SKIP_RETURN_CODE 77)
+
+# The sanitizer job (cmake/sanitize_test.cmake): its own tree ${CMAKE_BINARY_DIR}/asan with
+# -fsanitize=address,undefined, building only `hopper` and hopper_cli_tests, then running
+# test_cli.cpp and test_hostile.cpp there. Label `sanitize`: `ctest -L sanitize` runs it alone,
+# `ctest -LE sanitize` skips it. The inner tree does not define it again.
+option(HOPPER_SANITIZE_TEST "Add the ASan/UBSan run of the CLI tests to ctest" ON)
+if(HOPPER_SANITIZE_TEST)
+  include(ProcessorCount)
+  ProcessorCount(HOPPER_JOBS)
+  if(HOPPER_JOBS EQUAL 0)
+    set(HOPPER_JOBS 2)
+  endif()
+  add_test(NAME sanitize.cli_and_hostile_tests_asan_ubsan
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/asan -DGENERATOR=${CMAKE_GENERATOR}
+                   -DJOBS=${HOPPER_JOBS} -P ${CMAKE_SOURCE_DIR}/cmake/sanitize_test.cmake)
+  set_tests_properties(sanitize.cli_and_hostile_tests_asan_ubsan PROPERTIES
+                       LABELS sanitize TIMEOUT 3600)
+endif()

@@ -1,0 +1,46 @@
+# The sanitizer job (ctest label `sanitize`, part of every `ctest --test-dir build`): a second
+# tree WORK_DIR built with AddressSanitizer + UndefinedBehaviorSanitizer (-O1, frame
+# pointers), only the targets it needs -- the `hopper` CLI (with the libraries it links) and
+# hopper_cli_tests -- then the CLI and hostile-input tests run against that instrumented CLI.
+# Any sanitizer report fails the run: it exits the child with 86 and adds stderr lines, which
+# the tests' exit-code and one-line assertions catch; the test binary itself is instrumented
+# too. The libraries build as unity TUs (16 sources each): the heavy Boost/pagmo headers are
+# parsed once per batch, halving the cold build (docs/sanitizers.md has the timings).
+# Incremental: a second run only rebuilds what changed (and ccache serves the rest).
+set(flags "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1")
+execute_process(
+  COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
+          -DCMAKE_BUILD_TYPE=Sanitize "-DCMAKE_CXX_FLAGS=${flags}"
+          "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
+          -DHOPPER_BUILD_BENCH=OFF -DHOPPER_BUILD_TESTS=ON -DHOPPER_SANITIZE_TEST=OFF
+          -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "configuring the sanitizer tree failed:\n${out}\n${err}")
+endif()
+string(TIMESTAMP t0 "%s")
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR} --target hopper hopper_cli_tests
+                        -j ${JOBS}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  string(LENGTH "${out}" n)
+  math(EXPR start "${n} - 4000")
+  if(start LESS 0)
+    set(start 0)
+  endif()
+  string(SUBSTRING "${out}" ${start} -1 tail)
+  message(FATAL_ERROR "building the sanitizer tree failed:\n${tail}\n${err}")
+endif()
+string(TIMESTAMP t1 "%s")
+math(EXPR build_s "${t1} - ${t0}")
+message("sanitizer build: ${build_s} s")
+set(ENV{ASAN_OPTIONS} "detect_leaks=1:exitcode=86:strict_string_checks=1:detect_stack_use_after_return=1")
+set(ENV{UBSAN_OPTIONS} "print_stacktrace=1:halt_on_error=1:exitcode=86")
+execute_process(COMMAND ${WORK_DIR}/hopper_cli_tests --gtest_brief=1
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(TIMESTAMP t2 "%s")
+math(EXPR run_s "${t2} - ${t1}")
+message("${out}\n${err}\nsanitizer tests: ${run_s} s")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "CLI/hostile tests under ASan+UBSan failed (exit ${rc})")
+endif()
