@@ -25,7 +25,7 @@ void add_ga_budget_options(CLI::App& sub, GeneticSearchOptions& o, std::string& 
       ->check(integer_in(2, static_cast<long long>(kMaxNodes)));
   sub.add_option("--window", o.window, "activation window T_w [s]")
       ->capture_default_str()
-      ->check(number_in(0, kMaxWindow, true));
+      ->check(number_in(kMinWindow, kMaxWindow));
   sub.add_option("--interpolation", interpolation, "pchip | linear")->capture_default_str();
   sub.add_option("--nlopt-evals", o.nlopt_max_evaluations, "NLopt refinement budget per island")
       ->capture_default_str()

@@ -293,10 +293,11 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --out: cannot write '{dir}': it is a folder"},
         // 12: bad values and unwritable outputs are caught before the computation.
-        BadInput{"row12_ga_window",
-                 {"ga", "--window", "1e308"},
-                 2,
-                 "[error] --window: must be a finite number in (0, 100] (got '1e308')" + kGaHelp},
+        BadInput{
+            "row12_ga_window",
+            {"ga", "--window", "1e308"},
+            2,
+            "[error] --window: must be a finite number in [0.001, 100] (got '1e308')" + kGaHelp},
         BadInput{"row12_ga_history_path",
                  {"ga", "--history", "{dir}/missing/h.csv"},
                  2,

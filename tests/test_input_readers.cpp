@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
@@ -81,12 +82,27 @@ TEST(ProfileFields, RangesBoundWhatAFileCanAskFor) {
             }),
             "activation.nodes[1] must be a number in [0, 1] (got 2)");
   EXPECT_NO_THROW(activation_from_json(sym(""), model));
+  // Found by fuzzing: a kappa below the admissible one made a_S exceed 1 without a word.
+  EXPECT_EQ(error_of([&] {
+              activation_from_json(
+                  nlohmann::json::parse(R"({"kind":"symmetric","kappa":1.3,"y0_m":1.08})"), model);
+            }),
+            "activation.kappa = 1.3 is too small for y0_m = 1.08 m on this system: max a_S = "
+            "1.12498 > 1");
 }
 
 TEST(ActivationCsv, AcceptsAByteOrderMark) {
   const CsvTable t = parse_activation_csv("\xEF\xBB\xBFt_s,a\r\n0,0.5\r\n0.5,0.7\r\n", "bom.csv");
   ASSERT_EQ(t.t.size(), 2u);
   EXPECT_DOUBLE_EQ(t.a[1], 0.7);
+}
+
+TEST(ActivationCsv, TimesTooCloseAreRefused) {
+  // Found by fuzzing: points 1e-312 s apart made the PCHIP slopes overflow to a NaN activation.
+  EXPECT_EQ(error_of([&] { parse_activation_csv("a,t_s\n0.1,0\n0.2,1e-312\n", "c.csv"); }),
+            "c.csv:3: times must increase by at least 1e-9 s (t_s = 1e-312 after 0)");
+  EXPECT_THROW(TabulatedProfile({0.0, 1e-12}, {0.1, 0.2}, Interpolation::pchip), InputError);
+  EXPECT_THROW(NodalProfile({0.1, 0.2}, 1e-300), InputError);
 }
 
 TEST(ActivationCsv, GarbageIsClippedInTheMessage) {

@@ -73,9 +73,9 @@ InterpolatedCurve::InterpolatedCurve(std::vector<double> t, std::vector<double> 
       os << "profile: value " << a_[i] << " at point " << i << " is outside [0, 1]";
       throw InputError(os.str());
     }
-    if (i > 0 && !(t_[i] > t_[i - 1])) {
-      throw InputError("profile: times must be strictly increasing (point " + std::to_string(i) +
-                       ")");
+    if (i > 0 && !(t_[i] - t_[i - 1] >= kMinPointSpacing)) {
+      throw InputError("profile: times must increase by at least 1e-9 s (point " +
+                       std::to_string(i) + ")");
     }
   }
   if (interpolation_ == Interpolation::pchip) {
@@ -154,8 +154,8 @@ nlohmann::json NodalProfile::to_json() const {
 std::shared_ptr<NodalProfile> NodalProfile::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw InputError("nodal activation must be an object");
   std::vector<double> nodes = json_numbers(j, "activation", "nodes", 0.0, 1.0, kMaxNodes);
-  double window = json_number_or(j, "activation", "t_end_s", 0.0, kMaxWindow, 0.5);
-  window = json_number_or(j, "activation", "window_s", 0.0, kMaxWindow, window);
+  double window = json_number_or(j, "activation", "t_end_s", kMinWindow, kMaxWindow, 0.5);
+  window = json_number_or(j, "activation", "window_s", kMinWindow, kMaxWindow, window);
   const Interpolation interp =
       parse_interpolation(json_string_or(j, "activation", "interpolation", "pchip"));
   const Extension ext = parse_extension(json_string_or(j, "activation", "extension", "hold"));

@@ -80,11 +80,19 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
     if (!(y0 > l0)) throw InputError("activation.y0_m must exceed l0 = " + short_number(l0) + " m");
     const int n = static_cast<int>(
         json_integer_or(a, "activation", "half_intervals", 4, kSymmetricMaxHalfIntervals, 256));
+    std::shared_ptr<SymmetricActivation> s;
     try {
-      return std::make_shared<SymmetricActivation>(model, y0, kappa, n, extension_field(a));
+      s = std::make_shared<SymmetricActivation>(model, y0, kappa, n, extension_field(a));
     } catch (const ComputationError& e) {
       throw InputError(std::string("symmetric activation cannot be rebuilt: ") + e.what());
     }
+    // A kappa below the design's minimum gives a_S > 1, which no muscle can produce (found
+    // by fuzzing: such files were analysed silently).
+    if (!(s->max_value() <= 1 + 1e-9))
+      throw InputError("activation.kappa = " + short_number(kappa) +
+                       " is too small for y0_m = " + short_number(y0) +
+                       " m on this system: max a_S = " + short_number(s->max_value()) + " > 1");
+    return s;
   }
   if (kind == "constant") {
     return std::make_shared<ConstantActivation>(json_number(a, "activation", "a", 0.0, 1.0));
@@ -96,8 +104,12 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
 }
 
 LoadedProfile read_profile_file(const std::string& path) {
+  return profile_from_document(read_json_file(path, "profile file"), path);
+}
+
+LoadedProfile profile_from_document(nlohmann::json document, const std::string& path) {
   LoadedProfile out;
-  out.document = read_json_file(path, "profile file");
+  out.document = std::move(document);
   const auto& d = out.document;
   try {
     if (!d.is_object() || !d.contains("format") || d["format"] != "hopper-profile") {

@@ -136,8 +136,8 @@ CsvTable parse_activation_csv(std::string_view text, const std::string& source) 
     if (a < 0 || a > 1) {
       throw fail(line_no, "activation a = " + short_number(a) + " is outside [0, 1]");
     }
-    if (!table.t.empty() && !(t > table.t.back())) {
-      throw fail(line_no, "times must be strictly increasing (t_s = " + short_number(t) +
+    if (!table.t.empty() && !(t - table.t.back() >= kMinPointSpacing)) {
+      throw fail(line_no, "times must increase by at least 1e-9 s (t_s = " + short_number(t) +
                               " after " + short_number(table.t.back()) + ")");
     }
     if (table.t.size() >= kMaxTablePoints)

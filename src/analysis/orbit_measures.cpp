@@ -4,6 +4,7 @@
 
 #include "hopper/analysis/elasticity.hpp"
 #include "hopper/analysis/force_contraction_recorder.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
@@ -23,7 +24,7 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
   out.orbit = find_periodic_orbit(model, activation, y_start, options.fixed_point);
   if (!out.orbit.ok()) {
     out.fail(
-        "no periodic orbit found from y0 = " + std::to_string(y_start) + " m: " + out.orbit.message,
+        "no periodic orbit found from y0 = " + short_number(y_start) + " m: " + out.orbit.message,
         out.orbit.termination);
     return out;
   }

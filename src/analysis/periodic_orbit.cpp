@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -45,14 +46,13 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
   for (int i = 0; i < options.warmup_iterations; ++i) {
     const ApexReturn r = apex_return(model, activation, y, options.simulation);
     if (!r.ok)
-      return fail("return map failed during warm-up at y = " + std::to_string(y) + " m (" +
+      return fail("return map failed during warm-up at y = " + short_number(y) + " m (" +
                   to_string(r.status) + ")");
     y = r.next_apex;
   }
   ApexReturn r0 = apex_return(model, activation, y, options.simulation);
   if (!r0.ok)
-    return fail("no apex return from y = " + std::to_string(y) + " m (" + to_string(r0.status) +
-                ")");
+    return fail("no apex return from y = " + short_number(y) + " m (" + to_string(r0.status) + ")");
   double y_prev = y, f_prev = r0.next_apex - y;
   if (std::abs(f_prev) <= options.tolerance) {
     fp.termination = Termination::converged;
@@ -67,7 +67,7 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
     if (!(y > l0)) return fail("secant iterate left the section (y <= l0)");
     const ApexReturn r = apex_return(model, activation, y, options.simulation);
     if (!r.ok)
-      return fail("no apex return from y = " + std::to_string(y) + " m (" + to_string(r.status) +
+      return fail("no apex return from y = " + short_number(y) + " m (" + to_string(r.status) +
                   ")");
     const double f = r.next_apex - y;
     if (std::abs(f) <= options.tolerance) {

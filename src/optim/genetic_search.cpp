@@ -43,8 +43,9 @@ std::string GeneticSearchOptions::check() const {
   };
   if (nodes < 2 || nodes > static_cast<int>(kMaxNodes))
     return bad("the number of nodes must lie" + range(2, kMaxNodes));
-  if (!(window > 0) || !(window <= kMaxWindow))
-    return bad("the window T_w must lie in (0, " + short_number(kMaxWindow) + "] s");
+  if (!(window >= kMinWindow && window <= kMaxWindow))
+    return bad("the window T_w must lie in [" + short_number(kMinWindow) + ", " +
+               short_number(kMaxWindow) + "] s");
   if (population < 4 || population > kGaMaxPopulation)
     return bad("the sga population must lie" + range(4, kGaMaxPopulation));
   if (generations < 1 || generations > kGaMaxGenerations)

@@ -223,7 +223,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
                                   ? 0.5 * unit(1.0 / (std::abs(hop.end.ydot) + 1e-3))
                               : hop.status == HopStatus::stuck_in_stance ? 0.6
                                                                          : 0.0;
-          note(3, prog, "first hop from y = " + std::to_string(y) + " m: " + to_string(hop.status));
+          note(3, prog, "first hop from y = " + short_number(y) + " m: " + to_string(hop.status));
         } else {
           note(2, 0.5 * made / (options_.warmup_hops + 1.0),
                "hop " + std::to_string(made + 1) + " failed: " + to_string(hop.status));
@@ -263,8 +263,8 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     }
     if (!is_asymptotically_stable(mono.floquet)) {
       note(1, unit(1.0 / std::abs(mono.floquet)),
-           "orbit at y = " + std::to_string(fp.y) +
-               " m is unstable (mu = " + std::to_string(mono.floquet) + ")");
+           "orbit at y = " + short_number(fp.y) +
+               " m is unstable (mu = " + short_number(mono.floquet) + ")");
       continue;
     }
 

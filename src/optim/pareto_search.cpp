@@ -14,6 +14,7 @@
 
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -21,9 +22,9 @@ std::string ParetoOptions::check() const {
   auto bad = [](const std::string& m) { return m; };
   if (nodes < 2 || nodes > static_cast<int>(kMaxNodes))
     return bad("the number of nodes must lie in [2, " + std::to_string(kMaxNodes) + "]");
-  if (!(window > 0) || !(window <= kMaxWindow))
-    return bad("the window T_w must lie in (0, " + std::to_string(static_cast<int>(kMaxWindow)) +
-               "] s");
+  if (!(window >= kMinWindow && window <= kMaxWindow))
+    return bad("the window T_w must lie in [" + short_number(kMinWindow) + ", " +
+               short_number(kMaxWindow) + "] s");
   if (population < 8 || population % 4 != 0 || population > kGaMaxPopulation) {
     return bad("nsga2 needs a population that is a multiple of 4 in [8, " +
                std::to_string(kGaMaxPopulation) + "]");

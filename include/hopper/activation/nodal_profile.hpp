@@ -29,7 +29,10 @@ namespace hopper {
 /// Limits of a nodal profile (GA --nodes, --window and profile files): they bound the size
 /// of a profile and of a search over it.
 constexpr std::size_t kMaxNodes = 1000;
-constexpr double kMaxWindow = 100.0;  ///< T_w [s]
+constexpr double kMinWindow = 1e-3, kMaxWindow = 100.0;  ///< T_w [s]
+/// Points of a profile lie at least this far apart [s]: closer ones make the interpolant's
+/// slopes overflow (a fuzzer found NaN activations from times 1e-312 s apart).
+constexpr double kMinPointSpacing = 1e-9;
 
 enum class Interpolation { pchip, linear };
 Interpolation parse_interpolation(const std::string& name);  ///< throws InputError
@@ -41,7 +44,8 @@ std::string to_string(Interpolation i);
 class InterpolatedCurve {
  public:
   InterpolatedCurve() = default;
-  /// Throws InputError unless >= 2 points, t strictly increasing, finite a in [0, 1].
+  /// Throws InputError unless >= 2 points, t increasing by at least kMinPointSpacing, finite
+  /// a in [0, 1].
   InterpolatedCurve(std::vector<double> t, std::vector<double> a, Interpolation interpolation);
 
   double value(double t) const;       ///< clamped to [0, 1]

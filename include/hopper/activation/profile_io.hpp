@@ -11,8 +11,8 @@
 // Field ranges checked on reading (they bound the work and memory a file can ask for):
 //   symmetric: kappa in [1, 100], y0_m in (l0, l0 + 100 m], half_intervals integer in
 //   [4, 65536] (default 256); constant: a in [0, 1]; nodal: 2..1000 nodes in [0, 1],
-//   window_s in (0, 100] s; tabulated: 2..10^6 points. Files: JSON of at most 256 MB,
-//   nested at most 64 levels (json_file.hpp). Errors name the file and the field
+//   window_s in [0.001, 100] s; tabulated: 2..10^6 points >= 1e-9 s apart. Files: JSON of at most
+//   256 MB, nested at most 64 levels (json_file.hpp). Errors name the file and the field
 //   ("profile file 'x.json': activation.kappa must be a number in [1, 100] (got 1e+308)").
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -60,6 +60,8 @@ struct LoadedProfile {
 
 /// Reads and checks a profile file (throws InputError naming the file and the problem).
 LoadedProfile read_profile_file(const std::string& path);
+/// The checks of read_profile_file on a parsed document; `path` names it in messages.
+LoadedProfile profile_from_document(nlohmann::json document, const std::string& path);
 
 /// Writes JSON atomically (temporary file + rename); throws InputError if not writable.
 void write_json_file(const std::string& path, const nlohmann::json& doc);

@@ -65,7 +65,7 @@ struct GeneticSearchOptions {
   unsigned seed = 20240601u;
   // The profile.
   int nodes = 12;       ///< in [2, kMaxNodes]
-  double window = 0.5;  ///< T_w [s], in (0, kMaxWindow]
+  double window = 0.5;  ///< T_w [s], in [kMinWindow, kMaxWindow]
   Interpolation interpolation = Interpolation::pchip;
   Extension extension = Extension::hold;
   // The objective.
