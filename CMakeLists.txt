@@ -22,6 +22,7 @@ if(HOPPER_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(HOPPER_BUILD_PYTHON "Build the Python module (when pybind11, Python and NumPy are found)" ON)
 
 # ccache, when present, makes rebuilds across build trees cheap; it changes no output.
 find_program(HOPPER_CCACHE ccache)
@@ -35,6 +36,12 @@ find_package(NLopt REQUIRED)
 find_package(Pagmo REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# MPI is optional (DESIGN.md "Scale-out"): with it the CLI distributes sweeps and basin grids
+# over ranks (target hopper_mpi, src/experiments/mpi/); the library layers never need it.
+option(HOPPER_WITH_MPI "Build MPI support into the CLI when an MPI is found" ON)
+if(HOPPER_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 include(GNUInstallDirs)
 set(HOPPER_WARNINGS -Wall -Wextra -Wshadow)
@@ -94,6 +101,17 @@ target_link_libraries(hopper PRIVATE hopper::hopper CLI11::CLI11 spdlog::spdlog)
 target_compile_options(hopper PRIVATE ${HOPPER_WARNINGS})
 # Each subcommand file defines its own `reg` in an anonymous namespace: never one unity TU.
 set_target_properties(hopper PROPERTIES UNITY_BUILD OFF)
+if(MPI_CXX_FOUND)
+  # Not a layer and not installed: the MPI scheduler is the CLI's (STYLE.md 15).
+  add_library(hopper_mpi STATIC src/experiments/mpi/mpi_scheduler.cpp)
+  target_link_libraries(hopper_mpi PUBLIC hopper_experiments PRIVATE MPI::MPI_CXX Threads::Threads)
+  target_compile_options(hopper_mpi PRIVATE ${HOPPER_WARNINGS})
+  target_link_libraries(hopper PRIVATE hopper_mpi)
+  target_compile_definitions(hopper PRIVATE HOPPER_WITH_MPI=1)
+  message(STATUS "hopper: MPI support on (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "hopper: MPI not found, the CLI runs sweeps on threads only")
+endif()
 
 # Package: `find_package(hopper)` then `target_link_libraries(app PRIVATE hopper::hopper)`.
 include(CMakePackageConfigHelpers)
@@ -112,8 +130,17 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/hopperConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/hopperConfig.cmake ${CMAKE_BINARY_DIR}/hopperConfigVersion.cmake
         DESTINATION ${HOPPER_CMAKE_DIR})
 
+# The Python module `hopper` (python/): built into build/python when pybind11, the Python
+# development files and NumPy are found for the interpreter (Debian's /usr/bin/python3 by
+# default: the `python3` on PATH may be another interpreter without NumPy).
 if(HOPPER_BUILD_TESTS)
   enable_testing()
+endif()
+if(HOPPER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(HOPPER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # The command-line tests drive the binary only (no library): a tree of its own, e.g. the
@@ -131,6 +158,9 @@ if(HOPPER_BUILD_TESTS)
     target_compile_options(${t} PRIVATE ${HOPPER_WARNINGS})
     target_compile_definitions(${t} PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"
                                HOPPER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    if(MPI_CXX_FOUND)
+      target_compile_definitions(${t} PRIVATE HOPPER_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
     add_dependencies(${t} hopper)
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()

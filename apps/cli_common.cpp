@@ -34,7 +34,7 @@ void SystemOptions::add_to(CLI::App& app) {
                ->capture_default_str();
   app.add_option("--param", params,
                  "override a Table 1 parameter, name=value (l0 m g Fmax lopt w vmax K N k mu); "
-                 "repeatable")
+                 "repeatable. w has no effect: c is fixed by f_l(l0) = 0.8, which cancels w")
       ->take_all();
   app.add_option("--config", config, "JSON file of parameter overrides {\"Fmax\": 2000, ...}");
 }
@@ -52,6 +52,14 @@ SystemOverrides SystemOptions::overrides() const {
   for (const auto& a : params) {
     o.parameters.push_back(with_option("--param", [&] { return Parameters::parse_assignment(a); }));
   }
+  for (const auto& [name, value] : o.parameters) {
+    if (name == "w") {
+      spdlog::warn(
+          "parameter w has no effect: the Hill f_l curvature c is fixed by f_l(l0) = 0.8, "
+          "which makes f_l independent of w");
+      break;
+    }
+  }
   return o;
 }
 
@@ -65,7 +73,12 @@ SystemSpec SystemOptions::base() const {
 void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
   app.add_option("--activation", activation_file,
                  "saved profile (JSON), or a CSV with columns t_s,a; without it the symmetric "
-                 "a_S is designed on the fly");
+                 "a_S is designed on the fly. The profile's signal a(t_a) is frozen: a symmetric "
+                 "profile is the a_S designed at its own recorded parameters, also when "
+                 "--fl/--fv/--param change the system (see --redesign)");
+  app.add_flag("--redesign", redesign,
+               "with --activation of a symmetric profile and a changed system: rebuild a_S from "
+               "its stored kappa and y0 on that system instead of freezing the signal");
   app.add_option("--y0", y0, y0_help + "; in (l0, l0 + 100 m]")->check(number_in(0, 1000, true));
 }
 
@@ -79,7 +92,9 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
   if (sys.given() && !is_csv_path(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");
   }
-  Controller c = controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0);
+  Controller c =
+      controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0,
+                           ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen);
   const double l0 = c.system.parameters.l0;
   if (ctl.y0 && !(*ctl.y0 > l0 && *ctl.y0 <= l0 + kMaxApexRise))
     throw InputError("--y0: the start apex height must lie in (l0, l0 + " +
@@ -89,16 +104,5 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
-
-nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
-                            std::uint64_t seed) {
-  LimOptions base;
-  base.seed = seed;
-  base.interrupt = interrupt_flag();
-  const LimValues lims = compute_lims(model, activation, y_star, {1, 2, 3}, base);
-  if (lims.interrupted) throw Interrupted(lims.message);
-  if (!lims.message.empty()) throw ComputationError(lims.message);
-  return nlohmann::json(lims.values);
-}
 
 }  // namespace hopper::cli

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "cli_common.hpp"
+#include "distribution.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
@@ -96,13 +97,28 @@ int run_basin(const BasinArgs& args) {
     throw InputError("--grid: " + quote_input(args.grid) +
                      " needs at least 2 points per axis and at most 5e7 points in all");
   opt.validate();
-  check_output_option("--out", args.out);  // before the computation, creating nothing
+  // Under mpirun the grid points are handed out by rank 0 (only it writes and prints).
+  auto scheduler = make_scheduler(args.threads);
+  if (launched_by_mpi_launcher()) {
+    opt.map_points = [&](std::size_t n, const std::function<TrajectoryOutcome(std::size_t)>& f) {
+      const auto bytes = map_items(*scheduler, n, [&](std::size_t k) {
+        const TrajectoryOutcome o = f(k);
+        return std::to_string(static_cast<int>(o.fate)) + " " + std::to_string(o.hops);
+      });
+      std::vector<TrajectoryOutcome> out(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        int fate = 0;
+        std::sscanf(bytes[k].c_str(), "%d %d", &fate, &out[k].hops);
+        out[k].fate = static_cast<TrajectoryFate>(fate);
+      }
+      return out;
+    };
+  }
+  // Before the computation, creating nothing.
+  if (scheduler->is_root()) check_output_option("--out", args.out);
 
   Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-  if (!fp.ok())
-    throw ComputationError("no periodic orbit from y0 = " + short_number(c.start_height) +
-                           " m: " + fp.message);
+  const FixedPoint fp = controller_orbit(c);
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
   ThrottledProgress progress("basin grid points", !global_flags().quiet);
@@ -110,32 +126,13 @@ int run_basin(const BasinArgs& args) {
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
   throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(r.message);
+  if (!scheduler->is_root()) return 0;
   if (!args.out.empty()) {
     r.write_csv(args.out);
     spdlog::info("basin written to {}", args.out);
   }
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"controller", c.label},
-                           {"plane", args.plane},
-                           {"grid", {r.nx, r.ny}},
-                           {"y_star", fp.y},
-                           {"radius", r.radius},
-                           {"radius_limited_by_grid", r.radius_limited_by_grid},
-                           {"converging_points", r.converging},
-                           {"points", r.points.size()},
-                           {"apex_returns", r.apex_returns},
-                           {"neighbourhood_m", r.neighbourhood},
-                           {"threads", r.threads}};
-  if (!r.radius_limited_by_grid)
-    result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
-                                       {"ta_s", r.closest_nonconverging.ta},
-                                       {"ydot_mps", r.closest_nonconverging.ydot},
-                                       {"reason", to_string(r.closest_nonconverging.fate)}};
-  if (r.has_interval)
-    result["interval"] = {
-        {"lower_m", r.interval.lower},           {"upper_m", r.interval.upper},
-        {"radius", r.interval.radius},           {"lower_limit", r.interval.lower_limit},
-        {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+  nlohmann::json result = basin_report(c, r);
+  if (launched_by_mpi_launcher()) result["scheduler"] = scheduler->name();  // only under MPI
   if (!args.out.empty()) result["out"] = args.out;
   if (global_flags().json) {
     print_json(result);

@@ -26,8 +26,8 @@ struct SimulateArgs {
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
   int hops = 5;
-  double dt = 1e-3;
-  double max_stance_time = 3.0;
+  double dt = 1e-3;  // output sampling [s] (presentation, not physics)
+  double max_stance_time = SimulationOptions{}.max_stance_time;
   std::string out;
 };
 
@@ -97,17 +97,7 @@ int run_simulate(const SimulateArgs& args) {
   CsvSink sink(file ? file->stream() : std::cout, args.dt);
   const Simulation sim = simulate(*c.model, *c.activation, start, args.hops, opt, &sink);
   if (file) file->commit();
-  nlohmann::json apexes = nlohmann::json::array();
-  for (const auto& h : sim.hops)
-    if (h.status == HopStatus::apex) apexes.push_back(h.end.y);
-  nlohmann::json summary = {{"controller", c.label},
-                            {"system", to_json(c.system)},
-                            {"start", {{"y", start.y}, {"ydot", start.ydot}, {"ta", start.ta}}},
-                            {"hops", sim.hops.size()},
-                            {"status", to_string(sim.status)},
-                            {"time_s", sim.time},
-                            {"apex_heights_m", apexes},
-                            {"rows", sink.rows}};
+  nlohmann::json summary = simulation_report(c, start, sim, sink.rows);
   if (!args.out.empty()) summary["out"] = args.out;
   if (global_flags().json) print_json(summary);
   if (sim.status != HopStatus::apex) {

@@ -35,3 +35,13 @@ if(HOPPER_SANITIZE_TEST)
   set_tests_properties(sanitize.cli_and_hostile_tests_asan_ubsan PROPERTIES
                        LABELS sanitize TIMEOUT 3600)
 endif()
+# The README's tables are generated from results/ (scripts/update_readme.py): fail when the
+# committed README and the committed results disagree.
+find_program(HOPPER_PYTHON_FOR_SCRIPTS NAMES python3)
+if(HOPPER_PYTHON_FOR_SCRIPTS)
+  add_test(NAME docs.readme_tables_match_results
+           COMMAND ${HOPPER_PYTHON_FOR_SCRIPTS} ${CMAKE_SOURCE_DIR}/scripts/update_readme.py --check)
+endif()
+
+# Library layers include only layers below them (no include cycle between src/ folders).
+add_test(NAME layers.include_only_lower_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh)

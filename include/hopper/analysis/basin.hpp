@@ -94,6 +94,13 @@ struct BasinOptions {
   /// Polled between chunks of grid points: the run ends early with Termination::interrupted
   /// (points not reached keep the fate sample_limit and hops = 0).
   Interrupt interrupt;
+  /// Where the grid points are classified: called with the point count and the
+  /// classification of point k, returns the outcomes in index order. Empty: threads of this
+  /// process (`threads`). A scheduler may run them elsewhere (experiments/scheduler.hpp:
+  /// MPI ranks); the outcomes do not depend on where they ran.
+  std::function<std::vector<TrajectoryOutcome>(
+      std::size_t n, const std::function<TrajectoryOutcome(std::size_t)>& classify)>
+      map_points;
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError

@@ -38,6 +38,12 @@ std::vector<std::pair<std::string, double>> read_parameter_config(const std::str
 /// l0 + 0.01 ... l0 + 0.12).
 double default_start_height(const Parameters& p);
 
+/// Where `returnmap` (and a sweep's search for every fixed point) scans the apex map by
+/// default [m]: from just above the touch-down height, l0 + 1e-4, to 0.15 m above the
+/// controller's start height — wide enough for the unstable orbits below the stable ones
+/// and for the stable ones of perturbed parameters.
+std::pair<double, double> default_return_map_range(const Parameters& p, double start_height);
+
 struct Controller {
   SystemSpec system;
   std::shared_ptr<const HopperModel> model;
@@ -52,10 +58,23 @@ struct Controller {
 /// Throws ComputationError when no admissible design exists.
 Controller symmetric_controller(const SystemSpec& system, std::optional<double> y0 = {});
 
+/// How a profile file that stores a recipe rather than a table (a_S: kappa and y0) is read
+/// on a system other than its own.
+enum class ProfileReading {
+  /// The signal a(t_a) is frozen: a_S is built on the system recorded in the file (where it
+  /// was designed) and then runs unchanged on the overridden system.
+  frozen,
+  /// a_S is rebuilt from the stored kappa and y0 on the overridden system (its reference
+  /// orbit changes with the parameters, which keeps y* at y0).
+  redesign
+};
+
 /// Loads a profile file: JSON (the system recorded in it, with `overrides` applied) or CSV
 /// (t_s,a rows, run on `csv_system`). The search starts at `y0` if given, else at the
-/// orbit recorded in the file, else at default_start_height. Throws InputError.
+/// orbit recorded in the file, else at default_start_height. `reading` matters only for a
+/// symmetric profile with overrides. Throws InputError.
 Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
-                                const SystemSpec& csv_system, std::optional<double> y0 = {});
+                                const SystemSpec& csv_system, std::optional<double> y0 = {},
+                                ProfileReading reading = ProfileReading::frozen);
 
 }  // namespace hopper
