@@ -13,7 +13,9 @@
 #include "cli_common.hpp"
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "interrupt.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -27,11 +29,12 @@ struct BaselineArgs {
 int run_baselines(BaselineArgs& args) {
   GeneticSearchOptions& o = args.ga;
   o.interpolation = parse_interpolation(args.interpolation);
+  o.interrupt = interrupt_flag();
   o.validate();
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       access(args.out_dir.c_str(), W_OK) != 0) {
-    throw InputError("--out-dir '" + args.out_dir + "' is not a writable folder");
+    throw InputError("--out-dir: " + quote_input(args.out_dir) + " is not a writable folder");
   }
   BaselineSetOptions set;
   set.parameters = args.system.resolve().parameters;
@@ -46,6 +49,7 @@ int run_baselines(BaselineArgs& args) {
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<BaselineOutcome> results = regenerate_baselines(set);
+  for (const BaselineOutcome& b : results) throw_if_interrupted(b.result);
   nlohmann::json rows = nlohmann::json::array();
   std::vector<std::string> failures;
   for (const BaselineOutcome& b : results) {

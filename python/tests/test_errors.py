@@ -57,8 +57,8 @@ def test_errors_are_catchable_as_hopper_errors():
 @pytest.mark.parametrize("t,a,message", [
     ([0.0, 0.1, 0.2], [0.0, 1.5, 0.2], r"value 1.5 at point 1 is outside \[0, 1\]"),
     ([0.0, 0.1, 0.2], [0.0, -0.1, 0.2], r"outside \[0, 1\]"),
-    ([0.0, 0.2, 0.1], [0.1, 0.2, 0.3], "times must be strictly increasing"),
-    ([0.0, 0.0], [0.1, 0.2], "times must be strictly increasing"),
+    ([0.0, 0.2, 0.1], [0.1, 0.2, 0.3], "times must increase by at least"),
+    ([0.0, 0.0], [0.1, 0.2], "times must increase by at least"),
     ([0.0, math.nan], [0.1, 0.2], "not finite"),
     ([0.0, 0.1, 0.2], [0.1, 0.2], "as many times as values"),
     ([0.0], [0.1], "at least two points"),

@@ -13,8 +13,8 @@
 namespace hopper {
 
 struct ParetoOptions {
-  int population = 48;  ///< nsga2 needs a multiple of 4, >= 8
-  int generations = 100;
+  int population = 48;    ///< nsga2 needs a multiple of 4 in [8, kGaMaxPopulation]
+  int generations = 100;  ///< in [1, kGaMaxGenerations]
   unsigned seed = 20240601u;
   int nodes = 12;
   double window = 0.5;
@@ -27,6 +27,8 @@ struct ParetoOptions {
   double eta_m = 20.0;
   bool parallel = true;  ///< thread_bfe batch evaluation
   GaProgressCallback progress;
+  /// Polled after every generation: the search ends early with Termination::interrupted.
+  Interrupt interrupt;
   std::string check() const;  ///< empty if valid, otherwise what is wrong
   void validate() const;      ///< throws InputError with check()'s message
   nlohmann::json to_json() const;
@@ -38,7 +40,8 @@ struct ParetoPoint {
   bool analysed = false;   ///< the re-analysis succeeded
 };
 
-struct ParetoResult {
+/// Converged when every generation ran; interrupted (front empty) when stopped on request.
+struct ParetoResult : Outcome {
   std::vector<ParetoPoint> front;  ///< non-dominated stable profiles, P_H descending
   long long evaluations = 0;
   double wall_time_s = 0;
