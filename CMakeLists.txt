@@ -12,6 +12,16 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static layers also go into the Py
 
 option(HOPPER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HOPPER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# libFuzzer targets for the input readers (docs/fuzzing.md): a clang tree of its own, every
+# library instrumented for coverage, ASan and UBSan. Not part of the default build.
+option(HOPPER_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(HOPPER_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HOPPER_BUILD_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 option(HOPPER_BUILD_PYTHON "Build the Python module (when pybind11, Python and NumPy are found)" ON)
 
 # ccache, when present, makes rebuilds across build trees cheap; it changes no output.
@@ -89,6 +99,8 @@ file(GLOB HOPPER_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(hopper ${HOPPER_APP_SOURCES})
 target_link_libraries(hopper PRIVATE hopper::hopper CLI11::CLI11 spdlog::spdlog)
 target_compile_options(hopper PRIVATE ${HOPPER_WARNINGS})
+# Each subcommand file defines its own `reg` in an anonymous namespace: never one unity TU.
+set_target_properties(hopper PROPERTIES UNITY_BUILD OFF)
 if(MPI_CXX_FOUND)
   # Not a layer and not installed: the MPI scheduler is the CLI's (STYLE.md 15).
   add_library(hopper_mpi STATIC src/experiments/mpi/mpi_scheduler.cpp)
@@ -131,18 +143,36 @@ endif()
 if(HOPPER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # The command-line tests drive the binary only (no library): a tree of its own, e.g. the
+  # sanitizer build (cmake/sanitize_test.cmake), needs just `hopper` and `hopper_cli_tests`.
+  set(HOPPER_CLI_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_cli.cpp
+                              ${CMAKE_SOURCE_DIR}/tests/test_hostile.cpp)
   file(GLOB HOPPER_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  list(REMOVE_ITEM HOPPER_TEST_SOURCES ${HOPPER_CLI_TEST_SOURCES})
   add_executable(hopper_tests ${HOPPER_TEST_SOURCES})
   target_link_libraries(hopper_tests PRIVATE hopper::hopper GTest::gtest GTest::gtest_main)
-  target_compile_options(hopper_tests PRIVATE ${HOPPER_WARNINGS})
-  target_compile_definitions(hopper_tests PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"
-                             HOPPER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  if(MPI_CXX_FOUND)
-    target_compile_definitions(hopper_tests PRIVATE HOPPER_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  endif()
-  add_dependencies(hopper_tests hopper)
-  gtest_discover_tests(hopper_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  add_executable(hopper_cli_tests ${HOPPER_CLI_TEST_SOURCES})
+  target_link_libraries(hopper_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                        GTest::gtest_main)
+  foreach(t hopper_tests hopper_cli_tests)
+    target_compile_options(${t} PRIVATE ${HOPPER_WARNINGS})
+    target_compile_definitions(${t} PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"
+                               HOPPER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    if(MPI_CXX_FOUND)
+      target_compile_definitions(${t} PRIVATE HOPPER_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
+    add_dependencies(${t} hopper)
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
   include(cmake/project_tests.cmake)
+endif()
+
+if(HOPPER_BUILD_FUZZ)
+  foreach(target config profile activation_csv)
+    add_executable(fuzz_${target} tests/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE hopper_activation)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 if(HOPPER_BUILD_BENCH)

@@ -13,6 +13,7 @@
 #include "gnuplot_render.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/continuation.hpp"
+#include "interrupt.hpp"
 #include "output_files.hpp"
 
 namespace hopper::cli {
@@ -137,17 +138,17 @@ int run_continue(const ContinueArgs& a) {
   o.max_step = a.max_step;
   o.initial_step = std::min(o.initial_step, o.max_step);
   o.min_step = std::min(o.min_step, o.initial_step);
-  const auto& stop = install_stop_handlers();
-  o.interrupt = Interrupt{&stop};
+  o.interrupt = interrupt_flag();
   {
     const std::string e = o.check();
     if (!e.empty()) throw InputError(e);
   }
-  if (!a.out.empty()) write_text_file(a.out, "");  // fail early if it cannot be written
+  check_output_option("--out", a.out);  // fail early, creating nothing
 
   spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, a.vary,
                number(o.from), number(o.to), number(base));
   const ContinuationResult r = continue_fixed_points(c.system, *c.activation, c.start_height, o);
+  throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(c.label + ": " + r.message);
   spdlog::info("{}", r.brief());
 

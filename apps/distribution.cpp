@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <csignal>
-
 #include "hopper/common/errors.hpp"
 #ifdef HOPPER_WITH_MPI
 #include "hopper/experiments/mpi_scheduler.hpp"
@@ -22,23 +20,6 @@ std::unique_ptr<Scheduler> make_scheduler(int threads) {
       "started by an MPI launcher with several ranks, but this hopper was built without MPI "
       "(install libopenmpi-dev and reconfigure)");
 #endif
-}
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int sig) {
-  if (g_stop.load()) {
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-  }
-  g_stop.store(true);
-}
-}  // namespace
-
-const std::atomic<bool>& install_stop_handlers() {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  return g_stop;
 }
 
 }  // namespace hopper::cli

@@ -36,7 +36,7 @@ except KeyboardInterrupt:
 """
 
 # (call, a budget of a few seconds, a budget of about a minute whose work items stay short)
-CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "1000000"), ("ga", "150", "2000"),
+CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "100000"), ("ga", "150", "2000"),
          ("pareto", "150", "2000")]
 
 

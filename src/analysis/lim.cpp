@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <random>
 #include <unordered_map>
 
 #include "hopper/analysis/lim_random.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -48,9 +49,12 @@ std::string LimOptions::check() const {
     return "LIM dimension must be 1, 2 or 3 (got " + std::to_string(dimension) + ")";
   if (cells < 3)
     return "LIM needs at least 3 cells per dimension (got " + std::to_string(cells) + ")";
-  if (cells > 2000000) return "LIM cells per dimension must be <= 2000000";
-  if (iterations && *iterations < 1)
-    return "LIM iterations must be positive (got " + std::to_string(*iterations) + ")";
+  if (cells > kLimMaxCells)
+    return "LIM cells per dimension must be at most " + std::to_string(kLimMaxCells) + " (got " +
+           std::to_string(cells) + ")";
+  if (iterations && (*iterations < 1 || *iterations > kLimMaxIterations))
+    return "LIM iterations must lie in [1, " + std::to_string(kLimMaxIterations) + "] (got " +
+           std::to_string(*iterations) + ")";
   if (y_lo && !(*y_lo >= 0)) return "LIM box: y_lo must be >= 0";
   if (!(y_hi > y_lo.value_or(0.0))) return "LIM box: y_hi must exceed y_lo";
   if (dimension >= 2 && !(ta_hi > ta_lo)) return "LIM box: ta_hi must exceed ta_lo";
@@ -77,14 +81,14 @@ std::string LimResult::brief() const {
 }
 
 void LimResult::write_history_csv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write LIM history to '" + path + "'");
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out.precision(10);
   out << "iteration,R,fate,samples,y0_m,ta0_s,ydot0_mps\n";
   for (const auto& h : history)
     out << h.iteration << ',' << h.R << ',' << to_string(h.fate) << ',' << h.samples << ','
         << h.start[0] << ',' << h.start[1] << ',' << h.start[2] << '\n';
-  if (!out) throw InputError("error while writing LIM history to '" + path + "'");
+  file.commit();
 }
 
 namespace {
@@ -223,7 +227,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     return res;
   }
   if (!grid.inside(xe)) {
-    res.fail("the fixed point y* = " + std::to_string(y_star) + " m lies outside the LIM box");
+    res.fail("the fixed point y* = " + short_number(y_star) + " m lies outside the LIM box");
     return res;
   }
 
@@ -313,6 +317,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     res.history.push_back({it + 1, x0, tr.fate, static_cast<int>(tr.samples.size()), R});
     if (opt.progress) opt.progress(res.history.back(), iterations);
     if (it + 1 == iterations) break;
+    if (opt.interrupt.requested()) break;
 
     // Next initial condition.
     LimPoint next{};
@@ -359,6 +364,12 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     (kv.second == kConverging ? res.converging_cells : res.diverging_cells)++;
   res.apex_returns = run.apex_returns;
   res.lim = R;
+  if (res.trajectories < iterations) {
+    res.fail("LIM" + std::to_string(d) + " interrupted after " + std::to_string(res.trajectories) +
+                 " of " + std::to_string(iterations) + " trajectories",
+             Termination::interrupted);
+    return res;
+  }
   res.termination = Termination::converged;
   return res;
 }
@@ -376,6 +387,10 @@ LimValues compute_lims(const HopperModel& model, const Activation& activation, d
       out.values[key] = r.lim;
     } else {
       out.message += (out.message.empty() ? "" : "; ") + key + ": " + r.message;
+    }
+    if (r.termination == Termination::interrupted) {
+      out.interrupted = true;
+      break;
     }
   }
   return out;

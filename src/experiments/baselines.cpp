@@ -56,6 +56,7 @@ std::vector<BaselineOutcome> regenerate_baselines(const BaselineSetOptions& opti
     }
     out.push_back(regenerate_baseline(
         system, ga, baseline_path(options.out_dir, entry.fl, entry.fv), "hopper baselines"));
+    if (out.back().result.termination == Termination::interrupted) break;  // the rest too
   }
   return out;
 }

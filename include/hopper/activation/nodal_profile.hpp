@@ -10,6 +10,7 @@
 // [0, 1] give a(t) in [0, 1] up to rounding; values are clamped to [0, 1] after
 // interpolation to absorb that rounding. The nodes are the profile's breakpoints for both
 // interpolations (linear: kinks; PCHIP: only C1, the second derivative jumps).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +18,14 @@
 #include "hopper/model/activation.hpp"
 
 namespace hopper {
+
+/// Limits of a nodal profile (GA --nodes, --window and profile files): they bound the size
+/// of a profile and of a search over it.
+constexpr std::size_t kMaxNodes = 1000;
+constexpr double kMinWindow = 1e-3, kMaxWindow = 100.0;  ///< T_w [s]
+/// Points of a profile lie at least this far apart [s]: closer ones make the interpolant's
+/// slopes overflow (a fuzzer found NaN activations from times 1e-312 s apart).
+constexpr double kMinPointSpacing = 1e-9;
 
 /// How a profile's points are joined. Both PCHIP variants use the Fritsch-Carlson weighted
 /// harmonic-mean slopes inside; they differ at the two end points:
@@ -37,7 +46,8 @@ std::string end_slope_rule(Interpolation i);
 class InterpolatedCurve {
  public:
   InterpolatedCurve() = default;
-  /// Throws InputError unless >= 2 points, t strictly increasing, finite a in [0, 1].
+  /// Throws InputError unless >= 2 points, t increasing by at least kMinPointSpacing, finite
+  /// a in [0, 1].
   InterpolatedCurve(std::vector<double> t, std::vector<double> a, Interpolation interpolation);
 
   double value(double t) const;       ///< clamped to [0, 1]

@@ -4,6 +4,7 @@
 // y-ydot) grid is simulated hop by hop and classified; the radius of the largest weighted
 // circle around the fixed point holding only converging grid points follows. On the
 // section (plane y) also the basin interval of the 1-D return map. docs/lim.md.
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "hopper/analysis/lim.hpp"
+#include "hopper/common/interrupt.hpp"
 
 namespace hopper {
 
@@ -85,8 +87,13 @@ struct BasinOptions {
   double escape_height = 3.0;
   int max_hops = 500;
   double dying_hop_height = 1e-3;  ///< see BasinCriteria
-  int threads = 0;                 ///< 0 = std::thread::hardware_concurrency()
+  int threads = 0;                 ///< 0 = std::thread::hardware_concurrency(), at most 1024
   SimulationOptions simulation;
+  /// Called (serialised, from the worker threads) after every finished chunk of grid points.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+  /// Polled between chunks of grid points: the run ends early with Termination::interrupted
+  /// (points not reached keep the fate sample_limit and hops = 0).
+  Interrupt interrupt;
   /// Where the grid points are classified: called with the point count and the
   /// classification of point k, returns the outcomes in index order. Empty: threads of this
   /// process (`threads`). A scheduler may run them elsewhere (experiments/scheduler.hpp:
@@ -128,7 +135,11 @@ struct BasinResult : Outcome {
   void write_csv(const std::string& path) const;
 };
 
+/// At most this many grid points (~40 bytes each in memory, ~60 bytes of CSV).
+constexpr long long kBasinMaxPoints = 50'000'000;
+
 /// Classifies every grid point, in parallel; the result does not depend on the thread count.
+/// Throws InputError for invalid options.
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& options);
 

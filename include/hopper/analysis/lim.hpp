@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "hopper/common/interrupt.hpp"
 #include "hopper/common/termination.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/simulator.hpp"
@@ -50,10 +51,16 @@ enum class LimScheme {
 
 struct LimIteration;
 
+/// At most this many trajectories: the history and the cell map grow with them (up to
+/// ~15 kB per trajectory), so this bounds a run's memory to ~1.5 GB.
+constexpr int kLimMaxIterations = 100000;
+constexpr int kLimMaxCells = 2000000;  ///< cells per dimension
+
 struct LimOptions {
   int dimension = 1;              ///< 1, 2 or 3
-  int cells = 701;                ///< cells per dimension (Table 3)
-  std::optional<int> iterations;  ///< trajectories; default Table 3 (500 / 1000 / 1000)
+  int cells = 701;                ///< cells per dimension (Table 3), in [3, kLimMaxCells]
+  std::optional<int> iterations;  ///< trajectories, at most kLimMaxIterations; default Table 3
+                                  ///< (500 / 1000 / 1000)
   /// Box (Table 3); y_lo defaults to l0 for dimension 1 (the section), 0 m otherwise.
   std::optional<double> y_lo;
   double y_hi = 3.0;
@@ -71,6 +78,9 @@ struct LimOptions {
   SimulationOptions simulation = default_simulation();
   /// Called after every trajectory (for progress display only; the log is LimResult::history).
   std::function<void(const LimIteration&, int total)> progress;
+  /// Polled after every trajectory: the run ends early with Termination::interrupted,
+  /// keeping the trajectories it finished (history, R so far).
+  Interrupt interrupt;
 
   /// The simulation settings of the LIM runs: the core defaults (docs/lim.md, decision 6).
   static SimulationOptions default_simulation();
@@ -121,6 +131,7 @@ struct LimValues {
   std::map<std::string, double> values;  ///< "LIM1".. -> value
   std::string message;
   long apex_returns = 0;
+  bool interrupted = false;  ///< base.interrupt was set: the remaining dimensions were skipped
 };
 LimValues compute_lims(const HopperModel& model, const Activation& activation, double y_star,
                        const std::vector<int>& dimensions, const LimOptions& base);
