@@ -1,9 +1,12 @@
 // `hopper simulate`: a trajectory of any controller as tidy CSV
-// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase).
+// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase), or with --apex-only one row per apex
+// (hop, t_s, y_m, period_s, status), streamed without sampling or storing the hops.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <iostream>
+#include <iterator>
 #include <optional>
 
 #include "cli_common.hpp"
@@ -25,14 +28,18 @@ struct SimulateArgs {
   SystemOptions system;
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
-  int hops = 5;
+  long hops = 5;
   double dt = 1e-3;  // output sampling [s] (presentation, not physics)
   double max_stance_time = SimulationOptions{}.max_stance_time;
   std::string out;
+  bool apex_only = false;
 };
 
 /// At most this many CSV rows (~4 GB): a bound on what one run may write.
 constexpr long kMaxRows = 50'000'000;
+/// Sampled runs keep every hop in memory; --apex-only streams them (up to kMaxApexHops).
+constexpr long kMaxSampledHops = 100'000;
+constexpr long kMaxApexHops = 100'000'000;
 
 class CsvSink : public TrajectorySink {
  public:
@@ -57,6 +64,28 @@ class CsvSink : public TrajectorySink {
   Interrupt interrupt_ = interrupt_flag();
 };
 
+/// One CSV row per hop, formatted into a buffer that is flushed in large blocks.
+class ApexRows {
+ public:
+  explicit ApexRows(std::ostream& os) : os_(os) { os_ << "hop,t_s,y_m,period_s,status\n"; }
+  ~ApexRows() { flush(); }
+  void add(long hop, double t_end, const Hop& h) {
+    fmt::format_to(std::back_inserter(buf_), "{},{:.10g},{:.10g},{:.10g},{}\n", hop, t_end, h.end.y,
+                   h.duration, to_string(h.status));
+    ++rows;
+    if (buf_.size() > (1 << 16)) flush();
+  }
+  void flush() {
+    os_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+  long rows = 0;
+
+ private:
+  std::ostream& os_;
+  fmt::memory_buffer buf_;
+};
+
 /// The start state, checked against the system: finite and within the documented box.
 State start_state(const SimulateArgs& args, const Controller& c) {
   const double l0 = c.system.parameters.l0;
@@ -78,37 +107,72 @@ int run_simulate(const SimulateArgs& args) {
   if (global_flags().json && args.out.empty())
     throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
   check_output_option("--out", args.out);
+  if (!args.apex_only && args.hops > kMaxSampledHops)
+    throw InputError("--hops must be in [1, " + std::to_string(kMaxSampledHops) +
+                     "] (up to 1e8 with --apex-only)");
   Controller c = resolve_controller(args.system, args.controller);
   const State start = start_state(args, c);
 
   SimulationOptions opt;
   opt.max_stance_time = args.max_stance_time;
-  // Refuse up front what would surely exceed the row limit: the first hop's length times
-  // the hops (a run whose later hops grow is stopped by the sink at the limit).
-  const Hop first = next_apex(*c.model, *c.activation, start, opt);
-  const double rows_estimate = first.duration * args.hops / args.dt;
-  if (rows_estimate > kMaxRows)
-    throw InputError("--hops " + std::to_string(args.hops) + " at --dt " + short_number(args.dt) +
-                     " s would write about " + short_number(rows_estimate) + " rows, above " +
-                     std::to_string(kMaxRows) + " (~4 GB): raise --dt or lower --hops");
-
   std::optional<AtomicFile> file;
   if (!args.out.empty()) file.emplace(args.out);
-  CsvSink sink(file ? file->stream() : std::cout, args.dt);
-  const Simulation sim = simulate(*c.model, *c.activation, start, args.hops, opt, &sink);
+  std::ostream& os = file ? file->stream() : std::cout;
+  nlohmann::json summary;
+  HopStatus status = HopStatus::apex;
+  long hops_done = 0;
+  double time_done = 0;
+  if (args.apex_only) {
+    ApexRows table(os);
+    long hop_index = 0;
+    const Interrupt interrupt = interrupt_flag();
+    const SimulationSummary sum = simulate_hops(
+        *c.model, *c.activation, start, args.hops, opt, [&](const Hop& hop, double t_start) {
+          table.add(++hop_index, t_start + hop.duration, hop);
+          if (hop_index % 4096 == 0 && interrupt.requested())
+            throw Interrupted("simulate interrupted after " + std::to_string(hop_index) + " hops");
+          return true;
+        });
+    table.flush();
+    // The report of a sampled run without its list of apex heights (they are the CSV).
+    Simulation none;
+    none.status = sum.status;
+    none.time = sum.time;
+    summary = simulation_report(c, start, none, table.rows);
+    summary.erase("apex_heights_m");
+    summary["hops"] = sum.hops;
+    status = sum.status;
+    hops_done = sum.hops;
+    time_done = sum.time;
+  } else {
+    // Refuse up front what would surely exceed the row limit: the first hop's length times
+    // the hops (a run whose later hops grow is stopped by the sink at the limit).
+    const Hop first = next_apex(*c.model, *c.activation, start, opt);
+    const double rows_estimate = first.duration * args.hops / args.dt;
+    if (rows_estimate > kMaxRows)
+      throw InputError("--hops " + std::to_string(args.hops) + " at --dt " + short_number(args.dt) +
+                       " s would write about " + short_number(rows_estimate) + " rows, above " +
+                       std::to_string(kMaxRows) + " (~4 GB): raise --dt or lower --hops");
+    CsvSink sink(os, args.dt);
+    const Simulation sim =
+        simulate(*c.model, *c.activation, start, static_cast<int>(args.hops), opt, &sink);
+    summary = simulation_report(c, start, sim, sink.rows);
+    status = sim.status;
+    hops_done = static_cast<long>(sim.hops.size());
+    time_done = sim.time;
+  }
   if (file) file->commit();
-  nlohmann::json summary = simulation_report(c, start, sim, sink.rows);
   if (!args.out.empty()) summary["out"] = args.out;
   if (global_flags().json) print_json(summary);
-  if (sim.status != HopStatus::apex) {
+  if (status != HopStatus::apex) {
     // Exit 1 with its one line on stderr, also under --json and -q.
-    throw ComputationError("the simulation ended: " + to_string(sim.status) + " in hop " +
-                           std::to_string(sim.hops.size()) + " at t = " + short_number(sim.time) +
-                           " s" + (args.out.empty() ? "" : "; trajectory so far in " + args.out));
+    throw ComputationError("the simulation ended: " + to_string(status) + " in hop " +
+                           std::to_string(hops_done) + " at t = " + short_number(time_done) + " s" +
+                           (args.out.empty() ? "" : "; trajectory so far in " + args.out));
   }
   if (!global_flags().json)
-    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops.size(), short_number(sim.time),
-                 to_string(sim.status), args.out.empty() ? "" : ", written to " + args.out);
+    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", hops_done, short_number(time_done),
+                 to_string(status), args.out.empty() ? "" : ", written to " + args.out);
   return 0;
 }
 
@@ -123,9 +187,10 @@ const CommandRegistrar reg(
                      "<= 100 m/s, |ta| <= 100 s)")
           ->expected(3)
           ->check(number_in(-1e3, 1e3));
-      sub.add_option("--hops", args->hops, "number of apex-to-apex hops")
+      sub.add_option("--hops", args->hops,
+                     "number of apex-to-apex hops (at most 1e5 sampled, 1e8 with --apex-only)")
           ->capture_default_str()
-          ->check(integer_in(1, 100000));
+          ->check(integer_in(1, kMaxApexHops));
       sub.add_option("--dt", args->dt,
                      "sampling interval of the CSV [s]; at most 5e7 rows (~4 GB) are written")
           ->capture_default_str()
@@ -135,6 +200,8 @@ const CommandRegistrar reg(
           ->capture_default_str()
           ->check(number_in(0, 100, true));
       sub.add_option("--out", args->out, "CSV file (default: stdout)");
+      sub.add_flag("--apex-only", args->apex_only,
+                   "one CSV row per apex (hop, t_s, y_m, period_s, status) instead of samples");
       return [args] { return run_simulate(*args); };
     });
 

@@ -394,7 +394,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"row15_missing_value",
                  {"simulate", "--hops"},
                  2,
-                 "[error] --hops: 1 required INT:[1, 100000] missing (see hopper simulate --help)"},
+                 "[error] --hops: 1 required INT:[1, 100000000] missing (see hopper simulate --help)"},
         BadInput{"row15_option_twice",
                  {"simulate", "--fl", "linear", "--fl", "hill"},
                  2,

@@ -1,4 +1,4 @@
-// Unit tests of pieces that were only tested end to end: the Hermite table of a_S, the
+// Unit tests of pieces that were only tested end to end: the cubic Hermite pieces of a_S, the
 // elasticity coefficient on a loop with a closed-form area, the seed derivation, and the
 // two PCHIP end-slope rules (Boost's one-sided secants, MATLAB/SciPy's three-point rule).
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <set>
 #include <vector>
 
-#include "hopper/activation/hermite_table.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/analysis/elasticity.hpp"
+#include "hopper/model/piecewise_cubic.hpp"
 #include "hopper/optim/genetic_search.hpp"
 
 namespace hopper {
@@ -18,19 +18,20 @@ namespace {
 
 /// A table of f on [t0, t0 + n h] with exact values and slopes.
 template <class F, class DF>
-HermiteTable table_of(F f, DF df, double t0, double h, int n) {
-  std::vector<double> v, d;
+PiecewiseCubic table_of(F f, DF df, double t0, double h, int n) {
+  std::vector<double> t, v, d;
   for (int j = 0; j <= n; ++j) {
+    t.push_back(t0 + j * h);
     v.push_back(f(t0 + j * h));
     d.push_back(df(t0 + j * h));
   }
-  return HermiteTable(t0, h, v, d, d);
+  return PiecewiseCubic::hermite(t, v, d);
 }
 
-TEST(HermiteTable, ReproducesACubicExactly) {
+TEST(PiecewiseCubicHermite, ReproducesACubicExactly) {
   auto f = [](double t) { return 0.3 - 1.2 * t + 0.7 * t * t + 2.5 * t * t * t; };
   auto df = [](double t) { return -1.2 + 1.4 * t + 7.5 * t * t; };
-  const HermiteTable tab = table_of(f, df, 0.1, 0.05, 8);
+  const PiecewiseCubic tab = table_of(f, df, 0.1, 0.05, 8);
   for (int k = 0; k <= 400; ++k) {
     const double t = 0.1 + 0.4 * k / 400.0;
     EXPECT_NEAR(tab.value(t), f(t), 1e-14) << t;
@@ -38,13 +39,13 @@ TEST(HermiteTable, ReproducesACubicExactly) {
   }
 }
 
-TEST(HermiteTable, ErrorFallsWithTheFourthPowerOfTheSpacing) {
+TEST(PiecewiseCubicHermite, ErrorFallsWithTheFourthPowerOfTheSpacing) {
   // Cubic Hermite interpolation of a smooth function: error O(h^4), so halving h divides the
   // largest error by ~16.
   auto f = [](double t) { return std::sin(3 * t); };
   auto df = [](double t) { return 3 * std::cos(3 * t); };
   auto max_error = [&](int n) {
-    const HermiteTable tab = table_of(f, df, 0.0, 1.0 / n, n);
+    const PiecewiseCubic tab = table_of(f, df, 0.0, 1.0 / n, n);
     double e = 0;
     for (int k = 0; k <= 5000; ++k)
       e = std::max(e, std::abs(tab.value(k / 5000.0) - f(k / 5000.0)));
@@ -55,16 +56,17 @@ TEST(HermiteTable, ErrorFallsWithTheFourthPowerOfTheSpacing) {
   EXPECT_LT(ratio, 18.0);
 }
 
-TEST(HermiteTable, OneSidedSlopesKeepAKinkOnANode) {
+TEST(PiecewiseCubicHermite, OneSidedSlopesKeepAKinkOnANode) {
   // |t - 0.5| sampled with its left and right slopes at the node t = 0.5: exact on both sides.
-  std::vector<double> v, dl, dr;
+  std::vector<double> knots, v, dl, dr;
   for (int j = 0; j <= 4; ++j) {
     const double t = 0.25 * j;
+    knots.push_back(t);
     v.push_back(std::abs(t - 0.5));
     dl.push_back(t <= 0.5 ? -1.0 : 1.0);
     dr.push_back(t < 0.5 ? -1.0 : 1.0);
   }
-  const HermiteTable tab(0.0, 0.25, v, dl, dr);
+  const PiecewiseCubic tab = PiecewiseCubic::hermite(knots, v, dl, dr);
   for (double t : {0.1, 0.3, 0.49, 0.51, 0.7, 0.95})
     EXPECT_NEAR(tab.value(t), std::abs(t - 0.5), 1e-15);
   EXPECT_DOUBLE_EQ(tab.derivative(0.4), -1.0);

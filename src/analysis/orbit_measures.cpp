@@ -20,7 +20,7 @@ MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation&
   m.period = options.period.value_or(0.0);
   if (options.work || options.loop || !options.period) {
     ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
-    const Hop hop = next_apex(model, activation, State{y_star, 0.0, 0.0}, options.simulation,
+    const Hop hop = next_apex(model, activation, section_state(y_star), options.simulation,
                               options.loop ? &sink : nullptr);
     if (hop.status == HopStatus::apex) {
       m.period = hop.duration;

@@ -213,7 +213,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     int made = 0;
     bool failed = false;
     for (int i = 0; i < options_.warmup_hops; ++i) {
-      const Hop hop = next_apex(model, act, State{y, 0.0, 0.0}, sim);
+      const Hop hop = next_apex(model, act, section_state(y), sim);
       ++e.hops;
       if (hop.status != HopStatus::apex || !(hop.end.y > p.l0)) {
         if (made == 0) {
@@ -232,7 +232,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
         break;
       }
       ++made;
-      y = hop.end.y;
+      y = apex_reset(hop.end).y;
     }
     if (failed) continue;
 

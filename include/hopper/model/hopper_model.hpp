@@ -6,15 +6,9 @@
 #include "hopper/model/force_length.hpp"
 #include "hopper/model/force_velocity.hpp"
 #include "hopper/model/parameters.hpp"
+#include "hopper/model/state.hpp"
 
 namespace hopper {
-
-/// State on the hybrid orbit, z = [y, ydot, t_a] (eq. 10).
-/// y: height of the mass above ground = muscle length [m]; ydot > 0 is upward [m/s];
-/// ta: controller time since the last apex [s] (reset to 0 at each apex, eq. 12).
-struct State {
-  double y = 0, ydot = 0, ta = 0;
-};
 
 class HopperModel {
  public:
@@ -46,11 +40,58 @@ class HopperModel {
   ForceGradient force_gradient(double y, double ydot, double a, Branch branch) const {
     const double fl = fl_.value(y), fv = fv_.value(ydot, branch);
     if (params_.Fmax * a * fl * fv <= 0) return {};
+    return unclipped_gradient(y, ydot, a, branch, fl, fv);
+  }
+
+  /// The force as the stance integrator sees it: clipped at 0 only inside the stance
+  /// (y < l0). Past the take-off guard (y >= l0, where a linear f_l turns negative) the
+  /// product is continued smoothly, so a step may cross y = l0 on a smooth field and the
+  /// take-off is located on it; the solution up to the guard is the same.
+  /// f_v comes from `branch` and f_l from `side` (both smooth formulas, see LengthSide).
+  double stance_force(double y, double ydot, double a, Branch branch, LengthSide side) const {
+    return clip_in_stance(y, params_.Fmax * a * fl_.value(y, side) * fv_.value(ydot, branch));
+  }
+  /// The same with the variants fixed at compile time (they must be fl_kind(), fv_kind()).
+  template <ForceLength FL, ForceVelocity FV>
+  double stance_force_of(double y, double ydot, double a, Branch branch, LengthSide side) const {
+    return clip_in_stance(y, params_.Fmax * a * fl_.template value_of<FL>(y, side) *
+                                 fv_.template value_of<FV>(ydot, branch));
+  }
+  /// The stance force and its gradient from one evaluation of f_l, f_v and their
+  /// derivatives (what the variational equation needs at every stage).
+  struct ForceAndGradient {
+    double force = 0;
+    ForceGradient gradient;
+  };
+  ForceAndGradient stance_force_and_gradient(double y, double ydot, double a, Branch branch,
+                                             LengthSide side) const {
+    double fl, dfl, fv, dfv;
+    fl_.evaluate(y, side, fl, dfl);
+    fv_.evaluate(ydot, branch, fv, dfv);
+    return combine(y, a, fl, dfl, fv, dfv);
+  }
+  template <ForceLength FL, ForceVelocity FV>
+  ForceAndGradient stance_force_and_gradient_of(double y, double ydot, double a, Branch branch,
+                                                LengthSide side) const {
+    double fl, dfl, fv, dfv;
+    fl_.template evaluate_of<FL>(y, side, fl, dfl);
+    fv_.template evaluate_of<FV>(ydot, branch, fv, dfv);
+    return combine(y, a, fl, dfl, fv, dfv);
+  }
+
+ private:
+  ForceAndGradient combine(double y, double a, double fl, double dfl, double fv, double dfv) const {
+    const double f = params_.Fmax * a * fl * fv;
+    if (!(f > 0 || y >= params_.l0)) return {};  // clipped inside the stance
+    return {f, {params_.Fmax * a * dfl * fv, params_.Fmax * a * fl * dfv, params_.Fmax * fl * fv}};
+  }
+  double clip_in_stance(double y, double f) const { return (f > 0 || y >= params_.l0) ? f : 0.0; }
+  ForceGradient unclipped_gradient(double y, double ydot, double a, Branch branch, double fl,
+                                   double fv) const {
     return {params_.Fmax * a * fl_.derivative(y) * fv,
             params_.Fmax * a * fl * fv_.derivative(ydot, branch), params_.Fmax * fl * fv};
   }
 
- private:
   Parameters params_;
   ForceLengthRelation fl_;
   ForceVelocityRelation fv_;
