@@ -6,12 +6,12 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
-#include <thread>
 
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
 
 namespace hopper {
 
@@ -258,38 +258,29 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     finished = std::min(outcomes.size(), res.points.size());
     res.threads = 1;
   } else {
-    unsigned threads = opt.threads > 0 ? static_cast<unsigned>(opt.threads)
-                                       : std::max(1u, std::thread::hardware_concurrency());
-    threads = std::min<unsigned>(threads, static_cast<unsigned>(res.points.size()));
-    res.threads = static_cast<int>(threads);
-    std::atomic<std::size_t> next{0};
-    std::mutex progress_mutex;
+    // Chunks of 64 points: few enough progress calls and interrupt polls, small enough to
+    // balance the two workers when the fates' costs differ.
     constexpr std::size_t chunk = 64;
-    auto work = [&] {
+    const std::size_t chunks = (res.points.size() + chunk - 1) / chunk;
+    res.threads = worker_count(opt.threads, chunks);
+    std::mutex progress_mutex;
+    parallel_for(chunks, res.threads, [&](std::size_t c) {
+      if (opt.interrupt.requested()) return;
+      const std::size_t begin = c * chunk, end = std::min(begin + chunk, res.points.size());
       long local = 0;
-      for (;;) {
-        if (opt.interrupt.requested()) break;
-        const std::size_t begin = next.fetch_add(chunk);
-        if (begin >= res.points.size()) break;
-        const std::size_t end = std::min(begin + chunk, res.points.size());
-        for (std::size_t k = begin; k < end; ++k) {
-          const TrajectoryOutcome o = classify(k);
-          res.points[k].fate = o.fate;
-          res.points[k].hops = o.hops;
-          local += o.hops;
-        }
-        const std::size_t done = finished += end - begin;
-        if (opt.progress) {
-          const std::lock_guard<std::mutex> lock(progress_mutex);
-          opt.progress(done, res.points.size());
-        }
+      for (std::size_t k = begin; k < end; ++k) {
+        const TrajectoryOutcome o = classify(k);
+        res.points[k].fate = o.fate;
+        res.points[k].hops = o.hops;
+        local += o.hops;
       }
       apex += local;
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+      const std::size_t done = finished += end - begin;
+      if (opt.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        opt.progress(done, res.points.size());
+      }
+    });
   }
   res.apex_returns += apex.load();
   if (finished.load() < res.points.size()) {
