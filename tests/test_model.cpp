@@ -116,7 +116,7 @@ TEST(ModelFlight, RisingStateReachesTheAnalyticApex) {
   EXPECT_NEAR(hop.end.y, 1.2 + 1.0 / 20.0, 1e-15);
   EXPECT_NEAR(hop.duration, 0.1, 1e-15);
   EXPECT_NEAR(hop.end.ta, 0.4, 1e-15);
-  EXPECT_EQ(hop.touchdown_time, -1);
+  EXPECT_FALSE(hop.touchdown_time.has_value());
 }
 
 // Constant f_l, constant f_v and constant a: the stance has constant acceleration
@@ -131,8 +131,9 @@ TEST(ModelStance, ConstantForceStanceMatchesClosedForm) {
   const double A = p.Fmax * a / p.m - p.g;
   const double v = std::sqrt(2 * p.g * (y0 - p.l0));
   const double t_td = v / p.g, t_stance = 2 * v / A;
-  EXPECT_NEAR(hop.touchdown_time, t_td, 1e-12);
-  EXPECT_NEAR(hop.takeoff_time, t_td + t_stance, 1e-9);
+  ASSERT_TRUE(hop.touchdown_time && hop.takeoff_time);
+  EXPECT_NEAR(*hop.touchdown_time, t_td, 1e-12);
+  EXPECT_NEAR(*hop.takeoff_time, t_td + t_stance, 1e-9);
   EXPECT_NEAR(hop.min_y, p.l0 - v * v / (2 * A), 1e-9);
   EXPECT_NEAR(hop.end.y, y0, 1e-9);  // conservative: back to the same apex
   EXPECT_NEAR(hop.duration, 2 * t_td + t_stance, 1e-9);
@@ -155,7 +156,8 @@ TEST(ModelStance, LinearSpringStanceMatchesHarmonicClosedForm) {
   // x(t) = x_eq + R sin(w t - phi), x(0) = 0, x'(0) = v: stance lasts (pi + 2 phi) / w.
   const double R = std::sqrt(x_eq * x_eq + v * v / (w * w));
   const double phi = std::asin(x_eq / R);
-  EXPECT_NEAR(hop.takeoff_time - hop.touchdown_time, (M_PI + 2 * phi) / w, 1e-9);
+  ASSERT_TRUE(hop.touchdown_time && hop.takeoff_time);
+  EXPECT_NEAR(*hop.takeoff_time - *hop.touchdown_time, (M_PI + 2 * phi) / w, 1e-9);
   EXPECT_NEAR(hop.min_y, p.l0 - (x_eq + R), 1e-9);
   EXPECT_NEAR(hop.end.y, y0, 1e-9);
 }

@@ -61,9 +61,7 @@ TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation
     ++out.hops;
     out.last_y = hop.end.y;
     if (hop.status != HopStatus::apex) {
-      out.fate = hop.status == HopStatus::fell              ? TrajectoryFate::fell
-                 : hop.status == HopStatus::stuck_in_stance ? TrajectoryFate::stuck_in_stance
-                                                            : TrajectoryFate::integration_failure;
+      out.fate = failed_hop_fate(hop.status);
       return out;
     }
     const double y = hop.end.y;

@@ -160,9 +160,7 @@ class Runner {
       const Hop hop = next_apex(model_, act_, z, opt_.simulation);
       ++apex_returns;
       if (hop.status != HopStatus::apex) {
-        tr.fate = hop.status == HopStatus::fell              ? TrajectoryFate::fell
-                  : hop.status == HopStatus::stuck_in_stance ? TrajectoryFate::stuck_in_stance
-                                                             : TrajectoryFate::integration_failure;
+        tr.fate = failed_hop_fate(hop.status);
         return;
       }
       const State reset = apex_reset(hop.end);  // the sample is taken after the reset

@@ -41,6 +41,12 @@ enum class TrajectoryFate {
 };
 std::string to_string(TrajectoryFate f);
 inline bool converged(TrajectoryFate f) { return f == TrajectoryFate::converged; }
+/// The fate of a trajectory whose hop ended with `status` other than an apex (LIM and basins).
+inline TrajectoryFate failed_hop_fate(HopStatus status) {
+  return status == HopStatus::fell              ? TrajectoryFate::fell
+         : status == HopStatus::stuck_in_stance ? TrajectoryFate::stuck_in_stance
+                                                : TrajectoryFate::integration_failure;
+}
 
 /// How new initial conditions are chosen (DynIn type_x0).
 enum class LimScheme {

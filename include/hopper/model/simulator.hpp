@@ -5,6 +5,7 @@
 // hops and in time and says why it ended.
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,16 +42,16 @@ class TrajectorySink {
 /// One apex-to-apex hop.
 struct Hop {
   HopStatus status = HopStatus::apex;
-  State start;                 ///< where the hop started
-  State end;                   ///< apex (before the reset) or where it stopped
-  double duration = 0;         ///< [s] from start to end
-  double touchdown_time = -1;  ///< [s] after start; -1 if no stance began
-  double takeoff_time = -1;    ///< [s] after start; -1 if no take-off
-  double work_ce = 0;          ///< integral of |F ydot| over the hop [J] (eq. 22)
-  int reversals = 0;           ///< ydot sign changes in stance (1 on a normal hop)
-  double min_y = 0;            ///< lowest height [m]
-  std::size_t steps = 0;       ///< accepted integrator steps
-  std::size_t rejected = 0;    ///< rejected trial steps
+  State start;                           ///< where the hop started
+  State end;                             ///< apex (before the reset) or where it stopped
+  double duration = 0;                   ///< [s] from start to end
+  std::optional<double> touchdown_time;  ///< [s] after start; empty if no stance began
+  std::optional<double> takeoff_time;    ///< [s] after start; empty if no take-off
+  double work_ce = 0;                    ///< integral of |F ydot| over the hop [J] (eq. 22)
+  int reversals = 0;                     ///< ydot sign changes in stance (1 on a normal hop)
+  double min_y = 0;                      ///< lowest height [m]
+  std::size_t steps = 0;                 ///< accepted integrator steps
+  std::size_t rejected = 0;              ///< rejected trial steps
 };
 
 /// Runs from `start` to the next apex. From an apex (ydot = 0, y > l0) the next apex is the
