@@ -96,18 +96,40 @@ target_link_libraries(hopper_all INTERFACE hopper_experiments)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 file(GLOB HOPPER_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
-add_executable(hopper ${HOPPER_APP_SOURCES})
-target_link_libraries(hopper PRIVATE hopper::hopper CLI11::CLI11 spdlog::spdlog)
-target_compile_options(hopper PRIVATE ${HOPPER_WARNINGS})
-# Each subcommand file defines its own `reg` in an anonymous namespace: never one unity TU.
-set_target_properties(hopper PROPERTIES UNITY_BUILD OFF)
+list(REMOVE_ITEM HOPPER_APP_SOURCES ${CMAKE_SOURCE_DIR}/apps/main.cpp)
+# Two executables (docs/performance.md "Start-up"): pagmo's shared library alone costs ~30 ms
+# and ~35 MB at load, before main. `hopper` holds every command that needs no GA and is
+# linked --as-needed, so it never loads libpagmo; the commands below reach genetic_search.o
+# (directly or via baselines/sweep/figure_set) and live in `hopper-search`, which holds all
+# commands and which `hopper` execs for them (apps/main.cpp, kSearchCommands: keep in step).
+set(HOPPER_SEARCH_COMMAND_SOURCES
+    apps/cmd_baselines.cpp apps/cmd_compare.cpp apps/cmd_continue.cpp apps/cmd_figures.cpp
+    apps/cmd_ga.cpp apps/cmd_merge.cpp apps/cmd_sweep.cpp apps/ga_options.cpp)
+list(TRANSFORM HOPPER_SEARCH_COMMAND_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
+list(REMOVE_ITEM HOPPER_APP_SOURCES ${HOPPER_SEARCH_COMMAND_SOURCES})
+add_library(hopper_cli_core OBJECT ${HOPPER_APP_SOURCES})
+target_link_libraries(hopper_cli_core PUBLIC hopper::hopper CLI11::CLI11 spdlog::spdlog)
+add_executable(hopper apps/main.cpp)
+target_compile_definitions(hopper PRIVATE HOPPER_DELEGATE_SEARCH=1)
+target_link_options(hopper PRIVATE -Wl,--as-needed)
+add_executable(hopper-search apps/main.cpp
+                             ${HOPPER_SEARCH_COMMAND_SOURCES})
+add_dependencies(hopper hopper-search)  # building `hopper` builds the pair
+foreach(t hopper_cli_core hopper hopper-search)
+  target_compile_options(${t} PRIVATE ${HOPPER_WARNINGS})
+  # Each subcommand file defines its own `reg` in an anonymous namespace: never one unity TU.
+  set_target_properties(${t} PROPERTIES UNITY_BUILD OFF)
+endforeach()
+foreach(t hopper hopper-search)
+  target_link_libraries(${t} PRIVATE hopper_cli_core hopper::hopper CLI11::CLI11 spdlog::spdlog)
+endforeach()
 if(MPI_CXX_FOUND)
   # Not a layer and not installed: the MPI scheduler is the CLI's (STYLE.md 15).
   add_library(hopper_mpi STATIC src/experiments/mpi/mpi_scheduler.cpp)
   target_link_libraries(hopper_mpi PUBLIC hopper_experiments PRIVATE MPI::MPI_CXX Threads::Threads)
   target_compile_options(hopper_mpi PRIVATE ${HOPPER_WARNINGS})
-  target_link_libraries(hopper PRIVATE hopper_mpi)
-  target_compile_definitions(hopper PRIVATE HOPPER_WITH_MPI=1)
+  target_link_libraries(hopper_cli_core PUBLIC hopper_mpi)
+  target_compile_definitions(hopper_cli_core PUBLIC HOPPER_WITH_MPI=1)
   message(STATUS "hopper: MPI support on (${MPIEXEC_EXECUTABLE})")
 else()
   message(STATUS "hopper: MPI not found, the CLI runs sweeps on threads only")
@@ -119,7 +141,7 @@ set(HOPPER_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hopper)
 install(TARGETS hopper_model hopper_activation hopper_analysis hopper_optim hopper_experiments
                 hopper_all EXPORT hopperTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS hopper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hopper hopper-search RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/hopper DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${HOPPER_VERSION_HEADER} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hopper)
 install(EXPORT hopperTargets NAMESPACE hopper:: DESTINATION ${HOPPER_CMAKE_DIR})

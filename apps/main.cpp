@@ -2,8 +2,12 @@
 // Every subcommand lives in its own apps/cmd_*.cpp and registers itself (cli_common.hpp).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <string>
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
@@ -11,8 +15,60 @@
 #include "hopper/version.hpp"
 #include "interrupt.hpp"
 
+namespace {
+
+#ifdef HOPPER_DELEGATE_SEARCH
+// The commands of the sibling executable `hopper-search` (CMakeLists.txt,
+// HOPPER_SEARCH_COMMAND_SOURCES): they need pagmo, whose load alone would cost this binary
+// ~30 ms and ~35 MB per start (docs/performance.md). Descriptions as registered there; a CLI
+// test checks that both binaries list the same commands with the same descriptions.
+struct SearchCommand {
+  const char* name;
+  const char* description;
+};
+constexpr SearchCommand kSearchCommands[] = {
+    {"baselines", "regenerate the six asymmetric baseline controllers a_H (Table 2) by GA"},
+    {"compare", "score and rank controllers on every measure beside the paper's Table 2"},
+    {"continue", "continue the periodic orbits of a fixed signal in one parameter (folds, PD)"},
+    {"figures", "render the analogues of the paper's figures 5-10 (gnuplot PNG + SVG, CSV data)"},
+    {"ga", "search a nodal activation profile a_H with the genetic algorithm"},
+    {"merge", "join the shard files of a sweep into the full result"},
+    {"sweep", "grid over one or two parameters: fixed points, measures and LIM per point"},
+};
+
+/// The command word of argv: the first argument that is not a (value-less) global flag.
+const char* command_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] != '-') return argv[i];
+  return nullptr;
+}
+
+/// For a search command, replaces this process by `hopper-search` beside /proc/self/exe with
+/// the same arguments; returns only when that fails.
+int delegate_to_search(char** argv) {
+  std::string self(4096, '\0');
+  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
+  if (n <= 0) {
+    std::cerr << "[error] cannot locate the hopper executable: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  self.resize(static_cast<std::size_t>(n));
+  const std::string target = self.substr(0, self.rfind('/') + 1) + "hopper-search";
+  execv(target.c_str(), argv);
+  std::cerr << "[error] cannot run " << target << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+#endif
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace hopper;
+#ifdef HOPPER_DELEGATE_SEARCH
+  if (const char* word = command_word(argc, argv))
+    for (const auto& c : kSearchCommands)
+      if (std::strcmp(word, c.name) == 0) return delegate_to_search(argv);
+#endif
   auto logger = spdlog::stderr_color_mt("hopper");
   logger->set_pattern("[%l] %v");
   spdlog::set_default_logger(logger);
@@ -34,6 +90,10 @@ int main(int argc, char** argv) {
     sub->fallthrough();  // global flags may follow the subcommand
     runners.emplace_back(sub, spec.setup(*sub));
   }
+#ifdef HOPPER_DELEGATE_SEARCH
+  // Listed in --help; never parsed here (main delegated them above).
+  for (const auto& c : kSearchCommands) app.add_subcommand(c.name, c.description);
+#endif
   // A mistyped command deserves its own message (CLI11 would only say one is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
@@ -42,6 +102,9 @@ int main(int argc, char** argv) {
       known = known || spec.name == argv[1];
       names += " " + spec.name;
     }
+#ifdef HOPPER_DELEGATE_SEARCH
+    for (const auto& c : kSearchCommands) names += std::string(" ") + c.name;
+#endif
     if (!known) {
       std::cerr << "[error] unknown command " << quote_input(argv[1]) << " (commands:" << names
                 << "; see hopper --help)\n";

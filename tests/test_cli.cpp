@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -144,4 +147,34 @@ TEST(CliSimulate, WritesTidyCsv) {
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows, j["rows"].get<int>());
   EXPECT_GT(rows, 140);  // 1.5 s at 0.01 s
+}
+
+// `hopper` delegates the GA-backed commands to `hopper-search` beside it (apps/main.cpp):
+// both list the same commands with the same descriptions, and a delegated command keeps the
+// name `hopper` in its messages.
+TEST(CliSplit, HopperListsEveryCommandOfHopperSearch) {
+  auto commands = [](const std::string& help) {
+    std::vector<std::string> lines;
+    const auto start = help.find("Subcommands:");
+    std::istringstream in(help.substr(start == std::string::npos ? help.size() : start));
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("  ", 0) == 0) lines.push_back(line);
+    std::sort(lines.begin(), lines.end());
+    return lines;
+  };
+  const std::string path(HOPPER_CLI_PATH);
+  const std::string search = path.substr(0, path.rfind('/') + 1) + "hopper-search";
+  FILE* pipe = popen((search + " --help").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string search_help;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) search_help += buf.data();
+  ASSERT_EQ(pclose(pipe), 0);
+  const RunResult r = run("--help");
+  ASSERT_EQ(r.status, 0);
+  const auto listed = commands(r.out);
+  EXPECT_GE(listed.size(), 13u);
+  EXPECT_EQ(listed, commands(search_help));
+  expect_input_error("ga --no-such-option", "(see hopper ga --help)");
+  expect_input_error("-q merge", "(see hopper merge --help)");
 }

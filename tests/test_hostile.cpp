@@ -391,10 +391,11 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] The following argument was not expected: --bogus (see hopper simulate "
                  "--help)"},
-        BadInput{"row15_missing_value",
-                 {"simulate", "--hops"},
-                 2,
-                 "[error] --hops: 1 required INT:[1, 100000000] missing (see hopper simulate --help)"},
+        BadInput{
+            "row15_missing_value",
+            {"simulate", "--hops"},
+            2,
+            "[error] --hops: 1 required INT:[1, 100000000] missing (see hopper simulate --help)"},
         BadInput{"row15_option_twice",
                  {"simulate", "--fl", "linear", "--fl", "hill"},
                  2,
