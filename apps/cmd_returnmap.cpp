@@ -35,8 +35,8 @@ int run_returnmap(const ReturnMapArgs& args) {
   }
   if (!(lo > l0)) throw InputError("--range must lie above l0 (apex heights are in flight)");
 
-  const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
   if (!args.out.empty()) {
+    const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
     std::ostringstream f;
     f.precision(12);
     f << "y0_m,next_apex_m,period_s,status\n";

@@ -1,5 +1,8 @@
 #include "hopper/analysis/return_map.hpp"
 
+#include <algorithm>
+#include <thread>
+
 #include "hopper/common/errors.hpp"
 
 namespace hopper {
@@ -24,11 +27,25 @@ ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activa
   if (points < 2 || !(y_hi > y_lo))
     throw InputError("return-map scan needs y_hi > y_lo and >= 2 points");
   ReturnMapScan scan;
-  for (int i = 0; i < points; ++i) {
-    const double y = y_lo + (y_hi - y_lo) * i / (points - 1);
-    scan.y0.push_back(y);
-    scan.returns.push_back(apex_return(model, activation, y, options));
-  }
+  scan.y0.resize(static_cast<std::size_t>(points));
+  scan.returns.resize(static_cast<std::size_t>(points));
+  for (int i = 0; i < points; ++i) scan.y0[i] = y_lo + (y_hi - y_lo) * i / (points - 1);
+  // Long scans (the returnmap command's 20000 heights) run on every core: the returns are
+  // independent and the model and activation are immutable, so the result is the same bits
+  // whatever the thread count. Short scans (find_fixed_points inside sweeps and GA fitness,
+  // which are parallel already) stay on the caller's thread.
+  constexpr int kPointsPerThread = 2048;
+  const int threads =
+      std::clamp(points / kPointsPerThread, 1,
+                 static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  auto work = [&](int first) {
+    for (int i = first; i < points; i += threads)
+      scan.returns[i] = apex_return(model, activation, scan.y0[i], options);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
   return scan;
 }
 

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Whole-process timings of the `hopper` CLI (issue 9 target table, docs/performance.md):
+# each command runs N times in a fresh process under /usr/bin/time; wall time by a monotonic
+# clock around fork/exec/wait (it includes /usr/bin/time's own exec, ~1 ms), peak RSS is
+# /usr/bin/time's %M (the "Maximum resident set size" of `/usr/bin/time -v`), CPU time is
+# user+system of the command. Writes results/bench/cli_startup.json with the median and
+# min wall, the median peak RSS, the user+system CPU time, date, host and commit.
+# Usage: scripts/bench_cli.sh [build-dir] [out.json]     (Release build expected)
+set -eu
+cd "$(dirname "$0")/.."
+build=${1:-build}
+out=${2:-results/bench/cli_startup.json}
+exec /usr/bin/python3 - "$build" "$out" <<'EOF'
+import json, os, platform, statistics, subprocess, sys, tempfile, time
+
+build, out = sys.argv[1], sys.argv[2]
+hopper = os.path.join(build, "hopper")
+tmp = tempfile.mkdtemp(prefix="hopper_bench_cli_")
+apex_csv = os.path.join(tmp, "apex.csv")
+# (label, arguments, repetitions, returns per run for the per-return figure)
+rows = [
+    ("version", ["--version"], 10, None),
+    ("lim_dim2_constant_linear", ["lim", "--dim", "2", "--fl", "constant", "--fv", "linear"], 10, None),
+    ("returnmap_hill_hill_20000", ["returnmap", "--fl", "hill", "--fv", "hill", "--points", "20000"], 5, 20000),
+    # --out /dev/null is refused by design (atomic outputs need a regular file): a tmp file.
+    ("simulate_apex_only_1e6", ["simulate", "--fl", "hill", "--fv", "hill", "--hops", "1000000",
+                                "--apex-only", "--out", apex_csv], 3, 1000000),
+]
+
+
+stats = os.path.join(tmp, "time.txt")
+
+
+def run_once(args):
+    cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", stats, hopper] + args
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"{' '.join(args)} failed with status {p.returncode}")
+    rss_kb, user, system = open(stats).read().split()[-3:]
+    return wall, float(rss_kb) / 1024.0, float(user) + float(system)
+
+
+commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                        text=True).stdout.strip()
+dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                       capture_output=True, text=True).stdout.strip()
+result = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+          "commit": commit + ("-dirty" if dirty else ""), "host": platform.node(),
+          "cpus": os.cpu_count(), "load_average_1min": os.getloadavg()[0], "commands": []}
+for label, args, n, returns in rows:
+    run_once(args)  # warm the page cache
+    samples = [run_once(args) for _ in range(n)]
+    walls = [s[0] for s in samples]
+    row = {"name": label, "command": "hopper " + " ".join(args).replace(apex_csv, "<tmp>/apex.csv"),
+           "repetitions": n, "median_wall_s": statistics.median(walls), "min_wall_s": min(walls),
+           "median_peak_rss_mb": statistics.median(s[1] for s in samples),
+           "median_cpu_s": statistics.median(s[2] for s in samples)}
+    if returns:
+        row["returns"] = returns
+        row["median_wall_per_return_us"] = row["median_wall_s"] / returns * 1e6
+        row["median_cpu_per_return_us"] = row["median_cpu_s"] / returns * 1e6
+    result["commands"].append(row)
+    print(f"{label:28s} wall {row['median_wall_s'] * 1e3:9.2f} ms (min {row['min_wall_s'] * 1e3:.2f})"
+          f"  cpu {row['median_cpu_s'] * 1e3:9.2f} ms  peak RSS {row['median_peak_rss_mb']:.1f} MB")
+os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
+with open(out, "w") as f:
+    json.dump(result, f, indent=2)
+    f.write("\n")
+print("wrote", out)
+EOF
