@@ -12,6 +12,7 @@
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/scheduler.hpp"
 #include "hopper/version.hpp"
 #include "interrupt.hpp"
 
@@ -65,6 +66,8 @@ int delegate_to_search(char** argv) {
 int main(int argc, char** argv) {
   using namespace hopper;
 #ifdef HOPPER_DELEGATE_SEARCH
+  // Ranks of an MPI run need the MPI scheduler, which only hopper-search links.
+  if (launched_by_mpi_launcher()) return delegate_to_search(argv);
   if (const char* word = command_word(argc, argv))
     for (const auto& c : kSearchCommands)
       if (std::strcmp(word, c.name) == 0) return delegate_to_search(argv);
