@@ -3,7 +3,7 @@
 // 1e-6 ... 1e-13, on the Hill-Hill and constant-linear a_S systems. The error of a setting
 // is the largest |P(y) - P_ref(y)| over 16 start heights from y* - 0.03 m to y* + 0.15 m
 // (the returnmap range), P_ref being Dormand-Prince at rel_tol 1e-13, max step 2 ms; the
-// time is the mean over the same heights. Reported as counters; scripts/bench_report.sh
+// time is the mean over the same heights. Reported as counters; scripts/bench_report.py
 // turns the JSON into results/bench/work_precision.csv and docs/work_precision.png.
 // Run: build/hopper_bench --benchmark_filter=WorkPrecision
 #include <benchmark/benchmark.h>

@@ -82,7 +82,7 @@ v = cli_row("version")
 targets.append({"what": "`hopper --version` wall", "now": v["median_wall_s"] * 1e3, "unit": "ms",
                 "target": 10.0, "note": f"median of {v['repetitions']}", "source": "cli_startup.json"})
 targets.append({"what": "`hopper --version` peak memory", "now": v["median_peak_rss_mb"], "unit": "MB",
-                "target": 15.0, "note": "peak RSS (wait4)", "source": "cli_startup.json"})
+                "target": 15.0, "note": "peak RSS, /usr/bin/time %M", "source": "cli_startup.json"})
 l2 = cli_row("lim_dim2_constant_linear")
 targets.append({"what": "`hopper lim --dim 2 --fl constant --fv linear`, whole process",
                 "now": l2["median_wall_s"] * 1e3, "unit": "ms", "target": 25.0,

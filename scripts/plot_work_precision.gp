@@ -20,6 +20,6 @@ do for [system in "hill-hill constant-linear"] {
   set arrow 1 from 1e-10, graph 0 to 1e-10, graph 1 nohead dt 2 lc rgb "gray40"
   plot for [s in steppers] file using \
        ((strcol(1) eq system && strcol(2) eq s) ? $4 : NaN):5 \
-       with linespoints pt 7 ps 0.8 title s
+       with linespoints pt 7 ps 0.8 title s noenhanced
 }
 unset multiplot
