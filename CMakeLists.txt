@@ -178,6 +178,11 @@ if(HOPPER_BUILD_TESTS)
   add_executable(hopper_cli_tests ${HOPPER_CLI_TEST_SOURCES})
   target_link_libraries(hopper_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
                         GTest::gtest_main)
+  if(NOT CMAKE_UNITY_BUILD)
+    # One object per source: `hopper` then pulls no GA code, hence no libpagmo (a unity TU of
+    # a layer, as in the sanitizer tree, bundles genetic_search.cpp with what hopper needs).
+    target_compile_definitions(hopper_cli_tests PRIVATE HOPPER_CLI_LEAN=1)
+  endif()
   foreach(t hopper_tests hopper_cli_tests)
     target_compile_options(${t} PRIVATE ${HOPPER_WARNINGS})
     target_compile_definitions(${t} PRIVATE HOPPER_CLI_PATH="$<TARGET_FILE:hopper>"

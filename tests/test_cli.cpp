@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -177,4 +178,23 @@ TEST(CliSplit, HopperListsEveryCommandOfHopperSearch) {
   EXPECT_EQ(listed, commands(search_help));
   expect_input_error("ga --no-such-option", "(see hopper ga --help)");
   expect_input_error("-q merge", "(see hopper merge --help)");
+}
+
+// The point of the split (docs/performance.md "Start-up"): `hopper` itself loads neither
+// pagmo nor MPI, whose shared libraries cost ~35 MB and ~2.5 ms per start before main.
+TEST(CliSplit, HopperLinksNeitherPagmoNorMpi) {
+#ifndef HOPPER_CLI_LEAN
+  GTEST_SKIP() << "unity build: the layers' unity objects bring genetic_search.o along";
+#endif
+  if (std::system("command -v readelf >/dev/null 2>&1") != 0) GTEST_SKIP() << "no readelf";
+  FILE* pipe = popen(("readelf -d " + std::string(HOPPER_CLI_PATH)).c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string dynamic;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) dynamic += buf.data();
+  ASSERT_EQ(pclose(pipe), 0);
+  EXPECT_NE(dynamic.find("(NEEDED)"), std::string::npos) << dynamic;
+  EXPECT_EQ(dynamic.find("libpagmo"), std::string::npos) << dynamic;
+  EXPECT_EQ(dynamic.find("libmpi"), std::string::npos) << dynamic;
+  EXPECT_EQ(dynamic.find("libboost_serialization"), std::string::npos) << dynamic;
 }
