@@ -5,6 +5,7 @@ Inputs:  results/bench/core.json         (build/hopper_bench, Google Benchmark J
          results/bench/cli_startup.json  (scripts/bench_cli.sh)
 Outputs: results/bench/work_precision.csv (time per return vs apex error, every stepper)
          results/bench/targets.json       (the issue-9 target table, now vs target)
+         results/bench/targets.md          (the same table, for the README)
          docs/performance.md               (the table between the bench:targets markers)
 Then `gnuplot scripts/plot_work_precision.gp` draws docs/work_precision.png.
 Times are the median CPU time over the benchmark repetitions (the 2-core machine is shared:
@@ -109,6 +110,9 @@ lines.append(f"Benchmarks of {core['context']['date']} (load average "
              f"CLI timings of {cli['date']} at commit {cli['commit']} (load average "
              f"{cli['load_average_1min']:.1f}).")
 table = "\n".join(lines)
+# The same table for the README (scripts/update_readme.py, section text:bench/targets.md).
+with open(os.path.join(bench_dir, "targets.md"), "w") as f:
+    f.write(table + "\n")
 
 doc = os.path.join(root, "docs", "performance.md")
 text = open(doc).read()
