@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "hopper/activation/bump_profile.hpp"
 #include "hopper/activation/nodal_profile.hpp"
+#include "hopper/activation/stimulation_profile.hpp"
 #include "hopper/activation/symmetric_activation.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
@@ -99,6 +101,8 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
   }
   if (kind == "nodal") return NodalProfile::from_json(a);
   if (kind == "tabulated") return TabulatedProfile::from_json(a);
+  if (kind == "stimulation") return StimulationProfile::from_json(a);
+  if (kind == "bump") return BumpProfile::from_json(a);
   throw InputError("unknown activation kind '" + kind + "'");
 }
 
