@@ -60,6 +60,7 @@ std::string LimOptions::check() const {
   if (cells_around_fixed_point < 0) return "LIM cells around the fixed point must be >= 0";
   if (max_samples < 2) return "LIM needs at least 2 samples per trajectory";
   if (repeat_fixed_point < 1 || repeat_periodic < 1) return "LIM repetition limits must be >= 1";
+  if (stop_below && !std::isfinite(*stop_below)) return "LIM stop_below must be finite";
   return {};
 }
 
@@ -312,6 +313,10 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     res.history.push_back({it + 1, x0, tr.fate, static_cast<int>(tr.samples.size()), R});
     if (opt.progress) opt.progress(res.history.back(), iterations);
     if (it + 1 == iterations) break;
+    if (opt.stop_below && R < *opt.stop_below) {
+      res.stopped_early = true;
+      break;
+    }
 
     // Next initial condition.
     LimPoint next{};
@@ -370,6 +375,7 @@ LimValues compute_lims(const HopperModel& model, const Activation& activation, d
     lo.dimension = dim;
     const LimResult r = compute_lim(model, activation, y_star, lo);
     out.apex_returns += r.apex_returns;
+    out.stopped_early = out.stopped_early || r.stopped_early;
     const std::string key = "LIM" + std::to_string(dim);
     if (r.ok()) {
       out.values[key] = r.lim;

@@ -69,6 +69,10 @@ struct LimOptions {
   int repeat_fixed_point = 40;       ///< consecutive samples in one cell -> another fixed point
   int repeat_periodic = 10;          ///< non-consecutive returns to one cell -> another cycle
   SimulationOptions simulation = default_simulation();
+  /// Stop as soon as R drops below this value (R only shrinks, so the LIM is then known to lie
+  /// below it; the result is an upper bound, LimResult::stopped_early). A search uses it to drop
+  /// a candidate that can no longer beat its current best or satisfy a LIM constraint.
+  std::optional<double> stop_below;
   /// Called after every trajectory (for progress display only; the log is LimResult::history).
   std::function<void(const LimIteration&, int total)> progress;
 
@@ -100,7 +104,8 @@ struct LimResult : Outcome {
   LimPoint closest_diverging{};  ///< sample that set the final R (if has_diverging)
   int trajectories = 0;
   int converging_trajectories = 0;
-  long apex_returns = 0;  ///< next_apex calls
+  bool stopped_early = false;  ///< R fell below LimOptions::stop_below: lim is an upper bound
+  long apex_returns = 0;       ///< next_apex calls
   std::size_t converging_cells = 0, diverging_cells = 0;
   std::vector<LimIteration> history;
 
@@ -119,6 +124,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
 /// dimensions that failed are left out and named in `message`.
 struct LimValues {
   std::map<std::string, double> values;  ///< "LIM1".. -> value
+  bool stopped_early = false;            ///< some dimension stopped at LimOptions::stop_below
   std::string message;
   long apex_returns = 0;
 };
