@@ -1,14 +1,17 @@
-// `hopper baselines`: regenerate the six asymmetric baseline controllers a_H of Table 2
-// (f_v linear | Hill x f_l constant | linear | Hill) with the GA under P_H, write them as
-// results/activations/asym_<fl>-<fv>.json with full provenance, and print their measures
-// beside the paper's asymmetric values.
+// `hopper baselines`: regenerate baseline controllers for the six systems of Table 2
+// (f_v linear | Hill x f_l constant | linear | Hill) with the GA and write them as
+// results/activations/<kind>_<fl>-<fv>.json with full provenance: by default the asymmetric a_H
+// under P_H alone (asym_), with --robust the robust a_H (robust_: max LIM2 at the paper's P_H,
+// TV_a <= 2.2), with --match-paper the closest regeneration of the paper's asymmetric
+// controllers (paper_). Prints their measures beside the paper's asymmetric values.
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include <optional>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "ga_options.hpp"
@@ -20,23 +23,61 @@ namespace {
 
 struct BaselineArgs {
   SystemOptions system;  // only --param / --config are used (the six systems are fixed)
-  GeneticSearchOptions ga;
-  std::string out_dir = "results/activations", interpolation = "pchip";
+  FamilyArgs family;
+  std::optional<unsigned> seed;
+  std::optional<int> population, generations, islands, threads, nlopt_evals;
+  std::string out_dir = "results/activations", screen;
+  std::vector<std::string> systems;
+  bool robust = false, match_paper = false, no_seeds = false;
 };
 
+std::vector<std::string> split(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const auto& item : items) {
+    std::stringstream ss(item);
+    for (std::string k; std::getline(ss, k, ',');)
+      if (!k.empty()) out.push_back(k);
+  }
+  return out;
+}
+
 int run_baselines(BaselineArgs& args) {
-  GeneticSearchOptions& o = args.ga;
-  o.interpolation = parse_interpolation(args.interpolation);
+  if (args.robust && args.match_paper)
+    throw InputError("--robust and --match-paper exclude each other");
+  const BaselineKind kind = args.robust        ? BaselineKind::robust
+                            : args.match_paper ? BaselineKind::paper
+                                               : BaselineKind::asym;
+  GeneticSearchOptions o = baseline_budget(kind);
+  if (args.seed) o.seed = *args.seed;
+  if (args.population) o.population = *args.population;
+  if (args.generations) o.generations = *args.generations;
+  if (args.islands) o.islands = *args.islands;
+  if (args.threads) o.threads = *args.threads;
+  if (args.nlopt_evals) o.nlopt_max_evaluations = *args.nlopt_evals;
+  o.family = args.family.apply();
+  with_option("--screen-iterations", [&] { apply_screening(args.screen, o.screening); });
   o.validate();
+  BaselineSetOptions set;
+  set.systems = split(args.systems);
+  for (const auto& s : set.systems) {
+    with_option("--systems", [&] {
+      bool known = false;
+      for (const auto& p : paper_table2())
+        known = known || s == to_string(p.fl) + "-" + to_string(p.fv);
+      if (!known) throw InputError("'" + s + "' is not one of the paper's six systems");
+    });
+  }
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       access(args.out_dir.c_str(), W_OK) != 0) {
     throw InputError("--out-dir '" + args.out_dir + "' is not a writable folder");
   }
-  BaselineSetOptions set;
   set.parameters = args.system.resolve().parameters;
   set.ga = o;
+  set.kind = kind;
   set.out_dir = args.out_dir;
+  set.seed_known = !args.no_seeds;
+  set.note = [](const std::string& t) { spdlog::info("{}", t); };
   const bool quiet = global_flags().quiet;
   set.progress = [quiet](const std::string& name, const GaProgress& p) {
     if (!quiet &&
@@ -51,6 +92,10 @@ int run_baselines(BaselineArgs& args) {
   for (const BaselineOutcome& b : results) {
     nlohmann::json row = to_json(b.result, false);
     row["system"] = b.name;
+    row["kind"] = to_string(b.kind);
+    row["meets_bars"] = b.check.ok;
+    row["check"] = b.check.table;
+    row["seeded_with"] = b.seeds;
     if (b.path.empty()) {
       failures.push_back(b.name + ": " + b.result.message);
     } else {
@@ -62,52 +107,65 @@ int run_baselines(BaselineArgs& args) {
 
   if (global_flags().json) {
     print_json({{"systems", rows},
+                {"kind", to_string(kind)},
                 {"wall_time_s", wall},
                 {"options", o.to_json()},
                 {"out_dir", args.out_dir},
                 {"ok", failures.empty()}});
   } else {
-    std::printf(
-        "asymmetric baselines a_H (GA seed %u, %d island(s) x %d x %d generations, %s, "
-        "n = %d, T_w = %.3g s)\n",
-        o.seed, o.islands, o.population, o.generations, to_string(o.interpolation).c_str(), o.nodes,
-        o.window);
-    std::printf("%-16s %-7s %8s %7s %7s %7s %7s %8s %7s\n", "f_l-f_v", "", "y_max", "f[Hz]", "mu",
-                "C_EL", "W_CE[J]", "P_H", "P_W");
+    std::printf("%s baselines (GA seed %u, %d island(s) x %d x %d generations, %s family)\n",
+                to_string(kind).c_str(), o.seed, o.islands, o.population, o.generations,
+                to_string(o.family.family).c_str());
+    std::printf("%-16s %-7s %8s %7s %7s %7s %7s %8s %7s %7s %7s %6s\n", "f_l-f_v", "", "y_max",
+                "f[Hz]", "mu", "C_EL", "W_CE[J]", "P_H", "P_W", "LIM2", "TV_a", "bars");
     for (const BaselineOutcome& b : results) {
-      const GeneticSearchResult& r = b.result;
-      const OrbitMeasures& m = r.analysis.measures;
-      const std::string& name = b.name;
-      const std::optional<PaperSystem> paper = paper_system(b.system.fl, b.system.fv);
-      const PaperSystem* paper_entry = &*paper;
-      std::printf("%-16s %-7s %8.4f %7.3f %7.3f %7.3f %7.1f %8.4f %7.3f%s\n", name.c_str(), "GA",
-                  m.y_max, m.frequency, m.floquet, m.C_EL, m.W_CE, m.P_H, m.P_W,
-                  r.ok() ? "" : "  (FAILED)");
-      std::printf("%-16s %-7s %8.3f %7.2f %7.2f %7.3f %7.0f %8.3f %7.3f   dP_H %+.4f\n", "",
-                  "paper", paper_entry->asymmetric.y_max, paper_entry->asymmetric.frequency,
-                  paper_entry->asymmetric.floquet, paper_entry->asymmetric.C_EL,
-                  paper_entry->asymmetric.W_CE, paper_entry->asymmetric.P_H,
-                  paper_entry->asymmetric.P_W, m.P_H - paper_entry->asymmetric.P_H);
+      const MeasureValues& v = b.result.final.values;
+      auto get = [&](const char* k) { return v.count(k) ? v.at(k) : std::nan(""); };
+      const PaperColumn p = paper_system(b.system.fl, b.system.fv)->asymmetric;
+      std::printf("%-16s %-7s %8.4f %7.3f %7.3f %7.3f %7.1f %8.4f %7.3f %7.4f %7.3f %6s%s\n",
+                  b.name.c_str(), to_string(kind).c_str(), get("y_max"), get("frequency"),
+                  get("floquet"), get("C_EL"), get("W_CE"), get("P_H"), get("P_W"), get("LIM2"),
+                  get("TV_a"), kind == BaselineKind::asym ? "-" : (b.check.ok ? "met" : "MISSED"),
+                  b.result.ok() ? "" : "  (FAILED)");
+      std::printf("%-16s %-7s %8.3f %7.2f %7.2f %7.3f %7.0f %8.3f %7.3f %7.4f\n", "", "paper",
+                  p.y_max, p.frequency, p.floquet, p.C_EL, p.W_CE, p.P_H, p.P_W, p.LIM2);
     }
-    std::printf("profiles in %s/asym_<fl>-<fv>.json; wall time %.1f s\n", args.out_dir.c_str(),
-                wall);
+    std::printf("profiles in %s/%s_<fl>-<fv>.json; wall time %.1f s\n", args.out_dir.c_str(),
+                to_string(kind).c_str(), wall);
   }
   if (!failures.empty()) {
     std::string all;
     for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
-    throw ComputationError("baselines without a stable champion: " + all);
+    throw ComputationError("baselines without a feasible champion: " + all);
   }
   return 0;
 }
 
 const CommandRegistrar reg(
-    "baselines", "regenerate the six asymmetric baseline controllers a_H (Table 2) by GA",
+    "baselines",
+    "regenerate the six baseline controllers a_H (Table 2) by GA: asym_ (P_H), --robust, "
+    "--match-paper",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<BaselineArgs>();
-      auto& o = args->ga;
-      sub.add_option("--out-dir", args->out_dir, "folder for asym_<fl>-<fv>.json")
+      sub.add_option("--out-dir", args->out_dir, "folder for <kind>_<fl>-<fv>.json")
           ->capture_default_str();
-      add_ga_budget_options(sub, o, args->interpolation);
+      sub.add_flag("--robust", args->robust,
+                   "robust_: max LIM2 with P_H >= paper - 0.005 and TV_a <= 2.2");
+      sub.add_flag("--match-paper", args->match_paper,
+                   "paper_: closest to the paper's asymmetric Table 2 column, TV_a <= 2.2");
+      sub.add_option("--systems", args->systems, "only these systems, e.g. hill-hill,linear-hill");
+      sub.add_option("--seed", args->seed, "master seed (default 20240601)");
+      sub.add_option("--population", args->population,
+                     "individuals per island (default: asym 64, robust/paper 32)");
+      sub.add_option("--generations", args->generations,
+                     "sga generations (default: asym 200, robust 60, paper 80)");
+      sub.add_option("--islands", args->islands, "independent islands (default 2)");
+      sub.add_option("--threads", args->threads, "worker threads (0: all cores)");
+      sub.add_option("--nlopt-evals", args->nlopt_evals,
+                     "NLopt budget per island (default: asym 1000, robust 100, paper 200)");
+      args->family.add_to(sub);
+      add_screening_option(sub, args->screen);
+      sub.add_flag("--no-seeds", args->no_seeds, "robust/paper: do not seed with a_S and asym_");
       sub.add_option("--param", args->system.params,
                      "override a Table 1 parameter for all six systems, name=value")
           ->take_all();

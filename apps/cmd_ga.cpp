@@ -1,6 +1,7 @@
-// `hopper ga`: search a nodal activation profile a_H with the genetic algorithm (pagmo2 sga
-// on independent islands + NLopt refinement) under P_H, P_W or a weighted objective; with
-// --pareto also the P_H / W_CE Pareto front (nsga2) as CSV. See docs/ga.md.
+// `hopper ga`: search an activation profile of a family (nodal a_H by default) with the genetic
+// algorithm (pagmo2 sga islands + NLopt refinement) for one objective under constraints, or a
+// Pareto front of several objectives (nsga2 / moead) written as CSV. See docs/ga.md and
+// docs/robust.md.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include "cli_common.hpp"
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/baselines.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
 
@@ -19,9 +21,15 @@ namespace {
 struct GaArgs {
   SystemOptions system;
   GeneticSearchOptions ga;
-  std::string interpolation = "pchip", extension = "hold", objective = "P_H", weights;
-  std::string out, pareto, history, start_profile;
+  FamilyArgs family;
+  std::string objective = "P_H", weights, objectives, screen, pareto_algorithm = "nsga2";
+  std::vector<std::string> constraints, starts;
+  double smoothness = 0;
+  std::string out, pareto, history;
+  std::string seeds_dir = "results/activations";
+  bool no_seeds = false;
   int pareto_population = 48, pareto_generations = 100;
+  CLI::Option* objective_opt = nullptr;
 };
 
 /// Fails early (InputError) if `path` cannot be written, before any long computation.
@@ -58,147 +66,246 @@ class ProgressLine {
   bool tty_;
 };
 
-std::vector<double> nodes_from_profile(const std::string& path) {
-  const LoadedProfile f = read_profile_file(path);
-  const auto& a = f.document["activation"];
-  if (!a.contains("kind") || a["kind"] != "nodal" || !a.contains("nodes") ||
-      !a["nodes"].is_array()) {
-    throw InputError("--start '" + path + "' is not a nodal profile");
+void print_values(const MeasureValues& v) {
+  for (const auto& k : search_keys()) {
+    const auto it = v.find(k);
+    if (it != v.end()) std::printf("  %-11s %.6g\n", k.c_str(), it->second);
   }
-  std::vector<double> v;
-  for (const auto& x : a["nodes"]) {
-    if (!x.is_number()) throw InputError("--start '" + path + "': nodes must be numbers");
-    v.push_back(x.get<double>());
-  }
-  return v;
 }
 
-void print_measures(const OrbitMeasures& m) {
-  std::printf("  y_max      %.6f m\n  frequency  %.4f Hz\n  period     %.6f s\n", m.y_max,
-              m.frequency, m.period);
-  std::printf("  floquet    %.4f (%s)\n  C_EL       %.5f\n  W_CE       %.2f J\n", m.floquet,
-              m.stable() ? "asymptotically stable" : "not asymptotically stable", m.C_EL, m.W_CE);
-  std::printf("  P_H        %.5f\n  P_W        %.5f\n", m.P_H, m.P_W);
+/// The search spec of the command line (validated; errors name the option).
+SearchSpec search_spec(const GaArgs& args, bool pareto) {
+  SearchSpec s;
+  if (pareto) {
+    s.objectives =
+        args.objectives.empty()
+            ? ParetoOptions::default_search().objectives
+            : with_option("--objectives", [&] { return parse_objectives(args.objectives); });
+  } else {
+    s.objectives = {
+        with_option("--objective", [&] { return ObjectiveSpec::parse(args.objective); })};
+    if (s.objectives.front().key == "distance") {
+      throw InputError("--objective distance is for `hopper baselines --match-paper`");
+    }
+  }
+  if (!args.weights.empty()) {
+    bool weighted = false;
+    for (const auto& o : s.objectives) weighted = weighted || o.key == "weighted";
+    if (!weighted) throw InputError("--weights needs the objective 'weighted'");
+    s.weights = with_option("--weights", [&] { return parse_weights(args.weights); });
+  }
+  for (const auto& text : args.constraints) {
+    s.constraints.push_back(with_option("--constraint", [&] { return Constraint::parse(text); }));
+  }
+  s.smoothness = args.smoothness;
+  for (const auto& o : s.objectives) {
+    if (o.key == "weighted" && s.weights.empty()) {
+      throw InputError(
+          "--objective weighted needs --weights name=value,... (e.g. P_H=1,W_CE=-0.0005)");
+    }
+  }
+  if (s.smoothness != 0) with_option("--smoothness", [&] { s.validate(); });
+  s.validate();
+  return s;
 }
 
 int run_ga(GaArgs& args) {
   const SystemSpec system = args.system.resolve();
   const HopperModel model = system.model();
-  GeneticSearchOptions& o = args.ga;
-  o.interpolation = parse_interpolation(args.interpolation);
-  o.extension = parse_extension(args.extension);
-  o.fitness.objective = parse_objective(args.objective);
-  if (!args.weights.empty()) {
-    if (o.fitness.objective != Objective::weighted) {
-      throw InputError("--weights needs --objective weighted");
-    }
-    o.fitness.weights = ObjectiveWeights::parse(args.weights);
-  } else if (o.fitness.objective == Objective::weighted) {
-    throw InputError(
-        "--objective weighted needs --weights name=value,... (e.g. P_H=1,W_CE=-0.0005)");
+  const bool pareto_only = !args.objectives.empty();
+  if (pareto_only && args.objective_opt && args.objective_opt->count() > 0) {
+    throw InputError("--objective and --objectives exclude each other");
   }
-  if (!args.start_profile.empty())
-    o.initial_guesses.push_back(nodes_from_profile(args.start_profile));
-  o.validate();
+  if (pareto_only && (!args.out.empty() || !args.history.empty())) {
+    throw InputError("--out and --history need a single --objective (a front has no champion)");
+  }
+  GeneticSearchOptions& o = args.ga;
+  o.family = args.family.apply();
+  with_option("--screen-iterations", [&] { apply_screening(args.screen, o.screening); });
+  if (!pareto_only) o.search = search_spec(args, false);
+
+  // Seeds: --start files, and unless --no-seeds the system's a_S and its baseline files.
+  std::vector<std::string> seed_labels;
+  std::vector<std::shared_ptr<const Activation>> seeds;
+  for (const auto& f : args.starts) {
+    ControllerOptions ctl;
+    ctl.activation_file = f;
+    const Controller c =
+        with_option("--start", [&] { return resolve_controller(args.system, ctl); });
+    seeds.push_back(c.activation);
+    seed_labels.push_back(f);
+  }
+  if (!args.no_seeds) {
+    for (const Controller& c :
+         known_controllers(system, args.seeds_dir, baseline_kinds(),
+                           [](const std::string& t) { spdlog::info("{}", t); })) {
+      seeds.push_back(c.activation);
+      seed_labels.push_back(c.label);
+    }
+  }
+  o.seed_profiles = seeds;
+
   ParetoOptions po;
-  if (!args.pareto.empty()) {
+  const bool run_pareto = pareto_only || !args.pareto.empty();
+  if (run_pareto) {
+    po.algorithm = args.pareto_algorithm;
     po.population = args.pareto_population;
     po.generations = args.pareto_generations;
     po.seed = o.seed;
-    po.nodes = o.nodes;
-    po.window = o.window;
-    po.interpolation = o.interpolation;
-    po.extension = o.extension;
+    po.family = o.family;
     po.fitness = o.fitness;
-    po.validate();
+    po.screening = o.screening;
+    po.threads = o.threads;
+    po.seed_profiles = seeds;
+    po.search = search_spec(args, true);
+    with_option("--pareto-population", [&] { po.validate(); });
   }
+  if (!pareto_only) o.validate();
   check_writable(args.out, "profile");
   check_writable(args.pareto, "Pareto CSV");
   check_writable(args.history, "history CSV");
 
-  ProgressLine line("ga " + model.name());
-  o.progress = [&line](const GaProgress& p) { line(p); };
-  spdlog::info("ga {}: {} island(s) x {} individuals x {} generations, seed {}", model.name(),
-               o.islands, o.population, o.generations, o.seed);
-  const GeneticSearchResult r = genetic_search(model, o);
-
-  nlohmann::json result = to_json(r, false);
-  result["system"] = to_json(system);
-  result["options"] = o.to_json();
-  if (!args.history.empty()) {
-    std::ofstream h(args.history);
-    if (!h) throw InputError("cannot write '" + args.history + "'");
-    h << "generation,best_fitness,mean_fitness,evaluations,elapsed_s\n";
-    for (const auto& g : r.history) {
-      h << g.generation << "," << g.best_fitness << "," << g.mean_fitness << "," << g.evaluations
-        << "," << g.elapsed_s << "\n";
+  nlohmann::json result = {{"system", to_json(system)}, {"seeded_with", seed_labels}};
+  GeneticSearchResult r;
+  if (!pareto_only) {
+    ProgressLine line("ga " + model.name());
+    o.progress = [&line](const GaProgress& p) { line(p); };
+    spdlog::info("ga {}: {} family, {}, {} island(s) x {} individuals x {} generations, seed {}",
+                 model.name(), to_string(o.family.family), o.search.objectives.front().label(),
+                 o.islands, o.population, o.generations, o.seed);
+    r = genetic_search(model, o);
+    result.update(to_json(r, false));
+    result["options"] = o.to_json();
+    if (!args.history.empty()) {
+      std::ofstream h(args.history);
+      if (!h) throw InputError("cannot write '" + args.history + "'");
+      h << "generation,best_fitness,mean_fitness,evaluations,elapsed_s\n";
+      for (const auto& g : r.history) {
+        h << g.generation << "," << g.best_fitness << "," << g.mean_fitness << "," << g.evaluations
+          << "," << g.elapsed_s << "\n";
+      }
+      result["history_file"] = args.history;
     }
-    result["history_file"] = args.history;
+    if (r.ok() && !args.out.empty()) {
+      nlohmann::json orbit = to_json(r.analysis.measures);
+      orbit.update(values_json(r.final.values));
+      save_profile(args.out, *r.champion, system,
+                   {{"generator", "hopper ga"},
+                    {"seed", o.seed},
+                    {"budget", o.to_json()},
+                    {"seeded_with", seed_labels},
+                    {"result", to_json(r, false)}},
+                   orbit);
+      spdlog::info("profile written to {}", args.out);
+      result["profile"] = args.out;
+    }
   }
-  if (r.ok() && !args.out.empty()) {
-    save_profile(args.out, *r.champion, system,
-                 {{"generator", "hopper ga"},
-                  {"seed", o.seed},
-                  {"budget", o.to_json()},
-                  {"result", to_json(r, false)}},
-                 to_json(r.analysis.measures));
-    spdlog::info("profile written to {}", args.out);
-    result["profile"] = args.out;
-  }
-  if (!args.pareto.empty()) {
-    ProgressLine pline("nsga2 " + model.name());
+  ParetoResult pr;
+  if (run_pareto) {
+    ProgressLine pline(po.algorithm + " " + model.name());
     po.progress = [&pline](const GaProgress& p) { pline(p); };
-    const ParetoResult pr = pareto_search(model, po);
-    write_pareto_csv(args.pareto, pr);
-    spdlog::info("Pareto front ({} profiles) written to {}", pr.front.size(), args.pareto);
+    pr = pareto_search(model, po);
+    if (!args.pareto.empty()) {
+      write_pareto_csv(args.pareto, pr);
+      spdlog::info("Pareto front ({} profiles) written to {}", pr.front.size(), args.pareto);
+    }
+    nlohmann::json front = nlohmann::json::array();
+    for (const auto& p : pr.front) {
+      nlohmann::json row = values_json(p.full.values);
+      row["seeded"] = p.seeded;
+      row["parameters"] = p.x;
+      front.push_back(row);
+    }
     result["pareto"] = {{"file", args.pareto},
                         {"profiles", pr.front.size()},
+                        {"objectives", pr.objective_labels},
+                        {"family", pr.family},
+                        {"parameter_names", pr.parameter_names},
                         {"evaluations", pr.evaluations},
-                        {"wall_time_s", pr.wall_time_s}};
+                        {"wall_time_s", pr.wall_time_s},
+                        {"options", po.to_json()},
+                        {"front", front}};
   }
-  if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
+  if (!pareto_only && !r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
+  if (pareto_only && pr.front.empty()) {
+    throw ComputationError(po.algorithm + " " + model.name() + ": " + pr.message);
+  }
 
   if (global_flags().json) {
     print_json(result);
     return 0;
   }
-  std::printf("nodal a_H for %s (f_l-f_v), objective %s\n", model.name().c_str(),
-              to_string(o.fitness.objective).c_str());
-  std::printf("  nodes     ");
-  for (double v : r.champion_nodes) std::printf(" %.4f", v);
-  std::printf("\n  window     %.4f s (%s, %s)\n", o.window, to_string(o.interpolation).c_str(),
-              to_string(o.extension).c_str());
-  print_measures(r.analysis.measures);
-  std::printf("  objective  %.6f (GA %.6f, after NLopt %.6f)\n", r.objective, r.ga_fitness,
-              r.fitness);
-  std::printf("  evaluations %lld (NLopt %lld, %s), wall time %.2f s\n", r.evaluations,
-              r.nlopt_evaluations, r.nlopt_result.c_str(), r.wall_time_s);
+  if (!pareto_only) {
+    std::printf("%s profile for %s (f_l-f_v), objective %s", to_string(o.family.family).c_str(),
+                model.name().c_str(), o.search.objectives.front().label().c_str());
+    for (const auto& c : o.search.constraints) std::printf(", %s", c.to_string().c_str());
+    std::printf("\n  parameters");
+    for (double v : r.champion_x) std::printf(" %.4f", v);
+    std::printf("\n");
+    print_values(r.final.values);
+    std::printf("  objective   %.6g (GA %.6g, after NLopt %.6g; screening scores)\n", r.objective,
+                r.ga_fitness, r.fitness);
+    std::printf("  evaluations %lld (NLopt %lld, %s), wall time %.2f s\n", r.evaluations,
+                r.nlopt_evaluations, r.nlopt_result.c_str(), r.wall_time_s);
+  }
+  if (run_pareto) {
+    std::printf("%s front for %s: %s\n", po.algorithm.c_str(), model.name().c_str(),
+                pr.brief().c_str());
+    for (const auto& p : pr.front) {
+      std::printf(" ");
+      for (const auto& obj : po.search.objectives) {
+        std::printf(" %s %.5g", obj.key.c_str(),
+                    obj.key == "weighted" || obj.key == "distance"
+                        ? objective_value(obj, po.search, p.full.values)
+                        : p.full.values.at(obj.key));
+      }
+      std::printf("  TV_a %.3f%s\n", p.full.values.at("TV_a"), p.seeded ? "  (seed)" : "");
+    }
+  }
   return 0;
 }
 
 const CommandRegistrar reg(
-    "ga", "search a nodal activation profile a_H with the genetic algorithm",
+    "ga", "search an activation profile with the genetic algorithm, or a Pareto front",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<GaArgs>();
       args->system.add_to(sub);
       auto& o = args->ga;
-      add_ga_budget_options(sub, o, args->interpolation);
-      sub.add_option("--extension", args->extension, "outside the window: hold | periodic")
-          ->capture_default_str();
-      sub.add_option("--objective", args->objective, "P_H | P_W | weighted")->capture_default_str();
+      add_ga_budget_options(sub, o);
+      args->family.add_to(sub);
+      args->objective_opt =
+          sub.add_option("--objective", args->objective,
+                         "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
+                         "prefix to choose the sense), or weighted")
+              ->capture_default_str();
+      sub.add_option("--constraint", args->constraints,
+                     "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
       sub.add_option("--weights", args->weights,
-                     "weighted objective: name=value,... over y_max frequency period floquet "
-                     "abs_floquet C_EL W_CE P_H P_W");
+                     "weighted objective: name=value,... over the measure keys");
+      sub.add_option("--smoothness", args->smoothness,
+                     "subtract this times TV_a from a single objective")
+          ->capture_default_str();
+      sub.add_option("--objectives", args->objectives,
+                     "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
+      sub.add_option("--pareto", args->pareto,
+                     "write the front as CSV (alone: the GA and a P_H / W_CE front)");
+      sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")
+          ->capture_default_str();
+      sub.add_option("--pareto-population", args->pareto_population,
+                     "front population (nsga2: multiple of 4)")
+          ->capture_default_str();
+      sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
+          ->capture_default_str();
+      add_screening_option(sub, args->screen);
       sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
           ->capture_default_str();
-      sub.add_option("--start", args->start_profile, "seed every island with this nodal profile");
-      sub.add_option("--pareto", args->pareto, "also run nsga2 (max P_H, min W_CE); front as CSV");
-      sub.add_option("--pareto-population", args->pareto_population,
-                     "nsga2 population (multiple of 4)")
+      sub.add_option("--start", args->starts,
+                     "seed the first population with this profile (any kind; repeatable)");
+      sub.add_option("--seeds-dir", args->seeds_dir,
+                     "also seed with a_S and the system's baseline files in this folder")
           ->capture_default_str();
-      sub.add_option("--pareto-generations", args->pareto_generations, "nsga2 generations")
-          ->capture_default_str();
-      sub.add_option("--history", args->history, "write the per-generation history as CSV");
+      sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
+      sub.add_option("--history", args->history, "write the per-step history as CSV");
       sub.add_option("--out", args->out, "save the champion profile as JSON");
       return [args] { return run_ga(*args); };
     });

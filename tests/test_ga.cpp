@@ -71,10 +71,9 @@ TEST(Fitness, PenaltiesAreOrderedBelowFeasibleScores) {
 TEST(Fitness, NeverNaNAndNeverThrows) {
   const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
   FitnessOptions fo;
-  fo.objective = Objective::weighted;
-  fo.weights = ObjectiveWeights::parse("P_H=1,W_CE=-0.0001,C_EL=0.01");
-  for (Objective obj : {Objective::P_H, Objective::P_W, Objective::weighted}) {
-    fo.objective = obj;
+  for (int what = 0; what < 3; ++what) {
+    fo.measure_work = what >= 1;
+    fo.measure_loop = what == 2;
     const HoppingFitness fit(model, 0.5, Interpolation::pchip, Extension::hold, fo);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0, 1);
@@ -83,7 +82,7 @@ TEST(Fitness, NeverNaNAndNeverThrows) {
       std::vector<double> x(12);
       for (double& v : x) v = u(rng);
       const FitnessEvaluation e = fit.evaluate(x);
-      ASSERT_TRUE(std::isfinite(e.fitness)) << to_string(obj);
+      ASSERT_TRUE(std::isfinite(e.fitness)) << what;
       feasible += e.status == FitnessStatus::ok;
     }
     EXPECT_GT(feasible, 0);
@@ -106,10 +105,10 @@ TEST(Fitness, RejectsStartHeightsAtOrBelowTheLegLength) {
   EXPECT_THROW(HoppingFitness(constant_linear(), 0.5, Interpolation::pchip, Extension::hold, fo),
                InputError);
   EXPECT_THROW(HoppingFitness(constant_linear(), 0.0), InputError);
-  EXPECT_THROW(parse_objective("height"), InputError);
-  EXPECT_THROW(ObjectiveWeights::parse("P_H"), InputError);
-  EXPECT_THROW(ObjectiveWeights::parse("speed=1"), InputError);
-  EXPECT_THROW(ObjectiveWeights::parse("P_H=abc"), InputError);
+  EXPECT_THROW(ObjectiveSpec::parse("height"), InputError);
+  EXPECT_THROW(parse_weights("P_H"), InputError);
+  EXPECT_THROW(parse_weights("speed=1"), InputError);
+  EXPECT_THROW(parse_weights("P_H=abc"), InputError);
 }
 
 TEST(Fitness, IsThreadSafe) {
@@ -169,8 +168,8 @@ TEST(Ga, EndToEndReducedBudgetFindsStableHighHopper) {
   for (std::size_t g = 1; g < r.history.size(); ++g) {
     EXPECT_GE(r.history[g].best_fitness, r.history[g - 1].best_fitness);  // elitist
   }
-  ASSERT_EQ(r.champion_nodes.size(), 12u);
-  for (double v : r.champion_nodes) {
+  ASSERT_EQ(r.champion_x.size(), 12u);
+  for (double v : r.champion_x) {
     EXPECT_GE(v, 0.0);
     EXPECT_LE(v, 1.0);
   }
@@ -187,8 +186,8 @@ TEST(Ga, SameSeedGivesIdenticalChampionWhateverTheThreads) {
   const GeneticSearchResult b = genetic_search(model, o);
   o.threads = 1;
   const GeneticSearchResult c = genetic_search(model, o);
-  EXPECT_EQ(a.champion_nodes, b.champion_nodes);
-  EXPECT_EQ(a.champion_nodes, c.champion_nodes);
+  EXPECT_EQ(a.champion_x, b.champion_x);
+  EXPECT_EQ(a.champion_x, c.champion_x);
   EXPECT_EQ(a.fitness, b.fitness);
   EXPECT_EQ(a.fitness, c.fitness);
   EXPECT_EQ(a.analysis.measures.P_H, c.analysis.measures.P_H);
@@ -197,7 +196,7 @@ TEST(Ga, SameSeedGivesIdenticalChampionWhateverTheThreads) {
   }
   o.seed = 8;
   const GeneticSearchResult d = genetic_search(model, o);
-  EXPECT_NE(a.champion_nodes, d.champion_nodes);
+  EXPECT_NE(a.champion_x, d.champion_x);
 }
 
 TEST(Ga, InvalidOptionsAreInputErrors) {
@@ -207,9 +206,9 @@ TEST(Ga, InvalidOptionsAreInputErrors) {
     change(o);
     EXPECT_THROW(genetic_search(model, o), InputError);
   };
-  expect_bad([](GeneticSearchOptions& o) { o.nodes = 1; });
-  expect_bad([](GeneticSearchOptions& o) { o.window = 0; });
-  expect_bad([](GeneticSearchOptions& o) { o.window = -0.5; });
+  expect_bad([](GeneticSearchOptions& o) { o.family.nodes = 1; });
+  expect_bad([](GeneticSearchOptions& o) { o.family.window = 0; });
+  expect_bad([](GeneticSearchOptions& o) { o.family.window = -0.5; });
   expect_bad([](GeneticSearchOptions& o) { o.population = 2; });
   expect_bad([](GeneticSearchOptions& o) { o.generations = 0; });
   expect_bad([](GeneticSearchOptions& o) { o.islands = 0; });
@@ -238,9 +237,16 @@ TEST(Ga, ParetoFrontIsNonDominatedAndWritten) {
   const ParetoResult pr = pareto_search(model, po);
   ASSERT_FALSE(pr.front.empty());
   for (std::size_t i = 0; i < pr.front.size(); ++i) {
-    EXPECT_TRUE(pr.front[i].measures.stable());
+    const MeasureValues& v = pr.front[i].full.values;
+    EXPECT_TRUE(pr.front[i].full.feasible);
+    EXPECT_TRUE(is_asymptotically_stable(v.at("floquet")));
     if (i > 0) {
-      EXPECT_GE(pr.front[i - 1].measures.P_H, pr.front[i].measures.P_H);
+      EXPECT_GE(pr.front[i - 1].full.values.at("P_H"), v.at("P_H"));
+    }
+    for (std::size_t k = 0; k < pr.front.size(); ++k) {  // nobody dominates anybody
+      const MeasureValues& w = pr.front[k].full.values;
+      EXPECT_FALSE(w.at("P_H") >= v.at("P_H") && w.at("W_CE") <= v.at("W_CE") &&
+                   (w.at("P_H") > v.at("P_H") || w.at("W_CE") < v.at("W_CE")));
     }
   }
   const std::string path = ::testing::TempDir() + "hopper_pareto_test.csv";
@@ -248,7 +254,8 @@ TEST(Ga, ParetoFrontIsNonDominatedAndWritten) {
   std::ifstream in(path);
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("P_H,W_CE_J,y_max_m,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("y_max_m,frequency_Hz,period_s,floquet,C_EL,W_CE_J,P_H,", 0), 0u)
+      << header;
   EXPECT_NE(header.find("node_11"), std::string::npos);
   int rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;

@@ -6,15 +6,22 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
-#include <mutex>
+#include <map>
 #include <nlopt.hpp>
+#include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/sga.hpp>
+#include <pagmo/archipelago.hpp>
+#include <pagmo/island.hpp>
+#include <pagmo/islands/thread_island.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
+#include <pagmo/topologies/unconnected.hpp>
+#include <pagmo/topology.hpp>
 #include <pagmo/types.hpp>
-#include <thread>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/parallel.hpp"
+#include "profile_udp.hpp"
 
 namespace hopper {
 
@@ -26,30 +33,72 @@ unsigned derive_seed(unsigned master, unsigned index) {
   return static_cast<unsigned>(z & 0xffffffffu);
 }
 
-std::string GeneticSearchOptions::check() const {
-  auto bad = [](const std::string& m) { return m; };
-  if (nodes < 2) return bad("a profile needs at least 2 nodes");
-  if (!(window > 0) || !std::isfinite(window)) return bad("the window T_w must be positive");
-  if (population < 4) return bad("the sga population must hold at least 4 individuals");
-  if (generations < 1) return bad("at least one generation is needed");
-  if (islands < 1) return bad("at least one island is needed (--islands)");
-  if (islands > 256) return bad("at most 256 islands");
-  if (threads < 0) return bad("threads must be >= 0");
-  if (!(crossover_probability >= 0 && crossover_probability <= 1))
-    return bad("crossover probability must lie in [0, 1]");
-  if (!(eta_c >= 1 && eta_c <= 100)) return bad("eta_c must lie in [1, 100]");
-  if (mutation_probability > 1) return bad("mutation probability must lie in [0, 1]");
-  if (tournament_size < 1 || static_cast<int>(tournament_size) > population) {
-    return bad("tournament size must lie in [1, population]");
+std::vector<double> resample_nodes(const std::vector<double>& g, int n) {
+  std::vector<double> out(static_cast<std::size_t>(n));
+  if (g.empty()) return std::vector<double>(out.size(), 0.5);
+  for (int i = 0; i < n; ++i) {
+    const double s = g.size() == 1 ? 0.0 : double(i) * (g.size() - 1) / (n - 1);
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(s), g.size() - 1);
+    const double frac = s - k;
+    const double v = k + 1 < g.size() ? g[k] + frac * (g[k + 1] - g[k]) : g[k];
+    out[static_cast<std::size_t>(i)] = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
   }
-  if (nlopt_max_evaluations < 0) return bad("the NLopt budget must be >= 0");
+  return out;
+}
+
+double GeneticSearchOptions::effective_mutation_probability(std::size_t dimension) const {
+  return mutation_probability.value_or(1.0 /
+                                       static_cast<double>(std::max<std::size_t>(1, dimension)));
+}
+
+std::string GeneticSearchOptions::check() const {
+  if (const std::string e = family.check(); !e.empty()) return e;
+  if (const std::string e = search.check(); !e.empty()) return e;
+  if (search.objectives.size() != 1) {
+    return "the GA optimises one objective (several: use the Pareto search)";
+  }
+  if (const std::string e = screening.check(); !e.empty()) return e;
+  {
+    LimOptions l = final_lim;
+    l.dimension = 1;
+    if (const std::string e = l.check(); !e.empty()) return e;
+  }
+  if (population < 4 || population % 2 != 0) {
+    return "the sga population must be even and hold at least 4 individuals";
+  }
+  if (generations < 1) return "at least one generation is needed";
+  if (islands < 1) return "at least one island is needed";
+  if (islands > 256) return "at most 256 islands";
+  if (threads < 0) return "threads must be >= 0";
+  if (report_every < 0) return "report_every must be >= 0";
+  if (finalists < 1) return "at least one finalist is needed";
+  if (!(crossover_probability >= 0 && crossover_probability <= 1))
+    return "crossover probability must lie in [0, 1]";
+  if (!(eta_c >= 1 && eta_c <= 100)) return "eta_c must lie in [1, 100]";
+  if (mutation_probability && !(*mutation_probability >= 0 && *mutation_probability <= 1)) {
+    return "mutation probability must lie in [0, 1]";
+  }
+  if (tournament_size < 1 || static_cast<int>(tournament_size) > population) {
+    return "tournament size must lie in [1, population]";
+  }
+  if (nlopt_max_evaluations < 0) return "the NLopt budget must be >= 0";
   if (nlopt_algorithm.rfind("LN_", 0) != 0 ||
       nlopt_algorithm_from_string(nlopt_algorithm.c_str()) < 0) {
-    return bad("unknown local NLopt algorithm '" + nlopt_algorithm +
-               "' (use a derivative-free LN_*)");
+    return "unknown local NLopt algorithm '" + nlopt_algorithm + "' (use a derivative-free LN_*)";
   }
   if (!(nlopt_initial_step > 0 && nlopt_initial_step <= 0.5))
-    return bad("NLopt initial step must lie in (0, 0.5]");
+    return "NLopt initial step must lie in (0, 0.5]";
+  if (family.family != FamilyKind::nodal) {
+    const std::size_t dim = make_family(family)->dimension();
+    for (const auto& g : initial_guesses) {
+      if (g.size() != dim) {
+        return "an initial guess has " + std::to_string(g.size()) + " parameters, the " +
+               to_string(family.family) + " family " + std::to_string(dim);
+      }
+    }
+  }
+  for (const auto& p : seed_profiles)
+    if (!p) return "a seed profile is missing";
   return {};
 }
 
@@ -58,25 +107,49 @@ void GeneticSearchOptions::validate() const {
   if (!e.empty()) throw InputError(e);
 }
 
+namespace {
+
+/// The largest divisor of n not above `want` (>= 1): archipelago steps of equal length, so
+/// each island's sga runs exactly `generations` generations in total.
+int step_length(int n, int want) {
+  want = std::clamp(want, 1, n);
+  for (int d = want; d > 1; --d)
+    if (n % d == 0) return d;
+  return 1;
+}
+
+int effective_step(const GeneticSearchOptions& o) {
+  return step_length(o.generations, o.report_every > 0 ? o.report_every : o.generations / 40);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
 nlohmann::json GeneticSearchOptions::to_json() const {
-  return {{"algorithm", "pagmo::sga, independent islands"},
+  const std::size_t dim = make_family(family)->dimension();
+  return {{"algorithm", "pagmo::sga islands in a pagmo::archipelago (unconnected topology)"},
           {"population", population},
           {"generations", generations},
           {"islands", islands},
           {"seed", seed},
-          {"nodes", nodes},
-          {"window_s", window},
-          {"interpolation", to_string(interpolation)},
-          {"extension", to_string(extension)},
-          {"objective", to_string(fitness.objective)},
-          {"weights", fitness.weights.to_json()},
+          {"report_every", effective_step(*this)},
+          {"family", family.to_json()},
+          {"objective", search.objectives.front().label()},
+          {"search", search.to_json()},
           {"start_rises_m", fitness.start_rises},
+          {"screening", screening.to_json()},
+          {"final_lim",
+           {{"iterations", "Table 3"}, {"cells", final_lim.cells}, {"seed", final_lim.seed}}},
+          {"finalists", finalists},
           {"sga",
            {{"crossover", crossover},
             {"cr", crossover_probability},
             {"eta_c", eta_c},
             {"mutation", mutation},
-            {"m", mutation_probability < 0 ? 1.0 / nodes : mutation_probability},
+            {"m", effective_mutation_probability(dim)},
             {"param_m", mutation_param},
             {"selection", "tournament"},
             {"param_s", tournament_size}}},
@@ -95,20 +168,22 @@ std::string format_progress(const GaProgress& p) {
 }
 
 std::string GeneticSearchResult::brief() const {
-  if (!ok()) return "no stable champion: " + message;
-  char buf[160];
+  if (!ok()) return "no feasible champion: " + message;
+  char buf[200];
   std::snprintf(buf, sizeof buf,
-                "stable champion: P_H %.4f (floquet %.3f), %lld evaluations, %.1f s",
-                analysis.measures.P_H, analysis.measures.floquet, evaluations, wall_time_s);
+                "feasible champion: objective %.5g, P_H %.4f (floquet %.3f), %lld evaluations, "
+                "%.1f s",
+                objective, analysis.measures.P_H, analysis.measures.floquet, evaluations,
+                wall_time_s);
   return buf;
 }
 
 nlohmann::json to_json(const GeneticSearchResult& r, bool with_history) {
-  nlohmann::json j = to_json(r.analysis.measures);
+  nlohmann::json j = values_json(r.final.values);
   j["converged"] = r.ok();
   j["termination"] = to_string(r.termination);
   j["message"] = r.message;
-  j["nodes"] = r.champion_nodes;
+  j["parameters"] = r.champion_x;
   j["objective_value"] = r.objective;
   j["fitness"] = r.fitness;
   j["ga_fitness"] = r.ga_fitness;
@@ -118,6 +193,14 @@ nlohmann::json to_json(const GeneticSearchResult& r, bool with_history) {
   j["nlopt_result"] = r.nlopt_result;
   j["wall_time_s"] = r.wall_time_s;
   j["ga_time_s"] = r.ga_time_s;
+  nlohmann::json fin = nlohmann::json::array();
+  for (const Candidate& c : r.finalists) {
+    nlohmann::json f = values_json(c.values);
+    f["feasible"] = c.feasible;
+    if (!c.objectives.empty()) f["objective_value"] = c.objectives.front();
+    fin.push_back(f);
+  }
+  j["finalists"] = fin;
   if (with_history) {
     nlohmann::json h = nlohmann::json::array();
     for (const auto& g : r.history) {
@@ -132,69 +215,24 @@ nlohmann::json to_json(const GeneticSearchResult& r, bool with_history) {
   return j;
 }
 
-namespace {
-
-/// The pagmo user-defined problem: minimise -fitness over nodes in [0, 1]^n.
-struct NodalProblem {
-  std::shared_ptr<const HoppingFitness> fit;
-  std::shared_ptr<std::atomic<long long>> counter;
-  unsigned n = 2;
-
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    if (counter) counter->fetch_add(1, std::memory_order_relaxed);
-    return {fit ? -fit->evaluate(x).fitness : 0.0};
-  }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
-  }
-  std::string get_name() const { return "hopper nodal activation (maximise fitness)"; }
-};
-
-/// Resamples a guess to n nodes (linear interpolation over the index) and clips it.
-std::vector<double> resample(const std::vector<double>& g, int n) {
-  std::vector<double> out(static_cast<std::size_t>(n));
-  if (g.empty()) return std::vector<double>(out.size(), 0.5);
-  for (int i = 0; i < n; ++i) {
-    const double s = g.size() == 1 ? 0.0 : double(i) * (g.size() - 1) / (n - 1);
-    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(s), g.size() - 1);
-    const double frac = s - k;
-    const double v = k + 1 < g.size() ? g[k] + frac * (g[k + 1] - g[k]) : g[k];
-    out[static_cast<std::size_t>(i)] = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
-  }
-  return out;
-}
-
-struct IslandOutcome {
-  std::vector<double> x;
-  double ga_fitness = -1e300;
-  double fitness = -1e300;
-  long long nlopt_evaluations = 0;
-  std::string nlopt_result;
-  std::vector<double> best_per_generation, mean_per_generation;
-  std::exception_ptr error;
-};
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
-Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
-                        const std::string& algorithm, int max_evaluations, double initial_step,
-                        double xtol) {
+Refinement refine(const SearchProblem& problem, const std::vector<double>& start,
+                  const std::string& algorithm, int max_evaluations, double initial_step,
+                  double xtol, const ScreeningBound* bound) {
   Refinement out;
   struct Data {
-    const HoppingFitness* fit;
+    const SearchProblem* problem;
+    const ScreeningBound* bound;
     std::vector<double> best_x;
     double best_f;
     long long evals = 0;
-  } data{&fitness, start, fitness.evaluate(start).fitness, 1};
+  } data{&problem, bound, problem.family().clip(start), 0.0, 1};
+  data.best_f = problem.evaluate(data.best_x, bound).score();
   if (max_evaluations > 0) {
-    const unsigned n = static_cast<unsigned>(start.size());
+    const unsigned n = static_cast<unsigned>(data.best_x.size());
+    const auto [lo, hi] = problem.family().bounds();
     nlopt::opt opt(algorithm.c_str(), n);
-    opt.set_lower_bounds(0.0);
-    opt.set_upper_bounds(1.0);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
     opt.set_maxeval(max_evaluations);
     opt.set_xtol_rel(xtol);
     opt.set_initial_step(initial_step);
@@ -202,7 +240,7 @@ Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>
         [](unsigned, const double* x, double*, void* d) -> double {
           auto* state = static_cast<Data*>(d);
           std::vector<double> v(x, x + state->best_x.size());
-          const double f = state->fit->evaluate(v).fitness;
+          const double f = state->problem->evaluate(v, state->bound).score();
           ++state->evals;
           if (f > state->best_f) {
             state->best_f = f;
@@ -211,8 +249,7 @@ Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>
           return f;
         },
         &data);
-    std::vector<double> x = start;
-    for (double& v : x) v = std::clamp(v, 0.0, 1.0);
+    std::vector<double> x = data.best_x;
     double f = 0;
     try {
       const nlopt::result r = opt.optimize(x, f);
@@ -224,171 +261,243 @@ Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>
   } else {
     out.result = "disabled";
   }
-  out.nodes = std::move(data.best_x);
+  out.x = std::move(data.best_x);
   out.fitness = data.best_f;
   out.evaluations = data.evals;
   return out;
 }
+
+namespace {
+
+struct Pick {
+  std::vector<double> x;
+  double score = 0;
+  int island = 0;
+};
+
+/// Orders candidates: feasible first, then by the minimised (single) objective.
+bool better(const Candidate& a, const Candidate& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  return a.minimised.front() < b.minimised.front();
+}
+
+}  // namespace
 
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& opt) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   GeneticSearchResult res;
 
-  auto fit = std::make_shared<const HoppingFitness>(model, opt.window, opt.interpolation,
-                                                    opt.extension, opt.fitness);
-  auto counter = std::make_shared<std::atomic<long long>>(0);
+  const std::shared_ptr<const ProfileFamily> family = make_family(opt.family);
+  const auto problem =
+      std::make_shared<const SearchProblem>(model, family, opt.search, opt.fitness, opt.screening);
+  const std::size_t dim = family->dimension();
+  std::vector<std::vector<double>> seeds;
+  for (const auto& g : opt.initial_guesses) {
+    seeds.push_back(g.size() == dim ? family->clip(g) : resample_nodes(g, static_cast<int>(dim)));
+  }
+  for (const auto& p : opt.seed_profiles) seeds.push_back(family->project(*p));
+
   const int islands = opt.islands;
-  const int n_threads = std::max(
-      1, std::min(islands, opt.threads > 0 ? opt.threads
-                                           : static_cast<int>(std::max(
-                                                 1u, std::thread::hardware_concurrency()))));
-  const double m_prob = opt.mutation_probability < 0 ? 1.0 / opt.nodes : opt.mutation_probability;
+  const int step = effective_step(opt);
+  std::vector<std::shared_ptr<ScreeningBound>> bounds(static_cast<std::size_t>(islands));
+  std::vector<pagmo::population> pops(static_cast<std::size_t>(islands));
+  // The first populations (their evaluation is the first work of every island).
+  parallel_for(pops.size(), opt.threads, [&](std::size_t i) {
+    const unsigned seed = derive_seed(opt.seed, static_cast<unsigned>(i));
+    bounds[i] = std::make_shared<ScreeningBound>();
+    pagmo::population pop(pagmo::problem(detail::ProfileUdp{problem, bounds[i]}),
+                          static_cast<pagmo::population::size_type>(opt.population),
+                          derive_seed(seed, 1u));
+    for (std::size_t k = 0; k < seeds.size() && k < pop.size(); ++k) pop.set_x(k, seeds[k]);
+    pops[i] = std::move(pop);
+  });
+  pagmo::archipelago archi{pagmo::topology{pagmo::unconnected{}}};
+  for (int i = 0; i < islands; ++i) {
+    const unsigned seed = derive_seed(opt.seed, static_cast<unsigned>(i));
+    pagmo::sga algo(static_cast<unsigned>(step), opt.crossover_probability, opt.eta_c,
+                    opt.effective_mutation_probability(dim), opt.mutation_param,
+                    opt.tournament_size, opt.crossover, opt.mutation, "tournament",
+                    derive_seed(seed, 2u));
+    archi.push_back(pagmo::thread_island{}, pagmo::algorithm{algo},
+                    std::move(pops[static_cast<std::size_t>(i)]));
+  }
 
-  std::vector<IslandOutcome> outcome(static_cast<std::size_t>(islands));
-  // Generation bookkeeping for the progress callback and history: a generation is reported
-  // once every island has completed it (values are per-island deterministic).
-  std::mutex mutex;
-  std::vector<int> done(static_cast<std::size_t>(opt.generations), 0);
-  int reported = 0;
-  std::vector<GenerationRecord> history(static_cast<std::size_t>(opt.generations));
-  double ga_end_time = 0;
-
-  auto report_ready = [&]() {  // under the mutex
-    while (reported < opt.generations && done[static_cast<std::size_t>(reported)] == islands) {
-      const std::size_t g = static_cast<std::size_t>(reported);
-      GenerationRecord& rec = history[g];
-      rec.generation = reported + 1;
-      rec.best_fitness = -1e300;
-      double mean = 0;
-      for (const auto& o : outcome) {
-        rec.best_fitness = std::max(rec.best_fitness, o.best_per_generation[g]);
-        mean += o.mean_per_generation[g];
+  // Evolution in steps; between steps read pagmo's state (populations, fevals). With LIMs in the
+  // spec every island's best individual is validated with the full (Table 3) evaluation before
+  // it can lead the island: screening LIMs are upper bounds, and an elite that owes its place to
+  // a screening overestimate would otherwise stay (sga is elitist). Validated values replace the
+  // screening ones in the population; each island keeps its own cache, so this is deterministic.
+  using Cache = std::map<std::vector<double>, Candidate>;
+  std::vector<Cache> validated(static_cast<std::size_t>(islands));
+  auto validate_best = [&](std::size_t i) {
+    if (!problem->needs_lim()) return;
+    pagmo::island& isl = archi[i];
+    pagmo::population pop = isl.get_population();
+    bool changed = false;
+    for (int round = 0; round < 8; ++round) {
+      const auto k = pop.best_idx();
+      const std::vector<double> x = pop.get_x()[k];
+      if (pop.get_f()[k][0] >= 1e6) break;  // nothing feasible yet
+      auto it = validated[i].find(x);
+      if (it != validated[i].end() && pop.get_f()[k] == it->second.minimised) break;
+      if (it == validated[i].end()) {
+        it = validated[i].emplace(x, problem->finalise(x, opt.final_lim)).first;
       }
-      rec.mean_fitness = mean / islands;
-      rec.evaluations = static_cast<long long>(opt.population) * islands * (reported + 2);
-      rec.elapsed_s = seconds_since(t0);
-      ++reported;
-      if (opt.progress) {
-        GaProgress p;
-        p.generation = rec.generation;
-        p.generations = opt.generations;
-        p.best_fitness = rec.best_fitness;
-        p.evaluations = counter->load();
-        p.elapsed_s = rec.elapsed_s;
-        p.evaluations_per_s = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0;
-        p.eta_s = p.elapsed_s / rec.generation * (opt.generations - rec.generation);
-        opt.progress(p);
-      }
+      pop.set_xf(k, x, it->second.minimised);
+      changed = true;
     }
+    if (changed) isl.set_population(pop);
   };
-
-  auto run_island = [&](int i) {
-    IslandOutcome& out = outcome[static_cast<std::size_t>(i)];
-    try {
-      const unsigned seed = derive_seed(opt.seed, static_cast<unsigned>(i));
-      NodalProblem udp{fit, counter, static_cast<unsigned>(opt.nodes)};
-      pagmo::population pop(pagmo::problem(udp),
-                            static_cast<pagmo::population::size_type>(opt.population),
-                            derive_seed(seed, 1u));
-      for (std::size_t k = 0; k < opt.initial_guesses.size() && k < pop.size(); ++k) {
-        pop.set_x(k, resample(opt.initial_guesses[k], opt.nodes));
-      }
-      pagmo::sga algo(1u, opt.crossover_probability, opt.eta_c, m_prob, opt.mutation_param,
-                      opt.tournament_size, opt.crossover, opt.mutation, "tournament",
-                      derive_seed(seed, 2u));
-      out.best_per_generation.assign(static_cast<std::size_t>(opt.generations), 0.0);
-      out.mean_per_generation.assign(static_cast<std::size_t>(opt.generations), 0.0);
-      for (int g = 0; g < opt.generations; ++g) {
-        pop = algo.evolve(pop);
-        double mean = 0;
-        for (const auto& f : pop.get_f()) mean += -f[0];
-        out.best_per_generation[static_cast<std::size_t>(g)] = -pop.champion_f()[0];
-        out.mean_per_generation[static_cast<std::size_t>(g)] = mean / pop.size();
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done[static_cast<std::size_t>(g)];
-        report_ready();
-      }
-      out.x = pop.champion_x();
-      out.ga_fitness = -pop.champion_f()[0];
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ga_end_time = std::max(ga_end_time, seconds_since(t0));
-      }
-      Refinement refined = refine_nodes(*fit, out.x, opt.nlopt_algorithm, opt.nlopt_max_evaluations,
-                                        opt.nlopt_initial_step, opt.nlopt_xtol);
-      out.x = std::move(refined.nodes);
-      out.fitness = refined.fitness;
-      out.nlopt_evaluations = refined.evaluations;
-      out.nlopt_result = std::move(refined.result);
-      if (!std::isfinite(out.fitness) || out.fitness < out.ga_fitness) out.fitness = out.ga_fitness;
-    } catch (...) {
-      // Reported after the join; the generations this island did not finish are simply
-      // never reported (nothing waits on them).
-      out.error = std::current_exception();
+  auto update_bound = [&](int i, const pagmo::population& pop) {
+    const auto& f = pop.get_f()[pop.best_idx()];
+    bounds[static_cast<std::size_t>(i)]->front.clear();
+    if (f[0] < 1e6) bounds[static_cast<std::size_t>(i)]->front = {f};
+  };
+  parallel_for(bounds.size(), opt.threads, validate_best);
+  for (int i = 0; i < islands; ++i) {
+    update_bound(i, archi[static_cast<std::size_t>(i)].get_population());
+  }
+  bool interrupted = false;
+  int done = 0;
+  while (done < opt.generations) {
+    archi.evolve(1);
+    archi.wait_check();
+    parallel_for(bounds.size(), opt.threads, validate_best);
+    GenerationRecord rec;
+    rec.generation = done + step;
+    rec.best_fitness = -1e300;
+    double mean = 0;
+    long long individuals = 0;
+    for (int i = 0; i < islands; ++i) {
+      const pagmo::island& isl = archi[static_cast<std::size_t>(i)];
+      const pagmo::population pop = isl.get_population();
+      rec.best_fitness = std::max(rec.best_fitness, -pop.get_f()[pop.best_idx()][0]);
+      for (const auto& f : pop.get_f()) mean += -f[0];
+      individuals += static_cast<long long>(pop.size());
+      rec.evaluations += static_cast<long long>(pop.get_problem().get_fevals());
+      update_bound(i, pop);
     }
-  };
-
-  // Island i runs on thread i % n_threads; each thread runs its islands in index order.
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n_threads; ++t) {
-    pool.emplace_back([&, t] {
-      for (int i = t; i < islands; i += n_threads) run_island(i);
-    });
+    rec.mean_fitness = mean / static_cast<double>(individuals);
+    rec.elapsed_s = seconds_since(t0);
+    done += step;
+    res.history.push_back(rec);
+    if (opt.progress) {
+      GaProgress p;
+      p.generation = done;
+      p.generations = opt.generations;
+      p.best_fitness = rec.best_fitness;
+      p.evaluations = rec.evaluations;
+      p.elapsed_s = rec.elapsed_s;
+      p.evaluations_per_s = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0;
+      p.eta_s = p.elapsed_s / done * (opt.generations - done);
+      opt.progress(p);
+    }
+    if (opt.interrupt.requested()) {
+      interrupted = done < opt.generations;
+      break;
+    }
   }
-  for (auto& th : pool) th.join();
-  for (const auto& o : outcome) {
-    if (o.error) std::rethrow_exception(o.error);
-  }
+  res.ga_time_s = seconds_since(t0);
+  long long ga_evaluations = res.history.empty() ? 0 : res.history.back().evaluations;
 
-  // The champion: the best refined island champion (ties: lowest island index).
-  int best = 0;
-  for (int i = 1; i < islands; ++i) {
-    if (outcome[static_cast<std::size_t>(i)].fitness >
-        outcome[static_cast<std::size_t>(best)].fitness)
-      best = i;
+  // Island champions, refined by NLopt (each independently: deterministic).
+  std::vector<pagmo::population> finals;
+  for (int i = 0; i < islands; ++i)
+    finals.push_back(archi[static_cast<std::size_t>(i)].get_population());
+  std::vector<Refinement> refined(static_cast<std::size_t>(islands));
+  res.ga_fitness = -1e300;
+  for (const auto& pop : finals) {
+    res.ga_fitness = std::max(res.ga_fitness, -pop.get_f()[pop.best_idx()][0]);
   }
-  const IslandOutcome& b = outcome[static_cast<std::size_t>(best)];
-  res.champion_island = best;
-  res.champion_nodes = b.x;
-  res.champion = fit->profile(b.x);
-  res.ga_fitness = b.ga_fitness;
-  for (const auto& o : outcome) res.ga_fitness = std::max(res.ga_fitness, o.ga_fitness);
-  res.fitness = b.fitness;
-  res.nlopt_result = b.nlopt_result;
-  for (const auto& o : outcome) res.nlopt_evaluations += o.nlopt_evaluations;
-  res.history = std::move(history);
-  res.evaluations = counter->load() + res.nlopt_evaluations;
-  res.ga_time_s = ga_end_time;
+  const int nlopt_budget = interrupted ? 0 : opt.nlopt_max_evaluations;
+  parallel_for(refined.size(), opt.threads, [&](std::size_t i) {
+    refined[i] = refine(*problem, finals[i].get_x()[finals[i].best_idx()], opt.nlopt_algorithm,
+                        nlopt_budget, opt.nlopt_initial_step, opt.nlopt_xtol, bounds[i].get());
+  });
 
-  // Full re-analysis of the champion at the analysis tolerances, from its own orbit.
-  const FitnessEvaluation fe = fit->evaluate(*res.champion);
+  // Finalists: refined champions (best first), then the best other individuals.
+  std::vector<Pick> pool;
+  for (int i = 0; i < islands; ++i) {
+    const Refinement& r = refined[static_cast<std::size_t>(i)];
+    pool.push_back({r.x, r.fitness, i});
+    res.nlopt_evaluations += r.evaluations;
+  }
+  std::stable_sort(pool.begin(), pool.end(),
+                   [](const Pick& a, const Pick& b) { return a.score > b.score; });
+  std::vector<Pick> others;
+  for (int i = 0; i < islands; ++i) {
+    const auto& pop = finals[static_cast<std::size_t>(i)];
+    for (std::size_t k = 0; k < pop.size(); ++k)
+      others.push_back({pop.get_x()[k], -pop.get_f()[k][0], i});
+  }
+  std::stable_sort(others.begin(), others.end(),
+                   [](const Pick& a, const Pick& b) { return a.score > b.score; });
+  pool.insert(pool.end(), others.begin(), others.end());
+  std::vector<Pick> chosen;
+  for (const Pick& p : pool) {
+    if (static_cast<int>(chosen.size()) >= opt.finalists) break;
+    bool seen = false;
+    for (const Pick& c : chosen) seen = seen || c.x == p.x;
+    if (!seen) chosen.push_back(p);
+  }
+  std::vector<Candidate> full(chosen.size());
+  long long validations = 0;
+  for (const Cache& c : validated) validations += static_cast<long long>(c.size());
+  parallel_for(full.size(), opt.threads, [&](std::size_t i) {
+    const auto it = validated[static_cast<std::size_t>(chosen[i].island)].find(chosen[i].x);
+    full[i] = it != validated[static_cast<std::size_t>(chosen[i].island)].end()
+                  ? it->second
+                  : problem->finalise(chosen[i].x, opt.final_lim);
+  });
+  std::vector<std::size_t> order(full.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return better(full[a], full[b]); });
+  const std::size_t best = order.front();
+  for (std::size_t i : order) res.finalists.push_back(full[i]);
+  res.final = full[best];
+  res.champion_x = chosen[best].x;
+  res.champion_island = chosen[best].island;
+  res.fitness = chosen[best].score;
+  res.nlopt_result = refined[static_cast<std::size_t>(chosen[best].island)].result;
+  res.champion = family->make(res.champion_x);
+  res.evaluations =
+      ga_evaluations + res.nlopt_evaluations + validations + static_cast<long long>(full.size());
+
+  // The champion's orbit at the analysis tolerances (what profile files record).
+  const FitnessEvaluation fe = problem->fitness().evaluate(*res.champion);
   const double y_start = fe.status == FitnessStatus::ok
                              ? fe.measures.y_max
                              : model.params().l0 + opt.fitness.start_rises.front();
   OrbitAnalysisOptions aopt;
   aopt.fixed_point.warmup_iterations = 0;
   res.analysis = analyze_orbit(model, *res.champion, y_start, aopt);
+  if (!res.final.objectives.empty()) res.objective = res.final.objectives.front();
   if (!res.analysis.ok()) {
     res.fail("champion re-analysis failed: " + res.analysis.message);
   } else if (!res.analysis.measures.stable()) {
     res.fail("champion orbit is not asymptotically stable (mu = " +
              std::to_string(res.analysis.measures.floquet) + ")");
+  } else if (!res.final.feasible) {
+    std::string why = "champion violates";
+    for (const auto& c : opt.search.constraints) {
+      const auto it = res.final.values.find(c.key);
+      if (it == res.final.values.end() || c.violation(it->second) > 0) {
+        why += " " + c.to_string() + " (" +
+               (it == res.final.values.end() ? std::string("not computed")
+                                             : std::to_string(it->second)) +
+               ")";
+      }
+    }
+    res.fail(why + " with the full measures", Termination::no_convergence);
   } else {
     res.termination = Termination::converged;
-    res.message = "stable champion found";
+    res.message = "feasible champion found";
   }
-  const OrbitMeasures& m = res.analysis.measures;
-  switch (opt.fitness.objective) {
-    case Objective::P_H:
-      res.objective = m.P_H;
-      break;
-    case Objective::P_W:
-      res.objective = m.P_W;
-      break;
-    case Objective::weighted:
-      res.objective = opt.fitness.weights.apply(m);
-      break;
+  if (interrupted) {
+    res.termination = Termination::interrupted;
+    res.message = "interrupted after " + std::to_string(done) + " generations; " + res.message;
   }
   res.wall_time_s = seconds_since(t0);
   return res;

@@ -13,25 +13,6 @@
 
 namespace hopper {
 
-Objective parse_objective(const std::string& name) {
-  if (name == "P_H") return Objective::P_H;
-  if (name == "P_W") return Objective::P_W;
-  if (name == "weighted") return Objective::weighted;
-  throw InputError("unknown objective '" + name + "' (expected P_H, P_W or weighted)");
-}
-
-std::string to_string(Objective o) {
-  switch (o) {
-    case Objective::P_H:
-      return "P_H";
-    case Objective::P_W:
-      return "P_W";
-    case Objective::weighted:
-      return "weighted";
-  }
-  return "?";
-}
-
 std::string to_string(FitnessStatus s) {
   switch (s) {
     case FitnessStatus::ok:
@@ -48,61 +29,6 @@ std::string to_string(FitnessStatus s) {
   return "?";
 }
 
-ObjectiveWeights ObjectiveWeights::parse(const std::string& text) {
-  ObjectiveWeights w;
-  w.P_H = 0;
-  std::istringstream is(text);
-  std::string item;
-  bool any = false;
-  while (std::getline(is, item, ',')) {
-    if (item.empty()) continue;
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) throw InputError("weight '" + item + "' is not name=value");
-    const std::string key = item.substr(0, eq), val = item.substr(eq + 1);
-    char* end = nullptr;
-    const double v = std::strtod(val.c_str(), &end);
-    if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v)) {
-      throw InputError("weight '" + item + "': '" + val + "' is not a finite number");
-    }
-    double* slot = key == "y_max"         ? &w.y_max
-                   : key == "frequency"   ? &w.frequency
-                   : key == "period"      ? &w.period
-                   : key == "floquet"     ? &w.floquet
-                   : key == "abs_floquet" ? &w.abs_floquet
-                   : key == "C_EL"        ? &w.C_EL
-                   : key == "W_CE"        ? &w.W_CE
-                   : key == "P_H"         ? &w.P_H
-                   : key == "P_W"         ? &w.P_W
-                                          : nullptr;
-    if (!slot) {
-      throw InputError("unknown weight '" + key +
-                       "' (y_max frequency period floquet abs_floquet C_EL W_CE P_H P_W)");
-    }
-    *slot = v;
-    any = true;
-  }
-  if (!any) throw InputError("--weights needs at least one name=value");
-  return w;
-}
-
-nlohmann::json ObjectiveWeights::to_json() const {
-  return {{"y_max", y_max},
-          {"frequency", frequency},
-          {"period", period},
-          {"floquet", floquet},
-          {"abs_floquet", abs_floquet},
-          {"C_EL", C_EL},
-          {"W_CE", W_CE},
-          {"P_H", P_H},
-          {"P_W", P_W}};
-}
-
-double ObjectiveWeights::apply(const OrbitMeasures& m) const {
-  return y_max * m.y_max + frequency * m.frequency + period * m.period + floquet * m.floquet +
-         abs_floquet * std::abs(m.floquet) + C_EL * m.C_EL + W_CE * m.W_CE + P_H * m.P_H +
-         P_W * m.P_W;
-}
-
 SimulationOptions FitnessOptions::default_simulation() {
   SimulationOptions s;
   s.tolerances.abs_tol = 1e-10;
@@ -114,39 +40,59 @@ SimulationOptions FitnessOptions::default_simulation() {
   return s;
 }
 
-HoppingFitness::HoppingFitness(const HopperModel& model, double window, Interpolation interpolation,
-                               Extension extension, FitnessOptions options)
-    : model_(std::make_shared<const HopperModel>(model)),
-      window_(window),
-      interpolation_(interpolation),
-      extension_(extension),
-      options_(std::move(options)) {
-  if (!(window > 0) || !std::isfinite(window)) throw InputError("the window T_w must be positive");
-  if (options_.start_rises.empty()) throw InputError("fitness needs at least one start height");
-  for (double r : options_.start_rises) {
+namespace {
+
+void check_fitness_options(const FitnessOptions& o) {
+  if (o.start_rises.empty()) throw InputError("fitness needs at least one start height");
+  for (double r : o.start_rises) {
     if (!(r > 0)) throw InputError("start heights must lie above l0 (rise > 0)");
   }
-  if (options_.warmup_hops < 0 || options_.max_secant_iterations < 1) {
+  if (o.warmup_hops < 0 || o.max_secant_iterations < 1) {
     throw InputError("fitness iteration counts must be positive");
   }
 }
 
-std::shared_ptr<NodalProfile> HoppingFitness::profile(const std::vector<double>& nodes) const {
-  std::vector<double> v(nodes.size());
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    v[i] = std::isfinite(nodes[i]) ? std::clamp(nodes[i], 0.0, 1.0) : 0.0;
-  }
-  return std::make_shared<NodalProfile>(std::move(v), window_, interpolation_, extension_);
+}  // namespace
+
+HoppingFitness::HoppingFitness(const HopperModel& model, double window, Interpolation interpolation,
+                               Extension extension, FitnessOptions options)
+    : model_(std::make_shared<const HopperModel>(model)), options_(std::move(options)) {
+  if (!(window > 0) || !std::isfinite(window)) throw InputError("the window T_w must be positive");
+  family_options_.window = window;
+  family_options_.interpolation = interpolation;
+  family_options_.extension = extension;
+  check_fitness_options(options_);
 }
 
-FitnessEvaluation HoppingFitness::evaluate(const std::vector<double>& nodes) const noexcept {
+HoppingFitness::HoppingFitness(const HopperModel& model,
+                               std::shared_ptr<const ProfileFamily> family, FitnessOptions options)
+    : model_(std::make_shared<const HopperModel>(model)),
+      family_(std::move(family)),
+      options_(std::move(options)) {
+  if (!family_) throw InputError("fitness needs a profile family");
+  family_options_ = family_->options();
+  check_fitness_options(options_);
+}
+
+std::shared_ptr<const ProfileFamily> HoppingFitness::family(std::size_t nodes) const {
+  if (family_) return family_;
+  FamilyOptions o = family_options_;
+  o.nodes = static_cast<int>(nodes);
+  return make_family(o);
+}
+
+std::shared_ptr<Activation> HoppingFitness::profile(const std::vector<double>& x) const {
+  return family(x.size())->make(x);
+}
+
+FitnessEvaluation HoppingFitness::evaluate(const std::vector<double>& x) const noexcept {
   try {
-    if (nodes.size() < 2) {
+    if (!family_ && x.size() < 2) {
       FitnessEvaluation e;
       e.message = "fewer than two nodes";
       return e;
     }
-    return evaluate(*profile(nodes));
+    return evaluate(*profile(x));
   } catch (...) {
     FitnessEvaluation e;
     e.fitness = 4 * kPenaltyBase;
@@ -270,12 +216,8 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     m.y_max = fp.y;
     m.period = fp.period > 0 ? fp.period : mono.period;
     m.floquet = mono.floquet;
-    const bool need_work = options_.objective != Objective::P_H || options_.weights.W_CE != 0 ||
-                           options_.weights.P_W != 0 || options_.weights.C_EL != 0 ||
-                           options_.measure_work;
-    if (need_work) {
-      const bool need_loop =
-          options_.objective == Objective::weighted && options_.weights.C_EL != 0;
+    if (options_.measure_work || options_.measure_loop) {
+      const bool need_loop = options_.measure_loop;
       ForceContractionRecorder sink(p.l0, options_.c_el_sample_dt);
       const Hop hop =
           next_apex(model, act, State{fp.y, 0.0, 0.0}, sim, need_loop ? &sink : nullptr);
@@ -292,17 +234,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     m.frequency = m.period > 0 ? 1.0 / m.period : 0.0;
     m.P_H = performance_height(m.y_max, m.period);
     m.P_W = performance_work(p.m, p.g, m.y_max, p.l0, m.W_CE);
-    switch (options_.objective) {
-      case Objective::P_H:
-        e.fitness = m.P_H;
-        break;
-      case Objective::P_W:
-        e.fitness = m.P_W;
-        break;
-      case Objective::weighted:
-        e.fitness = options_.weights.apply(m);
-        break;
-    }
+    e.fitness = m.P_H;
     e.status = FitnessStatus::ok;
     e.message.clear();
     return e;

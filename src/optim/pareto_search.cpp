@@ -1,35 +1,61 @@
 #include "hopper/optim/pareto_search.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/moead.hpp>
 #include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/batch_evaluators/thread_bfe.hpp>
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/utils/multi_objective.hpp>
+#include <sstream>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/parallel.hpp"
+#include "profile_udp.hpp"
 
 namespace hopper {
 
+SearchSpec ParetoOptions::default_search() {
+  SearchSpec s;
+  s.objectives = {ObjectiveSpec::parse("P_H"), ObjectiveSpec::parse("W_CE")};
+  return s;
+}
+
 std::string ParetoOptions::check() const {
-  auto bad = [](const std::string& m) { return m; };
-  if (nodes < 2) return bad("a profile needs at least 2 nodes");
-  if (!(window > 0) || !std::isfinite(window)) return bad("the window T_w must be positive");
-  if (population < 8 || population % 4 != 0) {
-    return bad("nsga2 needs a population that is a multiple of 4 and at least 8");
+  if (algorithm != "nsga2" && algorithm != "moead") {
+    return "unknown multi-objective algorithm '" + algorithm + "' (expected nsga2 or moead)";
   }
-  if (generations < 1) return bad("at least one generation is needed");
+  if (const std::string e = family.check(); !e.empty()) return e;
+  if (const std::string e = search.check(); !e.empty()) return e;
+  if (search.objectives.size() < 2) return "a Pareto search needs at least two objectives";
+  if (const std::string e = screening.check(); !e.empty()) return e;
+  if (algorithm == "nsga2" && (population < 8 || population % 4 != 0)) {
+    return "nsga2 needs a population that is a multiple of 4 and at least 8";
+  }
+  if (algorithm == "moead" && population < 4) return "moead needs a population of at least 4";
+  if (generations < 1) return "at least one generation is needed";
+  if (report_every < 0) return "report_every must be >= 0";
+  if (threads < 0) return "threads must be >= 0";
   if (!(crossover_probability >= 0 && crossover_probability < 1))
-    return bad("nsga2 crossover probability must lie in [0, 1)");
+    return "crossover probability must lie in [0, 1)";
   if (!(eta_c >= 1 && eta_c < 100) || !(eta_m >= 1 && eta_m <= 100))
-    return bad("nsga2 distribution indices must lie in [1, 100)");
-  if (mutation_probability > 1) return bad("mutation probability must lie in [0, 1]");
+    return "distribution indices must lie in [1, 100)";
+  if (mutation_probability && !(*mutation_probability >= 0 && *mutation_probability <= 1)) {
+    return "mutation probability must lie in [0, 1]";
+  }
+  if (family.family != FamilyKind::nodal) {
+    const std::size_t dim = make_family(family)->dimension();
+    for (const auto& g : initial_guesses)
+      if (g.size() != dim) return "an initial guess has the wrong number of parameters";
+  }
+  for (const auto& p : seed_profiles)
+    if (!p) return "a seed profile is missing";
   return {};
 }
 
@@ -38,117 +64,207 @@ void ParetoOptions::validate() const {
   if (!e.empty()) throw InputError(e);
 }
 
+namespace {
+
+int step_length(int n, int want) {
+  want = std::clamp(want, 1, n);
+  for (int d = want; d > 1; --d)
+    if (n % d == 0) return d;
+  return 1;
+}
+
+int effective_step(const ParetoOptions& o) {
+  return step_length(o.generations, o.report_every > 0 ? o.report_every : o.generations / 40);
+}
+
+double mutation(const ParetoOptions& o, std::size_t dim) {
+  return o.mutation_probability.value_or(1.0 / static_cast<double>(std::max<std::size_t>(1, dim)));
+}
+
+}  // namespace
+
 nlohmann::json ParetoOptions::to_json() const {
-  return {{"algorithm", "pagmo::nsga2"},
+  const std::size_t dim = make_family(family)->dimension();
+  return {{"algorithm", "pagmo::" + algorithm},
           {"population", population},
           {"generations", generations},
           {"seed", seed},
-          {"nodes", nodes},
-          {"window_s", window},
-          {"interpolation", to_string(interpolation)},
-          {"extension", to_string(extension)},
-          {"objectives", {"max P_H", "min W_CE"}}};
+          {"report_every", effective_step(*this)},
+          {"family", family.to_json()},
+          {"search", search.to_json()},
+          {"screening", screening.to_json()},
+          {"final_lim",
+           {{"iterations", "Table 3"}, {"cells", final_lim.cells}, {"seed", final_lim.seed}}},
+          {"operators",
+           {{"cr", crossover_probability},
+            {"eta_c", eta_c},
+            {"m", mutation(*this, dim)},
+            {"eta_m", eta_m}}}};
 }
 
-namespace {
-
-struct ParetoProblem {
-  std::shared_ptr<const HoppingFitness> fit;
-  std::shared_ptr<std::atomic<long long>> counter;
-  unsigned n = 2;
-
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    if (counter) counter->fetch_add(1, std::memory_order_relaxed);
-    if (!fit) return {0.0, 0.0};
-    const FitnessEvaluation e = fit->evaluate(x);
-    if (e.status == FitnessStatus::ok && std::isfinite(e.measures.W_CE)) {
-      return {-e.measures.P_H, e.measures.W_CE};
-    }
-    // Dominated by every feasible point, still graded by how far it got.
-    return {-e.fitness, 1e5 - e.fitness};
-  }
-  pagmo::vector_double::size_type get_nobj() const { return 2; }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
-  }
-  std::string get_name() const { return "hopper nodal activation (max P_H, min W_CE)"; }
-};
-
-}  // namespace
+std::string ParetoResult::brief() const {
+  std::string objectives;
+  for (const auto& l : objective_labels) objectives += (objectives.empty() ? "" : ", ") + l;
+  if (!ok() && front.empty()) return "no front: " + message;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "front of %zu profiles (%s), %lld evaluations, %.1f s",
+                front.size(), objectives.c_str(), evaluations, wall_time_s);
+  return buf;
+}
 
 ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  FitnessOptions fo = opt.fitness;
-  fo.objective = Objective::P_H;
-  fo.measure_work = true;
-  auto fit = std::make_shared<const HoppingFitness>(model, opt.window, opt.interpolation,
-                                                    opt.extension, fo);
-  auto counter = std::make_shared<std::atomic<long long>>(0);
-  ParetoProblem udp{fit, counter, static_cast<unsigned>(opt.nodes)};
-  pagmo::problem prob(udp);
-  const unsigned seed = derive_seed(opt.seed, 0u);
-  std::unique_ptr<pagmo::population> pop;
-  if (opt.parallel) {
-    pop = std::make_unique<pagmo::population>(
-        prob, pagmo::bfe{pagmo::thread_bfe{}},
-        static_cast<pagmo::population::size_type>(opt.population), derive_seed(seed, 1u));
-  } else {
-    pop = std::make_unique<pagmo::population>(
-        prob, static_cast<pagmo::population::size_type>(opt.population), derive_seed(seed, 1u));
+  const std::shared_ptr<const ProfileFamily> family = make_family(opt.family);
+  const auto problem =
+      std::make_shared<const SearchProblem>(model, family, opt.search, opt.fitness, opt.screening);
+  const std::size_t dim = family->dimension();
+  std::vector<std::vector<double>> seeds;
+  for (const auto& g : opt.initial_guesses) {
+    seeds.push_back(g.size() == dim ? family->clip(g) : resample_nodes(g, static_cast<int>(dim)));
   }
-  const double m_prob = opt.mutation_probability < 0 ? 1.0 / opt.nodes : opt.mutation_probability;
-  pagmo::nsga2 algo(1u, opt.crossover_probability, opt.eta_c, m_prob, opt.eta_m,
-                    derive_seed(seed, 2u));
-  if (opt.parallel) algo.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
-  for (int g = 0; g < opt.generations; ++g) {
-    *pop = algo.evolve(*pop);
-    if (opt.progress) {
-      GaProgress p;
-      p.generation = g + 1;
-      p.generations = opt.generations;
-      double best = -1e300;
-      for (const auto& f : pop->get_f()) best = std::max(best, -f[0]);
-      p.best_fitness = best;
-      p.evaluations = counter->load();
-      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      p.evaluations_per_s = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0;
-      p.eta_s = p.elapsed_s / (g + 1) * (opt.generations - g - 1);
-      opt.progress(p);
-    }
+  for (const auto& p : opt.seed_profiles) seeds.push_back(family->project(*p));
+
+  auto bound = std::make_shared<ScreeningBound>();
+  const pagmo::problem prob(detail::ProfileUdp{problem, bound});
+  const unsigned seed = derive_seed(opt.seed, 0u);
+  const bool bfe = opt.parallel && opt.algorithm == "nsga2";
+  const auto size = static_cast<pagmo::population::size_type>(opt.population);
+  pagmo::population pop =
+      bfe ? pagmo::population(prob, pagmo::bfe{pagmo::thread_bfe{}}, size, derive_seed(seed, 1u))
+          : pagmo::population(prob, size, derive_seed(seed, 1u));
+  for (std::size_t k = 0; k < seeds.size() && k < pop.size(); ++k) pop.set_x(k, seeds[k]);
+
+  const int step = effective_step(opt);
+  pagmo::algorithm algo;
+  if (opt.algorithm == "nsga2") {
+    pagmo::nsga2 a(static_cast<unsigned>(step), opt.crossover_probability, opt.eta_c,
+                   mutation(opt, dim), opt.eta_m, derive_seed(seed, 2u));
+    if (bfe) a.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
+    algo = pagmo::algorithm{a};
+  } else {
+    const unsigned neighbours = static_cast<unsigned>(std::min(20, opt.population - 1));
+    algo = pagmo::algorithm{pagmo::moead(
+        static_cast<unsigned>(step), opt.search.objectives.size() == 2 ? "grid" : "low discrepancy",
+        "tchebycheff", neighbours, 1.0, 0.5, opt.eta_m, 0.9, 2u, true, derive_seed(seed, 2u))};
   }
 
   ParetoResult res;
-  const auto& fs = pop->get_f();
-  const auto& xs = pop->get_x();
-  const auto fronts = std::get<0>(pagmo::fast_non_dominated_sorting(fs));
-  std::vector<std::vector<double>> chosen;
-  if (!fronts.empty()) {
-    for (auto idx : fronts[0]) {
-      if (!(fs[idx][1] < 1e5 - 100)) continue;  // infeasible
-      if (std::find(chosen.begin(), chosen.end(), xs[idx]) != chosen.end()) continue;
-      chosen.push_back(xs[idx]);
+  res.family = family->name();
+  res.parameter_names = family->parameter_names();
+  for (const auto& o : opt.search.objectives) res.objective_labels.push_back(o.label());
+  auto update_bound = [&]() {
+    const auto& fs = pop.get_f();
+    std::vector<pagmo::vector_double> feasible;
+    for (const auto& f : fs)
+      if (f[0] < 1e6) feasible.push_back(f);
+    bound->front.clear();
+    if (feasible.empty()) return;
+    const auto sorted = pagmo::fast_non_dominated_sorting(feasible);
+    for (auto idx : std::get<0>(sorted).front()) bound->front.push_back(feasible[idx]);
+  };
+  update_bound();
+  int done = 0;
+  while (done < opt.generations) {
+    pop = algo.evolve(pop);
+    done += step;
+    update_bound();
+    if (opt.progress) {
+      GaProgress p;
+      p.generation = done;
+      p.generations = opt.generations;
+      double best = -1e300;
+      for (const auto& f : pop.get_f()) best = std::max(best, -f[0]);
+      p.best_fitness = best;
+      p.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
+      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      p.evaluations_per_s = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0;
+      p.eta_s = p.elapsed_s / done * (opt.generations - done);
+      opt.progress(p);
     }
+    if (opt.interrupt.requested()) break;
   }
-  for (const auto& x : chosen) {
-    ParetoPoint pt;
-    pt.nodes = x;
-    const auto profile = fit->profile(x);
-    const FitnessEvaluation e = fit->evaluate(*profile);
-    pt.measures = e.measures;
-    const OrbitAnalysis an = analyze_orbit(model, *profile, e.measures.y_max);
-    if (an.ok()) {
-      pt.measures = an.measures;
-      pt.analysed = true;
+  res.generations = done;
+  res.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
+
+  // Re-score every feasible individual and every seed with the full measures.
+  std::vector<std::vector<double>> xs;
+  std::vector<bool> seeded;
+  auto add = [&](const std::vector<double>& x, bool from_seed) {
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      if (xs[k] == x) {
+        seeded[k] = seeded[k] || from_seed;
+        return;
+      }
     }
-    res.front.push_back(std::move(pt));
+    xs.push_back(x);
+    seeded.push_back(from_seed);
+  };
+  for (std::size_t k = 0; k < pop.size(); ++k)
+    if (pop.get_f()[k][0] < 1e6) add(pop.get_x()[k], false);
+  for (const auto& s : seeds) add(family->clip(s), true);
+  std::vector<Candidate> full(xs.size());
+  parallel_for(full.size(), opt.threads,
+               [&](std::size_t i) { full[i] = problem->finalise(xs[i], opt.final_lim); });
+  res.evaluations += static_cast<long long>(full.size());
+  for (std::size_t i : non_dominated(full)) {
+    ParetoPoint p;
+    p.x = xs[i];
+    p.activation = family->make(xs[i]);
+    p.full = full[i];
+    p.seeded = seeded[i];
+    res.front.push_back(std::move(p));
   }
-  std::sort(res.front.begin(), res.front.end(), [](const ParetoPoint& a, const ParetoPoint& b) {
-    return a.measures.P_H > b.measures.P_H;
-  });
-  res.evaluations = counter->load();
+  std::stable_sort(res.front.begin(), res.front.end(),
+                   [](const ParetoPoint& a, const ParetoPoint& b) {
+                     return a.full.minimised.front() < b.full.minimised.front();
+                   });
+  if (res.front.empty()) {
+    res.fail("no feasible profile in the final population");
+  } else if (done < opt.generations) {
+    res.fail("interrupted after " + std::to_string(done) + " generations",
+             Termination::interrupted);
+  } else {
+    res.termination = Termination::converged;
+  }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+std::string measure_column(const std::string& key) {
+  if (key == "y_max") return "y_max_m";
+  if (key == "frequency") return "frequency_Hz";
+  if (key == "period") return "period_s";
+  if (key == "W_CE") return "W_CE_J";
+  return key;
+}
+
+std::string pareto_csv(const ParetoResult& result) {
+  std::ostringstream out;
+  for (const auto& k : search_keys()) out << measure_column(k) << ',';
+  out << "stable,feasible,seeded";
+  for (const auto& n : result.parameter_names) out << ',' << n;
+  out << '\n';
+  char buf[64];
+  for (const auto& p : result.front) {
+    for (const auto& k : search_keys()) {
+      const auto it = p.full.values.find(k);
+      if (it != p.full.values.end()) {
+        std::snprintf(buf, sizeof buf, "%.10g", it->second);
+        out << buf;
+      }
+      out << ',';
+    }
+    const auto f = p.full.values.find("floquet");
+    const bool stable = f != p.full.values.end() && is_asymptotically_stable(f->second);
+    out << (stable ? 1 : 0) << ',' << (p.full.feasible ? 1 : 0) << ',' << (p.seeded ? 1 : 0);
+    for (double v : p.x) {
+      std::snprintf(buf, sizeof buf, ",%.10g", v);
+      out << buf;
+    }
+    out << '\n';
+  }
+  return out.str();
 }
 
 void write_pareto_csv(const std::string& path, const ParetoResult& result) {
@@ -156,26 +272,7 @@ void write_pareto_csv(const std::string& path, const ParetoResult& result) {
   {
     std::ofstream out(tmp);
     if (!out) throw InputError("cannot write '" + path + "' (is the folder there and writable?)");
-    const std::size_t n = result.front.empty() ? 0 : result.front.front().nodes.size();
-    out << "P_H,W_CE_J,y_max_m,frequency_Hz,period_s,floquet,C_EL,P_W,stable,analysed";
-    for (std::size_t i = 0; i < n; ++i) out << ",node_" << i;
-    out << "\n";
-    char buf[64];
-    for (const auto& p : result.front) {
-      const auto& m = p.measures;
-      std::snprintf(buf, sizeof buf, "%.10g", m.P_H);
-      out << buf;
-      for (double v : {m.W_CE, m.y_max, m.frequency, m.period, m.floquet, m.C_EL, m.P_W}) {
-        std::snprintf(buf, sizeof buf, ",%.10g", v);
-        out << buf;
-      }
-      out << "," << (m.stable() ? 1 : 0) << "," << (p.analysed ? 1 : 0);
-      for (double v : p.nodes) {
-        std::snprintf(buf, sizeof buf, ",%.10g", v);
-        out << buf;
-      }
-      out << "\n";
-    }
+    out << pareto_csv(result);
     if (!out) throw InputError("writing '" + path + "' failed");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {

@@ -1,70 +1,78 @@
 #pragma once
-// Genetic search for nodal activation profiles a_H (paper section 2.6, after Haeufle et al.):
-// pagmo2 `sga` on the node values in [0, 1], maximising the HoppingFitness objective, then a
-// local derivative-free NLopt refinement of the champion and a full re-analysis of its
-// periodic orbit (analyze_orbit, default tolerances).
+// Genetic search for activation profiles (paper section 2.6, after Haeufle et al.): pagmo2 `sga`
+// on the parameters of a profile family (nodal a_H by default: node values in [0, 1]),
+// maximising one objective of a SearchSpec under its constraints (P_H by default), then a local
+// derivative-free NLopt refinement of every island's champion and a full re-analysis of the best
+// candidates (SearchProblem::finalise: every Table 2 measure, TV_a, the Table 3 LIMs).
 //
-// Determinism: results depend only on (options, seed, island count), never on thread timing.
-// pagmo's archipelago migrates asynchronously between islands running in their own threads,
-// so what migrates when depends on timing; it is not used. Instead each island is an
-// independent population + sga with its own seed derived from (master seed, island index)
-// (splitmix64), evolved generation by generation in its own thread; each island's champion is
-// refined by NLopt in that same thread, and the best refined champion wins (ties: the lower
-// island index). With islands = threads = 2 both cores are busy for the whole run.
-#include <atomic>
+// pagmo as designed: a pagmo::archipelago of `islands` thread islands in an `unconnected`
+// topology, each with its own population and sga seeded from (master seed, island index)
+// (derive_seed, splitmix64). Nothing migrates, so the result depends only on (options, seed),
+// never on thread timing; islands run on pagmo's thread pool. The archipelago evolves in steps of
+// `report_every` generations; between steps the driver reads every island's population and its
+// problem's get_fevals() (history and counts are pagmo's state, not hand-kept), reports progress,
+// updates the islands' LIM screening bounds and polls the interrupt. pagmo's own get_log() is not
+// used: sga fills it only at verbosity > 0, and then also prints every line to std::cout, which
+// would break `--json` output (docs/ga.md).
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "hopper/activation/nodal_profile.hpp"
+#include "hopper/activation/profile_family.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/common/interrupt.hpp"
 #include "hopper/common/termination.hpp"
 #include "hopper/optim/hopping_fitness.hpp"
+#include "hopper/optim/search_problem.hpp"
+#include "hopper/optim/search_spec.hpp"
 
 namespace hopper {
 
-/// Reported after every generation (once all islands have completed it).
+/// Reported after every step of the archipelago (all islands have completed it).
 struct GaProgress {
-  int generation = 0;         ///< 1-based
+  int generation = 0;         ///< generations done (1-based)
   int generations = 0;        ///< total
-  double best_fitness = 0;    ///< best over all islands so far
+  double best_fitness = 0;    ///< best score over all islands so far (maximised)
   long long evaluations = 0;  ///< fitness evaluations so far (all islands)
   double elapsed_s = 0;
   double evaluations_per_s = 0;
-  double eta_s = 0;  ///< estimated time to the end of the GA phase
+  double eta_s = 0;  ///< estimated time to the end of the evolution
 };
 using GaProgressCallback = std::function<void(const GaProgress&)>;
 /// "gen 12/120  best 1.10912  1843 eval/s  ETA 4.1 s" (for a progress line on stderr).
 std::string format_progress(const GaProgress& p);
 
+/// One step of the archipelago: the islands' populations after `generation` generations.
 struct GenerationRecord {
   int generation = 0;
-  double best_fitness = 0;    ///< best over islands (maximised objective)
-  double mean_fitness = 0;    ///< mean over all individuals of all islands
-  long long evaluations = 0;  ///< cumulative
+  double best_fitness = 0;    ///< best score over islands (maximised)
+  double mean_fitness = 0;    ///< mean score over all individuals of all islands
+  long long evaluations = 0;  ///< cumulative, from the islands' problems (get_fevals)
   double elapsed_s = 0;
 };
 
 struct GeneticSearchOptions {
   // Budget.
-  int population = 64;  ///< per island (sga needs >= 2; we require >= 4)
+  int population = 64;  ///< per island (even, >= 4)
   int generations = 200;
   int islands = 2;
-  int threads = 0;  ///< 0: min(islands, hardware threads)
+  int threads = 0;  ///< worker threads of the NLopt refinements and finalists (0: all cores)
   unsigned seed = 20240601u;
-  // The profile.
-  int nodes = 12;
-  double window = 0.5;  ///< T_w [s]
-  Interpolation interpolation = Interpolation::pchip;
-  Extension extension = Extension::hold;
-  // The objective.
-  FitnessOptions fitness;
+  int report_every = 0;  ///< generations per archipelago step (0: about generations / 40)
+  // The profiles and what is asked of them.
+  FamilyOptions family;        ///< nodal, 12 nodes over 0.5 s, PCHIP, hold by default
+  SearchSpec search;           ///< exactly one objective (P_H by default) and constraints
+  FitnessOptions fitness;      ///< how the orbit is found
+  ScreeningOptions screening;  ///< LIM inside the search
+  LimOptions final_lim;        ///< LIM of the finalists (Table 3 settings, seed 1)
+  int finalists = 4;           ///< best distinct candidates re-analysed in full (>= 1)
   // sga operators (pagmo::sga constructor arguments).
   double crossover_probability = 0.9;
-  double eta_c = 10.0;               ///< sbx distribution index
-  double mutation_probability = -1;  ///< per gene; < 0: 1 / nodes
-  double mutation_param = 20.0;      ///< polynomial mutation distribution index
+  double eta_c = 10.0;                         ///< sbx distribution index
+  std::optional<double> mutation_probability;  ///< per gene; default 1 / dimension
+  double mutation_param = 20.0;                ///< polynomial mutation distribution index
   unsigned tournament_size = 2;
   std::string crossover = "sbx";
   std::string mutation = "polynomial";
@@ -73,11 +81,15 @@ struct GeneticSearchOptions {
   int nlopt_max_evaluations = 1000;          ///< per island champion; 0 disables
   double nlopt_initial_step = 0.02;
   double nlopt_xtol = 1e-7;
-  // Individuals placed into every island's first population (each clipped to [0, 1] and
-  // resampled to `nodes` values if needed), e.g. a previous champion.
+  // Individuals placed into every island's first population: parameter vectors of the family
+  // (clipped to its bounds; nodal vectors of another length are resampled), then profiles
+  // projected onto the family (ProfileFamily::project), e.g. the system's a_S or a baseline.
   std::vector<std::vector<double>> initial_guesses;
+  std::vector<std::shared_ptr<const Activation>> seed_profiles;
   GaProgressCallback progress;
+  Interrupt interrupt;  ///< polled between steps: ends with Termination::interrupted
 
+  double effective_mutation_probability(std::size_t dimension) const;
   /// Empty if valid, otherwise what is wrong (Ceres-style IsValid).
   std::string check() const;
   /// Throws InputError with check()'s message.
@@ -85,26 +97,29 @@ struct GeneticSearchOptions {
   nlohmann::json to_json() const;  ///< the effective configuration (for provenance)
 };
 
-/// Converged when the champion has an asymptotically stable orbit; otherwise why not.
+/// Converged when the champion is feasible: a stable orbit (re-analysed at the default
+/// tolerances) meeting every constraint with the full measures; otherwise why not.
 struct GeneticSearchResult : Outcome {
-  std::vector<double> champion_nodes;
-  std::shared_ptr<NodalProfile> champion;
-  double ga_fitness = 0;  ///< best GA fitness before the NLopt refinement
-  double fitness = 0;     ///< objective after refinement (fitness tolerances)
+  std::vector<double> champion_x;              ///< family parameters
+  std::shared_ptr<const Activation> champion;  ///< its profile
+  Candidate final;                             ///< the champion's full evaluation
+  std::vector<Candidate> finalists;            ///< every finalist's full evaluation, best first
+  double ga_fitness = 0;                       ///< best screening score before the NLopt refinement
+  double fitness = 0;                          ///< screening score after refinement
   int champion_island = -1;
-  OrbitAnalysis analysis;  ///< full measures of the champion (default tolerances)
-  double objective = 0;    ///< objective recomputed from analysis.measures
+  OrbitAnalysis analysis;  ///< full orbit measures of the champion (default tolerances)
+  double objective = 0;    ///< the objective on the full measures (natural units)
   std::vector<GenerationRecord> history;
-  long long evaluations = 0;  ///< GA + NLopt fitness evaluations
+  long long evaluations = 0;  ///< GA (pagmo get_fevals) + NLopt + finalist evaluations
   long long nlopt_evaluations = 0;
   std::string nlopt_result;
   double wall_time_s = 0;
   double ga_time_s = 0;
-  /// "stable champion: P_H 1.0708 (floquet -0.317), 25600 evaluations, 8.2 s" or why not.
+  /// "feasible champion: P_H 1.0708 (floquet -0.317), 25600 evaluations, 8.2 s" or why not.
   std::string brief() const;
 };
 
-/// The result as JSON: measures (contract keys), nodes, fitness, counts, times, history.
+/// The result as JSON: measures (search keys), parameters, objective, counts, times, history.
 nlohmann::json to_json(const GeneticSearchResult& r, bool with_history = true);
 
 /// Runs the GA on `model`. Throws InputError for invalid options.
@@ -113,17 +128,22 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
 /// Derives the seed of task `index` from a master seed (splitmix64), STYLE.md 4.
 unsigned derive_seed(unsigned master, unsigned index);
 
-/// What a local refinement found: the best nodes seen and their fitness.
+/// What a local refinement found: the best parameters seen and their score.
 struct Refinement {
-  std::vector<double> nodes;
-  double fitness = 0;
+  std::vector<double> x;
+  double fitness = 0;  ///< best score (maximised)
   long long evaluations = 0;
   std::string result;  ///< NLopt's result code as text ("disabled" for a zero budget)
 };
 
-/// Local refinement alone: NLopt (bounded [0, 1], derivative-free) from `start` on `fitness`.
-Refinement refine_nodes(const HoppingFitness& fitness, const std::vector<double>& start,
-                        const std::string& algorithm, int max_evaluations, double initial_step,
-                        double xtol);
+/// Local refinement alone: NLopt (bounded by the family, derivative-free) from `start`,
+/// maximising the screening score of the single-objective `problem`.
+Refinement refine(const SearchProblem& problem, const std::vector<double>& start,
+                  const std::string& algorithm, int max_evaluations, double initial_step,
+                  double xtol, const ScreeningBound* bound = nullptr);
+
+/// Resamples a parameter vector of a nodal family to n values (linear in the index), clipped to
+/// [0, 1] (NaN -> 0).
+std::vector<double> resample_nodes(const std::vector<double>& v, int n);
 
 }  // namespace hopper
