@@ -46,6 +46,7 @@ bool monotone_between_breakpoints(const Activation& a) {
 }  // namespace
 
 ProfileMeasures measure_profile(const Activation& activation, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("profile grid spacing must be positive");
   const std::vector<double> grid =
       profile_grid(activation, monotone_between_breakpoints(activation)
                                    ? activation.window_end() - activation.window_start()

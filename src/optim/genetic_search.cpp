@@ -18,6 +18,7 @@
 #include <pagmo/topologies/unconnected.hpp>
 #include <pagmo/topology.hpp>
 #include <pagmo/types.hpp>
+#include <random>
 
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
@@ -42,6 +43,22 @@ std::vector<double> resample_nodes(const std::vector<double>& g, int n) {
     const double frac = s - k;
     const double v = k + 1 < g.size() ? g[k] + frac * (g[k + 1] - g[k]) : g[k];
     out[static_cast<std::size_t>(i)] = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> seed_population(const ProfileFamily& family,
+                                                 const std::vector<std::vector<double>>& seeds,
+                                                 std::size_t count, unsigned seed) {
+  std::vector<std::vector<double>> out = seeds;
+  if (seeds.empty()) return out;
+  const auto [lo, hi] = family.bounds();
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (std::size_t k = 0; k < count; ++k) {
+    std::vector<double> x = seeds[k % seeds.size()];
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.05 * (hi[i] - lo[i]) * n(rng);
+    out.push_back(family.clip(x));
   }
   return out;
 }
@@ -71,6 +88,9 @@ std::string GeneticSearchOptions::check() const {
   if (islands > 256) return "at most 256 islands";
   if (threads < 0) return "threads must be >= 0";
   if (report_every < 0) return "report_every must be >= 0";
+  if (!(seed_neighbourhood >= 0 && seed_neighbourhood <= 1)) {
+    return "seed_neighbourhood must lie in [0, 1]";
+  }
   if (finalists < 1) return "at least one finalist is needed";
   if (!(crossover_probability >= 0 && crossover_probability <= 1))
     return "crossover probability must lie in [0, 1]";
@@ -296,7 +316,9 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   for (const auto& g : opt.initial_guesses) {
     seeds.push_back(g.size() == dim ? family->clip(g) : resample_nodes(g, static_cast<int>(dim)));
   }
-  for (const auto& p : opt.seed_profiles) seeds.push_back(family->project(*p));
+  for (const auto& p : opt.seed_profiles) {
+    for (auto& x : problem->seeds_for(*p)) seeds.push_back(std::move(x));
+  }
 
   const int islands = opt.islands;
   const int step = effective_step(opt);
@@ -309,7 +331,10 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
     pagmo::population pop(pagmo::problem(detail::ProfileUdp{problem, bounds[i]}),
                           static_cast<pagmo::population::size_type>(opt.population),
                           derive_seed(seed, 1u));
-    for (std::size_t k = 0; k < seeds.size() && k < pop.size(); ++k) pop.set_x(k, seeds[k]);
+    const auto first = seed_population(
+        *family, seeds, static_cast<std::size_t>(opt.seed_neighbourhood * opt.population),
+        derive_seed(seed, 3u));
+    for (std::size_t k = 0; k < first.size() && k < pop.size(); ++k) pop.set_x(k, first[k]);
     pops[i] = std::move(pop);
   });
   pagmo::archipelago archi{pagmo::topology{pagmo::unconnected{}}};
@@ -342,7 +367,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
       auto it = validated[i].find(x);
       if (it != validated[i].end() && pop.get_f()[k] == it->second.minimised) break;
       if (it == validated[i].end()) {
-        it = validated[i].emplace(x, problem->finalise(x, opt.final_lim)).first;
+        it = validated[i].emplace(x, problem->evaluate(x, nullptr, &opt.final_lim)).first;
       }
       pop.set_xf(k, x, it->second.minimised);
       changed = true;
@@ -444,12 +469,8 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   std::vector<Candidate> full(chosen.size());
   long long validations = 0;
   for (const Cache& c : validated) validations += static_cast<long long>(c.size());
-  parallel_for(full.size(), opt.threads, [&](std::size_t i) {
-    const auto it = validated[static_cast<std::size_t>(chosen[i].island)].find(chosen[i].x);
-    full[i] = it != validated[static_cast<std::size_t>(chosen[i].island)].end()
-                  ? it->second
-                  : problem->finalise(chosen[i].x, opt.final_lim);
-  });
+  parallel_for(full.size(), opt.threads,
+               [&](std::size_t i) { full[i] = problem->finalise(chosen[i].x, opt.final_lim); });
   std::vector<std::size_t> order(full.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/moead.hpp>
 #include <pagmo/algorithms/nsga2.hpp>
@@ -41,6 +42,9 @@ std::string ParetoOptions::check() const {
   if (algorithm == "moead" && population < 4) return "moead needs a population of at least 4";
   if (generations < 1) return "at least one generation is needed";
   if (report_every < 0) return "report_every must be >= 0";
+  if (!(seed_neighbourhood >= 0 && seed_neighbourhood <= 1)) {
+    return "seed_neighbourhood must lie in [0, 1]";
+  }
   if (threads < 0) return "threads must be >= 0";
   if (!(crossover_probability >= 0 && crossover_probability < 1))
     return "crossover probability must lie in [0, 1)";
@@ -74,7 +78,7 @@ int step_length(int n, int want) {
 }
 
 int effective_step(const ParetoOptions& o) {
-  return step_length(o.generations, o.report_every > 0 ? o.report_every : o.generations / 40);
+  return step_length(o.generations, o.report_every > 0 ? o.report_every : o.generations / 20);
 }
 
 double mutation(const ParetoOptions& o, std::size_t dim) {
@@ -123,7 +127,9 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   for (const auto& g : opt.initial_guesses) {
     seeds.push_back(g.size() == dim ? family->clip(g) : resample_nodes(g, static_cast<int>(dim)));
   }
-  for (const auto& p : opt.seed_profiles) seeds.push_back(family->project(*p));
+  for (const auto& p : opt.seed_profiles) {
+    for (auto& x : problem->seeds_for(*p)) seeds.push_back(std::move(x));
+  }
 
   auto bound = std::make_shared<ScreeningBound>();
   const pagmo::problem prob(detail::ProfileUdp{problem, bound});
@@ -133,7 +139,10 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   pagmo::population pop =
       bfe ? pagmo::population(prob, pagmo::bfe{pagmo::thread_bfe{}}, size, derive_seed(seed, 1u))
           : pagmo::population(prob, size, derive_seed(seed, 1u));
-  for (std::size_t k = 0; k < seeds.size() && k < pop.size(); ++k) pop.set_x(k, seeds[k]);
+  const auto first = seed_population(
+      *family, seeds, static_cast<std::size_t>(opt.seed_neighbourhood * opt.population),
+      derive_seed(seed, 3u));
+  for (std::size_t k = 0; k < first.size() && k < pop.size(); ++k) pop.set_x(k, first[k]);
 
   const int step = effective_step(opt);
   pagmo::algorithm algo;
@@ -163,11 +172,65 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
     const auto sorted = pagmo::fast_non_dominated_sorting(feasible);
     for (auto idx : std::get<0>(sorted).front()) bound->front.push_back(feasible[idx]);
   };
+  // Front members are validated with the full (Table 3) evaluation before they can shape the
+  // search, as in the GA: screening LIMs are upper bounds. Validated values replace the screening
+  // ones in the population (the cache keeps every validation, in a deterministic order).
+  std::map<std::vector<double>, Candidate> validated;
+  auto validate_front = [&]() {
+    if (!problem->needs_lim()) return;
+    for (int round = 0; round < 4; ++round) {
+      std::vector<pagmo::vector_double> feasible;
+      std::vector<std::size_t> index;
+      for (std::size_t k = 0; k < pop.size(); ++k) {
+        if (pop.get_f()[k][0] < 1e6) {
+          feasible.push_back(pop.get_f()[k]);
+          index.push_back(k);
+        }
+      }
+      if (feasible.empty()) return;
+      const auto sorted = pagmo::fast_non_dominated_sorting(feasible);
+      std::vector<std::size_t> todo;  // population indices whose x is not validated yet
+      std::vector<std::vector<double>> xs;
+      bool changed = false;
+      for (auto f : std::get<0>(sorted).front()) {
+        const std::size_t k = index[f];
+        const auto& x = pop.get_x()[k];
+        const auto it = validated.find(x);
+        if (it == validated.end()) {
+          if (std::find(xs.begin(), xs.end(), x) == xs.end()) xs.push_back(x);
+          todo.push_back(k);
+        } else if (pop.get_f()[k] != it->second.minimised) {
+          pop.set_xf(k, x, it->second.minimised);
+          changed = true;
+        }
+      }
+      // Against the validated part of the front: a member that turns out dominated by it stops
+      // early (its value is then an upper bound below what it needed).
+      ScreeningBound known;
+      for (auto f : std::get<0>(sorted).front()) {
+        const auto it = validated.find(pop.get_x()[index[f]]);
+        if (it != validated.end() && it->second.feasible)
+          known.front.push_back(it->second.minimised);
+      }
+      std::vector<Candidate> full(xs.size());
+      parallel_for(xs.size(), opt.threads, [&](std::size_t i) {
+        full[i] = problem->evaluate(xs[i], known.front.empty() ? nullptr : &known, &opt.final_lim);
+      });
+      for (std::size_t i = 0; i < xs.size(); ++i) validated.emplace(xs[i], full[i]);
+      for (std::size_t k : todo) {
+        pop.set_xf(k, pop.get_x()[k], validated.at(pop.get_x()[k]).minimised);
+        changed = true;
+      }
+      if (!changed) return;
+    }
+  };
+  validate_front();
   update_bound();
   int done = 0;
   while (done < opt.generations) {
     pop = algo.evolve(pop);
     done += step;
+    validate_front();
     update_bound();
     if (opt.progress) {
       GaProgress p;
@@ -206,7 +269,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   std::vector<Candidate> full(xs.size());
   parallel_for(full.size(), opt.threads,
                [&](std::size_t i) { full[i] = problem->finalise(xs[i], opt.final_lim); });
-  res.evaluations += static_cast<long long>(full.size());
+  res.evaluations += static_cast<long long>(full.size() + validated.size());
   for (std::size_t i : non_dominated(full)) {
     ParetoPoint p;
     p.x = xs[i];

@@ -27,6 +27,24 @@ FitnessOptions orbit_stage(const SearchSpec& spec, FitnessOptions fitness) {
   return fitness;
 }
 
+/// A profile seen through a clock clamped to [t0, t1]: held at a(t0) before and a(t1) after.
+class ClampedProfile final : public Activation {
+ public:
+  ClampedProfile(const Activation& a, double t0, double t1)
+      : Activation(t0, t1, Extension::hold), a_(a) {}
+  std::string kind() const override { return "clamped"; }
+  nlohmann::json to_json() const override { return a_.to_json(); }
+
+ protected:
+  double value_inside(double t) const override { return a_.value(t); }
+  double derivative_inside(double t) const override { return a_.derivative(t); }
+  const std::vector<double>& interior_breakpoints() const override { return none_; }
+
+ private:
+  const Activation& a_;
+  std::vector<double> none_;
+};
+
 }  // namespace
 
 std::string ScreeningOptions::check() const {
@@ -139,10 +157,10 @@ double SearchProblem::lim_threshold(int dimension, const Candidate& c,
   return t;
 }
 
-Candidate SearchProblem::evaluate(const std::vector<double>& x,
-                                  const ScreeningBound* bound) const noexcept {
+Candidate SearchProblem::evaluate(const std::vector<double>& x, const ScreeningBound* bound,
+                                  const LimOptions* validation) const noexcept {
   try {
-    return evaluate_impl(x, bound);
+    return evaluate_impl(x, bound, validation);
   } catch (const std::exception& e) {
     Candidate c;
     c.x = x;
@@ -158,8 +176,8 @@ Candidate SearchProblem::evaluate(const std::vector<double>& x,
   }
 }
 
-Candidate SearchProblem::evaluate_impl(const std::vector<double>& x,
-                                       const ScreeningBound* bound) const {
+Candidate SearchProblem::evaluate_impl(const std::vector<double>& x, const ScreeningBound* bound,
+                                       const LimOptions* validation) const {
   Candidate c;
   c.x = family_->clip(x);
   const std::shared_ptr<Activation> a = family_->make(c.x);
@@ -202,10 +220,11 @@ Candidate SearchProblem::evaluate_impl(const std::vector<double>& x,
   // seed (compute_lim is deterministic), so it is an upper bound of the full value.
   for (const std::string& key : lim_keys_) {
     const int d = *lim_dimension(key);
-    LimOptions lo = screening_.lim;
+    LimOptions lo = validation ? *validation : screening_.lim;
     lo.dimension = d;
-    lo.iterations = screening_.iterations[static_cast<std::size_t>(d - 1)];
-    if (screening_.early_stop) {
+    if (!validation) lo.iterations = screening_.iterations[static_cast<std::size_t>(d - 1)];
+    c.full_lim = validation != nullptr;
+    if (screening_.early_stop && (bound || !validation)) {
       const double t = lim_threshold(d, c, bound);
       if (std::isfinite(t)) lo.stop_below = t;
     }
@@ -287,6 +306,19 @@ Candidate SearchProblem::finalise_impl(const Activation& a, const LimOptions& li
   if (!lims.message.empty()) c.message = lims.message;
   judge(c);
   return c;
+}
+
+std::vector<std::vector<double>> SearchProblem::seeds_for(const Activation& a) const {
+  std::vector<std::vector<double>> out = {family_->project(a)};
+  const FitnessEvaluation fe = fitness_.evaluate(a);
+  if (fe.status == FitnessStatus::ok) {
+    // From the apex (t_a = 0) the fall to touch-down and the rise after take-off are ballistic.
+    const Parameters& p = model().params();
+    const double flight = std::sqrt(2 * (fe.measures.y_max - p.l0) / p.g);
+    const double t_td = flight, t_to = fe.measures.period - flight;
+    if (t_to > t_td) out.push_back(family_->project(ClampedProfile(a, t_td, t_to)));
+  }
+  return out;
 }
 
 nlohmann::json values_json(const MeasureValues& values) {

@@ -86,6 +86,9 @@ struct GeneticSearchOptions {
   // projected onto the family (ProfileFamily::project), e.g. the system's a_S or a baseline.
   std::vector<std::vector<double>> initial_guesses;
   std::vector<std::shared_ptr<const Activation>> seed_profiles;
+  /// Fraction of every first population filled with perturbed copies of the seeds (each
+  /// parameter + N(0, (0.05 range)^2), clipped), so the search starts around what is known.
+  double seed_neighbourhood = 0.25;
   GaProgressCallback progress;
   Interrupt interrupt;  ///< polled between steps: ends with Termination::interrupted
 
@@ -141,6 +144,13 @@ struct Refinement {
 Refinement refine(const SearchProblem& problem, const std::vector<double>& start,
                   const std::string& algorithm, int max_evaluations, double initial_step,
                   double xtol, const ScreeningBound* bound = nullptr);
+
+/// The first individuals of a population: the seeds, then `count` perturbed copies of them
+/// (round robin; each parameter + N(0, (0.05 range)^2), clipped to the bounds), reproducible from
+/// `seed`.
+std::vector<std::vector<double>> seed_population(const ProfileFamily& family,
+                                                 const std::vector<std::vector<double>>& seeds,
+                                                 std::size_t count, unsigned seed);
 
 /// Resamples a parameter vector of a nodal family to n values (linear in the index), clipped to
 /// [0, 1] (NaN -> 0).

@@ -24,7 +24,7 @@ struct ParetoOptions {
   int population = 48;              ///< nsga2: a multiple of 4, >= 8
   int generations = 100;
   unsigned seed = 20240601u;
-  int report_every = 0;  ///< generations per step (0: about generations / 40)
+  int report_every = 0;  ///< generations per step (0: about generations / 20)
   FamilyOptions family;
   SearchSpec search = default_search();  ///< >= 2 objectives
   FitnessOptions fitness;
@@ -39,7 +39,8 @@ struct ParetoOptions {
   /// Parameter vectors and profiles placed into the first population (see GeneticSearchOptions).
   std::vector<std::vector<double>> initial_guesses;
   std::vector<std::shared_ptr<const Activation>> seed_profiles;
-  GaProgressCallback progress;  ///< best_fitness: best value of the first objective (maximised)
+  double seed_neighbourhood = 0.5;  ///< see GeneticSearchOptions
+  GaProgressCallback progress;      ///< best_fitness: best value of the first objective (maximised)
   Interrupt interrupt;
 
   /// max P_H, min W_CE.

@@ -83,9 +83,11 @@ class SearchProblem {
   const ScreeningOptions& screening() const { return screening_; }
   bool needs_lim() const { return !lim_keys_.empty(); }
 
-  /// Screening evaluation (never throws; deterministic).
-  Candidate evaluate(const std::vector<double>& x,
-                     const ScreeningBound* bound = nullptr) const noexcept;
+  /// Screening evaluation (never throws; deterministic). With `validation` the LIMs the spec needs
+  /// are computed with those options instead (their iterations, Table 3 by default; early stop only
+  /// against a given bound): what the GA and the Pareto search use to validate their elites.
+  Candidate evaluate(const std::vector<double>& x, const ScreeningBound* bound = nullptr,
+                     const LimOptions* validation = nullptr) const noexcept;
   /// Full evaluation of parameters x for a report: the orbit analysed at the default tolerances
   /// (analyze_orbit: every Table 2 measure), TV_a, a_max, abs_floquet and LIM1-3 with `lim`
   /// (Table 3 settings by default), then objectives and constraints on those values.
@@ -93,11 +95,17 @@ class SearchProblem {
   /// The same for any activation (x left empty).
   Candidate finalise(const Activation& activation, const LimOptions& lim = {}) const noexcept;
 
+  /// Parameter vectors to seed a search with a known profile: its projection onto the family and,
+  /// if it has a stable orbit, the projection of the profile held constant outside that orbit's
+  /// stance (where activation does nothing on the orbit): same hop, less total variation.
+  std::vector<std::vector<double>> seeds_for(const Activation& activation) const;
+
   /// Fills objectives, minimised, feasible and violation from c.values (all needed keys present).
   void judge(Candidate& c) const;
 
  private:
-  Candidate evaluate_impl(const std::vector<double>& x, const ScreeningBound* bound) const;
+  Candidate evaluate_impl(const std::vector<double>& x, const ScreeningBound* bound,
+                          const LimOptions* validation) const;
   Candidate finalise_impl(const Activation& a, const LimOptions& lim) const;
   double lim_threshold(int dimension, const Candidate& c, const ScreeningBound* bound) const;
 
