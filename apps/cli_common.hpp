@@ -13,6 +13,7 @@
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/reports.hpp"
 
 namespace hopper::cli {
 
@@ -65,9 +66,10 @@ struct SystemOptions {
   SystemSpec resolve() const { return overrides().apply(base()); }
 };
 
-/// --activation FILE and --y0 H.
+/// --activation FILE, --redesign and --y0 H.
 struct ControllerOptions {
   std::string activation_file;
+  bool redesign = false;  ///< a symmetric profile is rebuilt on the system named here
   std::optional<double> y0;
   void add_to(CLI::App& app, const std::string& y0_help);
 };
@@ -78,10 +80,5 @@ struct ControllerOptions {
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl);
 
 void print_json(const nlohmann::json& j);
-
-/// LIM1-3 (Table 3 settings, the given seed) of the stable fixed point y_star, as
-/// {"LIM1": .., "LIM2": .., "LIM3": ..}; used by `--lim` of symmetric and analyze.
-nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
-                            std::uint64_t seed);
 
 }  // namespace hopper::cli

@@ -12,7 +12,9 @@ void FamilyArgs::add_to(CLI::App& sub) {
   sub.add_option("--nodes", nodes, "nodes of a(t) (nodal) or of u(t) (stimulation)")
       ->capture_default_str();
   sub.add_option("--window", window, "activation window T_w [s]")->capture_default_str();
-  sub.add_option("--interpolation", interpolation, "pchip | linear")->capture_default_str();
+  sub.add_option("--interpolation", interpolation,
+                 "pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear")
+      ->capture_default_str();
   sub.add_option("--extension", extension, "outside the window: hold | periodic")
       ->capture_default_str();
   sub.add_option("--pulses", pulses, "stimulation: k on/off pulses instead of a nodal u(t)")

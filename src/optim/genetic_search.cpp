@@ -204,6 +204,7 @@ nlohmann::json to_json(const GeneticSearchResult& r, bool with_history) {
   j["termination"] = to_string(r.termination);
   j["message"] = r.message;
   j["parameters"] = r.champion_x;
+  if (r.champion && r.champion->kind() == "nodal") j["nodes"] = r.champion_x;
   j["objective_value"] = r.objective;
   j["fitness"] = r.fitness;
   j["ga_fitness"] = r.ga_fitness;
