@@ -32,6 +32,8 @@ int run_analyze(const AnalyzeArgs& args) {
   std::printf("\n  floquet         %.5f (%s)\n", m.floquet,
               m.stable() ? "asymptotically stable" : "not asymptotically stable");
   std::printf("  C_EL %.4f   W_CE %.2f J   P_H %.4f   P_W %.4f\n", m.C_EL, m.W_CE, m.P_H, m.P_W);
+  std::printf("  TV_a %.4f   a_max %.4f\n", result["TV_a"].get<double>(),
+              result["a_max"].get<double>());
   if (args.lim) {
     std::printf("  LIM1 %.4f   LIM2 %.4f   LIM3 %.4f\n", result["LIM1"].get<double>(),
                 result["LIM2"].get<double>(), result["LIM3"].get<double>());

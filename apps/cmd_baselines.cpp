@@ -17,6 +17,8 @@
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/fronts.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -28,7 +30,9 @@ struct BaselineArgs {
   std::optional<int> population, generations, islands, threads, nlopt_evals;
   std::string out_dir = "results/activations", screen;
   std::vector<std::string> systems;
-  bool robust = false, match_paper = false, no_seeds = false;
+  bool robust = false, match_paper = false, no_seeds = false, fronts = false;
+  std::string fronts_dir = "results/fronts";
+  std::optional<int> pareto_population, pareto_generations;
 };
 
 std::vector<std::string> split(const std::vector<std::string>& items) {
@@ -41,9 +45,70 @@ std::vector<std::string> split(const std::vector<std::string>& items) {
   return out;
 }
 
+void check_systems(const std::vector<std::string>& systems) {
+  for (const auto& s : systems) {
+    with_option("--systems", [&] {
+      bool known = false;
+      for (const auto& p : paper_table2())
+        known = known || s == to_string(p.fl) + "-" + to_string(p.fv);
+      if (!known) throw InputError("'" + s + "' is not one of the paper's six systems");
+    });
+  }
+}
+
+/// --fronts: the P_H-LIM2 front of each system (fig. 11).
+int run_fronts(BaselineArgs& args) {
+  FrontSetOptions set;
+  if (args.seed) set.pareto.seed = *args.seed;
+  if (args.pareto_population) set.pareto.population = *args.pareto_population;
+  if (args.pareto_generations) set.pareto.generations = *args.pareto_generations;
+  if (args.threads) set.pareto.threads = *args.threads;
+  set.pareto.family = args.family.apply();
+  with_option("--screen-iterations", [&] { apply_screening(args.screen, set.pareto.screening); });
+  with_option("--pareto-population", [&] { set.pareto.validate(); });
+  set.systems = split(args.systems);
+  check_systems(set.systems);
+  ensure_writable_folder(args.fronts_dir);
+  set.out_dir = args.fronts_dir;
+  set.activations_dir = args.out_dir;
+  set.parameters = args.system.resolve().parameters;
+  set.note = [](const std::string& t) { spdlog::info("{}", t); };
+  const bool quiet = global_flags().quiet;
+  set.progress = [quiet](const std::string& name, const GaProgress& p) {
+    if (!quiet &&
+        (p.generation == p.generations || p.generation % std::max(1, p.generations / 4) == 0)) {
+      std::fprintf(stderr, "front %-16s %s\n", name.c_str(), format_progress(p).c_str());
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<FrontOutcome> fronts = compute_fronts(set);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& f : fronts) {
+    rows.push_back({{"system", f.name},
+                    {"profiles", f.result.front.size()},
+                    {"csv", f.csv_path},
+                    {"manifest", f.json_path},
+                    {"evaluations", f.result.evaluations},
+                    {"wall_time_s", f.result.wall_time_s},
+                    {"seeded_with", f.seeds}});
+  }
+  if (global_flags().json) {
+    print_json({{"fronts", rows}, {"wall_time_s", wall}, {"options", set.pareto.to_json()}});
+  } else {
+    for (const auto& f : fronts) {
+      std::printf("%-16s %s -> %s\n", f.name.c_str(), f.result.brief().c_str(), f.csv_path.c_str());
+    }
+    std::printf("wall time %.1f s\n", wall);
+  }
+  return 0;
+}
+
 int run_baselines(BaselineArgs& args) {
-  if (args.robust && args.match_paper)
-    throw InputError("--robust and --match-paper exclude each other");
+  if (args.robust + args.match_paper + args.fronts > 1) {
+    throw InputError("--robust, --match-paper and --fronts exclude each other");
+  }
+  if (args.fronts) return run_fronts(args);
   const BaselineKind kind = args.robust        ? BaselineKind::robust
                             : args.match_paper ? BaselineKind::paper
                                                : BaselineKind::asym;
@@ -59,14 +124,7 @@ int run_baselines(BaselineArgs& args) {
   o.validate();
   BaselineSetOptions set;
   set.systems = split(args.systems);
-  for (const auto& s : set.systems) {
-    with_option("--systems", [&] {
-      bool known = false;
-      for (const auto& p : paper_table2())
-        known = known || s == to_string(p.fl) + "-" + to_string(p.fv);
-      if (!known) throw InputError("'" + s + "' is not one of the paper's six systems");
-    });
-  }
+  check_systems(set.systems);
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       access(args.out_dir.c_str(), W_OK) != 0) {
@@ -153,6 +211,14 @@ const CommandRegistrar reg(
                    "robust_: max LIM2 with P_H >= paper - 0.005 and TV_a <= 2.2");
       sub.add_flag("--match-paper", args->match_paper,
                    "paper_: closest to the paper's asymmetric Table 2 column, TV_a <= 2.2");
+      sub.add_flag("--fronts", args->fronts,
+                   "the P_H-LIM2 Pareto front of each system into --fronts-dir (fig. 11)");
+      sub.add_option("--fronts-dir", args->fronts_dir, "folder for front_<fl>-<fv>.csv")
+          ->capture_default_str();
+      sub.add_option("--pareto-population", args->pareto_population,
+                     "--fronts: nsga2 population (default 48)");
+      sub.add_option("--pareto-generations", args->pareto_generations,
+                     "--fronts: generations (default 100)");
       sub.add_option("--systems", args->systems, "only these systems, e.g. hill-hill,linear-hill");
       sub.add_option("--seed", args->seed, "master seed (default 20240601)");
       sub.add_option("--population", args->population,

@@ -1,4 +1,4 @@
-// `hopper compare`: score a set of controllers on every measure (y_max ... P_W, LIM1-3),
+// `hopper compare`: score a set of controllers on every measure (y_max ... P_W, LIM1-3, TV_a),
 // print them ranked in the terminal and write results/table2.{md,csv,json} with each value
 // beside the paper's Table 2 value and their difference. Default set: the paper's twelve
 // controllers, symmetric a_S (designed) and asymmetric a_H (from results/activations/,
@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -27,6 +28,7 @@ struct CompareArgs {
   std::vector<std::string> only;
   std::string out_dir = "results";
   std::string activations_dir = "results/activations";
+  std::vector<std::string> controllers;  // sym,asym,robust,paper
   bool no_asymmetric = false, no_lim = false, no_files = false;
   int lim_iterations = 0;  // 0: Table 3
   std::uint64_t seed = 1;
@@ -63,6 +65,12 @@ int run_compare(CompareArgs& args) {
   opt.ascending = args.ascending;
   opt.systems = split_keys(args.systems);
   opt.asymmetric = !args.no_asymmetric;
+  if (args.no_asymmetric) opt.other_baselines = std::vector<BaselineKind>{};
+  if (!args.controllers.empty()) {
+    if (args.no_asymmetric)
+      throw InputError("--controllers and --no-asymmetric exclude each other");
+    with_option("--controllers", [&] { select_controllers(opt, split_keys(args.controllers)); });
+  }
   opt.activations_dir = args.activations_dir;
   if (args.no_lim) opt.scoring.lim_dimensions.clear();
   if (args.lim_iterations < 0) throw InputError("--lim-iterations must be >= 0");
@@ -81,10 +89,22 @@ int run_compare(CompareArgs& args) {
     opt.extra.push_back(resolve_controller(args.system, ctl));
   }
 
-  const int total =
-      (opt.symmetric + opt.asymmetric) *
-          static_cast<int>(opt.systems.empty() ? paper_table2().size() : opt.systems.size()) +
-      static_cast<int>(opt.extra.size());
+  int total = static_cast<int>(opt.extra.size());
+  for (const PaperSystem& p : paper_table2()) {
+    const std::string name = to_string(p.fl) + "-" + to_string(p.fv);
+    if (!opt.systems.empty() &&
+        std::find(opt.systems.begin(), opt.systems.end(), name) == opt.systems.end())
+      continue;
+    total += opt.symmetric + opt.asymmetric;
+    for (BaselineKind k : {BaselineKind::robust, BaselineKind::paper}) {
+      const bool chosen =
+          opt.other_baselines
+              ? std::find(opt.other_baselines->begin(), opt.other_baselines->end(), k) !=
+                    opt.other_baselines->end()
+              : std::filesystem::exists(baseline_path(opt.activations_dir, p.fl, p.fv, k));
+      total += chosen;
+    }
+  }
   ProgressBar bar("compare", total, !global_flags().quiet);
   opt.progress = [&bar](const std::string& label) { bar.step(label); };
   opt.note = [](const std::string& text) { spdlog::info("{}", text); };
@@ -151,8 +171,11 @@ const CommandRegistrar reg(
       sub.add_option("--out-dir", args->out_dir, "folder for table2.{md,csv,json}")
           ->capture_default_str();
       sub.add_option("--activations-dir", args->activations_dir,
-                     "folder of the asymmetric baselines asym_<fl>-<fv>.json")
+                     "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json")
           ->capture_default_str();
+      sub.add_option("--controllers", args->controllers,
+                     "which controllers: sym,asym,robust,paper (default: a_S, asym_ and every "
+                     "robust_/paper_ file present)");
       sub.add_flag("--no-asymmetric", args->no_asymmetric, "only the symmetric controllers");
       sub.add_flag("--no-lim", args->no_lim, "skip LIM1-3");
       sub.add_flag("--no-files", args->no_files, "print only, write nothing");

@@ -1,4 +1,5 @@
-// `hopper figures`: the analogues of the paper's figures 5-10, rendered with gnuplot (PNG
+// `hopper figures`: the analogues of the paper's figures 5-10 and fig. 11 (P_H-LIM2 fronts),
+// rendered with gnuplot (PNG
 // and SVG), with the CSV data behind every figure beside it in <out-dir>/data/. Without
 // gnuplot the command says so and still writes the data and the .gp scripts.
 #include <spdlog/spdlog.h>
@@ -19,6 +20,7 @@ namespace {
 struct FiguresArgs {
   std::string out_dir = "results/figures";
   std::string activations_dir = "results/activations";
+  std::string fronts_dir = "results/fronts";
   bool no_render = false;
   std::uint64_t seed = 1;
 };
@@ -35,6 +37,7 @@ int run_figures(const FiguresArgs& args) {
   }
   FigureSetOptions opt;
   opt.activations_dir = args.activations_dir;
+  opt.fronts_dir = args.fronts_dir;
   opt.seed = args.seed;
   ProgressBar bar("figures", 14, !global_flags().quiet);
   opt.progress = [&bar](const std::string& label, int, int total) {
@@ -53,7 +56,8 @@ int run_figures(const FiguresArgs& args) {
   // Fig. 5: cycles (rows y, F, a; columns the six systems).
   std::ostringstream f5;
   f5 << "set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t "
-        "(solid symmetric a_S, dashed asymmetric a_H)'\nset grid\nset xtics 0.1\n";
+        "(solid a_S, dashed a_H P_H-only, dash-dot robust, dotted paper-matched)'\nset grid\nset "
+        "xtics 0.1\n";
   const char* rows5[3][2] = {{"2", "y [m]"}, {"($3/1000)", "F [kN]"}, {"4", "a [1]"}};
   for (auto& r : rows5) {
     for (const PaperSystem& paper : paper_table2()) {
@@ -65,6 +69,14 @@ int run_figures(const FiguresArgs& args) {
       if (set.has_table(figure_data_path("cycle", sys, "asym"))) {
         f5 << ", 'data/cycle_" << sys << "_asym.csv' every ::1 using 1:" << r[0]
            << " with lines lw 2 dt 2 lc rgb '#d62728' notitle";
+      }
+      if (set.has_table(figure_data_path("cycle", sys, "robust"))) {
+        f5 << ", 'data/cycle_" << sys << "_robust.csv' every ::1 using 1:" << r[0]
+           << " with lines lw 2 dt 4 lc rgb '#2ca02c' notitle";
+      }
+      if (set.has_table(figure_data_path("cycle", sys, "paper"))) {
+        f5 << ", 'data/cycle_" << sys << "_paper.csv' every ::1 using 1:" << r[0]
+           << " with lines lw 2 dt 3 lc rgb '#9467bd' notitle";
       }
       f5 << "\n";
     }
@@ -165,10 +177,36 @@ int run_figures(const FiguresArgs& args) {
   if (!set.lim2_panels.empty())
     render_figure(args.out_dir, "fig10_lim2_trajectories", f10.str(), 1300, 1000, render);
 
+  // Fig. 11: the P_H-LIM2 fronts with every controller marked.
+  std::ostringstream f11;
+  f11 << "set multiplot layout 2,3 title 'P_H against LIM_2: Pareto front (gray) with a_S (blue "
+         "circle), P_H-only a_H (red square), robust (green triangle), paper-matched (purple "
+         "diamond) and the paper''s a_H from Table 2 (black star)'\nset grid\nset logscale y\n"
+         "set xlabel 'P_H'\nset ylabel 'LIM_2'\n";
+  const char* marks[5][2] = {
+      {"7", "#1f77b4"}, {"5", "#d62728"}, {"9", "#2ca02c"}, {"13", "#9467bd"}, {"3", "black"}};
+  for (const std::string& sys : set.pareto_systems) {
+    f11 << "set title '" << sys << "' noenhanced\nplot ";
+    const std::string front = "data/pareto_" + sys + "_front.csv";
+    if (set.has_table(front)) {
+      f11 << "'" << front << "' every ::1 using 1:2 with linespoints pt 6 ps 0.6 lc rgb 'gray' "
+          << "notitle, ";
+    }
+    const std::string markers = "'data/pareto_" + sys + "_markers.csv' every ::1";
+    for (int k = 0; k < 5; ++k) {
+      f11 << (k ? ", " : "") << markers << " using 1:($3 == " << k << " ? $2 : 1/0) with points pt "
+          << marks[k][0] << " ps 2 lc rgb '" << marks[k][1] << "' notitle";
+    }
+    f11 << "\n";
+  }
+  if (!set.pareto_systems.empty())
+    render_figure(args.out_dir, "fig11_pareto", f11.str(), 1500, 900, render);
+
   nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
                              {"seed", args.seed},
                              {"parameters", Parameters{}.to_json()},
                              {"activations_dir", args.activations_dir},
+                             {"fronts_dir", args.fronts_dir},
                              {"rendered", render},
                              {"data", written}};
   write_json_file(args.out_dir + "/manifest.json", manifest);
@@ -182,12 +220,16 @@ int run_figures(const FiguresArgs& args) {
 }
 
 const CommandRegistrar reg(
-    "figures", "render the analogues of the paper's figures 5-10 (gnuplot PNG + SVG, CSV data)",
+    "figures", "render the analogues of the paper's figures 5-10 and fig. 11 (gnuplot, CSV data)",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<FiguresArgs>();
       sub.add_option("--out-dir", args->out_dir, "folder for the figures")->capture_default_str();
       sub.add_option("--activations-dir", args->activations_dir,
                      "folder of the asymmetric baselines asym_<fl>-<fv>.json")
+          ->capture_default_str();
+      sub.add_option("--fronts-dir", args->fronts_dir,
+                     "folder of the fronts front_<fl>-<fv>.csv (fig. 11; `hopper baselines "
+                     "--fronts`)")
           ->capture_default_str();
       sub.add_flag("--no-render", args->no_render, "write data and scripts, do not run gnuplot");
       sub.add_option("--seed", args->seed, "seed of the LIM runs")->capture_default_str();

@@ -49,7 +49,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   const std::string dir = fresh_dir("compare_two");
   std::string out, err;
   const int rc = run_cli(
-      "compare --json --systems constant-linear,hill-hill --lim-iterations 60 "
+      "compare --json --systems constant-linear,hill-hill --controllers sym,asym --lim-iterations "
+      "60 "
       "--out-dir " +
           dir + " --activations-dir " + kActivations,
       &out, &err);
@@ -59,7 +60,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_TRUE(doc["provenance"].contains("version"));
   EXPECT_EQ(doc["options"]["seed"].get<int>(), 1);
 
-  // Files: the same content as stdout, a tidy CSV with 4 controllers x 10 measures.
+  // Files: the same content as stdout, a tidy CSV with 4 controllers x 12 measures (TV_a, a_max
+  // added).
   for (const char* f : {"table2.md", "table2.csv", "table2.json"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
     EXPECT_FALSE(fs::exists(dir + "/" + f + ".tmp")) << f;
@@ -70,7 +72,7 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 40);
+  EXPECT_EQ(rows, 48);
 
   // Symmetric values equal the core analysis, and the paper columns are Table 2's.
   for (const auto& c : doc["controllers"]) {

@@ -170,6 +170,7 @@ TEST(SearchCli, BadObjectivesAndConstraintsExitTwoWithOneClearLine) {
       {"ga --family spline", "--family: unknown profile family 'spline'"},
       {"ga --screen-iterations 10,20", "three counts"},
       {"baselines --robust --match-paper", "exclude each other"},
+      {"baselines --fronts --robust", "exclude each other"},
       {"baselines --robust --systems hill-spring", "--systems"},
   };
   for (const auto& [args, message] : cases) {

@@ -6,7 +6,9 @@
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/figure_data.hpp"
+#include "hopper/experiments/fronts.hpp"
 #include "hopper/experiments/paper_reference.hpp"
+#include "hopper/model/performance.hpp"
 
 namespace hopper {
 
@@ -44,6 +46,18 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
     const FixedPoint fp = find_periodic_orbit(*asym.model, *asym.activation, asym.start_height);
     if (fp.ok()) out.push_back({name, "asym", asym, fp.y});
   }
+  // The robust and paper-matched baselines, after the twelve (figures 5 and 11 only).
+  for (const PaperSystem& p : paper_table2()) {
+    const SystemSpec system{p.fl, p.fv, Parameters{}};
+    for (BaselineKind kind : {BaselineKind::robust, BaselineKind::paper}) {
+      if (!std::filesystem::exists(baseline_path(options.activations_dir, p.fl, p.fv, kind))) {
+        continue;
+      }
+      Controller c = baseline_controller(system, options.activations_dir, nullptr, kind);
+      const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
+      if (fp.ok()) out.push_back({c.model->name(), to_string(kind), c, fp.y, false});
+    }
+  }
   return out;
 }
 
@@ -56,7 +70,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
   auto save = [&](std::string path, Table t) {
     set.tables.emplace_back(std::move(path), std::move(t));
   };
-  const int steps = static_cast<int>(set.controllers.size()) + 2;
+  const int steps = static_cast<int>(set.controllers.size()) + 3;
   int done = 0;
   auto step = [&](const std::string& label) {
     if (options.progress) options.progress(label, ++done, steps);
@@ -72,6 +86,14 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
     const double lo = model.params().l0 + P::return_map_low_rise,
                  hi = c.y_star + P::return_map_above;
     save(figure_data_path("cycle", c.system, c.controller), hop_cycle_table(model, act, c.y_star));
+    if (!c.full) {  // LIM2 for the markers of fig. 11
+      LimOptions lo_opt;
+      lo_opt.dimension = 2;
+      lo_opt.seed = options.seed;
+      lim2[i] = compute_lim(model, act, c.y_star, lo_opt);
+      step(c.controller + " " + c.system);
+      continue;
+    }
     save(figure_data_path("returnmap", c.system, c.controller),
          return_map_table(model, act, lo, hi, P::return_map_points));
     save(figure_data_path("fixedpoints", c.system, c.controller),
@@ -93,6 +115,34 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
     step(c.controller + " " + c.system);
   }
   save("data/lim_projection.csv", lims);
+
+  // Fig. 11: per system the P_H-LIM2 front (from its file) with every controller marked.
+  for (const PaperSystem& p : paper_table2()) {
+    const std::string name = to_string(p.fl) + "-" + to_string(p.fv);
+    Table markers{{"P_H", "LIM2", "marker"}, {}};
+    for (std::size_t i = 0; i < set.controllers.size(); ++i) {
+      const FigureController& c = set.controllers[i];
+      if (c.system != name || !lim2[i].ok()) continue;
+      const double ph = performance_height(
+          c.y_star, find_periodic_orbit(*c.ctl.model, *c.ctl.activation, c.y_star).period);
+      const double marker = c.controller == "sym"      ? 0
+                            : c.controller == "asym"   ? 1
+                            : c.controller == "robust" ? 2
+                                                       : 3;
+      markers.add({ph, lim2[i].lim, marker});
+    }
+    markers.add({p.asymmetric.P_H, p.asymmetric.LIM2, 4});
+    save("data/pareto_" + name + "_markers.csv", markers);
+    const std::string front = front_path(options.fronts_dir, p.fl, p.fv);
+    if (std::filesystem::exists(front)) {
+      save("data/pareto_" + name + "_front.csv", read_front_columns(front, {"P_H", "LIM2"}));
+    } else if (options.note) {
+      options.note(front +
+                   " missing (run `hopper baselines --fronts`): fig. 11 shows markers only");
+    }
+    set.pareto_systems.push_back(name);
+  }
+  step("fig. 11");
 
   // Fig. 8: hysteresis over successive cycles from a perturbed apex (constant-linear, a_H
   // if present, as the paper).

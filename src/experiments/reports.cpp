@@ -1,5 +1,6 @@
 #include "hopper/experiments/reports.hpp"
 
+#include "hopper/activation/profile_measures.hpp"
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/common/errors.hpp"
 
@@ -20,6 +21,9 @@ namespace {
 void add_measures(nlohmann::json& json, const Controller& c, const OrbitAnalysis& an, bool lim,
                   std::uint64_t seed) {
   json.update(to_json(an.measures));
+  const ProfileMeasures pm = measure_profile(*c.activation);
+  json["TV_a"] = pm.TV_a;
+  json["a_max"] = pm.a_max;
   if (lim) {
     if (!an.measures.stable())
       throw ComputationError("the LIM needs an asymptotically stable orbit (floquet " +

@@ -1,10 +1,13 @@
 #include "hopper/experiments/scorecard.hpp"
 
+#include "hopper/activation/profile_measures.hpp"
+
 namespace hopper {
 
 const std::vector<std::string>& scorecard_keys() {
-  static const std::vector<std::string> kKeys = {"y_max", "frequency", "floquet", "C_EL", "W_CE",
-                                                 "P_H",   "P_W",       "LIM1",    "LIM2", "LIM3"};
+  static const std::vector<std::string> kKeys = {"y_max", "frequency", "floquet", "C_EL",
+                                                 "W_CE",  "P_H",       "P_W",     "LIM1",
+                                                 "LIM2",  "LIM3",      "TV_a",    "a_max"};
   return kKeys;
 }
 
@@ -23,6 +26,9 @@ Scorecard score_controller(const HopperModel& model, const Activation& activatio
   }
   const OrbitMeasures& m = an.measures;
   s.values = measure_values(m);
+  const ProfileMeasures pm = measure_profile(activation);
+  s.values["TV_a"] = pm.TV_a;
+  s.values["a_max"] = pm.a_max;
   s.termination = Termination::converged;
   if (!m.stable()) {
     s.message = "orbit not asymptotically stable: no LIM";

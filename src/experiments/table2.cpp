@@ -31,6 +31,29 @@ std::string system_name(ForceLength fl, ForceVelocity fv) {
 
 }  // namespace
 
+const std::vector<std::string>& comparison_controllers() {
+  static const std::vector<std::string> kNames = {"sym", "asym", "robust", "paper"};
+  return kNames;
+}
+
+void select_controllers(ComparisonOptions& options, const std::vector<std::string>& names) {
+  options.symmetric = options.asymmetric = false;
+  options.other_baselines = std::vector<BaselineKind>{};
+  for (const auto& n : names) {
+    if (n == "sym") {
+      options.symmetric = true;
+    } else if (n == "asym") {
+      options.asymmetric = true;
+    } else if (n == "robust") {
+      options.other_baselines->push_back(BaselineKind::robust);
+    } else if (n == "paper") {
+      options.other_baselines->push_back(BaselineKind::paper);
+    } else {
+      throw InputError("unknown controller '" + n + "' (known: sym asym robust paper)");
+    }
+  }
+}
+
 void check_paper_system(const std::string& name) {
   for (const auto& p : paper_table2())
     if (name == system_name(p.fl, p.fv)) return;
@@ -76,6 +99,22 @@ Comparison run_comparison(const ComparisonOptions& options) {
                              "asymmetric",
                              path + (missing ? " (regenerated)" : ""),
                              baseline_controller(system, options.activations_dir, &ga),
+                             paper.asymmetric,
+                             {}});
+    }
+    // robust_ and paper_: judged against the paper's asymmetric column, as their bars are.
+    for (BaselineKind kind : {BaselineKind::robust, BaselineKind::paper}) {
+      const std::string path = baseline_path(options.activations_dir, paper.fl, paper.fv, kind);
+      if (options.other_baselines) {
+        const auto& k = *options.other_baselines;
+        if (std::find(k.begin(), k.end(), kind) == k.end()) continue;
+      } else if (!std::filesystem::exists(path)) {
+        continue;
+      }
+      out.entries.push_back({name,
+                             kind == BaselineKind::robust ? "robust" : "paper-matched",
+                             path,
+                             baseline_controller(system, options.activations_dir, nullptr, kind),
                              paper.asymmetric,
                              {}});
     }

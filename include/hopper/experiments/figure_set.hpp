@@ -17,7 +17,8 @@ namespace hopper {
 
 struct FigureSetOptions {
   std::string activations_dir = "results/activations";
-  std::uint64_t seed = 1;  ///< of the LIM runs (figures 9 and 10)
+  std::string fronts_dir = "results/fronts";  ///< fig. 11: front_<fl>-<fv>.csv (fronts.hpp)
+  std::uint64_t seed = 1;                     ///< of the LIM runs (figures 9 and 10)
   /// Progress after each step (label, steps done, steps in all), for display only.
   std::function<void(const std::string&, int, int)> progress;
   /// Notes worth telling the user (a missing baseline).
@@ -39,9 +40,10 @@ struct FigurePolicy {
 
 struct FigureController {
   std::string system;      ///< "fl-fv"
-  std::string controller;  ///< "sym" (a_S) or "asym" (a_H)
+  std::string controller;  ///< "sym" (a_S), "asym" (a_H), "robust" or "paper" (baseline files)
   Controller ctl;
   double y_star = 0;  ///< its periodic orbit [m]
+  bool full = true;   ///< in figures 6-10 too (sym and asym); robust and paper: 5 and 11 only
 };
 
 /// Fig. 10: a trajectory from inside and one from outside the LIM2 circle.
@@ -54,11 +56,16 @@ struct Lim2Panel {
 };
 
 struct FigureSet {
-  std::vector<FigureController> controllers;          ///< Table 2 order, a_S then a_H per system
+  /// Table 2 order, a_S then a_H per system, then the robust_ and paper_ baselines present
+  std::vector<FigureController> controllers;
   std::vector<std::pair<std::string, Table>> tables;  ///< relative path -> data, write order
   std::string hysteresis_label;  ///< "constant-linear asym" (fig. 8's controller)
   std::vector<Lim2Panel> lim2_panels;
   std::string lim_projection_legend;  ///< "index: controller system" lines (fig. 9)
+  /// Fig. 11 per system: "data/pareto_<system>_markers.csv" (P_H, LIM2, marker: 0 a_S, 1 asym,
+  /// 2 robust, 3 paper-matched, 4 the paper's a_H from Table 2) and, where a front file exists,
+  /// "data/pareto_<system>_front.csv" (P_H, LIM2 of its profiles, P_H descending).
+  std::vector<std::string> pareto_systems;
 
   bool has_table(const std::string& path) const;
 };
@@ -67,7 +74,7 @@ struct FigureSet {
 std::string figure_data_path(const std::string& kind, const std::string& system,
                              const std::string& controller);
 
-/// Computes every table of figures 5-10. Throws ComputationError if an a_S design fails.
+/// Computes every table of figures 5-11. Throws ComputationError if an a_S design fails.
 FigureSet compute_figure_set(const FigureSetOptions& options);
 
 }  // namespace hopper

@@ -1,6 +1,6 @@
 #pragma once
-// Every measure of one controller in one place: the orbit measures of Table 2 plus, on
-// request, LIM1-3. This is what `hopper compare` ranks.
+// Every measure of one controller in one place: the orbit measures of Table 2, the profile's
+// TV_a and a_max, and on request LIM1-3. This is what `hopper compare` ranks.
 #include <map>
 #include <string>
 #include <vector>

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/paper_reference.hpp"
 #include "hopper/experiments/scorecard.hpp"
@@ -20,7 +21,10 @@ struct ComparisonOptions {
   Parameters parameters;             ///< Table 1 values for every system
   std::vector<std::string> systems;  ///< "fl-fv" names of the six to include; empty: all
   bool symmetric = true;             ///< the designed a_S of each system
-  bool asymmetric = true;            ///< the a_H baseline of each system
+  bool asymmetric = true;            ///< the P_H-only a_H baseline (asym_) of each system
+  /// The robust_ and paper_ baselines: nullopt = every kind whose file exists in
+  /// activations_dir; a given set = exactly those (a missing file is an InputError).
+  std::optional<std::vector<BaselineKind>> other_baselines;
   std::string activations_dir = "results/activations";
   std::vector<Controller> extra;  ///< further controllers (e.g. profile files), unranked order
   ScorecardOptions scoring;       ///< LIM dimensions, iterations and seed
@@ -38,7 +42,7 @@ struct ComparisonOptions {
 
 struct ComparisonEntry {
   std::string system;      ///< "fl-fv"
-  std::string controller;  ///< "symmetric", "asymmetric" or the file name
+  std::string controller;  ///< "symmetric", "asymmetric", "robust", "paper-matched" or a file
   std::string source;      ///< "designed", the baseline file, "... (regenerated)", or a path
   Controller ctl;
   std::optional<PaperColumn> paper;  ///< the paper's column for this controller, if any
@@ -55,6 +59,11 @@ struct Comparison {
 const std::vector<std::string>& comparison_keys();
 /// Throws InputError "unknown measure 'k' (known: ...)" unless k is a comparison key.
 void check_comparison_key(const std::string& key);
+/// The controller names a comparison can select (--controllers): sym asym robust paper.
+const std::vector<std::string>& comparison_controllers();
+/// Applies a selection ("sym,robust") to the options; throws InputError for an unknown name.
+void select_controllers(ComparisonOptions& options, const std::vector<std::string>& names);
+
 /// Throws InputError unless `name` ("fl-fv") is one of the paper's six systems.
 void check_paper_system(const std::string& name);
 

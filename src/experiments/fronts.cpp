@@ -1,0 +1,114 @@
+#include "hopper/experiments/fronts.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/common/errors.hpp"
+
+namespace hopper {
+
+std::string front_path(const std::string& dir, ForceLength fl, ForceVelocity fv) {
+  return dir + "/front_" + to_string(fl) + "-" + to_string(fv) + ".csv";
+}
+
+ParetoOptions FrontSetOptions::default_front_options() {
+  ParetoOptions o;
+  o.search.objectives = parse_objectives("P_H,LIM2");
+  return o;
+}
+
+std::vector<FrontOutcome> compute_fronts(const FrontSetOptions& options) {
+  options.pareto.validate();
+  const std::set<std::string> wanted(options.systems.begin(), options.systems.end());
+  std::vector<FrontOutcome> out;
+  for (const PaperSystem& entry : paper_table2()) {
+    const SystemSpec system{entry.fl, entry.fv, options.parameters};
+    const HopperModel model = system.model();
+    if (!wanted.empty() && !wanted.count(model.name())) continue;
+    FrontOutcome f;
+    f.name = model.name();
+    ParetoOptions po = options.pareto;
+    for (const Controller& c :
+         known_controllers(system, options.activations_dir, baseline_kinds(), options.note)) {
+      po.seed_profiles.push_back(c.activation);
+      f.seeds.push_back(c.label);
+    }
+    if (options.progress) {
+      const std::string name = f.name;
+      po.progress = [&options, name](const GaProgress& p) { options.progress(name, p); };
+    }
+    f.result = pareto_search(model, po);
+    if (!f.result.front.empty()) {
+      f.csv_path = front_path(options.out_dir, entry.fl, entry.fv);
+      f.json_path = f.csv_path.substr(0, f.csv_path.size() - 4) + ".json";
+      const std::string tmp = f.csv_path + ".tmp";
+      {
+        std::ofstream csv(tmp);
+        if (!csv) throw InputError("cannot write '" + f.csv_path + "'");
+        csv << pareto_csv(f.result);
+      }
+      if (std::rename(tmp.c_str(), f.csv_path.c_str()) != 0) {
+        throw InputError("cannot move the finished file to '" + f.csv_path + "'");
+      }
+      nlohmann::json front = nlohmann::json::array();
+      for (const auto& p : f.result.front) {
+        nlohmann::json row = values_json(p.full.values);
+        row["seeded"] = p.seeded;
+        row["parameters"] = p.x;
+        front.push_back(row);
+      }
+      write_json_file(f.json_path,
+                      {{"provenance", provenance({{"generator", "hopper baselines --fronts"},
+                                                  {"seed", po.seed}})},
+                       {"system", to_json(system)},
+                       {"options", po.to_json()},
+                       {"seeded_with", f.seeds},
+                       {"csv", f.csv_path},
+                       {"evaluations", f.result.evaluations},
+                       {"wall_time_s", f.result.wall_time_s},
+                       {"front", front}});
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+Table read_front_columns(const std::string& path, const std::vector<std::string>& columns) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open front file '" + path + "'");
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(header);
+    for (std::string c; std::getline(ss, c, ',');) names.push_back(c);
+  }
+  std::vector<std::size_t> idx;
+  for (const auto& c : columns) {
+    const auto it = std::find(names.begin(), names.end(), c);
+    if (it == names.end()) throw InputError("front file '" + path + "' has no column '" + c + "'");
+    idx.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  Table t{columns, {}};
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    std::vector<double> row;
+    bool complete = true;
+    for (std::size_t i : idx) {
+      if (i >= cells.size() || cells[i].empty()) {
+        complete = false;
+        break;
+      }
+      row.push_back(std::stod(cells[i]));
+    }
+    if (complete) t.add(row);
+  }
+  return t;
+}
+
+}  // namespace hopper
