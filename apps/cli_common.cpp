@@ -6,7 +6,10 @@
 
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scorecard.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
 
 namespace hopper::cli {
 
@@ -76,7 +79,7 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
   app.add_flag("--redesign", redesign,
                "with --activation of a symmetric profile and a changed system: rebuild a_S from "
                "its stored kappa and y0 on that system instead of freezing the signal");
-  app.add_option("--y0", y0, y0_help);
+  app.add_option("--y0", y0, y0_help + "; in (l0, l0 + 100 m]")->check(number_in(0, 1000, true));
 }
 
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
@@ -89,8 +92,15 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
   if (sys.given() && !is_csv_path(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");
   }
-  return controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0,
-                              ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen);
+  Controller c =
+      controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0,
+                           ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen);
+  const double l0 = c.system.parameters.l0;
+  if (ctl.y0 && !(*ctl.y0 > l0 && *ctl.y0 <= l0 + kMaxApexRise))
+    throw InputError("--y0: the start apex height must lie in (l0, l0 + " +
+                     short_number(kMaxApexRise) + " m] = (" + short_number(l0) + ", " +
+                     short_number(l0 + kMaxApexRise) + "] m (got " + short_number(*ctl.y0) + ")");
+  return c;
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }

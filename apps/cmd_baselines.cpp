@@ -16,8 +16,10 @@
 #include "cli_common.hpp"
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/fronts.hpp"
+#include "interrupt.hpp"
 #include "output_files.hpp"
 
 namespace hopper::cli {
@@ -64,6 +66,7 @@ int run_fronts(BaselineArgs& args) {
   if (args.pareto_generations) set.pareto.generations = *args.pareto_generations;
   if (args.threads) set.pareto.threads = *args.threads;
   set.pareto.family = args.family.apply();
+  set.pareto.interrupt = interrupt_flag();
   with_option("--screen-iterations", [&] { apply_screening(args.screen, set.pareto.screening); });
   with_option("--pareto-population", [&] { set.pareto.validate(); });
   set.systems = split(args.systems);
@@ -82,6 +85,7 @@ int run_fronts(BaselineArgs& args) {
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<FrontOutcome> fronts = compute_fronts(set);
+  for (const FrontOutcome& f : fronts) throw_if_interrupted(f.result);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& f : fronts) {
@@ -121,6 +125,7 @@ int run_baselines(BaselineArgs& args) {
   if (args.nlopt_evals) o.nlopt_max_evaluations = *args.nlopt_evals;
   o.family = args.family.apply();
   with_option("--screen-iterations", [&] { apply_screening(args.screen, o.screening); });
+  o.interrupt = interrupt_flag();
   o.validate();
   BaselineSetOptions set;
   set.systems = split(args.systems);
@@ -128,7 +133,7 @@ int run_baselines(BaselineArgs& args) {
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
       access(args.out_dir.c_str(), W_OK) != 0) {
-    throw InputError("--out-dir '" + args.out_dir + "' is not a writable folder");
+    throw InputError("--out-dir: " + quote_input(args.out_dir) + " is not a writable folder");
   }
   set.parameters = args.system.resolve().parameters;
   set.ga = o;
@@ -145,6 +150,7 @@ int run_baselines(BaselineArgs& args) {
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<BaselineOutcome> results = regenerate_baselines(set);
+  for (const BaselineOutcome& b : results) throw_if_interrupted(b.result);
   nlohmann::json rows = nlohmann::json::array();
   std::vector<std::string> failures;
   for (const BaselineOutcome& b : results) {

@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "ga_options.hpp"
@@ -14,6 +14,9 @@
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -31,19 +34,6 @@ struct GaArgs {
   int pareto_population = 48, pareto_generations = 100;
   CLI::Option* objective_opt = nullptr;
 };
-
-/// Fails early (InputError) if `path` cannot be written, before any long computation.
-void check_writable(const std::string& path, const char* what) {
-  if (path.empty()) return;
-  const std::string probe = path + ".probe";
-  {
-    std::ofstream f(probe);
-    if (!f)
-      throw InputError(std::string("cannot write the ") + what + " '" + path +
-                       "' (is the folder there and writable?)");
-  }
-  std::remove(probe.c_str());
-}
 
 /// Progress on stderr: one line rewritten in place on a terminal, every ~10% otherwise.
 class ProgressLine {
@@ -161,9 +151,10 @@ int run_ga(GaArgs& args) {
     with_option("--pareto-population", [&] { po.validate(); });
   }
   if (!pareto_only) o.validate();
-  check_writable(args.out, "profile");
-  check_writable(args.pareto, "Pareto CSV");
-  check_writable(args.history, "history CSV");
+  check_output_option("--out", args.out);
+  check_output_option("--pareto", args.pareto);
+  check_output_option("--history", args.history);
+  o.interrupt = po.interrupt = interrupt_flag();
 
   nlohmann::json result = {{"system", to_json(system)}, {"seeded_with", seed_labels}};
   GeneticSearchResult r;
@@ -174,16 +165,17 @@ int run_ga(GaArgs& args) {
                  model.name(), to_string(o.family.family), o.search.objectives.front().label(),
                  o.islands, o.population, o.generations, o.seed);
     r = genetic_search(model, o);
+    throw_if_interrupted(r);
     result.update(to_json(r, false));
     result["options"] = o.to_json();
     if (!args.history.empty()) {
-      std::ofstream h(args.history);
-      if (!h) throw InputError("cannot write '" + args.history + "'");
+      std::ostringstream h;
       h << "generation,best_fitness,mean_fitness,evaluations,elapsed_s\n";
       for (const auto& g : r.history) {
         h << g.generation << "," << g.best_fitness << "," << g.mean_fitness << "," << g.evaluations
           << "," << g.elapsed_s << "\n";
       }
+      write_text_file(args.history, h.str());
       result["history_file"] = args.history;
     }
     if (r.ok() && !args.out.empty()) {
@@ -205,6 +197,7 @@ int run_ga(GaArgs& args) {
     ProgressLine pline(po.algorithm + " " + model.name());
     po.progress = [&pline](const GaProgress& p) { pline(p); };
     pr = pareto_search(model, po);
+    throw_if_interrupted(pr);
     if (!args.pareto.empty()) {
       write_pareto_csv(args.pareto, pr);
       spdlog::info("Pareto front ({} profiles) written to {}", pr.front.size(), args.pareto);
@@ -293,9 +286,11 @@ const CommandRegistrar reg(
           ->capture_default_str();
       sub.add_option("--pareto-population", args->pareto_population,
                      "front population (nsga2: multiple of 4)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(8, kGaMaxPopulation));
       sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, kGaMaxGenerations));
       add_screening_option(sub, args->screen);
       sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
           ->capture_default_str();

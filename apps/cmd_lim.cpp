@@ -1,7 +1,6 @@
 // `hopper lim`: the local integrity measure LIM1/LIM2/LIM3 of the stable periodic orbit by
 // Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <cstdio>
 
@@ -9,6 +8,11 @@
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
+#include "progress_line.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -30,10 +34,11 @@ int run_lim(const LimArgs& args) {
   opt.dimension = args.dim;
   opt.cells = args.cells;
   if (args.iterations_opt->count() > 0) opt.iterations = args.iterations;
-  if (args.seed < 0) throw InputError("--seed must be >= 0");
   opt.seed = static_cast<std::uint64_t>(args.seed);
+  opt.interrupt = interrupt_flag();
   opt.scheme = with_option("--scheme", [&] { return parse_lim_scheme(args.scheme); });
   opt.validate();  // before the (slower) controller design
+  check_output_option("--history", args.history);
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = controller_orbit(c);
@@ -42,20 +47,17 @@ int run_lim(const LimArgs& args) {
         "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
         fp.y, std::abs(fp.slope));
 
-  const bool tty = isatty(fileno(stderr)) && !global_flags().quiet;
   const int total = opt.effective_iterations();
+  ThrottledProgress progress("LIM" + std::to_string(args.dim) + " trajectories",
+                             !global_flags().quiet);
   opt.progress = [&](const LimIteration& it, int n) {
-    if (tty) {
-      if (it.iteration % 50 == 0 || it.iteration == n)
-        std::fprintf(stderr, "\rLIM%d  %d/%d  R = %.5f%s", args.dim, it.iteration, n, it.R,
-                     it.iteration == n ? "\n" : "");
-    } else if (it.iteration % 250 == 0 || it.iteration == n) {
-      spdlog::log(it.iteration == n ? spdlog::level::info : spdlog::level::debug,
-                  "LIM{} iteration {}/{}: R = {:.5f}", args.dim, it.iteration, n, it.R);
-    }
+    char r[32];
+    std::snprintf(r, sizeof r, "R = %.5f", it.R);
+    progress.update(static_cast<std::size_t>(it.iteration), static_cast<std::size_t>(n), r);
   };
   spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
   const LimResult r = compute_lim(*c.model, *c.activation, fp.y, opt);
+  throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(r.message);
   if (!args.history.empty()) {
     r.write_history_csv(args.history);
@@ -89,20 +91,21 @@ const CommandRegistrar reg(
                               "start apex height of the periodic-orbit search "
                               "(for a_S: fix the design apex height) [m]");
       sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, 3));
       args->iterations_opt = sub.add_option("--iterations", args->iterations,
-                                            "trajectories (default 500 for --dim 1, else 1000)");
-      sub.add_option("--cells", args->cells, "cells per dimension")->capture_default_str();
-      sub.add_option("--seed", args->seed, "random seed")->capture_default_str();
+                                            "trajectories (default 500 for --dim 1, else 1000)")
+                                 ->check(integer_in(1, kLimMaxIterations));
+      sub.add_option("--cells", args->cells, "cells per dimension")
+          ->capture_default_str()
+          ->check(integer_in(3, kLimMaxCells));
+      sub.add_option("--seed", args->seed, "random seed")
+          ->capture_default_str()
+          ->check(seed_range());
       sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
           ->capture_default_str();
       sub.add_option("--history", args->history, "write R per iteration as CSV");
-      return [args] {
-        if (args->iterations_opt->count() > 0 && args->iterations <= 0)
-          throw InputError("--iterations must be positive (got " +
-                           std::to_string(args->iterations) + ")");
-        return run_lim(*args);
-      };
+      return [args] { return run_lim(*args); };
     });
 
 }  // namespace

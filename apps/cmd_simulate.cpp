@@ -1,27 +1,45 @@
 // `hopper simulate`: a trajectory of any controller as tidy CSV
-// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase).
+// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase), or with --apex-only one row per apex
+// (hop, t_s, y_m, period_s, status), streamed without sampling or storing the hops.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <cstdio>
-#include <fstream>
+#include <cmath>
 #include <iostream>
+#include <iterator>
+#include <optional>
 
 #include "cli_common.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/model/simulator.hpp"
+#include "interrupt.hpp"
+#include "option_checks.hpp"
+#include "output_files.hpp"
 
 namespace hopper::cli {
 namespace {
+
+constexpr double kMaxStartSpeed = 100.0;  ///< |ydot| of a --start state [m/s]
+constexpr double kMaxStartTime = 100.0;   ///< |ta| of a --start state [s]
 
 struct SimulateArgs {
   SystemOptions system;
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
-  int hops = 5;
+  long hops = 5;
   double dt = 1e-3;  // output sampling [s] (presentation, not physics)
   double max_stance_time = SimulationOptions{}.max_stance_time;
   std::string out;
+  bool apex_only = false;
 };
+
+/// At most this many CSV rows (~4 GB): a bound on what one run may write.
+constexpr long kMaxRows = 50'000'000;
+/// Sampled runs keep every hop in memory; --apex-only streams them (up to kMaxApexHops).
+constexpr long kMaxSampledHops = 100'000;
+constexpr long kMaxApexHops = 100'000'000;
 
 class CsvSink : public TrajectorySink {
  public:
@@ -31,54 +49,131 @@ class CsvSink : public TrajectorySink {
     os_.precision(10);
   }
   void add(double t, const State& z, Phase phase, double a, double force) override {
+    if (++rows > kMaxRows)
+      throw InputError("the trajectory exceeds " + std::to_string(kMaxRows) +
+                       " rows (~4 GB): raise --dt or lower --hops");
+    if (rows % 4096 == 0 && interrupt_.requested())
+      throw Interrupted("simulate interrupted after " + std::to_string(rows) + " rows");
     os_ << t << ',' << z.y << ',' << z.ydot << ',' << z.ta << ',' << a << ',' << force << ','
         << to_string(phase) << '\n';
-    ++rows;
   }
   long rows = 0;
 
  private:
   std::ostream& os_;
+  Interrupt interrupt_ = interrupt_flag();
 };
 
-int run_simulate(const SimulateArgs& args) {
-  if (args.hops < 1 || args.hops > 100000) throw InputError("--hops must be in [1, 100000]");
-  if (!(args.dt > 0 && args.dt <= 0.1)) throw InputError("--dt must be in (0, 0.1] s");
-  if (!(args.max_stance_time > 0)) throw InputError("--max-stance-time must be positive");
-  if (!args.start.empty() && args.start.size() != 3) {
-    throw InputError("--start expects three numbers: y ydot ta");
+/// One CSV row per hop, formatted into a buffer that is flushed in large blocks.
+class ApexRows {
+ public:
+  explicit ApexRows(std::ostream& os) : os_(os) { os_ << "hop,t_s,y_m,period_s,status\n"; }
+  ~ApexRows() { flush(); }
+  void add(long hop, double t_end, const Hop& h) {
+    fmt::format_to(std::back_inserter(buf_), "{},{:.10g},{:.10g},{:.10g},{}\n", hop, t_end, h.end.y,
+                   h.duration, to_string(h.status));
+    ++rows;
+    if (buf_.size() > (1 << 16)) flush();
   }
+  void flush() {
+    os_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+  long rows = 0;
+
+ private:
+  std::ostream& os_;
+  fmt::memory_buffer buf_;
+};
+
+/// The start state, checked against the system: finite and within the documented box.
+State start_state(const SimulateArgs& args, const Controller& c) {
+  const double l0 = c.system.parameters.l0;
+  if (args.start.empty()) return State{c.start_height, 0.0, 0.0};
+  const double y = args.start[0], ydot = args.start[1], ta = args.start[2];
+  if (!(y > 0 && y <= l0 + kMaxApexRise))
+    throw InputError("--start: y must lie in (0, l0 + " + short_number(kMaxApexRise) + " m] (got " +
+                     short_number(y) + ")");
+  if (!(std::abs(ydot) <= kMaxStartSpeed))
+    throw InputError("--start: ydot must lie in [-" + short_number(kMaxStartSpeed) + ", " +
+                     short_number(kMaxStartSpeed) + "] m/s (got " + short_number(ydot) + ")");
+  if (!(std::abs(ta) <= kMaxStartTime))
+    throw InputError("--start: ta must lie in [-" + short_number(kMaxStartTime) + ", " +
+                     short_number(kMaxStartTime) + "] s (got " + short_number(ta) + ")");
+  return State{y, ydot, ta};
+}
+
+int run_simulate(const SimulateArgs& args) {
+  if (global_flags().json && args.out.empty())
+    throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
+  check_output_option("--out", args.out);
+  if (!args.apex_only && args.hops > kMaxSampledHops)
+    throw InputError("--hops must be in [1, " + std::to_string(kMaxSampledHops) +
+                     "] (up to 1e8 with --apex-only)");
   Controller c = resolve_controller(args.system, args.controller);
-  State start{c.start_height, 0.0, 0.0};
-  if (!args.start.empty()) start = {args.start[0], args.start[1], args.start[2]};
-  if (!(start.y > 0)) throw InputError("the start height must be above the ground (y > 0)");
+  const State start = start_state(args, c);
 
   SimulationOptions opt;
   opt.max_stance_time = args.max_stance_time;
-  std::ofstream file;
-  const std::string tmp = args.out + ".tmp";
-  if (!args.out.empty()) {
-    file.open(tmp);
-    if (!file) throw InputError("cannot write '" + args.out + "'");
-  } else if (global_flags().json) {
-    throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
-  }
-  CsvSink sink(args.out.empty() ? std::cout : file, args.dt);
-  const Simulation sim = simulate(*c.model, *c.activation, start, args.hops, opt, &sink);
-  if (!args.out.empty()) {
-    file.close();
-    if (std::rename(tmp.c_str(), args.out.c_str()) != 0)
-      throw InputError("cannot write '" + args.out + "'");
-  }
-  nlohmann::json summary = simulation_report(c, start, sim, sink.rows);
-  if (!args.out.empty()) summary["out"] = args.out;
-  if (global_flags().json) {
-    print_json(summary);
+  std::optional<AtomicFile> file;
+  if (!args.out.empty()) file.emplace(args.out);
+  std::ostream& os = file ? file->stream() : std::cout;
+  nlohmann::json summary;
+  HopStatus status = HopStatus::apex;
+  long hops_done = 0;
+  double time_done = 0;
+  if (args.apex_only) {
+    ApexRows table(os);
+    long hop_index = 0;
+    const Interrupt interrupt = interrupt_flag();
+    const SimulationSummary sum = simulate_hops(
+        *c.model, *c.activation, start, args.hops, opt, [&](const Hop& hop, double t_start) {
+          table.add(++hop_index, t_start + hop.duration, hop);
+          if (hop_index % 4096 == 0 && interrupt.requested())
+            throw Interrupted("simulate interrupted after " + std::to_string(hop_index) + " hops");
+          return true;
+        });
+    table.flush();
+    // The report of a sampled run without its list of apex heights (they are the CSV).
+    Simulation none;
+    none.status = sum.status;
+    none.time = sum.time;
+    summary = simulation_report(c, start, none, table.rows);
+    summary.erase("apex_heights_m");
+    summary["hops"] = sum.hops;
+    status = sum.status;
+    hops_done = sum.hops;
+    time_done = sum.time;
   } else {
-    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", sim.hops.size(), sim.time,
-                 to_string(sim.status), args.out.empty() ? "" : ", written to " + args.out);
+    // Refuse up front what would surely exceed the row limit: the first hop's length times
+    // the hops (a run whose later hops grow is stopped by the sink at the limit).
+    const Hop first = next_apex(*c.model, *c.activation, start, opt);
+    const double rows_estimate = first.duration * args.hops / args.dt;
+    if (rows_estimate > kMaxRows)
+      throw InputError("--hops " + std::to_string(args.hops) + " at --dt " + short_number(args.dt) +
+                       " s would write about " + short_number(rows_estimate) + " rows, above " +
+                       std::to_string(kMaxRows) + " (~4 GB): raise --dt or lower --hops");
+    CsvSink sink(os, args.dt);
+    const Simulation sim =
+        simulate(*c.model, *c.activation, start, static_cast<int>(args.hops), opt, &sink);
+    summary = simulation_report(c, start, sim, sink.rows);
+    status = sim.status;
+    hops_done = static_cast<long>(sim.hops.size());
+    time_done = sim.time;
   }
-  return sim.status == HopStatus::apex ? 0 : 1;
+  if (file) file->commit();
+  if (!args.out.empty()) summary["out"] = args.out;
+  if (global_flags().json) print_json(summary);
+  if (status != HopStatus::apex) {
+    // Exit 1 with its one line on stderr, also under --json and -q.
+    throw ComputationError("the simulation ended: " + to_string(status) + " in hop " +
+                           std::to_string(hops_done) + " at t = " + short_number(time_done) + " s" +
+                           (args.out.empty() ? "" : "; trajectory so far in " + args.out));
+  }
+  if (!global_flags().json)
+    spdlog::info("{} hop(s), {} s simulated, ended: {}{}", hops_done, short_number(time_done),
+                 to_string(status), args.out.empty() ? "" : ", written to " + args.out);
+  return 0;
 }
 
 const CommandRegistrar reg(
@@ -87,14 +182,26 @@ const CommandRegistrar reg(
       auto args = std::make_shared<SimulateArgs>();
       args->system.add_to(sub);
       args->controller.add_to(sub, "start apex height [m] (default: the design/profile orbit)");
-      sub.add_option("--start", args->start, "start state instead of an apex: y ydot ta")
-          ->expected(3);
-      sub.add_option("--hops", args->hops, "number of apex-to-apex hops")->capture_default_str();
-      sub.add_option("--dt", args->dt, "sampling interval of the CSV [s]")->capture_default_str();
+      sub.add_option("--start", args->start,
+                     "start state instead of an apex: y ydot ta (y in (0, l0 + 100] m, |ydot| "
+                     "<= 100 m/s, |ta| <= 100 s)")
+          ->expected(3)
+          ->check(number_in(-1e3, 1e3));
+      sub.add_option("--hops", args->hops,
+                     "number of apex-to-apex hops (at most 1e5 sampled, 1e8 with --apex-only)")
+          ->capture_default_str()
+          ->check(integer_in(1, kMaxApexHops));
+      sub.add_option("--dt", args->dt,
+                     "sampling interval of the CSV [s]; at most 5e7 rows (~4 GB) are written")
+          ->capture_default_str()
+          ->check(number_in(1e-6, 0.1));
       sub.add_option("--max-stance-time", args->max_stance_time,
                      "a stance longer than this [s] ends the run as stuck")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(number_in(0, 100, true));
       sub.add_option("--out", args->out, "CSV file (default: stdout)");
+      sub.add_flag("--apex-only", args->apex_only,
+                   "one CSV row per apex (hop, t_s, y_m, period_s, status) instead of samples");
       return [args] { return run_simulate(*args); };
     });
 

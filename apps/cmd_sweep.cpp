@@ -13,6 +13,7 @@
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/sweep_store.hpp"
+#include "interrupt.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
 
@@ -117,7 +118,6 @@ int run_sweep(const SweepArgs& args) {
         items.size(), scheduler->name(),
         args.resume ? ", " + std::to_string(owned - items.size()) + " resumed" : "");
   }
-  const auto& stop = install_stop_handlers();
   ProgressBar bar("sweep", static_cast<int>(items.size()), root && !global_flags().quiet);
   const auto t0 = std::chrono::steady_clock::now();
   scheduler->run(
@@ -127,7 +127,7 @@ int run_sweep(const SweepArgs& args) {
         journal->append(p);
         bar.step("point " + std::to_string(k) + " " + p.status);
       },
-      Interrupt{&stop});
+      interrupt_flag());
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!root) return 0;
@@ -135,6 +135,10 @@ int run_sweep(const SweepArgs& args) {
   std::size_t present = 0;
   for (std::size_t k : shard_items(opt.size(), shard)) present += done.count(k);
   if (present < owned) {
+    if (stop_signal() != 0)
+      throw Interrupted("sweep interrupted: " + std::to_string(present) + " of " +
+                        std::to_string(owned) + " points done (journal " + files.journal +
+                        "); rerun with --resume");
     throw ComputationError("sweep interrupted: " + std::to_string(present) + " of " +
                            std::to_string(owned) + " points done (journal " + files.journal +
                            "); rerun with --resume");

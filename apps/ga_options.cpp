@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "option_checks.hpp"
 
 namespace hopper::cli {
 
@@ -10,8 +11,11 @@ void FamilyArgs::add_to(CLI::App& sub) {
   sub.add_option("--family", family, "profile family: nodal | stimulation | bump")
       ->capture_default_str();
   sub.add_option("--nodes", nodes, "nodes of a(t) (nodal) or of u(t) (stimulation)")
-      ->capture_default_str();
-  sub.add_option("--window", window, "activation window T_w [s]")->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(2, static_cast<long long>(kMaxNodes)));
+  sub.add_option("--window", window, "activation window T_w [s]")
+      ->capture_default_str()
+      ->check(number_in(kMinWindow, kMaxWindow));
   sub.add_option("--interpolation", interpolation,
                  "pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear")
       ->capture_default_str();
@@ -41,14 +45,24 @@ FamilyOptions FamilyArgs::apply() const {
 }
 
 void add_ga_budget_options(CLI::App& sub, GeneticSearchOptions& o) {
-  sub.add_option("--seed", o.seed, "master seed (islands derive theirs)")->capture_default_str();
-  sub.add_option("--population", o.population, "individuals per island")->capture_default_str();
-  sub.add_option("--generations", o.generations, "sga generations")->capture_default_str();
-  sub.add_option("--islands", o.islands, "independent islands")->capture_default_str();
+  sub.add_option("--seed", o.seed, "master seed (islands derive theirs)")
+      ->capture_default_str()
+      ->check(seed_range());
+  sub.add_option("--population", o.population, "individuals per island")
+      ->capture_default_str()
+      ->check(integer_in(4, kGaMaxPopulation));
+  sub.add_option("--generations", o.generations, "sga generations")
+      ->capture_default_str()
+      ->check(integer_in(1, kGaMaxGenerations));
+  sub.add_option("--islands", o.islands, "independent islands")
+      ->capture_default_str()
+      ->check(integer_in(1, kGaMaxIslands));
   sub.add_option("--threads", o.threads, "worker threads of refinement and re-scoring (0: all)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, kGaMaxThreads));
   sub.add_option("--nlopt-evals", o.nlopt_max_evaluations, "NLopt refinement budget per island")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, kGaMaxNloptEvaluations));
 }
 
 void add_screening_option(CLI::App& sub, std::string& text) {

@@ -185,8 +185,12 @@ def test_long_calls_release_the_gil(hill, hill_design):
     t = threading.Thread(target=count)
     t.start()
     start = time.monotonic()
-    hopper.basin(hill, hill_design["profile"], plane="y-ta", grid=(15, 15), threads=1)
-    elapsed = time.monotonic() - start
+    # Repeated until the work is long enough to count ticks against (a fast machine needs a few).
+    for _ in range(200):
+        hopper.basin(hill, hill_design["profile"], plane="y-ta", grid=(15, 15), threads=1)
+        elapsed = time.monotonic() - start
+        if elapsed > 0.3:
+            break
     done.set()
     t.join()
     assert elapsed > 0.1

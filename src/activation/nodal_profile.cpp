@@ -11,10 +11,11 @@
 namespace boost::math::interpolators {
 using std::isnan;
 }  // namespace boost::math::interpolators
-#include <boost/math/interpolators/cubic_hermite.hpp>
 #include <boost/math/interpolators/pchip.hpp>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -22,7 +23,8 @@ Interpolation parse_interpolation(const std::string& name) {
   if (name == "pchip") return Interpolation::pchip;
   if (name == "pchip-matlab") return Interpolation::pchip_matlab;
   if (name == "linear") return Interpolation::linear;
-  throw InputError("unknown interpolation '" + name + "' (expected pchip, pchip-matlab or linear)");
+  throw InputError("unknown interpolation " + quote_input(name) +
+                   " (expected pchip, pchip-matlab or linear)");
 }
 
 std::string to_string(Interpolation i) {
@@ -119,61 +121,39 @@ InterpolatedCurve::InterpolatedCurve(std::vector<double> t, std::vector<double> 
       os << "profile: value " << a_[i] << " at point " << i << " is outside [0, 1]";
       throw InputError(os.str());
     }
-    if (i > 0 && !(t_[i] > t_[i - 1])) {
-      throw InputError("profile: times must be strictly increasing (point " + std::to_string(i) +
-                       ")");
+    if (i > 0 && !(t_[i] - t_[i - 1] >= kMinPointSpacing)) {
+      throw InputError("profile: times must increase by at least 1e-9 s (point " +
+                       std::to_string(i) + ")");
     }
   }
-  if (interpolation_ != Interpolation::linear) {
-    namespace bi = boost::math::interpolators;
-    std::vector<double> x = t_, y = a_;
-    if (t_.size() >= 4) {
-      // Boost's own one-sided ends, or the MATLAB ends handed to it as end derivatives.
-      const auto [left, right] = pchip_end_slopes(x, y, interpolation_);
-      pchip_ = std::make_shared<const bi::pchip<std::vector<double>>>(std::move(x), std::move(y),
-                                                                      left, right);
-    } else {
-      std::vector<double> s = pchip_slopes(x, y, interpolation_);
-      hermite_ = std::make_shared<const bi::cubic_hermite<std::vector<double>>>(
-          std::move(x), std::move(y), std::move(s));
-    }
+  if (interpolation_ == Interpolation::linear) {
+    curve_ = PiecewiseCubic::linear(t_, a_);
+    return;
   }
-}
-
-std::size_t InterpolatedCurve::interval(double t) const {
-  auto it = std::upper_bound(t_.begin(), t_.end(), t);
-  std::size_t i = static_cast<std::size_t>(std::distance(t_.begin(), it));
-  i = i == 0 ? 0 : i - 1;
-  return std::min(i, t_.size() - 2);
-}
-
-double InterpolatedCurve::value(double t) const {
-  t = std::clamp(t, t_.front(), t_.back());
-  double v;
-  if (pchip_) {
-    v = (*pchip_)(t);
-  } else if (hermite_) {
-    v = (*hermite_)(t);
+  // Boost.Math's PCHIP slopes (with the rule's end slopes; Boost needs >= 4 points, with 2
+  // or 3 the same Fritsch-Butland slopes are computed here); the cubic Hermite pieces
+  // through them are Boost's pchip, evaluated by the PiecewiseCubic.
+  std::vector<double> slopes;
+  if (t_.size() >= 4) {
+    const auto [left, right] = pchip_end_slopes(t_, a_, interpolation_);
+    const boost::math::interpolators::pchip<std::vector<double>> pchip{
+        std::vector<double>(t_), std::vector<double>(a_), left, right};
+    slopes.resize(t_.size());
+    for (std::size_t i = 0; i < t_.size(); ++i) slopes[i] = pchip.prime(t_[i]);
   } else {
-    const std::size_t i = interval(t);
-    const double s = (t - t_[i]) / (t_[i + 1] - t_[i]);
-    v = a_[i] + s * (a_[i + 1] - a_[i]);
+    slopes = pchip_slopes(t_, a_, interpolation_);
   }
-  // Shape preservation keeps v within the node range; clamping only absorbs rounding.
-  return std::clamp(v, 0.0, 1.0);
+  curve_ = PiecewiseCubic::hermite(t_, a_, slopes);
 }
 
-double InterpolatedCurve::derivative(double t) const {
-  t = std::clamp(t, t_.front(), t_.back());
-  if (pchip_ || hermite_) {
-    const double v = pchip_ ? (*pchip_)(t) : (*hermite_)(t);
-    if (v < 0 || v > 1) return 0.0;
-    return pchip_ ? pchip_->prime(t) : hermite_->prime(t);
-  }
-  // Linear: the slope of the interval to the right of t (the integrator restarts at nodes).
-  const std::size_t i = interval(t);
-  return (a_[i + 1] - a_[i]) / (t_[i + 1] - t_[i]);
+std::vector<double> InterpolatedCurve::interior_kinks() const {
+  if (interpolation_ != Interpolation::linear) return {};  // PCHIP is C1 at its nodes
+  return std::vector<double>(t_.begin() + 1, t_.end() - 1);
 }
+
+double InterpolatedCurve::value(double t) const { return std::clamp(curve_.value(t), 0.0, 1.0); }
+
+double InterpolatedCurve::derivative(double t) const { return curve_.derivative(t); }
 
 NodalProfile::NodalProfile(std::vector<double> nodes, double window, Interpolation interpolation,
                            Extension extension)
@@ -188,7 +168,9 @@ NodalProfile::NodalProfile(std::vector<double> nodes, double window, Interpolati
   } catch (const InputError& e) {
     throw InputError(std::string("nodal ") + e.what());
   }
-  kinks_.assign(curve_.times().begin() + 1, curve_.times().end() - 1);
+  nodes_inside_.assign(curve_.times().begin() + 1, curve_.times().end() - 1);
+  kinks_ = curve_.interior_kinks();
+  set_curve(curve_.piecewise(), /*clamp=*/true);
 }
 
 nlohmann::json NodalProfile::to_json() const {
@@ -203,35 +185,12 @@ nlohmann::json NodalProfile::to_json() const {
 
 std::shared_ptr<NodalProfile> NodalProfile::from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw InputError("nodal activation must be an object");
-  if (!j.contains("nodes") || !j["nodes"].is_array()) {
-    throw InputError("nodal activation needs an array \"nodes\"");
-  }
-  std::vector<double> nodes;
-  for (const auto& v : j["nodes"]) {
-    if (!v.is_number()) throw InputError("nodal activation: \"nodes\" must hold numbers");
-    nodes.push_back(v.get<double>());
-  }
-  double window = 0.5;
-  if (j.contains("window_s")) {
-    if (!j["window_s"].is_number())
-      throw InputError("nodal activation: \"window_s\" must be a number");
-    window = j["window_s"].get<double>();
-  } else if (j.contains("t_end_s") && j["t_end_s"].is_number()) {
-    window = j["t_end_s"].get<double>();
-  }
-  Interpolation interp = Interpolation::pchip;
-  if (j.contains("interpolation")) {
-    if (!j["interpolation"].is_string()) {
-      throw InputError("nodal activation: \"interpolation\" must be a string");
-    }
-    interp = parse_interpolation(j["interpolation"].get<std::string>());
-  }
-  Extension ext = Extension::hold;
-  if (j.contains("extension")) {
-    if (!j["extension"].is_string())
-      throw InputError("nodal activation: \"extension\" must be a string");
-    ext = parse_extension(j["extension"].get<std::string>());
-  }
+  std::vector<double> nodes = json_numbers(j, "activation", "nodes", 0.0, 1.0, kMaxNodes);
+  double window = json_number_or(j, "activation", "t_end_s", kMinWindow, kMaxWindow, 0.5);
+  window = json_number_or(j, "activation", "window_s", kMinWindow, kMaxWindow, window);
+  const Interpolation interp =
+      parse_interpolation(json_string_or(j, "activation", "interpolation", "pchip"));
+  const Extension ext = parse_extension(json_string_or(j, "activation", "extension", "hold"));
   return std::make_shared<NodalProfile>(std::move(nodes), window, interp, ext);
 }
 

@@ -102,7 +102,9 @@ void StimulationProfile::solve_nodal() {
     s[j] = d.rate(u[2 * j], v[j]);
     if (j < n) a = step(j, a);
   }
-  table_ = HermiteTable(0.0, h, std::move(v), s, s);
+  std::vector<double> knots(n + 1);
+  for (std::size_t j = 0; j <= n; ++j) knots[j] = h * static_cast<double>(j);
+  table_ = PiecewiseCubic::hermite(std::move(knots), v, s, s);
   kinks_.clear();
 }
 

@@ -4,12 +4,14 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
+#include <mutex>
 #include <thread>
 
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -29,7 +31,7 @@ BasinPlane parse_basin_plane(const std::string& s) {
   if (s == "y") return BasinPlane::y;
   if (s == "y-ta") return BasinPlane::y_ta;
   if (s == "y-ydot") return BasinPlane::y_ydot;
-  throw InputError("unknown basin plane '" + s + "' (expected y, y-ta or y-ydot)");
+  throw InputError("unknown basin plane " + quote_input(s) + " (expected y, y-ta or y-ydot)");
 }
 
 std::string BasinInterval::brief() const {
@@ -85,7 +87,7 @@ TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation
     }
     prev2 = prev1;
     prev1 = y;
-    z = State{y, 0.0, 0.0};  // apex reset (eq. 12)
+    z = apex_reset(hop.end);
   }
   out.fate = TrajectoryFate::sample_limit;
   return out;
@@ -104,7 +106,7 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
   c.y_star = y_star;
   c.neighbourhood = 0;
   auto converges = [&](double y) {
-    const TrajectoryOutcome o = classify_trajectory(model, activation, State{y, 0.0, 0.0}, c);
+    const TrajectoryOutcome o = classify_trajectory(model, activation, section_state(y), c);
     r.apex_returns += o.hops;
     return converged(o.fate);
   };
@@ -162,7 +164,7 @@ std::string BasinOptions::check() const {
   if (nx < 2) return "basin grid needs at least 2 points along y";
   if (plane != BasinPlane::y && ny < 2)
     return "basin grid needs at least 2 points along the second axis";
-  if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > 50'000'000LL)
+  if (static_cast<long long>(nx) * (plane == BasinPlane::y ? 1 : ny) > kBasinMaxPoints)
     return "basin grid too large (more than 5e7 points)";
   if (y_lo && !(*y_lo >= 0)) return "basin y range must start at y >= 0";
   if (!(y_hi > y_lo.value_or(0.0))) return "basin y range is empty";
@@ -171,7 +173,7 @@ std::string BasinOptions::check() const {
   if (!(weight_y > 0 && weight_v > 0)) return "basin weights must be positive";
   if (!(tolerance > 0)) return "basin tolerance must be positive";
   if (max_hops < 1) return "basin max hops must be >= 1";
-  if (threads < 0) return "basin threads must be >= 0";
+  if (threads < 0 || threads > 1024) return "basin threads must lie in [0, 1024]";
   return {};
 }
 
@@ -181,14 +183,14 @@ void BasinOptions::validate() const {
 }
 
 void BasinResult::write_csv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write the basin to '" + path + "'");
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
   out.precision(10);
   out << "y_m,ta_s,ydot_mps,converged,hops,reason\n";
   for (const auto& p : points)
     out << p.y << ',' << p.ta << ',' << p.ydot << ',' << (converged(p.fate) ? 1 : 0) << ','
         << p.hops << ',' << to_string(p.fate) << '\n';
-  if (!out) throw InputError("error while writing the basin to '" + path + "'");
+  file.commit();
 }
 
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
@@ -245,6 +247,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     return classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
   };
   std::atomic<long> apex{0};
+  std::atomic<std::size_t> finished{0};
   if (opt.map_points) {
     const std::vector<TrajectoryOutcome> outcomes = opt.map_points(res.points.size(), classify);
     for (std::size_t k = 0; k < res.points.size() && k < outcomes.size(); ++k) {
@@ -252,6 +255,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
       res.points[k].hops = outcomes[k].hops;
       apex += outcomes[k].hops;
     }
+    finished = std::min(outcomes.size(), res.points.size());
     res.threads = 1;
   } else {
     unsigned threads = opt.threads > 0 ? static_cast<unsigned>(opt.threads)
@@ -259,10 +263,12 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     threads = std::min<unsigned>(threads, static_cast<unsigned>(res.points.size()));
     res.threads = static_cast<int>(threads);
     std::atomic<std::size_t> next{0};
+    std::mutex progress_mutex;
     constexpr std::size_t chunk = 64;
     auto work = [&] {
       long local = 0;
       for (;;) {
+        if (opt.interrupt.requested()) break;
         const std::size_t begin = next.fetch_add(chunk);
         if (begin >= res.points.size()) break;
         const std::size_t end = std::min(begin + chunk, res.points.size());
@@ -271,6 +277,11 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
           res.points[k].fate = o.fate;
           res.points[k].hops = o.hops;
           local += o.hops;
+        }
+        const std::size_t done = finished += end - begin;
+        if (opt.progress) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          opt.progress(done, res.points.size());
         }
       }
       apex += local;
@@ -281,6 +292,12 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     for (auto& t : pool) t.join();
   }
   res.apex_returns += apex.load();
+  if (finished.load() < res.points.size()) {
+    res.fail("basin interrupted after " + std::to_string(finished.load()) + " of " +
+                 std::to_string(res.points.size()) + " grid points",
+             Termination::interrupted);
+    return res;
+  }
 
   // Radius of the largest weighted circle around (y*, 0) holding only converging points.
   const double wy = opt.weight_y, wv = opt.weight_v;

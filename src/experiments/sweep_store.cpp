@@ -10,28 +10,13 @@
 #include <sstream>
 
 #include "hopper/activation/profile_io.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
 
 namespace hopper {
 
 namespace {
-
-/// The one text writer of the sweep files: temporary file + rename.
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError("cannot write '" + path + "' (is the folder there and writable?)");
-    out << text;
-    out.flush();
-    if (!out) throw InputError("writing '" + path + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("cannot move the finished file to '" + path + "'");
-  }
-}
 
 std::string number(double v) {
   char buf[40];

@@ -21,6 +21,7 @@
 #include <random>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "profile_udp.hpp"
 
@@ -68,7 +69,20 @@ double GeneticSearchOptions::effective_mutation_probability(std::size_t dimensio
                                        static_cast<double>(std::max<std::size_t>(1, dimension)));
 }
 
+double GeneticSearchOptions::estimated_bytes() const {
+  // Per island: the population and sga's working copies (x and f of every individual, ~4
+  // copies); per generation: the history record and two per-island values.
+  const double dimension = family.family == FamilyKind::nodal ? family.nodes : 16.0;
+  const double individuals = static_cast<double>(islands) * population;
+  const double per_individual = 4.0 * (8.0 * (dimension + 1) + 64.0);
+  const double per_generation = sizeof(GenerationRecord) + islands * 16.0 + sizeof(int);
+  return individuals * per_individual + static_cast<double>(generations) * per_generation;
+}
+
 std::string GeneticSearchOptions::check() const {
+  const auto range = [](long long lo, long long hi) {
+    return " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  };
   if (const std::string e = family.check(); !e.empty()) return e;
   if (const std::string e = search.check(); !e.empty()) return e;
   if (search.objectives.size() != 1) {
@@ -80,13 +94,15 @@ std::string GeneticSearchOptions::check() const {
     l.dimension = 1;
     if (const std::string e = l.check(); !e.empty()) return e;
   }
-  if (population < 4 || population % 2 != 0) {
-    return "the sga population must be even and hold at least 4 individuals";
+  if (population < 4 || population > kGaMaxPopulation || population % 2 != 0) {
+    return "the sga population must be even and lie" + range(4, kGaMaxPopulation);
   }
-  if (generations < 1) return "at least one generation is needed";
-  if (islands < 1) return "at least one island is needed";
-  if (islands > 256) return "at most 256 islands";
-  if (threads < 0) return "threads must be >= 0";
+  if (generations < 1 || generations > kGaMaxGenerations)
+    return "the number of generations must lie" + range(1, kGaMaxGenerations);
+  if (islands < 1 || islands > kGaMaxIslands)
+    return "the number of islands must lie" + range(1, kGaMaxIslands);
+  if (threads < 0 || threads > kGaMaxThreads)
+    return "the number of threads must lie" + range(0, kGaMaxThreads);
   if (report_every < 0) return "report_every must be >= 0";
   if (!(seed_neighbourhood >= 0 && seed_neighbourhood <= 1)) {
     return "seed_neighbourhood must lie in [0, 1]";
@@ -101,13 +117,19 @@ std::string GeneticSearchOptions::check() const {
   if (tournament_size < 1 || static_cast<int>(tournament_size) > population) {
     return "tournament size must lie in [1, population]";
   }
-  if (nlopt_max_evaluations < 0) return "the NLopt budget must be >= 0";
+  if (nlopt_max_evaluations < 0 || nlopt_max_evaluations > kGaMaxNloptEvaluations)
+    return "the NLopt budget must lie" + range(0, kGaMaxNloptEvaluations);
   if (nlopt_algorithm.rfind("LN_", 0) != 0 ||
       nlopt_algorithm_from_string(nlopt_algorithm.c_str()) < 0) {
-    return "unknown local NLopt algorithm '" + nlopt_algorithm + "' (use a derivative-free LN_*)";
+    return "unknown local NLopt algorithm " + quote_input(nlopt_algorithm) +
+           " (use a derivative-free LN_*)";
   }
   if (!(nlopt_initial_step > 0 && nlopt_initial_step <= 0.5))
     return "NLopt initial step must lie in (0, 0.5]";
+  if (estimated_bytes() > kGaMaxBytes)
+    return "the GA budget needs about " + short_number(estimated_bytes() / 1e9) +
+           " GB (islands x population x nodes and generations), above the " +
+           short_number(kGaMaxBytes / 1e9) + " GB limit";
   if (family.family != FamilyKind::nodal) {
     const std::size_t dim = make_family(family)->dimension();
     for (const auto& g : initial_guesses) {
@@ -329,7 +351,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   parallel_for(pops.size(), opt.threads, [&](std::size_t i) {
     const unsigned seed = derive_seed(opt.seed, static_cast<unsigned>(i));
     bounds[i] = std::make_shared<ScreeningBound>();
-    pagmo::population pop(pagmo::problem(detail::ProfileUdp{problem, bounds[i]}),
+    pagmo::population pop(pagmo::problem(detail::ProfileUdp{problem, bounds[i], opt.interrupt}),
                           static_cast<pagmo::population::size_type>(opt.population),
                           derive_seed(seed, 1u));
     const auto first = seed_population(
@@ -341,7 +363,8 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   pagmo::archipelago archi{pagmo::topology{pagmo::unconnected{}}};
   for (int i = 0; i < islands; ++i) {
     const unsigned seed = derive_seed(opt.seed, static_cast<unsigned>(i));
-    pagmo::sga algo(static_cast<unsigned>(step), opt.crossover_probability, opt.eta_c,
+    // One generation per island evolve; a step queues several (the sga state carries over).
+    pagmo::sga algo(1u, opt.crossover_probability, opt.eta_c,
                     opt.effective_mutation_probability(dim), opt.mutation_param,
                     opt.tournament_size, opt.crossover, opt.mutation, "tournament",
                     derive_seed(seed, 2u));
@@ -387,11 +410,17 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   bool interrupted = false;
   int done = 0;
   while (done < opt.generations) {
-    archi.evolve(1);
+    if (opt.interrupt.requested()) {
+      interrupted = true;
+      break;
+    }
+    // The first step is one generation, so progress shows at once; then `step` at a time.
+    const int n = done == 0 ? 1 : std::min(step, opt.generations - done);
+    archi.evolve(static_cast<unsigned>(n));
     archi.wait_check();
     parallel_for(bounds.size(), opt.threads, validate_best);
     GenerationRecord rec;
-    rec.generation = done + step;
+    rec.generation = done + n;
     rec.best_fitness = -1e300;
     double mean = 0;
     long long individuals = 0;
@@ -406,7 +435,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
     }
     rec.mean_fitness = mean / static_cast<double>(individuals);
     rec.elapsed_s = seconds_since(t0);
-    done += step;
+    done += n;
     res.history.push_back(rec);
     if (opt.progress) {
       GaProgress p;
@@ -426,6 +455,14 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   }
   res.ga_time_s = seconds_since(t0);
   long long ga_evaluations = res.history.empty() ? 0 : res.history.back().evaluations;
+  if (interrupted) {  // no refinement or finalists: stop now, keep the history
+    res.evaluations = ga_evaluations;
+    res.wall_time_s = seconds_since(t0);
+    res.fail("the GA interrupted after " + std::to_string(done) + " of " +
+                 std::to_string(opt.generations) + " generations",
+             Termination::interrupted);
+    return res;
+  }
 
   // Island champions, refined by NLopt (each independently: deterministic).
   std::vector<pagmo::population> finals;
@@ -500,7 +537,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
     res.fail("champion re-analysis failed: " + res.analysis.message);
   } else if (!res.analysis.measures.stable()) {
     res.fail("champion orbit is not asymptotically stable (mu = " +
-             std::to_string(res.analysis.measures.floquet) + ")");
+             short_number(res.analysis.measures.floquet) + ")");
   } else if (!res.final.feasible) {
     std::string why = "champion violates";
     for (const auto& c : opt.search.constraints) {
@@ -508,7 +545,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
       if (it == res.final.values.end() || c.violation(it->second) > 0) {
         why += " " + c.to_string() + " (" +
                (it == res.final.values.end() ? std::string("not computed")
-                                             : std::to_string(it->second)) +
+                                             : short_number(it->second)) +
                ")";
       }
     }

@@ -9,6 +9,7 @@
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
@@ -156,7 +157,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     int made = 0;
     bool failed = false;
     for (int i = 0; i < options_.warmup_hops; ++i) {
-      const Hop hop = next_apex(model, act, State{y, 0.0, 0.0}, sim);
+      const Hop hop = next_apex(model, act, section_state(y), sim);
       ++e.hops;
       if (hop.status != HopStatus::apex || !(hop.end.y > p.l0)) {
         if (made == 0) {
@@ -166,7 +167,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
                                   ? 0.5 * unit(1.0 / (std::abs(hop.end.ydot) + 1e-3))
                               : hop.status == HopStatus::stuck_in_stance ? 0.6
                                                                          : 0.0;
-          note(3, prog, "first hop from y = " + std::to_string(y) + " m: " + to_string(hop.status));
+          note(3, prog, "first hop from y = " + short_number(y) + " m: " + to_string(hop.status));
         } else {
           note(2, 0.5 * made / (options_.warmup_hops + 1.0),
                "hop " + std::to_string(made + 1) + " failed: " + to_string(hop.status));
@@ -175,7 +176,7 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
         break;
       }
       ++made;
-      y = hop.end.y;
+      y = apex_reset(hop.end).y;
     }
     if (failed) continue;
 
@@ -206,8 +207,8 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     }
     if (!is_asymptotically_stable(mono.floquet)) {
       note(1, unit(1.0 / std::abs(mono.floquet)),
-           "orbit at y = " + std::to_string(fp.y) +
-               " m is unstable (mu = " + std::to_string(mono.floquet) + ")");
+           "orbit at y = " + short_number(fp.y) +
+               " m is unstable (mu = " + short_number(mono.floquet) + ")");
       continue;
     }
 

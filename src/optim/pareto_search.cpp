@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/moead.hpp>
@@ -16,7 +15,9 @@
 #include <pagmo/utils/multi_objective.hpp>
 #include <sstream>
 
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "profile_udp.hpp"
 
@@ -30,22 +31,29 @@ SearchSpec ParetoOptions::default_search() {
 
 std::string ParetoOptions::check() const {
   if (algorithm != "nsga2" && algorithm != "moead") {
-    return "unknown multi-objective algorithm '" + algorithm + "' (expected nsga2 or moead)";
+    return "unknown multi-objective algorithm " + quote_input(algorithm) +
+           " (expected nsga2 or moead)";
   }
   if (const std::string e = family.check(); !e.empty()) return e;
   if (const std::string e = search.check(); !e.empty()) return e;
   if (search.objectives.size() < 2) return "a Pareto search needs at least two objectives";
   if (const std::string e = screening.check(); !e.empty()) return e;
+  if (population > kGaMaxPopulation) {
+    return "the population must lie in [4, " + std::to_string(kGaMaxPopulation) + "]";
+  }
   if (algorithm == "nsga2" && (population < 8 || population % 4 != 0)) {
-    return "nsga2 needs a population that is a multiple of 4 and at least 8";
+    return "nsga2 needs a population that is a multiple of 4 in [8, " +
+           std::to_string(kGaMaxPopulation) + "]";
   }
   if (algorithm == "moead" && population < 4) return "moead needs a population of at least 4";
-  if (generations < 1) return "at least one generation is needed";
+  if (generations < 1 || generations > kGaMaxGenerations)
+    return "the number of generations must lie in [1, " + std::to_string(kGaMaxGenerations) + "]";
   if (report_every < 0) return "report_every must be >= 0";
   if (!(seed_neighbourhood >= 0 && seed_neighbourhood <= 1)) {
     return "seed_neighbourhood must lie in [0, 1]";
   }
-  if (threads < 0) return "threads must be >= 0";
+  if (threads < 0 || threads > kGaMaxThreads)
+    return "the number of threads must lie in [0, " + std::to_string(kGaMaxThreads) + "]";
   if (!(crossover_probability >= 0 && crossover_probability < 1))
     return "crossover probability must lie in [0, 1)";
   if (!(eta_c >= 1 && eta_c < 100) || !(eta_m >= 1 && eta_m <= 100))
@@ -132,7 +140,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   }
 
   auto bound = std::make_shared<ScreeningBound>();
-  const pagmo::problem prob(detail::ProfileUdp{problem, bound});
+  const pagmo::problem prob(detail::ProfileUdp{problem, bound, opt.interrupt});
   const unsigned seed = derive_seed(opt.seed, 0u);
   const bool bfe = opt.parallel && opt.algorithm == "nsga2";
   const auto size = static_cast<pagmo::population::size_type>(opt.population);
@@ -228,6 +236,17 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   update_bound();
   int done = 0;
   while (done < opt.generations) {
+    if (opt.interrupt.requested()) {  // stop now: no re-scoring of an unfinished front
+      ParetoResult stopped;
+      stopped.generations = done;
+      stopped.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
+      stopped.wall_time_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      stopped.fail("the Pareto search interrupted after " + std::to_string(done) + " of " +
+                       std::to_string(opt.generations) + " generations",
+                   Termination::interrupted);
+      return stopped;
+    }
     pop = algo.evolve(pop);
     done += step;
     validate_front();
@@ -245,7 +264,6 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
       p.eta_s = p.elapsed_s / done * (opt.generations - done);
       opt.progress(p);
     }
-    if (opt.interrupt.requested()) break;
   }
   res.generations = done;
   res.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
@@ -331,17 +349,9 @@ std::string pareto_csv(const ParetoResult& result) {
 }
 
 void write_pareto_csv(const std::string& path, const ParetoResult& result) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("cannot write '" + path + "' (is the folder there and writable?)");
-    out << pareto_csv(result);
-    if (!out) throw InputError("writing '" + path + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError("cannot move the finished file to '" + path + "'");
-  }
+  AtomicFile file(path);
+  file.stream() << pareto_csv(result);
+  file.commit();
 }
 
 }  // namespace hopper

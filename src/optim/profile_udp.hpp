@@ -8,16 +8,24 @@
 #include <string>
 #include <utility>
 
+#include "hopper/common/interrupt.hpp"
 #include "hopper/optim/search_problem.hpp"
 
 namespace hopper::detail {
 
+constexpr double kInterruptedValue = 1e30;  ///< minimised value of candidates after a stop
+
 struct ProfileUdp {
   std::shared_ptr<const SearchProblem> problem;
   std::shared_ptr<const ScreeningBound> bound;  ///< may be null
+  /// Once requested, candidates get the infeasible value at once, so a running generation ends
+  /// quickly; the driver then stops with Termination::interrupted and discards it.
+  Interrupt interrupt;
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
     if (!problem) return {0.0};
+    if (interrupt.requested())
+      return pagmo::vector_double(problem->objectives(), kInterruptedValue);
     return problem->evaluate(x, bound.get()).minimised;
   }
   pagmo::vector_double::size_type get_nobj() const { return problem ? problem->objectives() : 1; }

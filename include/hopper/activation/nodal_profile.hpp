@@ -10,20 +10,22 @@
 // [0, 1] give a(t) in [0, 1] up to rounding; values are clamped to [0, 1] after
 // interpolation to absorb that rounding. The nodes are the profile's breakpoints for both
 // interpolations (linear: kinks; PCHIP: only C1, the second derivative jumps).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "hopper/model/activation.hpp"
 
-namespace boost::math::interpolators {
-template <class RandomAccessContainer>
-class pchip;
-template <class RandomAccessContainer>
-class cubic_hermite;
-}  // namespace boost::math::interpolators
-
 namespace hopper {
+
+/// Limits of a nodal profile (GA --nodes, --window and profile files): they bound the size
+/// of a profile and of a search over it.
+constexpr std::size_t kMaxNodes = 1000;
+constexpr double kMinWindow = 1e-3, kMaxWindow = 100.0;  ///< T_w [s]
+/// Points of a profile lie at least this far apart [s]: closer ones make the interpolant's
+/// slopes overflow (a fuzzer found NaN activations from times 1e-312 s apart).
+constexpr double kMinPointSpacing = 1e-9;
 
 /// How a profile's points are joined. Both PCHIP variants use the Fritsch-Carlson weighted
 /// harmonic-mean slopes inside; they differ at the two end points:
@@ -38,28 +40,29 @@ std::string to_string(Interpolation i);
 std::string end_slope_rule(Interpolation i);
 
 /// A curve through points (t_i, a_i), t strictly increasing, a in [0, 1], interpolated by
-/// PCHIP or linearly; evaluated for t in [t_0, t_last] only. Immutable after construction,
-/// so const calls are safe from many threads. Shared by NodalProfile and TabulatedProfile.
+/// PCHIP (Boost.Math's slopes) or linearly, held as a PiecewiseCubic; evaluated for t in
+/// [t_0, t_last] only. Immutable after construction, so const calls are safe from many
+/// threads. Shared by NodalProfile and TabulatedProfile.
 class InterpolatedCurve {
  public:
   InterpolatedCurve() = default;
-  /// Throws InputError unless >= 2 points, t strictly increasing, finite a in [0, 1].
+  /// Throws InputError unless >= 2 points, t increasing by at least kMinPointSpacing, finite
+  /// a in [0, 1].
   InterpolatedCurve(std::vector<double> t, std::vector<double> a, Interpolation interpolation);
 
   double value(double t) const;       ///< clamped to [0, 1]
-  double derivative(double t) const;  ///< zero where the value is clamped
+  double derivative(double t) const;  ///< right-sided at a node
   const std::vector<double>& times() const { return t_; }
   const std::vector<double>& values() const { return a_; }
   Interpolation interpolation() const { return interpolation_; }
+  const PiecewiseCubic& piecewise() const { return curve_; }
+  /// Interior nodes where the curve has a kink (linear: all; PCHIP: none).
+  std::vector<double> interior_kinks() const;
 
  private:
-  std::size_t interval(double t) const;  ///< i with t in [t_i, t_{i+1}]
   std::vector<double> t_, a_;
   Interpolation interpolation_ = Interpolation::linear;
-  /// Boost's pchip needs >= 4 points; with 2 or 3 the same Fritsch-Butland slopes are
-  /// computed here and evaluated by Boost's cubic_hermite (identical construction).
-  std::shared_ptr<const boost::math::interpolators::pchip<std::vector<double>>> pchip_;
-  std::shared_ptr<const boost::math::interpolators::cubic_hermite<std::vector<double>>> hermite_;
+  PiecewiseCubic curve_;
 };
 
 class NodalProfile final : public Activation {
@@ -81,13 +84,12 @@ class NodalProfile final : public Activation {
   Interpolation interpolation() const { return curve_.interpolation(); }
 
  protected:
-  double value_inside(double t) const override { return curve_.value(t); }
-  double derivative_inside(double t) const override { return curve_.derivative(t); }
-  const std::vector<double>& interior_breakpoints() const override { return kinks_; }
+  const std::vector<double>& interior_breakpoints() const override { return nodes_inside_; }
+  const std::vector<double>& interior_kinks() const override { return kinks_; }
 
  private:
   InterpolatedCurve curve_;
-  std::vector<double> kinks_;
+  std::vector<double> nodes_inside_, kinks_;
 };
 
 /// Node times t_i = i T_w / (n - 1), the last one exactly T_w.

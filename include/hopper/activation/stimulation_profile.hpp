@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "hopper/activation/activation_dynamics.hpp"
-#include "hopper/activation/hermite_table.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
+#include "hopper/model/piecewise_cubic.hpp"
 
 namespace hopper {
 
@@ -72,7 +72,7 @@ class StimulationProfile final : public Activation {
   ActivationDynamics dynamics_;
   // nodal stimulation
   std::shared_ptr<const InterpolatedCurve> curve_;
-  HermiteTable table_;
+  PiecewiseCubic table_;  ///< a(t) on the step grid (Hermite pieces, slopes from the ODE)
   // pulsed stimulation
   double base_ = 0;
   std::vector<StimulationPulse> pulses_;

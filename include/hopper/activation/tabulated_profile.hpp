@@ -4,17 +4,23 @@
 // extended outside the window by the base-class rule (hold by default).
 //
 // CSV format (STYLE.md 11): a header row naming the columns, at least `t_s` and `a` (other
-// columns are ignored), then one row per point: times strictly increasing, values in
+// columns are ignored), then one row per point: times increasing (by >= 1e-9 s), values in
 // [0, 1], finite numbers, at least two rows. Empty lines and lines starting with '#' are
-// skipped. Every violation is an InputError naming the file and the line.
+// skipped; a UTF-8 byte-order mark is accepted. At most kMaxTablePoints rows and lines of at
+// most 4096 bytes. Every violation is an InputError naming the file and the line, with any
+// quoted text from the file clipped to 80 printable characters.
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
 
 namespace hopper {
+
+constexpr std::size_t kMaxTablePoints = 1000000;
+constexpr double kMaxTableTime = 1e6;  ///< |t_s| [s]
 
 class TabulatedProfile final : public Activation {
  public:
@@ -35,13 +41,12 @@ class TabulatedProfile final : public Activation {
   const std::string& source() const { return source_; }
 
  protected:
-  double value_inside(double t) const override { return curve_.value(t); }
-  double derivative_inside(double t) const override { return curve_.derivative(t); }
-  const std::vector<double>& interior_breakpoints() const override { return kinks_; }
+  const std::vector<double>& interior_breakpoints() const override { return nodes_inside_; }
+  const std::vector<double>& interior_kinks() const override { return kinks_; }
 
  private:
   InterpolatedCurve curve_;
-  std::vector<double> kinks_;
+  std::vector<double> nodes_inside_, kinks_;
   std::string source_;
 };
 
@@ -50,6 +55,8 @@ struct CsvTable {
   std::vector<double> t, a;
 };
 CsvTable read_activation_csv(const std::string& path);
+/// The same from the text of a file; `source` names it in messages.
+CsvTable parse_activation_csv(std::string_view text, const std::string& source);
 
 /// A profile from a CSV file (read_activation_csv + TabulatedProfile).
 std::shared_ptr<TabulatedProfile> load_activation_csv(

@@ -27,36 +27,65 @@ struct ForceVelocityRelation {
   ForceVelocityRelation(ForceVelocity variant, const Parameters& p)
       : kind(variant), mu(p.mu), vmax(p.vmax), K(p.K), N(p.N) {}
 
+  /// The formula of variant V (the stance kernel picks V at compile time).
+  template <ForceVelocity V>
+  double value_of(double v, Branch b) const {
+    if constexpr (V == ForceVelocity::constant) {
+      return 1.0;
+    } else if constexpr (V == ForceVelocity::linear) {
+      return 1.0 - mu * v;
+    } else {
+      if (b == Branch::extension) return (vmax + v) / (vmax - K * v);
+      return N + (N - 1.0) * (vmax - v) / (-7.56 * K * v - vmax);
+    }
+  }
   double value(double v, Branch b) const {
     switch (kind) {
       case ForceVelocity::constant:
-        return 1.0;
+        return value_of<ForceVelocity::constant>(v, b);
       case ForceVelocity::linear:
-        return 1.0 - mu * v;
+        return value_of<ForceVelocity::linear>(v, b);
       case ForceVelocity::hill:
-        if (b == Branch::extension) return (vmax + v) / (vmax - K * v);
-        return N + (N - 1.0) * (vmax - v) / (-7.56 * K * v - vmax);
+        return value_of<ForceVelocity::hill>(v, b);
     }
     return 0.0;
   }
   double value(double v) const { return value(v, branch_of(v)); }
 
-  double derivative(double v, Branch b) const {
+  /// f_v and df_v/dydot of variant V together.
+  template <ForceVelocity V>
+  void evaluate_of(double v, Branch b, double& f, double& df) const {
+    if constexpr (V == ForceVelocity::constant) {
+      f = 1.0;
+      df = 0.0;
+    } else if constexpr (V == ForceVelocity::linear) {
+      f = 1.0 - mu * v;
+      df = -mu;
+    } else if (b == Branch::extension) {
+      const double d = vmax - K * v;
+      f = (vmax + v) / d;
+      df = vmax * (1.0 + K) / (d * d);
+    } else {
+      const double d = -7.56 * K * v - vmax;
+      f = N + (N - 1.0) * (vmax - v) / d;
+      df = (N - 1.0) * (-d + 7.56 * K * (vmax - v)) / (d * d);
+    }
+  }
+  void evaluate(double v, Branch b, double& f, double& df) const {
+    f = df = 0.0;
     switch (kind) {
       case ForceVelocity::constant:
-        return 0.0;
+        return evaluate_of<ForceVelocity::constant>(v, b, f, df);
       case ForceVelocity::linear:
-        return -mu;
+        return evaluate_of<ForceVelocity::linear>(v, b, f, df);
       case ForceVelocity::hill:
-        if (b == Branch::extension) {
-          const double d = vmax - K * v;
-          return vmax * (1.0 + K) / (d * d);
-        } else {
-          const double d = -7.56 * K * v - vmax;
-          return (N - 1.0) * (-d + 7.56 * K * (vmax - v)) / (d * d);
-        }
+        return evaluate_of<ForceVelocity::hill>(v, b, f, df);
     }
-    return 0.0;
+  }
+  double derivative(double v, Branch b) const {
+    double f, df;
+    evaluate(v, b, f, df);
+    return df;
   }
 };
 

@@ -53,12 +53,22 @@ struct GenerationRecord {
   double elapsed_s = 0;
 };
 
+/// Budget limits of the GA and Pareto searches (validate() refuses more). Together with
+/// kGaMaxBytes they bound the memory a search can ask for.
+constexpr int kGaMaxPopulation = 100000;
+constexpr int kGaMaxGenerations = 1000000;
+constexpr int kGaMaxIslands = 256;
+constexpr int kGaMaxThreads = 1024;
+constexpr int kGaMaxNloptEvaluations = 10000000;
+constexpr double kGaMaxBytes = 4e9;  ///< estimated memory of a search [bytes]
+
 struct GeneticSearchOptions {
   // Budget.
-  int population = 64;  ///< per island (even, >= 4)
-  int generations = 200;
-  int islands = 2;
-  int threads = 0;  ///< worker threads of the NLopt refinements and finalists (0: all cores)
+  int population = 64;    ///< per island (even), in [4, kGaMaxPopulation]
+  int generations = 200;  ///< in [1, kGaMaxGenerations]
+  int islands = 2;        ///< in [1, kGaMaxIslands]
+  int threads =
+      0;  ///< workers of the NLopt refinements and finalists (0: all cores), <= kGaMaxThreads
   unsigned seed = 20240601u;
   int report_every = 0;  ///< generations per archipelago step (0: about generations / 40)
   // The profiles and what is asked of them.
@@ -90,13 +100,18 @@ struct GeneticSearchOptions {
   /// parameter + N(0, (0.05 range)^2), clipped), so the search starts around what is known.
   double seed_neighbourhood = 0.25;
   GaProgressCallback progress;
-  Interrupt interrupt;  ///< polled between steps: ends with Termination::interrupted
+  /// Polled before every archipelago step (and by every evaluation): the search ends early
+  /// with Termination::interrupted, keeping the history of the finished steps (no refinement).
+  Interrupt interrupt;
 
   double effective_mutation_probability(std::size_t dimension) const;
-  /// Empty if valid, otherwise what is wrong (Ceres-style IsValid).
+  /// Empty if valid, otherwise what is wrong (Ceres-style IsValid), including a budget
+  /// whose estimated_bytes() exceed kGaMaxBytes.
   std::string check() const;
   /// Throws InputError with check()'s message.
   void validate() const;
+  /// Memory the search needs, estimated from the declared sizes [bytes].
+  double estimated_bytes() const;
   nlohmann::json to_json() const;  ///< the effective configuration (for provenance)
 };
 

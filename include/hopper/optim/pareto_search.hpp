@@ -21,8 +21,8 @@ namespace hopper {
 
 struct ParetoOptions {
   std::string algorithm = "nsga2";  ///< nsga2 | moead
-  int population = 48;              ///< nsga2: a multiple of 4, >= 8
-  int generations = 100;
+  int population = 48;              ///< nsga2: a multiple of 4 in [8, kGaMaxPopulation]
+  int generations = 100;            ///< in [1, kGaMaxGenerations]
   unsigned seed = 20240601u;
   int report_every = 0;  ///< generations per step (0: about generations / 20)
   FamilyOptions family;
@@ -41,6 +41,8 @@ struct ParetoOptions {
   std::vector<std::shared_ptr<const Activation>> seed_profiles;
   double seed_neighbourhood = 0.5;  ///< see GeneticSearchOptions
   GaProgressCallback progress;      ///< best_fitness: best value of the first objective (maximised)
+  /// Polled before every step (and by every evaluation): the search ends early with
+  /// Termination::interrupted and an empty front.
   Interrupt interrupt;
 
   /// max P_H, min W_CE.
@@ -57,6 +59,7 @@ struct ParetoPoint {
   bool seeded = false;  ///< came from a seed (initial guess or seed profile)
 };
 
+/// Converged when every generation ran; interrupted (front empty) when stopped on request.
 struct ParetoResult : Outcome {
   std::vector<ParetoPoint> front;  ///< non-dominated feasible profiles, first objective best first
   std::vector<std::string> objective_labels;
