@@ -135,6 +135,30 @@ TEST(Baselines, ReducedRobustSearchBeatsThePhOnlyBaselinesLim2) {
   EXPECT_TRUE(check_baseline(BaselineKind::robust, paper, v).ok);
 }
 
+TEST(Pareto, ReducedHillHillFrontBeatsTheSymmetricControllerOnBoth) {
+  // Issue 11 acceptance at a reduced budget: the P_H-LIM2 front of Hill-Hill, seeded as the CLI
+  // does (a_S and the P_H-only a_H), holds >= 10 profiles, and a profile the search found (not
+  // a seed) is at least as good as a_S on both: Table 2 gives a_S P_H 1.042, LIM2 0.1616.
+  const PaperSystem paper = *paper_system(ForceLength::hill, ForceVelocity::hill);
+  const SystemSpec system{paper.fl, paper.fv, Parameters{}};
+  const std::string dir = std::string(HOPPER_SOURCE_DIR) + "/results/activations";
+  ParetoOptions po;
+  po.population = 24;
+  po.generations = 16;
+  po.search.objectives = parse_objectives("P_H,LIM2");
+  po.seed_profiles = {symmetric_controller(system).activation,
+                      baseline_controller(system, dir, nullptr, BaselineKind::asym).activation};
+  const ParetoResult r = pareto_search(system.model(), po);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GE(r.front.size(), 10u);
+  bool beats = false;
+  for (const auto& p : r.front) {
+    beats = beats || (!p.seeded && p.full.values.at("P_H") >= 1.0423 &&
+                      p.full.values.at("LIM2") >= paper.symmetric.LIM2);
+  }
+  EXPECT_TRUE(beats) << pareto_csv(r);
+}
+
 #ifdef HOPPER_CLI_PATH
 struct CliRun {
   int status = -1;

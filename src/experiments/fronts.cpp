@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "hopper/activation/profile_io.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 
 namespace hopper {
@@ -44,15 +45,9 @@ std::vector<FrontOutcome> compute_fronts(const FrontSetOptions& options) {
     if (!f.result.front.empty()) {
       f.csv_path = front_path(options.out_dir, entry.fl, entry.fv);
       f.json_path = f.csv_path.substr(0, f.csv_path.size() - 4) + ".json";
-      const std::string tmp = f.csv_path + ".tmp";
-      {
-        std::ofstream csv(tmp);
-        if (!csv) throw InputError("cannot write '" + f.csv_path + "'");
-        csv << pareto_csv(f.result);
-      }
-      if (std::rename(tmp.c_str(), f.csv_path.c_str()) != 0) {
-        throw InputError("cannot move the finished file to '" + f.csv_path + "'");
-      }
+      AtomicFile csv(f.csv_path);
+      csv.stream() << pareto_csv(f.result);
+      csv.commit();
       nlohmann::json front = nlohmann::json::array();
       for (const auto& p : f.result.front) {
         nlohmann::json row = values_json(p.full.values);
@@ -71,7 +66,9 @@ std::vector<FrontOutcome> compute_fronts(const FrontSetOptions& options) {
                        {"wall_time_s", f.result.wall_time_s},
                        {"front", front}});
     }
+    const bool stopped = f.result.termination == Termination::interrupted;
     out.push_back(std::move(f));
+    if (stopped) break;  // the rest too
   }
   return out;
 }
