@@ -123,6 +123,33 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
       << err;
 }
 
+TEST(CompareCli, ControllersSelectTheRobustAndPaperMatchedBaselines) {
+  std::string out, err;
+  ASSERT_EQ(run_cli("compare --json --no-files --no-lim --systems hill-hill --controllers "
+                    "robust,paper --activations-dir " +
+                        kActivations,
+                    &out, &err),
+            0)
+      << err;
+  const auto doc = nlohmann::json::parse(out);
+  ASSERT_EQ(doc["controllers"].size(), 2u);
+  for (const auto& c : doc["controllers"]) {
+    const std::string kind = c["controller"] == "robust" ? "robust" : "paper";
+    EXPECT_TRUE(kind == "robust" || c["controller"] == "paper-matched") << c["controller"];
+    // The file records its orbit when it was generated; compare re-analyses it.
+    std::ifstream f(kActivations + "/" + kind + "_hill-hill.json");
+    const auto file = nlohmann::json::parse(f);
+    const auto& m = c["measures"];
+    EXPECT_NEAR(m["P_H"]["value"].get<double>(), file["orbit"]["P_H"].get<double>(), 1e-6);
+    EXPECT_NEAR(m["TV_a"]["value"].get<double>(), file["orbit"]["TV_a"].get<double>(), 1e-9);
+    EXPECT_EQ(m["P_H"]["paper"].get<double>(), 1.071);  // judged against Table 2's a_H column
+  }
+  EXPECT_EQ(run_cli("compare --no-files --controllers sym,bogus", nullptr, &err), 2);
+  EXPECT_NE(err.find("unknown controller 'bogus' (known: sym asym robust paper)"),
+            std::string::npos)
+      << err;
+}
+
 TEST(FiguresCli, WritesDataAndNonEmptyImages) {
   const std::string dir = fresh_dir("figures");
   std::string err;
