@@ -215,7 +215,7 @@ const CommandRegistrar reg(
           ->capture_default_str();
       sub.add_option("--ga-islands", a->ga.islands, "--controller ga: islands")
           ->capture_default_str();
-      sub.add_option("--ga-nodes", a->ga.nodes, "--controller ga: profile nodes")
+      sub.add_option("--ga-nodes", a->ga.family.nodes, "--controller ga: profile nodes")
           ->capture_default_str();
       sub.add_option("--ga-nlopt-evals", a->ga.nlopt_max_evaluations,
                      "--controller ga: NLopt refinement budget per island")

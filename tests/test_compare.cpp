@@ -49,7 +49,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   const std::string dir = fresh_dir("compare_two");
   std::string out, err;
   const int rc = run_cli(
-      "compare --json --systems constant-linear,hill-hill --lim-iterations 60 "
+      "compare --json --systems constant-linear,hill-hill --controllers sym,asym --lim-iterations "
+      "60 "
       "--out-dir " +
           dir + " --activations-dir " + kActivations,
       &out, &err);
@@ -59,7 +60,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_TRUE(doc["provenance"].contains("version"));
   EXPECT_EQ(doc["options"]["seed"].get<int>(), 1);
 
-  // Files: the same content as stdout, a tidy CSV with 4 controllers x 10 measures.
+  // Files: the same content as stdout, a tidy CSV with 4 controllers x 12 measures (TV_a, a_max
+  // added).
   for (const char* f : {"table2.md", "table2.csv", "table2.json"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
     EXPECT_FALSE(fs::exists(dir + "/" + f + ".tmp")) << f;
@@ -70,7 +72,7 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 40);
+  EXPECT_EQ(rows, 48);
 
   // Symmetric values equal the core analysis, and the paper columns are Table 2's.
   for (const auto& c : doc["controllers"]) {
@@ -117,6 +119,33 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
   EXPECT_EQ(run_cli("compare --no-lim --out-dir /proc/hopper-no-such/dir", nullptr, &err), 2);
   EXPECT_NE(err.find("--out-dir: output folder '/proc/hopper-no-such/dir' cannot be created or is "
                      "not writable"),
+            std::string::npos)
+      << err;
+}
+
+TEST(CompareCli, ControllersSelectTheRobustAndPaperMatchedBaselines) {
+  std::string out, err;
+  ASSERT_EQ(run_cli("compare --json --no-files --no-lim --systems hill-hill --controllers "
+                    "robust,paper --activations-dir " +
+                        kActivations,
+                    &out, &err),
+            0)
+      << err;
+  const auto doc = nlohmann::json::parse(out);
+  ASSERT_EQ(doc["controllers"].size(), 2u);
+  for (const auto& c : doc["controllers"]) {
+    const std::string kind = c["controller"] == "robust" ? "robust" : "paper";
+    EXPECT_TRUE(kind == "robust" || c["controller"] == "paper-matched") << c["controller"];
+    // The file records its orbit when it was generated; compare re-analyses it.
+    std::ifstream f(kActivations + "/" + kind + "_hill-hill.json");
+    const auto file = nlohmann::json::parse(f);
+    const auto& m = c["measures"];
+    EXPECT_NEAR(m["P_H"]["value"].get<double>(), file["orbit"]["P_H"].get<double>(), 1e-6);
+    EXPECT_NEAR(m["TV_a"]["value"].get<double>(), file["orbit"]["TV_a"].get<double>(), 1e-9);
+    EXPECT_EQ(m["P_H"]["paper"].get<double>(), 1.071);  // judged against Table 2's a_H column
+  }
+  EXPECT_EQ(run_cli("compare --no-files --controllers sym,bogus", nullptr, &err), 2);
+  EXPECT_NE(err.find("unknown controller 'bogus' (known: sym asym robust paper)"),
             std::string::npos)
       << err;
 }

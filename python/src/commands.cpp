@@ -9,6 +9,7 @@
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/model/simulator.hpp"
 #include "hopper/optim/genetic_search.hpp"
@@ -394,7 +395,7 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
             int islands, int threads, int nodes, double window, const std::string& interpolation,
             const std::string& extension, const std::string& objective, const py::object& weights,
             const std::string& nlopt_algorithm, int nlopt_evals, const py::object& start,
-            const py::object& progress) {
+            const py::object& progress, bool seeds, const std::string& seeds_dir) {
   check_callable(progress, "progress");
   if (system.is_none() || !py::isinstance<PySystem>(system))
     throw InputError("ga needs a system (hopper.System)");
@@ -407,16 +408,18 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   o.generations = generations;
   o.islands = islands;
   o.threads = threads;
-  o.nodes = nodes;
-  o.window = window;
-  o.interpolation = parse_interpolation(interpolation);
-  o.extension = parse_extension(extension);
-  o.fitness.objective = parse_objective(objective);
+  o.family.nodes = nodes;
+  o.family.window = window;
+  o.family.interpolation = parse_interpolation(interpolation);
+  o.family.extension = parse_extension(extension);
+  o.search.objectives = {ObjectiveSpec::parse(objective)};
+  if (o.search.objectives.front().key == "distance")
+    throw InputError("objective 'distance' is for the paper-matched baselines");
+  const bool weighted = o.search.objectives.front().key == "weighted";
   o.nlopt_algorithm = nlopt_algorithm;
   o.nlopt_max_evaluations = nlopt_evals;
   if (!weights.is_none()) {
-    if (o.fitness.objective != Objective::weighted)
-      throw InputError("weights need objective='weighted'");
+    if (!weighted) throw InputError("weights need objective='weighted'");
     std::string text;
     if (py::isinstance<py::dict>(weights)) {
       for (const auto& [k, v] : weights.cast<py::dict>())
@@ -425,11 +428,19 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
     } else {
       text = weights.cast<std::string>();
     }
-    o.fitness.weights = ObjectiveWeights::parse(text);
-  } else if (o.fitness.objective == Objective::weighted) {
+    o.search.weights = parse_weights(text);
+  } else if (weighted) {
     throw InputError("objective='weighted' needs weights, e.g. {'P_H': 1, 'W_CE': -0.0005}");
   }
   if (!start.is_none()) o.initial_guesses.push_back(start_nodes(start));
+  // As `hopper ga`: seeded with a_S and the system's baseline files (unless seeds=False).
+  std::vector<std::string> seed_labels;
+  if (seeds) {
+    for (const Controller& c : known_controllers(spec, seeds_dir, baseline_kinds())) {
+      o.seed_profiles.push_back(c.activation);
+      seed_labels.push_back(c.label);
+    }
+  }
   o.validate();
   CallState state;
   attach_interrupt(o, state);
@@ -441,6 +452,7 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   nlohmann::json result = to_json(r, false);
   result["system"] = to_json(spec);
   result["options"] = o.to_json();
+  result["seeded_with"] = seed_labels;
   py::dict d = result_dict(result);
   PyProfile p;
   p.activation = r.champion;
@@ -449,7 +461,9 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   p.label = "ga " + model.name();
   p.start_height = r.analysis.measures.y_max;
   p.orbit = to_json(r.analysis.measures);
+  p.orbit.update(values_json(r.final.values));
   p.provenance_extra = {{"generator", "hopper.ga (Python)"},
+                        {"seeded_with", seed_labels},
                         {"seed", o.seed},
                         {"budget", o.to_json()},
                         {"result", to_json(r, false)}};
@@ -474,7 +488,8 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
 
 py::dict pareto(const py::object& system, const py::int_& seed, int population, int generations,
                 int nodes, double window, const std::string& interpolation,
-                const std::string& extension, const py::object& progress) {
+                const std::string& extension, const py::object& progress,
+                const std::string& objectives, bool seeds, const std::string& seeds_dir) {
   check_callable(progress, "progress");
   if (system.is_none() || !py::isinstance<PySystem>(system))
     throw InputError("pareto needs a system (hopper.System)");
@@ -485,10 +500,18 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
   o.seed = static_cast<unsigned>(s);
   o.population = population;
   o.generations = generations;
-  o.nodes = nodes;
-  o.window = window;
-  o.interpolation = parse_interpolation(interpolation);
-  o.extension = parse_extension(extension);
+  o.family.nodes = nodes;
+  o.family.window = window;
+  o.family.interpolation = parse_interpolation(interpolation);
+  o.family.extension = parse_extension(extension);
+  o.search.objectives = parse_objectives(objectives);
+  std::vector<std::string> seed_labels;
+  if (seeds) {
+    for (const Controller& c : known_controllers(spec, seeds_dir, baseline_kinds())) {
+      o.seed_profiles.push_back(c.activation);
+      seed_labels.push_back(c.label);
+    }
+  }
   o.validate();
   CallState state;
   attach_interrupt(o, state);
@@ -501,37 +524,45 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
   d["options"] = to_python(o.to_json());
   d["evaluations"] = r.evaluations;
   d["wall_time_s"] = r.wall_time_s;
+  d["seeded_with"] = py::cast(seed_labels);
   const std::size_t k = r.front.size();
+  const std::size_t dim = r.parameter_names.size();
   py::dict front;
-  for (const auto& key : orbit_measure_keys()) {
+  for (const auto& key : search_keys()) {
+    bool everywhere = k > 0;
+    for (const auto& pt : r.front) everywhere = everywhere && pt.full.values.count(key);
+    if (!everywhere) continue;
     std::vector<double> v(k);
-    for (std::size_t i = 0; i < k; ++i) v[i] = *measure_value(r.front[i].measures, key);
+    for (std::size_t i = 0; i < k; ++i) v[i] = r.front[i].full.values.at(key);
     front[py::str(key)] = to_array(v);
   }
-  py::array_t<bool> stable(static_cast<py::ssize_t>(k)), analysed(static_cast<py::ssize_t>(k));
+  py::array_t<bool> stable(static_cast<py::ssize_t>(k)), analysed(static_cast<py::ssize_t>(k)),
+      seeded(static_cast<py::ssize_t>(k));
   py::array_t<double> node_values(
-      std::vector<py::ssize_t>{static_cast<py::ssize_t>(k), static_cast<py::ssize_t>(nodes)});
+      std::vector<py::ssize_t>{static_cast<py::ssize_t>(k), static_cast<py::ssize_t>(dim)});
   py::list profiles;
   for (std::size_t i = 0; i < k; ++i) {
     const ParetoPoint& pt = r.front[i];
-    stable.mutable_at(static_cast<py::ssize_t>(i)) = pt.measures.stable();
-    analysed.mutable_at(static_cast<py::ssize_t>(i)) = pt.analysed;
-    for (std::size_t j = 0; j < pt.nodes.size() && j < static_cast<std::size_t>(nodes); ++j)
-      node_values.mutable_at(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) =
-          pt.nodes[j];
+    const auto mu = pt.full.values.find("floquet");
+    stable.mutable_at(static_cast<py::ssize_t>(i)) =
+        mu != pt.full.values.end() && is_asymptotically_stable(mu->second);
+    analysed.mutable_at(static_cast<py::ssize_t>(i)) = pt.full.status == FitnessStatus::ok;
+    seeded.mutable_at(static_cast<py::ssize_t>(i)) = pt.seeded;
+    for (std::size_t j = 0; j < pt.x.size() && j < dim; ++j)
+      node_values.mutable_at(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = pt.x[j];
     PyProfile p;
-    auto act = std::make_shared<NodalProfile>(pt.nodes, o.window, o.interpolation, o.extension);
-    p.activation_json = act->to_json();
-    p.activation = std::move(act);
+    p.activation_json = pt.activation->to_json();
+    p.activation = pt.activation;
     p.system = spec;
     p.label = "pareto " + model.name() + " #" + std::to_string(i);
-    if (pt.analysed) {
-      p.start_height = pt.measures.y_max;
-      p.orbit = to_json(pt.measures);
+    if (pt.full.status == FitnessStatus::ok) {
+      p.start_height = pt.full.values.at("y_max");
+      p.orbit = values_json(pt.full.values);
     }
     p.provenance_extra = {{"generator", "hopper.pareto (Python)"}, {"options", o.to_json()}};
     profiles.append(py::cast(std::move(p)));
   }
+  front["seeded"] = seeded;
   front["stable"] = stable;
   front["analysed"] = analysed;
   front["nodes"] = node_values;
@@ -671,7 +702,8 @@ interval for plane y) and NumPy arrays: axes y_m (nx) and ta_s or ydot_mps (ny);
         "generations"_a = 200, "islands"_a = 2, "threads"_a = 0, "nodes"_a = 12, "window"_a = 0.5,
         "interpolation"_a = "pchip", "extension"_a = "hold", "objective"_a = "P_H",
         "weights"_a = py::none(), "nlopt_algorithm"_a = "LN_SBPLX", "nlopt_evals"_a = 1000,
-        "start"_a = py::none(), "progress"_a = py::none(), R"doc(
+        "start"_a = py::none(), "progress"_a = py::none(), "seeds"_a = true,
+        "seeds_dir"_a = "results/activations", R"doc(
 Genetic search for a nodal activation profile a_H (pagmo2 sga on independent islands, then
 NLopt refinement and a full re-analysis of the champion), as `hopper ga --json`; options
 have the CLI's names and defaults (docs/ga.md).
@@ -683,7 +715,8 @@ Parameters (keywords)
   "periodic"), objective ("P_H" | "P_W" | "weighted"), weights (objective "weighted": a dict
   {"P_H": 1, "W_CE": -0.0005} or the CLI's "P_H=1,W_CE=-0.0005"), nlopt_algorithm,
   nlopt_evals (NLopt budget per island; 0 disables), start (a nodal Profile, a file or node
-  values seeding every island), progress (None or a callable receiving {generation,
+  values seeding every island), seeds / seeds_dir (as the CLI, also seed with the system's
+  a_S and its baseline files in seeds_dir), progress (None or a callable receiving {generation,
   generations, best_fitness, evaluations, elapsed_s, evaluations_per_s, eta_s} after every
   generation, from a worker thread with the GIL held).
 
@@ -696,17 +729,22 @@ the search (KeyboardInterrupt) once the library polls it.
 
   m.def("pareto", &pareto, "system"_a, py::kw_only(), "seed"_a = py::int_(20240601),
         "population"_a = 48, "generations"_a = 100, "nodes"_a = 12, "window"_a = 0.5,
-        "interpolation"_a = "pchip", "extension"_a = "hold", "progress"_a = py::none(), R"doc(
+        "interpolation"_a = "pchip", "extension"_a = "hold", "progress"_a = py::none(),
+        "objectives"_a = "P_H,W_CE", "seeds"_a = true, "seeds_dir"_a = "results/activations",
+        R"doc(
 The Pareto front of hopping performance against muscle work: pagmo2 nsga2 over nodal
 profiles, maximising P_H (eq. 21) and minimising W_CE [J] (eq. 22) on each profile's
 asymptotically stable orbit, as `hopper ga --pareto front.csv` (same options and defaults:
 --pareto-population, --pareto-generations, --seed, --nodes, --window, --interpolation,
 --extension).
 
-Returns a dict: "front": NumPy arrays over the non-dominated stable profiles (P_H
-descending) with the measure keys y_max [m], frequency [Hz], period [s], floquet, C_EL,
-W_CE [J], P_H, P_W, plus stable, analysed (bool) and nodes (k x n); "profiles": a
-hopper.Profile per front point; evaluations, wall_time_s, system, options.
+objectives: any of the CLI's --objectives (e.g. "P_H,LIM2"); seeds / seeds_dir as in ga().
+
+Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first
+objective best first) with every measure key computed (y_max [m], frequency [Hz], period [s],
+floquet, C_EL, W_CE [J], P_H, P_W, abs_floquet, TV_a, a_max, LIM1-3), plus stable, analysed,
+seeded (bool) and nodes (k x n parameters); "profiles": a hopper.Profile per front point;
+evaluations, wall_time_s, system, options, seeded_with.
 )doc");
 }
 

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <ctime>
 
+#include "hopper/activation/bump_profile.hpp"
 #include "hopper/activation/nodal_profile.hpp"
+#include "hopper/activation/stimulation_profile.hpp"
 #include "hopper/activation/symmetric_activation.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/atomic_file.hpp"
@@ -99,8 +101,10 @@ std::shared_ptr<Activation> activation_from_json(const nlohmann::json& a,
   }
   if (kind == "nodal") return NodalProfile::from_json(a);
   if (kind == "tabulated") return TabulatedProfile::from_json(a);
+  if (kind == "stimulation") return StimulationProfile::from_json(a);
+  if (kind == "bump") return BumpProfile::from_json(a);
   throw InputError("unknown activation kind " + quote_input(kind) +
-                   " (expected symmetric, constant, nodal or tabulated)");
+                   " (expected symmetric, constant, nodal, tabulated, stimulation or bump)");
 }
 
 LoadedProfile read_profile_file(const std::string& path) {
