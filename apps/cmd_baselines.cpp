@@ -21,6 +21,7 @@
 #include "hopper/experiments/fronts.hpp"
 #include "interrupt.hpp"
 #include "output_files.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -206,10 +207,7 @@ int run_baselines(BaselineArgs& args) {
 }
 
 const CommandRegistrar reg(
-    "baselines",
-    "regenerate the six baseline controllers a_H (Table 2) by GA: asym_ (P_H), --robust, "
-    "--match-paper",
-    [](CLI::App& sub) -> Runner {
+    "baselines", search_command_description("baselines"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<BaselineArgs>();
       sub.add_option("--out-dir", args->out_dir, "folder for <kind>_<fl>-<fv>.json")
           ->capture_default_str();

@@ -19,6 +19,7 @@
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -185,8 +186,7 @@ int run_compare(CompareArgs& args) {
 }
 
 const CommandRegistrar reg(
-    "compare", "score and rank controllers on every measure beside the paper's Table 2",
-    [](CLI::App& sub) -> Runner {
+    "compare", search_command_description("compare"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<CompareArgs>();
       args->system.add_to(sub);
       sub.add_option("--activation", args->activation_files, "add saved profiles (repeatable)");

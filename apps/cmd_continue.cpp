@@ -15,6 +15,7 @@
 #include "hopper/experiments/continuation.hpp"
 #include "interrupt.hpp"
 #include "output_files.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -219,8 +220,7 @@ int run_continue(const ContinueArgs& a) {
 }
 
 const CommandRegistrar reg(
-    "continue", "continue the periodic orbits of a fixed signal in one parameter (folds, PD)",
-    [](CLI::App& sub) -> Runner {
+    "continue", search_command_description("continue"), [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<ContinueArgs>();
       sub.footer(
           "The feed-forward signal a(t_a) is frozen (never redesigned): --activation FILE as "

@@ -14,6 +14,7 @@
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -221,8 +222,7 @@ int run_figures(const FiguresArgs& args) {
 }
 
 const CommandRegistrar reg(
-    "figures", "render the analogues of the paper's figures 5-10 and fig. 11 (gnuplot, CSV data)",
-    [](CLI::App& sub) -> Runner {
+    "figures", search_command_description("figures"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<FiguresArgs>();
       sub.add_option("--out-dir", args->out_dir, "folder for the figures")->capture_default_str();
       sub.add_option("--activations-dir", args->activations_dir,

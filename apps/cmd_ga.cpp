@@ -17,6 +17,7 @@
 #include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -258,52 +259,50 @@ int run_ga(GaArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
-    "ga", "search an activation profile with the genetic algorithm, or a Pareto front",
-    [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<GaArgs>();
-      args->system.add_to(sub);
-      auto& o = args->ga;
-      add_ga_budget_options(sub, o);
-      args->family.add_to(sub);
-      args->objective_opt =
-          sub.add_option("--objective", args->objective,
-                         "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
-                         "prefix to choose the sense), or weighted")
-              ->capture_default_str();
-      sub.add_option("--constraint", args->constraints,
-                     "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
-      sub.add_option("--weights", args->weights,
-                     "weighted objective: name=value,... over the measure keys");
-      sub.add_option("--smoothness", args->smoothness,
-                     "subtract this times TV_a from a single objective")
+const CommandRegistrar reg("ga", search_command_description("ga"), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<GaArgs>();
+  args->system.add_to(sub);
+  auto& o = args->ga;
+  add_ga_budget_options(sub, o);
+  args->family.add_to(sub);
+  args->objective_opt =
+      sub.add_option("--objective", args->objective,
+                     "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
+                     "prefix to choose the sense), or weighted")
           ->capture_default_str();
-      sub.add_option("--objectives", args->objectives,
-                     "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
-      sub.add_option("--pareto", args->pareto,
-                     "write the front as CSV (alone: the GA and a P_H / W_CE front)");
-      sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")
-          ->capture_default_str();
-      sub.add_option("--pareto-population", args->pareto_population,
-                     "front population (nsga2: multiple of 4)")
-          ->capture_default_str()
-          ->check(integer_in(8, kGaMaxPopulation));
-      sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
-          ->capture_default_str()
-          ->check(integer_in(1, kGaMaxGenerations));
-      add_screening_option(sub, args->screen);
-      sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
-          ->capture_default_str();
-      sub.add_option("--start", args->starts,
-                     "seed the first population with this profile (any kind; repeatable)");
-      sub.add_option("--seeds-dir", args->seeds_dir,
-                     "also seed with a_S and the system's baseline files in this folder")
-          ->capture_default_str();
-      sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
-      sub.add_option("--history", args->history, "write the per-step history as CSV");
-      sub.add_option("--out", args->out, "save the champion profile as JSON");
-      return [args] { return run_ga(*args); };
-    });
+  sub.add_option("--constraint", args->constraints,
+                 "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
+  sub.add_option("--weights", args->weights,
+                 "weighted objective: name=value,... over the measure keys");
+  sub.add_option("--smoothness", args->smoothness,
+                 "subtract this times TV_a from a single objective")
+      ->capture_default_str();
+  sub.add_option("--objectives", args->objectives,
+                 "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
+  sub.add_option("--pareto", args->pareto,
+                 "write the front as CSV (alone: the GA and a P_H / W_CE front)");
+  sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")
+      ->capture_default_str();
+  sub.add_option("--pareto-population", args->pareto_population,
+                 "front population (nsga2: multiple of 4)")
+      ->capture_default_str()
+      ->check(integer_in(8, kGaMaxPopulation));
+  sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
+      ->capture_default_str()
+      ->check(integer_in(1, kGaMaxGenerations));
+  add_screening_option(sub, args->screen);
+  sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
+      ->capture_default_str();
+  sub.add_option("--start", args->starts,
+                 "seed the first population with this profile (any kind; repeatable)");
+  sub.add_option("--seeds-dir", args->seeds_dir,
+                 "also seed with a_S and the system's baseline files in this folder")
+      ->capture_default_str();
+  sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
+  sub.add_option("--history", args->history, "write the per-step history as CSV");
+  sub.add_option("--out", args->out, "save the champion profile as JSON");
+  return [args] { return run_ga(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

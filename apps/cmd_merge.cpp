@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "hopper/experiments/sweep_store.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -36,7 +37,7 @@ int run_merge(const MergeArgs& a) {
 }
 
 const CommandRegistrar reg(
-    "merge", "join the shard files of a sweep into the full result", [](CLI::App& sub) -> Runner {
+    "merge", search_command_description("merge"), [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<MergeArgs>();
       sub.add_option("files", a->inputs, "shard CSV files (their manifests .json beside them)")
           ->required();

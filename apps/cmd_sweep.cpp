@@ -16,6 +16,7 @@
 #include "interrupt.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
+#include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -173,8 +174,7 @@ int run_sweep(const SweepArgs& args) {
 }
 
 const CommandRegistrar reg(
-    "sweep", "grid over one or two parameters: fixed points, measures and LIM per point",
-    [](CLI::App& sub) -> Runner {
+    "sweep", search_command_description("sweep"), [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<SweepArgs>();
       sub.footer(
           "Runs on threads; under `mpirun -np N hopper sweep ...` rank 0 hands out grid points "

@@ -15,28 +15,11 @@
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/version.hpp"
 #include "interrupt.hpp"
+#include "search_commands.hpp"
 
 namespace {
 
 #ifdef HOPPER_DELEGATE_SEARCH
-// The commands of the sibling executable `hopper-search` (CMakeLists.txt,
-// HOPPER_SEARCH_COMMAND_SOURCES): they need pagmo, whose load alone would cost this binary
-// ~30 ms and ~35 MB per start (docs/performance.md). Descriptions as registered there; a CLI
-// test checks that both binaries list the same commands with the same descriptions.
-struct SearchCommand {
-  const char* name;
-  const char* description;
-};
-constexpr SearchCommand kSearchCommands[] = {
-    {"baselines", "regenerate the six asymmetric baseline controllers a_H (Table 2) by GA"},
-    {"compare", "score and rank controllers on every measure beside the paper's Table 2"},
-    {"continue", "continue the periodic orbits of a fixed signal in one parameter (folds, PD)"},
-    {"figures", "render the analogues of the paper's figures 5-10 (gnuplot PNG + SVG, CSV data)"},
-    {"ga", "search a nodal activation profile a_H with the genetic algorithm"},
-    {"merge", "join the shard files of a sweep into the full result"},
-    {"sweep", "grid over one or two parameters: fixed points, measures and LIM per point"},
-};
-
 /// The command word of argv: the first argument that is not a (value-less) global flag.
 const char* command_word(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
@@ -69,7 +52,7 @@ int main(int argc, char** argv) {
   // Ranks of an MPI run need the MPI scheduler, which only hopper-search links.
   if (launched_by_mpi_launcher()) return delegate_to_search(argv);
   if (const char* word = command_word(argc, argv))
-    for (const auto& c : kSearchCommands)
+    for (const auto& c : cli::kSearchCommands)
       if (std::strcmp(word, c.name) == 0) return delegate_to_search(argv);
 #endif
   auto logger = spdlog::stderr_color_mt("hopper");
@@ -95,7 +78,7 @@ int main(int argc, char** argv) {
   }
 #ifdef HOPPER_DELEGATE_SEARCH
   // Listed in --help; never parsed here (main delegated them above).
-  for (const auto& c : kSearchCommands) app.add_subcommand(c.name, c.description);
+  for (const auto& c : cli::kSearchCommands) app.add_subcommand(c.name, c.description);
 #endif
   // A mistyped command deserves its own message (CLI11 would only say one is required).
   if (argc > 1 && argv[1][0] != '-') {
@@ -106,7 +89,7 @@ int main(int argc, char** argv) {
       names += " " + spec.name;
     }
 #ifdef HOPPER_DELEGATE_SEARCH
-    for (const auto& c : kSearchCommands) names += std::string(" ") + c.name;
+    for (const auto& c : cli::kSearchCommands) names += std::string(" ") + c.name;
 #endif
     if (!known) {
       std::cerr << "[error] unknown command " << quote_input(argv[1]) << " (commands:" << names

@@ -11,6 +11,9 @@ NAME is one of
     bench:FILE[:FILTER] a Google Benchmark JSON file under results/bench/ (benchmarks whose
                         name contains FILTER), as a table of times
     text:FILE           the contents of a Markdown file under results/ (e.g. a generated table)
+    timings:F1,F2,...   whole-run timings under results/bench/ (JSON with "benchmark",
+                        "command", "wall_s" (a number, or {"label": seconds}), optional
+                        "target_s" and "commit"), one row each
 
 Usage: scripts/update_readme.py            rewrite README.md in place
        scripts/update_readme.py --check    exit 1 (and name the sections) if README.md differs
@@ -82,6 +85,27 @@ def text(file):
     return body if body.endswith("\n") else body + "\n"
 
 
+def seconds(v):
+    return "%.3g s" % v
+
+
+def timings(spec):
+    lines = ["| run | command | wall time | target |", "|---|---|---|---|"]
+    for file in spec.split(","):
+        with open(os.path.join(ROOT, "results", "bench", file)) as f:
+            doc = json.load(f)
+        wall = doc["wall_s"]
+        if isinstance(wall, dict):
+            wall = ", ".join("%s %s" % (seconds(v), k.replace("_", " ")) for k, v in wall.items())
+        else:
+            wall = seconds(wall)
+        target = "≤ " + seconds(doc["target_s"]) if "target_s" in doc else "–"
+        lines.append("| %s | `%s` | %s | %s |" % (doc["benchmark"], doc["command"], wall, target))
+    lines.append("")
+    lines.append("(from results/bench/%s)" % ", results/bench/".join(spec.split(",")))
+    return "\n".join(lines) + "\n"
+
+
 def generate(name):
     kind, _, arg = name.partition(":")
     if kind == "table2":
@@ -90,11 +114,17 @@ def generate(name):
         return bench(arg)
     if kind == "text":
         return text(arg)
+    if kind == "timings":
+        return timings(arg)
     raise SystemExit("update_readme: unknown generated section '%s'" % name)
 
 
 def main():
-    check = "--check" in sys.argv[1:]
+    args = sys.argv[1:]
+    if any(a != "--check" for a in args):
+        print(__doc__.strip())
+        return 0 if args in (["-h"], ["--help"]) else 2
+    check = "--check" in args
     readme = os.path.join(ROOT, "README.md")
     with open(readme) as f:
         old = f.read()

@@ -20,6 +20,7 @@
 #include <pagmo/types.hpp>
 #include <random>
 
+#include "evolution_steps.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
@@ -151,17 +152,9 @@ void GeneticSearchOptions::validate() const {
 
 namespace {
 
-/// The largest divisor of n not above `want` (>= 1): archipelago steps of equal length, so
-/// each island's sga runs exactly `generations` generations in total.
-int step_length(int n, int want) {
-  want = std::clamp(want, 1, n);
-  for (int d = want; d > 1; --d)
-    if (n % d == 0) return d;
-  return 1;
-}
-
 int effective_step(const GeneticSearchOptions& o) {
-  return step_length(o.generations, o.report_every > 0 ? o.report_every : o.generations / 40);
+  return detail::step_length(o.generations,
+                             o.report_every > 0 ? o.report_every : o.generations / 40);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

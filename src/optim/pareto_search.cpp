@@ -15,6 +15,7 @@
 #include <pagmo/utils/multi_objective.hpp>
 #include <sstream>
 
+#include "evolution_steps.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
@@ -78,15 +79,9 @@ void ParetoOptions::validate() const {
 
 namespace {
 
-int step_length(int n, int want) {
-  want = std::clamp(want, 1, n);
-  for (int d = want; d > 1; --d)
-    if (n % d == 0) return d;
-  return 1;
-}
-
 int effective_step(const ParetoOptions& o) {
-  return step_length(o.generations, o.report_every > 0 ? o.report_every : o.generations / 20);
+  return detail::step_length(o.generations,
+                             o.report_every > 0 ? o.report_every : o.generations / 20);
 }
 
 double mutation(const ParetoOptions& o, std::size_t dim) {
