@@ -28,7 +28,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SYSTEMS = ["constant-linear", "linear-linear", "hill-linear",
            "constant-hill", "linear-hill", "hill-hill"]
-MEASURES = ["y_max", "frequency", "floquet", "C_EL", "W_CE", "P_H", "P_W", "LIM1", "LIM2", "LIM3"]
+MEASURES = ["y_max", "frequency", "floquet", "C_EL", "W_CE", "P_H", "P_W", "LIM1", "LIM2", "LIM3", "TV_a"]
 MARKER = re.compile(r"(<!-- generated:(?P<name>[^ ]+) begin -->\n)(?P<body>.*?)(<!-- generated:(?P=name) end -->)",
                     re.S)
 
@@ -74,8 +74,8 @@ def bench(spec):
         lines.append("| %s | %.3g %s | %.3g %s |" % (b["name"], b["real_time"], unit, b["cpu_time"], unit))
     ctx = doc.get("context", {})
     lines.append("")
-    lines.append("(%s, %s CPUs, %s build; from results/bench/%s)"
-                 % (ctx.get("date", "?"), ctx.get("num_cpus", "?"), ctx.get("library_build_type", "?"), file))
+    lines.append("(%s, %s CPUs, hopper built in Release; from results/bench/%s)"
+                 % (ctx.get("date", "?"), ctx.get("num_cpus", "?"), file))
     return "\n".join(lines) + "\n"
 
 
@@ -100,7 +100,8 @@ def timings(spec):
         else:
             wall = seconds(wall)
         target = "≤ " + seconds(doc["target_s"]) if "target_s" in doc else "–"
-        lines.append("| %s | `%s` | %s | %s |" % (doc["benchmark"], doc["command"], wall, target))
+        command = doc["command"].replace("|", "\\|")  # a pipe would split the Markdown cell
+        lines.append("| %s | `%s` | %s | %s |" % (doc["benchmark"], command, wall, target))
     lines.append("")
     lines.append("(from results/bench/%s)" % ", results/bench/".join(spec.split(",")))
     return "\n".join(lines) + "\n"
