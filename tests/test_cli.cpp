@@ -133,6 +133,24 @@ TEST(CliJson, SymmetricRoundTripsThroughAProfileFile) {
   EXPECT_NEAR(k["P_W"].get<double>(), j["P_W"].get<double>(), 1e-9);
 }
 
+TEST(CliJson, LimSaysWhenItIsTheBoxsEdge) {
+  // The robust constant-linear baseline: no start in the Table 3 box diverges closer than the
+  // box's floor, so LIM2 = y* = R_initial (a lower bound); Hill-Hill a_S: LIM2 0.1616 < R_initial.
+  const std::string robust =
+      std::string(HOPPER_SOURCE_DIR) + "/results/activations/robust_constant-linear.json";
+  const RunResult a = run("lim --dim 2 --json --activation " + robust);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_TRUE(j["limited_by_box"].get<bool>());
+  EXPECT_NEAR(j["LIM2"].get<double>(), j["y_star"].get<double>(), 1e-9);
+  const RunResult b = run("lim --dim 2 --json --fl hill --fv hill");
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto k = nlohmann::json::parse(b.out);
+  EXPECT_FALSE(k["limited_by_box"].get<bool>());
+  EXPECT_NEAR(k["LIM2"].get<double>(), 0.1616, 5e-4);
+  EXPECT_LT(k["LIM2"].get<double>(), k["R_initial"].get<double>());
+}
+
 TEST(CliSimulate, WritesTidyCsv) {
   const std::string csv = ::testing::TempDir() + "traj.csv";
   const RunResult r = run("simulate --fl hill --fv hill --hops 3 --dt 0.01 --json --out " + csv);

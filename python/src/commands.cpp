@@ -669,7 +669,8 @@ Parameters
                trajectory (called from a worker thread with the GIL held)
 
 Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
-y_star [m], dimension, R_initial, trajectories, converging_trajectories, apex_returns,
+y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged closer than
+its edge: the LIM is a lower bound), trajectories, converging_trajectories, apex_returns,
 converging_cells, diverging_cells, cells, seed, scheme, closest_diverging {y_m, ta_s,
 ydot_mps}) and "history": NumPy arrays iteration, R, fate, samples, y0_m, ta0_s, ydot0_mps.
 The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library polls it.

@@ -121,6 +121,9 @@ nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const Li
                            {"y_star", orbit.y},
                            {"dimension", options.dimension},
                            {"R_initial", r.R_initial},
+                           // R never shrank below the box distance: the LIM is the Table 3
+                           // box's, a lower bound of the controller's.
+                           {"limited_by_box", r.ok() && r.lim >= r.R_initial * (1 - 1e-9)},
                            {"trajectories", r.trajectories},
                            {"converging_trajectories", r.converging_trajectories},
                            {"apex_returns", r.apex_returns},
