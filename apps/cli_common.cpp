@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "hopper/activation/tabulated_profile.hpp"
@@ -104,5 +105,19 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+std::vector<int> selected_lim_dimensions(bool all, const std::vector<int>& added) {
+  std::vector<int> dims = all ? std::vector<int>{1, 2, 3} : std::vector<int>{};
+  for (int d : added)
+    if (std::find(dims.begin(), dims.end(), d) == dims.end()) dims.push_back(d);
+  std::sort(dims.begin(), dims.end());
+  return dims;
+}
+
+void apply_lim_iterations(const std::optional<int>& iterations, LimOptions& options) {
+  if (!iterations) return;
+  if (*iterations < 1) throw InputError("--lim-iterations must be >= 1");
+  options.iterations = iterations;
+}
 
 }  // namespace hopper::cli

@@ -81,4 +81,9 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
 
 void print_json(const nlohmann::json& j);
 
+/// The LIM dimensions of `--lim` (all three) and `--lim-dim` (repeatable), sorted, each once.
+std::vector<int> selected_lim_dimensions(bool all, const std::vector<int>& added);
+/// `--lim-iterations` (if given, >= 1) into the LIM options of a sweep or continuation.
+void apply_lim_iterations(const std::optional<int>& iterations, LimOptions& options);
+
 }  // namespace hopper::cli

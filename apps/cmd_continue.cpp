@@ -126,14 +126,8 @@ int run_continue(const ContinueArgs& a) {
       throw InputError("--range expects two heights lo hi with hi > lo");
     o.start_range = std::pair{a.range[0], a.range[1]};
   }
-  if (a.lim) o.lim = {1, 2, 3};
-  for (int d : a.lim_dims)
-    if (std::find(o.lim.begin(), o.lim.end(), d) == o.lim.end()) o.lim.push_back(d);
-  std::sort(o.lim.begin(), o.lim.end());
-  if (a.lim_iterations) {
-    if (*a.lim_iterations < 1) throw InputError("--lim-iterations must be >= 1");
-    o.lim_options.iterations = a.lim_iterations;
-  }
+  o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
+  apply_lim_iterations(a.lim_iterations, o.lim_options);
   o.seed = a.seed;
   o.threads = a.threads;
   o.max_step = a.max_step;

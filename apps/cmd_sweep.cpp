@@ -70,14 +70,8 @@ SweepOptions build_options(const SweepArgs& a) {
     o.range = std::pair{a.range[0], a.range[1]};
   }
   o.scan_points = a.scan_points;
-  if (a.lim) o.lim = {1, 2, 3};
-  for (int d : a.lim_dims)
-    if (std::find(o.lim.begin(), o.lim.end(), d) == o.lim.end()) o.lim.push_back(d);
-  std::sort(o.lim.begin(), o.lim.end());
-  if (a.lim_iterations) {
-    if (*a.lim_iterations < 1) throw InputError("--lim-iterations must be >= 1");
-    o.lim_options.iterations = a.lim_iterations;
-  }
+  o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
+  apply_lim_iterations(a.lim_iterations, o.lim_options);
   o.seed = a.seed;
   o.ga = a.ga;
   o.allow_large = a.yes;
