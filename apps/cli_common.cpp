@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <sstream>
 
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
@@ -105,6 +106,16 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+std::vector<std::string> split_keys(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const auto& item : items) {
+    std::stringstream ss(item);
+    for (std::string k; std::getline(ss, k, ',');)
+      if (!k.empty()) out.push_back(k);
+  }
+  return out;
+}
 
 std::vector<int> selected_lim_dimensions(bool all, const std::vector<int>& added) {
   std::vector<int> dims = all ? std::vector<int>{1, 2, 3} : std::vector<int>{};

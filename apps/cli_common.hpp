@@ -81,6 +81,9 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
 
 void print_json(const nlohmann::json& j);
 
+/// The names of a repeatable comma-list option ("a,b" "c" -> a b c; empty items dropped).
+std::vector<std::string> split_keys(const std::vector<std::string>& items);
+
 /// The LIM dimensions of `--lim` (all three) and `--lim-dim` (repeatable), sorted, each once.
 std::vector<int> selected_lim_dimensions(bool all, const std::vector<int>& added);
 /// `--lim-iterations` (if given, >= 1) into the LIM options of a sweep or continuation.

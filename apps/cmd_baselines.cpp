@@ -38,16 +38,6 @@ struct BaselineArgs {
   std::optional<int> pareto_population, pareto_generations;
 };
 
-std::vector<std::string> split(const std::vector<std::string>& items) {
-  std::vector<std::string> out;
-  for (const auto& item : items) {
-    std::stringstream ss(item);
-    for (std::string k; std::getline(ss, k, ',');)
-      if (!k.empty()) out.push_back(k);
-  }
-  return out;
-}
-
 void check_systems(const std::vector<std::string>& systems) {
   for (const auto& s : systems) {
     with_option("--systems", [&] {
@@ -70,7 +60,7 @@ int run_fronts(BaselineArgs& args) {
   set.pareto.interrupt = interrupt_flag();
   with_option("--screen-iterations", [&] { apply_screening(args.screen, set.pareto.screening); });
   with_option("--pareto-population", [&] { set.pareto.validate(); });
-  set.systems = split(args.systems);
+  set.systems = split_keys(args.systems);
   check_systems(set.systems);
   ensure_writable_folder(args.fronts_dir);
   set.out_dir = args.fronts_dir;
@@ -129,7 +119,7 @@ int run_baselines(BaselineArgs& args) {
   o.interrupt = interrupt_flag();
   o.validate();
   BaselineSetOptions set;
-  set.systems = split(args.systems);
+  set.systems = split_keys(args.systems);
   check_systems(set.systems);
   struct stat st {};
   if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||

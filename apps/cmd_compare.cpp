@@ -40,16 +40,6 @@ struct CompareArgs {
   int threads = 0;
 };
 
-std::vector<std::string> split_keys(const std::vector<std::string>& items) {
-  std::vector<std::string> out;
-  for (const auto& item : items) {
-    std::stringstream ss(item);
-    for (std::string k; std::getline(ss, k, ',');)
-      if (!k.empty()) out.push_back(k);
-  }
-  return out;
-}
-
 /// The measures to show: --only (checked), without LIMs under --no-lim.
 std::vector<std::string> shown_keys(const CompareArgs& args) {
   std::vector<std::string> keys = split_keys(args.only);

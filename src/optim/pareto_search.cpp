@@ -20,6 +20,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
+#include "initial_seeds.hpp"
 #include "profile_udp.hpp"
 
 namespace hopper {
@@ -126,13 +127,8 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   const auto problem =
       std::make_shared<const SearchProblem>(model, family, opt.search, opt.fitness, opt.screening);
   const std::size_t dim = family->dimension();
-  std::vector<std::vector<double>> seeds;
-  for (const auto& g : opt.initial_guesses) {
-    seeds.push_back(g.size() == dim ? family->clip(g) : resample_nodes(g, static_cast<int>(dim)));
-  }
-  for (const auto& p : opt.seed_profiles) {
-    for (auto& x : problem->seeds_for(*p)) seeds.push_back(std::move(x));
-  }
+  const std::vector<std::vector<double>> seeds =
+      detail::initial_seeds(*problem, opt.initial_guesses, opt.seed_profiles);
 
   auto bound = std::make_shared<ScreeningBound>();
   const pagmo::problem prob(detail::ProfileUdp{problem, bound, opt.interrupt});
