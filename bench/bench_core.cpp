@@ -5,6 +5,7 @@
 #include "hopper/activation/symmetric_design.hpp"
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/model/stance_phase.hpp"
 
 using namespace hopper;
 
@@ -39,6 +40,36 @@ BENCHMARK(CoreApexReturnHillHill)
     ->Arg(10)
     ->Arg(12)
     ->Unit(benchmark::kMicrosecond);
+
+// Latency of one stance right-hand side evaluation, each depending on the last (as the stages
+// of a Runge-Kutta step do): the state is nudged by the previous result, the time advances
+// independently (a stage's time is known before its state). Arg: 0 Hill-Hill, 1
+// constant-linear. The lower bound of docs/performance.md multiplies this by the stage
+// evaluations a return needs.
+template <ForceLength FL, ForceVelocity FV>
+void stance_field_latency(benchmark::State& state) {
+  const HopperModel model(Parameters{}, FL, FV);
+  const SymmetricDesign d = design_symmetric(model);
+  const HybridSystem system(model, *d.activation);
+  const StanceFieldOf<FL, FV> field{&system, {Branch::compression, LengthSide::above_optimum}};
+  typename StanceFieldOf<FL, FV>::Vector x{0.95, -0.5}, dx{};
+  double ta = 0.15;
+  for (auto _ : state) {
+    field(x, dx, ta);
+    x[0] += 1e-15 * dx[1];
+    x[1] += 1e-15 * dx[1];
+    ta += 1e-12;
+    benchmark::DoNotOptimize(x);
+  }
+  state.SetLabel(to_string(FL) + "-" + to_string(FV));
+}
+void CoreStanceFieldLatency(benchmark::State& state) {
+  if (state.range(0) == 0)
+    stance_field_latency<ForceLength::hill, ForceVelocity::hill>(state);
+  else
+    stance_field_latency<ForceLength::constant, ForceVelocity::linear>(state);
+}
+BENCHMARK(CoreStanceFieldLatency)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
 void CoreMonodromyHillHill(benchmark::State& state) {
   const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);

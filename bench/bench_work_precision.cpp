@@ -3,7 +3,8 @@
 // 1e-6 ... 1e-13, on the Hill-Hill and constant-linear a_S systems. The error of a setting
 // is the largest |P(y) - P_ref(y)| over 16 start heights from y* - 0.03 m to y* + 0.15 m
 // (the returnmap range), P_ref being Dormand-Prince at rel_tol 1e-13, max step 2 ms; the
-// time is the mean over the same heights. Reported as counters; scripts/bench_report.py
+// time is the mean over the same heights; the mean accepted and rejected steps per return are
+// counters too. Reported as counters; scripts/bench_report.py
 // turns the JSON into results/bench/work_precision.csv and docs/work_precision.png.
 // Run: build/hopper_bench --benchmark_filter=WorkPrecision
 #include <benchmark/benchmark.h>
@@ -59,10 +60,13 @@ void WorkPrecision(benchmark::State& state) {
   const auto stepper = static_cast<StepperKind>(state.range(1));
   const double rel_tol = std::pow(10.0, -static_cast<double>(state.range(2)));
   const SimulationOptions opt = options_for(stepper, rel_tol);
-  double worst = 0;
+  double worst = 0, steps = 0, rejected = 0;
   for (std::size_t i = 0; i < c.heights.size(); ++i) {
     const ApexReturn r = apex_return(c.model, *c.design.activation, c.heights[i], opt);
     worst = std::max(worst, r.ok ? std::abs(r.next_apex - c.reference[i]) : 1.0);
+    const Hop hop = next_apex(c.model, *c.design.activation, State{c.heights[i], 0.0, 0.0}, opt);
+    steps += static_cast<double>(hop.steps);
+    rejected += static_cast<double>(hop.rejected);
   }
   std::size_t i = 0;
   for (auto _ : state) {
@@ -71,6 +75,10 @@ void WorkPrecision(benchmark::State& state) {
     i = (i + 1) % c.heights.size();
   }
   state.counters["apex_error_m"] = worst;
+  // Mean accepted and rejected steps per return over the heights (the lower bound of
+  // docs/performance.md multiplies them by the stages per step and the stage latency).
+  state.counters["steps_per_return"] = steps / static_cast<double>(c.heights.size());
+  state.counters["rejected_per_return"] = rejected / static_cast<double>(c.heights.size());
   state.counters["rel_tol"] = rel_tol;
   state.SetLabel(std::string(state.range(0) == 0 ? "hill-hill " : "constant-linear ") +
                  to_string(stepper));

@@ -16,15 +16,14 @@ import json, os, platform, statistics, subprocess, sys, tempfile, time
 build, out = sys.argv[1], sys.argv[2]
 hopper = os.path.join(build, "hopper")
 tmp = tempfile.mkdtemp(prefix="hopper_bench_cli_")
-apex_csv = os.path.join(tmp, "apex.csv")
 # (label, arguments, repetitions, returns per run for the per-return figure)
 rows = [
     ("version", ["--version"], 10, None),
     ("lim_dim2_constant_linear", ["lim", "--dim", "2", "--fl", "constant", "--fv", "linear"], 10, None),
     ("returnmap_hill_hill_20000", ["returnmap", "--fl", "hill", "--fv", "hill", "--points", "20000"], 5, 20000),
-    # --out /dev/null is refused by design (atomic outputs need a regular file): a tmp file.
+    # The command: the CSV (one row per apex, ~48 MB) goes to /dev/null.
     ("simulate_apex_only_1e6", ["simulate", "--fl", "hill", "--fv", "hill", "--hops", "1000000",
-                                "--apex-only", "--out", apex_csv], 3, 1000000),
+                                "--apex-only", "--out", "/dev/null"], 3, 1000000),
 ]
 
 
@@ -53,7 +52,7 @@ for label, args, n, returns in rows:
     run_once(args)  # warm the page cache
     samples = [run_once(args) for _ in range(n)]
     walls = [s[0] for s in samples]
-    row = {"name": label, "command": "hopper " + " ".join(args).replace(apex_csv, "<tmp>/apex.csv"),
+    row = {"name": label, "command": "hopper " + " ".join(args),
            "repetitions": n, "median_wall_s": statistics.median(walls), "min_wall_s": min(walls),
            "median_peak_rss_mb": statistics.median(s[1] for s in samples),
            "median_cpu_s": statistics.median(s[2] for s in samples)}

@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Turns the committed benchmark JSON into the figures of docs/performance.md.
 
-Inputs:  results/bench/core.json         (build/hopper_bench, Google Benchmark JSON)
+Inputs:  results/bench/core.json         (scripts/bench_core.sh, Google Benchmark JSON)
          results/bench/cli_startup.json  (scripts/bench_cli.sh)
 Outputs: results/bench/work_precision.csv (time per return vs apex error, every stepper)
          results/bench/targets.json       (the issue-9 target table, now vs target)
          results/bench/targets.md          (the same table, for the README)
-         docs/performance.md               (the table between the bench:targets markers)
+         results/bench/floor.json          (the latency floor of an apex return, per system)
+         docs/performance.md               (the tables between the bench:targets and
+                                            bench:floor markers)
 Then `gnuplot scripts/plot_work_precision.gp` draws docs/work_precision.png.
 Times are the median CPU time over the benchmark repetitions (the 2-core machine is shared:
 wall time there includes other processes' load); whole-process rows are median wall time.
@@ -41,7 +43,9 @@ for name, b in sorted(medians("WorkPrecision/").items()):
     _, system, stepper, k = name.split("/")
     wp_rows.append({"system": systems[system], "stepper": steppers[stepper],
                     "rel_tol": b["rel_tol"], "apex_error_m": b["apex_error_m"],
-                    "cpu_time_per_return_us": to_us(b), "wall_time_per_return_us": to_us(b, "real_time")})
+                    "cpu_time_per_return_us": to_us(b), "wall_time_per_return_us": to_us(b, "real_time"),
+                    "steps_per_return": b["steps_per_return"],
+                    "rejected_per_return": b["rejected_per_return"]})
 wp_rows.sort(key=lambda r: (r["system"], r["stepper"], -r["rel_tol"]))
 with open(os.path.join(bench_dir, "work_precision.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(wp_rows[0].keys()))
@@ -91,12 +95,13 @@ targets.append({"what": "`hopper lim --dim 2 --fl constant --fv linear`, whole p
 sim = cli_row("simulate_apex_only_1e6")
 targets.append({"what": "`hopper simulate --fl hill --fv hill --hops 1000000 --apex-only`",
                 "now": sim["median_wall_s"], "unit": "s", "target": 5.0,
-                "note": f"median of {sim['repetitions']}, --out a tmp file", "source": "cli_startup.json"})
+                "note": f"median of {sim['repetitions']}, --out /dev/null", "source": "cli_startup.json"})
 for t in targets:
     t["met"] = t["now"] <= t["target"]
 
 with open(os.path.join(bench_dir, "targets.json"), "w") as f:
-    json.dump({"core_date": core["context"]["date"], "cli_date": cli["date"],
+    json.dump({"core_date": core["context"]["date"], "core_commit": core["context"].get("commit", "unknown"),
+               "cli_date": cli["date"],
                "cli_commit": cli["commit"], "rows": targets}, f, indent=2, ensure_ascii=False)
     f.write("\n")
 
@@ -105,7 +110,8 @@ for t in targets:
     lines.append(f"| {t['what']} | {t['now']:.3g} {t['unit']} | ≤ {t['target']:g} {t['unit']} | "
                  f"{'yes' if t['met'] else 'no'} | {t['note']} |")
 lines.append("")
-lines.append(f"Benchmarks of {core['context']['date']} (load average "
+lines.append(f"Benchmarks of {core['context']['date']} at commit "
+             f"{core['context'].get('commit', 'unknown')} (load average "
              f"{core['context']['load_avg'][0]:.1f} on {core['context']['num_cpus']} CPUs), "
              f"CLI timings of {cli['date']} at commit {cli['commit']} (load average "
              f"{cli['load_average_1min']:.1f}).")
@@ -114,12 +120,59 @@ table = "\n".join(lines)
 with open(os.path.join(bench_dir, "targets.md"), "w") as f:
     f.write(table + "\n")
 
+# The latency floor of one apex return: the stage evaluations a stepper needs per return at
+# the accuracy of the target (accepted + rejected steps times the new right-hand side
+# evaluations per step) times the measured latency of one evaluation that depends on the last
+# (CoreStanceFieldLatency). Stages are sequential inside a step, so no step can be cheaper than
+# its stages' latency; the stepper's own arithmetic, the step-size control and event location
+# come on top. Bulirsch-Stoer varies its stages per step and is left out.
+stages_per_step = {"dopri5": 6, "fehlberg78": 13}  # dopri5 FSAL: 6 new; RKF78: 12 + end slope
+latency_ns = {"hill-hill": to_us(core_m["CoreStanceFieldLatency/0"]) * 1e3,
+              "constant-linear": to_us(core_m["CoreStanceFieldLatency/1"]) * 1e3}
+floor_rows = []
+for system, target in (("hill-hill", 3.0), ("constant-linear", 2.0)):
+    for r in wp_rows:
+        if r["system"] != system or r["stepper"] not in stages_per_step or r["apex_error_m"] > 1e-10:
+            continue
+        evaluations = (r["steps_per_return"] + r["rejected_per_return"]) * stages_per_step[r["stepper"]]
+        floor_rows.append({"system": system, "stepper": r["stepper"], "rel_tol": r["rel_tol"],
+                           "apex_error_m": r["apex_error_m"], "steps": r["steps_per_return"],
+                           "evaluations": evaluations, "latency_ns": latency_ns[system],
+                           "floor_us": evaluations * latency_ns[system] * 1e-3,
+                           "measured_us": r["cpu_time_per_return_us"], "target_us": target})
+best_floor = {}
+for r in floor_rows:
+    if r["system"] not in best_floor or r["floor_us"] < best_floor[r["system"]]["floor_us"]:
+        best_floor[r["system"]] = r
+with open(os.path.join(bench_dir, "floor.json"), "w") as f:
+    json.dump({"core_date": core["context"]["date"], "core_commit": core["context"].get("commit", "unknown"),
+               "max_apex_error_m": 1e-10, "stages_per_step": stages_per_step,
+               "cheapest_per_system": best_floor, "rows": floor_rows}, f, indent=2)
+    f.write("\n")
+floor_lines = ["| system | stepper, rel_tol (apex error) | steps / return | stage evaluations | "
+               "latency / evaluation | floor | measured | target |", "|---|---|---|---|---|---|---|---|"]
+for system in ("hill-hill", "constant-linear"):
+    r = best_floor[system]
+    floor_lines.append(
+        f"| {system} | {r['stepper']} {r['rel_tol']:.0e} ({r['apex_error_m']:.1e} m) | {r['steps']:.1f} | "
+        f"{r['evaluations']:.0f} | {r['latency_ns']:.1f} ns | {r['floor_us']:.2f} µs | "
+        f"{r['measured_us']:.2f} µs | ≤ {r['target_us']:g} µs |")
+floor_table = "\n".join(floor_lines)
+
+
+def replace_section(text, name, body):
+    begin, end = f"<!-- bench:{name} begin (scripts/bench_report.py) -->", f"<!-- bench:{name} end -->"
+    if begin not in text:
+        sys.exit(f"docs/performance.md has no bench:{name} markers")
+    return re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + body + "\n" + end,
+                  text, flags=re.S)
+
+
 doc = os.path.join(root, "docs", "performance.md")
 text = open(doc).read()
-begin, end = "<!-- bench:targets begin (scripts/bench_report.py) -->", "<!-- bench:targets end -->"
-if begin not in text:
-    sys.exit("docs/performance.md has no bench:targets markers")
-text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + table + "\n" + end,
-              text, flags=re.S)
+text = replace_section(text, "targets", table)
+text = replace_section(text, "floor", floor_table)
 open(doc, "w").write(text)
 print(table)
+print()
+print(floor_table)

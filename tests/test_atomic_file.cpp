@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hopper/common/atomic_file.hpp"
@@ -115,6 +116,27 @@ TEST(AtomicFile, CommitAllRenamesEveryFile) {
   EXPECT_EQ(contents(dir + "/a.json"), "a.json");
 }
 
+// /dev/null and named pipes have no file to replace: written directly, left what they are.
+TEST(AtomicFile, WritesStreamTargetsDirectly) {
+  EXPECT_NO_THROW(check_output_path("/dev/null"));
+  EXPECT_NO_THROW(write_file_atomically("/dev/null", "discarded"));
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  const std::string dir = scratch("fifo");
+  const std::string fifo = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] {
+    std::ifstream in(fifo);
+    std::getline(in, received);
+  });
+  write_file_atomically(fifo, "through the pipe\n");
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"pipe"}));  // no temporary beside it
+}
+
 TEST(CheckOutputPath, RefusesWithoutCreatingAnything) {
   const std::string dir = scratch("check");
   EXPECT_NO_THROW(check_output_path(dir + "/new.csv"));
@@ -122,7 +144,6 @@ TEST(CheckOutputPath, RefusesWithoutCreatingAnything) {
   EXPECT_THROW(check_output_path(dir), InputError);        // a folder
   EXPECT_THROW(check_output_path(dir + "/"), InputError);  // names a folder
   EXPECT_THROW(check_output_path(dir + "/missing/x.csv"), InputError);
-  EXPECT_THROW(check_output_path("/dev/null"), InputError);  // not a regular file
   EXPECT_THROW(check_output_path(""), InputError);
   EXPECT_TRUE(entries(dir).empty());
   try {

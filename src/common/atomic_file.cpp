@@ -118,6 +118,15 @@ class SignalBlock {
   sigset_t old_;
 };
 
+/// A character device (/dev/null, a terminal) or a named pipe: there is no file to replace,
+/// so such a target is opened and written as it is (there is nothing torn to protect).
+bool is_stream_target(const struct stat& st) { return S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode); }
+
+bool is_stream_target(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && is_stream_target(st);
+}
+
 }  // namespace
 
 void check_output_path(const std::string& path) {
@@ -127,6 +136,7 @@ void check_output_path(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw InputError("cannot write " + shown + ": it is a folder");
+    if (is_stream_target(st)) return;  // /dev/null, a terminal, a named pipe: written directly
     if (!S_ISREG(st.st_mode))
       throw InputError("cannot write " + shown + ": it exists and is not a regular file");
   }
@@ -147,6 +157,7 @@ struct AtomicFile::Impl {
   std::unique_ptr<FdBuffer> buffer;
   std::unique_ptr<std::ostream> stream;
   bool finished = false;
+  bool direct = false;  ///< a stream target (is_stream_target): no temporary, no rename
 
   ~Impl() {
     if (fd >= 0) ::close(fd);
@@ -166,6 +177,15 @@ AtomicFile::AtomicFile(const std::string& path) : impl_(std::make_unique<Impl>()
   Impl& f = *impl_;
   f.path = path;
   f.target = path;
+  if (is_stream_target(path)) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) f.fail("cannot open", errno);
+    f.fd = fd;
+    f.direct = true;
+    f.buffer = std::make_unique<FdBuffer>(fd);
+    f.stream = std::make_unique<std::ostream>(f.buffer.get());
+    return;
+  }
   std::error_code ec;
   if (std::filesystem::is_symlink(path, ec)) {
     const auto resolved = std::filesystem::canonical(path, ec);
@@ -193,7 +213,7 @@ void AtomicFile::finish() {
   f.stream->flush();
   if (f.buffer->error()) f.fail("cannot write", f.buffer->error());
   if (!*f.stream) f.fail("cannot write", EIO);
-  if (::fsync(f.fd) != 0) f.fail("cannot write", errno);
+  if (!f.direct && ::fsync(f.fd) != 0) f.fail("cannot write", errno);
   if (::close(f.fd) != 0) {
     f.fd = -1;
     f.fail("cannot write", errno);

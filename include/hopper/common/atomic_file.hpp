@@ -4,7 +4,9 @@
 // disk (fsync) and only then renamed over the target. A kill leaves the old file or the new
 // one; the temporary is removed on every failure path that runs destructors (exceptions,
 // SIGINT/SIGTERM handled by the caller); only SIGKILL or a crash can leave it behind, as
-// "<name>.tmp.XXXXXX" beside the target.
+// "<name>.tmp.XXXXXX" beside the target. A target that is a character device or a named pipe
+// (/dev/null, a terminal, a FIFO another program reads) has no file to replace: it is opened
+// and written directly.
 #include <memory>
 #include <ostream>
 #include <string>
@@ -13,7 +15,8 @@
 namespace hopper {
 
 /// Checks, without creating anything, that `path` can be written as a file: it is not a
-/// directory or another non-regular file, and its folder exists and is writable. Throws
+/// directory or another non-regular file (character devices and named pipes are accepted),
+/// and its folder exists and is writable. Throws
 /// InputError saying what is wrong with `path`.
 void check_output_path(const std::string& path);
 

@@ -85,7 +85,7 @@ class Activation {
 
   /// Maps any t_a into the window according to the extension rule (inline: the stance
   /// right-hand side calls it several times per step).
-  double to_window(double ta) const {
+  [[gnu::always_inline]] double to_window(double ta) const {
     if (extension_ == Extension::hold)
       return ta < t_start_ ? t_start_ : (ta > t_end_ ? t_end_ : ta);
     return periodic_window(ta);

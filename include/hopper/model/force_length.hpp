@@ -34,7 +34,7 @@ struct ForceLengthRelation {
 
   /// The formula of variant V on `side` (the stance kernel picks V at compile time).
   template <ForceLength V>
-  double value_of(double y, LengthSide side) const {
+  [[gnu::always_inline]] double value_of(double y, LengthSide side) const {
     if constexpr (V == ForceLength::constant) {
       return 1.0;
     } else if constexpr (V == ForceLength::linear) {

@@ -29,7 +29,7 @@ struct ForceVelocityRelation {
 
   /// The formula of variant V (the stance kernel picks V at compile time).
   template <ForceVelocity V>
-  double value_of(double v, Branch b) const {
+  [[gnu::always_inline]] double value_of(double v, Branch b) const {
     if constexpr (V == ForceVelocity::constant) {
       return 1.0;
     } else if constexpr (V == ForceVelocity::linear) {

@@ -53,7 +53,8 @@ class HopperModel {
   }
   /// The same with the variants fixed at compile time (they must be fl_kind(), fv_kind()).
   template <ForceLength FL, ForceVelocity FV>
-  double stance_force_of(double y, double ydot, double a, Branch branch, LengthSide side) const {
+  [[gnu::always_inline]] double stance_force_of(double y, double ydot, double a, Branch branch,
+                                                LengthSide side) const {
     return clip_in_stance(y, params_.Fmax * a * fl_.template value_of<FL>(y, side) *
                                  fv_.template value_of<FV>(ydot, branch));
   }
@@ -85,7 +86,9 @@ class HopperModel {
     if (!(f > 0 || y >= params_.l0)) return {};  // clipped inside the stance
     return {f, {params_.Fmax * a * dfl * fv, params_.Fmax * a * fl * dfv, params_.Fmax * fl * fv}};
   }
-  double clip_in_stance(double y, double f) const { return (f > 0 || y >= params_.l0) ? f : 0.0; }
+  [[gnu::always_inline]] double clip_in_stance(double y, double f) const {
+    return (f > 0 || y >= params_.l0) ? f : 0.0;
+  }
   ForceGradient unclipped_gradient(double y, double ydot, double a, Branch branch, double fl,
                                    double fv) const {
     return {params_.Fmax * a * fl_.derivative(y) * fv,

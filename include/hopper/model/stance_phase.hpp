@@ -50,7 +50,8 @@ struct StanceFieldOf {
   const HybridSystem* system;
   StanceMode mode;
 
-  void operator()(const Vector& x, Vector& dx, double ta) const {
+  // Inlined into every stage: the stage chain is latency-bound (docs/performance.md).
+  [[gnu::always_inline]] void operator()(const Vector& x, Vector& dx, double ta) const {
     dx[0] = x[1];
     dx[1] = system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
   }
