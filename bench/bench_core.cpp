@@ -31,6 +31,9 @@ void CoreApexReturnHillHill(benchmark::State& state) {
     sink += r.next_apex;
     benchmark::DoNotOptimize(sink);
   }
+  const Hop hop = next_apex(model, *d.activation, State{y, 0.0, 0.0}, opt);
+  state.counters["steps"] = static_cast<double>(hop.steps);
+  state.counters["rejected"] = static_cast<double>(hop.rejected);
   state.SetLabel("rel_tol 1e-" + std::to_string(state.range(0)));
 }
 BENCHMARK(CoreApexReturnHillHill)
@@ -70,6 +73,32 @@ void CoreStanceFieldLatency(benchmark::State& state) {
     stance_field_latency<ForceLength::constant, ForceVelocity::linear>(state);
 }
 BENCHMARK(CoreStanceFieldLatency)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
+
+// Steps of one apex return from y* + 0.01 m at the default tolerances, per system and a_S
+// table resolution (docs/performance.md: the steps are the ODE's, not the table's).
+// Args: f_l, f_v (enum values), a_S intervals per stance half.
+void CoreStanceSteps(benchmark::State& state) {
+  const auto fl = static_cast<ForceLength>(state.range(0));
+  const auto fv = static_cast<ForceVelocity>(state.range(1));
+  const HopperModel model(Parameters{}, fl, fv);
+  SymmetricDesignOptions design_options;
+  design_options.half_intervals = static_cast<int>(state.range(2));
+  const SymmetricDesign d = design_symmetric(model, design_options);
+  const State start{d.y0 + 0.01, 0.0, 0.0};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(apex_return(model, *d.activation, start.y).next_apex);
+  const Hop hop = next_apex(model, *d.activation, start);
+  state.counters["steps"] = static_cast<double>(hop.steps);
+  state.counters["rejected"] = static_cast<double>(hop.rejected);
+  state.SetLabel(to_string(fl) + "-" + to_string(fv) + ", " + std::to_string(state.range(2)) +
+                 " intervals per half");
+}
+void CoreStanceStepsArgs(benchmark::internal::Benchmark* b) {
+  for (int fv : {1, 2})
+    for (int fl : {0, 1, 2}) b->Args({fl, fv, 256});
+  for (int intervals : {32, 4096}) b->Args({2, 2, intervals});
+}
+BENCHMARK(CoreStanceSteps)->Apply(CoreStanceStepsArgs)->Unit(benchmark::kMicrosecond);
 
 void CoreMonodromyHillHill(benchmark::State& state) {
   const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);

@@ -7,8 +7,8 @@ Outputs: results/bench/work_precision.csv (time per return vs apex error, every 
          results/bench/targets.json       (the issue-9 target table, now vs target)
          results/bench/targets.md          (the same table, for the README)
          results/bench/floor.json          (the latency floor of an apex return, per system)
-         docs/performance.md               (the tables between the bench:targets and
-                                            bench:floor markers)
+         docs/performance.md               (the tables between the bench:targets,
+                                            bench:floor and bench:steps markers)
 Then `gnuplot scripts/plot_work_precision.gp` draws docs/work_precision.png.
 Times are the median CPU time over the benchmark repetitions (the 2-core machine is shared:
 wall time there includes other processes' load); whole-process rows are median wall time.
@@ -159,6 +159,42 @@ for system in ("hill-hill", "constant-linear"):
         f"{r['measured_us']:.2f} µs | ≤ {r['target_us']:g} µs |")
 floor_table = "\n".join(floor_lines)
 
+# The whole-run rows at the analysis tolerances (dopri5 rel_tol 1e-9): their returns times the
+# floor of one such return. One return from y* + 0.01 m (CoreApexReturnHillHill/9) stands for
+# the hops of `simulate` from y* and, approximately, for the perturbed starts of the LIM; the
+# returnmap range is the work-precision heights (y* - 0.03 ... y* + 0.15 m) on two cores.
+near = core_m["CoreApexReturnHillHill/9"]
+near_floor_us = (near["steps"] + near["rejected"]) * 6 * latency_ns["hill-hill"] * 1e-3
+span = next(r for r in wp_rows if r["system"] == "hill-hill" and r["stepper"] == "dopri5"
+            and abs(r["rel_tol"] - 1e-9) < 1e-15)
+span_floor_us = (span["steps_per_return"] + span["rejected_per_return"]) * 6 * latency_ns["hill-hill"] * 1e-3
+run_rows = [
+    ("LIM₂ Hill–Hill (Table 3 settings)", f"{lim['apex_returns']:.0f} returns near y*", near_floor_us,
+     lim["apex_returns"] * near_floor_us * 1e-3, "ms", to_us(lim) / 1e3, 6.0),
+    ("`simulate --hops 1000000 --apex-only`", "10⁶ returns from y*", near_floor_us,
+     1e6 * near_floor_us * 1e-6, "s", sim["median_wall_s"], 5.0),
+    ("`returnmap --points 20000`, per return on 2 cores", "y* − 0.03 … y* + 0.15 m", span_floor_us,
+     span_floor_us / 2, "µs", rm["median_wall_per_return_us"], 5.0),
+]
+run_lines = ["| row | returns | floor per return | floor of the row | measured | target |",
+             "|---|---|---|---|---|---|"]
+for what, returns, per_return, row_floor, unit, measured, target in run_rows:
+    run_lines.append(f"| {what} | {returns} | {per_return:.2f} µs | {row_floor:.3g} {unit} | "
+                     f"{measured:.3g} {unit} | ≤ {target:g} {unit} |")
+floor_table += "\n\n" + "\n".join(run_lines)
+
+# Steps per return by system and a_S table resolution (CoreStanceSteps).
+fl_names = {"0": "constant", "1": "linear", "2": "hill"}
+fv_names = {"1": "linear", "2": "hill"}
+step_lines = ["| system | a_S intervals per half | accepted / rejected steps | time per return |",
+              "|---|---|---|---|"]
+for name, b in sorted(medians("CoreStanceSteps/").items(),
+                      key=lambda kv: (kv[0].split("/")[2], kv[0].split("/")[1], int(kv[0].split("/")[3]))):
+    _, fl, fv, intervals = name.split("/")
+    step_lines.append(f"| {fl_names[fl]}–{fv_names[fv]} | {intervals} | {b['steps']:.0f} / {b['rejected']:.0f} | "
+                      f"{to_us(b):.2f} µs |")
+steps_table = "\n".join(step_lines)
+
 
 def replace_section(text, name, body):
     begin, end = f"<!-- bench:{name} begin (scripts/bench_report.py) -->", f"<!-- bench:{name} end -->"
@@ -172,7 +208,10 @@ doc = os.path.join(root, "docs", "performance.md")
 text = open(doc).read()
 text = replace_section(text, "targets", table)
 text = replace_section(text, "floor", floor_table)
+text = replace_section(text, "steps", steps_table)
 open(doc, "w").write(text)
 print(table)
 print()
 print(floor_table)
+print()
+print(steps_table)
