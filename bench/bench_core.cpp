@@ -74,8 +74,9 @@ void CoreStanceFieldLatency(benchmark::State& state) {
 }
 BENCHMARK(CoreStanceFieldLatency)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
-// Steps of one apex return from y* + 0.01 m at the default tolerances, per system and a_S
-// table resolution (docs/performance.md: the steps are the ODE's, not the table's).
+// Steps of one apex return from y* (the a_S orbit itself, where `simulate` hops) at the default
+// tolerances, per system and a_S table resolution (docs/performance.md: the steps are the
+// ODE's, not the table's).
 // Args: f_l, f_v (enum values), a_S intervals per stance half.
 void CoreStanceSteps(benchmark::State& state) {
   const auto fl = static_cast<ForceLength>(state.range(0));
@@ -84,7 +85,7 @@ void CoreStanceSteps(benchmark::State& state) {
   SymmetricDesignOptions design_options;
   design_options.half_intervals = static_cast<int>(state.range(2));
   const SymmetricDesign d = design_symmetric(model, design_options);
-  const State start{d.y0 + 0.01, 0.0, 0.0};
+  const State start{d.y0, 0.0, 0.0};
   for (auto _ : state)
     benchmark::DoNotOptimize(apex_return(model, *d.activation, start.y).next_apex);
   const Hop hop = next_apex(model, *d.activation, start);

@@ -160,16 +160,16 @@ for system in ("hill-hill", "constant-linear"):
 floor_table = "\n".join(floor_lines)
 
 # The whole-run rows at the analysis tolerances (dopri5 rel_tol 1e-9): their returns times the
-# floor of one such return. One return from y* + 0.01 m (CoreApexReturnHillHill/9) stands for
-# the hops of `simulate` from y* and, approximately, for the perturbed starts of the LIM; the
+# floor of one such return. The return from y* (CoreStanceSteps, Hill-Hill, 256 intervals) is
+# the hop of `simulate` and stands, approximately, for the perturbed starts of the LIM; the
 # returnmap range is the work-precision heights (y* - 0.03 ... y* + 0.15 m) on two cores.
-near = core_m["CoreApexReturnHillHill/9"]
+near = core_m["CoreStanceSteps/2/2/256"]
 near_floor_us = (near["steps"] + near["rejected"]) * 6 * latency_ns["hill-hill"] * 1e-3
 span = next(r for r in wp_rows if r["system"] == "hill-hill" and r["stepper"] == "dopri5"
             and abs(r["rel_tol"] - 1e-9) < 1e-15)
 span_floor_us = (span["steps_per_return"] + span["rejected_per_return"]) * 6 * latency_ns["hill-hill"] * 1e-3
 run_rows = [
-    ("LIM₂ Hill–Hill (Table 3 settings)", f"{lim['apex_returns']:.0f} returns near y*", near_floor_us,
+    ("LIM₂ Hill–Hill (Table 3 settings)", f"{lim['apex_returns']:.0f} returns near y* (≈)", near_floor_us,
      lim["apex_returns"] * near_floor_us * 1e-3, "ms", to_us(lim) / 1e3, 6.0),
     ("`simulate --hops 1000000 --apex-only`", "10⁶ returns from y*", near_floor_us,
      1e6 * near_floor_us * 1e-6, "s", sim["median_wall_s"], 5.0),
