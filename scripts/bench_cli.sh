@@ -43,7 +43,9 @@ def run_once(args):
 
 commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                         text=True).stdout.strip()
-dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+# Dirty: the code differs from the commit (regenerated results/ and docs/ do not count).
+dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "src", "include",
+                        "apps", "bench", "CMakeLists.txt"],
                        capture_output=True, text=True).stdout.strip()
 result = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
           "commit": commit + ("-dirty" if dirty else ""), "host": platform.node(),

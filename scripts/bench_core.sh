@@ -9,7 +9,10 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-results/bench/core.json}
 commit=$(git rev-parse --short HEAD)
-if [ -n "$(git status --porcelain --untracked-files=no)" ]; then commit="$commit-dirty"; fi
+# Dirty: the code differs from the commit (results/ and docs/ being regenerated do not count).
+if [ -n "$(git status --porcelain --untracked-files=no -- src include apps bench CMakeLists.txt)" ]; then
+  commit="$commit-dirty"
+fi
 version=$("$build/hopper" --version | head -n 1)
 exec "$build/hopper_bench" \
   --benchmark_filter='Core|BM_Lim|BM_ApexReturn|FloquetAccuracy|WorkPrecision' \

@@ -6,7 +6,7 @@ Inputs:  results/bench/core.json         (scripts/bench_core.sh, Google Benchmar
 Outputs: results/bench/work_precision.csv (time per return vs apex error, every stepper)
          results/bench/targets.json       (the issue-9 target table, now vs target)
          results/bench/targets.md          (the same table, for the README)
-         results/bench/floor.json          (the latency floor of an apex return, per system)
+         results/bench/floor.json, floor.md (the latency floor of an apex return, per system)
          docs/performance.md               (the tables between the bench:targets,
                                             bench:floor and bench:steps markers)
 Then `gnuplot scripts/plot_work_precision.gp` draws docs/work_precision.png.
@@ -194,6 +194,11 @@ for name, b in sorted(medians("CoreStanceSteps/").items(),
     step_lines.append(f"| {fl_names[fl]}–{fv_names[fv]} | {intervals} | {b['steps']:.0f} / {b['rejected']:.0f} | "
                       f"{to_us(b):.2f} µs |")
 steps_table = "\n".join(step_lines)
+
+
+# The same two floor tables for the README (scripts/update_readme.py, text:bench/floor.md).
+with open(os.path.join(bench_dir, "floor.md"), "w") as f:
+    f.write(floor_table + "\n")
 
 
 def replace_section(text, name, body):
