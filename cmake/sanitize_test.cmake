@@ -1,13 +1,15 @@
 # The sanitizer job (ctest label `sanitize`, part of every `ctest --test-dir build`): a second
-# tree WORK_DIR built with AddressSanitizer + UndefinedBehaviorSanitizer (-O1, frame
+# tree WORK_DIR built with AddressSanitizer + UndefinedBehaviorSanitizer (-O0, frame
 # pointers), only the targets it needs -- the `hopper` CLI (with the libraries it links) and
 # hopper_cli_tests -- then the CLI and hostile-input tests run against that instrumented CLI.
 # Any sanitizer report fails the run: it exits the child with 86 and adds stderr lines, which
 # the tests' exit-code and one-line assertions catch; the test binary itself is instrumented
 # too. The libraries build as unity TUs (16 sources each): the heavy Boost/pagmo headers are
-# parsed once per batch, halving the cold build (docs/sanitizers.md has the timings).
+# parsed once per batch, halving the cold build. -O0 rather than -O1: the cold build is what
+# a fresh clone pays, and on 2 cores it takes 3.7 min at -O0 against 5.7 at -O1, while the
+# instrumented tests run 52 s instead of 19 (docs/robustness.md, "The sanitizer job").
 # Incremental: a second run only rebuilds what changed (and ccache serves the rest).
-set(flags "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1")
+set(flags "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O0")
 execute_process(
   COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
           -DCMAKE_BUILD_TYPE=Sanitize "-DCMAKE_CXX_FLAGS=${flags}"
