@@ -391,27 +391,38 @@ std::vector<double> start_nodes(const py::object& start) {
   return to_vector(start, "start");
 }
 
+/// The options the GA and the Pareto search share (GeneticSearchOptions, ParetoOptions): the
+/// system, the seed (< 2^32), the budget and the nodal family. Returns the system's spec.
+template <class SearchOptions>
+SystemSpec fill_search_options(SearchOptions& o, const char* command, const py::object& system,
+                               const py::int_& seed, int population, int generations, int nodes,
+                               double window, const std::string& interpolation,
+                               const std::string& extension) {
+  if (system.is_none() || !py::isinstance<PySystem>(system))
+    throw InputError(std::string(command) + " needs a system (hopper.System)");
+  const std::uint64_t s = seed_value(seed, "seed");
+  if (s > std::numeric_limits<unsigned>::max()) throw InputError("seed must be < 2^32");
+  o.seed = static_cast<unsigned>(s);
+  o.population = population;
+  o.generations = generations;
+  o.family.nodes = nodes;
+  o.family.window = window;
+  o.family.interpolation = parse_interpolation(interpolation);
+  o.family.extension = parse_extension(extension);
+  return system.cast<const PySystem&>().spec;
+}
+
 py::dict ga(const py::object& system, const py::int_& seed, int population, int generations,
             int islands, int threads, int nodes, double window, const std::string& interpolation,
             const std::string& extension, const std::string& objective, const py::object& weights,
             const std::string& nlopt_algorithm, int nlopt_evals, const py::object& start,
             const py::object& progress, bool seeds, const std::string& seeds_dir) {
   check_callable(progress, "progress");
-  if (system.is_none() || !py::isinstance<PySystem>(system))
-    throw InputError("ga needs a system (hopper.System)");
-  const SystemSpec spec = system.cast<const PySystem&>().spec;
   GeneticSearchOptions o;
-  const std::uint64_t s = seed_value(seed, "seed");
-  if (s > std::numeric_limits<unsigned>::max()) throw InputError("seed must be < 2^32");
-  o.seed = static_cast<unsigned>(s);
-  o.population = population;
-  o.generations = generations;
+  const SystemSpec spec = fill_search_options(o, "ga", system, seed, population, generations, nodes,
+                                              window, interpolation, extension);
   o.islands = islands;
   o.threads = threads;
-  o.family.nodes = nodes;
-  o.family.window = window;
-  o.family.interpolation = parse_interpolation(interpolation);
-  o.family.extension = parse_extension(extension);
   o.search.objectives = {ObjectiveSpec::parse(objective)};
   if (o.search.objectives.front().key == "distance")
     throw InputError("objective 'distance' is for the paper-matched baselines");
@@ -491,19 +502,9 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
                 const std::string& extension, const py::object& progress,
                 const std::string& objectives, bool seeds, const std::string& seeds_dir) {
   check_callable(progress, "progress");
-  if (system.is_none() || !py::isinstance<PySystem>(system))
-    throw InputError("pareto needs a system (hopper.System)");
-  const SystemSpec spec = system.cast<const PySystem&>().spec;
   ParetoOptions o;
-  const std::uint64_t s = seed_value(seed, "seed");
-  if (s > std::numeric_limits<unsigned>::max()) throw InputError("seed must be < 2^32");
-  o.seed = static_cast<unsigned>(s);
-  o.population = population;
-  o.generations = generations;
-  o.family.nodes = nodes;
-  o.family.window = window;
-  o.family.interpolation = parse_interpolation(interpolation);
-  o.family.extension = parse_extension(extension);
+  const SystemSpec spec = fill_search_options(o, "pareto", system, seed, population, generations,
+                                              nodes, window, interpolation, extension);
   o.search.objectives = parse_objectives(objectives);
   std::vector<std::string> seed_labels;
   if (seeds) {

@@ -132,18 +132,7 @@ std::string GeneticSearchOptions::check() const {
     return "the GA budget needs about " + short_number(estimated_bytes() / 1e9) +
            " GB (islands x population x nodes and generations), above the " +
            short_number(kGaMaxBytes / 1e9) + " GB limit";
-  if (family.family != FamilyKind::nodal) {
-    const std::size_t dim = make_family(family)->dimension();
-    for (const auto& g : initial_guesses) {
-      if (g.size() != dim) {
-        return "an initial guess has " + std::to_string(g.size()) + " parameters, the " +
-               to_string(family.family) + " family " + std::to_string(dim);
-      }
-    }
-  }
-  for (const auto& p : seed_profiles)
-    if (!p) return "a seed profile is missing";
-  return {};
+  return detail::check_starts(family, initial_guesses, seed_profiles);
 }
 
 void GeneticSearchOptions::validate() const {

@@ -1,8 +1,10 @@
 #pragma once
 // Private to src/optim: the first-population seeds of the GA and the Pareto search, from the
 // caller's parameter vectors (clipped to the family, or resampled when their length differs)
-// and from known profiles projected on the family (SearchProblem::seeds_for).
+// and from known profiles projected on the family (SearchProblem::seeds_for); and the check
+// of those starts that both searches' options make.
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -11,6 +13,25 @@
 #include "hopper/optim/search_problem.hpp"
 
 namespace hopper::detail {
+
+/// What check() of the GA and Pareto options says of their starts: "" when every parameter
+/// vector fits a non-nodal family (nodal ones are resampled) and no seed profile is null.
+inline std::string check_starts(const FamilyOptions& family,
+                                const std::vector<std::vector<double>>& guesses,
+                                const std::vector<std::shared_ptr<const Activation>>& profiles) {
+  if (family.family != FamilyKind::nodal) {
+    const std::size_t dim = make_family(family)->dimension();
+    for (const auto& g : guesses) {
+      if (g.size() != dim) {
+        return "an initial guess has " + std::to_string(g.size()) + " parameters, the " +
+               to_string(family.family) + " family " + std::to_string(dim);
+      }
+    }
+  }
+  for (const auto& p : profiles)
+    if (!p) return "a seed profile is missing";
+  return {};
+}
 
 inline std::vector<std::vector<double>> initial_seeds(
     const SearchProblem& problem, const std::vector<std::vector<double>>& guesses,

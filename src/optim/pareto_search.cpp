@@ -63,14 +63,7 @@ std::string ParetoOptions::check() const {
   if (mutation_probability && !(*mutation_probability >= 0 && *mutation_probability <= 1)) {
     return "mutation probability must lie in [0, 1]";
   }
-  if (family.family != FamilyKind::nodal) {
-    const std::size_t dim = make_family(family)->dimension();
-    for (const auto& g : initial_guesses)
-      if (g.size() != dim) return "an initial guess has the wrong number of parameters";
-  }
-  for (const auto& p : seed_profiles)
-    if (!p) return "a seed profile is missing";
-  return {};
+  return detail::check_starts(family, initial_guesses, seed_profiles);
 }
 
 void ParetoOptions::validate() const {
