@@ -412,6 +412,20 @@ SystemSpec fill_search_options(SearchOptions& o, const char* command, const py::
   return system.cast<const PySystem&>().spec;
 }
 
+/// Seeds the first population with the system's a_S and baseline files (when `seeds`), as the
+/// CLI's ga does; returns their labels.
+template <class SearchOptions>
+std::vector<std::string> add_known_seeds(SearchOptions& o, const SystemSpec& spec, bool seeds,
+                                         const std::string& seeds_dir) {
+  std::vector<std::string> labels;
+  if (!seeds) return labels;
+  for (const Controller& c : known_controllers(spec, seeds_dir, baseline_kinds())) {
+    o.seed_profiles.push_back(c.activation);
+    labels.push_back(c.label);
+  }
+  return labels;
+}
+
 py::dict ga(const py::object& system, const py::int_& seed, int population, int generations,
             int islands, int threads, int nodes, double window, const std::string& interpolation,
             const std::string& extension, const std::string& objective, const py::object& weights,
@@ -445,13 +459,7 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   }
   if (!start.is_none()) o.initial_guesses.push_back(start_nodes(start));
   // As `hopper ga`: seeded with a_S and the system's baseline files (unless seeds=False).
-  std::vector<std::string> seed_labels;
-  if (seeds) {
-    for (const Controller& c : known_controllers(spec, seeds_dir, baseline_kinds())) {
-      o.seed_profiles.push_back(c.activation);
-      seed_labels.push_back(c.label);
-    }
-  }
+  const std::vector<std::string> seed_labels = add_known_seeds(o, spec, seeds, seeds_dir);
   o.validate();
   CallState state;
   attach_interrupt(o, state);
@@ -506,13 +514,7 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
   const SystemSpec spec = fill_search_options(o, "pareto", system, seed, population, generations,
                                               nodes, window, interpolation, extension);
   o.search.objectives = parse_objectives(objectives);
-  std::vector<std::string> seed_labels;
-  if (seeds) {
-    for (const Controller& c : known_controllers(spec, seeds_dir, baseline_kinds())) {
-      o.seed_profiles.push_back(c.activation);
-      seed_labels.push_back(c.label);
-    }
-  }
+  const std::vector<std::string> seed_labels = add_known_seeds(o, spec, seeds, seeds_dir);
   o.validate();
   CallState state;
   attach_interrupt(o, state);
