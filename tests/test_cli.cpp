@@ -168,6 +168,18 @@ TEST(CliSimulate, WritesTidyCsv) {
   EXPECT_GT(rows, 140);  // 1.5 s at 0.01 s
 }
 
+// A character device is written directly (no temporary beside it): /dev/null takes the rows,
+// and /dev/stdout shows they are the same one-row-per-apex CSV a file would get.
+TEST(CliSimulate, WritesToDevicesDirectly) {
+  const RunResult null_run = run("simulate --hops 5 --apex-only --json --out /dev/null");
+  ASSERT_EQ(null_run.status, 0) << null_run.err;
+  EXPECT_EQ(nlohmann::json::parse(null_run.out)["rows"].get<int>(), 5);
+  const RunResult stdout_run = run("-q simulate --hops 2 --apex-only --out /dev/stdout");
+  ASSERT_EQ(stdout_run.status, 0) << stdout_run.err;
+  EXPECT_EQ(stdout_run.out.substr(0, stdout_run.out.find('\n')), "hop,t_s,y_m,period_s,status");
+  EXPECT_EQ(std::count(stdout_run.out.begin(), stdout_run.out.end(), '\n'), 3);
+}
+
 // `hopper` delegates the GA-backed commands to `hopper-search` beside it (apps/main.cpp):
 // both list the same commands with the same descriptions, and a delegated command keeps the
 // name `hopper` in its messages.

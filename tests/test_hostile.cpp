@@ -292,6 +292,11 @@ INSTANTIATE_TEST_SUITE_P(
                  {"simulate", "--out", "{dir}"},
                  2,
                  "[error] --out: cannot write '{dir}': it is a folder"},
+        // 11: a device that refuses the bytes (/dev/full: ENOSPC) is an error, not a crash.
+        BadInput{"row11_out_device_full",
+                 {"simulate", "--hops", "3", "--apex-only", "--out", "/dev/full"},
+                 2,
+                 "[error] cannot write '/dev/full': No space left on device"},
         // 12: bad values and unwritable outputs are caught before the computation.
         BadInput{
             "row12_ga_window",
