@@ -314,12 +314,12 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   const auto t0 = std::chrono::steady_clock::now();
   GeneticSearchResult res;
 
-  const std::shared_ptr<const ProfileFamily> family = make_family(opt.family);
-  const auto problem =
-      std::make_shared<const SearchProblem>(model, family, opt.search, opt.fitness, opt.screening);
+  // Named references, not a structured binding: the lambdas below capture them (C++17).
+  const detail::SearchStart start = detail::start_search(model, opt);
+  const auto& family = start.family;
+  const auto& problem = start.problem;
+  const auto& seeds = start.seeds;
   const std::size_t dim = family->dimension();
-  const std::vector<std::vector<double>> seeds =
-      detail::initial_seeds(*problem, opt.initial_guesses, opt.seed_profiles);
 
   const int islands = opt.islands;
   const int step = effective_step(opt);

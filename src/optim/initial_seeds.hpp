@@ -46,4 +46,24 @@ inline std::vector<std::vector<double>> initial_seeds(
   return seeds;
 }
 
+/// What the GA and the Pareto search build before their first generation: the family, the
+/// problem both share (fitness, objectives, LIM screening) and the first-population seeds.
+struct SearchStart {
+  std::shared_ptr<const ProfileFamily> family;
+  std::shared_ptr<const SearchProblem> problem;
+  std::vector<std::vector<double>> seeds;
+};
+
+/// For GeneticSearchOptions and ParetoOptions (their family, search, fitness, screening,
+/// initial_guesses and seed_profiles).
+template <class SearchOptions>
+SearchStart start_search(const HopperModel& model, const SearchOptions& opt) {
+  SearchStart s;
+  s.family = make_family(opt.family);
+  s.problem = std::make_shared<const SearchProblem>(model, s.family, opt.search, opt.fitness,
+                                                    opt.screening);
+  s.seeds = initial_seeds(*s.problem, opt.initial_guesses, opt.seed_profiles);
+  return s;
+}
+
 }  // namespace hopper::detail

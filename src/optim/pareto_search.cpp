@@ -116,12 +116,12 @@ std::string ParetoResult::brief() const {
 ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const std::shared_ptr<const ProfileFamily> family = make_family(opt.family);
-  const auto problem =
-      std::make_shared<const SearchProblem>(model, family, opt.search, opt.fitness, opt.screening);
+  // Named references, not a structured binding: the lambdas below capture them (C++17).
+  const detail::SearchStart start = detail::start_search(model, opt);
+  const auto& family = start.family;
+  const auto& problem = start.problem;
+  const auto& seeds = start.seeds;
   const std::size_t dim = family->dimension();
-  const std::vector<std::vector<double>> seeds =
-      detail::initial_seeds(*problem, opt.initial_guesses, opt.seed_profiles);
 
   auto bound = std::make_shared<ScreeningBound>();
   const pagmo::problem prob(detail::ProfileUdp{problem, bound, opt.interrupt});

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "hopper/activation/profile_measures.hpp"
 #include "hopper/common/errors.hpp"
@@ -12,6 +15,16 @@ namespace hopper {
 namespace {
 
 constexpr double kInfeasible = 1e6;
+
+/// A candidate whose evaluation threw: every objective far beyond any feasible one, and the
+/// reason kept (the searches report it; it never escapes as an exception).
+Candidate failed_candidate(std::vector<double> x, std::string message, std::size_t objectives) {
+  Candidate c;
+  c.x = std::move(x);
+  c.message = std::move(message);
+  c.minimised.assign(objectives, kInfeasible + 4000);
+  return c;
+}
 
 std::shared_ptr<const ProfileFamily> require(std::shared_ptr<const ProfileFamily> f) {
   if (!f) throw InputError("a search needs a profile family");
@@ -162,17 +175,9 @@ Candidate SearchProblem::evaluate(const std::vector<double>& x, const ScreeningB
   try {
     return evaluate_impl(x, bound, validation);
   } catch (const std::exception& e) {
-    Candidate c;
-    c.x = x;
-    c.message = e.what();
-    c.minimised.assign(spec_.objectives.size(), kInfeasible + 4000);
-    return c;
+    return failed_candidate(x, e.what(), spec_.objectives.size());
   } catch (...) {
-    Candidate c;
-    c.x = x;
-    c.message = "unknown exception";
-    c.minimised.assign(spec_.objectives.size(), kInfeasible + 4000);
-    return c;
+    return failed_candidate(x, "unknown exception", spec_.objectives.size());
   }
 }
 
@@ -251,11 +256,7 @@ Candidate SearchProblem::finalise(const std::vector<double>& x,
     c.x = cx;
     return c;
   } catch (const std::exception& e) {
-    Candidate c;
-    c.x = x;
-    c.message = e.what();
-    c.minimised.assign(spec_.objectives.size(), kInfeasible + 4000);
-    return c;
+    return failed_candidate(x, e.what(), spec_.objectives.size());
   }
 }
 
@@ -264,10 +265,7 @@ Candidate SearchProblem::finalise(const Activation& activation,
   try {
     return finalise_impl(activation, lim);
   } catch (const std::exception& e) {
-    Candidate c;
-    c.message = e.what();
-    c.minimised.assign(spec_.objectives.size(), kInfeasible + 4000);
-    return c;
+    return failed_candidate({}, e.what(), spec_.objectives.size());
   }
 }
 
