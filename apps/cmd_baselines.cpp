@@ -8,8 +8,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -49,6 +51,18 @@ void check_systems(const std::vector<std::string>& systems) {
   }
 }
 
+/// Progress of the per-system GA runs on stderr, at every quarter and at the end (none with
+/// -q): "<what> <system> <progress>".
+std::function<void(const std::string&, const GaProgress&)> quarterly_progress(const char* what) {
+  const bool quiet = global_flags().quiet;
+  return [quiet, what](const std::string& name, const GaProgress& p) {
+    if (!quiet &&
+        (p.generation == p.generations || p.generation % std::max(1, p.generations / 4) == 0)) {
+      std::fprintf(stderr, "%s %-16s %s\n", what, name.c_str(), format_progress(p).c_str());
+    }
+  };
+}
+
 /// --fronts: the P_H-LIM2 front of each system (fig. 11).
 int run_fronts(BaselineArgs& args) {
   FrontSetOptions set;
@@ -67,13 +81,7 @@ int run_fronts(BaselineArgs& args) {
   set.activations_dir = args.out_dir;
   set.parameters = args.system.resolve().parameters;
   set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  const bool quiet = global_flags().quiet;
-  set.progress = [quiet](const std::string& name, const GaProgress& p) {
-    if (!quiet &&
-        (p.generation == p.generations || p.generation % std::max(1, p.generations / 4) == 0)) {
-      std::fprintf(stderr, "front %-16s %s\n", name.c_str(), format_progress(p).c_str());
-    }
-  };
+  set.progress = quarterly_progress("front");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<FrontOutcome> fronts = compute_fronts(set);
   for (const FrontOutcome& f : fronts) throw_if_interrupted(f.result);
@@ -132,13 +140,7 @@ int run_baselines(BaselineArgs& args) {
   set.out_dir = args.out_dir;
   set.seed_known = !args.no_seeds;
   set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  const bool quiet = global_flags().quiet;
-  set.progress = [quiet](const std::string& name, const GaProgress& p) {
-    if (!quiet &&
-        (p.generation == p.generations || p.generation % std::max(1, p.generations / 4) == 0)) {
-      std::fprintf(stderr, "baseline %-16s %s\n", name.c_str(), format_progress(p).c_str());
-    }
-  };
+  set.progress = quarterly_progress("baseline");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<BaselineOutcome> results = regenerate_baselines(set);
   for (const BaselineOutcome& b : results) throw_if_interrupted(b.result);
