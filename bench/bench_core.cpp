@@ -31,7 +31,7 @@ void CoreApexReturnHillHill(benchmark::State& state) {
     sink += r.next_apex;
     benchmark::DoNotOptimize(sink);
   }
-  const Hop hop = next_apex(model, *d.activation, State{y, 0.0, 0.0}, opt);
+  const Hop hop = next_apex(model, *d.activation, section_state(y), opt);
   state.counters["steps"] = static_cast<double>(hop.steps);
   state.counters["rejected"] = static_cast<double>(hop.rejected);
   state.SetLabel("rel_tol 1e-" + std::to_string(state.range(0)));
@@ -85,7 +85,7 @@ void CoreStanceSteps(benchmark::State& state) {
   SymmetricDesignOptions design_options;
   design_options.half_intervals = static_cast<int>(state.range(2));
   const SymmetricDesign d = design_symmetric(model, design_options);
-  const State start{d.y0, 0.0, 0.0};
+  const State start = section_state(d.y0);
   for (auto _ : state)
     benchmark::DoNotOptimize(apex_return(model, *d.activation, start.y).next_apex);
   const Hop hop = next_apex(model, *d.activation, start);

@@ -62,9 +62,10 @@ void WorkPrecision(benchmark::State& state) {
   const SimulationOptions opt = options_for(stepper, rel_tol);
   double worst = 0, steps = 0, rejected = 0;
   for (std::size_t i = 0; i < c.heights.size(); ++i) {
-    const ApexReturn r = apex_return(c.model, *c.design.activation, c.heights[i], opt);
-    worst = std::max(worst, r.ok ? std::abs(r.next_apex - c.reference[i]) : 1.0);
-    const Hop hop = next_apex(c.model, *c.design.activation, State{c.heights[i], 0.0, 0.0}, opt);
+    // The hop behind apex_return (from the section state), for its apex and its step counts.
+    const Hop hop = next_apex(c.model, *c.design.activation, section_state(c.heights[i]), opt);
+    const bool ok = hop.status == HopStatus::apex;
+    worst = std::max(worst, ok ? std::abs(hop.end.y - c.reference[i]) : 1.0);
     steps += static_cast<double>(hop.steps);
     rejected += static_cast<double>(hop.rejected);
   }
