@@ -37,7 +37,6 @@ class BumpProfile final : public Activation {
   static std::shared_ptr<BumpProfile> from_json(const nlohmann::json& j);
 
   const BumpShape& shape() const { return shape_; }
-  double window() const { return window_end() - window_start(); }
 
  protected:
   double value_inside(double t) const override;

@@ -80,7 +80,6 @@ class NodalProfile final : public Activation {
 
   const std::vector<double>& nodes() const { return curve_.values(); }
   const std::vector<double>& node_times() const { return curve_.times(); }
-  double window() const { return window_end() - window_start(); }
   Interpolation interpolation() const { return curve_.interpolation(); }
 
  protected:

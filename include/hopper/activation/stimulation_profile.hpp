@@ -56,7 +56,6 @@ class StimulationProfile final : public Activation {
   double stimulation(double t) const;
   const ActivationDynamics& dynamics() const { return dynamics_; }
   bool is_pulsed() const { return !curve_; }
-  double window() const { return window_end() - window_start(); }
 
  protected:
   double value_inside(double t) const override;

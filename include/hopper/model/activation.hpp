@@ -57,6 +57,7 @@ class Activation {
 
   double window_start() const { return t_start_; }
   double window_end() const { return t_end_; }
+  double window() const { return t_end_ - t_start_; }  ///< the window's length [s]
   Extension extension() const { return extension_; }
   void set_extension(Extension e) { extension_ = e; }
 
