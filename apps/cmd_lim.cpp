@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "interrupt.hpp"
@@ -26,8 +27,51 @@ struct LimArgs {
   long long seed = 1;
   std::string scheme = "bisection";
   std::string history;
+  std::string method = "dynin";
+  double resolution = 1e-4;
   CLI::Option* iterations_opt = nullptr;
 };
+
+// --method verified: the branch and bound over the first-apex map (verified_lim.hpp).
+int run_verified_lim(const LimArgs& args, const LimOptions& lim) {
+  VerifiedLimOptions opt;
+  opt.lim = lim;
+  opt.resolution = {args.resolution, args.resolution, args.resolution};
+  opt.validate();
+  Controller c = resolve_controller(args.system, args.controller);
+  const FixedPoint fp = controller_orbit(c);
+  if (!(std::abs(fp.slope) < 1))
+    spdlog::warn(
+        "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
+        fp.y, std::abs(fp.slope));
+  const VerifiedLimResult r = compute_verified_lim(*c.model, *c.activation, fp.y, opt);
+  if (r.termination == Termination::interrupted) throw_if_interrupted(r);
+  if (r.termination == Termination::failure) throw ComputationError(r.message);
+  if (!r.ok()) spdlog::warn("{}", r.message);
+  const std::string key = "LIM" + std::to_string(args.dim) + "_verified";
+  if (global_flags().json) {
+    print_json(verified_lim_report(c, fp, r));
+    return r.ok() ? 0 : 1;
+  }
+  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
+  if (r.limited_by_box)
+    std::printf("  %s  >= %.5f (the box: every start within it converges)\n", key.c_str(), r.lim);
+  else
+    std::printf("  %s  %.5f\n", key.c_str(), r.lim);
+  const SectionBasin& s = r.section;
+  std::printf("  section basin [%.6f, %.6f] m, %zu jump%s of the apex map\n", s.lower, s.upper,
+              s.jumps.size(), s.jumps.size() == 1 ? "" : "s");
+  if (!r.limited_by_box)
+    std::printf("  witness y = %.6f m, t_a = %.5f s, ydot = %.5f m/s at %.5f: %s%s\n",
+                r.witness.start[0], r.witness.start[1], r.witness.start[2], r.witness.distance,
+                witness_fate(r.witness).c_str(),
+                r.witness.first_hop_ok
+                    ? (", first apex " + std::to_string(r.witness.first_apex) + " m").c_str()
+                    : "");
+  std::printf("  %ld first hops sampled, %ld apex returns, resolution %.1e\n", r.samples,
+              r.apex_returns, args.resolution);
+  return r.ok() ? 0 : 1;
+}
 
 int run_lim(const LimArgs& args) {
   LimOptions opt;
@@ -39,6 +83,10 @@ int run_lim(const LimArgs& args) {
   opt.scheme = with_option("--scheme", [&] { return parse_lim_scheme(args.scheme); });
   opt.validate();  // before the (slower) controller design
   check_output_option("--history", args.history);
+  if (args.method == "verified") {
+    if (!args.history.empty()) throw InputError("--history needs --method dynin");
+    return run_verified_lim(args, opt);
+  }
 
   Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = controller_orbit(c);
@@ -104,7 +152,17 @@ const CommandRegistrar reg(
           ->check(seed_range());
       sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
           ->capture_default_str();
-      sub.add_option("--history", args->history, "write R per iteration as CSV");
+      sub.add_option("--history", args->history, "write R per iteration as CSV (dynin)");
+      sub.add_option("--method", args->method,
+                     "dynin: Habib's sampler, the paper's procedure (an upper estimate that can "
+                     "miss thin failing sets); verified: the largest ball whose every start "
+                     "converges, no failing set wider than --resolution missed, with a witness")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"dynin", "verified"}));
+      sub.add_option("--resolution", args->resolution,
+                     "verified: finest box side in y [m], t_a [s] and ydot [m/s]")
+          ->capture_default_str()
+          ->check(CLI::Range(1e-6, 0.1));
       return [args] { return run_lim(*args); };
     });
 

@@ -35,8 +35,9 @@ int run_returnmap(const ReturnMapArgs& args) {
   }
   if (!(lo > l0)) throw InputError("--range must lie above l0 (apex heights are in flight)");
 
+  // One scan serves both the CSV and the report.
+  const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
   if (!args.out.empty()) {
-    const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
     std::ostringstream f;
     f.precision(12);
     f << "y0_m,next_apex_m,period_s,status\n";
@@ -52,7 +53,7 @@ int run_returnmap(const ReturnMapArgs& args) {
     write_text_file(args.out, f.str());
     spdlog::info("return map written to {}", args.out);
   }
-  nlohmann::json report = return_map_report(c, lo, hi, args.points);
+  nlohmann::json report = return_map_report(c, scan);
   const nlohmann::json& list = report["fixed_points"];
   if (global_flags().json) {
     report["out"] = args.out;
@@ -64,6 +65,14 @@ int run_returnmap(const ReturnMapArgs& args) {
     std::printf("  y* = %.6f m  T = %.5f s  floquet = %+.5f  %s\n", fp["y"].get<double>(),
                 fp["period"].get<double>(), fp["floquet"].get<double>(),
                 fp["stable"].get<bool>() ? "stable" : "unstable");
+  }
+  for (const auto& j : report["jumps"]) {
+    auto side = [](const nlohmann::json& v) {
+      return v.is_null() ? std::string("failed hop") : std::to_string(v.get<double>()) + " m";
+    };
+    std::printf("  jump at y = %.6f m: P %s -> %s (%s)\n", j["y_m"].get<double>(),
+                side(j["left_m"]).c_str(), side(j["right_m"]).c_str(),
+                j["cause"].get<std::string>().c_str());
   }
   return 0;
 }

@@ -117,7 +117,7 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
     if (!(y_lo > c.system.parameters.l0))
       throw InputError("the range must lie above l0 (apex heights are in flight)");
     scan = scan_return_map(*c.model, *c.activation, y_lo, y_hi, n);
-    rep = return_map_report(c, y_lo, y_hi, n);
+    rep = return_map_report(c, scan);
   });
   py::dict d = result_dict(rep);
   const double nan = std::numeric_limits<double>::quiet_NaN();

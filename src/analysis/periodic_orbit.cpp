@@ -101,11 +101,22 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
       Termination::no_convergence);
 }
 
+namespace {
+// Over a bracket of 1e-13 m a continuous P moves by far less than this [m].
+constexpr double kFixedPointJump = 1e-7;
+}  // namespace
+
 std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activation& activation,
                                           double y_lo, double y_hi, int points,
                                           const FixedPointOptions& options) {
-  const ReturnMapScan scan =
-      scan_return_map(model, activation, y_lo, y_hi, points, options.simulation);
+  return fixed_points_of_scan(
+      model, activation, scan_return_map(model, activation, y_lo, y_hi, points, options.simulation),
+      options);
+}
+
+std::vector<FixedPoint> fixed_points_of_scan(const HopperModel& model, const Activation& activation,
+                                             const ReturnMapScan& scan,
+                                             const FixedPointOptions& options) {
   std::vector<FixedPoint> out;
   for (std::size_t i = 0; i + 1 < scan.y0.size(); ++i) {
     const ApexReturn &a = scan.returns[i], &b = scan.returns[i + 1];
@@ -130,6 +141,13 @@ std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activa
     auto stop = [&](double lo, double hi) { return hi - lo <= 1e-13; };
     const auto br =
         boost::math::tools::toms748_solve(g, scan.y0[i], scan.y0[i + 1], fa, fb, stop, iters);
+    // A sign change of P(y) - y across a jump of P (a grazing take-off) is no fixed point:
+    // the bracket's ends then still differ by the jump (section_basin.hpp locates them).
+    const ApexReturn ra = apex_return(model, activation, br.first, options.simulation);
+    const ApexReturn rb = apex_return(model, activation, br.second, options.simulation);
+    if (!ra.ok || !rb.ok || ra.reversals != rb.reversals ||
+        std::abs(rb.next_apex - ra.next_apex) > kFixedPointJump)
+      continue;
     FixedPoint fp;
     fp.y = 0.5 * (br.first + br.second);
     const ApexReturn r = apex_return(model, activation, fp.y, options.simulation);

@@ -19,6 +19,7 @@ ApexReturn apex_return(const HopperModel& model, const Activation& activation, d
   r.ok = hop.status == HopStatus::apex;
   r.next_apex = hop.end.y;
   r.period = hop.duration;
+  r.reversals = hop.reversals;
   return r;
 }
 

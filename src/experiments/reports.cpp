@@ -1,5 +1,7 @@
 #include "hopper/experiments/reports.hpp"
 
+#include <cmath>
+
 #include "hopper/activation/profile_measures.hpp"
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/common/errors.hpp"
@@ -70,10 +72,10 @@ FixedPoint controller_orbit(const Controller& c) {
   return fp;
 }
 
-nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
-                                 double hi, int points) {
+nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation,
+                                 const ReturnMapScan& scan) {
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& fp : find_fixed_points(model, activation, lo, hi, points)) {
+  for (const auto& fp : fixed_points_of_scan(model, activation, scan)) {
     const Monodromy m = compute_monodromy(model, activation, fp.y);
     list.push_back({{"y", fp.y},
                     {"period", fp.period},
@@ -83,11 +85,22 @@ nlohmann::json fixed_points_json(const HopperModel& model, const Activation& act
   return list;
 }
 
-nlohmann::json return_map_report(const Controller& c, double lo, double hi, int points) {
+nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
+                                 double hi, int points) {
+  return fixed_points_json(model, activation, scan_return_map(model, activation, lo, hi, points));
+}
+
+nlohmann::json return_map_report(const Controller& c, const ReturnMapScan& scan) {
+  const double lo = scan.y0.front(), hi = scan.y0.back();
   return {{"controller", c.label},
           {"range", {lo, hi}},
-          {"points", points},
-          {"fixed_points", fixed_points_json(*c.model, *c.activation, lo, hi, points)}};
+          {"points", scan.y0.size()},
+          {"fixed_points", fixed_points_json(*c.model, *c.activation, scan)},
+          {"jumps", jumps_json(locate_jumps(*c.model, *c.activation, scan, SimulationOptions{}))}};
+}
+
+nlohmann::json return_map_report(const Controller& c, double lo, double hi, int points) {
+  return return_map_report(c, scan_return_map(*c.model, *c.activation, lo, hi, points));
 }
 
 nlohmann::json simulation_report(const Controller& c, const State& start, const Simulation& sim,
@@ -136,6 +149,54 @@ nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const Li
     result["closest_diverging"] = {{"y_m", r.closest_diverging[0]},
                                    {"ta_s", r.closest_diverging[1]},
                                    {"ydot_mps", r.closest_diverging[2]}};
+  return result;
+}
+
+nlohmann::json witness_json(const LimWitness& w) {
+  nlohmann::json j = {{"confirmed", w.confirmed}, {"y_m", w.start[0]},
+                      {"ta_s", w.start[1]},       {"ydot_mps", w.start[2]},
+                      {"distance", w.distance},   {"fate", witness_fate(w)},
+                      {"first_apex_m", nullptr}};
+  if (w.first_hop_ok) j["first_apex_m"] = w.first_apex;
+  return j;
+}
+
+nlohmann::json jumps_json(const std::vector<MapJump>& jumps) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const MapJump& m : jumps) {
+    nlohmann::json j = {{"y_m", m.y},           {"left_m", nullptr},      {"right_m", nullptr},
+                        {"left_ok", m.left_ok}, {"right_ok", m.right_ok}, {"cause", m.cause}};
+    if (m.left_ok) j["left_m"] = m.left;
+    if (m.right_ok) j["right_m"] = m.right;
+    out.push_back(j);
+  }
+  return out;
+}
+
+nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
+                                   const VerifiedLimResult& r) {
+  const SectionBasin& s = r.section;
+  nlohmann::json result = {{"system", to_json(c.system)},
+                           {"controller", c.label},
+                           {"method", "verified"},
+                           {"LIM" + std::to_string(r.dimension) + "_verified", r.lim},
+                           {"y_star", orbit.y},
+                           {"dimension", r.dimension},
+                           {"R_initial", r.R_box},
+                           {"limited_by_box", r.limited_by_box},
+                           {"witness", nullptr},
+                           {"section_bound", nullptr},
+                           {"section",
+                            {{"lower_m", s.lower},
+                             {"upper_m", s.upper},
+                             {"radius", s.radius},
+                             {"contraction_radius", s.contraction_radius},
+                             {"jumps", jumps_json(s.jumps)}}},
+                           {"resolution", {r.resolution[0], r.resolution[1], r.resolution[2]}},
+                           {"samples", r.samples},
+                           {"apex_returns", r.apex_returns}};
+  if (!r.limited_by_box) result["witness"] = witness_json(r.witness);
+  if (std::isfinite(r.section_bound)) result["section_bound"] = r.section_bound;
   return result;
 }
 

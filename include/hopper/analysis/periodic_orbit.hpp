@@ -37,5 +37,10 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
 std::vector<FixedPoint> find_fixed_points(const HopperModel& model, const Activation& activation,
                                           double y_lo, double y_hi, int points,
                                           const FixedPointOptions& options = {});
+/// The same from a scan already taken (ascending heights); its simulation settings should be
+/// options.simulation. A sign change across a jump of P is not a fixed point.
+std::vector<FixedPoint> fixed_points_of_scan(const HopperModel& model, const Activation& activation,
+                                             const ReturnMapScan& scan,
+                                             const FixedPointOptions& options = {});
 
 }  // namespace hopper

@@ -13,6 +13,7 @@ struct ApexReturn {
   HopStatus status = HopStatus::apex;
   double next_apex = 0;  ///< P(y0) [m]
   double period = 0;     ///< apex-to-apex time [s]
+  int reversals = 0;     ///< ydot sign changes in the stance (1 on a normal hop)
 };
 
 /// P(y0). Heights at or below l0 are not on the section: ok = false, status fell.

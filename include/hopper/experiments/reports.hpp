@@ -14,6 +14,7 @@
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/model/simulator.hpp"
 
@@ -50,10 +51,16 @@ FixedPoint controller_orbit(const Controller& c);
 /// [{"y" [m], "period" [s], "floquet" (monodromy; secant slope if it failed), "stable"}].
 nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation, double lo,
                                  double hi, int points);
+/// The same from a scan already taken.
+nlohmann::json fixed_points_json(const HopperModel& model, const Activation& activation,
+                                 const ReturnMapScan& scan);
 
 /// `hopper returnmap` (without the "out" path): {"controller", "range": [lo, hi], "points",
-/// "fixed_points"}.
+/// "fixed_points", "jumps"}: the discontinuities of P (grazing take-off, failed hops), which
+/// are never fixed points, as jumps_json.
 nlohmann::json return_map_report(const Controller& c, double lo, double hi, int points);
+/// The same from a scan already taken (the returnmap command writes it and reports on it).
+nlohmann::json return_map_report(const Controller& c, const ReturnMapScan& scan);
 
 /// `hopper simulate` summary: {"controller", "system", "start": {y, ydot, ta}, "hops",
 /// "status", "time_s", "apex_heights_m", "rows"} (rows: samples delivered to the sink).
@@ -71,6 +78,21 @@ LimScheme parse_lim_scheme(const std::string& name);
 /// diverged "closest_diverging": {y_m, ta_s, ydot_mps}}.
 nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const LimOptions& options,
                           const LimResult& r);
+
+/// The witness of a verified LIM: {"confirmed", "y_m", "ta_s", "ydot_mps", "distance", "fate",
+/// "first_apex_m" (null when the first hop failed)}.
+nlohmann::json witness_json(const LimWitness& w);
+
+/// `hopper lim --method verified`: {"system", "controller", "method": "verified",
+/// "LIM<d>_verified", "y_star", "dimension", "R_initial", "limited_by_box", "witness",
+/// "section_bound", "section": {lower, upper, radius, contraction_radius, jumps}, "resolution",
+/// "samples", "apex_returns"}.
+nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
+                                   const VerifiedLimResult& r);
+
+/// The jumps of the apex map as JSON: [{"y_m", "left_m", "right_m", "left_ok", "right_ok",
+/// "cause"}] (a side whose hop fails has null as its limit).
+nlohmann::json jumps_json(const std::vector<MapJump>& jumps);
 
 /// `hopper basin` (without the "out" path): {"system", "controller", "plane", "grid": [nx, ny],
 /// "y_star", "radius", "radius_limited_by_grid", "converging_points", "points", "apex_returns",

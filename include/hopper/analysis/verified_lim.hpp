@@ -1,0 +1,68 @@
+#pragma once
+// The verified LIM: the radius of the largest ball (Table 3 weights and box) around the
+// fixed point whose every start converges, computed so that no non-converging set wider
+// than a stated resolution can be missed, with a witness (docs/lim.md, "The verified LIM").
+//
+// Every start reaches the apex section after its first hop, so it converges iff that hop
+// succeeds and its first apex lies in the section basin of y* (section_basin.hpp). The
+// section basin's boundaries are located exactly (jumps, failed hops, unstable fixed
+// points); the set of starts is then searched by branch and bound over boxes, nearest box
+// first: a box is certified when the hull of its first apexes (corners and centre, padded by
+// the curvature the centre shows) lies inside the certified section, otherwise it is halved,
+// down to the resolution. The first box at the resolution that cannot be certified bounds
+// the radius; its non-converging start is the witness. A thin failing set in the starts is
+// thus found through the values it maps to, whatever its width in the starts.
+#include <array>
+#include <string>
+
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/section_basin.hpp"
+
+namespace hopper {
+
+/// Bounds of the branch and bound (memory: ~48 bytes per first-hop sample).
+constexpr long kVerifiedLimMaxSamples = 20'000'000;
+
+struct VerifiedLimOptions {
+  /// Dimension, box, weights, simulation settings and interrupt of the LIM (Table 3); the
+  /// DynIn sampling fields (iterations, cells, seed, scheme, ...) are not used.
+  LimOptions lim;
+  /// Finest box side in (y [m], t_a [s], ydot [m/s]): a non-converging set wider than this
+  /// in every coordinate cannot be missed. Also the section's grid spacing (y).
+  std::array<double, 3> resolution{1e-4, 1e-4, 1e-4};
+  /// Boxes larger than the search region / 2^min_depth are never certified (their hull is
+  /// estimated from too few samples).
+  int min_depth = 5;
+  long max_samples = 4'000'000;  ///< first-hop samples at most, <= kVerifiedLimMaxSamples
+  int threads = 0;               ///< 0: the default thread count
+  int witness_hops = 500;        ///< hop limit when a witness is simulated
+
+  std::string check() const;  ///< empty if valid
+  void validate() const;      ///< throws InputError
+};
+
+struct VerifiedLimResult : Outcome {
+  int dimension = 1;
+  double lim = 0;               ///< the verified radius [1] (weighted distance)
+  double R_box = 0;             ///< distance of the fixed point to the box boundary
+  bool limited_by_box = false;  ///< no uncertified start within the box: lim = R_box
+  LimPoint fixed_point{};
+  LimWitness witness;                  ///< the nearest non-converging start found
+  double section_bound = 0;            ///< distance to the nearest failure on the section (1-D map)
+  SectionBasin section;                ///< the section basin the search relies on
+  std::array<double, 3> resolution{};  ///< finest box side reached per coordinate
+  long apex_returns = 0;
+  long samples = 0;          ///< first-hop samples of the branch and bound
+  long boxes_certified = 0;  ///< boxes certified (at any depth)
+
+  /// "verified LIM2 = 0.07572 (witness y = 1.00005 m, t_a = 0 s: other_attractor)" or why none.
+  std::string brief() const;
+};
+
+/// The verified LIM of the fixed point (y_star, 0, 0). Throws InputError for invalid options;
+/// an interrupted run or an exhausted sample budget is a result (not ok) whose lim is the
+/// radius certified so far (a lower bound).
+VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activation& activation,
+                                       double y_star, const VerifiedLimOptions& options);
+
+}  // namespace hopper

@@ -1,0 +1,409 @@
+#include "hopper/analysis/verified_lim.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+#include <vector>
+
+#include "hopper/common/errors.hpp"
+#include "hopper/common/parallel.hpp"
+
+namespace hopper {
+
+namespace {
+
+constexpr double kImageError = 1e-9;  // integration error of a first apex, with margin [m]
+constexpr int kMaxLevel = 20;         // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
+constexpr std::size_t kBatch = 512;   // boxes whose samples are computed together
+
+/// One first hop from a start of the box.
+struct Sample {
+  bool ok = false;  ///< the first hop reached an apex
+  HopStatus status = HopStatus::apex;
+  double first_apex = 0;
+};
+
+/// A box of the branch and bound: depth and index per axis on the dyadic subdivision.
+struct Box {
+  int depth = 0;
+  std::array<std::uint32_t, 3> index{};
+  double distance = 0;  ///< weighted distance of its nearest point to the fixed point
+};
+struct Farther {
+  bool operator()(const Box& a, const Box& b) const { return a.distance > b.distance; }
+};
+
+/// The search region (the ball's bounding box within the LIM box) and its lattice.
+struct Region {
+  int dim = 2;
+  int level = 1;  ///< lattice points per axis: 2^level + 1
+  int max_depth = 0;
+  std::array<double, 3> lo{}, hi{}, w{};
+  LimPoint centre{};
+
+  double coordinate(int axis, std::uint64_t n) const {
+    return lo[axis] + (hi[axis] - lo[axis]) * static_cast<double>(n) / std::ldexp(1.0, level);
+  }
+  std::uint64_t key(const std::array<std::uint64_t, 3>& n) const {
+    const std::uint64_t side = (std::uint64_t{1} << level) + 1;
+    return n[0] + side * (n[1] + side * n[2]);
+  }
+  LimPoint point(const std::array<std::uint64_t, 3>& n) const {
+    LimPoint p{0, 0, 0};
+    for (int i = 0; i < dim; ++i) p[i] = coordinate(i, n[i]);
+    return p;
+  }
+  double distance(const LimPoint& p) const {
+    double s = 0;
+    for (int i = 0; i < dim; ++i) s += w[i] * (p[i] - centre[i]) * (p[i] - centre[i]);
+    return std::sqrt(s);
+  }
+  /// Lattice coordinates of the box's corners (2^dim) and centre (last).
+  std::vector<std::array<std::uint64_t, 3>> sample_points(const Box& b) const {
+    const std::uint64_t span = std::uint64_t{1} << (level - b.depth);
+    std::vector<std::array<std::uint64_t, 3>> pts;
+    for (int c = 0; c < (1 << dim); ++c) {
+      std::array<std::uint64_t, 3> n{0, 0, 0};
+      for (int i = 0; i < dim; ++i) n[i] = (b.index[i] + ((c >> i) & 1)) * span;
+      pts.push_back(n);
+    }
+    std::array<std::uint64_t, 3> m{0, 0, 0};
+    for (int i = 0; i < dim; ++i) m[i] = b.index[i] * span + span / 2;
+    pts.push_back(m);
+    return pts;
+  }
+  double box_distance(const Box& b) const {
+    const std::uint64_t span = std::uint64_t{1} << (level - b.depth);
+    double s = 0;
+    for (int i = 0; i < dim; ++i) {
+      const double a = coordinate(i, b.index[i] * span), c = coordinate(i, (b.index[i] + 1) * span);
+      const double d = centre[i] < a ? a - centre[i] : centre[i] > c ? centre[i] - c : 0.0;
+      s += w[i] * d * d;
+    }
+    return std::sqrt(s);
+  }
+};
+
+/// How far F may stray outside the hull of a box's samples: twice the curvature the centre
+/// shows plus a quarter of the spread. When the samples fall into two groups split by a gap
+/// wider than half their spread, the box holds a jump of F (both sides sampled): the
+/// curvature estimate means nothing there, and each side may stray by half its own spread.
+double padding(std::vector<double> values, double centre_deviation) {
+  std::sort(values.begin(), values.end());
+  const double spread = values.back() - values.front();
+  double gap = 0;
+  std::size_t cut = 0;
+  for (std::size_t i = 1; i < values.size(); ++i)
+    if (values[i] - values[i - 1] > gap) {
+      gap = values[i] - values[i - 1];
+      cut = i;
+    }
+  if (gap > 0.5 * spread && spread > 0) {
+    const double low = values[cut - 1] - values.front(), high = values.back() - values[cut];
+    return 0.5 * std::max(low, high) + kImageError;
+  }
+  return 2 * centre_deviation + 0.25 * spread + kImageError;
+}
+
+}  // namespace
+
+std::string VerifiedLimOptions::check() const {
+  if (const std::string e = lim.check(); !e.empty()) return e;
+  for (int i = 0; i < 3; ++i)
+    if (!(resolution[i] >= 1e-6 && resolution[i] <= 0.1))
+      return "verified LIM resolution must lie in [1e-6, 0.1] per coordinate";
+  if (min_depth < 0 || min_depth > 12) return "verified LIM min_depth must lie in [0, 12]";
+  if (max_samples < 100 || max_samples > kVerifiedLimMaxSamples)
+    return "verified LIM samples must lie in [100, " + std::to_string(kVerifiedLimMaxSamples) + "]";
+  if (witness_hops < 1 || witness_hops > 100000) return "witness hop limit must lie in [1, 100000]";
+  return {};
+}
+
+void VerifiedLimOptions::validate() const {
+  const std::string e = check();
+  if (!e.empty()) throw InputError(e);
+}
+
+std::string VerifiedLimResult::brief() const {
+  char buf[256];
+  const std::string what = "verified LIM" + std::to_string(dimension);
+  if (!ok() &&
+      !(termination == Termination::no_convergence || termination == Termination::interrupted))
+    return "no " + what + ": " + message;
+  if (limited_by_box) {
+    std::snprintf(buf, sizeof buf, "%s >= %.5f (the box: every start within it converges)",
+                  what.c_str(), lim);
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "%s = %.5f (witness y = %.6f m, t_a = %.5f s, ydot = %.5f m/s: %s)%s", what.c_str(),
+                lim, witness.start[0], witness.start[1], witness.start[2],
+                witness_fate(witness).c_str(), ok() ? "" : " -- incomplete, a lower bound");
+  return buf;
+}
+
+VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activation& activation,
+                                       double y_star, const VerifiedLimOptions& options) {
+  options.validate();
+  const LimOptions& lo = options.lim;
+  const int d = lo.dimension;
+  const double l0 = model.params().l0;
+  VerifiedLimResult res;
+  res.dimension = d;
+  res.fixed_point = {y_star, 0.0, 0.0};
+
+  // The section basin (the 1-D map) first: LIM1 is its radius, and it decides every start.
+  SectionBasinOptions so;
+  so.resolution = options.resolution[0];
+  so.y_hi = lo.y_hi;
+  so.criteria.simulation = lo.simulation;
+  so.criteria.max_hops = options.witness_hops;
+  so.threads = options.threads;
+  so.interrupt = lo.interrupt;
+  res.section = compute_section_basin(model, activation, y_star, so);
+  res.apex_returns += res.section.apex_returns;
+  if (!res.section.ok()) {
+    res.fail(res.section.message, res.section.termination);
+    return res;
+  }
+  const SectionBasin& sb = res.section;
+  const double sw = std::sqrt(lo.weight_y);
+
+  // Box (Table 3) and the distance of the fixed point to it.
+  Region rg;
+  rg.dim = d;
+  const std::array<double, 3> box_lo{lo.y_lo.value_or(d == 1 ? l0 : 0.0), lo.ta_lo, lo.ydot_lo};
+  const std::array<double, 3> box_hi{lo.y_hi, lo.ta_hi, lo.ydot_hi};
+  rg.w = {lo.weight_y, lo.weight_ta, lo.weight_ydot};
+  rg.centre = res.fixed_point;
+  res.R_box = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < d; ++i) {
+    const double s = std::sqrt(rg.w[i]);
+    res.R_box =
+        std::min({res.R_box, s * (rg.centre[i] - box_lo[i]), s * (box_hi[i] - rg.centre[i])});
+  }
+  if (!(res.R_box > 0)) {
+    res.fail("the fixed point y* = " + std::to_string(y_star) + " m lies outside the LIM box");
+    return res;
+  }
+
+  // The section line (t_a = 0, ydot = 0) lies in every ball: its failures bound the radius.
+  double section_failure = std::numeric_limits<double>::infinity();
+  const bool bottom = sb.lower <= sb.pieces.front().lo, top = sb.upper >= sb.pieces.back().hi;
+  if (!bottom) section_failure = std::min(section_failure, sw * (y_star - sb.lower));
+  if (!top) section_failure = std::min(section_failure, sw * (sb.upper - y_star));
+  res.section_bound = section_failure;
+
+  if (d == 1) {  // the section itself: the box is [l0, y_hi]
+    res.lim = std::min(sw * sb.radius, res.R_box);
+    res.limited_by_box = sb.limited_by_box;
+    res.witness = sb.witness;
+    res.witness.distance = sw * sb.witness.distance;
+    res.resolution = {sb.resolution, 0, 0};
+    res.termination = Termination::converged;
+    return res;
+  }
+
+  // Region: the ball's bounding box; the lattice fine enough for the resolution.
+  for (int i = 0; i < d; ++i) {
+    const double half = res.R_box / std::sqrt(rg.w[i]);
+    rg.lo[i] = std::max(box_lo[i], rg.centre[i] - half);
+    rg.hi[i] = std::min(box_hi[i], rg.centre[i] + half);
+    int depth = 0;
+    while (depth < kMaxLevel - 1 &&
+           (rg.hi[i] - rg.lo[i]) / std::ldexp(1.0, depth) > options.resolution[i])
+      ++depth;
+    rg.max_depth = std::max(rg.max_depth, depth);
+  }
+  rg.level = rg.max_depth + 1;
+  for (int i = 0; i < d; ++i)
+    res.resolution[i] = (rg.hi[i] - rg.lo[i]) / std::ldexp(1.0, rg.max_depth);
+
+  BasinCriteria crit;
+  crit.y_star = y_star;
+  crit.neighbourhood = sb.contraction_radius;
+  crit.escape_height = lo.y_hi;
+  crit.max_hops = options.witness_hops;
+  crit.simulation = lo.simulation;
+
+  std::unordered_map<std::uint64_t, Sample> samples;
+  auto first_hop = [&](const LimPoint& p) {
+    const Hop hop = next_apex(model, activation, lim_state(p), lo.simulation);
+    Sample s;
+    s.status = hop.status;
+    s.ok = hop.status == HopStatus::apex;
+    s.first_apex = hop.end.y;
+    return s;
+  };
+  auto converging_value = [&](const Sample& s) {
+    return s.ok && sb.certified(s.first_apex - kImageError, s.first_apex + kImageError);
+  };
+
+  std::priority_queue<Box, std::vector<Box>, Farther> queue;
+  {
+    Box root;
+    root.distance = 0;
+    queue.push(root);
+  }
+  double best = std::numeric_limits<double>::infinity();  // nearest uncertified finest box
+  std::vector<Box> failures;                              // such boxes, to find a witness
+  std::vector<Box> batch;
+  std::vector<double> values;
+  std::vector<std::uint64_t> missing_keys;
+  std::vector<LimPoint> missing_points;
+  bool budget = false, interrupted = false;
+  while (!queue.empty() && queue.top().distance < std::min(best, res.R_box)) {
+    batch.clear();
+    while (!queue.empty() && batch.size() < kBatch &&
+           queue.top().distance < std::min(best, res.R_box)) {
+      batch.push_back(queue.top());
+      queue.pop();
+    }
+    // The samples this batch needs, computed in parallel (each is independent).
+    missing_keys.clear();
+    missing_points.clear();
+    for (const Box& b : batch)
+      for (const auto& n : rg.sample_points(b)) {
+        const std::uint64_t k = rg.key(n);
+        if (samples.count(k)) continue;
+        samples.emplace(k, Sample{});
+        missing_keys.push_back(k);
+        missing_points.push_back(rg.point(n));
+      }
+    std::vector<Sample> computed(missing_points.size());
+    parallel_for(missing_points.size(), options.threads,
+                 [&](std::size_t i) { computed[i] = first_hop(missing_points[i]); });
+    for (std::size_t i = 0; i < missing_keys.size(); ++i) samples[missing_keys[i]] = computed[i];
+    res.samples += static_cast<long>(computed.size());
+    res.apex_returns += static_cast<long>(computed.size());
+
+    for (const Box& b : batch) {
+      const auto pts = rg.sample_points(b);
+      bool all_ok = true;
+      double mn = std::numeric_limits<double>::infinity(), mx = -mn, corner_sum = 0;
+      values.clear();
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        const Sample& s = samples[rg.key(pts[j])];
+        values.push_back(s.first_apex);
+        all_ok = all_ok && s.ok;
+        mn = std::min(mn, s.first_apex);
+        mx = std::max(mx, s.first_apex);
+        if (j + 1 < pts.size()) corner_sum += s.first_apex;
+      }
+      bool certified = false;
+      if (all_ok) {
+        const double centre = samples[rg.key(pts.back())].first_apex;
+        const double dev = std::abs(centre - corner_sum / static_cast<double>(pts.size() - 1));
+        if (b.depth >= rg.max_depth) {
+          // At the resolution: the samples' hull decides (what rests on the resolution).
+          certified = sb.certified(mn - kImageError, mx + kImageError);
+        } else if (b.depth >= options.min_depth) {
+          // The whole hull, gap included: a steep but continuous F takes every value between.
+          const double pad = padding(values, dev);
+          certified = sb.certified(mn - pad, mx + pad);
+        }
+      }
+      if (certified) {
+        ++res.boxes_certified;
+        continue;
+      }
+      if (b.depth >= rg.max_depth) {
+        if (b.distance < best) best = b.distance;
+        failures.push_back(b);
+        continue;
+      }
+      for (int c = 0; c < (1 << d); ++c) {  // halve every axis
+        Box child;
+        child.depth = b.depth + 1;
+        for (int i = 0; i < d; ++i) child.index[i] = 2 * b.index[i] + ((c >> i) & 1);
+        child.distance = rg.box_distance(child);
+        if (child.distance < std::min(best, res.R_box)) queue.push(child);
+      }
+    }
+    if (res.samples >= options.max_samples) {
+      budget = true;
+      break;
+    }
+    if (lo.interrupt.requested()) {
+      interrupted = true;
+      break;
+    }
+  }
+  const double frontier =
+      queue.empty() ? std::numeric_limits<double>::infinity() : queue.top().distance;
+
+  // The radius: the nearest uncertified box at the resolution, the section's own failures
+  // and the box, whichever is nearest.
+  res.lim = std::min({best, section_failure, res.R_box});
+  if (budget || interrupted) res.lim = std::min(res.lim, frontier);
+  res.limited_by_box = !(budget || interrupted) && res.lim >= res.R_box;
+
+  // Witness: simulate the candidate starts of the failing boxes, nearest first.
+  auto confirm = [&](const LimPoint& p) {
+    const TrajectoryOutcome o = classify_trajectory(model, activation, lim_state(p), crit);
+    res.apex_returns += o.hops;
+    if (converged(o.fate)) return false;
+    const Sample s = first_hop(p);
+    ++res.apex_returns;
+    res.witness.confirmed = true;
+    res.witness.start = p;
+    res.witness.distance = rg.distance(p);
+    res.witness.fate = o.fate;
+    res.witness.first_hop_ok = s.ok;
+    res.witness.first_apex = s.ok ? s.first_apex : 0.0;
+    return true;
+  };
+  std::sort(failures.begin(), failures.end(),
+            [](const Box& a, const Box& b) { return a.distance < b.distance; });
+  constexpr std::size_t kWitnessBoxes = 64;
+  bool found = false;
+  if (section_failure <= best && sb.witness.confirmed) {
+    res.witness = sb.witness;
+    res.witness.distance = sw * sb.witness.distance;
+    found = true;
+  }
+  for (std::size_t f = 0; !found && f < std::min(failures.size(), kWitnessBoxes); ++f) {
+    auto pts = rg.sample_points(failures[f]);
+    std::sort(pts.begin(), pts.end(), [&](const auto& a, const auto& b) {
+      return rg.distance(rg.point(a)) < rg.distance(rg.point(b));
+    });
+    for (const auto& n : pts) {
+      if (converging_value(samples[rg.key(n)])) continue;
+      if (confirm(rg.point(n))) {
+        found = true;
+        break;
+      }
+    }
+  }
+  if (!found && sb.witness.confirmed && std::isfinite(section_failure)) {
+    res.witness = sb.witness;
+    res.witness.distance = sw * sb.witness.distance;
+    found = true;
+  }
+  if (!found && !res.limited_by_box && !failures.empty()) {
+    res.witness.confirmed = false;  // the nearest uncertified start, not shown to fail
+    auto pts = rg.sample_points(failures.front());
+    res.witness.start = rg.point(pts.front());
+    res.witness.distance = rg.distance(res.witness.start);
+  }
+
+  if (interrupted) {
+    res.fail("verified LIM" + std::to_string(d) + " interrupted", Termination::interrupted);
+    return res;
+  }
+  if (budget) {
+    res.fail("verified LIM" + std::to_string(d) + ": sample budget of " +
+                 std::to_string(options.max_samples) +
+                 " first hops exhausted; the value is the radius certified so far",
+             Termination::no_convergence);
+    return res;
+  }
+  res.termination = Termination::converged;
+  return res;
+}
+
+}  // namespace hopper

@@ -1,0 +1,226 @@
+// The verified LIM (section basin + branch and bound, docs/lim.md) against independent
+// truths: a witness that plain simulation confirms, brute-force basins, DynIn's estimate on
+// the six a_S, and a direct 1-D classification of every committed profile's section.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <string>
+
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/return_map.hpp"
+#include "hopper/analysis/section_basin.hpp"
+#include "hopper/analysis/verified_lim.hpp"
+#include "hopper/experiments/controller.hpp"
+
+namespace hopper {
+namespace {
+
+const std::string kSource = HOPPER_SOURCE_DIR;
+// robust_constant-hill.json as the DynIn-maximising search left it: DynIn reports the box
+// (LIM2 = 1.0758) while y = 1.00005 m on the section sinks to rest at l0.
+const std::string kThinProfile = kSource + "/tests/data/thin_failing_set_constant-hill.json";
+
+struct Orbit {
+  Controller c;
+  double y_star = 0;
+};
+
+Orbit load(const std::string& path) {
+  Orbit o;
+  o.c = controller_from_file(path, SystemOverrides{}, SystemSpec{});
+  const FixedPoint fp = find_periodic_orbit(*o.c.model, *o.c.activation, o.c.start_height);
+  EXPECT_TRUE(fp.ok()) << path << ": " << fp.message;
+  o.y_star = fp.y;
+  return o;
+}
+
+Orbit symmetric(ForceLength fl, ForceVelocity fv) {
+  Orbit o;
+  o.c = symmetric_controller(SystemSpec{fl, fv, Parameters{}});
+  const FixedPoint fp = find_periodic_orbit(*o.c.model, *o.c.activation, o.c.start_height);
+  EXPECT_TRUE(fp.ok()) << fp.message;
+  o.y_star = fp.y;
+  return o;
+}
+
+VerifiedLimResult verified(const Orbit& o, int dim) {
+  VerifiedLimOptions opt;
+  opt.lim.dimension = dim;
+  return compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
+}
+
+/// Plain simulation, independent of every classification rule: whether any of `hops` apexes
+/// from `start` comes within 1e-3 m of y* (a converging start gets there within ~60 hops).
+bool reaches_orbit(const Orbit& o, const State& start, long hops) {
+  bool near = false;
+  simulate_hops(*o.c.model, *o.c.activation, start, hops, SimulationOptions{},
+                [&](const Hop& h, double) {
+                  if (h.status == HopStatus::apex && std::abs(h.end.y - o.y_star) < 1e-3)
+                    near = true;
+                  return !near;
+                });
+  return near;
+}
+
+TEST(VerifiedLim, ThinFailingSetIsFoundWhereDynInSeesTheBox) {
+  const Orbit o = load(kThinProfile);
+  // The blind spot this guards against: DynIn's sampler reports the box.
+  LimOptions dyn;
+  dyn.dimension = 2;
+  const LimResult d = compute_lim(*o.c.model, *o.c.activation, o.y_star, dyn);
+  ASSERT_TRUE(d.ok()) << d.message;
+  EXPECT_GT(d.lim, 1.0);
+  // The start named in the issue: on the section just above l0, it never reaches the orbit.
+  EXPECT_FALSE(reaches_orbit(o, section_state(1.00005), 300));
+
+  const VerifiedLimResult v = verified(o, 2);
+  ASSERT_TRUE(v.ok()) << v.message;
+  EXPECT_FALSE(v.limited_by_box);
+  EXPECT_LE(v.lim, 0.0757) << v.brief();
+  EXPECT_GT(v.lim, 0.0) << v.brief();
+  ASSERT_TRUE(v.witness.confirmed) << v.brief();
+  EXPECT_LE(v.witness.distance, v.lim + 2e-4);  // the witness sits at the radius found
+  EXPECT_FALSE(reaches_orbit(o, lim_state(v.witness.start), 300)) << v.brief();
+}
+
+TEST(VerifiedLim, GrazingTakeOffIsAJumpNotAFixedPoint) {
+  const Orbit o = load(kThinProfile);
+  const double l0 = o.c.system.parameters.l0;
+  const ReturnMapScan scan = scan_return_map(*o.c.model, *o.c.activation, l0 + 1e-6, 1.01, 400);
+  const auto jumps = locate_jumps(*o.c.model, *o.c.activation, scan, SimulationOptions{});
+  ASSERT_FALSE(jumps.empty());
+  bool grazing = false;
+  for (const MapJump& j : jumps)
+    if (std::abs(j.y - 1.000137) < 2e-6 && j.cause == "grazing take-off") grazing = true;
+  EXPECT_TRUE(grazing);
+  for (const FixedPoint& fp : fixed_points_of_scan(*o.c.model, *o.c.activation, scan))
+    EXPECT_GT(std::abs(fp.y - 1.000137), 1e-5) << "the jump was listed as a fixed point";
+}
+
+TEST(VerifiedLim, HillHillSymmetricAgreesWithBruteForceBasin) {
+  const Orbit o = symmetric(ForceLength::hill, ForceVelocity::hill);
+  const VerifiedLimResult v = verified(o, 2);
+  ASSERT_TRUE(v.ok()) << v.message;
+  BasinOptions bo;
+  bo.plane = BasinPlane::y_ta;
+  bo.nx = bo.ny = 121;
+  const double w = 0.24;
+  bo.y_lo = o.y_star - w;
+  bo.y_hi = o.y_star + w;
+  bo.v_range = std::make_pair(-w, w);
+  const BasinResult b = compute_basin(*o.c.model, *o.c.activation, o.y_star, bo);
+  ASSERT_TRUE(b.ok()) << b.message;
+  ASSERT_FALSE(b.radius_limited_by_grid);
+  const double spacing = 2 * w / (bo.nx - 1);
+  // The brute-force radius is the distance to the nearest failing grid point: at most one
+  // spacing above the truth; the verified radius is at most its resolution below it.
+  EXPECT_LE(v.lim, b.radius + 1e-9) << v.brief() << " / " << b.brief();
+  EXPECT_GE(v.lim, b.radius - 1.5 * spacing) << v.brief() << " / " << b.brief();
+  EXPECT_NEAR(v.lim, 0.1616, 2e-3) << v.brief();  // Table 3 of the paper (DynIn 0.1616)
+}
+
+struct SymCase {
+  ForceLength fl;
+  ForceVelocity fv;
+  const char* name;
+};
+const SymCase kSix[] = {{ForceLength::constant, ForceVelocity::linear, "constant-linear"},
+                        {ForceLength::linear, ForceVelocity::linear, "linear-linear"},
+                        {ForceLength::hill, ForceVelocity::linear, "hill-linear"},
+                        {ForceLength::constant, ForceVelocity::hill, "constant-hill"},
+                        {ForceLength::linear, ForceVelocity::hill, "linear-hill"},
+                        {ForceLength::hill, ForceVelocity::hill, "hill-hill"}};
+
+TEST(VerifiedLim, NeverAboveDynInByMoreThanOneCellOnTheSixSymmetricDesigns) {
+  for (const SymCase& s : kSix) {
+    const Orbit o = symmetric(s.fl, s.fv);
+    for (int dim : {1, 2}) {
+      LimOptions dyn;
+      dyn.dimension = dim;
+      const LimResult d = compute_lim(*o.c.model, *o.c.activation, o.y_star, dyn);
+      ASSERT_TRUE(d.ok()) << s.name << ": " << d.message;
+      const VerifiedLimResult v = verified(o, dim);
+      ASSERT_TRUE(v.ok()) << s.name << ": " << v.message;
+      // Both are distances to real failures; DynIn's cells (Table 3: 701 per axis) can put
+      // it up to one cell on either side of the truth (docs/lim.md).
+      const double cell = (dyn.y_hi - (dim == 1 ? 1.0 : 0.0)) / dyn.cells;
+      EXPECT_LE(v.lim, d.lim + cell) << s.name << " LIM" << dim << ": " << v.brief();
+      if (v.lim > d.lim + 1e-4)
+        std::printf("[ note ] %s LIM%d: DynIn %.5f is below the verified %.5f\n", s.name, dim,
+                    d.lim, v.lim);
+      if (dim == 1) {  // LIM1 is the section's own radius: the return-map basin interval
+        const BasinInterval bi = basin_interval(*o.c.model, *o.c.activation, o.y_star);
+        ASSERT_TRUE(bi.ok()) << bi.message;
+        EXPECT_NEAR(v.lim, bi.radius, 1e-3) << s.name << ": " << v.brief() << " / " << bi.brief();
+      }
+    }
+  }
+}
+
+/// Distance from y* to the nearest section height (of `n` on (l0, 3]) that plain hop-by-hop
+/// classification finds non-converging; infinity if none.
+double direct_section_failure(const Orbit& o, int n) {
+  const double l0 = o.c.system.parameters.l0;
+  BasinCriteria crit;
+  crit.y_star = o.y_star;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= n; ++k) {
+    const double y = l0 + (3.0 - l0) * k / n;
+    if (std::abs(y - o.y_star) >= nearest) continue;
+    const TrajectoryOutcome t =
+        classify_trajectory(*o.c.model, *o.c.activation, section_state(y), crit);
+    if (!converged(t.fate)) nearest = std::abs(y - o.y_star);
+  }
+  return nearest;
+}
+
+TEST(VerifiedLim, OneDimensionalMapBoundsEveryCommittedProfile) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/results/activations")) {
+    if (entry.path().extension() != ".json") continue;
+    const Orbit o = load(entry.path().string());
+    const double bound = direct_section_failure(o, 400);
+    for (int dim : {1, 2}) {
+      const VerifiedLimResult v = verified(o, dim);
+      ASSERT_TRUE(v.ok()) << entry.path() << ": " << v.message;
+      EXPECT_LE(v.lim, bound + 1e-9) << entry.path() << " LIM" << dim << ": " << v.brief();
+      EXPECT_LE(v.lim, v.section_bound + 1e-12) << entry.path();
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 18);
+}
+
+TEST(VerifiedLim, ThreeDimensionsNeverExceedTwo) {
+  // The 2-D starts are 3-D starts with ydot = 0: the 3-D ball cannot be larger (the 3-D box
+  // is smaller too).
+  const Orbit o = symmetric(ForceLength::constant, ForceVelocity::linear);
+  const VerifiedLimResult v2 = verified(o, 2), v3 = verified(o, 3);
+  ASSERT_TRUE(v2.ok()) << v2.message;
+  ASSERT_TRUE(v3.ok()) << v3.message;
+  EXPECT_LE(v3.lim, v2.lim + 1e-4) << v3.brief() << " / " << v2.brief();
+  EXPECT_GT(v3.lim, 0.5 * v2.lim) << v3.brief();
+}
+
+TEST(VerifiedLim, RejectsBadOptions) {
+  VerifiedLimOptions o;
+  o.resolution[1] = 0;
+  EXPECT_FALSE(o.check().empty());
+  o = VerifiedLimOptions{};
+  o.max_samples = 10;
+  EXPECT_FALSE(o.check().empty());
+  o = VerifiedLimOptions{};
+  o.lim.dimension = 4;
+  EXPECT_FALSE(o.check().empty());
+  EXPECT_TRUE(VerifiedLimOptions{}.check().empty());
+}
+
+}  // namespace
+}  // namespace hopper
