@@ -186,13 +186,12 @@ TEST(VerifiedLim, OneDimensionalMapBoundsEveryCommittedProfile) {
   for (const auto& entry : std::filesystem::directory_iterator(kSource + "/results/activations")) {
     if (entry.path().extension() != ".json") continue;
     const Orbit o = load(entry.path().string());
-    const double bound = direct_section_failure(o, 400);
-    for (int dim : {1, 2}) {
-      const VerifiedLimResult v = verified(o, dim);
-      ASSERT_TRUE(v.ok()) << entry.path() << ": " << v.message;
-      EXPECT_LE(v.lim, bound + 1e-9) << entry.path() << " LIM" << dim << ": " << v.brief();
-      EXPECT_LE(v.lim, v.section_bound + 1e-12) << entry.path();
-    }
+    const double bound = direct_section_failure(o, 300);
+    const VerifiedLimResult v = verified(o, 2);
+    ASSERT_TRUE(v.ok()) << entry.path() << ": " << v.message;
+    EXPECT_LE(v.lim, bound + 1e-9) << entry.path() << ": " << v.brief();
+    EXPECT_LE(v.section.radius, bound + 1e-9) << entry.path() << " (LIM1): " << v.brief();
+    EXPECT_LE(v.lim, v.section_bound + 1e-12) << entry.path();
     ++checked;
   }
   EXPECT_GE(checked, 18);

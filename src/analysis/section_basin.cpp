@@ -145,7 +145,7 @@ void SectionBasinOptions::validate() const {
 }
 
 int SectionBasin::piece_index(double y) const {
-  if (pieces.empty() || !(y > l0) || y > pieces.back().hi) return -1;
+  if (pieces.empty() || !(y >= l0) || y > pieces.back().hi) return -1;
   // First piece whose top is >= y.
   auto it = std::lower_bound(pieces.begin(), pieces.end(), y,
                              [](const SectionPiece& p, double v) { return p.hi < v; });
@@ -153,7 +153,8 @@ int SectionBasin::piece_index(double y) const {
 }
 
 bool SectionBasin::certified(double lo, double hi) const {
-  const int k = piece_index(lo);
+  // An apex lies above l0: a hull reaching below it (by its padding) holds no more heights.
+  const int k = piece_index(std::max(lo, l0));
   if (k < 0 || !pieces[k].certified) return false;
   return run_end[k] >= hi;
 }
@@ -279,6 +280,8 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
     else
       b.pieces.push_back(failed_piece(lo, hi, ra.ok ? rb.status : ra.status));
   }
+
+  b.pieces.front().lo = b.l0;  // P is continuous down to l0 (the section's open end)
 
   // Seed: the symmetric neighbourhood of y* where P is a strict contraction towards y*,
   // judged on the grid (heights within 1e-7 m of y* are below the integration error).

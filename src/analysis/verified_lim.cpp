@@ -88,13 +88,15 @@ struct Region {
   }
 };
 
-/// How far F may stray outside the hull of a box's samples: twice the curvature the centre
-/// shows plus a quarter of the spread. When the samples fall into two groups split by a gap
-/// wider than half their spread, the box holds a jump of F (both sides sampled): the
-/// curvature estimate means nothing there, and each side may stray by half its own spread.
-double padding(std::vector<double> values, double centre_deviation) {
+/// Whether a box whose samples (corners and centre) reached an apex is certified: F may
+/// stray outside the samples' hull by twice the curvature the centre shows plus a quarter of
+/// the spread. When the samples fall into two groups split by a gap wider than half their
+/// spread, the box holds a jump of F (both sides sampled; the curvature estimate means
+/// nothing there): each side may stray by half its own spread, and the hull between them
+/// must be certified too (a steep but continuous F takes every value between).
+bool hull_certified(const SectionBasin& sb, std::vector<double> values, double centre_deviation) {
   std::sort(values.begin(), values.end());
-  const double spread = values.back() - values.front();
+  const double lo = values.front(), hi = values.back(), spread = hi - lo;
   double gap = 0;
   std::size_t cut = 0;
   for (std::size_t i = 1; i < values.size(); ++i)
@@ -103,10 +105,14 @@ double padding(std::vector<double> values, double centre_deviation) {
       cut = i;
     }
   if (gap > 0.5 * spread && spread > 0) {
-    const double low = values[cut - 1] - values.front(), high = values.back() - values[cut];
-    return 0.5 * std::max(low, high) + kImageError;
+    const double low_pad = 0.5 * (values[cut - 1] - lo) + kImageError;
+    const double high_pad = 0.5 * (hi - values[cut]) + kImageError;
+    return sb.certified(lo - kImageError, hi + kImageError) &&
+           sb.certified(lo - low_pad, values[cut - 1] + low_pad) &&
+           sb.certified(values[cut] - high_pad, hi + high_pad);
   }
-  return 2 * centre_deviation + 0.25 * spread + kImageError;
+  const double pad = 2 * centre_deviation + 0.25 * spread + kImageError;
+  return sb.certified(lo - pad, hi + pad);
 }
 
 }  // namespace
@@ -302,9 +308,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
           // At the resolution: the samples' hull decides (what rests on the resolution).
           certified = sb.certified(mn - kImageError, mx + kImageError);
         } else if (b.depth >= options.min_depth) {
-          // The whole hull, gap included: a steep but continuous F takes every value between.
-          const double pad = padding(values, dev);
-          certified = sb.certified(mn - pad, mx + pad);
+          certified = hull_certified(sb, values, dev);
         }
       }
       if (certified) {
@@ -366,20 +370,51 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
     res.witness.distance = sw * sb.witness.distance;
     found = true;
   }
+  // A box whose samples all converge spans an uncertified first-apex value z: F continuous
+  // along the segment between a sample below z and one above takes z somewhere (bisected).
+  auto bisect_towards_gap = [&](const std::vector<std::array<std::uint64_t, 3>>& pts) {
+    std::vector<std::pair<double, LimPoint>> vp;
+    for (const auto& n : pts) vp.push_back({samples[rg.key(n)].first_apex, rg.point(n)});
+    std::sort(vp.begin(), vp.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const int k = sb.piece_index(vp.front().first);
+    if (k < 0) return false;
+    for (std::size_t q = static_cast<std::size_t>(k); q < sb.pieces.size(); ++q) {
+      const SectionPiece& piece = sb.pieces[q];
+      if (piece.lo > vp.back().first) break;
+      if (piece.certified) continue;
+      const double z = 0.5 * (piece.lo + piece.hi);
+      LimPoint a = vp.front().second, b = vp.back().second;  // F(a) < z < F(b)
+      for (int step = 0; step < 60; ++step) {
+        LimPoint m{};
+        for (int i = 0; i < 3; ++i) m[i] = 0.5 * (a[i] + b[i]);
+        const Sample s = first_hop(m);
+        ++res.apex_returns;
+        if (!s.ok || !converging_value(s)) return confirm(m);
+        (s.first_apex < z ? a : b) = m;
+      }
+      return false;
+    }
+    return false;
+  };
   for (std::size_t f = 0; !found && f < std::min(failures.size(), kWitnessBoxes); ++f) {
     auto pts = rg.sample_points(failures[f]);
     std::sort(pts.begin(), pts.end(), [&](const auto& a, const auto& b) {
       return rg.distance(rg.point(a)) < rg.distance(rg.point(b));
     });
+    bool all_converging = true;
     for (const auto& n : pts) {
       if (converging_value(samples[rg.key(n)])) continue;
+      all_converging = false;
       if (confirm(rg.point(n))) {
         found = true;
         break;
       }
     }
+    if (!found && all_converging) found = bisect_towards_gap(pts);
   }
-  if (!found && sb.witness.confirmed && std::isfinite(section_failure)) {
+  // The section's own witness, when it lies at the radius found (within the resolution).
+  const double cell = *std::max_element(res.resolution.begin(), res.resolution.end());
+  if (!found && sb.witness.confirmed && sw * sb.witness.distance <= res.lim + 2 * cell) {
     res.witness = sb.witness;
     res.witness.distance = sw * sb.witness.distance;
     found = true;
