@@ -165,13 +165,17 @@ int run_compare(CompareArgs& args) {
     std::printf("%-4zu %-16s %-11s", r + 1, e.system.c_str(), e.controller.substr(0, 11).c_str());
     for (const auto& k : keys) {
       std::string cell = e.score.has(k) ? format_measure(e.score.values.at(k)) : "-";
+      if (e.score.limited_by_box(k)) cell = ">=" + cell;  // the box's distance, not ranked
       const auto paper = e.paper ? paper_value(*e.paper, k) : std::nullopt;
       if (paper) cell += " (" + format_measure(*paper) + ")";
       std::printf(" %17s", cell.c_str());
     }
     std::printf("\n");
   }
-  std::printf("(paper Table 2 value in parentheses; ranked by %s)\n", args.rank_by.c_str());
+  std::printf(
+      "(paper Table 2 value in parentheses; \">=\": no failing start inside the Table 3 box, "
+      "not ranked; *_verified: the verified LIM, docs/lim.md; ranked by %s)\n",
+      args.rank_by.c_str());
   return 0;
 }
 

@@ -28,7 +28,8 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SYSTEMS = ["constant-linear", "linear-linear", "hill-linear",
            "constant-hill", "linear-hill", "hill-hill"]
-MEASURES = ["y_max", "frequency", "floquet", "C_EL", "W_CE", "P_H", "P_W", "LIM1", "LIM2", "LIM3", "TV_a"]
+MEASURES = ["y_max", "frequency", "floquet", "C_EL", "W_CE", "P_H", "P_W", "LIM1", "LIM1_verified",
+            "LIM2", "LIM2_verified", "LIM3", "LIM3_verified", "TV_a"]
 MARKER = re.compile(r"(<!-- generated:(?P<name>[^ ]+) begin -->\n)(?P<body>.*?)(<!-- generated:(?P=name) end -->)",
                     re.S)
 
@@ -46,6 +47,8 @@ def table2(controller):
             if row["controller"] != controller:
                 continue
             text = fmt(float(row["value"])) if row["value"] else "–"
+            if row.get("limited_by_box") == "true":
+                text = "≥ " + text  # the Table 3 box's distance: no failure inside it
             if row["paper"]:
                 text += " (%s)" % fmt(float(row["paper"]))
             cells[(row["system"], row["measure"])] = text

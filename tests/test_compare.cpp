@@ -60,8 +60,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_TRUE(doc["provenance"].contains("version"));
   EXPECT_EQ(doc["options"]["seed"].get<int>(), 1);
 
-  // Files: the same content as stdout, a tidy CSV with 4 controllers x 12 measures (TV_a, a_max
-  // added).
+  // Files: the same content as stdout, a tidy CSV with 4 controllers x 15 measures (TV_a, a_max
+  // and the verified LIM1-3 added).
   for (const char* f : {"table2.md", "table2.csv", "table2.json"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
     EXPECT_FALSE(fs::exists(dir + "/" + f + ".tmp")) << f;
@@ -69,10 +69,10 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   std::ifstream csv(dir + "/table2.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference");
+  EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference,limited_by_box");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 48);
+  EXPECT_EQ(rows, 60);
 
   // Symmetric values equal the core analysis, and the paper columns are Table 2's.
   for (const auto& c : doc["controllers"]) {

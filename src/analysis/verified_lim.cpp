@@ -441,4 +441,49 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   return res;
 }
 
+LimMeasures compute_lim_measures(const HopperModel& model, const Activation& activation,
+                                 double y_star, const std::vector<int>& dimensions,
+                                 const LimOptions& base, bool verified) {
+  LimMeasures out;
+  auto note = [&](const std::string& key, const std::string& why) {
+    out.message += (out.message.empty() ? "" : "; ") + key + ": " + why;
+  };
+  for (int dim : dimensions) {
+    LimOptions lo = base;
+    lo.dimension = dim;
+    const std::string key = "LIM" + std::to_string(dim);
+    const LimResult r = compute_lim(model, activation, y_star, lo);
+    out.apex_returns += r.apex_returns;
+    out.stopped_early = out.stopped_early || r.stopped_early;
+    if (r.ok()) {
+      out.values[key] = r.lim;
+      if (r.lim >= r.R_initial * (1 - 1e-9)) out.box_limited.insert(key);
+    } else {
+      note(key, r.message);
+    }
+    if (r.termination == Termination::interrupted || lo.interrupt.requested()) {
+      out.interrupted = true;
+      break;
+    }
+    if (!verified) continue;
+    VerifiedLimOptions vo;
+    vo.lim = lo;
+    const VerifiedLimResult v = compute_verified_lim(model, activation, y_star, vo);
+    out.apex_returns += v.apex_returns;
+    const std::string vkey = key + "_verified";
+    if (v.ok()) {
+      out.values[vkey] = v.lim;
+      out.witnesses[vkey] = v.witness;
+      if (v.limited_by_box) out.box_limited.insert(vkey);
+    } else {
+      note(vkey, v.message);
+    }
+    if (v.termination == Termination::interrupted) {
+      out.interrupted = true;
+      break;
+    }
+  }
+  return out;
+}
+
 }  // namespace hopper

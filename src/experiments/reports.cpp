@@ -12,9 +12,12 @@ nlohmann::json lim_measures(const HopperModel& model, const Activation& activati
                             std::uint64_t seed) {
   LimOptions base;
   base.seed = seed;
-  const LimValues lims = compute_lims(model, activation, y_star, {1, 2, 3}, base);
+  const LimMeasures lims = compute_lim_measures(model, activation, y_star, {1, 2, 3}, base);
   if (!lims.message.empty()) throw ComputationError(lims.message);
-  return nlohmann::json(lims.values);
+  nlohmann::json out(lims.values);
+  out["limited_by_box"] = lims.box_limited;
+  for (const auto& [key, w] : lims.witnesses) out["witnesses"][key] = witness_json(w);
+  return out;
 }
 
 namespace {

@@ -5,9 +5,10 @@
 namespace hopper {
 
 const std::vector<std::string>& scorecard_keys() {
-  static const std::vector<std::string> kKeys = {"y_max", "frequency", "floquet", "C_EL",
-                                                 "W_CE",  "P_H",       "P_W",     "LIM1",
-                                                 "LIM2",  "LIM3",      "TV_a",    "a_max"};
+  static const std::vector<std::string> kKeys = {
+      "y_max",         "frequency",     "floquet",       "C_EL", "W_CE",
+      "P_H",           "P_W",           "LIM1",          "LIM2", "LIM3",
+      "LIM1_verified", "LIM2_verified", "LIM3_verified", "TV_a", "a_max"};
   return kKeys;
 }
 
@@ -34,9 +35,11 @@ Scorecard score_controller(const HopperModel& model, const Activation& activatio
     s.message = "orbit not asymptotically stable: no LIM";
     return s;
   }
-  const LimValues lims =
-      compute_lims(model, activation, m.y_max, options.lim_dimensions, options.lim);
+  const LimMeasures lims = compute_lim_measures(model, activation, m.y_max, options.lim_dimensions,
+                                                options.lim, options.verified_lim);
   s.values.insert(lims.values.begin(), lims.values.end());
+  s.box_limited = lims.box_limited;
+  s.witnesses = lims.witnesses;
   s.message = lims.message;
   s.apex_returns = lims.apex_returns;
   if (lims.interrupted) s.termination = Termination::interrupted;

@@ -13,7 +13,10 @@
 // the radius; its non-converging start is the witness. A thin failing set in the starts is
 // thus found through the values it maps to, whatever its width in the starts.
 #include <array>
+#include <map>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/section_basin.hpp"
@@ -64,5 +67,23 @@ struct VerifiedLimResult : Outcome {
 /// radius certified so far (a lower bound).
 VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activation& activation,
                                        double y_star, const VerifiedLimOptions& options);
+
+/// DynIn's LIM ("LIM<d>", the paper's procedure) and the verified one ("LIM<d>_verified") of
+/// each dimension asked for, as every measure table reports them.
+struct LimMeasures {
+  std::map<std::string, double> values;
+  std::map<std::string, LimWitness> witnesses;  ///< "LIM<d>_verified" -> its witness
+  /// Keys whose value is the distance to the Table 3 box (no failure found inside it): a
+  /// bound set by the box, never a measure to rank.
+  std::set<std::string> box_limited;
+  std::string message;  ///< dimensions that failed, by key
+  long apex_returns = 0;
+  bool stopped_early = false;  ///< some DynIn dimension stopped at LimOptions::stop_below
+  bool interrupted = false;
+};
+/// `verified` false: DynIn only (the search's screening).
+LimMeasures compute_lim_measures(const HopperModel& model, const Activation& activation,
+                                 double y_star, const std::vector<int>& dimensions,
+                                 const LimOptions& base, bool verified = true);
 
 }  // namespace hopper

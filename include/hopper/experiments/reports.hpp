@@ -20,9 +20,10 @@
 
 namespace hopper {
 
-/// LIM1-3 with the Table 3 settings and the given seed, of the stable fixed point y_star, as
-/// {"LIM1": .., "LIM2": .., "LIM3": ..} (`--lim` of symmetric and analyze). Throws
-/// ComputationError naming the dimensions that failed.
+/// LIM1-3 with the Table 3 settings and the given seed, of the stable fixed point y_star, by
+/// DynIn and verified, as {"LIM1": .., "LIM1_verified": .., ..., "limited_by_box": [keys],
+/// "witnesses": {"LIM1_verified": witness_json, ...}} (`--lim` of symmetric and analyze).
+/// Throws ComputationError naming the dimensions that failed.
 nlohmann::json lim_measures(const HopperModel& model, const Activation& activation, double y_star,
                             std::uint64_t seed);
 
