@@ -13,7 +13,8 @@ NAME is one of
     text:FILE           the contents of a Markdown file under results/ (e.g. a generated table)
     timings:F1,F2,...   whole-run timings under results/bench/ (JSON with "benchmark",
                         "command", "wall_s" (a number, or {"label": seconds}), optional
-                        "target_s" and "commit"), one row each
+                        "target_s" (or "targets_s": {"label": seconds}) and "commit"), one row
+                        each
 
 Usage: scripts/update_readme.py            rewrite README.md in place
        scripts/update_readme.py --check    exit 1 (and name the sections) if README.md differs
@@ -103,6 +104,8 @@ def timings(spec):
         else:
             wall = seconds(wall)
         target = "≤ " + seconds(doc["target_s"]) if "target_s" in doc else "–"
+        if isinstance(doc.get("targets_s"), dict):  # one target per labelled wall time
+            target = ", ".join("≤ %s %s" % (seconds(v), k) for k, v in doc["targets_s"].items())
         command = doc["command"].replace("|", "\\|")  # a pipe would split the Markdown cell
         lines.append("| %s | `%s` | %s | %s |" % (doc["benchmark"], command, wall, target))
     lines.append("")
