@@ -1,5 +1,7 @@
 #include "hopper/optim/search_problem.hpp"
 
+#include "hopper/analysis/verified_lim.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,6 +65,8 @@ class ClampedProfile final : public Activation {
 std::string ScreeningOptions::check() const {
   for (int n : iterations)
     if (n < 1) return "screening LIM iterations must be positive";
+  if (!(verified_resolution >= 1e-4 && verified_resolution <= 0.01))
+    return "screening verified-LIM resolution must lie in [1e-4, 0.01]";
   LimOptions l = lim;
   l.dimension = 1;
   return l.check();
@@ -72,7 +76,8 @@ nlohmann::json ScreeningOptions::to_json() const {
   return {{"iterations", iterations},
           {"cells", lim.cells},
           {"seed", lim.seed},
-          {"early_stop", early_stop}};
+          {"early_stop", early_stop},
+          {"verified_resolution", verified_resolution}};
 }
 
 double infeasible_value(const Candidate& c, double orbit_penalty) {
@@ -90,14 +95,16 @@ SearchProblem::SearchProblem(const HopperModel& model, std::shared_ptr<const Pro
   if (!e.empty()) throw InputError(e);
   const auto keys = spec_.needed_keys();
   need_profile_ = keys.count("TV_a") || keys.count("a_max");
+  auto is_lim = [](const std::string& k) {
+    return lim_dimension(k).has_value() || verified_lim_dimension(k).has_value();
+  };
   for (const auto& c : spec_.constraints) {
-    if (lim_dimension(c.key) &&
-        std::find(lim_keys_.begin(), lim_keys_.end(), c.key) == lim_keys_.end()) {
+    if (is_lim(c.key) && std::find(lim_keys_.begin(), lim_keys_.end(), c.key) == lim_keys_.end()) {
       lim_keys_.push_back(c.key);
     }
   }
   for (const auto& k : keys) {
-    if (lim_dimension(k) && std::find(lim_keys_.begin(), lim_keys_.end(), k) == lim_keys_.end()) {
+    if (is_lim(k) && std::find(lim_keys_.begin(), lim_keys_.end(), k) == lim_keys_.end()) {
       lim_keys_.push_back(k);
     }
   }
@@ -224,6 +231,23 @@ Candidate SearchProblem::evaluate_impl(const std::vector<double>& x, const Scree
   // Each screening LIM is the first `iterations` trajectories of the Table 3 run with the same
   // seed (compute_lim is deterministic), so it is an upper bound of the full value.
   for (const std::string& key : lim_keys_) {
+    if (const auto vd = verified_lim_dimension(key)) {
+      // The verified LIM: coarse while screening, at its reporting resolution to validate.
+      VerifiedLimOptions vo;
+      vo.lim = validation ? *validation : screening_.lim;
+      vo.lim.dimension = *vd;
+      if (!validation) vo.resolution.fill(screening_.verified_resolution);
+      vo.threads = 1;  // candidates are evaluated in parallel already
+      const VerifiedLimResult r = compute_verified_lim(model(), *a, m.y_max, vo);
+      c.values[key] = r.ok() ? r.lim : 0.0;
+      c.full_lim = validation != nullptr;
+      if (const double v = violated(); v > 0) {
+        c.violation = v;
+        c.minimised.assign(n, infeasible_value(c, 0.0));
+        return c;
+      }
+      continue;
+    }
     const int d = *lim_dimension(key);
     LimOptions lo = validation ? *validation : screening_.lim;
     lo.dimension = d;
@@ -302,6 +326,19 @@ Candidate SearchProblem::finalise_impl(const Activation& a, const LimOptions& li
   const LimValues lims = compute_lims(model(), a, an.measures.y_max, {1, 2, 3}, lim);
   for (const auto& [k, v] : lims.values) c.values[k] = v;
   if (!lims.message.empty()) c.message = lims.message;
+  // The verified LIMs the spec uses, at their reporting resolution.
+  for (const std::string& key : lim_keys_) {
+    const auto vd = verified_lim_dimension(key);
+    if (!vd) continue;
+    VerifiedLimOptions vo;
+    vo.lim = lim;
+    vo.lim.dimension = *vd;
+    const VerifiedLimResult r = compute_verified_lim(model(), a, an.measures.y_max, vo);
+    if (r.ok())
+      c.values[key] = r.lim;
+    else
+      c.message += (c.message.empty() ? "" : "; ") + key + ": " + r.message;
+  }
   judge(c);
   return c;
 }

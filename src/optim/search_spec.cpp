@@ -12,7 +12,8 @@ namespace hopper {
 const std::vector<std::string>& search_keys() {
   static const std::vector<std::string> kKeys = [] {
     std::vector<std::string> k = orbit_measure_keys();
-    for (const char* extra : {"abs_floquet", "TV_a", "a_max", "LIM1", "LIM2", "LIM3"}) {
+    for (const char* extra : {"abs_floquet", "TV_a", "a_max", "LIM1", "LIM2", "LIM3", "LIM1_verified",
+                              "LIM2_verified", "LIM3_verified"}) {
       k.emplace_back(extra);
     }
     return k;
@@ -33,6 +34,13 @@ std::optional<int> lim_dimension(const std::string& key) {
   if (key == "LIM2") return 2;
   if (key == "LIM3") return 3;
   return std::nullopt;
+}
+
+std::optional<int> verified_lim_dimension(const std::string& key) {
+  const std::string suffix = "_verified";
+  if (key.size() <= suffix.size() || key.compare(key.size() - suffix.size(), suffix.size(), suffix))
+    return std::nullopt;
+  return lim_dimension(key.substr(0, key.size() - suffix.size()));
 }
 
 std::string to_string(Sense s) { return s == Sense::maximise ? "max" : "min"; }

@@ -39,6 +39,9 @@ struct ScreeningOptions {
   LimOptions lim;  ///< box, cells, seed and simulation of the LIM runs (dimension set per key)
   std::array<int, 3> iterations = {100, 150, 150};  ///< trajectories for LIM1, LIM2, LIM3
   bool early_stop = true;  ///< stop a LIM that can no longer matter (see above)
+  /// Resolution of a verified LIM key inside the search [m, s, m/s]: coarser than the 1e-4 of
+  /// the reported values (which finalise() computes), still missing no failing set wider.
+  double verified_resolution = 1e-3;
   std::string check() const;
   nlohmann::json to_json() const;
 };

@@ -5,6 +5,7 @@
 //   abs_floquet          |mu|, the convergence rate
 //   the profile measures TV_a a_max                                          (profile_measures.hpp)
 //   the LIMs             LIM1 LIM2 LIM3                                      (lim.hpp)
+//                        LIM1_verified LIM2_verified LIM3_verified       (verified_lim.hpp)
 // and two composite objectives: `weighted` (sum of weight x measure, maximised) and `distance`
 // (the RMS of the normalised deviations from a set of targets, minimised; e.g. the paper's Table 2
 // column with its tolerances). Every key has a natural sense (P_H, LIMs maximised; W_CE, TV_a,
@@ -26,6 +27,8 @@ const std::vector<std::string>& search_keys();
 void check_search_key(const std::string& key);
 /// 1, 2, 3 for "LIM1".."LIM3", else nullopt.
 std::optional<int> lim_dimension(const std::string& key);
+/// 1, 2, 3 for "LIM1_verified".."LIM3_verified" (verified_lim.hpp), else nullopt.
+std::optional<int> verified_lim_dimension(const std::string& key);
 
 enum class Sense { maximise, minimise };
 std::string to_string(Sense s);
