@@ -22,6 +22,7 @@
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/fronts.hpp"
 #include "interrupt.hpp"
+#include "option_checks.hpp"
 #include "output_files.hpp"
 #include "search_commands.hpp"
 
@@ -222,7 +223,8 @@ const CommandRegistrar reg(
       sub.add_option("--generations", args->generations,
                      "sga generations (default: asym 200, robust 60, paper 80)");
       sub.add_option("--islands", args->islands, "independent islands (default 2)");
-      sub.add_option("--threads", args->threads, "worker threads (0: all cores)");
+      sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
+          ->check(integer_in(0, 1024));
       sub.add_option("--nlopt-evals", args->nlopt_evals,
                      "NLopt budget per island (default: asym 1000, robust 100, paper 200)");
       args->family.add_to(sub);

@@ -114,11 +114,19 @@ int run_basin(const BasinArgs& args) {
       return out;
     };
   }
-  // Before the computation, creating nothing.
-  if (scheduler->is_root()) check_output_option("--out", args.out);
-
-  Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = controller_orbit(c);
+  // Every rank checks the output (rank 0 writes it; before the computation, creating nothing)
+  // and finds the orbit, then all learn the verdict: one failing rank stops every rank.
+  Controller c;
+  FixedPoint fp;
+  agree_before_work(*scheduler, [&] {
+    if (scheduler->is_root()) check_output_option("--out", args.out);
+    c = resolve_controller(args.system, args.controller);
+    fp = controller_orbit(c);
+    return digest(args.plane + " " + std::to_string(opt.nx) + "x" + std::to_string(opt.ny) + " " +
+                  args.y_range + " " + args.v_range + " " + std::to_string(opt.max_hops) + " " +
+                  to_json(c.system).dump() + " " + c.activation->to_json().dump() + " " +
+                  short_number(fp.y));
+  });
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
   ThrottledProgress progress("basin grid points", !global_flags().quiet);

@@ -12,8 +12,11 @@
 #include "distribution.hpp"
 #include "gnuplot_render.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
 #include "hopper/experiments/continuation.hpp"
 #include "interrupt.hpp"
+#include "option_checks.hpp"
 #include "output_files.hpp"
 #include "search_commands.hpp"
 
@@ -103,7 +106,9 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
 }
 
 int run_continue(const ContinueArgs& a) {
-  if (a.threads < 0) throw InputError("--threads must be >= 0");
+  // Outputs first, creating nothing: a run of minutes must not fail at its end.
+  check_output_option("--out", a.out);
+  check_output_folder("--figures", a.figures);
   Controller c = [&] {
     if (a.controller.activation_file.empty()) {
       const SystemSpec s = a.system.resolve();
@@ -119,11 +124,18 @@ int run_continue(const ContinueArgs& a) {
   o.to = a.to.value_or(std::max(0.5 * base, 1.5 * base));
   if (!(o.from < o.to)) throw InputError("--from/--to: the range needs from < to");
   if (base < o.from || base > o.to)
-    throw InputError("--from/--to: the base value " + a.vary + " = " + number(base) +
-                     " must lie in the range");
+    throw InputError("--from/--to: the base value " + a.vary + " = " + short_number(base) +
+                     " must lie in the range [" + short_number(o.from) + ", " + short_number(o.to) +
+                     "]");
+  if (!std::isfinite(o.to - o.from))
+    throw InputError("--from/--to: the range [" + short_number(o.from) + ", " + short_number(o.to) +
+                     "] is too wide (its length is not a finite number)");
   if (!a.range.empty()) {
     if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
       throw InputError("--range expects two heights lo hi with hi > lo");
+    if (!(a.range[0] > c.system.parameters.l0))
+      throw InputError("--range must lie above l0 = " + short_number(c.system.parameters.l0) +
+                       " m (apex heights are in flight)");
     o.start_range = std::pair{a.range[0], a.range[1]};
   }
   o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
@@ -138,7 +150,6 @@ int run_continue(const ContinueArgs& a) {
     const std::string e = o.check();
     if (!e.empty()) throw InputError(e);
   }
-  check_output_option("--out", a.out);  // fail early, creating nothing
 
   spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, a.vary,
                number(o.from), number(o.to), number(base));
@@ -228,21 +239,29 @@ const CommandRegistrar reg(
       sub.add_option("--y0", a->controller.y0,
                      "a_S: fix the design apex height; a profile: start of the orbit search [m]");
       sub.add_option("--vary", a->vary, "the Table 1 parameter continued")->capture_default_str();
-      sub.add_option("--from", a->from, "range start (default 0.5 x the base value)");
-      sub.add_option("--to", a->to, "range end (default 1.5 x the base value)");
+      sub.add_option("--from", a->from, "range start (default 0.5 x the base value)")
+          ->check(number_in(-1e12, 1e12));
+      sub.add_option("--to", a->to, "range end (default 1.5 x the base value)")
+          ->check(number_in(-1e12, 1e12));
       sub.add_option("--range", a->range,
-                     "apex heights lo hi searched for the starting orbits [m] (default l0 .. y* + "
-                     "0.15)")
-          ->expected(2);
+                     "apex heights lo hi searched for the starting orbits [m], above l0 (default "
+                     "l0 .. y* + 0.15)")
+          ->expected(2)
+          ->check(number_in(0, 1000, true));
       sub.add_option("--max-step", a->max_step, "largest scaled arclength step")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(number_in(1e-6, 1));
       sub.add_flag("--lim", a->lim, "add LIM1-3 at every stable branch point");
       sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
           ->take_all();
-      sub.add_option("--lim-iterations", a->lim_iterations, "trajectories per LIM");
-      sub.add_option("--seed", a->seed, "master seed of the LIM runs")->capture_default_str();
-      sub.add_option("--threads", a->threads, "threads of the LIM pass (0: one per core)")
-          ->capture_default_str();
+      sub.add_option("--lim-iterations", a->lim_iterations, "trajectories per LIM")
+          ->check(integer_in(1, kLimMaxIterations));
+      sub.add_option("--seed", a->seed, "master seed of the LIM runs")
+          ->capture_default_str()
+          ->check(seed_range());
+      sub.add_option("--threads", a->threads, "threads of the LIM pass (0: one per available CPU)")
+          ->capture_default_str()
+          ->check(integer_in(0, kMaxThreads));
       sub.add_option("--out", a->out, "CSV of the branch points");
       sub.add_option("--figures", a->figures, "folder for bifurcation_<system>_<parameter>.png");
       sub.add_flag("--no-render", a->no_render, "write the gnuplot script and data only");

@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "ga_options.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
@@ -34,6 +35,7 @@ struct GaArgs {
   bool no_seeds = false;
   int pareto_population = 48, pareto_generations = 100;
   CLI::Option* objective_opt = nullptr;
+  CLI::Option* objectives_opt = nullptr;
 };
 
 /// Progress on stderr: one line rewritten in place on a terminal, every ~10% otherwise.
@@ -103,6 +105,9 @@ SearchSpec search_spec(const GaArgs& args, bool pareto) {
 int run_ga(GaArgs& args) {
   const SystemSpec system = args.system.resolve();
   const HopperModel model = system.model();
+  if (args.objectives_opt && args.objectives_opt->count() > 0 &&
+      args.objectives.find_first_not_of(" ,") == std::string::npos)
+    throw InputError("--objectives: name two or more objectives, e.g. P_H,LIM2");
   const bool pareto_only = !args.objectives.empty();
   if (pareto_only && args.objective_opt && args.objective_opt->count() > 0) {
     throw InputError("--objective and --objectives exclude each other");
@@ -149,7 +154,18 @@ int run_ga(GaArgs& args) {
     po.threads = o.threads;
     po.seed_profiles = seeds;
     po.search = search_spec(args, true);
-    with_option("--pareto-population", [&] { po.validate(); });
+    if (po.algorithm != "nsga2" && po.algorithm != "moead")
+      throw InputError("--pareto-algorithm: unknown multi-objective algorithm " +
+                       quote_input(po.algorithm) + " (expected nsga2 or moead)");
+    try {
+      po.validate();
+    } catch (const InputError& e) {
+      // The population's rule depends on the algorithm (nsga2: a multiple of 4).
+      const std::string what = e.what();
+      if (what.find("population") != std::string::npos)
+        throw InputError("--pareto-population: " + what);
+      throw;
+    }
   }
   if (!pareto_only) o.validate();
   check_output_option("--out", args.out);
@@ -277,8 +293,9 @@ const CommandRegistrar reg("ga", search_command_description("ga"), [](CLI::App& 
   sub.add_option("--smoothness", args->smoothness,
                  "subtract this times TV_a from a single objective")
       ->capture_default_str();
-  sub.add_option("--objectives", args->objectives,
-                 "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
+  args->objectives_opt =
+      sub.add_option("--objectives", args->objectives,
+                     "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
   sub.add_option("--pareto", args->pareto,
                  "write the front as CSV (alone: the GA and a P_H / W_CE front)");
   sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")

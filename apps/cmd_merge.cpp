@@ -1,11 +1,14 @@
 // `hopper merge`: joins the shard files of a sweep (`hopper sweep --shard K/N`) into the
 // full result, refusing gaps, duplicates and files of different sweeps.
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 
 #include <cstdio>
 
 #include "cli_common.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/sweep_store.hpp"
+#include "output_files.hpp"
 #include "search_commands.hpp"
 
 namespace hopper::cli {
@@ -19,8 +22,16 @@ struct MergeArgs {
 int run_merge(const MergeArgs& a) {
   for (const auto& in : a.inputs)
     if (in == a.out) throw InputError("--out must not be one of the shard files");
-  const MergeSummary s = merge_sweep_files(a.inputs, a.out);
   const SweepFiles f = SweepFiles::for_csv(a.out);
+  // A CSV and its manifest beside it, both regular files (a device has no "beside").
+  for (const std::string& path : {f.csv, f.manifest}) {
+    check_output_option("--out", path);
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw InputError("--out: cannot write " + quote_input(path) +
+                       ": a merged sweep is a CSV and a manifest, both regular files");
+  }
+  const MergeSummary s = merge_sweep_files(a.inputs, a.out);
   spdlog::info("merged {} file(s) of sweep {} into {}", s.files, s.fingerprint, a.out);
   if (global_flags().json) {
     print_json({{"csv", f.csv},

@@ -13,6 +13,7 @@
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 #include "hopper/model/simulator.hpp"
 #include "interrupt.hpp"
 #include "option_checks.hpp"
@@ -20,9 +21,6 @@
 
 namespace hopper::cli {
 namespace {
-
-constexpr double kMaxStartSpeed = 100.0;  ///< |ydot| of a --start state [m/s]
-constexpr double kMaxStartTime = 100.0;   ///< |ta| of a --start state [s]
 
 struct SimulateArgs {
   SystemOptions system;
@@ -38,8 +36,8 @@ struct SimulateArgs {
 /// At most this many CSV rows (~4 GB): a bound on what one run may write.
 constexpr long kMaxRows = 50'000'000;
 /// Sampled runs keep every hop in memory; --apex-only streams them (up to kMaxApexHops).
-constexpr long kMaxSampledHops = 100'000;
-constexpr long kMaxApexHops = 100'000'000;
+constexpr long kMaxSampledHops = ranges::kMaxSampledHops;
+constexpr long kMaxApexHops = ranges::kMaxApexHops;
 
 class CsvSink : public TrajectorySink {
  public:
@@ -91,15 +89,8 @@ State start_state(const SimulateArgs& args, const Controller& c) {
   const double l0 = c.system.parameters.l0;
   if (args.start.empty()) return State{c.start_height, 0.0, 0.0};
   const double y = args.start[0], ydot = args.start[1], ta = args.start[2];
-  if (!(y > 0 && y <= l0 + kMaxApexRise))
-    throw InputError("--start: y must lie in (0, l0 + " + short_number(kMaxApexRise) + " m] (got " +
-                     short_number(y) + ")");
-  if (!(std::abs(ydot) <= kMaxStartSpeed))
-    throw InputError("--start: ydot must lie in [-" + short_number(kMaxStartSpeed) + ", " +
-                     short_number(kMaxStartSpeed) + "] m/s (got " + short_number(ydot) + ")");
-  if (!(std::abs(ta) <= kMaxStartTime))
-    throw InputError("--start: ta must lie in [-" + short_number(kMaxStartTime) + ", " +
-                     short_number(kMaxStartTime) + "] s (got " + short_number(ta) + ")");
+  const std::string problem = ranges::start_state_problem(y, ydot, ta, l0);
+  if (!problem.empty()) throw InputError("--start: " + problem);
   return State{y, ydot, ta};
 }
 
@@ -194,11 +185,11 @@ const CommandRegistrar reg(
       sub.add_option("--dt", args->dt,
                      "sampling interval of the CSV [s]; at most 5e7 rows (~4 GB) are written")
           ->capture_default_str()
-          ->check(number_in(1e-6, 0.1));
+          ->check(number_in(ranges::kMinDt, ranges::kMaxDt));
       sub.add_option("--max-stance-time", args->max_stance_time,
                      "a stance longer than this [s] ends the run as stuck")
           ->capture_default_str()
-          ->check(number_in(0, 100, true));
+          ->check(number_in(0, ranges::kMaxStanceTime, true));
       sub.add_option("--out", args->out, "CSV file (default: stdout)");
       sub.add_flag("--apex-only", args->apex_only,
                    "one CSV row per apex (hop, t_s, y_m, period_s, status) instead of samples");

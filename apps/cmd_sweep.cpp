@@ -2,18 +2,22 @@
 // every fixed point of its return map with all measures (and LIM); tidy CSV + manifest.
 // Runs on threads, under mpirun (rank 0 hands out points), or as one shard of a job array.
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "cli_common.hpp"
 #include "distribution.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
 #include "hopper/experiments/sweep_store.hpp"
 #include "interrupt.hpp"
+#include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
 #include "search_commands.hpp"
@@ -35,7 +39,7 @@ struct SweepArgs {
   GeneticSearchOptions ga;
   std::string out = "sweep.csv";
   std::string shard;
-  bool resume = false, yes = false;
+  bool resume = false, yes = false, force = false;
   int threads = 0;
 };
 
@@ -53,8 +57,13 @@ SweepOptions build_options(const SweepArgs& a) {
       throw InputError("--activation and --controller ga exclude each other");
     o.controller = SweepController::profile;
     o.profile_path = a.controller.activation_file;
+    // Read and checked once here, on every rank (a NaN in a CSV would otherwise make every
+    // point `no_controller`).
     with_option("--activation", [&] {
-      if (!is_csv_path(o.profile_path)) read_profile_file(o.profile_path);
+      if (is_csv_path(o.profile_path))
+        load_activation_csv(o.profile_path);
+      else
+        read_profile_file(o.profile_path);
       return 0;
     });
   } else if (o.controller == SweepController::profile) {
@@ -64,10 +73,28 @@ SweepOptions build_options(const SweepArgs& a) {
     throw InputError("--redesign needs --activation FILE");
   o.reading = a.controller.redesign ? ProfileReading::redesign : ProfileReading::frozen;
   o.y0 = a.controller.y0;
+  if (o.y0) {
+    // Against l0 at every grid point, as --y0 of the other commands (else every point would
+    // end `no_controller`).
+    double l0_lo = o.overrides.apply(o.base).parameters.l0, l0_hi = l0_lo;
+    for (const auto& axis : o.axes)
+      if (axis.name == "l0") l0_lo = axis.lo, l0_hi = axis.hi;
+    if (!(*o.y0 > l0_hi && *o.y0 <= l0_lo + kMaxApexRise))
+      throw InputError("--y0: the apex height must lie in (l0, l0 + " + short_number(kMaxApexRise) +
+                       " m] at every grid point (got " + short_number(*o.y0) + " m)");
+  }
   if (!a.range.empty()) {
     if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
       throw InputError("--range expects two heights lo hi with hi > lo");
     o.range = std::pair{a.range[0], a.range[1]};
+    // As returnmap --range: the heights lie above l0 (at every grid point), else no fixed
+    // point could be found and the scan would be skipped.
+    double l0 = o.overrides.apply(o.base).parameters.l0;
+    for (const auto& axis : o.axes)
+      if (axis.name == "l0") l0 = std::max(axis.lo, axis.hi);
+    if (!(a.range[0] > l0))
+      throw InputError("--range must lie above l0 = " + short_number(l0) +
+                       " m at every grid point (apex heights are in flight)");
   }
   o.scan_points = a.scan_points;
   o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
@@ -84,25 +111,68 @@ SweepOptions build_options(const SweepArgs& a) {
   return o;
 }
 
+/// The sweep's output paths, before any work and creating nothing: the CSV and the manifest
+/// are regular files in an existing writable folder (a device such as /dev/null cannot take
+/// the manifest and journal beside it), and the journal is not a FIFO or device.
+void check_sweep_outputs(const SweepFiles& files) {
+  for (const std::string& path : {files.csv, files.manifest, files.journal}) {
+    check_output_option("--out", path);
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw InputError("--out: cannot write " + quote_input(path) +
+                       ": a sweep writes its CSV, manifest and journal as regular files");
+  }
+}
+
+/// Points one process holds in memory (every finished point until the CSV is written):
+/// about kBytesPerPoint each, at most kMaxShardBytes.
+constexpr double kBytesPerPoint = 3000;
+constexpr double kMaxShardBytes = 4e9;
+
 int run_sweep(const SweepArgs& args) {
-  const SweepOptions opt = build_options(args);
-  const Shard shard = args.shard.empty()
-                          ? Shard{}
-                          : with_option("--shard", [&] { return Shard::parse(args.shard); });
-  if (args.threads < 0) throw InputError("--threads must be >= 0");
-  const SweepFiles files = SweepFiles::for_csv(args.out);
+  // MPI is initialised first: every rank then checks the options and learns the verdict of
+  // all (agree), so a failure on one rank ends every rank at once instead of leaving the
+  // others waiting for work.
   auto scheduler = make_scheduler(args.threads);
   const bool root = scheduler->is_root();
-  const std::string fingerprint = opt.fingerprint();
-
+  SweepOptions opt;
+  Shard shard;
+  SweepFiles files;
+  std::string fingerprint;
   std::unique_ptr<SweepJournal> journal;
+  try {
+    agree_before_work(*scheduler, [&] {
+      opt = build_options(args);
+      if (!args.shard.empty())
+        shard = with_option("--shard", [&] { return Shard::parse(args.shard); });
+      const double owned_points =
+          std::ceil(static_cast<double>(opt.size()) / static_cast<double>(shard.count));
+      if (owned_points * kBytesPerPoint > kMaxShardBytes)
+        throw InputError("--grid: " + short_number(owned_points) + " points in one process would " +
+                         "hold about " + short_number(owned_points * kBytesPerPoint / 1e9) +
+                         " GB of results, above the " + short_number(kMaxShardBytes / 1e9) +
+                         " GB limit: split the grid with --shard K/N (at most " +
+                         short_number(kMaxShardBytes / kBytesPerPoint) + " points per shard)");
+      files = SweepFiles::for_csv(args.out);
+      fingerprint = opt.fingerprint();
+      if (root) {
+        check_sweep_outputs(files);
+        journal =
+            std::make_unique<SweepJournal>(files.journal, opt, shard, args.resume, args.force);
+      }
+      return fingerprint + " " + shard.to_string();
+    });
+  } catch (...) {
+    if (journal && journal->fresh()) journal->remove();  // another rank failed: leave no journal
+    throw;
+  }
+
   std::vector<std::size_t> items;
   std::size_t owned = 0;
   if (root) {
-    ensure_writable_folder(std::filesystem::path(files.csv).parent_path().empty()
-                               ? "."
-                               : std::filesystem::path(files.csv).parent_path().string());
-    journal = std::make_unique<SweepJournal>(files.journal, fingerprint, shard, args.resume);
+    if (journal->resumed_nothing())
+      spdlog::warn("--resume: no journal {} yet, starting the sweep from the beginning",
+                   quote_input(files.journal));
     for (std::size_t k : shard_items(opt.size(), shard)) {
       ++owned;
       if (!journal->finished().count(k)) items.push_back(k);
@@ -190,40 +260,58 @@ const CommandRegistrar reg(
                    "with a symmetric --activation: rebuild a_S from its kappa and y0 at every "
                    "point instead of freezing the signal");
       sub.add_option("--y0", a->controller.y0,
-                     "a_S: fix the design apex height; profile: start of the orbit search [m]");
+                     "a_S: fix the design apex height; profile: start of the orbit search [m]; in "
+                     "(l0, l0 + 100 m]")
+          ->check(number_in(0, 1000, true));
       sub.add_option("--range", a->range,
-                     "apex heights lo hi searched for fixed points [m] (default l0 .. y* + 0.15)")
-          ->expected(2);
+                     "apex heights lo hi searched for fixed points [m], above l0 (default l0 .. "
+                     "y* + 0.15)")
+          ->expected(2)
+          ->check(number_in(0, 1000, true));
       sub.add_option("--scan-points", a->scan_points, "return-map grid of that search")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(2, 100000));
       sub.add_flag("--lim", a->lim, "add LIM1-3 of every stable fixed point (Table 3 settings)");
       sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
           ->take_all();
       sub.add_option("--lim-iterations", a->lim_iterations,
-                     "trajectories per LIM (default Table 3: 500 / 1000 / 1000)");
+                     "trajectories per LIM (default Table 3: 500 / 1000 / 1000)")
+          ->check(integer_in(1, kLimMaxIterations));
       sub.add_option("--seed", a->seed, "master seed; GA and LIM seeds derive from (seed, point)")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(seed_range());
       sub.add_option("--ga-population", a->ga.population, "--controller ga: individuals per island")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(4, kGaMaxPopulation));
       sub.add_option("--ga-generations", a->ga.generations, "--controller ga: generations")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, kGaMaxGenerations));
       sub.add_option("--ga-islands", a->ga.islands, "--controller ga: islands")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(1, kGaMaxIslands));
       sub.add_option("--ga-nodes", a->ga.family.nodes, "--controller ga: profile nodes")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(2, static_cast<long long>(kMaxNodes)));
       sub.add_option("--ga-nlopt-evals", a->ga.nlopt_max_evaluations,
                      "--controller ga: NLopt refinement budget per island")
-          ->capture_default_str();
+          ->capture_default_str()
+          ->check(integer_in(0, kGaMaxNloptEvaluations));
       sub.add_option("--out", a->out,
                      "CSV file; the manifest is written beside it (.json), the journal "
                      "(.journal) while it runs")
           ->capture_default_str();
       sub.add_option("--shard", a->shard, "compute only points k with k % N == K (K in 0..N-1)");
       sub.add_flag("--resume", a->resume,
-                   "reuse the finished points of a killed run (its journal)");
+                   "reuse the finished points of a killed run (its journal); without a journal "
+                   "the sweep starts from the beginning");
+      sub.add_flag("--force", a->force,
+                   "start over even if a journal of an earlier run exists (it is replaced)");
       sub.add_flag("--yes", a->yes, "run grids of more than 1e6 points");
-      sub.add_option("--threads", a->threads, "worker threads without MPI (0: one per core)")
-          ->capture_default_str();
+      sub.add_option("--threads", a->threads,
+                     "worker threads without MPI (0: one per available CPU: the affinity mask, "
+                     "SLURM_CPUS_PER_TASK or OMP_NUM_THREADS)")
+          ->capture_default_str()
+          ->check(integer_in(0, kMaxThreads));
       return [a] { return run_sweep(*a); };
     });
 

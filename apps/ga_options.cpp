@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "hopper/analysis/lim.hpp"
 #include "option_checks.hpp"
 
 namespace hopper::cli {
@@ -74,21 +75,23 @@ void add_screening_option(CLI::App& sub, std::string& text) {
 void apply_screening(const std::string& text, ScreeningOptions& s) {
   if (text.empty()) return;
   std::stringstream ss(text);
-  std::vector<int> v;
+  std::vector<long long> v;
   for (std::string item; std::getline(ss, item, ',');) {
     try {
       std::size_t used = 0;
-      const int n = std::stoi(item, &used);
+      const long long n = std::stoll(item, &used);
       if (used != item.size()) throw std::invalid_argument(item);
       v.push_back(n);
     } catch (const std::exception&) {
-      throw InputError("--screen-iterations: '" + item + "' is not an integer");
+      throw InputError("'" + item + "' is not an integer");
     }
   }
-  if (v.size() != 3) throw InputError("--screen-iterations needs three counts A,B,C");
+  if (v.size() != 3) throw InputError("three counts A,B,C are needed");
   for (int n : v)
-    if (n < 1) throw InputError("--screen-iterations: counts must be positive");
-  s.iterations = {v[0], v[1], v[2]};
+    if (n < 1 || n > kLimMaxIterations)
+      throw InputError("counts must be integers in [1, " + std::to_string(kLimMaxIterations) +
+                       "] (got " + std::to_string(n) + ")");
+  s.iterations = {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2])};
 }
 
 }  // namespace hopper::cli

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "distribution.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scheduler.hpp"
@@ -59,6 +60,14 @@ int main(int argc, char** argv) {
   logger->set_pattern("[%l] %v");
   spdlog::set_default_logger(logger);
   cli::install_stop_handlers();
+  // Under an MPI launcher every rank parses the same command line and learns the same verdict
+  // (sweep and basin agree on it before any work): rank 0 alone prints, so a failure is one
+  // line, not one per rank.
+  const bool silent_rank = launched_by_mpi_launcher() && launcher_rank() > 0;
+  auto error_stream = [silent_rank]() -> std::ostream& {
+    static std::ostream null_stream(nullptr);
+    return silent_rank ? null_stream : std::cerr;
+  };
 
   CLI::App app{
       "hopper: dynamics, control and comparison of muscle-driven vertical hopping\n"
@@ -92,8 +101,8 @@ int main(int argc, char** argv) {
     for (const auto& c : cli::kSearchCommands) names += std::string(" ") + c.name;
 #endif
     if (!known) {
-      std::cerr << "[error] unknown command " << quote_input(argv[1]) << " (commands:" << names
-                << "; see hopper --help)\n";
+      error_stream() << "[error] unknown command " << quote_input(argv[1]) << " (commands:" << names
+                     << "; see hopper --help)\n";
       return 2;
     }
   }
@@ -109,16 +118,21 @@ int main(int argc, char** argv) {
     // One line (CLI11's own exit() adds a second): the problem and where to read more.
     std::string where = "hopper";
     for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
-    std::cerr << "[error] " << one_line(e.what()) << " (see " << where << " --help)\n";
+    error_stream() << "[error] " << one_line(e.what()) << " (see " << where << " --help)\n";
     return 2;
   }
   spdlog::set_level(flags.quiet     ? spdlog::level::err
                     : flags.verbose ? spdlog::level::debug
                                     : spdlog::level::info);
+  if (silent_rank) spdlog::set_level(spdlog::level::off);
   // Every failure is exactly one line on stderr, also under -q and --json.
   try {
     for (auto& [sub, run] : runners) {
       if (!sub->parsed()) continue;
+      if (launched_by_mpi_launcher() && !cli::runs_distributed(sub->get_name()))
+        throw InputError(sub->get_name() +
+                         " does not run on several MPI ranks (only sweep and basin do): run it "
+                         "without mpirun/srun, or with one rank");
       const int status = run();
       if (status == 0 && cli::stop_signal() != 0) {
         spdlog::error("{} arrived after the computation; its outputs are complete",

@@ -36,6 +36,26 @@ void check_output_option(const std::string& flag, const std::string& path) {
   }
 }
 
+void check_output_folder(const std::string& flag, const std::string& dir) {
+  if (dir.empty()) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(dir);
+  if (fs::exists(p, ec)) {
+    if (!fs::is_directory(p, ec))
+      throw InputError(flag + ": " + quote_input(dir) + " exists and is not a folder");
+    if (access(dir.c_str(), W_OK | X_OK) != 0)
+      throw InputError(flag + ": folder " + quote_input(dir) + " is not writable");
+    return;
+  }
+  fs::path parent = p.parent_path();
+  while (!parent.empty() && !fs::exists(parent, ec)) parent = parent.parent_path();
+  const std::string base = parent.empty() ? "." : parent.string();
+  if (!fs::is_directory(base, ec) || access(base.c_str(), W_OK | X_OK) != 0)
+    throw InputError(flag + ": output folder " + quote_input(dir) + " cannot be created (" +
+                     quote_input(base) + " is not a writable folder)");
+}
+
 void write_text_file(const std::string& path, const std::string& text) {
   write_file_atomically(path, text);
 }

@@ -18,6 +18,11 @@ void ensure_output_folder(const std::string& flag, const std::string& dir);
 /// An empty path (option not given) passes.
 void check_output_option(const std::string& flag, const std::string& path);
 
+/// An output folder option checked before the work, creating nothing: `dir` is a writable
+/// folder, or does not exist yet and its parent is one (it is created when written). An empty
+/// path (option not given) passes. Throws InputError "<flag>: ...".
+void check_output_folder(const std::string& flag, const std::string& dir);
+
 /// Writes `text` to `path` atomically; throws InputError.
 void write_text_file(const std::string& path, const std::string& text);
 

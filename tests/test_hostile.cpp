@@ -2,6 +2,7 @@
 // asserts the exit code, the single line on stderr and that the working folder holds no
 // torn, empty or stale file afterwards; the kill cases stop a child mid-run or mid-write.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -67,6 +68,14 @@ void write_inputs(const std::string& dir) {
   for (int i = 0; i < 20000; ++i) garbage += static_cast<char>(0x80 + (i * 37) % 127);
   put("garbage.csv", garbage);
   put("old.csv", "old\n");
+  put("nan.csv", "t_s,a\n0,0.2\n0.1,nan\n0.25,0.3\n");
+  // Sweep manifests with fields of the wrong JSON type, beside a CSV.
+  put("type_sweep.csv", "point,Fmax,status\n0,1,ok\n");
+  put("type_sweep.json",
+      R"({"format":"hopper-sweep-manifest","sweep":5,"points":[0],"points_total":1,"rows":1})");
+  put("type_points.csv", "point,Fmax,status\n0,1,ok\n");
+  put("type_points.json",
+      R"({"format":"hopper-sweep-manifest","sweep":"x","points":["a"],"points_total":1,"rows":1})");
 }
 
 std::set<std::string> listing(const std::string& dir) {
@@ -421,6 +430,160 @@ INSTANTIATE_TEST_SUITE_P(
                  "'\\x80*"}),
     [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
 
+const std::string kSweepHelp = " (see hopper sweep --help)";
+const std::string kContinueHelp = " (see hopper continue --help)";
+const std::string kSweepGrid = "Fmax=2000:3000:3";
+
+// Issue 18: hostile input on sweep, merge, resume, continue and ga.
+INSTANTIATE_TEST_SUITE_P(
+    Issue18, HostileInput,
+    ::testing::Values(
+        // 4: thread counts are bounded everywhere (a failed thread start is no crash).
+        BadInput{"item04_sweep_threads",
+                 {"sweep", "--grid", kSweepGrid, "--threads", "100000", "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --threads: must be an integer in [0, 1024] (got '100000')" + kSweepHelp},
+        BadInput{
+            "item04_continue_threads",
+            {"continue", "--threads", "100000"},
+            2,
+            "[error] --threads: must be an integer in [0, 1024] (got '100000')" + kContinueHelp},
+        BadInput{"item04_baselines_threads",
+                 {"baselines", "--threads", "-1"},
+                 2,
+                 "[error] --threads: must be an integer in [0, 1024] (got '-1') (see hopper "
+                 "baselines --help)"},
+        // 5: the controller options are checked once, up front.
+        BadInput{"item05_sweep_y0_nan",
+                 {"sweep", "--grid", kSweepGrid, "--y0", "nan", "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --y0: must be a finite number in (0, 1000] (got 'nan')" + kSweepHelp},
+        BadInput{"item05_sweep_y0_huge",
+                 {"sweep", "--grid", kSweepGrid, "--y0", "1e300", "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --y0: must be a finite number in (0, 1000] (got '1e300')" + kSweepHelp},
+        BadInput{"item05_sweep_y0_far_above_l0",
+                 {"sweep", "--grid", kSweepGrid, "--y0", "500", "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --y0: the apex height must lie in (l0, l0 + 100 m] at every grid point "
+                 "(got 500 m)"},
+        BadInput{"item05_sweep_activation_nan",
+                 {"sweep", "--grid", kSweepGrid, "--activation", "{dir}/nan.csv", "--out",
+                  "{dir}/s.csv"},
+                 2,
+                 "[error] --activation: {dir}/nan.csv:3: *"},
+        // 8: the screening budget is bounded like every LIM budget.
+        BadInput{"item08_ga_screen_iterations",
+                 {"ga", "--objective", "LIM2", "--screen-iterations", "1,1000000000,1"},
+                 2,
+                 "[error] --screen-iterations: counts must be integers in [1, 100000] (got "
+                 "1000000000)"},
+        // 10: a grid too large for memory is refused before anything runs.
+        BadInput{"item10_sweep_1e9_points",
+                 {"sweep", "--grid", "Fmax=1500:3000:100000", "--grid", "m=70:90:10000", "--yes",
+                  "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --grid: 1e+09 points in one process would hold about 3000 GB of "
+                 "results, above the 4 GB limit: split the grid with --shard K/N (at most "
+                 "1.33333e+06 points per shard)"},
+        // 13: output paths are checked before the work.
+        BadInput{"item13_continue_figures_file",
+                 {"continue", "--figures", "{dir}/old.csv"},
+                 2,
+                 "[error] --figures: '{dir}/old.csv' exists and is not a folder"},
+        BadInput{"item13_continue_figures_dev_null",
+                 {"continue", "--figures", "/dev/null"},
+                 2,
+                 "[error] --figures: '/dev/null' exists and is not a folder"},
+        BadInput{"item13_ga_pareto_proc",
+                 {"ga", "--pareto", "/proc/f.csv", "--no-seeds"},
+                 2,
+                 "[error] --pareto: cannot write '/proc/f.csv': *"},
+        BadInput{"item13_sweep_out_folder",
+                 {"sweep", "--grid", kSweepGrid, "--out", "{dir}/bad_baselines"},
+                 2,
+                 "[error] --out: cannot write '{dir}/bad_baselines': it is a folder"},
+        // 14: sweep creates no folders and writes no manifest beside a device.
+        BadInput{"item14_sweep_missing_folder",
+                 {"sweep", "--grid", kSweepGrid, "--out", "{dir}/missing/sub/s.csv"},
+                 2,
+                 "[error] --out: cannot write '{dir}/missing/sub/s.csv': folder "
+                 "'{dir}/missing/sub' does not exist"},
+        BadInput{"item14_sweep_dev_null",
+                 {"sweep", "--grid", kSweepGrid, "--out", "/dev/null"},
+                 2,
+                 "[error] --out: cannot write '/dev/null': a sweep writes its CSV, manifest and "
+                 "journal as regular files"},
+        BadInput{"item14_sweep_dev_full",
+                 {"sweep", "--grid", kSweepGrid, "--out", "/dev/full"},
+                 2,
+                 "[error] --out: cannot write '/dev/full': a sweep writes its CSV, manifest and "
+                 "journal as regular files"},
+        BadInput{"item14_merge_dev_null",
+                 {"merge", "{dir}/type_points.csv", "--out", "/dev/null"},
+                 2,
+                 "[error] --out: cannot write '/dev/null': a merged sweep is a CSV and a manifest, "
+                 "both regular files"},
+        // 15: LIM budgets of sweep and continue are bounded when parsed.
+        BadInput{
+            "item15_sweep_lim_iterations",
+            {"sweep", "--grid", kSweepGrid, "--lim-dim", "2", "--lim-iterations", "1e8", "--out",
+             "{dir}/s.csv"},
+            2,
+            "[error] --lim-iterations: must be an integer in [1, 100000] (got '1e8')" + kSweepHelp},
+        BadInput{"item15_continue_lim_iterations",
+                 {"continue", "--lim", "--lim-iterations", "100000000"},
+                 2,
+                 "[error] --lim-iterations: must be an integer in [1, 100000] (got '100000000')" +
+                     kContinueHelp},
+        // 16: the fixed-point search range has returnmap's bounds.
+        BadInput{"item16_sweep_range_zero",
+                 {"sweep", "--grid", kSweepGrid, "--range", "0", "1e308", "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --range: must be a finite number in (0, 1000] (got '0')" + kSweepHelp},
+        BadInput{
+            "item16_sweep_range_huge",
+            {"sweep", "--grid", kSweepGrid, "--range", "1.01", "1e308", "--out", "{dir}/s.csv"},
+            2,
+            "[error] --range: must be a finite number in (0, 1000] (got '1e308')" + kSweepHelp},
+        BadInput{"item16_sweep_range_below_l0",
+                 {"sweep", "--grid", kSweepGrid, "--range", "0.5", "1.2", "--out", "{dir}/s.csv"},
+                 2,
+                 "[error] --range must lie above l0 = 1 m at every grid point (apex heights are in "
+                 "flight)"},
+        // 18: manifest fields of the wrong JSON type are bad input.
+        BadInput{"item18_merge_sweep_not_a_string",
+                 {"merge", "{dir}/type_sweep.csv", "--out", "{dir}/m.csv"},
+                 2,
+                 "[error] '{dir}/type_sweep.json': field 'sweep' must be a string"},
+        BadInput{"item18_merge_points_not_indices",
+                 {"merge", "{dir}/type_points.csv", "--out", "{dir}/m.csv"},
+                 2,
+                 "[error] '{dir}/type_points.json': field 'points' must be an array of point "
+                 "indices"},
+        // 19, 20: empty objective lists and unknown algorithms name their option.
+        BadInput{"item19_ga_objectives_empty",
+                 {"ga", "--objectives", ""},
+                 2,
+                 "[error] --objectives: name two or more objectives, e.g. P_H,LIM2"},
+        BadInput{"item20_ga_pareto_algorithm",
+                 {"ga", "--pareto", "{dir}/f.csv", "--pareto-algorithm", "foo"},
+                 2,
+                 "[error] --pareto-algorithm: unknown multi-objective algorithm 'foo' (expected "
+                 "nsga2 or moead)"},
+        // 21: huge numbers in messages have at most 6 digits; the range is bounded.
+        BadInput{"item21_continue_huge_range",
+                 {"continue", "--vary", "Fmax", "--from", "-1e308", "--to", "1e308"},
+                 2,
+                 "[error] --from: must be a finite number in [-1e+12, 1e+12] (got '-1e308')" +
+                     kContinueHelp},
+        BadInput{"item21_continue_base_outside",
+                 {"continue", "--vary", "Fmax", "--from", "1e11", "--to", "1e12"},
+                 2,
+                 "[error] --from/--to: the base value Fmax = 2500 must lie in the range [1e+11, "
+                 "1e+12]"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
+
 // 16: a byte-order mark changes nothing.
 TEST_F(Scratch, Row16CsvWithAByteOrderMarkReadsLikeWithout) {
   const Finished plain = run_cli({"--json", "simulate", "--activation", "plain.csv", "--hops", "2",
@@ -613,5 +776,177 @@ INSTANTIATE_TEST_SUITE_P(Row18, CompareStopped, ::testing::Values(SIGINT, SIGKIL
                          [](const ::testing::TestParamInfo<int>& p) {
                            return std::string(p.param == SIGINT ? "sigint" : "sigkill");
                          });
+
+}  // namespace
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Issue 18: sweep journals, merge and output paths that need a real sweep or a special file.
+
+const std::vector<std::string> kSmallSweep = {"-q",        "sweep", "--grid", "Fmax=2000:3000:3",
+                                              "--threads", "1"};
+
+std::vector<std::string> small_sweep(std::vector<std::string> extra) {
+  std::vector<std::string> args = kSmallSweep;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+void expect_one_error(const Finished& r, int code, const std::string& line) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  const auto lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0], line);
+}
+
+/// The fingerprint of the small sweep, from a complete run's manifest.
+std::string small_sweep_fingerprint(const std::string& dir) {
+  const Finished r = run_cli(small_sweep({"--out", "fp.csv"}), dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string fp = nlohmann::json::parse(read_file(dir + "/fp.json"))["sweep"];
+  fs::remove(dir + "/fp.csv");
+  fs::remove(dir + "/fp.json");
+  return fp;
+}
+
+std::string journal_header(const std::string& fingerprint) {
+  return R"({"journal":"hopper-sweep","shard":"0/1","sweep":")" + fingerprint + "\"}\n";
+}
+
+std::string journal_record(const std::string& point, const std::string& values) {
+  return R"({"fixed_points":[],"message":"","point":)" + point + R"(,"status":"no_fixed_point",)" +
+         R"("termination":"converged","values":)" + values + "}\n";
+}
+
+// 7: --resume checks every journal record against the grid and the shard.
+TEST_F(Scratch, Item07ResumeRefusesRecordsOfAnotherGrid) {
+  const std::string fp = small_sweep_fingerprint(dir_);
+  const std::string journal = dir_ + "/s.csv.journal";
+  struct Case {
+    std::string record, problem;
+  };
+  for (const Case& c :
+       {Case{journal_record("999", "[2000]"), "point 999 is outside the sweep's 3 points"},
+        Case{journal_record("1", "[2500,1,2]"),
+             "point 1 has 3 parameter value(s), the grid has 1 axis/axes"},
+        Case{journal_record("1", "[2600]"), "point 1 records Fmax = 2600, the grid has 2500"}}) {
+    std::ofstream(journal, std::ios::binary) << journal_header(fp) << c.record;
+    const Finished r = run_cli(small_sweep({"--out", "s.csv", "--resume"}), dir_);
+    expect_one_error(r, 2,
+                     "[error] journal 's.csv.journal' line 2: " + c.problem +
+                         " (not a record of this sweep; remove the journal or use --force)");
+    EXPECT_FALSE(fs::exists(dir_ + "/s.csv"));
+  }
+  // A record of another shard.
+  std::ofstream(journal, std::ios::binary)
+      << R"({"journal":"hopper-sweep","shard":"1/2","sweep":")" << fp << "\"}\n"
+      << journal_record("0", "[2000]");
+  const Finished shard =
+      run_cli(small_sweep({"--out", "s.csv", "--resume", "--shard", "1/2"}), dir_);
+  EXPECT_EQ(shard.exit_code, 2) << shard.err;
+  EXPECT_NE(shard.err.find("point 0 does not belong to shard 1/2"), std::string::npos) << shard.err;
+}
+
+// Resume without a journal starts fresh; a fresh run never replaces a journal unless --force.
+TEST_F(Scratch, ResumeWithoutJournalStartsFreshAndAJournalIsNeverTruncated) {
+  const Finished fresh = run_cli(
+      {"sweep", "--grid", "Fmax=2000:3000:3", "--threads", "1", "--resume", "--out", "s.csv"},
+      dir_);
+  EXPECT_EQ(fresh.exit_code, 0) << fresh.err;
+  EXPECT_NE(fresh.err.find("[warning] --resume: no journal '" + std::string("s.csv.journal") +
+                           "' yet, starting the sweep from the beginning"),
+            std::string::npos)
+      << fresh.err;
+  EXPECT_EQ(fresh.err.find("[error]"), std::string::npos) << fresh.err;
+  const std::string csv = read_file(dir_ + "/s.csv");
+  EXPECT_EQ(csv.rfind("point,Fmax,", 0), 0u) << csv;
+  for (const char* point : {"\n0,2000,", "\n1,2500,", "\n2,3000,"})
+    EXPECT_NE(csv.find(point), std::string::npos) << csv;
+
+  const std::string stale = "a journal of an earlier run\n";
+  std::ofstream(dir_ + "/t.csv.journal") << stale;
+  const Finished refused = run_cli(small_sweep({"--out", "t.csv"}), dir_);
+  expect_one_error(refused, 2,
+                   "[error] journal 't.csv.journal' exists (a killed or still running sweep): add "
+                   "--resume to continue it, or --force to start over");
+  EXPECT_EQ(read_file(dir_ + "/t.csv.journal"), stale);
+  EXPECT_FALSE(fs::exists(dir_ + "/t.csv"));
+  const Finished forced = run_cli(small_sweep({"--out", "t.csv", "--force"}), dir_);
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_EQ(read_file(dir_ + "/t.csv"), csv);
+  EXPECT_FALSE(fs::exists(dir_ + "/t.csv.journal"));
+}
+
+// 17: a FIFO at the journal path is refused at once (open() would block).
+TEST_F(Scratch, Item17FifoAtTheJournalPathIsRefused) {
+  ASSERT_EQ(mkfifo((dir_ + "/s.csv.journal").c_str(), 0644), 0);
+  CliChild child(small_sweep({"--out", "s.csv"}), dir_);
+  const Finished r = child.finish(60);
+  expect_one_error(r, 2,
+                   "[error] --out: cannot write 's.csv.journal': a sweep writes its CSV, manifest "
+                   "and journal as regular files");
+  EXPECT_FALSE(fs::exists(dir_ + "/s.csv"));
+}
+
+// 6: merge compares each shard's rows with its manifest: a torn row or a missing row.
+TEST_F(Scratch, Item06MergeRefusesTornAndShortShards) {
+  ASSERT_EQ(run_cli(small_sweep({"--shard", "0/2", "--out", "a.csv"}), dir_).exit_code, 0);
+  ASSERT_EQ(run_cli(small_sweep({"--shard", "1/2", "--out", "b.csv"}), dir_).exit_code, 0);
+  ASSERT_EQ(run_cli({"-q", "merge", "a.csv", "b.csv", "--out", "whole.csv"}, dir_).exit_code, 0);
+  const std::string a = read_file(dir_ + "/a.csv");
+  const auto lines = lines_of(a);
+  ASSERT_GE(lines.size(), 3u) << a;  // header and points 0 and 2
+  // Cut mid-row: the last row loses its tail.
+  std::ofstream(dir_ + "/a.csv", std::ios::binary)
+      << a.substr(0, a.size() - lines.back().size() / 2 - 1) << "\n";
+  Finished r = run_cli({"merge", "a.csv", "b.csv", "--out", "m.csv"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("fields, the header"), std::string::npos) << r.err;
+  // One row more (or less) than the manifest counts, every listed point still present.
+  std::ofstream(dir_ + "/a.csv", std::ios::binary) << a << lines.back() << "\n";
+  r = run_cli({"merge", "a.csv", "b.csv", "--out", "m.csv"}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("rows, its manifest"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/m.csv"));
+}
+
+// 13: a file name too long for the temporary beside it is refused before the work.
+TEST_F(Scratch, Item13OutputNameTooLongForItsTemporary) {
+  const std::string name = std::string(244, 'b') + ".csv";
+  const Finished r = run_cli({"basin", "--grid", "5x5", "--out", name}, dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("the file name has 248 bytes, at most 244 are possible"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(listing(dir_), inputs_);
+}
+
+// The default thread count follows the affinity mask and SLURM_CPUS_PER_TASK, and the
+// manifest says how many threads ran.
+TEST_F(Scratch, DefaultThreadsFollowTheAffinityMaskAndSlurm) {
+  cpu_set_t saved;
+  ASSERT_EQ(sched_getaffinity(0, sizeof saved, &saved), 0);
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(sched_getcpu() >= 0 ? sched_getcpu() : 0, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);  // the child inherits it
+  const Finished pinned =
+      run_cli({"--json", "-q", "sweep", "--grid", "Fmax=2000:3000:2", "--out", "p.csv"}, dir_);
+  ASSERT_EQ(sched_setaffinity(0, sizeof saved, &saved), 0);
+  ASSERT_EQ(pinned.exit_code, 0) << pinned.err;
+  EXPECT_EQ(nlohmann::json::parse(pinned.out)["scheduler"], "threads (1)");
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir_ + "/p.json"))["scheduler"], "threads (1)");
+
+  setenv("SLURM_CPUS_PER_TASK", "3", 1);
+  const Finished slurm =
+      run_cli({"--json", "-q", "sweep", "--grid", "Fmax=2000:3000:2", "--out", "q.csv"}, dir_);
+  unsetenv("SLURM_CPUS_PER_TASK");
+  ASSERT_EQ(slurm.exit_code, 0) << slurm.err;
+  EXPECT_EQ(nlohmann::json::parse(slurm.out)["scheduler"], "threads (3)");
+  EXPECT_EQ(read_file(dir_ + "/q.csv"), read_file(dir_ + "/p.csv"));
+}
 
 }  // namespace

@@ -124,8 +124,6 @@ TEST(SweepCli, BadInputExitsTwoWithOneLine) {
   expect_input_error("sweep --grid Fmax=1500:3000:1" + out, "at least 2 points");
   expect_input_error("sweep --grid Fmax=1:2:1001 --grid m=1:2:1001" + out, "add --yes");
   expect_input_error("sweep --grid Fmax=1500:3000:3 --shard 3/3" + out, "out of range");
-  expect_input_error("sweep --grid Fmax=1500:3000:3 --resume --out " + temp("none.csv"),
-                     "nothing to resume");
   expect_input_error("continue --vary nope", "unknown parameter 'nope'");
   expect_input_error("continue --vary Fmax --from 3000 --to 2000", "from < to");
 }
@@ -203,6 +201,107 @@ TEST(SweepCli, MpiBasinEqualsOneProcess) {
     j->erase("threads");
   }
   EXPECT_EQ(ja.dump(), jb.dump());
+#endif
+}
+
+#ifdef HOPPER_MPIEXEC
+namespace {
+
+/// `mpirun -np 2 hopper args` (or an MPMD line "args : -np 1 hopper args2" when `second` is
+/// given), killed after 60 s; the wall time it took.
+struct MpiRun {
+  RunResult r;
+  double seconds = 0;
+};
+MpiRun run_mpi(const std::string& args, const std::string& second = "") {
+  const std::string launcher =
+      "timeout -s KILL 60 " + std::string(HOPPER_MPIEXEC) + " --oversubscribe --allow-run-as-root ";
+  const std::string line = second.empty() ? launcher + "-np 2 " + HOPPER_CLI_PATH + " " + args
+                                          : launcher + "-np 1 " + HOPPER_CLI_PATH + " " + args +
+                                                " : -np 1 " + HOPPER_CLI_PATH + " " + second;
+  const auto t0 = std::chrono::steady_clock::now();
+  MpiRun m;
+  m.r = run_command(line);
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return m;
+}
+
+/// hopper's own lines on stderr (mpirun may add its notice about a non-zero exit).
+std::vector<std::string> error_lines(const std::string& err) {
+  std::vector<std::string> out;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("[error]", 0) == 0) out.push_back(line);
+  return out;
+}
+
+void expect_mpi_failure(const MpiRun& m, int code, const std::string& part) {
+  EXPECT_EQ(m.r.status, code) << m.r.err;
+  EXPECT_LT(m.seconds, 10.0) << "every rank must learn of the failure at once";
+  const auto lines = error_lines(m.r.err);
+  ASSERT_EQ(lines.size(), 1u) << m.r.err;
+  EXPECT_NE(lines[0].find(part), std::string::npos) << lines[0];
+}
+
+}  // namespace
+#endif
+
+// Issue 18, item 1: a failure that only rank 0 sees ends every rank at once with one line.
+TEST(SweepCli, MpiRankZeroFailureEndsEveryRank) {
+#ifndef HOPPER_MPIEXEC
+  GTEST_SKIP() << "built without MPI";
+#else
+  const std::string plain = temp("plainfile");
+  std::ofstream(plain) << "a file, not a folder\n";
+  expect_mpi_failure(run_mpi("sweep --grid Fmax=2000:3000:12 --out " + plain + "/x.csv"), 2,
+                     "[error] --out: cannot write '");
+  expect_mpi_failure(run_mpi("basin --grid 10x10 --out " + plain + "/b.csv"), 2,
+                     "[error] --out: cannot write '");
+  // A journal of another sweep, seen by rank 0 only.
+  const std::string other = temp("other_journal.csv");
+  std::ofstream(other + ".journal") << R"({"journal":"hopper-sweep","shard":"0/1","sweep":"x"})"
+                                    << "\n";
+  expect_mpi_failure(run_mpi("sweep --grid Fmax=2000:3000:12 --resume --out " + other), 2,
+                     "belongs to a different sweep or shard");
+  std::remove((other + ".journal").c_str());
+  // Without a journal, --resume starts from the beginning (also under MPI).
+  const std::string fresh = temp("mpi_fresh.csv");
+  std::remove((fresh + ".journal").c_str());
+  const MpiRun ok = run_mpi("-q sweep --grid Fmax=2000:3000:3 --resume --out " + fresh);
+  EXPECT_EQ(ok.r.status, 0) << ok.r.err;
+  EXPECT_TRUE(error_lines(ok.r.err).empty()) << ok.r.err;
+  EXPECT_GT(read_file(fresh).size(), 100u);
+#endif
+}
+
+// Item 9: ranks started with different options (or input files) stop before any work.
+TEST(SweepCli, MpiRanksAgreeOnOneConfiguration) {
+#ifndef HOPPER_MPIEXEC
+  GTEST_SKIP() << "built without MPI";
+#else
+  const std::string out = " --out " + temp("mixed.csv");
+  expect_mpi_failure(
+      run_mpi("sweep --grid Fmax=2000:3000:4" + out, "sweep --grid Fmax=2000:3100:4" + out), 2,
+      "rank 1 runs another configuration than rank 0");
+  expect_mpi_failure(
+      run_mpi("sweep --grid Fmax=2000:3000:4" + out, "sweep --grid nope=1:2:3" + out), 2,
+      "[error] rank 1: --grid: unknown parameter 'nope'");
+  EXPECT_FALSE(std::ifstream(temp("mixed.csv")).good());
+  EXPECT_FALSE(std::ifstream(temp("mixed.csv") + ".journal").good());
+#endif
+}
+
+// Item 11: bad input is one line, not one per rank; commands that do not distribute refuse.
+TEST(SweepCli, MpiPrintsOnceAndRefusesCommandsThatDoNotDistribute) {
+#ifndef HOPPER_MPIEXEC
+  GTEST_SKIP() << "built without MPI";
+#else
+  const std::string out = " --out " + temp("once.csv");
+  expect_mpi_failure(run_mpi("sweep --grid nope=1:2:3" + out), 2,
+                     "[error] --grid: unknown parameter 'nope'");
+  expect_mpi_failure(run_mpi("simulate --hops 2"), 2, "[error] simulate does not run on several");
+  expect_mpi_failure(run_mpi("merge a.csv --out b.csv"), 2,
+                     "[error] merge does not run on several");
 #endif
 }
 

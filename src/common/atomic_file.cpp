@@ -25,6 +25,9 @@ std::string folder_of(const std::string& path) {
   return path.substr(0, slash);
 }
 
+/// Length of ".tmp.XXXXXX", added to a target's name for its temporary.
+constexpr std::size_t kTemporarySuffix = 11;
+
 std::string name_of(const std::string& path) {
   const auto slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
@@ -149,6 +152,21 @@ void check_output_path(const std::string& path) {
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw InputError("cannot write " + shown + ": folder " + quote_input(dir) +
                      " is not writable (" + reason(errno) + ")");
+  // The temporary beside the target adds ".tmp.XXXXXX" to its name.
+  const long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  const std::size_t limit = name_max > 0 ? static_cast<std::size_t>(name_max) : 255;
+  if (name_of(path).size() + kTemporarySuffix > limit)
+    throw InputError(
+        "cannot write " + shown + ": the file name has " + std::to_string(name_of(path).size()) +
+        " bytes, at most " + std::to_string(limit - kTemporarySuffix) +
+        " are possible (the temporary beside it adds " + std::to_string(kTemporarySuffix) + ")");
+  // access() grants root everything, while a file system may still refuse (/proc, a read-only
+  // mount): create the temporary's name once and remove it again.
+  std::string probe = dir + "/" + name_of(path) + ".tmp.XXXXXX";
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) throw InputError("cannot write " + shown + ": " + reason(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 struct AtomicFile::Impl {

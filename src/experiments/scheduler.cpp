@@ -1,6 +1,7 @@
 #include "hopper/experiments/scheduler.hpp"
 
 #include <cstdlib>
+#include <exception>
 #include <mutex>
 
 #include "hopper/common/errors.hpp"
@@ -25,6 +26,7 @@ class ThreadScheduler final : public Scheduler {
     });
   }
   void broadcast(std::string&) override {}
+  std::vector<std::string> gather(const std::string& mine) override { return {mine}; }
   bool is_root() const override { return true; }
   int workers() const override { return worker_count(threads_, 1u << 30); }
   std::string name() const override { return "threads (" + std::to_string(workers()) + ")"; }
@@ -45,20 +47,41 @@ std::vector<std::string> map_items(Scheduler& scheduler, std::size_t n, const It
   std::vector<std::size_t> items(n);
   for (std::size_t i = 0; i < n; ++i) items[i] = i;
   std::vector<std::string> results(n);
-  scheduler.run(
-      items, compute, [&](std::size_t i, std::string r) { results[i] = std::move(r); }, stop);
-  // One message: the item count, then each result as length + bytes.
+  std::exception_ptr failure;
+  try {
+    scheduler.run(
+        items, compute, [&](std::size_t i, std::string r) { results[i] = std::move(r); }, stop);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  // One message: 'E' and the root's error, or 'R' and each result as length + bytes. The
+  // other processes wait in this broadcast, so the root sends it also when it failed.
   std::string packed;
   if (scheduler.is_root()) {
-    for (const auto& r : results) {
-      packed += std::to_string(r.size());
-      packed += ':';
-      packed += r;
+    if (failure) {
+      packed = "E";
+      try {
+        std::rethrow_exception(failure);
+      } catch (const std::exception& e) {
+        packed += e.what();
+      } catch (...) {
+        packed += "unknown error";
+      }
+    } else {
+      packed = "R";
+      for (const auto& r : results) {
+        packed += std::to_string(r.size());
+        packed += ':';
+        packed += r;
+      }
     }
   }
   scheduler.broadcast(packed);
+  if (failure) std::rethrow_exception(failure);
   if (!scheduler.is_root()) {
-    std::size_t pos = 0;
+    if (packed.empty() || packed[0] == 'E')
+      throw ComputationError(packed.empty() ? "the root process failed" : packed.substr(1));
+    std::size_t pos = 1;
     for (std::size_t i = 0; i < n && pos < packed.size(); ++i) {
       const std::size_t colon = packed.find(':', pos);
       const std::size_t len = std::stoull(packed.substr(pos, colon - pos));
@@ -69,12 +92,39 @@ std::vector<std::string> map_items(Scheduler& scheduler, std::size_t n, const It
   return results;
 }
 
+std::string agree(Scheduler& scheduler, const std::string& local_error,
+                  const std::string& configuration) {
+  const std::vector<std::string> errors = scheduler.gather(local_error);
+  const std::vector<std::string> configurations = scheduler.gather(configuration);
+  std::string verdict;
+  if (scheduler.is_root()) {
+    for (std::size_t r = 0; r < errors.size() && verdict.empty(); ++r)
+      if (!errors[r].empty())
+        verdict = (r == 0 ? "" : "rank " + std::to_string(r) + ": ") + errors[r];
+    for (std::size_t r = 1; r < configurations.size() && verdict.empty(); ++r)
+      if (configurations[r] != configurations[0])
+        verdict = "rank " + std::to_string(r) + " runs another configuration than rank 0 (" +
+                  configurations[r] + " against " + configurations[0] +
+                  "): every rank needs the same options and the same input files";
+  }
+  scheduler.broadcast(verdict);
+  return verdict;
+}
+
 bool launched_by_mpi_launcher() {
   for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
     const char* v = std::getenv(var);
     if (v && std::atoi(v) > 1) return true;
   }
   return false;
+}
+
+int launcher_rank() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
+    const char* v = std::getenv(var);
+    if (v && std::atoi(v) > 0) return std::atoi(v);
+  }
+  return 0;
 }
 
 std::string Shard::to_string() const { return std::to_string(index) + "/" + std::to_string(count); }

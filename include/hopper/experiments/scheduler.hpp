@@ -34,6 +34,9 @@ class Scheduler {
 
   /// Makes `data` (meaningful on the root) the same on every process.
   virtual void broadcast(std::string& data) = 0;
+  /// Every process's `mine`, in rank order, on the root; empty elsewhere. Collective: every
+  /// process must call it.
+  virtual std::vector<std::string> gather(const std::string& mine) = 0;
 
   /// True on the process that delivers results and writes outputs.
   virtual bool is_root() const = 0;
@@ -47,12 +50,24 @@ class Scheduler {
 /// parallel_for.
 std::unique_ptr<Scheduler> thread_scheduler(int threads);
 
+/// The verdict of all processes before any work (collective): the first non-empty
+/// `local_error` in rank order (from another rank prefixed "rank R: "), else, when some
+/// process's `configuration` (a fingerprint of its effective options and input files) differs
+/// from the root's, a message saying so; empty when every process may go on. Every process gets
+/// the same answer, so all fail together (no rank waits for a partner that has given up).
+std::string agree(Scheduler& scheduler, const std::string& local_error,
+                  const std::string& configuration);
+
 /// True if this process was started by an MPI launcher (mpirun, srun) with more than one
 /// rank in its job (environment of Open MPI, PMI or PMIx). Needs no MPI library.
 bool launched_by_mpi_launcher();
+/// This process's rank as the launcher's environment gives it (Open MPI, PMI, PMIx); 0 when
+/// not started by a launcher. Needs no MPI library (usable before MPI is initialised).
+int launcher_rank();
 
 /// Every item 0..n-1 computed through `scheduler`, the results in index order on every
-/// process (the root gathers them, then broadcasts).
+/// process (the root gathers them, then broadcasts). When an item fails on any process, every
+/// process throws (the root the item's exception, the others ComputationError).
 std::vector<std::string> map_items(Scheduler& scheduler, std::size_t n, const ItemCompute& compute,
                                    Interrupt stop = {});
 

@@ -37,11 +37,13 @@ std::vector<std::size_t> shard_items(std::size_t total, const Shard& shard);
 /// The journal of a running sweep (root process only).
 class SweepJournal {
  public:
-  /// Starts a new journal at `path` (replacing any), or with `resume` reopens it and loads
-  /// its finished points; throws InputError if there is none or it belongs to another sweep
-  /// (fingerprint) or shard.
-  SweepJournal(const std::string& path, const std::string& fingerprint, const Shard& shard,
-               bool resume);
+  /// Starts a new journal at `path`, or with `resume` reopens it and loads its finished
+  /// points (with `resume` and no journal yet: starts a new one, resumed_nothing() says so).
+  /// Throws InputError: a journal exists and neither `resume` nor `force` is set; the path is
+  /// not a regular file; the journal belongs to another sweep (fingerprint) or shard; a record
+  /// lies outside the grid, belongs to another shard or has the wrong number of values.
+  SweepJournal(const std::string& path, const SweepOptions& options, const Shard& shard,
+               bool resume, bool force = false);
   ~SweepJournal();
   SweepJournal(const SweepJournal&) = delete;
   SweepJournal& operator=(const SweepJournal&) = delete;
@@ -49,12 +51,17 @@ class SweepJournal {
   /// Appends one finished point (one write, then fsync); throws InputError on I/O errors.
   void append(const SweepPoint& point);
   const std::map<std::size_t, SweepPoint>& finished() const { return finished_; }
+  /// True when --resume found no journal and a new one was started.
+  bool resumed_nothing() const { return resumed_nothing_; }
+  /// True when this object wrote a new journal file (not reopened one).
+  bool fresh() const { return fresh_; }
   /// Removes the journal file (after the outputs are written).
   void remove();
 
  private:
   std::string path_;
   int fd_ = -1;
+  bool resumed_nothing_ = false, fresh_ = false;
   std::map<std::size_t, SweepPoint> finished_;
 };
 

@@ -3,6 +3,7 @@
 //   worker -> 0: kRequest (empty) once, then kResult (8-byte item index + result bytes) or
 //                kError (8-byte index + message) after each item, which also asks for the next;
 //   0 -> worker: kItem (8-byte index) or kStop.
+// gather(): every worker sends kGather (its bytes) to 0, which receives them in rank order.
 // Rank 0's dispatcher (the main thread, the only one calling MPI: MPI_THREAD_FUNNELED) polls
 // with MPI_Iprobe and sleeps briefly when idle, so it does not take a core from the compute
 // thread beside it.
@@ -25,7 +26,7 @@ namespace hopper {
 
 namespace {
 
-enum Tag : int { kRequest = 1, kItem = 2, kStop = 3, kResult = 4, kError = 5 };
+enum Tag : int { kRequest = 1, kItem = 2, kStop = 3, kResult = 4, kError = 5, kGather = 6 };
 
 std::string with_index(std::uint64_t index, const std::string& payload) {
   std::string m(8, '\0');
@@ -74,6 +75,25 @@ class MpiScheduler final : public Scheduler {
     MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     data.resize(n);
     if (n > 0) MPI_Bcast(data.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+  }
+
+  std::vector<std::string> gather(const std::string& mine) override {
+    if (rank_ != 0) {
+      send(mine, 0, kGather);
+      return {};
+    }
+    std::vector<std::string> all{mine};
+    std::string buffer;
+    for (int r = 1; r < size_; ++r) {
+      MPI_Status st;
+      MPI_Probe(r, kGather, MPI_COMM_WORLD, &st);
+      int count = 0;
+      MPI_Get_count(&st, MPI_CHAR, &count);
+      buffer.assign(static_cast<std::size_t>(count), '\0');
+      MPI_Recv(buffer.data(), count, MPI_CHAR, r, kGather, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      all.push_back(buffer);
+    }
+    return all;
   }
 
   bool is_root() const override { return rank_ == 0; }
