@@ -9,7 +9,9 @@
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/model/simulator.hpp"
 #include "hopper/optim/genetic_search.hpp"
@@ -21,14 +23,12 @@ using namespace pybind11::literals;
 
 namespace {
 
-/// Seeds are non-negative integers (Python ints are unbounded).
+/// Seeds: integers in [0, 4294967295], as the CLI's --seed (Python ints are unbounded).
 std::uint64_t seed_value(const py::int_& seed, const char* what) {
-  if (py::int_(0) > seed) throw InputError(std::string(what) + " must be >= 0");
-  try {
-    return seed.cast<std::uint64_t>();
-  } catch (const py::cast_error&) {
-    throw InputError(std::string(what) + " must be < 2^64");
-  }
+  if (py::int_(0) > seed || seed > py::int_(4294967295ULL))
+    throw InputError(std::string(what) + " must be an integer in [0, 4294967295] (got " +
+                     std::string(py::repr(seed)) + ")");
+  return seed.cast<std::uint64_t>();
 }
 
 /// A Python progress callable (or None) as a C++ callback that may run on any thread: it
@@ -50,6 +50,14 @@ std::function<void(const Arg&)> python_callback(const py::object& callable, Call
       s->remember_python_error(e);
     }
   };
+}
+
+/// A height argument (y0, lo, hi) as the CLI checks --y0 and --range when parsed: finite, in
+/// (0, 1000] m; against l0 once the system is known.
+void check_height(const std::optional<double>& h, const char* what) {
+  if (h && !(*h > 0 && *h <= ranges::kMaxHeight))
+    throw InputError(std::string(what) + " must be a finite number in (0, " +
+                     short_number(ranges::kMaxHeight) + "] m (got " + short_number(*h) + ")");
 }
 
 void check_callable(const py::object& f, const char* what) {
@@ -102,6 +110,8 @@ py::dict analyze(const py::object& system, const py::object& profile, bool lim,
 py::dict return_map(const py::object& system, const py::object& profile, std::optional<double> lo,
                     std::optional<double> hi, int n, std::optional<double> y0) {
   if (n < 2 || n > 1000000) throw InputError("n must be in [2, 1e6]");
+  check_height(lo, "lo");  // as returnmap --range: (0, 1000] m, then above l0
+  check_height(hi, "hi");
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   Controller c;
@@ -139,15 +149,16 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
 // ---- simulate --------------------------------------------------------------------------
 
 /// Samples into vectors, up to kMaxRows (beyond, the arrays would take gigabytes: refused).
+/// Polls the call's stop flag every 4096 samples, so Ctrl-C ends a long run promptly.
 class ArraySink : public TrajectorySink {
  public:
   static constexpr long kMaxRows = 10000000;
-  explicit ArraySink(double dt) { sample_dt = dt; }
+  ArraySink(double dt, const CallState& state) : state_(state) { sample_dt = dt; }
   void add(double t, const State& z, Phase phase, double a, double force) override {
-    if (rows() >= kMaxRows) {
-      overflow_ = true;
-      return;
-    }
+    if (rows() >= kMaxRows)
+      throw InputError("the trajectory has more than 1e7 samples: raise dt or lower hops");
+    if (t_.size() % 4096 == 0 && state_.stop_requested())
+      throw ComputationError("simulate interrupted");  // run_released raises the Python error
     t_.push_back(t);
     y_.push_back(z.y);
     ydot_.push_back(z.ydot);
@@ -157,7 +168,6 @@ class ArraySink : public TrajectorySink {
     phase_.push_back(to_string(phase));
   }
   long rows() const { return static_cast<long>(t_.size()); }
-  bool overflow() const { return overflow_; }
   void into(py::dict& d) const {
     d["t_s"] = to_array(t_);
     d["y_m"] = to_array(y_);
@@ -169,38 +179,61 @@ class ArraySink : public TrajectorySink {
   }
 
  private:
+  const CallState& state_;
   std::vector<double> t_, y_, ydot_, ta_, a_, force_;
   std::vector<std::string> phase_;
-  bool overflow_ = false;
 };
 
 py::dict simulate(const py::object& system, const py::object& profile, int hops, double dt,
                   const py::object& start, double max_stance_time, std::optional<double> y0) {
-  if (hops < 1 || hops > 100000) throw InputError("hops must be in [1, 100000]");
-  if (!(dt > 0 && dt <= 0.1)) throw InputError("dt must be in (0, 0.1] s");
-  if (!(max_stance_time > 0)) throw InputError("max_stance_time must be positive");
-  std::optional<State> start_state;
+  // The CLI's ranges (experiments/input_ranges.hpp), before any work.
+  if (hops < 1 || hops > ranges::kMaxSampledHops)
+    throw InputError("hops must be in [1, " + short_number(ranges::kMaxSampledHops) + "]");
+  if (!(dt >= ranges::kMinDt && dt <= ranges::kMaxDt))
+    throw InputError("dt must be in [" + short_number(ranges::kMinDt) + ", " +
+                     short_number(ranges::kMaxDt) + "] s (got " + short_number(dt) + ")");
+  if (!(max_stance_time > 0 && max_stance_time <= ranges::kMaxStanceTime))
+    throw InputError("max_stance_time must be in (0, " + short_number(ranges::kMaxStanceTime) +
+                     "] s (got " + short_number(max_stance_time) + ")");
+  check_height(y0, "y0");
+  std::optional<std::vector<double>> start_values;
   if (!start.is_none()) {
     const std::vector<double> s = to_vector(start, "start");
     if (s.size() != 3) throw InputError("start expects three numbers: y ydot ta");
-    start_state = State{s[0], s[1], s[2]};
+    // Finite and within the widest box here; against l0 once the system is known.
+    const std::string problem = ranges::start_state_problem(s[0], s[1], s[2], ranges::kMaxHeight);
+    if (!problem.empty()) throw InputError("start: " + problem);
+    start_values = s;
   }
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   Controller c;
   State z0;
-  ArraySink sink(dt);
+  ArraySink sink(dt, state);
   Simulation sim;
   run_released(state, [&] {
     c = build_controller(req);
-    z0 = start_state.value_or(State{c.start_height, 0.0, 0.0});
-    if (!(z0.y > 0)) throw InputError("the start height must be above the ground (y > 0)");
+    if (start_values) {
+      const auto& s = *start_values;
+      const std::string problem =
+          ranges::start_state_problem(s[0], s[1], s[2], c.system.parameters.l0);
+      if (!problem.empty()) throw InputError("start: " + problem);
+      z0 = State{s[0], s[1], s[2]};
+    } else {
+      z0 = State{c.start_height, 0.0, 0.0};
+    }
     SimulationOptions opt;
     opt.max_stance_time = max_stance_time;
+    // As the CLI: refuse up front what would surely exceed the sample limit (the first hop's
+    // length times the hops); a run whose later hops grow is stopped by the sink at the limit.
+    const Hop first = next_apex(*c.model, *c.activation, z0, opt);
+    const double rows_estimate = first.duration * hops / dt;
+    if (rows_estimate > ArraySink::kMaxRows)
+      throw InputError("hops=" + std::to_string(hops) + " at dt=" + short_number(dt) +
+                       " s would give about " + short_number(rows_estimate) +
+                       " samples, more than 1e7 samples: raise dt or lower hops");
     sim = simulate(*c.model, *c.activation, z0, hops, opt, &sink);
   });
-  if (sink.overflow())
-    throw InputError("the trajectory has more than 1e7 samples: raise dt or lower hops");
   py::dict d = result_dict(simulation_report(c, z0, sim, sink.rows()));
   sink.into(d);
   return d;
@@ -303,8 +336,11 @@ std::pair<int, int> grid_size(const py::object& grid, bool one_d) {
 std::optional<std::pair<double, double>> range_value(const py::object& r, const char* what) {
   if (r.is_none()) return std::nullopt;
   const std::vector<double> v = to_vector(r, what);
-  if (v.size() != 2 || !(v[1] > v[0]))
-    throw InputError(std::string(what) + " must be (lo, hi) with lo < hi");
+  if (v.size() != 2 || !(v[1] > v[0]) || !(std::abs(v[0]) <= ranges::kMaxBasinRange) ||
+      !(std::abs(v[1]) <= ranges::kMaxBasinRange))
+    throw InputError(std::string(what) + " must be (lo, hi) with lo < hi, finite, within [-" +
+                     short_number(ranges::kMaxBasinRange) + ", " +
+                     short_number(ranges::kMaxBasinRange) + "]");
   return std::pair{v[0], v[1]};
 }
 
@@ -328,6 +364,8 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
   }
   if (opt.y_lo && *opt.y_lo < 0) throw InputError("y_range must start at y >= 0");
   opt.threads = threads;
+  if (hops < 1 || hops > 100000)  // as basin --hops
+    throw InputError("hops must be an integer in [1, 100000] (got " + std::to_string(hops) + ")");
   opt.max_hops = hops;
   opt.validate();
   const ControllerRequest req = controller_request(system, profile, y0);
@@ -406,6 +444,9 @@ SystemSpec fill_search_options(SearchOptions& o, const char* command, const py::
   o.population = population;
   o.generations = generations;
   o.family.nodes = nodes;
+  if (!(window >= kMinWindow && window <= kMaxWindow))  // as --window
+    throw InputError("window must be a finite number in [" + short_number(kMinWindow) + ", " +
+                     short_number(kMaxWindow) + "] s (got " + short_number(window) + ")");
   o.family.window = window;
   o.family.interpolation = parse_interpolation(interpolation);
   o.family.extension = parse_extension(extension);

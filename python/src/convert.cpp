@@ -1,6 +1,7 @@
 // Conversions at the boundary (JSON <-> Python, vectors <-> NumPy) and the runner of long
 // calls.
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -8,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 
 namespace hopper::python {
 
@@ -92,6 +94,10 @@ std::vector<double> to_vector(const py::handle& o, const char* what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
   if (!a || a.ndim() != 1)
     throw InputError(std::string(what) + " must be a 1-D sequence of numbers");
+  for (py::ssize_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(a.data()[i]))
+      throw InputError(std::string(what) + ": value " + short_number(a.data()[i]) + " at index " +
+                       std::to_string(i) + " is not finite");
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 

@@ -35,6 +35,7 @@ PYBIND11_MODULE(_core, m) {
   if (python::has_interrupt_member<BasinOptions>::value) stoppable.append("basin");
   if (python::has_interrupt_member<GeneticSearchOptions>::value) stoppable.append("ga");
   if (python::has_interrupt_member<ParetoOptions>::value) stoppable.append("pareto");
+  stoppable.append("simulate");  // its sample sink polls the flag (commands.cpp)
   m.attr("_STOPPABLE") = py::tuple(stoppable);
   m.attr("__version__") = kVersion;
   m.attr("__commit__") = kGitCommit;

@@ -6,6 +6,8 @@
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 
 namespace hopper::python {
 
@@ -55,6 +57,10 @@ PyProfile load_profile(const std::string& path) {
 
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0) {
+  // As --y0 when parsed: finite, in (0, 1000] m; against l0 in build_controller.
+  if (y0 && !(*y0 > 0 && *y0 <= ranges::kMaxHeight))
+    throw InputError("y0 must be a finite number in (0, " + short_number(ranges::kMaxHeight) +
+                     "] m (got " + short_number(*y0) + ")");
   ControllerRequest r;
   r.y0 = y0;
   if (!system.is_none()) {
@@ -88,6 +94,11 @@ Controller build_controller(const ControllerRequest& r) {
   c.label = p.label;
   if (!other_system) c.design = p.design;
   c.provenance = p.provenance;
+  const double l0 = c.system.parameters.l0;
+  if (r.y0 && !(*r.y0 > l0 && *r.y0 <= l0 + kMaxApexRise))
+    throw InputError("the start apex height y0 must lie in (l0, l0 + " +
+                     short_number(kMaxApexRise) + " m] = (" + short_number(l0) + ", " +
+                     short_number(l0 + kMaxApexRise) + "] m (got " + short_number(*r.y0) + ")");
   c.start_height =
       r.y0 ? *r.y0 : p.start_height.value_or(default_start_height(c.system.parameters));
   c.model = std::move(model);
@@ -360,7 +371,12 @@ commands). Bad files raise ValueError with the CLI's message.
       "tabulated",
       [](const py::object& t, const py::object& a, const std::string& interpolation,
          const std::string& extension) {
-        auto act = std::make_shared<TabulatedProfile>(to_vector(t, "t"), to_vector(a, "a"),
+        std::vector<double> tv = to_vector(t, "t"), av = to_vector(a, "a");
+        // The limits of a profile file (profile_io.hpp), as the CLI reads them.
+        if (tv.size() > kMaxTablePoints || av.size() > kMaxTablePoints)
+          throw InputError("tabulated profile: at most " + short_number(kMaxTablePoints) +
+                           " points (got " + std::to_string(std::max(tv.size(), av.size())) + ")");
+        auto act = std::make_shared<TabulatedProfile>(std::move(tv), std::move(av),
                                                       parse_interpolation(interpolation),
                                                       parse_extension(extension));
         return profile_from_activation(std::move(act), "tabulated");
@@ -375,9 +391,16 @@ A profile from arrays (as a CSV t_s,a table): times t [s] strictly increasing, v
       "nodal",
       [](const py::object& nodes, double window, const std::string& interpolation,
          const std::string& extension) {
-        auto act = std::make_shared<NodalProfile>(to_vector(nodes, "nodes"), window,
-                                                  parse_interpolation(interpolation),
-                                                  parse_extension(extension));
+        std::vector<double> v = to_vector(nodes, "nodes");
+        if (v.size() < 2 || v.size() > kMaxNodes)
+          throw InputError("nodal profile: 2 to " + std::to_string(kMaxNodes) + " nodes (got " +
+                           std::to_string(v.size()) + ")");
+        if (!(window >= kMinWindow && window <= kMaxWindow))
+          throw InputError("nodal profile: window must be a finite number in [" +
+                           short_number(kMinWindow) + ", " + short_number(kMaxWindow) +
+                           "] s (got " + short_number(window) + ")");
+        auto act = std::make_shared<NodalProfile>(
+            std::move(v), window, parse_interpolation(interpolation), parse_extension(extension));
         return profile_from_activation(std::move(act), "nodal");
       },
       "nodes"_a, "window"_a = 0.5, "interpolation"_a = "pchip", "extension"_a = "hold", R"doc(

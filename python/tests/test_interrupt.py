@@ -24,6 +24,8 @@ try:
         hopper.basin(s, p, grid=sys.argv[2], threads=2)
     elif call == "lim":
         hopper.lim(s, p, dim=3, iterations=int(sys.argv[2]))
+    elif call == "simulate":
+        hopper.simulate(s, p, hops=int(sys.argv[2]), dt=1e-3)
     elif call == "pareto":
         hopper.pareto(s, population=16, generations=int(sys.argv[2]))
     else:
@@ -37,7 +39,7 @@ except KeyboardInterrupt:
 
 # (call, a budget of a few seconds, a budget of about a minute whose work items stay short)
 CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "100000"), ("ga", "150", "2000"),
-         ("pareto", "150", "2000")]
+         ("pareto", "150", "2000"), ("simulate", "2000", "19000")]
 
 
 def interrupt_child(call, budget, delay):
@@ -60,4 +62,5 @@ def test_ctrl_c_raises_keyboard_interrupt(call, short, long):
     assert "interrupted" in out, out + err
     assert "after 0.7486" in out, out + err
     if stoppable:
-        assert waited < 10, "took %.1f s to stop" % waited
+        # simulate: the bound, 2 s after SIGINT; the others within 10 s.
+        assert waited < (2 if call == "simulate" else 10), "took %.1f s to stop" % waited
