@@ -102,7 +102,10 @@ TEST(Pareto, SameSeedGivesAnIdenticalFront) {
   po.threads = 1;
   EXPECT_EQ(pareto_csv(pareto_search(model, po)), pareto_csv(a));
   const std::string csv = pareto_csv(a);
-  EXPECT_NE(csv.find("LIM2,LIM3,stable,feasible,seeded,node_0"), std::string::npos) << csv;
+  EXPECT_NE(
+      csv.find("LIM2,LIM3,LIM1_verified,LIM2_verified,LIM3_verified,stable,feasible,seeded,node_0"),
+      std::string::npos)
+      << csv;
   for (const auto& p : a.front) {
     EXPECT_TRUE(p.full.feasible);
     EXPECT_TRUE(p.full.full_lim);

@@ -11,7 +11,8 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
     r = hopper.analyze(s, design["profile"])  # periodic orbit and measures
     r["floquet"]                              # 0.7486...
 
-Functions: System, symmetric, analyze, return_map, simulate, lim, basin, ga, pareto, load_profile,
+Functions: System, symmetric, analyze, return_map, simulate, lim, verified_lim, basin, ga, pareto,
+load_profile,
 save_profile, tabulated, nodal, constant. Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
@@ -38,6 +39,7 @@ from ._core import (  # noqa: F401
     return_map,
     save_profile,
     simulate,
+    verified_lim,
     symmetric,
     tabulated,
 )
@@ -61,4 +63,5 @@ __all__ = [
     "simulate",
     "symmetric",
     "tabulated",
+    "verified_lim",
 ]

@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
@@ -298,6 +299,28 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
                "fate"_a = strings_array(fate), "samples"_a = to_int_array(samples),
                "y0_m"_a = to_array(y), "ta0_s"_a = to_array(ta), "ydot0_mps"_a = to_array(ydot));
   return d;
+}
+
+py::dict verified_lim(const py::object& system, const py::object& profile, int dim,
+                      double resolution, std::optional<double> y0) {
+  VerifiedLimOptions opt;
+  opt.lim.dimension = dim;
+  opt.resolution = {resolution, resolution, resolution};
+  opt.validate();  // before the (slower) controller design, as the CLI
+  const ControllerRequest req = controller_request(system, profile, y0);
+  CallState state;
+  attach_interrupt(opt.lim, state);
+  Controller c;
+  FixedPoint fp;
+  VerifiedLimResult r;
+  run_released(state, [&] {
+    c = build_controller(req);
+    fp = controller_orbit(c);
+    r = compute_verified_lim(*c.model, *c.activation, fp.y, opt);
+  });
+  if (r.termination == Termination::failure) throw ComputationError(r.message);
+  if (!r.ok()) throw ComputationError(r.brief());
+  return result_dict(verified_lim_report(c, fp, r));
 }
 
 // ---- basin -----------------------------------------------------------------------------
@@ -714,10 +737,27 @@ Parameters
 
 Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
 y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged closer than
-its edge: the LIM is a lower bound), trajectories, converging_trajectories, apex_returns,
+its edge: the value is the box's, an upper estimate of nothing; see verified_lim), trajectories, converging_trajectories, apex_returns,
 converging_cells, diverging_cells, cells, seed, scheme, closest_diverging {y_m, ta_s,
 ydot_mps}) and "history": NumPy arrays iteration, R, fate, samples, y0_m, ta0_s, ydot0_mps.
 The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library polls it.
+)doc");
+
+  m.def("verified_lim", &verified_lim, "system"_a, "profile"_a = py::none(), "dim"_a = 2,
+        "resolution"_a = 1e-4, "y0"_a = py::none(), R"doc(
+The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
+around the fixed point whose every start converges, no failing set wider than `resolution`
+missed, with a witness; as `hopper lim --method verified --json`.
+
+Parameters
+  system, profile, y0 : as for analyze
+  dim        : 1 (y), 2 (y, t_a) or 3 (y, t_a, ydot)
+  resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-6, 0.1]
+
+Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
+R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
+y_m, ta_s, ydot_mps, distance, fate, first_apex_m}, section_bound, section {lower_m, upper_m,
+radius, contraction_radius, jumps}, resolution, samples, apex_returns).
 )doc");
 
   m.def("basin", &basin, "system"_a, "profile"_a = py::none(), "plane"_a = "y-ta",

@@ -124,6 +124,18 @@ def test_lim_matches_the_cli_and_its_history(tmp_path):
     assert list(h["samples"]) == [int(r["samples"]) for r in rows]
 
 
+def test_verified_lim_matches_the_cli_on_a_thin_failing_set():
+    # The profile whose DynIn LIM2 is the box while a sliver of starts sinks to rest at l0.
+    import os
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data",
+                        "thin_failing_set_constant-hill.json")
+    cli = run_cli("lim", "--dim", 2, "--method", "verified", "--activation", path)
+    py = hopper.verified_lim(hopper.load_profile(path).system, path, dim=2)
+    assert_same(py, cli)
+    assert py["LIM2_verified"] <= 0.0757
+    assert py["witness"]["confirmed"] and py["witness"]["fate"] == "other_attractor"
+
+
 @pytest.mark.parametrize("plane,grid,cli_grid", [("y-ta", (13, 9), "13x9"),
                                                   ("y-ydot", (7, 11), "7x11"),
                                                   ("y", 25, "25")])

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/common/parallel.hpp"
 
 namespace hopper {
 
@@ -36,9 +37,7 @@ ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activa
   // whatever the thread count. Short scans (find_fixed_points inside sweeps and GA fitness,
   // which are parallel already) stay on the caller's thread.
   constexpr int kPointsPerThread = 2048;
-  const int threads =
-      std::clamp(points / kPointsPerThread, 1,
-                 static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const int threads = std::clamp(points / kPointsPerThread, 1, available_cpus());
   auto work = [&](int first) {
     for (int i = first; i < points; i += threads)
       scan.returns[i] = apex_return(model, activation, scan.y0[i], options);

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <set>
 
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/reports.hpp"
 
 namespace hopper {
 
@@ -72,6 +74,9 @@ GeneticSearchOptions baseline_search(BaselineKind kind, const PaperSystem& paper
       break;  // max P_H
     case BaselineKind::robust: {
       const RobustBars b = robust_bars(paper);
+      // DynIn's LIM2 (a verified-LIM objective, LIM2_verified, costs ~0.25 s a candidate at
+      // the search's 1e-3 resolution: a search over it needs a cheaper screen first). Every
+      // reported profile is re-checked against the verified bar (robust_verified_bar).
       s.objectives = {ObjectiveSpec::parse("LIM2")};
       s.constraints = {{"P_H", true, b.P_H_min + 1e-4}, {"TV_a", false, b.TV_max}};
       break;
@@ -120,8 +125,20 @@ std::string fmt(double v) {
 
 }  // namespace
 
+double robust_verified_bar(const SystemSpec& system, const std::string& dir) {
+  double bar = 0;
+  for (const Controller& c : known_controllers(system, dir, {BaselineKind::asym}, nullptr)) {
+    const FixedPoint fp = controller_orbit(c);
+    VerifiedLimOptions vo;
+    vo.lim.dimension = 2;
+    const VerifiedLimResult r = compute_verified_lim(*c.model, *c.activation, fp.y, vo);
+    if (r.ok()) bar = std::max(bar, r.lim);
+  }
+  return bar;
+}
+
 BaselineCheck check_baseline(BaselineKind kind, const PaperSystem& paper,
-                             const MeasureValues& values) {
+                             const MeasureValues& values, std::optional<double> lim2_verified_min) {
   BaselineCheck c;
   c.table = nlohmann::json::object();
   auto get = [&](const std::string& k) -> std::optional<double> {
@@ -152,7 +169,7 @@ BaselineCheck check_baseline(BaselineKind kind, const PaperSystem& paper,
     case BaselineKind::robust: {
       const RobustBars b = robust_bars(paper);
       bar("P_H", b.P_H_min, true);
-      bar("LIM2", b.LIM2_min, true);
+      if (lim2_verified_min) bar("LIM2_verified", *lim2_verified_min, true);
       bar("TV_a", b.TV_max, false);
       break;
     }
@@ -207,7 +224,8 @@ std::vector<Controller> known_controllers(const SystemSpec& system, const std::s
 
 BaselineOutcome regenerate_baseline(const SystemSpec& system, const GeneticSearchOptions& ga,
                                     const std::string& path, const std::string& generator,
-                                    BaselineKind kind, const std::vector<Controller>& seeds) {
+                                    BaselineKind kind, const std::vector<Controller>& seeds,
+                                    std::optional<double> verified_bar) {
   BaselineOutcome out;
   out.system = system;
   out.kind = kind;
@@ -220,7 +238,7 @@ BaselineOutcome regenerate_baseline(const SystemSpec& system, const GeneticSearc
   }
   out.result = genetic_search(model, o);
   const std::optional<PaperSystem> paper = paper_system(system.fl, system.fv);
-  if (paper) out.check = check_baseline(kind, *paper, out.result.final.values);
+  if (paper) out.check = check_baseline(kind, *paper, out.result.final.values, verified_bar);
   if (!out.result.ok()) return out;
   nlohmann::json orbit = to_json(out.result.analysis.measures);
   orbit.update(values_json(out.result.final.values));
@@ -256,9 +274,12 @@ std::vector<BaselineOutcome> regenerate_baselines(const BaselineSetOptions& opti
     if (options.kind != BaselineKind::asym && options.seed_known) {
       seeds = known_controllers(system, options.out_dir, {BaselineKind::asym}, options.note);
     }
+    std::optional<double> verified_bar;
+    if (options.kind == BaselineKind::robust)
+      verified_bar = robust_verified_bar(system, options.out_dir);
     out.push_back(regenerate_baseline(
         system, ga, baseline_path(options.out_dir, entry.fl, entry.fv, options.kind),
-        "hopper baselines", options.kind, seeds));
+        "hopper baselines", options.kind, seeds, verified_bar));
     if (out.back().result.termination == Termination::interrupted) break;  // the rest too
   }
   return out;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/version.hpp"
 
@@ -102,6 +103,7 @@ std::vector<std::string> SweepOptions::measure_columns() const {
     c.push_back("y0");
   }
   for (int d : lim) c.push_back("LIM" + std::to_string(d));
+  for (int d : lim) c.push_back("LIM" + std::to_string(d) + "_verified");
   return c;
 }
 
@@ -372,7 +374,8 @@ SweepPoint compute_sweep_point(const SweepOptions& o, std::size_t k) {
     LimOptions lo_opt = o.lim_options;
     lo_opt.seed = seed;
     lo_opt.progress = nullptr;
-    const LimValues lims = compute_lims(*c.model, *c.activation, fp.y, o.lim, lo_opt);
+    // DynIn (the paper's procedure) and the verified LIM (docs/lim.md) of every dimension.
+    const LimMeasures lims = compute_lim_measures(*c.model, *c.activation, fp.y, o.lim, lo_opt);
     for (const auto& [key, v] : lims.values) fp.values[key] = v;
     if (!lims.message.empty()) p.message += (p.message.empty() ? "" : "; ") + lims.message;
   }

@@ -1,7 +1,5 @@
 #include "hopper/optim/search_problem.hpp"
 
-#include "hopper/analysis/verified_lim.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +8,7 @@
 #include <vector>
 
 #include "hopper/activation/profile_measures.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 
 namespace hopper {

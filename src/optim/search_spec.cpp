@@ -12,8 +12,8 @@ namespace hopper {
 const std::vector<std::string>& search_keys() {
   static const std::vector<std::string> kKeys = [] {
     std::vector<std::string> k = orbit_measure_keys();
-    for (const char* extra : {"abs_floquet", "TV_a", "a_max", "LIM1", "LIM2", "LIM3", "LIM1_verified",
-                              "LIM2_verified", "LIM3_verified"}) {
+    for (const char* extra : {"abs_floquet", "TV_a", "a_max", "LIM1", "LIM2", "LIM3",
+                              "LIM1_verified", "LIM2_verified", "LIM3_verified"}) {
       k.emplace_back(extra);
     }
     return k;

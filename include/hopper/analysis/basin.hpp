@@ -87,7 +87,7 @@ struct BasinOptions {
   double escape_height = 3.0;
   int max_hops = 500;
   double dying_hop_height = 1e-3;  ///< see BasinCriteria
-  int threads = 0;                 ///< 0 = std::thread::hardware_concurrency(), at most 1024
+  int threads = 0;  ///< 0 = the CPUs this process may use (parallel.hpp), at most 1024
   SimulationOptions simulation;
   /// Called (serialised, from the worker threads) after every finished chunk of grid points.
   std::function<void(std::size_t done, std::size_t total)> progress;

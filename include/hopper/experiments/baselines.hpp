@@ -57,8 +57,14 @@ struct BaselineCheck {
   std::vector<std::string> notes;
   nlohmann::json table;  ///< per measure: value, bar or target, tolerance, deviation, met
 };
+/// `lim2_verified_min`: the robust bar on LIM2_verified (robust_verified_bar), checked when given.
 BaselineCheck check_baseline(BaselineKind kind, const PaperSystem& paper,
-                             const MeasureValues& values);
+                             const MeasureValues& values,
+                             std::optional<double> lim2_verified_min = std::nullopt);
+
+/// The robust baselines' bar on LIM2_verified: the larger verified LIM2 of the system's a_S
+/// and of its P_H-only asym_ file in `dir` (if present).
+double robust_verified_bar(const SystemSpec& system, const std::string& dir);
 
 /// Known controllers of a system to seed a search with (the search never loses to them): the
 /// designed a_S and every baseline file of the system in `dir` of the given kinds. Controllers
@@ -83,7 +89,8 @@ struct BaselineOutcome {
 BaselineOutcome regenerate_baseline(const SystemSpec& system, const GeneticSearchOptions& ga,
                                     const std::string& path, const std::string& generator,
                                     BaselineKind kind = BaselineKind::asym,
-                                    const std::vector<Controller>& seeds = {});
+                                    const std::vector<Controller>& seeds = {},
+                                    std::optional<double> verified_bar = std::nullopt);
 
 struct BaselineSetOptions {
   Parameters parameters;    ///< for all six systems

@@ -67,7 +67,7 @@ struct SweepOptions {
   /// Parameter values of grid point k (row-major: the last axis varies fastest).
   std::vector<double> values(std::size_t k) const;
   /// Measure columns of every fixed point, in CSV order: orbit_measure_keys(), kappa and y0
-  /// for a_S, then LIMd.
+  /// for a_S, then LIMd, then LIMd_verified.
   std::vector<std::string> measure_columns() const;
 
   std::string check() const;  ///< empty if valid
