@@ -48,7 +48,9 @@ TEST_P(SymmetricTable2, ReproducesThePaper) {
   EXPECT_NEAR(m.y_max, p.y_max, 0.002);
   EXPECT_NEAR(m.frequency, p.frequency, 0.02);
   EXPECT_NEAR(m.floquet, p.floquet, 0.03);
-  EXPECT_GE(m.C_EL, 0.999);
+  // a_S's force-time history is symmetric about the bottom, so loading and unloading coincide
+  // in the force-contraction plane: C_EL = 1 up to the accuracy of the orbit.
+  EXPECT_NEAR(m.C_EL, 1.0, 1e-8);
   EXPECT_NEAR(m.W_CE, p.W_CE, 0.02 * p.W_CE);
   EXPECT_NEAR(m.P_H, p.P_H, 0.002);
   EXPECT_NEAR(m.P_W, p.P_W, 0.03 * p.P_W);

@@ -1,5 +1,6 @@
 #include "hopper/analysis/orbit_measures.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "hopper/analysis/elasticity.hpp"
@@ -8,6 +9,18 @@
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
+namespace {
+
+/// The hop whose loop gives C_EL is integrated at least this tightly: C_EL to 1e-9 needs the
+/// stance to about 1e-11. At the default rel_tol 1e-9 the committed profiles' C_EL moves by
+/// up to 3e-8; at 1e-11 and below it is settled to 1e-10.
+SimulationOptions loop_simulation(SimulationOptions o) {
+  o.tolerances.rel_tol = std::min(o.tolerances.rel_tol, 1e-12);
+  o.tolerances.abs_tol = std::min(o.tolerances.abs_tol, 1e-14);
+  return o;
+}
+
+}  // namespace
 
 MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation& activation,
                                      double y_star, double floquet,
@@ -19,9 +32,11 @@ MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation&
   m.floquet = floquet;
   m.period = options.period.value_or(0.0);
   if (options.work || options.loop || !options.period) {
-    ForceContractionRecorder sink(p.l0, options.loop_sample_dt);
-    const Hop hop = next_apex(model, activation, section_state(y_star), options.simulation,
-                              options.loop ? &sink : nullptr);
+    StanceLoopRecorder sink;
+    const Hop hop =
+        next_apex(model, activation, section_state(y_star),
+                  options.loop ? loop_simulation(options.simulation) : options.simulation,
+                  options.loop ? &sink : nullptr);
     if (hop.status == HopStatus::apex) {
       m.period = hop.duration;
       if (options.work) m.W_CE = hop.work_ce;
@@ -29,7 +44,7 @@ MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation&
       out.note = "the orbit's hop did not reach an apex (" + to_string(hop.status) + ")";
     }
     if (options.loop) {
-      const Elasticity el = elasticity_coefficient(sink.samples);
+      const Elasticity el = sink.elasticity(model, activation);
       m.C_EL = el.ok ? el.C_EL : 0.0;
       if (!el.ok) out.note = "C_EL undefined: the stance is not a single loading/unloading loop";
     }
@@ -66,7 +81,6 @@ OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activati
     return out;
   }
   OrbitMeasureOptions mo;
-  mo.loop_sample_dt = options.loop_sample_dt;
   mo.simulation = options.fixed_point.simulation;
   MeasuredOrbit measured = measure_periodic_orbit(model, activation, y, out.monodromy.floquet, mo);
   out.measures = measured.measures;

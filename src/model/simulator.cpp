@@ -70,6 +70,13 @@ Hop next_apex(const HybridSystem& system, const State& start, const SimulationOp
   auto observe = [&](double ta_from, double ta_to, const auto& dense, Branch b) {
     if (!sink) return;
     StanceField::Vector xs;
+    if (sink->wants_stance_steps) {
+      sink->stance_step(ta_from, ta_to, b, [&](double ta) {
+        StanceField::Vector x;
+        dense.calc_state(ta, x);
+        return State{x[0], x[1], ta};
+      });
+    }
     while (next_sample - ta_offset <= ta_to) {
       const double ta = std::max(next_sample - ta_offset, ta_from);
       dense.calc_state(ta, xs);

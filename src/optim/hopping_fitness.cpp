@@ -216,7 +216,6 @@ FitnessEvaluation HoppingFitness::evaluate_impl(const Activation& act) const {
     OrbitMeasureOptions mo;
     mo.work = options_.measure_work || options_.measure_loop;
     mo.loop = options_.measure_loop;
-    mo.loop_sample_dt = options_.c_el_sample_dt;
     mo.period = fp.period > 0 ? fp.period : mono.period;
     mo.simulation = sim;
     e.measures = measure_periodic_orbit(model, act, fp.y, mono.floquet, mo).measures;

@@ -34,14 +34,13 @@ struct OrbitAnalysis : Outcome {
 
 struct OrbitAnalysisOptions {
   FixedPointOptions fixed_point;
-  double loop_sample_dt = 1e-5;  ///< [s] sampling of the force-contraction loop for C_EL
 };
 
 /// What to measure on a known periodic orbit besides y_max, the period and the multiplier.
 struct OrbitMeasureOptions {
-  bool work = true;              ///< W_CE and P_W (one more hop)
-  bool loop = true;              ///< C_EL from the sampled force-contraction loop
-  double loop_sample_dt = 1e-5;  ///< [s] sampling of the loop
+  bool work = true;  ///< W_CE and P_W (one more hop)
+  bool loop = true;  ///< C_EL from the force-contraction loop of that hop (then integrated at
+                     ///< rel_tol <= 1e-12, abs_tol <= 1e-14)
   std::optional<double> period;  ///< [s] known period: without work and loop, no hop at all
   SimulationOptions simulation;
 };

@@ -36,7 +36,13 @@ class TrajectorySink {
   virtual ~TrajectorySink() = default;
   /// t: time since the simulation started [s]; a and force at that instant.
   virtual void add(double t, const State& z, Phase phase, double a, double force) = 0;
-  double sample_dt = 1e-3;  ///< [s] spacing of the samples (events are always added)
+  /// The stance's continuous solution over one accepted step (only if wants_stance_steps):
+  /// state(ta) for controller times ta in [ta_from, ta_to], f_v taken from `branch`. Steps
+  /// come in time order, cut at every event; `state` is valid only during the call.
+  virtual void stance_step(double /*ta_from*/, double /*ta_to*/, Branch /*branch*/,
+                           const std::function<State(double ta)>& /*state*/) {}
+  double sample_dt = 1e-3;          ///< [s] spacing of the samples (events are always added)
+  bool wants_stance_steps = false;  ///< also call stance_step for every stance step
 };
 
 /// One apex-to-apex hop.

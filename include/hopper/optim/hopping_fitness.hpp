@@ -45,10 +45,9 @@ struct FitnessOptions {
   std::vector<double> start_rises = {0.10, 0.05, 0.15};  ///< start heights l0 + rise [m]
   int warmup_hops = 4;  ///< plain iterations of P before the secant
   int max_secant_iterations = 25;
-  double tolerance = 1e-9;       ///< |P(y) - y| accepted as periodic [m]
-  double c_el_sample_dt = 1e-4;  ///< [s] loop sampling for C_EL (only with measure_loop)
-  bool measure_work = false;     ///< also W_CE and P_W (one more hop)
-  bool measure_loop = false;     ///< also C_EL (that hop sampled; implies measure_work)
+  double tolerance = 1e-9;    ///< |P(y) - y| accepted as periodic [m]
+  bool measure_work = false;  ///< also W_CE and P_W (one more hop)
+  bool measure_loop = false;  ///< also C_EL (that hop's loop; implies measure_work)
   SimulationOptions simulation = default_simulation();
   /// Looser than the analysis defaults (P_H to ~1e-8) and a 1 s stance cap.
   static SimulationOptions default_simulation();
