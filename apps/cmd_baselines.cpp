@@ -12,6 +12,9 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -23,6 +26,7 @@
 #include "hopper/experiments/fronts.hpp"
 #include "interrupt.hpp"
 #include "output_files.hpp"
+#include "progress.hpp"
 #include "search_commands.hpp"
 
 namespace hopper::cli {
@@ -51,15 +55,26 @@ void check_systems(const std::vector<std::string>& systems) {
   }
 }
 
-/// Progress of the per-system GA runs on stderr, at every quarter and at the end (none with
-/// -q): "<what> <system> <progress>".
-std::function<void(const std::string&, const GaProgress&)> quarterly_progress(const char* what) {
-  const bool quiet = global_flags().quiet;
-  return [quiet, what](const std::string& name, const GaProgress& p) {
-    if (!quiet &&
-        (p.generation == p.generations || p.generation % std::max(1, p.generations / 4) == 0)) {
-      std::fprintf(stderr, "%s %-16s %s\n", what, name.c_str(), format_progress(p).c_str());
+/// Progress of the per-system GA runs on stderr, one display per system ("<what> <system>"),
+/// none with -q.
+std::function<void(const std::string&, const GaProgress&)> per_system_progress(const char* what) {
+  struct Displays {
+    std::mutex mutex;
+    std::map<std::string, std::unique_ptr<Progress>> by_system;
+  };
+  auto displays = std::make_shared<Displays>();
+  const bool enabled = !global_flags().quiet;
+  return [displays, enabled, what](const std::string& name, const GaProgress& p) {
+    Progress* d;
+    {
+      const std::lock_guard<std::mutex> lock(displays->mutex);
+      auto& slot = displays->by_system[name];
+      if (!slot)
+        slot = std::make_unique<Progress>(std::string(what) + " " + name + " gen", enabled);
+      d = slot.get();
     }
+    d->update(static_cast<std::size_t>(p.generation), static_cast<std::size_t>(p.generations),
+              search_detail(p));
   };
 }
 
@@ -81,7 +96,7 @@ int run_fronts(BaselineArgs& args) {
   set.activations_dir = args.out_dir;
   set.parameters = args.system.resolve().parameters;
   set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  set.progress = quarterly_progress("front");
+  set.progress = per_system_progress("front");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<FrontOutcome> fronts = compute_fronts(set);
   for (const FrontOutcome& f : fronts) throw_if_interrupted(f.result);
@@ -140,7 +155,7 @@ int run_baselines(BaselineArgs& args) {
   set.out_dir = args.out_dir;
   set.seed_known = !args.no_seeds;
   set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  set.progress = quarterly_progress("baseline");
+  set.progress = per_system_progress("baseline");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<BaselineOutcome> results = regenerate_baselines(set);
   for (const BaselineOutcome& b : results) throw_if_interrupted(b.result);

@@ -15,7 +15,7 @@
 #include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
-#include "progress_line.hpp"
+#include "progress.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -121,7 +121,7 @@ int run_basin(const BasinArgs& args) {
   const FixedPoint fp = controller_orbit(c);
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
-  ThrottledProgress progress("basin grid points", !global_flags().quiet);
+  Progress progress("basin grid points", !global_flags().quiet);
   opt.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
   const BasinResult r = compute_basin(*c.model, *c.activation, fp.y, opt);
   throw_if_interrupted(r);

@@ -18,7 +18,7 @@
 #include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
-#include "progress_bar.hpp"
+#include "progress.hpp"
 #include "search_commands.hpp"
 
 namespace hopper::cli {
@@ -113,7 +113,7 @@ int run_compare(CompareArgs& args) {
       total += chosen;
     }
   }
-  ProgressBar bar("compare", total, !global_flags().quiet);
+  Progress bar("compare", static_cast<std::size_t>(total), !global_flags().quiet);
   opt.progress = [&bar](const std::string& label) { bar.step(label); };
   opt.note = [](const std::string& text) { spdlog::info("{}", text); };
   const Comparison result = run_comparison(opt);

@@ -13,7 +13,7 @@
 #include "hopper/experiments/paper_reference.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
-#include "progress_bar.hpp"
+#include "progress.hpp"
 #include "search_commands.hpp"
 
 namespace hopper::cli {
@@ -41,9 +41,9 @@ int run_figures(const FiguresArgs& args) {
   opt.activations_dir = args.activations_dir;
   opt.fronts_dir = args.fronts_dir;
   opt.seed = args.seed;
-  ProgressBar bar("figures", 14, !global_flags().quiet);
+  Progress bar("figures", 14, !global_flags().quiet);
   opt.progress = [&bar](const std::string& label, int, int total) {
-    bar.set_total(total);
+    bar.set_total(static_cast<std::size_t>(total));
     bar.step(label);
   };
   opt.note = [](const std::string& text) { spdlog::warn("{}", text); };

@@ -3,7 +3,6 @@
 // Pareto front of several objectives (nsga2 / moead) written as CSV. See docs/ga.md and
 // docs/robust.md.
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <sstream>
@@ -17,6 +16,7 @@
 #include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
+#include "progress.hpp"
 #include "search_commands.hpp"
 
 namespace hopper::cli {
@@ -34,27 +34,6 @@ struct GaArgs {
   bool no_seeds = false;
   int pareto_population = 48, pareto_generations = 100;
   CLI::Option* objective_opt = nullptr;
-};
-
-/// Progress on stderr: one line rewritten in place on a terminal, every ~10% otherwise.
-class ProgressLine {
- public:
-  explicit ProgressLine(std::string label) : label_(std::move(label)), tty_(isatty(2) != 0) {}
-  void operator()(const GaProgress& p) {
-    if (global_flags().quiet) return;
-    const bool last = p.generation == p.generations;
-    const int step = std::max(1, p.generations / 10);
-    if (tty_) {
-      std::fprintf(stderr, "\r%s %s   ", label_.c_str(), format_progress(p).c_str());
-      if (last) std::fprintf(stderr, "\n");
-    } else if (p.generation % step == 0 || last || p.generation == 1) {
-      std::fprintf(stderr, "%s %s\n", label_.c_str(), format_progress(p).c_str());
-    }
-  }
-
- private:
-  std::string label_;
-  bool tty_;
 };
 
 void print_values(const MeasureValues& v) {
@@ -160,8 +139,8 @@ int run_ga(GaArgs& args) {
   nlohmann::json result = {{"system", to_json(system)}, {"seeded_with", seed_labels}};
   GeneticSearchResult r;
   if (!pareto_only) {
-    ProgressLine line("ga " + model.name());
-    o.progress = [&line](const GaProgress& p) { line(p); };
+    Progress line("ga " + model.name() + " gen", !global_flags().quiet);
+    o.progress = search_progress<GaProgress>(line);
     spdlog::info("ga {}: {} family, {}, {} island(s) x {} individuals x {} generations, seed {}",
                  model.name(), to_string(o.family.family), o.search.objectives.front().label(),
                  o.islands, o.population, o.generations, o.seed);
@@ -195,8 +174,8 @@ int run_ga(GaArgs& args) {
   }
   ParetoResult pr;
   if (run_pareto) {
-    ProgressLine pline(po.algorithm + " " + model.name());
-    po.progress = [&pline](const GaProgress& p) { pline(p); };
+    Progress pline(po.algorithm + " " + model.name() + " gen", !global_flags().quiet);
+    po.progress = search_progress<GaProgress>(pline);
     pr = pareto_search(model, po);
     throw_if_interrupted(pr);
     if (!args.pareto.empty()) {

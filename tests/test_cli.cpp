@@ -151,6 +151,16 @@ TEST(CliJson, LimSaysWhenItIsTheBoxsEdge) {
   EXPECT_LT(k["LIM2"].get<double>(), k["R_initial"].get<double>());
 }
 
+TEST(CliProgress, AShortRunWithoutATerminalPrintsNoProgress) {
+  // stderr is a file here, not a terminal; LIM1 of a_S takes milliseconds, far under the
+  // second before which the progress display stays silent (it used to print 11 lines).
+  const RunResult r = run("lim --dim 1 --fl hill --fv hill");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("LIM1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("trajectories"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('%'), std::string::npos) << r.err;
+}
+
 TEST(CliSimulate, WritesTidyCsv) {
   const std::string csv = ::testing::TempDir() + "traj.csv";
   const RunResult r = run("simulate --fl hill --fv hill --hops 3 --dt 0.01 --json --out " + csv);

@@ -535,7 +535,7 @@ TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
 
 TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
   CliChild child({"ga", "--generations", "100000", "--history", "h.csv", "--out", "p.json"}, dir_);
-  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("gen 1/100000"); }))
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("/100000 ("); }))
       << child.finish().err;
   child.send(SIGINT);
   const Finished r = child.finish();
