@@ -521,7 +521,11 @@ TEST_F(Scratch, Row07BasinKilledLeavesTheOldFile) {
 }
 
 TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
-  CliChild child({"lim", "--dim", "3", "--iterations", "100000", "--history", "h.csv"}, dir_);
+  // Linear-Hill at the finest cells: several seconds, well past the progress display's silent
+  // first second (constant-linear's 1e5 trajectories take half a second).
+  CliChild child({"lim", "--dim", "3", "--iterations", "100000", "--fl", "linear", "--fv", "hill",
+                  "--cells", "2000000", "--history", "h.csv"},
+                 dir_);
   ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("LIM3 trajectories"); }))
       << child.finish().err;
   child.send(SIGTERM);
