@@ -32,18 +32,24 @@ struct LimArgs {
   CLI::Option* iterations_opt = nullptr;
 };
 
+/// The controller's periodic orbit; a warning (not an error) when it is not a stable one.
+FixedPoint stable_orbit_or_warn(const Controller& c) {
+  const FixedPoint fp = controller_orbit(c);
+  if (!(std::abs(fp.slope) < 1))
+    spdlog::warn(
+        "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
+        fp.y, std::abs(fp.slope));
+  return fp;
+}
+
 // --method verified: the branch and bound over the first-apex map (verified_lim.hpp).
 int run_verified_lim(const LimArgs& args, const LimOptions& lim) {
   VerifiedLimOptions opt;
   opt.lim = lim;
   opt.resolution = {args.resolution, args.resolution, args.resolution};
   opt.validate();
-  Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = controller_orbit(c);
-  if (!(std::abs(fp.slope) < 1))
-    spdlog::warn(
-        "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
-        fp.y, std::abs(fp.slope));
+  const Controller c = resolve_controller(args.system, args.controller);
+  const FixedPoint fp = stable_orbit_or_warn(c);
   const VerifiedLimResult r = compute_verified_lim(*c.model, *c.activation, fp.y, opt);
   if (r.termination == Termination::interrupted) throw_if_interrupted(r);
   if (r.termination == Termination::failure) throw ComputationError(r.message);
@@ -88,12 +94,8 @@ int run_lim(const LimArgs& args) {
     return run_verified_lim(args, opt);
   }
 
-  Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = controller_orbit(c);
-  if (!(std::abs(fp.slope) < 1))
-    spdlog::warn(
-        "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
-        fp.y, std::abs(fp.slope));
+  const Controller c = resolve_controller(args.system, args.controller);
+  const FixedPoint fp = stable_orbit_or_warn(c);
 
   const int total = opt.effective_iterations();
   ThrottledProgress progress("LIM" + std::to_string(args.dim) + " trajectories",
