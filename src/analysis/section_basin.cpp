@@ -19,9 +19,6 @@ constexpr int kBracketSteps = 60;  // 1e-4 m / 2^60 is far below kBracketWidth
 // A step of P that survives bisection down to kBracketWidth and is larger than this is a
 // jump [m]; a continuous P with slope <= 1e4 moves less than 1e-8 m over kBracketWidth.
 constexpr double kJumpSize = 1e-7;
-// Integration error of one apex return at the core tolerances (docs/decisions.md: ~2e-10 m),
-// with margin: every image hull is widened by it [m].
-constexpr double kImageError = 1e-9;
 
 bool same_structure(const ApexReturn& a, const ApexReturn& b) {
   return a.ok == b.ok && a.status == b.status && (!a.ok || a.reversals == b.reversals);
@@ -186,8 +183,8 @@ SectionPiece ok_piece(double lo, double hi, const ApexReturn& a, const ApexRetur
   p.hi = hi;
   p.p_lo = a.next_apex;
   p.p_hi = b.next_apex;
-  p.image_lo = std::min(p.p_lo, p.p_hi) - pad - kImageError;
-  p.image_hi = std::max(p.p_lo, p.p_hi) + pad + kImageError;
+  p.image_lo = std::min(p.p_lo, p.p_hi) - pad - kApexHeightError;
+  p.image_hi = std::max(p.p_lo, p.p_hi) + pad + kApexHeightError;
   return p;
 }
 
@@ -287,7 +284,8 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
   // judged on the grid (heights within 1e-7 m of y* are below the integration error).
   auto contracts = [&](std::size_t k) {
     const double d = std::abs(scan.y0[k] - y_star);
-    return scan.returns[k].ok && std::abs(scan.returns[k].next_apex - y_star) < d - kImageError;
+    return scan.returns[k].ok &&
+           std::abs(scan.returns[k].next_apex - y_star) < d - kApexHeightError;
   };
   const std::size_t kstar = static_cast<std::size_t>(
       std::lower_bound(scan.y0.begin(), scan.y0.end(), y_star) - scan.y0.begin());

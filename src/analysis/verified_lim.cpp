@@ -16,9 +16,8 @@ namespace hopper {
 
 namespace {
 
-constexpr double kImageError = 1e-9;  // integration error of a first apex, with margin [m]
-constexpr int kMaxLevel = 20;         // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
-constexpr std::size_t kBatch = 512;   // boxes whose samples are computed together
+constexpr int kMaxLevel = 20;        // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
+constexpr std::size_t kBatch = 512;  // boxes whose samples are computed together
 
 /// One first hop from a start of the box.
 struct Sample {
@@ -105,13 +104,13 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
       cut = i;
     }
   if (gap > 0.5 * spread && spread > 0) {
-    const double low_pad = 0.5 * (values[cut - 1] - lo) + kImageError;
-    const double high_pad = 0.5 * (hi - values[cut]) + kImageError;
-    return sb.certified(lo - kImageError, hi + kImageError) &&
+    const double low_pad = 0.5 * (values[cut - 1] - lo) + kApexHeightError;
+    const double high_pad = 0.5 * (hi - values[cut]) + kApexHeightError;
+    return sb.certified(lo - kApexHeightError, hi + kApexHeightError) &&
            sb.certified(lo - low_pad, values[cut - 1] + low_pad) &&
            sb.certified(values[cut] - high_pad, hi + high_pad);
   }
-  const double pad = 2 * centre_deviation + 0.25 * spread + kImageError;
+  const double pad = 2 * centre_deviation + 0.25 * spread + kApexHeightError;
   return sb.certified(lo - pad, hi + pad);
 }
 
@@ -246,7 +245,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
     return s;
   };
   auto converging_value = [&](const Sample& s) {
-    return s.ok && sb.certified(s.first_apex - kImageError, s.first_apex + kImageError);
+    return s.ok && sb.certified(s.first_apex - kApexHeightError, s.first_apex + kApexHeightError);
   };
 
   std::priority_queue<Box, std::vector<Box>, Farther> queue;
@@ -306,7 +305,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         const double dev = std::abs(centre - corner_sum / static_cast<double>(pts.size() - 1));
         if (b.depth >= rg.max_depth) {
           // At the resolution: the samples' hull decides (what rests on the resolution).
-          certified = sb.certified(mn - kImageError, mx + kImageError);
+          certified = sb.certified(mn - kApexHeightError, mx + kApexHeightError);
         } else if (b.depth >= options.min_depth) {
           certified = hull_certified(sb, values, dev);
         }

@@ -23,6 +23,10 @@
 
 namespace hopper {
 
+/// Integration error of one apex height at the core tolerances (docs/decisions.md: ~2e-10 m),
+/// with margin: every hull of apex heights is widened by it before it is judged [m].
+constexpr double kApexHeightError = 1e-9;
+
 /// A discontinuity of the apex map (never a fixed point, whatever the sign change of P - y).
 struct MapJump {
   double y = 0;                          ///< where P jumps [m] (bracketed to ~1e-12 m)
