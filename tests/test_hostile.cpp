@@ -732,7 +732,9 @@ TEST_F(Scratch, Row17CompareAcceptsACsvActivation) {
 // are complete and no temporary is left.
 TEST_F(Scratch, Row08TwoComparesInOneFolder) {
   const std::vector<std::string> args = {
-      "-q", "compare", "--systems", "hill-hill", "--no-asymmetric", "--out-dir", "out"};
+      // --no-lim: the row is about concurrent writes; four verified LIM3 runs at once would
+      // take minutes under the sanitizer build (-O0).
+      "-q", "compare", "--systems", "hill-hill", "--no-asymmetric", "--no-lim", "--out-dir", "out"};
   fs::create_directories(dir_ + "/out");
   std::vector<std::unique_ptr<CliChild>> runs;
   for (int i = 0; i < 4; ++i) runs.push_back(std::make_unique<CliChild>(args, dir_));
