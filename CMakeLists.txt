@@ -36,7 +36,7 @@ find_package(NLopt REQUIRED)
 find_package(Pagmo REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-# MPI is optional (DESIGN.md "Scale-out"): with it the CLI distributes sweeps and basin grids
+# MPI is optional (docs/architecture.md, "Layers"): with it the CLI distributes sweeps and basin grids
 # over ranks (target hopper_mpi, src/experiments/mpi/); the library layers never need it.
 option(HOPPER_WITH_MPI "Build MPI support into the CLI when an MPI is found" ON)
 if(HOPPER_WITH_MPI)
@@ -54,7 +54,7 @@ add_custom_target(hopper_version_stamp
           -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version_stamp.cmake
   BYPRODUCTS ${HOPPER_VERSION_HEADER} COMMENT "version stamp")
 
-# One static library per layer (DESIGN.md "Layout"); dependencies point one way:
+# One static library per layer (docs/architecture.md, "Layers"); dependencies point one way:
 #   model <- activation <- analysis <- optim <- experiments.
 # A layer's sources are src/<layer>/*.cpp, its public headers include/hopper/<layer>/*.hpp.
 function(hopper_layer name)
@@ -126,7 +126,7 @@ foreach(t hopper hopper-search)
   target_link_libraries(${t} PRIVATE hopper_cli_core hopper::hopper CLI11::CLI11 spdlog::spdlog)
 endforeach()
 if(MPI_CXX_FOUND)
-  # Not a layer and not installed: the MPI scheduler is the CLI's (STYLE.md 15).
+  # Not a layer and not installed: the MPI scheduler is the CLI's (algorithms only describe their work items; where they run is the front end's choice).
   add_library(hopper_mpi STATIC src/experiments/mpi/mpi_scheduler.cpp)
   target_link_libraries(hopper_mpi PUBLIC hopper_experiments PRIVATE MPI::MPI_CXX Threads::Threads)
   target_compile_options(hopper_mpi PRIVATE ${HOPPER_WARNINGS})

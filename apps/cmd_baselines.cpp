@@ -1,9 +1,10 @@
 // `hopper baselines`: regenerate baseline controllers for the six systems of Table 2
 // (f_v linear | Hill x f_l constant | linear | Hill) with the GA and write them as
 // results/activations/<kind>_<fl>-<fv>.json with full provenance: by default the asymmetric a_H
-// under P_H alone (asym_), with --robust the robust a_H (robust_: max LIM2 at the paper's P_H,
-// TV_a <= 2.2), with --match-paper the closest regeneration of the paper's asymmetric
-// controllers (paper_). Prints their measures beside the paper's asymmetric values.
+// under P_H alone (asym_), with --robust the robust a_H (robust_: max LIM2_verified at the paper's
+// P_H, TV_a <= 2.2), with --match-paper the closest regeneration of the paper's asymmetric
+// controllers (paper_). Prints their measures beside the paper's asymmetric values. --fronts
+// writes the height-robustness-energy fronts, --verdict whether a_S is dominated (verdict.hpp).
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -20,10 +21,12 @@
 
 #include "cli_common.hpp"
 #include "ga_options.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/fronts.hpp"
+#include "hopper/experiments/verdict.hpp"
 #include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
@@ -40,8 +43,9 @@ struct BaselineArgs {
   std::optional<int> population, generations, islands, threads, nlopt_evals;
   std::string out_dir = "results/activations", screen;
   std::vector<std::string> systems;
-  bool robust = false, match_paper = false, no_seeds = false, fronts = false;
+  bool robust = false, match_paper = false, no_seeds = false, fronts = false, verdict = false;
   std::string fronts_dir = "results/fronts";
+  std::string verdict_out = "results/verdict";
   std::optional<int> pareto_population, pareto_generations;
 };
 
@@ -79,7 +83,7 @@ std::function<void(const std::string&, const GaProgress&)> per_system_progress(c
   };
 }
 
-/// --fronts: the P_H-LIM2 front of each system (fig. 11).
+/// --fronts: the P_H-LIM2_verified-W_CE front of each system (fig. 11, the verdict).
 int run_fronts(BaselineArgs& args) {
   FrontSetOptions set;
   if (args.seed) set.pareto.seed = *args.seed;
@@ -123,11 +127,53 @@ int run_fronts(BaselineArgs& args) {
   return 0;
 }
 
+/// --verdict: is a_S dominated? <out>.json, <out>.md and <out>/dominance_<fl>-<fv>.json.
+int run_verdict(BaselineArgs& args) {
+  VerdictOptions set;
+  if (args.seed) set.dominance.seed = *args.seed;
+  if (args.population) set.dominance.population = *args.population;
+  if (args.generations) set.dominance.generations = *args.generations;
+  if (args.islands) set.dominance.islands = *args.islands;
+  if (args.threads) set.dominance.threads = *args.threads;
+  if (args.nlopt_evals) set.dominance.nlopt_max_evaluations = *args.nlopt_evals;
+  set.dominance.family = args.family.apply();
+  set.dominance.interrupt = interrupt_flag();
+  with_option("--population", [&] { set.dominance.validate(); });
+  set.systems = split_keys(args.systems);
+  check_systems(set.systems);
+  set.activations_dir = args.out_dir;
+  set.fronts_dir = args.fronts_dir;
+  set.out_dir = args.verdict_out;
+  ensure_writable_folder(args.verdict_out);
+  set.parameters = args.system.resolve().parameters;
+  set.note = [](const std::string& t) { spdlog::info("{}", t); };
+  set.progress = per_system_progress("dominance");
+  const std::vector<SystemVerdict> verdicts = compute_verdicts(set);
+  if (set.dominance.interrupt.requested()) throw Interrupted("the verdict was interrupted");
+  const nlohmann::json doc = verdict_json(verdicts, set);
+  write_json_file(args.verdict_out + ".json", doc);
+  AtomicFile md(args.verdict_out + ".md");
+  md.stream() << verdict_markdown(doc);
+  md.commit();
+  if (global_flags().json) {
+    print_json(doc);
+  } else {
+    for (const SystemVerdict& v : verdicts)
+      std::printf("%-16s a_S %s%s\n", v.system.c_str(),
+                  v.a_S_dominated ? "dominated by " : "not dominated",
+                  v.dominated_by ? v.dominated_by->label.c_str() : "");
+    std::printf("verdict in %s.json and %s.md\n", args.verdict_out.c_str(),
+                args.verdict_out.c_str());
+  }
+  return 0;
+}
+
 int run_baselines(BaselineArgs& args) {
-  if (args.robust + args.match_paper + args.fronts > 1) {
-    throw InputError("--robust, --match-paper and --fronts exclude each other");
+  if (args.robust + args.match_paper + args.fronts + args.verdict > 1) {
+    throw InputError("--robust, --match-paper, --fronts and --verdict exclude each other");
   }
   if (args.fronts) return run_fronts(args);
+  if (args.verdict) return run_verdict(args);
   const BaselineKind kind = args.robust        ? BaselineKind::robust
                             : args.match_paper ? BaselineKind::paper
                                                : BaselineKind::asym;
@@ -220,28 +266,35 @@ const CommandRegistrar reg(
       sub.add_option("--out-dir", args->out_dir, "folder for <kind>_<fl>-<fv>.json")
           ->capture_default_str();
       sub.add_flag("--robust", args->robust,
-                   "robust_: max LIM2 with P_H >= paper - 0.005 and TV_a <= 2.2");
+                   "robust_: max LIM2_verified with P_H >= paper - 0.005 and TV_a <= 2.2");
       sub.add_flag("--match-paper", args->match_paper,
                    "paper_: closest to the paper's asymmetric Table 2 column, TV_a <= 2.2");
       sub.add_flag("--fronts", args->fronts,
-                   "the P_H-LIM2 Pareto front of each system into --fronts-dir (fig. 11)");
+                   "the Pareto front of max P_H, max LIM2_verified, min W_CE of each system into "
+                   "--fronts-dir (fig. 11, the verdict)");
+      sub.add_flag("--verdict", args->verdict,
+                   "whether a_S is dominated on P_H, LIM2_verified and W_CE by a front member, a "
+                   "baseline or a dominance search aimed at it: --verdict-out .json and .md");
+      sub.add_option("--verdict-out", args->verdict_out,
+                     "--verdict: <path>.json, <path>.md and <path>/dominance_<fl>-<fv>.json")
+          ->capture_default_str();
       sub.add_option("--fronts-dir", args->fronts_dir, "folder for front_<fl>-<fv>.csv")
           ->capture_default_str();
       sub.add_option("--pareto-population", args->pareto_population,
-                     "--fronts: nsga2 population (default 48)");
+                     "--fronts: nsga2 population (default 32)");
       sub.add_option("--pareto-generations", args->pareto_generations,
-                     "--fronts: generations (default 100)");
+                     "--fronts: generations (default 50)");
       sub.add_option("--systems", args->systems, "only these systems, e.g. hill-hill,linear-hill");
       sub.add_option("--seed", args->seed, "master seed (default 20240601)");
       sub.add_option("--population", args->population,
-                     "individuals per island (default: asym 64, robust/paper 32)");
+                     "individuals per island (default: asym 64, robust 48, paper 32)");
       sub.add_option("--generations", args->generations,
-                     "sga generations (default: asym 200, robust 60, paper 80)");
+                     "sga generations (default: asym 200, robust 72, paper 80)");
       sub.add_option("--islands", args->islands, "independent islands (default 2)");
       sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
           ->check(integer_in(0, 1024));
       sub.add_option("--nlopt-evals", args->nlopt_evals,
-                     "NLopt budget per island (default: asym 1000, robust 100, paper 200)");
+                     "NLopt budget per island (default: asym 1000, robust 150, paper 200)");
       args->family.add_to(sub);
       add_screening_option(sub, args->screen);
       sub.add_flag("--no-seeds", args->no_seeds, "robust/paper: do not seed with a_S and asym_");

@@ -44,6 +44,11 @@ struct CompareArgs {
 std::vector<std::string> shown_keys(const CompareArgs& args) {
   std::vector<std::string> keys = split_keys(args.only);
   for (const auto& k : keys) with_option("--only", [&] { check_comparison_key(k); });
+  if (args.no_lim) {
+    for (const auto& k : keys)
+      if (k.rfind("LIM", 0) == 0)
+        throw InputError("--only names " + k + ", which --no-lim does not compute");
+  }
   if (keys.empty()) keys = comparison_keys();
   if (args.no_lim) {
     keys.erase(std::remove_if(keys.begin(), keys.end(),
@@ -74,6 +79,8 @@ int run_compare(CompareArgs& args) {
   opt.ga_seed = args.seed;
   opt.threads = args.threads;
   with_option("--rank-by", [&] { check_comparison_key(opt.rank_by); });
+  if (args.no_lim && opt.rank_by.rfind("LIM", 0) == 0)
+    throw InputError("--rank-by " + opt.rank_by + " needs the LIMs, which --no-lim skips");
   for (const auto& name : opt.systems) with_option("--systems", [&] { check_paper_system(name); });
   const std::vector<std::string> keys = shown_keys(args);
   opt.parameters = args.system.resolve().parameters;

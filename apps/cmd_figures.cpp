@@ -179,19 +179,20 @@ int run_figures(const FiguresArgs& args) {
   if (!set.lim2_panels.empty())
     render_figure(args.out_dir, "fig10_lim2_trajectories", f10.str(), 1300, 1000, render);
 
-  // Fig. 11: the P_H-LIM2 fronts with every controller marked.
+  // Fig. 11: the P_H-LIM2_verified fronts (colour: W_CE) with every controller marked.
   std::ostringstream f11;
-  f11 << "set multiplot layout 2,3 title 'P_H against LIM_2: Pareto front (gray) with a_S (blue "
-         "circle), P_H-only a_H (red square), robust (green triangle), paper-matched (purple "
-         "diamond) and the paper''s a_H from Table 2 (black star)'\nset grid\nset logscale y\n"
-         "set xlabel 'P_H'\nset ylabel 'LIM_2'\n";
+  f11 << "set multiplot layout 2,3 title 'Height against verified robustness: front members "
+         "(colour: W_CE [J]), a_S (blue circle), P_H-only a_H (red square), robust (green "
+         "triangle), paper-matched (purple diamond), the paper''s a_H at its Table 2 LIM_2 "
+         "(black star)'\nset grid\nset logscale y\nset xlabel 'P_H'\nset ylabel "
+         "'LIM_2 verified'\nset cblabel 'W_CE [J]'\nset palette rgb 33,13,10\n";
   const char* marks[5][2] = {
       {"7", "#1f77b4"}, {"5", "#d62728"}, {"9", "#2ca02c"}, {"13", "#9467bd"}, {"3", "black"}};
   for (const std::string& sys : set.pareto_systems) {
     f11 << "set title '" << sys << "' noenhanced\nplot ";
     const std::string front = "data/pareto_" + sys + "_front.csv";
     if (set.has_table(front)) {
-      f11 << "'" << front << "' every ::1 using 1:2 with linespoints pt 6 ps 0.6 lc rgb 'gray' "
+      f11 << "'" << front << "' every ::1 using 1:2:3 with points pt 7 ps 0.8 palette "
           << "notitle, ";
     }
     const std::string markers = "'data/pareto_" + sys + "_markers.csv' every ::1";

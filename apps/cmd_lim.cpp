@@ -29,6 +29,7 @@ struct LimArgs {
   std::string history;
   std::string method = "dynin";
   double resolution = 1e-4;
+  int min_depth = VerifiedLimOptions{}.min_depth;
   CLI::Option* iterations_opt = nullptr;
 };
 
@@ -47,6 +48,7 @@ int run_verified_lim(const LimArgs& args, const LimOptions& lim) {
   VerifiedLimOptions opt;
   opt.lim = lim;
   opt.resolution = {args.resolution, args.resolution, args.resolution};
+  opt.min_depth = args.min_depth;
   opt.validate();
   const Controller c = resolve_controller(args.system, args.controller);
   const FixedPoint fp = stable_orbit_or_warn(c);
@@ -165,6 +167,11 @@ const CommandRegistrar reg(
                      "verified: finest box side in y [m], t_a [s] and ydot [m/s]")
           ->capture_default_str()
           ->check(CLI::Range(1e-6, 0.1));
+      sub.add_option("--min-depth", args->min_depth,
+                     "verified: boxes larger than the region / 2^depth are never certified from "
+                     "their samples' hull (fewer: faster, coarser hulls)")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 12));
       return [args] { return run_lim(*args); };
     });
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fails if a library header or source includes a layer above its own (DESIGN.md: model <-
+# Fails if a library header or source includes a layer above its own (docs/architecture.md: model <-
 # activation <- analysis <- optim <- experiments; common/ is part of the model layer).
 set -u
 cd "$(dirname "$0")/.."

@@ -108,6 +108,14 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
   EXPECT_NE(err.find("unknown measure 'speed'"), std::string::npos) << err;
   EXPECT_EQ(run_cli("compare --only P_H,foo --out-dir " + dir, nullptr, &err), 2);
   EXPECT_NE(err.find("unknown measure 'foo'"), std::string::npos) << err;
+  // A ranking or a column the run would not compute is refused, not silently dropped.
+  EXPECT_EQ(run_cli("compare --rank-by LIM2 --no-lim --out-dir " + dir, nullptr, &err), 2);
+  EXPECT_NE(err.find("--rank-by LIM2 needs the LIMs"), std::string::npos) << err;
+  EXPECT_EQ(run_cli("compare --only P_H,LIM2_verified --no-lim --out-dir " + dir, nullptr, &err),
+            2);
+  EXPECT_NE(err.find("--only names LIM2_verified, which --no-lim does not compute"),
+            std::string::npos)
+      << err;
   EXPECT_EQ(run_cli("compare --systems quadratic-linear --out-dir " + dir, nullptr, &err), 2);
   EXPECT_EQ(run_cli("compare --activation /nonexistent.json --out-dir " + dir, nullptr, &err), 2);
   EXPECT_NE(err.find("cannot open profile file"), std::string::npos) << err;

@@ -20,7 +20,7 @@ SimulationOptions tight() {
   return o;
 }
 
-/// Richardson-extrapolated central difference: P is only C1 at y* (DESIGN.md), so the
+/// Richardson-extrapolated central difference: P is only C1 at y* (the stance's kinks), so the
 /// plain central difference carries an O(h) error that 2 D(h/2) - D(h) removes.
 double return_map_slope(const HopperModel& model, const Activation& act, double y, double h) {
   auto P = [&](double v) {

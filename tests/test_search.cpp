@@ -10,8 +10,11 @@
 #include <filesystem>
 #include <string>
 
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/optim/hypervolume.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "hopper/optim/search_problem.hpp"
 #include "hopper/optim/search_spec.hpp"
@@ -52,6 +55,34 @@ TEST(SearchSpec, ParsesObjectivesConstraintsAndWeights) {
   EXPECT_NO_THROW(s.validate());
   EXPECT_EQ(s.needed_keys(), (std::set<std::string>{"P_H", "LIM2"}));
   EXPECT_DOUBLE_EQ(objective_value(s.objectives[0], s, {{"P_H", 1.0}, {"LIM2", 0.2}}), 1.1);
+}
+
+TEST(SearchSpec, ImprovementIsTheWorstRelativeGainOverTheReference) {
+  SearchSpec s;
+  s.objectives = {ObjectiveSpec::parse("improvement")};
+  EXPECT_EQ(s.objectives[0].sense, Sense::maximise);
+  EXPECT_THROW(s.validate(), InputError);  // no reference
+  s.reference = {{"P_H", 1.0}, {"W_CE", 200.0}, {"LIM2_verified", 0.1}};
+  EXPECT_NO_THROW(s.validate());
+  EXPECT_EQ(s.needed_keys(), (std::set<std::string>{"P_H", "W_CE", "LIM2_verified"}));
+  // Gains 5 %, 5 % (W_CE is minimised: 190 J saves 5 %) and 20 %: the worst is 5 %.
+  EXPECT_NEAR(
+      objective_value(s.objectives[0], s, {{"P_H", 1.05}, {"W_CE", 190}, {"LIM2_verified", 0.12}}),
+      0.05, 1e-12);
+  // 210 J costs 5 % more work: dominated on W_CE, so the objective is negative.
+  EXPECT_NEAR(
+      objective_value(s.objectives[0], s, {{"P_H", 1.05}, {"W_CE", 210}, {"LIM2_verified", 0.12}}),
+      -0.05, 1e-12);
+  EXPECT_THROW(objective_value(s.objectives[0], s, {{"P_H", 1.05}}), InputError);
+  s.reference["P_H"] = 0;
+  EXPECT_THROW(s.validate(), InputError);
+}
+
+TEST(Hypervolume, MatchesTheUnionOfBoxesByHand) {
+  // Boxes [0,1]x[.5,1]x[.5,1] and [.5,1]x[0,1]x[.5,1]: 0.25 each, overlapping in 0.125.
+  EXPECT_NEAR(dominated_hypervolume({{0, 0.5, 0.5}, {0.5, 0, 0.5}}, {1, 1, 1}), 0.375, 1e-12);
+  EXPECT_NEAR(dominated_hypervolume({{0.5, 0, 0.5}}, {1, 1, 1}), 0.25, 1e-12);
+  EXPECT_THROW(dominated_hypervolume({{1.5, 0, 0}}, {1, 1, 1}), InputError);
 }
 
 TEST(SearchProblem, ScreeningLimIsAnEarlyStoppedUpperBound) {
@@ -112,9 +143,9 @@ TEST(Pareto, SameSeedGivesAnIdenticalFront) {
   }
 }
 
-TEST(Baselines, ReducedRobustSearchBeatsThePhOnlyBaselinesLim2) {
-  // hill-hill: the P_H-only baseline has LIM2 0.0425; the robust bars are P_H >= 1.066,
-  // LIM2 >= 0.0381 (the paper's asymmetric a_H), TV_a <= 2.2.
+TEST(Baselines, ReducedRobustSearchBeatsThePhOnlyBaselinesVerifiedLim2) {
+  // hill-hill: the robust bars are P_H >= 1.066 and TV_a <= 2.2; the objective is the verified
+  // LIM2, which even a reduced search lifts above the P_H-only baseline's (~0.04).
   const PaperSystem paper = *paper_system(ForceLength::hill, ForceVelocity::hill);
   const SystemSpec system{paper.fl, paper.fv, Parameters{}};
   const std::string dir = std::string(HOPPER_SOURCE_DIR) + "/results/activations";
@@ -130,12 +161,15 @@ TEST(Baselines, ReducedRobustSearchBeatsThePhOnlyBaselinesLim2) {
   const GeneticSearchResult r = genetic_search(system.model(), o);
   ASSERT_TRUE(r.ok()) << r.message;
   const MeasureValues& v = r.final.values;
-  const SearchProblem p(system.model(), make_family(FamilyOptions{}), SearchSpec{});
-  const double asym_lim2 = p.finalise(*asym.activation).values.at("LIM2");
-  EXPECT_GT(v.at("LIM2"), asym_lim2);
+  VerifiedLimOptions vo;
+  vo.lim.dimension = 2;
+  const FixedPoint fp = find_periodic_orbit(*asym.model, *asym.activation, asym.start_height);
+  const VerifiedLimResult asym_v = compute_verified_lim(*asym.model, *asym.activation, fp.y, vo);
+  ASSERT_TRUE(asym_v.ok()) << asym_v.message;
+  EXPECT_GT(v.at("LIM2_verified"), asym_v.lim);
   EXPECT_GE(v.at("P_H"), robust_bars(paper).P_H_min);
   EXPECT_LE(v.at("TV_a"), 2.2);
-  EXPECT_TRUE(check_baseline(BaselineKind::robust, paper, v).ok);
+  EXPECT_TRUE(check_baseline(BaselineKind::robust, paper, v, asym_v.lim).ok);
 }
 
 TEST(Pareto, ReducedHillHillFrontBeatsTheSymmetricControllerOnBoth) {

@@ -123,7 +123,8 @@ TEST(SymmetricFixedPoints, UnstableOrbitsExactlyWhereThePaperSaysSo) {
       EXPECT_GT(m.floquet, 1.0);
     }
   }
-  // DESIGN.md: for constant-linear the unstable orbit sits 0.0580 below the stable one.
+  // For constant-linear the unstable orbit sits 0.0580 below the stable one (DynIn on the
+  // paper's setup gives the same; README, unstable orbits).
   const Designed& cl = designed(0);
   const auto fps =
       find_fixed_points(cl.model, *cl.design.activation, 1.0001, cl.design.y0 - 2e-3, 300);

@@ -208,6 +208,40 @@ TEST(VerifiedLim, ThreeDimensionsNeverExceedTwo) {
   EXPECT_GT(v3.lim, 0.5 * v2.lim) << v3.brief();
 }
 
+TEST(VerifiedLim, StopBelowBoundsTheRadiusAndChangesNothingAboveIt) {
+  // What a search's screen relies on: stopped early, the value is an upper bound below the
+  // threshold; a threshold below the radius changes nothing (same boxes, same value).
+  const Orbit o = symmetric(ForceLength::hill, ForceVelocity::hill);
+  const VerifiedLimResult full = verified(o, 2);
+  ASSERT_TRUE(full.ok()) << full.message;
+  VerifiedLimOptions opt;
+  opt.lim.dimension = 2;
+  opt.lim.stop_below = full.lim + 0.05;
+  opt.find_witness = false;
+  const VerifiedLimResult early = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
+  EXPECT_TRUE(early.stopped_early) << early.brief();
+  EXPECT_LT(early.lim, full.lim + 0.05);
+  EXPECT_GE(early.lim, full.lim - 1e-12);
+  EXPECT_LT(early.samples, full.samples);
+  opt.lim.stop_below = full.lim - 0.05;
+  const VerifiedLimResult late = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
+  EXPECT_FALSE(late.stopped_early);
+  EXPECT_DOUBLE_EQ(late.lim, full.lim);
+}
+
+TEST(VerifiedLim, ThreadCountDoesNotChangeTheRadius) {
+  // The batch of boxes grows with the threads; the radius must not (deterministic B&B order).
+  const Orbit o = load(kThinProfile);
+  VerifiedLimOptions opt;
+  opt.lim.dimension = 2;
+  opt.threads = 1;
+  const VerifiedLimResult one = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
+  opt.threads = 3;
+  const VerifiedLimResult three = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
+  ASSERT_TRUE(one.ok() && three.ok());
+  EXPECT_DOUBLE_EQ(one.lim, three.lim);
+}
+
 TEST(VerifiedLim, RejectsBadOptions) {
   VerifiedLimOptions o;
   o.resolution[1] = 0;

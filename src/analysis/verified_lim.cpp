@@ -16,8 +16,11 @@ namespace hopper {
 
 namespace {
 
-constexpr int kMaxLevel = 20;        // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
-constexpr std::size_t kBatch = 512;  // boxes whose samples are computed together
+constexpr int kMaxLevel = 20;  // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
+// Boxes whose samples are computed together, per worker thread: enough to keep the threads
+// busy, few enough that a batch does not run far past the radius (the nearest failing box at
+// the resolution is known only after its batch; every box beyond it in the batch is wasted).
+constexpr std::size_t kBatchPerThread = 16;
 
 /// One first hop from a start of the box.
 struct Sample {
@@ -203,6 +206,14 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   if (!top) section_failure = std::min(section_failure, sw * (sb.upper - y_star));
   res.section_bound = section_failure;
 
+  const double stop_below = lo.stop_below.value_or(-std::numeric_limits<double>::infinity());
+  if (d > 1 && std::min(section_failure, res.R_box) < stop_below) {  // the 1-D bound suffices
+    res.lim = std::min(section_failure, res.R_box);
+    res.stopped_early = true;
+    res.termination = Termination::converged;
+    return res;
+  }
+
   if (d == 1) {  // the section itself: the box is [l0, y_hi]
     res.lim = std::min(sw * sb.radius, res.R_box);
     res.limited_by_box = sb.limited_by_box;
@@ -257,13 +268,15 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   double best = std::numeric_limits<double>::infinity();  // nearest uncertified finest box
   std::vector<Box> failures;                              // such boxes, to find a witness
   std::vector<Box> batch;
+  const std::size_t batch_size =
+      kBatchPerThread * static_cast<std::size_t>(worker_count(options.threads, 1u << 20));
   std::vector<double> values;
   std::vector<std::uint64_t> missing_keys;
   std::vector<LimPoint> missing_points;
   bool budget = false, interrupted = false;
   while (!queue.empty() && queue.top().distance < std::min(best, res.R_box)) {
     batch.clear();
-    while (!queue.empty() && batch.size() < kBatch &&
+    while (!queue.empty() && batch.size() < batch_size &&
            queue.top().distance < std::min(best, res.R_box)) {
       batch.push_back(queue.top());
       queue.pop();
@@ -327,6 +340,10 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         if (child.distance < std::min(best, res.R_box)) queue.push(child);
       }
     }
+    if (best < stop_below) {
+      res.stopped_early = true;
+      break;
+    }
     if (res.samples >= options.max_samples) {
       budget = true;
       break;
@@ -345,84 +362,88 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   if (budget || interrupted) res.lim = std::min(res.lim, frontier);
   res.limited_by_box = !(budget || interrupted) && res.lim >= res.R_box;
 
-  // Witness: simulate the candidate starts of the failing boxes, nearest first.
-  auto confirm = [&](const LimPoint& p) {
-    const TrajectoryOutcome o = classify_trajectory(model, activation, lim_state(p), crit);
-    res.apex_returns += o.hops;
-    if (converged(o.fate)) return false;
-    const Sample s = first_hop(p);
-    ++res.apex_returns;
-    res.witness.confirmed = true;
-    res.witness.start = p;
-    res.witness.distance = rg.distance(p);
-    res.witness.fate = o.fate;
-    res.witness.first_hop_ok = s.ok;
-    res.witness.first_apex = s.ok ? s.first_apex : 0.0;
-    return true;
-  };
-  std::sort(failures.begin(), failures.end(),
-            [](const Box& a, const Box& b) { return a.distance < b.distance; });
-  constexpr std::size_t kWitnessBoxes = 64;
-  bool found = false;
-  if (section_failure <= best && sb.witness.confirmed) {
-    res.witness = sb.witness;
-    res.witness.distance = sw * sb.witness.distance;
-    found = true;
-  }
-  // A box whose samples all converge spans an uncertified first-apex value z: F continuous
-  // along the segment between a sample below z and one above takes z somewhere (bisected).
-  auto bisect_towards_gap = [&](const std::vector<std::array<std::uint64_t, 3>>& pts) {
-    std::vector<std::pair<double, LimPoint>> vp;
-    for (const auto& n : pts) vp.push_back({samples[rg.key(n)].first_apex, rg.point(n)});
-    std::sort(vp.begin(), vp.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    const int k = sb.piece_index(vp.front().first);
-    if (k < 0) return false;
-    for (std::size_t q = static_cast<std::size_t>(k); q < sb.pieces.size(); ++q) {
-      const SectionPiece& piece = sb.pieces[q];
-      if (piece.lo > vp.back().first) break;
-      if (piece.certified) continue;
-      const double z = 0.5 * (piece.lo + piece.hi);
-      LimPoint a = vp.front().second, b = vp.back().second;  // F(a) < z < F(b)
-      for (int step = 0; step < 60; ++step) {
-        LimPoint m{};
-        for (int i = 0; i < 3; ++i) m[i] = 0.5 * (a[i] + b[i]);
-        const Sample s = first_hop(m);
-        ++res.apex_returns;
-        if (!s.ok || !converging_value(s)) return confirm(m);
-        (s.first_apex < z ? a : b) = m;
+  // Witness (not for a screen, which needs only the radius): simulate the candidate starts
+  // of the failing boxes, nearest first.
+  if (options.find_witness && !res.stopped_early) {
+    auto confirm = [&](const LimPoint& p) {
+      const TrajectoryOutcome o = classify_trajectory(model, activation, lim_state(p), crit);
+      res.apex_returns += o.hops;
+      if (converged(o.fate)) return false;
+      const Sample s = first_hop(p);
+      ++res.apex_returns;
+      res.witness.confirmed = true;
+      res.witness.start = p;
+      res.witness.distance = rg.distance(p);
+      res.witness.fate = o.fate;
+      res.witness.first_hop_ok = s.ok;
+      res.witness.first_apex = s.ok ? s.first_apex : 0.0;
+      return true;
+    };
+    std::sort(failures.begin(), failures.end(),
+              [](const Box& a, const Box& b) { return a.distance < b.distance; });
+    constexpr std::size_t kWitnessBoxes = 64;
+    bool found = false;
+    if (section_failure <= best && sb.witness.confirmed) {
+      res.witness = sb.witness;
+      res.witness.distance = sw * sb.witness.distance;
+      found = true;
+    }
+    // A box whose samples all converge spans an uncertified first-apex value z: F continuous
+    // along the segment between a sample below z and one above takes z somewhere (bisected).
+    auto bisect_towards_gap = [&](const std::vector<std::array<std::uint64_t, 3>>& pts) {
+      std::vector<std::pair<double, LimPoint>> vp;
+      for (const auto& n : pts) vp.push_back({samples[rg.key(n)].first_apex, rg.point(n)});
+      std::sort(vp.begin(), vp.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });
+      const int k = sb.piece_index(vp.front().first);
+      if (k < 0) return false;
+      for (std::size_t q = static_cast<std::size_t>(k); q < sb.pieces.size(); ++q) {
+        const SectionPiece& piece = sb.pieces[q];
+        if (piece.lo > vp.back().first) break;
+        if (piece.certified) continue;
+        const double z = 0.5 * (piece.lo + piece.hi);
+        LimPoint a = vp.front().second, b = vp.back().second;  // F(a) < z < F(b)
+        for (int step = 0; step < 60; ++step) {
+          LimPoint m{};
+          for (int i = 0; i < 3; ++i) m[i] = 0.5 * (a[i] + b[i]);
+          const Sample s = first_hop(m);
+          ++res.apex_returns;
+          if (!s.ok || !converging_value(s)) return confirm(m);
+          (s.first_apex < z ? a : b) = m;
+        }
+        return false;
       }
       return false;
-    }
-    return false;
-  };
-  for (std::size_t f = 0; !found && f < std::min(failures.size(), kWitnessBoxes); ++f) {
-    auto pts = rg.sample_points(failures[f]);
-    std::sort(pts.begin(), pts.end(), [&](const auto& a, const auto& b) {
-      return rg.distance(rg.point(a)) < rg.distance(rg.point(b));
-    });
-    bool all_converging = true;
-    for (const auto& n : pts) {
-      if (converging_value(samples[rg.key(n)])) continue;
-      all_converging = false;
-      if (confirm(rg.point(n))) {
-        found = true;
-        break;
+    };
+    for (std::size_t f = 0; !found && f < std::min(failures.size(), kWitnessBoxes); ++f) {
+      auto pts = rg.sample_points(failures[f]);
+      std::sort(pts.begin(), pts.end(), [&](const auto& a, const auto& b) {
+        return rg.distance(rg.point(a)) < rg.distance(rg.point(b));
+      });
+      bool all_converging = true;
+      for (const auto& n : pts) {
+        if (converging_value(samples[rg.key(n)])) continue;
+        all_converging = false;
+        if (confirm(rg.point(n))) {
+          found = true;
+          break;
+        }
       }
+      if (!found && all_converging) found = bisect_towards_gap(pts);
     }
-    if (!found && all_converging) found = bisect_towards_gap(pts);
-  }
-  // The section's own witness, when it lies at the radius found (within the resolution).
-  const double cell = *std::max_element(res.resolution.begin(), res.resolution.end());
-  if (!found && sb.witness.confirmed && sw * sb.witness.distance <= res.lim + 2 * cell) {
-    res.witness = sb.witness;
-    res.witness.distance = sw * sb.witness.distance;
-    found = true;
-  }
-  if (!found && !res.limited_by_box && !failures.empty()) {
-    res.witness.confirmed = false;  // the nearest uncertified start, not shown to fail
-    auto pts = rg.sample_points(failures.front());
-    res.witness.start = rg.point(pts.front());
-    res.witness.distance = rg.distance(res.witness.start);
+    // The section's own witness, when it lies at the radius found (within the resolution).
+    const double cell = *std::max_element(res.resolution.begin(), res.resolution.end());
+    if (!found && sb.witness.confirmed && sw * sb.witness.distance <= res.lim + 2 * cell) {
+      res.witness = sb.witness;
+      res.witness.distance = sw * sb.witness.distance;
+      found = true;
+    }
+    if (!found && !res.limited_by_box && !failures.empty()) {
+      res.witness.confirmed = false;  // the nearest uncertified start, not shown to fail
+      auto pts = rg.sample_points(failures.front());
+      res.witness.start = rg.point(pts.front());
+      res.witness.distance = rg.distance(res.witness.start);
+    }
   }
 
   if (interrupted) {

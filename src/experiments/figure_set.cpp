@@ -4,6 +4,8 @@
 #include <filesystem>
 
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
+#include "hopper/common/errors.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/figure_data.hpp"
 #include "hopper/experiments/fronts.hpp"
@@ -116,26 +118,37 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
   }
   save("data/lim_projection.csv", lims);
 
-  // Fig. 11: per system the P_H-LIM2 front (from its file) with every controller marked.
+  // Fig. 11: per system the front of P_H against LIM2_verified (colour: W_CE) with every
+  // controller marked at its verified LIM2; the paper's a_H at its printed (DynIn) LIM2.
   for (const PaperSystem& p : paper_table2()) {
     const std::string name = to_string(p.fl) + "-" + to_string(p.fv);
-    Table markers{{"P_H", "LIM2", "marker"}, {}};
+    Table markers{{"P_H", "LIM2_verified", "marker"}, {}};
     for (std::size_t i = 0; i < set.controllers.size(); ++i) {
       const FigureController& c = set.controllers[i];
-      if (c.system != name || !lim2[i].ok()) continue;
+      if (c.system != name) continue;
+      VerifiedLimOptions vo;
+      vo.lim.dimension = 2;
+      const VerifiedLimResult v =
+          compute_verified_lim(*c.ctl.model, *c.ctl.activation, c.y_star, vo);
+      if (!v.ok()) continue;
       const double ph = performance_height(
           c.y_star, find_periodic_orbit(*c.ctl.model, *c.ctl.activation, c.y_star).period);
       const double marker = c.controller == "sym"      ? 0
                             : c.controller == "asym"   ? 1
                             : c.controller == "robust" ? 2
                                                        : 3;
-      markers.add({ph, lim2[i].lim, marker});
+      markers.add({ph, v.lim, marker});
     }
     markers.add({p.asymmetric.P_H, p.asymmetric.LIM2, 4});
     save("data/pareto_" + name + "_markers.csv", markers);
     const std::string front = front_path(options.fronts_dir, p.fl, p.fv);
     if (std::filesystem::exists(front)) {
-      save("data/pareto_" + name + "_front.csv", read_front_columns(front, {"P_H", "LIM2"}));
+      try {
+        save("data/pareto_" + name + "_front.csv",
+             read_front_columns(front, {"P_H", "LIM2_verified", "W_CE_J"}));
+      } catch (const InputError& e) {  // a front written before the verified LIM
+        if (options.note) options.note(std::string(e.what()) + ": fig. 11 shows markers only");
+      }
     } else if (options.note) {
       options.note(front +
                    " missing (run `hopper baselines --fronts`): fig. 11 shows markers only");

@@ -1,6 +1,7 @@
 #include "hopper/experiments/fronts.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -15,9 +16,19 @@ std::string front_path(const std::string& dir, ForceLength fl, ForceVelocity fv)
   return dir + "/front_" + to_string(fl) + "-" + to_string(fv) + ".csv";
 }
 
+std::string front_member_path(const std::string& dir, ForceLength fl, ForceVelocity fv,
+                              std::size_t k) {
+  return dir + "/front_" + to_string(fl) + "-" + to_string(fv) + "/member_" + std::to_string(k) +
+         ".json";
+}
+
 ParetoOptions FrontSetOptions::default_front_options() {
   ParetoOptions o;
-  o.search.objectives = parse_objectives("P_H,LIM2");
+  o.search.objectives = parse_objectives("P_H,LIM2_verified,W_CE");
+  // Every candidate costs a verified LIM2 screen: a smaller budget than the Pareto default keeps
+  // the six fronts within ~20 minutes on two cores (the members are re-scored in full).
+  o.population = 32;
+  o.generations = 50;
   return o;
 }
 
@@ -48,12 +59,27 @@ std::vector<FrontOutcome> compute_fronts(const FrontSetOptions& options) {
       AtomicFile csv(f.csv_path);
       csv.stream() << pareto_csv(f.result);
       csv.commit();
+      // Row k of the CSV as a profile file (member_k.json), loadable by every command.
+      // (members of an earlier, longer front must not survive beside the new ones).
+      const std::string member_dir = f.csv_path.substr(0, f.csv_path.size() - 4);
+      std::filesystem::remove_all(member_dir);
+      std::filesystem::create_directories(member_dir);
       nlohmann::json front = nlohmann::json::array();
-      for (const auto& p : f.result.front) {
+      for (std::size_t k = 0; k < f.result.front.size(); ++k) {
+        const ParetoPoint& p = f.result.front[k];
+        const std::string member = front_member_path(options.out_dir, entry.fl, entry.fv, k);
+        save_profile(member, *p.activation, system,
+                     {{"generator", "hopper baselines --fronts"},
+                      {"seed", po.seed},
+                      {"front", f.csv_path},
+                      {"row", k}},
+                     values_json(p.full.values));
         nlohmann::json row = values_json(p.full.values);
         row["seeded"] = p.seeded;
         row["parameters"] = p.x;
+        row["profile"] = member;
         front.push_back(row);
+        f.members.push_back(member);
       }
       write_json_file(f.json_path,
                       {{"provenance", provenance({{"generator", "hopper baselines --fronts"},

@@ -369,7 +369,9 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
       auto it = validated[i].find(x);
       if (it != validated[i].end() && pop.get_f()[k] == it->second.minimised) break;
       if (it == validated[i].end()) {
-        it = validated[i].emplace(x, problem->evaluate(x, nullptr, &opt.final_lim)).first;
+        // Against the island's validated champion: an elite that cannot beat it stops early
+        // (its value is then an upper bound below the champion's, which is all sga needs).
+        it = validated[i].emplace(x, problem->evaluate(x, bounds[i].get(), &opt.final_lim)).first;
       }
       pop.set_xf(k, x, it->second.minimised);
       changed = true;

@@ -59,6 +59,20 @@ class ClampedProfile final : public Activation {
   std::vector<double> none_;
 };
 
+bool is_lim_key(const std::string& k) {
+  return lim_dimension(k).has_value() || verified_lim_dimension(k).has_value();
+}
+
+/// The verified LIM of dimension d with the box, weights and simulation of `lim`.
+VerifiedLimOptions verified_options(const LimOptions& lim, int d) {
+  VerifiedLimOptions vo;
+  vo.lim = lim;
+  vo.lim.dimension = d;
+  vo.lim.stop_below.reset();
+  vo.threads = 1;  // candidates are evaluated in parallel already
+  return vo;
+}
+
 }  // namespace
 
 std::string ScreeningOptions::check() const {
@@ -66,6 +80,8 @@ std::string ScreeningOptions::check() const {
     if (n < 1) return "screening LIM iterations must be positive";
   if (!(verified_resolution >= 1e-4 && verified_resolution <= 0.01))
     return "screening verified-LIM resolution must lie in [1e-4, 0.01]";
+  if (verified_min_depth < 0 || verified_min_depth > 12)
+    return "screening verified-LIM min_depth must lie in [0, 12]";
   LimOptions l = lim;
   l.dimension = 1;
   return l.check();
@@ -76,7 +92,8 @@ nlohmann::json ScreeningOptions::to_json() const {
           {"cells", lim.cells},
           {"seed", lim.seed},
           {"early_stop", early_stop},
-          {"verified_resolution", verified_resolution}};
+          {"verified_resolution", verified_resolution},
+          {"verified_min_depth", verified_min_depth}};
 }
 
 double infeasible_value(const Candidate& c, double orbit_penalty) {
@@ -94,16 +111,14 @@ SearchProblem::SearchProblem(const HopperModel& model, std::shared_ptr<const Pro
   if (!e.empty()) throw InputError(e);
   const auto keys = spec_.needed_keys();
   need_profile_ = keys.count("TV_a") || keys.count("a_max");
-  auto is_lim = [](const std::string& k) {
-    return lim_dimension(k).has_value() || verified_lim_dimension(k).has_value();
-  };
   for (const auto& c : spec_.constraints) {
-    if (is_lim(c.key) && std::find(lim_keys_.begin(), lim_keys_.end(), c.key) == lim_keys_.end()) {
+    if (is_lim_key(c.key) &&
+        std::find(lim_keys_.begin(), lim_keys_.end(), c.key) == lim_keys_.end()) {
       lim_keys_.push_back(c.key);
     }
   }
   for (const auto& k : keys) {
-    if (is_lim(k) && std::find(lim_keys_.begin(), lim_keys_.end(), k) == lim_keys_.end()) {
+    if (is_lim_key(k) && std::find(lim_keys_.begin(), lim_keys_.end(), k) == lim_keys_.end()) {
       lim_keys_.push_back(k);
     }
   }
@@ -133,9 +148,8 @@ void SearchProblem::judge(Candidate& c) const {
   if (spec_.smoothness > 0) c.minimised[0] += spec_.smoothness * c.values.at("TV_a");
 }
 
-double SearchProblem::lim_threshold(int dimension, const Candidate& c,
+double SearchProblem::lim_threshold(const std::string& key, const Candidate& c,
                                     const ScreeningBound* bound) const {
-  const std::string key = "LIM" + std::to_string(dimension);
   double t = -std::numeric_limits<double>::infinity();
   for (const auto& k : spec_.constraints)
     if (k.key == key && k.at_least) t = std::max(t, k.bound);
@@ -144,16 +158,24 @@ double SearchProblem::lim_threshold(int dimension, const Candidate& c,
   std::size_t j = spec_.objectives.size();
   for (std::size_t i = 0; i < spec_.objectives.size(); ++i) {
     const ObjectiveSpec& o = spec_.objectives[i];
-    if (o.key == "weighted" || o.key == "distance") {
+    if (o.key == "improvement" && spec_.objectives.size() == 1 && spec_.smoothness == 0) {
+      // To beat the champion's worst relative improvement s, this key must improve by more.
+      const auto r = spec_.reference.find(key);
+      if (r == spec_.reference.end() || natural_sense(key) != Sense::maximise) return t;
+      for (const auto& p : bound->front)
+        if (p.size() == 1) t = std::max(t, r->second + -p[0] * std::abs(r->second));
+      return t;
+    }
+    if (o.key == "weighted" || o.key == "distance" || o.key == "improvement") {
       SearchSpec single = spec_;
       single.objectives = {o};
       single.constraints.clear();
       single.smoothness = 0;
       for (const auto& k : single.needed_keys())
-        if (lim_dimension(k)) return t;
+        if (is_lim_key(k)) return t;
       continue;
     }
-    if (!lim_dimension(o.key)) continue;
+    if (!is_lim_key(o.key)) continue;
     if (j != spec_.objectives.size() || o.key != key || o.sense != Sense::maximise) return t;
     j = i;
   }
@@ -231,14 +253,7 @@ Candidate SearchProblem::evaluate_impl(const std::vector<double>& x, const Scree
   // seed (compute_lim is deterministic), so it is an upper bound of the full value.
   for (const std::string& key : lim_keys_) {
     if (const auto vd = verified_lim_dimension(key)) {
-      // The verified LIM: coarse while screening, at its reporting resolution to validate.
-      VerifiedLimOptions vo;
-      vo.lim = validation ? *validation : screening_.lim;
-      vo.lim.dimension = *vd;
-      if (!validation) vo.resolution.fill(screening_.verified_resolution);
-      vo.threads = 1;  // candidates are evaluated in parallel already
-      const VerifiedLimResult r = compute_verified_lim(model(), *a, m.y_max, vo);
-      c.values[key] = r.ok() ? r.lim : 0.0;
+      c.values[key] = verified_lim_value(*a, m.y_max, *vd, bound, validation, c);
       c.full_lim = validation != nullptr;
       if (const double v = violated(); v > 0) {
         c.violation = v;
@@ -253,7 +268,7 @@ Candidate SearchProblem::evaluate_impl(const std::vector<double>& x, const Scree
     if (!validation) lo.iterations = screening_.iterations[static_cast<std::size_t>(d - 1)];
     c.full_lim = validation != nullptr;
     if (screening_.early_stop && (bound || !validation)) {
-      const double t = lim_threshold(d, c, bound);
+      const double t = lim_threshold(key, c, bound);
       if (std::isfinite(t)) lo.stop_below = t;
     }
     const LimResult r = compute_lim(model(), *a, m.y_max, lo);
@@ -269,6 +284,46 @@ Candidate SearchProblem::evaluate_impl(const std::vector<double>& x, const Scree
   }
   judge(c);
   return c;
+}
+
+double SearchProblem::verified_lim_value(const Activation& a, double y_star, int d,
+                                         const ScreeningBound* bound, const LimOptions* validation,
+                                         Candidate& c) const {
+  const std::string key = "LIM" + std::to_string(d) + "_verified";
+  if (validation) {  // at the reporting resolution; early stop only against a given bound
+    VerifiedLimOptions vo = verified_options(*validation, d);
+    if (screening_.early_stop && bound) {
+      const double t = lim_threshold(key, c, bound);
+      if (std::isfinite(t)) vo.lim.stop_below = t;
+    }
+    const VerifiedLimResult r = compute_verified_lim(model(), a, y_star, vo);
+    c.lim_stopped_early = c.lim_stopped_early || r.stopped_early;
+    return r.ok() ? r.lim : 0.0;
+  }
+  // The screen. DynIn's short run and the coarse verified radius are both distances to starts
+  // that fail, so each bounds the verified radius from above and the smaller is kept; both stop
+  // once the value cannot beat the champion (or a constraint), the verified pass only runs for a
+  // candidate DynIn has not already ruled out.
+  const double t = screening_.early_stop ? lim_threshold(key, c, bound)
+                                         : -std::numeric_limits<double>::infinity();
+  LimOptions lo = screening_.lim;
+  lo.dimension = d;
+  lo.iterations = screening_.iterations[static_cast<std::size_t>(d - 1)];
+  if (std::isfinite(t)) lo.stop_below = t;
+  const LimResult dynin = compute_lim(model(), a, y_star, lo);
+  double value = dynin.ok() ? dynin.lim : 0.0;
+  if (value < t) {
+    c.lim_stopped_early = true;
+    return value;
+  }
+  VerifiedLimOptions vo = verified_options(screening_.lim, d);
+  vo.resolution.fill(screening_.verified_resolution);
+  vo.min_depth = screening_.verified_min_depth;
+  vo.find_witness = false;
+  if (std::isfinite(t)) vo.lim.stop_below = t;
+  const VerifiedLimResult r = compute_verified_lim(model(), a, y_star, vo);
+  c.lim_stopped_early = c.lim_stopped_early || r.stopped_early;
+  return std::min(value, r.ok() ? r.lim : 0.0);
 }
 
 Candidate SearchProblem::finalise(const std::vector<double>& x,
@@ -329,9 +384,7 @@ Candidate SearchProblem::finalise_impl(const Activation& a, const LimOptions& li
   for (const std::string& key : lim_keys_) {
     const auto vd = verified_lim_dimension(key);
     if (!vd) continue;
-    VerifiedLimOptions vo;
-    vo.lim = lim;
-    vo.lim.dimension = *vd;
+    VerifiedLimOptions vo = verified_options(lim, *vd);
     const VerifiedLimResult r = compute_verified_lim(model(), a, an.measures.y_max, vo);
     if (r.ok())
       c.values[key] = r.lim;

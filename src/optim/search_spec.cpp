@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "hopper/common/errors.hpp"
@@ -82,7 +83,7 @@ ObjectiveSpec ObjectiveSpec::parse(const std::string& text) {
     }
   }
   if (key.empty()) throw InputError("empty objective name");
-  if (key != "weighted" && key != "distance") check_search_key(key);
+  if (key != "weighted" && key != "distance" && key != "improvement") check_search_key(key);
   ObjectiveSpec o;
   o.key = key;
   o.sense = sense.value_or(natural_sense(key));
@@ -147,6 +148,8 @@ std::set<std::string> SearchSpec::needed_keys() const {
         if (w != 0) keys.insert(k);
     } else if (o.key == "distance") {
       for (const auto& t : targets) keys.insert(t.key);
+    } else if (o.key == "improvement") {
+      for (const auto& r : reference) keys.insert(r.first);
     } else {
       keys.insert(o.key);
     }
@@ -163,6 +166,13 @@ std::string SearchSpec::check() const {
       return "the weighted objective needs weights (name=value,...)";
     }
     if (o.key == "distance" && targets.empty()) return "the distance objective needs targets";
+    if (o.key == "improvement" && reference.empty())
+      return "the improvement objective needs a reference (name=value,...)";
+  }
+  for (const auto& [k, r] : reference) {
+    if (std::find(search_keys().begin(), search_keys().end(), k) == search_keys().end())
+      return "unknown reference key '" + k + "'";
+    if (!std::isfinite(r) || r == 0) return "reference value of '" + k + "' must be finite, not 0";
   }
   for (const auto& [k, w] : weights) {
     if (std::find(search_keys().begin(), search_keys().end(), k) == search_keys().end()) {
@@ -202,6 +212,7 @@ nlohmann::json SearchSpec::to_json() const {
   nlohmann::json j = {{"objectives", obj}, {"constraints", con}};
   if (!weights.empty()) j["weights"] = weights;
   if (!targets.empty()) j["targets"] = tgt;
+  if (!reference.empty()) j["reference"] = reference;
   if (smoothness != 0) j["smoothness"] = smoothness;
   return j;
 }
@@ -233,7 +244,20 @@ double objective_value(const ObjectiveSpec& o, const SearchSpec& spec,
     return s;
   }
   if (o.key == "distance") return target_distance(spec.targets, values);
+  if (o.key == "improvement") return relative_improvement(spec.reference, values);
   return get(o.key);
+}
+
+double relative_improvement(const std::map<std::string, double>& reference,
+                            const MeasureValues& values) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const auto& [k, r] : reference) {
+    const auto it = values.find(k);
+    if (it == values.end()) throw InputError("measure '" + k + "' was not computed");
+    const double gain = (it->second - r) / std::abs(r);
+    worst = std::min(worst, natural_sense(k) == Sense::maximise ? gain : -gain);
+  }
+  return worst;
 }
 
 std::map<std::string, double> parse_weights(const std::string& text) {

@@ -1,5 +1,5 @@
 #pragma once
-// A few-parameter burst of activation (DESIGN.md "Activations"): a baseline b, one smooth bump
+// A few-parameter burst of activation (docs/ga.md): a baseline b, one smooth bump
 // that starts at the onset t_on, reaches the peak value p at the peak time t_pk and is back at
 // b after the width w (at t_on + w), over the window [0, T_w], held outside it like every
 // profile. Rise and fall are raised cosines,

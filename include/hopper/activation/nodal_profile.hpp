@@ -1,5 +1,5 @@
 #pragma once
-// The asymmetric controller a_H(t) of Haeufle et al. (paper section 2.6, DESIGN.md
+// The asymmetric controller a_H(t) of Haeufle et al. (paper section 2.6,
 // "Activations"): n node values in [0, 1] at equally spaced times over the window
 // [0, T_w] (defaults n = 12, T_w = 0.5 s), interpolated by a shape-preserving cubic
 // (Boost.Math PCHIP) or linearly, and extended outside the window by the base-class rule

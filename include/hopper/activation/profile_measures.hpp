@@ -1,6 +1,6 @@
 #pragma once
 // Measures of an activation profile itself (not of the orbit it drives): its total variation
-// TV_a = integral of |a'(t)| dt over the profile window (DESIGN.md "Activations": one burst per
+// TV_a = integral of |a'(t)| dt over the profile window (one burst per
 // hop from a baseline b to 1 and back is 2 (1 - b)), and its largest value a_max. Outside the
 // window every profile is held (or repeated), so under the hold rule TV_a is also the variation
 // over any longer interval, e.g. one hop.

@@ -1,5 +1,5 @@
 #pragma once
-// Stimulation -> activation (DESIGN.md "Activations"): a neural stimulation u(t) in [0, 1] over
+// Stimulation -> activation (docs/ga.md): a neural stimulation u(t) in [0, 1] over
 // the window [0, T_w], repeated every T_w (the rhythm of a central pattern generator), passed
 // through the first-order excitation-activation dynamics of activation_dynamics.hpp. The profile
 // a(t_a) is that dynamics' periodic steady state on the window, held outside it like every

@@ -3,7 +3,7 @@
 // loaded from CSV. Window = [t_first, t_last]; interpolated linearly (default) or by PCHIP;
 // extended outside the window by the base-class rule (hold by default).
 //
-// CSV format (STYLE.md 11): a header row naming the columns, at least `t_s` and `a` (other
+// CSV format (tidy, units in the column names): a header row naming the columns, at least `t_s` and `a` (other
 // columns are ignored), then one row per point: times increasing (by >= 1e-9 s), values in
 // [0, 1], finite numbers, at least two rows. Empty lines and lines starting with '#' are
 // skipped; a UTF-8 byte-order mark is accepted. At most kMaxTablePoints rows and lines of at

@@ -1,6 +1,6 @@
 #pragma once
 // Brute-force basins of attraction of the stable periodic orbit (the truth the DynIn LIM
-// estimate is checked against, DESIGN.md "LIM"): every point of a 1-D (y) or 2-D (y-t_a or
+// estimate is checked against, docs/lim.md): every point of a 1-D (y) or 2-D (y-t_a or
 // y-ydot) grid is simulated hop by hop and classified; the radius of the largest weighted
 // circle around the fixed point holding only converging grid points follows. On the
 // section (plane y) also the basin interval of the 1-D return map. docs/lim.md.

@@ -101,7 +101,7 @@ struct LimOptions {
   void validate() const;
 };
 
-/// One trajectory of the iterative algorithm (the log, STYLE.md 5).
+/// One trajectory of the iterative algorithm (the log: what the algorithm did, step by step).
 struct LimIteration {
   int iteration = 0;
   LimPoint start{};  ///< initial condition

@@ -1,7 +1,7 @@
 #pragma once
 // Portable random numbers for the LIM algorithm: std::mt19937_64 (its output sequence is fixed
 // by the standard) with our own transforms, so results do not depend on the standard
-// library's distribution implementations (STYLE.md 4).
+// library's distribution implementations: the same seed gives the same numbers on every platform.
 #include <array>
 #include <cmath>
 #include <cstdint>

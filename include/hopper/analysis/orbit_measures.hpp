@@ -62,7 +62,7 @@ MeasuredOrbit measure_periodic_orbit(const HopperModel& model, const Activation&
 OrbitAnalysis analyze_orbit(const HopperModel& model, const Activation& activation, double y_start,
                             const OrbitAnalysisOptions& options = {});
 
-/// Measure values by key (the contract's keys, DESIGN.md "Command line contract").
+/// Measure values by key (docs/architecture.md, "Conventions").
 using MeasureValues = std::map<std::string, double>;
 
 /// The keys of OrbitMeasures in Table 2 order: y_max frequency period floquet C_EL W_CE P_H P_W.

@@ -28,7 +28,9 @@ constexpr long kVerifiedLimMaxSamples = 20'000'000;
 
 struct VerifiedLimOptions {
   /// Dimension, box, weights, simulation settings and interrupt of the LIM (Table 3); the
-  /// DynIn sampling fields (iterations, cells, seed, scheme, ...) are not used.
+  /// DynIn sampling fields (iterations, cells, seed, scheme, ...) are not used. Its
+  /// stop_below ends the search as soon as the radius is known to lie below it (a search's
+  /// screen: the candidate cannot beat the champion); the result is then an upper bound.
   LimOptions lim;
   /// Finest box side in (y [m], t_a [s], ydot [m/s]): a non-converging set wider than this
   /// in every coordinate cannot be missed. Also the section's grid spacing (y).
@@ -39,6 +41,7 @@ struct VerifiedLimOptions {
   long max_samples = 4'000'000;  ///< first-hop samples at most, <= kVerifiedLimMaxSamples
   int threads = 0;               ///< 0: the default thread count
   int witness_hops = 500;        ///< hop limit when a witness is simulated
+  bool find_witness = true;      ///< false: no witness simulation (a search's screen)
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError
@@ -49,6 +52,7 @@ struct VerifiedLimResult : Outcome {
   double lim = 0;               ///< the verified radius [1] (weighted distance)
   double R_box = 0;             ///< distance of the fixed point to the box boundary
   bool limited_by_box = false;  ///< no uncertified start within the box: lim = R_box
+  bool stopped_early = false;   ///< the radius fell below LimOptions::stop_below: an upper bound
   LimPoint fixed_point{};
   LimWitness witness;                  ///< the nearest non-converging start found
   double section_bound = 0;            ///< distance to the nearest failure on the section (1-D map)

@@ -1,5 +1,5 @@
 #pragma once
-// Two kinds of runtime failure, mapped by the CLI to exit codes (DESIGN.md "Command line
+// Two kinds of runtime failure, mapped by the CLI to exit codes (docs/robustness.md
 // contract"): bad input from the user (exit 2) and a computation that could not deliver
 // (exit 1). Both carry a message that says what and where.
 #include <stdexcept>

@@ -2,7 +2,7 @@
 // Pieces of error messages that come from untrusted input: a user's text is quoted clipped to
 // a readable length with unprintable bytes escaped, numbers are printed with at most six
 // significant digits, and a message is kept on one line (the CLI prints exactly one line per
-// failure, DESIGN.md "Command line contract").
+// failure, docs/robustness.md).
 #include <cstddef>
 #include <string>
 #include <string_view>

@@ -2,7 +2,7 @@
 // The one thread pool of the library: runs body(i) for i in [0, n) on worker threads that
 // take the next index as they become free. Work items must be independent (each writes its
 // own result slot and derives any seed from i), so the result never depends on the thread
-// count or timing (STYLE.md 15). The first exception thrown by a body is rethrown after all
+// count or timing. The first exception thrown by a body is rethrown after all
 // workers have stopped; items not yet started are skipped once one has failed. When the
 // system refuses to start more threads (std::system_error: a thread limit, no memory for a
 // stack), the items run on the threads already started, at least the calling one.

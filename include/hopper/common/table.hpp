@@ -1,5 +1,5 @@
 #pragma once
-// A tidy table: named columns (with units in the names, STYLE.md 11), one row per
+// A tidy table: named columns (with units in the names), one row per
 // observation, written as CSV.
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 // delivers their results; it computes items itself on a second thread, so N ranks compute N
 // items at once. Only rank 0 calls deliver and writes outputs. MPI is initialised when the
 // scheduler is made and finalised when it is destroyed. The algorithms never see it
-// (STYLE.md 15): they only describe their work items (experiments/scheduler.hpp).
+// they only describe their work items (experiments/scheduler.hpp).
 #include <memory>
 
 #include "hopper/experiments/scheduler.hpp"

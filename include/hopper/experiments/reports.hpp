@@ -3,7 +3,7 @@
 // `simulate`, `lim` and `basin`, built in one place from a Controller, so that the command
 // line and the Python module compute through the same calls with the same defaults (start
 // heights, tolerances, LIM settings) and return the same keys and the same numbers.
-// Keys follow DESIGN.md "Command line contract"; units are in the key names where they are
+// Keys follow docs/architecture.md, "Conventions"; units are in the key names where they are
 // not the contract's measure keys.
 #include <cstdint>
 #include <nlohmann/json.hpp>

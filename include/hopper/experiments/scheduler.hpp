@@ -1,5 +1,5 @@
 #pragma once
-// Where work items run (STYLE.md 15, DESIGN.md "Scale-out"). An algorithm that is a set of
+// Where work items run (docs/architecture.md, "Layers"). An algorithm that is a set of
 // independent work items (sweep points, basin grid points) hands them to a Scheduler: it
 // says what item i computes (a function returning the item's result as bytes) and what to
 // do with a finished result; the scheduler decides where each item runs (threads of this

@@ -12,7 +12,7 @@
 
 namespace hopper {
 
-/// Measure keys in table order (DESIGN.md "Command line contract").
+/// Measure keys in table order (docs/architecture.md, "Conventions").
 const std::vector<std::string>& scorecard_keys();
 
 struct ScorecardOptions {

@@ -1,7 +1,7 @@
 #pragma once
 // Muscle activation a(t_a) in [0, 1] as a function of the controller time t_a (eq. 11).
 // Every profile is defined on a window [t_start, t_end] and extended outside it by a rule
-// (DESIGN.md "Activations"): `hold` keeps the end values (the default; matters for
+// (docs/decisions.md, "Model"): `hold` keeps the end values (the default; matters for
 // perturbed states with negative or late t_a), `periodic` repeats the window.
 // Subclasses implement the profile inside the window only; a profile that is a piecewise
 // cubic (all of the library's) hands that curve to the base class, which then evaluates it

@@ -1,5 +1,5 @@
 #pragma once
-// Locates the time at which a guard fires inside the last accepted step (STYLE.md 6): a
+// Locates the time at which a guard fires inside the last accepted step: a
 // secant start, then Newton steps on the stepper's dense output, with dh/dt from the
 // vector field (y' = ydot, ydot' = yddot; a guard without a cheap rate uses secant steps)
 // and the step's bracket as a safeguard (bisection when Newton would leave it). For a stepper whose

@@ -42,6 +42,8 @@ struct ScreeningOptions {
   /// Resolution of a verified LIM key inside the search [m, s, m/s]: coarser than the 1e-4 of
   /// the reported values (which finalise() computes), still missing no failing set wider.
   double verified_resolution = 1e-3;
+  /// Depth below which the screen's boxes are never certified (VerifiedLimOptions::min_depth).
+  int verified_min_depth = 5;
   std::string check() const;
   nlohmann::json to_json() const;
 };
@@ -110,7 +112,14 @@ class SearchProblem {
   Candidate evaluate_impl(const std::vector<double>& x, const ScreeningBound* bound,
                           const LimOptions* validation) const;
   Candidate finalise_impl(const Activation& a, const LimOptions& lim) const;
-  double lim_threshold(int dimension, const Candidate& c, const ScreeningBound* bound) const;
+  /// The value below which a LIM key ("LIM2", "LIM2_verified") can no longer matter: its `>=`
+  /// constraints and, when it is the one maximised LIM objective, the bound's front.
+  double lim_threshold(const std::string& key, const Candidate& c,
+                       const ScreeningBound* bound) const;
+  /// A verified LIM key: the screen while searching, the reporting resolution to validate.
+  double verified_lim_value(const Activation& a, double y_star, int dimension,
+                            const ScreeningBound* bound, const LimOptions* validation,
+                            Candidate& c) const;
 
   std::shared_ptr<const ProfileFamily> family_;
   SearchSpec spec_;

@@ -1,15 +1,18 @@
 #pragma once
 // What a profile search optimises: one or more objectives, constraints, and the measure keys
-// they name (DESIGN.md "Command line contract"). Objectives and constraints may use
+// they name (the measure keys of docs/architecture.md, "Conventions"). Objectives and constraints may use
 //   the orbit measures   y_max frequency period floquet C_EL W_CE P_H P_W  (orbit_measures.hpp)
 //   abs_floquet          |mu|, the convergence rate
 //   the profile measures TV_a a_max                                          (profile_measures.hpp)
 //   the LIMs             LIM1 LIM2 LIM3                                      (lim.hpp)
 //                        LIM1_verified LIM2_verified LIM3_verified       (verified_lim.hpp)
-// and two composite objectives: `weighted` (sum of weight x measure, maximised) and `distance`
+// and three composite objectives: `weighted` (sum of weight x measure, maximised), `distance`
 // (the RMS of the normalised deviations from a set of targets, minimised; e.g. the paper's Table 2
-// column with its tolerances). Every key has a natural sense (P_H, LIMs maximised; W_CE, TV_a,
-// abs_floquet minimised; see natural_sense); "max:KEY" / "min:KEY" overrides it.
+// column with its tolerances) and `improvement` (the worst relative improvement over a reference
+// profile's values, each in its key's natural sense, maximised: > 0 means the candidate
+// dominates the reference strictly on every key). Every key has a natural sense (P_H, LIMs
+// maximised; W_CE, TV_a, abs_floquet minimised; see natural_sense); "max:KEY" / "min:KEY" overrides
+// it.
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -37,7 +40,7 @@ std::string to_string(Sense s);
 Sense natural_sense(const std::string& key);
 
 struct ObjectiveSpec {
-  std::string key = "P_H";  ///< a search key, "weighted" or "distance"
+  std::string key = "P_H";  ///< a search key, "weighted", "distance" or "improvement"
   Sense sense = Sense::maximise;
   /// "LIM2", "min:W_CE", "max:frequency", "weighted", "distance"; throws InputError.
   static ObjectiveSpec parse(const std::string& text);
@@ -71,8 +74,9 @@ struct Target {
 struct SearchSpec {
   std::vector<ObjectiveSpec> objectives = {ObjectiveSpec{}};  ///< >= 1
   std::vector<Constraint> constraints;
-  std::map<std::string, double> weights;  ///< for `weighted`: key -> weight
-  std::vector<Target> targets;            ///< for `distance`
+  std::map<std::string, double> weights;    ///< for `weighted`: key -> weight
+  std::vector<Target> targets;              ///< for `distance`
+  std::map<std::string, double> reference;  ///< for `improvement`: key -> the reference's value
   /// Single objective only: the scalar becomes objective - smoothness * TV_a (for a maximised
   /// objective; + for a minimised one): the optional smoothness term of a nodal search.
   double smoothness = 0;
@@ -88,6 +92,12 @@ struct SearchSpec {
 /// InputError otherwise): a measure, the weighted sum, or the target distance. In natural units
 /// (not sign-flipped), without the smoothness term.
 double objective_value(const ObjectiveSpec& o, const SearchSpec& spec, const MeasureValues& values);
+
+/// min over the reference's keys of the relative improvement of `values` on it: (v - r) / |r| for
+/// a maximised key, (r - v) / |r| for a minimised one (natural_sense). Throws InputError when a
+/// key is missing from `values`.
+double relative_improvement(const std::map<std::string, double>& reference,
+                            const MeasureValues& values);
 
 /// The RMS of the normalised deviations of `values` from `targets` (keys missing in values are
 /// skipped).
