@@ -1,7 +1,8 @@
 #pragma once
 // Shared pieces of the `hopper` command line: the subcommand registry, global flags, the
 // options that name a system (--fl --fv --param --config) and a controller (--activation or
-// a symmetric a_S designed on the fly), and output helpers. No physics here: the front end only turns input into library calls.
+// a symmetric a_S designed on the fly), and output helpers. No physics here: the front end only
+// turns input into library calls.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>

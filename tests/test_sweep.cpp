@@ -436,7 +436,8 @@ TEST(Continuation, FloquetMultiplierAlongTheBranchEqualsFiniteDifferencesOfP) {
     auto P = [&](double y) {
       return apex_return(model, *f.controller.activation, y, tight).next_apex;
     };
-    // Mean of the one-sided slopes, Richardson-extrapolated in h (P is only C1 at y*: the stance's kinks).
+    // Mean of the one-sided slopes, Richardson-extrapolated in h (P is only C1 at y*: the stance's
+    // kinks).
     auto slope = [&](double h) {
       return 0.5 * ((P(pts[i].y + h) - P(pts[i].y)) / h + (P(pts[i].y) - P(pts[i].y - h)) / h);
     };

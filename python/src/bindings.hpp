@@ -1,8 +1,8 @@
 #pragma once
-// Shared pieces of the Python module (convert at the boundary: the library never sees Python types). The Python
-// types wrap library values: System a SystemSpec, Profile an activation with the system it
-// was made for. Conversions between nlohmann::json and Python objects, NumPy helpers and the
-// runner of long calls (GIL released, Ctrl-C turned into a stop request) live here.
+// Shared pieces of the Python module (convert at the boundary: the library never sees Python
+// types). The Python types wrap library values: System a SystemSpec, Profile an activation with the
+// system it was made for. Conversions between nlohmann::json and Python objects, NumPy helpers and
+// the runner of long calls (GIL released, Ctrl-C turned into a stop request) live here.
 #include <pybind11/complex.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

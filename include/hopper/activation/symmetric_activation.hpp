@@ -2,8 +2,9 @@
 // The semi-closed-form symmetric activation a_S(t) = 1 / (kappa f_v(ydot_ref(t))), eq. (5),
 // built on the conservative reference orbit of eq. (7). It is defined on the reference
 // orbit's stance window [t_TD, t_TO] (the only part where activation acts on the orbit) and
-// held outside it (docs/decisions.md, "Symmetric design"). Stored as a cubic Hermite table of value and derivative on a
-// uniform grid (error ~1e-12 with the default 512 intervals), evaluated by the base class.
+// held outside it (docs/decisions.md, "Symmetric design"). Stored as a cubic Hermite table of value
+// and derivative on a uniform grid (error ~1e-12 with the default 512 intervals), evaluated by the
+// base class.
 #include <memory>
 
 #include "hopper/activation/reference_orbit.hpp"

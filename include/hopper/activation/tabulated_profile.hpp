@@ -3,9 +3,9 @@
 // loaded from CSV. Window = [t_first, t_last]; interpolated linearly (default) or by PCHIP;
 // extended outside the window by the base-class rule (hold by default).
 //
-// CSV format (tidy, units in the column names): a header row naming the columns, at least `t_s` and `a` (other
-// columns are ignored), then one row per point: times increasing (by >= 1e-9 s), values in
-// [0, 1], finite numbers, at least two rows. Empty lines and lines starting with '#' are
+// CSV format (tidy, units in the column names): a header row naming the columns, at least `t_s` and
+// `a` (other columns are ignored), then one row per point: times increasing (by >= 1e-9 s), values
+// in [0, 1], finite numbers, at least two rows. Empty lines and lines starting with '#' are
 // skipped; a UTF-8 byte-order mark is accepted. At most kMaxTablePoints rows and lines of at
 // most 4096 bytes. Every violation is an InputError naming the file and the line, with any
 // quoted text from the file clipped to 80 printable characters.

@@ -1,7 +1,7 @@
 #pragma once
-// The one result vocabulary of the library (the Ceres habit, docs/architecture.md "Conventions"): every algorithm
-// returns a result that says how it ended (a Termination), why (a message) and, in one line,
-// what it found (brief()). Non-convergence is a result, not an exception.
+// The one result vocabulary of the library (the Ceres habit, docs/architecture.md "Conventions"):
+// every algorithm returns a result that says how it ended (a Termination), why (a message) and, in
+// one line, what it found (brief()). Non-convergence is a result, not an exception.
 #include <string>
 
 namespace hopper {

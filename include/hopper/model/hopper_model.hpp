@@ -1,6 +1,7 @@
 #pragma once
 // The hopper as a plain value: Table 1 parameters plus the choice of f_l and f_v
-// (a value: copying it is cheap and safe). Force law eq. (1); equations of motion eq. (8). No solver state inside.
+// (a value: copying it is cheap and safe). Force law eq. (1); equations of motion eq. (8). No
+// solver state inside.
 #include <string>
 
 #include "hopper/model/force_length.hpp"

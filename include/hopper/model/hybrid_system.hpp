@@ -1,10 +1,10 @@
 #pragma once
-// The hopper as one hybrid dynamical system (the model is a value; solvers hold no model state): the vector field of each phase
-// and its Jacobian, the guards that end a phase (eqs. 13-14, the apex section, the kink of
-// the Hill f_v at ydot = 0, the fall) and the resets (eq. 12). A plain value: the model by
-// value, the activation by reference; no solver state. Every integrator, the variational
-// equation (eq. 18), the saltation matrices (eq. 19) and the conservative reference orbit
-// of a_S are built from this one description.
+// The hopper as one hybrid dynamical system (the model is a value; solvers hold no model state):
+// the vector field of each phase and its Jacobian, the guards that end a phase (eqs. 13-14, the
+// apex section, the kink of the Hill f_v at ydot = 0, the fall) and the resets (eq. 12). A plain
+// value: the model by value, the activation by reference; no solver state. Every integrator, the
+// variational equation (eq. 18), the saltation matrices (eq. 19) and the conservative reference
+// orbit of a_S are built from this one description.
 #include <Eigen/Dense>
 #include <string>
 

@@ -143,7 +143,8 @@ nlohmann::json to_json(const GeneticSearchResult& r, bool with_history = true);
 /// Runs the GA on `model`. Throws InputError for invalid options.
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& options);
 
-/// Derives the seed of task `index` from a master seed (splitmix64): one seed reproduces every task, whatever the thread count.
+/// Derives the seed of task `index` from a master seed (splitmix64): one seed reproduces every
+/// task, whatever the thread count.
 unsigned derive_seed(unsigned master, unsigned index);
 
 /// What a local refinement found: the best parameters seen and their score.

@@ -1,6 +1,7 @@
 #pragma once
 // What a profile search optimises: one or more objectives, constraints, and the measure keys
-// they name (the measure keys of docs/architecture.md, "Conventions"). Objectives and constraints may use
+// they name (the measure keys of docs/architecture.md, "Conventions"). Objectives and constraints
+// may use
 //   the orbit measures   y_max frequency period floquet C_EL W_CE P_H P_W  (orbit_measures.hpp)
 //   abs_floquet          |mu|, the convergence rate
 //   the profile measures TV_a a_max                                          (profile_measures.hpp)
