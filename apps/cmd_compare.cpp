@@ -11,8 +11,10 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/table2.hpp"
 #include "interrupt.hpp"
@@ -87,7 +89,18 @@ int run_compare(CompareArgs& args) {
   for (const auto& f : args.activation_files) {
     ControllerOptions ctl;
     ctl.activation_file = f;
-    opt.extra.push_back(resolve_controller(args.system, ctl));
+    // A CSV holds a(t) only: it runs on the one system the comparison is about, never on a
+    // default it would then be ranked against.
+    SystemOptions on = args.system;
+    if (is_csv_path(f)) {
+      if (opt.systems.size() != 1)
+        throw InputError("--activation " + quote_input(f) +
+                         ": a CSV profile has no system; name exactly one with --systems");
+      const std::string& name = opt.systems.front();
+      on.fl = name.substr(0, name.find('-'));
+      on.fv = name.substr(name.find('-') + 1);
+    }
+    opt.extra.push_back(resolve_controller(on, ctl));
   }
 
   // Output folders are made ready once the inputs are checked, before any work: the table

@@ -116,6 +116,13 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
   EXPECT_NE(err.find("--only names LIM2_verified, which --no-lim does not compute"),
             std::string::npos)
       << err;
+  const std::string plain = ::testing::TempDir() + "plain_profile.csv";
+  std::ofstream(plain) << "t_s,a\n0,0.5\n0.5,0.5\n";
+  EXPECT_EQ(run_cli("compare --no-lim --activation " + plain + " --out-dir " + dir, nullptr, &err),
+            2);
+  EXPECT_NE(err.find("a CSV profile has no system; name exactly one with --systems"),
+            std::string::npos)
+      << err;
   EXPECT_EQ(run_cli("compare --systems quadratic-linear --out-dir " + dir, nullptr, &err), 2);
   EXPECT_EQ(run_cli("compare --activation /nonexistent.json --out-dir " + dir, nullptr, &err), 2);
   EXPECT_NE(err.find("cannot open profile file"), std::string::npos) << err;

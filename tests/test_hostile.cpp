@@ -701,7 +701,11 @@ TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
 }
 
 TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
-  CliChild child({"ga", "--generations", "100000", "--history", "h.csv", "--out", "p.json"}, dir_);
+  // A small population: the row is about the interrupt, and the sanitizer build (-O0) pays
+  // for every individual of the first generation before the progress line appears.
+  CliChild child({"ga", "--generations", "100000", "--population", "8", "--islands", "1",
+                  "--history", "h.csv", "--out", "p.json"},
+                 dir_);
   ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("/100000 ("); }))
       << child.finish().err;
   child.send(SIGINT);

@@ -11,6 +11,9 @@
 #include <sstream>
 
 #include "hopper/activation/profile_family.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/fronts.hpp"
 #include "hopper/optim/hypervolume.hpp"
@@ -109,7 +112,59 @@ std::string paper_reading(const PaperSystem& p) {
   return buf;
 }
 
+/// P_H and W_CE of a profile's orbit at tight tolerances (rel_tol 1e-12), found afresh from
+/// the profile's own start height.
+std::optional<std::pair<double, double>> tight_orbit(const Controller& c) {
+  SimulationOptions tight;
+  tight.tolerances.rel_tol = 1e-12;
+  tight.tolerances.abs_tol = 1e-14;
+  FixedPointOptions fo;
+  fo.simulation = tight;
+  fo.tolerance = 1e-12;
+  const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height, fo);
+  if (!fp.ok()) return std::nullopt;
+  OrbitMeasureOptions mo;
+  mo.loop = false;
+  mo.simulation = tight;
+  const OrbitMeasures m = measure_periodic_orbit(*c.model, *c.activation, fp.y, 0.0, mo).measures;
+  return std::make_pair(m.P_H, m.W_CE);
+}
+
 }  // namespace
+
+DominanceCheck confirm_dominance(const Controller& a_S, const Controller& rival) {
+  DominanceCheck d;
+  const auto s = tight_orbit(a_S), r = tight_orbit(rival);
+  if (!s || !r) {
+    d.note = "no periodic orbit at the tight tolerances";
+    return d;
+  }
+  d.P_H_a_S = s->first;
+  d.W_CE_a_S = s->second;
+  d.P_H_rival = r->first;
+  d.W_CE_rival = r->second;
+  VerifiedLimOptions vo;
+  vo.lim.dimension = 2;
+  const VerifiedLimResult vs = compute_verified_lim(
+      *a_S.model, *a_S.activation,
+      find_periodic_orbit(*a_S.model, *a_S.activation, a_S.start_height).y, vo);
+  const VerifiedLimResult vr = compute_verified_lim(
+      *rival.model, *rival.activation,
+      find_periodic_orbit(*rival.model, *rival.activation, rival.start_height).y, vo);
+  if (!vs.ok() || !vr.ok()) {
+    d.note = "verified LIM2: " + (vs.ok() ? vr.message : vs.message);
+    return d;
+  }
+  // a_S cannot be more robust than its nearest failing start (its confirmed witness); without
+  // one, its verified value plus one cell bounds it.
+  const double cell = *std::max_element(vs.resolution.begin(), vs.resolution.end());
+  d.a_S_LIM2_bound = vs.witness.confirmed ? vs.witness.distance : vs.lim + cell;
+  d.rival_LIM2_verified = vr.lim;
+  d.holds = d.P_H_rival > d.P_H_a_S && d.W_CE_rival < d.W_CE_a_S &&
+            d.rival_LIM2_verified > d.a_S_LIM2_bound;
+  if (!d.holds) d.note = "a margin does not survive the independent check";
+  return d;
+}
 
 std::vector<SystemVerdict> compute_verdicts(const VerdictOptions& options) {
   options.dominance.validate();
@@ -132,23 +187,31 @@ std::vector<SystemVerdict> compute_verdicts(const VerdictOptions& options) {
       return point_of(evaluator.finalise(a, options.dominance.final_lim), label, path);
     };
 
-    std::vector<Controller> known =
-        known_controllers(system, options.activations_dir, baseline_kinds(), options.note);
-    if (known.empty() || known.front().label.rfind("symmetric", 0) != 0) {
-      v.message = "no a_S for this system";
+    std::optional<Controller> a_S;
+    try {
+      a_S = symmetric_controller(system);
+    } catch (const std::exception& e) {
+      v.message = std::string("no a_S for this system: ") + e.what();
       out.push_back(std::move(v));
       continue;
     }
-    v.symmetric = evaluate(*known.front().activation, "symmetric a_S", "");
+    v.symmetric = evaluate(*a_S->activation, "symmetric a_S", "");
     if (!v.symmetric.stable) {
       v.message = "a_S has no stable orbit with a verified LIM2";
       out.push_back(std::move(v));
       continue;
     }
-    std::vector<std::shared_ptr<const Activation>> seeds = {known.front().activation};
-    for (std::size_t i = 1; i < known.size(); ++i) {
-      v.rivals.push_back(evaluate(*known[i].activation, known[i].label, known[i].label));
-      seeds.push_back(known[i].activation);
+    std::vector<std::shared_ptr<const Activation>> seeds = {a_S->activation};
+    for (BaselineKind kind : baseline_kinds()) {
+      const std::string path = baseline_path(options.activations_dir, entry.fl, entry.fv, kind);
+      if (!std::filesystem::exists(path)) continue;
+      try {
+        const Controller c = baseline_controller(system, options.activations_dir, nullptr, kind);
+        v.rivals.push_back(evaluate(*c.activation, c.label, path));
+        seeds.push_back(c.activation);
+      } catch (const std::exception& e) {
+        if (options.note) options.note("cannot read '" + path + "': " + e.what());
+      }
     }
     // The front's members: their measures were computed in full (finalise) when the front was
     // written, and the manifest beside the CSV keeps them with each member's file.
@@ -229,6 +292,22 @@ std::vector<SystemVerdict> compute_verdicts(const VerdictOptions& options) {
         v.margin_W_CE = v.symmetric.W_CE - p.W_CE;
       }
     }
+    // Published only when it survives an independent check: the profile files reloaded, the
+    // orbits found afresh at tight tolerances, and the rival's verified LIM2 above the
+    // distance of a_S's nearest failing start (so a_S cannot be as robust).
+    if (v.dominated_by) {
+      try {
+        const Controller rival = controller_from_file(v.dominated_by->profile, {}, system);
+        v.check = confirm_dominance(*a_S, rival);
+      } catch (const std::exception& e) {
+        v.check = DominanceCheck{};
+        v.check->note = std::string("cannot reload the rival: ") + e.what();
+      }
+      if (!v.check->holds) {
+        v.a_S_dominated = false;
+        v.message = "dominance by " + v.dominated_by->label + " not confirmed: " + v.check->note;
+      }
+    }
     v.hypervolume_share = hypervolume_share(v.symmetric, v.rivals);
     v.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const bool stopped = r.termination == Termination::interrupted;
@@ -263,6 +342,15 @@ nlohmann::json verdict_json(const std::vector<SystemVerdict>& verdicts,
         {"dominance_search_best", v.dominance_search_best},
         {"paper", v.paper},
         {"rivals", rivals}};
+    if (v.check)
+      j["independent_check"] = {{"holds", v.check->holds},
+                                {"P_H_a_S", v.check->P_H_a_S},
+                                {"P_H_rival", v.check->P_H_rival},
+                                {"W_CE_a_S", v.check->W_CE_a_S},
+                                {"W_CE_rival", v.check->W_CE_rival},
+                                {"a_S_LIM2_bound", v.check->a_S_LIM2_bound},
+                                {"rival_LIM2_verified", v.check->rival_LIM2_verified},
+                                {"note", v.check->note}};
     if (v.a_S_dominated)
       j["margins"] = {{"P_H", v.margin_P_H},
                       {"LIM2_verified", v.margin_LIM2_verified},

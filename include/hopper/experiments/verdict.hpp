@@ -34,6 +34,18 @@ struct VerdictPoint {
   bool stable = false;
 };
 
+/// The independent check of a domination before it is published: the rival reloaded from its
+/// file, a_S designed afresh, both orbits found anew at rel_tol 1e-12 (P_H, W_CE), and the rival's
+/// verified LIM2 compared with the distance of a_S's nearest confirmed failing start (an upper
+/// bound of a_S's true LIM2), not with a_S's verified value (a lower one).
+struct DominanceCheck {
+  bool holds = false;
+  double P_H_a_S = 0, P_H_rival = 0, W_CE_a_S = 0, W_CE_rival = 0;
+  double a_S_LIM2_bound = 0, rival_LIM2_verified = 0;
+  std::string note;
+};
+DominanceCheck confirm_dominance(const Controller& a_S, const Controller& rival);
+
 struct SystemVerdict {
   std::string system;  ///< "fl-fv"
   VerdictPoint symmetric;
@@ -42,11 +54,12 @@ struct SystemVerdict {
   std::optional<VerdictPoint> dominated_by;  ///< the rival with the largest worst margin
   /// dominated_by's margins over a_S: P_H and LIM2_verified gains, W_CE saving (natural units).
   double margin_P_H = 0, margin_LIM2_verified = 0, margin_W_CE = 0;
-  double worst_relative_margin = 0;  ///< the dominance search's objective at dominated_by
-  double hypervolume_share = 0;      ///< see above, in [0, 1]
-  double dominance_search_best = 0;  ///< the dominance champion's worst relative improvement
-  std::string paper;                 ///< what the paper's Table 2 says for this system
-  std::string message;               ///< what went wrong, if anything (the rest still holds)
+  double worst_relative_margin = 0;     ///< the dominance search's objective at dominated_by
+  double hypervolume_share = 0;         ///< see above, in [0, 1]
+  double dominance_search_best = 0;     ///< the dominance champion's worst relative improvement
+  std::optional<DominanceCheck> check;  ///< of dominated_by (a_S_dominated only if it holds)
+  std::string paper;                    ///< what the paper's Table 2 says for this system
+  std::string message;                  ///< what went wrong, if anything (the rest still holds)
   double wall_time_s = 0;
 };
 
