@@ -134,10 +134,11 @@ TEST(CliJson, SymmetricRoundTripsThroughAProfileFile) {
 }
 
 TEST(CliJson, LimSaysWhenItIsTheBoxsEdge) {
-  // The robust constant-linear baseline: no start in the Table 3 box diverges closer than the
-  // box's floor, so LIM2 = y* = R_initial (a lower bound); Hill-Hill a_S: LIM2 0.1616 < R_initial.
+  // A profile where DynIn finds no diverging start in the Table 3 box (its thin failing set is
+  // DynIn's blind spot, docs/lim.md): LIM2 = y* = R_initial, flagged; Hill-Hill a_S: LIM2
+  // 0.1616 < R_initial.
   const std::string robust =
-      std::string(HOPPER_SOURCE_DIR) + "/results/activations/robust_constant-linear.json";
+      std::string(HOPPER_SOURCE_DIR) + "/tests/data/thin_failing_set_constant-hill.json";
   const RunResult a = run("lim --dim 2 --json --activation " + robust);
   ASSERT_EQ(a.status, 0) << a.err;
   const auto j = nlohmann::json::parse(a.out);

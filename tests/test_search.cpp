@@ -14,6 +14,7 @@
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/fronts.hpp"
 #include "hopper/optim/hypervolume.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "hopper/optim/search_problem.hpp"
@@ -140,6 +141,23 @@ TEST(Pareto, SameSeedGivesAnIdenticalFront) {
   for (const auto& p : a.front) {
     EXPECT_TRUE(p.full.feasible);
     EXPECT_TRUE(p.full.full_lim);
+  }
+}
+
+TEST(Pareto, SameSeedGivesAnIdenticalThreeObjectiveVerifiedFront) {
+  // The fronts of `hopper baselines --fronts` (max P_H, max LIM2_verified, min W_CE), reduced.
+  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
+  ParetoOptions po = FrontSetOptions::default_front_options();
+  po.population = 8;
+  po.generations = 3;
+  po.seed = 5;
+  const ParetoResult a = pareto_search(model, po);
+  ASSERT_FALSE(a.front.empty()) << a.message;
+  EXPECT_EQ(pareto_csv(a), pareto_csv(pareto_search(model, po)));
+  for (const auto& p : a.front) {
+    ASSERT_TRUE(p.full.values.count("LIM2_verified"));
+    EXPECT_GT(p.full.values.at("LIM2_verified"), 0.0);
+    EXPECT_GT(p.full.values.at("W_CE"), 0.0);
   }
 }
 

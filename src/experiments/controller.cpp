@@ -19,7 +19,7 @@ SystemSpec SystemOverrides::apply(SystemSpec base) const {
 std::vector<std::pair<std::string, double>> read_parameter_config(const std::string& path) {
   const nlohmann::json j = read_json_file(path, "config file");  // depth-limited
   try {
-    // By reference: the document is never copied (it was nested arbitrarily deep, issue 8).
+    // By reference: the document is never copied (hostile input may nest it arbitrarily deep).
     const nlohmann::json& parameters = j.contains("parameters") ? j["parameters"] : j;
     return Parameters::assignments(parameters);
   } catch (const InputError& e) {
