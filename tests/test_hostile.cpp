@@ -701,18 +701,19 @@ TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
 }
 
 TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
-  // A small population: the row is about the interrupt, and the sanitizer build (-O0) pays
-  // for every individual of the first generation before the progress line appears.
-  CliChild child({"ga", "--generations", "100000", "--population", "8", "--islands", "1",
-                  "--history", "h.csv", "--out", "p.json"},
+  // A small run: the row is about the interrupt. Without a terminal the progress prints a line
+  // per 1/40 of the generations, so the first line comes after 100 generations of 8 (~5 s in
+  // the sanitizer build, -O0); the 3900 left outlast the SIGINT even in Release.
+  CliChild child({"ga", "--generations", "4000", "--population", "8", "--islands", "1", "--history",
+                  "h.csv", "--out", "p.json"},
                  dir_);
-  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("/100000 ("); }))
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("/4000 ("); }))
       << child.finish().err;
   child.send(SIGINT);
   const Finished r = child.finish();
   EXPECT_EQ(r.exit_code, 130) << r.err;
   expect_progress_then_error(
-      r.err, R"(\[error\] the GA interrupted after \d+ of 100000 generations \(SIGINT\); )"
+      r.err, R"(\[error\] the GA interrupted after \d+ of 4000 generations \(SIGINT\); )"
              "unfinished outputs were not written");
   EXPECT_EQ(listing(dir_), inputs_);
 }
