@@ -127,17 +127,22 @@ int run_fronts(BaselineArgs& args) {
   return 0;
 }
 
+/// The GA flags given (seed, budget, threads, family) over a kind's defaults, and the interrupt.
+void apply_ga_flags(const BaselineArgs& args, GeneticSearchOptions& o) {
+  if (args.seed) o.seed = *args.seed;
+  if (args.population) o.population = *args.population;
+  if (args.generations) o.generations = *args.generations;
+  if (args.islands) o.islands = *args.islands;
+  if (args.threads) o.threads = *args.threads;
+  if (args.nlopt_evals) o.nlopt_max_evaluations = *args.nlopt_evals;
+  o.family = args.family.apply();
+  o.interrupt = interrupt_flag();
+}
+
 /// --verdict: is a_S dominated? <out>.json, <out>.md and <out>/dominance_<fl>-<fv>.json.
 int run_verdict(BaselineArgs& args) {
   VerdictOptions set;
-  if (args.seed) set.dominance.seed = *args.seed;
-  if (args.population) set.dominance.population = *args.population;
-  if (args.generations) set.dominance.generations = *args.generations;
-  if (args.islands) set.dominance.islands = *args.islands;
-  if (args.threads) set.dominance.threads = *args.threads;
-  if (args.nlopt_evals) set.dominance.nlopt_max_evaluations = *args.nlopt_evals;
-  set.dominance.family = args.family.apply();
-  set.dominance.interrupt = interrupt_flag();
+  apply_ga_flags(args, set.dominance);
   with_option("--population", [&] { set.dominance.validate(); });
   set.systems = split_keys(args.systems);
   check_systems(set.systems);
@@ -178,15 +183,8 @@ int run_baselines(BaselineArgs& args) {
                             : args.match_paper ? BaselineKind::paper
                                                : BaselineKind::asym;
   GeneticSearchOptions o = baseline_budget(kind);
-  if (args.seed) o.seed = *args.seed;
-  if (args.population) o.population = *args.population;
-  if (args.generations) o.generations = *args.generations;
-  if (args.islands) o.islands = *args.islands;
-  if (args.threads) o.threads = *args.threads;
-  if (args.nlopt_evals) o.nlopt_max_evaluations = *args.nlopt_evals;
-  o.family = args.family.apply();
+  apply_ga_flags(args, o);
   with_option("--screen-iterations", [&] { apply_screening(args.screen, o.screening); });
-  o.interrupt = interrupt_flag();
   o.validate();
   BaselineSetOptions set;
   set.systems = split_keys(args.systems);

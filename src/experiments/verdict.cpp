@@ -16,6 +16,7 @@
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/fronts.hpp"
+#include "hopper/experiments/reports.hpp"
 #include "hopper/optim/hypervolume.hpp"
 #include "hopper/optim/search_problem.hpp"
 
@@ -143,14 +144,12 @@ DominanceCheck confirm_dominance(const Controller& a_S, const Controller& rival)
   d.W_CE_a_S = s->second;
   d.P_H_rival = r->first;
   d.W_CE_rival = r->second;
-  VerifiedLimOptions vo;
-  vo.lim.dimension = 2;
-  const VerifiedLimResult vs = compute_verified_lim(
-      *a_S.model, *a_S.activation,
-      find_periodic_orbit(*a_S.model, *a_S.activation, a_S.start_height).y, vo);
-  const VerifiedLimResult vr = compute_verified_lim(
-      *rival.model, *rival.activation,
-      find_periodic_orbit(*rival.model, *rival.activation, rival.start_height).y, vo);
+  auto verified_lim2 = [](const Controller& c) {
+    VerifiedLimOptions vo;
+    vo.lim.dimension = 2;
+    return compute_verified_lim(*c.model, *c.activation, controller_orbit(c).y, vo);
+  };
+  const VerifiedLimResult vs = verified_lim2(a_S), vr = verified_lim2(rival);
   if (!vs.ok() || !vr.ok()) {
     d.note = "verified LIM2: " + (vs.ok() ? vr.message : vs.message);
     return d;
@@ -301,7 +300,7 @@ std::vector<SystemVerdict> compute_verdicts(const VerdictOptions& options) {
         v.check = confirm_dominance(*a_S, rival);
       } catch (const std::exception& e) {
         v.check = DominanceCheck{};
-        v.check->note = std::string("cannot reload the rival: ") + e.what();
+        v.check->note = std::string("the independent check could not run: ") + e.what();
       }
       if (!v.check->holds) {
         v.a_S_dominated = false;
