@@ -85,6 +85,11 @@ hopper_layer(analysis SOURCES ${HOPPER_ANALYSIS_SOURCES}
 hopper_layer(optim SOURCES ${HOPPER_OPTIM_SOURCES}
              PUBLIC hopper_analysis PRIVATE Pagmo::pagmo NLopt::nlopt Threads::Threads)
 hopper_layer(experiments SOURCES ${HOPPER_EXPERIMENTS_SOURCES} PUBLIC hopper_optim)
+# Where the committed baselines and fronts are looked up (data_dirs.hpp): the installed share
+# and this source tree. On this one file, so a new prefix recompiles nothing else.
+set_source_files_properties(src/experiments/data_dirs.cpp PROPERTIES
+  COMPILE_DEFINITIONS "HOPPER_INSTALL_DATADIR=\"${CMAKE_INSTALL_FULL_DATADIR}/hopper\";HOPPER_SOURCE_RESULTS=\"${CMAKE_SOURCE_DIR}/results\""
+  SKIP_UNITY_BUILD_INCLUSION ON)
 
 # hopper::hopper: everything, for consumers that do not care about the layers.
 add_library(hopper_all INTERFACE)
@@ -145,6 +150,8 @@ install(TARGETS hopper_model hopper_activation hopper_analysis hopper_optim hopp
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hopper hopper-search RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/hopper DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The committed baselines and fronts, found by every command wherever it runs (data_dirs.hpp).
+install(DIRECTORY results/activations results/fronts DESTINATION ${CMAKE_INSTALL_DATADIR}/hopper)
 install(FILES ${HOPPER_VERSION_HEADER} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hopper)
 install(EXPORT hopperTargets NAMESPACE hopper:: DESTINATION ${HOPPER_CMAKE_DIR})
 configure_package_config_file(cmake/hopperConfig.cmake.in

@@ -12,6 +12,7 @@
 #include "hopper/experiments/scorecard.hpp"
 #include "interrupt.hpp"
 #include "option_checks.hpp"
+#include "run_record.hpp"
 
 namespace hopper::cli {
 
@@ -38,7 +39,9 @@ void SystemOptions::add_to(CLI::App& app) {
                  "override a Table 1 parameter, name=value (l0 m g Fmax lopt w vmax K N k mu); "
                  "repeatable. w has no effect: c is fixed by f_l(l0) = 0.8, which cancels w")
       ->take_all();
-  app.add_option("--config", config, "JSON file of parameter overrides {\"Fmax\": 2000, ...}");
+  app.add_option("--params", config,
+                 "JSON file of Table 1 parameter overrides {\"Fmax\": 2000, ...} (any option: "
+                 "--config FILE.toml)");
 }
 
 bool SystemOptions::given() const {
@@ -105,7 +108,18 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
   return c;
 }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+void print_json(const nlohmann::json& j) {
+  // Every document on stdout says what produced it (run_record.hpp); a document with its own
+  // provenance (a copy of a file's) keeps its fields, the run's replace those they share.
+  nlohmann::json doc = j;
+  if (doc.is_object()) {
+    nlohmann::json p = nlohmann::json::object();
+    if (doc.contains("provenance") && doc["provenance"].is_object()) p = doc["provenance"];
+    p.update(run_provenance());
+    doc["provenance"] = p;
+  }
+  std::cout << doc.dump(2) << std::endl;
+}
 
 std::vector<std::string> split_keys(const std::vector<std::string>& items) {
   std::vector<std::string> out;

@@ -1,6 +1,6 @@
 #pragma once
 // Shared pieces of the `hopper` command line: the subcommand registry, global flags, the
-// options that name a system (--fl --fv --param --config) and a controller (--activation or
+// options that name a system (--fl --fv --param --params) and a controller (--activation or
 // a symmetric a_S designed on the fly), and output helpers. No physics here: the front end only
 // turns input into library calls.
 #include <CLI/CLI.hpp>
@@ -51,7 +51,7 @@ auto with_option(const char* option, F&& f) -> decltype(f()) {
   }
 }
 
-/// --fl, --fv, --param name=value (repeatable), --config FILE.
+/// --fl, --fv, --param name=value (repeatable), --params FILE.json.
 struct SystemOptions {
   std::string fl = "constant", fv = "linear", config;
   std::vector<std::string> params;
@@ -59,7 +59,7 @@ struct SystemOptions {
   void add_to(CLI::App& app);
   /// True if the user named the system explicitly (overriding a profile's own system).
   bool given() const;
-  /// What the options change (--config values first, then each --param in order).
+  /// What the options change (--params values first, then each --param in order).
   SystemOverrides overrides() const;
   /// The named f_l-f_v (default constant-linear) with Table 1 parameters, no overrides.
   SystemSpec base() const;

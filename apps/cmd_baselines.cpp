@@ -37,10 +37,10 @@ namespace hopper::cli {
 namespace {
 
 struct BaselineArgs {
-  SystemOptions system;  // only --param / --config are used (the six systems are fixed)
+  SystemOptions system;  // only --param / --params are used (the six systems are fixed)
   FamilyArgs family;
   std::optional<unsigned> seed;
-  std::optional<int> population, generations, islands, threads, nlopt_evals;
+  std::optional<int> population, generations, islands, threads, nlopt_evals, concurrent;
   std::string out_dir = "results/activations", screen;
   std::vector<std::string> systems;
   bool robust = false, match_paper = false, no_seeds = false, fronts = false, verdict = false;
@@ -199,6 +199,7 @@ int run_baselines(BaselineArgs& args) {
   set.kind = kind;
   set.out_dir = args.out_dir;
   set.seed_known = !args.no_seeds;
+  if (args.concurrent) set.concurrent_systems = *args.concurrent;
   set.note = [](const std::string& t) { spdlog::info("{}", t); };
   set.progress = per_system_progress("baseline");
   const auto t0 = std::chrono::steady_clock::now();
@@ -291,6 +292,9 @@ const CommandRegistrar reg(
       sub.add_option("--islands", args->islands, "independent islands (default 2)");
       sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
           ->check(integer_in(0, 1024));
+      sub.add_option("--concurrent-systems", args->concurrent,
+                     "systems searched at once (default 6: all; the results do not depend on it)")
+          ->check(integer_in(1, 6));
       sub.add_option("--nlopt-evals", args->nlopt_evals,
                      "NLopt budget per island (default: asym 1000, robust 150, paper 200)");
       args->family.add_to(sub);
@@ -299,7 +303,7 @@ const CommandRegistrar reg(
       sub.add_option("--param", args->system.params,
                      "override a Table 1 parameter for all six systems, name=value")
           ->take_all();
-      sub.add_option("--config", args->system.config, "JSON file of parameter overrides");
+      sub.add_option("--params", args->system.config, "JSON file of Table 1 parameter overrides");
       return [args] { return run_baselines(*args); };
     });
 

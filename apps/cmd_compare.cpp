@@ -16,6 +16,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/table2.hpp"
 #include "interrupt.hpp"
 #include "option_checks.hpp"
@@ -27,16 +28,16 @@ namespace hopper::cli {
 namespace {
 
 struct CompareArgs {
-  SystemOptions system;  // --param/--config apply to every controller
+  SystemOptions system;  // --param/--params apply to every controller
   std::vector<std::string> activation_files;
   std::vector<std::string> systems;  // subset of the six, "fl-fv"
   std::string rank_by = "P_H";
   bool ascending = false;
   std::vector<std::string> only;
   std::string out_dir = "results";
-  std::string activations_dir = "results/activations";
+  std::string activations_dir;           // empty: looked up (data_dirs.hpp)
   std::vector<std::string> controllers;  // sym,asym,robust,paper
-  bool no_asymmetric = false, no_lim = false, no_files = false;
+  bool no_asymmetric = false, no_lim = false, no_files = false, regenerate = false;
   int lim_iterations = 0;  // 0: Table 3
   std::uint64_t seed = 1;
   int threads = 0;
@@ -73,12 +74,13 @@ int run_compare(CompareArgs& args) {
       throw InputError("--controllers and --no-asymmetric exclude each other");
     with_option("--controllers", [&] { select_controllers(opt, split_keys(args.controllers)); });
   }
+  args.activations_dir = find_data_dir(DataKind::activations, args.activations_dir);
   opt.activations_dir = args.activations_dir;
+  opt.regenerate_missing = args.regenerate;
   if (args.no_lim) opt.scoring.lim_dimensions.clear();
   if (args.lim_iterations > 0) opt.scoring.lim.iterations = args.lim_iterations;
   opt.scoring.lim.interrupt = interrupt_flag();
   opt.scoring.lim.seed = args.seed;
-  opt.ga_seed = args.seed;
   opt.threads = args.threads;
   with_option("--rank-by", [&] { check_comparison_key(opt.rank_by); });
   if (args.no_lim && opt.rank_by.rfind("LIM", 0) == 0)
@@ -104,16 +106,18 @@ int run_compare(CompareArgs& args) {
   }
 
   // Output folders are made ready once the inputs are checked, before any work: the table
-  // folder, and the baselines' folder when one is missing (a GA regenerates it there).
+  // folder, and with --regenerate the baselines' folder when one is missing (written there).
   if (!args.no_files) ensure_output_folder("--out-dir", args.out_dir);
   if (opt.asymmetric) {
     for (const PaperSystem& paper : paper_table2()) {
       const std::string name = to_string(paper.fl) + "-" + to_string(paper.fv);
       const bool wanted = opt.systems.empty() || std::find(opt.systems.begin(), opt.systems.end(),
                                                            name) != opt.systems.end();
-      if (wanted &&
-          !std::filesystem::exists(baseline_path(args.activations_dir, paper.fl, paper.fv)))
-        ensure_output_folder("--activations-dir", args.activations_dir);
+      const std::string path = baseline_path(args.activations_dir, paper.fl, paper.fv);
+      if (!wanted || std::filesystem::exists(path)) continue;
+      if (!args.regenerate)
+        throw InputError(missing_baseline_message(path, name) + ", or pass --regenerate");
+      ensure_output_folder("--activations-dir", args.activations_dir);
     }
   }
 
@@ -161,17 +165,31 @@ int run_compare(CompareArgs& args) {
                               {"options", options},
                               {"controllers", comparison_json(result, keys)}};
   if (!args.no_files) {
-    // All three to unique temporaries first, then renamed in sequence (commit_all): a failure
-    // or SIGINT/SIGTERM leaves the old set; only a SIGKILL between the renames can mix them.
-    std::vector<AtomicFile> files;
-    files.emplace_back(args.out_dir + "/table2.md");
-    files.back().stream() << comparison_markdown(result, keys, doc["provenance"], args.seed);
-    files.emplace_back(args.out_dir + "/table2.csv");
-    files.back().stream() << comparison_csv(result, keys);
-    files.emplace_back(args.out_dir + "/table2.json");
-    files.back().stream() << doc.dump(2) << "\n";
-    commit_all(files);
-    spdlog::info("wrote {0}/table2.md, {0}/table2.csv, {0}/table2.json", args.out_dir);
+    const std::string dir = args.out_dir;
+    const std::string md = comparison_markdown(result, keys, doc["provenance"], args.seed);
+    const std::string csv = comparison_csv(result, keys);
+    const std::string json = doc.dump(2) + "\n";
+    if (same_apart_from_provenance(dir + "/table2.md", md, "Produced by hopper") &&
+        same_apart_from_provenance(dir + "/table2.csv", csv) &&
+        same_apart_from_provenance(dir + "/table2.json", json)) {
+      // Same values: the files (and the run they name) stay, so a rerun leaves a checkout clean.
+      spdlog::info(
+          "{}/table2.md, .csv, .json unchanged (same values; the earlier run's "
+          "provenance kept)",
+          dir);
+    } else {
+      // All three to unique temporaries first, then renamed in sequence (commit_all): a failure
+      // or SIGINT/SIGTERM leaves the old set; only a SIGKILL between the renames can mix them.
+      std::vector<AtomicFile> files;
+      files.emplace_back(dir + "/table2.md");
+      files.back().stream() << md;
+      files.emplace_back(dir + "/table2.csv");
+      files.back().stream() << csv;
+      files.emplace_back(dir + "/table2.json");
+      files.back().stream() << json;
+      commit_all(files);
+      spdlog::info("wrote {0}/table2.md, {0}/table2.csv, {0}/table2.json", dir);
+    }
   }
   if (global_flags().json) {
     print_json(doc);
@@ -212,8 +230,11 @@ const CommandRegistrar reg(
       sub.add_option("--out-dir", args->out_dir, "folder for table2.{md,csv,json}")
           ->capture_default_str();
       sub.add_option("--activations-dir", args->activations_dir,
-                     "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json")
-          ->capture_default_str();
+                     "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (" +
+                         data_lookup_help(DataKind::activations) + ")");
+      sub.add_flag("--regenerate", args->regenerate,
+                   "rebuild a missing asym_ baseline as `hopper baselines` would (its seed and "
+                   "budget; minutes per system) instead of stopping");
       sub.add_option("--controllers", args->controllers,
                      "which controllers: sym,asym,robust,paper (default: a_S, asym_ and every "
                      "robust_/paper_ file present)");
@@ -224,7 +245,7 @@ const CommandRegistrar reg(
                      "LIM trajectories per dimension (0: Table 3, 500/1000/1000)")
           ->capture_default_str()
           ->check(integer_in(0, kLimMaxIterations));
-      sub.add_option("--seed", args->seed, "seed of the LIM (and of a GA regeneration)")
+      sub.add_option("--seed", args->seed, "seed of the LIM")
           ->capture_default_str()
           ->check(seed_range());
       sub.add_option("--threads", args->threads, "worker threads (0: all cores)")

@@ -4,11 +4,14 @@
 // gnuplot the command says so and still writes the data and the .gp scripts.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "cli_common.hpp"
 #include "gnuplot_render.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/figure_set.hpp"
 #include "hopper/experiments/paper_reference.hpp"
 #include "option_checks.hpp"
@@ -21,15 +24,38 @@ namespace {
 
 struct FiguresArgs {
   std::string out_dir = "results/figures";
-  std::string activations_dir = "results/activations";
-  std::string fronts_dir = "results/fronts";
+  std::string activations_dir, fronts_dir;  // empty: looked up (data_dirs.hpp)
   bool no_render = false;
   std::uint64_t seed = 1;
+  std::vector<std::string> formats;  // empty: all of figure_formats()
 };
 
-int run_figures(const FiguresArgs& args) {
+/// gnuplot xtics naming each controller of fig. 9 ("a_S hill-hill" at its index) from the
+/// legend the figure set writes ("<index>: <sym|asym> <system>" per line).
+std::string lim_projection_xtics(const std::string& legend) {
+  std::istringstream in(legend);
+  std::string tics;
+  for (std::string line; std::getline(in, line);) {
+    const auto colon = line.find(": ");
+    const auto space = line.find(' ', colon + 2);
+    if (colon == std::string::npos || space == std::string::npos) continue;
+    const std::string kind = line.substr(colon + 2, space - colon - 2);
+    const std::string label = (kind == "sym" ? "a_S " : "a_H ") + line.substr(space + 1);
+    tics += (tics.empty() ? "" : ", ") + ("'" + label + "' " + line.substr(0, colon));
+  }
+  const int last = static_cast<int>(std::count(legend.begin(), legend.end(), '\n')) - 1;
+  return "set xrange [-0.6:" + std::to_string(last) + ".6]\nset xtics rotate by 35 right (" + tics +
+         ")\n";
+}
+
+int run_figures(FiguresArgs& args) {
   ensure_output_folder("--out-dir", args.out_dir);
   ensure_output_folder("--out-dir", args.out_dir + "/data");
+  std::vector<std::string> formats = split_keys(args.formats);
+  if (formats.empty()) formats = figure_formats();
+  for (const std::string& f : formats)
+    if (std::find(figure_formats().begin(), figure_formats().end(), f) == figure_formats().end())
+      throw InputError("--format: " + quote_input(f) + " is not one of png, svg, pdf");
   const bool render = !args.no_render && gnuplot_available();
   if (!args.no_render && !render) {
     spdlog::warn(
@@ -37,6 +63,8 @@ int run_figures(const FiguresArgs& args) {
         "(install gnuplot and run `gnuplot <name>.gp` in {})",
         args.out_dir);
   }
+  args.activations_dir = find_data_dir(DataKind::activations, args.activations_dir);
+  args.fronts_dir = find_data_dir(DataKind::fronts, args.fronts_dir);
   FigureSetOptions opt;
   opt.activations_dir = args.activations_dir;
   opt.fronts_dir = args.fronts_dir;
@@ -83,7 +111,7 @@ int run_figures(const FiguresArgs& args) {
       f5 << "\n";
     }
   }
-  render_figure(args.out_dir, "fig5_cycles", f5.str(), 2100, 1000, render);
+  render_figure(args.out_dir, "fig5_cycles", f5.str(), 2100, 1000, render, formats);
 
   // Fig. 6: return maps with fixed points; fig. 7: force-contraction loops.
   auto grid_figure = [&](const std::string& name, const std::string& title, const std::string& kind,
@@ -101,22 +129,26 @@ int run_figures(const FiguresArgs& args) {
           << "_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'";
       if (diagonal) {
         b << ", x with lines lc rgb 'gray' notitle";
+        // Stability in black and orange, apart from the controllers' blue and red curves;
+        // the key names them once, in the first panel.
+        const bool first = sys == to_string(paper_table2().front().fl) + "-" +
+                                      to_string(paper_table2().front().fv);
         for (const char* ctl : {"sym", "asym"}) {
           if (std::string(ctl) == "asym" && !asym) continue;
+          const bool keyed = first && std::string(ctl) == "sym";
           const std::string fp = "'data/fixedpoints_" + sys + "_" + ctl + ".csv' every ::1";
           b << ", " << fp
-            << " using 1:($3 > 0.5 ? $1 : 1/0) with points pt 7 ps 1.5 lc rgb 'blue' notitle"
-            << ", " << fp
-            << " using 1:($3 < 0.5 ? $1 : 1/0) with points pt 6 ps 1.5 lw 2 lc rgb 'red' notitle";
+            << " using 1:($3 > 0.5 ? $1 : 1/0) with points pt 7 ps 1.5 lc rgb 'black' "
+            << (keyed ? "title 'stable fixed point'" : "notitle") << ", " << fp
+            << " using 1:($3 < 0.5 ? $1 : 1/0) with points pt 6 ps 1.5 lw 2 lc rgb '#ff7f0e' "
+            << (keyed ? "title 'unstable fixed point'" : "notitle");
         }
       }
       b << "\n";
     }
-    render_figure(args.out_dir, name, b.str(), 1500, 900, render);
+    render_figure(args.out_dir, name, b.str(), 1500, 900, render, formats);
   };
-  grid_figure("fig6_return_maps",
-              "Apex return maps (filled: stable, hollow: unstable fixed points)", "returnmap",
-              "y_n [m]", "y_{n+1} [m]", true);
+  grid_figure("fig6_return_maps", "Apex return maps", "returnmap", "y_n [m]", "y_{n+1} [m]", true);
   grid_figure("fig7_force_contraction", "Force against contraction on the periodic orbit", "loop",
               "contraction l_0 - y [m]", "F [N]", false);
 
@@ -133,19 +165,20 @@ int run_figures(const FiguresArgs& args) {
        << (above ? "above" : "below") << " y*'\nplot 'data/hysteresis_" << which
        << ".csv' every ::1 using 2:3:1 with lines lw 2 palette notitle\n";
   }
-  render_figure(args.out_dir, "fig8_hysteresis", f8.str(), 1300, 550, render);
+  render_figure(args.out_dir, "fig8_hysteresis", f8.str(), 1300, 550, render, formats);
 
-  // Fig. 9: LIM hyperspheres projected on y.
+  // Fig. 9: LIM hyperspheres projected on y, one pair of bars per named controller.
   std::ostringstream f9;
-  f9 << "set title 'LIM_1 (blue) and LIM_2 (red) projected on y around y* (x: controller; "
-        "see data/lim_projection.csv)'\nset grid\nset ylabel 'y [m]'\nset xlabel 'controller "
-        "index'\n"
-        "set xtics 1\nplot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) "
+  f9 << "set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'\n"
+        "set grid\nset ylabel 'y [m]'\nset xlabel 'controller'\nset bmargin 8\nset lmargin 14\n"
+        "set key outside right top\n"
+     << lim_projection_xtics(set.lim_projection_legend)
+     << "plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) "
         "with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', "
         "'' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' "
         "title 'LIM_2', "
         "1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'\n";
-  render_figure(args.out_dir, "fig9_lim_projection", f9.str(), 1100, 600, render);
+  render_figure(args.out_dir, "fig9_lim_projection", f9.str(), 1100, 600, render, formats);
 
   // Fig. 10: trajectories started inside and outside the LIM2 circle.
   std::ostringstream f10;
@@ -177,7 +210,7 @@ int run_figures(const FiguresArgs& args) {
         << "_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'\n";
   }
   if (!set.lim2_panels.empty())
-    render_figure(args.out_dir, "fig10_lim2_trajectories", f10.str(), 1300, 1000, render);
+    render_figure(args.out_dir, "fig10_lim2_trajectories", f10.str(), 1300, 1000, render, formats);
 
   // Fig. 11: the P_H-LIM2_verified fronts (colour: W_CE) with every controller marked.
   std::ostringstream f11;
@@ -203,7 +236,7 @@ int run_figures(const FiguresArgs& args) {
     f11 << "\n";
   }
   if (!set.pareto_systems.empty())
-    render_figure(args.out_dir, "fig11_pareto", f11.str(), 1500, 900, render);
+    render_figure(args.out_dir, "fig11_pareto", f11.str(), 1500, 900, render, formats);
 
   nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
                              {"seed", args.seed},
@@ -212,7 +245,11 @@ int run_figures(const FiguresArgs& args) {
                              {"fronts_dir", args.fronts_dir},
                              {"rendered", render},
                              {"data", written}};
-  write_json_file(args.out_dir + "/manifest.json", manifest);
+  // Same data as the manifest on disk: it keeps naming the run that wrote it (a rerun of the
+  // main job then leaves a checkout clean).
+  const std::string manifest_path = args.out_dir + "/manifest.json";
+  if (!same_apart_from_provenance(manifest_path, manifest.dump(2) + "\n"))
+    write_json_file(manifest_path, manifest);
   if (global_flags().json) {
     print_json(manifest);
   } else {
@@ -227,13 +264,15 @@ const CommandRegistrar reg(
       auto args = std::make_shared<FiguresArgs>();
       sub.add_option("--out-dir", args->out_dir, "folder for the figures")->capture_default_str();
       sub.add_option("--activations-dir", args->activations_dir,
-                     "folder of the asymmetric baselines asym_<fl>-<fv>.json")
-          ->capture_default_str();
+                     "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (" +
+                         data_lookup_help(DataKind::activations) + ")");
       sub.add_option("--fronts-dir", args->fronts_dir,
                      "folder of the fronts front_<fl>-<fv>.csv (fig. 11; `hopper baselines "
-                     "--fronts`)")
-          ->capture_default_str();
+                     "--fronts`; " +
+                         data_lookup_help(DataKind::fronts) + ")");
       sub.add_flag("--no-render", args->no_render, "write data and scripts, do not run gnuplot");
+      sub.add_option("--format", args->formats,
+                     "image formats, e.g. png,pdf (default: png,svg,pdf; PDF by pdfcairo)");
       sub.add_option("--seed", args->seed, "seed of the LIM runs")
           ->capture_default_str()
           ->check(seed_range());

@@ -12,6 +12,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "interrupt.hpp"
@@ -31,7 +32,7 @@ struct GaArgs {
   std::vector<std::string> constraints, starts;
   double smoothness = 0;
   std::string out, pareto, history;
-  std::string seeds_dir = "results/activations";
+  std::string seeds_dir;  // empty: looked up (data_dirs.hpp)
   bool no_seeds = false;
   int pareto_population = 48, pareto_generations = 100;
   CLI::Option* objective_opt = nullptr;
@@ -112,8 +113,8 @@ int run_ga(GaArgs& args) {
   }
   if (!args.no_seeds) {
     for (const Controller& c :
-         known_controllers(system, args.seeds_dir, baseline_kinds(),
-                           [](const std::string& t) { spdlog::info("{}", t); })) {
+         known_controllers(system, find_data_dir(DataKind::activations, args.seeds_dir),
+                           baseline_kinds(), [](const std::string& t) { spdlog::info("{}", t); })) {
       seeds.push_back(c.activation);
       seed_labels.push_back(c.label);
     }
@@ -292,8 +293,8 @@ const CommandRegistrar reg("ga", search_command_description("ga"), [](CLI::App& 
   sub.add_option("--start", args->starts,
                  "seed the first population with this profile (any kind; repeatable)");
   sub.add_option("--seeds-dir", args->seeds_dir,
-                 "also seed with a_S and the system's baseline files in this folder")
-      ->capture_default_str();
+                 "also seed with a_S and the system's baseline files in this folder (" +
+                     data_lookup_help(DataKind::activations) + ")");
   sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
   sub.add_option("--history", args->history, "write the per-step history as CSV");
   sub.add_option("--out", args->out, "save the champion profile as JSON");

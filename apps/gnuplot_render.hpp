@@ -1,15 +1,25 @@
 #pragma once
 // Rendering a figure with gnuplot: one plot body, written once as a .gp script that draws
-// it to PNG (pngcairo) and SVG.
+// it to each requested format -- PNG (pngcairo), SVG, PDF (pdfcairo). gnuplot is started
+// without a shell (posix_spawnp, in the figure's folder), so any folder name works.
 #include <string>
+#include <vector>
 
 namespace hopper::cli {
 
+/// The formats render_figure can draw: png, svg, pdf.
+const std::vector<std::string>& figure_formats();
+
+/// True when an executable `gnuplot` is on PATH.
 bool gnuplot_available();
 
-/// Writes <dir>/<name>.gp drawing `body` into <name>.png and <name>.svg (paths relative to
-/// dir) and, if `run`, runs gnuplot in dir. Returns false if gnuplot failed.
+/// Writes <dir>/<name>.gp drawing `body` into <name>.<format> for each of `formats` (paths
+/// relative to dir) and, if `run`, runs gnuplot in dir. A PDF that differs from the one
+/// already there only in its creation date is left as it was (cairo stamps the time into
+/// every PDF; a rerun would otherwise change a committed file with no change of content).
+/// Returns false if gnuplot failed (its messages are then in <dir>/<name>.log).
 bool render_figure(const std::string& dir, const std::string& name, const std::string& body,
-                   int width, int height, bool run);
+                   int width, int height, bool run,
+                   const std::vector<std::string>& formats = figure_formats());
 
 }  // namespace hopper::cli

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "cli_common.hpp"
@@ -16,15 +17,22 @@
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/version.hpp"
 #include "interrupt.hpp"
+#include "run_record.hpp"
 #include "search_commands.hpp"
 
 namespace {
 
 #ifdef HOPPER_DELEGATE_SEARCH
-/// The command word of argv: the first argument that is not a (value-less) global flag.
+/// The command word of argv: the first argument that is neither a global flag nor the value
+/// of a global option (--config FILE, --run-dir DIR).
 const char* command_word(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--config") == 0 || std::strcmp(argv[i], "--run-dir") == 0) {
+      ++i;
+      continue;
+    }
     if (argv[i][0] != '-') return argv[i];
+  }
   return nullptr;
 }
 
@@ -46,6 +54,42 @@ int delegate_to_search(char** argv) {
 #endif
 
 }  // namespace
+
+/// Runs the parsed command; every failure is exactly one line on stderr (also under -q and
+/// --json), mapped to the exit status: InputError 2, ComputationError 1, a stop signal 128+n.
+static int run_command(const std::vector<std::pair<CLI::App*, hopper::cli::Runner>>& runners) {
+  using namespace hopper;
+  try {
+    for (auto& [sub, run] : runners) {
+      if (!sub->parsed()) continue;
+      if (launched_by_mpi_launcher() && !cli::runs_distributed(sub->get_name()))
+        throw InputError(sub->get_name() +
+                         " does not run on several MPI ranks (only sweep and basin do): run it "
+                         "without mpirun/srun, or with one rank");
+      const int status = run();
+      if (status == 0 && cli::stop_signal() != 0) {
+        spdlog::error("{} arrived after the computation; its outputs are complete",
+                      cli::stop_signal_name());
+        return 128 + cli::stop_signal();
+      }
+      return status;
+    }
+  } catch (const InputError& e) {
+    spdlog::error("{}", one_line(e.what()));
+    return 2;
+  } catch (const ComputationError& e) {
+    spdlog::error("{}", one_line(e.what()));
+    return 1;
+  } catch (const cli::Interrupted& e) {
+    spdlog::error("{} ({}); unfinished outputs were not written", one_line(e.what()),
+                  cli::stop_signal_name());
+    return 128 + (cli::stop_signal() != 0 ? cli::stop_signal() : 2);
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", one_line(e.what()));
+    return 1;
+  }
+  return 2;
+}
 
 int main(int argc, char** argv) {
   using namespace hopper;
@@ -78,6 +122,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", flags.json, "print exactly one JSON object on stdout");
   app.add_flag("-v,--verbose", flags.verbose, "debug logging on stderr");
   app.add_flag("-q,--quiet", flags.quiet, "only errors on stderr");
+  cli::run_options().add_to(app);
 
   std::vector<std::pair<CLI::App*, cli::Runner>> runners;
   for (auto& spec : cli::command_registry()) {
@@ -125,35 +170,24 @@ int main(int argc, char** argv) {
                     : flags.verbose ? spdlog::level::debug
                                     : spdlog::level::info);
   if (silent_rank) spdlog::set_level(spdlog::level::off);
-  // Every failure is exactly one line on stderr, also under -q and --json.
-  try {
-    for (auto& [sub, run] : runners) {
-      if (!sub->parsed()) continue;
-      if (launched_by_mpi_launcher() && !cli::runs_distributed(sub->get_name()))
-        throw InputError(sub->get_name() +
-                         " does not run on several MPI ranks (only sweep and basin do): run it "
-                         "without mpirun/srun, or with one rank");
-      const int status = run();
-      if (status == 0 && cli::stop_signal() != 0) {
-        spdlog::error("{} arrived after the computation; its outputs are complete",
-                      cli::stop_signal_name());
-        return 128 + cli::stop_signal();
-      }
-      return status;
-    }
-  } catch (const InputError& e) {
-    spdlog::error("{}", one_line(e.what()));
-    return 2;
-  } catch (const ComputationError& e) {
-    spdlog::error("{}", one_line(e.what()));
-    return 1;
-  } catch (const cli::Interrupted& e) {
-    spdlog::error("{} ({}); unfinished outputs were not written", one_line(e.what()),
-                  cli::stop_signal_name());
-    return 128 + (cli::stop_signal() != 0 ? cli::stop_signal() : 2);
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", one_line(e.what()));
-    return 1;
+  CLI::App* command = nullptr;
+  for (auto& [sub, run] : runners)
+    if (sub->parsed()) command = sub;
+  cli::set_current_command(&app, command);
+  if (cli::run_options().write_config) {
+    std::cout << cli::effective_config();
+    return 0;
   }
-  return 2;
+  std::unique_ptr<cli::RunRecord> record;
+  if (!cli::run_options().run_dir.empty() && !silent_rank) {
+    try {
+      record = std::make_unique<cli::RunRecord>(cli::run_options().run_dir, argc, argv);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", one_line(e.what()));
+      return 2;
+    }
+  }
+  const int status = run_command(runners);
+  if (record) record->finish(status);
+  return status;
 }

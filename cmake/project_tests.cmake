@@ -45,3 +45,29 @@ endif()
 
 # Library layers include only layers below them (no include cycle between src/ folders).
 add_test(NAME layers.include_only_lower_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh)
+
+# The SLURM job-array workflow of examples/slurm/ on a throwaway one-node cluster on localhost
+# (scripts/slurm_test.sh): an array of 4 shards and a merge job that depends on it, compared
+# byte for byte with the same sweep in one process. Skipped (77, with the reason) unless run
+# as root with slurm-wlm and munge installed. Label `slurm`: `ctest -L slurm` runs it alone.
+add_test(NAME slurm.job_array_sweep_matches_one_process
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/slurm_test.sh $<TARGET_FILE_DIR:hopper>)
+set_tests_properties(slurm.job_array_sweep_matches_one_process PROPERTIES
+                     SKIP_RETURN_CODE 77 LABELS slurm TIMEOUT 300)
+
+# Every fenced shell block of README.md and docs/*.md runs in a scratch folder
+# (scripts/run_docs.py); a long one carries <!-- docs-run: skip, REASON -->. The blocks use
+# the Python module (with matplotlib) and hopper_bench (target defined later, hence the option).
+if(TARGET hopper_python AND HOPPER_BUILD_BENCH)
+  add_test(NAME docs.fenced_commands_run
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/run_docs.py
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs.fenced_commands_run PROPERTIES LABELS docs TIMEOUT 600)
+  # docs/python.md's >>> examples as a doctest, run as the python.test_* suites are.
+  add_test(NAME docs.python_md_doctest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --doctest-glob=python.md ${CMAKE_SOURCE_DIR}/docs
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs.python_md_doctest PROPERTIES LABELS docs TIMEOUT 120 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+endif()

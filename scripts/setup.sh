@@ -12,7 +12,8 @@ packages=(build-essential cmake pkg-config
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
-          openmpi-bin libopenmpi-dev)
+          openmpi-bin libopenmpi-dev
+          slurm-wlm munge)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -69,8 +69,8 @@ TEST(CliBadInput, EachValidatedInputExitsTwoWithAMessage) {
   expect_input_error("no-such-command", "unknown command 'no-such-command'");
   expect_input_error("simulate --hops 0", "--hops");
   expect_input_error("returnmap --range 1.1 1.0", "--range");
-  expect_input_error("symmetric --config /nonexistent/config.json", "cannot open config file");
-  expect_input_error("symmetric --config " + write_temp("bad_config.json", "{\"m\": \"x\"}"),
+  expect_input_error("symmetric --params /nonexistent/config.json", "cannot open config file");
+  expect_input_error("symmetric --params " + write_temp("bad_config.json", "{\"m\": \"x\"}"),
                      "not a number");
 }
 
@@ -238,4 +238,108 @@ TEST(CliSplit, HopperLinksNeitherPagmoNorMpi) {
   EXPECT_EQ(dynamic.find("libpagmo"), std::string::npos) << dynamic;
   EXPECT_EQ(dynamic.find("libmpi"), std::string::npos) << dynamic;
   EXPECT_EQ(dynamic.find("libboost_serialization"), std::string::npos) << dynamic;
+}
+
+namespace {
+
+/// `prefix` (e.g. "cd DIR &&" or "VAR=x") before the CLI, for runs from another folder.
+RunResult run_with(const std::string& prefix, const std::string& args) {
+  const std::string err_file =
+      ::testing::TempDir() + "stderr_with_" + std::to_string(getpid()) + ".txt";
+  const std::string cmd = prefix + " " + HOPPER_CLI_PATH + " " + args + " 2>" + err_file;
+  RunResult r{-1, "", ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  return r;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// A fresh empty folder under the test's temporary folder.
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + name + "_" + std::to_string(getpid());
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  return dir;
+}
+
+}  // namespace
+
+TEST(CliReplay, ARecordedRunRepeatsFromItsConfigWithTheSameJson) {
+  const std::string dir = fresh_dir("run_record") + "/r1";
+  const RunResult first = run("analyze --fl hill --fv hill --param m=82 --json --run-dir " + dir);
+  ASSERT_EQ(first.status, 0) << first.err;
+  // The record: the options, argv and exit status, and the very stdout the user saw.
+  const std::string config = read_text(dir + "/config.toml");
+  EXPECT_NE(config.find("[analyze]"), std::string::npos) << config;
+  EXPECT_NE(config.find("fl=\"hill\""), std::string::npos) << config;
+  EXPECT_NE(config.find("param=\"m=82\""), std::string::npos) << config;
+  const auto command = nlohmann::json::parse(read_text(dir + "/command.json"));
+  EXPECT_EQ(command["exit_status"], 0);
+  EXPECT_EQ(command["argv"][1], "analyze");
+  EXPECT_EQ(read_text(dir + "/stdout.txt"), first.out);
+
+  const RunResult replay = run("--config " + dir + "/config.toml analyze");
+  ASSERT_EQ(replay.status, 0) << replay.err;
+  auto a = nlohmann::json::parse(first.out);
+  auto b = nlohmann::json::parse(replay.out);
+  EXPECT_EQ(a["provenance"]["command"], "hopper --json analyze --fl hill --fv hill --param m=82");
+  EXPECT_EQ(a["provenance"]["options"]["analyze"]["param"], "\"m=82\"");
+  a["provenance"].erase("written_utc");
+  b["provenance"].erase("written_utc");
+  EXPECT_EQ(a.dump(2), b.dump(2));
+  // The command line wins over the file; a second record into the same folder is refused.
+  const RunResult heavier = run("--config " + dir + "/config.toml analyze --param m=90");
+  ASSERT_EQ(heavier.status, 0) << heavier.err;
+  EXPECT_NE(nlohmann::json::parse(heavier.out)["y_max"], a["y_max"]);
+  expect_input_error("analyze --run-dir " + dir, "already holds a recorded run");
+}
+
+TEST(CliReplay, WriteConfigPrintsTheEffectiveOptionsAndRunsNothing) {
+  const RunResult r = run("lim --fl linear --dim 2 --write-config");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("[lim]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fl=\"linear\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dim=2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fv=\"linear\""), std::string::npos) << "defaults are written too";
+  expect_input_error("--config " + write_temp("params.json", "{\"Fmax\": 2000}") + " analyze",
+                     "--params");
+  expect_input_error(
+      "--config " + write_temp("bad.toml", "[analyze]\nno-such-option=1\n") + " analyze",
+      "no-such-option");
+}
+
+TEST(CliData, BaselinesAreFoundFromAnyFolderAndAMissingOneSaysHowToMakeIt) {
+  const std::string args =
+      "compare --systems hill-hill --controllers asym --no-lim --no-files --json";
+  const RunResult here = run_with("cd " HOPPER_SOURCE_DIR " &&", args);
+  ASSERT_EQ(here.status, 0) << here.err;
+  const std::string elsewhere_dir = fresh_dir("elsewhere");
+  const RunResult elsewhere = run_with("cd '" + elsewhere_dir + "' &&", args);
+  ASSERT_EQ(elsewhere.status, 0) << elsewhere.err;
+  const auto a = nlohmann::json::parse(here.out), b = nlohmann::json::parse(elsewhere.out);
+  // The same file, wherever the command runs (named relative to the folder it ran in).
+  ASSERT_EQ(a["controllers"].size(), 1u);
+  EXPECT_EQ(a["controllers"][0]["measures"], b["controllers"][0]["measures"]);
+  EXPECT_EQ(a["controllers"][0]["source"], "results/activations/asym_hill-hill.json");
+  EXPECT_EQ(b["controllers"][0]["source"],
+            HOPPER_SOURCE_DIR "/results/activations/asym_hill-hill.json");
+  EXPECT_FALSE(std::ifstream(elsewhere_dir + "/results").good()) << "nothing written there";
+  const std::string empty = fresh_dir("no_baselines");
+  const RunResult missing =
+      run("compare --systems hill-hill --no-lim --no-files --activations-dir " + empty);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("hopper baselines --systems hill-hill"), std::string::npos)
+      << missing.err;
+  const RunResult bad_env = run_with("HOPPER_DATA=" + empty, args);
+  EXPECT_EQ(bad_env.status, 2);
+  EXPECT_NE(bad_env.err.find("HOPPER_DATA"), std::string::npos) << bad_env.err;
 }

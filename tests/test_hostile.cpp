@@ -168,17 +168,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "[error] profile file '{dir}/deep_profile.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
         BadInput{"row01_deep_config_symmetric",
-                 {"symmetric", "--config", "{dir}/deep_config.json"},
+                 {"symmetric", "--params", "{dir}/deep_config.json"},
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
         BadInput{"row01_deep_config_analyze",
-                 {"analyze", "--config", "{dir}/deep_config.json"},
+                 {"analyze", "--params", "{dir}/deep_config.json"},
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
         BadInput{"row01_deep_config_compare",
-                 {"compare", "--config", "{dir}/deep_config.json", "--out-dir", "{dir}/out"},
+                 {"compare", "--params", "{dir}/deep_config.json", "--out-dir", "{dir}/out"},
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels",
@@ -328,8 +328,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "[error] --out: cannot write '{dir}/missing/r.csv': folder '{dir}/missing' does "
                  "not exist"},
         BadInput{"row12_unwritable_activations_dir",
-                 {"compare", "--systems", "hill-hill", "--no-lim", "--activations-dir",
-                  "/proc/hopper-none", "--out-dir", "{dir}/out"},
+                 {"compare", "--systems", "hill-hill", "--no-lim", "--regenerate",
+                  "--activations-dir", "/proc/hopper-none", "--out-dir", "{dir}/out"},
                  2,
                  "[error] --activations-dir: output folder '/proc/hopper-none' cannot be created "
                  "or is not writable",

@@ -167,7 +167,7 @@ TEST(Baselines, ReducedRobustSearchBeatsThePhOnlyBaselinesVerifiedLim2) {
   const PaperSystem paper = *paper_system(ForceLength::hill, ForceVelocity::hill);
   const SystemSpec system{paper.fl, paper.fv, Parameters{}};
   const std::string dir = std::string(HOPPER_SOURCE_DIR) + "/results/activations";
-  const Controller asym = baseline_controller(system, dir, nullptr, BaselineKind::asym);
+  const Controller asym = baseline_controller(system, dir, BaselineKind::asym);
   GeneticSearchOptions o = baseline_budget(BaselineKind::robust);
   o.population = 16;
   o.generations = 12;
@@ -202,7 +202,7 @@ TEST(Pareto, ReducedHillHillFrontBeatsTheSymmetricControllerOnBoth) {
   po.generations = 16;
   po.search.objectives = parse_objectives("P_H,LIM2");
   po.seed_profiles = {symmetric_controller(system).activation,
-                      baseline_controller(system, dir, nullptr, BaselineKind::asym).activation};
+                      baseline_controller(system, dir, BaselineKind::asym).activation};
   const ParetoResult r = pareto_search(system.model(), po);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_GE(r.front.size(), 10u);

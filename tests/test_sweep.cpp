@@ -199,6 +199,7 @@ TEST(SweepCli, MpiBasinEqualsOneProcess) {
   for (auto* j : {&ja, &jb}) {
     j->erase("scheduler");
     j->erase("threads");
+    j->erase("provenance");  // names the run: its options (--threads) and time differ
   }
   EXPECT_EQ(ja.dump(), jb.dump());
 #endif

@@ -11,7 +11,7 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
     r = hopper.analyze(s, design["profile"])  # periodic orbit and measures
     r["floquet"]                              # 0.7486...
 
-Functions: System, symmetric, analyze, return_map, simulate, lim, verified_lim, basin, ga, pareto,
+Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim, basin, ga, pareto,
 load_profile,
 save_profile, tabulated, nodal, constant. Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
@@ -29,6 +29,7 @@ from ._core import (  # noqa: F401
     __commit__,
     __version__,
     analyze,
+    apex_map,
     basin,
     constant,
     ga,
@@ -51,6 +52,7 @@ __all__ = [
     "Profile",
     "System",
     "analyze",
+    "apex_map",
     "basin",
     "constant",
     "ga",

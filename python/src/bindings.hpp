@@ -47,6 +47,11 @@ struct PyProfile {
 
 PyProfile profile_from_controller(const Controller& c);
 
+/// A Profile as one JSON value and back (pickling): the activation as the files store it,
+/// the system, label, start height, design, orbit and provenance.
+nlohmann::json profile_state(const PyProfile& p);
+PyProfile profile_from_state(const nlohmann::json& state);
+
 /// What a command runs on, taken from the Python arguments (with the GIL held): `profile` (a
 /// Profile, a path, or None: the a_S of `system`, designed with y0 fixing its apex height if
 /// given) on `system` (None: the profile's own system); y0 otherwise is the start height of

@@ -12,6 +12,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/model/simulator.hpp"
@@ -145,6 +146,36 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
   d["period_s"] = to_array(period);
   d["status"] = strings_array(status);
   return d;
+}
+
+/// P(y) at each given height: a float for a scalar, an array for an array (NaN where no next
+/// apex is reached: a fall, a stuck stance, or a height at or below l0).
+py::object apex_map(const py::object& system, const py::object& profile, const py::object& y,
+                    std::optional<double> y0) {
+  const bool scalar = py::isinstance<py::float_>(y) || py::isinstance<py::int_>(y);
+  std::vector<double> heights;
+  if (scalar) {
+    heights.push_back(y.cast<double>());
+  } else {
+    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(y);
+    if (!a || a.ndim() != 1) throw InputError("y must be a number or a 1-D array of heights [m]");
+    if (a.size() > 10000000) throw InputError("y holds more than 1e7 heights");
+    heights.assign(a.data(), a.data() + a.size());
+  }
+  for (double h : heights)
+    if (!std::isfinite(h)) throw InputError("every height y must be a finite number [m]");
+  const ControllerRequest req = controller_request(system, profile, y0);
+  CallState state;
+  std::vector<double> next(heights.size());
+  run_released(state, [&] {
+    const Controller c = build_controller(req);
+    for (std::size_t i = 0; i < heights.size(); ++i) {
+      const ApexReturn r = apex_return(*c.model, *c.activation, heights[i]);
+      next[i] = r.ok ? r.next_apex : std::numeric_limits<double>::quiet_NaN();
+    }
+  });
+  if (scalar) return py::float_(next.front());
+  return to_array(next);
 }
 
 // ---- simulate --------------------------------------------------------------------------
@@ -483,7 +514,8 @@ std::vector<std::string> add_known_seeds(SearchOptions& o, const SystemSpec& spe
                                          const std::string& seeds_dir) {
   std::vector<std::string> labels;
   if (!seeds) return labels;
-  for (const Controller& c : known_controllers(spec, seeds_dir, baseline_kinds())) {
+  for (const Controller& c :
+       known_controllers(spec, find_data_dir(DataKind::activations, seeds_dir), baseline_kinds())) {
     o.seed_profiles.push_back(c.activation);
     labels.push_back(c.label);
   }
@@ -700,6 +732,23 @@ Returns a dict with the CLI's keys controller, range [m], points, fixed_points (
 "integration_failure").
 )doc");
 
+  m.def("apex_map", &apex_map, "system"_a, "profile"_a = py::none(), "y"_a = 1.08,
+        "y0"_a = py::none(), R"doc(
+The apex return map P at given heights: y [m] (a number or a 1-D array) -> the next apex
+height [m], NaN where the hop does not reach one (a fall, a stuck stance, y <= l0). The same
+map as return_map, without the scan or the fixed-point search.
+
+Parameters
+  system, profile, y0 : as for analyze
+  y : apex height(s) [m]
+
+Returns a float for a number, a NumPy array for an array.
+
+Example
+  s = hopper.System("hill", "hill")
+  hopper.apex_map(s, y=[1.05, 1.10])
+)doc");
+
   m.def("simulate", &simulate, "system"_a, "profile"_a = py::none(), "hops"_a = 5, "dt"_a = 1e-3,
         "start"_a = py::none(), "max_stance_time"_a = 3.0, "y0"_a = py::none(), R"doc(
 Simulates a controller apex to apex, as `hopper simulate --json --out traj.csv`.
@@ -787,8 +836,8 @@ interval for plane y) and NumPy arrays: axes y_m (nx) and ta_s or ydot_mps (ny);
         "generations"_a = 200, "islands"_a = 2, "threads"_a = 0, "nodes"_a = 12, "window"_a = 0.5,
         "interpolation"_a = "pchip", "extension"_a = "hold", "objective"_a = "P_H",
         "weights"_a = py::none(), "nlopt_algorithm"_a = "LN_SBPLX", "nlopt_evals"_a = 1000,
-        "start"_a = py::none(), "progress"_a = py::none(), "seeds"_a = true,
-        "seeds_dir"_a = "results/activations", R"doc(
+        "start"_a = py::none(), "progress"_a = py::none(), "seeds"_a = true, "seeds_dir"_a = "",
+        R"doc(
 Genetic search for a nodal activation profile a_H (pagmo2 sga on independent islands, then
 NLopt refinement and a full re-analysis of the champion), as `hopper ga --json`; options
 have the CLI's names and defaults (docs/ga.md).
@@ -801,7 +850,8 @@ Parameters (keywords)
   {"P_H": 1, "W_CE": -0.0005} or the CLI's "P_H=1,W_CE=-0.0005"), nlopt_algorithm,
   nlopt_evals (NLopt budget per island; 0 disables), start (a nodal Profile, a file or node
   values seeding every island), seeds / seeds_dir (as the CLI, also seed with the system's
-  a_S and its baseline files in seeds_dir), progress (None or a callable receiving {generation,
+  a_S and its baseline files in seeds_dir; "" looks them up as the CLI does: $HOPPER_DATA,
+  ./results, the installed share, the source tree), progress (None or a callable receiving {generation,
   generations, best_fitness, evaluations, elapsed_s, evaluations_per_s, eta_s} after every
   generation, from a worker thread with the GIL held).
 
@@ -815,7 +865,7 @@ the search (KeyboardInterrupt) once the library polls it.
   m.def("pareto", &pareto, "system"_a, py::kw_only(), "seed"_a = py::int_(20240601),
         "population"_a = 48, "generations"_a = 100, "nodes"_a = 12, "window"_a = 0.5,
         "interpolation"_a = "pchip", "extension"_a = "hold", "progress"_a = py::none(),
-        "objectives"_a = "P_H,W_CE", "seeds"_a = true, "seeds_dir"_a = "results/activations",
+        "objectives"_a = "P_H,W_CE", "seeds"_a = true, "seeds_dir"_a = "",
         R"doc(
 The Pareto front of hopping performance against muscle work: pagmo2 nsga2 over nodal
 profiles, maximising P_H (eq. 21) and minimising W_CE [J] (eq. 22) on each profile's

@@ -55,6 +55,35 @@ PyProfile load_profile(const std::string& path) {
   return p;
 }
 
+nlohmann::json profile_state(const PyProfile& p) {
+  auto optional = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json();
+  };
+  return {{"activation", p.activation_json},
+          {"system", p.system ? to_json(*p.system) : nlohmann::json()},
+          {"label", p.label},
+          {"start_height", optional(p.start_height)},
+          {"design", p.design},
+          {"orbit", p.orbit},
+          {"provenance", p.provenance},
+          {"provenance_extra", p.provenance_extra}};
+}
+
+PyProfile profile_from_state(const nlohmann::json& state) {
+  PyProfile p;
+  if (!state["system"].is_null()) p.system = system_from_json(state["system"]);
+  const SystemSpec own = p.system.value_or(SystemSpec{});
+  p.activation = activation_from_json(state["activation"], own.model());
+  p.activation_json = state["activation"];
+  p.label = state["label"].get<std::string>();
+  if (!state["start_height"].is_null()) p.start_height = state["start_height"].get<double>();
+  p.design = state["design"];
+  p.orbit = state["orbit"];
+  p.provenance = state["provenance"];
+  p.provenance_extra = state["provenance_extra"];
+  return p;
+}
+
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0) {
   // As --y0 when parsed: finite, in (0, 1000] m; against l0 in build_controller.
@@ -87,10 +116,11 @@ Controller build_controller(const ControllerRequest& r) {
   Controller c;
   c.system = r.system ? *r.system : *p.system;
   auto model = std::make_shared<HopperModel>(c.system.model());
-  // A profile made for another system is rebuilt on this one from its JSON, as the CLI does
-  // with --activation FILE and --fl/--fv/--param (a_S is regenerated from kappa and y0).
+  // On another system the signal a(t_a) is frozen, as the CLI reads --activation FILE with
+  // --fl/--fv/--param (ProfileReading::frozen): the profile as built on its own system, not
+  // an a_S redesigned from kappa and y0 (`hopper.symmetric(system)` designs one anew).
   const bool other_system = p.system && !same_system(*p.system, c.system);
-  c.activation = other_system ? activation_from_json(p.activation_json, *model) : p.activation;
+  c.activation = p.activation;
   c.label = p.label;
   if (!other_system) c.design = p.design;
   c.provenance = p.provenance;
@@ -219,13 +249,13 @@ std::string profile_repr(const PyProfile& p) {
 void bind_types(py::module_& m) {
   py::class_<PySystem>(m, "System", R"doc(
 A hopper system: the force-length relation f_l, the force-velocity relation f_v and the
-Table 1 parameters (the CLI's --fl, --fv, --config and --param).
+Table 1 parameters (the CLI's --fl, --fv, --params and --param).
 
     System(fl="hill", fv="hill", *, config=None, **params)
 
 fl, fv : "constant" | "linear" | "hill" (eqs. 2-3; the Hill f_l curvature is derived so
     that f_l(l0) = 0.8).
-config : path of a JSON file of parameter overrides {"Fmax": 2000, ...} (as --config),
+config : path of a JSON file of parameter overrides {"Fmax": 2000, ...} (as --params),
     applied before ``params``.
 params : Table 1 overrides by name (as --param name=value):
     l0 [m] leg rest length, m [kg] mass, g [m/s^2], Fmax [N] maximal muscle force,
@@ -288,8 +318,9 @@ constant outside it (or repeated: extension "periodic").
 Made by hopper.symmetric (a_S), hopper.ga (nodal a_H), hopper.load_profile (JSON or CSV
 files), hopper.tabulated (NumPy arrays t, a), hopper.nodal and hopper.constant. A profile
 remembers the system it was made for (``system``, None if unknown) and, if known, its
-periodic orbit (``orbit``, ``start_height``). Commands given another system rebuild it
-there as the CLI does (a_S is regenerated from kappa and y0).
+periodic orbit (``orbit``, ``start_height``). Commands given another system run it there
+as the CLI does: the signal is frozen (an a_S is not redesigned; hopper.symmetric designs
+one for the new system).
 )doc")
       .def_property_readonly(
           "kind", [](const PyProfile& p) { return p.activation->kind(); },
@@ -351,7 +382,13 @@ Saves the profile as a JSON profile file that the CLI reads (--activation FILE):
 "hopper-profile", the system (``system`` or the profile's own; one is needed), the
 activation, provenance and, if known for that system, the orbit. Written atomically.
 )doc")
-      .def("__repr__", &profile_repr);
+      .def("__repr__", &profile_repr)
+      // Pickled as JSON (what the profile files store), so a Profile crosses process
+      // boundaries (multiprocessing, joblib, dask); the activation is rebuilt on the system it
+      // was made for, which gives back the same signal bit for bit.
+      .def(py::pickle(
+          [](const PyProfile& p) { return profile_state(p).dump(); },
+          [](const std::string& text) { return profile_from_state(nlohmann::json::parse(text)); }));
 
   m.def(
       "load_profile", [](const py::object& path) { return load_profile(path_string(path)); },

@@ -33,12 +33,19 @@ class CliError(Exception):
 
 
 def run_cli(*args, json_output=True):
-    """Runs the hopper CLI; returns its --json object (or stdout). Raises CliError."""
+    """Runs the hopper CLI; returns its --json object (or stdout). Raises CliError. The
+    object's "provenance" (the CLI's record of its own invocation: version, commit, command
+    line, options) is checked and removed: a Python result describes no command line."""
     cmd = [CLI] + (["--json"] if json_output else []) + ["-q"] + [str(a) for a in args]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     if p.returncode != 0:
         raise CliError(p.returncode, p.stderr)
-    return json.loads(p.stdout) if json_output else p.stdout
+    if not json_output:
+        return p.stdout
+    doc = json.loads(p.stdout)
+    prov = doc.pop("provenance")
+    assert prov["tool"] == "hopper" and prov["command"].startswith("hopper"), prov
+    return doc
 
 
 def cli_error(*args):

@@ -206,3 +206,37 @@ def test_calls_from_several_threads_give_the_serial_results():
     with ThreadPoolExecutor(max_workers=3) as pool:
         threaded = list(pool.map(lambda s: hopper.analyze(s)["floquet"], systems))
     assert threaded == serial
+
+
+def _floquet_of(profile):
+    return hopper.analyze(None, profile)["floquet"]
+
+
+def test_profiles_pickle_and_cross_processes(hill):
+    import multiprocessing
+
+    designed = hopper.symmetric(hill)["profile"]
+    nodal = hopper.load_profile(baseline("hill-hill"))
+    for p in (designed, nodal):
+        q = pickle.loads(pickle.dumps(p))
+        assert q.kind == p.kind and q.label == p.label and q.system == p.system
+        assert q.to_dict() == p.to_dict()
+        # The same signal bit for bit, hence the same orbit.
+        a, b = hopper.analyze(None, q), hopper.analyze(None, p)
+        assert [a[k] for k in ("y_max", "floquet", "W_CE")] == [b[k] for k in
+                                                                  ("y_max", "floquet", "W_CE")]
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        assert pool.map(_floquet_of, [designed, nodal]) == [_floquet_of(designed),
+                                                             _floquet_of(nodal)]
+
+
+def test_apex_map_is_the_return_map_at_given_heights(hill):
+    profile = hopper.symmetric(hill)["profile"]
+    scan = hopper.return_map(hill, profile, lo=1.02, hi=1.12, n=11)
+    ys = scan["y0_m"]
+    np.testing.assert_array_equal(hopper.apex_map(hill, profile, y=ys), scan["next_apex_m"])
+    one = hopper.apex_map(hill, profile, y=float(ys[3]))
+    assert isinstance(one, float) and one == scan["next_apex_m"][3]
+    assert np.isnan(hopper.apex_map(hill, profile, y=0.99))  # at or below l0: no apex
+    with pytest.raises(ValueError):
+        hopper.apex_map(hill, profile, y=[[1.05]])

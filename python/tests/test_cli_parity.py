@@ -69,11 +69,25 @@ def test_saved_profiles_analyze_alike(name):
     cli = run_cli("analyze", "--activation", path, "--lim")
     same_multipliers(py, cli)
     assert_same(py, cli, skip=("multipliers",))
-    # The profile on another system: rebuilt there as the CLI does with --param.
+    # The profile on another system: run there as the CLI does with --param.
     other = hopper.load_profile(path).system.replace(m=82)
     assert_same(hopper.analyze(other, path),
                 run_cli("analyze", "--activation", path, "--param", "m=82"),
                 skip=("multipliers",))
+
+
+def test_a_symmetric_profile_on_another_system_is_frozen_in_both(tmp_path):
+    # The a_S file's signal runs unchanged on the heavier hopper (CLI and Python alike); a
+    # redesign (the CLI's --redesign) gives another orbit, so the two readings can be told apart.
+    path = str(tmp_path / "sym.json")
+    run_cli("symmetric", "--fl", "constant", "--fv", "linear", "--out", path)
+    other = hopper.load_profile(path).system.replace(m=82)
+    frozen = run_cli("analyze", "--activation", path, "--param", "m=82")
+    redesigned = run_cli("analyze", "--activation", path, "--param", "m=82", "--redesign")
+    py = hopper.analyze(other, path)
+    assert py["floquet"] == pytest.approx(frozen["floquet"], abs=1e-12)
+    assert abs(frozen["floquet"] - redesigned["floquet"]) > 1e-3
+    assert_same(py, frozen, skip=("multipliers",))
 
 
 def test_return_map_matches_the_cli_and_its_csv(tmp_path):

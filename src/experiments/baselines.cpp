@@ -1,12 +1,16 @@
 #include "hopper/experiments/baselines.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
 #include "hopper/experiments/reports.hpp"
 
 namespace hopper {
@@ -217,7 +221,7 @@ std::vector<Controller> known_controllers(const SystemSpec& system, const std::s
     const std::string path = baseline_path(dir, system.fl, system.fv, k);
     if (!std::filesystem::exists(path)) continue;
     try {
-      out.push_back(baseline_controller(system, dir, nullptr, k));
+      out.push_back(baseline_controller(system, dir, k));
     } catch (const std::exception& e) {
       if (note) note("cannot seed with '" + path + "': " + e.what());
     }
@@ -263,12 +267,25 @@ BaselineOutcome regenerate_baseline(const SystemSpec& system, const GeneticSearc
 
 std::vector<BaselineOutcome> regenerate_baselines(const BaselineSetOptions& options) {
   options.ga.validate();
+  if (options.concurrent_systems < 1 || options.concurrent_systems > 6)
+    throw InputError("the number of systems searched at once must lie in [1, 6]");
   const std::set<std::string> wanted(options.systems.begin(), options.systems.end());
-  std::vector<BaselineOutcome> out;
+  std::vector<PaperSystem> entries;
   for (const PaperSystem& entry : paper_table2()) {
+    const std::string name = SystemSpec{entry.fl, entry.fv, options.parameters}.model().name();
+    if (wanted.empty() || wanted.count(name)) entries.push_back(entry);
+  }
+  // Systems are independent searches (each island seeded from the master seed, no shared
+  // state), so searching several at once changes no bit of any result; it fills the cores
+  // the islands of one search leave idle at their per-step barrier.
+  std::vector<std::optional<BaselineOutcome>> slots(entries.size());
+  std::atomic<bool> interrupted{false};
+  const int workers = options.ga.threads == 1 ? 1 : options.concurrent_systems;
+  parallel_for(entries.size(), workers, [&](std::size_t i) {
+    if (interrupted.load()) return;  // an interrupt skips the systems not yet started
+    const PaperSystem& entry = entries[i];
     SystemSpec system{entry.fl, entry.fv, options.parameters};
     const std::string name = system.model().name();
-    if (!wanted.empty() && !wanted.count(name)) continue;
     GeneticSearchOptions ga = baseline_search(options.kind, entry, options.ga);
     if (options.progress) {
       ga.progress = [&options, name](const GaProgress& p) { options.progress(name, p); };
@@ -280,21 +297,36 @@ std::vector<BaselineOutcome> regenerate_baselines(const BaselineSetOptions& opti
     std::optional<double> verified_bar;
     if (options.kind == BaselineKind::robust)
       verified_bar = robust_verified_bar(system, options.out_dir);
-    out.push_back(regenerate_baseline(
-        system, ga, baseline_path(options.out_dir, entry.fl, entry.fv, options.kind),
-        "hopper baselines", options.kind, seeds, verified_bar));
-    if (out.back().result.termination == Termination::interrupted) break;  // the rest too
-  }
+    slots[i] = regenerate_baseline(system, ga,
+                                   baseline_path(options.out_dir, entry.fl, entry.fv, options.kind),
+                                   "hopper baselines", options.kind, seeds, verified_bar);
+    if (slots[i]->result.termination == Termination::interrupted) interrupted = true;
+  });
+  std::vector<BaselineOutcome> out;
+  for (auto& slot : slots)
+    if (slot) out.push_back(std::move(*slot));
   return out;
 }
 
-Controller baseline_controller(const SystemSpec& system, const std::string& dir,
-                               const GeneticSearchOptions* ga, BaselineKind kind) {
+std::string missing_baseline_message(const std::string& path, const std::string& system,
+                                     BaselineKind kind) {
+  const std::string flag = kind == BaselineKind::asym ? "" : " --" + to_string(kind);
+  return quote_input(path) + " is missing: create it with `hopper baselines" + flag +
+         " --systems " + system + "` (seed " + std::to_string(GeneticSearchOptions{}.seed) +
+         ", the committed settings), or point --activations-dir or HOPPER_DATA at a folder of "
+         "baselines";
+}
+
+Controller baseline_controller(const SystemSpec& system, const std::string& dir, BaselineKind kind,
+                               bool regenerate_missing) {
   const std::string path = baseline_path(dir, system.fl, system.fv, kind);
   if (!std::filesystem::exists(path)) {
-    if (!ga || kind != BaselineKind::asym) throw InputError("baseline '" + path + "' is missing");
-    const BaselineOutcome b =
-        regenerate_baseline(system, *ga, path, "regenerated missing baseline");
+    const std::string name = to_string(system.fl) + "-" + to_string(system.fv);
+    const std::optional<PaperSystem> paper = paper_system(system.fl, system.fv);
+    if (!regenerate_missing || kind != BaselineKind::asym || !paper)
+      throw InputError(missing_baseline_message(path, name, kind));
+    const GeneticSearchOptions ga = baseline_search(kind, *paper, GeneticSearchOptions{});
+    const BaselineOutcome b = regenerate_baseline(system, ga, path, "hopper baselines", kind);
     if (b.path.empty()) {
       throw ComputationError("GA for " + b.name + " found no stable orbit: " + b.result.message);
     }

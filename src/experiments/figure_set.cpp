@@ -44,7 +44,7 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
       }
       continue;
     }
-    Controller asym = baseline_controller(system, options.activations_dir, nullptr);
+    Controller asym = baseline_controller(system, options.activations_dir);
     const FixedPoint fp = find_periodic_orbit(*asym.model, *asym.activation, asym.start_height);
     if (fp.ok()) out.push_back({name, "asym", asym, fp.y});
   }
@@ -55,7 +55,7 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
       if (!std::filesystem::exists(baseline_path(options.activations_dir, p.fl, p.fv, kind))) {
         continue;
       }
-      Controller c = baseline_controller(system, options.activations_dir, nullptr, kind);
+      Controller c = baseline_controller(system, options.activations_dir, kind);
       const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
       if (fp.ok()) out.push_back({c.model->name(), to_string(kind), c, fp.y, false});
     }

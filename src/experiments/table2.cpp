@@ -80,8 +80,6 @@ Comparison run_comparison(const ComparisonOptions& options) {
   Comparison out;
   out.rank_by = options.rank_by;
   out.ascending = options.ascending;
-  GeneticSearchOptions ga;
-  ga.seed = static_cast<unsigned>(options.ga_seed);
   for (const PaperSystem& paper : paper_table2()) {
     const std::string name = system_name(paper.fl, paper.fv);
     if (!wanted.empty() && !wanted.count(name)) continue;
@@ -93,13 +91,14 @@ Comparison run_comparison(const ComparisonOptions& options) {
     if (options.asymmetric) {
       const std::string path = baseline_path(options.activations_dir, paper.fl, paper.fv);
       const bool missing = !std::filesystem::exists(path);
-      if (missing && options.note) {
-        options.note(path + " missing: regenerating the asymmetric baseline with the GA");
+      if (missing && options.regenerate_missing && options.note) {
+        options.note(path + " missing: regenerating it as `hopper baselines` does (minutes)");
       }
       out.entries.push_back({name,
                              "asymmetric",
                              path + (missing ? " (regenerated)" : ""),
-                             baseline_controller(system, options.activations_dir, &ga),
+                             baseline_controller(system, options.activations_dir,
+                                                 BaselineKind::asym, options.regenerate_missing),
                              paper.asymmetric,
                              {}});
     }
@@ -115,7 +114,7 @@ Comparison run_comparison(const ComparisonOptions& options) {
       out.entries.push_back({name,
                              kind == BaselineKind::robust ? "robust" : "paper-matched",
                              path,
-                             baseline_controller(system, options.activations_dir, nullptr, kind),
+                             baseline_controller(system, options.activations_dir, kind),
                              paper.asymmetric,
                              {}});
     }

@@ -205,7 +205,7 @@ std::vector<SystemVerdict> compute_verdicts(const VerdictOptions& options) {
       const std::string path = baseline_path(options.activations_dir, entry.fl, entry.fv, kind);
       if (!std::filesystem::exists(path)) continue;
       try {
-        const Controller c = baseline_controller(system, options.activations_dir, nullptr, kind);
+        const Controller c = baseline_controller(system, options.activations_dir, kind);
         v.rivals.push_back(evaluate(*c.activation, c.label, path));
         seeds.push_back(c.activation);
       } catch (const std::exception& e) {

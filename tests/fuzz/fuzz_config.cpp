@@ -1,4 +1,4 @@
-// libFuzzer target: a --config file's text through the depth-limited JSON reader and the
+// libFuzzer target: a --params file's text through the depth-limited JSON reader and the
 // parameter-override checks (read_parameter_config's path without the file). Any outcome
 // but InputError -- a crash, a sanitizer report, another exception -- is a finding.
 #include <cstddef>

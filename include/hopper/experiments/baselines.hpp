@@ -101,20 +101,33 @@ struct BaselineSetOptions {
   std::vector<std::string> systems;  ///< "fl-fv" subset of the six; empty: all
   /// robust and paper searches are seeded with a_S and the asym_ file of the system (if present)
   bool seed_known = true;
+  /// Systems searched at the same time (1-6; forced to 1 when ga.threads is 1). Results do
+  /// not depend on it. All at once (the default) keeps every core busy: one search's islands
+  /// wait for each other between steps, and systems taken in turns leave the longest alone
+  /// at the end.
+  int concurrent_systems = 6;
   /// Progress of the GA on one system (its name, the GA's report).
   std::function<void(const std::string& system, const GaProgress&)> progress;
   std::function<void(const std::string&)> note;
 };
 
 /// The baselines of the paper's systems (Table 2 order), each written to
-/// baseline_path(out_dir, ..., kind). Throws InputError for invalid options.
+/// baseline_path(out_dir, ..., kind). After an interrupt the systems not yet started are
+/// left out. Throws InputError for invalid options. The callbacks may be called from
+/// several threads at once (see concurrent_systems).
 std::vector<BaselineOutcome> regenerate_baselines(const BaselineSetOptions& options);
 
-/// The baseline controller of a system from its file in `dir`; if the file is missing and
-/// `ga` is given (asym only), regenerates it first (writing the file). Throws InputError /
-/// ComputationError (no file and no GA, or the GA found no stable champion).
+/// "'<path>' is missing: create it with `hopper baselines [--robust|--paper] --systems <s>`
+/// (...)": how to make a missing baseline file with the committed settings.
+std::string missing_baseline_message(const std::string& path, const std::string& system,
+                                     BaselineKind kind = BaselineKind::asym);
+
+/// The baseline controller of a system from its file in `dir`. A missing file is an
+/// InputError saying how to create it, unless `regenerate_missing` (asym only): then it is
+/// rebuilt as `hopper baselines` builds it (baseline_search: the baselines' seed and budget)
+/// and written to `dir` first. Throws ComputationError when that GA finds no stable champion.
 Controller baseline_controller(const SystemSpec& system, const std::string& dir,
-                               const GeneticSearchOptions* ga,
-                               BaselineKind kind = BaselineKind::asym);
+                               BaselineKind kind = BaselineKind::asym,
+                               bool regenerate_missing = false);
 
 }  // namespace hopper

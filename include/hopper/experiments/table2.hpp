@@ -28,8 +28,10 @@ struct ComparisonOptions {
   std::string activations_dir = "results/activations";
   std::vector<Controller> extra;  ///< further controllers (e.g. profile files), unranked order
   ScorecardOptions scoring;       ///< LIM dimensions, iterations and seed
-  std::uint64_t ga_seed = 1;      ///< seed of a GA regenerating a missing baseline
-  int threads = 0;                ///< 0: one per core; results do not depend on it
+  /// A missing asym_ file: false = InputError (how to create it); true = regenerated as
+  /// `hopper baselines` does (its seed and budget), written to activations_dir first.
+  bool regenerate_missing = false;
+  int threads = 0;  ///< 0: one per core; results do not depend on it
   std::string rank_by = "P_H";
   bool ascending = false;
   /// Called after each controller is scored (its label; for progress display only).
