@@ -64,4 +64,36 @@ set ylabel 'y [m]'
 plot 'data/lim2_hill-linear_asym_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', 'data/lim2_hill-linear_asym_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'
 
 unset multiplot
+set terminal pdfcairo size 8.66667in,6.66667in font 'Sans,10'
+set output 'fig10_lim2_trajectories.pdf'
+set multiplot layout 2,2 title 'Trajectories from inside (blue) and outside (red) the LIM_2 circle'
+set grid
+set title 'sym linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
+set xlabel 'y [m]'
+set ylabel 't_a [s]'
+set size ratio -1
+set parametric
+set trange [0:2*pi]
+plot 1.01222+0.0310774*cos(t), 0+0.0310774*sin(t) with lines lc rgb 'black' title 'LIM_2 circle', 'data/lim2_linear-hill_sym_starts.csv' every ::1 using 1:($3 > 0.5 ? $2 : 1/0) with points pt 7 ps 1.5 lc rgb 'blue' title 'inside', 'data/lim2_linear-hill_sym_starts.csv' every ::1 using 1:($3 < 0.5 ? $2 : 1/0) with points pt 7 ps 1.5 lc rgb 'red' title 'outside'
+unset parametric
+set size noratio
+set title 'y(t): inside apex, outside stuck_in_stance' noenhanced
+set xlabel 't [s]'
+set ylabel 'y [m]'
+plot 'data/lim2_linear-hill_sym_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', 'data/lim2_linear-hill_sym_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'
+set title 'asym hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
+set xlabel 'y [m]'
+set ylabel 't_a [s]'
+set size ratio -1
+set parametric
+set trange [0:2*pi]
+plot 1.1093+0.0919233*cos(t), 0+0.0919233*sin(t) with lines lc rgb 'black' title 'LIM_2 circle', 'data/lim2_hill-linear_asym_starts.csv' every ::1 using 1:($3 > 0.5 ? $2 : 1/0) with points pt 7 ps 1.5 lc rgb 'blue' title 'inside', 'data/lim2_hill-linear_asym_starts.csv' every ::1 using 1:($3 < 0.5 ? $2 : 1/0) with points pt 7 ps 1.5 lc rgb 'red' title 'outside'
+unset parametric
+set size noratio
+set title 'y(t): inside apex, outside fell' noenhanced
+set xlabel 't [s]'
+set ylabel 'y [m]'
+plot 'data/lim2_hill-linear_asym_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', 'data/lim2_hill-linear_asym_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'
+
+unset multiplot
 set output

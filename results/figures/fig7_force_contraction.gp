@@ -60,4 +60,34 @@ set ylabel 'F [N]'
 plot 'data/loop_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
 
 unset multiplot
+set terminal pdfcairo size 10in,6in font 'Sans,10'
+set output 'fig7_force_contraction.pdf'
+set multiplot layout 2,3 title 'Force against contraction on the periodic orbit'
+set grid
+set title 'constant-linear' noenhanced
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+plot 'data/loop_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
+set title 'linear-linear' noenhanced
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+plot 'data/loop_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
+set title 'hill-linear' noenhanced
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+plot 'data/loop_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
+set title 'constant-hill' noenhanced
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+plot 'data/loop_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
+set title 'linear-hill' noenhanced
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+plot 'data/loop_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
+set title 'hill-hill' noenhanced
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+plot 'data/loop_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/loop_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'
+
+unset multiplot
 set output

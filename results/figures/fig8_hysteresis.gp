@@ -30,4 +30,19 @@ set title 'start 0.02 m below y*'
 plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
 
 unset multiplot
+set terminal pdfcairo size 8.66667in,3.66667in font 'Sans,10'
+set output 'fig8_hysteresis.pdf'
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, constant-linear asym' noenhanced
+set grid
+set xlabel 'contraction l_0 - y [m]'
+set ylabel 'F [N]'
+set palette defined (1 '#d62728', 6 '#1f77b4')
+set cbrange [1:6]
+set cblabel 'hop'
+set title 'start 0.04 m above y*'
+plot 'data/hysteresis_above.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
+set title 'start 0.02 m below y*'
+plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
+
+unset multiplot
 set output

@@ -2,21 +2,43 @@
 set datafile separator comma
 set terminal pngcairo size 1100,600 font 'Sans,10'
 set output 'fig9_lim_projection.png'
-set title 'LIM_1 (blue) and LIM_2 (red) projected on y around y* (x: controller; see data/lim_projection.csv)'
+set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'
 set grid
 set ylabel 'y [m]'
-set xlabel 'controller index'
-set xtics 1
+set xlabel 'controller'
+set bmargin 8
+set lmargin 14
+set key outside right top
+set xrange [-0.6:11.6]
+set xtics rotate by 35 right ('a_S constant-linear' 0, 'a_H constant-linear' 1, 'a_S linear-linear' 2, 'a_H linear-linear' 3, 'a_S hill-linear' 4, 'a_H hill-linear' 5, 'a_S constant-hill' 6, 'a_H constant-hill' 7, 'a_S linear-hill' 8, 'a_H linear-hill' 9, 'a_S hill-hill' 10, 'a_H hill-hill' 11)
 plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', '' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' title 'LIM_2', 1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'
 
 unset multiplot
 set terminal svg size 1100,600 font 'Sans,10'
 set output 'fig9_lim_projection.svg'
-set title 'LIM_1 (blue) and LIM_2 (red) projected on y around y* (x: controller; see data/lim_projection.csv)'
+set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'
 set grid
 set ylabel 'y [m]'
-set xlabel 'controller index'
-set xtics 1
+set xlabel 'controller'
+set bmargin 8
+set lmargin 14
+set key outside right top
+set xrange [-0.6:11.6]
+set xtics rotate by 35 right ('a_S constant-linear' 0, 'a_H constant-linear' 1, 'a_S linear-linear' 2, 'a_H linear-linear' 3, 'a_S hill-linear' 4, 'a_H hill-linear' 5, 'a_S constant-hill' 6, 'a_H constant-hill' 7, 'a_S linear-hill' 8, 'a_H linear-hill' 9, 'a_S hill-hill' 10, 'a_H hill-hill' 11)
+plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', '' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' title 'LIM_2', 1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'
+
+unset multiplot
+set terminal pdfcairo size 7.33333in,4in font 'Sans,10'
+set output 'fig9_lim_projection.pdf'
+set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'
+set grid
+set ylabel 'y [m]'
+set xlabel 'controller'
+set bmargin 8
+set lmargin 14
+set key outside right top
+set xrange [-0.6:11.6]
+set xtics rotate by 35 right ('a_S constant-linear' 0, 'a_H constant-linear' 1, 'a_S linear-linear' 2, 'a_H linear-linear' 3, 'a_S hill-linear' 4, 'a_H hill-linear' 5, 'a_S constant-hill' 6, 'a_H constant-hill' 7, 'a_S linear-hill' 8, 'a_H linear-hill' 9, 'a_S hill-hill' 10, 'a_H hill-hill' 11)
 plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', '' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' title 'LIM_2', 1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'
 
 unset multiplot
