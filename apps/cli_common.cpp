@@ -88,24 +88,28 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
 }
 
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
+  // The reading itself is the library's (ControllerRequest::resolve, shared with Python);
+  // here the options become a request, and errors name the option they concern.
+  ControllerRequest request;
+  request.y0 = ctl.y0;
+  request.reading = ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen;
   if (ctl.activation_file.empty()) {
     spdlog::debug("designing a_S");
-    const SystemSpec system = sys.resolve();
-    if (!ctl.y0) return symmetric_controller(system);
-    return with_option("--y0", [&] { return symmetric_controller(system, ctl.y0); });
+    request.system = sys.resolve();
+    if (!ctl.y0) return request.resolve();
+    return with_option("--y0", [&] { return request.resolve(); });
   }
   if (sys.given() && !is_csv_path(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");
   }
-  Controller c =
-      controller_from_file(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0,
-                           ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen);
-  const double l0 = c.system.parameters.l0;
-  if (ctl.y0 && !(*ctl.y0 > l0 && *ctl.y0 <= l0 + kMaxApexRise))
-    throw InputError("--y0: the start apex height must lie in (l0, l0 + " +
-                     short_number(kMaxApexRise) + " m] = (" + short_number(l0) + ", " +
-                     short_number(l0 + kMaxApexRise) + "] m (got " + short_number(*ctl.y0) + ")");
-  return c;
+  ProfileValue profile = load_profile_value(ctl.activation_file);
+  // A JSON profile runs on its own system with the options' changes; a CSV (a(t) only) on
+  // the system the options name.
+  request.system = profile.system ? sys.overrides().apply(*profile.system) : sys.resolve();
+  if (ctl.y0)
+    with_option("--y0", [&] { check_start_height(*ctl.y0, request.system->parameters.l0); });
+  request.profile = std::move(profile);
+  return request.resolve();
 }
 
 void print_json(const nlohmann::json& j) {

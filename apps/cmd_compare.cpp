@@ -32,7 +32,7 @@ struct CompareArgs {
   std::vector<std::string> activation_files;
   std::vector<std::string> systems;  // subset of the six, "fl-fv"
   std::string rank_by = "P_H";
-  bool ascending = false;
+  bool ascending = false, rank_across = false;
   std::vector<std::string> only;
   std::string out_dir = "results";
   std::string activations_dir;           // empty: looked up (data_dirs.hpp)
@@ -66,6 +66,7 @@ int run_compare(CompareArgs& args) {
   ComparisonOptions opt;
   opt.rank_by = args.rank_by;
   opt.ascending = args.ascending;
+  opt.rank_across = args.rank_across;
   opt.systems = split_keys(args.systems);
   opt.asymmetric = !args.no_asymmetric;
   if (args.no_asymmetric) opt.other_baselines = std::vector<BaselineKind>{};
@@ -153,6 +154,7 @@ int run_compare(CompareArgs& args) {
   nlohmann::json options = {
       {"rank_by", args.rank_by},
       {"ascending", args.ascending},
+      {"rank_across", args.rank_across},
       {"measures", keys},
       {"lim", !args.no_lim},
       {"lim_iterations",
@@ -200,7 +202,7 @@ int run_compare(CompareArgs& args) {
   std::printf("\n");
   for (std::size_t r = 0; r < result.entries.size(); ++r) {
     const ComparisonEntry& e = result.entries[r];
-    std::printf("%-4zu %-16s %-11s", r + 1, e.system.c_str(), e.controller.substr(0, 11).c_str());
+    std::printf("%-4d %-16s %-11s", e.rank, e.system.c_str(), e.controller.substr(0, 11).c_str());
     for (const auto& k : keys) {
       std::string cell = e.score.has(k) ? format_measure(e.score.values.at(k)) : "-";
       if (e.score.limited_by_box(k)) cell = ">=" + cell;  // the box's distance, not ranked
@@ -212,8 +214,8 @@ int run_compare(CompareArgs& args) {
   }
   std::printf(
       "(paper Table 2 value in parentheses; \">=\": no failing start inside the Table 3 box, "
-      "not ranked; *_verified: the verified LIM, docs/lim.md; ranked by %s)\n",
-      args.rank_by.c_str());
+      "not ranked; *_verified: the verified LIM, docs/lim.md; ranked by %s %s)\n",
+      args.rank_by.c_str(), args.rank_across ? "across all systems" : "within each system");
   return 0;
 }
 
@@ -226,6 +228,9 @@ const CommandRegistrar reg(
                      "only these of the six systems, e.g. constant-linear,hill-hill");
       sub.add_option("--rank-by", args->rank_by, "measure to rank by")->capture_default_str();
       sub.add_flag("--ascending", args->ascending, "rank smallest first");
+      sub.add_flag("--rank-across", args->rank_across,
+                   "one ranking of all systems (default: ranks within each system, whose "
+                   "scales differ)");
       sub.add_option("--only", args->only, "measures to show and write, e.g. P_H,W_CE,LIM2");
       sub.add_option("--out-dir", args->out_dir, "folder for table2.{md,csv,json}")
           ->capture_default_str();

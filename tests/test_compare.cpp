@@ -92,9 +92,37 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
                 1e-12);
     EXPECT_TRUE(m["LIM2"]["value"].is_number());
   }
-  // Ranked by P_H, descending.
+  // Ranked by P_H, descending, within each system (Table 2 order: constant-linear first):
+  // ranks restart at 1, as the scales of the systems differ.
+  const std::vector<std::string> systems = {"constant-linear", "constant-linear", "hill-hill",
+                                            "hill-hill"};
   double prev = 1e9;
-  for (const auto& c : doc["controllers"]) {
+  for (std::size_t i = 0; i < doc["controllers"].size(); ++i) {
+    const auto& c = doc["controllers"][i];
+    EXPECT_EQ(c["system"], systems[i]);
+    EXPECT_EQ(c["rank"].get<int>(), static_cast<int>(i % 2) + 1);
+    const double v = c["measures"]["P_H"]["value"].get<double>();
+    if (i % 2 == 1) {
+      EXPECT_LE(v, prev);
+    }
+    prev = v;
+  }
+}
+
+TEST(CompareCli, RankAcrossGivesOneListOfAllSystems) {
+  std::string out, err;
+  ASSERT_EQ(run_cli("compare --json --systems constant-linear,hill-hill --controllers sym,asym "
+                    "--no-lim --no-files --rank-across --activations-dir " +
+                        kActivations,
+                    &out, &err),
+            0)
+      << err;
+  const auto doc = nlohmann::json::parse(out);
+  ASSERT_EQ(doc["controllers"].size(), 4u);
+  double prev = 1e9;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& c = doc["controllers"][i];
+    EXPECT_EQ(c["rank"].get<int>(), static_cast<int>(i) + 1);
     const double v = c["measures"]["P_H"]["value"].get<double>();
     EXPECT_LE(v, prev);
     prev = v;

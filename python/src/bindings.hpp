@@ -29,8 +29,6 @@ struct PySystem {
   SystemSpec spec;
 };
 
-bool same_system(const SystemSpec& a, const SystemSpec& b);
-
 /// hopper.Profile: an activation a(t_a) as the profile files store it, the system it was made
 /// for (if known) and what is known about its orbit.
 struct PyProfile {
@@ -55,16 +53,11 @@ PyProfile profile_from_state(const nlohmann::json& state);
 /// What a command runs on, taken from the Python arguments (with the GIL held): `profile` (a
 /// Profile, a path, or None: the a_S of `system`, designed with y0 fixing its apex height if
 /// given) on `system` (None: the profile's own system); y0 otherwise is the start height of
-/// the periodic-orbit search. Mirrors the CLI's --activation, --fl/--fv/--param and --y0.
-struct ControllerRequest {
-  std::optional<SystemSpec> system;
-  std::optional<PyProfile> profile;
-  std::optional<double> y0;
-};
+/// the periodic-orbit search. The library's ControllerRequest::resolve() (no GIL needed)
+/// then reads it exactly as the CLI reads --activation, --fl/--fv/--param and --y0.
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0);
-/// Builds the controller (designs a_S if no profile was given); needs no GIL.
-Controller build_controller(const ControllerRequest& request);
+ProfileValue profile_value(const PyProfile& p);
 
 /// Loads a profile file (JSON with its system, or CSV t_s,a). Throws InputError.
 PyProfile load_profile(const std::string& path);

@@ -80,7 +80,7 @@ py::dict symmetric(const py::object& system, std::optional<double> y0, bool lim,
   Controller c;
   OrbitReport rep;
   run_released(state, [&] {
-    c = build_controller(req);
+    c = req.resolve();
     rep = symmetric_report(c, lim, s);
   });
   py::dict d = result_dict(rep.json);
@@ -97,7 +97,7 @@ py::dict analyze(const py::object& system, const py::object& profile, bool lim,
   const std::uint64_t s = seed_value(seed, "seed");
   CallState state;
   OrbitReport rep;
-  run_released(state, [&] { rep = analyze_report(build_controller(req), lim, s); });
+  run_released(state, [&] { rep = analyze_report(req.resolve(), lim, s); });
   py::dict d = result_dict(rep.json);
   const auto& mult = rep.analysis.monodromy.multipliers;
   py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(mult.size()));
@@ -121,7 +121,7 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
   nlohmann::json rep;
   double y_lo = 0, y_hi = 0;
   run_released(state, [&] {
-    c = build_controller(req);
+    c = req.resolve();
     const auto range = default_return_map_range(c.system.parameters, c.start_height);
     y_lo = lo.value_or(range.first);
     y_hi = hi.value_or(range.second);
@@ -168,7 +168,7 @@ py::object apex_map(const py::object& system, const py::object& profile, const p
   CallState state;
   std::vector<double> next(heights.size());
   run_released(state, [&] {
-    const Controller c = build_controller(req);
+    const Controller c = req.resolve();
     for (std::size_t i = 0; i < heights.size(); ++i) {
       const ApexReturn r = apex_return(*c.model, *c.activation, heights[i]);
       next[i] = r.ok ? r.next_apex : std::numeric_limits<double>::quiet_NaN();
@@ -244,7 +244,7 @@ py::dict simulate(const py::object& system, const py::object& profile, int hops,
   ArraySink sink(dt, state);
   Simulation sim;
   run_released(state, [&] {
-    c = build_controller(req);
+    c = req.resolve();
     if (start_values) {
       const auto& s = *start_values;
       const std::string problem =
@@ -300,7 +300,7 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
   FixedPoint fp;
   LimResult r;
   run_released(state, [&] {
-    c = build_controller(req);
+    c = req.resolve();
     fp = controller_orbit(c);
     r = compute_lim(*c.model, *c.activation, fp.y, opt);
   });
@@ -345,7 +345,7 @@ py::dict verified_lim(const py::object& system, const py::object& profile, int d
   FixedPoint fp;
   VerifiedLimResult r;
   run_released(state, [&] {
-    c = build_controller(req);
+    c = req.resolve();
     fp = controller_orbit(c);
     r = compute_verified_lim(*c.model, *c.activation, fp.y, opt);
   });
@@ -428,7 +428,7 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
   Controller c;
   BasinResult r;
   run_released(state, [&] {
-    c = build_controller(req);
+    c = req.resolve();
     const FixedPoint fp = controller_orbit(c);
     r = compute_basin(*c.model, *c.activation, fp.y, opt);
   });

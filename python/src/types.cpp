@@ -13,13 +13,6 @@ namespace hopper::python {
 
 using namespace pybind11::literals;
 
-bool same_system(const SystemSpec& a, const SystemSpec& b) {
-  if (a.fl != b.fl || a.fv != b.fv) return false;
-  for (const auto& n : Parameters::names())
-    if (a.parameters.get(n) != b.parameters.get(n)) return false;
-  return true;
-}
-
 PyProfile profile_from_controller(const Controller& c) {
   PyProfile p;
   p.activation = c.activation;
@@ -84,9 +77,21 @@ PyProfile profile_from_state(const nlohmann::json& state) {
   return p;
 }
 
+ProfileValue profile_value(const PyProfile& p) {
+  ProfileValue v;
+  v.activation = p.activation;
+  v.activation_json = p.activation_json;
+  v.system = p.system;
+  v.start_height = p.start_height;
+  v.label = p.label;
+  v.design = p.design;
+  v.provenance = p.provenance;
+  return v;
+}
+
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0) {
-  // As --y0 when parsed: finite, in (0, 1000] m; against l0 in build_controller.
+  // As --y0 when parsed: finite, in (0, 1000] m; against l0 in ControllerRequest::resolve.
   if (y0 && !(*y0 > 0 && *y0 <= ranges::kMaxHeight))
     throw InputError("y0 must be a finite number in (0, " + short_number(ranges::kMaxHeight) +
                      "] m (got " + short_number(*y0) + ")");
@@ -100,39 +105,14 @@ ControllerRequest controller_request(const py::object& system, const py::object&
   if (profile.is_none()) {
     if (!r.system) throw InputError("give a system (hopper.System) or a profile");
   } else if (py::isinstance<PyProfile>(profile)) {
-    r.profile = profile.cast<const PyProfile&>();
+    r.profile = profile_value(profile.cast<const PyProfile&>());
   } else {
-    r.profile = load_profile(path_string(profile));
+    r.profile = profile_value(load_profile(path_string(profile)));
   }
   if (r.profile && !r.system && !r.profile->system)
     throw InputError("the profile '" + r.profile->label +
                      "' records no system: pass one, e.g. hopper.System('hill', 'hill')");
   return r;
-}
-
-Controller build_controller(const ControllerRequest& r) {
-  if (!r.profile) return symmetric_controller(*r.system, r.y0);
-  const PyProfile& p = *r.profile;
-  Controller c;
-  c.system = r.system ? *r.system : *p.system;
-  auto model = std::make_shared<HopperModel>(c.system.model());
-  // On another system the signal a(t_a) is frozen, as the CLI reads --activation FILE with
-  // --fl/--fv/--param (ProfileReading::frozen): the profile as built on its own system, not
-  // an a_S redesigned from kappa and y0 (`hopper.symmetric(system)` designs one anew).
-  const bool other_system = p.system && !same_system(*p.system, c.system);
-  c.activation = p.activation;
-  c.label = p.label;
-  if (!other_system) c.design = p.design;
-  c.provenance = p.provenance;
-  const double l0 = c.system.parameters.l0;
-  if (r.y0 && !(*r.y0 > l0 && *r.y0 <= l0 + kMaxApexRise))
-    throw InputError("the start apex height y0 must lie in (l0, l0 + " +
-                     short_number(kMaxApexRise) + " m] = (" + short_number(l0) + ", " +
-                     short_number(l0 + kMaxApexRise) + "] m (got " + short_number(*r.y0) + ")");
-  c.start_height =
-      r.y0 ? *r.y0 : p.start_height.value_or(default_start_height(c.system.parameters));
-  c.model = std::move(model);
-  return c;
 }
 
 namespace {

@@ -66,37 +66,77 @@ std::optional<double> recorded_start_height(const nlohmann::json& document, doub
 
 }  // namespace
 
-Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
-                                const SystemSpec& csv_system, std::optional<double> y0,
-                                ProfileReading reading) {
-  Controller c;
-  c.label = path;
+bool same_system(const SystemSpec& a, const SystemSpec& b) {
+  if (a.fl != b.fl || a.fv != b.fv) return false;
+  for (const auto& n : Parameters::names())
+    if (a.parameters.get(n) != b.parameters.get(n)) return false;
+  return true;
+}
+
+void check_start_height(double y0, double l0) {
+  if (!(y0 > l0 && y0 <= l0 + kMaxApexRise))
+    throw InputError("the start apex height y0 must lie in (l0, l0 + " +
+                     short_number(kMaxApexRise) + " m] = (" + short_number(l0) + ", " +
+                     short_number(l0 + kMaxApexRise) + "] m (got " + short_number(y0) + ")");
+}
+
+ProfileValue load_profile_value(const std::string& path) {
+  ProfileValue p;
+  p.label = path;
   if (is_csv_path(path)) {
-    c.system = overrides.apply(csv_system);
-    auto model = std::make_shared<HopperModel>(c.system.model());
-    c.activation = load_activation_csv(path);
-    c.start_height = y0.value_or(default_start_height(c.system.parameters));
-    c.model = std::move(model);
-    return c;
+    p.activation = load_activation_csv(path);
+    p.activation_json = p.activation->to_json();
+    return p;
   }
   const LoadedProfile file = read_profile_file(path);
-  c.system = overrides.apply(file.system);
-  auto model = std::make_shared<HopperModel>(c.system.model());
-  // Frozen: the profile is built on its own system, so a recipe (a_S) gives the signal it
-  // gave where it was designed; redesign: the recipe is re-run on the overridden system.
-  c.activation = reading == ProfileReading::frozen
-                     ? activation_from_json(file.document["activation"], file.system.model())
-                     : activation_from_json(file.document["activation"], *model);
+  p.system = file.system;
+  p.activation = activation_from_json(file.document["activation"], file.system.model());
+  p.activation_json = file.document["activation"];
   try {
-    const std::optional<double> recorded =
-        recorded_start_height(file.document, c.system.parameters.l0);
-    c.start_height = y0 ? *y0 : recorded.value_or(default_start_height(c.system.parameters));
+    p.start_height = recorded_start_height(file.document, file.system.parameters.l0);
   } catch (const InputError& e) {
     throw InputError("profile file " + quote_input(path) + ": " + e.what());
   }
-  if (file.document.contains("provenance")) c.provenance = file.document["provenance"];
+  if (file.document.contains("provenance")) p.provenance = file.document["provenance"];
+  return p;
+}
+
+Controller ControllerRequest::resolve() const {
+  if (!profile) {
+    if (!system) throw InputError("give a system or a profile");
+    return symmetric_controller(*system, y0);
+  }
+  const ProfileValue& p = *profile;
+  if (!system && !p.system)
+    throw InputError("the profile " + quote_input(p.label) + " records no system: name one");
+  Controller c;
+  c.system = system ? *system : *p.system;
+  auto model = std::make_shared<HopperModel>(c.system.model());
+  const bool own_system = !p.system || same_system(c.system, *p.system);
+  // Frozen: the signal as built where the profile was made; redesign: a recipe re-run here.
+  c.activation = own_system || reading == ProfileReading::frozen
+                     ? p.activation
+                     : activation_from_json(p.activation_json, *model);
+  if (own_system) c.design = p.design;
+  c.label = p.label;
+  c.provenance = p.provenance;
+  if (y0) check_start_height(*y0, c.system.parameters.l0);
+  // A recorded height belongs to the profile's own system; elsewhere it is a first guess.
+  c.start_height = y0 ? *y0 : p.start_height.value_or(default_start_height(c.system.parameters));
   c.model = std::move(model);
   return c;
+}
+
+Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
+                                const SystemSpec& csv_system, std::optional<double> y0,
+                                ProfileReading reading) {
+  ControllerRequest request;
+  request.profile = load_profile_value(path);
+  const std::optional<SystemSpec>& own = request.profile->system;
+  request.system = overrides.apply(own ? *own : csv_system);
+  request.y0 = y0;
+  request.reading = reading;
+  return request.resolve();
 }
 
 }  // namespace hopper

@@ -69,6 +69,47 @@ enum class ProfileReading {
   redesign
 };
 
+/// True when both name the same f_l, f_v and every Table 1 value (bit for bit).
+bool same_system(const SystemSpec& a, const SystemSpec& b);
+
+/// The start apex height a front end was given for a controller on a system with rest length
+/// `l0`: it must lie in (l0, l0 + kMaxApexRise] m. Throws InputError ("the start apex height
+/// y0 must lie in ...").
+void check_start_height(double y0, double l0);
+
+/// A profile held in memory, as a front end has it after loading or building one.
+struct ProfileValue {
+  std::shared_ptr<const Activation> activation;  ///< built on `system` (a table: on any)
+  nlohmann::json activation_json;      ///< activation->to_json(): a recipe (a_S) is rebuilt from it
+  std::optional<SystemSpec> system;    ///< the system it was made for, if known (not for a CSV)
+  std::optional<double> start_height;  ///< its recorded orbit height [m], if known
+  std::string label;                   ///< a file name, "symmetric hill-hill", ...
+  nlohmann::json design;      ///< kappa, y0, max_activation of an a_S designed for `system`
+  nlohmann::json provenance;  ///< the file's provenance block, if loaded from a file
+};
+
+/// A profile file as a ProfileValue: JSON on its recorded system (its orbit height and
+/// provenance kept), CSV without a system. Throws InputError naming the file.
+ProfileValue load_profile_value(const std::string& path);
+
+/// What a front end asks to analyse, and the one rule that turns it into a controller (the
+/// CLI's --activation/--fl/--fv/--param/--y0/--redesign and Python's profile/system/y0 mean
+/// the same through it):
+/// - no profile: the a_S of `system`, designed with its apex fixed at y0 if given;
+/// - a profile: on `system` if given, else on its own (a profile without one needs a system);
+///   on another system its signal is frozen, or with ProfileReading::redesign a recipe (a_S)
+///   is rebuilt there; the orbit search starts at y0, else at the recorded orbit height,
+///   else at default_start_height; y0 must lie in (l0, l0 + kMaxApexRise].
+struct ControllerRequest {
+  std::optional<ProfileValue> profile;
+  std::optional<SystemSpec> system;
+  std::optional<double> y0;  ///< [m]
+  ProfileReading reading = ProfileReading::frozen;
+
+  /// Throws InputError (a request that cannot be met) or ComputationError (no a_S design).
+  Controller resolve() const;
+};
+
 /// Loads a profile file: JSON (the system recorded in it, with `overrides` applied) or CSV
 /// (t_s,a rows, run on `csv_system`). The search starts at `y0` if given, else at the
 /// orbit recorded in the file, else at default_start_height. `reading` matters only for a

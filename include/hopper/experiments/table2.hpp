@@ -34,6 +34,9 @@ struct ComparisonOptions {
   int threads = 0;  ///< 0: one per core; results do not depend on it
   std::string rank_by = "P_H";
   bool ascending = false;
+  /// false: ranks count within each system (systems in Table 2 order, then any other), since
+  /// a measure's scale differs between systems; true: one ranking of all controllers.
+  bool rank_across = false;
   /// Called after each controller is scored (its label; for progress display only).
   std::function<void(const std::string&)> progress;
   /// Called with notes worth telling the user (a baseline being regenerated, ...).
@@ -49,12 +52,16 @@ struct ComparisonEntry {
   Controller ctl;
   std::optional<PaperColumn> paper;  ///< the paper's column for this controller, if any
   Scorecard score;
+  int rank = 0;  ///< 1 = best by rank_by, within its system unless rank_across
 };
 
 struct Comparison {
-  std::vector<ComparisonEntry> entries;  ///< ranked: best first by rank_by, unscored last
+  /// Ranked: by system (Table 2 order) unless rank_across, then best first by rank_by,
+  /// unscored last.
+  std::vector<ComparisonEntry> entries;
   std::string rank_by;
   bool ascending = false;
+  bool rank_across = false;
 };
 
 /// Measure keys a comparison can show and rank by (Table 2 order).
