@@ -15,6 +15,7 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/experiments/continuation.hpp"
+#include "hopper/model/parameter_units.hpp"
 #include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
@@ -88,7 +89,8 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
   const std::string data = "'" + name + "_branches.csv'", marks = "'" + name + "_points.csv'";
   std::ostringstream b;
   b << "set multiplot layout 2,1 title '" << title << "' noenhanced\nset grid\n"
-    << "set xlabel '" << r.parameter << "' noenhanced\nset ylabel 'y* [m]'\n"
+    << "set xlabel '" << r.parameter << " " << parameter_unit(r.parameter)
+    << "' noenhanced\nset ylabel 'y* [m]'\n"
     << "plot " << data
     << " using 3:($7==1?$4:1/0) with lines lw 2 lc rgb '#1f77b4' title 'stable', " << data
     << " using 3:($7==0?$4:1/0) with lines lw 2 dt 2 lc rgb '#d62728' title 'unstable', " << marks
@@ -96,12 +98,16 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
     << marks
     << " using 2:(strcol(1) eq 'period_doubling'?$3:1/0) with points pt 5 ps 1.5 lc rgb '#2ca02c' "
        "title 'period doubling'\n"
-    << "set ylabel 'floquet multiplier {/Symbol m}'\n"
+    << "set ylabel 'floquet multiplier {/Symbol m}'\nset key bottom right\n"
     << "plot " << data
     << " using 3:($7==1?$5:1/0) with lines lw 2 lc rgb '#1f77b4' title 'stable', " << data
     << " using 3:($7==0?$5:1/0) with lines lw 2 dt 2 lc rgb '#d62728' title 'unstable', "
     << "1 with lines lc rgb 'gray' dt 3 notitle, -1 with lines lc rgb 'gray' dt 3 notitle, "
-    << marks << " using 2:4 with points pt 7 ps 1.2 lc rgb 'black' notitle\n";
+    << marks << " using 2:(strcol(1) eq 'fold'?$4:1/0) with points pt 7 ps 1.5 lc rgb 'black' "
+    << "title 'fold ("
+    << "{/Symbol m} = 1)', " << marks
+    << " using 2:(strcol(1) eq 'period_doubling'?$4:1/0) with points pt 5 ps 1.5 "
+       "lc rgb '#2ca02c' title 'period doubling ({/Symbol m} = -1)'\n";
   render_figure(dir, name, b.str(), 1000, 900, render);
 }
 

@@ -85,30 +85,39 @@ int run_figures(FiguresArgs& args) {
 
   // Fig. 5: cycles (rows y, F, a; columns the six systems).
   std::ostringstream f5;
-  f5 << "set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t "
-        "(solid a_S, dashed a_H P_H-only, dash-dot robust, dotted paper-matched)'\nset grid\nset "
-        "xtics 0.1\n";
+  f5 << "set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'\n"
+        "set grid\nset xtics 0.1\n";
   const char* rows5[3][2] = {{"2", "y [m]"}, {"($3/1000)", "F [kN]"}, {"4", "a [1]"}};
+  // The curves of a panel; the key names them once, in the first force panel (its top right,
+  // after the stance, is empty).
+  struct Curve {
+    const char* controller;
+    const char* style;
+    const char* name;
+  };
+  const Curve curves5[] = {{"sym", "lw 2 lc rgb '#1f77b4'", "a_S"},
+                           {"asym", "lw 2 dt 2 lc rgb '#d62728'", "a_H (P_H only)"},
+                           {"robust", "lw 2 dt 4 lc rgb '#2ca02c'", "robust a_H"},
+                           {"paper", "lw 2 dt 3 lc rgb '#9467bd'", "paper-matched a_H"}};
+  int panel = 0;
   for (auto& r : rows5) {
     for (const PaperSystem& paper : paper_table2()) {
       const std::string sys = to_string(paper.fl) + "-" + to_string(paper.fv);
       f5 << "set title '" << sys << "' noenhanced\nset xlabel 't [s]'\nset ylabel '" << r[1]
          << "'\n"
-         << "plot 'data/cycle_" << sys << "_sym.csv' every ::1 using 1:" << r[0]
-         << " with lines lw 2 lc rgb '#1f77b4' notitle";
-      if (set.has_table(figure_data_path("cycle", sys, "asym"))) {
-        f5 << ", 'data/cycle_" << sys << "_asym.csv' every ::1 using 1:" << r[0]
-           << " with lines lw 2 dt 2 lc rgb '#d62728' notitle";
-      }
-      if (set.has_table(figure_data_path("cycle", sys, "robust"))) {
-        f5 << ", 'data/cycle_" << sys << "_robust.csv' every ::1 using 1:" << r[0]
-           << " with lines lw 2 dt 4 lc rgb '#2ca02c' notitle";
-      }
-      if (set.has_table(figure_data_path("cycle", sys, "paper"))) {
-        f5 << ", 'data/cycle_" << sys << "_paper.csv' every ::1 using 1:" << r[0]
-           << " with lines lw 2 dt 3 lc rgb '#9467bd' notitle";
+         << (panel == 6 ? "set key top right font ',8'\n" : "unset key\n") << "plot ";
+      bool first = true;
+      for (const Curve& c : curves5) {
+        if (std::string(c.controller) != "sym" &&
+            !set.has_table(figure_data_path("cycle", sys, c.controller)))
+          continue;
+        f5 << (first ? "" : ", ") << "'data/cycle_" << sys << "_" << c.controller
+           << ".csv' every ::1 using 1:" << r[0] << " with lines " << c.style << " title '"
+           << c.name << "'";
+        first = false;
       }
       f5 << "\n";
+      ++panel;
     }
   }
   render_figure(args.out_dir, "fig5_cycles", f5.str(), 2100, 1000, render, formats);
@@ -135,13 +144,13 @@ int run_figures(FiguresArgs& args) {
                                       to_string(paper_table2().front().fv);
         for (const char* ctl : {"sym", "asym"}) {
           if (std::string(ctl) == "asym" && !asym) continue;
-          const bool keyed = first && std::string(ctl) == "sym";
+          const bool named = first && std::string(ctl) == "sym";
           const std::string fp = "'data/fixedpoints_" + sys + "_" + ctl + ".csv' every ::1";
           b << ", " << fp
             << " using 1:($3 > 0.5 ? $1 : 1/0) with points pt 7 ps 1.5 lc rgb 'black' "
-            << (keyed ? "title 'stable fixed point'" : "notitle") << ", " << fp
+            << (named ? "title 'stable fixed point'" : "notitle") << ", " << fp
             << " using 1:($3 < 0.5 ? $1 : 1/0) with points pt 6 ps 1.5 lw 2 lc rgb '#ff7f0e' "
-            << (keyed ? "title 'unstable fixed point'" : "notitle");
+            << (named ? "title 'unstable fixed point'" : "notitle");
         }
       }
       b << "\n";
@@ -214,26 +223,30 @@ int run_figures(FiguresArgs& args) {
 
   // Fig. 11: the P_H-LIM2_verified fronts (colour: W_CE) with every controller marked.
   std::ostringstream f11;
-  f11 << "set multiplot layout 2,3 title 'Height against verified robustness: front members "
-         "(colour: W_CE [J]), a_S (blue circle), P_H-only a_H (red square), robust (green "
-         "triangle), paper-matched (purple diamond), the paper''s a_H at its Table 2 LIM_2 "
-         "(black star)'\nset grid\nset logscale y\nset xlabel 'P_H'\nset ylabel "
-         "'LIM_2 verified'\nset cblabel 'W_CE [J]'\nset palette rgb 33,13,10\n";
-  const char* marks[5][2] = {
-      {"7", "#1f77b4"}, {"5", "#d62728"}, {"9", "#2ca02c"}, {"13", "#9467bd"}, {"3", "black"}};
+  f11 << "set multiplot layout 2,3 title 'Height against verified robustness: the front "
+         "(colour: W_CE) and every controller'\nset grid\nset logscale y\nset xlabel 'P_H [1]'\n"
+         "set ylabel 'LIM_2 verified [1]'\nset cblabel 'W_CE [J]'\nset palette rgb 33,13,10\n";
+  const char* marks[5][3] = {{"7", "#1f77b4", "a_S"},
+                             {"5", "#d62728", "a_H (P_H only)"},
+                             {"9", "#2ca02c", "robust a_H"},
+                             {"13", "#9467bd", "paper-matched a_H"},
+                             {"3", "black", "paper a_H at its Table 2 LIM_2"}};
+  bool keyed11 = false;
   for (const std::string& sys : set.pareto_systems) {
-    f11 << "set title '" << sys << "' noenhanced\nplot ";
+    f11 << "set title '" << sys << "' noenhanced\n"
+        << (keyed11 ? "unset key\n" : "set key bottom left font ',8'\n") << "plot ";
     const std::string front = "data/pareto_" + sys + "_front.csv";
     if (set.has_table(front)) {
       f11 << "'" << front << "' every ::1 using 1:2:3 with points pt 7 ps 0.8 palette "
-          << "notitle, ";
+          << "title 'front member', ";
     }
     const std::string markers = "'data/pareto_" + sys + "_markers.csv' every ::1";
     for (int k = 0; k < 5; ++k) {
       f11 << (k ? ", " : "") << markers << " using 1:($3 == " << k << " ? $2 : 1/0) with points pt "
-          << marks[k][0] << " ps 2 lc rgb '" << marks[k][1] << "' notitle";
+          << marks[k][0] << " ps 2 lc rgb '" << marks[k][1] << "' title '" << marks[k][2] << "'";
     }
     f11 << "\n";
+    keyed11 = true;
   }
   if (!set.pareto_systems.empty())
     render_figure(args.out_dir, "fig11_pareto", f11.str(), 1500, 900, render, formats);

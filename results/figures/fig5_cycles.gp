@@ -2,239 +2,293 @@
 set datafile separator comma
 set terminal pngcairo size 2100,1000 font 'Sans,10'
 set output 'fig5_cycles.png'
-set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t (solid a_S, dashed a_H P_H-only, dash-dot robust, dotted paper-matched)'
+set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'
 set grid
 set xtics 0.1
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set key top right font ',8'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 
 unset multiplot
 set terminal svg size 2100,1000 font 'Sans,10'
 set output 'fig5_cycles.svg'
-set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t (solid a_S, dashed a_H P_H-only, dash-dot robust, dotted paper-matched)'
+set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'
 set grid
 set xtics 0.1
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set key top right font ',8'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 
 unset multiplot
 set terminal pdfcairo size 14in,6.66667in font 'Sans,10'
 set output 'fig5_cycles.pdf'
-set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t (solid a_S, dashed a_H P_H-only, dash-dot robust, dotted paper-matched)'
+set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'
 set grid
 set xtics 0.1
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set key top right font ',8'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'F [kN]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-linear' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'constant-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'linear-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 set title 'hill-hill' noenhanced
 set xlabel 't [s]'
 set ylabel 'a [1]'
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset key
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
 
 unset multiplot
 set output
