@@ -21,11 +21,13 @@ struct RunResult {
   std::string err;
 };
 
-RunResult run(const std::string& args) {
+/// `prefix` (e.g. "cd DIR &&" or "VAR=x"; may be empty) before the CLI, for runs from
+/// another folder or with another environment.
+RunResult run_with(const std::string& prefix, const std::string& args) {
   static int calls = 0;  // ctest runs tests in parallel processes: one file per call
   const std::string err_file = ::testing::TempDir() + "stderr_" + std::to_string(getpid()) + "_" +
                                std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + err_file;
+  const std::string cmd = prefix + " " + HOPPER_CLI_PATH + " " + args + " 2>" + err_file;
   RunResult r{-1, "", ""};
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -37,6 +39,8 @@ RunResult run(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
   return r;
 }
+
+RunResult run(const std::string& args) { return run_with("", args); }
 
 std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
@@ -241,23 +245,6 @@ TEST(CliSplit, HopperLinksNeitherPagmoNorMpi) {
 }
 
 namespace {
-
-/// `prefix` (e.g. "cd DIR &&" or "VAR=x") before the CLI, for runs from another folder.
-RunResult run_with(const std::string& prefix, const std::string& args) {
-  const std::string err_file =
-      ::testing::TempDir() + "stderr_with_" + std::to_string(getpid()) + ".txt";
-  const std::string cmd = prefix + " " + HOPPER_CLI_PATH + " " + args + " 2>" + err_file;
-  RunResult r{-1, "", ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-  return r;
-}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
