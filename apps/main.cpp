@@ -12,6 +12,7 @@
 
 #include "cli_common.hpp"
 #include "distribution.hpp"
+#include "flag_suggestion.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scheduler.hpp"
@@ -163,7 +164,9 @@ int main(int argc, char** argv) {
     // One line (CLI11's own exit() adds a second): the problem and where to read more.
     std::string where = "hopper";
     for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
-    error_stream() << "[error] " << one_line(e.what()) << " (see " << where << " --help)\n";
+    const std::string hint =
+        cli::flag_suggestion(app, std::vector<std::string>(argv + 1, argv + argc));
+    error_stream() << "[error] " << one_line(e.what()) << hint << " (see " << where << " --help)\n";
     return 2;
   }
   spdlog::set_level(flags.quiet     ? spdlog::level::err

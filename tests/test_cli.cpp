@@ -330,3 +330,12 @@ TEST(CliData, BaselinesAreFoundFromAnyFolderAndAMissingOneSaysHowToMakeIt) {
   EXPECT_EQ(bad_env.status, 2);
   EXPECT_NE(bad_env.err.find("HOPPER_DATA"), std::string::npos) << bad_env.err;
 }
+
+TEST(CliBadInput, AMistypedFlagGetsTheClosestOne) {
+  expect_input_error("analyze --fll hill", "(did you mean --fl?)");
+  expect_input_error("lim --iteratons 5", "(did you mean --iterations?)");
+  expect_input_error("sweep --grid Fmax=1500:3000:3 --thread 1", "(did you mean --threads?)");
+  const RunResult far = run("analyze --zzzzzzzz");
+  EXPECT_EQ(far.status, 2);
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+}
