@@ -90,25 +90,24 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
   // The reading itself is the library's (ControllerRequest::resolve, shared with Python);
   // here the options become a request, and errors name the option they concern.
-  ControllerRequest request;
-  request.y0 = ctl.y0;
-  request.reading = ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen;
+  const ProfileReading reading = ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen;
   if (ctl.activation_file.empty()) {
     spdlog::debug("designing a_S");
+    ControllerRequest request;
     request.system = sys.resolve();
+    request.y0 = ctl.y0;
     if (!ctl.y0) return request.resolve();
     return with_option("--y0", [&] { return request.resolve(); });
   }
   if (sys.given() && !is_csv_path(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");
   }
-  ProfileValue profile = load_profile_value(ctl.activation_file);
   // A JSON profile runs on its own system with the options' changes; a CSV (a(t) only) on
   // the system the options name.
-  request.system = profile.system ? sys.overrides().apply(*profile.system) : sys.resolve();
+  const ControllerRequest request =
+      file_request(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0, reading);
   if (ctl.y0)
     with_option("--y0", [&] { check_start_height(*ctl.y0, request.system->parameters.l0); });
-  request.profile = std::move(profile);
   return request.resolve();
 }
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -97,7 +98,8 @@ bool render_figure(const std::string& dir, const std::string& name, const std::s
   write_text_file(dir + "/" + name + ".gp", script);
   if (!run) return true;
   const std::string pdf = dir + "/" + name + ".pdf";
-  const std::string old_pdf = read_file(pdf);
+  const bool draws_pdf = std::find(formats.begin(), formats.end(), "pdf") != formats.end();
+  const std::string old_pdf = draws_pdf ? read_file(pdf) : std::string();
   const std::string log = dir + "/" + name + ".log";
   const bool ok = run_gnuplot(dir, name + ".gp", log);
   if (!ok) {

@@ -32,22 +32,18 @@ bool is_run_option(const CLI::Option& opt) {
   return !opt.get_configurable() || n == "help" || n == "help-all" || n == "version";
 }
 
-/// The effective value of an option in TOML syntax; empty when it has none (not given and no
-/// printable default).
-std::string effective_value(const CLI::Option& opt) {
-  if (opt.count() > 0) return CLI::detail::ini_join(opt.reduced_results());
+/// The value an option has when not given, in TOML syntax; empty when it has no printable
+/// default.
+std::string default_value(const CLI::Option& opt) {
   if (!opt.get_default_str().empty())
     return CLI::detail::convert_arg_for_ini(opt.get_default_str());
   if (opt.get_expected_min() == 0) return "false";  // a flag not given
   return "";
 }
 
-/// The value an option has when not given, in the same syntax.
-std::string default_value(const CLI::Option& opt) {
-  if (!opt.get_default_str().empty())
-    return CLI::detail::convert_arg_for_ini(opt.get_default_str());
-  if (opt.get_expected_min() == 0) return "false";
-  return "";
+/// The effective value of an option in the same syntax: given, else its default.
+std::string effective_value(const CLI::Option& opt) {
+  return opt.count() > 0 ? CLI::detail::ini_join(opt.reduced_results()) : default_value(opt);
 }
 
 void write_section(std::ostream& out, const CLI::App& app) {

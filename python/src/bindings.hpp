@@ -31,15 +31,10 @@ struct PySystem {
 
 /// hopper.Profile: an activation a(t_a) as the profile files store it, the system it was made
 /// for (if known) and what is known about its orbit.
-struct PyProfile {
-  std::shared_ptr<const Activation> activation;
-  nlohmann::json activation_json;      ///< activation->to_json(): rebuilt on another system
-  std::optional<SystemSpec> system;    ///< recorded system (files, designs, GA champions)
-  std::string label;                   ///< "symmetric hill-hill", a file name, "tabulated", ...
-  std::optional<double> start_height;  ///< where orbit searches start [m]
-  nlohmann::json design;               ///< kappa, y0, max_activation of an a_S designed here
-  nlohmann::json orbit;                ///< measures of its periodic orbit on `system`, if known
-  nlohmann::json provenance;           ///< the file's provenance block, if loaded
+/// The library's ProfileValue (activation, system, label, start height, design,
+/// provenance: what a command runs) plus what only Python keeps.
+struct PyProfile : ProfileValue {
+  nlohmann::json orbit;  ///< measures of its periodic orbit on `system`, if known
   nlohmann::json provenance_extra = nlohmann::json::object();  ///< written by save()
 };
 
@@ -57,7 +52,6 @@ PyProfile profile_from_state(const nlohmann::json& state);
 /// then reads it exactly as the CLI reads --activation, --fl/--fv/--param and --y0.
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0);
-ProfileValue profile_value(const PyProfile& p);
 
 /// Loads a profile file (JSON with its system, or CSV t_s,a). Throws InputError.
 PyProfile load_profile(const std::string& path);

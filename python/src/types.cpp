@@ -77,18 +77,6 @@ PyProfile profile_from_state(const nlohmann::json& state) {
   return p;
 }
 
-ProfileValue profile_value(const PyProfile& p) {
-  ProfileValue v;
-  v.activation = p.activation;
-  v.activation_json = p.activation_json;
-  v.system = p.system;
-  v.start_height = p.start_height;
-  v.label = p.label;
-  v.design = p.design;
-  v.provenance = p.provenance;
-  return v;
-}
-
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0) {
   // As --y0 when parsed: finite, in (0, 1000] m; against l0 in ControllerRequest::resolve.
@@ -105,9 +93,9 @@ ControllerRequest controller_request(const py::object& system, const py::object&
   if (profile.is_none()) {
     if (!r.system) throw InputError("give a system (hopper.System) or a profile");
   } else if (py::isinstance<PyProfile>(profile)) {
-    r.profile = profile_value(profile.cast<const PyProfile&>());
+    r.profile = static_cast<const ProfileValue&>(profile.cast<const PyProfile&>());
   } else {
-    r.profile = profile_value(load_profile(path_string(profile)));
+    r.profile = static_cast<const ProfileValue&>(load_profile(path_string(profile)));
   }
   if (r.profile && !r.system && !r.profile->system)
     throw InputError("the profile '" + r.profile->label +

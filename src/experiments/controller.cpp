@@ -127,16 +127,22 @@ Controller ControllerRequest::resolve() const {
   return c;
 }
 
-Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
-                                const SystemSpec& csv_system, std::optional<double> y0,
-                                ProfileReading reading) {
+ControllerRequest file_request(const std::string& path, const SystemOverrides& overrides,
+                               const SystemSpec& csv_system, std::optional<double> y0,
+                               ProfileReading reading) {
   ControllerRequest request;
   request.profile = load_profile_value(path);
   const std::optional<SystemSpec>& own = request.profile->system;
   request.system = overrides.apply(own ? *own : csv_system);
   request.y0 = y0;
   request.reading = reading;
-  return request.resolve();
+  return request;
+}
+
+Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
+                                const SystemSpec& csv_system, std::optional<double> y0,
+                                ProfileReading reading) {
+  return file_request(path, overrides, csv_system, y0, reading).resolve();
 }
 
 }  // namespace hopper

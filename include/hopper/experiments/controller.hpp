@@ -110,10 +110,16 @@ struct ControllerRequest {
   Controller resolve() const;
 };
 
-/// Loads a profile file: JSON (the system recorded in it, with `overrides` applied) or CSV
-/// (t_s,a rows, run on `csv_system`). The search starts at `y0` if given, else at the
-/// orbit recorded in the file, else at default_start_height. `reading` matters only for a
-/// symmetric profile with overrides. Throws InputError.
+/// The request of a profile file: JSON on the system recorded in it with `overrides`
+/// applied, CSV on `csv_system` with them. Throws InputError naming the file.
+ControllerRequest file_request(const std::string& path, const SystemOverrides& overrides,
+                               const SystemSpec& csv_system, std::optional<double> y0 = {},
+                               ProfileReading reading = ProfileReading::frozen);
+
+/// file_request(...).resolve(): loads a profile file: JSON (the system recorded in it, with
+/// `overrides` applied) or CSV (t_s,a rows, run on `csv_system`). The search starts at `y0` if
+/// given, else at the orbit recorded in the file, else at default_start_height. `reading` matters
+/// only for a symmetric profile with overrides. Throws InputError.
 Controller controller_from_file(const std::string& path, const SystemOverrides& overrides,
                                 const SystemSpec& csv_system, std::optional<double> y0 = {},
                                 ProfileReading reading = ProfileReading::frozen);
