@@ -124,8 +124,6 @@ add_executable(hopper-search apps/main.cpp apps/distribution.cpp ${HOPPER_SEARCH
 add_dependencies(hopper hopper-search)  # building `hopper` builds the pair
 foreach(t hopper_cli_core hopper hopper-search)
   target_compile_options(${t} PRIVATE ${HOPPER_WARNINGS})
-  # Each subcommand file defines its own `reg` in an anonymous namespace: never one unity TU.
-  set_target_properties(${t} PROPERTIES UNITY_BUILD OFF)
 endforeach()
 foreach(t hopper hopper-search)
   target_link_libraries(${t} PRIVATE hopper_cli_core hopper::hopper CLI11::CLI11 spdlog::spdlog)

@@ -42,18 +42,17 @@ int run_analyze(const AnalyzeArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg("analyze", "periodic orbit, Floquet multipliers and measures",
-                           [](CLI::App& sub) -> Runner {
-                             auto args = std::make_shared<AnalyzeArgs>();
-                             args->system.add_to(sub);
-                             args->controller.add_to(
-                                 sub, "start height of the periodic-orbit search [m]");
-                             sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
-                             sub.add_option("--seed", args->seed, "seed of the LIM runs")
-                                 ->capture_default_str()
-                                 ->check(seed_range());
-                             return [args] { return run_analyze(*args); };
-                           });
+const CommandRegistrar register_analyze(
+    "analyze", "periodic orbit, Floquet multipliers and measures", [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<AnalyzeArgs>();
+      args->system.add_to(sub);
+      args->controller.add_to(sub, "start height of the periodic-orbit search [m]");
+      sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
+      sub.add_option("--seed", args->seed, "seed of the LIM runs")
+          ->capture_default_str()
+          ->check(seed_range());
+      return [args] { return run_analyze(*args); };
+    });
 
 }  // namespace
 }  // namespace hopper::cli

@@ -259,7 +259,7 @@ int run_baselines(BaselineArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_baselines(
     "baselines", search_command_description("baselines"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<BaselineArgs>();
       sub.add_option("--out-dir", args->out_dir, "folder for <kind>_<fl>-<fv>.json")
@@ -284,7 +284,7 @@ const CommandRegistrar reg(
       sub.add_option("--pareto-generations", args->pareto_generations,
                      "--fronts: generations (default 50)");
       sub.add_option("--systems", args->systems, "only these systems, e.g. hill-hill,linear-hill");
-      sub.add_option("--seed", args->seed, "master seed (default 20240601)");
+      sub.add_option("--seed", args->seed, "master seed (default 20240601)")->check(seed_range());
       sub.add_option("--population", args->population,
                      "individuals per island (default: asym 64, robust 48, paper 32)");
       sub.add_option("--generations", args->generations,

@@ -25,7 +25,7 @@ struct BasinArgs {
   ControllerOptions controller;
   std::string plane = "y-ta";
   std::string grid = "201x201";
-  std::string y_range, v_range;
+  std::vector<std::string> y_range, v_range;  // "lo:hi" or "lo hi" (range_option)
   std::string out;
   int threads = 0;
   int max_hops = 500;
@@ -49,24 +49,6 @@ std::pair<int, int> parse_grid(const std::string& s, bool one_d) {
   return {number(s.substr(0, x)), number(s.substr(x + 1))};
 }
 
-/// "lo:hi" -> (lo, hi), finite, |lo|, |hi| <= 1000.
-std::pair<double, double> parse_range(const std::string& s, const std::string& flag) {
-  const auto c = s.find(':');
-  try {
-    if (c == std::string::npos) throw std::invalid_argument("no colon");
-    std::size_t n1 = 0, n2 = 0;
-    const std::string a = s.substr(0, c), b = s.substr(c + 1);
-    const double lo = std::stod(a, &n1), hi = std::stod(b, &n2);
-    if (n1 != a.size() || n2 != b.size() || !(hi > lo) || !(std::abs(lo) <= 1000) ||
-        !(std::abs(hi) <= 1000))
-      throw std::invalid_argument("order");
-    return {lo, hi};
-  } catch (const std::exception&) {
-    throw InputError(flag + ": malformed range " + quote_input(s) +
-                     " (expected lo:hi with lo < hi, finite, within [-1000, 1000])");
-  }
-}
-
 int run_basin(const BasinArgs& args) {
   BasinOptions opt;
   try {
@@ -79,14 +61,13 @@ int run_basin(const BasinArgs& args) {
   opt.nx = nx;
   opt.ny = one_d ? 1 : ny;
   if (one_d && ny != 1) throw InputError("--plane y takes a 1-D grid (e.g. --grid 701 or 701x1)");
-  if (!args.y_range.empty()) {
-    const auto [lo, hi] = parse_range(args.y_range, "--y-range");
-    opt.y_lo = lo;
-    opt.y_hi = hi;
+  if (const auto y = range_option(args.y_range, "--y-range")) {
+    opt.y_lo = y->first;
+    opt.y_hi = y->second;
   }
-  if (!args.v_range.empty()) {
+  if (const auto v = range_option(args.v_range, "--v-range")) {
     if (one_d) throw InputError("--v-range needs a 2-D plane (y-ta or y-ydot)");
-    opt.v_range = parse_range(args.v_range, "--v-range");
+    opt.v_range = *v;
   }
   if (opt.y_lo && *opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
   opt.threads = args.threads;
@@ -123,9 +104,9 @@ int run_basin(const BasinArgs& args) {
     c = resolve_controller(args.system, args.controller);
     fp = controller_orbit(c);
     return digest(args.plane + " " + std::to_string(opt.nx) + "x" + std::to_string(opt.ny) + " " +
-                  args.y_range + " " + args.v_range + " " + std::to_string(opt.max_hops) + " " +
-                  to_json(c.system).dump() + " " + c.activation->to_json().dump() + " " +
-                  short_number(fp.y));
+                  nlohmann::json(args.y_range).dump() + " " + nlohmann::json(args.v_range).dump() +
+                  " " + std::to_string(opt.max_hops) + " " + to_json(c.system).dump() + " " +
+                  c.activation->to_json().dump() + " " + short_number(fp.y));
   });
   spdlog::info("basin {} on a {}x{} grid for {} (y* = {:.6f} m)", args.plane, opt.nx, opt.ny,
                c.label, fp.y);
@@ -162,7 +143,7 @@ int run_basin(const BasinArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_basin(
     "basin", "brute-force basin of attraction on a grid and its radius",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<BasinArgs>();
@@ -175,9 +156,15 @@ const CommandRegistrar reg(
                      "points NxM (along y x second axis), each >= 2, at most 5e7 points in all; "
                      "N for --plane y")
           ->capture_default_str();
-      sub.add_option("--y-range", args->y_range, "lo:hi of y [m] (default Table 3 box)");
+      sub.add_option("--y-range", args->y_range, "y [m] as lo:hi or lo hi (default Table 3 box)")
+          ->expected(1, 2)
+          ->type_name("FLOAT")
+          ->check(range_values_in(-1000, 1000));
       sub.add_option("--v-range", args->v_range,
-                     "lo:hi of t_a [s] or ydot [m/s] (default Table 3 box)");
+                     "t_a [s] or ydot [m/s] as lo:hi or lo hi (default Table 3 box)")
+          ->expected(1, 2)
+          ->type_name("FLOAT")
+          ->check(range_values_in(-1000, 1000));
       sub.add_option("--out", args->out, "write the grid as tidy CSV");
       sub.add_option("--threads", args->threads, "worker threads (0 = all cores)")
           ->capture_default_str()

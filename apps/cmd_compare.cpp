@@ -89,21 +89,34 @@ int run_compare(CompareArgs& args) {
   for (const auto& name : opt.systems) with_option("--systems", [&] { check_paper_system(name); });
   const std::vector<std::string> keys = shown_keys(args);
   opt.parameters = args.system.resolve().parameters;
+  // A profile file joins the systems of the comparison: a CSV holds a(t) only and runs on
+  // each selected system (never on a default it would be ranked against); a JSON records its
+  // system, which must be one of those selected.
+  std::vector<std::string> profile_systems = opt.systems;
+  if (profile_systems.empty())
+    for (const PaperSystem& p : paper_table2())
+      profile_systems.push_back(to_string(p.fl) + "-" + to_string(p.fv));
   for (const auto& f : args.activation_files) {
     ControllerOptions ctl;
     ctl.activation_file = f;
-    // A CSV holds a(t) only: it runs on the one system the comparison is about, never on a
-    // default it would then be ranked against.
-    SystemOptions on = args.system;
     if (is_csv_path(f)) {
-      if (opt.systems.size() != 1)
-        throw InputError("--activation " + quote_input(f) +
-                         ": a CSV profile has no system; name exactly one with --systems");
-      const std::string& name = opt.systems.front();
-      on.fl = name.substr(0, name.find('-'));
-      on.fv = name.substr(name.find('-') + 1);
+      for (const std::string& name : profile_systems) {
+        SystemOptions on = args.system;
+        on.fl = name.substr(0, name.find('-'));
+        on.fv = name.substr(name.find('-') + 1);
+        opt.extra.push_back(resolve_controller(on, ctl));
+      }
+      continue;
     }
-    opt.extra.push_back(resolve_controller(on, ctl));
+    Controller c = resolve_controller(args.system, ctl);
+    const std::string recorded = c.model->name();
+    if (!opt.systems.empty() &&
+        std::find(opt.systems.begin(), opt.systems.end(), recorded) == opt.systems.end()) {
+      throw InputError("--activation " + quote_input(f) + " records the system " + recorded +
+                       ", which --systems does not select; add " + recorded +
+                       " to --systems or leave the file out");
+    }
+    opt.extra.push_back(std::move(c));
   }
 
   // Output folders are made ready once the inputs are checked, before any work: the table
@@ -219,11 +232,14 @@ int run_compare(CompareArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_compare(
     "compare", search_command_description("compare"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<CompareArgs>();
       args->system.add_to(sub);
-      sub.add_option("--activation", args->activation_files, "add saved profiles (repeatable)");
+      sub.add_option(
+          "--activation", args->activation_files,
+          "add saved profiles (repeatable): a JSON on the system it records (which --systems "
+          "must select), a CSV on each selected system");
       sub.add_option("--systems", args->systems,
                      "only these of the six systems, e.g. constant-linear,hill-hill");
       sub.add_option("--rank-by", args->rank_by, "measure to rank by")->capture_default_str();

@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "distribution.hpp"
 #include "gnuplot_render.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
@@ -29,7 +30,7 @@ struct ContinueArgs {
   ControllerOptions controller;
   std::string vary = "Fmax";
   std::optional<double> from, to;
-  std::vector<double> range;
+  std::vector<std::string> range;  // "lo:hi" or "lo hi" (range_option)
   bool lim = false;
   std::vector<int> lim_dims;
   std::optional<int> lim_iterations;
@@ -46,24 +47,27 @@ std::string number(double v) {
   return buf;
 }
 
-/// Branch points as tidy CSV (header without '#', for --out) or as gnuplot blocks: one block
-/// per run of equal stability, each run ending on the first point of the next.
+/// Branch points as tidy CSV (for --out) or as gnuplot blocks (header commented): one block
+/// per run of equal stability, each run ending on the first point of the next. y_star: the
+/// branch's fixed point.
 std::string branch_table(const ContinuationResult& r, const std::vector<int>& lims, bool blocks) {
+  std::vector<std::string> names = {"branch",  "point",  r.parameter, "y_star",
+                                    "floquet", "period", "stable"};
+  for (int d : lims) names.push_back("LIM" + std::to_string(d));
   std::ostringstream s;
-  s << (blocks ? "# " : "") << "branch,point," << r.parameter << ",y_m,floquet,period_s,stable";
-  for (int d : lims) s << ",LIM" << d;
-  s << "\n";
+  CsvWriter csv(s, names, 15);
   for (std::size_t b = 0; b < r.branches.size(); ++b) {
     const auto& pts = r.branches[b].points;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       auto row = [&](const BranchPoint& p, std::size_t idx, bool stable) {
-        s << b << ',' << idx << ',' << number(p.parameter) << ',' << number(p.y) << ','
-          << number(p.floquet) << ',' << number(p.period) << ',' << (stable ? 1 : 0);
+        csv.integer(static_cast<std::int64_t>(b)).integer(static_cast<std::int64_t>(idx));
+        csv.number(p.parameter).number(p.y).number(p.floquet).number(p.period);
+        csv.integer(stable ? 1 : 0);
         for (int d : lims) {
           const auto it = p.lim.find("LIM" + std::to_string(d));
-          s << ',' << (it != p.lim.end() ? number(it->second) : "");
+          it != p.lim.end() ? csv.number(it->second) : csv.missing();
         }
-        s << "\n";
+        csv.end_row();
       };
       row(pts[i], i, pts[i].stable);
       if (blocks && i + 1 < pts.size() && pts[i + 1].stable != pts[i].stable) {
@@ -73,7 +77,9 @@ std::string branch_table(const ContinuationResult& r, const std::vector<int>& li
     }
     if (blocks) s << "\n\n";
   }
-  return s.str();
+  std::string text = s.str();
+  if (blocks) text.insert(text.find('\n') + 1, "# ");  // the header, as gnuplot comments
+  return text;
 }
 
 void write_figure(const std::string& dir, const std::string& name, const ContinuationResult& r,
@@ -81,11 +87,12 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
   ensure_writable_folder(dir);
   write_text_file(dir + "/" + name + "_branches.csv", branch_table(r, {}, true));
   std::ostringstream pts;
-  pts << "# type," << r.parameter << ",y_m,floquet\n";
+  CsvWriter csv(pts, {"type", r.parameter, "y_star", "floquet"}, 15);
   for (const auto& b : r.bifurcations)
-    pts << b.type << ',' << number(b.parameter) << ',' << number(b.y) << ',' << number(b.floquet)
-        << "\n";
-  write_text_file(dir + "/" + name + "_points.csv", pts.str());
+    csv.text(b.type).number(b.parameter).number(b.y).number(b.floquet).end_row();
+  std::string points = pts.str();
+  points.insert(points.find('\n') + 1, "# ");  // the header, as a gnuplot comment
+  write_text_file(dir + "/" + name + "_points.csv", points);
   const std::string data = "'" + name + "_branches.csv'", marks = "'" + name + "_points.csv'";
   std::ostringstream b;
   b << "set multiplot layout 2,1 title '" << title << "' noenhanced\nset grid\n"
@@ -136,13 +143,11 @@ int run_continue(const ContinueArgs& a) {
   if (!std::isfinite(o.to - o.from))
     throw InputError("--from/--to: the range [" + short_number(o.from) + ", " + short_number(o.to) +
                      "] is too wide (its length is not a finite number)");
-  if (!a.range.empty()) {
-    if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
-      throw InputError("--range expects two heights lo hi with hi > lo");
-    if (!(a.range[0] > c.system.parameters.l0))
+  if (const auto r = range_option(a.range, "--range")) {
+    if (!(r->first > c.system.parameters.l0))
       throw InputError("--range must lie above l0 = " + short_number(c.system.parameters.l0) +
                        " m (apex heights are in flight)");
-    o.start_range = std::pair{a.range[0], a.range[1]};
+    o.start_range = *r;
   }
   o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
   apply_lim_iterations(a.lim_iterations, o.lim_options);
@@ -181,7 +186,7 @@ int run_continue(const ContinueArgs& a) {
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : b.points) {
       nlohmann::json j = {{a.vary, p.parameter},
-                          {"y_m", p.y},
+                          {"y_star", p.y},
                           {"floquet", p.floquet},
                           {"period", p.period},
                           {"stable", p.stable}};
@@ -196,7 +201,7 @@ int run_continue(const ContinueArgs& a) {
                     {"parameter", a.vary},
                     {"value", b.parameter},
                     {a.vary, b.parameter},
-                    {"y_m", b.y},
+                    {"y_star", b.y},
                     {"floquet", b.floquet},
                     {"branch", b.branch},
                     {"bracket", b.bracket}});
@@ -230,7 +235,7 @@ int run_continue(const ContinueArgs& a) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_continue(
     "continue", search_command_description("continue"), [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<ContinueArgs>();
       sub.footer(
@@ -250,10 +255,11 @@ const CommandRegistrar reg(
       sub.add_option("--to", a->to, "range end (default 1.5 x the base value)")
           ->check(number_in(-1e12, 1e12));
       sub.add_option("--range", a->range,
-                     "apex heights lo hi searched for the starting orbits [m], above l0 (default "
-                     "l0 .. y* + 0.15)")
-          ->expected(2)
-          ->check(number_in(0, 1000, true));
+                     "apex heights [m] searched for the starting orbits, lo:hi or lo hi, above "
+                     "l0 (default l0 .. y* + 0.15)")
+          ->expected(1, 2)
+          ->type_name("FLOAT")
+          ->check(range_values_in(0, 1000, true));
       sub.add_option("--max-step", a->max_step, "largest scaled arclength step")
           ->capture_default_str()
           ->check(number_in(1e-6, 1));

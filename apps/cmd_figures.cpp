@@ -1,10 +1,11 @@
 // `hopper figures`: the analogues of the paper's figures 5-10 and fig. 11 (P_H-LIM2 fronts),
-// rendered with gnuplot (PNG
-// and SVG), with the CSV data behind every figure beside it in <out-dir>/data/. Without
-// gnuplot the command says so and still writes the data and the .gp scripts.
+// or figs. 5-10 for a user's own profiles (--activation), rendered with gnuplot (PNG, SVG,
+// PDF), with the CSV data behind every figure beside it in <out-dir>/data/. Without gnuplot
+// the command says so and still writes the data and the .gp scripts.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -23,7 +24,9 @@ namespace hopper::cli {
 namespace {
 
 struct FiguresArgs {
-  std::string out_dir = "results/figures";
+  std::string out_dir;   // empty: results/figures, or <first profile>_figures with --activation
+  SystemOptions system;  // of a CSV --activation (a JSON records its own)
+  std::vector<std::string> activation_files;
   std::string activations_dir, fronts_dir;  // empty: looked up (data_dirs.hpp)
   bool no_render = false;
   std::uint64_t seed = 1;
@@ -31,140 +34,130 @@ struct FiguresArgs {
 };
 
 /// gnuplot xtics naming each controller of fig. 9 ("a_S hill-hill" at its index) from the
-/// legend the figure set writes ("<index>: <sym|asym> <system>" per line).
+/// legend the figure set writes ("<index>: <label> <system>" per line).
 std::string lim_projection_xtics(const std::string& legend) {
   std::istringstream in(legend);
   std::string tics;
   for (std::string line; std::getline(in, line);) {
     const auto colon = line.find(": ");
-    const auto space = line.find(' ', colon + 2);
-    if (colon == std::string::npos || space == std::string::npos) continue;
-    const std::string kind = line.substr(colon + 2, space - colon - 2);
-    const std::string label = (kind == "sym" ? "a_S " : "a_H ") + line.substr(space + 1);
-    tics += (tics.empty() ? "" : ", ") + ("'" + label + "' " + line.substr(0, colon));
+    if (colon == std::string::npos) continue;
+    tics += (tics.empty() ? "" : ", ") +
+            ("'" + gnuplot_quoted(line.substr(colon + 2)) + "' " + line.substr(0, colon));
   }
   const int last = static_cast<int>(std::count(legend.begin(), legend.end(), '\n')) - 1;
   return "set xrange [-0.6:" + std::to_string(last) + ".6]\nset xtics rotate by 35 right (" + tics +
          ")\n";
 }
 
-int run_figures(FiguresArgs& args) {
-  ensure_output_folder("--out-dir", args.out_dir);
-  ensure_output_folder("--out-dir", args.out_dir + "/data");
-  std::vector<std::string> formats = split_keys(args.formats);
-  if (formats.empty()) formats = figure_formats();
-  for (const std::string& f : formats)
-    if (std::find(figure_formats().begin(), figure_formats().end(), f) == figure_formats().end())
-      throw InputError("--format: " + quote_input(f) + " is not one of png, svg, pdf");
-  const bool render = !args.no_render && gnuplot_available();
-  if (!args.no_render && !render) {
-    spdlog::warn(
-        "gnuplot not found: writing the CSV data and .gp scripts only "
-        "(install gnuplot and run `gnuplot <name>.gp` in {})",
-        args.out_dir);
-  }
-  args.activations_dir = find_data_dir(DataKind::activations, args.activations_dir);
-  args.fronts_dir = find_data_dir(DataKind::fronts, args.fronts_dir);
-  FigureSetOptions opt;
-  opt.activations_dir = args.activations_dir;
-  opt.fronts_dir = args.fronts_dir;
-  opt.seed = args.seed;
-  Progress bar("figures", 14, !global_flags().quiet);
-  opt.progress = [&bar](const std::string& label, int, int total) {
-    bar.set_total(static_cast<std::size_t>(total));
-    bar.step(label);
-  };
-  opt.note = [](const std::string& text) { spdlog::warn("{}", text); };
-  const FigureSet set = compute_figure_set(opt);
-  std::vector<std::string> written;
-  for (const auto& [rel, table] : set.tables) {
-    write_text_file(args.out_dir + "/" + rel, table.to_csv());
-    written.push_back(rel);
-  }
-  write_text_file(args.out_dir + "/data/lim_projection_legend.txt", set.lim_projection_legend);
+/// A controller's line style: a_S blue, the P_H-only a_H and own profiles red dashed, the
+/// robust a_H green, the paper-matched purple (the same in every figure).
+std::string curve_style(const FigureController& c) {
+  if (c.label == "a_S") return "lw 2 lc rgb '#1f77b4'";
+  if (c.controller == "robust") return "lw 2 dt 4 lc rgb '#2ca02c'";
+  if (c.controller == "paper") return "lw 2 dt 3 lc rgb '#9467bd'";
+  return "lw 2 dt 2 lc rgb '#d62728'";
+}
 
-  // Fig. 5: cycles (rows y, F, a; columns the six systems).
+/// A key's title for a controller: `name` in enhanced text (a_S), a file name as it is.
+std::string curve_title(const FigureController& c, const std::string& name) {
+  const bool file_name = c.controller.rfind("own", 0) == 0 && c.label != "a_S";
+  return "title '" + gnuplot_quoted(name) + "'" + (file_name ? " noenhanced" : "");
+}
+
+/// A panel's title: its system, and in a set of own profiles the profile it shows.
+std::string panel_title(const FigureSet& set, const FigurePanel& p) {
+  if (!set.own_profiles || p.curves.size() < 2) return p.system;
+  return p.curves.back()->label + " on " + p.system;
+}
+
+/// gnuplot's layout for n panels: one row up to three, else two.
+std::string panel_layout(std::size_t n) {
+  const std::size_t rows = n > 3 ? 2 : 1;
+  return std::to_string(rows) + "," + std::to_string((n + rows - 1) / rows);
+}
+
+struct Renderer {
+  std::string out_dir;
+  bool render = false;
+  std::vector<std::string> formats;
+  void operator()(const std::string& name, const std::string& script, int width, int height) const {
+    render_figure(out_dir, name, script, width, height, render, formats);
+  }
+};
+
+/// Fig. 5: cycles (rows y, F, a; a column per panel).
+void draw_cycles(const FigureSet& set, const Renderer& draw) {
+  const std::vector<FigurePanel> panels = set.panels(false);
   std::ostringstream f5;
-  f5 << "set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'\n"
-        "set grid\nset xtics 0.1\n";
+  f5 << "set multiplot layout 3," << panels.size()
+     << " title 'Hopping cycle from the apex: y, F, a against t'\nset grid\nset xtics 0.1\n";
   const char* rows5[3][2] = {{"2", "y [m]"}, {"($3/1000)", "F [kN]"}, {"4", "a [1]"}};
-  // The curves of a panel; the key names them once, in the first force panel (its top right,
-  // after the stance, is empty).
-  struct Curve {
-    const char* controller;
-    const char* style;
-    const char* name;
-  };
-  const Curve curves5[] = {{"sym", "lw 2 lc rgb '#1f77b4'", "a_S"},
-                           {"asym", "lw 2 dt 2 lc rgb '#d62728'", "a_H (P_H only)"},
-                           {"robust", "lw 2 dt 4 lc rgb '#2ca02c'", "robust a_H"},
-                           {"paper", "lw 2 dt 3 lc rgb '#9467bd'", "paper-matched a_H"}};
-  int panel = 0;
+  // The key names the curves once, in the first force panel (its top right, after the
+  // stance, is empty).
+  std::size_t panel = 0;
   for (auto& r : rows5) {
-    for (const PaperSystem& paper : paper_table2()) {
-      const std::string sys = to_string(paper.fl) + "-" + to_string(paper.fv);
-      f5 << "set title '" << sys << "' noenhanced\nset xlabel 't [s]'\nset ylabel '" << r[1]
-         << "'\n"
-         << (panel == 6 ? "set key top right font ',8'\n" : "unset key\n") << "plot ";
-      bool first = true;
-      for (const Curve& c : curves5) {
-        if (std::string(c.controller) != "sym" &&
-            !set.has_table(figure_data_path("cycle", sys, c.controller)))
-          continue;
-        f5 << (first ? "" : ", ") << "'data/cycle_" << sys << "_" << c.controller
-           << ".csv' every ::1 using 1:" << r[0] << " with lines " << c.style << " title '"
-           << c.name << "'";
-        first = false;
+    for (const FigurePanel& p : panels) {
+      f5 << "set title '" << gnuplot_quoted(panel_title(set, p))
+         << "' noenhanced\nset xlabel 't [s]'\nset ylabel '" << r[1] << "'\n"
+         << (panel == panels.size() ? "set key top right font ',8'\n" : "unset key\n") << "plot ";
+      for (std::size_t k = 0; k < p.curves.size(); ++k) {
+        const FigureController& c = *p.curves[k];
+        f5 << (k ? ", " : "") << "'" << figure_data_path("cycle", c.system, c.controller)
+           << "' every ::1 using 1:" << r[0] << " with lines " << curve_style(c) << " "
+           << curve_title(c, c.controller == "asym" ? "a_H (P_H only)" : c.label);
       }
       f5 << "\n";
       ++panel;
     }
   }
-  render_figure(args.out_dir, "fig5_cycles", f5.str(), 2100, 1000, render, formats);
+  draw("fig5_cycles", f5.str(), std::max<int>(700, 350 * static_cast<int>(panels.size())), 1000);
+}
 
-  // Fig. 6: return maps with fixed points; fig. 7: force-contraction loops.
-  auto grid_figure = [&](const std::string& name, const std::string& title, const std::string& kind,
-                         const std::string& xlabel, const std::string& ylabel, bool diagonal) {
-    std::ostringstream b;
-    b << "set multiplot layout 2,3 title '" << title << "'\nset grid\n";
-    for (const PaperSystem& paper : paper_table2()) {
-      const std::string sys = to_string(paper.fl) + "-" + to_string(paper.fv);
-      b << "set title '" << sys << "' noenhanced\nset xlabel '" << xlabel << "'\nset ylabel '"
-        << ylabel << "'\nplot 'data/" << kind << "_" << sys
-        << "_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S'";
-      const bool asym = set.has_table(figure_data_path(kind, sys, "asym"));
-      if (asym)
-        b << ", 'data/" << kind << "_" << sys
-          << "_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H'";
-      if (diagonal) {
-        b << ", x with lines lc rgb 'gray' notitle";
-        // Stability in black and orange, apart from the controllers' blue and red curves;
-        // the key names them once, in the first panel.
-        const bool first = sys == to_string(paper_table2().front().fl) + "-" +
-                                      to_string(paper_table2().front().fv);
-        for (const char* ctl : {"sym", "asym"}) {
-          if (std::string(ctl) == "asym" && !asym) continue;
-          const bool named = first && std::string(ctl) == "sym";
-          const std::string fp = "'data/fixedpoints_" + sys + "_" + ctl + ".csv' every ::1";
-          b << ", " << fp
-            << " using 1:($3 > 0.5 ? $1 : 1/0) with points pt 7 ps 1.5 lc rgb 'black' "
-            << (named ? "title 'stable fixed point'" : "notitle") << ", " << fp
-            << " using 1:($3 < 0.5 ? $1 : 1/0) with points pt 6 ps 1.5 lw 2 lc rgb '#ff7f0e' "
-            << (named ? "title 'unstable fixed point'" : "notitle");
-        }
-      }
-      b << "\n";
+/// Figs. 6 and 7: a panel per system of `kind` curves (with fixed points on the diagonal).
+void draw_grid(const FigureSet& set, const Renderer& draw, const std::string& name,
+               const std::string& title, const std::string& kind, const std::string& xlabel,
+               const std::string& ylabel, bool diagonal) {
+  const std::vector<FigurePanel> panels = set.panels(true);
+  std::ostringstream b;
+  b << "set multiplot layout " << panel_layout(panels.size()) << " title '" << title
+    << "'\nset grid\n";
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    const FigurePanel& p = panels[i];
+    b << "set title '" << gnuplot_quoted(panel_title(set, p)) << "' noenhanced\nset xlabel '"
+      << xlabel << "'\nset ylabel '" << ylabel << "'\nplot ";
+    for (std::size_t k = 0; k < p.curves.size(); ++k) {
+      const FigureController& c = *p.curves[k];
+      b << (k ? ", " : "") << "'" << figure_data_path(kind, c.system, c.controller)
+        << "' every ::1 using 1:2 with lines " << curve_style(c) << " "
+        << curve_title(c, c.controller == "asym" ? "a_H" : c.label);
     }
-    render_figure(args.out_dir, name, b.str(), 1500, 900, render, formats);
-  };
-  grid_figure("fig6_return_maps", "Apex return maps", "returnmap", "y_n [m]", "y_{n+1} [m]", true);
-  grid_figure("fig7_force_contraction", "Force against contraction on the periodic orbit", "loop",
-              "contraction l_0 - y [m]", "F [N]", false);
+    if (diagonal) {
+      b << ", x with lines lc rgb 'gray' notitle";
+      // Stability in black and orange, apart from the controllers' blue and red curves; the
+      // key names them once, in the first panel.
+      for (std::size_t k = 0; k < p.curves.size(); ++k) {
+        const bool named = i == 0 && k == 0;
+        const std::string fp = "'" +
+                               figure_data_path("fixedpoints", p.system, p.curves[k]->controller) +
+                               "' every ::1";
+        b << ", " << fp << " using 1:($3 > 0.5 ? $1 : 1/0) with points pt 7 ps 1.5 lc rgb 'black' "
+          << (named ? "title 'stable fixed point'" : "notitle") << ", " << fp
+          << " using 1:($3 < 0.5 ? $1 : 1/0) with points pt 6 ps 1.5 lw 2 lc rgb '#ff7f0e' "
+          << (named ? "title 'unstable fixed point'" : "notitle");
+      }
+    }
+    b << "\n";
+  }
+  const int cols = panels.size() > 3 ? static_cast<int>((panels.size() + 1) / 2)
+                                     : static_cast<int>(panels.size());
+  draw(name, b.str(), std::max(700, 500 * cols), panels.size() > 3 ? 900 : 500);
+}
 
-  // Fig. 8: hysteresis shrinking over successive cycles.
+/// Fig. 8: hysteresis shrinking over successive cycles.
+void draw_hysteresis(const FigureSet& set, const Renderer& draw) {
   std::ostringstream f8;
   f8 << "set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, "
-     << set.hysteresis_label
+     << gnuplot_quoted(set.hysteresis_label)
      << "' noenhanced\nset grid\nset xlabel 'contraction l_0 - y [m]'\nset ylabel 'F [N]'\n"
      << "set palette defined (1 '#d62728', 6 '#1f77b4')\nset cbrange [1:6]\nset cblabel 'hop'\n";
   for (const char* which : {"above", "below"}) {
@@ -174,33 +167,40 @@ int run_figures(FiguresArgs& args) {
        << (above ? "above" : "below") << " y*'\nplot 'data/hysteresis_" << which
        << ".csv' every ::1 using 2:3:1 with lines lw 2 palette notitle\n";
   }
-  render_figure(args.out_dir, "fig8_hysteresis", f8.str(), 1300, 550, render, formats);
+  draw("fig8_hysteresis", f8.str(), 1300, 550);
+}
 
-  // Fig. 9: LIM hyperspheres projected on y, one pair of bars per named controller.
+/// Fig. 9: LIM hyperspheres projected on y, one pair of bars per named controller.
+void draw_lim_projection(const FigureSet& set, const Renderer& draw) {
   std::ostringstream f9;
-  f9 << "set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'\n"
-        "set grid\nset ylabel 'y [m]'\nset xlabel 'controller'\nset bmargin 8\nset lmargin 14\n"
-        "set key outside right top\n"
+  f9 << "set title 'LIM_1 and LIM_2 of "
+     << (set.own_profiles ? "the profiles and a_S" : "the paper controllers")
+     << ", projected on y around y*'\n"
+        "set grid\nset ylabel 'y [m]'\nset xlabel 'controller'\nset key outside right top\n"
+     << (set.own_profiles ? "set bmargin 14\nset lmargin 24\nset xtics noenhanced\n"
+                          : "set bmargin 8\nset lmargin 14\n")
      << lim_projection_xtics(set.lim_projection_legend)
      << "plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) "
         "with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', "
         "'' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' "
         "title 'LIM_2', "
         "1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'\n";
-  render_figure(args.out_dir, "fig9_lim_projection", f9.str(), 1100, 600, render, formats);
+  draw("fig9_lim_projection", f9.str(), 1100, 600);
+}
 
-  // Fig. 10: trajectories started inside and outside the LIM2 circle.
+/// Fig. 10: trajectories started inside and outside the LIM2 circle.
+void draw_lim2_trajectories(const FigureSet& set, const Renderer& draw) {
+  if (set.lim2_panels.empty()) return;
   std::ostringstream f10;
-  f10 << "set multiplot layout 2,2 title 'Trajectories from inside (blue) and outside (red) the "
-         "LIM_2 circle'\nset grid\n";
+  f10 << "set multiplot layout " << set.lim2_panels.size()
+      << ",2 title 'Trajectories from inside (blue) and outside (red) the LIM_2 circle'\n"
+         "set grid\n";
   for (const Lim2Panel& p : set.lim2_panels) {
-    const std::string& sys = p.system;
-    const std::string& ctl = p.controller;
     const LimPoint& fp = p.fixed_point;
     const std::string& base = p.data_prefix;
-    const HopStatus fate_in = p.fate_inside, fate_out = p.fate_outside;
     const double R = p.lim2;
-    f10 << "set title '" << ctl << " " << sys << ": y-t_a plane, LIM_2 = " << R << "' noenhanced\n"
+    f10 << "set title '" << gnuplot_quoted(p.controller + " " + p.system)
+        << ": y-t_a plane, LIM_2 = " << R << "' noenhanced\n"
         << "set xlabel 'y [m]'\nset ylabel 't_a [s]'\nset size ratio -1\nset parametric\nset "
            "trange [0:2*pi]\n"
         << "plot " << fp[0] << "+" << R << "*cos(t), " << fp[1] << "+" << R
@@ -210,18 +210,20 @@ int run_figures(FiguresArgs& args) {
         << base
         << "_starts.csv' every ::1 using 1:($3 < 0.5 ? $2 : 1/0) with points pt 7 ps 1.5 lc rgb "
            "'red' title 'outside'\n"
-        << "unset parametric\nset size noratio\nset title 'y(t): inside " << to_string(fate_in)
-        << ", outside " << to_string(fate_out)
+        << "unset parametric\nset size noratio\nset title 'y(t): inside "
+        << to_string(p.fate_inside) << ", outside " << to_string(p.fate_outside)
         << "' noenhanced\nset xlabel 't [s]'\nset ylabel 'y [m]'\n"
         << "plot '" << base
         << "_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', '"
         << base
         << "_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'\n";
   }
-  if (!set.lim2_panels.empty())
-    render_figure(args.out_dir, "fig10_lim2_trajectories", f10.str(), 1300, 1000, render, formats);
+  draw("fig10_lim2_trajectories", f10.str(), 1300, 500 * static_cast<int>(set.lim2_panels.size()));
+}
 
-  // Fig. 11: the P_H-LIM2_verified fronts (colour: W_CE) with every controller marked.
+/// Fig. 11: the P_H-LIM2_verified fronts (colour: W_CE) with every controller marked.
+void draw_pareto(const FigureSet& set, const Renderer& draw) {
+  if (set.pareto_systems.empty()) return;
   std::ostringstream f11;
   f11 << "set multiplot layout 2,3 title 'Height against verified robustness: the front "
          "(colour: W_CE) and every controller'\nset grid\nset logscale y\nset xlabel 'P_H [1]'\n"
@@ -248,16 +250,94 @@ int run_figures(FiguresArgs& args) {
     f11 << "\n";
     keyed11 = true;
   }
-  if (!set.pareto_systems.empty())
-    render_figure(args.out_dir, "fig11_pareto", f11.str(), 1500, 900, render, formats);
+  draw("fig11_pareto", f11.str(), 1500, 900);
+}
+
+/// The own profiles of --activation, each labelled by its file name.
+std::vector<std::pair<std::string, Controller>> own_profiles(const FiguresArgs& args) {
+  std::vector<std::pair<std::string, Controller>> own;
+  for (const std::string& f : args.activation_files) {
+    ControllerOptions ctl;
+    ctl.activation_file = f;
+    own.emplace_back(std::filesystem::path(f).filename().string(), with_option("--activation", [&] {
+                       return resolve_controller(args.system, ctl);
+                     }));
+  }
+  return own;
+}
+
+int run_figures(FiguresArgs& args) {
+  if (args.out_dir.empty()) {
+    args.out_dir =
+        args.activation_files.empty()
+            ? "results/figures"
+            : std::filesystem::path(args.activation_files.front()).stem().string() + "_figures";
+  }
+  std::vector<std::string> formats = split_keys(args.formats);
+  if (formats.empty()) formats = figure_formats();
+  for (const std::string& f : formats)
+    if (std::find(figure_formats().begin(), figure_formats().end(), f) == figure_formats().end())
+      throw InputError("--format: " + quote_input(f) + " is not one of png, svg, pdf");
+  FigureSetOptions opt;
+  opt.own = own_profiles(args);
+  ensure_output_folder("--out-dir", args.out_dir);
+  ensure_output_folder("--out-dir", args.out_dir + "/data");
+  const bool render = !args.no_render && gnuplot_available();
+  if (!args.no_render && !render) {
+    spdlog::warn(
+        "gnuplot not found: writing the CSV data and .gp scripts only "
+        "(install gnuplot and run `gnuplot <name>.gp` in {})",
+        args.out_dir);
+  }
+  if (opt.own.empty()) {
+    args.activations_dir = find_data_dir(DataKind::activations, args.activations_dir);
+    args.fronts_dir = find_data_dir(DataKind::fronts, args.fronts_dir);
+  }
+  opt.activations_dir = args.activations_dir;
+  opt.fronts_dir = args.fronts_dir;
+  opt.seed = args.seed;
+  Progress bar("figures", 14, !global_flags().quiet);
+  opt.progress = [&bar](const std::string& label, int, int total) {
+    bar.set_total(static_cast<std::size_t>(total));
+    bar.step(label);
+  };
+  opt.note = [](const std::string& text) { spdlog::warn("{}", text); };
+  const FigureSet set = compute_figure_set(opt);
+  std::vector<std::string> written;
+  for (const auto& [rel, table] : set.tables) {
+    write_text_file(args.out_dir + "/" + rel, table.to_csv());
+    written.push_back(rel);
+  }
+  write_text_file(args.out_dir + "/data/lim_projection_legend.txt", set.lim_projection_legend);
+
+  const Renderer draw{args.out_dir, render, formats};
+  draw_cycles(set, draw);
+  draw_grid(set, draw, "fig6_return_maps", "Apex return maps", "returnmap", "y_n [m]",
+            "y_{n+1} [m]", true);
+  draw_grid(set, draw, "fig7_force_contraction", "Force against contraction on the periodic orbit",
+            "loop", "contraction l_0 - y [m]", "F [N]", false);
+  draw_hysteresis(set, draw);
+  draw_lim_projection(set, draw);
+  draw_lim2_trajectories(set, draw);
+  draw_pareto(set, draw);
 
   nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
                              {"seed", args.seed},
-                             {"parameters", Parameters{}.to_json()},
-                             {"activations_dir", args.activations_dir},
-                             {"fronts_dir", args.fronts_dir},
                              {"rendered", render},
                              {"data", written}};
+  if (opt.own.empty()) {
+    manifest["parameters"] = Parameters{}.to_json();
+    manifest["activations_dir"] = args.activations_dir;
+    manifest["fronts_dir"] = args.fronts_dir;
+  } else {
+    nlohmann::json profiles = nlohmann::json::array();
+    for (std::size_t k = 0; k < opt.own.size(); ++k) {
+      profiles.push_back({{"file", args.activation_files[k]},
+                          {"data_name", "own" + std::to_string(k)},
+                          {"system", to_json(opt.own[k].second.system)}});
+    }
+    manifest["profiles"] = profiles;
+  }
   // Same data as the manifest on disk: it keeps naming the run that wrote it (a rerun of the
   // main job then leaves a checkout clean).
   const std::string manifest_path = args.out_dir + "/manifest.json";
@@ -272,10 +352,16 @@ int run_figures(FiguresArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_figures(
     "figures", search_command_description("figures"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<FiguresArgs>();
-      sub.add_option("--out-dir", args->out_dir, "folder for the figures")->capture_default_str();
+      sub.add_option("--out-dir", args->out_dir,
+                     "folder for the figures (default: results/figures; with --activation "
+                     "<first profile's name>_figures)");
+      sub.add_option("--activation", args->activation_files,
+                     "draw figs. 5-10 for these profiles (repeatable), each beside the a_S of "
+                     "its system, instead of the paper's controllers");
+      args->system.add_to(sub);
       sub.add_option("--activations-dir", args->activations_dir,
                      "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (" +
                          data_lookup_help(DataKind::activations) + ")");

@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "ga_options.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
@@ -167,10 +168,10 @@ int run_ga(GaArgs& args) {
     result["options"] = o.to_json();
     if (!args.history.empty()) {
       std::ostringstream h;
-      h << "generation,best_fitness,mean_fitness,evaluations,elapsed_s\n";
+      CsvWriter csv(h, {"generation", "best_fitness", "mean_fitness", "evaluations", "elapsed"});
       for (const auto& g : r.history) {
-        h << g.generation << "," << g.best_fitness << "," << g.mean_fitness << "," << g.evaluations
-          << "," << g.elapsed_s << "\n";
+        csv.integer(g.generation).number(g.best_fitness).number(g.mean_fitness);
+        csv.integer(static_cast<std::int64_t>(g.evaluations)).number(g.elapsed_s).end_row();
       }
       write_text_file(args.history, h.str());
       result["history_file"] = args.history;
@@ -255,51 +256,52 @@ int run_ga(GaArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg("ga", search_command_description("ga"), [](CLI::App& sub) -> Runner {
-  auto args = std::make_shared<GaArgs>();
-  args->system.add_to(sub);
-  auto& o = args->ga;
-  add_ga_budget_options(sub, o);
-  args->family.add_to(sub);
-  args->objective_opt =
-      sub.add_option("--objective", args->objective,
-                     "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
-                     "prefix to choose the sense), or weighted")
+const CommandRegistrar register_ga(
+    "ga", search_command_description("ga"), [](CLI::App& sub) -> Runner {
+      auto args = std::make_shared<GaArgs>();
+      args->system.add_to(sub);
+      auto& o = args->ga;
+      add_ga_budget_options(sub, o);
+      args->family.add_to(sub);
+      args->objective_opt =
+          sub.add_option("--objective", args->objective,
+                         "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
+                         "prefix to choose the sense), or weighted")
+              ->capture_default_str();
+      sub.add_option("--constraint", args->constraints,
+                     "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
+      sub.add_option("--weights", args->weights,
+                     "weighted objective: name=value,... over the measure keys");
+      sub.add_option("--smoothness", args->smoothness,
+                     "subtract this times TV_a from a single objective")
           ->capture_default_str();
-  sub.add_option("--constraint", args->constraints,
-                 "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
-  sub.add_option("--weights", args->weights,
-                 "weighted objective: name=value,... over the measure keys");
-  sub.add_option("--smoothness", args->smoothness,
-                 "subtract this times TV_a from a single objective")
-      ->capture_default_str();
-  args->objectives_opt =
-      sub.add_option("--objectives", args->objectives,
-                     "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
-  sub.add_option("--pareto", args->pareto,
-                 "write the front as CSV (alone: the GA and a P_H / W_CE front)");
-  sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")
-      ->capture_default_str();
-  sub.add_option("--pareto-population", args->pareto_population,
-                 "front population (nsga2: multiple of 4)")
-      ->capture_default_str()
-      ->check(integer_in(8, kGaMaxPopulation));
-  sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
-      ->capture_default_str()
-      ->check(integer_in(1, kGaMaxGenerations));
-  add_screening_option(sub, args->screen);
-  sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
-      ->capture_default_str();
-  sub.add_option("--start", args->starts,
-                 "seed the first population with this profile (any kind; repeatable)");
-  sub.add_option("--seeds-dir", args->seeds_dir,
-                 "also seed with a_S and the system's baseline files in this folder (" +
-                     data_lookup_help(DataKind::activations) + ")");
-  sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
-  sub.add_option("--history", args->history, "write the per-step history as CSV");
-  sub.add_option("--out", args->out, "save the champion profile as JSON");
-  return [args] { return run_ga(*args); };
-});
+      args->objectives_opt = sub.add_option(
+          "--objectives", args->objectives,
+          "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
+      sub.add_option("--pareto", args->pareto,
+                     "write the front as CSV (alone: the GA and a P_H / W_CE front)");
+      sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")
+          ->capture_default_str();
+      sub.add_option("--pareto-population", args->pareto_population,
+                     "front population (nsga2: multiple of 4)")
+          ->capture_default_str()
+          ->check(integer_in(8, kGaMaxPopulation));
+      sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
+          ->capture_default_str()
+          ->check(integer_in(1, kGaMaxGenerations));
+      add_screening_option(sub, args->screen);
+      sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
+          ->capture_default_str();
+      sub.add_option("--start", args->starts,
+                     "seed the first population with this profile (any kind; repeatable)");
+      sub.add_option("--seeds-dir", args->seeds_dir,
+                     "also seed with a_S and the system's baseline files in this folder (" +
+                         data_lookup_help(DataKind::activations) + ")");
+      sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
+      sub.add_option("--history", args->history, "write the per-step history as CSV");
+      sub.add_option("--out", args->out, "save the champion profile as JSON");
+      return [args] { return run_ga(*args); };
+    });
 
 }  // namespace
 }  // namespace hopper::cli

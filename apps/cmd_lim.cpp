@@ -24,7 +24,7 @@ struct LimArgs {
   int dim = 1;
   int iterations = 0;
   int cells = 701;
-  long long seed = 1;
+  std::uint64_t seed = 1;
   std::string scheme = "bisection";
   std::string history;
   std::string method = "dynin";
@@ -86,7 +86,7 @@ int run_lim(const LimArgs& args) {
   opt.dimension = args.dim;
   opt.cells = args.cells;
   if (args.iterations_opt->count() > 0) opt.iterations = args.iterations;
-  opt.seed = static_cast<std::uint64_t>(args.seed);
+  opt.seed = args.seed;
   opt.interrupt = interrupt_flag();
   opt.scheme = with_option("--scheme", [&] { return parse_lim_scheme(args.scheme); });
   opt.validate();  // before the (slower) controller design
@@ -134,7 +134,7 @@ int run_lim(const LimArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_lim(
     "lim", "local integrity measure LIM1/2/3 by the DynIn iterative algorithm",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<LimArgs>();
@@ -145,7 +145,7 @@ const CommandRegistrar reg(
       sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
           ->capture_default_str()
           ->check(integer_in(1, 3));
-      args->iterations_opt = sub.add_option("--iterations", args->iterations,
+      args->iterations_opt = sub.add_option("--iterations,--lim-iterations", args->iterations,
                                             "trajectories (default 500 for --dim 1, else 1000)")
                                  ->check(integer_in(1, kLimMaxIterations));
       sub.add_option("--cells", args->cells, "cells per dimension")

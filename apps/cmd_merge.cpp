@@ -47,7 +47,7 @@ int run_merge(const MergeArgs& a) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_merge(
     "merge", search_command_description("merge"), [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<MergeArgs>();
       sub.add_option("files", a->inputs, "shard CSV files (their manifests .json beside them)")

@@ -1,6 +1,6 @@
 // `hopper simulate`: a trajectory of any controller as tidy CSV
-// (t_s, y_m, ydot_mps, ta_s, a, force_N, phase), or with --apex-only one row per apex
-// (hop, t_s, y_m, period_s, status), streamed without sampling or storing the hops.
+// (t, y, ydot, ta, a, force, phase), or with --apex-only one row per apex
+// (hop, t, y, period, status), streamed without sampling or storing the hops.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -11,6 +11,7 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/atomic_file.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/input_ranges.hpp"
@@ -41,10 +42,8 @@ constexpr long kMaxApexHops = ranges::kMaxApexHops;
 
 class CsvSink : public TrajectorySink {
  public:
-  CsvSink(std::ostream& os, double dt) : os_(os) {
+  CsvSink(std::ostream& os, double dt) : csv_(os, {"t", "y", "ydot", "ta", "a", "force", "phase"}) {
     sample_dt = dt;
-    os_ << "t_s,y_m,ydot_mps,ta_s,a,force_N,phase\n";
-    os_.precision(10);
   }
   void add(double t, const State& z, Phase phase, double a, double force) override {
     if (++rows > kMaxRows)
@@ -52,20 +51,23 @@ class CsvSink : public TrajectorySink {
                        " rows (~4 GB): raise --dt or lower --hops");
     if (rows % 4096 == 0 && interrupt_.requested())
       throw Interrupted("simulate interrupted after " + std::to_string(rows) + " rows");
-    os_ << t << ',' << z.y << ',' << z.ydot << ',' << z.ta << ',' << a << ',' << force << ','
-        << to_string(phase) << '\n';
+    csv_.number(t).number(z.y).number(z.ydot).number(z.ta).number(a).number(force);
+    csv_.text(to_string(phase)).end_row();
   }
   long rows = 0;
 
  private:
-  std::ostream& os_;
+  CsvWriter csv_;
   Interrupt interrupt_ = interrupt_flag();
 };
 
-/// One CSV row per hop, formatted into a buffer that is flushed in large blocks.
+/// One CSV row per hop, formatted into a buffer that is flushed in large blocks (up to 1e8
+/// rows: fmt, not CsvWriter; every field is a number or a status word, never quoted).
 class ApexRows {
  public:
-  explicit ApexRows(std::ostream& os) : os_(os) { os_ << "hop,t_s,y_m,period_s,status\n"; }
+  explicit ApexRows(std::ostream& os) : os_(os) {
+    os_ << csv_preamble(std::vector<std::string>{"hop", "t", "y", "period", "status"});
+  }
   ~ApexRows() { flush(); }
   void add(long hop, double t_end, const Hop& h) {
     fmt::format_to(std::back_inserter(buf_), "{},{:.10g},{:.10g},{:.10g},{}\n", hop, t_end, h.end.y,
@@ -130,7 +132,7 @@ int run_simulate(const SimulateArgs& args) {
     none.status = sum.status;
     none.time = sum.time;
     summary = simulation_report(c, start, none, table.rows);
-    summary.erase("apex_heights_m");
+    summary.erase("apex_heights");
     summary["hops"] = sum.hops;
     status = sum.status;
     hops_done = sum.hops;
@@ -167,7 +169,7 @@ int run_simulate(const SimulateArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_simulate(
     "simulate", "simulate a controller and write the trajectory as CSV",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<SimulateArgs>();
@@ -192,7 +194,7 @@ const CommandRegistrar reg(
           ->check(number_in(0, ranges::kMaxStanceTime, true));
       sub.add_option("--out", args->out, "CSV file (default: stdout)");
       sub.add_flag("--apex-only", args->apex_only,
-                   "one CSV row per apex (hop, t_s, y_m, period_s, status) instead of samples");
+                   "one CSV row per apex (hop, t, y, period, status) instead of samples");
       return [args] { return run_simulate(*args); };
     });
 

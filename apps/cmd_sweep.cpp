@@ -30,7 +30,7 @@ struct SweepArgs {
   ControllerOptions controller;
   std::vector<std::string> grids;
   std::string controller_kind = "symmetric";
-  std::vector<double> range;
+  std::vector<std::string> range;  // "lo:hi" or "lo hi" (range_option)
   int scan_points = 200;
   bool lim = false;
   std::vector<int> lim_dims;
@@ -83,16 +83,14 @@ SweepOptions build_options(const SweepArgs& a) {
       throw InputError("--y0: the apex height must lie in (l0, l0 + " + short_number(kMaxApexRise) +
                        " m] at every grid point (got " + short_number(*o.y0) + " m)");
   }
-  if (!a.range.empty()) {
-    if (a.range.size() != 2 || !(a.range[1] > a.range[0]))
-      throw InputError("--range expects two heights lo hi with hi > lo");
-    o.range = std::pair{a.range[0], a.range[1]};
+  if (const auto r = range_option(a.range, "--range")) {
+    o.range = *r;
     // As returnmap --range: the heights lie above l0 (at every grid point), else no fixed
     // point could be found and the scan would be skipped.
     double l0 = o.overrides.apply(o.base).parameters.l0;
     for (const auto& axis : o.axes)
       if (axis.name == "l0") l0 = std::max(axis.lo, axis.hi);
-    if (!(a.range[0] > l0))
+    if (!(r->first > l0))
       throw InputError("--range must lie above l0 = " + short_number(l0) +
                        " m at every grid point (apex heights are in flight)");
   }
@@ -237,7 +235,7 @@ int run_sweep(const SweepArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_sweep(
     "sweep", search_command_description("sweep"), [](CLI::App& sub) -> Runner {
       auto a = std::make_shared<SweepArgs>();
       sub.footer(
@@ -264,10 +262,11 @@ const CommandRegistrar reg(
                      "(l0, l0 + 100 m]")
           ->check(number_in(0, 1000, true));
       sub.add_option("--range", a->range,
-                     "apex heights lo hi searched for fixed points [m], above l0 (default l0 .. "
-                     "y* + 0.15)")
-          ->expected(2)
-          ->check(number_in(0, 1000, true));
+                     "apex heights [m] searched for fixed points, lo:hi or lo hi, above l0 "
+                     "(default l0 .. y* + 0.15)")
+          ->expected(1, 2)
+          ->type_name("FLOAT")
+          ->check(range_values_in(0, 1000, true));
       sub.add_option("--scan-points", a->scan_points, "return-map grid of that search")
           ->capture_default_str()
           ->check(integer_in(2, 100000));

@@ -53,7 +53,7 @@ int run_symmetric(const SymmetricArgs& args) {
   return 0;
 }
 
-const CommandRegistrar reg(
+const CommandRegistrar register_symmetric(
     "symmetric", "design the symmetric activation a_S and report its measures",
     [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<SymmetricArgs>();

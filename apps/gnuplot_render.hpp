@@ -13,6 +13,10 @@ const std::vector<std::string>& figure_formats();
 /// True when an executable `gnuplot` is on PATH.
 bool gnuplot_available();
 
+/// `text` for the inside of a single-quoted gnuplot string (a quote is doubled), e.g. a file
+/// name in a title.
+std::string gnuplot_quoted(const std::string& text);
+
 /// Writes <dir>/<name>.gp drawing `body` into <name>.<format> for each of `formats` (paths
 /// relative to dir) and, if `run`, runs gnuplot in dir. A PDF that differs from the one
 /// already there only in its creation date is left as it was (cairo stamps the time into

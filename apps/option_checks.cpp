@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 
 namespace hopper::cli {
@@ -43,6 +44,47 @@ CLI::Validator number_in(double lo, double hi, bool open_low) {
       range);
 }
 
+CLI::Validator range_values_in(double lo, double hi, bool open_low) {
+  const CLI::Validator each = number_in(lo, hi, open_low);
+  return CLI::Validator(
+      [each](std::string& text) -> std::string {
+        const auto colon = text.find(':');
+        if (colon == std::string::npos) return each(text);
+        for (std::string part : {text.substr(0, colon), text.substr(colon + 1)}) {
+          const std::string e = each(part);
+          if (!e.empty()) return e;
+        }
+        return {};
+      },
+      each.get_description());
+}
+
 CLI::Validator seed_range() { return integer_in(0, static_cast<long long>(kMaxSeed)); }
+
+std::optional<std::pair<double, double>> range_option(const std::vector<std::string>& tokens,
+                                                      const std::string& flag) {
+  if (tokens.empty()) return std::nullopt;
+  std::string lo_text, hi_text;
+  if (tokens.size() == 1 && tokens[0].find(':') != std::string::npos) {
+    lo_text = tokens[0].substr(0, tokens[0].find(':'));
+    hi_text = tokens[0].substr(tokens[0].find(':') + 1);
+  } else if (tokens.size() == 2) {
+    lo_text = tokens[0];
+    hi_text = tokens[1];
+  }
+  auto number = [](const std::string& t, double& v) {
+    char* end = nullptr;
+    v = std::strtod(t.c_str(), &end);
+    return !t.empty() && end == t.c_str() + t.size() && std::isfinite(v) && std::abs(v) <= 1000;
+  };
+  double lo = 0, hi = 0;
+  if (!number(lo_text, lo) || !number(hi_text, hi) || !(hi > lo)) {
+    std::string given;
+    for (const auto& t : tokens) given += (given.empty() ? "" : " ") + t;
+    throw InputError(flag + ": malformed range " + quote_input(given) +
+                     " (expected lo:hi or lo hi with lo < hi, finite, within [-1000, 1000])");
+  }
+  return std::pair{lo, hi};
+}
 
 }  // namespace hopper::cli

@@ -4,7 +4,10 @@
 // is one line naming the option ("--hops: must be an integer in [1, 100000] (got '0')").
 // Non-finite numbers (nan, inf) never pass.
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace hopper::cli {
 
@@ -12,9 +15,18 @@ namespace hopper::cli {
 CLI::Validator integer_in(long long lo, long long hi, long long multiple_of = 1);
 /// A finite number in [lo, hi], or (lo, hi] with `open_low`.
 CLI::Validator number_in(double lo, double hi, bool open_low = false);
+/// Each value of a range option (range_option below): a number, or both of "lo:hi", in
+/// [lo, hi] (or (lo, hi] with `open_low`).
+CLI::Validator range_values_in(double lo, double hi, bool open_low = false);
 /// Seeds: an integer in [0, 4294967295] (the same range for every command).
 CLI::Validator seed_range();
 
 constexpr unsigned long long kMaxSeed = 4294967295ULL;
+
+/// A range option, the same spelling for every command: "lo:hi" or two values "lo hi"
+/// (attach with ->expected(1, 2)); finite, lo < hi, |lo| and |hi| at most 1000. No tokens:
+/// nullopt. Throws InputError naming `flag`.
+std::optional<std::pair<double, double>> range_option(const std::vector<std::string>& tokens,
+                                                      const std::string& flag);
 
 }  // namespace hopper::cli

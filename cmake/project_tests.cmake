@@ -32,8 +32,10 @@ if(HOPPER_SANITIZE_TEST)
            COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_BINARY_DIR}/asan -DGENERATOR=${CMAKE_GENERATOR}
                    -DJOBS=${HOPPER_JOBS} -P ${CMAKE_SOURCE_DIR}/cmake/sanitize_test.cmake)
+  # COST: the longest test starts first, also on a fresh clone with no timing record of its
+  # own (ctest would otherwise start it in declaration order, late, and wait for it alone).
   set_tests_properties(sanitize.cli_and_hostile_tests_asan_ubsan PROPERTIES
-                       LABELS sanitize TIMEOUT 3600)
+                       LABELS sanitize TIMEOUT 3600 COST 100000)
 endif()
 # The README's tables are generated from results/ (scripts/update_readme.py): fail when the
 # committed README and the committed results disagree.

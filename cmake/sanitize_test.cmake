@@ -4,11 +4,25 @@
 # hopper_cli_tests -- then the CLI and hostile-input tests run against that instrumented CLI.
 # Any sanitizer report fails the run: it exits the child with 86 and adds stderr lines, which
 # the tests' exit-code and one-line assertions catch; the test binary itself is instrumented
-# too. The libraries build as unity TUs (16 sources each): the heavy Boost/pagmo headers are
-# parsed once per batch, halving the cold build. -O0 rather than -O1: the cold build is what
-# a fresh clone pays, and on 2 cores it takes 3.7 min at -O0 against 5.7 at -O1, while the
-# instrumented tests run 52 s instead of 19 (docs/robustness.md, "The sanitizer job").
+# too. Every target builds as unity TUs (16 sources each): the heavy Boost/pagmo/CLI11/JSON
+# headers are parsed and their templates instantiated once per batch, not once per file --
+# the 26 command-line sources alone took ~25 s each at -O0 with the sanitizers. Ninja (when
+# present) builds the layers side by side where make builds one target after another; on 2
+# cores the cold build went from ~8 to ~4.4 min (docs/robustness.md, "The sanitizer job").
+# -O0 rather than -O1: the cold build is what a fresh clone pays, and -O1 costs more to
+# build than it saves in the instrumented tests.
 # Incremental: a second run only rebuilds what changed (and ccache serves the rest).
+find_program(NINJA_PROGRAM ninja)
+if(NINJA_PROGRAM)
+  set(GENERATOR Ninja)
+endif()
+# A tree configured with another generator cannot be reconfigured: start it again.
+if(EXISTS ${WORK_DIR}/CMakeCache.txt)
+  file(STRINGS ${WORK_DIR}/CMakeCache.txt cached REGEX "^CMAKE_GENERATOR:INTERNAL=")
+  if(NOT cached STREQUAL "CMAKE_GENERATOR:INTERNAL=${GENERATOR}")
+    file(REMOVE_RECURSE ${WORK_DIR})
+  endif()
+endif()
 set(flags "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O0")
 execute_process(
   COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config
+packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libboost-dev libboost-math-dev
           libnlopt-cxx-dev libnlopt-dev libpagmo-dev libtbb-dev
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev

@@ -44,7 +44,8 @@ def table2(controller):
     path = os.path.join(ROOT, "results", "table2.csv")
     cells = {}
     with open(path, newline="") as f:
-        for row in csv.DictReader(f):
+        # hopper's CSVs start with a "# units:" line (src/common/csv.cpp).
+        for row in csv.DictReader(line for line in f if not line.startswith("#")):
             if row["controller"] != controller:
                 continue
             text = fmt(float(row["value"])) if row["value"] else "–"

@@ -174,9 +174,11 @@ TEST(CliSimulate, WritesTidyCsv) {
   EXPECT_EQ(j["hops"].get<int>(), 3);
   EXPECT_EQ(j["status"].get<std::string>(), "apex");
   std::ifstream in(csv);
-  std::string header;
+  std::string units, header;
+  std::getline(in, units);
   std::getline(in, header);
-  EXPECT_EQ(header, "t_s,y_m,ydot_mps,ta_s,a,force_N,phase");
+  EXPECT_EQ(units, "# units: t=s, y=m, ydot=m/s, ta=s, a=1, force=N, phase=-");
+  EXPECT_EQ(header, "t,y,ydot,ta,a,force,phase");
   int rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;
   EXPECT_EQ(rows, j["rows"].get<int>());
@@ -191,8 +193,10 @@ TEST(CliSimulate, WritesToDevicesDirectly) {
   EXPECT_EQ(nlohmann::json::parse(null_run.out)["rows"].get<int>(), 5);
   const RunResult stdout_run = run("-q simulate --hops 2 --apex-only --out /dev/stdout");
   ASSERT_EQ(stdout_run.status, 0) << stdout_run.err;
-  EXPECT_EQ(stdout_run.out.substr(0, stdout_run.out.find('\n')), "hop,t_s,y_m,period_s,status");
-  EXPECT_EQ(std::count(stdout_run.out.begin(), stdout_run.out.end(), '\n'), 3);
+  EXPECT_EQ(stdout_run.out.substr(0, stdout_run.out.find('\n')),
+            "# units: hop=-, t=s, y=m, period=s, status=-");
+  EXPECT_NE(stdout_run.out.find("\nhop,t,y,period,status\n"), std::string::npos);
+  EXPECT_EQ(std::count(stdout_run.out.begin(), stdout_run.out.end(), '\n'), 4);
 }
 
 // `hopper` delegates the GA-backed commands to `hopper-search` beside it (apps/main.cpp):

@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "hopper/activation/symmetric_design.hpp"
@@ -43,6 +45,11 @@ std::string fresh_dir(const std::string& name) {
 
 const std::string kActivations = std::string(HOPPER_SOURCE_DIR) + "/results/activations";
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 }  // namespace
 
 TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
@@ -67,8 +74,10 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
     EXPECT_FALSE(fs::exists(dir + "/" + f + ".tmp")) << f;
   }
   std::ifstream csv(dir + "/table2.csv");
-  std::string header;
+  std::string units, header;
+  std::getline(csv, units);
   std::getline(csv, header);
+  EXPECT_EQ(units.rfind("# units: rank=-, system=-,", 0), 0u) << units;
   EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference,limited_by_box");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
@@ -144,11 +153,13 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
   EXPECT_NE(err.find("--only names LIM2_verified, which --no-lim does not compute"),
             std::string::npos)
       << err;
-  const std::string plain = ::testing::TempDir() + "plain_profile.csv";
-  std::ofstream(plain) << "t_s,a\n0,0.5\n0.5,0.5\n";
-  EXPECT_EQ(run_cli("compare --no-lim --activation " + plain + " --out-dir " + dir, nullptr, &err),
+  // A JSON profile records its system: --systems must select it.
+  const std::string hill = kActivations + "/asym_hill-hill.json";
+  EXPECT_EQ(run_cli("compare --no-lim --systems constant-linear --activation " + hill +
+                        " --out-dir " + dir,
+                    nullptr, &err),
             2);
-  EXPECT_NE(err.find("a CSV profile has no system; name exactly one with --systems"),
+  EXPECT_NE(err.find("records the system hill-hill, which --systems does not select"),
             std::string::npos)
       << err;
   EXPECT_EQ(run_cli("compare --systems quadratic-linear --out-dir " + dir, nullptr, &err), 2);
@@ -164,6 +175,25 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
                      "not writable"),
             std::string::npos)
       << err;
+}
+
+// A CSV holds a(t) only: it is scored on every selected system and ranked within each.
+TEST(CompareCli, ACsvProfileIsScoredOnEachSelectedSystem) {
+  const std::string plain = ::testing::TempDir() + "compare_each_system.csv";
+  std::ofstream(plain) << "t_s,a\n0,0.2\n0.1,0.9\n0.2,0.2\n0.4,0.1\n";
+  std::string out, err;
+  ASSERT_EQ(run_cli("compare --json --no-files --no-lim --no-asymmetric --systems "
+                    "hill-hill,constant-linear --activation " +
+                        plain,
+                    &out, &err),
+            0)
+      << err;
+  const auto doc = nlohmann::json::parse(out);
+  std::set<std::string> systems_of_file;
+  for (const auto& c : doc["controllers"]) {
+    if (c["controller"] == "compare_each_system.csv") systems_of_file.insert(c["system"]);
+  }
+  EXPECT_EQ(systems_of_file, (std::set<std::string>{"hill-hill", "constant-linear"})) << out;
 }
 
 TEST(CompareCli, ControllersSelectTheRobustAndPaperMatchedBaselines) {
@@ -191,6 +221,47 @@ TEST(CompareCli, ControllersSelectTheRobustAndPaperMatchedBaselines) {
   EXPECT_NE(err.find("unknown controller 'bogus' (known: sym asym robust paper)"),
             std::string::npos)
       << err;
+}
+
+// A user's own profile: figs. 5-10 beside the a_S of its system, no paper controllers and
+// no fig. 11; the fixed point drawn is the one `analyze` finds (an independent route).
+TEST(FiguresCli, OwnProfileIsDrawnBesideTheSymmetricControllerOfItsSystem) {
+  const std::string dir = fresh_dir("figures_own");
+  const std::string profile = kActivations + "/asym_hill-hill.json";
+  std::string out, err;
+  ASSERT_EQ(run_cli("figures -q --no-render --out-dir " + dir + " --activation " + profile, nullptr,
+                    &err),
+            0)
+      << err;
+  for (const char* kind : {"cycle", "returnmap", "fixedpoints", "loop"}) {
+    EXPECT_TRUE(fs::exists(dir + "/data/" + kind + "_hill-hill_own0.csv")) << kind;
+    EXPECT_TRUE(fs::exists(dir + "/data/" + kind + "_hill-hill_own0_sym.csv")) << kind;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/data/cycle_constant-linear_sym.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/fig11_pareto.gp"));
+  EXPECT_TRUE(fs::exists(dir + "/fig10_lim2_trajectories.gp"));
+  const auto manifest = nlohmann::json::parse(read_text(dir + "/manifest.json"));
+  EXPECT_EQ(manifest["profiles"][0]["file"], profile);
+  EXPECT_EQ(read_text(dir + "/data/lim_projection_legend.txt"),
+            "0: a_S hill-hill\n1: asym_hill-hill.json hill-hill\n");
+
+  ASSERT_EQ(run_cli("analyze --json --activation " + profile, &out, &err), 0) << err;
+  const double y_star = nlohmann::json::parse(out)["y_max"].get<double>();
+  std::istringstream fixed(read_text(dir + "/data/fixedpoints_hill-hill_own0.csv"));
+  std::string line;
+  std::getline(fixed, line);  // units
+  std::getline(fixed, line);  // header
+  bool found = false;
+  while (std::getline(fixed, line)) found |= std::abs(std::stod(line) - y_star) < 1e-8;
+  EXPECT_TRUE(found) << "y* = " << y_star << " not among the drawn fixed points";
+
+  // A profile with no periodic orbit has nothing to draw: a computation error, exit 1.
+  const std::string flat = ::testing::TempDir() + "figures_flat.csv";
+  std::ofstream(flat) << "t_s,a\n0,0\n0.5,0\n";
+  EXPECT_EQ(run_cli("figures -q --no-render --out-dir " + dir + "_flat --activation " + flat,
+                    nullptr, &err),
+            1);
+  EXPECT_NE(err.find("figures_flat.csv: no periodic orbit"), std::string::npos) << err;
 }
 
 TEST(FiguresCli, WritesDataAndNonEmptyImages) {

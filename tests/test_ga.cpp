@@ -252,10 +252,14 @@ TEST(Ga, ParetoFrontIsNonDominatedAndWritten) {
   const std::string path = ::testing::TempDir() + "hopper_pareto_test.csv";
   write_pareto_csv(path, pr);
   std::ifstream in(path);
-  std::string header;
+  std::string units, header;
+  std::getline(in, units);
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("y_max_m,frequency_Hz,period_s,floquet,C_EL,W_CE_J,P_H,", 0), 0u)
-      << header;
+  // One name per quantity: the measure keys of the JSON, units on the line before.
+  EXPECT_EQ(units.rfind("# units: y_max=m, frequency=Hz, period=s, floquet=1, C_EL=1, W_CE=J,", 0),
+            0u)
+      << units;
+  EXPECT_EQ(header.rfind("y_max,frequency,period,floquet,C_EL,W_CE,P_H,", 0), 0u) << header;
   EXPECT_NE(header.find("node_11"), std::string::npos);
   int rows = 0;
   for (std::string line; std::getline(in, line);) ++rows;

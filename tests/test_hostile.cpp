@@ -871,7 +871,8 @@ TEST_F(Scratch, ResumeWithoutJournalStartsFreshAndAJournalIsNeverTruncated) {
       << fresh.err;
   EXPECT_EQ(fresh.err.find("[error]"), std::string::npos) << fresh.err;
   const std::string csv = read_file(dir_ + "/s.csv");
-  EXPECT_EQ(csv.rfind("point,Fmax,", 0), 0u) << csv;
+  EXPECT_EQ(csv.rfind("# units: point=-, Fmax=N,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\npoint,Fmax,"), std::string::npos) << csv;
   for (const char* point : {"\n0,2000,", "\n1,2500,", "\n2,3000,"})
     EXPECT_NE(csv.find(point), std::string::npos) << csv;
 

@@ -100,7 +100,7 @@ TEST(ActivationCsv, AcceptsAByteOrderMark) {
 TEST(ActivationCsv, TimesTooCloseAreRefused) {
   // Found by fuzzing: points 1e-312 s apart made the PCHIP slopes overflow to a NaN activation.
   EXPECT_EQ(error_of([&] { parse_activation_csv("a,t_s\n0.1,0\n0.2,1e-312\n", "c.csv"); }),
-            "c.csv:3: times must increase by at least 1e-9 s (t_s = 1e-312 after 0)");
+            "c.csv:3: times must increase by at least 1e-9 s (t = 1e-312 after 0)");
   EXPECT_THROW(TabulatedProfile({0.0, 1e-12}, {0.1, 0.2}, Interpolation::pchip), InputError);
   EXPECT_THROW(NodalProfile({0.1, 0.2}, 1e-300), InputError);
 }
@@ -112,7 +112,7 @@ TEST(ActivationCsv, GarbageIsClippedInTheMessage) {
   EXPECT_EQ(e.rfind("g.csv:1: line longer than 4096 bytes", 0), 0u) << e;
   EXPECT_LT(e.size(), 200u) << e;
   const std::string header = error_of([&] { parse_activation_csv("\x01\x02zz\nq", "h.csv"); });
-  EXPECT_EQ(header, "h.csv:1: the header must name the columns t_s and a (found '\\x01\\x02zz')");
+  EXPECT_EQ(header, "h.csv:1: the header must name the columns t and a (found '\\x01\\x02zz')");
 }
 
 }  // namespace

@@ -184,10 +184,14 @@ TEST(LimHistory, MonotoneAndWritable) {
   r.write_history_csv(path);
   std::FILE* f = std::fopen(path.c_str(), "r");
   ASSERT_NE(f, nullptr);
-  char line[128] = {0};
+  char line[256] = {0};
+  ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
+  EXPECT_EQ(std::string(line),
+            "# units: iteration=-, R=1, fate=-, samples=-, start_y=m, start_ta=s, "
+            "start_ydot=m/s\n");
   ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
   std::fclose(f);
-  EXPECT_EQ(std::string(line), "iteration,R,fate,samples,y0_m,ta0_s,ydot0_mps\n");
+  EXPECT_EQ(std::string(line), "iteration,R,fate,samples,start_y,start_ta,start_ydot\n");
   EXPECT_THROW(r.write_history_csv("/nonexistent-dir/x.csv"), InputError);
 }
 

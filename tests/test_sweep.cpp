@@ -78,6 +78,7 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.front() == '#') continue;  // the units line
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
@@ -155,7 +156,7 @@ TEST(SweepCli, ValuesEqualTheAnalysisCommandsAtThreeGridPoints) {
       const std::string profile = temp("aS_" + point + ".json");
       ASSERT_EQ(run_hopper("-q symmetric" + params + " --out " + profile).status, 0);
       const auto j =
-          run_hopper_json("analyze --activation " + profile + " --y0 " + row[col("y_fixed_m")]);
+          run_hopper_json("analyze --activation " + profile + " --y0 " + row[col("y_star")]);
       for (const char* key : {"y_max", "frequency", "floquet", "W_CE", "P_H", "P_W"})
         EXPECT_NEAR(std::stod(row[col(key)]), j[key].get<double>(),
                     1e-9 * std::max(1.0, std::abs(j[key].get<double>())))
@@ -461,7 +462,7 @@ TEST(ContinueCli, FoldsOfTwoSystemsAndTwoParametersShowInTheReturnMap) {
     ASSERT_GE(j["bifurcations"].size(), 1u) << c.system;
     const auto& fold = j["bifurcations"][0];
     ASSERT_EQ(fold["type"], "fold");
-    const double p = fold["value"].get<double>(), y = fold["y_m"].get<double>();
+    const double p = fold["value"].get<double>(), y = fold["y_star"].get<double>();
     EXPECT_LE(std::abs(fold["floquet"].get<double>() - 1.0), 0.01);
     const std::string profile = temp("frozen.json");
     ASSERT_EQ(run_hopper("-q symmetric " + c.system + " --out " + profile).status, 0);
@@ -567,6 +568,6 @@ TEST(ContinueCli, LimAlongTheBranchAndTheFigureFiles) {
   EXPECT_GT(stable, 3);
   EXPECT_EQ(with_lim, stable);
   EXPECT_TRUE(std::ifstream(dir + "/bifurcation_constant-linear_Fmax.gp").good());
-  EXPECT_NE(read_file(csv).find("branch,point,Fmax,y_m,floquet,period_s,stable,LIM1"),
+  EXPECT_NE(read_file(csv).find("\nbranch,point,Fmax,y_star,floquet,period,stable,LIM1"),
             std::string::npos);
 }

@@ -19,7 +19,7 @@ for ax, (fv, fl) in zip(axes.flat, [(v, l) for v in ("linear", "hill")
     l0 = s.parameters["l0"]
     for profile, style, label in [(sym, "-", "$a_S$"), (asym, "--", "$a_H$")]:
         r = hopper.return_map(s, profile, lo=l0 + 1e-4, hi=profile.start_height + 0.1, n=300)
-        ax.plot(r["y0_m"], r["next_apex_m"], style, label=label)
+        ax.plot(r["y"], r["next_apex"], style, label=label)
         for fp in r["fixed_points"]:
             c = "blue" if fp["stable"] else "red"
             ax.plot(fp["y"], fp["y"], "o", color=c, mfc=c if fp["stable"] else "none")

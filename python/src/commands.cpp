@@ -141,9 +141,9 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
     period[i] = r.ok ? r.period : nan;
     status[i] = to_string(r.status);
   }
-  d["y0_m"] = to_array(scan.y0);
-  d["next_apex_m"] = to_array(next);
-  d["period_s"] = to_array(period);
+  d["y"] = to_array(scan.y0);
+  d["next_apex"] = to_array(next);
+  d["period"] = to_array(period);
   d["status"] = strings_array(status);
   return d;
 }
@@ -201,12 +201,12 @@ class ArraySink : public TrajectorySink {
   }
   long rows() const { return static_cast<long>(t_.size()); }
   void into(py::dict& d) const {
-    d["t_s"] = to_array(t_);
-    d["y_m"] = to_array(y_);
-    d["ydot_mps"] = to_array(ydot_);
-    d["ta_s"] = to_array(ta_);
+    d["t"] = to_array(t_);
+    d["y"] = to_array(y_);
+    d["ydot"] = to_array(ydot_);
+    d["ta"] = to_array(ta_);
     d["a"] = to_array(a_);
-    d["force_N"] = to_array(force_);
+    d["force"] = to_array(force_);
     d["phase"] = strings_array(phase_);
   }
 
@@ -325,10 +325,10 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
     ta[i] = h.start[1];
     ydot[i] = h.start[2];
   }
-  d["history"] =
-      py::dict("iteration"_a = to_int_array(iteration), "R"_a = to_array(R),
-               "fate"_a = strings_array(fate), "samples"_a = to_int_array(samples),
-               "y0_m"_a = to_array(y), "ta0_s"_a = to_array(ta), "ydot0_mps"_a = to_array(ydot));
+  d["history"] = py::dict("iteration"_a = to_int_array(iteration), "R"_a = to_array(R),
+                          "fate"_a = strings_array(fate), "samples"_a = to_int_array(samples),
+                          "start_y"_a = to_array(y), "start_ta"_a = to_array(ta),
+                          "start_ydot"_a = to_array(ydot));
   return d;
 }
 
@@ -453,11 +453,11 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
         v_axis[static_cast<std::size_t>(j)] = opt.plane == BasinPlane::y_ydot ? p.ydot : p.ta;
     }
   }
-  d["y_m"] = to_array(y_axis);
-  d[opt.plane == BasinPlane::y_ydot ? "ydot_mps" : "ta_s"] = to_array(v_axis);
+  d["y"] = to_array(y_axis);
+  d[opt.plane == BasinPlane::y_ydot ? "ydot" : "ta"] = to_array(v_axis);
   d["converged"] = conv;
   d["hops"] = hop_count;
-  d["reason"] = strings_array(reason).attr("reshape")(rows, cols);
+  d["fate"] = strings_array(reason).attr("reshape")(rows, cols);
   return d;
 }
 
@@ -727,8 +727,8 @@ Parameters
   n      : grid points, 2 .. 1e6
 
 Returns a dict with the CLI's keys controller, range [m], points, fixed_points (list of
-{y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y0_m, next_apex_m
-(NaN where no next apex was reached), period_s, status ("apex", "fell", "stuck_in_stance",
+{y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y, next_apex
+(NaN where no next apex was reached), period, status ("apex", "fell", "stuck_in_stance",
 "integration_failure").
 )doc");
 
@@ -761,9 +761,9 @@ Parameters
   max_stance_time : a stance longer than this [s] ends the run as stuck_in_stance
   y0     : start apex height [m] (default: the profile's orbit, else l0 + 0.08 m)
 
-Returns a dict with the CLI's summary keys (controller, system, start, hops, status, time_s,
-apex_heights_m, rows) and the trajectory as NumPy arrays t_s [s], y_m [m] (height = muscle
-length), ydot_mps [m/s] (> 0 upward), ta_s [s] (controller time), a [1], force_N [N] and
+Returns a dict with the CLI's summary keys (controller, system, start, hops, status, time [s],
+apex_heights [m], rows) and the trajectory as NumPy arrays t [s], y [m] (height = muscle
+length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and
 phase ("flight_up", "flight_down", "stance"). A run that falls or sticks is a result
 (status says why), not an error; more than 1e7 samples raise ValueError.
 )doc");
@@ -787,8 +787,8 @@ Parameters
 Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
 y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged closer than
 its edge: the value is the box's, an upper estimate of nothing; see verified_lim), trajectories, converging_trajectories, apex_returns,
-converging_cells, diverging_cells, cells, seed, scheme, closest_diverging {y_m, ta_s,
-ydot_mps}) and "history": NumPy arrays iteration, R, fate, samples, y0_m, ta0_s, ydot0_mps.
+converging_cells, diverging_cells, cells, seed, scheme, closest_diverging {y [m], ta [s],
+ydot [m/s]}) and "history": NumPy arrays iteration, R, fate, samples, start_y, start_ta, start_ydot.
 The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library polls it.
 )doc");
 
@@ -805,7 +805,7 @@ Parameters
 
 Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
 R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
-y_m, ta_s, ydot_mps, distance, fate, first_apex_m}, section_bound, section {lower_m, upper_m,
+y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
 radius, contraction_radius, jumps}, resolution, samples, apex_returns).
 )doc");
 
@@ -825,10 +825,10 @@ Parameters
   hops    : hops per trajectory before it counts as diverging
 
 Returns a dict with the CLI's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
-converging_points, points, apex_returns, neighbourhood_m, threads, closest_nonconverging,
-interval for plane y) and NumPy arrays: axes y_m (nx) and ta_s or ydot_mps (ny); converged
-(ny, nx) bool, hops (ny, nx) int, reason (ny, nx) str, where [j, i] is the start
-(y_m[i], second axis[j]) (plane y: ny = 1, ta_s = [0]). The same points as the CSV of
+converging_points, points, apex_returns, neighbourhood [m], threads, closest_nonconverging,
+interval for plane y) and NumPy arrays: axes y [m] (nx) and ta [s] or ydot [m/s] (ny);
+converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is the start
+(y[i], second axis[j]) (plane y: ny = 1, ta = [0]). The same points as the CSV of
 `hopper basin --out`. The GIL is released; Ctrl-C stops the call once the library polls it.
 )doc");
 

@@ -68,7 +68,7 @@ def test_analyze_takes_a_path_and_lim(hill):
 
 def test_return_map_arrays_and_fixed_points(hill, hill_design):
     r = hopper.return_map(hill, hill_design["profile"], n=60)
-    y, p = r["y0_m"], r["next_apex_m"]
+    y, p = r["y"], r["next_apex"]
     assert y.shape == (60,) and p.shape == (60,) and r["status"].shape == (60,)
     assert r["points"] == 60 and y[0] == pytest.approx(r["range"][0])
     assert np.all(np.diff(y) > 0)
@@ -81,18 +81,18 @@ def test_return_map_arrays_and_fixed_points(hill, hill_design):
 
 def test_simulate_arrays_have_the_csv_columns(hill, hill_design):
     r = hopper.simulate(hill, hill_design["profile"], hops=3, dt=1e-3)
-    cols = ["t_s", "y_m", "ydot_mps", "ta_s", "a", "force_N", "phase"]
-    n = len(r["t_s"])
+    cols = ["t", "y", "ydot", "ta", "a", "force", "phase"]
+    n = len(r["t"])
     assert n == r["rows"] and n > 1000
     for c in cols:
         assert len(r[c]) == n, c
     assert set(np.unique(r["phase"])) == {"flight_up", "flight_down", "stance"}
     assert r["status"] == "apex" and r["hops"] == 3
-    assert np.all(np.diff(r["t_s"]) >= 0)
+    assert np.all(np.diff(r["t"]) >= 0)
     assert np.all((r["a"] >= 0) & (r["a"] <= 1))
     stance = r["phase"] == "stance"
-    assert np.all(r["y_m"][stance] <= 1.0 + 1e-9)  # l0 = 1 m
-    assert r["apex_heights_m"] == pytest.approx([hill_design["y_max"]] * 3, abs=1e-8)
+    assert np.all(r["y"][stance] <= 1.0 + 1e-9)  # l0 = 1 m
+    assert r["apex_heights"] == pytest.approx([hill_design["y_max"]] * 3, abs=1e-8)
     # From a state that cannot hop: a result saying why, not an error.
     fell = hopper.simulate(hill, hopper.constant(0.0), hops=2, start=(1.2, 0, 0))
     assert fell["status"] == "fell"
@@ -107,17 +107,17 @@ def test_lim_history_arrays(hill, hill_design):
     assert len(h["R"]) == 60 and list(h["iteration"]) == list(range(1, 61))
     assert h["R"][-1] == pytest.approx(r["LIM2"])
     assert seen == list(range(1, 61))
-    assert set(h).issuperset({"fate", "samples", "y0_m", "ta0_s", "ydot0_mps"})
+    assert set(h).issuperset({"fate", "samples", "start_y", "start_ta", "start_ydot"})
 
 
 def test_basin_is_a_2d_array_with_axes(hill, hill_design):
     r = hopper.basin(hill, hill_design["profile"], plane="y-ta", grid=(9, 7), threads=2)
     assert r["converged"].shape == (7, 9) and r["converged"].dtype == bool
-    assert r["hops"].shape == (7, 9) and r["reason"].shape == (7, 9)
-    assert len(r["y_m"]) == 9 and len(r["ta_s"]) == 7
-    assert r["ta_s"][0] == pytest.approx(-2.01) and r["ta_s"][-1] == pytest.approx(2.01)
+    assert r["hops"].shape == (7, 9) and r["fate"].shape == (7, 9)
+    assert len(r["y"]) == 9 and len(r["ta"]) == 7
+    assert r["ta"][0] == pytest.approx(-2.01) and r["ta"][-1] == pytest.approx(2.01)
     assert int(r["converged"].sum()) == r["converging_points"]
-    assert np.all((r["reason"] == "converged") == r["converged"])
+    assert np.all((r["fate"] == "converged") == r["converged"])
     one = hopper.basin(hill, hill_design["profile"], plane="y", grid=15)
     assert one["converged"].shape == (1, 15) and "interval" in one
 
@@ -233,10 +233,10 @@ def test_profiles_pickle_and_cross_processes(hill):
 def test_apex_map_is_the_return_map_at_given_heights(hill):
     profile = hopper.symmetric(hill)["profile"]
     scan = hopper.return_map(hill, profile, lo=1.02, hi=1.12, n=11)
-    ys = scan["y0_m"]
-    np.testing.assert_array_equal(hopper.apex_map(hill, profile, y=ys), scan["next_apex_m"])
+    ys = scan["y"]
+    np.testing.assert_array_equal(hopper.apex_map(hill, profile, y=ys), scan["next_apex"])
     one = hopper.apex_map(hill, profile, y=float(ys[3]))
-    assert isinstance(one, float) and one == scan["next_apex_m"][3]
+    assert isinstance(one, float) and one == scan["next_apex"][3]
     assert np.isnan(hopper.apex_map(hill, profile, y=0.99))  # at or below l0: no apex
     with pytest.raises(ValueError):
         hopper.apex_map(hill, profile, y=[[1.05]])

@@ -25,8 +25,9 @@ def cli_system(name):
 
 
 def read_csv(path):
+    """A CSV of hopper: the "# units:" line first, then the header and the records."""
     with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def column(rows, key):
@@ -101,9 +102,9 @@ def test_return_map_matches_the_cli_and_its_csv(tmp_path):
     assert py["fixed_points"][0]["y"] == pytest.approx(1.0279, abs=1e-4)
     rows = read_csv(out)
     assert len(rows) == 80
-    np.testing.assert_allclose(py["y0_m"], column(rows, "y0_m"), rtol=1e-11)
-    np.testing.assert_allclose(py["next_apex_m"], column(rows, "next_apex_m"), rtol=1e-11)
-    np.testing.assert_allclose(py["period_s"], column(rows, "period_s"), rtol=1e-11)
+    np.testing.assert_allclose(py["y"], column(rows, "y"), rtol=1e-11)
+    np.testing.assert_allclose(py["next_apex"], column(rows, "next_apex"), rtol=1e-11)
+    np.testing.assert_allclose(py["period"], column(rows, "period"), rtol=1e-11)
     assert list(py["status"]) == [r["status"] for r in rows]
 
 
@@ -115,8 +116,8 @@ def test_simulate_matches_the_cli_csv(tmp_path):
     py = hopper.simulate(hopper.System("linear", "hill"), hops=3, dt=2e-3, start=(1.1, -0.5, 0.05))
     assert_same(py, cli, skip=("out",))
     rows = read_csv(out)
-    assert len(rows) == len(py["t_s"]) == py["rows"]
-    for key in ("t_s", "y_m", "ydot_mps", "ta_s", "a", "force_N"):
+    assert len(rows) == len(py["t"]) == py["rows"]
+    for key in ("t", "y", "ydot", "ta", "a", "force"):
         np.testing.assert_allclose(py[key], column(rows, key), rtol=1e-9, atol=1e-9, err_msg=key)
     assert list(py["phase"]) == [r["phase"] for r in rows]
 
@@ -132,7 +133,7 @@ def test_lim_matches_the_cli_and_its_history(tmp_path):
     h = py["history"]
     assert len(rows) == len(h["R"]) == 80
     np.testing.assert_allclose(h["R"], column(rows, "R"), rtol=1e-9)
-    for key in ("y0_m", "ta0_s", "ydot0_mps"):
+    for key in ("start_y", "start_ta", "start_ydot"):
         np.testing.assert_allclose(h[key], column(rows, key), rtol=1e-9, atol=1e-9)
     assert list(h["fate"]) == [r["fate"] for r in rows]
     assert list(h["samples"]) == [int(r["samples"]) for r in rows]
@@ -162,16 +163,16 @@ def test_basin_array_equals_the_cli_csv(tmp_path, plane, grid, cli_grid):
     rows = read_csv(out)
     ny, nx = py["converged"].shape
     assert len(rows) == nx * ny
-    second = "ydot_mps" if plane == "y-ydot" else "ta_s"
+    second = "ydot" if plane == "y-ydot" else "ta"
     conv = np.array([int(r["converged"]) for r in rows], dtype=bool).reshape(ny, nx)
     hops = np.array([int(r["hops"]) for r in rows]).reshape(ny, nx)
-    reason = np.array([r["reason"] for r in rows]).reshape(ny, nx)
+    fate = np.array([r["fate"] for r in rows]).reshape(ny, nx)
     np.testing.assert_array_equal(py["converged"], conv)
     np.testing.assert_array_equal(py["hops"], hops)
-    np.testing.assert_array_equal(py["reason"], reason)
-    ys = column(rows, "y_m").reshape(ny, nx)
+    np.testing.assert_array_equal(py["fate"], fate)
+    ys = column(rows, "y").reshape(ny, nx)
     vs = column(rows, second).reshape(ny, nx)
-    np.testing.assert_allclose(ys, np.broadcast_to(py["y_m"], (ny, nx)), rtol=1e-9)
+    np.testing.assert_allclose(ys, np.broadcast_to(py["y"], (ny, nx)), rtol=1e-9)
     np.testing.assert_allclose(vs, np.broadcast_to(py[second][:, None], (ny, nx)), rtol=1e-9,
                                atol=1e-12)
 
@@ -201,10 +202,9 @@ def test_pareto_front_equals_the_cli_csv(tmp_path):
     rows = read_csv(front)
     f = py["front"]
     assert len(rows) == len(f["P_H"]) == len(py["profiles"]) > 0
-    for key, col in [("P_H", "P_H"), ("W_CE", "W_CE_J"), ("y_max", "y_max_m"),
-                     ("frequency", "frequency_Hz"), ("period", "period_s"),
-                     ("floquet", "floquet"), ("C_EL", "C_EL"), ("P_W", "P_W")]:
-        np.testing.assert_allclose(f[key], column(rows, col), rtol=1e-9, atol=1e-12,
+    # One name per quantity: the CSV's columns are the JSON's keys.
+    for key in ("P_H", "W_CE", "y_max", "frequency", "period", "floquet", "C_EL", "P_W"):
+        np.testing.assert_allclose(f[key], column(rows, key), rtol=1e-9, atol=1e-12,
                                    err_msg=key)
     assert list(f["stable"]) == [r["stable"] == "1" for r in rows]
     nodes = np.array([[float(r["node_%d" % i]) for i in range(12)] for r in rows])

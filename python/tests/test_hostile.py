@@ -45,7 +45,7 @@ def test_simulate_start_limits_match_the_cli(hill, hill_design):
         hopper.simulate(hill, hill_design["profile"], start=(1.1, math.nan, 0))
     # Inside the ranges it runs and returns finite arrays.
     r = hopper.simulate(hill, hill_design["profile"], start=(1.1, 0.5, 0.1), hops=2)
-    assert np.all(np.isfinite(r["y_m"])) and np.all(np.isfinite(r["force_N"]))
+    assert np.all(np.isfinite(r["y"])) and np.all(np.isfinite(r["force"]))
 
 
 @pytest.mark.parametrize("v_range", [(-math.inf, 1), (0, math.nan), (-1e300, 1), (0, 1e4)])

@@ -105,12 +105,14 @@ CsvTable parse_activation_csv(std::string_view text, const std::string& source) 
     const std::vector<std::string> fields = split_fields(line);
     if (!have_header) {
       for (std::size_t i = 0; i < fields.size(); ++i) {
-        if (fields[i] == "t_s") col_t = static_cast<int>(i);
+        // "t" as every CSV of hopper's names it (a trajectory's t and a columns are a
+        // profile); "t_s", the older spelling, still read.
+        if (fields[i] == "t" || fields[i] == "t_s") col_t = static_cast<int>(i);
         if (fields[i] == "a") col_a = static_cast<int>(i);
       }
       if (col_t < 0 || col_a < 0) {
         throw fail(line_no,
-                   "the header must name the columns t_s and a (found " + quote_input(line) + ")");
+                   "the header must name the columns t and a (found " + quote_input(line) + ")");
       }
       n_cols = fields.size();
       have_header = true;
@@ -134,13 +136,13 @@ CsvTable parse_activation_csv(std::string_view text, const std::string& source) 
       }
       return v;
     };
-    const double t = number(col_t, "t_s");
+    const double t = number(col_t, "t");
     const double a = number(col_a, "a");
     if (a < 0 || a > 1) {
       throw fail(line_no, "activation a = " + short_number(a) + " is outside [0, 1]");
     }
     if (!table.t.empty() && !(t - table.t.back() >= kMinPointSpacing)) {
-      throw fail(line_no, "times must increase by at least 1e-9 s (t_s = " + short_number(t) +
+      throw fail(line_no, "times must increase by at least 1e-9 s (t = " + short_number(t) +
                               " after " + short_number(table.t.back()) + ")");
     }
     if (table.t.size() >= kMaxTablePoints)
@@ -149,7 +151,7 @@ CsvTable parse_activation_csv(std::string_view text, const std::string& source) 
     table.a.push_back(a);
   }
   if (!have_header)
-    throw InputError(source + ": empty file (a header t_s,a and data rows are needed)");
+    throw InputError(source + ": empty file (a header t,a and data rows are needed)");
   if (table.t.size() < 2) {
     throw InputError(source + ": at least two data rows are needed, found " +
                      std::to_string(table.t.size()));

@@ -9,6 +9,7 @@
 
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/atomic_file.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
@@ -182,12 +183,11 @@ void BasinOptions::validate() const {
 
 void BasinResult::write_csv(const std::string& path) const {
   AtomicFile file(path);
-  std::ostream& out = file.stream();
-  out.precision(10);
-  out << "y_m,ta_s,ydot_mps,converged,hops,reason\n";
-  for (const auto& p : points)
-    out << p.y << ',' << p.ta << ',' << p.ydot << ',' << (converged(p.fate) ? 1 : 0) << ','
-        << p.hops << ',' << to_string(p.fate) << '\n';
+  CsvWriter csv(file.stream(), {"y", "ta", "ydot", "converged", "hops", "fate"});
+  for (const auto& p : points) {
+    csv.number(p.y).number(p.ta).number(p.ydot).integer(converged(p.fate) ? 1 : 0);
+    csv.integer(p.hops).text(to_string(p.fate)).end_row();
+  }
   file.commit();
 }
 

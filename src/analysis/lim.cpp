@@ -9,6 +9,7 @@
 
 #include "hopper/analysis/lim_random.hpp"
 #include "hopper/common/atomic_file.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 
@@ -83,12 +84,12 @@ std::string LimResult::brief() const {
 
 void LimResult::write_history_csv(const std::string& path) const {
   AtomicFile file(path);
-  std::ostream& out = file.stream();
-  out.precision(10);
-  out << "iteration,R,fate,samples,y0_m,ta0_s,ydot0_mps\n";
-  for (const auto& h : history)
-    out << h.iteration << ',' << h.R << ',' << to_string(h.fate) << ',' << h.samples << ','
-        << h.start[0] << ',' << h.start[1] << ',' << h.start[2] << '\n';
+  CsvWriter csv(file.stream(),
+                {"iteration", "R", "fate", "samples", "start_y", "start_ta", "start_ydot"});
+  for (const auto& h : history) {
+    csv.integer(h.iteration).number(h.R).text(to_string(h.fate)).integer(h.samples);
+    csv.number(h.start[0]).number(h.start[1]).number(h.start[2]).end_row();
+  }
   file.commit();
 }
 

@@ -2,16 +2,16 @@
 
 #include <sstream>
 
+#include "hopper/common/csv.hpp"
+
 namespace hopper {
 
 std::string Table::to_csv() const {
   std::ostringstream os;
-  os.precision(10);
-  for (std::size_t i = 0; i < columns.size(); ++i) os << (i ? "," : "") << columns[i];
-  os << '\n';
+  CsvWriter csv(os, columns);
   for (const auto& r : rows) {
-    for (std::size_t i = 0; i < r.size(); ++i) os << (i ? "," : "") << r[i];
-    os << '\n';
+    for (double v : r) csv.number(v);
+    csv.end_row();
   }
   return os.str();
 }

@@ -29,7 +29,7 @@ TableSink<MakeRow> make_sink(Table& table, double dt, MakeRow make) {
 
 Table hop_cycle_table(const HopperModel& model, const Activation& activation, double y_star,
                       double dt) {
-  Table t{{"t_s", "y_m", "force_N", "a", "stance"}, {}};
+  Table t{{"t", "y", "force", "a", "stance"}, {}};
   auto sink =
       make_sink(t, dt, [](Table& tb, double time, const State& z, Phase ph, double a, double f) {
         tb.add({time, z.y, f, a, ph == Phase::stance ? 1.0 : 0.0});
@@ -40,7 +40,7 @@ Table hop_cycle_table(const HopperModel& model, const Activation& activation, do
 
 Table return_map_table(const HopperModel& model, const Activation& activation, double y_lo,
                        double y_hi, int points) {
-  Table t{{"y0_m", "next_apex_m"}, {}};
+  Table t{{"y", "next_apex"}, {}};
   const ReturnMapScan scan = scan_return_map(model, activation, y_lo, y_hi, points);
   for (std::size_t i = 0; i < scan.y0.size(); ++i)
     if (scan.returns[i].ok) t.add({scan.y0[i], scan.returns[i].next_apex});
@@ -49,7 +49,7 @@ Table return_map_table(const HopperModel& model, const Activation& activation, d
 
 Table fixed_point_table(const HopperModel& model, const Activation& activation, double y_lo,
                         double y_hi, int points) {
-  Table t{{"y_m", "floquet", "stable"}, {}};
+  Table t{{"y_star", "floquet", "stable"}, {}};
   for (const auto& fp : find_fixed_points(model, activation, y_lo, y_hi, points)) {
     const Monodromy m = compute_monodromy(model, activation, fp.y);
     const double mu = m.ok() ? m.floquet : fp.slope;
@@ -61,7 +61,7 @@ Table fixed_point_table(const HopperModel& model, const Activation& activation, 
 Table force_contraction_table(const HopperModel& model, const Activation& activation, double y_star,
                               double dt) {
   const double l0 = model.params().l0;
-  Table t{{"x_m", "force_N"}, {}};
+  Table t{{"contraction", "force"}, {}};
   auto sink = make_sink(t, dt, [l0](Table& tb, double, const State& z, Phase ph, double, double f) {
     if (ph == Phase::stance) tb.add({l0 - z.y, f});
   });
@@ -72,7 +72,7 @@ Table force_contraction_table(const HopperModel& model, const Activation& activa
 Table successive_loops_table(const HopperModel& model, const Activation& activation, double y_start,
                              int hops, double dt) {
   const double l0 = model.params().l0;
-  Table t{{"hop", "x_m", "force_N"}, {}};
+  Table t{{"hop", "contraction", "force"}, {}};
   State z = section_state(y_start);
   for (int h = 1; h <= hops; ++h) {
     auto sink =
@@ -88,7 +88,7 @@ Table successive_loops_table(const HopperModel& model, const Activation& activat
 
 TrajectoryTable trajectory_table(const HopperModel& model, const Activation& activation,
                                  const State& start, int hops, double dt) {
-  TrajectoryTable out{{{"t_s", "y_m", "ta_s"}, {}}, HopStatus::apex};
+  TrajectoryTable out{{{"t", "y", "ta"}, {}}, HopStatus::apex};
   auto sink =
       make_sink(out.table, dt, [](Table& tb, double time, const State& z, Phase, double, double) {
         tb.add({time, z.y, z.ta});

@@ -1,5 +1,6 @@
 #include "hopper/experiments/figure_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -34,7 +35,7 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
     const SystemSpec system{p.fl, p.fv, Parameters{}};
     Controller sym = symmetric_controller(system);
     const std::string name = sym.model->name();
-    out.push_back({name, "sym", sym, sym.start_height});
+    out.push_back({name, "sym", "a_S", sym, sym.start_height});
     const std::string file = baseline_path(options.activations_dir, p.fl, p.fv);
     if (!std::filesystem::exists(file)) {
       if (options.note) {
@@ -46,7 +47,7 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
     }
     Controller asym = baseline_controller(system, options.activations_dir);
     const FixedPoint fp = find_periodic_orbit(*asym.model, *asym.activation, asym.start_height);
-    if (fp.ok()) out.push_back({name, "asym", asym, fp.y});
+    if (fp.ok()) out.push_back({name, "asym", "a_H", asym, fp.y});
   }
   // The robust and paper-matched baselines, after the twelve (figures 5 and 11 only).
   for (const PaperSystem& p : paper_table2()) {
@@ -57,18 +58,58 @@ std::vector<FigureController> paper_controllers(const FigureSetOptions& options)
       }
       Controller c = baseline_controller(system, options.activations_dir, kind);
       const FixedPoint fp = find_periodic_orbit(*c.model, *c.activation, c.start_height);
-      if (fp.ok()) out.push_back({c.model->name(), to_string(kind), c, fp.y, false});
+      if (fp.ok()) {
+        out.push_back({c.model->name(), to_string(kind),
+                       kind == BaselineKind::robust ? "robust a_H" : "paper-matched a_H", c, fp.y,
+                       false});
+      }
     }
+  }
+  return out;
+}
+
+/// Each own controller after the a_S of its system (the same parameters): "own<k>_sym" and
+/// "own<k>". A controller without a periodic orbit has no figures to show: an input error.
+std::vector<FigureController> own_controllers(const FigureSetOptions& options) {
+  std::vector<FigureController> out;
+  for (std::size_t k = 0; k < options.own.size(); ++k) {
+    const auto& [label, ctl] = options.own[k];
+    const std::string id = "own" + std::to_string(k);
+    const std::string name = ctl.model->name();
+    Controller sym = symmetric_controller(ctl.system);
+    out.push_back({name, id + "_sym", "a_S", sym, sym.start_height});
+    const FixedPoint fp = find_periodic_orbit(*ctl.model, *ctl.activation, ctl.start_height);
+    if (!fp.ok()) {
+      throw ComputationError(label + ": " + fp.brief() + "; figures need a periodic orbit");
+    }
+    out.push_back({name, id, label, ctl, fp.y});
   }
   return out;
 }
 
 }  // namespace
 
+std::vector<FigurePanel> FigureSet::panels(bool full_only) const {
+  std::vector<FigurePanel> out;
+  for (const FigureController& c : controllers) {
+    if (full_only && !c.full) continue;
+    // Paper set: one panel per system; own set: a new panel at each a_S.
+    const bool starts_panel =
+        own_profiles
+            ? c.label == "a_S"
+            : std::none_of(out.begin(), out.end(), [&](auto& p) { return p.system == c.system; });
+    if (starts_panel) out.push_back({c.system, {}});
+    for (FigurePanel& p : out)
+      if (p.system == c.system && (!own_profiles || &p == &out.back())) p.curves.push_back(&c);
+  }
+  return out;
+}
+
 FigureSet compute_figure_set(const FigureSetOptions& options) {
   using P = FigurePolicy;
   FigureSet set;
-  set.controllers = paper_controllers(options);
+  set.own_profiles = !options.own.empty();
+  set.controllers = set.own_profiles ? own_controllers(options) : paper_controllers(options);
   auto save = [&](std::string path, Table t) {
     set.tables.emplace_back(std::move(path), std::move(t));
   };
@@ -79,7 +120,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
   };
 
   // Per controller: cycle (fig. 5), return map + fixed points (fig. 6), loop (fig. 7), LIM1-3.
-  Table lims{{"index", "y_star_m", "LIM1", "LIM2", "LIM3", "asymmetric"}, {}};
+  Table lims{{"index", "y_star", "LIM1", "LIM2", "LIM3", "asymmetric"}, {}};  // not a_S: 1
   std::vector<LimResult> lim2(set.controllers.size());
   for (std::size_t i = 0; i < set.controllers.size(); ++i) {
     const FigureController& c = set.controllers[i];
@@ -111,9 +152,9 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
       row.push_back(r.ok() ? r.lim : std::nan(""));
       if (dim == 2) lim2[i] = r;
     }
-    row.push_back(c.controller == "asym" ? 1.0 : 0.0);
+    row.push_back(c.label == "a_S" ? 0.0 : 1.0);
     lims.add(row);
-    set.lim_projection_legend += std::to_string(i) + ": " + c.controller + " " + c.system + "\n";
+    set.lim_projection_legend += std::to_string(i) + ": " + c.label + " " + c.system + "\n";
     step(c.controller + " " + c.system);
   }
   save("data/lim_projection.csv", lims);
@@ -121,6 +162,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
   // Fig. 11: per system the front of P_H against LIM2_verified (colour: W_CE) with every
   // controller marked at its verified LIM2; the paper's a_H at its printed (DynIn) LIM2.
   for (const PaperSystem& p : paper_table2()) {
+    if (set.own_profiles) break;
     const std::string name = to_string(p.fl) + "-" + to_string(p.fv);
     Table markers{{"P_H", "LIM2_verified", "marker"}, {}};
     for (std::size_t i = 0; i < set.controllers.size(); ++i) {
@@ -145,7 +187,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
     if (std::filesystem::exists(front)) {
       try {
         save("data/pareto_" + name + "_front.csv",
-             read_front_columns(front, {"P_H", "LIM2_verified", "W_CE_J"}));
+             read_front_columns(front, {"P_H", "LIM2_verified", "W_CE"}));
       } catch (const InputError& e) {  // a front written before the verified LIM
         if (options.note) options.note(std::string(e.what()) + ": fig. 11 shows markers only");
       }
@@ -158,11 +200,14 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
   step("fig. 11");
 
   // Fig. 8: hysteresis over successive cycles from a perturbed apex (constant-linear, a_H
-  // if present, as the paper).
+  // if present, as the paper; the first own controller).
   const FigureController* c8 = &set.controllers.front();
-  for (const auto& c : set.controllers)
-    if (c.system == "constant-linear" && c.controller == "asym") c8 = &c;
-  set.hysteresis_label = c8->system + " " + c8->controller;
+  for (const auto& c : set.controllers) {
+    if (set.own_profiles ? c.controller == "own0"
+                         : c.system == "constant-linear" && c.controller == "asym")
+      c8 = &c;
+  }
+  set.hysteresis_label = c8->label + " " + c8->system;
   save("data/hysteresis_above.csv",
        successive_loops_table(*c8->ctl.model, *c8->ctl.activation, c8->y_star + P::hysteresis_above,
                               P::hysteresis_hops));
@@ -171,16 +216,23 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
                               P::hysteresis_hops));
   step("fig. 8");
 
-  // Fig. 10: trajectories from inside and outside the LIM2 circle (the paper's two cases).
-  for (const auto& [system, controller] :
-       {std::pair<std::string, std::string>{"linear-hill", "sym"}, {"hill-linear", "asym"}}) {
+  // Fig. 10: trajectories from inside and outside the LIM2 circle (the paper's two cases; each
+  // own controller).
+  std::vector<std::pair<std::string, std::string>> fig10 = {{"linear-hill", "sym"},
+                                                            {"hill-linear", "asym"}};
+  if (set.own_profiles) {
+    fig10.clear();
+    for (std::size_t k = 0; k < options.own.size(); ++k)
+      fig10.emplace_back(options.own[k].second.model->name(), "own" + std::to_string(k));
+  }
+  for (const auto& [system, controller] : fig10) {
     for (std::size_t k = 0; k < set.controllers.size(); ++k) {
       const FigureController& c = set.controllers[k];
       if (c.system != system || c.controller != controller) continue;
       if (!lim2[k].ok() || !lim2[k].has_diverging) continue;
       Lim2Panel panel;
       panel.system = system;
-      panel.controller = controller;
+      panel.controller = c.label;
       panel.lim2 = lim2[k].lim;
       panel.fixed_point = lim2[k].fixed_point;
       panel.outside = lim2[k].closest_diverging;
@@ -197,7 +249,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
       panel.fate_outside = out.fate;
       save(panel.data_prefix + "_inside.csv", std::move(in.table));
       save(panel.data_prefix + "_outside.csv", std::move(out.table));
-      save(panel.data_prefix + "_starts.csv", Table{{"y_m", "ta_s", "inside"},
+      save(panel.data_prefix + "_starts.csv", Table{{"y", "ta", "inside"},
                                                     {{panel.inside[0], panel.inside[1], 1.0},
                                                      {panel.outside[0], panel.outside[1], 0.0}}});
       set.lim2_panels.push_back(panel);

@@ -8,6 +8,7 @@
 
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/common/atomic_file.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 
 namespace hopper {
@@ -102,13 +103,9 @@ std::vector<FrontOutcome> compute_fronts(const FrontSetOptions& options) {
 Table read_front_columns(const std::string& path, const std::vector<std::string>& columns) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open front file '" + path + "'");
-  std::string header;
-  std::getline(in, header);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(header);
-    for (std::string c; std::getline(ss, c, ',');) names.push_back(c);
-  }
+  const std::vector<std::string> lines = csv_data_lines(in);  // units line skipped
+  if (lines.empty()) throw InputError("front file '" + path + "' is empty");
+  const std::vector<std::string> names = csv_split(lines.front());
   std::vector<std::size_t> idx;
   for (const auto& c : columns) {
     const auto it = std::find(names.begin(), names.end(), c);
@@ -116,10 +113,8 @@ Table read_front_columns(const std::string& path, const std::vector<std::string>
     idx.push_back(static_cast<std::size_t>(it - names.begin()));
   }
   Table t{columns, {}};
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    const std::vector<std::string> cells = csv_split(lines[r]);
     std::vector<double> row;
     bool complete = true;
     for (std::size_t i : idx) {

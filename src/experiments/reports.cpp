@@ -116,8 +116,8 @@ nlohmann::json simulation_report(const Controller& c, const State& start, const 
           {"start", {{"y", start.y}, {"ydot", start.ydot}, {"ta", start.ta}}},
           {"hops", sim.hops.size()},
           {"status", to_string(sim.status)},
-          {"time_s", sim.time},
-          {"apex_heights_m", apexes},
+          {"time", sim.time},
+          {"apex_heights", apexes},
           {"rows", rows}};
 }
 
@@ -149,28 +149,32 @@ nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const Li
                            {"seed", options.seed},
                            {"scheme", to_string(options.scheme)}};
   if (r.has_diverging)
-    result["closest_diverging"] = {{"y_m", r.closest_diverging[0]},
-                                   {"ta_s", r.closest_diverging[1]},
-                                   {"ydot_mps", r.closest_diverging[2]}};
+    result["closest_diverging"] = {{"y", r.closest_diverging[0]},
+                                   {"ta", r.closest_diverging[1]},
+                                   {"ydot", r.closest_diverging[2]}};
   return result;
 }
 
 nlohmann::json witness_json(const LimWitness& w) {
-  nlohmann::json j = {{"confirmed", w.confirmed}, {"y_m", w.start[0]},
-                      {"ta_s", w.start[1]},       {"ydot_mps", w.start[2]},
+  nlohmann::json j = {{"confirmed", w.confirmed}, {"y", w.start[0]},
+                      {"ta", w.start[1]},         {"ydot", w.start[2]},
                       {"distance", w.distance},   {"fate", witness_fate(w)},
-                      {"first_apex_m", nullptr}};
-  if (w.first_hop_ok) j["first_apex_m"] = w.first_apex;
+                      {"first_apex", nullptr}};
+  if (w.first_hop_ok) j["first_apex"] = w.first_apex;
   return j;
 }
 
 nlohmann::json jumps_json(const std::vector<MapJump>& jumps) {
   nlohmann::json out = nlohmann::json::array();
   for (const MapJump& m : jumps) {
-    nlohmann::json j = {{"y_m", m.y},           {"left_m", nullptr},      {"right_m", nullptr},
-                        {"left_ok", m.left_ok}, {"right_ok", m.right_ok}, {"cause", m.cause}};
-    if (m.left_ok) j["left_m"] = m.left;
-    if (m.right_ok) j["right_m"] = m.right;
+    nlohmann::json j = {{"y", m.y},
+                        {"left", nullptr},
+                        {"right", nullptr},
+                        {"left_ok", m.left_ok},
+                        {"right_ok", m.right_ok},
+                        {"cause", m.cause}};
+    if (m.left_ok) j["left"] = m.left;
+    if (m.right_ok) j["right"] = m.right;
     out.push_back(j);
   }
   return out;
@@ -190,8 +194,8 @@ nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
                            {"witness", nullptr},
                            {"section_bound", nullptr},
                            {"section",
-                            {{"lower_m", s.lower},
-                             {"upper_m", s.upper},
+                            {{"lower", s.lower},
+                             {"upper", s.upper},
                              {"radius", s.radius},
                              {"contraction_radius", s.contraction_radius},
                              {"jumps", jumps_json(s.jumps)}}},
@@ -214,18 +218,20 @@ nlohmann::json basin_report(const Controller& c, const BasinResult& r) {
                            {"converging_points", r.converging},
                            {"points", r.points.size()},
                            {"apex_returns", r.apex_returns},
-                           {"neighbourhood_m", r.neighbourhood},
+                           {"neighbourhood", r.neighbourhood},
                            {"threads", r.threads}};
   if (!r.radius_limited_by_grid)
-    result["closest_nonconverging"] = {{"y_m", r.closest_nonconverging.y},
-                                       {"ta_s", r.closest_nonconverging.ta},
-                                       {"ydot_mps", r.closest_nonconverging.ydot},
+    result["closest_nonconverging"] = {{"y", r.closest_nonconverging.y},
+                                       {"ta", r.closest_nonconverging.ta},
+                                       {"ydot", r.closest_nonconverging.ydot},
                                        {"reason", to_string(r.closest_nonconverging.fate)}};
   if (r.has_interval)
-    result["interval"] = {
-        {"lower_m", r.interval.lower},           {"upper_m", r.interval.upper},
-        {"radius", r.interval.radius},           {"lower_limit", r.interval.lower_limit},
-        {"upper_limit", r.interval.upper_limit}, {"fixed_points_m", r.interval.fixed_points}};
+    result["interval"] = {{"lower", r.interval.lower},
+                          {"upper", r.interval.upper},
+                          {"radius", r.interval.radius},
+                          {"lower_limit", r.interval.lower_limit},
+                          {"upper_limit", r.interval.upper_limit},
+                          {"fixed_points", r.interval.fixed_points}};
   return result;
 }
 

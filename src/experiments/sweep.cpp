@@ -171,7 +171,7 @@ nlohmann::json SweepOptions::to_json() const {
     j["reading"] = reading == ProfileReading::frozen ? "frozen" : "redesign";
   }
   if (y0) j["y0"] = *y0;
-  if (range) j["range_m"] = {range->first, range->second};
+  if (range) j["range"] = {range->first, range->second};
   if (!lim.empty()) {
     j["lim_options"] = {{"cells", lim_options.cells},
                         {"iterations", lim_options.iterations ? *lim_options.iterations : -1}};

@@ -15,6 +15,7 @@
 
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/common/atomic_file.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
 #include "hopper/common/message_text.hpp"
@@ -23,11 +24,7 @@ namespace hopper {
 
 namespace {
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
-  return buf;
-}
+std::string number(double v) { return csv_number(v, 15); }
 
 }  // namespace
 
@@ -43,11 +40,12 @@ SweepFiles SweepFiles::for_csv(const std::string& csv_path) {
 }
 
 std::string sweep_csv_header(const SweepOptions& o) {
-  std::string h = "point";
-  for (const auto& a : o.axes) h += "," + a.name;
-  h += ",fixed_point,y_fixed_m,stable";
-  for (const auto& c : o.measure_columns()) h += "," + c;
-  return h + ",status\n";
+  std::vector<std::string> names = {"point"};
+  for (const auto& a : o.axes) names.push_back(a.name);
+  for (const char* n : {"fixed_point", "y_star", "stable"}) names.emplace_back(n);
+  for (const auto& c : o.measure_columns()) names.push_back(c);
+  names.emplace_back("status");
+  return csv_preamble(names);
 }
 
 std::string sweep_csv_rows(const SweepOptions& o, const SweepPoint& p) {
@@ -58,7 +56,7 @@ std::string sweep_csv_rows(const SweepOptions& o, const SweepPoint& p) {
   if (p.fixed_points.empty()) {
     out += prefix + ",,,";
     for (std::size_t i = 0; i < columns.size(); ++i) out += ",";
-    return out + "," + p.status + "\n";
+    return out + "," + csv_field(p.status) + "\n";
   }
   for (std::size_t i = 0; i < p.fixed_points.size(); ++i) {
     const SweepFixedPoint& f = p.fixed_points[i];
@@ -68,7 +66,7 @@ std::string sweep_csv_rows(const SweepOptions& o, const SweepPoint& p) {
       out += ",";
       if (it != f.values.end()) out += number(it->second);
     }
-    out += std::string(",") + (f.analysed ? p.status : "no_analysis") + "\n";
+    out += "," + csv_field(f.analysed ? p.status : "no_analysis") + "\n";
   }
   return out;
 }
@@ -235,7 +233,7 @@ MergeSummary merge_sweep_files(const std::vector<std::string>& shard_csvs,
   if (shard_csvs.empty()) throw InputError("no shard files to merge");
   MergeSummary s;
   nlohmann::json configuration;
-  std::string header;
+  std::string header, header_preamble;
   std::size_t total = 0;
   std::map<std::size_t, std::string> rows_of;  // point -> its CSV rows
   std::map<std::size_t, std::string> file_of;
@@ -275,10 +273,15 @@ MergeSummary merge_sweep_files(const std::vector<std::string>& shard_csvs,
     }
     std::ifstream in(path);
     if (!in) throw InputError("cannot open shard file '" + path + "'");
-    std::string line, h;
-    std::getline(in, h);
-    if (header.empty()) header = h;
-    if (h != header) throw InputError("'" + path + "' has a different CSV header");
+    // The units line(s) and the header (csv.hpp) must be those of the first shard.
+    std::string line, h, preamble;
+    while (std::getline(in, h) && !h.empty() && h.front() == '#') preamble += h + "\n";
+    if (header.empty()) {
+      header = h;
+      header_preamble = preamble;
+    }
+    if (h != header || preamble != header_preamble)
+      throw InputError("'" + path + "' has a different CSV header");
     const auto fields = std::count(header.begin(), header.end(), ',');
     std::set<std::size_t> listed;
     for (const auto& k : m["points"]) listed.insert(k.get<std::size_t>());
@@ -327,7 +330,7 @@ MergeSummary merge_sweep_files(const std::vector<std::string>& shard_csvs,
                        " is missing (no shard file has it)");
   if (rows_of.size() != total)
     throw InputError("the shard files hold points beyond the sweep's " + std::to_string(total));
-  std::string csv = header + "\n";
+  std::string csv = header_preamble + header + "\n";
   std::vector<std::size_t> indices;
   for (const auto& [k, r] : rows_of) {
     csv += r;

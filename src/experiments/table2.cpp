@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/experiments/baselines.hpp"
@@ -229,23 +230,22 @@ std::string comparison_markdown(const Comparison& c, const std::vector<std::stri
 }
 
 std::string comparison_csv(const Comparison& c, const std::vector<std::string>& keys) {
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "rank,system,controller,measure,value,paper,difference,limited_by_box\n";
-  for (std::size_t r = 0; r < c.entries.size(); ++r) {
-    const ComparisonEntry& e = c.entries[r];
+  std::ostringstream out;
+  // Long form: `value`, `paper` and `difference` are in the unit of the row's `measure`.
+  CsvWriter csv(out, {"rank", "system", "controller", "measure", "value", "paper", "difference",
+                      "limited_by_box"});
+  for (const ComparisonEntry& e : c.entries) {
     for (const auto& k : keys) {
       const Cell x = cell(e, k);
-      csv << e.rank << ',' << e.system << ',' << e.controller << ',' << k << ',';
-      if (x.value) csv << *x.value;
-      csv << ',';
-      if (x.paper) csv << *x.paper;
-      csv << ',';
-      if (x.value && x.paper) csv << *x.value - *x.paper;
-      csv << ',' << (x.limited_by_box ? "true" : "false") << '\n';
+      csv.integer(e.rank).text(e.system).text(e.controller).text(k);
+      x.value ? csv.number(*x.value) : csv.missing();
+      x.paper ? csv.number(*x.paper) : csv.missing();
+      x.value&& x.paper ? csv.number(*x.value - *x.paper) : csv.missing();
+      csv.text(x.limited_by_box ? "true" : "false");
+      csv.end_row();
     }
   }
-  return csv.str();
+  return out.str();
 }
 
 nlohmann::json comparison_json(const Comparison& c, const std::vector<std::string>& keys) {

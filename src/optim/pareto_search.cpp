@@ -17,6 +17,7 @@
 
 #include "evolution_steps.hpp"
 #include "hopper/common/atomic_file.hpp"
+#include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
@@ -296,38 +297,31 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   return res;
 }
 
-std::string measure_column(const std::string& key) {
-  if (key == "y_max") return "y_max_m";
-  if (key == "frequency") return "frequency_Hz";
-  if (key == "period") return "period_s";
-  if (key == "W_CE") return "W_CE_J";
-  return key;
-}
-
 std::string pareto_csv(const ParetoResult& result) {
+  std::vector<CsvColumn> columns;
+  for (const auto& k : search_keys()) columns.push_back({k, ""});
+  for (const char* k : {"stable", "feasible", "seeded"}) columns.push_back({k, ""});
+  // A family's parameters are named by the family (profile_family.hpp); those ending in _s
+  // are times, the others fractions of full activation or node values.
+  for (const auto& n : result.parameter_names) {
+    const bool time = n.size() > 2 && n.compare(n.size() - 2, 2, "_s") == 0;
+    columns.push_back({n, time ? "s" : "1"});
+  }
   std::ostringstream out;
-  for (const auto& k : search_keys()) out << measure_column(k) << ',';
-  out << "stable,feasible,seeded";
-  for (const auto& n : result.parameter_names) out << ',' << n;
-  out << '\n';
-  char buf[64];
+  CsvWriter csv(out, columns);
   for (const auto& p : result.front) {
     for (const auto& k : search_keys()) {
       const auto it = p.full.values.find(k);
-      if (it != p.full.values.end()) {
-        std::snprintf(buf, sizeof buf, "%.10g", it->second);
-        out << buf;
-      }
-      out << ',';
+      if (it != p.full.values.end())
+        csv.number(it->second);
+      else
+        csv.missing();
     }
     const auto f = p.full.values.find("floquet");
     const bool stable = f != p.full.values.end() && is_asymptotically_stable(f->second);
-    out << (stable ? 1 : 0) << ',' << (p.full.feasible ? 1 : 0) << ',' << (p.seeded ? 1 : 0);
-    for (double v : p.x) {
-      std::snprintf(buf, sizeof buf, ",%.10g", v);
-      out << buf;
-    }
-    out << '\n';
+    csv.integer(stable ? 1 : 0).integer(p.full.feasible ? 1 : 0).integer(p.seeded ? 1 : 0);
+    for (double v : p.x) csv.number(v);
+    csv.end_row();
   }
   return out.str();
 }

@@ -1,6 +1,6 @@
 #pragma once
-// A tidy table: named columns (with units in the names), one row per
-// observation, written as CSV.
+// A tidy table of numbers: named columns (quantities.hpp names), one row per observation,
+// written as CSV by the one writer (csv.hpp: units line, header, records).
 #include <string>
 #include <vector>
 
@@ -12,7 +12,7 @@ struct Table {
 
   void add(std::vector<double> row) { rows.push_back(std::move(row)); }
   bool empty() const { return rows.empty(); }
-  /// CSV text with a header row.
+  /// CSV text: units line, header, one record per row (NaN as an empty field).
   std::string to_csv() const;
 };
 

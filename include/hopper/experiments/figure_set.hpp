@@ -1,7 +1,8 @@
 #pragma once
 // What `hopper figures` computes: the data behind the analogues of the paper's figures 5-10
-// for the twelve paper controllers (a_S designed, a_H from the baseline files), with the
-// perturbations and ranges the figures use. Rendering (gnuplot scripts) is the CLI's job;
+// for the twelve paper controllers (a_S designed, a_H from the baseline files), or for a
+// user's own profiles each beside the a_S of its system, with the perturbations and ranges
+// the figures use. Rendering (gnuplot scripts) is the CLI's job;
 // every table is named by the path it is written to, relative to the figure folder.
 #include <cstdint>
 #include <functional>
@@ -23,6 +24,10 @@ struct FigureSetOptions {
   std::function<void(const std::string&, int, int)> progress;
   /// Notes worth telling the user (a missing baseline).
   std::function<void(const std::string&)> note;
+  /// A user's own controllers (label: what the figures call it, e.g. the file name). When
+  /// given, figures 5-10 show each of them beside the a_S of its system (same parameters),
+  /// instead of the paper's controllers, and fig. 11 is not drawn.
+  std::vector<std::pair<std::string, Controller>> own;
 };
 
 /// The perturbations and ranges of the figures (the paper's choices where it states them).
@@ -39,11 +44,20 @@ struct FigurePolicy {
 };
 
 struct FigureController {
-  std::string system;      ///< "fl-fv"
-  std::string controller;  ///< "sym" (a_S), "asym" (a_H), "robust" or "paper" (baseline files)
+  std::string system;  ///< "fl-fv"
+  /// In data file names: "sym" (a_S), "asym" (a_H), "robust" or "paper" (baseline files),
+  /// "own<k>" (the k-th of FigureSetOptions::own)
+  std::string controller;
+  std::string label;  ///< what keys and tics call it: "a_S", "a_H", ..., a file name
   Controller ctl;
   double y_star = 0;  ///< its periodic orbit [m]
   bool full = true;   ///< in figures 6-10 too (sym and asym); robust and paper: 5 and 11 only
+};
+
+/// One panel of the per-system figures (5, 6, 7): a system and its curves, in drawing order.
+struct FigurePanel {
+  std::string system;
+  std::vector<const FigureController*> curves;
 };
 
 /// Fig. 10: a trajectory from inside and one from outside the LIM2 circle.
@@ -61,13 +75,17 @@ struct FigureSet {
   std::vector<std::pair<std::string, Table>> tables;  ///< relative path -> data, write order
   std::string hysteresis_label;  ///< "constant-linear asym" (fig. 8's controller)
   std::vector<Lim2Panel> lim2_panels;
-  std::string lim_projection_legend;  ///< "index: controller system" lines (fig. 9)
+  std::string lim_projection_legend;  ///< "index: label system" lines (fig. 9)
   /// Fig. 11 per system: "data/pareto_<system>_markers.csv" (P_H, LIM2, marker: 0 a_S, 1 asym,
   /// 2 robust, 3 paper-matched, 4 the paper's a_H from Table 2) and, where a front file exists,
   /// "data/pareto_<system>_front.csv" (P_H, LIM2 of its profiles, P_H descending).
   std::vector<std::string> pareto_systems;
 
   bool has_table(const std::string& path) const;
+  /// Figures 5-7: one panel per system in Table 2 order (paper set), or one per own
+  /// controller with the a_S of its system; `full_only` keeps the controllers of figs. 6-10.
+  std::vector<FigurePanel> panels(bool full_only) const;
+  bool own_profiles = false;  ///< drawn for FigureSetOptions::own
 };
 
 /// "data/<kind>_<system>_<controller>.csv"

@@ -64,7 +64,7 @@ nlohmann::json return_map_report(const Controller& c, double lo, double hi, int 
 nlohmann::json return_map_report(const Controller& c, const ReturnMapScan& scan);
 
 /// `hopper simulate` summary: {"controller", "system", "start": {y, ydot, ta}, "hops",
-/// "status", "time_s", "apex_heights_m", "rows"} (rows: samples delivered to the sink).
+/// "status", "time", "apex_heights", "rows"} (rows: samples delivered to the sink).
 nlohmann::json simulation_report(const Controller& c, const State& start, const Simulation& sim,
                                  long rows);
 
@@ -80,8 +80,8 @@ LimScheme parse_lim_scheme(const std::string& name);
 nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const LimOptions& options,
                           const LimResult& r);
 
-/// The witness of a verified LIM: {"confirmed", "y_m", "ta_s", "ydot_mps", "distance", "fate",
-/// "first_apex_m" (null when the first hop failed)}.
+/// The witness of a verified LIM: {"confirmed", "y", "ta", "ydot", "distance", "fate",
+/// "first_apex" (null when the first hop failed)}.
 nlohmann::json witness_json(const LimWitness& w);
 
 /// `hopper lim --method verified`: {"system", "controller", "method": "verified",
@@ -91,13 +91,13 @@ nlohmann::json witness_json(const LimWitness& w);
 nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
                                    const VerifiedLimResult& r);
 
-/// The jumps of the apex map as JSON: [{"y_m", "left_m", "right_m", "left_ok", "right_ok",
+/// The jumps of the apex map as JSON: [{"y", "left", "right", "left_ok", "right_ok",
 /// "cause"}] (a side whose hop fails has null as its limit).
 nlohmann::json jumps_json(const std::vector<MapJump>& jumps);
 
 /// `hopper basin` (without the "out" path): {"system", "controller", "plane", "grid": [nx, ny],
 /// "y_star", "radius", "radius_limited_by_grid", "converging_points", "points", "apex_returns",
-/// "neighbourhood_m", "threads", "closest_nonconverging" (unless limited by the grid),
+/// "neighbourhood", "threads", "closest_nonconverging" (unless limited by the grid),
 /// "interval" (plane y)}.
 nlohmann::json basin_report(const Controller& c, const BasinResult& r);
 

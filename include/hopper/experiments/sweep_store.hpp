@@ -1,7 +1,8 @@
 #pragma once
 // The files of a sweep, all written from here (one place to switch writers):
 //  - <out>.csv: tidy CSV, one row per (grid point, fixed point), rows in point order:
-//      point, <axis names>, fixed_point, y_fixed_m, stable, <measure columns>, status
+//      # units: ...   (csv.hpp)
+//      point, <axis names>, fixed_point, y_star, stable, <measure columns>, status
 //    (a point without fixed point has one row with empty measure cells);
 //  - the manifest <out without .csv>.json: configuration, fingerprint, shard, the points in
 //    this file, failures, provenance (version, commit, seed, parameters);

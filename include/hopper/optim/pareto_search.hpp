@@ -82,7 +82,4 @@ void write_pareto_csv(const std::string& path, const ParetoResult& result);
 /// The CSV as text (what write_pareto_csv writes).
 std::string pareto_csv(const ParetoResult& result);
 
-/// Column name of a measure key with its unit (y_max -> y_max_m, W_CE -> W_CE_J, ...).
-std::string measure_column(const std::string& key);
-
 }  // namespace hopper

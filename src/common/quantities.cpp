@@ -1,0 +1,131 @@
+#include "hopper/common/quantities.hpp"
+
+#include <cctype>
+
+namespace hopper {
+
+namespace {
+
+struct Quantity {
+  const char* name;
+  const char* unit;
+};
+
+// One entry per name. "1": a dimensionless number; "-": text, a flag (0/1) or a count.
+constexpr Quantity kQuantities[] = {
+    // State, time and the hop.
+    {"t", "s"},
+    {"y", "m"},
+    {"ydot", "m/s"},
+    {"ta", "s"},
+    {"a", "1"},
+    {"force", "N"},
+    {"contraction", "m"},  // l0 - y
+    {"phase", "-"},
+    {"stance", "-"},
+    {"hop", "-"},
+    {"status", "-"},
+    {"fate", "-"},
+    {"converged", "-"},
+    {"hops", "-"},
+    {"next_apex", "m"},
+    // Periodic orbits and their measures (orbit_measures.hpp, scorecard.hpp).
+    {"y_star", "m"},  // a fixed point of the apex map
+    {"y_max", "m"},   // the apex of the periodic orbit
+    {"frequency", "Hz"},
+    {"period", "s"},
+    {"floquet", "1"},
+    {"abs_floquet", "1"},
+    {"stable", "-"},
+    {"C_EL", "1"},
+    {"W_CE", "J"},
+    {"P_H", "1"},
+    {"P_W", "1"},
+    {"TV_a", "1"},
+    {"a_max", "1"},
+    {"kappa", "1"},
+    {"y0", "m"},
+    {"LIM1", "1"},
+    {"LIM2", "1"},
+    {"LIM3", "1"},
+    {"LIM1_verified", "1"},
+    {"LIM2_verified", "1"},
+    {"LIM3_verified", "1"},
+    {"feasible", "-"},
+    {"seeded", "-"},
+    // LIM history (lim.hpp): the iteration's radius and the start it tried.
+    {"iteration", "-"},
+    {"R", "1"},
+    {"samples", "-"},
+    {"start_y", "m"},
+    {"start_ta", "s"},
+    {"start_ydot", "m/s"},
+    // Sweeps and continuation.
+    {"point", "-"},
+    {"fixed_point", "-"},
+    {"branch", "-"},
+    {"type", "-"},
+    // The comparison table (table2.hpp) in long form.
+    {"rank", "-"},
+    {"system", "-"},
+    {"controller", "-"},
+    {"measure", "-"},
+    {"value", "1"},  // in the unit of its measure
+    {"paper", "1"},
+    {"difference", "1"},
+    {"limited_by_box", "-"},
+    // Figures.
+    {"index", "-"},
+    {"asymmetric", "-"},
+    {"inside", "-"},
+    {"marker", "-"},
+    // GA history.
+    {"generation", "-"},
+    {"best_fitness", "1"},
+    {"mean_fitness", "1"},
+    {"evaluations", "-"},
+    {"elapsed", "s"},
+    // Table 1 parameters.
+    {"l0", "m"},
+    {"m", "kg"},
+    {"g", "m/s^2"},
+    {"Fmax", "N"},
+    {"lopt", "m"},
+    {"w", "1"},
+    {"vmax", "m/s"},
+    {"K", "1"},
+    {"N", "1"},
+    {"k", "1/m"},
+    {"mu", "s/m"},
+};
+
+/// "node_3", "par_12": a profile family's parameter k (a node value or a family parameter).
+bool is_profile_parameter(const std::string& name) {
+  for (const char* prefix : {"node_", "par_"}) {
+    const std::string p(prefix);
+    if (name.size() > p.size() && name.compare(0, p.size(), p) == 0) {
+      bool digits = true;
+      for (std::size_t i = p.size(); i < name.size(); ++i)
+        digits = digits && std::isdigit(static_cast<unsigned char>(name[i]));
+      if (digits) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::optional<std::string> quantity_unit(const std::string& name) {
+  for (const Quantity& q : kQuantities)
+    if (name == q.name) return std::string(q.unit);
+  if (is_profile_parameter(name)) return std::string("1");
+  return std::nullopt;
+}
+
+std::vector<std::string> quantity_names() {
+  std::vector<std::string> out;
+  for (const Quantity& q : kQuantities) out.emplace_back(q.name);
+  return out;
+}
+
+}  // namespace hopper
