@@ -4,7 +4,7 @@ set terminal pngcairo size 1300,1000 font 'Sans,10'
 set output 'fig10_lim2_trajectories.png'
 set multiplot layout 2,2 title 'Trajectories from inside (blue) and outside (red) the LIM_2 circle'
 set grid
-set title 'sym linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
+set title 'a_S linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
 set xlabel 'y [m]'
 set ylabel 't_a [s]'
 set size ratio -1
@@ -17,7 +17,7 @@ set title 'y(t): inside apex, outside stuck_in_stance' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
 plot 'data/lim2_linear-hill_sym_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', 'data/lim2_linear-hill_sym_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'
-set title 'asym hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
+set title 'a_H hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
 set xlabel 'y [m]'
 set ylabel 't_a [s]'
 set size ratio -1
@@ -36,7 +36,7 @@ set terminal svg size 1300,1000 font 'Sans,10'
 set output 'fig10_lim2_trajectories.svg'
 set multiplot layout 2,2 title 'Trajectories from inside (blue) and outside (red) the LIM_2 circle'
 set grid
-set title 'sym linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
+set title 'a_S linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
 set xlabel 'y [m]'
 set ylabel 't_a [s]'
 set size ratio -1
@@ -49,7 +49,7 @@ set title 'y(t): inside apex, outside stuck_in_stance' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
 plot 'data/lim2_linear-hill_sym_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', 'data/lim2_linear-hill_sym_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'
-set title 'asym hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
+set title 'a_H hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
 set xlabel 'y [m]'
 set ylabel 't_a [s]'
 set size ratio -1
@@ -68,7 +68,7 @@ set terminal pdfcairo size 8.66667in,6.66667in font 'Sans,10'
 set output 'fig10_lim2_trajectories.pdf'
 set multiplot layout 2,2 title 'Trajectories from inside (blue) and outside (red) the LIM_2 circle'
 set grid
-set title 'sym linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
+set title 'a_S linear-hill: y-t_a plane, LIM_2 = 0.0310774' noenhanced
 set xlabel 'y [m]'
 set ylabel 't_a [s]'
 set size ratio -1
@@ -81,7 +81,7 @@ set title 'y(t): inside apex, outside stuck_in_stance' noenhanced
 set xlabel 't [s]'
 set ylabel 'y [m]'
 plot 'data/lim2_linear-hill_sym_inside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'blue' title 'inside', 'data/lim2_linear-hill_sym_outside.csv' every ::1 using 1:2 with lines lw 2 lc rgb 'red' title 'outside'
-set title 'asym hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
+set title 'a_H hill-linear: y-t_a plane, LIM_2 = 0.0919233' noenhanced
 set xlabel 'y [m]'
 set ylabel 't_a [s]'
 set size ratio -1

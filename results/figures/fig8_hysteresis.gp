@@ -2,7 +2,7 @@
 set datafile separator comma
 set terminal pngcairo size 1300,550 font 'Sans,10'
 set output 'fig8_hysteresis.png'
-set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, constant-linear asym' noenhanced
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_H constant-linear' noenhanced
 set grid
 set xlabel 'contraction l_0 - y [m]'
 set ylabel 'F [N]'
@@ -17,7 +17,7 @@ plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette n
 unset multiplot
 set terminal svg size 1300,550 font 'Sans,10'
 set output 'fig8_hysteresis.svg'
-set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, constant-linear asym' noenhanced
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_H constant-linear' noenhanced
 set grid
 set xlabel 'contraction l_0 - y [m]'
 set ylabel 'F [N]'
@@ -32,7 +32,7 @@ plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette n
 unset multiplot
 set terminal pdfcairo size 8.66667in,3.66667in font 'Sans,10'
 set output 'fig8_hysteresis.pdf'
-set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, constant-linear asym' noenhanced
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_H constant-linear' noenhanced
 set grid
 set xlabel 'contraction l_0 - y [m]'
 set ylabel 'F [N]'

@@ -6,9 +6,9 @@ set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'
 set grid
 set ylabel 'y [m]'
 set xlabel 'controller'
+set key outside right top
 set bmargin 8
 set lmargin 14
-set key outside right top
 set xrange [-0.6:11.6]
 set xtics rotate by 35 right ('a_S constant-linear' 0, 'a_H constant-linear' 1, 'a_S linear-linear' 2, 'a_H linear-linear' 3, 'a_S hill-linear' 4, 'a_H hill-linear' 5, 'a_S constant-hill' 6, 'a_H constant-hill' 7, 'a_S linear-hill' 8, 'a_H linear-hill' 9, 'a_S hill-hill' 10, 'a_H hill-hill' 11)
 plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', '' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' title 'LIM_2', 1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'
@@ -20,9 +20,9 @@ set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'
 set grid
 set ylabel 'y [m]'
 set xlabel 'controller'
+set key outside right top
 set bmargin 8
 set lmargin 14
-set key outside right top
 set xrange [-0.6:11.6]
 set xtics rotate by 35 right ('a_S constant-linear' 0, 'a_H constant-linear' 1, 'a_S linear-linear' 2, 'a_H linear-linear' 3, 'a_S hill-linear' 4, 'a_H hill-linear' 5, 'a_S constant-hill' 6, 'a_H constant-hill' 7, 'a_S linear-hill' 8, 'a_H linear-hill' 9, 'a_S hill-hill' 10, 'a_H hill-hill' 11)
 plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', '' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' title 'LIM_2', 1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'
@@ -34,9 +34,9 @@ set title 'LIM_1 and LIM_2 of the paper controllers, projected on y around y*'
 set grid
 set ylabel 'y [m]'
 set xlabel 'controller'
+set key outside right top
 set bmargin 8
 set lmargin 14
-set key outside right top
 set xrange [-0.6:11.6]
 set xtics rotate by 35 right ('a_S constant-linear' 0, 'a_H constant-linear' 1, 'a_S linear-linear' 2, 'a_H linear-linear' 3, 'a_S hill-linear' 4, 'a_H hill-linear' 5, 'a_S constant-hill' 6, 'a_H constant-hill' 7, 'a_S linear-hill' 8, 'a_H linear-hill' 9, 'a_S hill-hill' 10, 'a_H hill-hill' 11)
 plot 'data/lim_projection.csv' every ::1 using ($1-0.12):2:($2-$3):($2+$3) with yerrorbars lw 2 lc rgb '#1f77b4' title 'LIM_1', '' every ::1 using ($1+0.12):2:($2-$4):($2+$4) with yerrorbars lw 2 lc rgb '#d62728' title 'LIM_2', 1.0 with lines dt 2 lc rgb 'black' title 'touch-down l_0'
