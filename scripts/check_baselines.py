@@ -166,8 +166,8 @@ def main():
             md += [f"**The paper's {', '.join(blind)} is likely DynIn's blind spot:** this "
                    f"profile's DynIn value matches the paper, while every start is verified only "
                    f"within {fmt(m[blind[0] + '_verified'])}; witness y = "
-                   f"{w.get('y_m', float('nan')):.6f} m, t_a = {w.get('ta_s', float('nan')):.5f} "
-                   f"s, ydot = {w.get('ydot_mps', float('nan')):.5f} m/s ({w.get('fate', '?')}).",
+                   f"{w.get('y', float('nan')):.6f} m, t_a = {w.get('ta', float('nan')):.5f} "
+                   f"s, ydot = {w.get('ydot', float('nan')):.5f} m/s ({w.get('fate', '?')}).",
                    ""]
         report["paper"].setdefault(system, {})["dynin_blind_spot"] = blind
         report["paper"][system] = {**report["paper"].get(system, {}),
