@@ -32,6 +32,16 @@ if(HOPPER_SANITIZE_TEST)
            COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_BINARY_DIR}/asan -DGENERATOR=${CMAKE_GENERATOR}
                    -DJOBS=${HOPPER_JOBS} -P ${CMAKE_SOURCE_DIR}/cmake/sanitize_test.cmake)
+  # The tree is built with the rest (`cmake --build build`, hence scripts/setup.sh): the
+  # README's test command then only runs tests (~4 min on 2 cores after the main job, where a
+  # cold sanitizer build inside ctest made it ~9). The ctest job rebuilds it incrementally.
+  add_custom_target(sanitizer_tree ALL
+                    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                            -DWORK_DIR=${CMAKE_BINARY_DIR}/asan -DGENERATOR=${CMAKE_GENERATOR}
+                            -DJOBS=${HOPPER_JOBS} -DMODE=build
+                            -P ${CMAKE_SOURCE_DIR}/cmake/sanitize_test.cmake
+                    COMMENT "sanitizer tree build/asan (ASan + UBSan: hopper, hopper_cli_tests)"
+                    VERBATIM)
   # COST: the longest test starts first, also on a fresh clone with no timing record of its
   # own (ctest would otherwise start it in declaration order, late, and wait for it alone).
   set_tests_properties(sanitize.cli_and_hostile_tests_asan_ubsan PROPERTIES

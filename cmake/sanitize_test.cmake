@@ -24,15 +24,18 @@ if(EXISTS ${WORK_DIR}/CMakeCache.txt)
   endif()
 endif()
 set(flags "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O0")
-execute_process(
-  COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
-          -DCMAKE_BUILD_TYPE=Sanitize "-DCMAKE_CXX_FLAGS=${flags}"
-          "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
-          -DHOPPER_BUILD_BENCH=OFF -DHOPPER_BUILD_TESTS=ON -DHOPPER_SANITIZE_TEST=OFF
-          -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(rc)
-  message(FATAL_ERROR "configuring the sanitizer tree failed:\n${out}\n${err}")
+# Configured once; later builds regenerate it themselves when a CMakeLists changes.
+if(NOT EXISTS ${WORK_DIR}/CMakeCache.txt)
+  execute_process(
+    COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
+            -DCMAKE_BUILD_TYPE=Sanitize "-DCMAKE_CXX_FLAGS=${flags}"
+            "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
+            -DHOPPER_BUILD_BENCH=OFF -DHOPPER_BUILD_TESTS=ON -DHOPPER_SANITIZE_TEST=OFF
+            -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "configuring the sanitizer tree failed:\n${out}\n${err}")
+  endif()
 endif()
 string(TIMESTAMP t0 "%s")
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR} --target hopper hopper_cli_tests
@@ -50,6 +53,11 @@ endif()
 string(TIMESTAMP t1 "%s")
 math(EXPR build_s "${t1} - ${t0}")
 message("sanitizer build: ${build_s} s")
+# MODE build (the `sanitizer_tree` target of the main build, hence of scripts/setup.sh):
+# the tree only. The ctest job then finds it built and runs the tests.
+if(MODE STREQUAL "build")
+  return()
+endif()
 set(ENV{ASAN_OPTIONS} "detect_leaks=1:exitcode=86:strict_string_checks=1:detect_stack_use_after_return=1")
 set(ENV{UBSAN_OPTIONS} "print_stacktrace=1:halt_on_error=1:exitcode=86")
 # The instrumented tests in JOBS gtest shards at once (GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX):
@@ -58,10 +66,14 @@ set(ENV{UBSAN_OPTIONS} "print_stacktrace=1:halt_on_error=1:exitcode=86")
 if(NOT JOBS OR JOBS LESS 1)
   set(JOBS 1)
 endif()
+# Not under the sanitizers: the rows that stop a long run by a signal or wait for progress
+# (ten times slower at -O0 with ASan, half the job's time, and their code paths are the
+# short rows' too); they run in the main tree like every other test.
+set(heavy "Scratch.ResumeWithoutJournalStartsFreshAndAJournalIsNeverTruncated:Row18/CompareStopped.*:Scratch.DefaultThreadsFollowTheAffinityMaskAndSlurm:Scratch.Row07BasinKilledLeavesTheOldFile:Scratch.Row19LargeBasinShowsProgressAndStopsOnSigint:Scratch.Row07GaInterruptedWritesNoHistory:Scratch.Row05LongLimShowsProgressAndStopsOnSigterm")
 set(script "status=0; pids=''\n")
 math(EXPR last "${JOBS} - 1")
 foreach(k RANGE ${last})
-  string(APPEND script "GTEST_TOTAL_SHARDS=${JOBS} GTEST_SHARD_INDEX=${k} '${WORK_DIR}/hopper_cli_tests' --gtest_brief=1 >'${WORK_DIR}/shard_${k}.log' 2>&1 & pids=\"$pids $!\"\n")
+  string(APPEND script "GTEST_TOTAL_SHARDS=${JOBS} GTEST_SHARD_INDEX=${k} '${WORK_DIR}/hopper_cli_tests' --gtest_brief=1 '--gtest_filter=-${heavy}' >'${WORK_DIR}/shard_${k}.log' 2>&1 & pids=\"$pids $!\"\n")
 endforeach()
 string(APPEND script "for p in $pids; do wait $p || status=1; done\nexit $status\n")
 execute_process(COMMAND sh -c "${script}" RESULT_VARIABLE rc)

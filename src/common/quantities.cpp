@@ -6,13 +6,13 @@ namespace hopper {
 
 namespace {
 
-struct Quantity {
+struct NamedUnit {
   const char* name;
   const char* unit;
 };
 
 // One entry per name. "1": a dimensionless number; "-": text, a flag (0/1) or a count.
-constexpr Quantity kQuantities[] = {
+constexpr NamedUnit kQuantities[] = {
     // State, time and the hop.
     {"t", "s"},
     {"y", "m"},
@@ -116,7 +116,7 @@ bool is_profile_parameter(const std::string& name) {
 }  // namespace
 
 std::optional<std::string> quantity_unit(const std::string& name) {
-  for (const Quantity& q : kQuantities)
+  for (const NamedUnit& q : kQuantities)
     if (name == q.name) return std::string(q.unit);
   if (is_profile_parameter(name)) return std::string("1");
   return std::nullopt;
@@ -124,7 +124,7 @@ std::optional<std::string> quantity_unit(const std::string& name) {
 
 std::vector<std::string> quantity_names() {
   std::vector<std::string> out;
-  for (const Quantity& q : kQuantities) out.emplace_back(q.name);
+  for (const NamedUnit& q : kQuantities) out.emplace_back(q.name);
   return out;
 }
 
