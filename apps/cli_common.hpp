@@ -53,7 +53,8 @@ auto with_option(const char* option, F&& f) -> decltype(f()) {
 
 /// --fl, --fv, --param name=value (repeatable), --params FILE.json.
 struct SystemOptions {
-  std::string fl = "constant", fv = "linear", config;
+  // The library's default system (SystemSpec{}), as Python's hopper.System().
+  std::string fl = to_string(SystemSpec{}.fl), fv = to_string(SystemSpec{}.fv), config;
   std::vector<std::string> params;
   CLI::Option *fl_opt = nullptr, *fv_opt = nullptr;
   void add_to(CLI::App& app);

@@ -219,7 +219,9 @@ void bind_types(py::module_& m) {
 A hopper system: the force-length relation f_l, the force-velocity relation f_v and the
 Table 1 parameters (the CLI's --fl, --fv, --params and --param).
 
-    System(fl="hill", fv="hill", *, config=None, **params)
+    System(fl="constant", fv="linear", *, config=None, **params)
+
+The defaults are the CLI's (no --fl/--fv): constant f_l, linear f_v.
 
 fl, fv : "constant" | "linear" | "hill" (eqs. 2-3; the Hill f_l curvature is derived so
     that f_l(l0) = 0.8).
@@ -241,7 +243,9 @@ Example: ``hopper.System("hill", "hill", m=90)``.
                        const py::kwargs& params) {
              return PySystem{make_system(fl, fv, config, params)};
            }),
-           "fl"_a = "hill", "fv"_a = "hill", py::kw_only(), "config"_a = py::none())
+           // The library's default system, as the CLI's --fl/--fv defaults.
+           "fl"_a = to_string(SystemSpec{}.fl), "fv"_a = to_string(SystemSpec{}.fv), py::kw_only(),
+           "config"_a = py::none())
       .def_property_readonly(
           "fl", [](const PySystem& s) { return to_string(s.spec.fl); }, "force-length relation")
       .def_property_readonly(

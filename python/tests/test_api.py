@@ -157,7 +157,8 @@ def test_system_is_a_value(hill):
     assert pickle.loads(pickle.dumps(s)) == s
     assert hopper.System.from_dict(s.to_dict()) == s
     assert eval(repr(s), {"hopper": hopper}) == s
-    assert hopper.System().name == "hill-hill"
+    # The CLI's default system (no --fl/--fv), from the same library default.
+    assert hopper.System().name == "constant-linear"
     with pytest.warns(UserWarning, match="w has no effect"):  # as the CLI's --param w
         assert hopper.System(w=0.5).parameters["w"] == 0.5
 

@@ -52,6 +52,11 @@ def test_symmetric_and_analyze_match_the_cli(name):
     assert set(py) - {"multipliers"} == set(cli) - {"multipliers"}
 
 
+def test_the_default_system_is_the_same():
+    # hopper.System() and the CLI without --fl/--fv: one default (the library's SystemSpec).
+    assert_same(hopper.symmetric(hopper.System()), run_cli("symmetric"))
+
+
 def test_lim_measures_match_the_cli_with_parameters():
     s = hopper.System("constant", "linear", Fmax=2600, m=78)
     args = ["--fl", "constant", "--fv", "linear", "--param", "Fmax=2600", "--param", "m=78"]
