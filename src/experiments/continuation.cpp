@@ -10,8 +10,8 @@
 #include "hopper/analysis/return_map.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/controller.hpp"
-#include "hopper/optim/genetic_search.hpp"
 
 namespace hopper {
 

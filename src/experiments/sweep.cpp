@@ -9,6 +9,7 @@
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/version.hpp"
 
 namespace hopper {

@@ -29,14 +29,6 @@
 
 namespace hopper {
 
-unsigned derive_seed(unsigned master, unsigned index) {
-  std::uint64_t z = (static_cast<std::uint64_t>(master) << 32) ^ (index + 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<unsigned>(z & 0xffffffffu);
-}
-
 std::vector<double> resample_nodes(const std::vector<double>& g, int n) {
   std::vector<double> out(static_cast<std::size_t>(n));
   if (g.empty()) return std::vector<double>(out.size(), 0.5);
@@ -365,7 +357,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
     for (int round = 0; round < 8; ++round) {
       const auto k = pop.best_idx();
       const std::vector<double> x = pop.get_x()[k];
-      if (pop.get_f()[k][0] >= 1e6) break;  // nothing feasible yet
+      if (!is_feasible_fitness(pop.get_f()[k][0])) break;  // nothing feasible yet
       auto it = validated[i].find(x);
       if (it != validated[i].end() && pop.get_f()[k] == it->second.minimised) break;
       if (it == validated[i].end()) {
@@ -381,7 +373,7 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   auto update_bound = [&](int i, const pagmo::population& pop) {
     const auto& f = pop.get_f()[pop.best_idx()];
     bounds[static_cast<std::size_t>(i)]->front.clear();
-    if (f[0] < 1e6) bounds[static_cast<std::size_t>(i)]->front = {f};
+    if (is_feasible_fitness(f[0])) bounds[static_cast<std::size_t>(i)]->front = {f};
   };
   parallel_for(bounds.size(), opt.threads, validate_best);
   for (int i = 0; i < islands; ++i) {

@@ -159,7 +159,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
     const auto& fs = pop.get_f();
     std::vector<pagmo::vector_double> feasible;
     for (const auto& f : fs)
-      if (f[0] < 1e6) feasible.push_back(f);
+      if (is_feasible_fitness(f[0])) feasible.push_back(f);
     bound->front.clear();
     if (feasible.empty()) return;
     const auto sorted = pagmo::fast_non_dominated_sorting(feasible);
@@ -175,7 +175,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
       std::vector<pagmo::vector_double> feasible;
       std::vector<std::size_t> index;
       for (std::size_t k = 0; k < pop.size(); ++k) {
-        if (pop.get_f()[k][0] < 1e6) {
+        if (is_feasible_fitness(pop.get_f()[k][0])) {
           feasible.push_back(pop.get_f()[k]);
           index.push_back(k);
         }
@@ -267,7 +267,7 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
     seeded.push_back(from_seed);
   };
   for (std::size_t k = 0; k < pop.size(); ++k)
-    if (pop.get_f()[k][0] < 1e6) add(pop.get_x()[k], false);
+    if (is_feasible_fitness(pop.get_f()[k][0])) add(pop.get_x()[k], false);
   for (const auto& s : seeds) add(family->clip(s), true);
   std::vector<Candidate> full(xs.size());
   parallel_for(full.size(), opt.threads,

@@ -15,7 +15,7 @@ namespace hopper {
 
 namespace {
 
-constexpr double kInfeasible = 1e6;
+constexpr double kInfeasible = kInfeasibleFitness;
 
 /// A candidate whose evaluation threw: every objective far beyond any feasible one, and the
 /// reason kept (the searches report it; it never escapes as an exception).

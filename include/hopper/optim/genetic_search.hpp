@@ -23,6 +23,7 @@
 #include "hopper/activation/profile_family.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/interrupt.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/common/termination.hpp"
 #include "hopper/optim/hopping_fitness.hpp"
 #include "hopper/optim/search_problem.hpp"
@@ -142,10 +143,6 @@ nlohmann::json to_json(const GeneticSearchResult& r, bool with_history = true);
 
 /// Runs the GA on `model`. Throws InputError for invalid options.
 GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearchOptions& options);
-
-/// Derives the seed of task `index` from a master seed (splitmix64): one seed reproduces every
-/// task, whatever the thread count.
-unsigned derive_seed(unsigned master, unsigned index);
 
 /// What a local refinement found: the best parameters seen and their score.
 struct Refinement {

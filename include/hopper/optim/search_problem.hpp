@@ -34,6 +34,11 @@
 
 namespace hopper {
 
+/// The floor of every infeasible candidate's minimised objectives (above): a value at or
+/// above it is infeasible, one below it feasible.
+constexpr double kInfeasibleFitness = 1e6;
+inline bool is_feasible_fitness(double minimised) { return minimised < kInfeasibleFitness; }
+
 /// LIM settings inside the search (the cheap screening estimate).
 struct ScreeningOptions {
   LimOptions lim;  ///< box, cells, seed and simulation of the LIM runs (dimension set per key)
