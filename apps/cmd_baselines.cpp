@@ -53,8 +53,7 @@ void check_systems(const std::vector<std::string>& systems) {
   for (const auto& s : systems) {
     with_option("--systems", [&] {
       bool known = false;
-      for (const auto& p : paper_table2())
-        known = known || s == to_string(p.fl) + "-" + to_string(p.fv);
+      for (const auto& p : paper_table2()) known = known || s == p.name();
       if (!known) throw InputError("'" + s + "' is not one of the paper's six systems");
     });
   }

@@ -94,8 +94,7 @@ int run_compare(CompareArgs& args) {
   // system, which must be one of those selected.
   std::vector<std::string> profile_systems = opt.systems;
   if (profile_systems.empty())
-    for (const PaperSystem& p : paper_table2())
-      profile_systems.push_back(to_string(p.fl) + "-" + to_string(p.fv));
+    for (const PaperSystem& p : paper_table2()) profile_systems.push_back(p.name());
   for (const auto& f : args.activation_files) {
     ControllerOptions ctl;
     ctl.activation_file = f;
@@ -124,7 +123,7 @@ int run_compare(CompareArgs& args) {
   if (!args.no_files) ensure_output_folder("--out-dir", args.out_dir);
   if (opt.asymmetric) {
     for (const PaperSystem& paper : paper_table2()) {
-      const std::string name = to_string(paper.fl) + "-" + to_string(paper.fv);
+      const std::string name = paper.name();
       const bool wanted = opt.systems.empty() || std::find(opt.systems.begin(), opt.systems.end(),
                                                            name) != opt.systems.end();
       const std::string path = baseline_path(args.activations_dir, paper.fl, paper.fv);
@@ -137,7 +136,7 @@ int run_compare(CompareArgs& args) {
 
   int total = static_cast<int>(opt.extra.size());
   for (const PaperSystem& p : paper_table2()) {
-    const std::string name = to_string(p.fl) + "-" + to_string(p.fv);
+    const std::string name = p.name();
     if (!opt.systems.empty() &&
         std::find(opt.systems.begin(), opt.systems.end(), name) == opt.systems.end())
       continue;

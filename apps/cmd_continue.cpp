@@ -47,6 +47,13 @@ std::string number(double v) {
   return buf;
 }
 
+/// A CSV text with its header line turned into a gnuplot comment, for the figure's data
+/// files (the units line already is one).
+std::string with_commented_header(std::string csv) {
+  csv.insert(csv.find('\n') + 1, "# ");
+  return csv;
+}
+
 /// Branch points as tidy CSV (for --out) or as gnuplot blocks (header commented): one block
 /// per run of equal stability, each run ending on the first point of the next. y_star: the
 /// branch's fixed point.
@@ -77,9 +84,7 @@ std::string branch_table(const ContinuationResult& r, const std::vector<int>& li
     }
     if (blocks) s << "\n\n";
   }
-  std::string text = s.str();
-  if (blocks) text.insert(text.find('\n') + 1, "# ");  // the header, as gnuplot comments
-  return text;
+  return blocks ? with_commented_header(s.str()) : s.str();
 }
 
 void write_figure(const std::string& dir, const std::string& name, const ContinuationResult& r,
@@ -90,9 +95,7 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
   CsvWriter csv(pts, {"type", r.parameter, "y_star", "floquet"}, 15);
   for (const auto& b : r.bifurcations)
     csv.text(b.type).number(b.parameter).number(b.y).number(b.floquet).end_row();
-  std::string points = pts.str();
-  points.insert(points.find('\n') + 1, "# ");  // the header, as a gnuplot comment
-  write_text_file(dir + "/" + name + "_points.csv", points);
+  write_text_file(dir + "/" + name + "_points.csv", with_commented_header(pts.str()));
   const std::string data = "'" + name + "_branches.csv'", marks = "'" + name + "_points.csv'";
   std::ostringstream b;
   b << "set multiplot layout 2,1 title '" << title << "' noenhanced\nset grid\n"

@@ -52,7 +52,7 @@ std::string lim_projection_xtics(const std::string& legend) {
 /// A controller's line style: a_S blue, the P_H-only a_H and own profiles red dashed, the
 /// robust a_H green, the paper-matched purple (the same in every figure).
 std::string curve_style(const FigureController& c) {
-  if (c.label == "a_S") return "lw 2 lc rgb '#1f77b4'";
+  if (c.symmetric()) return "lw 2 lc rgb '#1f77b4'";
   if (c.controller == "robust") return "lw 2 dt 4 lc rgb '#2ca02c'";
   if (c.controller == "paper") return "lw 2 dt 3 lc rgb '#9467bd'";
   return "lw 2 dt 2 lc rgb '#d62728'";
@@ -60,7 +60,7 @@ std::string curve_style(const FigureController& c) {
 
 /// A key's title for a controller: `name` in enhanced text (a_S), a file name as it is.
 std::string curve_title(const FigureController& c, const std::string& name) {
-  const bool file_name = c.controller.rfind("own", 0) == 0 && c.label != "a_S";
+  const bool file_name = c.controller.rfind("own", 0) == 0 && !c.symmetric();
   return "title '" + gnuplot_quoted(name) + "'" + (file_name ? " noenhanced" : "");
 }
 

@@ -11,6 +11,8 @@
 #include "hopper/common/csv.hpp"
 #include "hopper/common/quantities.hpp"
 #include "hopper/common/table.hpp"
+#include "hopper/model/parameter_units.hpp"
+#include "hopper/model/parameters.hpp"
 
 using namespace hopper;
 
@@ -75,6 +77,12 @@ TEST(Vocabulary, ProfileParametersAndTableOneNames) {
   EXPECT_EQ(quantity_unit("y_star"), "m");
   EXPECT_FALSE(quantity_unit("node_"));
   EXPECT_FALSE(quantity_unit("y_m"));
+  // Every Table 1 parameter has its unit there, which axis labels show in brackets.
+  for (const std::string& p : Parameters::names()) EXPECT_TRUE(quantity_unit(p)) << p;
+  EXPECT_EQ(parameter_unit("Fmax"), "[N]");
+  EXPECT_EQ(parameter_unit("g"), "[m/s^2]");
+  EXPECT_EQ(parameter_unit("w"), "[1]");
+  EXPECT_EQ(parameter_unit("y_max"), "");  // in the vocabulary, but not a parameter
 }
 
 // docs/output_formats.md lists the vocabulary: the same names with the same units, both ways.

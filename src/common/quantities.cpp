@@ -99,18 +99,13 @@ constexpr NamedUnit kQuantities[] = {
     {"mu", "s/m"},
 };
 
-/// "node_3", "par_12": a profile family's parameter k (a node value or a family parameter).
-bool is_profile_parameter(const std::string& name) {
-  for (const char* prefix : {"node_", "par_"}) {
-    const std::string p(prefix);
-    if (name.size() > p.size() && name.compare(0, p.size(), p) == 0) {
-      bool digits = true;
-      for (std::size_t i = p.size(); i < name.size(); ++i)
-        digits = digits && std::isdigit(static_cast<unsigned char>(name[i]));
-      if (digits) return true;
-    }
-  }
-  return false;
+/// "node_3": the value of a nodal profile's node k.
+bool is_profile_node(const std::string& name) {
+  const std::string prefix = "node_";
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
+  for (std::size_t i = prefix.size(); i < name.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(name[i]))) return false;
+  return true;
 }
 
 }  // namespace
@@ -118,7 +113,7 @@ bool is_profile_parameter(const std::string& name) {
 std::optional<std::string> quantity_unit(const std::string& name) {
   for (const NamedUnit& q : kQuantities)
     if (name == q.name) return std::string(q.unit);
-  if (is_profile_parameter(name)) return std::string("1");
+  if (is_profile_node(name)) return std::string("1");
   return std::nullopt;
 }
 

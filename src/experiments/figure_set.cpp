@@ -96,7 +96,7 @@ std::vector<FigurePanel> FigureSet::panels(bool full_only) const {
     // Paper set: one panel per system; own set: a new panel at each a_S.
     const bool starts_panel =
         own_profiles
-            ? c.label == "a_S"
+            ? c.symmetric()
             : std::none_of(out.begin(), out.end(), [&](auto& p) { return p.system == c.system; });
     if (starts_panel) out.push_back({c.system, {}});
     for (FigurePanel& p : out)
@@ -152,7 +152,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
       row.push_back(r.ok() ? r.lim : std::nan(""));
       if (dim == 2) lim2[i] = r;
     }
-    row.push_back(c.label == "a_S" ? 0.0 : 1.0);
+    row.push_back(c.symmetric() ? 0.0 : 1.0);
     lims.add(row);
     set.lim_projection_legend += std::to_string(i) + ": " + c.label + " " + c.system + "\n";
     step(c.controller + " " + c.system);
@@ -163,7 +163,7 @@ FigureSet compute_figure_set(const FigureSetOptions& options) {
   // controller marked at its verified LIM2; the paper's a_H at its printed (DynIn) LIM2.
   for (const PaperSystem& p : paper_table2()) {
     if (set.own_profiles) break;
-    const std::string name = to_string(p.fl) + "-" + to_string(p.fv);
+    const std::string name = p.name();
     Table markers{{"P_H", "LIM2_verified", "marker"}, {}};
     for (std::size_t i = 0; i < set.controllers.size(); ++i) {
       const FigureController& c = set.controllers[i];

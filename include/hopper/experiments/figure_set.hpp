@@ -52,6 +52,15 @@ struct FigureController {
   Controller ctl;
   double y_star = 0;  ///< its periodic orbit [m]
   bool full = true;   ///< in figures 6-10 too (sym and asym); robust and paper: 5 and 11 only
+
+  /// An a_S ("sym", or "own<k>_sym" beside an own controller): told by the id, never by the
+  /// label, which for an own controller is the user's file name.
+  bool symmetric() const {
+    const std::string suffix = "_sym";
+    return controller == "sym" ||
+           (controller.size() > suffix.size() &&
+            controller.compare(controller.size() - suffix.size(), suffix.size(), suffix) == 0);
+  }
 };
 
 /// One panel of the per-system figures (5, 6, 7): a system and its curves, in drawing order.

@@ -19,6 +19,8 @@ struct PaperSystem {
   ForceVelocity fv;
   PaperColumn symmetric;
   PaperColumn asymmetric;
+  /// "fl-fv", as HopperModel::name().
+  std::string name() const { return to_string(fl) + "-" + to_string(fv); }
 };
 
 inline const std::array<PaperSystem, 6>& paper_table2() {
