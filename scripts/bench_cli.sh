@@ -5,15 +5,18 @@
 # /usr/bin/time's %M (the "Maximum resident set size" of `/usr/bin/time -v`), CPU time is
 # user+system of the command. Writes results/bench/cli_startup.json with the median and
 # min wall, the median peak RSS, the user+system CPU time, date, host and commit.
-# Usage: scripts/bench_cli.sh [build-dir] [out.json]     (Release build expected)
+# The binary's own `hopper --version` (version and commit) is recorded too, so a build of an
+# older commit can be timed by this script for a before/after table (scripts/bench_lanes.sh).
+# Usage: scripts/bench_cli.sh [build-dir] [out.json] [row,row,...]   (Release build expected)
 set -eu
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-results/bench/cli_startup.json}
-exec /usr/bin/python3 - "$build" "$out" <<'EOF'
+only=${3:-}
+exec /usr/bin/python3 - "$build" "$out" "$only" <<'EOF'
 import json, os, platform, statistics, subprocess, sys, tempfile, time
 
-build, out = sys.argv[1], sys.argv[2]
+build, out, only = sys.argv[1], sys.argv[2], sys.argv[3]
 hopper = os.path.join(build, "hopper")
 tmp = tempfile.mkdtemp(prefix="hopper_bench_cli_")
 # (label, arguments, repetitions, returns per run for the per-return figure)
@@ -21,6 +24,14 @@ rows = [
     ("version", ["--version"], 10, None),
     ("lim_dim2_constant_linear", ["lim", "--dim", "2", "--fl", "constant", "--fv", "linear"], 10, None),
     ("returnmap_hill_hill_20000", ["returnmap", "--fl", "hill", "--fv", "hill", "--points", "20000"], 5, 20000),
+    # Issue 19's rows: the independent returns behind a basin, a sweep and the verified LIM.
+    ("returnmap_hill_hill_20000_out", ["returnmap", "--fl", "hill", "--fv", "hill", "--points", "20000",
+                                       "--out", "/dev/null"], 5, 20000),
+    ("basin_hill_hill_201x201", ["basin", "--fl", "hill", "--fv", "hill", "--grid", "201x201",
+                                 "--out", "/dev/null"], 5, None),
+    ("sweep_fmax_hill_hill_31", ["sweep", "--grid", "Fmax=1500:3000:31", "--fl", "hill", "--fv", "hill",
+                                 "--out", os.path.join(tmp, "sweep.csv")], 3, None),
+    ("lim_verified_dim2", ["lim", "--dim", "2", "--method", "verified"], 5, None),
     # The issue's command: the CSV (one row per apex, ~48 MB) goes to /dev/null.
     ("simulate_apex_only_1e6", ["simulate", "--fl", "hill", "--fv", "hill", "--hops", "1000000",
                                 "--apex-only", "--out", "/dev/null"], 3, 1000000),
@@ -47,8 +58,15 @@ commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=
 dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "src", "include",
                         "apps", "bench", "CMakeLists.txt"],
                        capture_output=True, text=True).stdout.strip()
+version = subprocess.run([hopper, "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+if only:
+    unknown = set(only.split(",")) - {r[0] for r in rows}
+    if unknown:
+        sys.exit(f"unknown rows: {', '.join(sorted(unknown))}")
+    rows = [r for r in rows if r[0] in only.split(",")]
 result = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-          "commit": commit + ("-dirty" if dirty else ""), "host": platform.node(),
+          "commit": commit + ("-dirty" if dirty else ""), "hopper_version": version,
+          "host": platform.node(),
           "cpus": os.cpu_count(), "load_average_1min": os.getloadavg()[0], "commands": []}
 for label, args, n, returns in rows:
     run_once(args)  # warm the page cache

@@ -13,6 +13,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/model/apex_lanes.hpp"
 
 namespace hopper {
 
@@ -52,44 +53,42 @@ std::string BasinResult::brief() const {
   return buf;
 }
 
+bool TrajectoryClassifier::decided_after(const Hop& hop) {
+  const BasinCriteria& c = *c_;
+  ++out_.hops;
+  out_.last_y = hop.end.y;
+  auto decided = [&](TrajectoryFate fate) {
+    out_.fate = fate;
+    return true;
+  };
+  if (hop.status != HopStatus::apex) return decided(failed_hop_fate(hop.status));
+  const double y = hop.end.y;
+  const double e = std::abs(y - c.y_star);
+  if (e <= c.tolerance || e < c.neighbourhood) return decided(TrajectoryFate::converged);
+  if (y > c.escape_height) return decided(TrajectoryFate::left_box);
+  // Another fixed point or 2-cycle of P, away from y*.
+  if (std::abs(y - prev1_) < 1e-10 || std::abs(y - prev2_) < 1e-10)
+    return decided(TrajectoryFate::other_attractor);
+  if (y < l0_ + c.dying_hop_height && y < prev1_ && prev1_ < prev2_)
+    return decided(TrajectoryFate::other_attractor);  // hops dying out at the touch-down limit
+  prev2_ = prev1_;
+  prev1_ = y;
+  if (out_.hops >= c.max_hops) return decided(TrajectoryFate::sample_limit);
+  return false;
+}
+
 TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation& activation,
                                       const State& start, const BasinCriteria& c) {
-  TrajectoryOutcome out;
+  TrajectoryClassifier classifier(c, model.params().l0);
+  if (classifier.decided_at_start()) return classifier.outcome();
+  const HybridSystem system(model, activation);
   State z = start;
-  double prev1 = std::numeric_limits<double>::quiet_NaN(), prev2 = prev1;
-  for (int n = 0; n < c.max_hops; ++n) {
-    const Hop hop = next_apex(model, activation, z, c.simulation);
-    ++out.hops;
-    out.last_y = hop.end.y;
-    if (hop.status != HopStatus::apex) {
-      out.fate = failed_hop_fate(hop.status);
-      return out;
-    }
-    const double y = hop.end.y;
-    const double e = std::abs(y - c.y_star);
-    if (e <= c.tolerance || e < c.neighbourhood) {
-      out.fate = TrajectoryFate::converged;
-      return out;
-    }
-    if (y > c.escape_height) {
-      out.fate = TrajectoryFate::left_box;
-      return out;
-    }
-    // Another fixed point or 2-cycle of P, away from y*.
-    if (std::abs(y - prev1) < 1e-10 || std::abs(y - prev2) < 1e-10) {
-      out.fate = TrajectoryFate::other_attractor;
-      return out;
-    }
-    if (y < model.params().l0 + c.dying_hop_height && y < prev1 && prev1 < prev2) {
-      out.fate = TrajectoryFate::other_attractor;  // hops dying out at the touch-down limit
-      return out;
-    }
-    prev2 = prev1;
-    prev1 = y;
+  // Bounded: decided_after is true after at most c.max_hops hops.
+  while (true) {
+    const Hop hop = next_apex(system, z, c.simulation);
+    if (classifier.decided_after(hop)) return classifier.outcome();
     z = apex_reset(hop.end);
   }
-  out.fate = TrajectoryFate::sample_limit;
-  return out;
 }
 
 BasinInterval basin_interval(const HopperModel& model, const Activation& activation, double y_star,
@@ -191,6 +190,59 @@ void BasinResult::write_csv(const std::string& path) const {
   file.commit();
 }
 
+namespace {
+
+/// The grid points [first, last) as trajectories of the lanes (apex_lanes.hpp), each classified
+/// hop by hop; writes each point's fate and hop count.
+class GridFeed final : public HopFeed {
+ public:
+  GridFeed(std::vector<BasinPoint>& points, std::size_t first, std::size_t last,
+           const BasinCriteria& criteria, double l0)
+      : points_(points), next_(first), last_(last), criteria_(criteria), l0_(l0) {
+    classifiers_.reserve(last - first);
+    for (std::size_t k = first; k < last; ++k) classifiers_.emplace_back(criteria_, l0_);
+    first_ = first;
+  }
+  bool next_trajectory(std::size_t& id, State& start) override {
+    for (; next_ < last_; ++next_) {
+      if (!classifiers_[next_ - first_].decided_at_start()) {
+        id = next_++;
+        const BasinPoint& p = points_[id];
+        start = State{p.y, p.ydot, p.ta};
+        return true;
+      }
+      record(next_);
+    }
+    return false;
+  }
+  bool hop_ended(std::size_t id, const Hop& hop, State& next) override {
+    if (classifiers_[id - first_].decided_after(hop)) {
+      record(id);
+      return false;
+    }
+    next = apex_reset(hop.end);
+    return true;
+  }
+  long hops() const { return hops_; }
+
+ private:
+  void record(std::size_t k) {
+    const TrajectoryOutcome& o = classifiers_[k - first_].outcome();
+    points_[k].fate = o.fate;
+    points_[k].hops = o.hops;
+    hops_ += o.hops;
+  }
+
+  std::vector<BasinPoint>& points_;
+  std::size_t next_, last_, first_ = 0;
+  const BasinCriteria& criteria_;
+  double l0_;
+  std::vector<TrajectoryClassifier> classifiers_;
+  long hops_ = 0;
+};
+
+}  // namespace
+
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& opt) {
   opt.validate();
@@ -240,6 +292,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     }
 
   // Parallel classification: every point is independent, so any thread count gives the same.
+  const HybridSystem system(model, activation);
   auto classify = [&](std::size_t k) {
     const BasinPoint& p = res.points[k];
     return classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
@@ -265,14 +318,9 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     parallel_for(chunks, res.threads, [&](std::size_t c) {
       if (opt.interrupt.requested()) return;
       const std::size_t begin = c * chunk, end = std::min(begin + chunk, res.points.size());
-      long local = 0;
-      for (std::size_t k = begin; k < end; ++k) {
-        const TrajectoryOutcome o = classify(k);
-        res.points[k].fate = o.fate;
-        res.points[k].hops = o.hops;
-        local += o.hops;
-      }
-      apex += local;
+      GridFeed feed(res.points, begin, end, crit, l0);
+      run_hops(system, crit.simulation, feed);  // in lanes: the bits of classify_trajectory
+      apex += feed.hops();
       const std::size_t done = finished += end - begin;
       if (opt.progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);

@@ -227,9 +227,10 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
   const std::size_t chunks = (scan.y0.size() + kChunk - 1) / kChunk;
   parallel_for(chunks, options.threads, [&](std::size_t c) {
     if (options.interrupt.requested()) return;
-    const std::size_t end = std::min(scan.y0.size(), (c + 1) * kChunk);
-    for (std::size_t k = c * kChunk; k < end; ++k)
-      scan.returns[k] = apex_return(model, activation, scan.y0[k], sim);
+    const std::size_t begin = c * kChunk, end = std::min(scan.y0.size(), begin + kChunk);
+    const std::vector<double> heights(scan.y0.begin() + begin, scan.y0.begin() + end);
+    const std::vector<ApexReturn> r = apex_returns(model, activation, heights, sim);
+    std::copy(r.begin(), r.end(), scan.returns.begin() + begin);
   });
   b.apex_returns += static_cast<long>(scan.y0.size());
   if (options.interrupt.requested()) {

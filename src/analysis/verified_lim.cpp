@@ -11,6 +11,7 @@
 
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/model/apex_lanes.hpp"
 
 namespace hopper {
 
@@ -247,13 +248,15 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   crit.simulation = lo.simulation;
 
   std::unordered_map<std::uint64_t, Sample> samples;
-  auto first_hop = [&](const LimPoint& p) {
-    const Hop hop = next_apex(model, activation, lim_state(p), lo.simulation);
+  auto sample_of = [](const Hop& hop) {
     Sample s;
     s.status = hop.status;
     s.ok = hop.status == HopStatus::apex;
     s.first_apex = hop.end.y;
     return s;
+  };
+  auto first_hop = [&](const LimPoint& p) {
+    return sample_of(next_apex(model, activation, lim_state(p), lo.simulation));
   };
   auto converging_value = [&](const Sample& s) {
     return s.ok && sb.certified(s.first_apex - kApexHeightError, s.first_apex + kApexHeightError);
@@ -273,6 +276,8 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   std::vector<double> values;
   std::vector<std::uint64_t> missing_keys;
   std::vector<LimPoint> missing_points;
+  std::vector<State> starts;
+  const HybridSystem system(model, activation);
   bool budget = false, interrupted = false;
   while (!queue.empty() && queue.top().distance < std::min(best, res.R_box)) {
     batch.clear();
@@ -292,12 +297,13 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         missing_keys.push_back(k);
         missing_points.push_back(rg.point(n));
       }
-    std::vector<Sample> computed(missing_points.size());
-    parallel_for(missing_points.size(), options.threads,
-                 [&](std::size_t i) { computed[i] = first_hop(missing_points[i]); });
-    for (std::size_t i = 0; i < missing_keys.size(); ++i) samples[missing_keys[i]] = computed[i];
-    res.samples += static_cast<long>(computed.size());
-    res.apex_returns += static_cast<long>(computed.size());
+    starts.clear();
+    for (const LimPoint& p : missing_points) starts.push_back(lim_state(p));
+    const std::vector<Hop> hops = next_apexes(system, starts, lo.simulation, options.threads);
+    for (std::size_t i = 0; i < missing_keys.size(); ++i)
+      samples[missing_keys[i]] = sample_of(hops[i]);
+    res.samples += static_cast<long>(hops.size());
+    res.apex_returns += static_cast<long>(hops.size());
 
     for (const Box& b : batch) {
       const auto pts = rg.sample_points(b);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "hopper/model/flight.hpp"
+#include "hopper/model/hop_stages.hpp"
 #include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
@@ -42,27 +43,15 @@ Hop next_apex(const HybridSystem& system, const State& start, const SimulationOp
   const Parameters& p = system.params();
   const Activation& activation = system.activation();
   Hop hop;
-  hop.start = start;
-  hop.min_y = start.y;
-  State z = start;
-  double t = 0;
-
-  const bool in_flight = z.y > p.l0 || (z.y == p.l0 && z.ydot > 0);
-  if (in_flight && z.ydot > 0) {  // rising: the next apex ends this flight (eq. 16)
-    const double tau = flight_time_to_apex(z, p.g);
-    sample_flight(sink, activation, t0, z, tau, p.g, Phase::flight_up);
-    hop.end = flight_apex(z, p.g);
-    hop.duration = tau;
+  State z;
+  const HopOpening opening = open_hop(p, start, hop, z);
+  if (opening == HopOpening::rising_flight) {
+    sample_flight(sink, activation, t0, start, hop.duration, p.g, Phase::flight_up);
     return hop;
   }
-  if (in_flight) {  // falling: analytic touch-down (eq. 17)
-    const double tau = flight_time_to_touchdown(z, p.l0, p.g);
-    sample_flight(sink, activation, t0, z, tau, p.g, Phase::flight_down);
-    z = flight_state(z, tau, p.g);
-    z.y = p.l0;  // on the guard exactly
-    t = tau;
-  }
-  hop.touchdown_time = t;
+  const double t = *hop.touchdown_time;
+  if (opening == HopOpening::falling_flight)
+    sample_flight(sink, activation, t0, start, t, p.g, Phase::flight_down);
 
   // Stance, sampled on a regular grid of the global time through the dense output.
   const double ta_offset = t - z.ta;  // global time = ta + ta_offset during this stance
@@ -88,31 +77,13 @@ Hop next_apex(const HybridSystem& system, const State& start, const SimulationOp
   };
   const auto st = run_stance<StanceField>(system, {z.y, z.ydot}, z.ta, options.max_stance_time,
                                           options.tolerances, observe);
-  hop.steps = st.steps;
-  hop.rejected = st.rejected;
-  hop.work_ce = st.work;
-  hop.reversals = st.reversals;
-  hop.min_y = std::min(hop.min_y, std::min(st.min_y, st.x[0]));
-  t += st.ta - z.ta;
-  z = {st.x[0], st.x[1], st.ta};
-  if (st.end != StanceEnd::take_off) {
-    hop.status = st.end == StanceEnd::fell      ? HopStatus::fell
-                 : st.end == StanceEnd::timeout ? HopStatus::stuck_in_stance
-                                                : HopStatus::integration_failure;
-    hop.end = z;
-    hop.duration = t;
-    return hop;
-  }
-  hop.takeoff_time = t;
-  if (sink) {
-    const double a = activation.value(z.ta);
-    sink->add(t0 + t, z, Phase::stance, a, system.model().force(z.y, z.ydot, a, Branch::extension));
-  }
-  // Upward flight to the apex (eq. 16).
-  const double tau = flight_time_to_apex(z, p.g);
-  sample_flight(sink, activation, t0 + t, z, tau, p.g, Phase::flight_up);
-  hop.end = flight_apex(z, p.g);
-  hop.duration = t + tau;
+  if (!close_hop(p, st, z, hop) || !sink) return hop;
+  const State take_off{st.x[0], st.x[1], st.ta};
+  const double a = activation.value(take_off.ta);
+  sink->add(t0 + *hop.takeoff_time, take_off, Phase::stance, a,
+            system.model().force(take_off.y, take_off.ydot, a, Branch::extension));
+  sample_flight(sink, activation, t0 + *hop.takeoff_time, take_off,
+                flight_time_to_apex(take_off, p.g), p.g, Phase::flight_up);
   return hop;
 }
 

@@ -6,6 +6,7 @@
 // section (plane y) also the basin interval of the 1-D return map. docs/lim.md.
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -44,6 +45,25 @@ struct TrajectoryOutcome {
 /// Runs from `start` apex to apex until a decision (bounded by max_hops).
 TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation& activation,
                                       const State& start, const BasinCriteria& criteria);
+
+/// The fate of one trajectory decided hop by hop, as classify_trajectory decides it (which
+/// drives it), for callers that run the hops themselves (the basin grid's lanes).
+class TrajectoryClassifier {
+ public:
+  TrajectoryClassifier(const BasinCriteria& criteria, double l0) : c_(&criteria), l0_(l0) {}
+  /// True when the fate is decided before any hop (no hops allowed).
+  bool decided_at_start() const { return c_->max_hops <= 0; }
+  /// Takes in the next hop. True: the fate is decided (outcome()); false: the trajectory
+  /// goes on from apex_reset(hop.end).
+  bool decided_after(const Hop& hop);
+  const TrajectoryOutcome& outcome() const { return out_; }
+
+ private:
+  const BasinCriteria* c_;
+  double l0_;
+  TrajectoryOutcome out_;
+  double prev1_ = std::numeric_limits<double>::quiet_NaN(), prev2_ = prev1_;
+};
 
 struct BasinIntervalOptions {
   BasinCriteria criteria;  ///< neighbourhood is ignored (set to 0): plain convergence

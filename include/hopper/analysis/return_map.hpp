@@ -20,6 +20,12 @@ struct ApexReturn {
 ApexReturn apex_return(const HopperModel& model, const Activation& activation, double y0,
                        const SimulationOptions& options = {});
 
+/// P at each height, in lanes (apex_lanes.hpp: the bits of apex_return) on `threads` worker
+/// threads (0: one per available CPU).
+std::vector<ApexReturn> apex_returns(const HopperModel& model, const Activation& activation,
+                                     const std::vector<double>& heights,
+                                     const SimulationOptions& options = {}, int threads = 1);
+
 struct ReturnMapScan {
   std::vector<double> y0;           ///< [m]
   std::vector<ApexReturn> returns;  ///< P at each y0

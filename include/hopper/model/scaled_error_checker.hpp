@@ -16,6 +16,10 @@ class ScaledErrorChecker {
       : eps_abs_(eps_abs), eps_rel_(eps_rel), state_(state), factor_(variational_factor) {}
 
   /// The interface odeint's controlled_runge_kutta calls (x_old: the step's start).
+  // GCC 12 may warn that the controller's error buffer is read uninitialized when the whole
+  // stance loop is inlined; do_step writes every component before this reads it.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   template <class Algebra, class State, class Deriv, class Err, class Time>
   double error(Algebra&, const State& x_old, const Deriv&, Err& x_err, Time) const {
     double worst = 0;
@@ -31,6 +35,7 @@ class ScaledErrorChecker {
     }
     return worst;
   }
+#pragma GCC diagnostic pop
 
  private:
   double eps_abs_, eps_rel_;

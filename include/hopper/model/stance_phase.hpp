@@ -11,6 +11,7 @@
 // with df/dz from the HybridSystem, for z = [y, ydot, t_a]; stance_fundamental_matrix
 // completes Phi.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -140,6 +141,9 @@ inline Eigen::Matrix3d stance_fundamental_matrix(const HybridSystem& system, con
 
 enum class StanceEnd { take_off, fell, timeout, failure };
 
+/// Velocity reversals a stance may make before it counts as stuck (an oscillation in stance).
+inline constexpr int kMaxStanceReversals = 64;
+
 template <std::size_t N>
 struct StanceOutcome {
   StanceEnd end = StanceEnd::failure;
@@ -153,6 +157,116 @@ struct StanceOutcome {
   StanceMode mode;            ///< the smooth piece the stance ended on
 };
 
+/// The bookkeeping of one stance between its smooth segments: the piece of the vector field,
+/// the guards and stop time of the next segment, and what an ended segment means (a kink of
+/// a, a velocity reversal, y = lopt, take-off, fall, timeout). run_stance and the lanes of
+/// apex_lanes.cpp drive their steppers through it, so both walk a stance the same way.
+template <class Field>
+class StanceWalk {
+ public:
+  using Vector = typename Field::Vector;
+
+  StanceWalk(const HybridSystem& system, const Vector& x0, double ta0, double max_time,
+             const IntegratorTolerances& tol, int max_reversals)
+      : system_(&system),
+        field_{&system, system.stance_mode(State{x0[0], x0[1], ta0})},
+        ta_end_(ta0 + max_time),
+        max_steps_(tol.max_steps),
+        max_reversals_(max_reversals) {
+    out_.min_y = x0[0];
+    out_.x = x0;
+    out_.ta = ta0;
+    e_start_ = energy(x0);
+  }
+
+  const Field& field() const { return field_; }
+  /// Where the next segment starts (and the stepper restarts).
+  const Vector& state() const { return out_.x; }
+  double time() const { return out_.ta; }
+  /// The guards of the next segment (they depend on the piece).
+  std::array<Guard, 4> guards() const {
+    return {system_->take_off_guard(), system_->fall_guard(),
+            system_->velocity_zero_guard(field_.mode.branch),
+            system_->optimal_length_guard(field_.mode.side)};
+  }
+  /// The next kink of a(t_a) or the time limit, whichever comes first.
+  double stop_time() const { return std::min(system_->activation().next_kink(out_.ta), ta_end_); }
+
+  /// Takes in a segment integrated from state()/time() with guards() up to stop_time().
+  /// True: the stance goes on from state()/time() on field() (restart the stepper there);
+  /// false: it has ended (outcome().end says how).
+  bool after_segment(const SegmentOutcome<Field::kSize>& seg) {
+    const Parameters& p = system_->params();
+    out_.steps += seg.steps;
+    out_.x = seg.x;
+    out_.ta = seg.t;
+    const bool at_time_limit =
+        seg.end == SegmentEnd::stop_time && seg.t >= ta_end_ - 1e-13 * std::max(1.0, ta_end_);
+    if (seg.end == SegmentEnd::stop_time && !at_time_limit) {
+      // A kink of a(t_a): restart there. A jump of a (periodic rule with unequal ends) is a
+      // switching surface t_a = t_k with saltation S = I + (f+ - f-) e3^T (eq. 19), which
+      // leaves the integrated (y, ydot) block of Phi unchanged (its t_a row is zero).
+      return !ended_if(out_.steps >= max_steps_, StanceEnd::failure);
+    }
+    out_.work += std::abs(energy(out_.x) - e_start_);  // F >= 0 and ydot keeps its sign
+    if (at_time_limit) return !ended_if(true, StanceEnd::timeout);
+    if (seg.end != SegmentEnd::guard) return !ended_if(true, StanceEnd::failure);
+    const GuardId fired = guards()[static_cast<std::size_t>(seg.guard)].id;
+    if (fired == GuardId::take_off) {
+      out_.x[0] = p.l0;  // on the guard exactly
+      return !ended_if(true, StanceEnd::take_off);
+    }
+    if (fired == GuardId::fall) return !ended_if(true, StanceEnd::fell);
+    if (fired == GuardId::optimal_length) {
+      // y = lopt: the Hill f_l is C2 there, so Phi needs no saltation (S = I); continue on
+      // the other side's formula.
+      out_.x[0] = p.lopt;
+      e_start_ = energy(out_.x);  // the work so far is counted; the branch goes on
+      field_.mode.side = field_.mode.side == LengthSide::above_optimum ? LengthSide::below_optimum
+                                                                       : LengthSide::above_optimum;
+      return !ended_if(out_.steps >= max_steps_, StanceEnd::failure);
+    }
+    // ydot = 0: the lowest (or highest) point. The vector field is continuous there
+    // (f_v(0) = 1 on both branches), so Phi needs no saltation (S = I exactly).
+    ++out_.reversals;
+    out_.min_y = std::min(out_.min_y, out_.x[0]);
+    // More reversals than allowed: oscillating in stance without taking off.
+    if (ended_if(out_.reversals > max_reversals_, StanceEnd::timeout)) return false;
+    out_.x[1] = 0.0;
+    field_.mode.branch =
+        field_.mode.branch == Branch::compression ? Branch::extension : Branch::compression;
+    e_start_ = energy(out_.x);
+    return true;
+  }
+
+  /// The stance so far; complete once after_segment returned false (the stepper adds its
+  /// rejected count).
+  StanceOutcome<Field::kSize> outcome(std::size_t rejected) const {
+    StanceOutcome<Field::kSize> o = out_;
+    o.rejected = rejected;
+    o.mode = field_.mode;
+    return o;
+  }
+
+ private:
+  double energy(const Vector& x) const {
+    const Parameters& p = system_->params();
+    return 0.5 * p.m * x[1] * x[1] + p.m * p.g * x[0];
+  }
+  bool ended_if(bool condition, StanceEnd end) {
+    if (condition) out_.end = end;
+    return condition;
+  }
+
+  const HybridSystem* system_;
+  Field field_;
+  double ta_end_;
+  std::size_t max_steps_;
+  int max_reversals_;
+  double e_start_ = 0;
+  StanceOutcome<Field::kSize> out_;
+};
+
 namespace detail {
 
 template <class Field, class Stepper, class Observer>
@@ -160,98 +274,22 @@ StanceOutcome<Field::kSize> run_stance_with(const HybridSystem& system,
                                             const typename Field::Vector& x0, double ta0,
                                             double max_time, const IntegratorTolerances& tol,
                                             Observer& observe, int max_reversals) {
-  const Parameters& p = system.params();
-  const Activation& act = system.activation();
-  auto energy = [&](const typename Field::Vector& x) {
-    return 0.5 * p.m * x[1] * x[1] + p.m * p.g * x[0];
-  };
-  StanceOutcome<Field::kSize> out;
-  out.min_y = x0[0];
-  out.x = x0;
-  out.ta = ta0;
-  Field field{&system, system.stance_mode(State{x0[0], x0[1], ta0})};
-  const double ta_end = ta0 + max_time;
+  StanceWalk<Field> walk(system, x0, ta0, max_time, tol, max_reversals);
   Stepper stepper(tol, 2);
-  stepper.restart(field, x0, ta0, tol.initial_step);
-  double e_start = energy(x0);
+  stepper.restart(walk.field(), x0, ta0, tol.initial_step);
   // Bounded: every segment takes at least one step (tol.max_steps in all) and at most
   // max_reversals + 1 branches are integrated.
   while (true) {
-    const std::array<Guard, 4> guards{system.take_off_guard(), system.fall_guard(),
-                                      system.velocity_zero_guard(field.mode.branch),
-                                      system.optimal_length_guard(field.mode.side)};
-    const double t_stop = std::min(act.next_kink(out.ta), ta_end);
-    const Branch b = field.mode.branch;
+    const Branch b = walk.field().mode.branch;
     auto obs = [&](double t_from, double t_to, const Stepper& dense) {
       observe(t_from, t_to, dense, b);
     };
-    const auto seg = integrate_until_guard(stepper, field, t_stop, guards, tol, obs);
-    out.steps += seg.steps;
-    out.x = seg.x;
-    out.ta = seg.t;
-    const bool at_time_limit =
-        seg.end == SegmentEnd::stop_time && seg.t >= ta_end - 1e-13 * std::max(1.0, ta_end);
-    if (seg.end == SegmentEnd::stop_time && !at_time_limit) {
-      if (out.steps >= tol.max_steps) {
-        out.end = StanceEnd::failure;
-        break;
-      }
-      // A kink of a(t_a): restart there. A jump of a (periodic rule with unequal ends) is a
-      // switching surface t_a = t_k with saltation S = I + (f+ - f-) e3^T (eq. 19), which
-      // leaves the integrated (y, ydot) block of Phi unchanged (its t_a row is zero).
-      stepper.restart(field, out.x, out.ta, stepper.suggested_step());
-      continue;
-    }
-    out.work += std::abs(energy(out.x) - e_start);  // F >= 0 and ydot keeps its sign
-    if (at_time_limit) {
-      out.end = StanceEnd::timeout;
-      break;
-    }
-    if (seg.end != SegmentEnd::guard) {
-      out.end = StanceEnd::failure;
-      break;
-    }
-    const GuardId fired = guards[static_cast<std::size_t>(seg.guard)].id;
-    if (fired == GuardId::take_off) {
-      out.x[0] = p.l0;  // on the guard exactly
-      out.end = StanceEnd::take_off;
-      break;
-    }
-    if (fired == GuardId::fall) {
-      out.end = StanceEnd::fell;
-      break;
-    }
-    if (fired == GuardId::optimal_length) {
-      // y = lopt: the Hill f_l is C2 there, so Phi needs no saltation (S = I); continue on
-      // the other side's formula.
-      out.x[0] = p.lopt;
-      e_start = energy(out.x);  // the work so far is counted; the branch goes on
-      field.mode.side = field.mode.side == LengthSide::above_optimum ? LengthSide::below_optimum
-                                                                     : LengthSide::above_optimum;
-      if (out.steps >= tol.max_steps) {
-        out.end = StanceEnd::failure;
-        break;
-      }
-      stepper.restart(field, out.x, out.ta, stepper.suggested_step());
-      continue;
-    }
-    // ydot = 0: the lowest (or highest) point. The vector field is continuous there
-    // (f_v(0) = 1 on both branches), so Phi needs no saltation (S = I exactly).
-    ++out.reversals;
-    out.min_y = std::min(out.min_y, out.x[0]);
-    if (out.reversals > max_reversals) {
-      out.end = StanceEnd::timeout;  // oscillating in stance without taking off
-      break;
-    }
-    out.x[1] = 0.0;
-    field.mode.branch =
-        field.mode.branch == Branch::compression ? Branch::extension : Branch::compression;
-    e_start = energy(out.x);
-    stepper.restart(field, out.x, out.ta, stepper.suggested_step());
+    const auto seg =
+        integrate_until_guard(stepper, walk.field(), walk.stop_time(), walk.guards(), tol, obs);
+    if (!walk.after_segment(seg)) break;
+    stepper.restart(walk.field(), walk.state(), walk.time(), stepper.suggested_step());
   }
-  out.rejected = stepper.rejected();
-  out.mode = field.mode;
-  return out;
+  return walk.outcome(stepper.rejected());
 }
 
 template <class T>
@@ -309,7 +347,8 @@ auto run_with_fixed_laws(const HybridSystem& system, Run&& run) {
 template <class Field, class Observer>
 StanceOutcome<Field::kSize> run_stance(const HybridSystem& system, const typename Field::Vector& x0,
                                        double ta0, double max_time, const IntegratorTolerances& tol,
-                                       Observer&& observe, int max_reversals = 64) {
+                                       Observer&& observe,
+                                       int max_reversals = kMaxStanceReversals) {
   constexpr std::size_t N = Field::kSize;
   if constexpr (std::is_same_v<Field, StanceField> ||
                 std::is_same_v<Field, VariationalStanceField>) {

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Throughput of independent returns (docs/performance.md, "Lanes"): the CoreThroughput
+# benchmark (one return at a time against kApexLanes at a time, one thread) and the
+# whole-process rows of the commands built on them, timed for this build and, when given, for
+# a build of an older commit (the "before" column). Then scripts/lanes_report.py writes
+# results/bench/lanes.md and the bench:lanes section of docs/performance.md.
+# Usage: scripts/bench_lanes.sh [build-dir] [before-build-dir]     (Release builds)
+set -eu
+cd "$(dirname "$0")/.."
+build=${1:-build}
+before=${2:-}
+rows=returnmap_hill_hill_20000_out,basin_hill_hill_201x201,sweep_fmax_hill_hill_31,lim_verified_dim2
+commit=$(git rev-parse --short HEAD)
+if [ -n "$(git status --porcelain --untracked-files=no -- src include apps bench CMakeLists.txt)" ]; then
+  commit="$commit-dirty"
+fi
+"$build/hopper_bench" --benchmark_filter='CoreThroughput' \
+  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
+  --benchmark_context=commit="$commit" \
+  --benchmark_context=hopper_version="$("$build/hopper" --version | head -n 1)" \
+  --benchmark_out=results/bench/lanes_core.json --benchmark_out_format=json
+scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows"
+if [ -n "$before" ]; then
+  scripts/bench_cli.sh "$before" results/bench/cli_lanes_before.json "$rows"
+fi
+/usr/bin/python3 scripts/lanes_report.py

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""The lanes tables of docs/performance.md and the README, from the committed benchmark JSON.
+
+Inputs:  results/bench/lanes_core.json        (CoreThroughput, scripts/bench_lanes.sh)
+         results/bench/cli_lanes_after.json   (whole-process rows of this build)
+         results/bench/cli_lanes_before.json  (the same rows of the build before the lanes)
+Outputs: results/bench/lanes.md               (for the README, scripts/update_readme.py)
+         docs/performance.md                  (between the bench:lanes markers)
+"""
+import json
+import os
+import re
+import sys
+
+root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+bench_dir = os.path.join(root, "results", "bench")
+core = json.load(open(os.path.join(bench_dir, "lanes_core.json")))
+after = json.load(open(os.path.join(bench_dir, "cli_lanes_after.json")))
+before = json.load(open(os.path.join(bench_dir, "cli_lanes_before.json")))
+
+scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+rows = {b["run_name"]: b for b in core["benchmarks"] if b.get("aggregate_name") == "median"}
+
+
+def per_return_us(name):
+    b = rows[name]
+    return b["cpu_time"] * scale[b["time_unit"]] / b["returns"]
+
+
+lanes = int(rows["CoreThroughput/0/1"]["lanes"])
+kernel = [f"| system | one at a time | {lanes} lanes | speed-up |", "|---|---|---|---|"]
+for system, label in (("1", "Hill–Hill"), ("0", "constant–linear")):
+    one, many = per_return_us(f"CoreThroughput/{system}/0"), per_return_us(f"CoreThroughput/{system}/1")
+    kernel.append(f"| {label} | {one:.2f} µs | {many:.2f} µs | {one / many:.2f}× |")
+
+by_name = lambda j: {c["name"]: c for c in j["commands"]}
+a, b = by_name(after), by_name(before)
+# (row, what, how the figure is read, target, met(after, before))
+specs = [
+    ("returnmap_hill_hill_20000_out", "`hopper returnmap --fl hill --fv hill --points 20000 --out /dev/null`",
+     "per return", lambda r: r["median_wall_per_return_us"], "µs", "≤ 3.5 µs", lambda x, y: x <= 3.5),
+    ("basin_hill_hill_201x201", "`hopper basin --fl hill --fv hill --grid 201x201`", "whole process",
+     lambda r: r["median_wall_s"], "s", "≤ 0.25 s", lambda x, y: x <= 0.25),
+    ("sweep_fmax_hill_hill_31", "`hopper sweep --grid Fmax=1500:3000:31 --fl hill --fv hill`",
+     "whole process", lambda r: r["median_wall_s"], "s", "≥ 1.5× faster", lambda x, y: y / x >= 1.5),
+    ("lim_verified_dim2", "`hopper lim --dim 2 --method verified`", "whole process",
+     lambda r: r["median_wall_s"], "s", "≤ 2 s", lambda x, y: x <= 2.0),
+]
+whole = ["| command | figure | before | now | speed-up | target | met |", "|---|---|---|---|---|---|---|"]
+for name, what, how, value, unit, target, met in specs:
+    x, y = value(a[name]), value(b[name])
+    whole.append(f"| {what} | {how} | {y:.3g} {unit} | {x:.3g} {unit} | {y / x:.2f}× | {target} | "
+                 f"{'yes' if met(x, y) else 'no'} |")
+
+context = core["context"]
+note = (f"Kernel: median CPU time of 5 repetitions, 4096 returns from y* − 0.03 … y* + 0.15 m on one "
+        f"thread, {context['date']} at commit {context.get('commit', '?')} (load average "
+        f"{context.get('load_avg', ['?'])[0]}). Whole process: median wall time on 2 cores; now: "
+        f"{after['hopper_version']} at {after['date']} (load {after['load_average_1min']:.1f}); "
+        f"before: {before['hopper_version']} at {before['date']} (load {before['load_average_1min']:.1f}).")
+body = "\n".join(kernel) + "\n\n" + "\n".join(whole) + "\n\n" + note
+with open(os.path.join(bench_dir, "lanes.md"), "w") as f:
+    f.write(body + "\n")
+
+doc = os.path.join(root, "docs", "performance.md")
+text = open(doc).read()
+begin, end = "<!-- bench:lanes begin (scripts/lanes_report.py) -->", "<!-- bench:lanes end -->"
+if begin not in text:
+    sys.exit("docs/performance.md has no bench:lanes markers")
+text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + body + "\n" + end, text,
+              flags=re.S)
+open(doc, "w").write(text)
+print(body)
