@@ -32,6 +32,8 @@ rows = [
     ("sweep_fmax_hill_hill_31", ["sweep", "--grid", "Fmax=1500:3000:31", "--fl", "hill", "--fv", "hill",
                                  "--out", os.path.join(tmp, "sweep.csv")], 3, None),
     ("lim_verified_dim2", ["lim", "--dim", "2", "--method", "verified"], 5, None),
+    ("ga_hill_hill_default", ["ga", "--fl", "hill", "--fv", "hill", "--out", os.path.join(tmp, "ga.json")],
+     3, None),
     # The command: the CSV (one row per apex, ~48 MB) goes to /dev/null.
     ("simulate_apex_only_1e6", ["simulate", "--fl", "hill", "--fv", "hill", "--hops", "1000000",
                                 "--apex-only", "--out", "/dev/null"], 3, 1000000),

@@ -9,7 +9,7 @@ set -eu
 cd "$(dirname "$0")/.."
 build=${1:-build}
 before=${2:-}
-rows=returnmap_hill_hill_20000_out,basin_hill_hill_201x201,sweep_fmax_hill_hill_31,lim_verified_dim2
+rows=returnmap_hill_hill_20000_out,basin_hill_hill_201x201,sweep_fmax_hill_hill_31,lim_verified_dim2,ga_hill_hill_default
 commit=$(git rev-parse --short HEAD)
 if [ -n "$(git status --porcelain --untracked-files=no -- src include apps bench CMakeLists.txt)" ]; then
   commit="$commit-dirty"
@@ -22,5 +22,26 @@ fi
 scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows"
 if [ -n "$before" ]; then
   scripts/bench_cli.sh "$before" results/bench/cli_lanes_before.json "$rows"
+  # The GA's champion for the default seed and budget from both builds: identical profiles
+  # and scores (everything but timings and dates) -> results/bench/lanes_ga_champion.json.
+  tmp=$(mktemp -d)
+  "$build/hopper" ga --fl hill --fv hill --out "$tmp/now.json" > /dev/null 2>&1
+  "$before/hopper" ga --fl hill --fv hill --out "$tmp/before.json" > /dev/null 2>&1
+  /usr/bin/python3 - "$tmp/now.json" "$tmp/before.json" results/bench/lanes_ga_champion.json <<'PY'
+import json, sys
+volatile = {"ga_time_s", "wall_time_s", "written_utc", "version", "commit", "hopper_version"}
+def strip(v):
+    if isinstance(v, dict):
+        return {k: strip(x) for k, x in v.items() if k not in volatile}
+    if isinstance(v, list):
+        return [strip(x) for x in v]
+    return v
+now, before = (strip(json.load(open(p))) for p in sys.argv[1:3])
+json.dump({"command": "hopper ga --fl hill --fv hill (default seed and budget)",
+           "identical_champion": now == before,
+           "activation_now": now["activation"], "activation_before": before["activation"]},
+          open(sys.argv[3], "w"), indent=2)
+PY
+  rm -rf "$tmp"
 fi
 /usr/bin/python3 scripts/lanes_report.py

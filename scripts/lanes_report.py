@@ -17,6 +17,7 @@ bench_dir = os.path.join(root, "results", "bench")
 core = json.load(open(os.path.join(bench_dir, "lanes_core.json")))
 after = json.load(open(os.path.join(bench_dir, "cli_lanes_after.json")))
 before = json.load(open(os.path.join(bench_dir, "cli_lanes_before.json")))
+champion = json.load(open(os.path.join(bench_dir, "lanes_ga_champion.json")))
 
 scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
 rows = {b["run_name"]: b for b in core["benchmarks"] if b.get("aggregate_name") == "median"}
@@ -45,6 +46,10 @@ specs = [
      "whole process", lambda r: r["median_wall_s"], "s", "≥ 1.5× faster", lambda x, y: y / x >= 1.5),
     ("lim_verified_dim2", "`hopper lim --dim 2 --method verified`", "whole process",
      lambda r: r["median_wall_s"], "s", "≤ 2 s", lambda x, y: x <= 2.0),
+    ("ga_hill_hill_default", "`hopper ga --fl hill --fv hill` (default budget), champion "
+     + ("identical" if champion["identical_champion"] else "DIFFERENT") + " to the build before",
+     "whole process", lambda r: r["median_wall_s"], "s", "≥ 1.5× faster, identical champion",
+     lambda x, y: y / x >= 1.5 and champion["identical_champion"]),
 ]
 whole = ["| command | figure | before | now | speed-up | target | met |", "|---|---|---|---|---|---|---|"]
 for name, what, how, value, unit, target, met in specs:
