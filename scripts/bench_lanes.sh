@@ -27,8 +27,9 @@ if [ -n "$before" ]; then
   tmp=$(mktemp -d)
   "$build/hopper" ga --fl hill --fv hill --out "$tmp/now.json" > /dev/null 2>&1
   "$before/hopper" ga --fl hill --fv hill --out "$tmp/before.json" > /dev/null 2>&1
-  /usr/bin/python3 - "$tmp/now.json" "$tmp/before.json" results/bench/lanes_ga_champion.json <<'PY'
-import json, sys
+  /usr/bin/python3 - "$tmp/now.json" "$tmp/before.json" results/bench/lanes_ga_champion.json \
+    "$("$build/hopper" --version | head -n 1)" "$("$before/hopper" --version | head -n 1)" <<'PY'
+import json, sys, time
 volatile = {"ga_time_s", "wall_time_s", "written_utc", "version", "commit", "hopper_version"}
 def strip(v):
     if isinstance(v, dict):
@@ -38,6 +39,8 @@ def strip(v):
     return v
 now, before = (strip(json.load(open(p))) for p in sys.argv[1:3])
 json.dump({"command": "hopper ga --fl hill --fv hill (default seed and budget)",
+           "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+           "hopper_version_now": sys.argv[4], "hopper_version_before": sys.argv[5],
            "identical_champion": now == before,
            "activation_now": now["activation"], "activation_before": before["activation"]},
           open(sys.argv[3], "w"), indent=2)
