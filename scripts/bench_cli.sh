@@ -7,16 +7,20 @@
 # min wall, the median peak RSS, the user+system CPU time, date, host and commit.
 # The binary's own `hopper --version` (version and commit) is recorded too, so a build of an
 # older commit can be timed by this script for a before/after table (scripts/bench_lanes.sh).
-# Usage: scripts/bench_cli.sh [build-dir] [out.json] [row,row,...]   (Release build expected)
+# With a baseline build (4th argument, its JSON the 5th) every repetition runs this build and
+# then the baseline, alternating, so that a drift in the machine's load hits both alike.
+# Usage: scripts/bench_cli.sh [build-dir] [out.json] [row,row,...] [baseline-build-dir baseline.json]
 set -eu
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-results/bench/cli_startup.json}
 only=${3:-}
-exec /usr/bin/python3 - "$build" "$out" "$only" <<'EOF'
+baseline=${4:-}
+baseline_out=${5:-}
+exec /usr/bin/python3 - "$build" "$out" "$only" "$baseline" "$baseline_out" <<'EOF'
 import json, os, platform, statistics, subprocess, sys, tempfile, time
 
-build, out, only = sys.argv[1], sys.argv[2], sys.argv[3]
+build, out, only, baseline, baseline_out = sys.argv[1:6]
 hopper = os.path.join(build, "hopper")
 tmp = tempfile.mkdtemp(prefix="hopper_bench_cli_")
 # (label, arguments, repetitions, returns per run for the per-return figure)
@@ -43,8 +47,8 @@ rows = [
 stats = os.path.join(tmp, "time.txt")
 
 
-def run_once(args):
-    cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", stats, hopper] + args
+def run_once(args, binary=hopper):
+    cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", stats, binary] + args
     t0 = time.perf_counter()
     p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.perf_counter() - t0
@@ -60,34 +64,46 @@ commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=
 dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "src", "include",
                         "apps", "bench", "CMakeLists.txt"],
                        capture_output=True, text=True).stdout.strip()
-version = subprocess.run([hopper, "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+binaries = [(hopper, out)]
+if baseline:
+    binaries.append((os.path.join(baseline, "hopper"), baseline_out))
 if only:
     unknown = set(only.split(",")) - {r[0] for r in rows}
     if unknown:
         sys.exit(f"unknown rows: {', '.join(sorted(unknown))}")
     rows = [r for r in rows if r[0] in only.split(",")]
-result = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-          "commit": commit + ("-dirty" if dirty else ""), "hopper_version": version,
-          "host": platform.node(),
-          "cpus": os.cpu_count(), "load_average_1min": os.getloadavg()[0], "commands": []}
+results = []
+for binary, _ in binaries:
+    version = subprocess.run([binary, "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+    results.append({"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                    "commit": commit + ("-dirty" if dirty else ""), "hopper_version": version,
+                    "host": platform.node(), "cpus": os.cpu_count(),
+                    "load_average_1min": os.getloadavg()[0], "commands": []})
 for label, args, n, returns in rows:
-    run_once(args)  # warm the page cache
-    samples = [run_once(args) for _ in range(n)]
-    walls = [s[0] for s in samples]
-    row = {"name": label, "command": "hopper " + " ".join(args),
-           "repetitions": n, "median_wall_s": statistics.median(walls), "min_wall_s": min(walls),
-           "median_peak_rss_mb": statistics.median(s[1] for s in samples),
-           "median_cpu_s": statistics.median(s[2] for s in samples)}
-    if returns:
-        row["returns"] = returns
-        row["median_wall_per_return_us"] = row["median_wall_s"] / returns * 1e6
-        row["median_cpu_per_return_us"] = row["median_cpu_s"] / returns * 1e6
-    result["commands"].append(row)
-    print(f"{label:28s} wall {row['median_wall_s'] * 1e3:9.2f} ms (min {row['min_wall_s'] * 1e3:.2f})"
-          f"  cpu {row['median_cpu_s'] * 1e3:9.2f} ms  peak RSS {row['median_peak_rss_mb']:.1f} MB")
-os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
-with open(out, "w") as f:
-    json.dump(result, f, indent=2)
-    f.write("\n")
-print("wrote", out)
+    for binary, _ in binaries:
+        run_once(args, binary)  # warm the page cache
+    samples = [[] for _ in binaries]
+    for _ in range(n):  # alternating between the builds
+        for k, (binary, _) in enumerate(binaries):
+            samples[k].append(run_once(args, binary))
+    for k, result in enumerate(results):
+        walls = [s[0] for s in samples[k]]
+        row = {"name": label, "command": "hopper " + " ".join(args),
+               "repetitions": n, "median_wall_s": statistics.median(walls), "min_wall_s": min(walls),
+               "median_peak_rss_mb": statistics.median(s[1] for s in samples[k]),
+               "median_cpu_s": statistics.median(s[2] for s in samples[k])}
+        if returns:
+            row["returns"] = returns
+            row["median_wall_per_return_us"] = row["median_wall_s"] / returns * 1e6
+            row["median_cpu_per_return_us"] = row["median_cpu_s"] / returns * 1e6
+        result["commands"].append(row)
+        print(f"{label:28s} {result['hopper_version']:22s} wall {row['median_wall_s'] * 1e3:9.2f} ms "
+              f"(min {row['min_wall_s'] * 1e3:.2f})  cpu {row['median_cpu_s'] * 1e3:9.2f} ms  "
+              f"peak RSS {row['median_peak_rss_mb']:.1f} MB")
+for result, (_, path) in zip(results, binaries):
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(result, f, indent=2)
+        f.write("\n")
+    print("wrote", path)
 EOF

@@ -19,9 +19,10 @@ fi
   --benchmark_context=commit="$commit" \
   --benchmark_context=hopper_version="$("$build/hopper" --version | head -n 1)" \
   --benchmark_out=results/bench/lanes_core.json --benchmark_out_format=json
-scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows"
 if [ -n "$before" ]; then
-  scripts/bench_cli.sh "$before" results/bench/cli_lanes_before.json "$rows"
+  # Both builds, alternating run by run (bench_cli.sh's baseline mode).
+  scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows" \
+    "$before" results/bench/cli_lanes_before.json
   # The GA's champion for the default seed and budget from both builds: identical profiles
   # and scores (everything but timings and dates) -> results/bench/lanes_ga_champion.json.
   tmp=$(mktemp -d)
@@ -46,5 +47,7 @@ json.dump({"command": "hopper ga --fl hill --fv hill (default seed and budget)",
           open(sys.argv[3], "w"), indent=2)
 PY
   rm -rf "$tmp"
+else
+  scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows"
 fi
 /usr/bin/python3 scripts/lanes_report.py
