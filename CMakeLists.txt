@@ -55,7 +55,7 @@ add_custom_target(hopper_version_stamp
   BYPRODUCTS ${HOPPER_VERSION_HEADER} COMMENT "version stamp")
 
 # One static library per layer (docs/architecture.md, "Layers"); dependencies point one way:
-#   model <- activation <- analysis <- optim <- experiments.
+#   model <- {activation, analysis} <- optim <- experiments (analysis sees only model).
 # A layer's sources are src/<layer>/*.cpp, its public headers include/hopper/<layer>/*.hpp.
 function(hopper_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
@@ -80,10 +80,12 @@ file(GLOB HOPPER_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS src/experiments/*.cpp)
 hopper_layer(model SOURCES ${HOPPER_MODEL_SOURCES}
              PUBLIC Boost::boost Eigen3::Eigen nlohmann_json::nlohmann_json)
 hopper_layer(activation SOURCES ${HOPPER_ACTIVATION_SOURCES} PUBLIC hopper_model)
+# analysis needs only the Activation interface of model; optim builds concrete profiles.
 hopper_layer(analysis SOURCES ${HOPPER_ANALYSIS_SOURCES}
-             PUBLIC hopper_activation PRIVATE Threads::Threads)
+             PUBLIC hopper_model PRIVATE Threads::Threads)
 hopper_layer(optim SOURCES ${HOPPER_OPTIM_SOURCES}
-             PUBLIC hopper_analysis PRIVATE Pagmo::pagmo NLopt::nlopt Threads::Threads)
+             PUBLIC hopper_analysis hopper_activation
+             PRIVATE Pagmo::pagmo NLopt::nlopt Threads::Threads)
 hopper_layer(experiments SOURCES ${HOPPER_EXPERIMENTS_SOURCES} PUBLIC hopper_optim)
 # Where the committed baselines and fronts are looked up (data_dirs.hpp): the installed share
 # and this source tree. On this one file, so a new prefix recompiles nothing else.

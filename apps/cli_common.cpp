@@ -10,9 +10,9 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scorecard.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "run_record.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 

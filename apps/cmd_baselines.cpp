@@ -27,11 +27,11 @@
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/fronts.hpp"
 #include "hopper/experiments/verdict.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
 #include "search_commands.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

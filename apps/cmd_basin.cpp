@@ -12,10 +12,10 @@
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

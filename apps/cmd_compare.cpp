@@ -18,11 +18,11 @@
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/table2.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
 #include "search_commands.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

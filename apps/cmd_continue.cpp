@@ -17,10 +17,10 @@
 #include "hopper/common/parallel.hpp"
 #include "hopper/experiments/continuation.hpp"
 #include "hopper/model/parameter_units.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "search_commands.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

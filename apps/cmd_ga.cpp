@@ -1,7 +1,7 @@
 // `hopper ga`: search an activation profile of a family (nodal a_H by default) with the genetic
 // algorithm (pagmo2 sga islands + NLopt refinement) for one objective under constraints, or a
-// Pareto front of several objectives (nsga2 / moead) written as CSV. See docs/ga.md and
-// docs/robust.md.
+// Pareto front of several objectives (nsga2 / moead) written as CSV. See docs/ga.md (its
+// robust and paper-matched baselines: "Robust and paper-matched baselines, fronts, the verdict").
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -16,11 +16,11 @@
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
 #include "search_commands.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

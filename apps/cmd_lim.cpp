@@ -10,10 +10,10 @@
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_line.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

@@ -16,9 +16,9 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/model/simulator.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

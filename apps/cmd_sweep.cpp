@@ -16,11 +16,11 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/experiments/sweep_store.hpp"
-#include "interrupt.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_bar.hpp"
 #include "search_commands.hpp"
+#include "stop_signals.hpp"
 
 namespace hopper::cli {
 namespace {

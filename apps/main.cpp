@@ -17,9 +17,9 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/version.hpp"
-#include "interrupt.hpp"
 #include "run_record.hpp"
 #include "search_commands.hpp"
+#include "stop_signals.hpp"
 
 namespace {
 

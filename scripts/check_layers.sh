@@ -1,29 +1,40 @@
 #!/usr/bin/env bash
-# Fails if a library header or source includes a layer above its own (docs/architecture.md: model <-
-# activation <- analysis <- optim <- experiments; common/ is part of the model layer).
+# Fails if a library header or source includes a layer it may not see (docs/architecture.md,
+# "Layers": model <- {activation, analysis} <- optim <- experiments; common/ is part of the
+# model layer, and analysis sees only model). Checks public headers, sources and private
+# headers of every layer, sub-folders included (src/experiments/mpi).
 set -u
 cd "$(dirname "$0")/.."
-rank() {
+# The layers each layer may include (itself included).
+allowed() {
   case $1 in
-    common | model) echo 0 ;;
-    activation) echo 1 ;;
-    analysis) echo 2 ;;
-    optim) echo 3 ;;
-    experiments) echo 4 ;;
-    *) echo 99 ;;
+    common | model) echo "common model" ;;
+    activation) echo "common model activation" ;;
+    analysis) echo "common model analysis" ;;
+    optim) echo "common model activation analysis optim" ;;
+    experiments) echo "common model activation analysis optim experiments" ;;
+    *) echo "" ;;
   esac
 }
 bad=0
-for f in include/hopper/*/*.hpp src/*/*.cpp; do
-  [ -f "$f" ] || continue
+files=$(find include/hopper src -name '*.hpp' -o -name '*.cpp' | sort)
+for f in $files; do
   layer=$(echo "$f" | sed -E 's@^(include/hopper|src)/([a-z_]+)/.*@\2@')
-  own=$(rank "$layer")
+  ok=$(allowed "$layer")
+  if [ -z "$ok" ]; then
+    echo "layering: $f is in no layer ($layer)"
+    bad=1
+    continue
+  fi
   for inc in $(grep -oE '#include "hopper/[a-z_]+/' "$f" | sed -E 's@.*hopper/([a-z_]+)/@\1@' | sort -u); do
-    if [ "$(rank "$inc")" -gt "$own" ]; then
-      echo "layering: $f ($layer) includes hopper/$inc/"
-      bad=1
-    fi
+    case " $ok " in
+      *" $inc "*) ;;
+      *)
+        echo "layering: $f ($layer) includes hopper/$inc/"
+        bad=1
+        ;;
+    esac
   done
 done
-[ $bad -eq 0 ] && echo "layers point one way: model <- activation <- analysis <- optim <- experiments"
+[ $bad -eq 0 ] && echo "layers point one way: model <- {activation, analysis} <- optim <- experiments"
 exit $bad

@@ -254,8 +254,9 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
   res.nx = opt.nx;
   res.ny = one_d ? 1 : opt.ny;
   const double y_lo = opt.y_lo.value_or(one_d ? l0 : 0.0);
-  const auto table3 =
-      opt.plane == BasinPlane::y_ydot ? std::pair{-1.1, 1.0} : std::pair{-2.01, 2.01};
+  const auto table3 = opt.plane == BasinPlane::y_ydot
+                          ? std::pair{Table3Box::ydot_lo, Table3Box::ydot_hi}
+                          : std::pair{Table3Box::ta_lo, Table3Box::ta_hi};
   auto [v_lo, v_hi] = one_d ? std::pair{0.0, 0.0} : opt.v_range.value_or(table3);
 
   BasinCriteria crit;

@@ -13,6 +13,7 @@
 #include "hopper/model/pi_step_adjuster.hpp"
 #include "hopper/model/scaled_error_checker.hpp"
 #include "hopper/model/stance_phase.hpp"
+#include "hopper/model/step_history.hpp"
 
 namespace hopper {
 namespace {
@@ -20,13 +21,14 @@ namespace {
 using Vector = std::array<double, 2>;
 using OdeintDopri5 = boost::numeric::odeint::runge_kutta_dopri5<Vector>;
 
-/// The per-lane state of Dopri5Stepper (dopri5_stepper.hpp): the same step-size control and
-/// the same dense-output interface (what GuardWatch and locate_guard use), its trial steps
-/// computed by dopri5_trial_steps together with the other lanes'.
-class LaneStepper {
+/// The per-lane state of Dopri5Stepper (dopri5_stepper.hpp): the same step history and
+/// step-size control and the same dense-output interface (what GuardWatch and locate_guard
+/// use), its trial steps computed by dopri5_trial_steps together with the other lanes'.
+class LaneStepper : public StepHistory<2> {
  public:
-  using Vector = hopper::Vector;
   static constexpr bool kExactDenseOutput = true;
+  using StepHistory<2>::kMaxAttempts;
+  using StepHistory<2>::reject;
 
   /// A new stance: fresh controller state, as Dopri5Stepper's construction.
   void reset(const IntegratorTolerances& tol) {
@@ -37,10 +39,7 @@ class LaneStepper {
   }
   template <class Field>
   void restart(const Field& field, const Vector& x, double t, double dt) {
-    x_ = x;
-    t_ = t;
-    dt_ = std::min(dt, max_step_);
-    field(x_, dxdt_, t_);
+    start_at(field, x, t, dt, max_step_);
   }
 
   /// Sets up the next trial towards t_limit (Dopri5Stepper::advance). False when odeint's
@@ -74,29 +73,11 @@ class LaneStepper {
     double t = t_;
     t += dt;
     dt = adjuster_.increase_step(dt, err, OdeintDopri5::stepper_order_value);
-    x_old_ = x_;
-    dxdt_old_ = dxdt_;
-    t_old_ = t_;
-    x_ = trial.x_new;
-    dxdt_ = trial.dxdt_new;
-    t_ = cut_ ? t_limit_ : t;  // land exactly on the limit
-    dt_ = cut_ ? std::max(dt, dt_) : dt;
+    accept(trial.x_new, trial.dxdt_new, t, cut_, t_limit_, dt);
     stages_ = &trial;
     return true;
   }
-  /// After a rejection with next trial step dt: false when the step size has collapsed.
-  bool reject(double dt) {
-    ++rejected_;
-    dt_ = dt;
-    return dt_ > 1e-14 * std::max(1.0, std::abs(t_));
-  }
 
-  double time() const { return t_; }
-  const Vector& state() const { return x_; }
-  double previous_time() const { return t_old_; }
-  const Vector& previous_state() const { return x_old_; }
-  double suggested_step() const { return dt_; }
-  std::size_t rejected() const { return rejected_; }
   void calc_state(double t, Vector& x) const {
     dopri5_dense_state(t, x, x_old_, dxdt_old_, t_old_, dxdt_, t_, *stages_);
   }
@@ -108,16 +89,10 @@ class LaneStepper {
  private:
   std::optional<ScaledErrorChecker> checker_;
   PiStepAdjuster adjuster_;
-  double max_step_ = 0;
-  Vector x_{}, dxdt_{}, x_old_{}, dxdt_old_{};
-  double t_ = 0, t_old_ = 0, dt_ = 0, t_limit_ = 0;
+  double max_step_ = 0, t_limit_ = 0;
   bool cut_ = false;
-  std::size_t rejected_ = 0;
   const Dopri5Trial* stages_ = nullptr;  ///< the accepted step's stages (its lane's trial slot)
 };
-
-/// Rejections per step before giving up (Dopri5Stepper's bound).
-constexpr int kMaxAttempts = 60;
 
 /// kApexLanes hops of one system, each walked as next_apex walks it, their trial steps
 /// computed together.
@@ -222,7 +197,7 @@ class LaneEngine {
           a = Action::attempt;
           break;
         case Action::attempt:
-          if (ln.attempt >= kMaxAttempts) {
+          if (ln.attempt >= LaneStepper::kMaxAttempts) {
             a = Action::step_failed;
             break;
           }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/table3_box.hpp"
 #include "hopper/common/interrupt.hpp"
 
 namespace hopper {
@@ -25,11 +26,11 @@ BasinPlane parse_basin_plane(const std::string& s);  ///< throws InputError
 /// i.e. points (y_n, 0, 0) of the section; it converges when |y_n - y*| <= tolerance or
 /// |y_n - y*| < neighbourhood.
 struct BasinCriteria {
-  double y_star = 0;           ///< the stable fixed point [m]
-  double tolerance = 1e-4;     ///< [m]
-  double neighbourhood = 0;    ///< [m] radius around y* on the section known to converge
-  double escape_height = 3.0;  ///< an apex above this leaves the box [m] (Table 3)
-  int max_hops = 500;          ///< more hops without a decision: sample_limit (diverging)
+  double y_star = 0;         ///< the stable fixed point [m]
+  double tolerance = 1e-4;   ///< [m]
+  double neighbourhood = 0;  ///< [m] radius around y* on the section known to converge
+  double escape_height = Table3Box::y_hi;  ///< an apex above this leaves the box [m]
+  int max_hops = 500;  ///< more hops without a decision: sample_limit (diverging)
   /// Three decreasing apex heights below l0 + this: the hops die out towards the touch-down
   /// limit (P(y) -> l0, a slow approach that never falls) -> other_attractor [m].
   double dying_hop_height = 1e-3;
@@ -66,10 +67,10 @@ class TrajectoryClassifier {
 };
 
 struct BasinIntervalOptions {
-  BasinCriteria criteria;  ///< neighbourhood is ignored (set to 0): plain convergence
-  double y_hi = 3.0;       ///< upper end of the section searched [m]
-  int cells = 701;         ///< walking step (y_hi - l0) / cells, as a LIM1 cell [m]
-  int refine_steps = 40;   ///< bisection steps on each end
+  BasinCriteria criteria;         ///< neighbourhood is ignored (set to 0): plain convergence
+  double y_hi = Table3Box::y_hi;  ///< upper end of the section searched [m]
+  int cells = 701;                ///< walking step (y_hi - l0) / cells, as a LIM1 cell [m]
+  int refine_steps = 40;          ///< bisection steps on each end
 };
 
 /// Maximal interval (lower, upper) around y* on the section (y > l0) whose points converge:
@@ -95,16 +96,16 @@ struct BasinOptions {
   int ny = 201;  ///< grid points along t_a or ydot (ignored for plane y)
   /// y range; y_lo defaults to l0 (just above, on the section) for plane y, 0 otherwise.
   std::optional<double> y_lo;
-  double y_hi = 3.0;
-  /// Range (lo, hi) of the second axis; default the Table 3 box: t_a in [-2.01, 2.01] s,
-  /// ydot in [-1.1, 1] m/s.
+  double y_hi = Table3Box::y_hi;
+  /// Range (lo, hi) of the second axis; default the Table 3 box (Table3Box: t_a in
+  /// [-2.01, 2.01] s, ydot in [-1.1, 1] m/s).
   std::optional<std::pair<double, double>> v_range;
   double weight_y = 1, weight_v = 1;  ///< distance weights as for the LIM [1/m^2, 1/s^2 or s^2/m^2]
   double tolerance = 1e-4;            ///< see BasinCriteria
   /// [m] radius on the section treated as converging; default: half the basin interval
   /// radius (itself brute-forced first); 0: none (tolerance only).
   std::optional<double> neighbourhood;
-  double escape_height = 3.0;
+  double escape_height = Table3Box::y_hi;
   int max_hops = 500;
   double dying_hop_height = 1e-3;  ///< see BasinCriteria
   int threads = 0;  ///< 0 = the CPUs this process may use (parallel.hpp), at most 1024

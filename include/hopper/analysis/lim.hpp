@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "hopper/analysis/table3_box.hpp"
 #include "hopper/common/interrupt.hpp"
 #include "hopper/common/termination.hpp"
 #include "hopper/model/activation.hpp"
@@ -69,9 +70,9 @@ struct LimOptions {
                                   ///< (500 / 1000 / 1000)
   /// Box (Table 3); y_lo defaults to l0 for dimension 1 (the section), 0 m otherwise.
   std::optional<double> y_lo;
-  double y_hi = 3.0;
-  double ta_lo = -2.01, ta_hi = 2.01;
-  double ydot_lo = -1.1, ydot_hi = 1.0;
+  double y_hi = Table3Box::y_hi;
+  double ta_lo = Table3Box::ta_lo, ta_hi = Table3Box::ta_hi;
+  double ydot_lo = Table3Box::ydot_lo, ydot_hi = Table3Box::ydot_hi;
   /// Distance weights: d^2 = w_y dy^2 + w_ta dta^2 + w_ydot dydot^2 [1/m^2, 1/s^2, s^2/m^2].
   double weight_y = 1, weight_ta = 1, weight_ydot = 1;
   std::uint64_t seed = 1;  ///< std::mt19937_64 seed; same seed -> same result

@@ -17,6 +17,7 @@
 
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/return_map.hpp"
+#include "hopper/analysis/table3_box.hpp"
 #include "hopper/common/termination.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/simulator.hpp"
@@ -49,7 +50,7 @@ struct SectionPiece {
 struct SectionBasinOptions {
   /// Largest grid spacing of the section [m]: a failing set wider than this cannot be missed.
   double resolution = 1e-4;
-  double y_hi = 3.0;  ///< top of the section searched (Table 3 box) [m]
+  double y_hi = Table3Box::y_hi;  ///< top of the section searched [m]
   /// Certification passes at most (each pass lets P take one more step towards y*).
   int max_passes = 2000;
   /// Brute-force classification of witnesses (tolerance, hop limit, dying-hop rule).

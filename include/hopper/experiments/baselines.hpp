@@ -42,7 +42,8 @@ RobustBars robust_bars(const PaperSystem& paper);
 std::vector<Target> paper_targets(const PaperColumn& column);
 
 /// The default budget of a baseline kind: asym the GA defaults (2 x 64 x 200, NLopt 1000); robust
-/// and paper, whose every candidate costs LIM runs, a smaller one (see docs/robust.md).
+/// and paper, whose every candidate costs LIM runs, a smaller one (docs/ga.md, "Robust and
+/// paper-matched baselines").
 GeneticSearchOptions baseline_budget(BaselineKind kind);
 
 /// The search of a baseline kind for a paper system, on top of `base` (budget, family, seed):

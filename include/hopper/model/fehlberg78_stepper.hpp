@@ -13,13 +13,24 @@
 #include "hopper/model/integrator_options.hpp"
 #include "hopper/model/pi_step_adjuster.hpp"
 #include "hopper/model/scaled_error_checker.hpp"
+#include "hopper/model/step_history.hpp"
 
 namespace hopper {
 
 template <std::size_t N>
-class Fehlberg78Stepper {
+class Fehlberg78Stepper : public StepHistory<N> {
+  using Base = StepHistory<N>;
+  using Base::dt_;
+  using Base::dxdt_;
+  using Base::dxdt_old_;
+  using Base::kMaxAttempts;
+  using Base::t_;
+  using Base::t_old_;
+  using Base::x_;
+  using Base::x_old_;
+
  public:
-  using Vector = std::array<double, N>;
+  using Vector = typename Base::Vector;
   static constexpr bool kExactDenseOutput = false;
 
 // odeint's generic RK copies its default-constructed stage buffers here (harmless: they
@@ -35,10 +46,7 @@ class Fehlberg78Stepper {
 
   template <class Field>
   void restart(const Field& field, const Vector& x, double t, double dt) {
-    x_ = x;
-    t_ = t;
-    dt_ = std::min(dt, max_step_);
-    field(x_, dxdt_, t_);
+    this->start_at(field, x, t, dt, max_step_);
   }
 
   template <class Field>
@@ -59,19 +67,10 @@ class Fehlberg78Stepper {
         dt_ = cut ? std::max(dt, dt_) : dt;
         return true;
       }
-      ++rejected_;
-      dt_ = dt;
-      if (!(dt_ > 1e-14 * std::max(1.0, std::abs(t_)))) return false;
+      if (!this->reject(dt)) return false;
     }
     return false;
   }
-
-  double time() const { return t_; }
-  const Vector& state() const { return x_; }
-  double previous_time() const { return t_old_; }
-  const Vector& previous_state() const { return x_old_; }
-  double suggested_step() const { return dt_; }
-  std::size_t rejected() const { return rejected_; }
 
   /// Cubic Hermite interpolation between the ends of the last step.
   void calc_state(double t, Vector& x) const {
@@ -89,16 +88,13 @@ class Fehlberg78Stepper {
   }
 
  private:
-  static constexpr int kMaxAttempts = 60;
   using Controlled = boost::numeric::odeint::controlled_runge_kutta<
       boost::numeric::odeint::runge_kutta_fehlberg78<Vector>, ScaledErrorChecker, PiStepAdjuster,
       boost::numeric::odeint::initially_resizer,
       boost::numeric::odeint::explicit_error_stepper_tag>;
   Controlled controller_;
   double max_step_;
-  Vector x_{}, dxdt_{}, x_old_{}, dxdt_old_{}, x_new_{};
-  double t_ = 0, t_old_ = 0, dt_ = 0;
-  std::size_t rejected_ = 0;
+  Vector x_new_{};
 };
 
 }  // namespace hopper

@@ -1,4 +1,4 @@
-#include "interrupt.hpp"
+#include "stop_signals.hpp"
 
 #include <signal.h>
 

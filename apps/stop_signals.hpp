@@ -1,8 +1,8 @@
 #pragma once
-// SIGINT/SIGTERM for the command line: the first signal only sets the flag that the long
-// computations poll (hopper::Interrupt), so they end cleanly -- exit 130/143 with one line,
-// unfinished outputs not written, temporaries removed. A second signal kills at once (default
-// action).
+// SIGINT/SIGTERM for the command line (the flag they set is hopper/common/interrupt.hpp):
+// the first signal only sets the flag that the long computations poll (hopper::Interrupt), so
+// they end cleanly -- exit 130/143 with one line, unfinished outputs not written, temporaries
+// removed. A second signal kills at once (default action).
 #include <stdexcept>
 #include <string>
 
