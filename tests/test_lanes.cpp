@@ -2,7 +2,8 @@
 // Dormand-Prince: every field of every Hop equal bit for bit, on all nine f_l x f_v systems
 // under a_S and under profiles with kinks and jumps, for starts that take off, graze, fall,
 // stay stuck in stance, start in stance or in a rising flight; trajectories of different
-// lengths sharing lanes (a lane must never see another lane's state); any thread count.
+// lengths sharing lanes (a lane must never see another lane's state); any thread count; the
+// basin grid, whose points run as trajectories in lanes, against classify_trajectory.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -12,6 +13,8 @@
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/model/apex_lanes.hpp"
 #include "hopper/model/simulator.hpp"
 
@@ -211,4 +214,35 @@ TEST(Lanes, TheThreadCountDoesNotChangeABit) {
     std::string why;
     ASSERT_TRUE(same_hop(one[i], two[i], why)) << i << ": " << why;
   }
+}
+
+TEST(Lanes, TheBasinGridInLanesClassifiesEveryPointAsOneTrajectoryAtATime) {
+  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
+  const SymmetricDesign d = design_symmetric(model);
+  ASSERT_TRUE(d.ok());
+  const double y_star = find_periodic_orbit(model, *d.activation, d.y0).y;
+  BasinOptions o;
+  o.nx = 25;
+  o.ny = 17;
+  o.threads = 2;
+  const BasinResult grid = compute_basin(model, *d.activation, y_star, o);
+  ASSERT_TRUE(grid.ok()) << grid.message;
+  BasinCriteria c;  // what compute_basin classifies with
+  c.y_star = y_star;
+  c.tolerance = o.tolerance;
+  c.escape_height = o.escape_height;
+  c.max_hops = o.max_hops;
+  c.dying_hop_height = o.dying_hop_height;
+  c.neighbourhood = grid.neighbourhood;
+  int converging = 0;
+  for (const BasinPoint& p : grid.points) {
+    const TrajectoryOutcome ref =
+        classify_trajectory(model, *d.activation, State{p.y, p.ydot, p.ta}, c);
+    ASSERT_EQ(p.fate, ref.fate) << "y " << p.y << ", ta " << p.ta;
+    ASSERT_EQ(p.hops, ref.hops) << "y " << p.y << ", ta " << p.ta;
+    converging += converged(ref.fate);
+  }
+  // Both fates occur on the grid (the comparison is not between two empty sets).
+  EXPECT_GT(converging, 0);
+  EXPECT_LT(converging, static_cast<int>(grid.points.size()));
 }
