@@ -130,9 +130,8 @@ TEST(Lanes, KinksJumpsFallsAndStuckStancesAreTheReferenceBitForBit) {
   for (const HopperModel* m : {&hill, &cl, &ll}) {
     for (const NodalProfile* a : {&kinked, &jumping, &silent, &holding}) {
       std::vector<State> starts = varied_starts(m->params(), a->window());
-      // Stuck hops integrate 3 s of stance each, and the periodic jumps on the non-Hill
-      // systems cost ~10 ms a hop from high starts: every 8th start there.
-      if (a == &holding || (a == &jumping && m != &hill)) {
+      // Stuck hops integrate 3 s of stance each: every 8th start there.
+      if (a == &holding) {
         std::vector<State> few;
         for (std::size_t i = 0; i < starts.size(); i += 8) few.push_back(starts[i]);
         starts = few;

@@ -12,6 +12,7 @@
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/model/simulator.hpp"
 
 namespace hopper {
 namespace {
@@ -80,6 +81,26 @@ TEST(NodalProfile, PeriodicExtensionRepeatsTheWindow) {
     EXPECT_NEAR(p.value(t + 0.5), p.value(t), 1e-14);
     EXPECT_NEAR(p.value(t - 1.0), p.value(t), 1e-14);
   }
+}
+
+// Walking the kinks of a periodic profile from kink to kink, as a stance does (each stop time
+// is where the next segment starts), always moves forward: a window end reached by repeated
+// addition can round to the end of the period before, which once returned the same kink
+// again and again (a hop from 3.09 m on constant-linear then ended as an integration failure
+// after 200000 zero-length segments).
+TEST(NodalProfile, PeriodicKinksAlwaysMoveForwardAndTheHopTakesOff) {
+  const NodalProfile jumping({0.2, 0.8, 1.0, 0.5}, 0.15, Interpolation::pchip, Extension::periodic);
+  double t = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double next = jumping.next_kink(t);
+    ASSERT_GT(next, t) << "kink " << k;
+    ASSERT_LT(next - t, 0.15 + 1e-12) << "kink " << k;  // none skipped either
+    t = next;
+  }
+  const HopperModel model(Parameters{}, ForceLength::constant, ForceVelocity::linear);
+  const Hop hop = next_apex(HybridSystem(model, jumping), section_state(3.0886));
+  EXPECT_EQ(hop.status, HopStatus::apex) << to_string(hop.status);
+  EXPECT_LT(hop.steps, 2000u);
 }
 
 TEST(NodalProfile, FewNodesWork) {

@@ -47,12 +47,18 @@ double Activation::next_of(double ta, const std::vector<double>& inner) const {
   // Periodic: in local time within the current period the breakpoints are 0, the interior
   // ones (shifted by t_start) and the period itself.
   const double period = t_end_ - t_start_;
-  const double base = t_start_ + std::floor((ta - t_start_) / period) * period;
-  const double local = ta - base;
-  for (double b : inner) {
-    if (b - t_start_ > local) return base + (b - t_start_);
+  double base = t_start_ + std::floor((ta - t_start_) / period) * period;
+  // Two passes: when ta is a window end computed by the previous call, the rounding of the
+  // division can put it at the end of the period before, whose breakpoints are then all <= ta
+  // (a stance would restart on the same kink forever); the next period has the answer.
+  for (int pass = 0; pass < 2; ++pass, base += period) {
+    const double local = ta - base;
+    for (double b : inner) {
+      if (b - t_start_ > local) return base + (b - t_start_);
+    }
+    if (base + period > ta) return base + period;
   }
-  return base + period;
+  return ta + period;  // not reached for a positive period; bounded anyway
 }
 
 nlohmann::json Activation::window_json() const {
