@@ -226,12 +226,7 @@ TEST(Lanes, TheBasinGridInLanesClassifiesEveryPointAsOneTrajectoryAtATime) {
   o.threads = 2;
   const BasinResult grid = compute_basin(model, *d.activation, y_star, o);
   ASSERT_TRUE(grid.ok()) << grid.message;
-  BasinCriteria c;  // what compute_basin classifies with
-  c.y_star = y_star;
-  c.tolerance = o.tolerance;
-  c.escape_height = o.escape_height;
-  c.max_hops = o.max_hops;
-  c.dying_hop_height = o.dying_hop_height;
+  BasinCriteria c = basin_criteria(o, y_star);  // what compute_basin classifies with
   c.neighbourhood = grid.neighbourhood;
   int converging = 0;
   for (const BasinPoint& p : grid.points) {

@@ -169,9 +169,9 @@ py::object apex_map(const py::object& system, const py::object& profile, const p
   std::vector<double> next(heights.size());
   run_released(state, [&] {
     const Controller c = req.resolve();
-    // In lanes (the bits of one return at a time); many heights on every core.
-    const int threads = heights.size() >= 4096 ? 0 : 1;
-    const std::vector<ApexReturn> r = apex_returns(*c.model, *c.activation, heights, {}, threads);
+    // In lanes (the bits of one return at a time), long scans on every core.
+    const std::vector<ApexReturn> r =
+        apex_returns(*c.model, *c.activation, heights, {}, scan_threads(heights.size()));
     for (std::size_t i = 0; i < heights.size(); ++i)
       next[i] = r[i].ok ? r[i].next_apex : std::numeric_limits<double>::quiet_NaN();
   });

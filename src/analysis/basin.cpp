@@ -198,11 +198,11 @@ class GridFeed final : public HopFeed {
  public:
   GridFeed(std::vector<BasinPoint>& points, std::size_t first, std::size_t last,
            const BasinCriteria& criteria, double l0)
-      : points_(points), next_(first), last_(last), criteria_(criteria), l0_(l0) {
-    classifiers_.reserve(last - first);
-    for (std::size_t k = first; k < last; ++k) classifiers_.emplace_back(criteria_, l0_);
-    first_ = first;
-  }
+      : points_(points),
+        first_(first),
+        next_(first),
+        last_(last),
+        classifiers_(last - first, TrajectoryClassifier(criteria, l0)) {}
   bool next_trajectory(std::size_t& id, State& start) override {
     for (; next_ < last_; ++next_) {
       if (!classifiers_[next_ - first_].decided_at_start()) {
@@ -234,14 +234,23 @@ class GridFeed final : public HopFeed {
   }
 
   std::vector<BasinPoint>& points_;
-  std::size_t next_, last_, first_ = 0;
-  const BasinCriteria& criteria_;
-  double l0_;
+  std::size_t first_, next_, last_;
   std::vector<TrajectoryClassifier> classifiers_;
   long hops_ = 0;
 };
 
 }  // namespace
+
+BasinCriteria basin_criteria(const BasinOptions& opt, double y_star) {
+  BasinCriteria crit;
+  crit.y_star = y_star;
+  crit.tolerance = opt.tolerance;
+  crit.escape_height = opt.escape_height;
+  crit.max_hops = opt.max_hops;
+  crit.dying_hop_height = opt.dying_hop_height;
+  crit.simulation = opt.simulation;
+  return crit;
+}
 
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& opt) {
@@ -259,13 +268,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
                           : std::pair{Table3Box::ta_lo, Table3Box::ta_hi};
   auto [v_lo, v_hi] = one_d ? std::pair{0.0, 0.0} : opt.v_range.value_or(table3);
 
-  BasinCriteria crit;
-  crit.y_star = y_star;
-  crit.tolerance = opt.tolerance;
-  crit.escape_height = opt.escape_height;
-  crit.max_hops = opt.max_hops;
-  crit.dying_hop_height = opt.dying_hop_height;
-  crit.simulation = opt.simulation;
+  BasinCriteria crit = basin_criteria(opt, y_star);
 
   if (one_d || !opt.neighbourhood) {
     BasinIntervalOptions io;

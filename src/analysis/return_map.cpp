@@ -51,6 +51,12 @@ std::vector<ApexReturn> apex_returns(const HopperModel& model, const Activation&
   return out;
 }
 
+int scan_threads(std::size_t returns) {
+  constexpr std::size_t kReturnsPerThread = 2048;
+  return static_cast<int>(std::clamp<std::size_t>(returns / kReturnsPerThread, 1,
+                                                  static_cast<std::size_t>(available_cpus())));
+}
+
 ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activation, double y_lo,
                               double y_hi, int points, const SimulationOptions& options) {
   if (points < 2 || !(y_hi > y_lo))
@@ -58,12 +64,7 @@ ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activa
   ReturnMapScan scan;
   scan.y0.resize(static_cast<std::size_t>(points));
   for (int i = 0; i < points; ++i) scan.y0[i] = y_lo + (y_hi - y_lo) * i / (points - 1);
-  // Long scans (the returnmap command's 20000 heights) run on every core; short scans
-  // (find_fixed_points inside sweeps and GA fitness, which are parallel already) stay on the
-  // caller's thread. Either way the returns run in lanes.
-  constexpr int kPointsPerThread = 2048;
-  const int threads = std::clamp(points / kPointsPerThread, 1, available_cpus());
-  scan.returns = apex_returns(model, activation, scan.y0, options, threads);
+  scan.returns = apex_returns(model, activation, scan.y0, options, scan_threads(scan.y0.size()));
   return scan;
 }
 

@@ -161,6 +161,10 @@ constexpr long long kBasinMaxPoints = 50'000'000;
 
 /// Classifies every grid point, in parallel; the result does not depend on the thread count.
 /// Throws InputError for invalid options.
+/// The criteria compute_basin classifies its grid points with; the neighbourhood is left at 0
+/// (compute_basin decides it: BasinResult::neighbourhood).
+BasinCriteria basin_criteria(const BasinOptions& options, double y_star);
+
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& options);
 

@@ -1,6 +1,7 @@
 #pragma once
 // The apex return map P (section 2.4): apex height -> next apex height, starting at the
 // Poincare section h_U2D (ydot = 0) with the controller timer reset, z = [y0, 0, 0].
+#include <cstddef>
 #include <vector>
 
 #include "hopper/model/activation.hpp"
@@ -19,6 +20,11 @@ struct ApexReturn {
 /// P(y0). Heights at or below l0 are not on the section: ok = false, status fell.
 ApexReturn apex_return(const HopperModel& model, const Activation& activation, double y0,
                        const SimulationOptions& options = {});
+
+/// Worker threads for a scan of `returns` independent returns: long scans (the returnmap
+/// command's 20000 heights) on every core, one per 2048 returns; short ones (find_fixed_points
+/// inside sweeps and GA fitness, which are parallel already) on the caller's thread.
+int scan_threads(std::size_t returns);
 
 /// P at each height, in lanes (apex_lanes.hpp: the bits of apex_return) on `threads` worker
 /// threads (0: one per available CPU).

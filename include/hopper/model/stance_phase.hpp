@@ -206,17 +206,17 @@ class StanceWalk {
       // A kink of a(t_a): restart there. A jump of a (periodic rule with unequal ends) is a
       // switching surface t_a = t_k with saltation S = I + (f+ - f-) e3^T (eq. 19), which
       // leaves the integrated (y, ydot) block of Phi unchanged (its t_a row is zero).
-      return !ended_if(out_.steps >= max_steps_, StanceEnd::failure);
+      return out_.steps < max_steps_ || end(StanceEnd::failure);
     }
     out_.work += std::abs(energy(out_.x) - e_start_);  // F >= 0 and ydot keeps its sign
-    if (at_time_limit) return !ended_if(true, StanceEnd::timeout);
-    if (seg.end != SegmentEnd::guard) return !ended_if(true, StanceEnd::failure);
+    if (at_time_limit) return end(StanceEnd::timeout);
+    if (seg.end != SegmentEnd::guard) return end(StanceEnd::failure);
     const GuardId fired = guards()[static_cast<std::size_t>(seg.guard)].id;
     if (fired == GuardId::take_off) {
       out_.x[0] = p.l0;  // on the guard exactly
-      return !ended_if(true, StanceEnd::take_off);
+      return end(StanceEnd::take_off);
     }
-    if (fired == GuardId::fall) return !ended_if(true, StanceEnd::fell);
+    if (fired == GuardId::fall) return end(StanceEnd::fell);
     if (fired == GuardId::optimal_length) {
       // y = lopt: the Hill f_l is C2 there, so Phi needs no saltation (S = I); continue on
       // the other side's formula.
@@ -224,14 +224,14 @@ class StanceWalk {
       e_start_ = energy(out_.x);  // the work so far is counted; the branch goes on
       field_.mode.side = field_.mode.side == LengthSide::above_optimum ? LengthSide::below_optimum
                                                                        : LengthSide::above_optimum;
-      return !ended_if(out_.steps >= max_steps_, StanceEnd::failure);
+      return out_.steps < max_steps_ || end(StanceEnd::failure);
     }
     // ydot = 0: the lowest (or highest) point. The vector field is continuous there
     // (f_v(0) = 1 on both branches), so Phi needs no saltation (S = I exactly).
     ++out_.reversals;
     out_.min_y = std::min(out_.min_y, out_.x[0]);
     // More reversals than allowed: oscillating in stance without taking off.
-    if (ended_if(out_.reversals > max_reversals_, StanceEnd::timeout)) return false;
+    if (out_.reversals > max_reversals_) return end(StanceEnd::timeout);
     out_.x[1] = 0.0;
     field_.mode.branch =
         field_.mode.branch == Branch::compression ? Branch::extension : Branch::compression;
@@ -253,9 +253,10 @@ class StanceWalk {
     const Parameters& p = system_->params();
     return 0.5 * p.m * x[1] * x[1] + p.m * p.g * x[0];
   }
-  bool ended_if(bool condition, StanceEnd end) {
-    if (condition) out_.end = end;
-    return condition;
+  /// Ends the stance as `how` (after_segment then returns false).
+  bool end(StanceEnd how) {
+    out_.end = how;
+    return false;
   }
 
   const HybridSystem* system_;
