@@ -30,6 +30,23 @@ CommandRegistrar::CommandRegistrar(std::string name, std::string description, Se
   command_registry().push_back({std::move(name), std::move(description), std::move(setup)});
 }
 
+std::string option_names(const std::string& field) {
+  std::string names;
+  std::stringstream fields(field);
+  for (std::string f; std::getline(fields, f, '/');) {
+    // The CLI reads profile files with --activation.
+    if (f == "profile" || f == "profiles") f = "activation";
+    std::replace(f.begin(), f.end(), '_', '-');
+    names += (names.empty() ? "--" : "/--") + f;
+  }
+  return names;
+}
+
+std::string input_error_text(const InputError& e) {
+  if (e.field().empty()) return e.what();
+  return option_names(e.field()) + ": " + e.what();
+}
+
 void SystemOptions::add_to(CLI::App& app) {
   fl_opt = app.add_option("--fl", fl, "force-length relation: constant | linear | hill")
                ->capture_default_str();

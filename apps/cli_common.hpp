@@ -40,6 +40,12 @@ struct CommandRegistrar {
   CommandRegistrar(std::string name, std::string description, Setup setup);
 };
 
+/// The options named by a request field of the library ("from/to" -> "--from/--to",
+/// "lim_iterations" -> "--lim-iterations").
+std::string option_names(const std::string& field);
+/// An InputError as the CLI prints it: prefixed with the options of its field, if it names one.
+std::string input_error_text(const InputError& e);
+
 /// Runs `f`, prefixing an InputError's message with the option it concerns (library
 /// messages do not name CLI flags); returns what `f` returns.
 template <class F>

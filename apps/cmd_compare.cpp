@@ -16,8 +16,8 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/compare_request.hpp"
 #include "hopper/experiments/data_dirs.hpp"
-#include "hopper/experiments/table2.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
@@ -43,117 +43,34 @@ struct CompareArgs {
   int threads = 0;
 };
 
-/// The measures to show: --only (checked), without LIMs under --no-lim.
-std::vector<std::string> shown_keys(const CompareArgs& args) {
-  std::vector<std::string> keys = split_keys(args.only);
-  for (const auto& k : keys) with_option("--only", [&] { check_comparison_key(k); });
-  if (args.no_lim) {
-    for (const auto& k : keys)
-      if (k.rfind("LIM", 0) == 0)
-        throw InputError("--only names " + k + ", which --no-lim does not compute");
-  }
-  if (keys.empty()) keys = comparison_keys();
-  if (args.no_lim) {
-    keys.erase(std::remove_if(keys.begin(), keys.end(),
-                              [](const std::string& k) { return k.rfind("LIM", 0) == 0; }),
-               keys.end());
-  }
-  return keys;
-}
-
-int run_compare(CompareArgs& args) {
-  // Validate everything before any long computation.
-  ComparisonOptions opt;
-  opt.rank_by = args.rank_by;
-  opt.ascending = args.ascending;
-  opt.rank_across = args.rank_across;
-  opt.systems = split_keys(args.systems);
-  opt.asymmetric = !args.no_asymmetric;
-  if (args.no_asymmetric) opt.other_baselines = std::vector<BaselineKind>{};
-  if (!args.controllers.empty()) {
-    if (args.no_asymmetric)
-      throw InputError("--controllers and --no-asymmetric exclude each other");
-    with_option("--controllers", [&] { select_controllers(opt, split_keys(args.controllers)); });
-  }
-  args.activations_dir = find_data_dir(DataKind::activations, args.activations_dir);
-  opt.activations_dir = args.activations_dir;
-  opt.regenerate_missing = args.regenerate;
-  if (args.no_lim) opt.scoring.lim_dimensions.clear();
-  if (args.lim_iterations > 0) opt.scoring.lim.iterations = args.lim_iterations;
-  opt.scoring.lim.interrupt = interrupt_flag();
-  opt.scoring.lim.seed = args.seed;
-  opt.threads = args.threads;
-  with_option("--rank-by", [&] { check_comparison_key(opt.rank_by); });
-  if (args.no_lim && opt.rank_by.rfind("LIM", 0) == 0)
-    throw InputError("--rank-by " + opt.rank_by + " needs the LIMs, which --no-lim skips");
-  for (const auto& name : opt.systems) with_option("--systems", [&] { check_paper_system(name); });
-  const std::vector<std::string> keys = shown_keys(args);
-  opt.parameters = args.system.resolve().parameters;
-  // A profile file joins the systems of the comparison: a CSV holds a(t) only and runs on
-  // each selected system (never on a default it would be ranked against); a JSON records its
-  // system, which must be one of those selected.
-  std::vector<std::string> profile_systems = opt.systems;
-  if (profile_systems.empty())
-    for (const PaperSystem& p : paper_table2()) profile_systems.push_back(p.name());
-  for (const auto& f : args.activation_files) {
-    ControllerOptions ctl;
-    ctl.activation_file = f;
-    if (is_csv_path(f)) {
-      for (const std::string& name : profile_systems) {
-        SystemOptions on = args.system;
-        on.fl = name.substr(0, name.find('-'));
-        on.fv = name.substr(name.find('-') + 1);
-        opt.extra.push_back(resolve_controller(on, ctl));
-      }
-      continue;
-    }
-    Controller c = resolve_controller(args.system, ctl);
-    const std::string recorded = c.model->name();
-    if (!opt.systems.empty() &&
-        std::find(opt.systems.begin(), opt.systems.end(), recorded) == opt.systems.end()) {
-      throw InputError("--activation " + quote_input(f) + " records the system " + recorded +
-                       ", which --systems does not select; add " + recorded +
-                       " to --systems or leave the file out");
-    }
-    opt.extra.push_back(std::move(c));
-  }
-
-  // Output folders are made ready once the inputs are checked, before any work: the table
-  // folder, and with --regenerate the baselines' folder when one is missing (written there).
+int run_compare_command(CompareArgs& args) {
+  CompareRequest request;
+  request.overrides = args.system.overrides();
+  request.profiles = args.activation_files;
+  request.systems = split_keys(args.systems);
+  request.controllers = split_keys(args.controllers);
+  request.asymmetric = !args.no_asymmetric;
+  request.lim = !args.no_lim;
+  request.lim_iterations = args.lim_iterations;
+  request.seed = args.seed;
+  request.threads = args.threads;
+  request.rank_by = args.rank_by;
+  request.ascending = args.ascending;
+  request.rank_across = args.rank_across;
+  request.only = split_keys(args.only);
+  request.activations_dir = args.activations_dir;
+  request.regenerate = args.regenerate;
+  request.interrupt = interrupt_flag();
+  request.note = [](const std::string& text) { spdlog::info("{}", text); };
+  ComparePlan plan = plan_comparison(request);  // every input checked, nothing written
+  // Outputs before any work: the tables' folder, and the baselines' folder if one is rebuilt.
   if (!args.no_files) ensure_output_folder("--out-dir", args.out_dir);
-  if (opt.asymmetric) {
-    for (const PaperSystem& paper : paper_table2()) {
-      const std::string name = paper.name();
-      const bool wanted = opt.systems.empty() || std::find(opt.systems.begin(), opt.systems.end(),
-                                                           name) != opt.systems.end();
-      const std::string path = baseline_path(args.activations_dir, paper.fl, paper.fv);
-      if (!wanted || std::filesystem::exists(path)) continue;
-      if (!args.regenerate)
-        throw InputError(missing_baseline_message(path, name) + ", or pass --regenerate");
-      ensure_output_folder("--activations-dir", args.activations_dir);
-    }
-  }
-
-  int total = static_cast<int>(opt.extra.size());
-  for (const PaperSystem& p : paper_table2()) {
-    const std::string name = p.name();
-    if (!opt.systems.empty() &&
-        std::find(opt.systems.begin(), opt.systems.end(), name) == opt.systems.end())
-      continue;
-    total += opt.symmetric + opt.asymmetric;
-    for (BaselineKind k : {BaselineKind::robust, BaselineKind::paper}) {
-      const bool chosen =
-          opt.other_baselines
-              ? std::find(opt.other_baselines->begin(), opt.other_baselines->end(), k) !=
-                    opt.other_baselines->end()
-              : std::filesystem::exists(baseline_path(opt.activations_dir, p.fl, p.fv, k));
-      total += chosen;
-    }
-  }
-  Progress bar("compare", static_cast<std::size_t>(total), !global_flags().quiet);
-  opt.progress = [&bar](const std::string& label) { bar.step(label); };
-  opt.note = [](const std::string& text) { spdlog::info("{}", text); };
-  const Comparison result = run_comparison(opt);
+  if (!plan.missing_baselines.empty())
+    ensure_output_folder("--activations-dir", plan.options.activations_dir);
+  Progress bar("compare", static_cast<std::size_t>(plan.controllers), !global_flags().quiet);
+  plan.options.progress = [&bar](const std::string& label) { bar.step(label); };
+  const Comparison result = run_comparison(plan.options);
+  const std::vector<std::string>& keys = plan.keys;
   for (const auto& e : result.entries) {
     if (e.score.termination == Termination::interrupted)
       throw Interrupted("compare interrupted while scoring " + e.controller + " " + e.system);
@@ -163,20 +80,8 @@ int run_compare(CompareArgs& args) {
       spdlog::warn("{} {}: {}", e.controller, e.system, e.score.message);
   }
 
-  nlohmann::json options = {
-      {"rank_by", args.rank_by},
-      {"ascending", args.ascending},
-      {"rank_across", args.rank_across},
-      {"measures", keys},
-      {"lim", !args.no_lim},
-      {"lim_iterations",
-       args.lim_iterations == 0 ? nlohmann::json("Table 3") : nlohmann::json(args.lim_iterations)},
-      {"lim_cells", opt.scoring.lim.cells},
-      {"seed", args.seed},
-      {"parameters", opt.parameters.to_json()},
-      {"activations_dir", args.activations_dir}};
   const nlohmann::json doc = {{"provenance", provenance({{"command", "hopper compare"}})},
-                              {"options", options},
+                              {"options", plan.to_json()},
                               {"controllers", comparison_json(result, keys)}};
   if (!args.no_files) {
     const std::string dir = args.out_dir;
@@ -270,7 +175,7 @@ const CommandRegistrar register_compare(
           ->check(seed_range());
       sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
           ->check(integer_in(0, 1024));
-      return [args] { return run_compare(*args); };
+      return [args] { return run_compare_command(*args); };
     });
 
 }  // namespace

@@ -15,7 +15,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
-#include "hopper/experiments/continuation.hpp"
+#include "hopper/experiments/continuation_request.hpp"
 #include "hopper/model/parameter_units.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
@@ -125,49 +125,25 @@ int run_continue(const ContinueArgs& a) {
   // Outputs first, creating nothing: a run of minutes must not fail at its end.
   check_output_option("--out", a.out);
   check_output_folder("--figures", a.figures);
-  Controller c = [&] {
-    if (a.controller.activation_file.empty()) {
-      const SystemSpec s = a.system.resolve();
-      return with_option("--y0", [&] { return symmetric_controller(s, a.controller.y0); });
-    }
-    return controller_from_file(a.controller.activation_file, a.system.overrides(), a.system.base(),
-                                a.controller.y0, ProfileReading::frozen);
-  }();
-  ContinuationOptions o;
-  o.parameter = a.vary;
-  const double base = with_option("--vary", [&] { return c.system.parameters.get(a.vary); });
-  o.from = a.from.value_or(std::min(0.5 * base, 1.5 * base));
-  o.to = a.to.value_or(std::max(0.5 * base, 1.5 * base));
-  if (!(o.from < o.to)) throw InputError("--from/--to: the range needs from < to");
-  if (base < o.from || base > o.to)
-    throw InputError("--from/--to: the base value " + a.vary + " = " + short_number(base) +
-                     " must lie in the range [" + short_number(o.from) + ", " + short_number(o.to) +
-                     "]");
-  if (!std::isfinite(o.to - o.from))
-    throw InputError("--from/--to: the range [" + short_number(o.from) + ", " + short_number(o.to) +
-                     "] is too wide (its length is not a finite number)");
-  if (const auto r = range_option(a.range, "--range")) {
-    if (!(r->first > c.system.parameters.l0))
-      throw InputError("--range must lie above l0 = " + short_number(c.system.parameters.l0) +
-                       " m (apex heights are in flight)");
-    o.start_range = *r;
-  }
-  o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
-  apply_lim_iterations(a.lim_iterations, o.lim_options);
-  o.seed = a.seed;
-  o.threads = a.threads;
-  o.max_step = a.max_step;
-  o.initial_step = std::min(o.initial_step, o.max_step);
-  o.min_step = std::min(o.min_step, o.initial_step);
-  o.interrupt = interrupt_flag();
-  {
-    const std::string e = o.check();
-    if (!e.empty()) throw InputError(e);
-  }
+  // The continuation never redesigns: --redesign is not an option of this command.
+  const Controller c = resolve_controller(a.system, a.controller);
+  ContinuationRequest request;
+  request.vary = a.vary;
+  request.from = a.from;
+  request.to = a.to;
+  request.range = range_option(a.range, "--range");
+  request.lim = selected_lim_dimensions(a.lim, a.lim_dims);
+  request.lim_iterations = a.lim_iterations;
+  request.seed = a.seed;
+  request.threads = a.threads;
+  request.max_step = a.max_step;
+  request.interrupt = interrupt_flag();
+  const ContinuationOptions o = continuation_options(request, c);
 
   spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, a.vary,
-               number(o.from), number(o.to), number(base));
-  const ContinuationResult r = continue_fixed_points(c.system, *c.activation, c.start_height, o);
+               number(o.from), number(o.to), number(c.system.parameters.get(a.vary)));
+  const ContinuationReport report = run_continuation(c, request);
+  const ContinuationResult& r = report.result;
   throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(c.label + ": " + r.message);
   spdlog::info("{}", r.brief());
@@ -183,49 +159,15 @@ int run_continue(const ContinueArgs& a) {
                  !a.no_render && gnuplot_available());
     spdlog::info("figure {}/{}.png", a.figures, name);
   }
-
-  nlohmann::json branches = nlohmann::json::array();
-  for (const auto& b : r.branches) {
-    nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : b.points) {
-      nlohmann::json j = {{a.vary, p.parameter},
-                          {"y_star", p.y},
-                          {"floquet", p.floquet},
-                          {"period", p.period},
-                          {"stable", p.stable}};
-      for (const auto& [k, v] : p.lim) j[k] = v;
-      pts.push_back(j);
-    }
-    branches.push_back({{"points", pts}, {"ends", {b.start_end, b.finish_end}}});
-  }
-  nlohmann::json bifs = nlohmann::json::array();
-  for (const auto& b : r.bifurcations)
-    bifs.push_back({{"type", b.type},
-                    {"parameter", a.vary},
-                    {"value", b.parameter},
-                    {a.vary, b.parameter},
-                    {"y_star", b.y},
-                    {"floquet", b.floquet},
-                    {"branch", b.branch},
-                    {"bracket", b.bracket}});
   if (global_flags().json) {
-    nlohmann::json j = {{"controller", c.label},
-                        {"system", to_json(c.system)},
-                        {"signal", "frozen"},
-                        {"parameter", a.vary},
-                        {"base_value", base},
-                        {"range", {o.from, o.to}},
-                        {"branches", branches},
-                        {"bifurcations", bifs},
-                        {"apex_returns", r.apex_returns},
-                        {"rejected_steps", r.rejected_steps}};
+    nlohmann::json j = report.to_json();
     if (!a.out.empty()) j["out"] = a.out;
     if (!a.figures.empty()) j["figure"] = a.figures + "/" + name + ".png";
     print_json(j);
     return 0;
   }
   std::printf("%s, frozen signal, %s in [%s, %s] (base %s)\n", c.label.c_str(), a.vary.c_str(),
-              number(o.from).c_str(), number(o.to).c_str(), number(base).c_str());
+              number(o.from).c_str(), number(o.to).c_str(), number(report.base_value).c_str());
   for (std::size_t i = 0; i < r.branches.size(); ++i) {
     const auto& b = r.branches[i];
     std::printf("  branch %zu: %zu points, ends: %s / %s\n", i, b.points.size(),

@@ -50,63 +50,27 @@ SweepOptions build_options(const SweepArgs& a) {
   if (o.axes.size() > 2) throw InputError("--grid: at most two grid axes");
   o.base = a.system.base();
   o.overrides = a.system.overrides();
-  o.controller =
-      with_option("--controller", [&] { return parse_sweep_controller(a.controller_kind); });
-  if (!a.controller.activation_file.empty()) {
-    if (o.controller == SweepController::ga)
-      throw InputError("--activation and --controller ga exclude each other");
-    o.controller = SweepController::profile;
-    o.profile_path = a.controller.activation_file;
-    // Read and checked once here, on every rank (a NaN in a CSV would otherwise make every
-    // point `no_controller`).
-    with_option("--activation", [&] {
-      if (is_csv_path(o.profile_path))
-        load_activation_csv(o.profile_path);
-      else
-        read_profile_file(o.profile_path);
-      return 0;
-    });
-  } else if (o.controller == SweepController::profile) {
-    throw InputError("--controller profile needs --activation FILE");
-  }
-  if (a.controller.redesign && o.controller != SweepController::profile)
-    throw InputError("--redesign needs --activation FILE");
-  o.reading = a.controller.redesign ? ProfileReading::redesign : ProfileReading::frozen;
+  o.set_controller(a.controller_kind, a.controller.activation_file, a.controller.redesign);
+  // Read and checked once here, on every rank (a NaN in a CSV would otherwise make every
+  // point `no_controller`).
+  with_option("--activation", [&] {
+    o.check_profile_file();
+    return 0;
+  });
   o.y0 = a.controller.y0;
-  if (o.y0) {
-    // Against l0 at every grid point, as --y0 of the other commands (else every point would
-    // end `no_controller`).
-    double l0_lo = o.overrides.apply(o.base).parameters.l0, l0_hi = l0_lo;
-    for (const auto& axis : o.axes)
-      if (axis.name == "l0") l0_lo = axis.lo, l0_hi = axis.hi;
-    if (!(*o.y0 > l0_hi && *o.y0 <= l0_lo + kMaxApexRise))
-      throw InputError("--y0: the apex height must lie in (l0, l0 + " + short_number(kMaxApexRise) +
-                       " m] at every grid point (got " + short_number(*o.y0) + " m)");
-  }
-  if (const auto r = range_option(a.range, "--range")) {
-    o.range = *r;
-    // As returnmap --range: the heights lie above l0 (at every grid point), else no fixed
-    // point could be found and the scan would be skipped.
-    double l0 = o.overrides.apply(o.base).parameters.l0;
-    for (const auto& axis : o.axes)
-      if (axis.name == "l0") l0 = std::max(axis.lo, axis.hi);
-    if (!(r->first > l0))
-      throw InputError("--range must lie above l0 = " + short_number(l0) +
-                       " m at every grid point (apex heights are in flight)");
-  }
+  o.range = range_option(a.range, "--range");
   o.scan_points = a.scan_points;
   o.lim = selected_lim_dimensions(a.lim, a.lim_dims);
   apply_lim_iterations(a.lim_iterations, o.lim_options);
   o.seed = a.seed;
   o.ga = a.ga;
   o.allow_large = a.yes;
+  o.check_heights();  // its errors name --y0 or --range
   const std::string e = o.check();
-  if (!e.empty()) {
-    if (e.find("confirm to run it") != std::string::npos)
-      throw InputError("--grid: " + e.substr(0, e.find("; confirm")) + "; add --yes to run it");
-    throw InputError(e);
-  }
-  return o;
+  if (e.empty()) return o;
+  if (e.find("confirm to run it") != std::string::npos)
+    throw InputError("--grid: " + e.substr(0, e.find("; confirm")) + "; add --yes to run it");
+  throw InputError(e);
 }
 
 /// The sweep's output paths, before any work and creating nothing: the CSV and the manifest

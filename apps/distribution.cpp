@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
 #ifdef HOPPER_WITH_MPI
 #include "hopper/experiments/mpi_scheduler.hpp"
@@ -38,7 +39,7 @@ void agree_before_work(Scheduler& scheduler, const std::function<std::string()>&
   try {
     configuration = checks();
   } catch (const InputError& e) {
-    problem = std::string(e.what()) + "\x1f" + "2";
+    problem = input_error_text(e) + "\x1f" + "2";
   } catch (const ComputationError& e) {
     problem = std::string(e.what()) + "\x1f" + "1";
   } catch (const std::exception& e) {

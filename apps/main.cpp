@@ -76,7 +76,7 @@ static int run_command(const std::vector<std::pair<CLI::App*, hopper::cli::Runne
       return status;
     }
   } catch (const InputError& e) {
-    spdlog::error("{}", one_line(e.what()));
+    spdlog::error("{}", one_line(cli::input_error_text(e)));
     return 2;
   } catch (const ComputationError& e) {
     spdlog::error("{}", one_line(e.what()));

@@ -32,7 +32,8 @@ set_target_properties(hopper_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${HOPPER_PYTHON_DIR}/hopper)
 
 # The pure-Python part, copied next to the extension at every build.
-file(GLOB HOPPER_PYTHON_PACKAGE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hopper/*.py)
+file(GLOB HOPPER_PYTHON_PACKAGE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hopper/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/hopper/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/hopper/py.typed)
 set(HOPPER_PYTHON_PACKAGE_COPIES)
 foreach(src ${HOPPER_PYTHON_PACKAGE})
   get_filename_component(name ${src} NAME)

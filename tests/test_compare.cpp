@@ -147,10 +147,10 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
   EXPECT_NE(err.find("unknown measure 'foo'"), std::string::npos) << err;
   // A ranking or a column the run would not compute is refused, not silently dropped.
   EXPECT_EQ(run_cli("compare --rank-by LIM2 --no-lim --out-dir " + dir, nullptr, &err), 2);
-  EXPECT_NE(err.find("--rank-by LIM2 needs the LIMs"), std::string::npos) << err;
+  EXPECT_NE(err.find("--rank-by: ranking by LIM2 needs the LIMs"), std::string::npos) << err;
   EXPECT_EQ(run_cli("compare --only P_H,LIM2_verified --no-lim --out-dir " + dir, nullptr, &err),
             2);
-  EXPECT_NE(err.find("--only names LIM2_verified, which --no-lim does not compute"),
+  EXPECT_NE(err.find("--only: names LIM2_verified, which a run without LIM does not compute"),
             std::string::npos)
       << err;
   // A JSON profile records its system: --systems must select it.
@@ -159,7 +159,7 @@ TEST(CompareCli, BadInputIsRejectedBeforeAnythingIsWritten) {
                         " --out-dir " + dir,
                     nullptr, &err),
             2);
-  EXPECT_NE(err.find("records the system hill-hill, which --systems does not select"),
+  EXPECT_NE(err.find("records the system hill-hill, which the selected systems leave out"),
             std::string::npos)
       << err;
   EXPECT_EQ(run_cli("compare --systems quadratic-linear --out-dir " + dir, nullptr, &err), 2);

@@ -549,8 +549,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"item16_sweep_range_below_l0",
                  {"sweep", "--grid", kSweepGrid, "--range", "0.5", "1.2", "--out", "{dir}/s.csv"},
                  2,
-                 "[error] --range must lie above l0 = 1 m at every grid point (apex heights are in "
-                 "flight)"},
+                 "[error] --range: the heights must lie above l0 = 1 m at every grid point (apex "
+                 "heights are in flight)"},
         // 18: manifest fields of the wrong JSON type are bad input.
         BadInput{"item18_merge_sweep_not_a_string",
                  {"merge", "{dir}/type_sweep.csv", "--out", "{dir}/m.csv"},

@@ -11,9 +11,9 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
     r = hopper.analyze(s, design["profile"])  # periodic orbit and measures
     r["floquet"]                              # 0.7486...
 
-Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim, basin, ga, pareto,
-load_profile,
-save_profile, tabulated, nodal, constant. Units: SI, in the key names where they are not
+Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim,
+basin, ga, pareto, sweep, continuation (alias continue_), compare, load_profile, save_profile,
+tabulated, nodal, constant. Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
 (hopper.ComputationError). Long calls release the GIL; Ctrl-C raises KeyboardInterrupt.
@@ -31,7 +31,10 @@ from ._core import (  # noqa: F401
     analyze,
     apex_map,
     basin,
+    compare,
     constant,
+    continuation,
+    continue_,
     ga,
     lim,
     load_profile,
@@ -40,6 +43,7 @@ from ._core import (  # noqa: F401
     return_map,
     save_profile,
     simulate,
+    sweep,
     verified_lim,
     symmetric,
     tabulated,
@@ -54,7 +58,10 @@ __all__ = [
     "analyze",
     "apex_map",
     "basin",
+    "compare",
     "constant",
+    "continuation",
+    "continue_",
     "ga",
     "lim",
     "load_profile",
@@ -63,6 +70,7 @@ __all__ = [
     "return_map",
     "save_profile",
     "simulate",
+    "sweep",
     "symmetric",
     "tabulated",
     "verified_lim",

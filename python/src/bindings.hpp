@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -61,10 +62,20 @@ py::object to_python(const nlohmann::json& j);
 nlohmann::json to_json_value(const py::handle& o);  ///< dict/list/str/number/bool/None
 py::array_t<double> to_array(const std::vector<double>& v);
 py::array_t<long long> to_int_array(const std::vector<long long>& v);
+py::array_t<bool> to_bool_array(const std::vector<bool>& v);
 py::array strings_array(const std::vector<std::string>& v);  ///< NumPy array of str
 /// A 1-D array of finite doubles from any sequence or array; `what` names it in errors.
 std::vector<double> to_vector(const py::handle& o, const char* what);
-std::string path_string(const py::handle& o);  ///< str or os.PathLike
+std::string path_string(const py::handle& o);   ///< str or os.PathLike
+py::dict result_dict(const nlohmann::json& j);  ///< a JSON object as a dict
+
+// ---- argument checks shared by the commands --------------------------------------------
+/// Seeds: integers in [0, 4294967295], as the CLI's --seed (Python ints are unbounded).
+std::uint64_t seed_value(const py::int_& seed, const char* what);
+/// A height argument (y0, lo, hi) as the CLI checks --y0 and --range when parsed: finite, in
+/// (0, 1000] m; against l0 once the system is known.
+void check_height(const std::optional<double>& h, const char* what);
+void check_callable(const py::object& f, const char* what);  ///< callable or None
 
 // ---- long calls ------------------------------------------------------------------------
 /// The stop flag a long call hands to the library, and the Python error (Ctrl-C, or an
@@ -91,6 +102,27 @@ class CallState {
 /// translators map InputError to ValueError, ComputationError to RuntimeError).
 void run_released(CallState& state, const std::function<void()>& body);
 
+/// A Python progress callable (or None) as a C++ callback that may run on any thread: it
+/// takes the GIL, and an exception it raises stops the call (CallState) and is re-raised.
+/// The callable is held by pointer (it outlives the call) so that copies of the callback
+/// made by the library without the GIL do not touch reference counts.
+template <class Arg, class Convert>
+std::function<void(const Arg&)> python_callback(const py::object& callable, CallState& state,
+                                                Convert convert) {
+  if (callable.is_none()) return {};
+  const py::object* f = &callable;
+  CallState* s = &state;
+  return [f, s, convert](const Arg& arg) {
+    if (s->has_python_error()) return;
+    py::gil_scoped_acquire gil;
+    try {
+      (*f)(convert(arg));
+    } catch (py::error_already_set& e) {
+      s->remember_python_error(e);
+    }
+  };
+}
+
 /// Gives the library's options struct the stop flag, if it has an `interrupt` member
 /// (common/interrupt.hpp); returns whether it could.
 template <class Options, class = void>
@@ -112,5 +144,6 @@ bool attach_interrupt(Options& options, const CallState& state) {
 
 void bind_types(py::module_& m);
 void bind_commands(py::module_& m);
+void bind_studies(py::module_& m);  ///< sweep, continuation
 
 }  // namespace hopper::python

@@ -25,50 +25,6 @@ using namespace pybind11::literals;
 
 namespace {
 
-/// Seeds: integers in [0, 4294967295], as the CLI's --seed (Python ints are unbounded).
-std::uint64_t seed_value(const py::int_& seed, const char* what) {
-  if (py::int_(0) > seed || seed > py::int_(4294967295ULL))
-    throw InputError(std::string(what) + " must be an integer in [0, 4294967295] (got " +
-                     std::string(py::repr(seed)) + ")");
-  return seed.cast<std::uint64_t>();
-}
-
-/// A Python progress callable (or None) as a C++ callback that may run on any thread: it
-/// takes the GIL, and an exception it raises stops the call (CallState) and is re-raised.
-/// The callable is held by pointer (it outlives the call) so that copies of the callback
-/// made by the library without the GIL do not touch reference counts.
-template <class Arg, class Convert>
-std::function<void(const Arg&)> python_callback(const py::object& callable, CallState& state,
-                                                Convert convert) {
-  if (callable.is_none()) return {};
-  const py::object* f = &callable;
-  CallState* s = &state;
-  return [f, s, convert](const Arg& arg) {
-    if (s->has_python_error()) return;
-    py::gil_scoped_acquire gil;
-    try {
-      (*f)(convert(arg));
-    } catch (py::error_already_set& e) {
-      s->remember_python_error(e);
-    }
-  };
-}
-
-/// A height argument (y0, lo, hi) as the CLI checks --y0 and --range when parsed: finite, in
-/// (0, 1000] m; against l0 once the system is known.
-void check_height(const std::optional<double>& h, const char* what) {
-  if (h && !(*h > 0 && *h <= ranges::kMaxHeight))
-    throw InputError(std::string(what) + " must be a finite number in (0, " +
-                     short_number(ranges::kMaxHeight) + "] m (got " + short_number(*h) + ")");
-}
-
-void check_callable(const py::object& f, const char* what) {
-  if (!f.is_none() && !PyCallable_Check(f.ptr()))
-    throw InputError(std::string(what) + " must be callable or None");
-}
-
-py::dict result_dict(const nlohmann::json& j) { return to_python(j).cast<py::dict>(); }
-
 // ---- symmetric, analyze ----------------------------------------------------------------
 
 py::dict symmetric(const py::object& system, std::optional<double> y0, bool lim,

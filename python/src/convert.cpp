@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 
 namespace hopper::python {
 
@@ -76,6 +77,12 @@ nlohmann::json to_json_value(const py::handle& o) {
 py::array_t<double> to_array(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::array_t<bool> to_bool_array(const std::vector<bool>& v) {
+  py::array_t<bool> a(static_cast<py::ssize_t>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a.mutable_at(static_cast<py::ssize_t>(i)) = v[i];
   return a;
 }
 
@@ -170,6 +177,26 @@ void run_released(CallState& state, const std::function<void()>& body) {
   }
   if (state.has_python_error()) state.restore_python_error();
   if (error) std::rethrow_exception(error);
+}
+
+py::dict result_dict(const nlohmann::json& j) { return to_python(j).cast<py::dict>(); }
+
+std::uint64_t seed_value(const py::int_& seed, const char* what) {
+  if (py::int_(0) > seed || seed > py::int_(4294967295ULL))
+    throw InputError(std::string(what) + " must be an integer in [0, 4294967295] (got " +
+                     std::string(py::repr(seed)) + ")");
+  return seed.cast<std::uint64_t>();
+}
+
+void check_height(const std::optional<double>& h, const char* what) {
+  if (h && !(*h > 0 && *h <= ranges::kMaxHeight))
+    throw InputError(std::string(what) + " must be a finite number in (0, " +
+                     short_number(ranges::kMaxHeight) + "] m (got " + short_number(*h) + ")");
+}
+
+void check_callable(const py::object& f, const char* what) {
+  if (!f.is_none() && !PyCallable_Check(f.ptr()))
+    throw InputError(std::string(what) + " must be callable or None");
 }
 
 }  // namespace hopper::python

@@ -1,12 +1,41 @@
 // The Python module hopper._core (imported by python/hopper/__init__.py): docs/python.md.
+#include <sstream>
+#include <string>
+
 #include "bindings.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/continuation.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "hopper/version.hpp"
+
+namespace {
+
+PyObject* input_error_type = nullptr;  // hopper.InputError, set once at import
+
+/// A request field as the keyword that sets it: "from" is a Python keyword, so from_.
+std::string keyword_names(const std::string& field) {
+  std::string names, f;
+  std::stringstream fields(field);
+  while (std::getline(fields, f, '/'))
+    names += (names.empty() ? "" : "/") + (f == "from" ? f + "_" : f);
+  return names;
+}
+
+/// An InputError that names a request field says it as Python spells it: "from_/to: ...".
+void translate_field_errors(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const hopper::InputError& e) {
+    if (e.field().empty()) throw;  // the plain translator below takes it
+    PyErr_SetString(input_error_type, (keyword_names(e.field()) + ": " + e.what()).c_str());
+  }
+}
+
+}  // namespace
 
 PYBIND11_MODULE(_core, m) {
   namespace py = pybind11;
@@ -19,8 +48,11 @@ PYBIND11_MODULE(_core, m) {
   auto input_error = py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   auto computation_error =
       py::register_exception<ComputationError>(m, "ComputationError", PyExc_RuntimeError);
+  input_error_type = input_error.ptr();
+  py::register_exception_translator(&translate_field_errors);  // tried first (registered last)
   python::bind_types(m);
   python::bind_commands(m);
+  python::bind_studies(m);
   // Public names live in `hopper` (tracebacks say hopper.InputError, help() hopper.System).
   for (const char* name : {"InputError", "ComputationError", "System", "Profile"})
     m.attr(name).attr("__module__") = "hopper";
@@ -35,6 +67,9 @@ PYBIND11_MODULE(_core, m) {
   if (python::has_interrupt_member<BasinOptions>::value) stoppable.append("basin");
   if (python::has_interrupt_member<GeneticSearchOptions>::value) stoppable.append("ga");
   if (python::has_interrupt_member<ParetoOptions>::value) stoppable.append("pareto");
+  if (python::has_interrupt_member<ContinuationOptions>::value) stoppable.append("continuation");
+  stoppable.append("sweep");     // its work items poll the flag (studies.cpp)
+  stoppable.append("compare");   // its LIMs poll the flag
   stoppable.append("simulate");  // its sample sink polls the flag (commands.cpp)
   m.attr("_STOPPABLE") = py::tuple(stoppable);
   m.attr("__version__") = kVersion;

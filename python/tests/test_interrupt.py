@@ -26,6 +26,11 @@ try:
         hopper.lim(s, p, dim=3, iterations=int(sys.argv[2]))
     elif call == "simulate":
         hopper.simulate(s, p, hops=int(sys.argv[2]), dt=1e-3)
+    elif call == "sweep":
+        hopper.sweep(s, "Fmax=1500:3000:" + sys.argv[2], threads=2)
+    elif call == "continuation":
+        hopper.continuation(s, p, from_=1000, to=4000, max_step=0.002, lim=[1],
+                            lim_iterations=int(sys.argv[2]))
     elif call == "pareto":
         hopper.pareto(s, population=16, generations=int(sys.argv[2]))
     else:
@@ -39,7 +44,8 @@ except KeyboardInterrupt:
 
 # (call, a budget of a few seconds, a budget of about a minute whose work items stay short)
 CASES = [("basin", "101x101", "401x401"), ("lim", "60000", "100000"), ("ga", "150", "2000"),
-         ("pareto", "150", "2000"), ("simulate", "2000", "19000")]
+         ("pareto", "150", "2000"), ("simulate", "2000", "19000"), ("sweep", "3", "300"),
+         ("continuation", "1", "500")]
 
 
 def interrupt_child(call, budget, delay):

@@ -6,9 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/common/seeds.hpp"
 #include "hopper/version.hpp"
 
@@ -81,6 +83,26 @@ SweepController parse_sweep_controller(const std::string& s) {
   throw InputError("unknown controller '" + s + "' (expected symmetric, profile or ga)");
 }
 
+void SweepOptions::set_controller(const std::string& kind, const std::string& profile,
+                                  bool redesign) {
+  try {
+    controller = parse_sweep_controller(kind);
+  } catch (const InputError& e) {
+    throw InputError("controller", e.what());
+  }
+  if (!profile.empty()) {
+    if (controller == SweepController::ga)
+      throw InputError("profile", "a profile file and the ga controller exclude each other");
+    controller = SweepController::profile;
+  } else if (controller == SweepController::profile) {
+    throw InputError("controller", "the profile controller needs a profile file");
+  }
+  if (redesign && controller != SweepController::profile)
+    throw InputError("redesign", "a redesign needs a profile file (a symmetric profile)");
+  profile_path = profile;
+  reading = redesign ? ProfileReading::redesign : ProfileReading::frozen;
+}
+
 std::size_t SweepOptions::size() const {
   std::size_t n = axes.empty() ? 0 : 1;
   for (const auto& a : axes) n *= static_cast<std::size_t>(std::max(a.points, 0));
@@ -132,6 +154,11 @@ std::string SweepOptions::check() const {
   if (controller != SweepController::profile && !profile_path.empty())
     return "a profile file is only used by the profile controller";
   if (range && !(range->second > range->first)) return "the height range must have lo < hi";
+  try {
+    check_heights();
+  } catch (const InputError& e) {
+    return e.what();
+  }
   if (scan_points < 2 || scan_points > 100000) return "scan points must lie in [2, 100000]";
   for (int d : lim)
     if (d < 1 || d > 3) return "LIM dimensions are 1, 2 or 3";
@@ -142,9 +169,51 @@ std::string SweepOptions::check() const {
   return {};
 }
 
+void SweepOptions::check_heights() const {
+  // l0 over the grid: the base's (with overrides) unless l0 itself is swept.
+  double l0_lo = overrides.apply(base).parameters.l0, l0_hi = l0_lo;
+  for (const auto& a : axes)
+    if (a.name == "l0") l0_lo = std::min(a.lo, a.hi), l0_hi = std::max(a.lo, a.hi);
+  if (y0 && !(*y0 > l0_hi && *y0 <= l0_lo + kMaxApexRise))
+    throw InputError("y0", "the apex height must lie in (l0, l0 + " + short_number(kMaxApexRise) +
+                               " m] at every grid point (got " + short_number(*y0) + " m)");
+  if (range && !(range->first > l0_hi))
+    throw InputError("range", "the heights must lie above l0 = " + short_number(l0_hi) +
+                                  " m at every grid point (apex heights are in flight)");
+}
+
 void SweepOptions::validate() const {
+  check_heights();  // first: its errors name their field
   const std::string e = check();
   if (!e.empty()) throw InputError(e);
+}
+
+void SweepOptions::check_profile_file() const {
+  if (controller != SweepController::profile) return;
+  if (is_csv_path(profile_path))
+    load_activation_csv(profile_path);
+  else
+    read_profile_file(profile_path);
+}
+
+std::vector<SweepRow> sweep_rows(const SweepPoint& p) {
+  SweepRow point_row;
+  point_row.point = p.index;
+  point_row.values = p.values;
+  point_row.status = p.status;
+  if (p.fixed_points.empty()) return {point_row};
+  std::vector<SweepRow> rows;
+  for (std::size_t i = 0; i < p.fixed_points.size(); ++i) {
+    const SweepFixedPoint& f = p.fixed_points[i];
+    SweepRow r = point_row;
+    r.fixed_point = static_cast<int>(i);
+    r.y_star = f.y;
+    r.stable = f.stable;
+    r.columns = f.values;
+    r.status = f.analysed ? p.status : "no_analysis";
+    rows.push_back(std::move(r));
+  }
+  return rows;
 }
 
 nlohmann::json SweepOptions::to_json() const {

@@ -50,23 +50,21 @@ std::string sweep_csv_header(const SweepOptions& o) {
 
 std::string sweep_csv_rows(const SweepOptions& o, const SweepPoint& p) {
   const auto columns = o.measure_columns();
-  std::string prefix = std::to_string(p.index);
-  for (double v : p.values) prefix += "," + number(v);
   std::string out;
-  if (p.fixed_points.empty()) {
-    out += prefix + ",,,";
-    for (std::size_t i = 0; i < columns.size(); ++i) out += ",";
-    return out + "," + csv_field(p.status) + "\n";
-  }
-  for (std::size_t i = 0; i < p.fixed_points.size(); ++i) {
-    const SweepFixedPoint& f = p.fixed_points[i];
-    out += prefix + "," + std::to_string(i) + "," + number(f.y) + "," + (f.stable ? "1" : "0");
+  for (const SweepRow& r : sweep_rows(p)) {
+    out += std::to_string(r.point);
+    for (double v : r.values) out += "," + number(v);
+    if (r.fixed_point >= 0)
+      out += "," + std::to_string(r.fixed_point) + "," + number(r.y_star) + "," +
+             (r.stable ? "1" : "0");
+    else
+      out += ",,,";
     for (const auto& c : columns) {
-      const auto it = f.values.find(c);
+      const auto it = r.columns.find(c);
       out += ",";
-      if (it != f.values.end()) out += number(it->second);
+      if (it != r.columns.end()) out += number(it->second);
     }
-    out += "," + csv_field(f.analysed ? p.status : "no_analysis") + "\n";
+    out += "," + csv_field(r.status) + "\n";
   }
   return out;
 }

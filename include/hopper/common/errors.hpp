@@ -4,6 +4,7 @@
 // (exit 1). Both carry a message that says what and where.
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace hopper {
 
@@ -11,6 +12,16 @@ namespace hopper {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
+  /// Bad input in one field of a request ("from/to", "range", "y0"): what() is the message
+  /// alone, and each front end names the field its own way (--from/--to; from_/to), so the
+  /// library's rules need not know the spelling of either.
+  InputError(std::string field, const std::string& what)
+      : std::runtime_error(what), field_(std::move(field)) {}
+  /// The request field(s) concerned, '/'-separated snake_case names; empty if not known.
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
 };
 
 /// A well-posed computation that did not deliver (no periodic orbit, cannot hop, ...).

@@ -63,6 +63,11 @@ struct SweepOptions {
   std::size_t max_points = 1000000;  ///< larger grids need allow_large
   bool allow_large = false;
 
+  /// The controller a front end was asked for: `kind` ("symmetric" | "profile" | "ga") and a
+  /// profile file (empty: none), read frozen or redesigned. A file makes it the profile
+  /// controller. Throws InputError naming the field ("controller", "profile", "redesign").
+  void set_controller(const std::string& kind, const std::string& profile, bool redesign);
+
   std::size_t size() const;  ///< grid points (product of the axes' points)
   /// Parameter values of grid point k (row-major: the last axis varies fastest).
   std::vector<double> values(std::size_t k) const;
@@ -70,8 +75,15 @@ struct SweepOptions {
   /// for a_S, then LIMd, then LIMd_verified.
   std::vector<std::string> measure_columns() const;
 
-  std::string check() const;  ///< empty if valid
+  std::string check() const;  ///< empty if valid (check_heights included)
   void validate() const;      ///< throws InputError
+  /// y0 lies in (l0, l0 + kMaxApexRise] and the height range above l0 at every grid point
+  /// (else every point would end without a controller or a fixed point). Throws InputError
+  /// naming the field ("y0", "range").
+  void check_heights() const;
+  /// Reads the profile file once (a profile controller): an unreadable or malformed file is
+  /// an InputError naming it before any work, not a `no_controller` at every point.
+  void check_profile_file() const;
   /// The configuration that determines the results (no shard, paths or thread counts).
   nlohmann::json to_json() const;
   /// Hex digest of to_json() and the profile file's bytes: equal for runs of one sweep.
@@ -96,6 +108,19 @@ struct SweepPoint : Outcome {
   std::vector<SweepFixedPoint> fixed_points;  ///< ascending in y
   std::string brief() const;
 };
+
+/// One row of a sweep's tidy table (the CSV, Python's arrays): a fixed point of a grid
+/// point, or the grid point alone when it has none.
+struct SweepRow {
+  std::size_t point = 0;
+  std::vector<double> values;             ///< the axes' parameter values
+  int fixed_point = -1;                   ///< index among the point's fixed points; -1: none
+  double y_star = 0;                      ///< [m], if fixed_point >= 0
+  bool stable = false;                    ///< if fixed_point >= 0
+  std::map<std::string, double> columns;  ///< the measure_columns() present in this row
+  std::string status;  ///< the point's status, or "no_analysis" for an unanalysed fixed point
+};
+std::vector<SweepRow> sweep_rows(const SweepPoint& p);
 
 nlohmann::json to_json(const SweepPoint& p);
 SweepPoint sweep_point_from_json(const nlohmann::json& j);  ///< throws InputError

@@ -32,7 +32,8 @@ struct ComparisonOptions {
   /// `hopper baselines` does (its seed and budget), written to activations_dir first.
   bool regenerate_missing = false;
   int threads = 0;  ///< 0: one per core; results do not depend on it
-  std::string rank_by = "P_H";
+  static constexpr const char* kDefaultRankBy = "P_H";
+  std::string rank_by = kDefaultRankBy;
   bool ascending = false;
   /// false: ranks count within each system (systems in Table 2 order, then any other), since
   /// a measure's scale differs between systems; true: one ranking of all controllers.

@@ -1,0 +1,488 @@
+// The studies over many controllers or parameter values: hopper.sweep (as `hopper sweep`, its
+// tidy table as NumPy arrays instead of a CSV), hopper.continuation (as `hopper continue
+// --json`, plus its branch table) and hopper.compare (as `hopper compare --json --no-files`,
+// plus a table). Each builds the library's request (SweepOptions, ContinuationRequest,
+// CompareRequest), so every rule on what an input means is the CLI's.
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "bindings.hpp"
+#include "hopper/activation/tabulated_profile.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/compare_request.hpp"
+#include "hopper/experiments/continuation_request.hpp"
+#include "hopper/experiments/scheduler.hpp"
+#include "hopper/experiments/sweep.hpp"
+
+namespace hopper::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+/// `lim`: False (none), True (LIM1-3) or dimensions [1, 2, 3], as --lim / --lim-dim.
+std::vector<int> lim_dimensions(const py::object& lim) {
+  if (py::isinstance<py::bool_>(lim))
+    return lim.cast<bool>() ? std::vector<int>{1, 2, 3} : std::vector<int>{};
+  std::vector<int> dims;
+  try {
+    dims = lim.cast<std::vector<int>>();
+  } catch (const py::cast_error&) {
+    throw InputError("lim must be True, False or a list of dimensions such as [1, 2]");
+  }
+  for (int d : dims)
+    if (d < 1 || d > 3) throw InputError("lim: LIM dimensions are 1, 2 or 3");
+  std::sort(dims.begin(), dims.end());
+  dims.erase(std::unique(dims.begin(), dims.end()), dims.end());
+  return dims;
+}
+
+/// A height interval (lo, hi) [m] as --range: two finite heights in (0, 1000] m, lo < hi.
+std::optional<std::pair<double, double>> height_range(const py::object& r) {
+  if (r.is_none()) return std::nullopt;
+  const std::vector<double> v = to_vector(r, "range");
+  if (v.size() != 2) throw InputError("range must be (lo, hi) [m]");
+  check_height(v[0], "range lo");
+  check_height(v[1], "range hi");
+  if (!(v[1] > v[0])) throw InputError("range: the heights need lo < hi");
+  return std::pair{v[0], v[1]};
+}
+
+/// Columns of NumPy arrays from rows of numbers (NaN where a row has no value).
+py::dict number_columns(const std::vector<std::string>& names,
+                        const std::vector<std::map<std::string, double>>& rows) {
+  py::dict d;
+  for (const auto& name : names) {
+    std::vector<double> v(rows.size(), std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto it = rows[i].find(name);
+      if (it != rows[i].end()) v[i] = it->second;
+    }
+    d[py::str(name)] = to_array(v);
+  }
+  return d;
+}
+
+// ---- sweep -----------------------------------------------------------------------------
+
+/// The grid axes: "Fmax=1500:3000:31", a list of one or two such texts, or a dict
+/// {"Fmax": (1500, 3000, 31)}.
+std::vector<GridAxis> grid_axes(const py::object& grid) {
+  std::vector<GridAxis> axes;
+  if (py::isinstance<py::str>(grid)) {
+    axes.push_back(GridAxis::parse(grid.cast<std::string>()));
+  } else if (py::isinstance<py::dict>(grid)) {
+    for (const auto& [name, spec] : grid.cast<py::dict>()) {
+      const auto s = py::reinterpret_borrow<py::object>(spec);
+      const std::vector<double> v = to_vector(s, "grid");
+      if (v.size() != 3 || v[2] != static_cast<double>(static_cast<long long>(v[2])))
+        throw InputError("grid: each axis is name: (lo, hi, points)");
+      GridAxis a;
+      a.name = py::str(name);
+      a.lo = v[0];
+      a.hi = v[1];
+      a.points = static_cast<int>(std::clamp(v[2], -1.0, 1e8));
+      if (const std::string e = a.check(); !e.empty()) throw InputError(e);
+      axes.push_back(a);
+    }
+  } else if (py::isinstance<py::sequence>(grid)) {
+    for (const auto& g : grid.cast<py::sequence>()) {
+      if (!py::isinstance<py::str>(g))
+        throw InputError("grid: a list of 'name=lo:hi:points' texts");
+      axes.push_back(GridAxis::parse(g.cast<std::string>()));
+    }
+  } else {
+    throw InputError("grid must be 'name=lo:hi:points', a list of them or a dict");
+  }
+  if (axes.empty() || axes.size() > 2) throw InputError("grid: one or two grid axes");
+  return axes;
+}
+
+py::dict sweep(const py::object& system, const py::object& grid, const std::string& controller,
+               const py::object& profile, bool redesign, std::optional<double> y0,
+               const py::object& range, int scan_points, const py::object& lim,
+               std::optional<int> lim_iterations, const py::int_& seed, int threads,
+               bool allow_large, const py::object& progress, int ga_population, int ga_generations,
+               int ga_islands, int ga_nodes, int ga_nlopt_evals) {
+  check_callable(progress, "progress");
+  SweepOptions o;
+  o.axes = grid_axes(grid);
+  if (!system.is_none() && !py::isinstance<PySystem>(system))
+    throw InputError("system must be a hopper.System (e.g. hopper.System('hill', 'hill'))");
+  // As every other call: the grid runs on `system` (default hopper.System()); a profile
+  // without `system` runs on the system its file records.
+  const SystemSpec spec = system.is_none() ? SystemSpec{} : system.cast<const PySystem&>().spec;
+  o.base = spec;
+  std::string profile_path;
+  if (!profile.is_none()) {
+    if (py::isinstance<PyProfile>(profile))
+      throw InputError(
+          "profile: a sweep reads its profile from a file (its bytes are part of "
+          "the sweep's fingerprint); save() the Profile and pass the path");
+    profile_path = path_string(profile);
+    if (system.is_none() && is_csv_path(profile_path))
+      throw InputError("the profile '" + profile_path +
+                       "' records no system: pass one, e.g. hopper.System('hill', 'hill')");
+  }
+  o.set_controller(controller, profile_path, redesign);
+  // The system as the CLI's --fl, --fv and --param options give it (so that the sweep's
+  // fingerprint is the CLI's): the changed values, or with a profile file every value (the
+  // whole System replaces the file's), the grid's parameters excepted.
+  if (!system.is_none()) {
+    o.base.parameters = Parameters{};
+    o.overrides.fl = spec.fl;
+    o.overrides.fv = spec.fv;
+    const bool every_value = o.controller == SweepController::profile;
+    for (const auto& name : Parameters::names()) {
+      const bool swept = std::any_of(o.axes.begin(), o.axes.end(),
+                                     [&](const GridAxis& a) { return a.name == name; });
+      const double v = spec.parameters.get(name);
+      if (!swept && (every_value || v != Parameters{}.get(name)))
+        o.overrides.parameters.emplace_back(name, v);
+    }
+  }
+  check_height(y0, "y0");
+  o.y0 = y0;
+  o.range = height_range(range);
+  o.scan_points = scan_points;
+  o.lim = lim_dimensions(lim);
+  if (lim_iterations) {
+    if (*lim_iterations < 1 || *lim_iterations > kLimMaxIterations)
+      throw InputError("lim_iterations must lie in [1, " + std::to_string(kLimMaxIterations) + "]");
+    o.lim_options.iterations = lim_iterations;
+  }
+  const std::uint64_t s = seed_value(seed, "seed");
+  o.seed = static_cast<unsigned>(s);
+  o.ga.population = ga_population;
+  o.ga.generations = ga_generations;
+  o.ga.islands = ga_islands;
+  o.ga.family.nodes = ga_nodes;
+  o.ga.nlopt_max_evaluations = ga_nlopt_evals;
+  o.allow_large = allow_large;
+  if (threads < 0) throw InputError("threads must be >= 0");
+  o.check_heights();
+  o.validate();
+  o.check_profile_file();
+
+  CallState state;
+  const auto report = python_callback<std::pair<std::size_t, std::size_t>>(
+      progress, state, [](const std::pair<std::size_t, std::size_t>& done_of) {
+        return py::dict("points_done"_a = done_of.first, "points"_a = done_of.second);
+      });
+  std::map<std::size_t, SweepPoint> done;
+  run_released(state, [&] {
+    std::vector<std::size_t> items(o.size());
+    for (std::size_t k = 0; k < items.size(); ++k) items[k] = k;
+    const Interrupt stop{state.flag()};
+    thread_scheduler(threads)->run(
+        items, [&](std::size_t k) { return to_json(compute_sweep_point(o, k)).dump(); },
+        [&](std::size_t k, std::string bytes) {
+          done[k] = sweep_point_from_json(nlohmann::json::parse(bytes));
+          if (report) report({done.size(), items.size()});
+        },
+        stop);
+  });
+  if (done.size() < o.size())
+    throw ComputationError("sweep stopped after " + std::to_string(done.size()) + " of " +
+                           std::to_string(o.size()) + " points");
+
+  // The CSV's columns, one row per fixed point (a point without one: one row, NaN heights).
+  std::vector<std::map<std::string, double>> numbers;
+  std::vector<std::string> status;
+  std::vector<long long> point, fixed_point;
+  std::vector<bool> stable;
+  for (const auto& [k, p] : done) {
+    for (const SweepRow& r : sweep_rows(p)) {
+      std::map<std::string, double> row = r.columns;
+      for (std::size_t d = 0; d < o.axes.size(); ++d) row[o.axes[d].name] = r.values[d];
+      if (r.fixed_point >= 0) row["y_star"] = r.y_star;
+      numbers.push_back(std::move(row));
+      point.push_back(static_cast<long long>(r.point));
+      fixed_point.push_back(r.fixed_point);
+      stable.push_back(r.fixed_point >= 0 && r.stable);
+      status.push_back(r.status);
+    }
+  }
+  std::vector<std::string> names;
+  for (const auto& a : o.axes) names.push_back(a.name);
+  names.push_back("y_star");
+  for (const auto& c : o.measure_columns()) names.push_back(c);
+  py::dict table = number_columns(names, numbers);
+  table["point"] = to_int_array(point);
+  table["fixed_point"] = to_int_array(fixed_point);
+  table["stable"] = to_bool_array(stable);
+  table["status"] = strings_array(status);
+  std::size_t without_orbit = 0;
+  for (const auto& [k, p] : done) without_orbit += p.status != "ok";
+  py::dict d;
+  d["sweep"] = o.fingerprint();
+  d["points"] = o.size();
+  d["rows"] = point.size();
+  d["points_without_orbit"] = without_orbit;
+  d["options"] = to_python(o.to_json());
+  d["columns"] = py::cast(names);
+  d["table"] = table;
+  return d;
+}
+
+// ---- continuation ----------------------------------------------------------------------
+
+py::dict continuation(const py::object& system, const py::object& profile, const std::string& vary,
+                      std::optional<double> from, std::optional<double> to, const py::object& range,
+                      const py::object& lim, std::optional<int> lim_iterations,
+                      const py::int_& seed, int threads, double max_step,
+                      std::optional<double> y0) {
+  const ControllerRequest controller = controller_request(system, profile, y0);
+  ContinuationRequest req;
+  req.vary = vary;
+  req.from = from;
+  req.to = to;
+  req.range = height_range(range);
+  req.lim = lim_dimensions(lim);
+  req.lim_iterations = lim_iterations;
+  req.seed = static_cast<unsigned>(seed_value(seed, "seed"));
+  if (threads < 0) throw InputError("threads must be >= 0");
+  req.threads = threads;
+  req.max_step = max_step;
+  CallState state;
+  req.interrupt.flag = state.flag();
+  ContinuationReport rep;
+  run_released(state, [&] { rep = run_continuation(controller.resolve(), req); });
+  if (!rep.result.ok()) throw ComputationError(rep.controller.label + ": " + rep.result.message);
+  py::dict d = result_dict(rep.to_json());
+  // The branch table of `hopper continue --out`: one row per branch point.
+  std::vector<std::map<std::string, double>> rows;
+  std::vector<long long> branch, point;
+  std::vector<bool> stable;
+  for (std::size_t b = 0; b < rep.result.branches.size(); ++b) {
+    const auto& pts = rep.result.branches[b].points;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      std::map<std::string, double> row(pts[i].lim.begin(), pts[i].lim.end());
+      row[vary] = pts[i].parameter;
+      row["y_star"] = pts[i].y;
+      row["floquet"] = pts[i].floquet;
+      row["period"] = pts[i].period;
+      rows.push_back(std::move(row));
+      branch.push_back(static_cast<long long>(b));
+      point.push_back(static_cast<long long>(i));
+      stable.push_back(pts[i].stable);
+    }
+  }
+  std::vector<std::string> names = {vary, "y_star", "floquet", "period"};
+  for (int dim : rep.options.lim) names.push_back("LIM" + std::to_string(dim));
+  py::dict table = number_columns(names, rows);
+  table["branch"] = to_int_array(branch);
+  table["point"] = to_int_array(point);
+  table["stable"] = to_bool_array(stable);
+  d["table"] = table;
+  return d;
+}
+
+// ---- compare ---------------------------------------------------------------------------
+
+/// Names as a list: None (none), "a,b" (the CLI's comma list) or a sequence of str.
+std::vector<std::string> names_list(const py::object& o, const char* what) {
+  std::vector<std::string> names;
+  if (o.is_none()) return names;
+  std::vector<std::string> items;
+  if (py::isinstance<py::str>(o)) {
+    items.push_back(o.cast<std::string>());
+  } else {
+    try {
+      items = o.cast<std::vector<std::string>>();
+    } catch (const py::cast_error&) {
+      throw InputError(std::string(what) + " must be a str \"a,b\" or a list of str");
+    }
+  }
+  for (const auto& item : items) {
+    std::stringstream ss(item);
+    for (std::string k; std::getline(ss, k, ',');)
+      if (!k.empty()) names.push_back(k);
+  }
+  return names;
+}
+
+py::dict compare(const py::object& systems, const py::object& controllers,
+                 const py::object& profiles, const std::string& rank_by, bool ascending,
+                 bool rank_across, const py::object& only, bool lim, int lim_iterations,
+                 const py::int_& seed, int threads, const std::string& activations_dir,
+                 bool regenerate, const py::object& parameters, const py::object& progress) {
+  check_callable(progress, "progress");
+  CompareRequest req;
+  req.systems = names_list(systems, "systems");
+  req.controllers = names_list(controllers, "controllers");
+  if (!profiles.is_none()) {
+    const py::list files = py::isinstance<py::str>(profiles) || py::hasattr(profiles, "__fspath__")
+                               ? py::list(py::make_tuple(profiles))
+                               : py::list(profiles);
+    for (const auto& f : files) req.profiles.push_back(path_string(f));
+  }
+  req.rank_by = rank_by;
+  req.ascending = ascending;
+  req.rank_across = rank_across;
+  req.only = names_list(only, "only");
+  req.lim = lim;
+  req.lim_iterations = lim_iterations;
+  req.seed = seed_value(seed, "seed");
+  req.threads = threads;
+  req.activations_dir = activations_dir;
+  req.regenerate = regenerate;
+  if (!parameters.is_none()) {
+    if (!py::isinstance<py::dict>(parameters))
+      throw InputError("parameters must be a dict {name: value}, e.g. {'Fmax': 2000}");
+    for (const auto& [k, v] : parameters.cast<py::dict>())
+      req.overrides.parameters.emplace_back(py::str(k),
+                                            py::float_(py::reinterpret_borrow<py::object>(v)));
+  }
+  CallState state;
+  req.interrupt.flag = state.flag();
+  req.progress = python_callback<std::string>(
+      progress, state, [](const std::string& label) { return py::str(label); });
+  ComparePlan plan = plan_comparison(req);  // bad input raised before the GIL is released
+  Comparison result;
+  run_released(state, [&] { result = run_comparison(plan.options); });
+  for (const auto& e : result.entries)
+    if (e.score.termination == Termination::interrupted)
+      throw ComputationError("compare interrupted while scoring " + e.controller + " " + e.system);
+  CompareReport rep{plan, result};
+  py::dict d = result_dict(rep.to_json());
+  // One row per controller, ranked: the measures as arrays (NaN where not computed).
+  std::vector<std::map<std::string, double>> rows;
+  std::vector<long long> rank;
+  std::vector<std::string> system, controller;
+  for (const auto& e : result.entries) {
+    rows.emplace_back(e.score.values.begin(), e.score.values.end());
+    rank.push_back(e.rank);
+    system.push_back(e.system);
+    controller.push_back(e.controller);
+  }
+  py::dict table = number_columns(plan.keys, rows);
+  table["rank"] = to_int_array(rank);
+  table["system"] = strings_array(system);
+  table["controller"] = strings_array(controller);
+  d["table"] = table;
+  return d;
+}
+
+}  // namespace
+
+void bind_studies(py::module_& m) {
+  const SweepOptions sweep_defaults;
+  const ContinuationRequest continuation_defaults;
+  m.def("sweep", &sweep, "system"_a, "grid"_a, py::kw_only(),
+        "controller"_a = to_string(sweep_defaults.controller), "profile"_a = py::none(),
+        "redesign"_a = false, "y0"_a = py::none(), "range"_a = py::none(),
+        "scan_points"_a = sweep_defaults.scan_points, "lim"_a = false,
+        "lim_iterations"_a = py::none(), "seed"_a = py::int_(sweep_defaults.seed), "threads"_a = 0,
+        "allow_large"_a = false, "progress"_a = py::none(),
+        "ga_population"_a = sweep_defaults.ga.population,
+        "ga_generations"_a = sweep_defaults.ga.generations,
+        "ga_islands"_a = sweep_defaults.ga.islands, "ga_nodes"_a = sweep_defaults.ga.family.nodes,
+        "ga_nlopt_evals"_a = sweep_defaults.ga.nlopt_max_evaluations, R"doc(
+A grid over one or two Table 1 parameters; at every grid point a controller and every fixed
+point of its apex return map with all measures, as `hopper sweep` (same options, defaults
+and numbers; docs/sweeps.md). Runs the points on threads in this process; nothing is written.
+
+Parameters
+  system      : hopper.System the grid varies (None: hopper.System()); a profile file
+                without it runs on the system the file records
+  grid        : "Fmax=1500:3000:31", a list of one or two such texts, or a dict
+                {"Fmax": (1500, 3000, 31)} (name: (lo, hi, points))
+  controller  : "symmetric" (a_S designed at every point) | "profile" | "ga" (a GA baseline
+                regenerated at every point, seed from the point index)
+  profile     : a profile file (JSON or CSV t_s,a) run at every point; its signal is frozen
+                unless redesign=True (a symmetric profile's a_S rebuilt at every point)
+  y0          : a_S: fixed design apex [m]; profile: start of the orbit search [m]
+  range       : (lo, hi) apex heights [m] searched for fixed points (default l0 .. y* + 0.15)
+  scan_points : return-map grid of that search
+  lim         : False, True (LIM1-3) or a list of dimensions, at every stable fixed point
+  lim_iterations : trajectories per LIM (default Table 3)
+  seed        : master seed; GA and LIM seeds derive from (seed, point)
+  threads     : worker threads (0: one per available CPU); the numbers do not depend on it
+  allow_large : run grids of more than 1e6 points (the CLI's --yes)
+  progress    : None or a callable receiving {points_done, points} after every point
+  ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
+
+Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
+points_without_orbit, options (the manifest's configuration), columns, and "table": NumPy
+arrays over the rows of the CLI's CSV (one per fixed point; a point without one has one row
+with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
+y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
+C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status. The GIL
+is released; Ctrl-C stops the call (KeyboardInterrupt) after the points in progress.
+)doc");
+
+  m.def("continuation", &continuation, "system"_a = py::none(), "profile"_a = py::none(),
+        py::kw_only(), "vary"_a = continuation_defaults.vary, "from_"_a = py::none(),
+        "to"_a = py::none(), "range"_a = py::none(), "lim"_a = false,
+        "lim_iterations"_a = py::none(), "seed"_a = py::int_(continuation_defaults.seed),
+        "threads"_a = continuation_defaults.threads, "max_step"_a = continuation_defaults.max_step,
+        "y0"_a = py::none(), R"doc(
+Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of a
+FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and unstable
+branches; folds (mu = 1) and period doublings (mu = -1) located, as `hopper continue --json`
+(docs/sweeps.md).
+
+Parameters
+  system, profile, y0 : the signal, as for analyze (default: the a_S designed on system);
+                        it is never redesigned
+  vary      : the Table 1 parameter continued (default "Fmax")
+  from_, to : its range, in its units (default 0.5 and 1.5 x the base value)
+  range     : (lo, hi) apex heights [m] searched for the starting orbits
+  lim       : False, True (LIM1-3) or a list of dimensions at every stable branch point
+  lim_iterations, seed, threads : of that LIM pass
+  max_step  : largest scaled arclength step
+
+Returns a dict with the CLI's keys (controller, system, signal, parameter, base_value,
+range, branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],
+bifurcations [{type, parameter, value, <vary>, y_star [m], floquet, branch, bracket}],
+apex_returns, rejected_steps) and "table": NumPy arrays over every branch point (the CSV of
+--out): branch, point, <vary>, y_star [m], floquet, period [s], stable, LIMd. RuntimeError
+when no orbit can be continued. The GIL is released; Ctrl-C stops the call.
+)doc");
+  m.attr("continue_") = m.attr("continuation");
+
+  const CompareRequest compare_defaults;
+  m.def("compare", &compare, "systems"_a = py::none(), py::kw_only(), "controllers"_a = py::none(),
+        "profiles"_a = py::none(), "rank_by"_a = compare_defaults.rank_by,
+        "ascending"_a = compare_defaults.ascending, "rank_across"_a = compare_defaults.rank_across,
+        "only"_a = py::none(), "lim"_a = compare_defaults.lim,
+        "lim_iterations"_a = compare_defaults.lim_iterations,
+        "seed"_a = py::int_(compare_defaults.seed), "threads"_a = compare_defaults.threads,
+        "activations_dir"_a = compare_defaults.activations_dir,
+        "regenerate"_a = compare_defaults.regenerate, "parameters"_a = py::none(),
+        "progress"_a = py::none(), R"doc(
+Table 2 regenerated: the controllers of the paper's systems (the designed a_S, the asym_
+baseline a_H and every robust_/paper_ baseline file present, plus any profile files) scored
+on every measure and ranked, as `hopper compare --json --no-files` (nothing is written).
+
+Parameters
+  systems     : "constant-linear,hill-hill" or a list (default: all six)
+  controllers : which controllers: "sym,asym,robust,paper" or a list (default: a_S, asym_
+                and every robust_/paper_ file present)
+  profiles    : further profile files (a path or a list): a JSON on the system it records
+                (which systems must select), a CSV on each selected system
+  rank_by     : the measure ranked by (a measure key, default "P_H"); ascending: smallest first
+  rank_across : one ranking of all systems (default: ranks within each system)
+  only        : the measures shown, e.g. "P_H,W_CE,LIM2" (default: every computed one)
+  lim         : compute LIM1-3 and their verified values (False: the orbit measures only)
+  lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000)
+  seed, threads  : of the LIMs (the numbers do not depend on threads)
+  activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json ("": looked
+                up as the CLI does: $HOPPER_DATA, ./results, the installed share, the source)
+  regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
+  parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
+  progress    : None or a callable receiving each controller's label once it is scored
+
+Returns a dict with the CLI's keys: options and controllers (rank, system, controller,
+source, ok, message, measures {key: {value, paper, difference, limited_by_box}}, witnesses),
+and "table": NumPy arrays over the ranked controllers: rank, system, controller and every
+shown measure (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
+TV_a, a_max, LIMd, LIMd_verified; NaN where not computed). The GIL is released; Ctrl-C
+stops the LIMs (KeyboardInterrupt).
+)doc");
+}
+
+}  // namespace hopper::python
