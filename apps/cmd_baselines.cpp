@@ -38,7 +38,7 @@ namespace {
 
 struct BaselineArgs {
   SystemOptions system;  // only --param / --params are used (the six systems are fixed)
-  FamilyArgs family;
+  FamilyRequest family;
   std::optional<unsigned> seed;
   std::optional<int> population, generations, islands, threads, nlopt_evals, concurrent;
   std::string out_dir = "results/activations", screen;
@@ -89,9 +89,10 @@ int run_fronts(BaselineArgs& args) {
   if (args.pareto_population) set.pareto.population = *args.pareto_population;
   if (args.pareto_generations) set.pareto.generations = *args.pareto_generations;
   if (args.threads) set.pareto.threads = *args.threads;
-  set.pareto.family = args.family.apply();
+  set.pareto.family = args.family.options(option_name);
   set.pareto.interrupt = interrupt_flag();
-  with_option("--screen-iterations", [&] { apply_screening(args.screen, set.pareto.screening); });
+  with_option("--screen-iterations",
+              [&] { set.pareto.screening = parse_screening(args.screen, set.pareto.screening); });
   with_option("--pareto-population", [&] { set.pareto.validate(); });
   set.systems = split_keys(args.systems);
   check_systems(set.systems);
@@ -134,7 +135,7 @@ void apply_ga_flags(const BaselineArgs& args, GeneticSearchOptions& o) {
   if (args.islands) o.islands = *args.islands;
   if (args.threads) o.threads = *args.threads;
   if (args.nlopt_evals) o.nlopt_max_evaluations = *args.nlopt_evals;
-  o.family = args.family.apply();
+  o.family = args.family.options(option_name);
   o.interrupt = interrupt_flag();
 }
 
@@ -183,7 +184,8 @@ int run_baselines(BaselineArgs& args) {
                                                : BaselineKind::asym;
   GeneticSearchOptions o = baseline_budget(kind);
   apply_ga_flags(args, o);
-  with_option("--screen-iterations", [&] { apply_screening(args.screen, o.screening); });
+  with_option("--screen-iterations",
+              [&] { o.screening = parse_screening(args.screen, o.screening); });
   o.validate();
   BaselineSetOptions set;
   set.systems = split_keys(args.systems);
@@ -296,7 +298,7 @@ const CommandRegistrar register_baselines(
           ->check(integer_in(1, 6));
       sub.add_option("--nlopt-evals", args->nlopt_evals,
                      "NLopt budget per island (default: asym 1000, robust 150, paper 200)");
-      args->family.add_to(sub);
+      add_family_options(sub, args->family);
       add_screening_option(sub, args->screen);
       sub.add_flag("--no-seeds", args->no_seeds, "robust/paper: do not seed with a_S and asym_");
       sub.add_option("--param", args->system.params,

@@ -11,9 +11,8 @@
 #include "ga_options.hpp"
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
-#include "hopper/common/message_text.hpp"
-#include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/data_dirs.hpp"
+#include "hopper/experiments/search_request.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "option_checks.hpp"
@@ -27,15 +26,12 @@ namespace {
 
 struct GaArgs {
   SystemOptions system;
-  GeneticSearchOptions ga;
-  FamilyArgs family;
-  std::string objective = "P_H", weights, objectives, screen, pareto_algorithm = "nsga2";
-  std::vector<std::string> constraints, starts;
-  double smoothness = 0;
+  SearchRequest request;  // what the options mean: experiments/search_request.hpp
+  std::string objectives;
+  std::vector<std::string> starts;
   std::string out, pareto, history;
   std::string seeds_dir;  // empty: looked up (data_dirs.hpp)
   bool no_seeds = false;
-  int pareto_population = 48, pareto_generations = 100;
   CLI::Option* objective_opt = nullptr;
   CLI::Option* objectives_opt = nullptr;
 };
@@ -47,108 +43,39 @@ void print_values(const MeasureValues& v) {
   }
 }
 
-/// The search spec of the command line (validated; errors name the option).
-SearchSpec search_spec(const GaArgs& args, bool pareto) {
-  SearchSpec s;
-  if (pareto) {
-    s.objectives =
-        args.objectives.empty()
-            ? ParetoOptions::default_search().objectives
-            : with_option("--objectives", [&] { return parse_objectives(args.objectives); });
-  } else {
-    s.objectives = {
-        with_option("--objective", [&] { return ObjectiveSpec::parse(args.objective); })};
-    if (s.objectives.front().key == "distance") {
-      throw InputError("--objective distance is for `hopper baselines --match-paper`");
-    }
-  }
-  if (!args.weights.empty()) {
-    bool weighted = false;
-    for (const auto& o : s.objectives) weighted = weighted || o.key == "weighted";
-    if (!weighted) throw InputError("--weights needs the objective 'weighted'");
-    s.weights = with_option("--weights", [&] { return parse_weights(args.weights); });
-  }
-  for (const auto& text : args.constraints) {
-    s.constraints.push_back(with_option("--constraint", [&] { return Constraint::parse(text); }));
-  }
-  s.smoothness = args.smoothness;
-  for (const auto& o : s.objectives) {
-    if (o.key == "weighted" && s.weights.empty()) {
-      throw InputError(
-          "--objective weighted needs --weights name=value,... (e.g. P_H=1,W_CE=-0.0005)");
-    }
-  }
-  if (s.smoothness != 0) with_option("--smoothness", [&] { s.validate(); });
-  s.validate();
-  return s;
-}
-
 int run_ga(GaArgs& args) {
   const SystemSpec system = args.system.resolve();
   const HopperModel model = system.model();
-  if (args.objectives_opt && args.objectives_opt->count() > 0 &&
-      args.objectives.find_first_not_of(" ,") == std::string::npos)
-    throw InputError("--objectives: name two or more objectives, e.g. P_H,LIM2");
-  const bool pareto_only = !args.objectives.empty();
-  if (pareto_only && args.objective_opt && args.objective_opt->count() > 0) {
-    throw InputError("--objective and --objectives exclude each other");
-  }
+  SearchRequest& req = args.request;
+  req.name = option_name;
+  req.objective_named = args.objective_opt->count() > 0;
+  if (args.objectives_opt->count() > 0) req.objectives = args.objectives;
+  const SearchKind kind = req.kind(!args.pareto.empty());
+  const bool pareto_only = kind == SearchKind::front;
+  const bool run_pareto = kind != SearchKind::ga;
   if (pareto_only && (!args.out.empty() || !args.history.empty())) {
     throw InputError("--out and --history need a single --objective (a front has no champion)");
   }
-  GeneticSearchOptions& o = args.ga;
-  o.family = args.family.apply();
-  with_option("--screen-iterations", [&] { apply_screening(args.screen, o.screening); });
-  if (!pareto_only) o.search = search_spec(args, false);
+  req.validate(kind);  // every input is checked before a seed file is read
 
   // Seeds: --start files, and unless --no-seeds the system's a_S and its baseline files.
-  std::vector<std::string> seed_labels;
-  std::vector<std::shared_ptr<const Activation>> seeds;
   for (const auto& f : args.starts) {
     ControllerOptions ctl;
     ctl.activation_file = f;
     const Controller c =
         with_option("--start", [&] { return resolve_controller(args.system, ctl); });
-    seeds.push_back(c.activation);
-    seed_labels.push_back(f);
+    req.seeds.profiles.push_back(c.activation);
+    req.seeds.labels.push_back(f);
   }
-  if (!args.no_seeds) {
-    for (const Controller& c :
-         known_controllers(system, find_data_dir(DataKind::activations, args.seeds_dir),
-                           baseline_kinds(), [](const std::string& t) { spdlog::info("{}", t); })) {
-      seeds.push_back(c.activation);
-      seed_labels.push_back(c.label);
-    }
-  }
-  o.seed_profiles = seeds;
+  if (!args.no_seeds)
+    req.seeds.add_known(system, args.seeds_dir,
+                        [](const std::string& t) { spdlog::info("{}", t); });
+  const std::vector<std::string>& seed_labels = req.seeds.labels;
 
+  GeneticSearchOptions o;
+  if (!pareto_only) o = req.ga_options();
   ParetoOptions po;
-  const bool run_pareto = pareto_only || !args.pareto.empty();
-  if (run_pareto) {
-    po.algorithm = args.pareto_algorithm;
-    po.population = args.pareto_population;
-    po.generations = args.pareto_generations;
-    po.seed = o.seed;
-    po.family = o.family;
-    po.fitness = o.fitness;
-    po.screening = o.screening;
-    po.threads = o.threads;
-    po.seed_profiles = seeds;
-    po.search = search_spec(args, true);
-    if (po.algorithm != "nsga2" && po.algorithm != "moead")
-      throw InputError("--pareto-algorithm: unknown multi-objective algorithm " +
-                       quote_input(po.algorithm) + " (expected nsga2 or moead)");
-    try {
-      po.validate();
-    } catch (const InputError& e) {
-      // The population's rule depends on the algorithm (nsga2: a multiple of 4).
-      const std::string what = e.what();
-      if (what.find("population") != std::string::npos)
-        throw InputError("--pareto-population: " + what);
-      throw;
-    }
-  }
-  if (!pareto_only) o.validate();
+  if (run_pareto) po = req.pareto_options();
   check_output_option("--out", args.out);
   check_output_option("--pareto", args.pareto);
   check_output_option("--history", args.history);
@@ -260,19 +187,19 @@ const CommandRegistrar register_ga(
     "ga", search_command_description("ga"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<GaArgs>();
       args->system.add_to(sub);
-      auto& o = args->ga;
-      add_ga_budget_options(sub, o);
-      args->family.add_to(sub);
+      SearchRequest& r = args->request;
+      add_ga_budget_options(sub, r);
+      add_family_options(sub, r.family);
       args->objective_opt =
-          sub.add_option("--objective", args->objective,
+          sub.add_option("--objective", r.objective,
                          "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
                          "prefix to choose the sense), or weighted")
               ->capture_default_str();
-      sub.add_option("--constraint", args->constraints,
+      sub.add_option("--constraint", r.constraints,
                      "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
-      sub.add_option("--weights", args->weights,
+      sub.add_option("--weights", r.weights,
                      "weighted objective: name=value,... over the measure keys");
-      sub.add_option("--smoothness", args->smoothness,
+      sub.add_option("--smoothness", r.smoothness,
                      "subtract this times TV_a from a single objective")
           ->capture_default_str();
       args->objectives_opt = sub.add_option(
@@ -280,17 +207,17 @@ const CommandRegistrar register_ga(
           "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
       sub.add_option("--pareto", args->pareto,
                      "write the front as CSV (alone: the GA and a P_H / W_CE front)");
-      sub.add_option("--pareto-algorithm", args->pareto_algorithm, "nsga2 | moead")
+      sub.add_option("--pareto-algorithm", r.pareto_algorithm, "nsga2 | moead")
           ->capture_default_str();
-      sub.add_option("--pareto-population", args->pareto_population,
+      sub.add_option("--pareto-population", r.pareto_population,
                      "front population (nsga2: multiple of 4)")
           ->capture_default_str()
           ->check(integer_in(8, kGaMaxPopulation));
-      sub.add_option("--pareto-generations", args->pareto_generations, "front generations")
+      sub.add_option("--pareto-generations", r.pareto_generations, "front generations")
           ->capture_default_str()
           ->check(integer_in(1, kGaMaxGenerations));
-      add_screening_option(sub, args->screen);
-      sub.add_option("--nlopt-algorithm", o.nlopt_algorithm, "derivative-free NLopt algorithm")
+      add_screening_option(sub, r.screen_iterations);
+      sub.add_option("--nlopt-algorithm", r.nlopt_algorithm, "derivative-free NLopt algorithm")
           ->capture_default_str();
       sub.add_option("--start", args->starts,
                      "seed the first population with this profile (any kind; repeatable)");

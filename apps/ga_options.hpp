@@ -1,30 +1,27 @@
 #pragma once
 // The options shared by `hopper ga` and `hopper baselines`: the GA budget, the profile family
-// and the LIM screening inside the search.
+// and the LIM screening inside the search, bound to the fields of a SearchRequest
+// (experiments/search_request.hpp), which decides what they mean.
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "hopper/optim/genetic_search.hpp"
+#include "hopper/experiments/search_request.hpp"
 
 namespace hopper::cli {
 
+/// The option of a request field in messages: "screen_iterations" -> "--screen-iterations".
+std::string option_name(const std::string& key);
+
 /// --family --nodes --window --interpolation --extension --pulses --tau-act --tau-deact, kept as
-/// text until apply() parses them (so parse errors name the option).
-struct FamilyArgs {
-  std::string family = "nodal", interpolation = "pchip", extension = "hold";
-  int nodes = 12, pulses = 0;
-  double window = 0.5, tau_act = 0.015, tau_deact = 0.05;
-  void add_to(CLI::App& sub);
-  /// Throws InputError naming the option.
-  FamilyOptions apply() const;
-};
+/// typed until FamilyRequest::options(option_name) parses them.
+void add_family_options(CLI::App& sub, FamilyRequest& f);
 
-/// --seed --population --generations --islands --threads --nlopt-evals, bound to `o`.
-void add_ga_budget_options(CLI::App& sub, GeneticSearchOptions& o);
+/// --seed --population --generations --islands --threads --nlopt-evals, bound to the request's
+/// budget.
+void add_ga_budget_options(CLI::App& sub, SearchRequest& r);
 
-/// --screen-iterations "A,B,C" (LIM1, LIM2, LIM3 trajectories inside the search) into `text`.
+/// --screen-iterations "A,B,C" (LIM1, LIM2, LIM3 trajectories inside the search) into `text`
+/// (parse_screening reads it).
 void add_screening_option(CLI::App& sub, std::string& text);
-/// Parses --screen-iterations (empty: keep the defaults); throws InputError.
-void apply_screening(const std::string& text, ScreeningOptions& s);
 
 }  // namespace hopper::cli

@@ -15,6 +15,7 @@
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/reports.hpp"
+#include "hopper/experiments/search_request.hpp"
 #include "hopper/model/simulator.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
@@ -471,99 +472,164 @@ py::dict ga_progress_dict(const GaProgress& p) {
                   "eta_s"_a = p.eta_s);
 }
 
-std::vector<double> start_nodes(const py::object& start) {
-  if (py::isinstance<PyProfile>(start) || py::isinstance<py::str>(start) ||
-      py::hasattr(start, "__fspath__")) {
-    const PyProfile p = py::isinstance<PyProfile>(start) ? start.cast<const PyProfile&>()
-                                                         : load_profile(path_string(start));
-    const auto& a = p.activation_json;
-    if (a.value("kind", "") != "nodal" || !a.contains("nodes") || !a["nodes"].is_array())
-      throw InputError("start '" + p.label + "' is not a nodal profile");
-    return a["nodes"].get<std::vector<double>>();
-  }
-  return to_vector(start, "start");
+bool is_profile_like(const py::handle& o) {
+  return py::isinstance<PyProfile>(o) || py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
 }
 
-/// The options the GA and the Pareto search share (GeneticSearchOptions, ParetoOptions): the
-/// system, the seed (< 2^32), the budget and the nodal family. Returns the system's spec.
-template <class SearchOptions>
-SystemSpec fill_search_options(SearchOptions& o, const char* command, const py::object& system,
-                               const py::int_& seed, int population, int generations, int nodes,
-                               double window, const std::string& interpolation,
-                               const std::string& extension) {
-  if (system.is_none() || !py::isinstance<PySystem>(system))
-    throw InputError(std::string(command) + " needs a system (hopper.System)");
-  const std::uint64_t s = seed_value(seed, "seed");
-  if (s > std::numeric_limits<unsigned>::max()) throw InputError("seed must be < 2^32");
-  o.seed = static_cast<unsigned>(s);
-  o.population = population;
-  o.generations = generations;
-  o.family.nodes = nodes;
-  if (!(window >= kMinWindow && window <= kMaxWindow))  // as --window
-    throw InputError("window must be a finite number in [" + short_number(kMinWindow) + ", " +
-                     short_number(kMaxWindow) + "] s (got " + short_number(window) + ")");
-  o.family.window = window;
-  o.family.interpolation = parse_interpolation(interpolation);
-  o.family.extension = parse_extension(extension);
-  return system.cast<const PySystem&>().spec;
+/// One start: a Profile or a profile file (any kind) run on `system` as the CLI runs a --start
+/// file, labelled like it; or node values (a parameter vector of the family).
+void add_start(SearchSeeds& seeds, const py::handle& start, const py::object& system) {
+  if (!is_profile_like(start)) {
+    seeds.parameters.push_back(to_vector(start, "start"));
+    return;
+  }
+  const Controller c =
+      controller_request(system, py::reinterpret_borrow<py::object>(start), std::nullopt).resolve();
+  seeds.profiles.push_back(c.activation);
+  seeds.labels.push_back(py::isinstance<PyProfile>(start) ? start.cast<const PyProfile&>().label
+                                                          : path_string(start));
 }
 
-/// Seeds the first population with the system's a_S and baseline files (when `seeds`), as the
-/// CLI's ga does; returns their labels.
-template <class SearchOptions>
-std::vector<std::string> add_known_seeds(SearchOptions& o, const SystemSpec& spec, bool seeds,
-                                         const std::string& seeds_dir) {
-  std::vector<std::string> labels;
-  if (!seeds) return labels;
-  for (const Controller& c :
-       known_controllers(spec, find_data_dir(DataKind::activations, seeds_dir), baseline_kinds())) {
-    o.seed_profiles.push_back(c.activation);
-    labels.push_back(c.label);
+/// `start`: None, one start, or a list of them (a list of numbers is one start: node values).
+void add_starts(SearchSeeds& seeds, const py::object& start, const py::object& system) {
+  if (start.is_none()) return;
+  bool several = false;
+  if (!is_profile_like(start) && py::isinstance<py::sequence>(start)) {
+    for (const auto& item : start.cast<py::sequence>())
+      several = several || is_profile_like(item) || py::isinstance<py::sequence>(item) ||
+                py::hasattr(item, "__len__");
   }
-  return labels;
+  if (!several) return add_start(seeds, start, system);
+  for (const auto& item : start.cast<py::sequence>()) add_start(seeds, item, system);
+}
+
+/// A str, or a list of str (the CLI's repeatable option).
+std::vector<std::string> strings_of(const py::object& o, const char* what) {
+  if (o.is_none()) return {};
+  if (py::isinstance<py::str>(o)) return {o.cast<std::string>()};
+  if (!py::isinstance<py::sequence>(o))
+    throw InputError(std::string(what) + " must be a str or a list of str");
+  std::vector<std::string> v;
+  for (const auto& item : o.cast<py::sequence>()) {
+    if (!py::isinstance<py::str>(item))
+      throw InputError(std::string(what) + " must be a str or a list of str");
+    v.push_back(item.cast<std::string>());
+  }
+  return v;
+}
+
+/// weights: a dict {"P_H": 1, "W_CE": -0.0005} or the CLI's text "P_H=1,W_CE=-0.0005".
+std::string weights_text(const py::object& weights) {
+  if (weights.is_none()) return {};
+  if (py::isinstance<py::str>(weights)) return weights.cast<std::string>();
+  if (!py::isinstance<py::dict>(weights))
+    throw InputError("weights must be a dict {name: value} or a str \"name=value,...\"");
+  std::string text;
+  for (const auto& [k, v] : weights.cast<py::dict>())
+    text += (text.empty() ? "" : ",") + std::string(py::str(k)) + "=" +
+            std::string(py::repr(py::float_(py::reinterpret_borrow<py::object>(v))));
+  return text;
+}
+
+/// screen_iterations: None (the defaults), the CLI's "A,B,C" or three integers.
+std::string screen_text(const py::object& screen) {
+  if (screen.is_none() || py::isinstance<py::str>(screen)) {
+    return screen.is_none() ? std::string() : screen.cast<std::string>();
+  }
+  if (!py::isinstance<py::sequence>(screen))
+    throw InputError("screen_iterations must be a str \"A,B,C\" or three integers");
+  std::string text;
+  for (const auto& item : screen.cast<py::sequence>())
+    text += (text.empty() ? "" : ",") + std::string(py::str(item));
+  return text;
+}
+
+/// The keywords a GA and a front share, as `hopper ga` takes them (the request decides what
+/// they mean).
+struct SearchKeywords {
+  const py::object& system;
+  const py::int_& seed;
+  int threads;
+  FamilyRequest family;
+  const py::object& weights;
+  const py::object& constraint;
+  double smoothness;
+  const py::object& screen_iterations;
+  const py::object& start;
+  const py::object& progress;
+  bool seeds;
+  const std::string& seeds_dir;
+
+  /// Checks the system, the seed and the callback.
+  SearchRequest request(const char* command) const {
+    if (system.is_none() || !py::isinstance<PySystem>(system))
+      throw InputError(std::string(command) + " needs a system (hopper.System)");
+    check_callable(progress, "progress");
+    SearchRequest r;
+    r.seed = static_cast<unsigned>(seed_value(seed, "seed"));
+    r.threads = threads;
+    r.family = family;
+    r.weights = weights_text(weights);
+    r.constraints = strings_of(constraint, "constraint");
+    r.smoothness = smoothness;
+    r.screen_iterations = screen_text(screen_iterations);
+    add_starts(r.seeds, start, system);
+    return r;
+  }
+  const SystemSpec& spec() const { return system.cast<const PySystem&>().spec; }
+};
+
+GeneticSearchOptions options_of(const SearchRequest& r, const GeneticSearchOptions&) {
+  return r.ga_options();
+}
+ParetoOptions options_of(const SearchRequest& r, const ParetoOptions&) {
+  return r.pareto_options();
+}
+
+/// Runs the search of `req` as `hopper ga` does: every input checked before a seed file is
+/// read, seeded with a_S and the system's baseline files (unless seeds=False), the GIL
+/// released. `o` receives the options run.
+template <class Options, class Result>
+Result run_search(SearchRequest& req, SearchKind kind, const SearchKeywords& kw, Options& o,
+                  Result (*search)(const HopperModel&, const Options&)) {
+  req.validate(kind);
+  if (kw.seeds) req.seeds.add_known(kw.spec(), kw.seeds_dir);
+  o = options_of(req, o);
+  CallState state;
+  attach_interrupt(o, state);
+  o.progress = python_callback<GaProgress>(kw.progress, state, ga_progress_dict);
+  Result r;
+  const HopperModel model = kw.spec().model();
+  run_released(state, [&] { r = search(model, o); });
+  o.progress = nullptr;  // it points at `state`
+  return r;
 }
 
 py::dict ga(const py::object& system, const py::int_& seed, int population, int generations,
-            int islands, int threads, int nodes, double window, const std::string& interpolation,
-            const std::string& extension, const std::string& objective, const py::object& weights,
-            const std::string& nlopt_algorithm, int nlopt_evals, const py::object& start,
-            const py::object& progress, bool seeds, const std::string& seeds_dir) {
-  check_callable(progress, "progress");
+            int islands, int threads, const std::string& family, int nodes, double window,
+            const std::string& interpolation, const std::string& extension, int pulses,
+            double tau_act, double tau_deact, const std::string& objective,
+            const py::object& weights, const py::object& constraint, double smoothness,
+            const py::object& screen_iterations, const std::string& nlopt_algorithm,
+            int nlopt_evals, const py::object& start, const py::object& progress, bool seeds,
+            const std::string& seeds_dir) {
+  const FamilyRequest fam{family, interpolation, extension, nodes,
+                          pulses, window,        tau_act,   tau_deact};
+  const SearchKeywords kw{system,  seed,       threads,    fam,
+                          weights, constraint, smoothness, screen_iterations,
+                          start,   progress,   seeds,      seeds_dir};
+  SearchRequest req = kw.request("ga");
+  req.population = population;
+  req.generations = generations;
+  req.islands = islands;
+  req.nlopt_algorithm = nlopt_algorithm;
+  req.nlopt_evals = nlopt_evals;
+  req.objective = objective;
   GeneticSearchOptions o;
-  const SystemSpec spec = fill_search_options(o, "ga", system, seed, population, generations, nodes,
-                                              window, interpolation, extension);
-  o.islands = islands;
-  o.threads = threads;
-  o.search.objectives = {ObjectiveSpec::parse(objective)};
-  if (o.search.objectives.front().key == "distance")
-    throw InputError("objective 'distance' is for the paper-matched baselines");
-  const bool weighted = o.search.objectives.front().key == "weighted";
-  o.nlopt_algorithm = nlopt_algorithm;
-  o.nlopt_max_evaluations = nlopt_evals;
-  if (!weights.is_none()) {
-    if (!weighted) throw InputError("weights need objective='weighted'");
-    std::string text;
-    if (py::isinstance<py::dict>(weights)) {
-      for (const auto& [k, v] : weights.cast<py::dict>())
-        text += (text.empty() ? "" : ",") + std::string(py::str(k)) + "=" +
-                std::string(py::repr(py::float_(py::reinterpret_borrow<py::object>(v))));
-    } else {
-      text = weights.cast<std::string>();
-    }
-    o.search.weights = parse_weights(text);
-  } else if (weighted) {
-    throw InputError("objective='weighted' needs weights, e.g. {'P_H': 1, 'W_CE': -0.0005}");
-  }
-  if (!start.is_none()) o.initial_guesses.push_back(start_nodes(start));
-  // As `hopper ga`: seeded with a_S and the system's baseline files (unless seeds=False).
-  const std::vector<std::string> seed_labels = add_known_seeds(o, spec, seeds, seeds_dir);
-  o.validate();
-  CallState state;
-  attach_interrupt(o, state);
-  o.progress = python_callback<GaProgress>(progress, state, ga_progress_dict);
-  GeneticSearchResult r;
+  const GeneticSearchResult r = run_search(req, SearchKind::ga, kw, o, &genetic_search);
+  const std::vector<std::string>& seed_labels = req.seeds.labels;
+  const SystemSpec& spec = kw.spec();
   const HopperModel model = spec.model();
-  run_released(state, [&] { r = genetic_search(model, o); });
   if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
   nlohmann::json result = to_json(r, false);
   result["system"] = to_json(spec);
@@ -602,23 +668,36 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
 
 // ---- pareto ----------------------------------------------------------------------------
 
+/// Python's pareto() names the front's budget and algorithm without the CLI's "pareto_".
+std::string pareto_keyword(const std::string& key) {
+  const std::string prefix = "pareto_";
+  return key.rfind(prefix, 0) == 0 ? key.substr(prefix.size()) : key;
+}
+
 py::dict pareto(const py::object& system, const py::int_& seed, int population, int generations,
-                int nodes, double window, const std::string& interpolation,
-                const std::string& extension, const py::object& progress,
-                const std::string& objectives, bool seeds, const std::string& seeds_dir) {
-  check_callable(progress, "progress");
+                const std::string& algorithm, int threads, const std::string& family, int nodes,
+                double window, const std::string& interpolation, const std::string& extension,
+                int pulses, double tau_act, double tau_deact,
+                const std::optional<std::string>& objectives, const py::object& weights,
+                const py::object& constraint, double smoothness,
+                const py::object& screen_iterations, const py::object& start,
+                const py::object& progress, bool seeds, const std::string& seeds_dir) {
+  const FamilyRequest fam{family, interpolation, extension, nodes,
+                          pulses, window,        tau_act,   tau_deact};
+  const SearchKeywords kw{system,  seed,       threads,    fam,
+                          weights, constraint, smoothness, screen_iterations,
+                          start,   progress,   seeds,      seeds_dir};
+  SearchRequest req = kw.request("pareto");
+  req.name = pareto_keyword;
+  req.pareto_population = population;
+  req.pareto_generations = generations;
+  req.pareto_algorithm = algorithm;
+  req.objectives = objectives;
   ParetoOptions o;
-  const SystemSpec spec = fill_search_options(o, "pareto", system, seed, population, generations,
-                                              nodes, window, interpolation, extension);
-  o.search.objectives = parse_objectives(objectives);
-  const std::vector<std::string> seed_labels = add_known_seeds(o, spec, seeds, seeds_dir);
-  o.validate();
-  CallState state;
-  attach_interrupt(o, state);
-  o.progress = python_callback<GaProgress>(progress, state, ga_progress_dict);
-  ParetoResult r;
+  const ParetoResult r = run_search(req, SearchKind::front, kw, o, &pareto_search);
+  const std::vector<std::string>& seed_labels = req.seeds.labels;
+  const SystemSpec& spec = kw.spec();
   const HopperModel model = spec.model();
-  run_released(state, [&] { r = pareto_search(model, o); });
   py::dict d;
   d["system"] = to_python(to_json(spec));
   d["options"] = to_python(o.to_json());
@@ -833,54 +912,94 @@ converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is t
 `hopper basin --out`. The GIL is released; Ctrl-C stops the call once the library polls it.
 )doc");
 
-  m.def("ga", &ga, "system"_a, py::kw_only(), "seed"_a = py::int_(20240601), "population"_a = 64,
-        "generations"_a = 200, "islands"_a = 2, "threads"_a = 0, "nodes"_a = 12, "window"_a = 0.5,
-        "interpolation"_a = "pchip", "extension"_a = "hold", "objective"_a = "P_H",
-        "weights"_a = py::none(), "nlopt_algorithm"_a = "LN_SBPLX", "nlopt_evals"_a = 1000,
-        "start"_a = py::none(), "progress"_a = py::none(), "seeds"_a = true, "seeds_dir"_a = "",
+  // The defaults are the library's (SearchRequest's fields are GeneticSearchOptions',
+  // FamilyOptions' and ParetoOptions' defaults), as the CLI's.
+  const SearchRequest d;
+  const FamilyRequest& f = d.family;
+  m.def("ga", &ga, "system"_a, py::kw_only(), "seed"_a = py::int_(d.seed),
+        "population"_a = d.population, "generations"_a = d.generations, "islands"_a = d.islands,
+        "threads"_a = d.threads, "family"_a = f.family, "nodes"_a = f.nodes, "window"_a = f.window,
+        "interpolation"_a = f.interpolation, "extension"_a = f.extension, "pulses"_a = f.pulses,
+        "tau_act"_a = f.tau_act, "tau_deact"_a = f.tau_deact, "objective"_a = d.objective,
+        "weights"_a = py::none(), "constraint"_a = py::none(), "smoothness"_a = d.smoothness,
+        "screen_iterations"_a = py::none(), "nlopt_algorithm"_a = d.nlopt_algorithm,
+        "nlopt_evals"_a = d.nlopt_evals, "start"_a = py::none(), "progress"_a = py::none(),
+        "seeds"_a = true, "seeds_dir"_a = "",
         R"doc(
-Genetic search for a nodal activation profile a_H (pagmo2 sga on independent islands, then
-NLopt refinement and a full re-analysis of the champion), as `hopper ga --json`; options
-have the CLI's names and defaults (docs/ga.md).
+Genetic search for an activation profile (pagmo2 sga on independent islands, then NLopt
+refinement and a full re-analysis of the champion), as `hopper ga --json`: the keywords are
+the CLI's options in snake_case with its defaults and meaning (docs/ga.md); an input the CLI
+refuses (exit status 2) raises hopper.InputError (a ValueError) before any work.
 
 Parameters (keywords)
-  seed, population (per island), generations, islands, threads (0: one per core)
-  nodes (n), window (T_w [s]), interpolation ("pchip" | "pchip-matlab" | "linear"),
-  extension ("hold" |
-  "periodic"), objective ("P_H" | "P_W" | "weighted"), weights (objective "weighted": a dict
-  {"P_H": 1, "W_CE": -0.0005} or the CLI's "P_H=1,W_CE=-0.0005"), nlopt_algorithm,
-  nlopt_evals (NLopt budget per island; 0 disables), start (a nodal Profile, a file or node
-  values seeding every island), seeds / seeds_dir (as the CLI, also seed with the system's
-  a_S and its baseline files in seeds_dir; "" looks them up as the CLI does: $HOPPER_DATA,
-  ./results, the installed share, the source tree), progress (None or a callable receiving {generation,
-  generations, best_fitness, evaluations, elapsed_s, evaluations_per_s, eta_s} after every
-  generation, from a worker thread with the GIL held).
+  seed        : master seed in [0, 4294967295] (islands derive theirs)
+  population  : individuals per island (even, >= 4); generations; islands
+  threads     : workers of the refinement and re-scoring (0: one per core)
+  family      : "nodal" (a(t) through nodes), "stimulation" (u(t) through the activation
+                dynamics) or "bump"
+  nodes       : nodes of a(t) (nodal) or of u(t) (stimulation without pulses)
+  window      : activation window T_w [s]
+  interpolation : "pchip" | "pchip-matlab" | "linear"; extension : "hold" | "periodic"
+  pulses      : stimulation: k on/off pulses instead of nodal u(t) (0: nodal)
+  tau_act, tau_deact : stimulation: activation / deactivation time constants [s]
+  objective   : a measure key ("P_H", "P_W", "W_CE", "LIM2", "TV_a", ...; "min:" / "max:"
+                choose the sense) or "weighted"
+  weights     : objective "weighted": a dict {"P_H": 1, "W_CE": -0.0005} or the CLI's
+                "P_H=1,W_CE=-0.0005" (weights per unit of each measure)
+  constraint  : "KEY>=VALUE" / "KEY<=VALUE" (e.g. "P_H>=1.07", in the key's unit), or a list
+  smoothness  : subtract this times TV_a [1] from the objective
+  screen_iterations : LIM trajectories inside the search for LIM1, LIM2, LIM3: "A,B,C" or
+                three integers (None: 100, 150, 150); reported profiles get the Table 3 LIM
+  nlopt_algorithm : derivative-free NLopt LN_* algorithm; nlopt_evals : its budget per island
+                (0 disables)
+  start       : seeds of the first population: a Profile or a profile file (any kind, run on
+                `system` as the CLI's --start; labelled in "seeded_with"), node values
+                (parameters of the family), or a list of them
+  seeds, seeds_dir : as the CLI (unless --no-seeds), also seed with the system's a_S and its
+                baseline files in seeds_dir ("" looks them up as the CLI does: $HOPPER_DATA,
+                ./results, the installed share, the source tree)
+  progress    : None or a callable receiving {generation, generations, best_fitness,
+                evaluations, elapsed_s [s], evaluations_per_s, eta_s [s]} after every step,
+                from a worker thread with the GIL held
 
 Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness,
-counts, times, system, options), "profile": the champion hopper.Profile and "history":
-NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s. RuntimeError
-when the champion has no asymptotically stable orbit. The GIL is released; Ctrl-C stops
-the search (KeyboardInterrupt) once the library polls it.
+counts, times [s], system, options, seeded_with), "profile": the champion hopper.Profile and
+"history": NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s [s].
+RuntimeError when the champion has no asymptotically stable orbit. The GIL is released;
+Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.
 )doc");
 
-  m.def("pareto", &pareto, "system"_a, py::kw_only(), "seed"_a = py::int_(20240601),
-        "population"_a = 48, "generations"_a = 100, "nodes"_a = 12, "window"_a = 0.5,
-        "interpolation"_a = "pchip", "extension"_a = "hold", "progress"_a = py::none(),
-        "objectives"_a = "P_H,W_CE", "seeds"_a = true, "seeds_dir"_a = "",
+  m.def("pareto", &pareto, "system"_a, py::kw_only(), "seed"_a = py::int_(d.seed),
+        "population"_a = d.pareto_population, "generations"_a = d.pareto_generations,
+        "algorithm"_a = d.pareto_algorithm, "threads"_a = d.threads, "family"_a = f.family,
+        "nodes"_a = f.nodes, "window"_a = f.window, "interpolation"_a = f.interpolation,
+        "extension"_a = f.extension, "pulses"_a = f.pulses, "tau_act"_a = f.tau_act,
+        "tau_deact"_a = f.tau_deact, "objectives"_a = py::none(), "weights"_a = py::none(),
+        "constraint"_a = py::none(), "smoothness"_a = d.smoothness,
+        "screen_iterations"_a = py::none(), "start"_a = py::none(), "progress"_a = py::none(),
+        "seeds"_a = true, "seeds_dir"_a = "",
         R"doc(
-The Pareto front of hopping performance against muscle work: pagmo2 nsga2 over nodal
-profiles, maximising P_H (eq. 21) and minimising W_CE [J] (eq. 22) on each profile's
-asymptotically stable orbit, as `hopper ga --pareto front.csv` (same options and defaults:
---pareto-population, --pareto-generations, --seed, --nodes, --window, --interpolation,
---extension).
+A Pareto front of several objectives (pagmo2 nsga2 or moead over the parameters of a profile
+family, on each profile's asymptotically stable orbit; by default max P_H (eq. 21) and min
+W_CE [J] (eq. 22)), as `hopper ga --objectives ... --json` (its "pareto" object), or the front
+of `hopper ga --pareto front.csv` when objectives is None.
 
-objectives: any of the CLI's --objectives (e.g. "P_H,LIM2"); seeds / seeds_dir as in ga().
+Parameters (keywords): as ga() (family, nodes, window [s], interpolation, extension, pulses,
+tau_act [s], tau_deact [s], weights, constraint, smoothness, screen_iterations, start, seeds,
+seeds_dir, progress, seed, threads), and
+  population  : the front's population (the CLI's --pareto-population; nsga2: a multiple of 4
+                in [8, 100000])
+  generations : the front's generations (--pareto-generations)
+  algorithm   : "nsga2" | "moead" (--pareto-algorithm)
+  objectives  : two or more objectives, the CLI's --objectives (e.g. "P_H,LIM2,min:W_CE");
+                None: max P_H, min W_CE
+  smoothness  : must be 0 (a front has no single objective), as for the CLI
 
 Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first
 objective best first) with every measure key computed (y_max [m], frequency [Hz], period [s],
 floquet, C_EL, W_CE [J], P_H, P_W, abs_floquet, TV_a, a_max, LIM1-3), plus stable, analysed,
-seeded (bool) and nodes (k x n parameters); "profiles": a hopper.Profile per front point;
-evaluations, wall_time_s, system, options, seeded_with.
+seeded (bool) and nodes (k x n parameters of the family); "profiles": a hopper.Profile per
+front point; evaluations, wall_time_s [s], system, options, seeded_with.
 )doc");
 }
 

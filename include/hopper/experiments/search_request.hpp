@@ -1,0 +1,100 @@
+#pragma once
+// What a user asks of a profile search (`hopper ga`, Python's hopper.ga and hopper.pareto) as
+// the plain values typed, and the one place that decides what they mean: the objective or
+// objectives, weights, constraints, the family, the screening, the budget and the rules between
+// them. The front ends only read their inputs into a SearchRequest and report what the library
+// returns, so the CLI and Python cannot mean different things by the same input. A message
+// names an input through `name` (the CLI spells "screen_iterations" "--screen-iterations").
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/optim/genetic_search.hpp"
+#include "hopper/optim/pareto_search.hpp"
+
+namespace hopper {
+
+/// How a front end spells the input `key` (a field of the request: "objective", "weights",
+/// "screen_iterations", "pareto_population", ...) in a message.
+using InputNamer = std::function<std::string(const std::string& key)>;
+/// The key itself (Python's keywords).
+std::string keyword_name(const std::string& key);
+
+/// A profile family as typed: the names as text until options() parses them (family: nodal |
+/// stimulation | bump; interpolation: pchip | pchip-matlab | linear; extension: hold | periodic).
+struct FamilyRequest {
+  std::string family = to_string(FamilyOptions{}.family);
+  std::string interpolation = to_string(FamilyOptions{}.interpolation);
+  std::string extension = to_string(FamilyOptions{}.extension);
+  int nodes = FamilyOptions{}.nodes;
+  int pulses = FamilyOptions{}.pulses;                    ///< stimulation: 0 = nodal u(t)
+  double window = FamilyOptions{}.window;                 ///< T_w [s]
+  double tau_act = FamilyOptions{}.dynamics.tau_act;      ///< stimulation [s]
+  double tau_deact = FamilyOptions{}.dynamics.tau_deact;  ///< stimulation [s]
+
+  /// Validated; throws InputError (a name or the window that is wrong names its input).
+  FamilyOptions options(const InputNamer& name = keyword_name) const;
+};
+
+/// "A,B,C": the trajectories of the LIM1, LIM2, LIM3 screening inside a search, each in
+/// [1, kLimMaxIterations]; "" keeps those of `s`. Throws InputError.
+ScreeningOptions parse_screening(const std::string& text, ScreeningOptions s = {});
+
+/// The profiles and parameter vectors placed into the first population, with the labels of the
+/// profiles (reported as "seeded_with").
+struct SearchSeeds {
+  std::vector<std::string> labels;
+  std::vector<std::shared_ptr<const Activation>> profiles;  ///< projected onto the family
+  std::vector<std::vector<double>> parameters;              ///< of the family
+  /// Adds the system's a_S and its baseline files in `dir` ("": looked up, data_dirs.hpp),
+  /// as `hopper ga` does unless --no-seeds; what cannot be built is named through `note`.
+  void add_known(const SystemSpec& system, const std::string& dir,
+                 const std::function<void(const std::string&)>& note = {});
+};
+
+/// What runs: the GA for one objective, a Pareto front of several, or both (`ga --pareto`).
+enum class SearchKind { ga, front, ga_and_front };
+
+struct SearchRequest {
+  InputNamer name = keyword_name;
+  // The GA's budget (the front shares seed, threads, family and screening).
+  unsigned seed = GeneticSearchOptions{}.seed;
+  int population = GeneticSearchOptions{}.population;  ///< per island
+  int generations = GeneticSearchOptions{}.generations;
+  int islands = GeneticSearchOptions{}.islands;
+  int threads = GeneticSearchOptions{}.threads;  ///< 0: all cores
+  std::string nlopt_algorithm = GeneticSearchOptions{}.nlopt_algorithm;
+  int nlopt_evals = GeneticSearchOptions{}.nlopt_max_evaluations;  ///< per island; 0 disables
+  FamilyRequest family;
+  // What is asked.
+  std::string objective = GeneticSearchOptions{}.search.objectives.front().key;
+  bool objective_named = false;           ///< typed by the user (then `objectives` may not be)
+  std::optional<std::string> objectives;  ///< "P_H,LIM2": a front instead of the GA
+  std::string weights;                    ///< "P_H=1,W_CE=-0.0005" for the objective `weighted`
+  std::vector<std::string> constraints;   ///< "P_H>=1.07", ...
+  double smoothness = GeneticSearchOptions{}.search.smoothness;  ///< times TV_a, one objective
+  std::string screen_iterations;                                 ///< "A,B,C"; "" the defaults
+  // The front.
+  std::string pareto_algorithm = ParetoOptions{}.algorithm;  ///< nsga2 | moead
+  int pareto_population = ParetoOptions{}.population;
+  int pareto_generations = ParetoOptions{}.generations;
+  SearchSeeds seeds;
+
+  /// The GA alone, or with a front when `front_requested` (ga --pareto); the front alone when
+  /// `objectives` are given. Throws InputError for empty objectives or both objective kinds.
+  SearchKind kind(bool front_requested = false) const;
+  /// Every rule of ga_options() / pareto_options() for `kind`, before any seed is looked up.
+  void validate(SearchKind kind) const;
+  /// Validated options of the GA (seeds included); throws InputError.
+  GeneticSearchOptions ga_options() const;
+  /// Validated options of the front (seeds included); throws InputError.
+  ParetoOptions pareto_options() const;
+  /// The objectives, weights, constraints and smoothness of the GA (`front` false) or of the
+  /// front (its `objectives`, by default ParetoOptions::default_search()); throws InputError.
+  SearchSpec search(bool front) const;
+};
+
+}  // namespace hopper
