@@ -1,7 +1,5 @@
 #include "ga_options.hpp"
 
-#include <algorithm>
-
 #include "cli_common.hpp"
 #include "option_checks.hpp"
 

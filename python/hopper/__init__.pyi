@@ -252,29 +252,48 @@ def continuation(system: Any = ..., profile: Any = ..., *, vary: str = ..., from
 
 continue_ = continuation
 
-def ga(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., objective: str = ..., weights: Any = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Any = ..., progress: Any = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
-    """Genetic search for a nodal activation profile a_H (pagmo2 sga on independent islands, then
-    NLopt refinement and a full re-analysis of the champion), as `hopper ga --json`; options
-    have the CLI's names and defaults (docs/ga.md).
+def ga(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Any = ..., progress: Any = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
+    """Genetic search for an activation profile (pagmo2 sga on independent islands, then NLopt
+    refinement and a full re-analysis of the champion), as `hopper ga --json`: the keywords are
+    the CLI's options in snake_case with its defaults and meaning (docs/ga.md); an input the CLI
+    refuses (exit status 2) raises hopper.InputError (a ValueError) before any work.
     
     Parameters (keywords)
-      seed, population (per island), generations, islands, threads (0: one per core)
-      nodes (n), window (T_w [s]), interpolation ("pchip" | "pchip-matlab" | "linear"),
-      extension ("hold" |
-      "periodic"), objective ("P_H" | "P_W" | "weighted"), weights (objective "weighted": a dict
-      {"P_H": 1, "W_CE": -0.0005} or the CLI's "P_H=1,W_CE=-0.0005"), nlopt_algorithm,
-      nlopt_evals (NLopt budget per island; 0 disables), start (a nodal Profile, a file or node
-      values seeding every island), seeds / seeds_dir (as the CLI, also seed with the system's
-      a_S and its baseline files in seeds_dir; "" looks them up as the CLI does: $HOPPER_DATA,
-      ./results, the installed share, the source tree), progress (None or a callable receiving {generation,
-      generations, best_fitness, evaluations, elapsed_s, evaluations_per_s, eta_s} after every
-      generation, from a worker thread with the GIL held).
+      seed        : master seed in [0, 4294967295] (islands derive theirs)
+      population  : individuals per island (even, >= 4); generations; islands
+      threads     : workers of the refinement and re-scoring (0: one per core)
+      family      : "nodal" (a(t) through nodes), "stimulation" (u(t) through the activation
+                    dynamics) or "bump"
+      nodes       : nodes of a(t) (nodal) or of u(t) (stimulation without pulses)
+      window      : activation window T_w [s]
+      interpolation : "pchip" | "pchip-matlab" | "linear"; extension : "hold" | "periodic"
+      pulses      : stimulation: k on/off pulses instead of nodal u(t) (0: nodal)
+      tau_act, tau_deact : stimulation: activation / deactivation time constants [s]
+      objective   : a measure key ("P_H", "P_W", "W_CE", "LIM2", "TV_a", ...; "min:" / "max:"
+                    choose the sense) or "weighted"
+      weights     : objective "weighted": a dict {"P_H": 1, "W_CE": -0.0005} or the CLI's
+                    "P_H=1,W_CE=-0.0005" (weights per unit of each measure)
+      constraint  : "KEY>=VALUE" / "KEY<=VALUE" (e.g. "P_H>=1.07", in the key's unit), or a list
+      smoothness  : subtract this times TV_a [1] from the objective
+      screen_iterations : LIM trajectories inside the search for LIM1, LIM2, LIM3: "A,B,C" or
+                    three integers (None: 100, 150, 150); reported profiles get the Table 3 LIM
+      nlopt_algorithm : derivative-free NLopt LN_* algorithm; nlopt_evals : its budget per island
+                    (0 disables)
+      start       : seeds of the first population: a Profile or a profile file (any kind, run on
+                    `system` as the CLI's --start; labelled in "seeded_with"), node values
+                    (parameters of the family), or a list of them
+      seeds, seeds_dir : as the CLI (unless --no-seeds), also seed with the system's a_S and its
+                    baseline files in seeds_dir ("" looks them up as the CLI does: $HOPPER_DATA,
+                    ./results, the installed share, the source tree)
+      progress    : None or a callable receiving {generation, generations, best_fitness,
+                    evaluations, elapsed_s [s], evaluations_per_s, eta_s [s]} after every step,
+                    from a worker thread with the GIL held
     
     Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness,
-    counts, times, system, options), "profile": the champion hopper.Profile and "history":
-    NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s. RuntimeError
-    when the champion has no asymptotically stable orbit. The GIL is released; Ctrl-C stops
-    the search (KeyboardInterrupt) once the library polls it.
+    counts, times [s], system, options, seeded_with), "profile": the champion hopper.Profile and
+    "history": NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s [s].
+    RuntimeError when the champion has no asymptotically stable orbit. The GIL is released;
+    Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.
     """
 
 def lim(system: Any, profile: Any = ..., dim: int = ..., seed: int = ..., iterations: Optional[int] = ..., cells: int = ..., scheme: str = ..., y0: Optional[float] = ..., progress: Any = ...) -> Dict[str, Any]:
@@ -312,20 +331,28 @@ def nodal(nodes: Any, window: float = ..., interpolation: str = ..., extension: 
     MATLAB/SciPy end slopes) or "linear", held outside the window.
     """
 
-def pareto(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., progress: Any = ..., objectives: str = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
-    """The Pareto front of hopping performance against muscle work: pagmo2 nsga2 over nodal
-    profiles, maximising P_H (eq. 21) and minimising W_CE [J] (eq. 22) on each profile's
-    asymptotically stable orbit, as `hopper ga --pareto front.csv` (same options and defaults:
-    --pareto-population, --pareto-generations, --seed, --nodes, --window, --interpolation,
-    --extension).
+def pareto(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., algorithm: str = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objectives: Optional[str] = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., start: Any = ..., progress: Any = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
+    """A Pareto front of several objectives (pagmo2 nsga2 or moead over the parameters of a profile
+    family, on each profile's asymptotically stable orbit; by default max P_H (eq. 21) and min
+    W_CE [J] (eq. 22)), as `hopper ga --objectives ... --json` (its "pareto" object), or the front
+    of `hopper ga --pareto front.csv` when objectives is None.
     
-    objectives: any of the CLI's --objectives (e.g. "P_H,LIM2"); seeds / seeds_dir as in ga().
+    Parameters (keywords): as ga() (family, nodes, window [s], interpolation, extension, pulses,
+    tau_act [s], tau_deact [s], weights, constraint, smoothness, screen_iterations, start, seeds,
+    seeds_dir, progress, seed, threads), and
+      population  : the front's population (the CLI's --pareto-population; nsga2: a multiple of 4
+                    in [8, 100000])
+      generations : the front's generations (--pareto-generations)
+      algorithm   : "nsga2" | "moead" (--pareto-algorithm)
+      objectives  : two or more objectives, the CLI's --objectives (e.g. "P_H,LIM2,min:W_CE");
+                    None: max P_H, min W_CE
+      smoothness  : must be 0 (a front has no single objective), as for the CLI
     
     Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first
     objective best first) with every measure key computed (y_max [m], frequency [Hz], period [s],
     floquet, C_EL, W_CE [J], P_H, P_W, abs_floquet, TV_a, a_max, LIM1-3), plus stable, analysed,
-    seeded (bool) and nodes (k x n parameters); "profiles": a hopper.Profile per front point;
-    evaluations, wall_time_s, system, options, seeded_with.
+    seeded (bool) and nodes (k x n parameters of the family); "profiles": a hopper.Profile per
+    front point; evaluations, wall_time_s [s], system, options, seeded_with.
     """
 
 def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: Optional[float] = ..., n: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
