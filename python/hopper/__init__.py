@@ -13,7 +13,7 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
 
 Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim,
 basin, ga, pareto, sweep, continuation (alias continue_), compare, load_profile, save_profile,
-tabulated, nodal, constant. Units: SI, in the key names where they are not
+tabulated, nodal, constant; Problem (the search problem for your own optimiser). Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
 (hopper.ComputationError). Long calls release the GIL; Ctrl-C raises KeyboardInterrupt.
@@ -24,6 +24,7 @@ from ._core import (  # noqa: F401
     MEASURE_KEYS,
     ComputationError,
     InputError,
+    Problem,
     Profile,
     System,
     __commit__,
@@ -53,6 +54,7 @@ __all__ = [
     "MEASURE_KEYS",
     "ComputationError",
     "InputError",
+    "Problem",
     "Profile",
     "System",
     "analyze",

@@ -14,6 +14,55 @@ class InputError(ValueError):
 class ComputationError(RuntimeError):
     """A well-posed computation that could not deliver (RuntimeError), e.g. no periodic orbit."""
 
+class Problem:
+    """The search problem behind hopper.ga and hopper.pareto, for an optimiser of your own: profiles
+of one family on one system, judged on the same objectives, constraints and penalties, in
+pygmo's user-defined-problem shape (pygmo.problem(hopper.Problem(...)) works as is).
+
+fitness(x) is MINIMISED: a maximised measure appears negated (P_H -> -P_H), and every
+infeasible x (no stable orbit, a violated constraint) gets values at or above 1e6, ranked by
+how far it got, so any feasible x beats any infeasible one. LIM objectives are the search's
+cheap screening estimates, as inside hopper.ga.
+
+Parameters (keywords, as hopper.ga / hopper.pareto)
+  system : hopper.System
+  objective, weights, constraint, smoothness, screen_iterations : as hopper.ga
+  objectives : two or more objectives (as hopper.pareto) for a multi-objective problem
+  family, nodes, window [s], interpolation, extension, pulses, tau_act [s], tau_deact [s]
+  threads : of batch_fitness (0: one per core)"""
+    def __init__(self, system: Any, *, objective: str = ..., objectives: Optional[str] = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., threads: int = ...) -> None: ...
+    def batch_fitness(self, dvs: handle) -> numpy.ndarray:
+        """batch_fitness(dvs): the fitness of n parameter vectors, flat (n * dim, pygmo's batch shape) or rows (n, dim); returned flat or as rows (n, nobj). Runs on the problem's threads with the GIL released; equal to fitness() one at a time.
+        """
+    def evaluate(self, x: handle) -> Dict[str, Any]:
+        """evaluate(x): {status, message, feasible, violation, values (every measure computed: y_max [m], period [s], W_CE [J], ...), objectives (natural values), minimised, x}.
+        """
+    def fitness(self, x: handle) -> numpy.ndarray:
+        """fitness(x): the minimised objective vector of parameters x (an array of get_nobj() values; >= 1e6 for an infeasible x).
+        """
+    def get_bounds(self) -> tuple:
+        """get_bounds(): (lower, upper) arrays of the family's parameters.
+        """
+    def get_name(self) -> str: ...
+    def get_nobj(self) -> int:
+        """get_nobj(): the number of objectives.
+        """
+    @property
+    def objectives(self) -> Any:
+        """the objective keys, in the order of fitness(x)
+        """
+    @property
+    def parameter_names(self) -> Any:
+        """names of the family's parameters, in the order of x
+        """
+    def profile(self, x: handle) -> Profile:
+        """profile(x): the hopper.Profile of parameters x on the problem's system.
+        """
+    @property
+    def system(self) -> Any:
+        """its hopper.System
+        """
+
 class Profile:
     """An activation profile a(t_a) in [0, 1] of the controller time t_a [s] (time since the last
 apex), as the CLI's profile files store it: defined on a window [t_start, t_end] and held

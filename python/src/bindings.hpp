@@ -77,6 +77,14 @@ std::uint64_t seed_value(const py::int_& seed, const char* what);
 void check_height(const std::optional<double>& h, const char* what);
 void check_callable(const py::object& f, const char* what);  ///< callable or None
 
+// ---- search keywords (ga, pareto, Problem) as the CLI's texts ---------------------------
+/// A str, or a list of str (the CLI's repeatable option).
+std::vector<std::string> strings_of(const py::object& o, const char* what);
+/// weights: a dict {"P_H": 1, "W_CE": -0.0005} or the CLI's text "P_H=1,W_CE=-0.0005".
+std::string weights_text(const py::object& weights);
+/// screen_iterations: None (the defaults), the CLI's "A,B,C" or three integers.
+std::string screen_text(const py::object& screen);
+
 // ---- long calls ------------------------------------------------------------------------
 /// The stop flag a long call hands to the library, and the Python error (Ctrl-C, or an
 /// exception in a progress callback) that ended it.
@@ -144,6 +152,7 @@ bool attach_interrupt(Options& options, const CallState& state) {
 
 void bind_types(py::module_& m);
 void bind_commands(py::module_& m);
-void bind_studies(py::module_& m);  ///< sweep, continuation
+void bind_studies(py::module_& m);
+void bind_problem(py::module_& m);  ///< hopper.Problem  ///< sweep, continuation
 
 }  // namespace hopper::python

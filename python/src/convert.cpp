@@ -199,4 +199,45 @@ void check_callable(const py::object& f, const char* what) {
     throw InputError(std::string(what) + " must be callable or None");
 }
 
+/// A str, or a list of str (the CLI's repeatable option).
+std::vector<std::string> strings_of(const py::object& o, const char* what) {
+  if (o.is_none()) return {};
+  if (py::isinstance<py::str>(o)) return {o.cast<std::string>()};
+  if (!py::isinstance<py::sequence>(o))
+    throw InputError(std::string(what) + " must be a str or a list of str");
+  std::vector<std::string> v;
+  for (const auto& item : o.cast<py::sequence>()) {
+    if (!py::isinstance<py::str>(item))
+      throw InputError(std::string(what) + " must be a str or a list of str");
+    v.push_back(item.cast<std::string>());
+  }
+  return v;
+}
+
+/// weights: a dict {"P_H": 1, "W_CE": -0.0005} or the CLI's text "P_H=1,W_CE=-0.0005".
+std::string weights_text(const py::object& weights) {
+  if (weights.is_none()) return {};
+  if (py::isinstance<py::str>(weights)) return weights.cast<std::string>();
+  if (!py::isinstance<py::dict>(weights))
+    throw InputError("weights must be a dict {name: value} or a str \"name=value,...\"");
+  std::string text;
+  for (const auto& [k, v] : weights.cast<py::dict>())
+    text += (text.empty() ? "" : ",") + std::string(py::str(k)) + "=" +
+            std::string(py::repr(py::float_(py::reinterpret_borrow<py::object>(v))));
+  return text;
+}
+
+/// screen_iterations: None (the defaults), the CLI's "A,B,C" or three integers.
+std::string screen_text(const py::object& screen) {
+  if (screen.is_none() || py::isinstance<py::str>(screen)) {
+    return screen.is_none() ? std::string() : screen.cast<std::string>();
+  }
+  if (!py::isinstance<py::sequence>(screen))
+    throw InputError("screen_iterations must be a str \"A,B,C\" or three integers");
+  std::string text;
+  for (const auto& item : screen.cast<py::sequence>())
+    text += (text.empty() ? "" : ",") + std::string(py::str(item));
+  return text;
+}
+
 }  // namespace hopper::python

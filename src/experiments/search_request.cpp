@@ -179,4 +179,13 @@ ParetoOptions SearchRequest::pareto_options() const {
   return o;
 }
 
+std::shared_ptr<const SearchProblem> SearchRequest::problem(const SystemSpec& system,
+                                                            bool front) const {
+  const auto make = [&](const auto& o) {
+    return std::make_shared<const SearchProblem>(system.model(), make_family(o.family), o.search,
+                                                 o.fitness, o.screening);
+  };
+  return front ? make(pareto_options()) : make(ga_options());
+}
+
 }  // namespace hopper

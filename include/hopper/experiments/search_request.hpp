@@ -14,6 +14,7 @@
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
+#include "hopper/optim/search_problem.hpp"
 
 namespace hopper {
 
@@ -92,6 +93,10 @@ struct SearchRequest {
   GeneticSearchOptions ga_options() const;
   /// Validated options of the front (seeds included); throws InputError.
   ParetoOptions pareto_options() const;
+  /// The problem the GA (`front` false) or the front of this request solves on `system`, for
+  /// an optimiser of the caller's own (Python's hopper.Problem): the family, the objectives
+  /// and constraints, the fitness and the LIM screening those searches use. Throws InputError.
+  std::shared_ptr<const SearchProblem> problem(const SystemSpec& system, bool front) const;
   /// The objectives, weights, constraints and smoothness of the GA (`front` false) or of the
   /// front (its `objectives`, by default ParetoOptions::default_search()); throws InputError.
   SearchSpec search(bool front) const;
