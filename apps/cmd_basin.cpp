@@ -8,10 +8,10 @@
 
 #include "cli_common.hpp"
 #include "distribution.hpp"
-#include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/basin_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
@@ -23,61 +23,24 @@ namespace {
 struct BasinArgs {
   SystemOptions system;
   ControllerOptions controller;
-  std::string plane = "y-ta";
-  std::string grid = "201x201";
+  std::string plane = BasinRequest{}.plane;
+  std::string grid = BasinRequest{}.grid;
   std::vector<std::string> y_range, v_range;  // "lo:hi" or "lo hi" (range_option)
   std::string out;
   int threads = 0;
-  int max_hops = 500;
+  int max_hops = BasinRequest{}.hops;
 };
 
-/// "NxM" (or "N" for plane y) -> (N, M).
-std::pair<int, int> parse_grid(const std::string& s, bool one_d) {
-  auto number = [&](const std::string& t) {
-    if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError("--grid: malformed grid " + quote_input(s) + " (expected e.g. 201x201" +
-                       std::string(one_d ? " or 201" : "") + ")");
-    return std::stoi(t);
-  };
-  const auto x = s.find('x');
-  if (x == std::string::npos) {
-    if (!one_d)
-      throw InputError("--grid: malformed grid " + quote_input(s) +
-                       " (expected NxM, e.g. 201x201)");
-    return {number(s), 1};
-  }
-  return {number(s.substr(0, x)), number(s.substr(x + 1))};
-}
-
 int run_basin(const BasinArgs& args) {
-  BasinOptions opt;
-  try {
-    opt.plane = parse_basin_plane(args.plane);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--plane: ") + e.what());
-  }
-  const bool one_d = opt.plane == BasinPlane::y;
-  const auto [nx, ny] = parse_grid(args.grid, one_d);
-  opt.nx = nx;
-  opt.ny = one_d ? 1 : ny;
-  if (one_d && ny != 1) throw InputError("--plane y takes a 1-D grid (e.g. --grid 701 or 701x1)");
-  if (const auto y = range_option(args.y_range, "--y-range")) {
-    opt.y_lo = y->first;
-    opt.y_hi = y->second;
-  }
-  if (const auto v = range_option(args.v_range, "--v-range")) {
-    if (one_d) throw InputError("--v-range needs a 2-D plane (y-ta or y-ydot)");
-    opt.v_range = *v;
-  }
-  if (opt.y_lo && *opt.y_lo < 0) throw InputError("--y-range must start at y >= 0");
-  opt.threads = args.threads;
-  opt.max_hops = args.max_hops;
-  opt.interrupt = interrupt_flag();
-  if (opt.nx < 2 || (!one_d && opt.ny < 2) ||
-      static_cast<long long>(opt.nx) * opt.ny > kBasinMaxPoints)
-    throw InputError("--grid: " + quote_input(args.grid) +
-                     " needs at least 2 points per axis and at most 5e7 points in all");
-  opt.validate();
+  BasinRequest request;
+  request.plane = args.plane;
+  request.grid = args.grid;
+  request.y_range = range_option(args.y_range, "--y-range");
+  request.v_range = range_option(args.v_range, "--v-range");
+  request.threads = args.threads;
+  request.hops = args.max_hops;
+  request.interrupt = interrupt_flag();
+  BasinOptions opt = request.options();
   // Under mpirun the grid points are handed out by rank 0 (only it writes and prints).
   auto scheduler = make_scheduler(args.threads);
   if (launched_by_mpi_launcher()) {

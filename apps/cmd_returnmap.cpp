@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/return_map_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 
@@ -18,20 +19,19 @@ struct ReturnMapArgs {
   SystemOptions system;
   ControllerOptions controller;
   std::vector<std::string> range;  // "lo:hi" or "lo hi" (range_option)
-  int points = 400;
+  int points = ReturnMapRequest{}.points;
   std::string out;
 };
 
 int run_returnmap(const ReturnMapArgs& args) {
   check_output_option("--out", args.out);
   Controller c = resolve_controller(args.system, args.controller);
-  const double l0 = c.system.parameters.l0;
-  auto [lo, hi] = default_return_map_range(c.system.parameters, c.start_height);
-  if (const auto r = range_option(args.range, "--range")) std::tie(lo, hi) = *r;
-  if (!(lo > l0)) throw InputError("--range must lie above l0 (apex heights are in flight)");
-
-  // One scan serves both the CSV and the report.
-  const ReturnMapScan scan = scan_return_map(*c.model, *c.activation, lo, hi, args.points);
+  ReturnMapRequest request;
+  if (const auto r = range_option(args.range, "--range")) std::tie(request.lo, request.hi) = *r;
+  request.points = args.points;
+  ReturnMapRun run = run_return_map(c, request);  // one scan for the CSV and the report
+  const ReturnMapScan& scan = run.scan;
+  const double lo = run.lo, hi = run.hi;
   if (!args.out.empty()) {
     std::ostringstream f;
     CsvWriter csv(f, {"y", "next_apex", "period", "status"}, 12);
@@ -44,7 +44,7 @@ int run_returnmap(const ReturnMapArgs& args) {
     write_text_file(args.out, f.str());
     spdlog::info("return map written to {}", args.out);
   }
-  nlohmann::json report = return_map_report(c, scan);
+  nlohmann::json& report = run.report;
   const nlohmann::json& list = report["fixed_points"];
   if (global_flags().json) {
     report["out"] = args.out;

@@ -15,6 +15,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/input_ranges.hpp"
+#include "hopper/experiments/simulate_request.hpp"
 #include "hopper/model/simulator.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
@@ -27,17 +28,16 @@ struct SimulateArgs {
   SystemOptions system;
   ControllerOptions controller;
   std::vector<double> start;  // y, ydot, ta
-  long hops = 5;
-  double dt = 1e-3;  // output sampling [s] (presentation, not physics)
-  double max_stance_time = SimulationOptions{}.max_stance_time;
+  long hops = SimulateRequest{}.hops;
+  double dt = SimulateRequest{}.dt;  // output sampling [s] (presentation, not physics)
+  double max_stance_time = SimulateRequest{}.max_stance_time;
   std::string out;
   bool apex_only = false;
 };
 
 /// At most this many CSV rows (~4 GB): a bound on what one run may write.
 constexpr long kMaxRows = 50'000'000;
-/// Sampled runs keep every hop in memory; --apex-only streams them (up to kMaxApexHops).
-constexpr long kMaxSampledHops = ranges::kMaxSampledHops;
+/// --apex-only streams the hops (up to kMaxApexHops); sampled runs keep every hop in memory.
 constexpr long kMaxApexHops = ranges::kMaxApexHops;
 
 class CsvSink : public TrajectorySink {
@@ -86,28 +86,20 @@ class ApexRows {
   fmt::memory_buffer buf_;
 };
 
-/// The start state, checked against the system: finite and within the documented box.
-State start_state(const SimulateArgs& args, const Controller& c) {
-  const double l0 = c.system.parameters.l0;
-  if (args.start.empty()) return State{c.start_height, 0.0, 0.0};
-  const double y = args.start[0], ydot = args.start[1], ta = args.start[2];
-  const std::string problem = ranges::start_state_problem(y, ydot, ta, l0);
-  if (!problem.empty()) throw InputError("--start: " + problem);
-  return State{y, ydot, ta};
-}
-
 int run_simulate(const SimulateArgs& args) {
   if (global_flags().json && args.out.empty())
     throw InputError("--json needs --out FILE for the trajectory (stdout carries the JSON)");
   check_output_option("--out", args.out);
-  if (!args.apex_only && args.hops > kMaxSampledHops)
-    throw InputError("--hops must be in [1, " + std::to_string(kMaxSampledHops) +
-                     "] (up to 1e8 with --apex-only)");
+  SimulateRequest request;
+  if (!args.start.empty()) request.start = {args.start[0], args.start[1], args.start[2]};
+  request.hops = args.hops;
+  request.dt = args.dt;
+  request.max_stance_time = args.max_stance_time;
+  request.apex_only = args.apex_only;
+  request.check();
   Controller c = resolve_controller(args.system, args.controller);
-  const State start = start_state(args, c);
-
-  SimulationOptions opt;
-  opt.max_stance_time = args.max_stance_time;
+  const State start = request.start_state(c);
+  const SimulationOptions opt = request.options();
   std::optional<AtomicFile> file;
   if (!args.out.empty()) file.emplace(args.out);
   std::ostream& os = file ? file->stream() : std::cout;
@@ -138,14 +130,7 @@ int run_simulate(const SimulateArgs& args) {
     hops_done = sum.hops;
     time_done = sum.time;
   } else {
-    // Refuse up front what would surely exceed the row limit: the first hop's length times
-    // the hops (a run whose later hops grow is stopped by the sink at the limit).
-    const Hop first = next_apex(*c.model, *c.activation, start, opt);
-    const double rows_estimate = first.duration * args.hops / args.dt;
-    if (rows_estimate > kMaxRows)
-      throw InputError("--hops " + std::to_string(args.hops) + " at --dt " + short_number(args.dt) +
-                       " s would write about " + short_number(rows_estimate) + " rows, above " +
-                       std::to_string(kMaxRows) + " (~4 GB): raise --dt or lower --hops");
+    request.check_samples(c, start, kMaxRows);  // a CSV of at most kMaxRows rows (~4 GB)
     CsvSink sink(os, args.dt);
     const Simulation sim =
         simulate(*c.model, *c.activation, start, static_cast<int>(args.hops), opt, &sink);

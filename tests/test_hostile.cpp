@@ -270,7 +270,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"row06_too_many_rows",
                  {"simulate", "--hops", "100000", "--dt", "1e-6", "--out", "{dir}/f.csv"},
                  2,
-                 "[error] --hops 100000 at --dt 1e-06 s would write about *"},
+                 "[error] --hops/--dt: 100000 hops sampled every 1e-06 s would give about *"},
         // 7: a failing run leaves no (empty) output file.
         BadInput{"row07_basin_fails",
                  {"basin", "--activation", "{dir}/zero.json", "--grid", "5x5", "--out",

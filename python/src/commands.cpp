@@ -6,16 +6,18 @@
 #include <limits>
 
 #include "bindings.hpp"
-#include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/basin_request.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/reports.hpp"
+#include "hopper/experiments/return_map_request.hpp"
 #include "hopper/experiments/search_request.hpp"
+#include "hopper/experiments/simulate_request.hpp"
 #include "hopper/model/simulator.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
@@ -68,26 +70,22 @@ py::dict analyze(const py::object& system, const py::object& profile, bool lim,
 
 py::dict return_map(const py::object& system, const py::object& profile, std::optional<double> lo,
                     std::optional<double> hi, int n, std::optional<double> y0) {
-  if (n < 2 || n > 1000000) throw InputError("n must be in [2, 1e6]");
   check_height(lo, "lo");  // as returnmap --range: (0, 1000] m, then above l0
   check_height(hi, "hi");
   const ControllerRequest req = controller_request(system, profile, y0);
+  ReturnMapRequest request{lo, hi, n};
   CallState state;
-  Controller c;
-  ReturnMapScan scan;
-  nlohmann::json rep;
-  double y_lo = 0, y_hi = 0;
+  ReturnMapRun run;
   run_released(state, [&] {
-    c = req.resolve();
-    const auto range = default_return_map_range(c.system.parameters, c.start_height);
-    y_lo = lo.value_or(range.first);
-    y_hi = hi.value_or(range.second);
-    if (!(y_hi > y_lo)) throw InputError("the range needs hi > lo");
-    if (!(y_lo > c.system.parameters.l0))
-      throw InputError("the range must lie above l0 (apex heights are in flight)");
-    scan = scan_return_map(*c.model, *c.activation, y_lo, y_hi, n);
-    rep = return_map_report(c, scan);
+    try {
+      run = run_return_map(req.resolve(), request);
+    } catch (const InputError& e) {
+      if (e.field() != "points") throw;
+      throw InputError("n", e.what());  // the CLI's --points is this call's n
+    }
   });
+  const ReturnMapScan& scan = run.scan;
+  const nlohmann::json& rep = run.report;
   py::dict d = result_dict(rep);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> next(scan.y0.size()), period(scan.y0.size());
@@ -176,25 +174,17 @@ class ArraySink : public TrajectorySink {
 
 py::dict simulate(const py::object& system, const py::object& profile, int hops, double dt,
                   const py::object& start, double max_stance_time, std::optional<double> y0) {
-  // The CLI's ranges (experiments/input_ranges.hpp), before any work.
-  if (hops < 1 || hops > ranges::kMaxSampledHops)
-    throw InputError("hops must be in [1, " + short_number(ranges::kMaxSampledHops) + "]");
-  if (!(dt >= ranges::kMinDt && dt <= ranges::kMaxDt))
-    throw InputError("dt must be in [" + short_number(ranges::kMinDt) + ", " +
-                     short_number(ranges::kMaxDt) + "] s (got " + short_number(dt) + ")");
-  if (!(max_stance_time > 0 && max_stance_time <= ranges::kMaxStanceTime))
-    throw InputError("max_stance_time must be in (0, " + short_number(ranges::kMaxStanceTime) +
-                     "] s (got " + short_number(max_stance_time) + ")");
-  check_height(y0, "y0");
-  std::optional<std::vector<double>> start_values;
+  SimulateRequest request;
   if (!start.is_none()) {
-    const std::vector<double> s = to_vector(start, "start");
-    if (s.size() != 3) throw InputError("start expects three numbers: y ydot ta");
-    // Finite and within the widest box here; against l0 once the system is known.
-    const std::string problem = ranges::start_state_problem(s[0], s[1], s[2], ranges::kMaxHeight);
-    if (!problem.empty()) throw InputError("start: " + problem);
-    start_values = s;
+    const std::vector<double> v = to_vector(start, "start");
+    if (v.size() != 3) throw InputError("start expects three numbers: y ydot ta");
+    request.start = std::array<double, 3>{v[0], v[1], v[2]};
   }
+  request.hops = hops;
+  request.dt = dt;
+  request.max_stance_time = max_stance_time;
+  request.check();  // the CLI's ranges, before any work
+  check_height(y0, "y0");
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   Controller c;
@@ -203,26 +193,9 @@ py::dict simulate(const py::object& system, const py::object& profile, int hops,
   Simulation sim;
   run_released(state, [&] {
     c = req.resolve();
-    if (start_values) {
-      const auto& s = *start_values;
-      const std::string problem =
-          ranges::start_state_problem(s[0], s[1], s[2], c.system.parameters.l0);
-      if (!problem.empty()) throw InputError("start: " + problem);
-      z0 = State{s[0], s[1], s[2]};
-    } else {
-      z0 = State{c.start_height, 0.0, 0.0};
-    }
-    SimulationOptions opt;
-    opt.max_stance_time = max_stance_time;
-    // As the CLI: refuse up front what would surely exceed the sample limit (the first hop's
-    // length times the hops); a run whose later hops grow is stopped by the sink at the limit.
-    const Hop first = next_apex(*c.model, *c.activation, z0, opt);
-    const double rows_estimate = first.duration * hops / dt;
-    if (rows_estimate > ArraySink::kMaxRows)
-      throw InputError("hops=" + std::to_string(hops) + " at dt=" + short_number(dt) +
-                       " s would give about " + short_number(rows_estimate) +
-                       " samples, more than 1e7 samples: raise dt or lower hops");
-    sim = simulate(*c.model, *c.activation, z0, hops, opt, &sink);
+    z0 = request.start_state(c);
+    request.check_samples(c, z0, ArraySink::kMaxRows);
+    sim = simulate(*c.model, *c.activation, z0, hops, request.options(), &sink);
   });
   py::dict d = result_dict(simulation_report(c, z0, sim, sink.rows()));
   sink.into(d);
@@ -314,33 +287,19 @@ py::dict verified_lim(const py::object& system, const py::object& profile, int d
 
 // ---- basin -----------------------------------------------------------------------------
 
-std::pair<int, int> grid_size(const py::object& grid, bool one_d) {
-  auto positive = [](long long v) {
-    if (v < 1 || v > 10000000) throw InputError("grid sizes must be positive integers");
-    return static_cast<int>(v);
+/// The grid as the CLI's text: (nx, ny) -> "NXxNY", an integer n -> "n" (plane y), a str as is.
+std::string grid_text(const py::object& grid) {
+  auto count = [](const py::handle& v) {
+    const long long n = v.cast<long long>();
+    if (n < 1 || n > 10000000) throw InputError("grid sizes must be positive integers");
+    return std::to_string(n);
   };
-  if (py::isinstance<py::int_>(grid)) {
-    if (!one_d) throw InputError("a 2-D plane takes grid=(nx, ny), e.g. (201, 201)");
-    return {positive(grid.cast<long long>()), 1};
-  }
-  if (py::isinstance<py::str>(grid)) {
-    const std::string s = grid.cast<std::string>();
-    const auto x = s.find('x');
-    auto number = [&](const std::string& t) {
-      if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos)
-        throw InputError("malformed grid '" + s + "' (expected e.g. '201x201')");
-      return positive(std::stoll(t));
-    };
-    if (x == std::string::npos) {
-      if (!one_d) throw InputError("malformed grid '" + s + "' (expected NxM, e.g. '201x201')");
-      return {number(s), 1};
-    }
-    return {number(s.substr(0, x)), number(s.substr(x + 1))};
-  }
+  if (py::isinstance<py::str>(grid)) return grid.cast<std::string>();
+  if (py::isinstance<py::int_>(grid)) return count(grid);
   if (py::isinstance<py::sequence>(grid)) {
     const auto seq = grid.cast<py::sequence>();
     if (seq.size() == 2 && py::isinstance<py::int_>(seq[0]) && py::isinstance<py::int_>(seq[1]))
-      return {positive(seq[0].cast<long long>()), positive(seq[1].cast<long long>())};
+      return count(seq[0]) + "x" + count(seq[1]);
   }
   throw InputError("grid must be (nx, ny), 'NxM' or (plane y) an integer");
 }
@@ -359,27 +318,14 @@ std::optional<std::pair<double, double>> range_value(const py::object& r, const 
 py::dict basin(const py::object& system, const py::object& profile, const std::string& plane,
                const py::object& grid, const py::object& y_range, const py::object& v_range,
                int threads, int hops, std::optional<double> y0) {
-  BasinOptions opt;
-  opt.plane = parse_basin_plane(plane);
-  const bool one_d = opt.plane == BasinPlane::y;
-  const auto [nx, ny] = grid_size(grid, one_d);
-  if (one_d && ny != 1) throw InputError("plane y takes a 1-D grid (e.g. grid=701)");
-  opt.nx = nx;
-  opt.ny = ny;
-  if (const auto yr = range_value(y_range, "y_range")) {
-    opt.y_lo = yr->first;
-    opt.y_hi = yr->second;
-  }
-  if (const auto vr = range_value(v_range, "v_range")) {
-    if (one_d) throw InputError("v_range needs a 2-D plane (y-ta or y-ydot)");
-    opt.v_range = vr;
-  }
-  if (opt.y_lo && *opt.y_lo < 0) throw InputError("y_range must start at y >= 0");
-  opt.threads = threads;
-  if (hops < 1 || hops > 100000)  // as basin --hops
-    throw InputError("hops must be an integer in [1, 100000] (got " + std::to_string(hops) + ")");
-  opt.max_hops = hops;
-  opt.validate();
+  BasinRequest request;
+  request.plane = plane;
+  request.grid = grid_text(grid);
+  request.y_range = range_value(y_range, "y_range");
+  request.v_range = range_value(v_range, "v_range");
+  request.threads = threads;
+  request.hops = hops;
+  BasinOptions opt = request.options();
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   attach_interrupt(opt, state);
@@ -712,7 +658,7 @@ Example
 )doc");
 
   m.def("return_map", &return_map, "system"_a, "profile"_a = py::none(), "lo"_a = py::none(),
-        "hi"_a = py::none(), "n"_a = 400, "y0"_a = py::none(), R"doc(
+        "hi"_a = py::none(), "n"_a = ReturnMapRequest{}.points, "y0"_a = py::none(), R"doc(
 The apex return map P: y_n -> y_{n+1} on n equally spaced apex heights in [lo, hi] [m], and
 every fixed point in that range, as `hopper returnmap --json --out map.csv`.
 
@@ -804,9 +750,12 @@ y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
 radius, contraction_radius, jumps}, resolution, samples, apex_returns).
 )doc");
 
-  m.def("basin", &basin, "system"_a, "profile"_a = py::none(), "plane"_a = "y-ta",
-        "grid"_a = py::make_tuple(201, 201), "y_range"_a = py::none(), "v_range"_a = py::none(),
-        "threads"_a = 0, "hops"_a = 500, "y0"_a = py::none(), R"doc(
+  const BasinRequest basin_defaults;
+  m.def("basin", &basin, "system"_a, "profile"_a = py::none(), "plane"_a = basin_defaults.plane,
+        "grid"_a = py::make_tuple(BasinOptions{}.nx, BasinOptions{}.ny), "y_range"_a = py::none(),
+        "v_range"_a = py::none(), "threads"_a = basin_defaults.threads,
+        "hops"_a = basin_defaults.hops, "y0"_a = py::none(),
+        R"doc(
 Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
 the largest converging circle around the fixed point, as `hopper basin --json --out b.csv`.
 

@@ -138,7 +138,7 @@ def test_bad_options(hill):
 
 
 def test_too_long_trajectories_are_refused_not_swapped(hill):
-    with pytest.raises(ValueError, match="more than 1e7 samples"):
+    with pytest.raises(ValueError, match="above the limit of 1e\\+07"):
         hopper.simulate(hill, hops=30000, dt=1e-3)  # 1.5e7 samples
 
 

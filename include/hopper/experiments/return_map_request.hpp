@@ -1,0 +1,29 @@
+#pragma once
+// What `hopper returnmap` and Python's hopper.return_map ask for (a height range and a grid
+// size) and the one place that decides what it means: the default range around the
+// controller's orbit (default_return_map_range), that the heights lie in flight, the grid's
+// bounds. One scan serves the CSV / arrays and the report.
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "hopper/analysis/return_map.hpp"
+#include "hopper/experiments/controller.hpp"
+
+namespace hopper {
+
+struct ReturnMapRequest {
+  std::optional<double> lo, hi;  ///< [m]; each defaults to default_return_map_range's
+  int points = 400;              ///< grid points, in [2, 1e6]
+};
+
+struct ReturnMapRun {
+  double lo = 0, hi = 0;  ///< the range scanned [m]
+  ReturnMapScan scan;
+  nlohmann::json report;  ///< return_map_report: fixed points, jumps, the controller
+};
+
+/// Scans the apex map of `c` as the request asks. Throws InputError naming the field
+/// ("range", "points").
+ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request);
+
+}  // namespace hopper
