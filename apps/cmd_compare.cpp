@@ -80,9 +80,8 @@ int run_compare_command(CompareArgs& args) {
       spdlog::warn("{} {}: {}", e.controller, e.system, e.score.message);
   }
 
-  const nlohmann::json doc = {{"provenance", provenance({{"command", "hopper compare"}})},
-                              {"options", plan.to_json()},
-                              {"controllers", comparison_json(result, keys)}};
+  nlohmann::json doc = compare_report(plan, result);
+  doc["provenance"] = provenance({{"command", "hopper compare"}});
   if (!args.no_files) {
     const std::string dir = args.out_dir;
     const std::string md = comparison_markdown(result, keys, doc["provenance"], args.seed);

@@ -142,7 +142,7 @@ int run_continue(const ContinueArgs& a) {
 
   spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, a.vary,
                number(o.from), number(o.to), number(c.system.parameters.get(a.vary)));
-  const ContinuationReport report = run_continuation(c, request);
+  const ContinuationReport report = run_continuation(c, o);
   const ContinuationResult& r = report.result;
   throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(c.label + ": " + r.message);

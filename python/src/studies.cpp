@@ -162,8 +162,7 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
   o.ga.nlopt_max_evaluations = ga_nlopt_evals;
   o.allow_large = allow_large;
   if (threads < 0) throw InputError("threads must be >= 0");
-  o.check_heights();
-  o.validate();
+  o.validate();  // check_heights first: its errors name y0 or range
   o.check_profile_file();
 
   CallState state;
@@ -249,7 +248,10 @@ py::dict continuation(const py::object& system, const py::object& profile, const
   CallState state;
   req.interrupt.flag = state.flag();
   ContinuationReport rep;
-  run_released(state, [&] { rep = run_continuation(controller.resolve(), req); });
+  run_released(state, [&] {
+    const Controller c = controller.resolve();
+    rep = run_continuation(c, continuation_options(req, c));
+  });
   if (!rep.result.ok()) throw ComputationError(rep.controller.label + ": " + rep.result.message);
   py::dict d = result_dict(rep.to_json());
   // The branch table of `hopper continue --out`: one row per branch point.
@@ -285,18 +287,7 @@ py::dict continuation(const py::object& system, const py::object& profile, const
 /// Names as a list: None (none), "a,b" (the CLI's comma list) or a sequence of str.
 std::vector<std::string> names_list(const py::object& o, const char* what) {
   std::vector<std::string> names;
-  if (o.is_none()) return names;
-  std::vector<std::string> items;
-  if (py::isinstance<py::str>(o)) {
-    items.push_back(o.cast<std::string>());
-  } else {
-    try {
-      items = o.cast<std::vector<std::string>>();
-    } catch (const py::cast_error&) {
-      throw InputError(std::string(what) + " must be a str \"a,b\" or a list of str");
-    }
-  }
-  for (const auto& item : items) {
+  for (const auto& item : strings_of(o, what)) {
     std::stringstream ss(item);
     for (std::string k; std::getline(ss, k, ',');)
       if (!k.empty()) names.push_back(k);
@@ -346,8 +337,7 @@ py::dict compare(const py::object& systems, const py::object& controllers,
   for (const auto& e : result.entries)
     if (e.score.termination == Termination::interrupted)
       throw ComputationError("compare interrupted while scoring " + e.controller + " " + e.system);
-  CompareReport rep{plan, result};
-  py::dict d = result_dict(rep.to_json());
+  py::dict d = result_dict(compare_report(plan, result));
   // One row per controller, ranked: the measures as arrays (NaN where not computed).
   std::vector<std::map<std::string, double>> rows;
   std::vector<long long> rank;

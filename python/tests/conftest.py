@@ -1,6 +1,9 @@
 """Shared fixtures of the Python tests (run by ctest with PYTHONPATH=build/python, HOPPER_CLI
 and HOPPER_SOURCE_DIR set; see python/CMakeLists.txt)."""
 
+import csv
+import functools
+import importlib.util
 import json
 import math
 import os
@@ -23,6 +26,43 @@ import hopper  # noqa: E402
 def baseline(system):
     """Path of the committed asymmetric baseline a_H of a system ("hill-hill")."""
     return os.path.join(SOURCE_DIR, "results", "activations", "asym_%s.json" % system)
+
+
+def read_csv(path):
+    """A CSV of hopper: the "# units:" line first, then the header and the records."""
+    with open(path, newline="") as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+@functools.lru_cache(maxsize=None)
+def cli_help(command):
+    """The text of `hopper command --help` (read once per command)."""
+    return subprocess.run([CLI, command, "--help"], capture_output=True, text=True,
+                          timeout=60).stdout
+
+
+def load_make_stubs():
+    """scripts/make_stubs.py as a module (its signature parser, split_top, and stubs())."""
+    path = os.path.join(SOURCE_DIR, "scripts", "make_stubs.py")
+    spec = importlib.util.spec_from_file_location("make_stubs", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def signature_parameters(obj):
+    """[(parameter, default text or None)] of a function or class of the built module, read
+    from its pybind11 signature (self, * and / left out; **kwargs as "kwargs")."""
+    doc = (obj.__init__ if isinstance(obj, type) else obj).__doc__
+    first = doc.strip().splitlines()[0]
+    inside = first[first.index("(") + 1:first.rindex(") ->")]
+    params = []
+    for a in load_make_stubs().split_top(inside):
+        head, _, default = a.partition(" = ")
+        arg = head.partition(": ")[0]
+        if arg not in ("self", "*", "/"):
+            params.append((arg.lstrip("*"), default or None))
+    return params
 
 
 class CliError(Exception):

@@ -2,13 +2,12 @@
 Python result with the same value (numbers to 1e-12), and the arrays equal the CSV files the
 CLI writes (to the CSV's printed precision)."""
 
-import csv
 
 import numpy as np
 import pytest
 
 import hopper
-from conftest import assert_same, baseline, run_cli
+from conftest import assert_same, baseline, read_csv, run_cli
 
 SYSTEMS = ["constant-linear", "linear-linear", "hill-linear", "constant-hill", "linear-hill",
            "hill-hill"]
@@ -22,12 +21,6 @@ def system_of(name):
 def cli_system(name):
     fl, fv = name.split("-")
     return ["--fl", fl, "--fv", fv]
-
-
-def read_csv(path):
-    """A CSV of hopper: the "# units:" line first, then the header and the records."""
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def column(rows, key):

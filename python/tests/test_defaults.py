@@ -4,24 +4,17 @@ SystemSpec, GeneticSearchOptions, FamilyOptions, BasinRequest, SimulateRequest, 
 
 import ast
 import re
-import subprocess
 
 import pytest
 
 import hopper
-from conftest import CLI
-
-_HELP = {}
-
+from conftest import cli_help, signature_parameters
 
 def cli_default(command, option):
     """The default `hopper command --help` shows for option ("--hops INT:[1, 100000]=500")."""
-    if command not in _HELP:
-        _HELP[command] = subprocess.run([CLI, command, "--help"], capture_output=True,
-                                        text=True, timeout=60).stdout
     pattern = re.compile(r"^%s [A-Z]+(?::(?:[\[(][^\]]*\]|\{[^}]*\}))?=(\S+)" %
                          re.escape(option))
-    for line in _HELP[command].splitlines():
+    for line in cli_help(command).splitlines():
         m = pattern.match(line.strip())
         if m:
             return m.group(1)
@@ -30,11 +23,9 @@ def cli_default(command, option):
 
 def python_default(call, keyword):
     """The default of `keyword` in the pybind11 signature of `call` (a function or class)."""
-    doc = (call.__init__ if isinstance(call, type) else call).__doc__
-    first = doc.strip().splitlines()[0]
-    m = re.search(r"\b%s: [^=,]+ = (\([^)]*\)|'[^']*'|[^,)]+)" % re.escape(keyword), first)
-    assert m, "no default for %s in %r" % (keyword, first)
-    return ast.literal_eval(m.group(1))
+    defaults = dict(signature_parameters(call))
+    assert defaults.get(keyword) is not None, "no default for %s of %s" % (keyword, call)
+    return ast.literal_eval(defaults[keyword])
 
 
 def same(cli_text, py_value):

@@ -3,12 +3,11 @@ range the CLI shows in --help (its CLI11 check) is the range the Python argument
 just outside either end Python raises ValueError before any work, as the CLI exits 2."""
 
 import re
-import subprocess
 
 import pytest
 
 import hopper
-from conftest import CLI, SOURCE_DIR
+from conftest import SOURCE_DIR, cli_help
 
 S = hopper.System("hill", "hill")
 P = hopper.constant(0.5)
@@ -37,15 +36,9 @@ ROWS = [
     ("ga", "--seed", lambda v: hopper.ga(S, seed=v)),
 ]
 
-_HELP = {}
-
-
 def help_range(command, option):
     """(kind, lo, hi, open_low) of `option` as `hopper command --help` shows it."""
-    if command not in _HELP:
-        _HELP[command] = subprocess.run([CLI, command, "--help"], capture_output=True,
-                                        text=True, timeout=60).stdout
-    line = next(l for l in _HELP[command].splitlines() if re.search(r"\s%s\b" % option, l))
+    line = next(l for l in cli_help(command).splitlines() if re.search(r"\s%s\b" % option, l))
     m = re.search(r"(INT|FLOAT)[^:]*:\s*([\[(])([^,\]]+), ([^\]]+)\]", line)
     assert m, "no range in --help for %s %s: %r" % (command, option, line)
     kind, bracket, lo, hi = m.groups()

@@ -3,20 +3,11 @@ the built module is: the stubs are regenerated from it and must equal the commit
 and every documented signature names the module's parameters, in order, with its defaults."""
 
 import ast
-import importlib.util
 import os
 import re
 
 import hopper
-from conftest import SOURCE_DIR
-
-
-def load_make_stubs():
-    path = os.path.join(SOURCE_DIR, "scripts", "make_stubs.py")
-    spec = importlib.util.spec_from_file_location("make_stubs", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from conftest import SOURCE_DIR, load_make_stubs, signature_parameters
 
 
 def test_the_committed_stubs_are_the_modules():
@@ -47,16 +38,7 @@ def module_parameters(name):
     obj = getattr(hopper, name.split(".")[0])
     for part in name.split(".")[1:]:
         obj = getattr(obj, part)
-    doc = (obj.__init__ if isinstance(obj, type) else obj).__doc__
-    first = doc.strip().splitlines()[0]
-    inside = first[first.index("(") + 1:first.rindex(") ->")]
-    params = []
-    for a in load_make_stubs().split_top(inside):
-        head, _, default = a.partition(" = ")
-        arg = head.partition(": ")[0]
-        if arg not in ("self", "*", "/"):
-            params.append((arg.lstrip("*") if arg.startswith("**") else arg, default or None))
-    return params
+    return signature_parameters(obj)
 
 
 def literal(text):

@@ -1,17 +1,13 @@
-"""hopper.sweep and hopper.continuation compute what `hopper sweep` and `hopper continue`
-compute: the same rows and numbers (to the CSV's 15 printed digits, the JSON's to 1e-12), the
-same sweep fingerprint, and the same verdict on bad input (CLI exit 2 <=> ValueError)."""
-
-import csv
-import json
-import math
-import os
+"""hopper.sweep, hopper.continuation and hopper.compare compute what `hopper sweep`,
+`hopper continue` and `hopper compare` compute: the same rows and numbers (to the CSV's 15
+printed digits, the JSON's to 1e-12), the same sweep fingerprint, and the same verdict on bad
+input (CLI exit 2 <=> ValueError)."""
 
 import numpy as np
 import pytest
 
 import hopper
-from conftest import CliError, assert_same, cli_error, run_cli
+from conftest import assert_same, cli_error, read_csv, run_cli
 
 SYSTEM = ["--fl", "constant", "--fv", "linear"]
 GRID = "Fmax=2000:3000:5"
@@ -20,11 +16,6 @@ GRID = "Fmax=2000:3000:5"
 @pytest.fixture(scope="module")
 def constant_linear():
     return hopper.System("constant", "linear")
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def assert_table_matches_csv(table, rows, columns):

@@ -23,11 +23,7 @@ std::pair<int, int> parse_basin_grid(const std::string& s, bool one_d) {
 
 BasinOptions BasinRequest::options() const {
   BasinOptions o;
-  try {
-    o.plane = parse_basin_plane(plane);
-  } catch (const InputError& e) {
-    throw InputError("plane", e.what());
-  }
+  o.plane = with_field("plane", [&] { return parse_basin_plane(plane); });
   const bool one_d = o.plane == BasinPlane::y;
   const auto [nx, ny] = parse_basin_grid(grid, one_d);
   if (one_d && ny != 1)

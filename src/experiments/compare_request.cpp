@@ -15,16 +15,6 @@ namespace {
 
 bool is_lim_key(const std::string& k) { return k.rfind("LIM", 0) == 0; }
 
-/// Runs `f`, naming `field` in an InputError it throws.
-template <class F>
-void in_field(const char* field, F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    throw InputError(field, e.what());
-  }
-}
-
 bool selected(const std::vector<std::string>& systems, const std::string& name) {
   return systems.empty() || std::find(systems.begin(), systems.end(), name) != systems.end();
 }
@@ -32,7 +22,7 @@ bool selected(const std::vector<std::string>& systems, const std::string& name) 
 std::vector<std::string> shown_keys(const CompareRequest& r) {
   std::vector<std::string> keys = r.only;
   for (const auto& k : keys) {
-    in_field("only", [&] { check_comparison_key(k); });
+    with_field("only", [&] { check_comparison_key(k); });
     if (!r.lim && is_lim_key(k))
       throw InputError("only", "names " + k + ", which a run without LIM does not compute");
   }
@@ -68,7 +58,7 @@ ComparePlan plan_comparison(const CompareRequest& r) {
   o.ascending = r.ascending;
   o.rank_across = r.rank_across;
   o.systems = r.systems;
-  for (const auto& name : o.systems) in_field("systems", [&] { check_paper_system(name); });
+  for (const auto& name : o.systems) with_field("systems", [&] { check_paper_system(name); });
   o.asymmetric = r.asymmetric;
   if (!r.asymmetric) o.other_baselines = std::vector<BaselineKind>{};
   if (!r.controllers.empty()) {
@@ -76,7 +66,7 @@ ComparePlan plan_comparison(const CompareRequest& r) {
       throw InputError("controllers",
                        "a controller selection and the symmetric controllers alone exclude each "
                        "other");
-    in_field("controllers", [&] { select_controllers(o, r.controllers); });
+    with_field("controllers", [&] { select_controllers(o, r.controllers); });
   }
   o.activations_dir = find_data_dir(DataKind::activations, r.activations_dir);
   o.regenerate_missing = r.regenerate;
@@ -89,7 +79,7 @@ ComparePlan plan_comparison(const CompareRequest& r) {
   o.scoring.lim.seed = r.seed;
   if (r.threads < 0) throw InputError("threads", "must be >= 0");
   o.threads = r.threads;
-  in_field("rank_by", [&] { check_comparison_key(o.rank_by); });
+  with_field("rank_by", [&] { check_comparison_key(o.rank_by); });
   if (!r.lim && is_lim_key(o.rank_by))
     throw InputError("rank_by",
                      "ranking by " + o.rank_by + " needs the LIMs, which a run without LIM skips");
@@ -107,12 +97,12 @@ ComparePlan plan_comparison(const CompareRequest& r) {
         on.fl = parse_force_length(name.substr(0, name.find('-')));
         on.fv = parse_force_velocity(name.substr(name.find('-') + 1));
         on.parameters = o.parameters;
-        in_field("profiles", [&] { o.extra.push_back(controller_from_file(path, {}, on)); });
+        with_field("profiles", [&] { o.extra.push_back(controller_from_file(path, {}, on)); });
       }
       continue;
     }
-    Controller c;
-    in_field("profiles", [&] { c = controller_from_file(path, r.overrides, SystemSpec{}); });
+    Controller c = with_field(
+        "profiles", [&] { return controller_from_file(path, r.overrides, SystemSpec{}); });
     const std::string recorded = c.model->name();
     if (!selected(o.systems, recorded))
       throw InputError("profiles", quote_input(path) + " records the system " + recorded +
@@ -154,15 +144,8 @@ nlohmann::json ComparePlan::to_json() const {
           {"activations_dir", o.activations_dir}};
 }
 
-nlohmann::json CompareReport::to_json() const {
+nlohmann::json compare_report(const ComparePlan& plan, const Comparison& result) {
   return {{"options", plan.to_json()}, {"controllers", comparison_json(result, plan.keys)}};
-}
-
-CompareReport run_compare(const CompareRequest& request) {
-  CompareReport report;
-  report.plan = plan_comparison(request);
-  report.result = run_comparison(report.plan.options);
-  return report;
 }
 
 }  // namespace hopper

@@ -12,12 +12,7 @@ namespace hopper {
 ContinuationOptions continuation_options(const ContinuationRequest& request, const Controller& c) {
   ContinuationOptions o;
   o.parameter = request.vary;
-  double base = 0;
-  try {
-    base = c.system.parameters.get(request.vary);
-  } catch (const InputError& e) {
-    throw InputError("vary", e.what());
-  }
+  const double base = with_field("vary", [&] { return c.system.parameters.get(request.vary); });
   // Default range: half to one and a half times the base value (either sign).
   o.from = request.from.value_or(std::min(0.5 * base, 1.5 * base));
   o.to = request.to.value_or(std::max(0.5 * base, 1.5 * base));
@@ -63,10 +58,10 @@ ContinuationOptions continuation_options(const ContinuationRequest& request, con
   return o;
 }
 
-ContinuationReport run_continuation(const Controller& c, const ContinuationRequest& request) {
+ContinuationReport run_continuation(const Controller& c, const ContinuationOptions& options) {
   ContinuationReport report;
-  report.options = continuation_options(request, c);
-  report.base_value = c.system.parameters.get(request.vary);
+  report.options = options;
+  report.base_value = c.system.parameters.get(options.parameter);
   report.controller = c;
   report.result = continue_fixed_points(c.system, *c.activation, c.start_height, report.options);
   return report;

@@ -85,11 +85,7 @@ SweepController parse_sweep_controller(const std::string& s) {
 
 void SweepOptions::set_controller(const std::string& kind, const std::string& profile,
                                   bool redesign) {
-  try {
-    controller = parse_sweep_controller(kind);
-  } catch (const InputError& e) {
-    throw InputError("controller", e.what());
-  }
+  controller = with_field("controller", [&] { return parse_sweep_controller(kind); });
   if (!profile.empty()) {
     if (controller == SweepController::ga)
       throw InputError("profile", "a profile file and the ga controller exclude each other");

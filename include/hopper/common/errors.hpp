@@ -24,6 +24,17 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
+/// Runs `f` (a parser or check of one request field), naming `field` in an InputError it
+/// throws; returns what `f` returns.
+template <class F>
+auto with_field(const char* field, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(field, e.what());
+  }
+}
+
 /// A well-posed computation that did not deliver (no periodic orbit, cannot hop, ...).
 class ComputationError : public std::runtime_error {
  public:

@@ -57,15 +57,8 @@ struct ComparePlan {
 /// asym_ baseline without regenerate is an InputError saying how to create it.
 ComparePlan plan_comparison(const CompareRequest& request);
 
-/// A comparison as run: {"options", "controllers"} (the CLI's --json, without provenance).
-struct CompareReport {
-  ComparePlan plan;
-  Comparison result;
-  nlohmann::json to_json() const;
-};
-
-/// plan_comparison, then run_comparison. An interrupted scoring is reported in the entries'
-/// scores (Termination::interrupted), not thrown.
-CompareReport run_compare(const CompareRequest& request);
+/// A comparison as run (run_comparison(plan.options)): {"options", "controllers"}, the CLI's
+/// --json without its provenance.
+nlohmann::json compare_report(const ComparePlan& plan, const Comparison& result);
 
 }  // namespace hopper

@@ -48,9 +48,9 @@ struct ContinuationReport {
 /// "max_step").
 ContinuationOptions continuation_options(const ContinuationRequest& request, const Controller& c);
 
-/// Continues the orbits of controller `c` (its signal frozen) as the request asks. A
-/// continuation that could not deliver (or was interrupted) is reported in result (its
-/// termination and message), not thrown; bad input throws InputError.
-ContinuationReport run_continuation(const Controller& c, const ContinuationRequest& request);
+/// Continues the orbits of controller `c` (its signal frozen) with the options a request
+/// meant (continuation_options). A continuation that could not deliver (or was interrupted)
+/// is reported in result (its termination and message), not thrown.
+ContinuationReport run_continuation(const Controller& c, const ContinuationOptions& options);
 
 }  // namespace hopper
