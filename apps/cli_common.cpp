@@ -6,9 +6,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/profile_builders.hpp"
 #include "hopper/experiments/scorecard.hpp"
 #include "option_checks.hpp"
 #include "run_record.hpp"
@@ -116,7 +116,7 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
     if (!ctl.y0) return request.resolve();
     return with_option("--y0", [&] { return request.resolve(); });
   }
-  if (sys.given() && !is_csv_path(ctl.activation_file)) {
+  if (sys.given() && profile_file_records_system(ctl.activation_file)) {
     spdlog::warn("using the profile on the system named on the command line");
   }
   // A JSON profile runs on its own system with the options' changes; a CSV (a(t) only) on

@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/reports.hpp"

@@ -24,9 +24,8 @@
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
-#include "hopper/experiments/baselines.hpp"
-#include "hopper/experiments/fronts.hpp"
-#include "hopper/experiments/verdict.hpp"
+#include "hopper/experiments/baselines_request.hpp"
+#include "hopper/experiments/paper_reference.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
@@ -41,23 +40,13 @@ struct BaselineArgs {
   FamilyRequest family;
   std::optional<unsigned> seed;
   std::optional<int> population, generations, islands, threads, nlopt_evals, concurrent;
-  std::string out_dir = "results/activations", screen;
+  std::string out_dir = BaselinesRequest{}.out_dir, screen;
   std::vector<std::string> systems;
   bool robust = false, match_paper = false, no_seeds = false, fronts = false, verdict = false;
-  std::string fronts_dir = "results/fronts";
-  std::string verdict_out = "results/verdict";
+  std::string fronts_dir = BaselinesRequest{}.fronts_dir;
+  std::string verdict_out = BaselinesRequest{}.verdict_out;
   std::optional<int> pareto_population, pareto_generations;
 };
-
-void check_systems(const std::vector<std::string>& systems) {
-  for (const auto& s : systems) {
-    with_option("--systems", [&] {
-      bool known = false;
-      for (const auto& p : paper_table2()) known = known || s == p.name();
-      if (!known) throw InputError("'" + s + "' is not one of the paper's six systems");
-    });
-  }
-}
 
 /// Progress of the per-system GA runs on stderr, one display per system ("<what> <system>"),
 /// none with -q.
@@ -82,179 +71,90 @@ std::function<void(const std::string&, const GaProgress&)> per_system_progress(c
   };
 }
 
-/// --fronts: the P_H-LIM2_verified-W_CE front of each system (fig. 11, the verdict).
-int run_fronts(BaselineArgs& args) {
-  FrontSetOptions set;
-  if (args.seed) set.pareto.seed = *args.seed;
-  if (args.pareto_population) set.pareto.population = *args.pareto_population;
-  if (args.pareto_generations) set.pareto.generations = *args.pareto_generations;
-  if (args.threads) set.pareto.threads = *args.threads;
-  set.pareto.family = args.family.options(option_names);
-  set.pareto.interrupt = interrupt_flag();
-  with_option("--screen-iterations",
-              [&] { set.pareto.screening = parse_screening(args.screen, set.pareto.screening); });
-  with_option("--pareto-population", [&] { set.pareto.validate(); });
-  set.systems = split_keys(args.systems);
-  check_systems(set.systems);
-  ensure_writable_folder(args.fronts_dir);
-  set.out_dir = args.fronts_dir;
-  set.activations_dir = args.out_dir;
-  set.parameters = args.system.resolve().parameters;
-  set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  set.progress = per_system_progress("front");
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<FrontOutcome> fronts = compute_fronts(set);
-  for (const FrontOutcome& f : fronts) throw_if_interrupted(f.result);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json rows = nlohmann::json::array();
-  for (const auto& f : fronts) {
-    rows.push_back({{"system", f.name},
-                    {"profiles", f.result.front.size()},
-                    {"csv", f.csv_path},
-                    {"manifest", f.json_path},
-                    {"evaluations", f.result.evaluations},
-                    {"wall_time_s", f.result.wall_time_s},
-                    {"seeded_with", f.seeds}});
-  }
-  if (global_flags().json) {
-    print_json({{"fronts", rows}, {"wall_time_s", wall}, {"options", set.pareto.to_json()}});
-  } else {
-    for (const auto& f : fronts) {
-      std::printf("%-16s %s -> %s\n", f.name.c_str(), f.result.brief().c_str(), f.csv_path.c_str());
-    }
-    std::printf("wall time %.1f s\n", wall);
-  }
-  return 0;
+/// The request the options make; errors name the options.
+BaselinesRequest baselines_request(const BaselineArgs& args) {
+  BaselinesRequest r;
+  r.task =
+      BaselinesRequest::task_of_flags(args.robust, args.match_paper, args.fronts, args.verdict);
+  r.systems = split_keys(args.systems);
+  r.parameters = args.system.resolve().parameters;
+  r.seed = args.seed;
+  r.population = args.population;
+  r.generations = args.generations;
+  r.islands = args.islands;
+  r.threads = args.threads;
+  r.nlopt_evals = args.nlopt_evals;
+  r.concurrent_systems = args.concurrent;
+  r.pareto_population = args.pareto_population;
+  r.pareto_generations = args.pareto_generations;
+  r.family = args.family;
+  r.screen_iterations = args.screen;
+  r.seed_known = !args.no_seeds;
+  r.out_dir = args.out_dir;
+  r.fronts_dir = args.fronts_dir;
+  r.verdict_out = args.verdict_out;
+  r.name = option_names;
+  r.note = [](const std::string& t) { spdlog::info("{}", t); };
+  r.interrupt = interrupt_flag();
+  return r;
 }
 
-/// The GA flags given (seed, budget, threads, family) over a kind's defaults, and the interrupt.
-void apply_ga_flags(const BaselineArgs& args, GeneticSearchOptions& o) {
-  if (args.seed) o.seed = *args.seed;
-  if (args.population) o.population = *args.population;
-  if (args.generations) o.generations = *args.generations;
-  if (args.islands) o.islands = *args.islands;
-  if (args.threads) o.threads = *args.threads;
-  if (args.nlopt_evals) o.nlopt_max_evaluations = *args.nlopt_evals;
-  o.family = args.family.options(option_names);
-  o.interrupt = interrupt_flag();
+void print_fronts(const BaselinesReport& rep) {
+  for (const auto& f : rep.fronts)
+    std::printf("%-16s %s -> %s\n", f.name.c_str(), f.result.brief().c_str(), f.csv_path.c_str());
+  std::printf("wall time %.1f s\n", rep.wall_time_s);
 }
 
-/// --verdict: is a_S dominated? <out>.json, <out>.md and <out>/dominance_<fl>-<fv>.json.
-int run_verdict(BaselineArgs& args) {
-  VerdictOptions set;
-  apply_ga_flags(args, set.dominance);
-  with_option("--population", [&] { set.dominance.validate(); });
-  set.systems = split_keys(args.systems);
-  check_systems(set.systems);
-  set.activations_dir = args.out_dir;
-  set.fronts_dir = args.fronts_dir;
-  set.out_dir = args.verdict_out;
-  ensure_writable_folder(args.verdict_out);
-  set.parameters = args.system.resolve().parameters;
-  set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  set.progress = per_system_progress("dominance");
-  const std::vector<SystemVerdict> verdicts = compute_verdicts(set);
-  if (set.dominance.interrupt.requested()) throw Interrupted("the verdict was interrupted");
-  const nlohmann::json doc = verdict_json(verdicts, set);
-  write_json_file(args.verdict_out + ".json", doc);
-  AtomicFile md(args.verdict_out + ".md");
-  md.stream() << verdict_markdown(doc);
-  md.commit();
-  if (global_flags().json) {
-    print_json(doc);
-  } else {
-    for (const SystemVerdict& v : verdicts)
-      std::printf("%-16s a_S %s%s\n", v.system.c_str(),
-                  v.a_S_dominated ? "dominated by " : "not dominated",
-                  v.dominated_by ? v.dominated_by->label.c_str() : "");
-    std::printf("verdict in %s.json and %s.md\n", args.verdict_out.c_str(),
-                args.verdict_out.c_str());
+void print_verdict(const BaselinesReport& rep, const std::string& out) {
+  for (const SystemVerdict& v : rep.verdicts)
+    std::printf("%-16s a_S %s%s\n", v.system.c_str(),
+                v.a_S_dominated ? "dominated by " : "not dominated",
+                v.dominated_by ? v.dominated_by->label.c_str() : "");
+  std::printf("verdict in %s.json and %s.md\n", out.c_str(), out.c_str());
+}
+
+void print_baselines(const BaselinesReport& rep, const std::string& out_dir) {
+  const GeneticSearchOptions& o = rep.ga;
+  std::printf("%s baselines (GA seed %u, %d island(s) x %d x %d generations, %s family)\n",
+              rep.task.c_str(), o.seed, o.islands, o.population, o.generations,
+              to_string(o.family.family).c_str());
+  std::printf("%-16s %-7s %8s %7s %7s %7s %7s %8s %7s %7s %7s %6s\n", "f_l-f_v", "", "y_max",
+              "f[Hz]", "mu", "C_EL", "W_CE[J]", "P_H", "P_W", "LIM2", "TV_a", "bars");
+  for (const BaselineOutcome& b : rep.baselines) {
+    const MeasureValues& v = b.result.final.values;
+    auto get = [&](const char* k) { return v.count(k) ? v.at(k) : std::nan(""); };
+    const PaperColumn p = paper_system(b.system.fl, b.system.fv)->asymmetric;
+    std::printf("%-16s %-7s %8.4f %7.3f %7.3f %7.3f %7.1f %8.4f %7.3f %7.4f %7.3f %6s%s\n",
+                b.name.c_str(), rep.task.c_str(), get("y_max"), get("frequency"), get("floquet"),
+                get("C_EL"), get("W_CE"), get("P_H"), get("P_W"), get("LIM2"), get("TV_a"),
+                b.kind == BaselineKind::asym ? "-" : (b.check.ok ? "met" : "MISSED"),
+                b.result.ok() ? "" : "  (FAILED)");
+    std::printf("%-16s %-7s %8.3f %7.2f %7.2f %7.3f %7.0f %8.3f %7.3f %7.4f\n", "", "paper",
+                p.y_max, p.frequency, p.floquet, p.C_EL, p.W_CE, p.P_H, p.P_W, p.LIM2);
   }
-  return 0;
+  std::printf("profiles in %s/%s_<fl>-<fv>.json; wall time %.1f s\n", out_dir.c_str(),
+              rep.task.c_str(), rep.wall_time_s);
 }
 
 int run_baselines(BaselineArgs& args) {
-  if (args.robust + args.match_paper + args.fronts + args.verdict > 1) {
-    throw InputError("--robust, --match-paper, --fronts and --verdict exclude each other");
-  }
-  if (args.fronts) return run_fronts(args);
-  if (args.verdict) return run_verdict(args);
-  const BaselineKind kind = args.robust        ? BaselineKind::robust
-                            : args.match_paper ? BaselineKind::paper
-                                               : BaselineKind::asym;
-  GeneticSearchOptions o = baseline_budget(kind);
-  apply_ga_flags(args, o);
-  with_option("--screen-iterations",
-              [&] { o.screening = parse_screening(args.screen, o.screening); });
-  o.validate();
-  BaselineSetOptions set;
-  set.systems = split_keys(args.systems);
-  check_systems(set.systems);
-  struct stat st {};
-  if (stat(args.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
-      access(args.out_dir.c_str(), W_OK) != 0) {
-    throw InputError("--out-dir: " + quote_input(args.out_dir) + " is not a writable folder");
-  }
-  set.parameters = args.system.resolve().parameters;
-  set.ga = o;
-  set.kind = kind;
-  set.out_dir = args.out_dir;
-  set.seed_known = !args.no_seeds;
-  if (args.concurrent) set.concurrent_systems = *args.concurrent;
-  set.note = [](const std::string& t) { spdlog::info("{}", t); };
-  set.progress = per_system_progress("baseline");
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<BaselineOutcome> results = regenerate_baselines(set);
-  for (const BaselineOutcome& b : results) throw_if_interrupted(b.result);
-  nlohmann::json rows = nlohmann::json::array();
-  std::vector<std::string> failures;
-  for (const BaselineOutcome& b : results) {
-    nlohmann::json row = to_json(b.result, false);
-    row["system"] = b.name;
-    row["kind"] = to_string(b.kind);
-    row["meets_bars"] = b.check.ok;
-    row["check"] = b.check.table;
-    row["seeded_with"] = b.seeds;
-    if (b.path.empty()) {
-      failures.push_back(b.name + ": " + b.result.message);
-    } else {
-      row["profile"] = b.path;
-    }
-    rows.push_back(row);
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  if (global_flags().json) {
-    print_json({{"systems", rows},
-                {"kind", to_string(kind)},
-                {"wall_time_s", wall},
-                {"options", o.to_json()},
-                {"out_dir", args.out_dir},
-                {"ok", failures.empty()}});
-  } else {
-    std::printf("%s baselines (GA seed %u, %d island(s) x %d x %d generations, %s family)\n",
-                to_string(kind).c_str(), o.seed, o.islands, o.population, o.generations,
-                to_string(o.family.family).c_str());
-    std::printf("%-16s %-7s %8s %7s %7s %7s %7s %8s %7s %7s %7s %6s\n", "f_l-f_v", "", "y_max",
-                "f[Hz]", "mu", "C_EL", "W_CE[J]", "P_H", "P_W", "LIM2", "TV_a", "bars");
-    for (const BaselineOutcome& b : results) {
-      const MeasureValues& v = b.result.final.values;
-      auto get = [&](const char* k) { return v.count(k) ? v.at(k) : std::nan(""); };
-      const PaperColumn p = paper_system(b.system.fl, b.system.fv)->asymmetric;
-      std::printf("%-16s %-7s %8.4f %7.3f %7.3f %7.3f %7.1f %8.4f %7.3f %7.4f %7.3f %6s%s\n",
-                  b.name.c_str(), to_string(kind).c_str(), get("y_max"), get("frequency"),
-                  get("floquet"), get("C_EL"), get("W_CE"), get("P_H"), get("P_W"), get("LIM2"),
-                  get("TV_a"), kind == BaselineKind::asym ? "-" : (b.check.ok ? "met" : "MISSED"),
-                  b.result.ok() ? "" : "  (FAILED)");
-      std::printf("%-16s %-7s %8.3f %7.2f %7.2f %7.3f %7.0f %8.3f %7.3f %7.4f\n", "", "paper",
-                  p.y_max, p.frequency, p.floquet, p.C_EL, p.W_CE, p.P_H, p.P_W, p.LIM2);
-    }
-    std::printf("profiles in %s/%s_<fl>-<fv>.json; wall time %.1f s\n", args.out_dir.c_str(),
-                to_string(kind).c_str(), wall);
-  }
-  if (!failures.empty()) {
+  BaselinesRequest request = baselines_request(args);
+  const char* what = request.task == "fronts"    ? "front"
+                     : request.task == "verdict" ? "dominance"
+                                                 : "baseline";
+  request.progress = per_system_progress(what);
+  const BaselinesReport rep = run_baselines(request);
+  if (rep.interrupted) throw Interrupted("the " + std::string(what) + " searches were interrupted");
+  if (global_flags().json)
+    print_json(rep.json);
+  else if (rep.task == "fronts")
+    print_fronts(rep);
+  else if (rep.task == "verdict")
+    print_verdict(rep, args.verdict_out);
+  else
+    print_baselines(rep, args.out_dir);
+  if (!rep.failures.empty()) {
     std::string all;
-    for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
+    for (const auto& f : rep.failures) all += (all.empty() ? "" : "; ") + f;
     throw ComputationError("baselines without a feasible champion: " + all);
   }
   return 0;

@@ -8,7 +8,6 @@
 
 #include "cli_common.hpp"
 #include "distribution.hpp"
-#include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/basin_request.hpp"

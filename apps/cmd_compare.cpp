@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"

@@ -11,12 +11,13 @@
 #include "cli_common.hpp"
 #include "distribution.hpp"
 #include "gnuplot_render.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/common/quantities.hpp"
 #include "hopper/experiments/continuation_request.hpp"
-#include "hopper/model/parameter_units.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "search_commands.hpp"
@@ -99,7 +100,8 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
   const std::string data = "'" + name + "_branches.csv'", marks = "'" + name + "_points.csv'";
   std::ostringstream b;
   b << "set multiplot layout 2,1 title '" << title << "' noenhanced\nset grid\n"
-    << "set xlabel '" << r.parameter << " " << parameter_unit(r.parameter)
+    << "set xlabel '" << r.parameter << " "
+    << "[" << quantity_unit(r.parameter).value_or("?") << "]"
     << "' noenhanced\nset ylabel 'y* [m]'\n"
     << "plot " << data
     << " using 3:($7==1?$4:1/0) with lines lw 2 lc rgb '#1f77b4' title 'stable', " << data

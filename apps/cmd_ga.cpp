@@ -13,8 +13,6 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/search_request.hpp"
-#include "hopper/optim/genetic_search.hpp"
-#include "hopper/optim/pareto_search.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"

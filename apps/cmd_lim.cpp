@@ -5,11 +5,9 @@
 #include <cstdio>
 
 #include "cli_common.hpp"
-#include "hopper/analysis/lim.hpp"
-#include "hopper/analysis/periodic_orbit.hpp"
-#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/lim_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress_line.hpp"
@@ -21,46 +19,30 @@ namespace {
 struct LimArgs {
   SystemOptions system;
   ControllerOptions controller;
-  int dim = 1;
+  int dim = LimRequest{}.dimension;
   int iterations = 0;
-  int cells = 701;
-  std::uint64_t seed = 1;
-  std::string scheme = "bisection";
+  int cells = LimRequest{}.cells;
+  std::uint64_t seed = LimRequest{}.seed;
+  std::string scheme = LimRequest{}.scheme;
   std::string history;
-  std::string method = "dynin";
-  double resolution = 1e-4;
-  int min_depth = VerifiedLimOptions{}.min_depth;
+  std::string method = to_string(LimRequest{}.method);
+  double resolution = LimRequest{}.resolution;
+  int min_depth = LimRequest{}.min_depth;
   CLI::Option* iterations_opt = nullptr;
 };
 
-/// The controller's periodic orbit; a warning (not an error) when it is not a stable one.
-FixedPoint stable_orbit_or_warn(const Controller& c) {
-  const FixedPoint fp = controller_orbit(c);
-  if (!(std::abs(fp.slope) < 1))
-    spdlog::warn(
-        "the periodic orbit at y* = {:.6f} m has |P'| = {:.3f} >= 1: not a stable fixed point",
-        fp.y, std::abs(fp.slope));
-  return fp;
-}
-
 // --method verified: the branch and bound over the first-apex map (verified_lim.hpp).
-int run_verified_lim(const LimArgs& args, const LimOptions& lim) {
-  VerifiedLimOptions opt;
-  opt.lim = lim;
-  opt.resolution = {args.resolution, args.resolution, args.resolution};
-  opt.min_depth = args.min_depth;
-  opt.validate();
-  const Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = stable_orbit_or_warn(c);
-  const VerifiedLimResult r = compute_verified_lim(*c.model, *c.activation, fp.y, opt);
+int print_verified_lim(const Controller& c, const LimRun& run, double resolution) {
+  const VerifiedLimResult& r = run.verified;
   if (r.termination == Termination::interrupted) throw_if_interrupted(r);
   if (r.termination == Termination::failure) throw ComputationError(r.message);
   if (!r.ok()) spdlog::warn("{}", r.message);
-  const std::string key = "LIM" + std::to_string(args.dim) + "_verified";
+  const std::string key = run.key();
   if (global_flags().json) {
-    print_json(verified_lim_report(c, fp, r));
+    print_json(run.report);
     return r.ok() ? 0 : 1;
   }
+  const FixedPoint& fp = run.orbit;
   std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
   if (r.limited_by_box)
     std::printf("  %s  >= %.5f (the box: every start within it converges)\n", key.c_str(), r.lim);
@@ -77,52 +59,27 @@ int run_verified_lim(const LimArgs& args, const LimOptions& lim) {
                     ? (", first apex " + std::to_string(r.witness.first_apex) + " m").c_str()
                     : "");
   std::printf("  %ld first hops sampled, %ld apex returns, resolution %.1e\n", r.samples,
-              r.apex_returns, args.resolution);
+              r.apex_returns, resolution);
   return r.ok() ? 0 : 1;
 }
 
-int run_lim(const LimArgs& args) {
-  LimOptions opt;
-  opt.dimension = args.dim;
-  opt.cells = args.cells;
-  if (args.iterations_opt->count() > 0) opt.iterations = args.iterations;
-  opt.seed = args.seed;
-  opt.interrupt = interrupt_flag();
-  opt.scheme = with_option("--scheme", [&] { return parse_lim_scheme(args.scheme); });
-  opt.validate();  // before the (slower) controller design
-  check_output_option("--history", args.history);
-  if (args.method == "verified") {
-    if (!args.history.empty()) throw InputError("--history needs --method dynin");
-    return run_verified_lim(args, opt);
-  }
-
-  const Controller c = resolve_controller(args.system, args.controller);
-  const FixedPoint fp = stable_orbit_or_warn(c);
-
-  const int total = opt.effective_iterations();
-  ThrottledProgress progress("LIM" + std::to_string(args.dim) + " trajectories",
-                             !global_flags().quiet);
-  opt.progress = [&](const LimIteration& it, int n) {
-    char r[32];
-    std::snprintf(r, sizeof r, "R = %.5f", it.R);
-    progress.update(static_cast<std::size_t>(it.iteration), static_cast<std::size_t>(n), r);
-  };
-  spdlog::debug("LIM{} of {} at y* = {:.6f} m, {} iterations", args.dim, c.label, fp.y, total);
-  const LimResult r = compute_lim(*c.model, *c.activation, fp.y, opt);
+int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& history) {
+  const LimResult& r = run.dynin;
   throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(r.message);
-  if (!args.history.empty()) {
-    r.write_history_csv(args.history);
-    spdlog::info("LIM history written to {}", args.history);
+  nlohmann::json result = run.report;
+  if (!history.empty()) {
+    r.write_history_csv(history);
+    spdlog::info("LIM history written to {}", history);
+    result["history"] = history;
   }
-  const std::string key = "LIM" + std::to_string(args.dim);
-  nlohmann::json result = lim_report(c, fp, opt, r);
-  if (!args.history.empty()) result["history"] = args.history;
   if (global_flags().json) {
     print_json(result);
     return 0;
   }
-  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
+  const std::string key = run.key();
+  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(),
+              run.orbit.y);
   std::printf("  %s       %.5f\n", key.c_str(), r.lim);
   std::printf("  trajectories %d (%d converging), %ld apex returns\n", r.trajectories,
               r.converging_trajectories, r.apex_returns);
@@ -132,6 +89,39 @@ int run_lim(const LimArgs& args) {
   else
     std::printf("  no diverging trajectory: LIM = distance to the box boundary\n");
   return 0;
+}
+
+int run_lim(const LimArgs& args) {
+  LimRequest request;
+  request.method = parse_lim_method(args.method);
+  request.dimension = args.dim;
+  request.cells = args.cells;
+  if (args.iterations_opt->count() > 0) request.iterations = args.iterations;
+  request.seed = args.seed;
+  request.scheme = args.scheme;
+  request.resolution = args.resolution;
+  request.min_depth = args.min_depth;
+  request.history = !args.history.empty();
+  check_output_option("--history", args.history);
+  request.check();  // before the (slower) controller design
+  const Controller c = resolve_controller(args.system, args.controller);
+
+  ThrottledProgress progress("LIM" + std::to_string(args.dim) + " trajectories",
+                             !global_flags().quiet);
+  LimHooks hooks;
+  hooks.interrupt = interrupt_flag();
+  if (request.method == LimMethod::dynin) {
+    hooks.progress = [&](const LimIteration& it, int n) {
+      char r[32];
+      std::snprintf(r, sizeof r, "R = %.5f", it.R);
+      progress.update(static_cast<std::size_t>(it.iteration), static_cast<std::size_t>(n), r);
+    };
+  }
+  spdlog::debug("LIM{} ({}) of {}", args.dim, args.method, c.label);
+  const LimRun run = run_lim(c, request, hooks);
+  if (run.orbit_warning) spdlog::warn("{}", *run.orbit_warning);
+  return request.method == LimMethod::verified ? print_verified_lim(c, run, args.resolution)
+                                               : print_dynin_lim(c, run, args.history);
 }
 
 const CommandRegistrar register_lim(

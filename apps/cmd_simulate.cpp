@@ -16,7 +16,6 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/simulate_request.hpp"
-#include "hopper/model/simulator.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "stop_signals.hpp"

@@ -11,7 +11,6 @@
 
 #include "cli_common.hpp"
 #include "distribution.hpp"
-#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"

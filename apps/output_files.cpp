@@ -14,14 +14,6 @@
 
 namespace hopper::cli {
 
-void ensure_writable_folder(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
-    throw InputError("output folder " + quote_input(dir) + " cannot be created or is not writable");
-  }
-}
-
 void ensure_output_folder(const std::string& flag, const std::string& dir) {
   try {
     ensure_writable_folder(dir);

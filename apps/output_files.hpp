@@ -6,9 +6,6 @@
 
 namespace hopper::cli {
 
-/// Creates `dir` (and parents) if needed and checks it is writable; throws InputError.
-void ensure_writable_folder(const std::string& dir);
-
 /// ensure_writable_folder for the option `flag` (InputError "<flag>: ..."). Output folders
 /// are created before the work starts (only files are never created early): a folder the
 /// process cannot create or write to is then found before any computation.

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "hopper/activation/profile_io.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/provenance.hpp"
 #include "hopper/version.hpp"
 #include "output_files.hpp"
 

@@ -55,8 +55,12 @@ if(HOPPER_PYTHON_FOR_SCRIPTS)
            COMMAND ${HOPPER_PYTHON_FOR_SCRIPTS} ${CMAKE_SOURCE_DIR}/scripts/update_readme.py --check)
 endif()
 
-# Library layers include only layers below them (no include cycle between src/ folders).
+# Library layers include only layers below them (no include cycle between src/ folders), and
+# the front ends only the request layer (experiments/, common/); the self-test shows on a copy
+# of the tree that the check fails on a front end including model/ or analysis/.
 add_test(NAME layers.include_only_lower_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh)
+add_test(NAME layers.check_catches_a_front_end_reaching_past_requests
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers_selftest.sh)
 
 # The SLURM job-array workflow of examples/slurm/ on a throwaway one-node cluster on localhost
 # (scripts/slurm_test.sh): an array of 4 shards and a merge job that depends on it, compared

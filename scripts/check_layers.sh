@@ -2,7 +2,8 @@
 # Fails if a library header or source includes a layer it may not see (docs/architecture.md,
 # "Layers": model <- {activation, analysis} <- optim <- experiments; common/ is part of the
 # model layer, and analysis sees only model). Checks public headers, sources and private
-# headers of every layer, sub-folders included (src/experiments/mpi).
+# headers of every layer, sub-folders included (src/experiments/mpi), and the front ends (apps/,
+# python/src/), which see only the request layer: experiments/ and common/.
 set -u
 cd "$(dirname "$0")/.."
 # The layers each layer may include (itself included).
@@ -13,13 +14,17 @@ allowed() {
     analysis) echo "common model analysis" ;;
     optim) echo "common model activation analysis optim" ;;
     experiments) echo "common model activation analysis optim experiments" ;;
+    frontend) echo "common experiments" ;;
     *) echo "" ;;
   esac
 }
 bad=0
-files=$(find include/hopper src -name '*.hpp' -o -name '*.cpp' | sort)
+files=$(find include/hopper src apps python/src -name '*.hpp' -o -name '*.cpp' | sort)
 for f in $files; do
-  layer=$(echo "$f" | sed -E 's@^(include/hopper|src)/([a-z_]+)/.*@\2@')
+  case $f in
+    apps/* | python/src/*) layer=frontend ;;
+    *) layer=$(echo "$f" | sed -E 's@^(include/hopper|src)/([a-z_]+)/.*@\2@') ;;
+  esac
   ok=$(allowed "$layer")
   if [ -z "$ok" ]; then
     echo "layering: $f is in no layer ($layer)"
@@ -36,5 +41,6 @@ for f in $files; do
     esac
   done
 done
-[ $bad -eq 0 ] && echo "layers point one way: model <- {activation, analysis} <- optim <- experiments"
+[ $bad -eq 0 ] &&
+  echo "layers point one way: model <- {activation, analysis} <- optim <- experiments <- front ends"
 exit $bad

@@ -219,6 +219,36 @@ def apex_map(system: Any, profile: Any = ..., y: Any = ..., y0: Optional[float] 
       hopper.apex_map(s, y=[1.05, 1.10])
     """
 
+def baselines(task: str = ..., *, systems: Any = ..., parameters: Any = ..., seed: Optional[int] = ..., population: Optional[int] = ..., generations: Optional[int] = ..., islands: Optional[int] = ..., threads: Optional[int] = ..., nlopt_evals: Optional[int] = ..., concurrent_systems: Optional[int] = ..., pareto_population: Optional[int] = ..., pareto_generations: Optional[int] = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., screen_iterations: Any = ..., seeds: bool = ..., out_dir: Any = ..., fronts_dir: Any = ..., verdict_out: Any = ..., progress: Any = ...) -> Dict[str, Any]:
+    """Regenerates baseline controllers of the paper's six systems with the GA and writes them as
+    <out_dir>/<task>_<fl>-<fv>.json with full provenance, as `hopper baselines --json`: the
+    asymmetric a_H under P_H alone ("asym"), the robust a_H ("robust": max LIM2_verified at the
+    paper's P_H, TV_a <= 2.2), the closest regeneration of the paper's asymmetric controllers
+    ("paper"); or "fronts" (the P_H - LIM2_verified - W_CE front of each system into fronts_dir)
+    or "verdict" (is a_S dominated? verdict_out.json, .md and verdict_out/). Bad input raises
+    hopper.InputError (a ValueError) before any work; a system without a feasible champion raises
+    hopper.ComputationError (the CLI's exit status 1) after the others are written.
+    
+    Parameters (keywords; None keeps the task's committed value, as the CLI's unset options)
+      task        : asym | robust | paper | fronts | verdict
+      systems     : "fl-fv" names (str or list), e.g. "hill-hill"; None: all six
+      parameters  : Table 1 overrides for all six systems, {name: value}
+      seed, population, generations, islands, threads, nlopt_evals, concurrent_systems (1-6),
+      pareto_population, pareto_generations (fronts): the GA's settings
+      family, nodes, window [s], interpolation, extension, pulses, tau_act [s], tau_deact [s]:
+                    the profile family, as ga()
+      screen_iterations : LIM1,LIM2,LIM3 screening trajectories ("A,B,C" or a list)
+      seeds       : robust/paper: seed with a_S and the asym_ file
+      out_dir     : folder of the baseline files (must exist; also read by fronts and verdict)
+      fronts_dir, verdict_out : where fronts and the verdict are written
+      progress    : None or f(dict) per generation, with "system" and the ga() progress keys
+    
+    Returns the CLI's --json document as a dict: "systems" (one row per system: its measures,
+    nodes, meets_bars, check, seeded_with, profile path), "kind", "wall_time_s", "options",
+    "out_dir", "ok"; for fronts "fronts" rows; for the verdict the verdict document.
+    Ctrl-C stops the searches (KeyboardInterrupt) once the library polls it.
+    """
+
 def basin(system: Any, profile: Any = ..., plane: str = ..., grid: Any = ..., y_range: Any = ..., v_range: Any = ..., threads: int = ..., hops: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
     """Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
     the largest converging circle around the fixed point, as `hopper basin --json --out b.csv`.
@@ -500,7 +530,7 @@ def tabulated(t: Any, a: Any, interpolation: str = ..., extension: str = ...) ->
     [t[0], t[-1]]: "hold" | "periodic". Violations raise ValueError naming the point.
     """
 
-def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
+def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
     """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
     around the fixed point whose every start converges, no failing set wider than `resolution`
     missed, with a witness; as `hopper lim --method verified --json`.
@@ -509,6 +539,8 @@ def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: fl
       system, profile, y0 : as for analyze
       dim        : 1 (y), 2 (y, t_a) or 3 (y, t_a, ydot)
       resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-6, 0.1]
+      min_depth  : boxes larger than the region / 2^min_depth are never certified from their
+                   samples' hull (fewer: faster, coarser hulls), in [0, 12]
     
     Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
     R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,

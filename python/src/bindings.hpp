@@ -17,9 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "hopper/activation/profile_io.hpp"
 #include "hopper/experiments/controller.hpp"
-#include "hopper/model/activation.hpp"
+#include "hopper/experiments/search_request.hpp"
 
 namespace hopper::python {
 
@@ -76,6 +75,10 @@ std::uint64_t seed_value(const py::int_& seed, const char* what);
 /// (0, 1000] m; against l0 once the system is known.
 void check_height(const std::optional<double>& h, const char* what);
 void check_callable(const py::object& f, const char* what);  ///< callable or None
+/// Table 1 overrides from a dict {name: value} (None: none), as the CLI's --param options.
+SystemOverrides parameter_overrides(const py::object& parameters);
+/// A GA progress report as the dict the progress callables receive.
+py::dict ga_progress_dict(const GaProgress& p);
 
 // ---- search keywords (ga, pareto, Problem) as the CLI's texts ---------------------------
 /// A str, or a list of str (the CLI's repeatable option).
@@ -152,7 +155,8 @@ bool attach_interrupt(Options& options, const CallState& state) {
 
 void bind_types(py::module_& m);
 void bind_commands(py::module_& m);
-void bind_studies(py::module_& m);
-void bind_problem(py::module_& m);  ///< hopper.Problem  ///< sweep, continuation
+void bind_studies(py::module_& m);    ///< sweep, continuation, compare
+void bind_problem(py::module_& m);    ///< hopper.Problem
+void bind_baselines(py::module_& m);  ///< baselines
 
 }  // namespace hopper::python

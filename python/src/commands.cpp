@@ -6,21 +6,17 @@
 #include <limits>
 
 #include "bindings.hpp"
-#include "hopper/analysis/lim.hpp"
-#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/basin_request.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/input_ranges.hpp"
+#include "hopper/experiments/lim_request.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/experiments/return_map_request.hpp"
 #include "hopper/experiments/search_request.hpp"
 #include "hopper/experiments/simulate_request.hpp"
-#include "hopper/model/simulator.hpp"
-#include "hopper/optim/genetic_search.hpp"
-#include "hopper/optim/pareto_search.hpp"
 
 namespace hopper::python {
 
@@ -204,44 +200,41 @@ py::dict simulate(const py::object& system, const py::object& profile, int hops,
 
 // ---- lim -------------------------------------------------------------------------------
 
+/// Runs a LIM request on the controller of (system, profile, y0), the GIL released; the orbit
+/// warning becomes a RuntimeWarning.
+LimRun lim_run(const py::object& system, const py::object& profile, std::optional<double> y0,
+               const LimRequest& request, LimHooks hooks, CallState& state) {
+  request.check();  // before the (slower) controller design, as the CLI
+  const ControllerRequest req = controller_request(system, profile, y0);
+  attach_interrupt(hooks, state);
+  LimRun run;
+  run_released(state, [&] { run = run_lim(req.resolve(), request, hooks); });
+  if (run.orbit_warning && PyErr_WarnEx(PyExc_RuntimeWarning, run.orbit_warning->c_str(), 1) < 0)
+    throw py::error_already_set();
+  return run;
+}
+
 py::dict lim(const py::object& system, const py::object& profile, int dim, const py::int_& seed,
              std::optional<int> iterations, int cells, const std::string& scheme,
              std::optional<double> y0, const py::object& progress) {
   check_callable(progress, "progress");
-  LimOptions opt;
-  opt.dimension = dim;
-  opt.cells = cells;
-  if (iterations) {
-    if (*iterations <= 0)
-      throw InputError("iterations must be positive (got " + std::to_string(*iterations) + ")");
-    opt.iterations = *iterations;
-  }
-  opt.seed = seed_value(seed, "seed");
-  opt.scheme = parse_lim_scheme(scheme);
-  opt.validate();  // before the (slower) controller design, as the CLI
-  const ControllerRequest req = controller_request(system, profile, y0);
+  LimRequest request;
+  request.dimension = dim;
+  request.cells = cells;
+  request.iterations = iterations;
+  request.seed = seed_value(seed, "seed");
+  request.scheme = scheme;
   CallState state;
-  attach_interrupt(opt, state);
+  LimHooks hooks;
   const auto report = python_callback<LimIteration>(progress, state, [](const LimIteration& it) {
     return py::dict("iteration"_a = it.iteration, "R"_a = it.R, "fate"_a = to_string(it.fate),
                     "samples"_a = it.samples);
   });
-  if (report) opt.progress = [report](const LimIteration& it, int) { report(it); };
-  Controller c;
-  FixedPoint fp;
-  LimResult r;
-  run_released(state, [&] {
-    c = req.resolve();
-    fp = controller_orbit(c);
-    r = compute_lim(*c.model, *c.activation, fp.y, opt);
-  });
+  if (report) hooks.progress = [report](const LimIteration& it, int) { report(it); };
+  const LimRun run = lim_run(system, profile, y0, request, hooks, state);
+  const LimResult& r = run.dynin;
   if (!r.ok()) throw ComputationError(r.message);
-  if (!(std::abs(fp.slope) < 1)) {
-    const std::string w = "the periodic orbit at y* = " + std::to_string(fp.y) +
-                          " m has |P'| >= 1: not a stable fixed point";
-    if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) < 0) throw py::error_already_set();
-  }
-  py::dict d = result_dict(lim_report(c, fp, opt, r));
+  py::dict d = result_dict(run.report);
   const std::size_t n = r.history.size();
   std::vector<long long> iteration(n), samples(n);
   std::vector<double> R(n), y(n), ta(n), ydot(n);
@@ -264,25 +257,18 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
 }
 
 py::dict verified_lim(const py::object& system, const py::object& profile, int dim,
-                      double resolution, std::optional<double> y0) {
-  VerifiedLimOptions opt;
-  opt.lim.dimension = dim;
-  opt.resolution = {resolution, resolution, resolution};
-  opt.validate();  // before the (slower) controller design, as the CLI
-  const ControllerRequest req = controller_request(system, profile, y0);
+                      double resolution, int min_depth, std::optional<double> y0) {
+  LimRequest request;
+  request.method = LimMethod::verified;
+  request.dimension = dim;
+  request.resolution = resolution;
+  request.min_depth = min_depth;
   CallState state;
-  attach_interrupt(opt.lim, state);
-  Controller c;
-  FixedPoint fp;
-  VerifiedLimResult r;
-  run_released(state, [&] {
-    c = req.resolve();
-    fp = controller_orbit(c);
-    r = compute_verified_lim(*c.model, *c.activation, fp.y, opt);
-  });
+  const LimRun run = lim_run(system, profile, y0, request, {}, state);
+  const VerifiedLimResult& r = run.verified;
   if (r.termination == Termination::failure) throw ComputationError(r.message);
   if (!r.ok()) throw ComputationError(r.brief());
-  return result_dict(verified_lim_report(c, fp, r));
+  return result_dict(run.report);
 }
 
 // ---- basin -----------------------------------------------------------------------------
@@ -366,13 +352,6 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
 }
 
 // ---- ga --------------------------------------------------------------------------------
-
-py::dict ga_progress_dict(const GaProgress& p) {
-  return py::dict("generation"_a = p.generation, "generations"_a = p.generations,
-                  "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
-                  "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
-                  "eta_s"_a = p.eta_s);
-}
 
 bool is_profile_like(const py::handle& o) {
   return py::isinstance<PyProfile>(o) || py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
@@ -709,8 +688,10 @@ phase ("flight_up", "flight_down", "stance"). A run that falls or sticks is a re
 (status says why), not an error; more than 1e7 samples raise ValueError.
 )doc");
 
-  m.def("lim", &lim, "system"_a, "profile"_a = py::none(), "dim"_a = 1, "seed"_a = py::int_(1),
-        "iterations"_a = py::none(), "cells"_a = 701, "scheme"_a = "bisection", "y0"_a = py::none(),
+  const LimRequest lim_defaults;
+  m.def("lim", &lim, "system"_a, "profile"_a = py::none(), "dim"_a = lim_defaults.dimension,
+        "seed"_a = py::int_(lim_defaults.seed), "iterations"_a = py::none(),
+        "cells"_a = lim_defaults.cells, "scheme"_a = lim_defaults.scheme, "y0"_a = py::none(),
         "progress"_a = py::none(), R"doc(
 The local integrity measure LIM1/2/3 of the stable periodic orbit by Habib's DynIn iterative
 algorithm (section 2.5, Table 3), as `hopper lim --json --history h.csv`.
@@ -734,7 +715,8 @@ The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library 
 )doc");
 
   m.def("verified_lim", &verified_lim, "system"_a, "profile"_a = py::none(), "dim"_a = 2,
-        "resolution"_a = 1e-4, "y0"_a = py::none(), R"doc(
+        "resolution"_a = lim_defaults.resolution, "min_depth"_a = lim_defaults.min_depth,
+        "y0"_a = py::none(), R"doc(
 The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
 around the fixed point whose every start converges, no failing set wider than `resolution`
 missed, with a witness; as `hopper lim --method verified --json`.
@@ -743,6 +725,8 @@ Parameters
   system, profile, y0 : as for analyze
   dim        : 1 (y), 2 (y, t_a) or 3 (y, t_a, ydot)
   resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-6, 0.1]
+  min_depth  : boxes larger than the region / 2^min_depth are never certified from their
+               samples' hull (fewer: faster, coarser hulls), in [0, 12]
 
 Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
 R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,

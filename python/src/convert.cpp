@@ -240,4 +240,21 @@ std::string screen_text(const py::object& screen) {
   return text;
 }
 
+SystemOverrides parameter_overrides(const py::object& parameters) {
+  SystemOverrides o;
+  if (parameters.is_none()) return o;
+  if (!py::isinstance<py::dict>(parameters))
+    throw InputError("parameters must be a dict {name: value}, e.g. {'Fmax': 2000}");
+  for (const auto& [k, v] : parameters.cast<py::dict>())
+    o.parameters.emplace_back(py::str(k), py::float_(py::reinterpret_borrow<py::object>(v)));
+  return o;
+}
+
+py::dict ga_progress_dict(const GaProgress& p) {
+  return py::dict("generation"_a = p.generation, "generations"_a = p.generations,
+                  "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
+                  "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
+                  "eta_s"_a = p.eta_s);
+}
+
 }  // namespace hopper::python

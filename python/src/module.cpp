@@ -3,13 +3,10 @@
 #include <string>
 
 #include "bindings.hpp"
-#include "hopper/analysis/basin.hpp"
-#include "hopper/analysis/lim.hpp"
-#include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/continuation.hpp"
-#include "hopper/optim/genetic_search.hpp"
-#include "hopper/optim/pareto_search.hpp"
+#include "hopper/experiments/reports.hpp"
+#include "hopper/experiments/search_request.hpp"
 #include "hopper/version.hpp"
 
 namespace {
@@ -54,6 +51,7 @@ PYBIND11_MODULE(_core, m) {
   python::bind_commands(m);
   python::bind_studies(m);
   python::bind_problem(m);
+  python::bind_baselines(m);
   // Public names live in `hopper` (tracebacks say hopper.InputError, help() hopper.System).
   for (const char* name : {"InputError", "ComputationError", "System", "Profile"})
     m.attr(name).attr("__module__") = "hopper";

@@ -8,7 +8,6 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/experiments/search_request.hpp"
-#include "hopper/optim/search_problem.hpp"
 
 namespace hopper::python {
 

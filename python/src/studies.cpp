@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "bindings.hpp"
-#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/compare_request.hpp"
 #include "hopper/experiments/continuation_request.hpp"
+#include "hopper/experiments/profile_builders.hpp"
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/experiments/sweep.hpp"
 
@@ -122,7 +122,7 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
           "profile: a sweep reads its profile from a file (its bytes are part of "
           "the sweep's fingerprint); save() the Profile and pass the path");
     profile_path = path_string(profile);
-    if (system.is_none() && is_csv_path(profile_path))
+    if (system.is_none() && !profile_file_records_system(profile_path))
       throw InputError("the profile '" + profile_path +
                        "' records no system: pass one, e.g. hopper.System('hill', 'hill')");
   }
@@ -320,13 +320,7 @@ py::dict compare(const py::object& systems, const py::object& controllers,
   req.threads = threads;
   req.activations_dir = activations_dir;
   req.regenerate = regenerate;
-  if (!parameters.is_none()) {
-    if (!py::isinstance<py::dict>(parameters))
-      throw InputError("parameters must be a dict {name: value}, e.g. {'Fmax': 2000}");
-    for (const auto& [k, v] : parameters.cast<py::dict>())
-      req.overrides.parameters.emplace_back(py::str(k),
-                                            py::float_(py::reinterpret_borrow<py::object>(v)));
-  }
+  req.overrides = parameter_overrides(parameters);
   CallState state;
   req.interrupt.flag = state.flag();
   req.progress = python_callback<std::string>(

@@ -3,11 +3,10 @@
 #include <sstream>
 
 #include "bindings.hpp"
-#include "hopper/activation/nodal_profile.hpp"
-#include "hopper/activation/tabulated_profile.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/input_ranges.hpp"
+#include "hopper/experiments/profile_builders.hpp"
 
 namespace hopper::python {
 
@@ -38,7 +37,8 @@ PyProfile profile_from_activation(std::shared_ptr<const Activation> a, std::stri
 }  // namespace
 
 PyProfile load_profile(const std::string& path) {
-  if (is_csv_path(path)) return profile_from_activation(load_activation_csv(path), path);
+  if (!profile_file_records_system(path))
+    return profile_from_activation(load_profile_value(path).activation, path);
   // controller_from_file: the recorded system, the activation rebuilt on it and the start
   // height the CLI uses (the recorded orbit, else l0 + 0.08 m).
   PyProfile p = profile_from_controller(controller_from_file(path, {}, SystemSpec{}));
@@ -380,14 +380,8 @@ commands). Bad files raise ValueError with the CLI's message.
       "tabulated",
       [](const py::object& t, const py::object& a, const std::string& interpolation,
          const std::string& extension) {
-        std::vector<double> tv = to_vector(t, "t"), av = to_vector(a, "a");
-        // The limits of a profile file (profile_io.hpp), as the CLI reads them.
-        if (tv.size() > kMaxTablePoints || av.size() > kMaxTablePoints)
-          throw InputError("tabulated profile: at most " + short_number(kMaxTablePoints) +
-                           " points (got " + std::to_string(std::max(tv.size(), av.size())) + ")");
-        auto act = std::make_shared<TabulatedProfile>(std::move(tv), std::move(av),
-                                                      parse_interpolation(interpolation),
-                                                      parse_extension(extension));
+        auto act =
+            tabulated_activation(to_vector(t, "t"), to_vector(a, "a"), interpolation, extension);
         return profile_from_activation(std::move(act), "tabulated");
       },
       "t"_a, "a"_a, "interpolation"_a = "linear", "extension"_a = "hold", R"doc(
@@ -400,16 +394,7 @@ A profile from arrays (as a CSV t_s,a table): times t [s] strictly increasing, v
       "nodal",
       [](const py::object& nodes, double window, const std::string& interpolation,
          const std::string& extension) {
-        std::vector<double> v = to_vector(nodes, "nodes");
-        if (v.size() < 2 || v.size() > kMaxNodes)
-          throw InputError("nodal profile: 2 to " + std::to_string(kMaxNodes) + " nodes (got " +
-                           std::to_string(v.size()) + ")");
-        if (!(window >= kMinWindow && window <= kMaxWindow))
-          throw InputError("nodal profile: window must be a finite number in [" +
-                           short_number(kMinWindow) + ", " + short_number(kMaxWindow) +
-                           "] s (got " + short_number(window) + ")");
-        auto act = std::make_shared<NodalProfile>(
-            std::move(v), window, parse_interpolation(interpolation), parse_extension(extension));
+        auto act = nodal_activation(to_vector(nodes, "nodes"), window, interpolation, extension);
         return profile_from_activation(std::move(act), "nodal");
       },
       "nodes"_a, "window"_a = 0.5, "interpolation"_a = "pchip", "extension"_a = "hold", R"doc(
@@ -419,10 +404,8 @@ MATLAB/SciPy end slopes) or "linear", held outside the window.
 )doc");
   m.def(
       "constant",
-      [](double a) {
-        return profile_from_activation(std::make_shared<ConstantActivation>(a), "constant");
-      },
-      "a"_a, "a(t_a) = a, a in [0, 1] (a = 1/kappa is the conservative reference system).");
+      [](double a) { return profile_from_activation(constant_activation(a), "constant"); }, "a"_a,
+      "a(t_a) = a, a in [0, 1] (a = 1/kappa is the conservative reference system).");
 }
 
 }  // namespace hopper::python

@@ -149,6 +149,16 @@ def test_verified_lim_matches_the_cli_on_a_thin_failing_set():
     assert py["witness"]["confirmed"] and py["witness"]["fate"] == "other_attractor"
 
 
+@pytest.mark.parametrize("min_depth", [0, 3, 5])
+def test_verified_lim_min_depth_is_the_clis(min_depth):
+    # Fewer certified depths give coarser hulls, hence a different sample count; the CLI's
+    # --min-depth and Python's min_depth reach the same LimRequest field.
+    cli = run_cli("lim", "--fl", "constant", "--fv", "linear", "--dim", 2, "--method",
+                  "verified", "--min-depth", min_depth)
+    py = hopper.verified_lim(hopper.System("constant", "linear"), dim=2, min_depth=min_depth)
+    assert_same(py, cli)
+
+
 @pytest.mark.parametrize("plane,grid,cli_grid", [("y-ta", (13, 9), "13x9"),
                                                   ("y-ydot", (7, 11), "7x11"),
                                                   ("y", 25, "25")])

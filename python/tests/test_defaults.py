@@ -12,7 +12,7 @@ from conftest import cli_help, signature_parameters
 
 def cli_default(command, option):
     """The default `hopper command --help` shows for option ("--hops INT:[1, 100000]=500")."""
-    pattern = re.compile(r"^%s [A-Z]+(?::(?:[\[(][^\]]*\]|\{[^}]*\}))?=(\S+)" %
+    pattern = re.compile(r"^%s [A-Z]+(?::(?:[\[(][^\]]*\]|\{[^}]*\}|[A-Z]+ in \[[^\]]*\]))?=(\S+)" %
                          re.escape(option))
     for line in cli_help(command).splitlines():
         m = pattern.match(line.strip())
@@ -51,6 +51,16 @@ ROWS = [  # (command, CLI option, Python call, keyword)
     ("lim", "--cells", hopper.lim, "cells"),
     ("lim", "--seed", hopper.lim, "seed"),
     ("lim", "--scheme", hopper.lim, "scheme"),
+    ("lim", "--resolution", hopper.verified_lim, "resolution"),
+    ("lim", "--min-depth", hopper.verified_lim, "min_depth"),
+    ("baselines", "--out-dir", hopper.baselines, "out_dir"),
+    ("baselines", "--fronts-dir", hopper.baselines, "fronts_dir"),
+    ("baselines", "--verdict-out", hopper.baselines, "verdict_out"),
+    ("baselines", "--family", hopper.baselines, "family"),
+    ("baselines", "--nodes", hopper.baselines, "nodes"),
+    ("baselines", "--window", hopper.baselines, "window"),
+    ("baselines", "--tau-act", hopper.baselines, "tau_act"),
+    ("baselines", "--tau-deact", hopper.baselines, "tau_deact"),
     ("ga", "--seed", hopper.ga, "seed"),
     ("ga", "--population", hopper.ga, "population"),
     ("ga", "--generations", hopper.ga, "generations"),

@@ -1,8 +1,5 @@
 #include "hopper/activation/profile_io.hpp"
 
-#include <chrono>
-#include <ctime>
-
 #include "hopper/activation/bump_profile.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/stimulation_profile.hpp"
@@ -12,39 +9,8 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
 #include "hopper/common/message_text.hpp"
-#include "hopper/version.hpp"
 
 namespace hopper {
-
-nlohmann::json to_json(const SystemSpec& s) {
-  return {{"fl", to_string(s.fl)}, {"fv", to_string(s.fv)}, {"parameters", s.parameters.to_json()}};
-}
-
-SystemSpec system_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("system must be an object (got " + describe_json(j) + ")");
-  SystemSpec s;
-  s.fl = parse_force_length(json_string_or(j, "system", "fl", ""));
-  s.fv = parse_force_velocity(json_string_or(j, "system", "fv", ""));
-  if (const nlohmann::json* p = json_object_or_null(j, "system", "parameters")) {
-    try {
-      s.parameters.apply_json(*p);
-      s.parameters.validate();
-    } catch (const InputError& e) {
-      throw InputError(std::string("system.parameters: ") + e.what());
-    }
-  }
-  return s;
-}
-
-nlohmann::json provenance(const nlohmann::json& extra) {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  nlohmann::json p = {
-      {"tool", "hopper"}, {"version", kVersion}, {"commit", kGitCommit}, {"written_utc", buf}};
-  if (extra.is_object()) p.update(extra);
-  return p;
-}
 
 nlohmann::json profile_document(const Activation& activation, const SystemSpec& system,
                                 const nlohmann::json& provenance_extra) {

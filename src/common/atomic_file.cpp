@@ -269,4 +269,11 @@ void commit_all(std::vector<AtomicFile>& files) {
   for (auto& f : files) f.commit();
 }
 
+void ensure_writable_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir) || access(dir.c_str(), W_OK) != 0)
+    throw InputError("output folder " + quote_input(dir) + " cannot be created or is not writable");
+}
+
 }  // namespace hopper

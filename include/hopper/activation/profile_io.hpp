@@ -18,8 +18,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hopper/common/provenance.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/hopper_model.hpp"
+#include "hopper/model/system_spec.hpp"
 
 namespace hopper {
 
@@ -27,16 +29,6 @@ constexpr double kSymmetricKappaMin = 1.0, kSymmetricKappaMax = 100.0;
 constexpr int kSymmetricMaxHalfIntervals = 65536;
 /// Apex heights (profiles, --y0, start states) lie at most this far above l0 [m].
 constexpr double kMaxApexRise = 100.0;
-
-struct SystemSpec {
-  ForceLength fl = ForceLength::constant;
-  ForceVelocity fv = ForceVelocity::linear;
-  Parameters parameters;
-  HopperModel model() const { return HopperModel(parameters, fl, fv); }
-};
-
-nlohmann::json to_json(const SystemSpec& s);
-SystemSpec system_from_json(const nlohmann::json& j);  ///< throws InputError
 
 /// The document written for a profile (activation + system + provenance).
 nlohmann::json profile_document(const Activation& activation, const SystemSpec& system,
@@ -65,8 +57,5 @@ LoadedProfile profile_from_document(nlohmann::json document, const std::string& 
 
 /// Writes JSON atomically (temporary file + rename); throws InputError if not writable.
 void write_json_file(const std::string& path, const nlohmann::json& doc);
-
-/// Provenance block: tool name, version, commit, UTC time of writing.
-nlohmann::json provenance(const nlohmann::json& extra = nlohmann::json::object());
 
 }  // namespace hopper

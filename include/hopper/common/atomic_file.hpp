@@ -20,6 +20,10 @@ namespace hopper {
 /// InputError saying what is wrong with `path`.
 void check_output_path(const std::string& path);
 
+/// Creates the folder `dir` (and its parents) if needed and checks it is writable; throws
+/// InputError "output folder '<dir>' cannot be created or is not writable".
+void ensure_writable_folder(const std::string& dir);
+
 /// A file being written: stream() into it, then commit(). Destroying it uncommitted removes
 /// the temporary and leaves the target untouched.
 class AtomicFile {

@@ -1,0 +1,73 @@
+#pragma once
+// What `hopper lim` and Python's hopper.lim / hopper.verified_lim ask for, and the one place
+// that decides what it means: the method (Habib's DynIn sampler or the verified branch and
+// bound), the options each takes and their checks, the periodic orbit both start from and the
+// warning when that orbit is not a stable one, and the report both front ends print.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/verified_lim.hpp"
+#include "hopper/experiments/controller.hpp"
+
+namespace hopper {
+
+enum class LimMethod { dynin, verified };
+std::string to_string(LimMethod m);                   ///< "dynin" | "verified"
+LimMethod parse_lim_method(const std::string& name);  ///< throws InputError("method", ...)
+
+struct LimRequest {
+  LimMethod method = LimMethod::dynin;
+  int dimension = 1;              ///< 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)
+  std::optional<int> iterations;  ///< dynin: trajectories (LimOptions::effective_iterations)
+  int cells = LimOptions{}.cells;
+  std::uint64_t seed = LimOptions{}.seed;
+  std::string scheme = "bisection";                        ///< dynin: "bisection" | "random"
+  double resolution = VerifiedLimOptions{}.resolution[0];  ///< verified: finest box side
+  int min_depth = VerifiedLimOptions{}.min_depth;          ///< verified
+  bool history = false;  ///< the caller keeps the per-trajectory history (dynin only)
+
+  /// The DynIn options (dimension, cells, iterations, seed, scheme), checked: InputError
+  /// naming the field ("scheme", ...) for a bad one.
+  LimOptions dynin_options() const;
+  /// The verified options (dimension, resolution on every axis, min_depth), checked.
+  VerifiedLimOptions verified_options() const;
+  /// Every check of the method's options, before the (slower) controller design.
+  void check() const;
+};
+
+/// What the front ends print: the report and, for the text output, the results themselves.
+struct LimRun {
+  LimMethod method = LimMethod::dynin;
+  FixedPoint orbit;
+  /// Set when the orbit LIM starts from is not a stable fixed point (|P'| >= 1): LIM is then
+  /// computed but measures no basin; the front ends show it as a warning.
+  std::optional<std::string> orbit_warning;
+  LimOptions options;          ///< dynin: the options run (with the effective iterations)
+  LimResult dynin;             ///< method dynin
+  VerifiedLimResult verified;  ///< method verified
+  /// lim_report / verified_lim_report.
+  nlohmann::json report;
+  /// "LIM<d>" or "LIM<d>_verified".
+  std::string key() const;
+};
+
+/// Hooks a front end adds to the run: the stop flag it polls, and progress after every DynIn
+/// trajectory (for display only).
+struct LimHooks {
+  Interrupt interrupt;
+  std::function<void(const LimIteration&, int total)> progress;
+};
+
+/// Finds the orbit of `c` (controller_orbit) and computes the requested LIM from it. A run
+/// that ends early (interrupted, or a failure) is returned as such in dynin/verified, with
+/// the report built only when the run completed or ended as a result (not ok()).
+LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks = {});
+
+/// The warning of LimRun::orbit_warning for an orbit, or nothing when it is stable.
+std::optional<std::string> unstable_orbit_warning(const FixedPoint& orbit);
+
+}  // namespace hopper

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Shows that scripts/check_layers.sh fails where it should: on a copy of the tree, a front end
+# (apps/, python/src/) that includes a model/ or analysis/ header, and a library layer that
+# includes a layer above it, are each reported, and the untouched copy passes.
+set -u
+cd "$(dirname "$0")/.."
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cp -r include src apps scripts "$tmp"/
+mkdir -p "$tmp/python" && cp -r python/src "$tmp/python/"
+check() { (cd "$tmp" && bash scripts/check_layers.sh) >"$tmp/out" 2>&1; }
+fail=0
+if ! check; then
+  echo "the untouched tree fails:"; cat "$tmp/out"; fail=1
+fi
+# Each case: a file, the include added to it, what the report must name.
+while read -r file header; do
+  cp "$file" "$tmp/$file.orig"
+  echo "#include \"hopper/$header\"" >>"$tmp/$file"
+  if check; then
+    echo "not caught: $file including hopper/$header"; fail=1
+  elif ! grep -q "$file.*includes hopper/${header%%/*}/" "$tmp/out"; then
+    echo "caught but not named: $file including hopper/$header:"; cat "$tmp/out"; fail=1
+  fi
+  mv "$tmp/$file.orig" "$tmp/$file"
+done <<'CASES'
+apps/cmd_lim.cpp model/simulator.hpp
+apps/cli_common.hpp analysis/lim.hpp
+python/src/commands.cpp analysis/verified_lim.hpp
+python/src/bindings.hpp optim/genetic_search.hpp
+src/analysis/lim.cpp activation/nodal_profile.hpp
+include/hopper/model/state.hpp experiments/controller.hpp
+CASES
+[ $fail -eq 0 ] && echo "check_layers.sh catches every case"
+exit $fail
