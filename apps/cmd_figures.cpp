@@ -11,10 +11,12 @@
 #include "cli_common.hpp"
 #include "gnuplot_render.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/data_dirs.hpp"
-#include "hopper/experiments/figure_set.hpp"
+#include "hopper/experiments/figures_request.hpp"
 #include "hopper/experiments/paper_reference.hpp"
+#include "hopper/experiments/profile_builders.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
@@ -253,64 +255,43 @@ void draw_pareto(const FigureSet& set, const Renderer& draw) {
   draw("fig11_pareto", f11.str(), 1500, 900);
 }
 
-/// The own profiles of --activation, each labelled by its file name.
-std::vector<std::pair<std::string, Controller>> own_profiles(const FiguresArgs& args) {
-  std::vector<std::pair<std::string, Controller>> own;
-  for (const std::string& f : args.activation_files) {
-    ControllerOptions ctl;
-    ctl.activation_file = f;
-    own.emplace_back(std::filesystem::path(f).filename().string(), with_option("--activation", [&] {
-                       return resolve_controller(args.system, ctl);
-                     }));
-  }
-  return own;
-}
-
 int run_figures(FiguresArgs& args) {
-  if (args.out_dir.empty()) {
-    args.out_dir =
-        args.activation_files.empty()
-            ? "results/figures"
-            : std::filesystem::path(args.activation_files.front()).stem().string() + "_figures";
-  }
   std::vector<std::string> formats = split_keys(args.formats);
   if (formats.empty()) formats = figure_formats();
   for (const std::string& f : formats)
     if (std::find(figure_formats().begin(), figure_formats().end(), f) == figure_formats().end())
       throw InputError("--format: " + quote_input(f) + " is not one of png, svg, pdf");
-  FigureSetOptions opt;
-  opt.own = own_profiles(args);
-  ensure_output_folder("--out-dir", args.out_dir);
-  ensure_output_folder("--out-dir", args.out_dir + "/data");
+  FiguresRequest request;
+  request.out_dir = args.out_dir;
+  // Each --activation as --activation alone would read it (resolve_controller's rule).
+  for (const std::string& f : args.activation_files) {
+    if (args.system.given() && profile_file_records_system(f))
+      spdlog::warn("using the profile {} on the system named on the command line", f);
+    request.profiles.push_back({f, with_option("--activation", [&] {
+                                  return file_request(f, args.system.overrides(),
+                                                      args.system.base(), std::nullopt);
+                                })});
+  }
+  request.activations_dir = args.activations_dir;
+  request.fronts_dir = args.fronts_dir;
+  request.seed = args.seed;
   const bool render = !args.no_render && gnuplot_available();
   if (!args.no_render && !render) {
     spdlog::warn(
         "gnuplot not found: writing the CSV data and .gp scripts only "
         "(install gnuplot and run `gnuplot <name>.gp` in {})",
-        args.out_dir);
+        request.output_folder());
   }
-  if (opt.own.empty()) {
-    args.activations_dir = find_data_dir(DataKind::activations, args.activations_dir);
-    args.fronts_dir = find_data_dir(DataKind::fronts, args.fronts_dir);
-  }
-  opt.activations_dir = args.activations_dir;
-  opt.fronts_dir = args.fronts_dir;
-  opt.seed = args.seed;
   Progress bar("figures", 14, !global_flags().quiet);
-  opt.progress = [&bar](const std::string& label, int, int total) {
+  request.progress = [&bar](const std::string& label, int, int total) {
     bar.set_total(static_cast<std::size_t>(total));
     bar.step(label);
   };
-  opt.note = [](const std::string& text) { spdlog::warn("{}", text); };
-  const FigureSet set = compute_figure_set(opt);
-  std::vector<std::string> written;
-  for (const auto& [rel, table] : set.tables) {
-    write_text_file(args.out_dir + "/" + rel, table.to_csv());
-    written.push_back(rel);
-  }
-  write_text_file(args.out_dir + "/data/lim_projection_legend.txt", set.lim_projection_legend);
+  request.note = [](const std::string& text) { spdlog::warn("{}", text); };
+  const FiguresRun run = run_figures(request);
+  const FigureSet& set = run.set;
 
-  const Renderer draw{args.out_dir, render, formats};
+  const Renderer draw{run.out_dir, render, formats};
   draw_cycles(set, draw);
   draw_grid(set, draw, "fig6_return_maps", "Apex return maps", "returnmap", "y_n [m]",
             "y_{n+1} [m]", true);
@@ -321,33 +302,12 @@ int run_figures(FiguresArgs& args) {
   draw_lim2_trajectories(set, draw);
   draw_pareto(set, draw);
 
-  nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
-                             {"seed", args.seed},
-                             {"rendered", render},
-                             {"data", written}};
-  if (opt.own.empty()) {
-    manifest["parameters"] = Parameters{}.to_json();
-    manifest["activations_dir"] = args.activations_dir;
-    manifest["fronts_dir"] = args.fronts_dir;
-  } else {
-    nlohmann::json profiles = nlohmann::json::array();
-    for (std::size_t k = 0; k < opt.own.size(); ++k) {
-      profiles.push_back({{"file", args.activation_files[k]},
-                          {"data_name", "own" + std::to_string(k)},
-                          {"system", to_json(opt.own[k].second.system)}});
-    }
-    manifest["profiles"] = profiles;
-  }
-  // Same data as the manifest on disk: it keeps naming the run that wrote it (a rerun of the
-  // main job then leaves a checkout clean).
-  const std::string manifest_path = args.out_dir + "/manifest.json";
-  if (!same_apart_from_provenance(manifest_path, manifest.dump(2) + "\n"))
-    write_json_file(manifest_path, manifest);
+  const nlohmann::json manifest = write_figures_manifest(run, render);
   if (global_flags().json) {
     print_json(manifest);
   } else {
-    spdlog::info("figures {} in {} ({} data files)", render ? "rendered" : "scripted", args.out_dir,
-                 written.size());
+    spdlog::info("figures {} in {} ({} data files)", render ? "rendered" : "scripted", run.out_dir,
+                 run.written.size());
   }
   return 0;
 }

@@ -55,40 +55,6 @@ void write_text_file(const std::string& path, const std::string& text) {
   write_file_atomically(path, text);
 }
 
-namespace {
-
-/// `text` without the lines that begin with `prefix`.
-std::string without_lines(const std::string& text, const std::string& prefix) {
-  if (prefix.empty()) return text;
-  std::istringstream in(text);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind(prefix, 0) != 0) out += line + "\n";
-  return out;
-}
-
-}  // namespace
-
-bool same_apart_from_provenance(const std::string& path, const std::string& text,
-                                const std::string& provenance_prefix) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream old;
-  old << in.rdbuf();
-  if (!in.good() && !in.eof()) return false;
-  const std::string before = old.str();
-  if (before == text) return true;
-  nlohmann::json a = nlohmann::json::parse(before, nullptr, false);
-  nlohmann::json b = nlohmann::json::parse(text, nullptr, false);
-  if (!a.is_discarded() && !b.is_discarded() && a.is_object() && b.is_object()) {
-    a.erase("provenance");
-    b.erase("provenance");
-    return a == b;
-  }
-  return !provenance_prefix.empty() &&
-         without_lines(before, provenance_prefix) == without_lines(text, provenance_prefix);
-}
-
 bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }
 
 }  // namespace hopper::cli

@@ -20,14 +20,6 @@ void check_output_option(const std::string& flag, const std::string& path);
 /// path (option not given) passes. Throws InputError "<flag>: ...".
 void check_output_folder(const std::string& flag, const std::string& dir);
 
-/// True when the file at `path` already says what `text` says, provenance aside: for a JSON
-/// document, equal without its top-level "provenance" member; for other text, equal without
-/// the lines that begin with `provenance_prefix` (when not empty). Rewriting such a file would
-/// change only the commit and time it names, and mark a checkout modified after a rerun of
-/// the main job whose values did not change. A missing or unreadable file is not the same.
-bool same_apart_from_provenance(const std::string& path, const std::string& text,
-                                const std::string& provenance_prefix = "");
-
 /// Writes `text` to `path` atomically; throws InputError.
 void write_text_file(const std::string& path, const std::string& text);
 

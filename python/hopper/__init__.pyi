@@ -331,6 +331,27 @@ def continuation(system: Any = ..., profile: Any = ..., *, vary: str = ..., from
 
 continue_ = continuation
 
+def figures(profiles: Any = ..., system: Any = ..., *, out_dir: Any = ..., activations_dir: str = ..., fronts_dir: str = ..., seed: int = ..., progress: Any = ...) -> Dict[str, Any]:
+    """The data of the analogues of the paper's figures 5-11, as `hopper figures --no-render`: for
+    the twelve paper controllers (a_S designed, a_H from the baseline files; fig. 11 from the
+    fronts), or with `profiles` for those profile files, each beside the a_S of its system (figs.
+    5-10). The CSV files go to <out_dir>/data/ with <out_dir>/manifest.json, exactly as the CLI
+    writes them; drawing them is yours (matplotlib), where the CLI runs gnuplot.
+    
+    Parameters
+      profiles        : None, a profile file (str or PathLike) or a list of them
+      system          : the system a CSV profile runs on (a JSON profile runs on its own)
+      out_dir         : default results/figures, or <first profile's name>_figures
+      activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
+      seed            : of the LIM runs (figures 9 and 10)
+      progress        : None or f(dict) after each step: {"step": label, "steps": total}
+    
+    Returns a dict: "out_dir"; "manifest" (what manifest.json records); "tables": {relative path
+    of the CSV: {column: NumPy array}}; "controllers": [{system, controller (the data files'
+    name), label, y_star [m]}]; "lim_projection_legend" (fig. 9's "index: label system" lines).
+    A missing baseline gives a UserWarning (the CLI's warning) and that controller is left out.
+    """
+
 def ga(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Any = ..., progress: Any = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
     """Genetic search for an activation profile (pagmo2 sga on independent islands, then NLopt
     refinement and a full re-analysis of the champion), as `hopper ga --json`: the keywords are

@@ -158,5 +158,6 @@ void bind_commands(py::module_& m);
 void bind_studies(py::module_& m);    ///< sweep, continuation, compare
 void bind_problem(py::module_& m);    ///< hopper.Problem
 void bind_baselines(py::module_& m);  ///< baselines
+void bind_figures(py::module_& m);    ///< figures
 
 }  // namespace hopper::python

@@ -52,6 +52,7 @@ PYBIND11_MODULE(_core, m) {
   python::bind_studies(m);
   python::bind_problem(m);
   python::bind_baselines(m);
+  python::bind_figures(m);
   // Public names live in `hopper` (tracebacks say hopper.InputError, help() hopper.System).
   for (const char* name : {"InputError", "ComputationError", "System", "Profile"})
     m.attr(name).attr("__module__") = "hopper";

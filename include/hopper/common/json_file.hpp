@@ -50,4 +50,12 @@ std::vector<double> json_numbers(const nlohmann::json& object, const std::string
 const nlohmann::json* json_object_or_null(const nlohmann::json& object, const std::string& where,
                                           const std::string& key);
 
+/// True when the file at `path` already says what `text` says, provenance aside: for a JSON
+/// document, equal without its top-level "provenance" member; for other text, equal without
+/// the lines that begin with `provenance_prefix` (when not empty). Rewriting such a file would
+/// change only the commit and time it names, and mark a checkout modified after a rerun of
+/// the main job whose values did not change. A missing or unreadable file is not the same.
+bool same_apart_from_provenance(const std::string& path, const std::string& text,
+                                const std::string& provenance_prefix = "");
+
 }  // namespace hopper

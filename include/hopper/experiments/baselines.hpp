@@ -16,6 +16,7 @@
 
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/paper_reference.hpp"
 #include "hopper/optim/genetic_search.hpp"
 
@@ -98,7 +99,7 @@ struct BaselineSetOptions {
   Parameters parameters;    ///< for all six systems
   GeneticSearchOptions ga;  ///< budget, family and seed (the search is set per kind and system)
   BaselineKind kind = BaselineKind::asym;
-  std::string out_dir = "results/activations";
+  std::string out_dir = local_data_dir(DataKind::activations);
   std::vector<std::string> systems;  ///< "fl-fv" subset of the six; empty: all
   /// robust and paper searches are seeded with a_S and the asym_ file of the system (if present)
   bool seed_known = true;

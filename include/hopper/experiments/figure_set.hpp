@@ -13,13 +13,15 @@
 #include "hopper/analysis/lim.hpp"
 #include "hopper/common/table.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 
 namespace hopper {
 
 struct FigureSetOptions {
-  std::string activations_dir = "results/activations";
-  std::string fronts_dir = "results/fronts";  ///< fig. 11: front_<fl>-<fv>.csv (fronts.hpp)
-  std::uint64_t seed = 1;                     ///< of the LIM runs (figures 9 and 10)
+  std::string activations_dir = local_data_dir(DataKind::activations);
+  std::string fronts_dir =
+      local_data_dir(DataKind::fronts);  ///< fig. 11: front_<fl>-<fv>.csv (fronts.hpp)
+  std::uint64_t seed = 1;                ///< of the LIM runs (figures 9 and 10)
   /// Progress after each step (label, steps done, steps in all), for display only.
   std::function<void(const std::string&, int, int)> progress;
   /// Notes worth telling the user (a missing baseline).

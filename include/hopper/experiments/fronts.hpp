@@ -11,6 +11,7 @@
 
 #include "hopper/common/table.hpp"
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/optim/pareto_search.hpp"
 
 namespace hopper {
@@ -24,9 +25,10 @@ std::string front_member_path(const std::string& dir, ForceLength fl, ForceVeloc
 struct FrontSetOptions {
   Parameters parameters;
   ParetoOptions pareto = default_front_options();
-  std::string out_dir = "results/fronts";
-  std::string activations_dir = "results/activations";  ///< seeds: a_S and these baselines
-  std::vector<std::string> systems;                     ///< "fl-fv" subset; empty: all six
+  std::string out_dir = local_data_dir(DataKind::fronts);
+  std::string activations_dir =
+      local_data_dir(DataKind::activations);  ///< seeds: a_S and these baselines
+  std::vector<std::string> systems;           ///< "fl-fv" subset; empty: all six
   std::function<void(const std::string& system, const GaProgress&)> progress;
   std::function<void(const std::string&)> note;
   /// max P_H, max LIM2_verified, min W_CE; nsga2, 32 x 50.

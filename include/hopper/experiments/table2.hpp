@@ -12,6 +12,7 @@
 
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/paper_reference.hpp"
 #include "hopper/experiments/scorecard.hpp"
 
@@ -25,7 +26,7 @@ struct ComparisonOptions {
   /// The robust_ and paper_ baselines: nullopt = every kind whose file exists in
   /// activations_dir; a given set = exactly those (a missing file is an InputError).
   std::optional<std::vector<BaselineKind>> other_baselines;
-  std::string activations_dir = "results/activations";
+  std::string activations_dir = local_data_dir(DataKind::activations);
   std::vector<Controller> extra;  ///< further controllers (e.g. profile files), unranked order
   ScorecardOptions scoring;       ///< LIM dimensions, iterations and seed
   /// A missing asym_ file: false = InputError (how to create it); true = regenerated as

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/optim/genetic_search.hpp"
 
 namespace hopper {
@@ -65,10 +66,10 @@ struct SystemVerdict {
 
 struct VerdictOptions {
   Parameters parameters;
-  std::string activations_dir = "results/activations";  ///< baselines
-  std::string fronts_dir = "results/fronts";            ///< front members
-  std::string out_dir = "results/verdict";              ///< dominance champions' profiles
-  std::vector<std::string> systems;                     ///< "fl-fv" subset; empty: all six
+  std::string activations_dir = local_data_dir(DataKind::activations);  ///< baselines
+  std::string fronts_dir = local_data_dir(DataKind::fronts);            ///< front members
+  std::string out_dir = "results/verdict";  ///< dominance champions' profiles
+  std::vector<std::string> systems;         ///< "fl-fv" subset; empty: all six
   GeneticSearchOptions dominance = default_dominance_search();
   std::function<void(const std::string& system, const GaProgress&)> progress;
   std::function<void(const std::string&)> note;

@@ -1,0 +1,107 @@
+// hopper.figures: the data of `hopper figures` through the same request (figures_request.hpp),
+// returned as NumPy arrays and written as the CLI writes it; drawing is the caller's
+// (matplotlib), where the CLI draws with gnuplot.
+#include "bindings.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/figures_request.hpp"
+
+namespace hopper::python {
+namespace {
+
+using namespace pybind11::literals;
+
+/// One step of the figure set: (label, steps in all) as one argument of python_callback.
+using FigureStep = std::pair<std::string, int>;
+
+py::dict table_dict(const Table& t) {
+  py::dict d;
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    std::vector<double> column(t.rows.size());
+    for (std::size_t r = 0; r < t.rows.size(); ++r) column[r] = t.rows[r][c];
+    d[py::str(t.columns[c])] = to_array(column);
+  }
+  return d;
+}
+
+py::dict figures(const py::object& profiles, const py::object& system, const py::object& out_dir,
+                 const std::string& activations_dir, const std::string& fronts_dir,
+                 const py::int_& seed, const py::object& progress) {
+  check_callable(progress, "progress");
+  FiguresRequest request;
+  if (!profiles.is_none()) {
+    const bool one = py::isinstance<py::str>(profiles) || py::hasattr(profiles, "__fspath__") ||
+                     py::isinstance<PyProfile>(profiles);
+    for (const auto& f : one ? py::list(py::make_tuple(profiles)) : py::list(profiles)) {
+      if (py::isinstance<PyProfile>(f))
+        throw InputError("profiles",
+                         "the figures name each profile by its file: save() the Profile and "
+                         "pass the path");
+      const py::object path = py::reinterpret_borrow<py::object>(f);
+      request.profiles.push_back({path_string(path), with_field("profiles", [&] {
+                                    return controller_request(system, path, {});
+                                  })});
+    }
+  }
+  if (!out_dir.is_none()) request.out_dir = path_string(out_dir);
+  request.activations_dir = activations_dir;
+  request.fronts_dir = fronts_dir;
+  request.seed = seed_value(seed, "seed");
+  CallState state;
+  const auto report = python_callback<FigureStep>(progress, state, [](const FigureStep& s) {
+    return py::dict("step"_a = s.first, "steps"_a = s.second);
+  });
+  if (report)
+    request.progress = [report](const std::string& label, int, int total) {
+      report({label, total});
+    };
+  request.note = [](const std::string& text) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) < 0) PyErr_Clear();
+  };
+  FiguresRun run;
+  nlohmann::json manifest;
+  run_released(state, [&] {
+    run = run_figures(request);
+    manifest = write_figures_manifest(run, false);
+  });
+  py::dict tables;
+  for (const auto& [rel, table] : run.set.tables) tables[py::str(rel)] = table_dict(table);
+  py::list controllers;
+  for (const FigureController& c : run.set.controllers)
+    controllers.append(py::dict("system"_a = c.system, "controller"_a = c.controller,
+                                "label"_a = c.label, "y_star"_a = c.y_star));
+  return py::dict("out_dir"_a = run.out_dir, "manifest"_a = to_python(manifest),
+                  "tables"_a = tables, "controllers"_a = controllers,
+                  "lim_projection_legend"_a = run.set.lim_projection_legend);
+}
+
+}  // namespace
+
+void bind_figures(py::module_& m) {
+  const FiguresRequest d;
+  m.def("figures", &figures, "profiles"_a = py::none(), "system"_a = py::none(), py::kw_only(),
+        "out_dir"_a = py::none(), "activations_dir"_a = d.activations_dir,
+        "fronts_dir"_a = d.fronts_dir, "seed"_a = py::int_(d.seed), "progress"_a = py::none(),
+        R"doc(
+The data of the analogues of the paper's figures 5-11, as `hopper figures --no-render`: for
+the twelve paper controllers (a_S designed, a_H from the baseline files; fig. 11 from the
+fronts), or with `profiles` for those profile files, each beside the a_S of its system (figs.
+5-10). The CSV files go to <out_dir>/data/ with <out_dir>/manifest.json, exactly as the CLI
+writes them; drawing them is yours (matplotlib), where the CLI runs gnuplot.
+
+Parameters
+  profiles        : None, a profile file (str or PathLike) or a list of them
+  system          : the system a CSV profile runs on (a JSON profile runs on its own)
+  out_dir         : default results/figures, or <first profile's name>_figures
+  activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
+  seed            : of the LIM runs (figures 9 and 10)
+  progress        : None or f(dict) after each step: {"step": label, "steps": total}
+
+Returns a dict: "out_dir"; "manifest" (what manifest.json records); "tables": {relative path
+of the CSV: {column: NumPy array}}; "controllers": [{system, controller (the data files'
+name), label, y_star [m]}]; "lim_projection_legend" (fig. 9's "index: label system" lines).
+A missing baseline gives a UserWarning (the CLI's warning) and that controller is left out.
+)doc");
+}
+
+}  // namespace hopper::python

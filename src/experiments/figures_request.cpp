@@ -1,0 +1,69 @@
+#include "hopper/experiments/figures_request.hpp"
+
+#include <filesystem>
+
+#include "hopper/activation/profile_io.hpp"
+#include "hopper/common/atomic_file.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
+#include "hopper/common/provenance.hpp"
+#include "hopper/experiments/data_dirs.hpp"
+
+namespace hopper {
+
+std::string FiguresRequest::output_folder() const {
+  if (!out_dir.empty()) return out_dir;
+  if (profiles.empty()) return "results/figures";
+  return std::filesystem::path(profiles.front().file).stem().string() + "_figures";
+}
+
+FiguresRun run_figures(const FiguresRequest& request) {
+  FiguresRun run;
+  FigureSetOptions opt;
+  for (const auto& own : request.profiles)
+    opt.own.emplace_back(std::filesystem::path(own.file).filename().string(),
+                         with_field("profiles", [&] { return own.controller.resolve(); }));
+  run.out_dir = request.output_folder();
+  with_field("out_dir", [&] {
+    ensure_writable_folder(run.out_dir);
+    ensure_writable_folder(run.out_dir + "/data");
+  });
+  run.manifest = {{"seed", request.seed}};
+  if (opt.own.empty()) {
+    opt.activations_dir = find_data_dir(DataKind::activations, request.activations_dir);
+    opt.fronts_dir = find_data_dir(DataKind::fronts, request.fronts_dir);
+    run.manifest["parameters"] = Parameters{}.to_json();
+    run.manifest["activations_dir"] = opt.activations_dir;
+    run.manifest["fronts_dir"] = opt.fronts_dir;
+  } else {
+    nlohmann::json profiles = nlohmann::json::array();
+    for (std::size_t k = 0; k < opt.own.size(); ++k)
+      profiles.push_back({{"file", request.profiles[k].file},
+                          {"data_name", "own" + std::to_string(k)},
+                          {"system", to_json(opt.own[k].second.system)}});
+    run.manifest["profiles"] = profiles;
+  }
+  opt.seed = request.seed;
+  opt.progress = request.progress;
+  opt.note = request.note;
+  run.set = compute_figure_set(opt);
+  for (const auto& [rel, table] : run.set.tables) {
+    write_file_atomically(run.out_dir + "/" + rel, table.to_csv());
+    run.written.push_back(rel);
+  }
+  write_file_atomically(run.out_dir + "/data/lim_projection_legend.txt",
+                        run.set.lim_projection_legend);
+  run.manifest["data"] = run.written;
+  return run;
+}
+
+nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered) {
+  nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
+                             {"rendered", rendered}};
+  manifest.update(run.manifest);
+  const std::string path = run.out_dir + "/manifest.json";
+  if (!same_apart_from_provenance(path, manifest.dump(2) + "\n")) write_json_file(path, manifest);
+  return manifest;
+}
+
+}  // namespace hopper
