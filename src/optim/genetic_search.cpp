@@ -379,20 +379,13 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   for (int i = 0; i < islands; ++i) {
     update_bound(i, archi[static_cast<std::size_t>(i)].get_population());
   }
-  bool interrupted = false;
-  int done = 0;
-  while (done < opt.generations) {
-    if (opt.interrupt.requested()) {
-      interrupted = true;
-      break;
-    }
-    // The first step is one generation, so progress shows at once; then `step` at a time.
-    const int n = done == 0 ? 1 : std::min(step, opt.generations - done);
+  // The first step is one generation, so progress shows at once; then `step` at a time.
+  auto advance = [&](int n, int done_after) {
     archi.evolve(static_cast<unsigned>(n));
     archi.wait_check();
     parallel_for(bounds.size(), opt.threads, validate_best);
     GenerationRecord rec;
-    rec.generation = done + n;
+    rec.generation = done_after;
     rec.best_fitness = -1e300;
     double mean = 0;
     long long individuals = 0;
@@ -407,27 +400,14 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
     }
     rec.mean_fitness = mean / static_cast<double>(individuals);
     rec.elapsed_s = seconds_since(t0);
-    done += n;
     res.history.push_back(rec);
-    if (opt.progress) {
-      GaProgress p;
-      p.generation = done;
-      p.generations = opt.generations;
-      p.best_fitness = rec.best_fitness;
-      p.evaluations = rec.evaluations;
-      p.elapsed_s = rec.elapsed_s;
-      p.evaluations_per_s = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0;
-      p.eta_s = p.elapsed_s / done * (opt.generations - done);
-      opt.progress(p);
-    }
-    if (opt.interrupt.requested()) {
-      interrupted = done < opt.generations;
-      break;
-    }
-  }
+    return detail::StepReport{rec.best_fitness, rec.evaluations, rec.elapsed_s};
+  };
+  const int done =
+      detail::evolve_in_steps(opt.generations, 1, step, opt.interrupt, advance, opt.progress);
   res.ga_time_s = seconds_since(t0);
   long long ga_evaluations = res.history.empty() ? 0 : res.history.back().evaluations;
-  if (interrupted) {  // no refinement or finalists: stop now, keep the history
+  if (done < opt.generations) {  // interrupted: no refinement or finalists, keep the history
     res.evaluations = ga_evaluations;
     res.wall_time_s = seconds_since(t0);
     res.fail("the GA interrupted after " + std::to_string(done) + " of " +
@@ -445,10 +425,10 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   for (const auto& pop : finals) {
     res.ga_fitness = std::max(res.ga_fitness, -pop.get_f()[pop.best_idx()][0]);
   }
-  const int nlopt_budget = interrupted ? 0 : opt.nlopt_max_evaluations;
   parallel_for(refined.size(), opt.threads, [&](std::size_t i) {
-    refined[i] = refine(*problem, finals[i].get_x()[finals[i].best_idx()], opt.nlopt_algorithm,
-                        nlopt_budget, opt.nlopt_initial_step, opt.nlopt_xtol, bounds[i].get());
+    refined[i] =
+        refine(*problem, finals[i].get_x()[finals[i].best_idx()], opt.nlopt_algorithm,
+               opt.nlopt_max_evaluations, opt.nlopt_initial_step, opt.nlopt_xtol, bounds[i].get());
   });
 
   // Finalists: refined champions (best first), then the best other individuals.
@@ -525,10 +505,6 @@ GeneticSearchResult genetic_search(const HopperModel& model, const GeneticSearch
   } else {
     res.termination = Termination::converged;
     res.message = "feasible champion found";
-  }
-  if (interrupted) {
-    res.termination = Termination::interrupted;
-    res.message = "interrupted after " + std::to_string(done) + " generations; " + res.message;
   }
   res.wall_time_s = seconds_since(t0);
   return res;

@@ -219,36 +219,28 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
   };
   validate_front();
   update_bound();
-  int done = 0;
-  while (done < opt.generations) {
-    if (opt.interrupt.requested()) {  // stop now: no re-scoring of an unfinished front
-      ParetoResult stopped;
-      stopped.generations = done;
-      stopped.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
-      stopped.wall_time_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      stopped.fail("the Pareto search interrupted after " + std::to_string(done) + " of " +
-                       std::to_string(opt.generations) + " generations",
-                   Termination::interrupted);
-      return stopped;
-    }
-    pop = algo.evolve(pop);
-    done += step;
+  auto advance = [&](int, int) {
+    pop = algo.evolve(pop);  // `step` generations: the algorithm was built for that many
     validate_front();
     update_bound();
-    if (opt.progress) {
-      GaProgress p;
-      p.generation = done;
-      p.generations = opt.generations;
-      double best = -1e300;
-      for (const auto& f : pop.get_f()) best = std::max(best, -f[0]);
-      p.best_fitness = best;
-      p.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
-      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      p.evaluations_per_s = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0;
-      p.eta_s = p.elapsed_s / done * (opt.generations - done);
-      opt.progress(p);
-    }
+    double best = -1e300;
+    for (const auto& f : pop.get_f()) best = std::max(best, -f[0]);
+    return detail::StepReport{
+        best, static_cast<long long>(pop.get_problem().get_fevals()),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+  };
+  const int done =
+      detail::evolve_in_steps(opt.generations, step, step, opt.interrupt, advance, opt.progress);
+  if (done < opt.generations) {  // interrupted: no re-scoring of an unfinished front
+    ParetoResult stopped;
+    stopped.generations = done;
+    stopped.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
+    stopped.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stopped.fail("the Pareto search interrupted after " + std::to_string(done) + " of " +
+                     std::to_string(opt.generations) + " generations",
+                 Termination::interrupted);
+    return stopped;
   }
   res.generations = done;
   res.evaluations = static_cast<long long>(pop.get_problem().get_fevals());
@@ -287,9 +279,6 @@ ParetoResult pareto_search(const HopperModel& model, const ParetoOptions& opt) {
                    });
   if (res.front.empty()) {
     res.fail("no feasible profile in the final population");
-  } else if (done < opt.generations) {
-    res.fail("interrupted after " + std::to_string(done) + " generations",
-             Termination::interrupted);
   } else {
     res.termination = Termination::converged;
   }
