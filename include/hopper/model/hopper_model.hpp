@@ -11,6 +11,47 @@
 
 namespace hopper {
 
+/// How a stance formula reads f_l and f_v: from the relations' kinds at run time
+/// (RuntimeLaws, the default), or fixed at compile time (FixedLaws<FL, FV>, which must be
+/// the model's kinds) so that the hot loop of every apex return has no dispatch per
+/// evaluation. Both evaluate the same formulas (ForceLengthRelation::value dispatches to
+/// value_of), so one stance field, one force and one acceleration serve both.
+struct RuntimeLaws {
+  static double fl(const ForceLengthRelation& r, double y, LengthSide side) {
+    return r.value(y, side);
+  }
+  static double fv(const ForceVelocityRelation& r, double ydot, Branch branch) {
+    return r.value(ydot, branch);
+  }
+  static void fl_and_slope(const ForceLengthRelation& r, double y, LengthSide side, double& f,
+                           double& df) {
+    r.evaluate(y, side, f, df);
+  }
+  static void fv_and_slope(const ForceVelocityRelation& r, double ydot, Branch branch, double& f,
+                           double& df) {
+    r.evaluate(ydot, branch, f, df);
+  }
+};
+
+template <ForceLength FL, ForceVelocity FV>
+struct FixedLaws {
+  [[gnu::always_inline]] static double fl(const ForceLengthRelation& r, double y, LengthSide side) {
+    return r.template value_of<FL>(y, side);
+  }
+  [[gnu::always_inline]] static double fv(const ForceVelocityRelation& r, double ydot,
+                                          Branch branch) {
+    return r.template value_of<FV>(ydot, branch);
+  }
+  static void fl_and_slope(const ForceLengthRelation& r, double y, LengthSide side, double& f,
+                           double& df) {
+    r.template evaluate_of<FL>(y, side, f, df);
+  }
+  static void fv_and_slope(const ForceVelocityRelation& r, double ydot, Branch branch, double& f,
+                           double& df) {
+    r.template evaluate_of<FV>(ydot, branch, f, df);
+  }
+};
+
 class HopperModel {
  public:
   /// Validates the parameters (throws InputError).
@@ -48,16 +89,13 @@ class HopperModel {
   /// (y < l0). Past the take-off guard (y >= l0, where a linear f_l turns negative) the
   /// product is continued smoothly, so a step may cross y = l0 on a smooth field and the
   /// take-off is located on it; the solution up to the guard is the same.
-  /// f_v comes from `branch` and f_l from `side` (both smooth formulas, see LengthSide).
-  double stance_force(double y, double ydot, double a, Branch branch, LengthSide side) const {
-    return clip_in_stance(y, params_.Fmax * a * fl_.value(y, side) * fv_.value(ydot, branch));
-  }
-  /// The same with the variants fixed at compile time (they must be fl_kind(), fv_kind()).
-  template <ForceLength FL, ForceVelocity FV>
-  [[gnu::always_inline]] double stance_force_of(double y, double ydot, double a, Branch branch,
-                                                LengthSide side) const {
-    return clip_in_stance(y, params_.Fmax * a * fl_.template value_of<FL>(y, side) *
-                                 fv_.template value_of<FV>(ydot, branch));
+  /// f_v comes from `branch` and f_l from `side` (both smooth formulas, see LengthSide);
+  /// `Laws` says how they are read (RuntimeLaws, FixedLaws).
+  template <class Laws = RuntimeLaws>
+  [[gnu::always_inline]] double stance_force(double y, double ydot, double a, Branch branch,
+                                             LengthSide side) const {
+    return clip_in_stance(y,
+                          params_.Fmax * a * Laws::fl(fl_, y, side) * Laws::fv(fv_, ydot, branch));
   }
   /// The stance force and its gradient from one evaluation of f_l, f_v and their
   /// derivatives (what the variational equation needs at every stage).
@@ -65,19 +103,12 @@ class HopperModel {
     double force = 0;
     ForceGradient gradient;
   };
+  template <class Laws = RuntimeLaws>
   ForceAndGradient stance_force_and_gradient(double y, double ydot, double a, Branch branch,
                                              LengthSide side) const {
     double fl, dfl, fv, dfv;
-    fl_.evaluate(y, side, fl, dfl);
-    fv_.evaluate(ydot, branch, fv, dfv);
-    return combine(y, a, fl, dfl, fv, dfv);
-  }
-  template <ForceLength FL, ForceVelocity FV>
-  ForceAndGradient stance_force_and_gradient_of(double y, double ydot, double a, Branch branch,
-                                                LengthSide side) const {
-    double fl, dfl, fv, dfv;
-    fl_.template evaluate_of<FL>(y, side, fl, dfl);
-    fv_.template evaluate_of<FV>(ydot, branch, fv, dfv);
+    Laws::fl_and_slope(fl_, y, side, fl, dfl);
+    Laws::fv_and_slope(fv_, ydot, branch, fv, dfv);
     return combine(y, a, fl, dfl, fv, dfv);
   }
 

@@ -54,19 +54,13 @@ class HybridSystem {
   StanceMode stance_mode(Branch b, const State& z) const { return {b, model_.fl().side_of(z.y)}; }
 
   /// Stance acceleration yddot = F / m - g on the smooth piece `mode`. (The force is
-  /// continued smoothly past the take-off guard, HopperModel::stance_force.)
+  /// continued smoothly past the take-off guard, HopperModel::stance_force.) With
+  /// FixedLaws<FL, FV> (the model's kinds) the hot loop of every apex return runs on it.
+  template <class Laws = RuntimeLaws>
   [[gnu::always_inline]] double stance_acceleration(double y, double ydot, double ta,
                                                     StanceMode mode) const {
-    return model_.stance_force(y, ydot, activation_->value(ta), mode.branch, mode.side) * inv_m_ -
-           g_;
-  }
-  /// The same with f_l and f_v fixed at compile time (they must match the model's):
-  /// the hot loop of every apex return runs on this one.
-  template <ForceLength FL, ForceVelocity FV>
-  [[gnu::always_inline]] double stance_acceleration_of(double y, double ydot, double ta,
-                                                       StanceMode mode) const {
-    return model_.template stance_force_of<FL, FV>(y, ydot, activation_->value(ta), mode.branch,
-                                                   mode.side) *
+    return model_.template stance_force<Laws>(y, ydot, activation_->value(ta), mode.branch,
+                                              mode.side) *
                inv_m_ -
            g_;
   }
@@ -107,21 +101,13 @@ class HybridSystem {
     double acceleration = 0;
     double d_y = 0, d_ydot = 0, d_ta = 0;
   };
+  template <class Laws = RuntimeLaws>
   StanceLinearization stance_linearization(double y, double ydot, double ta,
                                            StanceMode mode) const {
     double a, da;
     activation_->evaluate(ta, a, da);
-    return linearization(model_.stance_force_and_gradient(y, ydot, a, mode.branch, mode.side), da);
-  }
-  /// The same with f_l and f_v fixed at compile time (they must match the model's).
-  template <ForceLength FL, ForceVelocity FV>
-  StanceLinearization stance_linearization_of(double y, double ydot, double ta,
-                                              StanceMode mode) const {
-    double a, da;
-    activation_->evaluate(ta, a, da);
     return linearization(
-        model_.template stance_force_and_gradient_of<FL, FV>(y, ydot, a, mode.branch, mode.side),
-        da);
+        model_.template stance_force_and_gradient<Laws>(y, ydot, a, mode.branch, mode.side), da);
   }
 
   // --- guards -------------------------------------------------------------------------

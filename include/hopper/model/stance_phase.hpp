@@ -26,26 +26,9 @@
 
 namespace hopper {
 
-/// x = [y, ydot]: x' = [ydot, yddot].
-struct StanceField {
-  static constexpr std::size_t kSize = 2;
-  using Vector = std::array<double, kSize>;
-  const HybridSystem* system;
-  StanceMode mode;
-
-  void operator()(const Vector& x, Vector& dx, double ta) const {
-    dx[0] = x[1];
-    dx[1] = system->stance_acceleration(x[0], x[1], ta, mode);
-  }
-  double acceleration(const Vector& x, double ta) const {
-    return system->stance_acceleration(x[0], x[1], ta, mode);
-  }
-};
-
-/// StanceField with f_l and f_v fixed at compile time (no dispatch per evaluation); what
-/// run_stance integrates an apex return with under the default stepper.
-template <ForceLength FL, ForceVelocity FV>
-struct StanceFieldOf {
+/// x = [y, ydot]: x' = [ydot, yddot], f_l and f_v read as `Laws` says (hopper_model.hpp).
+template <class Laws>
+struct StanceFieldWith {
   static constexpr std::size_t kSize = 2;
   using Vector = std::array<double, kSize>;
   const HybridSystem* system;
@@ -54,12 +37,17 @@ struct StanceFieldOf {
   // Inlined into every stage: the stage chain is latency-bound (docs/performance.md).
   [[gnu::always_inline]] void operator()(const Vector& x, Vector& dx, double ta) const {
     dx[0] = x[1];
-    dx[1] = system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
+    dx[1] = system->template stance_acceleration<Laws>(x[0], x[1], ta, mode);
   }
   double acceleration(const Vector& x, double ta) const {
-    return system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
+    return system->template stance_acceleration<Laws>(x[0], x[1], ta, mode);
   }
 };
+using StanceField = StanceFieldWith<RuntimeLaws>;
+/// With f_l and f_v fixed at compile time (no dispatch per evaluation): what run_stance
+/// integrates an apex return with under the default stepper.
+template <ForceLength FL, ForceVelocity FV>
+using StanceFieldOf = StanceFieldWith<FixedLaws<FL, FV>>;
 
 /// x = [y, ydot, Phi_yy, Phi_y,ydot, Phi_ydot,y, Phi_ydot,ydot]: eq. (18) along the stance
 /// for the (y, ydot) block of the fundamental matrix, Phi' = (df/dz) Phi with df/dz from
@@ -69,7 +57,8 @@ struct StanceFieldOf {
 /// That column is driven by a'(t_a), one derivative rougher than anything the state sees (the C1
 /// nodes of a cubic a(t) are C0 nodes of a'); integrating it would cost many more steps for the
 /// same accuracy.
-struct VariationalStanceField {
+template <class Laws>
+struct VariationalStanceFieldWith {
   static constexpr std::size_t kSize = 6;
   using Vector = std::array<double, kSize>;
   const HybridSystem* system;
@@ -77,7 +66,7 @@ struct VariationalStanceField {
 
   void operator()(const Vector& x, Vector& dx, double ta) const {
     // The (y, ydot) rows of df/dz are [0 1 0] and [d_y d_ydot d_ta] (HybridSystem::jacobian).
-    const auto lin = system->stance_linearization(x[0], x[1], ta, mode);
+    const auto lin = system->template stance_linearization<Laws>(x[0], x[1], ta, mode);
     dx[0] = x[1];
     dx[1] = lin.acceleration;
     dx[2] = x[4];
@@ -86,33 +75,12 @@ struct VariationalStanceField {
     dx[5] = lin.d_y * x[3] + lin.d_ydot * x[5];
   }
   double acceleration(const Vector& x, double ta) const {
-    return system->stance_acceleration(x[0], x[1], ta, mode);
+    return system->template stance_acceleration<Laws>(x[0], x[1], ta, mode);
   }
 };
-
-/// VariationalStanceField with f_l and f_v fixed at compile time (what run_stance integrates
-/// under the default stepper); the same equations, df/dz from stance_linearization_of.
+using VariationalStanceField = VariationalStanceFieldWith<RuntimeLaws>;
 template <ForceLength FL, ForceVelocity FV>
-struct VariationalStanceFieldOf {
-  static constexpr std::size_t kSize = 6;
-  using Vector = std::array<double, kSize>;
-  const HybridSystem* system;
-  StanceMode mode;
-
-  void operator()(const Vector& x, Vector& dx, double ta) const {
-    // The (y, ydot) rows of df/dz are [0 1 0] and [d_y d_ydot d_ta].
-    const auto lin = system->template stance_linearization_of<FL, FV>(x[0], x[1], ta, mode);
-    dx[0] = x[1];
-    dx[1] = lin.acceleration;
-    dx[2] = x[4];
-    dx[3] = x[5];
-    dx[4] = lin.d_y * x[2] + lin.d_ydot * x[4];
-    dx[5] = lin.d_y * x[3] + lin.d_ydot * x[5];
-  }
-  double acceleration(const Vector& x, double ta) const {
-    return system->template stance_acceleration_of<FL, FV>(x[0], x[1], ta, mode);
-  }
-};
+using VariationalStanceFieldOf = VariationalStanceFieldWith<FixedLaws<FL, FV>>;
 
 /// The start of a variational stance: [y, ydot, I].
 inline VariationalStanceField::Vector variational_start(const State& z) {
@@ -298,18 +266,13 @@ struct TypeTag {
   using type = T;
 };
 
-/// The compile-time-law counterpart of a field.
+/// The compile-time-law counterpart of a field read with RuntimeLaws.
 template <class Field>
 struct FixedLawOf;
-template <>
-struct FixedLawOf<StanceField> {
+template <template <class> class FieldWith>
+struct FixedLawOf<FieldWith<RuntimeLaws>> {
   template <ForceLength FL, ForceVelocity FV>
-  using type = StanceFieldOf<FL, FV>;
-};
-template <>
-struct FixedLawOf<VariationalStanceField> {
-  template <ForceLength FL, ForceVelocity FV>
-  using type = VariationalStanceFieldOf<FL, FV>;
+  using type = FieldWith<FixedLaws<FL, FV>>;
 };
 
 /// run(TypeTag<FieldOf<FL, FV>>{}) for the system's f_l and f_v.
