@@ -33,37 +33,45 @@ void check_systems(const std::vector<std::string>& systems) {
   }
 }
 
+/// The settings every search of the command takes (seed, threads, family, the interrupt),
+/// given over its defaults.
+template <class Options>
+void apply_shared(const BaselinesRequest& r, Options& o) {
+  if (r.seed) o.seed = *r.seed;
+  if (r.threads) o.threads = *r.threads;
+  o.family = r.family.options(r.name);
+  o.interrupt = r.interrupt;
+}
+
 /// The given GA settings over a task's defaults.
 void apply_given(const BaselinesRequest& r, GeneticSearchOptions& o) {
-  if (r.seed) o.seed = *r.seed;
+  apply_shared(r, o);
   if (r.population) o.population = *r.population;
   if (r.generations) o.generations = *r.generations;
   if (r.islands) o.islands = *r.islands;
-  if (r.threads) o.threads = *r.threads;
   if (r.nlopt_evals) o.nlopt_max_evaluations = *r.nlopt_evals;
-  o.family = r.family.options(r.name);
-  o.interrupt = r.interrupt;
+}
+
+template <class Options>
+void apply_screening(const BaselinesRequest& r, Options& o) {
+  with_field("screen_iterations",
+             [&] { o.screening = parse_screening(r.screen_iterations, o.screening); });
 }
 
 GeneticSearchOptions baseline_options(const BaselinesRequest& r) {
   GeneticSearchOptions o = baseline_budget(parse_baseline_kind(r.task));
   apply_given(r, o);
-  with_field("screen_iterations",
-             [&] { o.screening = parse_screening(r.screen_iterations, o.screening); });
+  apply_screening(r, o);
   with_field("population", [&] { o.validate(); });
   return o;
 }
 
 ParetoOptions front_options(const BaselinesRequest& r) {
   ParetoOptions p = FrontSetOptions::default_front_options();
-  if (r.seed) p.seed = *r.seed;
+  apply_shared(r, p);
   if (r.pareto_population) p.population = *r.pareto_population;
   if (r.pareto_generations) p.generations = *r.pareto_generations;
-  if (r.threads) p.threads = *r.threads;
-  p.family = r.family.options(r.name);
-  p.interrupt = r.interrupt;
-  with_field("screen_iterations",
-             [&] { p.screening = parse_screening(r.screen_iterations, p.screening); });
+  apply_screening(r, p);
   with_field("pareto_population", [&] { p.validate(); });
   return p;
 }
