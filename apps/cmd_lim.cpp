@@ -110,6 +110,7 @@ int run_lim(const LimArgs& args) {
                              !global_flags().quiet);
   LimHooks hooks;
   hooks.interrupt = interrupt_flag();
+  hooks.warn = [](const std::string& text) { spdlog::warn("{}", text); };
   if (request.method == LimMethod::dynin) {
     hooks.progress = [&](const LimIteration& it, int n) {
       char r[32];
@@ -119,7 +120,6 @@ int run_lim(const LimArgs& args) {
   }
   spdlog::debug("LIM{} ({}) of {}", args.dim, args.method, c.label);
   const LimRun run = run_lim(c, request, hooks);
-  if (run.orbit_warning) spdlog::warn("{}", *run.orbit_warning);
   return request.method == LimMethod::verified ? print_verified_lim(c, run, args.resolution)
                                                : print_dynin_lim(c, run, args.history);
 }

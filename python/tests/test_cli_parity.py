@@ -2,6 +2,9 @@
 Python result with the same value (numbers to 1e-12), and the arrays equal the CSV files the
 CLI writes (to the CSV's printed precision)."""
 
+import json
+import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -147,6 +150,24 @@ def test_verified_lim_matches_the_cli_on_a_thin_failing_set():
     assert_same(py, cli)
     assert py["LIM2_verified"] <= 0.0757
     assert py["witness"]["confirmed"] and py["witness"]["fate"] == "other_attractor"
+
+
+def test_an_unstable_orbit_warns_in_the_same_words(tmp_path):
+    # Started at the unstable fixed point below a_S's orbit (section 3.3, y = 1.02794 m), the
+    # orbit search lands on it: LIM is computed, with the library's one warning, once.
+    profile = str(tmp_path / "sym.json")
+    run_cli("symmetric", "--fl", "constant", "--fv", "linear", "--out", profile)
+    args = ("lim", "--activation", profile, "--y0", "1.02794", "--iterations", "20")
+    p = subprocess.run([os.environ["HOPPER_CLI"], *args, "--json"], capture_output=True,
+                       text=True, check=True)
+    warnings_cli = [l for l in p.stderr.splitlines() if "not a stable fixed point" in l]
+    assert len(warnings_cli) == 1, p.stderr
+    with pytest.warns(RuntimeWarning) as record:
+        py = hopper.lim(None, profile, y0=1.02794, iterations=20)
+    (w,) = [r for r in record if "not a stable fixed point" in str(r.message)]
+    assert str(w.message) in warnings_cli[0]
+    assert "|P'| = 1.127" in str(w.message) and py["y_star"] == pytest.approx(1.027937, abs=1e-6)
+    assert_same(py, json.loads(p.stdout), skip=("history", "provenance"))
 
 
 @pytest.mark.parametrize("min_depth", [0, 3, 5])

@@ -66,6 +66,7 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
   run.method = request.method;
   run.orbit = controller_orbit(c);
   run.orbit_warning = unstable_orbit_warning(run.orbit);
+  if (run.orbit_warning && hooks.warn) hooks.warn(*run.orbit_warning);
   if (request.method == LimMethod::verified) {
     VerifiedLimOptions opt = request.verified_options();
     opt.lim.interrupt = hooks.interrupt;

@@ -4,6 +4,7 @@
 // bound), the options each takes and their checks, the periodic orbit both start from and the
 // warning when that orbit is not a stable one, and the report both front ends print.
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -55,11 +56,13 @@ struct LimRun {
   std::string key() const;
 };
 
-/// Hooks a front end adds to the run: the stop flag it polls, and progress after every DynIn
-/// trajectory (for display only).
+/// Hooks a front end adds to the run: the stop flag it polls, progress after every DynIn
+/// trajectory (for display only), and the orbit warning as soon as the orbit is known (before
+/// the LIM, which can take a while; it is also kept in LimRun::orbit_warning).
 struct LimHooks {
   Interrupt interrupt;
   std::function<void(const LimIteration&, int total)> progress;
+  std::function<void(const std::string&)> warn;
 };
 
 /// Finds the orbit of `c` (controller_orbit) and computes the requested LIM from it. A run
