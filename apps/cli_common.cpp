@@ -104,10 +104,20 @@ void ControllerOptions::add_to(CLI::App& app, const std::string& y0_help) {
   app.add_option("--y0", y0, y0_help + "; in (l0, l0 + 100 m]")->check(number_in(0, 1000, true));
 }
 
+ControllerRequest profile_request(const SystemOptions& sys, const std::string& file,
+                                  std::optional<double> y0, bool redesign) {
+  if (sys.given() && profile_file_records_system(file)) {
+    spdlog::warn("using the profile on the system named on the command line");
+  }
+  // A JSON profile runs on its own system with the options' changes; a CSV (a(t) only) on
+  // the system the options name.
+  return file_request(file, sys.overrides(), sys.base(), y0,
+                      redesign ? ProfileReading::redesign : ProfileReading::frozen);
+}
+
 Controller resolve_controller(const SystemOptions& sys, const ControllerOptions& ctl) {
   // The reading itself is the library's (ControllerRequest::resolve, shared with Python);
   // here the options become a request, and errors name the option they concern.
-  const ProfileReading reading = ctl.redesign ? ProfileReading::redesign : ProfileReading::frozen;
   if (ctl.activation_file.empty()) {
     spdlog::debug("designing a_S");
     ControllerRequest request;
@@ -116,13 +126,7 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
     if (!ctl.y0) return request.resolve();
     return with_option("--y0", [&] { return request.resolve(); });
   }
-  if (sys.given() && profile_file_records_system(ctl.activation_file)) {
-    spdlog::warn("using the profile on the system named on the command line");
-  }
-  // A JSON profile runs on its own system with the options' changes; a CSV (a(t) only) on
-  // the system the options name.
-  const ControllerRequest request =
-      file_request(ctl.activation_file, sys.overrides(), sys.base(), ctl.y0, reading);
+  const ControllerRequest request = profile_request(sys, ctl.activation_file, ctl.y0, ctl.redesign);
   if (ctl.y0)
     with_option("--y0", [&] { check_start_height(*ctl.y0, request.system->parameters.l0); });
   return request.resolve();

@@ -81,6 +81,12 @@ struct ControllerOptions {
   void add_to(CLI::App& app, const std::string& y0_help);
 };
 
+/// The request of --activation FILE with the system options: a JSON profile on its own system
+/// with --fl/--fv/--param overriding it (a warning says so), a CSV of t_s,a rows on the named
+/// system. Throws InputError naming the file.
+ControllerRequest profile_request(const SystemOptions& sys, const std::string& file,
+                                  std::optional<double> y0 = std::nullopt, bool redesign = false);
+
 /// Loads --activation FILE (a JSON profile on its own system, with --fl/--fv/--param
 /// overriding it; a CSV of t_s,a rows on the named system) or designs a_S for the named
 /// system (with --y0 fixing its apex height). Throws InputError / ComputationError.

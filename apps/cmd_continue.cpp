@@ -16,7 +16,6 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
-#include "hopper/common/quantities.hpp"
 #include "hopper/experiments/continuation_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
@@ -100,9 +99,7 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
   const std::string data = "'" + name + "_branches.csv'", marks = "'" + name + "_points.csv'";
   std::ostringstream b;
   b << "set multiplot layout 2,1 title '" << title << "' noenhanced\nset grid\n"
-    << "set xlabel '" << r.parameter << " "
-    << "[" << quantity_unit(r.parameter).value_or("?") << "]"
-    << "' noenhanced\nset ylabel 'y* [m]'\n"
+    << "set xlabel '" << r.parameter << " " << r.unit << "' noenhanced\nset ylabel 'y* [m]'\n"
     << "plot " << data
     << " using 3:($7==1?$4:1/0) with lines lw 2 lc rgb '#1f77b4' title 'stable', " << data
     << " using 3:($7==0?$4:1/0) with lines lw 2 dt 2 lc rgb '#d62728' title 'unstable', " << marks

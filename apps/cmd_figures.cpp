@@ -16,7 +16,6 @@
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/figures_request.hpp"
 #include "hopper/experiments/paper_reference.hpp"
-#include "hopper/experiments/profile_builders.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
@@ -263,15 +262,10 @@ int run_figures(FiguresArgs& args) {
       throw InputError("--format: " + quote_input(f) + " is not one of png, svg, pdf");
   FiguresRequest request;
   request.out_dir = args.out_dir;
-  // Each --activation as --activation alone would read it (resolve_controller's rule).
-  for (const std::string& f : args.activation_files) {
-    if (args.system.given() && profile_file_records_system(f))
-      spdlog::warn("using the profile {} on the system named on the command line", f);
-    request.profiles.push_back({f, with_option("--activation", [&] {
-                                  return file_request(f, args.system.overrides(),
-                                                      args.system.base(), std::nullopt);
-                                })});
-  }
+  // Each --activation as --activation alone would read it (cli_common's profile_request).
+  for (const std::string& f : args.activation_files)
+    request.profiles.push_back(
+        {f, with_option("--activation", [&] { return profile_request(args.system, f); })});
   request.activations_dir = args.activations_dir;
   request.fronts_dir = args.fronts_dir;
   request.seed = args.seed;

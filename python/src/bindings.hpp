@@ -75,6 +75,8 @@ std::uint64_t seed_value(const py::int_& seed, const char* what);
 /// (0, 1000] m; against l0 once the system is known.
 void check_height(const std::optional<double>& h, const char* what);
 void check_callable(const py::object& f, const char* what);  ///< callable or None
+/// One profile (a Profile, a path str or an os.PathLike), as opposed to a list of them.
+bool is_profile_like(const py::handle& o);
 /// Table 1 overrides from a dict {name: value} (None: none), as the CLI's --param options.
 SystemOverrides parameter_overrides(const py::object& parameters);
 /// A GA progress report as the dict the progress callables receive.

@@ -353,10 +353,6 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
 
 // ---- ga --------------------------------------------------------------------------------
 
-bool is_profile_like(const py::handle& o) {
-  return py::isinstance<PyProfile>(o) || py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
-}
-
 /// One start: a Profile or a profile file (any kind) run on `system` as the CLI runs a --start
 /// file, labelled like it; or node values (a parameter vector of the family).
 void add_start(SearchSeeds& seeds, const py::handle& start, const py::object& system) {

@@ -240,6 +240,10 @@ std::string screen_text(const py::object& screen) {
   return text;
 }
 
+bool is_profile_like(const py::handle& o) {
+  return py::isinstance<PyProfile>(o) || py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
+}
+
 SystemOverrides parameter_overrides(const py::object& parameters) {
   SystemOverrides o;
   if (parameters.is_none()) return o;

@@ -29,9 +29,9 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
   check_callable(progress, "progress");
   FiguresRequest request;
   if (!profiles.is_none()) {
-    const bool one = py::isinstance<py::str>(profiles) || py::hasattr(profiles, "__fspath__") ||
-                     py::isinstance<PyProfile>(profiles);
-    for (const auto& f : one ? py::list(py::make_tuple(profiles)) : py::list(profiles)) {
+    const py::list items =
+        is_profile_like(profiles) ? py::list(py::make_tuple(profiles)) : py::list(profiles);
+    for (const auto& f : items) {
       if (py::isinstance<PyProfile>(f))
         throw InputError("profiles",
                          "the figures name each profile by its file: save() the Profile and "

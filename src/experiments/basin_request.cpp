@@ -6,16 +6,18 @@
 namespace hopper {
 
 std::pair<int, int> parse_basin_grid(const std::string& s, bool one_d) {
-  const std::string expected = one_d ? "e.g. 701 or 701x1" : "NxM, e.g. 201x201";
+  auto malformed = [&] {
+    return InputError("grid", "malformed grid " + quote_input(s) + " (expected " +
+                                  (one_d ? "e.g. 701 or 701x1" : "NxM, e.g. 201x201") + ")");
+  };
   auto number = [&](const std::string& t) {
     if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError("grid", "malformed grid " + quote_input(s) + " (expected " + expected + ")");
+      throw malformed();
     return std::stoi(t);
   };
   const auto x = s.find('x');
   if (x == std::string::npos) {
-    if (!one_d)
-      throw InputError("grid", "malformed grid " + quote_input(s) + " (expected " + expected + ")");
+    if (!one_d) throw malformed();
     return {number(s), 1};
   }
   return {number(s.substr(0, x)), number(s.substr(x + 1))};

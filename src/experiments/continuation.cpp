@@ -12,6 +12,7 @@
 #include "hopper/common/parallel.hpp"
 #include "hopper/common/seeds.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/model/parameter_units.hpp"
 
 namespace hopper {
 
@@ -358,6 +359,7 @@ ContinuationResult continue_fixed_points(const SystemSpec& base, const Activatio
   o.validate();
   ContinuationResult res;
   res.parameter = o.parameter;
+  res.unit = parameter_unit(o.parameter);
   res.base_value = base.parameters.get(o.parameter);
   if (res.base_value < o.from || res.base_value > o.to)
     throw InputError("the base value " + o.parameter + " = " + std::to_string(res.base_value) +

@@ -61,24 +61,29 @@ std::optional<std::string> unstable_orbit_warning(const FixedPoint& orbit) {
 }
 
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks) {
-  request.check();
+  // The options are built (and so checked) once, before the orbit search.
+  const bool verified = request.method == LimMethod::verified;
   LimRun run;
   run.method = request.method;
+  VerifiedLimOptions verified_options;
+  if (verified) {
+    verified_options = request.verified_options();
+    verified_options.lim.interrupt = hooks.interrupt;
+  } else {
+    run.options = request.dynin_options();
+    run.options.interrupt = hooks.interrupt;
+    run.options.progress = hooks.progress;
+  }
   run.orbit = controller_orbit(c);
   run.orbit_warning = unstable_orbit_warning(run.orbit);
   if (run.orbit_warning && hooks.warn) hooks.warn(*run.orbit_warning);
-  if (request.method == LimMethod::verified) {
-    VerifiedLimOptions opt = request.verified_options();
-    opt.lim.interrupt = hooks.interrupt;
-    run.verified = compute_verified_lim(*c.model, *c.activation, run.orbit.y, opt);
+  if (verified) {
+    run.verified = compute_verified_lim(*c.model, *c.activation, run.orbit.y, verified_options);
     const Termination t = run.verified.termination;
     if (t != Termination::interrupted && t != Termination::failure)
       run.report = verified_lim_report(c, run.orbit, run.verified);
     return run;
   }
-  run.options = request.dynin_options();
-  run.options.interrupt = hooks.interrupt;
-  run.options.progress = hooks.progress;
   run.dynin = compute_lim(*c.model, *c.activation, run.orbit.y, run.options);
   if (run.dynin.ok()) run.report = lim_report(c, run.orbit, run.options, run.dynin);
   return run;

@@ -14,8 +14,9 @@
 namespace hopper {
 
 struct BasinRequest {
-  std::string plane = "y-ta";    ///< y-ta | y-ydot | y
-  std::string grid = "201x201";  ///< "NxM" points along (y, second axis), or "N" on plane y
+  std::string plane = "y-ta";  ///< y-ta | y-ydot | y
+  /// "NxM" points along (y, second axis), or "N" on plane y; default BasinOptions' grid
+  std::string grid = std::to_string(BasinOptions{}.nx) + "x" + std::to_string(BasinOptions{}.ny);
   std::optional<std::pair<double, double>> y_range;  ///< [m]; default from BasinOptions
   std::optional<std::pair<double, double>> v_range;  ///< t_a [s] or ydot [m/s], 2-D planes
   int hops = BasinOptions{}.max_hops;                ///< hops per trajectory, in [1, 100000]

@@ -88,6 +88,7 @@ struct Bifurcation {
 
 struct ContinuationResult : Outcome {
   std::string parameter;
+  std::string unit;  ///< of the parameter, in brackets for axis labels ("[N]" for Fmax)
   double base_value = 0;
   std::vector<OrbitBranch> branches;
   std::vector<Bifurcation> bifurcations;  ///< ordered by branch, then arclength

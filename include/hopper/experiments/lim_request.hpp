@@ -65,7 +65,9 @@ struct LimHooks {
   std::function<void(const std::string&)> warn;
 };
 
-/// Finds the orbit of `c` (controller_orbit) and computes the requested LIM from it. A run
+/// Finds the orbit of `c` (controller_orbit) and computes the requested LIM from it; the
+/// options are checked before the orbit search (check() also holds the history rule, and
+/// refuses before the controller is designed). A run
 /// that ends early (interrupted, or a failure) is returned as such in dynin/verified, with
 /// the report built only when the run completed or ended as a result (not ok()).
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks = {});
