@@ -173,6 +173,37 @@ TEST(LimSeed, SameSeedSameResultOtherSeedClose) {
   EXPECT_NE(a.history[0].start, c.history[0].start);
 }
 
+TEST(LimStopBelow, EndsAsItsOwnTerminationWithTheFullRunsUpperBound) {
+  // What a search's screen records: a run stopped at its threshold is not "interrupted" and not
+  // a missing value, but the R at which it stopped, an upper bound of the full run's LIM (the
+  // same trajectories up to the stop, since stop_below changes nothing before it).
+  const System& s = system_for(kCases[0]);
+  const LimResult full = lim(s, 2, 7);
+  ASSERT_TRUE(full.ok()) << full.message;
+  const double t = 0.5 * (full.history.front().R + full.lim);
+  ASSERT_LT(full.lim, t);
+  std::size_t first_below = 0;
+  while (!(full.history[first_below].R < t)) ++first_below;
+  LimOptions o;
+  o.dimension = 2;
+  o.seed = 7;
+  o.stop_below = t;
+  const LimResult early = compute_lim(s.model, *s.design.activation, s.y_star, o);
+  EXPECT_EQ(early.termination, Termination::stopped_below) << early.brief();
+  EXPECT_TRUE(early.stopped_early());
+  EXPECT_FALSE(early.ok());
+  EXPECT_EQ(early.trajectories, static_cast<int>(first_below) + 1);
+  EXPECT_EQ(early.lim, full.history[first_below].R);
+  EXPECT_LT(early.lim, t);
+  EXPECT_GE(early.lim, full.lim);
+  EXPECT_NE(early.brief().find("LIM2 <= "), std::string::npos) << early.brief();
+  o.stop_below = 0.5 * full.lim;  // never reached: the full run, unchanged
+  const LimResult late = compute_lim(s.model, *s.design.activation, s.y_star, o);
+  EXPECT_TRUE(late.ok()) << late.brief();
+  EXPECT_EQ(late.lim, full.lim);
+  EXPECT_EQ(late.trajectories, full.trajectories);
+}
+
 TEST(LimHistory, MonotoneAndWritable) {
   const System& s = system_for(kCases[0]);
   const LimResult r = lim(s, 1);

@@ -101,7 +101,10 @@ TEST(SearchProblem, ScreeningLimIsAnEarlyStoppedUpperBound) {
   const Candidate c = p.evaluate(x);
   ASSERT_EQ(c.status, FitnessStatus::ok) << c.message;
   EXPECT_TRUE(c.lim_stopped_early);
+  // Stopped at the constraint, the screen records the bound it proved, not 0: below the
+  // constraint, and at or above the full value (the screen's trajectories are the full run's).
   EXPECT_LT(c.values.at("LIM2"), 0.5);
+  EXPECT_GE(c.values.at("LIM2") + 1e-9, full.values.at("LIM2"));
   EXPECT_FALSE(c.feasible);
   EXPECT_GT(c.minimised.front(), 1e6);  // infeasible: above every feasible value
   spec.constraints = {Constraint::parse("LIM2>=0.01")};

@@ -219,13 +219,13 @@ TEST(VerifiedLim, StopBelowBoundsTheRadiusAndChangesNothingAboveIt) {
   opt.lim.stop_below = full.lim + 0.05;
   opt.find_witness = false;
   const VerifiedLimResult early = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
-  EXPECT_TRUE(early.stopped_early) << early.brief();
+  EXPECT_TRUE(early.stopped_early()) << early.brief();
   EXPECT_LT(early.lim, full.lim + 0.05);
   EXPECT_GE(early.lim, full.lim - 1e-12);
   EXPECT_LT(early.samples, full.samples);
   opt.lim.stop_below = full.lim - 0.05;
   const VerifiedLimResult late = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, opt);
-  EXPECT_FALSE(late.stopped_early);
+  EXPECT_FALSE(late.stopped_early());
   EXPECT_DOUBLE_EQ(late.lim, full.lim);
 }
 

@@ -75,8 +75,12 @@ void LimOptions::validate() const {
 }
 
 std::string LimResult::brief() const {
+  char buf[192];
+  if (stopped_early()) {
+    std::snprintf(buf, sizeof buf, "LIM%d <= %.5f (%s)", dimension, lim, message.c_str());
+    return buf;
+  }
   if (!ok()) return "no LIM" + std::to_string(dimension) + ": " + message;
-  char buf[128];
   std::snprintf(buf, sizeof buf, "LIM%d = %.5f after %d trajectories (%ld apex returns)", dimension,
                 lim, trajectories, apex_returns);
   return buf;
@@ -289,6 +293,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
   if (!grid.contains(x0)) x0 = border(R);
   Trajectory tr;
   double closest_div = std::numeric_limits<double>::infinity();
+  bool stopped = false;  // R fell below opt.stop_below
   for (int it = 0; it < iterations; ++it) {
     run.classify(x0, tr);
     ++res.trajectories;
@@ -318,7 +323,7 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     if (opt.progress) opt.progress(res.history.back(), iterations);
     if (it + 1 == iterations) break;
     if (opt.stop_below && R < *opt.stop_below) {
-      res.stopped_early = true;
+      stopped = true;
       break;
     }
     if (opt.interrupt.requested()) break;
@@ -368,6 +373,13 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
     (kv.second == kConverging ? res.converging_cells : res.diverging_cells)++;
   res.apex_returns = run.apex_returns;
   res.lim = R;
+  if (stopped) {
+    char why[128];
+    std::snprintf(why, sizeof why, "stopped below %.5f after %d of %d trajectories: an upper bound",
+                  *opt.stop_below, res.trajectories, iterations);
+    res.fail(why, Termination::stopped_below);
+    return res;
+  }
   if (res.trajectories < iterations) {
     res.fail("LIM" + std::to_string(d) + " interrupted after " + std::to_string(res.trajectories) +
                  " of " + std::to_string(iterations) + " trajectories",
@@ -386,7 +398,7 @@ LimValues compute_lims(const HopperModel& model, const Activation& activation, d
     lo.dimension = dim;
     const LimResult r = compute_lim(model, activation, y_star, lo);
     out.apex_returns += r.apex_returns;
-    out.stopped_early = out.stopped_early || r.stopped_early;
+    out.stopped_early = out.stopped_early || r.stopped_early();
     const std::string key = "LIM" + std::to_string(dim);
     if (r.ok()) {
       out.values[key] = r.lim;

@@ -118,6 +118,13 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
   return sb.certified(lo - pad, hi + pad);
 }
 
+/// Why a run stopped at the caller's bound, for the result's message.
+std::string stopped_below_note(double bound, const char* what) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "stopped below %.5f at %s: an upper bound", bound, what);
+  return buf;
+}
+
 }  // namespace
 
 std::string VerifiedLimOptions::check() const {
@@ -140,6 +147,10 @@ void VerifiedLimOptions::validate() const {
 std::string VerifiedLimResult::brief() const {
   char buf[256];
   const std::string what = "verified LIM" + std::to_string(dimension);
+  if (stopped_early()) {
+    std::snprintf(buf, sizeof buf, "%s <= %.5f (%s)", what.c_str(), lim, message.c_str());
+    return buf;
+  }
   if (!ok() &&
       !(termination == Termination::no_convergence || termination == Termination::interrupted))
     return "no " + what + ": " + message;
@@ -210,8 +221,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   const double stop_below = lo.stop_below.value_or(-std::numeric_limits<double>::infinity());
   if (d > 1 && std::min(section_failure, res.R_box) < stop_below) {  // the 1-D bound suffices
     res.lim = std::min(section_failure, res.R_box);
-    res.stopped_early = true;
-    res.termination = Termination::converged;
+    res.fail(stopped_below_note(stop_below, "the section's failures"), Termination::stopped_below);
     return res;
   }
 
@@ -278,7 +288,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   std::vector<LimPoint> missing_points;
   std::vector<State> starts;
   const HybridSystem system(model, activation);
-  bool budget = false, interrupted = false;
+  bool budget = false, interrupted = false, stopped = false;
   while (!queue.empty() && queue.top().distance < std::min(best, res.R_box)) {
     batch.clear();
     while (!queue.empty() && batch.size() < batch_size &&
@@ -347,7 +357,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
       }
     }
     if (best < stop_below) {
-      res.stopped_early = true;
+      stopped = true;
       break;
     }
     if (res.samples >= options.max_samples) {
@@ -370,7 +380,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
 
   // Witness (not for a screen, which needs only the radius): simulate the candidate starts
   // of the failing boxes, nearest first.
-  if (options.find_witness && !res.stopped_early) {
+  if (options.find_witness && !stopped) {
     auto confirm = [&](const LimPoint& p) {
       const TrajectoryOutcome o = classify_trajectory(model, activation, lim_state(p), crit);
       res.apex_returns += o.hops;
@@ -452,6 +462,10 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
     }
   }
 
+  if (stopped) {
+    res.fail(stopped_below_note(stop_below, "an uncertified box"), Termination::stopped_below);
+    return res;
+  }
   if (interrupted) {
     res.fail("verified LIM" + std::to_string(d) + " interrupted", Termination::interrupted);
     return res;
@@ -480,7 +494,7 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
     const std::string key = "LIM" + std::to_string(dim);
     const LimResult r = compute_lim(model, activation, y_star, lo);
     out.apex_returns += r.apex_returns;
-    out.stopped_early = out.stopped_early || r.stopped_early;
+    out.stopped_early = out.stopped_early || r.stopped_early();
     if (r.ok()) {
       out.values[key] = r.lim;
       if (r.lim >= r.R_initial * (1 - 1e-9)) out.box_limited.insert(key);

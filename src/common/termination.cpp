@@ -12,6 +12,8 @@ std::string to_string(Termination t) {
       return "failure";
     case Termination::interrupted:
       return "interrupted";
+    case Termination::stopped_below:
+      return "stopped_below";
   }
   return "?";
 }

@@ -17,6 +17,14 @@ namespace {
 
 constexpr double kInfeasible = kInfeasibleFitness;
 
+/// What a search records for a LIM run: its value, or, stopped at the search's threshold, the
+/// upper bound it proved (below the threshold, so the candidate still loses or violates, but by
+/// how much it really does); 0 when there is no value (no fixed point in the box, interrupted).
+template <class LimRun>
+double lim_or_bound(const LimRun& r) {
+  return r.ok() || r.stopped_early() ? r.lim : 0.0;
+}
+
 /// A candidate whose evaluation threw: every objective far beyond any feasible one, and the
 /// reason kept (the searches report it; it never escapes as an exception).
 Candidate failed_candidate(std::vector<double> x, std::string message, std::size_t objectives) {
@@ -272,10 +280,8 @@ Candidate SearchProblem::evaluate_impl(const std::vector<double>& x, const Scree
       if (std::isfinite(t)) lo.stop_below = t;
     }
     const LimResult r = compute_lim(model(), *a, m.y_max, lo);
-    const double value = r.ok() ? r.lim : 0.0;
-    const bool early = r.stopped_early;
-    c.values[key] = value;
-    c.lim_stopped_early = c.lim_stopped_early || early;
+    c.values[key] = lim_or_bound(r);
+    c.lim_stopped_early = c.lim_stopped_early || r.stopped_early();
     if (const double v = violated(); v > 0) {
       c.violation = v;
       c.minimised.assign(n, infeasible_value(c, 0.0));
@@ -297,8 +303,8 @@ double SearchProblem::verified_lim_value(const Activation& a, double y_star, int
       if (std::isfinite(t)) vo.lim.stop_below = t;
     }
     const VerifiedLimResult r = compute_verified_lim(model(), a, y_star, vo);
-    c.lim_stopped_early = c.lim_stopped_early || r.stopped_early;
-    return r.ok() ? r.lim : 0.0;
+    c.lim_stopped_early = c.lim_stopped_early || r.stopped_early();
+    return lim_or_bound(r);
   }
   // The screen. DynIn's short run and the coarse verified radius are both distances to starts
   // that fail, so each bounds the verified radius from above and the smaller is kept; both stop
@@ -311,7 +317,7 @@ double SearchProblem::verified_lim_value(const Activation& a, double y_star, int
   lo.iterations = screening_.iterations[static_cast<std::size_t>(d - 1)];
   if (std::isfinite(t)) lo.stop_below = t;
   const LimResult dynin = compute_lim(model(), a, y_star, lo);
-  double value = dynin.ok() ? dynin.lim : 0.0;
+  const double value = lim_or_bound(dynin);
   if (value < t) {
     c.lim_stopped_early = true;
     return value;
@@ -322,8 +328,8 @@ double SearchProblem::verified_lim_value(const Activation& a, double y_star, int
   vo.find_witness = false;
   if (std::isfinite(t)) vo.lim.stop_below = t;
   const VerifiedLimResult r = compute_verified_lim(model(), a, y_star, vo);
-  c.lim_stopped_early = c.lim_stopped_early || r.stopped_early;
-  return std::min(value, r.ok() ? r.lim : 0.0);
+  c.lim_stopped_early = c.lim_stopped_early || r.stopped_early();
+  return std::min(value, lim_or_bound(r));
 }
 
 Candidate SearchProblem::finalise(const std::vector<double>& x,

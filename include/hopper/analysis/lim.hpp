@@ -84,7 +84,8 @@ struct LimOptions {
   int repeat_periodic = 10;          ///< non-consecutive returns to one cell -> another cycle
   SimulationOptions simulation = default_simulation();
   /// Stop as soon as R drops below this value (R only shrinks, so the LIM is then known to lie
-  /// below it; the result is an upper bound, LimResult::stopped_early). A search uses it to drop
+  /// below it; the run ends with Termination::stopped_below and its lim is an upper bound of the
+  /// full run's, LimResult::stopped_early()). A search uses it to drop
   /// a candidate that can no longer beat its current best or satisfy a LIM constraint.
   std::optional<double> stop_below;
   /// Called after every trajectory (for progress display only; the log is LimResult::history).
@@ -111,7 +112,8 @@ struct LimIteration {
   double R = 0;     ///< LIM estimate after this trajectory
 };
 
-/// The LIM estimate (termination converged once every trajectory ran) or why there is none.
+/// The LIM estimate (termination converged once every trajectory ran; stopped_below when R fell
+/// below LimOptions::stop_below, lim then an upper bound) or why there is none.
 struct LimResult : Outcome {
   int dimension = 1;
   double lim = 0;        ///< final R [1]
@@ -121,8 +123,7 @@ struct LimResult : Outcome {
   LimPoint closest_diverging{};  ///< sample that set the final R (if has_diverging)
   int trajectories = 0;
   int converging_trajectories = 0;
-  bool stopped_early = false;  ///< R fell below LimOptions::stop_below: lim is an upper bound
-  long apex_returns = 0;       ///< next_apex calls
+  long apex_returns = 0;  ///< next_apex calls
   std::size_t converging_cells = 0, diverging_cells = 0;
   std::vector<LimIteration> history;
 

@@ -52,7 +52,6 @@ struct VerifiedLimResult : Outcome {
   double lim = 0;               ///< the verified radius [1] (weighted distance)
   double R_box = 0;             ///< distance of the fixed point to the box boundary
   bool limited_by_box = false;  ///< no uncertified start within the box: lim = R_box
-  bool stopped_early = false;   ///< the radius fell below LimOptions::stop_below: an upper bound
   LimPoint fixed_point{};
   LimWitness witness;                  ///< the nearest non-converging start found
   double section_bound = 0;            ///< distance to the nearest failure on the section (1-D map)
