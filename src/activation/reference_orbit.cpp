@@ -4,7 +4,7 @@
 #include <tuple>
 
 #include "hopper/common/errors.hpp"
-#include "hopper/model/flight.hpp"
+#include "hopper/model/hop_stages.hpp"
 #include "hopper/model/stance_phase.hpp"
 
 namespace hopper {
@@ -35,10 +35,14 @@ ReferenceOrbit compute_reference_orbit(const HopperModel& model, double y0, doub
   const HopperModel conservative(pc, model.fl_kind(), ForceVelocity::constant);
   const ConstantActivation a_ref(a);
   const HybridSystem system(conservative, a_ref);
-  const State apex{y0, 0.0, 0.0};
-  ref.t_touchdown = flight_time_to_touchdown(apex, p.l0, p.g);
-  ref.v_touchdown = -flight_state(apex, ref.t_touchdown, p.g).ydot;
-  const State touchdown{p.l0, -ref.v_touchdown, ref.t_touchdown};
+  // The hop's opening as every hop walks it (hop_stages.hpp): the flight from the apex to
+  // touch-down. Then only the compression of the stance: the conservative orbit is symmetric
+  // about its bottom, so take-off and the rising flight follow from it (t_takeoff below).
+  Hop hop;
+  State touchdown;
+  open_hop(p, section_state(y0), hop, touchdown);  // y0 > l0: a falling flight
+  ref.t_touchdown = *hop.touchdown_time;
+  ref.v_touchdown = -touchdown.ydot;
   StanceField field{&system, system.stance_mode(Branch::compression, touchdown)};
   const double t_max = ref.t_touchdown + 10.0;  // a conservative stance this long never reverses
   const StanceField::Vector x0{p.l0, -ref.v_touchdown};

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "hopper/model/flight.hpp"
+#include "hopper/model/hop_stages.hpp"
 #include "hopper/model/saltation.hpp"
 #include "hopper/model/stance_phase.hpp"
 
@@ -26,25 +27,25 @@ Monodromy compute_monodromy(const HopperModel& model, const Activation& activati
     return out;
   }
   const HybridSystem system(model, activation);
-  // Downward flight from the apex (after its reset, eq. 12) to touch-down (eq. 17).
-  const State apex = section_state(y_apex);
-  const double t_td = flight_time_to_touchdown(apex, p.l0, p.g);
-  State touchdown = flight_state(apex, t_td, p.g);
-  touchdown.y = p.l0;
-
-  // Stance with the variational equation (eq. 18) for the (y, ydot) block of Phi.
+  // The hop of next_apex (hop_stages.hpp): the downward flight from the apex (after its reset,
+  // eq. 12) to touch-down (eq. 17), the stance, here with the variational equation (eq. 18) for
+  // the (y, ydot) block of Phi, and the rising flight from take-off to the next apex.
+  Hop hop;
+  State touchdown;
+  open_hop(p, section_state(y_apex), hop, touchdown);  // y_apex > l0: a falling flight
+  const double t_td = *hop.touchdown_time;
   const auto st = run_stance<VariationalStanceField>(system, variational_start(touchdown),
                                                      touchdown.ta, options.max_stance_time,
                                                      options.tolerances, NoStanceObserver());
-  if (st.end != StanceEnd::take_off) {
-    out.fail("the stance did not end in a take-off");
+  if (!close_hop(p, st, touchdown, hop)) {
+    out.fail("the stance did not end in a take-off (" + to_string(hop.status) + ")");
     return out;
   }
-  const State takeoff{p.l0, st.x[1], st.ta};
+  const State takeoff{st.x[0], st.x[1], st.ta};  // x[0] = l0: the take-off guard exactly
   const Eigen::Matrix3d phi_s = stance_fundamental_matrix(
       system, touchdown, system.stance_mode(touchdown), takeoff, st.mode, st.x);
   const double t_up = flight_time_to_apex(takeoff, p.g);
-  const State next = flight_apex(takeoff, p.g);
+  const State& next = hop.end;
 
   // Eq. (20): M = S_U2D Phi_U S_S2U Phi_S S_D2S Phi_D.
   out.matrix = apex_saltation(system, next) * flight_fundamental(t_up) *

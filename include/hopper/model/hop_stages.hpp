@@ -1,6 +1,7 @@
 #pragma once
-// The stages of one apex-to-apex hop around its stance, shared by next_apex (simulator.cpp)
-// and the lanes (apex_lanes.cpp), so that both walk a hop the same way: the flight from the
+// The stages of one apex-to-apex hop around its stance, shared by next_apex (simulator.cpp),
+// the lanes (apex_lanes.cpp) and the monodromy (analysis/monodromy.cpp, whose stance carries the
+// variational equation as well), so that all walk a hop the same way: the flight from the
 // start to touch-down or to the apex (eqs. 15-17), and how the stance's outcome ends the hop
 // (take-off and the rising flight to the apex, or the failure it reports).
 #include <algorithm>
@@ -45,9 +46,10 @@ inline HopOpening open_hop(const Parameters& p, const State& start, Hop& hop, St
 
 /// Ends `hop` with its stance `st` (begun at `touch_down`). True when it took off: the hop
 /// then ends at the apex of the rising flight from the take-off state `st.x` (its time is
-/// `hop.takeoff_time`); false when the stance failed (hop.status says how).
-inline bool close_hop(const Parameters& p, const StanceOutcome<2>& st, const State& touch_down,
-                      Hop& hop) {
+/// `hop.takeoff_time`); false when the stance failed (hop.status says how). The stance state's
+/// first two components are (y, ydot); a variational stance carries its sensitivities after them.
+template <std::size_t N>
+bool close_hop(const Parameters& p, const StanceOutcome<N>& st, const State& touch_down, Hop& hop) {
   hop.steps = st.steps;
   hop.rejected = st.rejected;
   hop.work_ce = st.work;
