@@ -11,6 +11,10 @@ NAME is one of
     bench:FILE[:FILTER] a Google Benchmark JSON file under results/bench/ (benchmarks whose
                         name contains FILTER), as a table of times
     text:FILE           the contents of a Markdown file under results/ (e.g. a generated table)
+    front:NAME          a sentence on the GA front results/fronts/NAME.csv (NAME is
+                        ga_<fl>-<fv>_<K1>-<K2>): how many profiles, and how many are at
+                        least as good as that system's symmetric a_S (results/table2.csv)
+                        on both objectives
     timings:F1,F2,...   whole-run timings under results/bench/ (JSON with "benchmark",
                         "command", "wall_s" (a number, or {"label": seconds}), optional
                         "target_s" (or "targets_s": {"label": seconds}) and "commit"), one row
@@ -90,6 +94,24 @@ def text(file):
     return body if body.endswith("\n") else body + "\n"
 
 
+def front(name):
+    m = re.fullmatch(r"ga_(?P<system>[a-z]+-[a-z]+)_(?P<k1>[A-Za-z0-9_]+)-(?P<k2>[A-Za-z0-9]+)", name)
+    if not m:
+        raise SystemExit("update_readme: front name '%s' is not ga_<fl>-<fv>_<K1>-<K2>" % name)
+    system, keys = m.group("system"), (m.group("k1"), m.group("k2"))
+    with open(os.path.join(ROOT, "results", "fronts", name + ".csv"), newline="") as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    a_s = {}
+    with open(os.path.join(ROOT, "results", "table2.csv"), newline="") as f:
+        for row in csv.DictReader(line for line in f if not line.startswith("#")):
+            if row["controller"] == "symmetric" and row["system"] == system:
+                a_s[row["measure"]] = float(row["value"])
+    good = sum(all(float(r[k]) >= a_s[k] for k in keys) for r in rows)
+    return ("finds %d non-dominated profiles, %d of them at least as good as a_S on both %s "
+            "(%s) and %s (%s)\n" % (len(rows), good, keys[0], fmt(a_s[keys[0]]), keys[1],
+                                      fmt(a_s[keys[1]])))
+
+
 def seconds(v):
     return "%.3g s" % v
 
@@ -124,6 +146,8 @@ def generate(name):
         return text(arg)
     if kind == "timings":
         return timings(arg)
+    if kind == "front":
+        return front(arg)
     raise SystemExit("update_readme: unknown generated section '%s'" % name)
 
 
