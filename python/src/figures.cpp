@@ -54,10 +54,11 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
     request.progress = [report](const std::string& label, int, int total) {
       report({label, total});
     };
-  request.note = [](const std::string& text) {
-    py::gil_scoped_acquire gil;
-    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) < 0) PyErr_Clear();
-  };
+  // The CLI's warnings as UserWarnings, through warnings.warn like a progress callable: where
+  // the filters make a warning an error (-W error), it stops the call and is raised.
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  request.note =
+      python_callback<std::string>(warn, state, [](const std::string& text) { return text; });
   FiguresRun run;
   nlohmann::json manifest;
   run_released(state, [&] {

@@ -4,6 +4,7 @@ as arrays equal to those files, and the same verdict on bad input."""
 
 import json
 import os
+import warnings
 
 import numpy as np
 import pytest
@@ -81,3 +82,15 @@ def test_figures_refuse_what_the_cli_refuses(tmp_path, own_profile):
     assert "--activation: " + str(e.value).split(": ", 1)[1] in stderr, (str(e.value), stderr)
     with pytest.raises(ValueError, match="profiles: the figures name each profile by its file"):
         hopper.figures(hopper.load_profile(own_profile))
+
+
+def test_a_warning_made_an_error_stops_the_figures(tmp_path):
+    # Under -W error (or warnings.simplefilter("error")) the CLI's warning of a missing baseline
+    # is raised as the UserWarning it is, instead of being dropped.
+    empty = str(tmp_path / "empty")
+    os.makedirs(empty)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        with pytest.raises(UserWarning, match=r"missing \(run `hopper baselines`\)"):
+            hopper.figures(out_dir=str(tmp_path / "figs"), activations_dir=empty,
+                           fronts_dir=empty)
