@@ -102,3 +102,41 @@ TEST(Elasticity, HillOrbitAgreesWithAnExtrapolatedFineTrapezoid) {
   // The plain rule on 4000 intervals, as C_EL was computed before, is off by far more.
   EXPECT_GT(std::abs(trapezoid(loop, 4000) - D), 1e-7 * e.D_max);
 }
+
+// The branches as functions of the contraction invert x(t) on each recorded step (Newton on
+// the step's interpolant, toms748 where it does not settle). Round trip: at times spread over
+// every step, including the flat bottom where dx/dt -> 0, F(x(t)) of the loop is the force
+// the model gives at t, to rounding.
+TEST(Elasticity, LoopBranchesInvertTheRecordedContraction) {
+  const Controller c = controller_from_file(
+      std::string(HOPPER_SOURCE_DIR) + "/results/activations/asym_hill-hill.json", {}, {});
+  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
+  ASSERT_TRUE(an.ok()) << an.message;
+  StanceLoopRecorder rec;
+  ASSERT_EQ(next_apex(*c.model, *c.activation, section_state(an.orbit.y), tight(), &rec).status,
+            HopStatus::apex);
+  const ForceContractionLoop loop = rec.loop(*c.model, *c.activation);
+  ASSERT_GT(loop.x_max, 0);
+  const double l0 = c.model->params().l0;
+  double worst = 0, worst_bottom = 0;
+  int checked = 0;
+  for (const StanceLoopRecorder::Step& s : rec.steps()) {
+    for (int k = 1; k < 8; ++k) {
+      const double ta = s.ta_from + (s.ta_to - s.ta_from) * k / 8.0;
+      const State z = s.at(ta);
+      const double x = l0 - z.y;
+      const double f = c.model->force(z.y, z.ydot, c.activation->value(ta), s.branch);
+      const double g = s.branch == Branch::compression ? loop.loading(x) : loop.unloading(x);
+      // The root in t carries the rounding of x divided by the slope |ydot|, and F follows t
+      // at F'(t): so to rounding where the hopper moves (|ydot| > 0.1 m/s), and less tightly
+      // near the bottom, where x(t) is flat.
+      const double err = std::abs(g - f) / loop.f_max;
+      double& band = std::abs(z.ydot) > 0.1 ? worst : worst_bottom;
+      band = std::max(band, err);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_LT(worst, 1e-12) << "|ydot| > 0.1 m/s";
+  EXPECT_LT(worst_bottom, 1e-10) << "|ydot| <= 0.1 m/s";
+}

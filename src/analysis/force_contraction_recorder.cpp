@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 
 namespace hopper {
 namespace {
@@ -52,6 +53,37 @@ struct BranchCurve {
   }
   double x_at(const StanceLoopRecorder::Step& s, double ta) const { return l0 - s.at(ta).y; }
 
+  /// The time in the step at which the contraction is x, by Newton's method from the secant
+  /// guess, kept inside the bracket. Why: the inversion is most of the cost of C_EL (each
+  /// quadrature node inverts both branches), and the step's interpolated velocity is its
+  /// slope (dx/dt = -ydot, to the step's error), so Newton reaches the root to rounding in
+  /// 3-4 evaluations where toms748 takes about 10. Empty if it does not settle within
+  /// kMaxNewton iterations (toms748 then decides).
+  std::optional<double> newton_root(const StanceLoopRecorder::Step& s, double x, double h_from,
+                                    double h_to) const {
+    constexpr int kMaxNewton = 8;
+    double lo = s.ta_from, hi = s.ta_to;
+    const bool rising = h_to > 0;  // h = x(t) - x goes from h_from to h_to over the step
+    double t = lo - h_from * (hi - lo) / (h_to - h_from);
+    for (int it = 0; it < kMaxNewton; ++it) {
+      const State z = s.at(t);
+      const double h = l0 - z.y - x;
+      // At the rounding of the contraction: t is a root (the x(t) of a step near the bottom is
+      // flat, so there the root's rounding in t can be large, that in F is not).
+      if (std::abs(h) <= 4 * std::numeric_limits<double>::epsilon() * l0) return t;
+      ((h > 0) == rising ? hi : lo) = t;
+      const double rate = -z.ydot;
+      double next = rate != 0 ? t - h / rate : 0.5 * (lo + hi);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      // Settled: the next correction is within the rounding of t (or the bracket that narrow).
+      constexpr double eps = std::numeric_limits<double>::epsilon();
+      if (std::abs(next - t) <= 8 * eps * std::abs(t) || hi - lo <= 8 * eps * std::abs(t))
+        return next;
+      t = next;
+    }
+    return std::nullopt;
+  }
+
   /// F at contraction x (clamped to the branch's range).
   double operator()(double x) const {
     // The step whose contraction range holds x: x_end ascends (loading) or descends.
@@ -71,6 +103,7 @@ struct BranchCurve {
       // At an end, or outside the step by rounding: the nearer end.
       return force_at(s, std::abs(h0) <= std::abs(h1) ? s.ta_from : s.ta_to);
     }
+    if (const auto ta = newton_root(s, x, h0, h1)) return force_at(s, *ta);
     boost::math::tools::eps_tolerance<double> tol(52);
     std::uintmax_t iterations = 200;
     const auto r =
