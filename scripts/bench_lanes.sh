@@ -23,8 +23,10 @@ if [ -n "$before" ]; then
   # Both builds, alternating run by run (bench_cli.sh's baseline mode).
   scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows" \
     "$before" results/bench/cli_lanes_before.json
-  # The GA's champion for the default seed and budget from both builds: identical profiles
-  # and scores (everything but timings and dates) -> results/bench/lanes_ga_champion.json.
+  # The GA's champion for the default seed and budget from both builds: the identical profile
+  # (its activation bit for bit), the same search (history, finalists) and the same scores to
+  # 1e-12 relative (C_EL, which no GA objective here uses, is a quadrature whose last bits
+  # follow its root finder) -> results/bench/lanes_ga_champion.json.
   tmp=$(mktemp -d)
   "$build/hopper" ga --fl hill --fv hill --out "$tmp/now.json" > /dev/null 2>&1
   "$before/hopper" ga --fl hill --fv hill --out "$tmp/before.json" > /dev/null 2>&1
@@ -38,11 +40,28 @@ def strip(v):
     if isinstance(v, list):
         return [strip(x) for x in v]
     return v
+def differences(a, b, path=""):
+    """Where a and b differ: exactly for all but floats, which may differ by 1e-12 relative."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = [path + "/" + k for k in sorted(set(a) ^ set(b))]
+        for k in sorted(set(a) & set(b)):
+            out += differences(a[k], b[k], path + "/" + k)
+        return out
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [path]
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, "%s[%d]" % (path, i))]
+    if isinstance(a, float) and isinstance(b, float):
+        return [] if abs(a - b) <= 1e-12 * max(abs(a), abs(b)) else [path]
+    return [] if a == b else [path]
 now, before = (strip(json.load(open(p))) for p in sys.argv[1:3])
+different = differences(now, before)
 json.dump({"command": "hopper ga --fl hill --fv hill (default seed and budget)",
            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "hopper_version_now": sys.argv[4], "hopper_version_before": sys.argv[5],
-           "identical_champion": now == before,
+           "identical_champion": now["activation"] == before["activation"] and not different,
+           "bit_identical": now == before,
+           "differences_beyond_1e-12": different,
            "activation_now": now["activation"], "activation_before": before["activation"]},
           open(sys.argv[3], "w"), indent=2)
 PY
