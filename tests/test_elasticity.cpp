@@ -30,6 +30,17 @@ double trapezoid(const ForceContractionLoop& loop, long n) {
   return sum * h;
 }
 
+/// The asymmetric Hill-Hill baseline on its periodic orbit, its stance recorded at tight
+/// tolerances: the loop crosses itself and the activation has nodes.
+void record_asym_hill_orbit(Controller& c, OrbitAnalysis& an, StanceLoopRecorder& rec) {
+  c = controller_from_file(
+      std::string(HOPPER_SOURCE_DIR) + "/results/activations/asym_hill-hill.json", {}, {});
+  an = analyze_orbit(*c.model, *c.activation, c.start_height);
+  ASSERT_TRUE(an.ok()) << an.message;
+  ASSERT_EQ(next_apex(*c.model, *c.activation, section_state(an.orbit.y), tight(), &rec).status,
+            HopStatus::apex);
+}
+
 }  // namespace
 
 // Constant f_l, linear f_v, constant a: F = c (1 - mu ydot) with c = Fmax a, so the stance
@@ -80,13 +91,10 @@ TEST(Elasticity, LinearDampingStanceMatchesTheClosedFormLoop) {
 // Truth: the trapezoid rule on 2e5 and 4e5 intervals over the whole [0, x_max], with no
 // splitting, extrapolated for its leading error term h^1.5 (the square root at x_max).
 TEST(Elasticity, HillOrbitAgreesWithAnExtrapolatedFineTrapezoid) {
-  const Controller c = controller_from_file(
-      std::string(HOPPER_SOURCE_DIR) + "/results/activations/asym_hill-hill.json", {}, {});
-  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  ASSERT_TRUE(an.ok()) << an.message;
+  Controller c;
+  OrbitAnalysis an;
   StanceLoopRecorder rec;
-  ASSERT_EQ(next_apex(*c.model, *c.activation, section_state(an.orbit.y), tight(), &rec).status,
-            HopStatus::apex);
+  ASSERT_NO_FATAL_FAILURE(record_asym_hill_orbit(c, an, rec));
   const ForceContractionLoop loop = rec.loop(*c.model, *c.activation);
   const Elasticity e = elasticity_coefficient(loop);
   ASSERT_TRUE(e.ok);
@@ -108,13 +116,10 @@ TEST(Elasticity, HillOrbitAgreesWithAnExtrapolatedFineTrapezoid) {
 // every step, including the flat bottom where dx/dt -> 0, F(x(t)) of the loop is the force
 // the model gives at t, to rounding.
 TEST(Elasticity, LoopBranchesInvertTheRecordedContraction) {
-  const Controller c = controller_from_file(
-      std::string(HOPPER_SOURCE_DIR) + "/results/activations/asym_hill-hill.json", {}, {});
-  const OrbitAnalysis an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  ASSERT_TRUE(an.ok()) << an.message;
+  Controller c;
+  OrbitAnalysis an;
   StanceLoopRecorder rec;
-  ASSERT_EQ(next_apex(*c.model, *c.activation, section_state(an.orbit.y), tight(), &rec).status,
-            HopStatus::apex);
+  ASSERT_NO_FATAL_FAILURE(record_asym_hill_orbit(c, an, rec));
   const ForceContractionLoop loop = rec.loop(*c.model, *c.activation);
   ASSERT_GT(loop.x_max, 0);
   const double l0 = c.model->params().l0;
