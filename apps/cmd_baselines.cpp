@@ -163,7 +163,10 @@ int run_baselines(BaselineArgs& args) {
 const CommandRegistrar register_baselines(
     "baselines", search_command_description("baselines"), [](CLI::App& sub) -> Runner {
       auto args = std::make_shared<BaselineArgs>();
-      sub.add_option("--out-dir", args->out_dir, "folder for <kind>_<fl>-<fv>.json")
+      sub.add_option("--out-dir", args->out_dir,
+                     "folder of the baselines <kind>_<fl>-<fv>.json: written there; the asym_ "
+                     "files there seed the robust and paper searches (and set the robust bars); "
+                     "--fronts and --verdict read the baselines from it")
           ->capture_default_str();
       sub.add_flag("--robust", args->robust,
                    "robust_: max LIM2_verified with P_H >= paper - 0.005 and TV_a <= 2.2");
