@@ -301,7 +301,7 @@ int run_figures(FiguresArgs& args) {
     print_json(manifest);
   } else {
     spdlog::info("figures {} in {} ({} data files)", render ? "rendered" : "scripted", run.out_dir,
-                 run.written.size());
+                 run.set.tables.size());
   }
   return 0;
 }

@@ -62,6 +62,7 @@ struct BranchCurve {
   std::optional<double> newton_root(const StanceLoopRecorder::Step& s, double x, double h_from,
                                     double h_to) const {
     constexpr int kMaxNewton = 8;
+    constexpr double eps = std::numeric_limits<double>::epsilon();
     double lo = s.ta_from, hi = s.ta_to;
     const bool rising = h_to > 0;  // h = x(t) - x goes from h_from to h_to over the step
     double t = lo - h_from * (hi - lo) / (h_to - h_from);
@@ -70,13 +71,12 @@ struct BranchCurve {
       const double h = l0 - z.y - x;
       // At the rounding of the contraction: t is a root (the x(t) of a step near the bottom is
       // flat, so there the root's rounding in t can be large, that in F is not).
-      if (std::abs(h) <= 4 * std::numeric_limits<double>::epsilon() * l0) return t;
+      if (std::abs(h) <= 4 * eps * l0) return t;
       ((h > 0) == rising ? hi : lo) = t;
       const double rate = -z.ydot;
       double next = rate != 0 ? t - h / rate : 0.5 * (lo + hi);
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       // Settled: the next correction is within the rounding of t (or the bracket that narrow).
-      constexpr double eps = std::numeric_limits<double>::epsilon();
       if (std::abs(next - t) <= 8 * eps * std::abs(t) || hi - lo <= 8 * eps * std::abs(t))
         return next;
       t = next;

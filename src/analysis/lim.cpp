@@ -374,10 +374,8 @@ LimResult compute_lim(const HopperModel& model, const Activation& activation, do
   res.apex_returns = run.apex_returns;
   res.lim = R;
   if (stopped) {
-    char why[128];
-    std::snprintf(why, sizeof why, "stopped below %.5f after %d of %d trajectories: an upper bound",
-                  *opt.stop_below, res.trajectories, iterations);
-    res.fail(why, Termination::stopped_below);
+    res.stop_below(*opt.stop_below, "after " + std::to_string(res.trajectories) + " of " +
+                                        std::to_string(iterations) + " trajectories");
     return res;
   }
   if (res.trajectories < iterations) {

@@ -118,13 +118,6 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
   return sb.certified(lo - pad, hi + pad);
 }
 
-/// Why a run stopped at the caller's bound, for the result's message.
-std::string stopped_below_note(double bound, const char* what) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "stopped below %.5f at %s: an upper bound", bound, what);
-  return buf;
-}
-
 }  // namespace
 
 std::string VerifiedLimOptions::check() const {
@@ -221,7 +214,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   const double stop_below = lo.stop_below.value_or(-std::numeric_limits<double>::infinity());
   if (d > 1 && std::min(section_failure, res.R_box) < stop_below) {  // the 1-D bound suffices
     res.lim = std::min(section_failure, res.R_box);
-    res.fail(stopped_below_note(stop_below, "the section's failures"), Termination::stopped_below);
+    res.stop_below(stop_below, "at the section's failures");
     return res;
   }
 
@@ -463,7 +456,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   }
 
   if (stopped) {
-    res.fail(stopped_below_note(stop_below, "an uncertified box"), Termination::stopped_below);
+    res.stop_below(stop_below, "at an uncertified box");
     return res;
   }
   if (interrupted) {

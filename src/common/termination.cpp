@@ -1,5 +1,7 @@
 #include "hopper/common/termination.hpp"
 
+#include <cstdio>
+
 namespace hopper {
 
 std::string to_string(Termination t) {
@@ -16,6 +18,12 @@ std::string to_string(Termination t) {
       return "stopped_below";
   }
   return "?";
+}
+
+void Outcome::stop_below(double bound, const std::string& where) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "stopped below %.5f ", bound);
+  fail(buf + where + ": an upper bound", Termination::stopped_below);
 }
 
 }  // namespace hopper

@@ -47,13 +47,13 @@ FiguresRun run_figures(const FiguresRequest& request) {
   opt.progress = request.progress;
   opt.note = request.note;
   run.set = compute_figure_set(opt);
+  nlohmann::json& written = run.manifest["data"] = nlohmann::json::array();
   for (const auto& [rel, table] : run.set.tables) {
     write_file_atomically(run.out_dir + "/" + rel, table.to_csv());
-    run.written.push_back(rel);
+    written.push_back(rel);
   }
   write_file_atomically(run.out_dir + "/data/lim_projection_legend.txt",
                         run.set.lim_projection_legend);
-  run.manifest["data"] = run.written;
   return run;
 }
 

@@ -31,6 +31,9 @@ struct Outcome {
     termination = t;
     message = std::move(why);
   }
+  /// Marks the result as stopped_below `bound`, saying where ("after 37 of 1000 trajectories"):
+  /// "stopped below 0.15000 after 37 of 1000 trajectories: an upper bound".
+  void stop_below(double bound, const std::string& where);
 };
 
 }  // namespace hopper

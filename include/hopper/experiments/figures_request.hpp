@@ -44,8 +44,8 @@ struct FiguresRequest {
 struct FiguresRun {
   FigureSet set;
   std::string out_dir;
-  std::vector<std::string> written;  ///< data files written, relative to out_dir
-  /// What <out_dir>/manifest.json records: provenance, seed, the data files, and the
+  /// What <out_dir>/manifest.json records: provenance, seed, the data files written ("data",
+  /// relative to out_dir: the keys of set.tables), and the
   /// parameters and data folders (paper figures) or the profiles (own profiles).
   nlohmann::json manifest;
 };
