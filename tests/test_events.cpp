@@ -1,9 +1,11 @@
 // The event layer on its own (issue 10): integrate_until_guard on a field with a closed-form
 // flow (the harmonic oscillator y'' = -y, y = cos t from (1, 0)) for the direction of a guard,
 // starting exactly on a guard and landing exactly on a breakpoint (the stop time of a kink
-// of a(t_a)); and the saltation matrices against finite differences of their own event maps.
+// of a(t_a)); exact landing on a guard (one re-taken step), against the flow and on the
+// hopper's apex; and the saltation matrices against finite differences of their own event maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -12,6 +14,7 @@
 #include "hopper/model/event_integrator.hpp"
 #include "hopper/model/fehlberg78_stepper.hpp"
 #include "hopper/model/saltation.hpp"
+#include "hopper/model/simulator.hpp"
 
 using namespace hopper;
 
@@ -240,4 +243,64 @@ TEST(Saltation, ContinuousKinksGiveTheIdentity) {
                 .cwiseAbs()
                 .maxCoeff(),
             1e-12);
+}
+
+namespace {
+
+/// y = cos t from t0 = pi/2 - 0.3 to its zero at pi/2, inside the first step (0.4 s, a loose
+/// tolerance accepts it): the event's error is the step's own, with or without exact landing.
+SegmentOutcome<2> one_step_to_the_zero(bool land_exactly) {
+  IntegratorTolerances tol;
+  tol.rel_tol = 1e-3;
+  tol.abs_tol = 1e-3;
+  tol.max_step = 0.4;
+  Dopri5Stepper<2> stepper(tol, 2);
+  const Oscillator field;
+  const double t0 = kPi / 2 - 0.3;
+  stepper.restart(field, {std::cos(t0), -std::sin(t0)}, t0, 0.4);
+  Guard g = y_guard(Crossing::falling);
+  g.land_exactly = land_exactly;
+  return integrate_until_guard(stepper, field, 10.0, std::array<Guard, 1>{g}, tol);
+}
+
+}  // namespace
+
+TEST(EventIntegrator, LandsExactlyOnAGuardThatAsksForIt) {
+  // The dense output (an interpolant, 4th order) puts the root off pi/2 by its error; landing
+  // re-takes the step to the root (5th order) and moves along the field onto y = 0, where the
+  // velocity is nearer the exact flow's -1.
+  const auto dense = one_step_to_the_zero(false);
+  const auto landed = one_step_to_the_zero(true);
+  ASSERT_EQ(dense.end, SegmentEnd::guard);
+  ASSERT_EQ(landed.end, SegmentEnd::guard);
+  ASSERT_EQ(dense.steps, 1u);
+  const double dense_error = std::abs(dense.t - kPi / 2);
+  const double landed_error = std::abs(landed.t - kPi / 2);
+  // Measured: 1.7e-7 s on the dense output, 1.0e-7 s landed (the 0.3 s step's own error).
+  EXPECT_LT(landed_error, dense_error / 1.5);
+  EXPECT_LT(std::abs(landed.x[0]), 1e-15);  // on the guard
+  EXPECT_LT(std::abs(landed.x[1] + 1.0), std::abs(dense.x[1] + 1.0));
+}
+
+TEST(EventIntegrator, ExactLandingHoldsTheApexToItsMeasuredAccuracy) {
+  // The apex return at the default tolerances against dopri5 at rel_tol 1e-13 (max step
+  // 2 ms), over the returnmap range of the Hill-Hill a_S system. Landing exactly on take-off,
+  // the velocity reversal and y = lopt: 3.1e-11 m (1.8e-10 m on the dense output alone,
+  // docs/decisions.md).
+  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
+  const SymmetricDesign d = design_symmetric(model);
+  SimulationOptions ref;
+  ref.tolerances.rel_tol = 1e-13;
+  ref.tolerances.abs_tol = 1e-16;
+  ref.tolerances.max_step = 0.002;
+  double worst = 0;
+  for (int i = 0; i < 16; ++i) {
+    const double y = d.y0 - 0.03 + 0.18 * i / 15.0;
+    const Hop hop = next_apex(model, *d.activation, section_state(y));
+    const Hop exact = next_apex(model, *d.activation, section_state(y), ref);
+    ASSERT_EQ(hop.status, HopStatus::apex);
+    ASSERT_EQ(exact.status, HopStatus::apex);
+    worst = std::max(worst, std::abs(hop.end.y - exact.end.y));
+  }
+  EXPECT_LT(worst, 6e-11);
 }

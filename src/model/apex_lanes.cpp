@@ -81,9 +81,19 @@ class LaneStepper : public StepHistory<2> {
   void calc_state(double t, Vector& x) const {
     dopri5_dense_state(t, x, x_old_, dxdt_old_, t_old_, dxdt_, t_, *stages_);
   }
+  /// Dopri5Stepper::exact_state: one step from the last step's start to t, by the lanes'
+  /// arithmetic on one lane (odeint's bits, as every lane's).
   template <class Field>
-  void exact_state(const Field&, double t, Vector& x) {
-    calc_state(t, x);
+  void exact_state(const Field& field, double t, Vector& x, Vector& dxdt) {
+    std::array<Dopri5Trial, 1> one{};
+    one[0].x = x_old_;
+    one[0].dxdt = dxdt_old_;
+    one[0].t = t_old_;
+    one[0].dt = t - t_old_;
+    one[0].mode = field.mode;
+    dopri5_trial_steps<Field, 1>(*field.system, one);
+    x = one[0].x_new;
+    dxdt = one[0].dxdt_new;
   }
 
  private:

@@ -49,9 +49,11 @@ class BulirschStoerStepper {
   std::size_t rejected() const { return 0; }  // not reported by odeint
 
   void calc_state(double t, Vector& x) const { stepper_.calc_state(t, x); }
+  /// Its dense output is already as accurate as its steps.
   template <class Field>
-  void exact_state(const Field&, double t, Vector& x) {
+  void exact_state(const Field& field, double t, Vector& x, Vector& dxdt) {
     calc_state(t, x);
+    field(x, dxdt, t);
   }
 
  private:

@@ -11,8 +11,10 @@
 //                              step size collapsed (tolerances not met)
 //   time(), state(), previous_time(), previous_state(), suggested_step(), rejected()
 //   calc_state(t, x)           dense output inside the last step
-//   exact_state(field, t, x)   the state at t as accurate as a step (kExactDenseOutput: the
-//                              dense output already is)
+//   exact_state(field, t, x)   the state at t as accurate as a step (kExactDenseOutput false)
+//   exact_state(field, t, x, dxdt)
+//                              the same with the field's value there (kExactDenseOutput
+//                              true: used only where a guard asks to land exactly)
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -73,9 +75,11 @@ class Dopri5Stepper : public StepHistory<N> {
   void calc_state(double t, Vector& x) const {
     controller_.stepper().calc_state(t, x, x_old_, dxdt_old_, t_old_, x_, dxdt_, t_);
   }
+  /// One step of the method from the last step's start to t (inside the last step), on a
+  /// stepper of its own so that the last step's stages, which calc_state reads, stay as they are.
   template <class Field>
-  void exact_state(const Field&, double t, Vector& x) {
-    calc_state(t, x);
+  void exact_state(const Field& field, double t, Vector& x, Vector& dxdt) {
+    restep_.do_step(field, x_old_, dxdt_old_, t_old_, x, dxdt, t - t_old_);
   }
 
  private:
@@ -84,6 +88,7 @@ class Dopri5Stepper : public StepHistory<N> {
       boost::numeric::odeint::initially_resizer,
       boost::numeric::odeint::explicit_error_stepper_fsal_tag>;
   Controlled controller_;
+  boost::numeric::odeint::runge_kutta_dopri5<Vector> restep_;
   double max_step_;
   Vector x_new_{}, dxdt_new_{};
 };

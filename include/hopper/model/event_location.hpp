@@ -4,7 +4,9 @@
 // vector field (y' = ydot, ydot' = yddot; a guard without a cheap rate uses secant steps)
 // and the step's bracket as a safeguard (bisection when Newton would leave it). For a stepper whose
 // dense output is only an interpolant (kExactDenseOutput false) the root is then polished by Newton
-// steps on states re-computed by the method itself. Bounded: at most kMaxDenseIterations and
+// steps on states re-computed by the method itself; for a stepper whose dense output is the
+// method's own, a guard that asks to land exactly gets one re-computed state (land_on_guard).
+// Bounded: at most kMaxDenseIterations and
 // kMaxExactIterations evaluations; a root that does not converge to tol is still bracketed
 // to the last iterate, never outside the step.
 #include <algorithm>
@@ -47,6 +49,44 @@ double guard_rate(const Field& field, Quantity q, const Vector& x, double t) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+/// dq/dt from the field's value dxdt at the state (no evaluation; NaN as guard_rate).
+template <class Vector>
+double guard_rate_of(Quantity q, const Vector& dxdt) {
+  switch (q) {
+    case Quantity::y:
+      return dxdt[0];
+    case Quantity::ydot:
+      return dxdt[1];
+    case Quantity::ta:
+      return 1.0;
+    case Quantity::acceleration:
+      break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// Exact landing: the dense output's root t is within the interpolant's error of the true
+/// one, and so is its state (for dopri5 at rel_tol 1e-9 that error, carried from the stance's
+/// events into the flight, was most of the apex error). One step of the method from the
+/// step's start to t gives the state there as accurately as any step, with the field's value
+/// f; the root is then that state moved along f by dt = -h / (dh/dt), which lands on the
+/// guard to O(f' dt^2) (dt is the interpolant's error in time, ~1e-10 s: ~1e-20). x and t
+/// stay inside [step_start, step_end]. One step per event, the field's value coming with it.
+template <class Stepper, class Field, class Vector>
+void land_on_guard(Stepper& stepper, const Field& field, const Guard& guard, double step_start,
+                   double step_end, double& t, Vector& x) {
+  Vector dxdt;
+  stepper.exact_state(field, t, x, dxdt);
+  const double sign = guard.crossing == Crossing::rising ? 1.0 : -1.0;
+  const double h = guard.oriented(guard_quantity(field, guard.quantity, x, t));
+  const double rate = sign * guard_rate_of(guard.quantity, dxdt);
+  if (!(std::isfinite(rate) && rate != 0)) return;
+  const double t_root = std::min(std::max(t - h / rate, step_start), step_end);
+  const double dt = t_root - t;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += dt * dxdt[i];
+  t = t_root;
+}
+
 inline constexpr int kMaxDenseIterations = 50;
 inline constexpr int kMaxExactIterations = 4;
 
@@ -84,7 +124,9 @@ double locate_guard(Stepper& stepper, const Field& field, const Guard& guard, do
     x_is_at_t = false;
   }
   if (!x_is_at_t) stepper.calc_state(t, x);
-  if constexpr (!Stepper::kExactDenseOutput) {
+  if constexpr (Stepper::kExactDenseOutput) {
+    if (guard.land_exactly) land_on_guard(stepper, field, guard, step_start, step_end, t, x);
+  } else {
     // The interpolant's root is within its error of the true one: Newton on exact states.
     for (int it = 0; it < kMaxExactIterations; ++it) {
       stepper.exact_state(field, t, x);

@@ -34,6 +34,11 @@ struct Guard {
   double level = 0;
   Crossing crossing = Crossing::rising;
   bool active = true;  ///< an inactive entry of a guard list never fires
+  /// Land on the guard with a state re-computed by a step of the method, not the dense
+  /// output's (event_location.hpp, land_on_guard): for the guards whose state starts what
+  /// follows, the take-off (the flight's closed form) and the ends of a stance branch (the
+  /// velocity reversal, y = lopt). A time guard needs none: its step is cut to end on it.
+  bool land_exactly = false;
 
   /// h oriented so that the guard fires where it goes from < 0 to >= 0.
   double oriented(double q) const { return crossing == Crossing::rising ? q - level : level - q; }

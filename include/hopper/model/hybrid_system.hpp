@@ -112,16 +112,22 @@ class HybridSystem {
 
   // --- guards -------------------------------------------------------------------------
 
+  /// g with Guard::land_exactly set (the guards whose state starts what follows).
+  static Guard landing_exactly(Guard g) {
+    g.land_exactly = true;
+    return g;
+  }
+
   Guard touch_down_guard() const {
     return {GuardId::touch_down, Quantity::y, params().l0, Crossing::falling};
   }
   Guard take_off_guard() const {
-    return {GuardId::take_off, Quantity::y, params().l0, Crossing::rising};
+    return landing_exactly({GuardId::take_off, Quantity::y, params().l0, Crossing::rising});
   }
   /// ydot = 0 leaving branch b (compression ends rising through 0, extension falling).
   Guard velocity_zero_guard(Branch b) const {
-    return {GuardId::velocity_zero, Quantity::ydot, 0.0,
-            b == Branch::compression ? Crossing::rising : Crossing::falling};
+    return landing_exactly({GuardId::velocity_zero, Quantity::ydot, 0.0,
+                            b == Branch::compression ? Crossing::rising : Crossing::falling});
   }
   Guard fall_guard() const { return {GuardId::fall, Quantity::y, 0.0, Crossing::falling}; }
   Guard apex_guard() const { return {GuardId::apex, Quantity::ydot, 0.0, Crossing::falling}; }
@@ -138,6 +144,7 @@ class HybridSystem {
     Guard g{GuardId::optimal_length, Quantity::y, params().lopt,
             side == LengthSide::above_optimum ? Crossing::falling : Crossing::rising};
     g.active = kink_at_optimal_length();
+    g.land_exactly = true;
     return g;
   }
 
