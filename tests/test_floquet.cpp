@@ -7,6 +7,7 @@
 #include "hopper/activation/symmetric_design.hpp"
 #include "hopper/analysis/monodromy.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
 
 using namespace hopper;
 
@@ -92,3 +93,20 @@ INSTANTIATE_TEST_SUITE_P(NineSystems, FloquetAllSystems,
                                            System{ForceLength::constant, ForceVelocity::hill},
                                            System{ForceLength::linear, ForceVelocity::hill},
                                            System{ForceLength::hill, ForceVelocity::hill}));
+
+TEST(FixedPoint, AConservativeHopperStaysOnItsDesignOrbit) {
+  // Constant f_v: every height is periodic up to integration noise (P(y) - y ~ -4e-10 m at
+  // the default tolerances, more than the secant's 1e-10). The orbit search must report the
+  // family where it starts, the a_S design orbit (T = 0.5 s), not wander along it chasing
+  // the noise's slope (6e-5 m and T = 0.50008 s on linear-constant before the probe).
+  for (ForceLength fl : {ForceLength::constant, ForceLength::linear, ForceLength::hill}) {
+    const HopperModel model(Parameters{}, fl, ForceVelocity::constant);
+    SCOPED_TRACE(model.name());
+    const SymmetricDesign d = design_symmetric(model);
+    ASSERT_TRUE(d.ok()) << d.message;
+    const FixedPoint fp = find_periodic_orbit(model, *d.activation, d.y0);
+    ASSERT_TRUE(fp.ok()) << fp.message;
+    EXPECT_NEAR(fp.y, d.y0, 1e-8);
+    EXPECT_NEAR(fp.period, 0.5, 1e-8);
+  }
+}

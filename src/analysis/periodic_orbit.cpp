@@ -32,6 +32,19 @@ std::string FixedPoint::brief() const {
   return buf + (message.empty() ? std::string() : "; " + message);
 }
 
+namespace {
+
+// A marginal family (constant f_v: a conservative hopper, every height periodic up to
+// integration noise) is told by P'(y) = 1 within kMarginalSlope where |P(y) - y| is below
+// kMarginalResidual [m]. Near such a point the secant's first two points are only |P(y) - y|
+// (~1e-10 m) apart, so their slope is noise, and the secant would wander along the family
+// by -f / noise (6e-5 m seen); a probe kMarginalProbe [m] away measures P' - 1 to ~1e-8.
+constexpr double kMarginalSlope = 1e-6;
+constexpr double kMarginalResidual = 1e-8;
+constexpr double kMarginalProbe = 1e-5;
+
+}  // namespace
+
 FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activation,
                                double y_start, const FixedPointOptions& options) {
   options.validate();
@@ -60,6 +73,24 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
     fp.period = r0.period;
     return fp;
   }
+  auto marginal = [&](double y_orbit, double period) {
+    fp.termination = Termination::converged;
+    fp.y = y_orbit;
+    fp.period = period;
+    fp.slope = 1.0;
+    fp.message = "marginal: P'(y) = 1 (a family of periodic orbits)";
+    return fp;
+  };
+  if (std::abs(f_prev) < kMarginalResidual) {
+    const ApexReturn probe = apex_return(model, activation, y + kMarginalProbe, options.simulation);
+    if (probe.ok) {
+      const double f_probe = probe.next_apex - (y + kMarginalProbe);
+      if (std::abs((f_probe - f_prev) / kMarginalProbe) < kMarginalSlope) {
+        fp.iterations = 1;
+        return marginal(y, r0.period);
+      }
+    }
+  }
   y = r0.next_apex;  // the first secant point is one iteration of P
   double slope = 0;
   for (int it = 1; it <= options.max_iterations; ++it) {
@@ -79,16 +110,8 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
     }
     const double denom = f - f_prev;
     slope = denom / (y - y_prev);
-    if (std::abs(slope) < 1e-6 && std::abs(f) < 1e-8) {
-      // P'(y) = 1: a marginally stable family (constant f_v, a conservative hopper) where
-      // every height is periodic up to integration noise; the secant would only chase noise.
-      fp.termination = Termination::converged;
-      fp.y = y;
-      fp.period = r.period;
-      fp.slope = 1.0;
-      fp.message = "marginal: P'(y) = 1 (a family of periodic orbits)";
-      return fp;
-    }
+    if (std::abs(slope) < kMarginalSlope && std::abs(f) < kMarginalResidual)
+      return marginal(y, r.period);  // the secant would only chase noise
     if (denom == 0) return fail("secant stalled (flat P(y) - y)");
     double step = -f * (y - y_prev) / denom;
     step = std::clamp(step, -0.2, 0.2);  // keep the iterate near the section's scale
