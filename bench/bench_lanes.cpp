@@ -1,13 +1,19 @@
 // Throughput of independent apex returns (docs/performance.md, "Lanes"): 4096 returns from
 // the work-precision heights y* - 0.03 ... y* + 0.15 m, one at a time through next_apex
 // against kApexLanes at a time (apex_lanes.hpp), on one thread; both give the same bits
-// (tests/test_lanes.cpp). Run: hopper_bench --benchmark_filter=CoreThroughput
+// (tests/test_lanes.cpp). CommandThroughput: the same comparison for the work of three
+// commands on one thread (SimulationOptions::lanes off and on), as returns per second per
+// core. Run: hopper_bench --benchmark_filter='CoreThroughput|CommandThroughput'
+// (scripts/bench_lanes.sh, tables by scripts/lanes_report.py)
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
 #include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
+#include "hopper/analysis/return_map.hpp"
+#include "hopper/analysis/verified_lim.hpp"
 #include "hopper/model/apex_lanes.hpp"
 
 namespace {
@@ -19,12 +25,13 @@ constexpr int kReturns = 4096;
 struct Heights {
   Heights(ForceLength fl, ForceVelocity fv)
       : model(Parameters{}, fl, fv), design(design_symmetric(model)) {
-    const double y_star = find_periodic_orbit(model, *design.activation, design.y0).y;
+    y_star = find_periodic_orbit(model, *design.activation, design.y0).y;
     for (int i = 0; i < kReturns; ++i)
       starts.push_back(section_state(y_star - 0.03 + 0.18 * i / (kReturns - 1)));
   }
   HopperModel model;
   SymmetricDesign design;
+  double y_star = 0;
   std::vector<State> starts;
 };
 const Heights& heights(int system) {
@@ -58,5 +65,49 @@ BENCHMARK(CoreThroughput)
     ->Args({1, 0})
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
+
+/// The returns one run of a command's work takes, on one thread, lanes on or off.
+long command_work(int row, const Heights& h, bool lanes) {
+  SimulationOptions sim;
+  sim.lanes = lanes;
+  const Activation& a = *h.design.activation;
+  switch (row) {
+    case 0: {  // returnmap: P on its default range l0 ... y* + 0.15 m
+      const double l0 = h.model.params().l0;
+      std::vector<double> ys(kReturns);
+      for (int i = 0; i < kReturns; ++i) ys[i] = l0 + 1e-6 + (h.y_star + 0.15 - l0) * i / kReturns;
+      benchmark::DoNotOptimize(apex_returns(h.model, a, ys, sim, 1));
+      return kReturns;
+    }
+    case 1: {  // basin: a 51 x 51 y-t_a grid, every start iterated until classified
+      BasinOptions o;
+      o.nx = o.ny = 51;
+      o.threads = 1;
+      o.simulation = sim;
+      return compute_basin(h.model, a, h.y_star, o).apex_returns;
+    }
+    default: {  // verified LIM2: section basin and first-hop samples
+      VerifiedLimOptions o;
+      o.lim.dimension = 2;
+      o.lim.simulation.lanes = lanes;
+      o.threads = 1;
+      return compute_verified_lim(h.model, a, h.y_star, o).apex_returns;
+    }
+  }
+}
+
+// Args: row (0 returnmap, 1 basin, 2 verified LIM2; Hill-Hill a_S), mode (0 one at a time,
+// 1 lanes).
+void CommandThroughput(benchmark::State& state) {
+  const Heights& h = heights(1);
+  const int row = static_cast<int>(state.range(0));
+  const bool lanes = state.range(1) == 1;
+  long returns = 0;
+  for (auto _ : state) returns = command_work(row, h, lanes);
+  state.counters["returns"] = static_cast<double>(returns);
+  state.counters["lanes"] = lanes ? static_cast<double>(kApexLanes) : 1.0;
+  state.SetItemsProcessed(state.iterations() * returns);
+}
+BENCHMARK(CommandThroughput)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Throughput of independent returns (docs/performance.md, "Lanes"): the CoreThroughput
-# benchmark (one return at a time against kApexLanes at a time, one thread) and the
+# and CommandThroughput benchmarks (one return at a time against kApexLanes at a time, one
+# thread: the kernel, and the work of returnmap, basin and the verified LIM) and the
 # whole-process rows of the commands built on them, timed for this build and, when given, for
 # a build of an older commit (the "before" column). Then scripts/lanes_report.py writes
 # results/bench/lanes.md and the bench:lanes section of docs/performance.md.
@@ -14,7 +15,7 @@ commit=$(git rev-parse --short HEAD)
 if [ -n "$(git status --porcelain --untracked-files=no -- src include apps bench CMakeLists.txt)" ]; then
   commit="$commit-dirty"
 fi
-"$build/hopper_bench" --benchmark_filter='CoreThroughput' \
+"$build/hopper_bench" --benchmark_filter='CoreThroughput|CommandThroughput' \
   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
   --benchmark_context=commit="$commit" \
   --benchmark_context=hopper_version="$("$build/hopper" --version | head -n 1)" \

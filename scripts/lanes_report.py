@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The lanes tables of docs/performance.md and the README, from the committed benchmark JSON.
 
-Inputs:  results/bench/lanes_core.json        (CoreThroughput, scripts/bench_lanes.sh)
+Inputs:  results/bench/lanes_core.json        (CoreThroughput, CommandThroughput; bench_lanes.sh)
          results/bench/cli_lanes_after.json   (whole-process rows of this build)
          results/bench/cli_lanes_before.json  (the same rows of the build before the lanes)
 Outputs: results/bench/lanes.md               (for the README, scripts/update_readme.py)
@@ -34,6 +34,17 @@ for system, label in (("1", "Hill–Hill"), ("0", "constant–linear")):
     one, many = per_return_us(f"CoreThroughput/{system}/0"), per_return_us(f"CoreThroughput/{system}/1")
     kernel.append(f"| {label} | {one:.2f} µs | {many:.2f} µs | {one / many:.2f}× |")
 
+# The work of three commands on one thread, lanes off and on: returns per second per core.
+work = [f"| work (Hill–Hill a_S, one thread) | returns a run | one at a time | {lanes} lanes | speed-up |",
+        "|---|---|---|---|---|"]
+for row, label in (("0", "`returnmap`: P at 4096 heights, l0 … y* + 0.15 m"),
+                   ("1", "`basin`: a 51 × 51 y–t_a grid, every start iterated until classified"),
+                   ("2", "`lim --method verified --dim 2`: section basin and first-hop samples")):
+    one, many = rows[f"CommandThroughput/{row}/0"], rows[f"CommandThroughput/{row}/1"]
+    rate_one, rate_many = one["items_per_second"], many["items_per_second"]
+    work.append(f"| {label} | {int(many['returns'])} | {rate_one / 1e3:.1f} k/s | {rate_many / 1e3:.1f} k/s | "
+                f"{rate_many / rate_one:.2f}× |")
+
 by_name = lambda j: {c["name"]: c for c in j["commands"]}
 a, b = by_name(after), by_name(before)
 # (row, what, how the figure is read, target, met(after, before))
@@ -59,11 +70,12 @@ for name, what, how, value, unit, target, met in specs:
 
 context = core["context"]
 note = (f"Kernel: median CPU time of 5 repetitions, 4096 returns from y* − 0.03 … y* + 0.15 m on one "
-        f"thread, {context['date']} at commit {context.get('commit', '?')} (load average "
+        f"thread; work: returns per CPU second, median of 5 (SimulationOptions::lanes off and on, the "
+        f"same bits); both {context['date']} at commit {context.get('commit', '?')} (load average "
         f"{context.get('load_avg', ['?'])[0]}). Whole process: median wall time on 2 cores; now: "
         f"{after['hopper_version']} at {after['date']} (load {after['load_average_1min']:.1f}); "
         f"before: {before['hopper_version']} at {before['date']} (load {before['load_average_1min']:.1f}).")
-body = "\n".join(kernel) + "\n\n" + "\n".join(whole) + "\n\n" + note
+body = "\n".join(kernel) + "\n\n" + "\n".join(work) + "\n\n" + "\n".join(whole) + "\n\n" + note
 with open(os.path.join(bench_dir, "lanes.md"), "w") as f:
     f.write(body + "\n")
 

@@ -157,9 +157,11 @@ TEST(CliJson, LimSaysWhenItIsTheBoxsEdge) {
 }
 
 TEST(CliProgress, AShortRunWithoutATerminalPrintsNoProgress) {
-  // stderr is a file here, not a terminal; LIM1 of a_S takes milliseconds, far under the
-  // second before which the progress display stays silent (it used to print 11 lines).
-  const RunResult r = run("lim --dim 1 --fl hill --fv hill");
+  // stderr is a file here, not a terminal; LIM1 of a_S with 100 trajectories takes
+  // milliseconds (0.4 s in the sanitizer build, whose 500-trajectory run is 0.9 s and crossed
+  // the second on a loaded machine), far under the second before which the progress display
+  // stays silent (it used to print 11 lines).
+  const RunResult r = run("lim --dim 1 --fl hill --fv hill --iterations 100");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("LIM1"), std::string::npos) << r.out;
   EXPECT_EQ(r.err.find("trajectories"), std::string::npos) << r.err;

@@ -240,3 +240,28 @@ TEST(Lanes, TheBasinGridInLanesClassifiesEveryPointAsOneTrajectoryAtATime) {
   EXPECT_GT(converging, 0);
   EXPECT_LT(converging, static_cast<int>(grid.points.size()));
 }
+
+TEST(Lanes, TurningThemOffChangesNothingButTheSpeed) {
+  // SimulationOptions::lanes = false (what the throughput benchmarks compare with) sends
+  // every return of a command through next_apex: the same basin, point for point, and the
+  // same apex-return count.
+  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
+  const SymmetricDesign d = design_symmetric(model);
+  ASSERT_TRUE(d.ok());
+  const double y_star = find_periodic_orbit(model, *d.activation, d.y0).y;
+  BasinOptions o;
+  o.nx = 15;
+  o.ny = 11;
+  o.threads = 1;
+  const BasinResult on = compute_basin(model, *d.activation, y_star, o);
+  o.simulation.lanes = false;
+  const BasinResult off = compute_basin(model, *d.activation, y_star, o);
+  ASSERT_TRUE(on.ok()) << on.message;
+  ASSERT_EQ(on.points.size(), off.points.size());
+  EXPECT_EQ(on.apex_returns, off.apex_returns);
+  EXPECT_EQ(on.radius, off.radius);
+  for (std::size_t k = 0; k < on.points.size(); ++k) {
+    ASSERT_EQ(on.points[k].fate, off.points[k].fate) << k;
+    ASSERT_EQ(on.points[k].hops, off.points[k].hops) << k;
+  }
+}

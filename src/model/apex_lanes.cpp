@@ -309,7 +309,7 @@ class RangeFeed final : public HopFeed {
 }  // namespace
 
 void run_hops(const HybridSystem& system, const SimulationOptions& options, HopFeed& feed) {
-  if (options.tolerances.stepper != StepperKind::dopri5) {
+  if (options.tolerances.stepper != StepperKind::dopri5 || !options.lanes) {
     run_hops_one_by_one(system, options, feed);
     return;
   }

@@ -30,7 +30,8 @@ class HopFeed {
   virtual bool hop_ended(std::size_t id, const Hop& hop, State& next) = 0;
 };
 
-/// Runs every hop the feed asks for on the calling thread, kApexLanes at a time. The order in
+/// Runs every hop the feed asks for on the calling thread, kApexLanes at a time (one at a time
+/// through next_apex where options.lanes is false or the stepper is not dopri5). The order in
 /// which trajectories finish depends on their lengths; each hop's numbers do not.
 void run_hops(const HybridSystem& system, const SimulationOptions& options, HopFeed& feed);
 

@@ -28,6 +28,10 @@ std::string to_string(HopStatus s);
 struct SimulationOptions {
   IntegratorTolerances tolerances;
   double max_stance_time = 3.0;  ///< [s] a stance longer than this counts as stuck
+  /// Independent returns (return maps, basins, the verified LIM's samples) in lanes
+  /// (apex_lanes.hpp). false: each through next_apex, one at a time; the same bits, slower
+  /// (what the benchmarks compare lanes with, bench/bench_lanes.cpp).
+  bool lanes = true;
 };
 
 /// Receives a sampled trajectory (for CSV output and loop measures).
