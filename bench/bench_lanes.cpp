@@ -79,9 +79,9 @@ long command_work(int row, const Heights& h, bool lanes) {
       benchmark::DoNotOptimize(apex_returns(h.model, a, ys, sim, 1));
       return kReturns;
     }
-    case 1: {  // basin: a 51 x 51 y-t_a grid, every start iterated until classified
+    case 1: {  // basin: its default 201 x 201 y-t_a grid, every start iterated until classified
       BasinOptions o;
-      o.nx = o.ny = 51;
+      o.nx = o.ny = 201;
       o.threads = 1;
       o.simulation = sim;
       return compute_basin(h.model, a, h.y_star, o).apex_returns;

@@ -38,7 +38,7 @@ for system, label in (("1", "Hill–Hill"), ("0", "constant–linear")):
 work = [f"| work (Hill–Hill a_S, one thread) | returns a run | one at a time | {lanes} lanes | speed-up |",
         "|---|---|---|---|---|"]
 for row, label in (("0", "`returnmap`: P at 4096 heights, l0 … y* + 0.15 m"),
-                   ("1", "`basin`: a 51 × 51 y–t_a grid, every start iterated until classified"),
+                   ("1", "`basin`: the 201 × 201 y–t_a grid, every start iterated until classified"),
                    ("2", "`lim --method verified --dim 2`: section basin and first-hop samples")):
     one, many = rows[f"CommandThroughput/{row}/0"], rows[f"CommandThroughput/{row}/1"]
     rate_one, rate_many = one["items_per_second"], many["items_per_second"]
