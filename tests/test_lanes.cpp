@@ -215,11 +215,23 @@ TEST(Lanes, TheThreadCountDoesNotChangeABit) {
   }
 }
 
+namespace {
+
+/// The Hill-Hill a_S system and its orbit, for the basin tests.
+struct HillHillOrbit {
+  HopperModel model{Parameters{}, ForceLength::hill, ForceVelocity::hill};
+  SymmetricDesign d = design_symmetric(model);
+  double y_star = d.ok() ? find_periodic_orbit(model, *d.activation, d.y0).y : 0.0;
+};
+
+}  // namespace
+
 TEST(Lanes, TheBasinGridInLanesClassifiesEveryPointAsOneTrajectoryAtATime) {
-  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
-  const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok());
-  const double y_star = find_periodic_orbit(model, *d.activation, d.y0).y;
+  const HillHillOrbit h;
+  ASSERT_TRUE(h.d.ok());
+  const HopperModel& model = h.model;
+  const SymmetricDesign& d = h.d;
+  const double y_star = h.y_star;
   BasinOptions o;
   o.nx = 25;
   o.ny = 17;
@@ -245,17 +257,15 @@ TEST(Lanes, TurningThemOffChangesNothingButTheSpeed) {
   // SimulationOptions::lanes = false (what the throughput benchmarks compare with) sends
   // every return of a command through next_apex: the same basin, point for point, and the
   // same apex-return count.
-  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
-  const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok());
-  const double y_star = find_periodic_orbit(model, *d.activation, d.y0).y;
+  const HillHillOrbit h;
+  ASSERT_TRUE(h.d.ok());
   BasinOptions o;
   o.nx = 15;
   o.ny = 11;
   o.threads = 1;
-  const BasinResult on = compute_basin(model, *d.activation, y_star, o);
+  const BasinResult on = compute_basin(h.model, *h.d.activation, h.y_star, o);
   o.simulation.lanes = false;
-  const BasinResult off = compute_basin(model, *d.activation, y_star, o);
+  const BasinResult off = compute_basin(h.model, *h.d.activation, h.y_star, o);
   ASSERT_TRUE(on.ok()) << on.message;
   ASSERT_EQ(on.points.size(), off.points.size());
   EXPECT_EQ(on.apex_returns, off.apex_returns);
