@@ -77,9 +77,8 @@ void land_on_guard(Stepper& stepper, const Field& field, const Guard& guard, dou
                    double step_end, double& t, Vector& x) {
   Vector dxdt;
   stepper.exact_state(field, t, x, dxdt);
-  const double sign = guard.crossing == Crossing::rising ? 1.0 : -1.0;
   const double h = guard.oriented(guard_quantity(field, guard.quantity, x, t));
-  const double rate = sign * guard_rate_of(guard.quantity, dxdt);
+  const double rate = guard.oriented_rate(guard_rate_of(guard.quantity, dxdt));
   if (!(std::isfinite(rate) && rate != 0)) return;
   const double t_root = std::min(std::max(t - h / rate, step_start), step_end);
   const double dt = t_root - t;
@@ -96,7 +95,6 @@ inline constexpr int kMaxExactIterations = 4;
 template <class Stepper, class Field, class Vector>
 double locate_guard(Stepper& stepper, const Field& field, const Guard& guard, double t_lo,
                     double h_lo, double t_hi, double h_hi, double tol, Vector& x) {
-  const double sign = guard.crossing == Crossing::rising ? 1.0 : -1.0;
   if (h_hi == 0) {
     x = stepper.state();
     return t_hi;
@@ -115,7 +113,7 @@ double locate_guard(Stepper& stepper, const Field& field, const Guard& guard, do
     if (h == 0) break;
     (h > 0 ? t_hi : t_lo) = t;
     (h > 0 ? h_hi : h_lo) = h;
-    const double rate = sign * guard_rate(field, guard.quantity, x, t);
+    const double rate = guard.oriented_rate(guard_rate(field, guard.quantity, x, t));
     double next = (std::isfinite(rate) && rate != 0) ? t - h / rate : secant();
     if (std::abs(next - t) <= tol || t_hi - t_lo <= tol) break;  // x stays the state at t
     // Newton leaving the bracket (far from the root): halve the bracket instead.
@@ -123,15 +121,19 @@ double locate_guard(Stepper& stepper, const Field& field, const Guard& guard, do
     t = next;
     x_is_at_t = false;
   }
-  if (!x_is_at_t) stepper.calc_state(t, x);
+  if (Stepper::kExactDenseOutput && !guard.land_exactly) {
+    if (!x_is_at_t) stepper.calc_state(t, x);
+    return t;
+  }
+  // The state at t is re-computed by the method from here on, so not read off the dense output.
   if constexpr (Stepper::kExactDenseOutput) {
-    if (guard.land_exactly) land_on_guard(stepper, field, guard, step_start, step_end, t, x);
+    land_on_guard(stepper, field, guard, step_start, step_end, t, x);
   } else {
     // The interpolant's root is within its error of the true one: Newton on exact states.
     for (int it = 0; it < kMaxExactIterations; ++it) {
       stepper.exact_state(field, t, x);
       const double h = guard.oriented(guard_quantity(field, guard.quantity, x, t));
-      const double rate = sign * guard_rate(field, guard.quantity, x, t);
+      const double rate = guard.oriented_rate(guard_rate(field, guard.quantity, x, t));
       if (!(std::isfinite(rate) && rate != 0)) break;
       double next = t - h / rate;
       next = std::min(std::max(next, step_start), step_end);

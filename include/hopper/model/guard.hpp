@@ -42,6 +42,10 @@ struct Guard {
 
   /// h oriented so that the guard fires where it goes from < 0 to >= 0.
   double oriented(double q) const { return crossing == Crossing::rising ? q - level : level - q; }
+  /// dh/dt of the oriented h from dq/dt.
+  double oriented_rate(double q_rate) const {
+    return crossing == Crossing::rising ? q_rate : -q_rate;
+  }
   /// dh/dz of h = q - level for q in {y, ydot, t_a} (zero row for the acceleration, whose
   /// gradient depends on the vector field).
   Eigen::RowVector3d gradient() const {
