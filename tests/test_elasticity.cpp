@@ -31,14 +31,23 @@ double trapezoid(const ForceContractionLoop& loop, long n) {
 }
 
 /// The asymmetric Hill-Hill baseline on its periodic orbit, its stance recorded at tight
-/// tolerances: the loop crosses itself and the activation has nodes.
-void record_asym_hill_orbit(Controller& c, OrbitAnalysis& an, StanceLoopRecorder& rec) {
-  c = controller_from_file(
+/// tolerances, and the loop of that stance: the loop crosses itself and the activation has
+/// nodes.
+struct AsymHillLoop {
+  Controller c;
+  OrbitAnalysis an;
+  StanceLoopRecorder rec;
+  ForceContractionLoop loop;
+};
+void record_asym_hill_orbit(AsymHillLoop& o) {
+  o.c = controller_from_file(
       std::string(HOPPER_SOURCE_DIR) + "/results/activations/asym_hill-hill.json", {}, {});
-  an = analyze_orbit(*c.model, *c.activation, c.start_height);
-  ASSERT_TRUE(an.ok()) << an.message;
-  ASSERT_EQ(next_apex(*c.model, *c.activation, section_state(an.orbit.y), tight(), &rec).status,
-            HopStatus::apex);
+  o.an = analyze_orbit(*o.c.model, *o.c.activation, o.c.start_height);
+  ASSERT_TRUE(o.an.ok()) << o.an.message;
+  ASSERT_EQ(
+      next_apex(*o.c.model, *o.c.activation, section_state(o.an.orbit.y), tight(), &o.rec).status,
+      HopStatus::apex);
+  o.loop = o.rec.loop(*o.c.model, *o.c.activation);
 }
 
 }  // namespace
@@ -91,15 +100,13 @@ TEST(Elasticity, LinearDampingStanceMatchesTheClosedFormLoop) {
 // Truth: the trapezoid rule on 2e5 and 4e5 intervals over the whole [0, x_max], with no
 // splitting, extrapolated for its leading error term h^1.5 (the square root at x_max).
 TEST(Elasticity, HillOrbitAgreesWithAnExtrapolatedFineTrapezoid) {
-  Controller c;
-  OrbitAnalysis an;
-  StanceLoopRecorder rec;
-  ASSERT_NO_FATAL_FAILURE(record_asym_hill_orbit(c, an, rec));
-  const ForceContractionLoop loop = rec.loop(*c.model, *c.activation);
+  AsymHillLoop o;
+  ASSERT_NO_FATAL_FAILURE(record_asym_hill_orbit(o));
+  const ForceContractionLoop& loop = o.loop;
   const Elasticity e = elasticity_coefficient(loop);
   ASSERT_TRUE(e.ok);
-  EXPECT_DOUBLE_EQ(e.C_EL, an.measures.C_EL);  // what the measures report
-  EXPECT_GT(1 - e.C_EL, 0.3);                  // a wide loop
+  EXPECT_DOUBLE_EQ(e.C_EL, o.an.measures.C_EL);  // what the measures report
+  EXPECT_GT(1 - e.C_EL, 0.3);                    // a wide loop
 
   const long n = 200000;
   const double coarse = trapezoid(loop, n), fine = trapezoid(loop, 2 * n);
@@ -116,16 +123,15 @@ TEST(Elasticity, HillOrbitAgreesWithAnExtrapolatedFineTrapezoid) {
 // every step, including the flat bottom where dx/dt -> 0, F(x(t)) of the loop is the force
 // the model gives at t, to rounding.
 TEST(Elasticity, LoopBranchesInvertTheRecordedContraction) {
-  Controller c;
-  OrbitAnalysis an;
-  StanceLoopRecorder rec;
-  ASSERT_NO_FATAL_FAILURE(record_asym_hill_orbit(c, an, rec));
-  const ForceContractionLoop loop = rec.loop(*c.model, *c.activation);
+  AsymHillLoop o;
+  ASSERT_NO_FATAL_FAILURE(record_asym_hill_orbit(o));
+  const Controller& c = o.c;
+  const ForceContractionLoop& loop = o.loop;
   ASSERT_GT(loop.x_max, 0);
   const double l0 = c.model->params().l0;
   double worst = 0, worst_bottom = 0;
   int checked = 0;
-  for (const StanceLoopRecorder::Step& s : rec.steps()) {
+  for (const StanceLoopRecorder::Step& s : o.rec.steps()) {
     for (int k = 1; k < 8; ++k) {
       const double ta = s.ta_from + (s.ta_to - s.ta_from) * k / 8.0;
       const State z = s.at(ta);
