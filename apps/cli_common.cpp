@@ -132,6 +132,12 @@ Controller resolve_controller(const SystemOptions& sys, const ControllerOptions&
   return request.resolve();
 }
 
+void add_wide_lanes_flag(CLI::App& app, bool& wide_lanes) {
+  app.add_flag("--wide-lanes", wide_lanes,
+               "four returns per AVX2 operation (FMA, glibc's vector exp): faster, within "
+               "rounding of the default's odeint bits; the output's \"lanes\" says which ran");
+}
+
 void print_json(const nlohmann::json& j) {
   // Every document on stdout says what produced it (run_record.hpp); a document with its own
   // provenance (a copy of a file's) keeps its fields, the run's replace those they share.

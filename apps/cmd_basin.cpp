@@ -28,6 +28,7 @@ struct BasinArgs {
   std::string out;
   int threads = 0;
   int max_hops = BasinRequest{}.hops;
+  bool wide_lanes = false;
 };
 
 int run_basin(const BasinArgs& args) {
@@ -38,6 +39,7 @@ int run_basin(const BasinArgs& args) {
   request.v_range = range_option(args.v_range, "--v-range");
   request.threads = args.threads;
   request.hops = args.max_hops;
+  request.wide_lanes = args.wide_lanes;
   request.interrupt = interrupt_flag();
   BasinOptions opt = request.options();
   // Under mpirun the grid points are handed out by rank 0 (only it writes and prints).
@@ -91,7 +93,8 @@ int run_basin(const BasinArgs& args) {
   }
   std::printf("basin (%s, %dx%d) for %s, fixed point y* = %.6f m\n", args.plane.c_str(), r.nx, r.ny,
               c.label.c_str(), fp.y);
-  std::printf("  converging points  %d of %zu\n", r.converging, r.points.size());
+  std::printf("  converging points  %d of %zu (%ld apex returns, lanes: %s)\n", r.converging,
+              r.points.size(), r.apex_returns, r.lanes.c_str());
   std::printf("  radius             %.5f%s\n", r.radius,
               r.radius_limited_by_grid ? " (limited by the grid)" : "");
   if (!r.radius_limited_by_grid)
@@ -134,6 +137,7 @@ const CommandRegistrar register_basin(
       sub.add_option("--hops", args->max_hops, "hops per trajectory before it counts as diverging")
           ->capture_default_str()
           ->check(integer_in(1, 100000));
+      add_wide_lanes_flag(sub, args->wide_lanes);
       return [args] { return run_basin(*args); };
     });
 

@@ -28,6 +28,7 @@ struct LimArgs {
   std::string method = to_string(LimRequest{}.method);
   double resolution = LimRequest{}.resolution;
   int min_depth = LimRequest{}.min_depth;
+  bool wide_lanes = false;
   CLI::Option* iterations_opt = nullptr;
 };
 
@@ -58,8 +59,8 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
                 r.witness.first_hop_ok
                     ? (", first apex " + std::to_string(r.witness.first_apex) + " m").c_str()
                     : "");
-  std::printf("  %ld first hops sampled, %ld apex returns, resolution %.1e\n", r.samples,
-              r.apex_returns, resolution);
+  std::printf("  %ld first hops sampled, %ld apex returns (lanes: %s), resolution %.1e\n",
+              r.samples, r.apex_returns, r.lanes.c_str(), resolution);
   return r.ok() ? 0 : 1;
 }
 
@@ -102,6 +103,7 @@ int run_lim(const LimArgs& args) {
   request.resolution = args.resolution;
   request.min_depth = args.min_depth;
   request.history = !args.history.empty();
+  request.wide_lanes = args.wide_lanes;
   check_output_option("--history", args.history);
   request.check();  // before the (slower) controller design
   const Controller c = resolve_controller(args.system, args.controller);
@@ -162,6 +164,7 @@ const CommandRegistrar register_lim(
                      "their samples' hull (fewer: faster, coarser hulls)")
           ->capture_default_str()
           ->check(CLI::Range(0, 12));
+      add_wide_lanes_flag(sub, args->wide_lanes);
       return [args] { return run_lim(*args); };
     });
 

@@ -21,6 +21,7 @@ struct ReturnMapArgs {
   std::vector<std::string> range;  // "lo:hi" or "lo hi" (range_option)
   int points = ReturnMapRequest{}.points;
   std::string out;
+  bool wide_lanes = false;
 };
 
 int run_returnmap(const ReturnMapArgs& args) {
@@ -29,6 +30,7 @@ int run_returnmap(const ReturnMapArgs& args) {
   ReturnMapRequest request;
   if (const auto r = range_option(args.range, "--range")) std::tie(request.lo, request.hi) = *r;
   request.points = args.points;
+  request.wide_lanes = args.wide_lanes;
   ReturnMapRun run = run_return_map(c, request);  // one scan for the CSV and the report
   const ReturnMapScan& scan = run.scan;
   const double lo = run.lo, hi = run.hi;
@@ -51,7 +53,8 @@ int run_returnmap(const ReturnMapArgs& args) {
     print_json(report);
     return 0;
   }
-  std::printf("%s: %zu fixed point(s) in [%.5f, %.5f] m\n", c.label.c_str(), list.size(), lo, hi);
+  std::printf("%s: %zu fixed point(s) in [%.5f, %.5f] m, lanes: %s\n", c.label.c_str(), list.size(),
+              lo, hi, scan.lanes.c_str());
   for (const auto& fp : list) {
     std::printf("  y* = %.6f m  T = %.5f s  floquet = %+.5f  %s\n", fp["y"].get<double>(),
                 fp["period"].get<double>(), fp["floquet"].get<double>(),
@@ -83,6 +86,7 @@ const CommandRegistrar register_returnmap(
           ->check(integer_in(2, 1000000));
       sub.add_option("--out", args->out,
                      "CSV file (y, next_apex, period, status; units line first)");
+      add_wide_lanes_flag(sub, args->wide_lanes);
       return [args] { return run_returnmap(*args); };
     });
 

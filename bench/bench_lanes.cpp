@@ -40,14 +40,16 @@ const Heights& heights(int system) {
   return h[system];
 }
 
-// Args: system (0 constant-linear, 1 hill-hill), mode (0 one at a time, 1 lanes).
+// Args: system (0 constant-linear, 1 hill-hill), mode (0 one at a time, 1 lanes, 2 wide lanes).
 void CoreThroughput(benchmark::State& state) {
   const Heights& h = heights(static_cast<int>(state.range(0)));
   const HybridSystem system(h.model, *h.design.activation);
-  const bool lanes = state.range(1) == 1;
+  const bool lanes = state.range(1) >= 1;
+  SimulationOptions options;
+  options.wide_lanes = state.range(1) == 2;
   for (auto _ : state) {
     if (lanes) {
-      benchmark::DoNotOptimize(next_apexes(system, h.starts, {}, 1));
+      benchmark::DoNotOptimize(next_apexes(system, h.starts, options, 1));
     } else {
       std::vector<Hop> hops;
       hops.reserve(h.starts.size());
@@ -64,12 +66,16 @@ BENCHMARK(CoreThroughput)
     ->Args({0, 1})
     ->Args({1, 0})
     ->Args({1, 1})
+    ->Args({0, 2})
+    ->Args({1, 2})
     ->Unit(benchmark::kMillisecond);
 
-/// The returns one run of a command's work takes, on one thread, lanes on or off.
-long command_work(int row, const Heights& h, bool lanes) {
+/// The returns one run of a command's work takes, on one thread; mode 0 one at a time, 1
+/// lanes, 2 wide lanes.
+long command_work(int row, const Heights& h, int mode) {
   SimulationOptions sim;
-  sim.lanes = lanes;
+  sim.lanes = mode >= 1;
+  sim.wide_lanes = mode == 2;
   const Activation& a = *h.design.activation;
   switch (row) {
     case 0: {  // returnmap: P on its default range l0 ... y* + 0.15 m
@@ -89,7 +95,7 @@ long command_work(int row, const Heights& h, bool lanes) {
     default: {  // verified LIM2: section basin and first-hop samples
       VerifiedLimOptions o;
       o.lim.dimension = 2;
-      o.lim.simulation.lanes = lanes;
+      o.lim.simulation = sim;
       o.threads = 1;
       return compute_verified_lim(h.model, a, h.y_star, o).apex_returns;
     }
@@ -97,17 +103,17 @@ long command_work(int row, const Heights& h, bool lanes) {
 }
 
 // Args: row (0 returnmap, 1 basin, 2 verified LIM2; Hill-Hill a_S), mode (0 one at a time,
-// 1 lanes).
+// 1 lanes, 2 wide lanes).
 void CommandThroughput(benchmark::State& state) {
   const Heights& h = heights(1);
   const int row = static_cast<int>(state.range(0));
-  const bool lanes = state.range(1) == 1;
+  const int mode = static_cast<int>(state.range(1));
   long returns = 0;
-  for (auto _ : state) returns = command_work(row, h, lanes);
+  for (auto _ : state) returns = command_work(row, h, mode);
   state.counters["returns"] = static_cast<double>(returns);
-  state.counters["lanes"] = lanes ? static_cast<double>(kApexLanes) : 1.0;
+  state.counters["lanes"] = mode >= 1 ? static_cast<double>(kApexLanes) : 1.0;
   state.SetItemsProcessed(state.iterations() * returns);
 }
-BENCHMARK(CommandThroughput)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(CommandThroughput)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 }  // namespace

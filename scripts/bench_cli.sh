@@ -36,6 +36,12 @@ rows = [
     ("sweep_fmax_hill_hill_31", ["sweep", "--grid", "Fmax=1500:3000:31", "--fl", "hill", "--fv", "hill",
                                  "--out", os.path.join(tmp, "sweep.csv")], 3, None),
     ("lim_verified_dim2", ["lim", "--dim", "2", "--method", "verified"], 5, None),
+    # The same three with the wide lanes (AVX2, FMA, libmvec's exp).
+    ("returnmap_hill_hill_20000_out_wide", ["returnmap", "--fl", "hill", "--fv", "hill", "--points", "20000",
+                                            "--out", "/dev/null", "--wide-lanes"], 5, 20000),
+    ("basin_hill_hill_201x201_wide", ["basin", "--fl", "hill", "--fv", "hill", "--grid", "201x201",
+                                      "--out", "/dev/null", "--wide-lanes"], 5, None),
+    ("lim_verified_dim2_wide", ["lim", "--dim", "2", "--method", "verified", "--wide-lanes"], 5, None),
     ("ga_hill_hill_default", ["ga", "--fl", "hill", "--fv", "hill", "--out", os.path.join(tmp, "ga.json")],
      3, None),
     # The command: the CSV (one row per apex, ~48 MB) goes to /dev/null.

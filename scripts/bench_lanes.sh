@@ -11,6 +11,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 before=${2:-}
 rows=returnmap_hill_hill_20000_out,basin_hill_hill_201x201,sweep_fmax_hill_hill_31,lim_verified_dim2,ga_hill_hill_default
+wide_rows=returnmap_hill_hill_20000_out_wide,basin_hill_hill_201x201_wide,lim_verified_dim2_wide
 commit=$(git rev-parse --short HEAD)
 if [ -n "$(git status --porcelain --untracked-files=no -- src include apps bench CMakeLists.txt)" ]; then
   commit="$commit-dirty"
@@ -70,4 +71,6 @@ PY
 else
   scripts/bench_cli.sh "$build" results/bench/cli_lanes_after.json "$rows"
 fi
+# The rows that run in lanes again with --wide-lanes (this build only: older ones lack the flag).
+scripts/bench_cli.sh "$build" results/bench/cli_lanes_wide.json "$wide_rows"
 /usr/bin/python3 scripts/lanes_report.py

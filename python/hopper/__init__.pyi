@@ -251,7 +251,7 @@ def baselines(task: str = ..., *, systems: Any = ..., parameters: Any = ..., see
     Ctrl-C stops the searches (KeyboardInterrupt) once the library polls it.
     """
 
-def basin(system: Any, profile: Any = ..., plane: str = ..., grid: Any = ..., y_range: Any = ..., v_range: Any = ..., threads: int = ..., hops: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
+def basin(system: Any, profile: Any = ..., plane: str = ..., grid: Any = ..., y_range: Any = ..., v_range: Any = ..., threads: int = ..., hops: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
     """Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
     the largest converging circle around the fixed point, as `hopper basin --json --out b.csv`.
     
@@ -263,9 +263,11 @@ def basin(system: Any, profile: Any = ..., plane: str = ..., grid: Any = ..., y_
       v_range : (lo, hi) of t_a [s] (default -2.01 .. 2.01) or ydot [m/s] (-1.1 .. 1)
       threads : worker threads (0: all cores; the result does not depend on it)
       hops    : hops per trajectory before it counts as diverging
+      wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
+                   rounding of the default's odeint bits; "lanes" in the result says which ran
     
     Returns a dict with the CLI's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
-    converging_points, points, apex_returns, neighbourhood [m], threads, closest_nonconverging,
+    converging_points, points, apex_returns, lanes, neighbourhood [m], threads, closest_nonconverging,
     interval for plane y) and NumPy arrays: axes y [m] (nx) and ta [s] or ydot [m/s] (ny);
     converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is the start
     (y[i], second axis[j]) (plane y: ny = 1, ta = [0]). The same points as the CSV of
@@ -457,7 +459,7 @@ def pareto(system: Any, *, seed: int = ..., population: int = ..., generations: 
     front point; evaluations, wall_time_s [s], system, options, seeded_with.
     """
 
-def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: Optional[float] = ..., n: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
+def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: Optional[float] = ..., n: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
     """The apex return map P: y_n -> y_{n+1} on n equally spaced apex heights in [lo, hi] [m], and
     every fixed point in that range, as `hopper returnmap --json --out map.csv`.
     
@@ -465,8 +467,10 @@ def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: O
       system, profile, y0 : as for analyze (y0: the controller's orbit height)
       lo, hi : height range [m] (default: l0 + 1e-4 .. start height + 0.15); lo > l0
       n      : grid points, 2 .. 1e6
+      wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
+                   rounding of the default's odeint bits; "lanes" in the result says which ran
     
-    Returns a dict with the CLI's keys controller, range [m], points, fixed_points (list of
+    Returns a dict with the CLI's keys controller, range [m], points, lanes, fixed_points (list of
     {y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y, next_apex
     (NaN where no next apex was reached), period, status ("apex", "fell", "stuck_in_stance",
     "integration_failure").
@@ -553,7 +557,7 @@ def tabulated(t: Any, a: Any, interpolation: str = ..., extension: str = ...) ->
     [t[0], t[-1]]: "hold" | "periodic". Violations raise ValueError naming the point.
     """
 
-def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
+def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
     """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
     around the fixed point whose every start converges, no failing set wider than `resolution`
     missed, with a witness; as `hopper lim --method verified --json`.
@@ -564,9 +568,11 @@ def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: fl
       resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-6, 0.1]
       min_depth  : boxes larger than the region / 2^min_depth are never certified from their
                    samples' hull (fewer: faster, coarser hulls), in [0, 12]
+      wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
+                   rounding of the default's odeint bits; "lanes" in the result says which ran
     
     Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
     R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
     y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
-    radius, contraction_radius, jumps}, resolution, samples, apex_returns).
+    radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes).
     """

@@ -65,11 +65,11 @@ py::dict analyze(const py::object& system, const py::object& profile, bool lim,
 // ---- return map ------------------------------------------------------------------------
 
 py::dict return_map(const py::object& system, const py::object& profile, std::optional<double> lo,
-                    std::optional<double> hi, int n, std::optional<double> y0) {
+                    std::optional<double> hi, int n, std::optional<double> y0, bool wide_lanes) {
   check_height(lo, "lo");  // as returnmap --range: (0, 1000] m, then above l0
   check_height(hi, "hi");
   const ControllerRequest req = controller_request(system, profile, y0);
-  ReturnMapRequest request{lo, hi, n};
+  ReturnMapRequest request{lo, hi, n, wide_lanes};
   CallState state;
   ReturnMapRun run;
   run_released(state, [&] {
@@ -257,12 +257,13 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
 }
 
 py::dict verified_lim(const py::object& system, const py::object& profile, int dim,
-                      double resolution, int min_depth, std::optional<double> y0) {
+                      double resolution, int min_depth, std::optional<double> y0, bool wide_lanes) {
   LimRequest request;
   request.method = LimMethod::verified;
   request.dimension = dim;
   request.resolution = resolution;
   request.min_depth = min_depth;
+  request.wide_lanes = wide_lanes;
   CallState state;
   const LimRun run = lim_run(system, profile, y0, request, {}, state);
   const VerifiedLimResult& r = run.verified;
@@ -303,7 +304,7 @@ std::optional<std::pair<double, double>> range_value(const py::object& r, const 
 
 py::dict basin(const py::object& system, const py::object& profile, const std::string& plane,
                const py::object& grid, const py::object& y_range, const py::object& v_range,
-               int threads, int hops, std::optional<double> y0) {
+               int threads, int hops, std::optional<double> y0, bool wide_lanes) {
   BasinRequest request;
   request.plane = plane;
   request.grid = grid_text(grid);
@@ -311,6 +312,7 @@ py::dict basin(const py::object& system, const py::object& profile, const std::s
   request.v_range = range_value(v_range, "v_range");
   request.threads = threads;
   request.hops = hops;
+  request.wide_lanes = wide_lanes;
   BasinOptions opt = request.options();
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
@@ -633,7 +635,8 @@ Example
 )doc");
 
   m.def("return_map", &return_map, "system"_a, "profile"_a = py::none(), "lo"_a = py::none(),
-        "hi"_a = py::none(), "n"_a = ReturnMapRequest{}.points, "y0"_a = py::none(), R"doc(
+        "hi"_a = py::none(), "n"_a = ReturnMapRequest{}.points, "y0"_a = py::none(),
+        "wide_lanes"_a = false, R"doc(
 The apex return map P: y_n -> y_{n+1} on n equally spaced apex heights in [lo, hi] [m], and
 every fixed point in that range, as `hopper returnmap --json --out map.csv`.
 
@@ -641,8 +644,10 @@ Parameters
   system, profile, y0 : as for analyze (y0: the controller's orbit height)
   lo, hi : height range [m] (default: l0 + 1e-4 .. start height + 0.15); lo > l0
   n      : grid points, 2 .. 1e6
+  wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
+               rounding of the default's odeint bits; "lanes" in the result says which ran
 
-Returns a dict with the CLI's keys controller, range [m], points, fixed_points (list of
+Returns a dict with the CLI's keys controller, range [m], points, lanes, fixed_points (list of
 {y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y, next_apex
 (NaN where no next apex was reached), period, status ("apex", "fell", "stuck_in_stance",
 "integration_failure").
@@ -712,7 +717,7 @@ The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library 
 
   m.def("verified_lim", &verified_lim, "system"_a, "profile"_a = py::none(), "dim"_a = 2,
         "resolution"_a = lim_defaults.resolution, "min_depth"_a = lim_defaults.min_depth,
-        "y0"_a = py::none(), R"doc(
+        "y0"_a = py::none(), "wide_lanes"_a = false, R"doc(
 The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
 around the fixed point whose every start converges, no failing set wider than `resolution`
 missed, with a witness; as `hopper lim --method verified --json`.
@@ -723,18 +728,20 @@ Parameters
   resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-6, 0.1]
   min_depth  : boxes larger than the region / 2^min_depth are never certified from their
                samples' hull (fewer: faster, coarser hulls), in [0, 12]
+  wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
+               rounding of the default's odeint bits; "lanes" in the result says which ran
 
 Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
 R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
 y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
-radius, contraction_radius, jumps}, resolution, samples, apex_returns).
+radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes).
 )doc");
 
   const BasinRequest basin_defaults;
   m.def("basin", &basin, "system"_a, "profile"_a = py::none(), "plane"_a = basin_defaults.plane,
         "grid"_a = py::make_tuple(BasinOptions{}.nx, BasinOptions{}.ny), "y_range"_a = py::none(),
         "v_range"_a = py::none(), "threads"_a = basin_defaults.threads,
-        "hops"_a = basin_defaults.hops, "y0"_a = py::none(),
+        "hops"_a = basin_defaults.hops, "y0"_a = py::none(), "wide_lanes"_a = false,
         R"doc(
 Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
 the largest converging circle around the fixed point, as `hopper basin --json --out b.csv`.
@@ -747,9 +754,11 @@ Parameters
   v_range : (lo, hi) of t_a [s] (default -2.01 .. 2.01) or ydot [m/s] (-1.1 .. 1)
   threads : worker threads (0: all cores; the result does not depend on it)
   hops    : hops per trajectory before it counts as diverging
+  wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
+               rounding of the default's odeint bits; "lanes" in the result says which ran
 
 Returns a dict with the CLI's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
-converging_points, points, apex_returns, neighbourhood [m], threads, closest_nonconverging,
+converging_points, points, apex_returns, lanes, neighbourhood [m], threads, closest_nonconverging,
 interval for plane y) and NumPy arrays: axes y [m] (nx) and ta [s] or ydot [m/s] (ny);
 converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is the start
 (y[i], second axis[j]) (plane y: ny = 1, ta = [0]). The same points as the CSV of

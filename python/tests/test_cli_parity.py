@@ -109,6 +109,25 @@ def test_return_map_matches_the_cli_and_its_csv(tmp_path):
     assert list(py["status"]) == [r["status"] for r in rows]
 
 
+def test_wide_lanes_match_the_cli_and_the_exact_lanes(tmp_path):
+    # --wide-lanes and wide_lanes=True: the same report (it names the lanes that ran), and a
+    # map within rounding of the exact lanes' (tests/test_lanes_wide.cpp holds the kernel).
+    out = tmp_path / "map.csv"
+    cli = run_cli("returnmap", "--fl", "hill", "--fv", "hill", "--points", 60, "--out", out,
+                  "--wide-lanes")
+    system = hopper.System("hill", "hill")
+    py = hopper.return_map(system, n=60, wide_lanes=True)
+    exact = hopper.return_map(system, n=60)
+    assert_same(py, cli, skip=("out",))
+    assert exact["lanes"] == "exact"
+    assert py["lanes"] in ("wide", "exact (wide lanes need AVX2 and FMA)")
+    ok = exact["status"] == "apex"
+    assert list(py["status"]) == list(exact["status"])
+    np.testing.assert_allclose(py["next_apex"][ok], exact["next_apex"][ok], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(py["next_apex"][ok], column(read_csv(out), "next_apex")[ok],
+                               rtol=1e-11)
+
+
 def test_simulate_matches_the_cli_csv(tmp_path):
     out = tmp_path / "traj.csv"
     start = ["--start", 1.1, -0.5, 0.05]

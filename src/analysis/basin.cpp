@@ -312,12 +312,16 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     }
     finished = std::min(outcomes.size(), res.points.size());
     res.threads = 1;
+    // classify_trajectory, one point at a time wherever map_points runs it (MPI ranks).
+    res.lanes =
+        crit.simulation.wide_lanes ? "exact (under MPI the points run one at a time)" : "exact";
   } else {
     // Chunks of 64 points: few enough progress calls and interrupt polls, small enough to
     // balance the two workers when the fates' costs differ.
     constexpr std::size_t chunk = 64;
     const std::size_t chunks = (res.points.size() + chunk - 1) / chunk;
     res.threads = worker_count(opt.threads, chunks);
+    res.lanes = lane_arithmetic(crit.simulation);
     std::mutex progress_mutex;
     parallel_for(chunks, res.threads, [&](std::size_t c) {
       if (opt.interrupt.requested()) return;

@@ -65,6 +65,7 @@ ReturnMapScan scan_return_map(const HopperModel& model, const Activation& activa
   scan.y0.resize(static_cast<std::size_t>(points));
   for (int i = 0; i < points; ++i) scan.y0[i] = y_lo + (y_hi - y_lo) * i / (points - 1);
   scan.returns = apex_returns(model, activation, scan.y0, options, scan_threads(scan.y0.size()));
+  scan.lanes = lane_arithmetic(options);
   return scan;
 }
 

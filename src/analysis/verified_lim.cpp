@@ -168,6 +168,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   VerifiedLimResult res;
   res.dimension = d;
   res.fixed_point = {y_star, 0.0, 0.0};
+  res.lanes = lane_arithmetic(lo.simulation);
 
   // The section basin (the 1-D map) first: LIM1 is its radius, and it decides every start.
   SectionBasinOptions so;

@@ -52,6 +52,7 @@ BasinOptions BasinRequest::options() const {
         "hops", "hops per trajectory must lie in [1, 100000] (got " + std::to_string(hops) + ")");
   o.max_hops = hops;
   o.threads = threads;
+  o.simulation.wide_lanes = wide_lanes;
   o.interrupt = interrupt;
   o.validate();
   return o;

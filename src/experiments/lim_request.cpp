@@ -33,6 +33,7 @@ VerifiedLimOptions LimRequest::verified_options() const {
   opt.lim.dimension = dimension;
   opt.resolution = {resolution, resolution, resolution};
   opt.min_depth = min_depth;
+  opt.lim.simulation.wide_lanes = wide_lanes;
   opt.validate();
   return opt;
 }
@@ -42,6 +43,9 @@ void LimRequest::check() const {
     if (history) throw InputError("history", "needs the dynin method (the verified LIM has none)");
     verified_options();
   } else {
+    if (wide_lanes)
+      throw InputError("wide_lanes",
+                       "needs the verified method (DynIn's trajectories run one at a time)");
     dynin_options();
   }
 }

@@ -98,6 +98,7 @@ nlohmann::json return_map_report(const Controller& c, const ReturnMapScan& scan)
   return {{"controller", c.label},
           {"range", {lo, hi}},
           {"points", scan.y0.size()},
+          {"lanes", scan.lanes},
           {"fixed_points", fixed_points_json(*c.model, *c.activation, scan)},
           {"jumps", jumps_json(locate_jumps(*c.model, *c.activation, scan, SimulationOptions{}))}};
 }
@@ -201,7 +202,8 @@ nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
                              {"jumps", jumps_json(s.jumps)}}},
                            {"resolution", {r.resolution[0], r.resolution[1], r.resolution[2]}},
                            {"samples", r.samples},
-                           {"apex_returns", r.apex_returns}};
+                           {"apex_returns", r.apex_returns},
+                           {"lanes", r.lanes}};
   if (!r.limited_by_box) result["witness"] = witness_json(r.witness);
   if (std::isfinite(r.section_bound)) result["section_bound"] = r.section_bound;
   return result;
@@ -218,6 +220,7 @@ nlohmann::json basin_report(const Controller& c, const BasinResult& r) {
                            {"converging_points", r.converging},
                            {"points", r.points.size()},
                            {"apex_returns", r.apex_returns},
+                           {"lanes", r.lanes},
                            {"neighbourhood", r.neighbourhood},
                            {"threads", r.threads}};
   if (!r.radius_limited_by_grid)

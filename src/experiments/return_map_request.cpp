@@ -21,7 +21,9 @@ ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request
   if (!(run.lo > l0))
     throw InputError("range", "the heights must lie above l0 = " + short_number(l0) +
                                   " m (apex heights are in flight)");
-  run.scan = scan_return_map(*c.model, *c.activation, run.lo, run.hi, request.points);
+  SimulationOptions simulation;
+  simulation.wide_lanes = request.wide_lanes;
+  run.scan = scan_return_map(*c.model, *c.activation, run.lo, run.hi, request.points, simulation);
   run.report = return_map_report(c, run.scan);
   return run;
 }

@@ -8,6 +8,7 @@
 
 #include "hopper/common/parallel.hpp"
 #include "hopper/model/dopri5_lanes.hpp"
+#include "hopper/model/dopri5_lanes_wide.hpp"
 #include "hopper/model/event_integrator.hpp"
 #include "hopper/model/hop_stages.hpp"
 #include "hopper/model/pi_step_adjuster.hpp"
@@ -104,6 +105,15 @@ class LaneStepper : public StepHistory<2> {
   const Dopri5Trial* stages_ = nullptr;  ///< the accepted step's stages (its lane's trial slot)
 };
 
+/// The force laws of a fixed-law stance field (what the wide kernel is instantiated on).
+template <class Field>
+struct LawsOfField;
+template <ForceLength FL, ForceVelocity FV>
+struct LawsOfField<StanceFieldOf<FL, FV>> {
+  static constexpr ForceLength fl = FL;
+  static constexpr ForceVelocity fv = FV;
+};
+
 /// kApexLanes hops of one system, each walked as next_apex walks it, their trial steps
 /// computed together.
 template <class Field>
@@ -139,7 +149,10 @@ class LaneEngine {
 
  public:
   LaneEngine(const HybridSystem& system, const SimulationOptions& options, HopFeed& feed)
-      : system_(system), options_(options), feed_(feed) {}
+      : system_(system),
+        options_(options),
+        feed_(feed),
+        wide_(options.wide_lanes && L == 4 && wide_lanes_supported()) {}
 
   void run() {
     for (std::size_t l = 0; l < L; ++l) walk(l, Action::fetch);
@@ -153,7 +166,10 @@ class LaneEngine {
       // An idle lane computes a copy of a busy one (finite numbers, result unused).
       for (std::size_t l = 0; l < L; ++l)
         if (!lanes_[l].busy) trials_[l] = trials_[any];
-      dopri5_trial_steps<Field, L>(system_, trials_);
+      if (wide_)
+        dopri5_trial_steps_wide<LawsOfField<Field>::fl, LawsOfField<Field>::fv>(system_, trials_);
+      else
+        dopri5_trial_steps<Field, L>(system_, trials_);
       for (std::size_t l = 0; l < L; ++l)
         if (lanes_[l].busy) walk(l, Action::trial_done);
     }
@@ -269,6 +285,7 @@ class LaneEngine {
   HopFeed& feed_;
   std::array<Lane, L> lanes_;
   std::array<Dopri5Trial, L> trials_{};
+  bool wide_;
 };
 
 /// The reference path: one hop at a time through next_apex.
@@ -307,6 +324,13 @@ class RangeFeed final : public HopFeed {
 };
 
 }  // namespace
+
+std::string lane_arithmetic(const SimulationOptions& options) {
+  if (!options.wide_lanes) return "exact";
+  if (options.tolerances.stepper != StepperKind::dopri5 || !options.lanes)
+    return "exact (wide lanes need dopri5 in lanes)";
+  return wide_lanes_supported() ? "wide" : "exact (wide lanes need AVX2 and FMA)";
+}
 
 void run_hops(const HybridSystem& system, const SimulationOptions& options, HopFeed& feed) {
   if (options.tolerances.stepper != StepperKind::dopri5 || !options.lanes) {

@@ -140,6 +140,7 @@ struct BasinResult : Outcome {
   std::vector<BasinPoint> points;  ///< row-major, index = j * nx + i (i along y)
   int converging = 0;
   long apex_returns = 0;
+  std::string lanes;         ///< how the hops were computed (lane_arithmetic)
   double neighbourhood = 0;  ///< the neighbourhood used [m]
   /// Weighted distance from (y*, 0) to the closest non-converging grid point; if every grid
   /// point converges, the distance to the grid boundary (radius_limited_by_grid).

@@ -2,6 +2,7 @@
 // The apex return map P (section 2.4): apex height -> next apex height, starting at the
 // Poincare section h_U2D (ydot = 0) with the controller timer reset, z = [y0, 0, 0].
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "hopper/model/activation.hpp"
@@ -35,6 +36,7 @@ std::vector<ApexReturn> apex_returns(const HopperModel& model, const Activation&
 struct ReturnMapScan {
   std::vector<double> y0;           ///< [m]
   std::vector<ApexReturn> returns;  ///< P at each y0
+  std::string lanes;                ///< how they were computed (lane_arithmetic)
 };
 
 /// P on `points` equally spaced heights in [y_lo, y_hi].

@@ -58,6 +58,7 @@ struct VerifiedLimResult : Outcome {
   SectionBasin section;                ///< the section basin the search relies on
   std::array<double, 3> resolution{};  ///< finest box side reached per coordinate
   long apex_returns = 0;
+  std::string lanes;         ///< how the hops were computed (lane_arithmetic)
   long samples = 0;          ///< first-hop samples of the branch and bound
   long boxes_certified = 0;  ///< boxes certified (at any depth)
 

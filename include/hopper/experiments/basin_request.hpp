@@ -21,6 +21,7 @@ struct BasinRequest {
   std::optional<std::pair<double, double>> v_range;  ///< t_a [s] or ydot [m/s], 2-D planes
   int hops = BasinOptions{}.max_hops;                ///< hops per trajectory, in [1, 100000]
   int threads = BasinOptions{}.threads;              ///< 0: the CPUs this process may use
+  bool wide_lanes = false;                           ///< SimulationOptions::wide_lanes
   Interrupt interrupt;
 
   /// The validated options; throws InputError naming the field.

@@ -29,7 +29,8 @@ struct LimRequest {
   std::string scheme = "bisection";                        ///< dynin: "bisection" | "random"
   double resolution = VerifiedLimOptions{}.resolution[0];  ///< verified: finest box side
   int min_depth = VerifiedLimOptions{}.min_depth;          ///< verified
-  bool history = false;  ///< the caller keeps the per-trajectory history (dynin only)
+  bool history = false;     ///< the caller keeps the per-trajectory history (dynin only)
+  bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
 
   /// The DynIn options (dimension, cells, iterations, seed, scheme), checked: InputError
   /// naming the field ("scheme", ...) for a bad one.

@@ -14,6 +14,7 @@ namespace hopper {
 struct ReturnMapRequest {
   std::optional<double> lo, hi;  ///< [m]; each defaults to default_return_map_range's
   int points = 400;              ///< grid points, in [2, 1e6]
+  bool wide_lanes = false;       ///< SimulationOptions::wide_lanes for the scan
 };
 
 struct ReturnMapRun {

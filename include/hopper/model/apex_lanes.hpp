@@ -7,6 +7,7 @@
 // hop bookkeeping (StanceWalk, GuardWatch, hop_stages.hpp). tests/test_lanes.cpp holds the
 // two to equality. Steppers other than dopri5 run one hop at a time through next_apex.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "hopper/model/hybrid_system.hpp"
@@ -29,6 +30,12 @@ class HopFeed {
   /// trajectory is finished.
   virtual bool hop_ended(std::size_t id, const Hop& hop, State& next) = 0;
 };
+
+/// Which arithmetic run_hops uses with `options` on this machine, as results record it:
+/// "exact" (odeint's bits, in lanes or one at a time) or "wide" (SimulationOptions::wide_lanes
+/// with dopri5 in lanes on a CPU with AVX2 and FMA: within rounding of them). Wide lanes asked
+/// for where they cannot run give "exact (...)" with the reason.
+std::string lane_arithmetic(const SimulationOptions& options);
 
 /// Runs every hop the feed asks for on the calling thread, kApexLanes at a time (one at a time
 /// through next_apex where options.lanes is false or the stepper is not dopri5). The order in

@@ -32,6 +32,9 @@ struct SimulationOptions {
   /// (apex_lanes.hpp). false: each through next_apex, one at a time; the same bits, slower
   /// (what the benchmarks compare lanes with, bench/bench_lanes.cpp).
   bool lanes = true;
+  /// The lanes' trial steps four wide in AVX2 (dopri5_lanes_wide.hpp) where the CPU has it:
+  /// faster, no longer odeint's bits (within rounding of them). Off: odeint's bits.
+  bool wide_lanes = false;
 };
 
 /// Receives a sampled trajectory (for CSV output and loop measures).
