@@ -28,6 +28,13 @@ inline std::vector<State> varied_starts(const Parameters& p, double window) {
   return s;
 }
 
+/// 41 apex heights from l0 + 0.01 m in steps of 2 cm (for UnevenTrajectories).
+inline std::vector<double> uneven_heights(const Parameters& p) {
+  std::vector<double> heights;
+  for (int i = 0; i < 41; ++i) heights.push_back(p.l0 + 0.01 + 0.02 * i);
+  return heights;
+}
+
 /// Trajectory i runs 1 + i % 7 hops from apex height y_i; records every hop.
 class UnevenTrajectories final : public HopFeed {
  public:

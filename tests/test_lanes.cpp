@@ -138,8 +138,7 @@ TEST(Lanes, TrajectoriesOfDifferentLengthsSharingLanesKeepTheirOwnStates) {
   const SymmetricDesign d = design_symmetric(model);
   ASSERT_TRUE(d.ok());
   const HybridSystem system(model, *d.activation);
-  std::vector<double> heights;
-  for (int i = 0; i < 41; ++i) heights.push_back(model.params().l0 + 0.01 + 0.02 * i);
+  const std::vector<double> heights = uneven_heights(model.params());
   UnevenTrajectories feed(heights);
   run_hops(system, SimulationOptions{}, feed);
   std::size_t total = 0;

@@ -78,18 +78,7 @@ struct WideField {
 
 template <ForceLength FL, ForceVelocity FV>
 void dopri5_trial_steps_wide(const HybridSystem& system, std::array<Dopri5Trial, 4>& tr) {
-  const double a2 = 1.0 / 5, a3 = 3.0 / 10, a4 = 4.0 / 5, a5 = 8.0 / 9;
-  const double b21 = 1.0 / 5;
-  const double b31 = 3.0 / 40, b32 = 9.0 / 40;
-  const double b41 = 44.0 / 45, b42 = -56.0 / 15, b43 = 32.0 / 9;
-  const double b51 = 19372.0 / 6561, b52 = -25360.0 / 2187, b53 = 64448.0 / 6561,
-               b54 = -212.0 / 729;
-  const double b61 = 9017.0 / 3168, b62 = -355.0 / 33, b63 = 46732.0 / 5247, b64 = 49.0 / 176,
-               b65 = -5103.0 / 18656;
-  const double c1 = 35.0 / 384, c3 = 500.0 / 1113, c4 = 125.0 / 192, c5 = -2187.0 / 6784,
-               c6 = 11.0 / 84;
-  const double dc1 = c1 - 5179.0 / 57600, dc3 = c3 - 7571.0 / 16695, dc4 = c4 - 393.0 / 640,
-               dc5 = c5 - -92097.0 / 339200, dc6 = c6 - 187.0 / 2100, dc7 = -1.0 / 40;
+  using T = Dopri5Tableau;
   const WideField<FL, FV> field(system, tr);
   Wide y, v, dy, dv, t, dt;
   for (int l = 0; l < 4; ++l) {
@@ -101,24 +90,28 @@ void dopri5_trial_steps_wide(const HybridSystem& system, std::array<Dopri5Trial,
     dt[l] = tr[l].dt;
   }
   // x' = [ydot, yddot]: a stage's y-derivative is its ydot, so only yddot is evaluated.
-  const Wide y2 = y + dt * b21 * dy, v2 = v + dt * b21 * dv;
-  const Wide k2y = v2, k2v = field.acceleration(y2, v2, t + dt * a2);
-  const Wide y3 = y + dt * (b31 * dy + b32 * k2y), v3 = v + dt * (b31 * dv + b32 * k2v);
-  const Wide k3y = v3, k3v = field.acceleration(y3, v3, t + dt * a3);
-  const Wide y4 = y + dt * (b41 * dy + b42 * k2y + b43 * k3y),
-             v4 = v + dt * (b41 * dv + b42 * k2v + b43 * k3v);
-  const Wide k4y = v4, k4v = field.acceleration(y4, v4, t + dt * a4);
-  const Wide y5 = y + dt * (b51 * dy + b52 * k2y + b53 * k3y + b54 * k4y),
-             v5 = v + dt * (b51 * dv + b52 * k2v + b53 * k3v + b54 * k4v);
-  const Wide k5y = v5, k5v = field.acceleration(y5, v5, t + dt * a5);
-  const Wide y6 = y + dt * (b61 * dy + b62 * k2y + b63 * k3y + b64 * k4y + b65 * k5y),
-             v6 = v + dt * (b61 * dv + b62 * k2v + b63 * k3v + b64 * k4v + b65 * k5v);
+  const Wide y2 = y + dt * T::b21 * dy, v2 = v + dt * T::b21 * dv;
+  const Wide k2y = v2, k2v = field.acceleration(y2, v2, t + dt * T::a2);
+  const Wide y3 = y + dt * (T::b31 * dy + T::b32 * k2y), v3 = v + dt * (T::b31 * dv + T::b32 * k2v);
+  const Wide k3y = v3, k3v = field.acceleration(y3, v3, t + dt * T::a3);
+  const Wide y4 = y + dt * (T::b41 * dy + T::b42 * k2y + T::b43 * k3y),
+             v4 = v + dt * (T::b41 * dv + T::b42 * k2v + T::b43 * k3v);
+  const Wide k4y = v4, k4v = field.acceleration(y4, v4, t + dt * T::a4);
+  const Wide y5 = y + dt * (T::b51 * dy + T::b52 * k2y + T::b53 * k3y + T::b54 * k4y),
+             v5 = v + dt * (T::b51 * dv + T::b52 * k2v + T::b53 * k3v + T::b54 * k4v);
+  const Wide k5y = v5, k5v = field.acceleration(y5, v5, t + dt * T::a5);
+  const Wide y6 =
+                 y + dt * (T::b61 * dy + T::b62 * k2y + T::b63 * k3y + T::b64 * k4y + T::b65 * k5y),
+             v6 =
+                 v + dt * (T::b61 * dv + T::b62 * k2v + T::b63 * k3v + T::b64 * k4v + T::b65 * k5v);
   const Wide k6y = v6, k6v = field.acceleration(y6, v6, t + dt);
-  const Wide yn = y + dt * (c1 * dy + c3 * k3y + c4 * k4y + c5 * k5y + c6 * k6y),
-             vn = v + dt * (c1 * dv + c3 * k3v + c4 * k4v + c5 * k5v + c6 * k6v);
+  const Wide yn = y + dt * (T::c1 * dy + T::c3 * k3y + T::c4 * k4y + T::c5 * k5y + T::c6 * k6y),
+             vn = v + dt * (T::c1 * dv + T::c3 * k3v + T::c4 * k4v + T::c5 * k5v + T::c6 * k6v);
   const Wide k7y = vn, k7v = field.acceleration(yn, vn, t + dt);
-  const Wide ey = dt * (dc1 * dy + dc3 * k3y + dc4 * k4y + dc5 * k5y + dc6 * k6y + dc7 * k7y),
-             ev = dt * (dc1 * dv + dc3 * k3v + dc4 * k4v + dc5 * k5v + dc6 * k6v + dc7 * k7v);
+  const Wide ey = dt * (T::dc1 * dy + T::dc3 * k3y + T::dc4 * k4y + T::dc5 * k5y + T::dc6 * k6y +
+                        T::dc7 * k7y),
+             ev = dt * (T::dc1 * dv + T::dc3 * k3v + T::dc4 * k4v + T::dc5 * k5v + T::dc6 * k6v +
+                        T::dc7 * k7v);
   for (int l = 0; l < 4; ++l) {
     Dopri5Trial& q = tr[l];
     q.k3 = {k3y[l], k3v[l]};

@@ -27,55 +27,61 @@ struct Dopri5Trial {
   Vector k3{}, k4{}, k5{}, k6{};        ///< the stages the dense output needs
 };
 
+/// The Dormand-Prince 5(4) coefficients of odeint's runge_kutta_dopri5, computed by the same
+/// expressions (so the same doubles): the lanes' kernels, exact and wide, read them here.
+struct Dopri5Tableau {
+  static constexpr double a2 = 1.0 / 5, a3 = 3.0 / 10, a4 = 4.0 / 5, a5 = 8.0 / 9;
+  static constexpr double b21 = 1.0 / 5;
+  static constexpr double b31 = 3.0 / 40, b32 = 9.0 / 40;
+  static constexpr double b41 = 44.0 / 45, b42 = -56.0 / 15, b43 = 32.0 / 9;
+  static constexpr double b51 = 19372.0 / 6561, b52 = -25360.0 / 2187, b53 = 64448.0 / 6561,
+                          b54 = -212.0 / 729;
+  static constexpr double b61 = 9017.0 / 3168, b62 = -355.0 / 33, b63 = 46732.0 / 5247,
+                          b64 = 49.0 / 176, b65 = -5103.0 / 18656;
+  static constexpr double c1 = 35.0 / 384, c3 = 500.0 / 1113, c4 = 125.0 / 192, c5 = -2187.0 / 6784,
+                          c6 = 11.0 / 84;
+  static constexpr double dc1 = c1 - 5179.0 / 57600, dc3 = c3 - 7571.0 / 16695,
+                          dc4 = c4 - 393.0 / 640, dc5 = c5 - -92097.0 / 339200,
+                          dc6 = c6 - 187.0 / 2100, dc7 = -1.0 / 40;
+};
+
 /// The L trial steps on the field Field{&system, trial.mode} (StanceFieldOf<FL, FV>).
 template <class Field, std::size_t L>
 void dopri5_trial_steps(const HybridSystem& system, std::array<Dopri5Trial, L>& tr) {
-  // odeint's coefficients, computed by the same expressions.
-  const double a2 = 1.0 / 5, a3 = 3.0 / 10, a4 = 4.0 / 5, a5 = 8.0 / 9;
-  const double b21 = 1.0 / 5;
-  const double b31 = 3.0 / 40, b32 = 9.0 / 40;
-  const double b41 = 44.0 / 45, b42 = -56.0 / 15, b43 = 32.0 / 9;
-  const double b51 = 19372.0 / 6561, b52 = -25360.0 / 2187, b53 = 64448.0 / 6561,
-               b54 = -212.0 / 729;
-  const double b61 = 9017.0 / 3168, b62 = -355.0 / 33, b63 = 46732.0 / 5247, b64 = 49.0 / 176,
-               b65 = -5103.0 / 18656;
-  const double c1 = 35.0 / 384, c3 = 500.0 / 1113, c4 = 125.0 / 192, c5 = -2187.0 / 6784,
-               c6 = 11.0 / 84;
-  const double dc1 = c1 - 5179.0 / 57600, dc3 = c3 - 7571.0 / 16695, dc4 = c4 - 393.0 / 640,
-               dc5 = c5 - -92097.0 / 339200, dc6 = c6 - 187.0 / 2100, dc7 = -1.0 / 40;
+  using T = Dopri5Tableau;
   using Vector = Dopri5Trial::Vector;
   std::array<Vector, L> xt, k2;
   auto field = [&](std::size_t l) { return Field{&system, tr[l].mode}; };
   // Each stage for every lane before the next stage: the lanes' evaluations are independent.
   for (std::size_t l = 0; l < L; ++l) {
-    const double s1 = tr[l].dt * b21;
+    const double s1 = tr[l].dt * T::b21;
     for (std::size_t i = 0; i < 2; ++i) xt[l][i] = 1.0 * tr[l].x[i] + s1 * tr[l].dxdt[i];
   }
-  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], k2[l], tr[l].t + tr[l].dt * a2);
+  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], k2[l], tr[l].t + tr[l].dt * T::a2);
   for (std::size_t l = 0; l < L; ++l) {
     const Dopri5Trial& q = tr[l];
-    const double s1 = q.dt * b31, s2 = q.dt * b32;
+    const double s1 = q.dt * T::b31, s2 = q.dt * T::b32;
     for (std::size_t i = 0; i < 2; ++i) xt[l][i] = 1.0 * q.x[i] + s1 * q.dxdt[i] + s2 * k2[l][i];
   }
-  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k3, tr[l].t + tr[l].dt * a3);
+  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k3, tr[l].t + tr[l].dt * T::a3);
   for (std::size_t l = 0; l < L; ++l) {
     const Dopri5Trial& q = tr[l];
-    const double s1 = q.dt * b41, s2 = q.dt * b42, s3 = q.dt * b43;
+    const double s1 = q.dt * T::b41, s2 = q.dt * T::b42, s3 = q.dt * T::b43;
     for (std::size_t i = 0; i < 2; ++i)
       xt[l][i] = 1.0 * q.x[i] + s1 * q.dxdt[i] + s2 * k2[l][i] + s3 * q.k3[i];
   }
-  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k4, tr[l].t + tr[l].dt * a4);
+  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k4, tr[l].t + tr[l].dt * T::a4);
   for (std::size_t l = 0; l < L; ++l) {
     const Dopri5Trial& q = tr[l];
-    const double s1 = q.dt * b51, s2 = q.dt * b52, s3 = q.dt * b53, s4 = q.dt * b54;
+    const double s1 = q.dt * T::b51, s2 = q.dt * T::b52, s3 = q.dt * T::b53, s4 = q.dt * T::b54;
     for (std::size_t i = 0; i < 2; ++i)
       xt[l][i] = 1.0 * q.x[i] + s1 * q.dxdt[i] + s2 * k2[l][i] + s3 * q.k3[i] + s4 * q.k4[i];
   }
-  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k5, tr[l].t + tr[l].dt * a5);
+  for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k5, tr[l].t + tr[l].dt * T::a5);
   for (std::size_t l = 0; l < L; ++l) {
     const Dopri5Trial& q = tr[l];
-    const double s1 = q.dt * b61, s2 = q.dt * b62, s3 = q.dt * b63, s4 = q.dt * b64,
-                 s5 = q.dt * b65;
+    const double s1 = q.dt * T::b61, s2 = q.dt * T::b62, s3 = q.dt * T::b63, s4 = q.dt * T::b64,
+                 s5 = q.dt * T::b65;
     for (std::size_t i = 0; i < 2; ++i)
       xt[l][i] = 1.0 * q.x[i] + s1 * q.dxdt[i] + s2 * k2[l][i] + s3 * q.k3[i] + s4 * q.k4[i] +
                  s5 * q.k5[i];
@@ -83,7 +89,8 @@ void dopri5_trial_steps(const HybridSystem& system, std::array<Dopri5Trial, L>& 
   for (std::size_t l = 0; l < L; ++l) field(l)(xt[l], tr[l].k6, tr[l].t + tr[l].dt);
   for (std::size_t l = 0; l < L; ++l) {
     Dopri5Trial& q = tr[l];
-    const double s1 = q.dt * c1, s3 = q.dt * c3, s4 = q.dt * c4, s5 = q.dt * c5, s6 = q.dt * c6;
+    const double s1 = q.dt * T::c1, s3 = q.dt * T::c3, s4 = q.dt * T::c4, s5 = q.dt * T::c5,
+                 s6 = q.dt * T::c6;
     for (std::size_t i = 0; i < 2; ++i)
       q.x_new[i] =
           1.0 * q.x[i] + s1 * q.dxdt[i] + s3 * q.k3[i] + s4 * q.k4[i] + s5 * q.k5[i] + s6 * q.k6[i];
@@ -91,8 +98,8 @@ void dopri5_trial_steps(const HybridSystem& system, std::array<Dopri5Trial, L>& 
   for (std::size_t l = 0; l < L; ++l) field(l)(tr[l].x_new, tr[l].dxdt_new, tr[l].t + tr[l].dt);
   for (std::size_t l = 0; l < L; ++l) {
     Dopri5Trial& q = tr[l];
-    const double e1 = q.dt * dc1, e3 = q.dt * dc3, e4 = q.dt * dc4, e5 = q.dt * dc5,
-                 e6 = q.dt * dc6, e7 = q.dt * dc7;
+    const double e1 = q.dt * T::dc1, e3 = q.dt * T::dc3, e4 = q.dt * T::dc4, e5 = q.dt * T::dc5,
+                 e6 = q.dt * T::dc6, e7 = q.dt * T::dc7;
     for (std::size_t i = 0; i < 2; ++i)
       q.error[i] = e1 * q.dxdt[i] + e3 * q.k3[i] + e4 * q.k4[i] + e5 * q.k5[i] + e6 * q.k6[i] +
                    e7 * q.dxdt_new[i];
