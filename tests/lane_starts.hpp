@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "hopper/activation/symmetric_design.hpp"
+#include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/model/apex_lanes.hpp"
 #include "hopper/model/hybrid_system.hpp"
 #include "hopper/model/parameters.hpp"
@@ -27,6 +29,13 @@ inline std::vector<State> varied_starts(const Parameters& p, double window) {
   s.push_back({0.3 * p.l0, -3.0, 0.1});  // deep and falling fast
   return s;
 }
+
+/// The Hill-Hill a_S system and its orbit.
+struct HillHillOrbit {
+  HopperModel model{Parameters{}, ForceLength::hill, ForceVelocity::hill};
+  SymmetricDesign d = design_symmetric(model);
+  double y_star = d.ok() ? find_periodic_orbit(model, *d.activation, d.y0).y : 0.0;
+};
 
 /// 41 apex heights from l0 + 0.01 m in steps of 2 cm (for UnevenTrajectories).
 inline std::vector<double> uneven_heights(const Parameters& p) {

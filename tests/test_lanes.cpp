@@ -134,11 +134,10 @@ TEST(Lanes, KinksJumpsFallsAndStuckStancesAreTheReferenceBitForBit) {
 }
 
 TEST(Lanes, TrajectoriesOfDifferentLengthsSharingLanesKeepTheirOwnStates) {
-  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
-  const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok());
-  const HybridSystem system(model, *d.activation);
-  const std::vector<double> heights = uneven_heights(model.params());
+  const HillHillOrbit h;
+  ASSERT_TRUE(h.d.ok());
+  const HybridSystem system(h.model, *h.d.activation);
+  const std::vector<double> heights = uneven_heights(h.model.params());
   UnevenTrajectories feed(heights);
   run_hops(system, SimulationOptions{}, feed);
   std::size_t total = 0;
@@ -170,17 +169,6 @@ TEST(Lanes, TheThreadCountDoesNotChangeABit) {
     ASSERT_TRUE(same_hop(one[i], two[i], why)) << i << ": " << why;
   }
 }
-
-namespace {
-
-/// The Hill-Hill a_S system and its orbit, for the basin tests.
-struct HillHillOrbit {
-  HopperModel model{Parameters{}, ForceLength::hill, ForceVelocity::hill};
-  SymmetricDesign d = design_symmetric(model);
-  double y_star = d.ok() ? find_periodic_orbit(model, *d.activation, d.y0).y : 0.0;
-};
-
-}  // namespace
 
 TEST(Lanes, TheBasinGridInLanesClassifiesEveryPointAsOneTrajectoryAtATime) {
   const HillHillOrbit h;

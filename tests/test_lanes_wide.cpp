@@ -160,11 +160,10 @@ TEST(WideLanes, TheApexIsAsAccurateAsTheExactLanesApex) {
 TEST(WideLanes, TrajectoriesOfDifferentLengthsSharingLanesKeepTheirOwnStates) {
   // A lane that read another lane's state would end its hop centimetres away, not at 1e-12.
   SKIP_WITHOUT_WIDE_LANES();
-  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
-  const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok());
-  const HybridSystem system(model, *d.activation);
-  const std::vector<double> heights = uneven_heights(model.params());
+  const HillHillOrbit h;
+  ASSERT_TRUE(h.d.ok());
+  const HybridSystem system(h.model, *h.d.activation);
+  const std::vector<double> heights = uneven_heights(h.model.params());
   UnevenTrajectories feed(heights);
   run_hops(system, wide(), feed);
   std::size_t total = 0;
@@ -183,16 +182,14 @@ TEST(WideLanes, TrajectoriesOfDifferentLengthsSharingLanesKeepTheirOwnStates) {
 
 TEST(WideLanes, TheBasinGridClassifiesEveryPointAsTheExactLanesDo) {
   SKIP_WITHOUT_WIDE_LANES();
-  const HopperModel model(Parameters{}, ForceLength::hill, ForceVelocity::hill);
-  const SymmetricDesign d = design_symmetric(model);
-  ASSERT_TRUE(d.ok());
-  const double y_star = find_periodic_orbit(model, *d.activation, d.y0).y;
+  const HillHillOrbit h;
+  ASSERT_TRUE(h.d.ok());
   BasinOptions o;
   o.nx = 41;
   o.ny = 31;
-  const BasinResult exact = compute_basin(model, *d.activation, y_star, o);
+  const BasinResult exact = compute_basin(h.model, *h.d.activation, h.y_star, o);
   o.simulation.wide_lanes = true;
-  const BasinResult w = compute_basin(model, *d.activation, y_star, o);
+  const BasinResult w = compute_basin(h.model, *h.d.activation, h.y_star, o);
   ASSERT_TRUE(exact.ok() && w.ok());
   EXPECT_EQ(exact.lanes, "exact");
   EXPECT_EQ(w.lanes, "wide");
