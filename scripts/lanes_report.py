@@ -62,7 +62,9 @@ specs = [
      lambda r: r["median_wall_s"], "s", "≤ 2 s", lambda x, y: x <= 2.0),
     ("ga_hill_hill_default", "`hopper ga --fl hill --fv hill` (default budget), champion "
      + ("identical" if champion["identical_champion"] else "DIFFERENT") + " to the build before ("
-     + champion["hopper_version_now"] + " against " + champion["hopper_version_before"] + ")",
+     + champion["hopper_version_now"] + " against " + champion["hopper_version_before"]
+     + ("" if champion["identical_champion"] else
+        f"; P_H {champion['orbit_now']['P_H']:.10f} against {champion['orbit_before']['P_H']:.10f}") + ")",
      "whole process", lambda r: r["median_wall_s"], "s", "≥ 1.5× faster, identical champion",
      lambda x, y: y / x >= 1.5 and champion["identical_champion"]),
 ]
