@@ -762,20 +762,25 @@ TEST_P(CompareStopped, LeavesThePreviousFiles) {
   fs::create_directories(dir_ + "/out");
   for (const char* f : {"table2.md", "table2.csv", "table2.json"})
     std::ofstream(dir_ + "/out/" + f) << "old " << f << "\n";
-  CliChild child({"compare", "--systems", "constant-linear,hill-hill", "--no-asymmetric",
-                  "--threads", "1", "--lim-iterations", "50000", "--out-dir", "out"},
-                 dir_);
-  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("compare 1/2"); }))
-      << child.finish().err;
+  // Progress stays quiet for the first second, and constant-linear alone can be scored within
+  // it: with three systems (scored constant-linear, hill-linear, hill-hill, ~0.9, 1.3 and 3.7 s
+  // here) a step line shows before the last one, whose seconds of work the signal then stops.
+  CliChild child(
+      {"compare", "--systems", "constant-linear,hill-linear,hill-hill", "--no-asymmetric",
+       "--threads", "1", "--lim-iterations", "50000", "--out-dir", "out"},
+      dir_);
+  ASSERT_TRUE(child.wait_until([&] {
+    return child.stderr_contains("compare 1/3") || child.stderr_contains("compare 2/3");
+  })) << child.finish().err;
   child.send(GetParam());
   const Finished r = child.finish();
   if (GetParam() == SIGKILL) {
     EXPECT_EQ(r.signal, SIGKILL);
   } else {
     EXPECT_EQ(r.exit_code, 130) << r.err;
-    expect_progress_then_error(r.err,
-                               R"(\[error\] compare interrupted while scoring symmetric hill-hill )"
-                               R"(\(SIGINT\); unfinished outputs were not written)");
+    expect_progress_then_error(
+        r.err, R"(\[error\] compare interrupted while scoring symmetric hill-(linear|hill) )"
+               R"(\(SIGINT\); unfinished outputs were not written)");
   }
   for (const char* f : {"table2.md", "table2.csv", "table2.json"})
     EXPECT_EQ(read_file(dir_ + "/out/" + f), std::string("old ") + f + "\n");
