@@ -105,6 +105,15 @@ class LaneStepper : public StepHistory<2> {
   const Dopri5Trial* stages_ = nullptr;  ///< the accepted step's stages (its lane's trial slot)
 };
 
+/// Where run_hops runs the lanes (the dopri5 stepper, lanes on); elsewhere one at a time.
+bool runs_in_lanes(const SimulationOptions& options) {
+  return options.tolerances.stepper == StepperKind::dopri5 && options.lanes;
+}
+/// Where the lanes take the wide kernel: asked for, and the CPU has it.
+bool runs_wide(const SimulationOptions& options) {
+  return options.wide_lanes && runs_in_lanes(options) && wide_lanes_supported();
+}
+
 /// The force laws of a fixed-law stance field (what the wide kernel is instantiated on).
 template <class Field>
 struct LawsOfField;
@@ -149,10 +158,9 @@ class LaneEngine {
 
  public:
   LaneEngine(const HybridSystem& system, const SimulationOptions& options, HopFeed& feed)
-      : system_(system),
-        options_(options),
-        feed_(feed),
-        wide_(options.wide_lanes && L == 4 && wide_lanes_supported()) {}
+      : system_(system), options_(options), feed_(feed), wide_(runs_wide(options)) {
+    static_assert(L == 4, "the wide kernel (dopri5_lanes_wide.hpp) takes four lanes");
+  }
 
   void run() {
     for (std::size_t l = 0; l < L; ++l) walk(l, Action::fetch);
@@ -327,13 +335,12 @@ class RangeFeed final : public HopFeed {
 
 std::string lane_arithmetic(const SimulationOptions& options) {
   if (!options.wide_lanes) return "exact";
-  if (options.tolerances.stepper != StepperKind::dopri5 || !options.lanes)
-    return "exact (wide lanes need dopri5 in lanes)";
-  return wide_lanes_supported() ? "wide" : "exact (wide lanes need AVX2 and FMA)";
+  if (!runs_in_lanes(options)) return "exact (wide lanes need dopri5 in lanes)";
+  return runs_wide(options) ? "wide" : "exact (wide lanes need AVX2 and FMA)";
 }
 
 void run_hops(const HybridSystem& system, const SimulationOptions& options, HopFeed& feed) {
-  if (options.tolerances.stepper != StepperKind::dopri5 || !options.lanes) {
+  if (!runs_in_lanes(options)) {
     run_hops_one_by_one(system, options, feed);
     return;
   }
