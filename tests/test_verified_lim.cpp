@@ -13,6 +13,7 @@
 #include "hopper/activation/symmetric_design.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/return_map.hpp"
 #include "hopper/analysis/section_basin.hpp"
@@ -26,6 +27,15 @@ const std::string kSource = HOPPER_SOURCE_DIR;
 // robust_constant-hill.json as the DynIn-maximising search left it: DynIn reports the box
 // (LIM2 = 1.0758) while y = 1.00005 m on the section sinks to rest at l0.
 const std::string kThinProfile = kSource + "/tests/data/thin_failing_set_constant-hill.json";
+// robust_constant-hill.json as the LIM2_verified-maximising search left it (LIM2_verified
+// 0.7388 then): F(l0) 0.9 % above m g, so section heights up to l0 + 8.5e-10 m die out at l0,
+// below the first height of the grid of those days (l0 + 1e-9), which called P continuous
+// down to l0. Under "every start converges" the radius is y* - l0 = 0.0701.
+const std::string kStripProfile = kSource + "/tests/data/strip_at_l0_constant-hill.json";
+// robust_hill-hill.json of the same search (LIM3_verified 0.18644 > LIM2_verified 0.18479):
+// a fall region 0.0016 thick, the starts that creep past F = m g in stance instead of
+// reversing, passed between the samples of a box certified from its first apexes alone.
+const std::string kFallProfile = kSource + "/tests/data/fall_between_samples_hill-hill.json";
 
 struct Orbit {
   Controller c;
@@ -88,6 +98,85 @@ TEST(VerifiedLim, ThinFailingSetIsFoundWhereDynInSeesTheBox) {
   ASSERT_TRUE(v.witness.confirmed) << v.brief();
   EXPECT_LE(v.witness.distance, v.lim + 2e-4);  // the witness sits at the radius found
   EXPECT_FALSE(reaches_orbit(o, lim_state(v.witness.start), 300)) << v.brief();
+}
+
+TEST(VerifiedLim, FindsTheStripAtL0ThatASearchTunedItselfTo) {
+  const Orbit o = load(kStripProfile);
+  const double l0 = o.c.system.parameters.l0;
+  const VerifiedLimResult v = verified(o, 2);
+  ASSERT_TRUE(v.ok()) << v.message;
+  EXPECT_LE(v.lim, 0.0702) << v.brief();
+  EXPECT_GT(v.lim, 0.07) << v.brief();  // the strip, not the far-away failures of the old value
+  ASSERT_TRUE(v.witness.confirmed) << v.brief();
+  EXPECT_EQ(witness_fate(v.witness), "other_attractor") << v.brief();
+  EXPECT_LT(std::abs(v.witness.start[0] - l0), 1e-6) << v.brief();
+  // Independent of every classification rule: plain simulation from the witness never comes
+  // near the orbit, and its apexes sink towards l0.
+  EXPECT_FALSE(reaches_orbit(o, lim_state(v.witness.start), 300)) << v.brief();
+  const Simulation sim = simulate(*o.c.model, *o.c.activation, lim_state(v.witness.start), 40);
+  ASSERT_GE(sim.hops.size(), 2u);
+  EXPECT_LT(sim.hops.back().end.y - l0, v.witness.start[0] - l0);
+  // The section itself is exact down to l0: LIM1 ends at the strip too.
+  EXPECT_LE(verified(o, 1).lim, 0.0702);
+}
+
+TEST(VerifiedLim, TheStripAtL0IsTheModelsNotTheIntegrators) {
+  // A convergence study in tolerance: the micro-hop from l0 + 1e-10 m loses height at the
+  // defaults, at 10x and 100x tighter tolerances, and under Fehlberg 7(8) at rel_tol 1e-13
+  // (whose loose runs miss the micro-stance's take-off and make a full hop instead).
+  const Orbit o = load(kStripProfile);
+  const double y = o.c.system.parameters.l0 + 1e-10;
+  std::vector<double> heights;
+  for (double factor : {1.0, 0.1, 0.01}) {
+    SimulationOptions s;
+    s.tolerances.abs_tol *= factor;
+    s.tolerances.rel_tol *= factor;
+    const ApexReturn r = apex_return(*o.c.model, *o.c.activation, y, s);
+    ASSERT_TRUE(r.ok);
+    heights.push_back(r.next_apex);
+  }
+  SimulationOptions f78;
+  f78.tolerances.stepper = StepperKind::fehlberg78;
+  f78.tolerances.rel_tol = 1e-13;
+  f78.tolerances.abs_tol = 1e-16;
+  const ApexReturn r = apex_return(*o.c.model, *o.c.activation, y, f78);
+  ASSERT_TRUE(r.ok);
+  heights.push_back(r.next_apex);
+  for (double p : heights) {
+    EXPECT_LT(p, y - 1e-11);  // P(y) - y = -1.9e-11 m: dies out
+    EXPECT_NEAR(p, heights.front(), 1e-14);
+  }
+}
+
+TEST(VerifiedLim, ThreeDimensionalRadiusSeesTheFallBetweenSamples) {
+  const Orbit o = load(kFallProfile);
+  const VerifiedLimResult v2 = verified(o, 2), v3 = verified(o, 3);
+  ASSERT_TRUE(v2.ok()) << v2.message;
+  ASSERT_TRUE(v3.ok()) << v3.message;
+  EXPECT_LE(v3.lim, 0.18496) << v3.brief();
+  EXPECT_LE(v3.lim, v2.lim + 1e-4) << v3.brief() << " / " << v2.brief();
+  EXPECT_GT(v3.lim, 0.18) << v3.brief();
+  // The 2-D witness of the issue, a 3-D start with ydot = 0, falls in its first hop.
+  const Hop h =
+      next_apex(*o.c.model, *o.c.activation, State{1.218479212849705, 0.0, -0.10476643699268495});
+  EXPECT_EQ(h.status, HopStatus::fell);
+  ASSERT_TRUE(v3.witness.confirmed) << v3.brief();
+  EXPECT_FALSE(reaches_orbit(o, lim_state(v3.witness.start), 300)) << v3.brief();
+}
+
+TEST(VerifiedLim, SectionSlopeAgreesWithTheMonodromy) {
+  // robust_constant-hill contracts so fast (mu = -0.075) that the secant converged on its
+  // first step and reported P' = 0 + 1: "|P'| = 1.000 >= 1: not a stable fixed point".
+  for (const std::string& path :
+       {kStripProfile, kSource + "/results/activations/paper_hill-hill.json",
+        kSource + "/results/activations/asym_constant-hill.json"}) {
+    const Orbit o = load(path);
+    const FixedPoint fp = find_periodic_orbit(*o.c.model, *o.c.activation, o.c.start_height);
+    const OrbitAnalysis an = analyze_orbit(*o.c.model, *o.c.activation, o.c.start_height);
+    ASSERT_TRUE(fp.ok() && an.ok()) << path;
+    EXPECT_NEAR(fp.slope, an.measures.floquet, 1e-3) << path;
+    EXPECT_LT(std::abs(fp.slope), 1.0) << path;
+  }
 }
 
 TEST(VerifiedLim, GrazingTakeOffIsAJumpNotAFixedPoint) {

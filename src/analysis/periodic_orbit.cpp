@@ -4,6 +4,7 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
@@ -43,6 +44,24 @@ constexpr double kMarginalSlope = 1e-6;
 constexpr double kMarginalResidual = 1e-8;
 constexpr double kMarginalProbe = 1e-5;
 
+// P'(y*) of a converged orbit by the central difference over +-kSlopeProbe [m]: the secant's
+// last slope is no estimate when it converged on its first step (a strongly contracting map,
+// mu = -0.075: the slope was never measured and read 0 + 1 = 1, "not a stable fixed point").
+// Truncation h^2 |P'''| / 6 and noise 2e-10 m / 2h are both ~1e-5 at this step.
+constexpr double kSlopeProbe = 1e-5;
+
+/// P'(y) by the central difference, one-sided where y - kSlopeProbe leaves the section; nullopt
+/// when a probe hop fails.
+std::optional<double> probed_slope(const HopperModel& model, const Activation& activation, double y,
+                                   const SimulationOptions& simulation) {
+  const double l0 = model.params().l0;
+  const double lo = y - kSlopeProbe > l0 ? y - kSlopeProbe : y, hi = y + kSlopeProbe;
+  const ApexReturn a = apex_return(model, activation, lo, simulation);
+  const ApexReturn b = apex_return(model, activation, hi, simulation);
+  if (!a.ok || !b.ok) return std::nullopt;
+  return (b.next_apex - a.next_apex) / (hi - lo);
+}
+
 }  // namespace
 
 FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activation,
@@ -67,12 +86,14 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
   if (!r0.ok)
     return fail("no apex return from y = " + short_number(y) + " m (" + to_string(r0.status) + ")");
   double y_prev = y, f_prev = r0.next_apex - y;
-  if (std::abs(f_prev) <= options.tolerance) {
+  auto converged_at = [&](double y_orbit, double period, double secant_slope) {
     fp.termination = Termination::converged;
-    fp.y = y;
-    fp.period = r0.period;
+    fp.y = y_orbit;
+    fp.period = period;
+    fp.slope = probed_slope(model, activation, y_orbit, options.simulation).value_or(secant_slope);
     return fp;
-  }
+  };
+  if (std::abs(f_prev) <= options.tolerance) return converged_at(y, r0.period, 0.0);
   auto marginal = [&](double y_orbit, double period) {
     fp.termination = Termination::converged;
     fp.y = y_orbit;
@@ -101,13 +122,7 @@ FixedPoint find_periodic_orbit(const HopperModel& model, const Activation& activ
       return fail("no apex return from y = " + short_number(y) + " m (" + to_string(r.status) +
                   ")");
     const double f = r.next_apex - y;
-    if (std::abs(f) <= options.tolerance) {
-      fp.termination = Termination::converged;
-      fp.y = y;
-      fp.period = r.period;
-      fp.slope = slope + 1;
-      return fp;
-    }
+    if (std::abs(f) <= options.tolerance) return converged_at(y, r.period, slope + 1);
     const double denom = f - f_prev;
     slope = denom / (y - y_prev);
     if (std::abs(slope) < kMarginalSlope && std::abs(f) < kMarginalResidual)

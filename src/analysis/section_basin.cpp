@@ -20,6 +20,23 @@ constexpr int kBracketSteps = 60;  // 1e-4 m / 2^60 is far below kBracketWidth
 // jump [m]; a continuous P with slope <= 1e4 moves less than 1e-8 m over kBracketWidth.
 constexpr double kJumpSize = 1e-7;
 
+// The bottom of the section, (l0, l0 + h]: heights l0 + eps for eps from kBottomLowest up to
+// the first grid height, kBottomPerDecade per decade. Hops from there are micro-hops whose
+// fate can differ from the grid's: a profile with F(l0) just above m g lets them die out at
+// l0 (robust_constant-hill once, a strip (l0, l0 + 8.5e-10] that a grid starting at l0 + 1e-9
+// declared continuous). Their P is also taken at kBottomTightening times tighter tolerances:
+// the difference measures the integration error there (far below kApexHeightError for a
+// micro-hop), and a height is judged on both.
+constexpr double kBottomLowest = 1e-12;
+constexpr int kBottomPerDecade = 8;
+constexpr double kBottomTightening = 0.1;
+// Error floor of a bottom height's P [m]: rounding of y ~ 1 m is 2.2e-16 m; the measured
+// default-vs-tight differences there are below 1e-15 m.
+constexpr double kBottomErrorFloor = 1e-14;
+// The open end (l0, l0 + kBottomLowest] is certified when a whole decade of bottom pieces
+// above it is (nothing new is assumed to happen below 1e-12 m: docs/lim.md).
+constexpr int kBottomDecade = kBottomPerDecade;
+
 bool same_structure(const ApexReturn& a, const ApexReturn& b) {
   return a.ok == b.ok && a.status == b.status && (!a.ok || a.reversals == b.reversals);
 }
@@ -177,15 +194,31 @@ void update_runs(SectionBasin& b) {
   }
 }
 
-SectionPiece ok_piece(double lo, double hi, const ApexReturn& a, const ApexReturn& b, double pad) {
+SectionPiece ok_piece(double lo, double hi, const ApexReturn& a, const ApexReturn& b, double pad,
+                      double error = kApexHeightError) {
   SectionPiece p;
   p.lo = lo;
   p.hi = hi;
   p.p_lo = a.next_apex;
   p.p_hi = b.next_apex;
-  p.image_lo = std::min(p.p_lo, p.p_hi) - pad - kApexHeightError;
-  p.image_hi = std::max(p.p_lo, p.p_hi) + pad + kApexHeightError;
+  p.widening = pad + error;
+  p.image_lo = std::min(p.p_lo, p.p_hi) - p.widening;
+  p.image_hi = std::max(p.p_lo, p.p_hi) + p.widening;
   return p;
+}
+
+/// Whether an uncertified piece is certified now. Either its image lies in certified pieces,
+/// or P moves every height of it the same way, by at least the widening (P - y keeps its sign
+/// between the ends' values less the widening: P is continuous on the piece), so that every
+/// orbit leaves the piece after finitely many returns, onto the certified stretch beyond it.
+bool certifiable(const SectionBasin& b, const SectionPiece& p) {
+  if (b.certified(p.image_lo, p.image_hi)) return true;
+  const double up = std::min(p.p_lo - p.lo, p.p_hi - p.hi) - p.widening;
+  const double down = std::min(p.lo - p.p_lo, p.hi - p.p_hi) - p.widening;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (up > 0) return b.certified(std::nextafter(p.hi, inf), p.image_hi);
+  if (down > 0) return b.certified(p.image_lo, std::nextafter(p.lo, -inf));
+  return false;
 }
 
 SectionPiece failed_piece(double lo, double hi, HopStatus status) {
@@ -213,16 +246,21 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
     return b;
   }
 
-  // The grid: y_0 just above l0 (the section excludes l0 itself), then steps <= resolution.
+  // The grid: the bottom's geometric heights l0 + 1e-12 ... (the section excludes l0 itself),
+  // then steps h <= resolution.
   const int cells =
       static_cast<int>(std::min(1e7, std::ceil((b.y_hi - b.l0) / options.resolution)));
-  ReturnMapScan scan;
-  scan.y0.resize(static_cast<std::size_t>(cells) + 1);
-  scan.returns.resize(scan.y0.size());
   const double h = (b.y_hi - b.l0) / cells;
-  scan.y0[0] = b.l0 + std::min(1e-9, 0.01 * h);
-  for (int k = 1; k <= cells; ++k) scan.y0[k] = b.l0 + h * k;
-  scan.y0[cells] = b.y_hi;
+  ReturnMapScan scan;
+  for (int j = 0; j < 40 * kBottomPerDecade; ++j) {  // bounded: 40 decades above 1e-12
+    const double eps = kBottomLowest * std::pow(10.0, static_cast<double>(j) / kBottomPerDecade);
+    if (eps >= 0.5 * h) break;
+    scan.y0.push_back(b.l0 + eps);
+  }
+  const std::size_t bottom_heights_end = scan.y0.size();
+  for (int k = 1; k <= cells; ++k) scan.y0.push_back(b.l0 + h * k);
+  scan.y0.back() = b.y_hi;
+  scan.returns.resize(scan.y0.size());
   constexpr std::size_t kChunk = 256;
   const std::size_t chunks = (scan.y0.size() + kChunk - 1) / kChunk;
   parallel_for(chunks, options.threads, [&](std::size_t c) {
@@ -238,13 +276,44 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
     return b;
   }
 
+  // The bottom heights again at tighter tolerances: their error is the difference (a height
+  // whose hop changes structure between the two is left to the default's value, unbounded).
+  SimulationOptions tight = sim;
+  tight.tolerances.abs_tol *= kBottomTightening;
+  tight.tolerances.rel_tol *= kBottomTightening;
+  const std::vector<double> bottom_heights(scan.y0.begin(), scan.y0.begin() + bottom_heights_end);
+  const std::vector<ApexReturn> bottom_tight =
+      apex_returns(model, activation, bottom_heights, tight);
+  b.apex_returns += static_cast<long>(bottom_heights_end);
+  std::vector<double> error(scan.y0.size(), kApexHeightError);
+  for (std::size_t k = 0; k < bottom_heights_end; ++k) {
+    const ApexReturn &d = scan.returns[k], &t = bottom_tight[k];
+    error[k] = same_structure(d, t) && d.ok
+                   ? std::max(kBottomErrorFloor, 2 * std::abs(d.next_apex - t.next_apex))
+                   : std::numeric_limits<double>::infinity();
+  }
+
   // Pieces: one per grid cell, split at jumps and failure edges.
-  auto second_difference = [&](std::size_t k) {  // |P''| h^2 at grid point k, 0 at the ends
+  // Twice P's deviation from the chord of its neighbours at grid point k (|P''| h^2 on the
+  // even grid), 0 at the ends.
+  auto second_difference = [&](std::size_t k) {
     if (k == 0 || k + 1 >= scan.y0.size()) return 0.0;
     const auto &a = scan.returns[k - 1], &m = scan.returns[k], &c = scan.returns[k + 1];
     if (!(a.ok && m.ok && c.ok)) return 0.0;
-    return std::abs(a.next_apex - 2 * m.next_apex + c.next_apex);
+    if (k > bottom_heights_end) return std::abs(a.next_apex - 2 * m.next_apex + c.next_apex);
+    const double ya = scan.y0[k - 1], ym = scan.y0[k], yc = scan.y0[k + 1];
+    const double chord = a.next_apex + (c.next_apex - a.next_apex) * (ym - ya) / (yc - ya);
+    return 2 * std::abs(m.next_apex - chord);
   };
+  // The bottom piece (l0, first height]: P's limit at l0 is not sampled; it takes the image
+  // of the piece above it and is certified only with the decade above it (kBottomDecade).
+  {
+    SectionPiece open_end =
+        scan.returns[0].ok
+            ? ok_piece(b.l0, scan.y0[0], scan.returns[0], scan.returns[0], 0.0, error[0])
+            : failed_piece(b.l0, scan.y0[0], scan.returns[0].status);
+    b.pieces.push_back(open_end);
+  }
   for (std::size_t k = 0; k + 1 < scan.y0.size(); ++k) {
     const double lo = scan.y0[k], hi = scan.y0[k + 1];
     const ApexReturn &ra = scan.returns[k], &rb = scan.returns[k + 1];
@@ -253,33 +322,33 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
       if (const auto jump = jump_of(br)) {
         b.jumps.push_back(*jump);
         const double cut = br.a;  // the lower piece ends at the bracket's left end
+        const double err = std::max(error[k], error[k + 1]);
         if (ra.ok && br.ra.ok)
           b.pieces.push_back(
-              ok_piece(lo, cut, ra, br.ra, 0.25 * std::abs(br.ra.next_apex - ra.next_apex)));
+              ok_piece(lo, cut, ra, br.ra, 0.25 * std::abs(br.ra.next_apex - ra.next_apex), err));
         else
           b.pieces.push_back(failed_piece(lo, cut, ra.ok ? br.ra.status : ra.status));
         // The bracket itself (<= 1e-12 m wide) holds the jump; its heights map to one side's
         // limit or the other, so the hull of both limits is its image.
         if (br.ra.ok && br.rb.ok)
-          b.pieces.push_back(ok_piece(br.a, br.b, br.ra, br.rb, 0.0));
+          b.pieces.push_back(ok_piece(br.a, br.b, br.ra, br.rb, 0.0, err));
         else
           b.pieces.push_back(failed_piece(br.a, br.b, br.ra.ok ? br.rb.status : br.ra.status));
         if (rb.ok && br.rb.ok)
           b.pieces.push_back(
-              ok_piece(br.b, hi, br.rb, rb, 0.25 * std::abs(rb.next_apex - br.rb.next_apex)));
+              ok_piece(br.b, hi, br.rb, rb, 0.25 * std::abs(rb.next_apex - br.rb.next_apex), err));
         else
           b.pieces.push_back(failed_piece(br.b, hi, rb.ok ? br.rb.status : rb.status));
         continue;
       }
     }
     if (ra.ok && rb.ok)
-      b.pieces.push_back(
-          ok_piece(lo, hi, ra, rb, std::max(second_difference(k), second_difference(k + 1))));
+      b.pieces.push_back(ok_piece(lo, hi, ra, rb,
+                                  std::max(second_difference(k), second_difference(k + 1)),
+                                  std::max(error[k], error[k + 1])));
     else
       b.pieces.push_back(failed_piece(lo, hi, ra.ok ? rb.status : ra.status));
   }
-
-  b.pieces.front().lo = b.l0;  // P is continuous down to l0 (the section's open end)
 
   // Seed: the symmetric neighbourhood of y* where P is a strict contraction towards y*,
   // judged on the grid (heights within 1e-7 m of y* are below the integration error).
@@ -322,9 +391,18 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
     bool changed = false;
     for (std::size_t k : order) {
       SectionPiece& p = b.pieces[k];
-      if (p.certified || !p.ok) continue;
-      if (b.certified(p.image_lo, p.image_hi)) {
+      if (p.certified || !p.ok || k == 0) continue;
+      if (certifiable(b, p)) {
         p.certified = true;
+        changed = true;
+      }
+    }
+    if (!b.pieces[0].certified && b.pieces[0].ok &&
+        b.pieces.size() > static_cast<std::size_t>(kBottomDecade)) {
+      bool decade = true;
+      for (int k = 1; k <= kBottomDecade; ++k) decade = decade && b.pieces[k].certified;
+      if (decade) {
+        b.pieces[0].certified = true;
         changed = true;
       }
     }

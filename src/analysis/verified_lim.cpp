@@ -17,17 +17,25 @@ namespace hopper {
 
 namespace {
 
-constexpr int kMaxLevel = 20;  // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
+constexpr int kMaxLevel = 20;
+constexpr std::size_t kFateMargins = 3;  // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
 // Boxes whose samples are computed together, per worker thread: enough to keep the threads
 // busy, few enough that a batch does not run far past the radius (the nearest failing box at
 // the resolution is known only after its batch; every box beyond it in the batch is wasted).
 constexpr std::size_t kBatchPerThread = 16;
 
-/// One first hop from a start of the box.
+/// One first hop from a start of the box, with the margins that decide its fate.
 struct Sample {
   bool ok = false;  ///< the first hop reached an apex
   HopStatus status = HopStatus::apex;
   double first_apex = 0;
+  bool stance = false;  ///< the hop has a stance (not only the rising flight of a start)
+  int reversals = 0;
+  /// Distances to the guards that would change the fate (all > 0 on a hop that reaches its
+  /// apex): |yddot| at the stance's lowest point [m/s^2] (a creep past F = m g instead of a
+  /// reversal falls), the lowest height [m] (the fall guard y = 0) and the stance's time left
+  /// [s] (the stuck limit). The take-off speed needs none: the first apex is l0 + v^2 / 2g.
+  std::array<double, kFateMargins> margins{};
 };
 
 /// A box of the branch and bound: depth and index per axis on the dyadic subdivision.
@@ -116,6 +124,66 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
   }
   const double pad = 2 * centre_deviation + 0.25 * spread + kApexHeightError;
   return sb.certified(lo - pad, hi + pad);
+}
+
+/// Whether the samples' fates are alike over the whole box. The samples with a stance are
+/// grouped by their number of reversals (a start in stance rising slowly adds a reversal at
+/// once, with a rate of its own: margins of different groups are not one function). Within
+/// a group each fate margin must stay positive when it may stray from the group's hull as
+/// the first apex may (twice the centre's deviation from the corners' mean plus
+/// kMarginSpreadPad of the spread); a sample alone in its group, by the spread of the whole
+/// box. A fall region passing between the samples shows in the margins beside it, which
+/// shrink towards its edge (|yddot| at the reversal of robust_hill-hill's slow passage past
+/// F = m g: 0.7 m/s^2 per ms of t_a, 0 at the edge; a pad of 0.05 of the spread missed it,
+/// 0.1 found it). A grazing take-off is a jump of the first apex, which the hull itself
+/// handles (hull_certified).
+bool fates_alike(const std::vector<const Sample*>& box) {
+  constexpr double kMarginSpreadPad = 0.25;
+  const std::size_t centre = box.size() - 1;
+  struct Stats {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, corner_sum = 0;
+    int corners = 0;
+    bool with_centre = false;
+    void add(double v, bool is_centre) {
+      if (!std::isfinite(v)) return;  // no such guard met (a stance without a reversal)
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      if (is_centre) {
+        with_centre = true;
+      } else {
+        corner_sum += v;
+        ++corners;
+      }
+    }
+    bool empty() const { return !(hi >= lo); }
+  };
+  std::array<Stats, kFateMargins> whole;
+  for (std::size_t j = 0; j < box.size(); ++j)
+    if (box[j]->stance)
+      for (std::size_t m = 0; m < kFateMargins; ++m) whole[m].add(box[j]->margins[m], j == centre);
+  std::vector<bool> done(box.size(), false);
+  for (std::size_t g = 0; g < box.size(); ++g) {
+    if (done[g] || !box[g]->stance) continue;
+    std::array<Stats, kFateMargins> group;
+    std::size_t members = 0;
+    for (std::size_t j = g; j < box.size(); ++j)
+      if (!done[j] && box[j]->stance && box[j]->reversals == box[g]->reversals) {
+        done[j] = true;
+        ++members;
+        for (std::size_t m = 0; m < kFateMargins; ++m)
+          group[m].add(box[j]->margins[m], j == centre);
+      }
+    for (std::size_t m = 0; m < kFateMargins; ++m) {
+      const Stats& st = group[m];
+      if (st.empty()) continue;
+      const double spread = members > 1 ? st.hi - st.lo : whole[m].hi - whole[m].lo;
+      const double dev = st.with_centre && st.corners > 0
+                             ? std::abs(box[centre]->margins[m] - st.corner_sum / st.corners)
+                             : 0.0;
+      if (!(st.lo - 2 * dev - kMarginSpreadPad * spread > 0)) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -252,12 +320,33 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   crit.simulation = lo.simulation;
 
   std::unordered_map<std::uint64_t, Sample> samples;
-  auto sample_of = [](const Hop& hop) {
+  const double max_stance_time = lo.simulation.max_stance_time;
+  auto sample_of = [&](const Hop& hop) {
     Sample s;
     s.status = hop.status;
     s.ok = hop.status == HopStatus::apex;
     s.first_apex = hop.end.y;
+    s.stance = hop.touchdown_time.has_value();
+    s.reversals = hop.reversals;
+    const double stance_time =
+        s.stance && hop.takeoff_time ? *hop.takeoff_time - *hop.touchdown_time : hop.duration;
+    s.margins = {hop.reversal_rates[0], hop.min_y, max_stance_time - stance_time};
     return s;
+  };
+  // Starts at rest on the touch-down height (y = l0, ydot = 0) are the limit of the micro-hops:
+  // their first apexes come arbitrarily close to l0. A box holding such a start has l0 in its
+  // hull, so it is certified only where the section is, down to l0 (docs/lim.md).
+  auto holds_rest_at_l0 = [&](const Box& b) {
+    const std::uint64_t span = std::uint64_t{1} << (rg.level - b.depth);
+    auto range = [&](int axis) {
+      return std::pair{rg.coordinate(axis, b.index[axis] * span),
+                       rg.coordinate(axis, (b.index[axis] + 1) * span)};
+    };
+    const auto [y_a, y_b] = range(0);
+    if (!(y_a <= l0 && l0 <= y_b)) return false;
+    if (d < 3) return true;
+    const auto [v_a, v_b] = range(2);
+    return v_a <= 0 && 0 <= v_b;
   };
   auto first_hop = [&](const LimPoint& p) {
     return sample_of(next_apex(model, activation, lim_state(p), lo.simulation));
@@ -283,10 +372,12 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   std::vector<State> starts;
   const HybridSystem system(model, activation);
   bool budget = false, interrupted = false, stopped = false;
-  while (!queue.empty() && queue.top().distance < std::min(best, res.R_box)) {
+  // Boxes beyond the section's own failures cannot lower the radius: never evaluated.
+  auto bound = [&] { return std::min({best, res.R_box, section_failure}); };
+  std::vector<const Sample*> box_samples;
+  while (!queue.empty() && queue.top().distance < bound()) {
     batch.clear();
-    while (!queue.empty() && batch.size() < batch_size &&
-           queue.top().distance < std::min(best, res.R_box)) {
+    while (!queue.empty() && batch.size() < batch_size && queue.top().distance < bound()) {
       batch.push_back(queue.top());
       queue.pop();
     }
@@ -314,8 +405,10 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
       bool all_ok = true;
       double mn = std::numeric_limits<double>::infinity(), mx = -mn, corner_sum = 0;
       values.clear();
+      box_samples.clear();
       for (std::size_t j = 0; j < pts.size(); ++j) {
         const Sample& s = samples[rg.key(pts[j])];
+        box_samples.push_back(&s);
         values.push_back(s.first_apex);
         all_ok = all_ok && s.ok;
         mn = std::min(mn, s.first_apex);
@@ -323,6 +416,10 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         if (j + 1 < pts.size()) corner_sum += s.first_apex;
       }
       bool certified = false;
+      if (all_ok && holds_rest_at_l0(b)) {
+        values.push_back(l0);
+        mn = l0;
+      }
       if (all_ok) {
         const double centre = samples[rg.key(pts.back())].first_apex;
         const double dev = std::abs(centre - corner_sum / static_cast<double>(pts.size() - 1));
@@ -330,7 +427,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
           // At the resolution: the samples' hull decides (what rests on the resolution).
           certified = sb.certified(mn - kApexHeightError, mx + kApexHeightError);
         } else if (b.depth >= options.min_depth) {
-          certified = hull_certified(sb, values, dev);
+          certified = fates_alike(box_samples) && hull_certified(sb, values, dev);
         }
       }
       if (certified) {
@@ -347,7 +444,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         child.depth = b.depth + 1;
         for (int i = 0; i < d; ++i) child.index[i] = 2 * b.index[i] + ((c >> i) & 1);
         child.distance = rg.box_distance(child);
-        if (child.distance < std::min(best, res.R_box)) queue.push(child);
+        if (child.distance < bound()) queue.push(child);
       }
     }
     if (best < stop_below) {
@@ -470,6 +567,26 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
                  " first hops exhausted; the value is the radius certified so far",
              Termination::no_convergence);
     return res;
+  }
+  // Every 2-D start is a 3-D start with ydot = 0, so LIM3 <= LIM2 up to the resolution: a
+  // 3-D radius beyond that is a certifier bug (a failing set missed), reported, never a value.
+  if (d == 3) {
+    VerifiedLimOptions plane = options;
+    plane.lim.dimension = 2;
+    plane.find_witness = false;
+    const VerifiedLimResult r2 = compute_verified_lim(model, activation, y_star, plane);
+    res.apex_returns += r2.apex_returns;
+    const double cell = *std::max_element(res.resolution.begin(), res.resolution.end());
+    if (r2.ok() && res.lim > r2.lim + cell) {
+      char text[300];
+      std::snprintf(text, sizeof text,
+                    "inconsistent verified LIM: LIM3 %.6f exceeds LIM2 %.6f by more than the "
+                    "resolution %.1e (every 2-D start is a 3-D start): a failing set was missed; "
+                    "please report this profile",
+                    res.lim, r2.lim, cell);
+      res.fail(text, Termination::failure);
+      return res;
+    }
   }
   res.termination = Termination::converged;
   return res;

@@ -22,7 +22,8 @@ struct FixedPointOptions {
 struct FixedPoint : Outcome {
   double y = 0;       ///< apex height [m]
   double period = 0;  ///< [s]
-  double slope = 0;   ///< secant estimate of P'(y*) (the monodromy gives the exact one)
+  double slope =
+      0;  ///< P'(y*) by a central difference over 1e-5 m (the monodromy gives the exact one)
   int iterations = 0;
   /// "periodic orbit y* = 1.042312 m, T = 0.50000 s (4 iterations)" or why none was found.
   std::string brief() const;

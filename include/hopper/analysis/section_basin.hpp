@@ -44,7 +44,8 @@ struct SectionPiece {
   HopStatus status = HopStatus::apex;  ///< the failing status when !ok
   double p_lo = 0, p_hi = 0;           ///< P at the ends [m]
   double image_lo = 0, image_hi = 0;   ///< padded hull of P over the piece [m]
-  bool certified = false;              ///< every height of the piece converges to y*
+  double widening = 0;     ///< curvature pad + integration error the hull is widened by [m]
+  bool certified = false;  ///< every height of the piece converges to y*
 };
 
 struct SectionBasinOptions {

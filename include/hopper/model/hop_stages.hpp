@@ -55,6 +55,7 @@ bool close_hop(const Parameters& p, const StanceOutcome<N>& st, const State& tou
   hop.work_ce = st.work;
   hop.reversals = st.reversals;
   hop.min_y = std::min(hop.min_y, std::min(st.min_y, st.x[0]));
+  hop.reversal_rates = st.reversal_rates;
   const double t = *hop.touchdown_time + (st.ta - touch_down.ta);
   const State z{st.x[0], st.x[1], st.ta};
   if (st.end != StanceEnd::take_off) {
@@ -66,6 +67,7 @@ bool close_hop(const Parameters& p, const StanceOutcome<N>& st, const State& tou
     return false;
   }
   hop.takeoff_time = t;
+  hop.takeoff_speed = st.x[1];
   hop.end = flight_apex(z, p.g);  // upward flight to the apex (eq. 16)
   hop.duration = t + flight_time_to_apex(z, p.g);
   return true;

@@ -3,8 +3,10 @@
 // stance (stance_phase.hpp), exact events (touch-down D2S and take-off S2U at y = l0, apex
 // U2D at ydot = 0 with the reset t_a -> 0 of eq. 12, apex_reset). Every run is bounded in
 // hops and in time and says why it ended.
+#include <array>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +54,16 @@ class TrajectorySink {
   bool wants_stance_steps = false;  ///< also call stance_step for every stance step
 };
 
+/// Smallest |yddot| at a stance's lowest points (slot 0) and at its highest ones (slot 1),
+/// +inf where there is none [m/s^2].
+inline constexpr std::size_t kReversalRates = 2;
+using ReversalRates = std::array<double, kReversalRates>;
+inline ReversalRates no_reversal_rates() {
+  ReversalRates r;
+  r.fill(std::numeric_limits<double>::infinity());
+  return r;
+}
+
 /// One apex-to-apex hop.
 struct Hop {
   HopStatus status = HopStatus::apex;
@@ -63,8 +75,11 @@ struct Hop {
   double work_ce = 0;                    ///< integral of |F ydot| over the hop [J] (eq. 22)
   int reversals = 0;                     ///< ydot sign changes in stance (1 on a normal hop)
   double min_y = 0;                      ///< lowest height [m]
-  std::size_t steps = 0;                 ///< accepted integrator steps
-  std::size_t rejected = 0;              ///< rejected trial steps
+  /// |yddot| at the stance's lowest and highest points [m/s^2] (StanceOutcome).
+  ReversalRates reversal_rates = no_reversal_rates();
+  double takeoff_speed = 0;  ///< ydot at take-off [m/s] (0 without one)
+  std::size_t steps = 0;     ///< accepted integrator steps
+  std::size_t rejected = 0;  ///< rejected trial steps
 };
 
 /// Runs from `start` to the next apex. From an apex (ydot = 0, y > l0) the next apex is the

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 
 #include "hopper/model/bulirsch_stoer_stepper.hpp"
@@ -120,9 +121,14 @@ struct StanceOutcome {
   double work = 0;            ///< integral of |F ydot| dt over the stance [J]
   int reversals = 0;          ///< number of ydot sign changes
   double min_y = 0;           ///< lowest height reached (at a reversal) [m]
-  std::size_t steps = 0;      ///< accepted steps
-  std::size_t rejected = 0;   ///< rejected trial steps
-  StanceMode mode;            ///< the smooth piece the stance ended on
+  /// Smallest |yddot| at the stance's lowest points (compression to extension) and at its
+  /// highest ones [m/s^2] (+inf where there is none): how transversally the stance crosses
+  /// ydot = 0. Near 0 a neighbouring start may not reverse at all (it creeps past the
+  /// equilibrium F = m g and falls instead): the verified LIM's fate margins.
+  ReversalRates reversal_rates = no_reversal_rates();
+  std::size_t steps = 0;     ///< accepted steps
+  std::size_t rejected = 0;  ///< rejected trial steps
+  StanceMode mode;           ///< the smooth piece the stance ended on
 };
 
 /// The bookkeeping of one stance between its smooth segments: the piece of the vector field,
@@ -198,6 +204,8 @@ class StanceWalk {
     // (f_v(0) = 1 on both branches), so Phi needs no saltation (S = I exactly).
     ++out_.reversals;
     out_.min_y = std::min(out_.min_y, out_.x[0]);
+    double& rate = out_.reversal_rates[field_.mode.branch == Branch::compression ? 0 : 1];
+    rate = std::min(rate, std::abs(field_.acceleration(out_.x, out_.ta)));
     // More reversals than allowed: oscillating in stance without taking off.
     if (out_.reversals > max_reversals_) return end(StanceEnd::timeout);
     out_.x[1] = 0.0;
