@@ -28,6 +28,7 @@ struct LimArgs {
   std::string method = to_string(LimRequest{}.method);
   double resolution = LimRequest{}.resolution;
   int min_depth = LimRequest{}.min_depth;
+  long falsify = 0;
   bool wide_lanes = false;
   CLI::Option* iterations_opt = nullptr;
 };
@@ -41,6 +42,7 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
   const std::string key = run.key();
   if (global_flags().json) {
     print_json(run.report);
+    if (run.counterexample) throw ComputationError(*run.counterexample);
     return r.ok() ? 0 : 1;
   }
   const FixedPoint& fp = run.orbit;
@@ -61,6 +63,19 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
                     : "");
   std::printf("  %ld first hops sampled, %ld apex returns (lanes: %s), resolution %.1e\n",
               r.samples, r.apex_returns, r.lanes.c_str(), resolution);
+  const nlohmann::json& bs = run.report.value("basin_stability", nlohmann::json::object());
+  for (const char* region : {"dynin_ball", "table3_box"}) {
+    const auto it = bs.find(region);
+    if (it == bs.end() || it->is_null()) continue;
+    std::printf("  basin stability %.4f [%.4f, %.4f] of %ld starts in the %s\n",
+                (*it)["fraction"].get<double>(), (*it)["lower"].get<double>(),
+                (*it)["upper"].get<double>(), (*it)["samples"].get<long>(),
+                (*it)["region"].get<std::string>().c_str());
+  }
+  if (run.report.contains("falsifier"))
+    std::printf("  falsifier: %ld starts inside the ball, %ld do not converge\n",
+                run.falsification.tried, run.falsification.failed);
+  if (run.counterexample) throw ComputationError(*run.counterexample);
   return r.ok() ? 0 : 1;
 }
 
@@ -104,6 +119,7 @@ int run_lim(const LimArgs& args) {
   request.min_depth = args.min_depth;
   request.history = !args.history.empty();
   request.wide_lanes = args.wide_lanes;
+  request.falsify = args.falsify;
   check_output_option("--history", args.history);
   request.check();  // before the (slower) controller design
   const Controller c = resolve_controller(args.system, args.controller);
@@ -164,6 +180,12 @@ const CommandRegistrar register_lim(
                      "their samples' hull (fewer: faster, coarser hulls)")
           ->capture_default_str()
           ->check(CLI::Range(0, 12));
+      sub.add_option("--falsify", args->falsify,
+                     "verified: try this many starts inside the verified ball, where a certifier "
+                     "is weakest (witness direction, l0, activation breakpoints, random); one "
+                     "that does not converge is an error with the command that reproduces it")
+          ->capture_default_str()
+          ->check(CLI::Range(0L, 10'000'000L));
       add_wide_lanes_flag(sub, args->wide_lanes);
       return [args] { return run_lim(*args); };
     });

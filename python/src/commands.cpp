@@ -257,18 +257,21 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
 }
 
 py::dict verified_lim(const py::object& system, const py::object& profile, int dim,
-                      double resolution, int min_depth, std::optional<double> y0, bool wide_lanes) {
+                      double resolution, int min_depth, std::optional<double> y0, bool wide_lanes,
+                      long falsify) {
   LimRequest request;
   request.method = LimMethod::verified;
   request.dimension = dim;
   request.resolution = resolution;
   request.min_depth = min_depth;
   request.wide_lanes = wide_lanes;
+  request.falsify = falsify;
   CallState state;
   const LimRun run = lim_run(system, profile, y0, request, {}, state);
   const VerifiedLimResult& r = run.verified;
   if (r.termination == Termination::failure) throw ComputationError(r.message);
   if (!r.ok()) throw ComputationError(r.brief());
+  if (run.counterexample) throw ComputationError(*run.counterexample);
   return result_dict(run.report);
 }
 
@@ -717,7 +720,7 @@ The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library 
 
   m.def("verified_lim", &verified_lim, "system"_a, "profile"_a = py::none(), "dim"_a = 2,
         "resolution"_a = lim_defaults.resolution, "min_depth"_a = lim_defaults.min_depth,
-        "y0"_a = py::none(), "wide_lanes"_a = false, R"doc(
+        "y0"_a = py::none(), "wide_lanes"_a = false, "falsify"_a = 0, R"doc(
 The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
 around the fixed point whose every start converges, no failing set wider than `resolution`
 missed, with a witness; as `hopper lim --method verified --json`.
@@ -730,11 +733,17 @@ Parameters
                samples' hull (fewer: faster, coarser hulls), in [0, 12]
   wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
                rounding of the default's odeint bits; "lanes" in the result says which ran
+  falsify    : starts the falsifier tries inside the verified ball (0: none, else [10, 1e7]);
+               one that does not converge raises ComputationError with the command that
+               reproduces it
 
 Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
 R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
 y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
-radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes).
+radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes; beside the
+strict radius: LIM<dim> (DynIn's), basin_stability {dynin_ball, table3_box: {fraction,
+lower, upper (95 % Wilson), samples, converged, region, radius, seed}}, thinnest_failing_set
+[m] and, with falsify, falsifier {tried, failed, radius, counterexamples}).
 )doc");
 
   const BasinRequest basin_defaults;

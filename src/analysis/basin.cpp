@@ -241,6 +241,38 @@ class GridFeed final : public HopFeed {
 
 }  // namespace
 
+PointsClassified classify_points(const HopperModel& model, const Activation& activation,
+                                 std::vector<BasinPoint>& points, const BasinCriteria& criteria,
+                                 int threads, const Interrupt& interrupt,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  // Chunks of 64 points: few enough progress calls and interrupt polls, small enough to
+  // balance the two workers when the fates' costs differ.
+  constexpr std::size_t chunk = 64;
+  const std::size_t chunks = (points.size() + chunk - 1) / chunk;
+  PointsClassified out;
+  out.threads = worker_count(threads, chunks);
+  const HybridSystem system(model, activation);
+  const double l0 = model.params().l0;
+  std::atomic<long> apex{0};
+  std::atomic<std::size_t> finished{0};
+  std::mutex progress_mutex;
+  parallel_for(chunks, out.threads, [&](std::size_t c) {
+    if (interrupt.requested()) return;
+    const std::size_t begin = c * chunk, end = std::min(begin + chunk, points.size());
+    GridFeed feed(points, begin, end, criteria, l0);
+    run_hops(system, criteria.simulation, feed);  // in lanes: the bits of classify_trajectory
+    apex += feed.hops();
+    const std::size_t done = finished += end - begin;
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(done, points.size());
+    }
+  });
+  out.apex_returns = apex.load();
+  out.classified = finished.load();
+  return out;
+}
+
 BasinCriteria basin_criteria(const BasinOptions& opt, double y_star) {
   BasinCriteria crit;
   crit.y_star = y_star;
@@ -296,7 +328,6 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     }
 
   // Parallel classification: every point is independent, so any thread count gives the same.
-  const HybridSystem system(model, activation);
   auto classify = [&](std::size_t k) {
     const BasinPoint& p = res.points[k];
     return classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
@@ -316,25 +347,12 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     res.lanes =
         crit.simulation.wide_lanes ? "exact (under MPI the points run one at a time)" : "exact";
   } else {
-    // Chunks of 64 points: few enough progress calls and interrupt polls, small enough to
-    // balance the two workers when the fates' costs differ.
-    constexpr std::size_t chunk = 64;
-    const std::size_t chunks = (res.points.size() + chunk - 1) / chunk;
-    res.threads = worker_count(opt.threads, chunks);
+    const PointsClassified c = classify_points(model, activation, res.points, crit, opt.threads,
+                                               opt.interrupt, opt.progress);
+    res.threads = c.threads;
     res.lanes = lane_arithmetic(crit.simulation);
-    std::mutex progress_mutex;
-    parallel_for(chunks, res.threads, [&](std::size_t c) {
-      if (opt.interrupt.requested()) return;
-      const std::size_t begin = c * chunk, end = std::min(begin + chunk, res.points.size());
-      GridFeed feed(res.points, begin, end, crit, l0);
-      run_hops(system, crit.simulation, feed);  // in lanes: the bits of classify_trajectory
-      apex += feed.hops();
-      const std::size_t done = finished += end - begin;
-      if (opt.progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        opt.progress(done, res.points.size());
-      }
-    });
+    apex += c.apex_returns;
+    finished = c.classified;
   }
   res.apex_returns += apex.load();
   if (finished.load() < res.points.size()) {

@@ -144,6 +144,21 @@ std::vector<MapJump> locate_jumps(const HopperModel& model, const Activation& ac
   return jumps;
 }
 
+double thinnest_uncertified_run(const SectionBasin& basin, double lo, double hi) {
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < basin.pieces.size();) {
+    if (basin.pieces[k].certified) {
+      ++k;
+      continue;
+    }
+    const double a = basin.pieces[k].lo;
+    while (k < basin.pieces.size() && !basin.pieces[k].certified) ++k;
+    const double b = basin.pieces[k - 1].hi;
+    if (a >= lo && b <= hi) thinnest = std::min(thinnest, b - a);
+  }
+  return thinnest;
+}
+
 std::string SectionBasinOptions::check() const {
   if (!(resolution >= 1e-7 && resolution <= 0.1))
     return "section resolution must lie in [1e-7, 0.1] m";

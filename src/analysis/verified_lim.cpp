@@ -17,8 +17,14 @@ namespace hopper {
 
 namespace {
 
-constexpr int kMaxLevel = 20;
-constexpr std::size_t kFateMargins = 3;  // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
+constexpr int kMaxLevel = 20;  // lattice of 2^20 + 1 points per axis (keys fit 63 bits)
+// Margins of a first hop's fate: the rate at the stance's lowest point, the lowest height and
+// the stance time left (Sample::margins).
+constexpr std::size_t kFateMargins = 3;
+// The margins are judged on boxes down to 2^kMarginDepthSlack resolution cells wide (a fall
+// region is found through them when it is at least that thick: robust_hill-hill's, once
+// missed, was 16 cells).
+constexpr int kMarginDepthSlack = 2;
 // Boxes whose samples are computed together, per worker thread: enough to keep the threads
 // busy, few enough that a batch does not run far past the radius (the nearest failing box at
 // the resolution is known only after its batch; every box beyond it in the batch is wasted).
@@ -135,9 +141,14 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
 /// box. A fall region passing between the samples shows in the margins beside it, which
 /// shrink towards its edge (|yddot| at the reversal of robust_hill-hill's slow passage past
 /// F = m g: 0.7 m/s^2 per ms of t_a, 0 at the edge; a pad of 0.05 of the spread missed it,
-/// 0.1 found it). A grazing take-off is a jump of the first apex, which the hull itself
-/// handles (hull_certified).
-bool fates_alike(const std::vector<const Sample*>& box) {
+/// 0.1 found it). A margin at least `safe` at every sample of the group passes as it is: its
+/// guard is far (the rate at least g / 2, where a creep needs F ~ m g; the lowest point at
+/// least l0 / 10 above the ground; half the stuck limit left), and judging its spread there
+/// only splits boxes whose margins vary for reasons of their own (a stance that begins at
+/// another activation level). A grazing take-off is a jump of the first apex, which the hull
+/// itself handles (hull_certified).
+bool fates_alike(const std::vector<const Sample*>& box,
+                 const std::array<double, kFateMargins>& safe) {
   constexpr double kMarginSpreadPad = 0.25;
   const std::size_t centre = box.size() - 1;
   struct Stats {
@@ -180,6 +191,7 @@ bool fates_alike(const std::vector<const Sample*>& box) {
       const double dev = st.with_centre && st.corners > 0
                              ? std::abs(box[centre]->margins[m] - st.corner_sum / st.corners)
                              : 0.0;
+      if (st.lo >= safe[m]) continue;  // far from its guard everywhere it was sampled
       if (!(st.lo - 2 * dev - kMarginSpreadPad * spread > 0)) return false;
     }
   }
@@ -321,6 +333,8 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
 
   std::unordered_map<std::uint64_t, Sample> samples;
   const double max_stance_time = lo.simulation.max_stance_time;
+  const std::array<double, kFateMargins> safe_margins{0.5 * model.params().g, 0.1 * l0,
+                                                      0.5 * max_stance_time};
   auto sample_of = [&](const Hop& hop) {
     Sample s;
     s.status = hop.status;
@@ -427,7 +441,12 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
           // At the resolution: the samples' hull decides (what rests on the resolution).
           certified = sb.certified(mn - kApexHeightError, mx + kApexHeightError);
         } else if (b.depth >= options.min_depth) {
-          certified = fates_alike(box_samples) && hull_certified(sb, values, dev);
+          // The fate margins down to boxes 2^kMarginDepthSlack resolution cells wide; below,
+          // the hull alone (the cost of resolving a slow passage by its margins grows with
+          // the cube of the depth in 3-D: 22 s instead of 4 s on a_S Hill-Hill's LIM3).
+          const bool margins_judged = b.depth < rg.max_depth - kMarginDepthSlack;
+          certified = (!margins_judged || fates_alike(box_samples, safe_margins)) &&
+                      hull_certified(sb, values, dev);
         }
       }
       if (certified) {
@@ -629,6 +648,23 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
     } else {
       note(vkey, v.message);
     }
+    // Beside the strict radius, the fraction of starts that converge (basin_stability.hpp).
+    const BasinStabilities bs =
+        measure_basin_stabilities(model, activation, y_star, lo, r.ok() ? r.lim : 0.0,
+                                  v.ok() ? v.section.contraction_radius : 0.0);
+    out.apex_returns += bs.ball.apex_returns + bs.box.apex_returns;
+    const std::string bkey = "BS" + std::to_string(dim);
+    for (const auto& [k, b] : {std::pair{bkey, &bs.ball}, std::pair{bkey + "_box", &bs.box}}) {
+      if (b->ok()) {
+        out.values[k] = b->fraction;
+        out.stabilities[k] = *b;
+      } else if (b->termination == Termination::interrupted) {
+        out.interrupted = true;
+      } else {
+        note(k, b->message);
+      }
+    }
+    if (out.interrupted) break;
     if (v.termination == Termination::interrupted) {
       out.interrupted = true;
       break;

@@ -39,6 +39,10 @@ VerifiedLimOptions LimRequest::verified_options() const {
 }
 
 void LimRequest::check() const {
+  if (falsify != 0 && method != LimMethod::verified)
+    throw InputError("falsify", "needs the verified method (it tries to break its ball)");
+  if (falsify != 0 && (falsify < 10 || falsify > 10'000'000))
+    throw InputError("falsify", "must be 0 or lie in [10, 1e7] starts");
   if (method == LimMethod::verified) {
     if (history) throw InputError("history", "needs the dynin method (the verified LIM has none)");
     verified_options();
@@ -64,6 +68,85 @@ std::optional<std::string> unstable_orbit_warning(const FixedPoint& orbit) {
   return std::string(text);
 }
 
+namespace {
+
+/// Beside the strict radius of a verified run: DynIn's radius at Table 3 settings (the paper's
+/// value, an upper estimate), the basin stability over its ball and over the Table 3 box, and
+/// the narrowest stretch of the section inside that ball that is not certified to converge.
+void add_basin_stability(LimRun& run, const Controller& c, const LimOptions& verified_lim,
+                         const Interrupt& interrupt) {
+  LimOptions dynin = verified_lim;
+  dynin.interrupt = interrupt;
+  const LimResult d = compute_lim(*c.model, *c.activation, run.orbit.y, dynin);
+  const double radius = d.ok() ? d.lim : 0.0;
+  const BasinStabilities bs = measure_basin_stabilities(
+      *c.model, *c.activation, run.orbit.y, dynin, radius, run.verified.section.contraction_radius);
+  nlohmann::json& r = run.report;
+  const std::string key = "LIM" + std::to_string(verified_lim.dimension);
+  r[key] = d.ok() ? nlohmann::json(d.lim) : nlohmann::json();
+  r["basin_stability"] = {
+      {"dynin_ball", bs.ball.ok() ? basin_stability_json(bs.ball) : nlohmann::json()},
+      {"table3_box", bs.box.ok() ? basin_stability_json(bs.box) : nlohmann::json()}};
+  const double half = radius / std::sqrt(verified_lim.weight_y);
+  const double thin =
+      thinnest_uncertified_run(run.verified.section, run.orbit.y - half, run.orbit.y + half);
+  r["thinnest_failing_set"] = std::isfinite(thin) ? nlohmann::json(thin) : nlohmann::json();
+  run.apex_returns_beside = d.apex_returns + bs.ball.apex_returns + bs.box.apex_returns;
+}
+
+/// The falsifier on the verified ball, pressing on its witness and, for LIM3, on the 2-D
+/// witness; a counterexample is reported with the command that reproduces it.
+void add_falsification(LimRun& run, const Controller& c, const LimRequest& request,
+                       const VerifiedLimOptions& verified, const Interrupt& interrupt) {
+  FalsifierOptions fo;
+  fo.lim = verified.lim;
+  fo.lim.interrupt = interrupt;
+  fo.radius = run.verified.lim;
+  fo.budget = request.falsify;
+  fo.seed = request.seed;
+  fo.neighbourhood = run.verified.section.contraction_radius;
+  if (!run.verified.limited_by_box) fo.witnesses.push_back(run.verified.witness.start);
+  if (request.dimension == 3) {
+    VerifiedLimOptions plane = verified;
+    plane.lim.dimension = 2;
+    const VerifiedLimResult v2 = compute_verified_lim(*c.model, *c.activation, run.orbit.y, plane);
+    if (v2.ok() && !v2.limited_by_box) fo.witnesses.push_back(v2.witness.start);
+  }
+  run.falsification = falsify_lim(*c.model, *c.activation, run.orbit.y, fo);
+  const Falsification& f = run.falsification;
+  nlohmann::json found = nlohmann::json::array();
+  for (const Counterexample& x : f.counterexamples) {
+    char replay[200];
+    std::snprintf(replay, sizeof replay, "simulate --start %.17g %.17g %.17g --hops 300",
+                  x.start[0], x.start[2], x.start[1]);
+    found.push_back({{"y", x.start[0]},
+                     {"ta", x.start[1]},
+                     {"ydot", x.start[2]},
+                     {"distance", x.distance},
+                     {"fate", to_string(x.fate)},
+                     {"target", x.target},
+                     {"reproduce", std::string(replay)}});
+  }
+  run.report["falsifier"] = {{"tried", f.tried},    {"failed", f.failed},
+                             {"radius", fo.radius}, {"counterexamples", found},
+                             {"ok", f.ok()},        {"message", f.message}};
+  if (f.ok() && !f.counterexamples.empty()) {
+    const Counterexample& x = f.counterexamples.front();
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "falsifier: %ld of %ld starts inside the verified ball do not converge; the "
+                  "nearest (%s), y %.17g m, t_a %.17g s, ydot %.17g m/s at %.6f < %.6f, %s: "
+                  "reproduce with `hopper simulate --start %.17g %.17g %.17g --hops 300` and "
+                  "the same controller, and please report it",
+                  f.failed, f.tried, x.target.c_str(), x.start[0], x.start[1], x.start[2],
+                  x.distance, fo.radius, to_string(x.fate).c_str(), x.start[0], x.start[2],
+                  x.start[1]);
+    run.counterexample = std::string(text);
+  }
+}
+
+}  // namespace
+
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks) {
   // The options are built (and so checked) once, before the orbit search.
   const bool verified = request.method == LimMethod::verified;
@@ -84,8 +167,12 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
   if (verified) {
     run.verified = compute_verified_lim(*c.model, *c.activation, run.orbit.y, verified_options);
     const Termination t = run.verified.termination;
-    if (t != Termination::interrupted && t != Termination::failure)
+    if (t != Termination::interrupted && t != Termination::failure) {
       run.report = verified_lim_report(c, run.orbit, run.verified);
+      add_basin_stability(run, c, verified_options.lim, hooks.interrupt);
+      if (request.falsify > 0 && run.verified.ok())
+        add_falsification(run, c, request, verified_options, hooks.interrupt);
+    }
     return run;
   }
   run.dynin = compute_lim(*c.model, *c.activation, run.orbit.y, run.options);

@@ -17,7 +17,16 @@ nlohmann::json lim_measures(const HopperModel& model, const Activation& activati
   nlohmann::json out(lims.values);
   out["limited_by_box"] = lims.box_limited;
   for (const auto& [key, w] : lims.witnesses) out["witnesses"][key] = witness_json(w);
+  for (const auto& [key, b] : lims.stabilities)
+    out["basin_stability"][key] = basin_stability_json(b);
   return out;
+}
+
+nlohmann::json basin_stability_json(const BasinStability& b) {
+  return {{"fraction", b.fraction},   {"lower", b.lower},
+          {"upper", b.upper},         {"samples", b.samples},
+          {"converged", b.converged}, {"region", to_string(b.region)},
+          {"radius", b.radius},       {"seed", b.seed}};
 }
 
 namespace {

@@ -6,9 +6,10 @@ namespace hopper {
 
 const std::vector<std::string>& scorecard_keys() {
   static const std::vector<std::string> kKeys = {
-      "y_max",         "frequency",     "floquet",       "C_EL", "W_CE",
-      "P_H",           "P_W",           "LIM1",          "LIM2", "LIM3",
-      "LIM1_verified", "LIM2_verified", "LIM3_verified", "TV_a", "a_max"};
+      "y_max",         "frequency", "floquet", "C_EL", "W_CE",          "P_H",
+      "P_W",           "LIM1",      "LIM2",    "LIM3", "LIM1_verified", "LIM2_verified",
+      "LIM3_verified", "BS1",       "BS1_box", "BS2",  "BS2_box",       "BS3",
+      "BS3_box",       "TV_a",      "a_max"};
   return kKeys;
 }
 
@@ -40,6 +41,7 @@ Scorecard score_controller(const HopperModel& model, const Activation& activatio
   s.values.insert(lims.values.begin(), lims.values.end());
   s.box_limited = lims.box_limited;
   s.witnesses = lims.witnesses;
+  s.stabilities = lims.stabilities;
   s.message = lims.message;
   s.apex_returns = lims.apex_returns;
   if (lims.interrupted) s.termination = Termination::interrupted;

@@ -263,6 +263,8 @@ nlohmann::json comparison_json(const Comparison& c, const std::vector<std::strin
       row["measures"][k] = j;
     }
     for (const auto& [key, w] : e.score.witnesses) row["witnesses"][key] = witness_json(w);
+    for (const auto& [key, b] : e.score.stabilities)
+      row["basin_stability"][key] = basin_stability_json(b);
     rows.push_back(row);
   }
   return rows;

@@ -133,6 +133,20 @@ struct BasinPoint {
   int hops = 0;
 };
 
+/// What classify_points did.
+struct PointsClassified {
+  std::size_t classified = 0;  ///< points decided (fewer when interrupted)
+  long apex_returns = 0;
+  int threads = 0;
+};
+
+/// Each point's fate and hop count by `criteria` (as classify_trajectory decides them), in
+/// lanes on `threads` workers (0: every core); the same result for any thread count.
+PointsClassified classify_points(
+    const HopperModel& model, const Activation& activation, std::vector<BasinPoint>& points,
+    const BasinCriteria& criteria, int threads = 0, const Interrupt& interrupt = {},
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
+
 struct BasinResult : Outcome {
   BasinPlane plane = BasinPlane::y_ta;
   int nx = 0, ny = 0;

@@ -99,6 +99,10 @@ struct SectionBasin : Outcome {
   std::vector<double> run_end;
 };
 
+/// Width of the narrowest run of uncertified pieces lying within [lo, hi] (a failing set on
+/// the section, or one the certifier could not exclude) [m]; +inf if there is none.
+double thinnest_uncertified_run(const SectionBasin& basin, double lo, double hi);
+
 /// The certified basin of y* on the section. Throws InputError for invalid options.
 SectionBasin compute_section_basin(const HopperModel& model, const Activation& activation,
                                    double y_star, const SectionBasinOptions& options);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "hopper/analysis/basin_stability.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/section_basin.hpp"
 
@@ -77,6 +78,9 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
 struct LimMeasures {
   std::map<std::string, double> values;
   std::map<std::string, LimWitness> witnesses;  ///< "LIM<d>_verified" -> its witness
+  /// "BS<d>" (the DynIn ball) and "BS<d>_box" (the Table 3 box) -> the estimate behind the
+  /// value of that key (its interval and sample count), with the verified LIM only.
+  std::map<std::string, BasinStability> stabilities;
   /// Keys whose value is the distance to the Table 3 box (no failure found inside it): a
   /// bound set by the box, never a measure to rank.
   std::set<std::string> box_limited;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "hopper/analysis/falsifier.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/verified_lim.hpp"
@@ -31,6 +32,8 @@ struct LimRequest {
   int min_depth = VerifiedLimOptions{}.min_depth;          ///< verified
   bool history = false;     ///< the caller keeps the per-trajectory history (dynin only)
   bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
+  /// verified: starts the falsifier (falsifier.hpp) tries inside the verified ball; 0: none.
+  long falsify = 0;
 
   /// The DynIn options (dimension, cells, iterations, seed, scheme), checked: InputError
   /// naming the field ("scheme", ...) for a bad one.
@@ -51,8 +54,14 @@ struct LimRun {
   LimOptions options;          ///< dynin: the options run (with the effective iterations)
   LimResult dynin;             ///< method dynin
   VerifiedLimResult verified;  ///< method verified
-  /// lim_report / verified_lim_report.
+  /// lim_report / verified_lim_report; a verified report also holds DynIn's value, the basin
+  /// stability of its ball and of the Table 3 box, and the thinnest failing set found.
   nlohmann::json report;
+  long apex_returns_beside = 0;  ///< spent on those (verified method)
+  Falsification falsification;   ///< verified with falsify > 0
+  /// Set when the falsifier found a start inside the ball that does not converge: the
+  /// report's value is then a bug (a counterexample with the command that reproduces it).
+  std::optional<std::string> counterexample;
   /// "LIM<d>" or "LIM<d>_verified".
   std::string key() const;
 };

@@ -83,6 +83,9 @@ nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const Li
 /// The witness of a verified LIM: {"confirmed", "y", "ta", "ydot", "distance", "fate",
 /// "first_apex" (null when the first hop failed)}.
 nlohmann::json witness_json(const LimWitness& w);
+/// {"fraction", "lower", "upper" (95 % Wilson), "samples", "converged", "region", "radius",
+/// "seed"}.
+nlohmann::json basin_stability_json(const BasinStability& b);
 
 /// `hopper lim --method verified`: {"system", "controller", "method": "verified",
 /// "LIM<d>_verified", "y_star", "dimension", "R_initial", "limited_by_box", "witness",

@@ -29,7 +29,8 @@ struct Scorecard : Outcome {
   long apex_returns = 0;                 ///< spent on LIM
   /// LIM keys whose value is the Table 3 box's distance: shown as ">= value", never ranked.
   std::set<std::string> box_limited;
-  std::map<std::string, LimWitness> witnesses;  ///< "LIM<d>_verified" -> witness
+  std::map<std::string, LimWitness> witnesses;        ///< "LIM<d>_verified" -> witness
+  std::map<std::string, BasinStability> stabilities;  ///< "BS<d>[_box]" -> its estimate
   bool has(const std::string& key) const { return values.count(key) > 0; }
   bool limited_by_box(const std::string& key) const { return box_limited.count(key) > 0; }
   /// "10 measures; LIM3: ..." or why the orbit analysis failed.
