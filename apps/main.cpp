@@ -11,12 +11,14 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "config_file.hpp"
 #include "distribution.hpp"
 #include "flag_suggestion.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/version.hpp"
+#include "output_files.hpp"
 #include "run_record.hpp"
 #include "search_commands.hpp"
 #include "stop_signals.hpp"
@@ -166,7 +168,8 @@ int main(int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
     const std::string hint =
         cli::flag_suggestion(app, std::vector<std::string>(argv + 1, argv + argc));
-    error_stream() << "[error] " << one_line(e.what()) << hint << " (see " << where << " --help)\n";
+    error_stream() << "[error] " << one_line(cli::config_error_text(e.what())) << hint << " (see "
+                   << where << " --help)\n";
     return 2;
   }
   spdlog::set_level(flags.quiet     ? spdlog::level::err
@@ -179,7 +182,7 @@ int main(int argc, char** argv) {
   cli::set_current_command(&app, command);
   if (cli::run_options().write_config) {
     std::cout << cli::effective_config();
-    return 0;
+    return cli::flush_stdout(0);
   }
   std::unique_ptr<cli::RunRecord> record;
   if (!cli::run_options().run_dir.empty() && !silent_rank) {
@@ -190,7 +193,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const int status = run_command(runners);
-  if (record) record->finish(status);
+  int status = cli::flush_stdout(run_command(runners));
+  if (record) status = record->finish(status);
   return status;
 }

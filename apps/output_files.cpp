@@ -1,10 +1,14 @@
 #include "output_files.hpp"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -56,5 +60,20 @@ void write_text_file(const std::string& path, const std::string& text) {
 }
 
 bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }
+
+int flush_stdout(int status) {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (flushed && !std::ferror(stdout) && !std::cout.bad()) return status;
+  if (status != 0) return status;  // its error line is said already
+  // An earlier write that failed left no errno behind.
+  if (!flushed && err != 0)
+    spdlog::error("cannot write stdout: {}", std::strerror(err));
+  else
+    spdlog::error("cannot write stdout (a write failed)");
+  return 1;
+}
 
 }  // namespace hopper::cli

@@ -25,4 +25,8 @@ void write_text_file(const std::string& path, const std::string& text);
 
 bool stderr_is_terminal();
 
+/// The exit status once stdout is flushed: `status`, or 1 with one error line when a run that
+/// succeeded could not write its stdout in full (a full disk, /dev/full).
+int flush_stdout(int status);
+
 }  // namespace hopper::cli

@@ -1,6 +1,7 @@
 #include "run_record.hpp"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,16 +10,16 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "config_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/provenance.hpp"
 #include "hopper/version.hpp"
-#include "output_files.hpp"
+#include "record_folder.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -90,20 +91,6 @@ void changed_options(const CLI::App& app, std::string& line) {
   }
 }
 
-/// CLI11's TOML reader, refusing a JSON file with a pointer to the option that reads one (the
-/// TOML reader would take `{"Fmax": 2000}` for an odd option name).
-class TomlConfig : public CLI::ConfigTOML {
- public:
-  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
-    std::ws(input);
-    if (input.peek() == '{')
-      throw CLI::ConfigError(
-          "--config reads TOML/INI (as --write-config prints); a JSON file of Table 1 "
-          "parameters goes to the command's --params");
-    return CLI::ConfigTOML::from_config(input);
-  }
-};
-
 std::string utc_now() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char buf[32];
@@ -111,17 +98,20 @@ std::string utc_now() {
   return buf;
 }
 
-/// Copies what is written to file descriptor `fd` (1 or 2) into `path` as well: the
-/// descriptor is pointed at a pipe whose reader writes to the original and to the file.
+/// Copies what is written to file descriptor `fd` (1 or 2) into the file `file` as well: the
+/// descriptor is pointed at a pipe whose reader writes to the original and to the file. A
+/// failed write is remembered (and that destination dropped), for finish() to report.
 class DescriptorTee {
  public:
-  DescriptorTee(int fd, const std::string& path) : fd_(fd) {
-    file_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  DescriptorTee(int fd, int file, std::string name) : fd_(fd), file_(file), name_(std::move(name)) {
     int p[2];
-    if (file_ < 0 || ::pipe(p) != 0)
-      throw InputError("--run-dir: cannot write " + quote_input(path) + ": " +
-                       std::strerror(errno));
-    original_ = ::dup(fd_);
+    if (::pipe2(p, O_CLOEXEC) != 0) {
+      const int err = errno;
+      ::close(file_);
+      throw InputError("--run-dir: cannot copy " + std::string(fd == 1 ? "stdout" : "stderr") +
+                       ": " + std::strerror(err));
+    }
+    original_ = ::fcntl(fd_, F_DUPFD_CLOEXEC, 3);
     ::dup2(p[1], fd_);
     ::close(p[1]);
     reader_ = std::thread([this, in = p[0]] {
@@ -131,8 +121,9 @@ class DescriptorTee {
           if (errno == EINTR) continue;
           break;
         }
-        write_all(original_, buf, static_cast<std::size_t>(n));
-        write_all(file_, buf, static_cast<std::size_t>(n));
+        const auto size = static_cast<std::size_t>(n);
+        if (original_error_ == 0 && !write_all(original_, buf, size)) original_error_ = errno;
+        if (file_error_ == 0 && !write_all(file_, buf, size)) file_error_ = errno;
       }
       ::close(in);
     });
@@ -141,47 +132,53 @@ class DescriptorTee {
   DescriptorTee(const DescriptorTee&) = delete;
   DescriptorTee& operator=(const DescriptorTee&) = delete;
 
-  /// Restores the descriptor; the reader ends at the pipe's end of file.
-  void stop() {
-    if (!reader_.joinable()) return;
+  /// Restores the descriptor; the reader ends at the pipe's end of file. Returns what could
+  /// not be written ("" if everything was).
+  std::string stop() {
+    if (!reader_.joinable()) return "";
     std::fflush(fd_ == 1 ? stdout : stderr);
     ::dup2(original_, fd_);  // closes the pipe's last writer
     reader_.join();
     ::close(original_);
-    ::close(file_);
+    if (file_error_ == 0 && ::fsync(file_) != 0 && errno != EINVAL) file_error_ = errno;
+    if (::close(file_) != 0 && file_error_ == 0 && errno != EINTR) file_error_ = errno;
+    // A stderr that cannot be written has no one to tell.
+    if (fd_ == 1 && original_error_ != 0)
+      return std::string("cannot write stdout: ") + std::strerror(original_error_);
+    if (file_error_ != 0)
+      return "--run-dir: cannot write " + quote_input(name_) + ": " + std::strerror(file_error_);
+    return "";
   }
 
  private:
-  static void write_all(int fd, const char* p, std::size_t n) {
-    while (n > 0) {
-      const ssize_t w = ::write(fd, p, n);
-      if (w < 0 && errno == EINTR) continue;
-      if (w <= 0) return;
-      p += w;
-      n -= static_cast<std::size_t>(w);
-    }
-  }
-  int fd_, file_ = -1, original_ = -1;
+  int fd_, file_, original_ = -1;
+  std::string name_;
+  int original_error_ = 0, file_error_ = 0;
   std::thread reader_;
 };
 
 }  // namespace
 
 void RunOptions::add_to(CLI::App& app) {
-  app.config_formatter(std::make_shared<TomlConfig>());
+  app.config_formatter(std::make_shared<TomlConfig>(&app));
   // A name the command does not have is a mistake (a typo, another command's option), not
   // something to skip: CLI11 ignores such lines unless told otherwise.
   app.allow_config_extras(CLI::config_extras_mode::error);
   app.set_config("--config", "",
                  "read options from a TOML/INI file: `[<command>]` then name=value lines, as "
                  "--write-config prints and --run-dir writes; the command line wins")
-      ->configurable(false);
+      ->configurable(false)
+      ->check(config_file_check());
   app.add_flag("--write-config", write_config,
                "print the effective configuration of the command (TOML) and exit")
       ->configurable(false);
   app.add_option("--run-dir", run_dir,
-                 "record the run in this new folder: config.toml, command.json, stdout, stderr")
-      ->configurable(false);
+                 "record the run in this new (or empty) folder: config.toml, command.json, "
+                 "stdout, stderr")
+      ->configurable(false)
+      ->check(CLI::Validator(
+          [](std::string& dir) { return dir.empty() ? std::string("must name a folder") : ""; },
+          "DIR"));
 }
 
 RunOptions& run_options() {
@@ -223,7 +220,7 @@ nlohmann::json run_provenance() {
 }
 
 struct RunRecord::Impl {
-  std::string dir;
+  std::unique_ptr<RecordFolder> folder;
   nlohmann::json command;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
   std::unique_ptr<DescriptorTee> out, err;
@@ -231,39 +228,60 @@ struct RunRecord::Impl {
 };
 
 RunRecord::RunRecord(const std::string& dir, int argc, char** argv) : impl_(new Impl) {
-  impl_->dir = dir;
-  std::error_code ec;
-  if (std::filesystem::exists(dir + "/command.json", ec))
-    throw InputError("--run-dir: " + quote_input(dir) +
-                     " already holds a recorded run (command.json); choose a new folder");
-  ensure_output_folder("--run-dir", dir);
-  write_text_file(dir + "/config.toml", effective_config());
-  std::vector<std::string> args(argv, argv + argc);
-  impl_->command = {{"argv", args},
-                    {"cwd", std::filesystem::current_path(ec).string()},
-                    {"started_utc", utc_now()},
-                    {"provenance", run_provenance()},
-                    {"replay", "hopper --config " + dir + "/config.toml " +
-                                   (g_sub ? g_sub->get_name() : std::string())}};
-  write_text_file(dir + "/command.json", impl_->command.dump(2) + "\n");
-  impl_->out = std::make_unique<DescriptorTee>(1, dir + "/stdout.txt");
-  impl_->err = std::make_unique<DescriptorTee>(2, dir + "/stderr.txt");
+  impl_->folder = std::make_unique<RecordFolder>(dir);
+  RecordFolder& folder = *impl_->folder;
+  try {
+    const std::string config = effective_config();
+    const int fd = folder.create("config.toml");
+    const bool ok = write_all(fd, config.data(), config.size());
+    const int why = errno;
+    if (::close(fd) != 0 || !ok)
+      throw InputError("--run-dir: cannot write " + quote_input(folder.path("config.toml")) + ": " +
+                       std::strerror(ok ? errno : why));
+    std::error_code ec;
+    std::vector<std::string> args(argv, argv + argc);
+    impl_->command = {{"argv", args},
+                      {"cwd", std::filesystem::current_path(ec).string()},
+                      {"started_utc", utc_now()},
+                      {"provenance", run_provenance()},
+                      {"replay", "hopper --config " + shell_word(folder.path("config.toml")) +
+                                     (g_sub ? " " + g_sub->get_name() : std::string())}};
+    folder.replace("command.json", impl_->command.dump(2) + "\n");
+    impl_->out =
+        std::make_unique<DescriptorTee>(1, folder.create("stdout.txt"), folder.path("stdout.txt"));
+    impl_->err =
+        std::make_unique<DescriptorTee>(2, folder.create("stderr.txt"), folder.path("stderr.txt"));
+  } catch (...) {
+    impl_->out.reset();
+    impl_->err.reset();
+    folder.remove();  // a record that did not start does not block the folder
+    impl_->finished = true;
+    throw;
+  }
 }
 
-void RunRecord::finish(int status) {
-  if (impl_->finished) return;
+int RunRecord::finish(int status) {
+  if (impl_->finished) return status;
   impl_->finished = true;
-  impl_->out->stop();
-  impl_->err->stop();
+  // Each failure is reported only when the run had none: one line in all.
+  auto failed = [&status](const std::string& why) {
+    if (why.empty() || status != 0) return;
+    spdlog::error("{}", one_line(why));
+    status = 1;
+  };
+  failed(impl_->out->stop());  // the line still reaches stderr.txt
+  const std::string err_failure = impl_->err->stop();
+  failed(err_failure);
   impl_->command["exit_status"] = status;
   impl_->command["finished_utc"] = utc_now();
   impl_->command["wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->t0).count();
   try {
-    write_text_file(impl_->dir + "/command.json", impl_->command.dump(2) + "\n");
-  } catch (const std::exception&) {
-    // The run's own outputs are complete; a record that cannot be completed is not an error.
+    impl_->folder->replace("command.json", impl_->command.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    failed(e.what());
   }
+  return status;
 }
 
 RunRecord::~RunRecord() {

@@ -1,8 +1,8 @@
 #pragma once
-// Recording and replaying a run. `--config FILE` (CLI11's TOML/INI reader) sets any option;
-// `--write-config` prints the effective configuration and exits; `--run-dir DIR` writes
-// DIR/config.toml (that configuration), DIR/command.json (argv, folder, times, exit status,
-// version) and copies of stdout and stderr, so `hopper --config DIR/config.toml <command>`
+// Recording and replaying a run. `--config FILE` (CLI11's TOML reader, config_file.hpp) sets
+// any option; `--write-config` prints the effective configuration and exits; `--run-dir DIR`
+// writes DIR/config.toml (that configuration), DIR/command.json (argv, folder, times, exit
+// status, version) and copies of stdout and stderr, so `hopper --config DIR/config.toml <command>`
 // repeats the run. Every JSON document printed on stdout carries the same provenance: version,
 // commit, the command as a canonical line and the effective value of every option -- built
 // from the configuration, not from argv, so a run and its replay print the same document.
@@ -33,16 +33,18 @@ std::string effective_config();
 /// option's effective value) and the time of writing.
 nlohmann::json run_provenance();
 
-/// A started --run-dir record: writes config.toml and command.json now, tees stdout and
-/// stderr into the folder until finish(status). Throws InputError for an unusable folder.
+/// A started --run-dir record in a claimed folder (record_folder.hpp): writes config.toml and
+/// command.json now, tees stdout and stderr into the folder until finish(status). Throws
+/// InputError for an unusable folder, and then leaves nothing in it.
 class RunRecord {
  public:
   RunRecord(const std::string& dir, int argc, char** argv);
   ~RunRecord();
   RunRecord(const RunRecord&) = delete;
   RunRecord& operator=(const RunRecord&) = delete;
-  /// Stops the copies and completes command.json with the exit status.
-  void finish(int status);
+  /// Stops the copies and completes command.json with the exit status; returns it, or 1 with
+  /// one error line when a successful run could not be recorded or shown in full.
+  int finish(int status);
 
  private:
   struct Impl;

@@ -40,8 +40,11 @@ struct Finished {
 /// A running `hopper` process.
 class CliChild {
  public:
-  /// Starts `hopper args...` in `cwd`; stdout/stderr go to files outside `cwd`.
-  CliChild(const std::vector<std::string>& args, const std::string& cwd) {
+  /// Starts `hopper args...` in `cwd`; stdout/stderr go to files outside `cwd`. `in_child`,
+  /// if given, runs in the child just before the exec (e.g. to point stdout at /dev/full or
+  /// set a resource limit; system calls only).
+  CliChild(const std::vector<std::string>& args, const std::string& cwd,
+           const std::function<void()>& in_child = {}) {
     static int serial = 0;
     const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++serial);
     out_path_ = ::testing::TempDir() + "hopper_stdout_" + tag;
@@ -58,6 +61,7 @@ class CliChild {
       dup2(in, 0);
       dup2(out, 1);
       dup2(err, 2);
+      if (in_child) in_child();
       std::vector<char*> argv;
       for (auto& a : argv_s) argv.push_back(a.data());
       argv.push_back(nullptr);

@@ -1,15 +1,18 @@
 // Hostile input and interrupted runs (issue 8): one case per row of the issue's table. Each
 // asserts the exit code, the single line on stderr and that the working folder holds no
 // torn, empty or stale file afterwards; the kill cases stop a child mid-run or mid-write.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -76,6 +79,13 @@ void write_inputs(const std::string& dir) {
   put("type_points.csv", "point,Fmax,status\n0,1,ok\n");
   put("type_points.json",
       R"({"format":"hopper-sweep-manifest","sweep":"x","points":["a"],"points_total":1,"rows":1})");
+  // Configurations: a table nested 10,000 deep (20 KB), another command's section, a key
+  // that is no option.
+  std::string deep = "[a";
+  for (int i = 1; i < 10000; ++i) deep += ".a";
+  put("nested.toml", deep + "]\nx=1\n");
+  put("other_section.toml", "[simulate]\nhops=3\n");
+  put("unknown_key.toml", "# a comment\n[analyze]\nfl=\"hill\"\nno-such-option=1\n");
 }
 
 std::set<std::string> listing(const std::string& dir) {
@@ -433,6 +443,57 @@ INSTANTIATE_TEST_SUITE_P(
 const std::string kSweepHelp = " (see hopper sweep --help)";
 const std::string kContinueHelp = " (see hopper continue --help)";
 const std::string kSweepGrid = "Fmax=2000:3000:3";
+
+const std::string kAnalyzeHelp = " (see hopper analyze --help)";
+
+// Issue 34: configurations and run records.
+INSTANTIATE_TEST_SUITE_P(
+    Issue34, HostileInput,
+    ::testing::Values(
+        // 2: the nesting of a configuration is bounded before CLI11 parses it.
+        BadInput{"item02_config_nested_10000_deep",
+                 {"--config", "{dir}/nested.toml", "simulate"},
+                 2,
+                 "[error] --config '{dir}/nested.toml' line 1: TOML table nested 10000 levels "
+                 "deep (at most 16) (see hopper simulate --help)"},
+        // 3: another command's section is refused, not ignored.
+        BadInput{"item03_config_other_command",
+                 {"--config", "{dir}/other_section.toml", "analyze"},
+                 2,
+                 "[error] --config '{dir}/other_section.toml' line 1: section [simulate] is not "
+                 "for hopper analyze (its options would be ignored)" +
+                     kAnalyzeHelp},
+        // 4: only regular files are read.
+        BadInput{"item04_config_dev_zero",
+                 {"--config", "/dev/zero", "analyze"},
+                 2,
+                 "[error] --config: '/dev/zero' is not a regular file (a configuration is a TOML "
+                 "file, as --write-config prints)" +
+                     kAnalyzeHelp},
+        BadInput{
+            "item04_config_proc_self_mem",
+            {"--config", "/proc/self/mem", "analyze"},
+            2,
+            "[error] --config: cannot read '/proc/self/mem': Input/output error" + kAnalyzeHelp},
+        BadInput{"item04_config_folder",
+                 {"--config", "{dir}/bad_baselines", "analyze"},
+                 2,
+                 "[error] --config: '{dir}/bad_baselines' is not a regular file (a configuration "
+                 "is a TOML file, as --write-config prints)" +
+                     kAnalyzeHelp},
+        // 13: a key that is no option: TOML, the line and the key.
+        BadInput{"item13_config_unknown_key",
+                 {"--config", "{dir}/unknown_key.toml", "analyze"},
+                 2,
+                 "[error] --config '{dir}/unknown_key.toml' line 4: TOML key 'no-such-option' in "
+                 "[analyze] is not an option of hopper analyze" +
+                     kAnalyzeHelp},
+        // 15: an empty record folder name is refused, not a run without a record.
+        BadInput{"item15_run_dir_empty",
+                 {"--run-dir", "", "analyze"},
+                 2,
+                 "[error] --run-dir: must name a folder" + kAnalyzeHelp}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
 
 // Issue 18: hostile input on sweep, merge, resume, continue and ga.
 INSTANTIATE_TEST_SUITE_P(
@@ -964,6 +1025,190 @@ TEST_F(Scratch, DefaultThreadsFollowTheAffinityMaskAndSlurm) {
   ASSERT_EQ(slurm.exit_code, 0) << slurm.err;
   EXPECT_EQ(nlohmann::json::parse(slurm.out)["scheduler"], "threads (3)");
   EXPECT_EQ(read_file(dir_ + "/q.csv"), read_file(dir_ + "/p.csv"));
+}
+
+}  // namespace
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Issue 34: run records, configurations read from special files, stdout that cannot be
+// written.
+
+const std::vector<std::string> kShortSimulate = {"simulate", "--hops", "3", "--apex-only"};
+
+std::vector<std::string> with_run_dir(const std::string& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), {"--run-dir", dir});
+  return args;
+}
+
+void expect_one_line(const Finished& r, int code, const std::string& line) {
+  EXPECT_EQ(r.signal, 0) << r.err;
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  const auto lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0], line);
+}
+
+// 1: a record goes into a new or empty folder; nothing is written through a link in it.
+TEST_F(Scratch, Item01RunDirWithALinkInsideIsRefusedAndTheLinkedFileKept) {
+  std::ofstream(dir_ + "/v.txt") << "precious\n";
+  for (const char* name : {"stdout.txt", "config.toml", "stderr.txt"}) {
+    fs::create_directories(dir_ + "/d");
+    fs::create_symlink("../v.txt", dir_ + "/d/" + name);
+    const Finished r = run_cli(with_run_dir("d", kShortSimulate), dir_);
+    expect_one_line(r, 2,
+                    "[error] --run-dir: 'd' is not empty (a record goes into a new or empty "
+                    "folder)");
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(read_file(dir_ + "/v.txt"), "precious\n") << name;
+    EXPECT_EQ(listing(dir_ + "/d"), std::set<std::string>{name});
+    fs::remove_all(dir_ + "/d");
+  }
+  // The folder itself a link (to an empty folder) is refused too.
+  fs::create_directories(dir_ + "/empty");
+  fs::create_symlink("empty", dir_ + "/link");
+  expect_one_line(run_cli(with_run_dir("link", kShortSimulate), dir_), 2,
+                  "[error] --run-dir: 'link' is a symbolic link (a record goes into a new or "
+                  "empty folder)");
+  EXPECT_TRUE(fs::is_empty(dir_ + "/empty"));
+  // An existing empty folder takes a record.
+  const Finished ok = run_cli(with_run_dir("empty/", kShortSimulate), dir_);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(listing(dir_ + "/empty"),
+            (std::set<std::string>{"command.json", "config.toml", "stderr.txt", "stdout.txt"}));
+  EXPECT_EQ(read_file(dir_ + "/empty/stdout.txt"), ok.out);
+}
+
+// 7: of runs started at once with the same new folder, exactly one records into it.
+TEST_F(Scratch, Item07TwoRunsIntoOneNewRunDirOneIsRefused) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const std::string dir = "r" + std::to_string(attempt);
+    CliChild a(with_run_dir(dir, {"analyze"}), dir_);
+    CliChild b(with_run_dir(dir, {"analyze"}), dir_);
+    const Finished ra = a.finish(60), rb = b.finish(60);
+    ASSERT_EQ(std::min(ra.exit_code, rb.exit_code), 0) << ra.err << rb.err;
+    const Finished& refused = ra.exit_code == 0 ? rb : ra;
+    const Finished& recorded = ra.exit_code == 0 ? ra : rb;
+    expect_one_line(refused, 2,
+                    "[error] --run-dir: '" + dir +
+                        "' already holds a recorded run (command.json); choose a new folder");
+    EXPECT_EQ(read_file(dir_ + "/" + dir + "/stdout.txt"), recorded.out);
+    EXPECT_EQ(nlohmann::json::parse(read_file(dir_ + "/" + dir + "/command.json"))["exit_status"],
+              0);
+  }
+}
+
+// 14: the replay line is one shell command, whatever the folder's name.
+TEST_F(Scratch, Item14ReplayLineIsShellQuoted) {
+  const Finished r = run_cli(with_run_dir("my run's dir", {"analyze"}), dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto command = nlohmann::json::parse(read_file(dir_ + "/my run's dir/command.json"));
+  EXPECT_EQ(command["replay"], "hopper --config 'my run'\\''s dir/config.toml' analyze");
+}
+
+/// Runs in the child: writes beyond `bytes` fail with EFBIG (the signal ignored).
+std::function<void()> file_size_limit(rlim_t bytes) {
+  return [bytes] {
+    signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_FSIZE, &limit);
+  };
+}
+
+std::function<void()> stdout_to(const char* device) {
+  return [device] {
+    const int fd = open(device, O_WRONLY);
+    dup2(fd, 1);
+  };
+}
+
+// 16: a record that cannot start leaves no half record behind.
+TEST_F(Scratch, Item16ARecordThatCannotStartLeavesNothing) {
+  // 200 bytes: config.toml (~400) does not fit, the error line on stderr (a file) does.
+  CliChild child(with_run_dir("r", kShortSimulate), dir_, file_size_limit(200));
+  const Finished r = child.finish(60);
+  expect_one_line(r, 2, "[error] --run-dir: cannot write 'r/config.toml': File too large");
+  EXPECT_FALSE(fs::exists(dir_ + "/r"));
+  EXPECT_EQ(listing(dir_), inputs_);
+}
+
+// 6: a record whose stdout copy cannot be written is a failed run.
+TEST_F(Scratch, Item06ARecordOnAFullDiskExitsOne) {
+  // The trajectory on stdout (~100 KB) does not fit; config.toml and command.json do.
+  const std::vector<std::string> args = {"-q", "simulate", "--hops", "3"};
+  CliChild child(with_run_dir("r", args), dir_, [] {
+    stdout_to("/dev/null")();
+    file_size_limit(16384)();
+  });
+  const Finished r = child.finish(60);
+  expect_one_line(r, 1, "[error] --run-dir: cannot write 'r/stdout.txt': File too large");
+  const auto command = nlohmann::json::parse(read_file(dir_ + "/r/command.json"));
+  EXPECT_EQ(command["exit_status"], 1);
+  EXPECT_EQ(read_file(dir_ + "/r/stderr.txt"), r.err);
+}
+
+/// The one line of a stdout that could not be written: the reason when the last flush
+/// failed, else that an earlier write did (its errno is gone by then).
+void expect_stdout_failure(const Finished& r) {
+  EXPECT_EQ(r.signal, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_TRUE(std::regex_match(
+      lines[0],
+      std::regex(
+          R"(\[error\] cannot write stdout(: No space left on device| \(a write failed\)))")))
+      << lines[0];
+}
+
+// 5: stdout that cannot be written is exit 1 with one line.
+TEST_F(Scratch, Item05StdoutOnAFullDeviceExitsOne) {
+  const std::vector<std::string> quiet_simulate = {"-q", "simulate", "--hops", "3", "--apex-only"};
+  for (const auto& args : std::vector<std::vector<std::string>>{quiet_simulate,
+                                                                {"-q", "simulate", "--hops", "3"},
+                                                                {"--json", "analyze"},
+                                                                {"returnmap", "--points", "50"},
+                                                                {"analyze", "--write-config"}}) {
+    CliChild child(args, dir_, stdout_to("/dev/full"));
+    expect_stdout_failure(child.finish(60));
+  }
+  // With a record: the same line, in the record too.
+  CliChild child(with_run_dir("r", quiet_simulate), dir_, stdout_to("/dev/full"));
+  const Finished r = child.finish(60);
+  expect_stdout_failure(r);
+  EXPECT_EQ(read_file(dir_ + "/r/stderr.txt"), r.err);
+  EXPECT_GT(read_file(dir_ + "/r/stdout.txt").size(), 100u);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir_ + "/r/command.json"))["exit_status"], 1);
+}
+
+// 4: a FIFO is refused at once (reading it would block), a file over 1 MB before parsing.
+TEST_F(Scratch, Item04ConfigFromAFifoOrTooLargeIsRefused) {
+  ASSERT_EQ(mkfifo((dir_ + "/fifo.toml").c_str(), 0644), 0);
+  CliChild child({"--config", "fifo.toml", "analyze"}, dir_);
+  expect_one_line(child.finish(20), 2,
+                  "[error] --config: 'fifo.toml' is not a regular file (a configuration is a "
+                  "TOML file, as --write-config prints) (see hopper analyze --help)");
+  std::ofstream(dir_ + "/big.toml") << "[analyze]\n" << std::string(1 << 20, '#') << "\n";
+  expect_one_line(run_cli({"--config", "big.toml", "analyze"}, dir_), 2,
+                  "[error] --config: 'big.toml' has 1048587 bytes, more than 1 MB (a "
+                  "configuration is a few KB) (see hopper analyze --help)");
+}
+
+// 13: a byte-order mark changes nothing.
+TEST_F(Scratch, Item13ConfigWithAByteOrderMarkReadsLikeWithout) {
+  const std::string text = "[analyze]\nfl=\"hill\"\nparam=\"m=82\"\n";
+  std::ofstream(dir_ + "/plain.toml") << text;
+  std::ofstream(dir_ + "/bom.toml") << "\xEF\xBB\xBF" << text;
+  const Finished plain = run_cli({"--json", "--config", "plain.toml", "analyze"}, dir_);
+  const Finished bom = run_cli({"--json", "--config", "bom.toml", "analyze"}, dir_);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(bom.exit_code, 0) << bom.err;
+  auto a = nlohmann::json::parse(plain.out), b = nlohmann::json::parse(bom.out);
+  EXPECT_EQ(a["provenance"]["options"]["analyze"]["fl"], "\"hill\"");
+  a["provenance"].erase("written_utc");
+  b["provenance"].erase("written_utc");
+  EXPECT_EQ(a, b);
 }
 
 }  // namespace
