@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -32,6 +33,7 @@ struct FiguresArgs {
   bool no_render = false;
   std::uint64_t seed = 1;
   std::vector<std::string> formats;  // empty: all of figure_formats()
+  double gnuplot_timeout = kGnuplotTimeout;
 };
 
 /// gnuplot xtics naming each controller of fig. 9 ("a_S hill-hill" at its index) from the
@@ -77,12 +79,17 @@ std::string panel_layout(std::size_t n) {
   return std::to_string(rows) + "," + std::to_string((n + rows - 1) / rows);
 }
 
+/// Draws each figure, remembering those gnuplot failed on ("<name>: why").
 struct Renderer {
   std::string out_dir;
   bool render = false;
   std::vector<std::string> formats;
+  double timeout_s = kGnuplotTimeout;
+  std::shared_ptr<std::vector<std::string>> failed = std::make_shared<std::vector<std::string>>();
   void operator()(const std::string& name, const std::string& script, int width, int height) const {
-    render_figure(out_dir, name, script, width, height, render, formats);
+    const std::string why =
+        render_figure(out_dir, name, script, width, height, render, formats, timeout_s);
+    if (!why.empty()) failed->push_back(name + ": " + why);
   }
 };
 
@@ -285,7 +292,7 @@ int run_figures(FiguresArgs& args) {
   const FiguresRun run = run_figures(request);
   const FigureSet& set = run.set;
 
-  const Renderer draw{run.out_dir, render, formats};
+  const Renderer draw{run.out_dir, render, formats, args.gnuplot_timeout};
   draw_cycles(set, draw);
   draw_grid(set, draw, "fig6_return_maps", "Apex return maps", "returnmap", "y_n [m]",
             "y_{n+1} [m]", true);
@@ -296,10 +303,17 @@ int run_figures(FiguresArgs& args) {
   draw_lim2_trajectories(set, draw);
   draw_pareto(set, draw);
 
-  const nlohmann::json manifest = write_figures_manifest(run, render);
-  if (global_flags().json) {
-    print_json(manifest);
-  } else {
+  const std::vector<std::string>& failed = *draw.failed;
+  const nlohmann::json manifest = write_figures_manifest(run, render, failed);
+  if (global_flags().json) print_json(manifest);
+  if (!failed.empty()) {
+    const std::string first = failed.front().substr(0, failed.front().find(':'));
+    throw ComputationError("gnuplot failed on " + std::to_string(failed.size()) +
+                           " figure(s), the first " + failed.front() + " (see " + run.out_dir +
+                           "/" + first + ".log); " + run.out_dir +
+                           "/manifest.json lists them, the data and .gp scripts are written");
+  }
+  if (!global_flags().json) {
     spdlog::info("figures {} in {} ({} data files)", render ? "rendered" : "scripted", run.out_dir,
                  run.set.tables.size());
   }
@@ -326,6 +340,11 @@ const CommandRegistrar register_figures(
       sub.add_flag("--no-render", args->no_render, "write data and scripts, do not run gnuplot");
       sub.add_option("--format", args->formats,
                      "image formats, e.g. png,pdf (default: png,svg,pdf; PDF by pdfcairo)");
+      sub.add_option("--gnuplot-timeout", args->gnuplot_timeout,
+                     "seconds gnuplot may take for one figure before it is ended (a failed "
+                     "figure)")
+          ->capture_default_str()
+          ->check(number_in(0.01, 86400));
       sub.add_option("--seed", args->seed, "seed of the LIM runs")
           ->capture_default_str()
           ->check(seed_range());

@@ -37,11 +37,17 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
   const VerifiedLimResult& r = run.verified;
   if (r.termination == Termination::interrupted) throw_if_interrupted(r);
   if (r.termination == Termination::failure) throw ComputationError(r.message);
-  if (!r.ok()) spdlog::warn("{}", r.message);
+  // A spent sample budget still prints what was certified (a lower bound), then fails with
+  // its reason as the one error line.
+  const auto finished = [&r] {
+    if (r.ok()) return 0;
+    std::fflush(stdout);  // the result before the line that says why it is a bound
+    throw ComputationError(r.message);
+  };
   const std::string key = run.key();
   if (global_flags().json) {
     print_json(run.report);
-    return r.ok() ? 0 : 1;
+    return finished();
   }
   const FixedPoint& fp = run.orbit;
   std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
@@ -61,7 +67,7 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
                     : "");
   std::printf("  %ld first hops sampled, %ld apex returns (lanes: %s), resolution %.1e\n",
               r.samples, r.apex_returns, r.lanes.c_str(), resolution);
-  return r.ok() ? 0 : 1;
+  return finished();
 }
 
 int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& history) {
@@ -92,9 +98,28 @@ int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& h
   return 0;
 }
 
+/// Refuses an option the chosen method does not read, unless it keeps its default (a
+/// replayed configuration sets every option).
+void check_method_options(const LimArgs& args, LimMethod method) {
+  const LimArgs defaults;
+  const bool verified = method == LimMethod::verified;
+  const std::pair<const char*, bool> unread[] = {
+      {"--resolution", !verified && args.resolution != defaults.resolution},
+      {"--min-depth", !verified && args.min_depth != defaults.min_depth},
+      {"--iterations", verified && args.iterations_opt->count() > 0},
+      {"--cells", verified && args.cells != defaults.cells},
+      {"--scheme", verified && args.scheme != defaults.scheme},
+      {"--seed", verified && args.seed != defaults.seed}};
+  for (const auto& [flag, given] : unread)
+    if (given)
+      throw InputError(std::string(flag) + ": not read by --method " + to_string(method) +
+                       " (it is an option of --method " + (verified ? "dynin" : "verified") + ")");
+}
+
 int run_lim(const LimArgs& args) {
   LimRequest request;
   request.method = parse_lim_method(args.method);
+  check_method_options(args, request.method);
   request.dimension = args.dim;
   request.cells = args.cells;
   if (args.iterations_opt->count() > 0) request.iterations = args.iterations;

@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -488,6 +490,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "[error] --config '{dir}/unknown_key.toml' line 4: TOML key 'no-such-option' in "
                  "[analyze] is not an option of hopper analyze" +
                      kAnalyzeHelp},
+        // 17: an option the chosen LIM method does not read is refused.
+        BadInput{"item17_lim_dynin_resolution",
+                 {"lim", "--method", "dynin", "--resolution", "1e-5"},
+                 2,
+                 "[error] --resolution: not read by --method dynin (it is an option of --method "
+                 "verified)"},
+        BadInput{"item17_lim_verified_iterations",
+                 {"lim", "--method", "verified", "--iterations", "100"},
+                 2,
+                 "[error] --iterations: not read by --method verified (it is an option of "
+                 "--method dynin)"},
         // 15: an empty record folder name is refused, not a run without a record.
         BadInput{"item15_run_dir_empty",
                  {"--run-dir", "", "analyze"},
@@ -1209,6 +1222,106 @@ TEST_F(Scratch, Item13ConfigWithAByteOrderMarkReadsLikeWithout) {
   a["provenance"].erase("written_utc");
   b["provenance"].erase("written_utc");
   EXPECT_EQ(a, b);
+}
+
+}  // namespace
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Issue 34, items 9 and 10: figures with a gnuplot that hangs or fails (a script of that name
+// first on PATH), items 8 and 17: the LIM methods' options.
+
+class FakeGnuplot : public Scratch {
+ protected:
+  void SetUp() override {
+    Scratch::SetUp();
+    path_ = std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin";
+    ASSERT_EQ(run_cli({"-q", "symmetric", "--out", "sym.json"}, dir_).exit_code, 0);
+    fs::create_directories(dir_ + "/bin");
+  }
+  void TearDown() override {
+    setenv("PATH", path_.c_str(), 1);
+    Scratch::TearDown();
+  }
+  /// Puts a gnuplot running `body` (sh) first on PATH; it appends its pid to gnuplot.pids.
+  void install(const std::string& body) {
+    const std::string script = dir_ + "/bin/gnuplot";
+    std::ofstream(script) << "#!/bin/sh\necho $$ >> " << dir_ << "/gnuplot.pids\n" << body << "\n";
+    fs::permissions(script, fs::perms::owner_all);
+    setenv("PATH", (dir_ + "/bin:" + path_).c_str(), 1);
+  }
+  std::vector<pid_t> pids() const {
+    std::vector<pid_t> out;
+    std::ifstream in(dir_ + "/gnuplot.pids");
+    for (pid_t p; in >> p;) out.push_back(p);
+    return out;
+  }
+  std::string path_;
+};
+
+const std::vector<std::string> kOwnFigures = {"figures", "--activation", "sym.json", "--format",
+                                              "png",     "--out-dir",    "figs"};
+
+std::vector<std::string> figures_with(std::vector<std::string> extra) {
+  std::vector<std::string> args = kOwnFigures;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// 10: a gnuplot that fails on every figure is a failed run, and the manifest says so.
+TEST_F(FakeGnuplot, Item10AFailingGnuplotExitsOneAndTheManifestListsTheFigures) {
+  install("echo 'gnuplot: broken' >&2\nexit 1");
+  const Finished r = run_cli(kOwnFigures, dir_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  expect_progress_then_error(r.err,
+                             R"(\[error\] gnuplot failed on 6 figure\(s\), the first fig5_cycles: )"
+                             R"(gnuplot exited with status 1 \(see figs/fig5_cycles\.log\); .*)");
+  const auto manifest = nlohmann::json::parse(read_file(dir_ + "/figs/manifest.json"));
+  EXPECT_EQ(manifest["rendered"], false);
+  ASSERT_EQ(manifest["failed"].size(), 6u) << manifest.dump(2);
+  EXPECT_EQ(manifest["failed"][0], "fig5_cycles: gnuplot exited with status 1");
+  EXPECT_EQ(read_file(dir_ + "/figs/fig5_cycles.log"), "gnuplot: broken\n");
+}
+
+// 9: a hung gnuplot is ended after --gnuplot-timeout, each figure a failure.
+TEST_F(FakeGnuplot, Item09AHungGnuplotIsEndedAfterItsTimeout) {
+  install("exec sleep 60");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Finished r = run_cli(figures_with({"--gnuplot-timeout", "0.2"}), dir_);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  expect_progress_then_error(r.err,
+                             R"(\[error\] gnuplot failed on 6 figure\(s\), the first fig5_cycles: )"
+                             R"(gnuplot did not finish within 0\.2 s \(ended\) .*)");
+  ASSERT_EQ(pids().size(), 6u);
+  for (pid_t p : pids()) EXPECT_NE(kill(p, 0), 0) << "gnuplot " << p << " still runs";
+}
+
+// 9: SIGTERM ends the run and its gnuplot.
+TEST_F(FakeGnuplot, Item09SigtermEndsFiguresAndItsGnuplot) {
+  install("exec sleep 60");
+  CliChild child(kOwnFigures, dir_);
+  ASSERT_TRUE(child.wait_until([&] { return !pids().empty(); }, 30)) << child.finish().err;
+  child.send(SIGTERM);
+  const Finished r = child.finish(20);
+  EXPECT_EQ(r.exit_code, 143) << r.err;
+  expect_progress_then_error(r.err,
+                             R"(\[error\] figures interrupted while gnuplot ran fig5_cycles\.gp )"
+                             R"(\(SIGTERM\); unfinished outputs were not written)");
+  ASSERT_EQ(pids().size(), 1u);
+  EXPECT_NE(kill(pids()[0], 0), 0) << "gnuplot still runs";
+}
+
+// 17: a recorded verified LIM replays from its configuration (every option is set there, the
+// other method's at their defaults).
+TEST_F(Scratch, Item17ARecordedVerifiedLimReplays) {
+  const Finished first =
+      run_cli({"--run-dir", "r", "lim", "--method", "verified", "--resolution", "1e-3"}, dir_);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const Finished replay = run_cli({"--config", "r/config.toml", "lim"}, dir_);
+  EXPECT_EQ(replay.exit_code, 0) << replay.err;
+  EXPECT_EQ(replay.out, first.out);
 }
 
 }  // namespace

@@ -57,9 +57,11 @@ FiguresRun run_figures(const FiguresRequest& request) {
   return run;
 }
 
-nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered) {
+nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered,
+                                      const std::vector<std::string>& failed) {
   nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
-                             {"rendered", rendered}};
+                             {"rendered", rendered && failed.empty()}};
+  if (!failed.empty()) manifest["failed"] = failed;
   manifest.update(run.manifest);
   const std::string path = run.out_dir + "/manifest.json";
   if (!same_apart_from_provenance(path, manifest.dump(2) + "\n")) write_json_file(path, manifest);

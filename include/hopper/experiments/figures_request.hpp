@@ -54,9 +54,11 @@ struct FiguresRun {
 /// the figure set and writes its data files. Throws ComputationError if an a_S design fails.
 FiguresRun run_figures(const FiguresRequest& request);
 
-/// Writes <out_dir>/manifest.json with `rendered` (whether images were drawn), unless the
-/// file there already says the same apart from its provenance (a rerun then leaves a
-/// checkout clean). Returns the manifest written or kept.
-nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered);
+/// Writes <out_dir>/manifest.json with `rendered` (whether every image was drawn) and, when
+/// gnuplot failed on some, `failed` ("<figure>: why" each), unless the file there already
+/// says the same apart from its provenance (a rerun then leaves a checkout clean). Returns
+/// the manifest written or kept.
+nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered,
+                                      const std::vector<std::string>& failed = {});
 
 }  // namespace hopper
