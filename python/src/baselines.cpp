@@ -97,9 +97,9 @@ Parameters (keywords; None keeps the task's committed value, as the CLI's unset 
                 the profile family, as ga()
   screen_iterations : LIM1,LIM2,LIM3 screening trajectories ("A,B,C" or a list)
   seeds       : robust/paper: seed with a_S and the asym_ file
-  out_dir     : folder of the baseline files (must exist): written there; its asym_ files
-                seed the robust and paper searches (and set the robust bars); fronts and
-                verdict read the baselines from it
+  out_dir     : folder of the baseline files (created if needed): written there; its
+                asym_ files seed the robust and paper searches (and set the robust bars);
+                fronts and verdict read the baselines from it
   fronts_dir, verdict_out : where fronts and the verdict are written
   progress    : None or f(dict) per generation, with "system" and the ga() progress keys
 

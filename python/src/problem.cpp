@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/search_request.hpp"
 
 namespace hopper::python {
@@ -25,7 +26,8 @@ class PyProblem {
             int threads) {
     if (system.is_none() || !py::isinstance<PySystem>(system))
       throw InputError("Problem needs a system (hopper.System)");
-    if (threads < 0) throw InputError("threads must be >= 0");
+    if (const std::string why = ranges::threads_problem(threads); !why.empty())
+      throw InputError("threads " + why);
     system_ = system.cast<const PySystem&>().spec;
     SearchRequest r;
     r.family =

@@ -12,6 +12,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/compare_request.hpp"
 #include "hopper/experiments/continuation_request.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/profile_builders.hpp"
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/experiments/sweep.hpp"
@@ -161,7 +162,8 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
   o.ga.family.nodes = ga_nodes;
   o.ga.nlopt_max_evaluations = ga_nlopt_evals;
   o.allow_large = allow_large;
-  if (threads < 0) throw InputError("threads must be >= 0");
+  if (const std::string why = ranges::threads_problem(threads); !why.empty())
+    throw InputError("threads " + why);
   o.validate();  // check_heights first: its errors name y0 or range
   o.check_profile_file();
 
@@ -242,7 +244,8 @@ py::dict continuation(const py::object& system, const py::object& profile, const
   req.lim = lim_dimensions(lim);
   req.lim_iterations = lim_iterations;
   req.seed = static_cast<unsigned>(seed_value(seed, "seed"));
-  if (threads < 0) throw InputError("threads must be >= 0");
+  if (const std::string why = ranges::threads_problem(threads); !why.empty())
+    throw InputError("threads " + why);
   req.threads = threads;
   req.max_step = max_step;
   CallState state;

@@ -4,6 +4,7 @@
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/json_file.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/profile_builders.hpp"
@@ -63,19 +64,34 @@ nlohmann::json profile_state(const PyProfile& p) {
 }
 
 PyProfile profile_from_state(const nlohmann::json& state) {
+  const std::string where = "Profile state";
+  if (!state.is_object() || !state.contains("activation"))
+    throw InputError(where + " must be a JSON object with an \"activation\" (got " +
+                     describe_json(state) + ")");
+  auto field = [&state](const char* key) { return state.value(key, nlohmann::json()); };
   PyProfile p;
-  if (!state["system"].is_null()) p.system = system_from_json(state["system"]);
+  if (!field("system").is_null()) p.system = system_from_json(field("system"));
   const SystemSpec own = p.system.value_or(SystemSpec{});
   p.activation = activation_from_json(state["activation"], own.model());
   p.activation_json = state["activation"];
-  p.label = state["label"].get<std::string>();
-  if (!state["start_height"].is_null()) p.start_height = state["start_height"].get<double>();
-  p.design = state["design"];
-  p.orbit = state["orbit"];
-  p.provenance = state["provenance"];
-  p.provenance_extra = state["provenance_extra"];
+  p.label = json_string_or(state, where, "label", "");
+  if (!field("start_height").is_null())
+    p.start_height = json_number(state, where, "start_height", 0, ranges::kMaxHeight);
+  p.design = field("design");
+  p.orbit = field("orbit");
+  p.provenance = field("provenance");
+  p.provenance_extra = field("provenance_extra");
   return p;
 }
+
+namespace {
+
+/// A pickled state's JSON; InputError (ValueError) saying what is wrong with it.
+nlohmann::json pickled_state(const std::string& text, const std::string& type) {
+  return parse_json_text(text, "the pickled state of a hopper." + type);
+}
+
+}  // namespace
 
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0) {
@@ -279,7 +295,7 @@ Example: ``hopper.System("hill", "hill", m=90)``.
       .def("__repr__", [](const PySystem& s) { return system_repr(s.spec); })
       .def(py::pickle([](const PySystem& s) { return to_json(s.spec).dump(); },
                       [](const std::string& text) {
-                        return PySystem{system_from_json(nlohmann::json::parse(text))};
+                        return PySystem{system_from_json(pickled_state(text, "System"))};
                       }));
 
   py::class_<PyProfile>(m, "Profile", R"doc(
@@ -358,9 +374,10 @@ activation, provenance and, if known for that system, the orbit. Written atomica
       // Pickled as JSON (what the profile files store), so a Profile crosses process
       // boundaries (multiprocessing, joblib, dask); the activation is rebuilt on the system it
       // was made for, which gives back the same signal bit for bit.
-      .def(py::pickle(
-          [](const PyProfile& p) { return profile_state(p).dump(); },
-          [](const std::string& text) { return profile_from_state(nlohmann::json::parse(text)); }));
+      .def(py::pickle([](const PyProfile& p) { return profile_state(p).dump(); },
+                      [](const std::string& text) {
+                        return profile_from_state(pickled_state(text, "Profile"));
+                      }));
 
   m.def(
       "load_profile", [](const py::object& path) { return load_profile(path_string(path)); },

@@ -37,9 +37,8 @@ def profile_without_provenance(path):
 
 
 def test_baselines_match_the_cli_document_and_files(tmp_path):
-    cli_dir, py_dir = tmp_path / "cli", tmp_path / "py"
-    cli_dir.mkdir()
-    py_dir.mkdir()
+    # Both create their --out-dir / out_dir, as the README says (issue 34, item 11).
+    cli_dir, py_dir = tmp_path / "cli" / "new", tmp_path / "py" / "new"
     cli = run_cli("baselines", "--systems", "constant-linear", *CLI_BUDGET, "--param",
                   "Fmax=2600", "--out-dir", str(cli_dir))
     py = hopper.baselines("asym", systems="constant-linear", parameters={"Fmax": 2600},
@@ -64,7 +63,7 @@ def test_baselines_match_the_cli_document_and_files(tmp_path):
     (dict(systems="hill-bogus"), ["--systems", "hill-bogus"], "systems"),
     (dict(screen_iterations="1,2"), ["--screen-iterations", "1,2"], "screen_iterations"),
     (dict(population=1), ["--population", "1"], "population"),
-    (dict(out_dir="/nonexistent/folder"), ["--out-dir", "/nonexistent/folder"], "out_dir"),
+    (dict(out_dir="/dev/null/folder"), ["--out-dir", "/dev/null/folder"], "out_dir"),
 ])
 def test_baselines_refuse_what_the_cli_refuses(kwargs, cli_args, field):
     status, stderr = cli_error("baselines", *cli_args)

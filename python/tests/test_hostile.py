@@ -74,3 +74,18 @@ def test_ranges_of_the_other_calls(hill, hill_design):
     for f, message in cases:
         with pytest.raises(ValueError, match=message):
             f()
+
+
+@pytest.mark.parametrize("cls,state,message", [
+    (hopper.Profile, "not json", r"pickled state of a hopper\.Profile is not valid JSON"),
+    (hopper.Profile, "[" * 100000, r"nested deeper than 64 levels"),
+    (hopper.Profile, "{}", r"Profile state must be a JSON object with an \"activation\""),
+    (hopper.Profile, '{"activation": {"kind": "constant", "a": 0.5}, "label": 5}',
+     r"Profile state\.label must be a string"),
+    (hopper.System, "{", r"pickled state of a hopper\.System is not valid JSON"),
+], ids=["not_json", "deep", "no_activation", "label_not_a_string", "system_not_json"])
+def test_unpickling_a_bad_state_is_a_value_error(cls, state, message):
+    # What pickle.loads calls with the bytes it read (issue 34, item 20).
+    obj = cls.__new__(cls)
+    with pytest.raises(ValueError, match=message):
+        obj.__setstate__(state)

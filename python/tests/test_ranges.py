@@ -34,6 +34,10 @@ ROWS = [
     ("ga", "--window", lambda v: hopper.ga(S, window=v)),
     ("ga", "--nlopt-evals", lambda v: hopper.ga(S, nlopt_evals=v)),
     ("ga", "--seed", lambda v: hopper.ga(S, seed=v)),
+    ("compare", "--threads", lambda v: hopper.compare("constant-linear", lim=False, threads=v)),
+    ("sweep", "--threads", lambda v: hopper.sweep(S, "Fmax=2400:2600:2", threads=v)),
+    ("continue", "--threads", lambda v: hopper.continuation(S, vary="Fmax", from_=2400, to=2600,
+                                                            threads=v)),
 ]
 
 def help_range(command, option):

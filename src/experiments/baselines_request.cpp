@@ -1,6 +1,5 @@
 #include "hopper/experiments/baselines_request.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -210,10 +209,7 @@ void BaselinesRequest::check() const {
                      "must lie in [1, 6] (got " + std::to_string(*concurrent_systems) + ")");
   if (is_baseline_task(task)) {
     baseline_options(*this);
-    struct stat st {};
-    if (stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
-        access(out_dir.c_str(), W_OK) != 0)
-      throw InputError("out_dir", quote_input(out_dir) + " is not a writable folder");
+    ensure_folder("out_dir", out_dir);
   } else if (task == "fronts") {
     front_options(*this);
     ensure_folder("fronts_dir", fronts_dir);

@@ -8,6 +8,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/data_dirs.hpp"
+#include "hopper/experiments/input_ranges.hpp"
 
 namespace hopper {
 
@@ -77,7 +78,8 @@ ComparePlan plan_comparison(const CompareRequest& r) {
   if (r.lim_iterations > 0) o.scoring.lim.iterations = r.lim_iterations;
   o.scoring.lim.interrupt = r.interrupt;
   o.scoring.lim.seed = r.seed;
-  if (r.threads < 0) throw InputError("threads", "must be >= 0");
+  if (const std::string why = ranges::threads_problem(r.threads); !why.empty())
+    throw InputError("threads", why);
   o.threads = r.threads;
   with_field("rank_by", [&] { check_comparison_key(o.rank_by); });
   if (!r.lim && is_lim_key(o.rank_by))

@@ -33,7 +33,7 @@ struct BaselinesRequest {
   FamilyRequest family;
   std::string screen_iterations;  ///< "A,B,C" (parse_screening); "" keeps the task's
   bool seed_known = true;         ///< robust and paper: seed with a_S and the asym_ file
-  std::string out_dir = local_data_dir(DataKind::activations);  ///< must exist
+  std::string out_dir = local_data_dir(DataKind::activations);  ///< created if needed
   std::string fronts_dir = local_data_dir(DataKind::fronts);    ///< created if needed
   std::string verdict_out = "results/verdict";  ///< <path>.json, .md and <path>/ (created)
   InputNamer name = keyword_name;               ///< how messages that name two inputs say them
@@ -48,8 +48,8 @@ struct BaselinesRequest {
   /// "verdict" or "asym" when none is set. Throws InputError when more than one is.
   static std::string task_of_flags(bool robust, bool match_paper, bool fronts, bool verdict);
   /// Every check before any work (InputError naming the field: "task", "systems",
-  /// "screen_iterations", "out_dir", ...); creates fronts_dir or verdict_out's folder when
-  /// the task writes there.
+  /// "screen_iterations", "out_dir", ...); creates out_dir, fronts_dir or verdict_out's folder
+  /// when the task writes there.
   void check() const;
 };
 

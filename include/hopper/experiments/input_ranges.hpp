@@ -8,6 +8,7 @@
 
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
 
 namespace hopper::ranges {
 
@@ -42,6 +43,13 @@ inline std::string start_state_problem(double y, double ydot, double ta, double 
     return "ta must lie in [-" + short_number(kMaxStartTime) + ", " + short_number(kMaxStartTime) +
            "] s (got " + short_number(ta) + ")";
   return {};
+}
+
+/// Why `threads` is not a worker count in [0, kMaxThreads] ("" if it is; 0: one per CPU).
+inline std::string threads_problem(long long threads) {
+  if (threads >= 0 && threads <= kMaxThreads) return {};
+  return "must be an integer in [0, " + std::to_string(kMaxThreads) + "] (got " +
+         std::to_string(threads) + ")";
 }
 
 }  // namespace hopper::ranges
