@@ -450,59 +450,59 @@ const std::string kAnalyzeHelp = " (see hopper analyze --help)";
 
 // Issue 34: configurations and run records.
 INSTANTIATE_TEST_SUITE_P(
-    Issue34, HostileInput,
+    ConfigsAndRecords, HostileInput,
     ::testing::Values(
         // 2: the nesting of a configuration is bounded before CLI11 parses it.
-        BadInput{"item02_config_nested_10000_deep",
+        BadInput{"config_nested_10000_deep",
                  {"--config", "{dir}/nested.toml", "simulate"},
                  2,
                  "[error] --config '{dir}/nested.toml' line 1: TOML table nested 10000 levels "
                  "deep (at most 16) (see hopper simulate --help)"},
         // 3: another command's section is refused, not ignored.
-        BadInput{"item03_config_other_command",
+        BadInput{"config_section_of_another_command",
                  {"--config", "{dir}/other_section.toml", "analyze"},
                  2,
                  "[error] --config '{dir}/other_section.toml' line 1: section [simulate] is not "
                  "for hopper analyze (its options would be ignored)" +
                      kAnalyzeHelp},
         // 4: only regular files are read.
-        BadInput{"item04_config_dev_zero",
+        BadInput{"config_dev_zero",
                  {"--config", "/dev/zero", "analyze"},
                  2,
                  "[error] --config: '/dev/zero' is not a regular file (a configuration is a TOML "
                  "file, as --write-config prints)" +
                      kAnalyzeHelp},
         BadInput{
-            "item04_config_proc_self_mem",
+            "config_proc_self_mem",
             {"--config", "/proc/self/mem", "analyze"},
             2,
             "[error] --config: cannot read '/proc/self/mem': Input/output error" + kAnalyzeHelp},
-        BadInput{"item04_config_folder",
+        BadInput{"config_a_folder",
                  {"--config", "{dir}/bad_baselines", "analyze"},
                  2,
                  "[error] --config: '{dir}/bad_baselines' is not a regular file (a configuration "
                  "is a TOML file, as --write-config prints)" +
                      kAnalyzeHelp},
         // 13: a key that is no option: TOML, the line and the key.
-        BadInput{"item13_config_unknown_key",
+        BadInput{"config_key_that_is_no_option",
                  {"--config", "{dir}/unknown_key.toml", "analyze"},
                  2,
                  "[error] --config '{dir}/unknown_key.toml' line 4: TOML key 'no-such-option' in "
                  "[analyze] is not an option of hopper analyze" +
                      kAnalyzeHelp},
         // 17: an option the chosen LIM method does not read is refused.
-        BadInput{"item17_lim_dynin_resolution",
+        BadInput{"lim_dynin_given_resolution",
                  {"lim", "--method", "dynin", "--resolution", "1e-5"},
                  2,
                  "[error] --resolution: not read by --method dynin (it is an option of --method "
                  "verified)"},
-        BadInput{"item17_lim_verified_iterations",
+        BadInput{"lim_verified_given_iterations",
                  {"lim", "--method", "verified", "--iterations", "100"},
                  2,
                  "[error] --iterations: not read by --method verified (it is an option of "
                  "--method dynin)"},
         // 15: an empty record folder name is refused, not a run without a record.
-        BadInput{"item15_run_dir_empty",
+        BadInput{"run_dir_empty_name",
                  {"--run-dir", "", "analyze"},
                  2,
                  "[error] --run-dir: must name a folder" + kAnalyzeHelp}),
@@ -1063,8 +1063,13 @@ void expect_one_line(const Finished& r, int code, const std::string& line) {
   EXPECT_EQ(lines[0], line);
 }
 
+/// Fixtures naming what the tests below exercise (all a fresh folder, as Scratch).
+class RunRecord : public Scratch {};
+class ConfigFile : public Scratch {};
+class Stdout : public Scratch {};
+
 // 1: a record goes into a new or empty folder; nothing is written through a link in it.
-TEST_F(Scratch, Item01RunDirWithALinkInsideIsRefusedAndTheLinkedFileKept) {
+TEST_F(RunRecord, RefusesAFolderWithALinkInsideAndKeepsTheLinkedFile) {
   std::ofstream(dir_ + "/v.txt") << "precious\n";
   for (const char* name : {"stdout.txt", "config.toml", "stderr.txt"}) {
     fs::create_directories(dir_ + "/d");
@@ -1094,7 +1099,7 @@ TEST_F(Scratch, Item01RunDirWithALinkInsideIsRefusedAndTheLinkedFileKept) {
 }
 
 // 7: of runs started at once with the same new folder, exactly one records into it.
-TEST_F(Scratch, Item07TwoRunsIntoOneNewRunDirOneIsRefused) {
+TEST_F(RunRecord, OfTwoRunsIntoOneNewFolderOneIsRefused) {
   for (int attempt = 0; attempt < 5; ++attempt) {
     const std::string dir = "r" + std::to_string(attempt);
     CliChild a(with_run_dir(dir, {"analyze"}), dir_);
@@ -1113,7 +1118,7 @@ TEST_F(Scratch, Item07TwoRunsIntoOneNewRunDirOneIsRefused) {
 }
 
 // 14: the replay line is one shell command, whatever the folder's name.
-TEST_F(Scratch, Item14ReplayLineIsShellQuoted) {
+TEST_F(RunRecord, ReplayLineIsShellQuoted) {
   const Finished r = run_cli(with_run_dir("my run's dir", {"analyze"}), dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto command = nlohmann::json::parse(read_file(dir_ + "/my run's dir/command.json"));
@@ -1137,7 +1142,7 @@ std::function<void()> stdout_to(const char* device) {
 }
 
 // 16: a record that cannot start leaves no half record behind.
-TEST_F(Scratch, Item16ARecordThatCannotStartLeavesNothing) {
+TEST_F(RunRecord, ThatCannotStartLeavesNothing) {
   // 200 bytes: config.toml (~400) does not fit, the error line on stderr (a file) does.
   CliChild child(with_run_dir("r", kShortSimulate), dir_, file_size_limit(200));
   const Finished r = child.finish(60);
@@ -1147,7 +1152,7 @@ TEST_F(Scratch, Item16ARecordThatCannotStartLeavesNothing) {
 }
 
 // 6: a record whose stdout copy cannot be written is a failed run.
-TEST_F(Scratch, Item06ARecordOnAFullDiskExitsOne) {
+TEST_F(RunRecord, OnAFullDiskExitsOne) {
   // The trajectory on stdout (~100 KB) does not fit; config.toml and command.json do.
   const std::vector<std::string> args = {"-q", "simulate", "--hops", "3"};
   CliChild child(with_run_dir("r", args), dir_, [] {
@@ -1176,7 +1181,7 @@ void expect_stdout_failure(const Finished& r) {
 }
 
 // 5: stdout that cannot be written is exit 1 with one line.
-TEST_F(Scratch, Item05StdoutOnAFullDeviceExitsOne) {
+TEST_F(Stdout, OnAFullDeviceExitsOneWithOneLine) {
   const std::vector<std::string> quiet_simulate = {"-q", "simulate", "--hops", "3", "--apex-only"};
   for (const auto& args : std::vector<std::vector<std::string>>{quiet_simulate,
                                                                 {"-q", "simulate", "--hops", "3"},
@@ -1196,7 +1201,7 @@ TEST_F(Scratch, Item05StdoutOnAFullDeviceExitsOne) {
 }
 
 // 4: a FIFO is refused at once (reading it would block), a file over 1 MB before parsing.
-TEST_F(Scratch, Item04ConfigFromAFifoOrTooLargeIsRefused) {
+TEST_F(ConfigFile, RefusesAFifoAndAFileOverOneMegabyte) {
   ASSERT_EQ(mkfifo((dir_ + "/fifo.toml").c_str(), 0644), 0);
   CliChild child({"--config", "fifo.toml", "analyze"}, dir_);
   expect_one_line(child.finish(20), 2,
@@ -1209,7 +1214,7 @@ TEST_F(Scratch, Item04ConfigFromAFifoOrTooLargeIsRefused) {
 }
 
 // 13: a byte-order mark changes nothing.
-TEST_F(Scratch, Item13ConfigWithAByteOrderMarkReadsLikeWithout) {
+TEST_F(ConfigFile, WithAByteOrderMarkReadsLikeWithout) {
   const std::string text = "[analyze]\nfl=\"hill\"\nparam=\"m=82\"\n";
   std::ofstream(dir_ + "/plain.toml") << text;
   std::ofstream(dir_ + "/bom.toml") << "\xEF\xBB\xBF" << text;
@@ -1232,7 +1237,7 @@ namespace {
 // Issue 34, items 9 and 10: figures with a gnuplot that hangs or fails (a script of that name
 // first on PATH), items 8 and 17: the LIM methods' options.
 
-class FakeGnuplot : public Scratch {
+class Figures : public Scratch {
  protected:
   void SetUp() override {
     Scratch::SetUp();
@@ -1270,7 +1275,7 @@ std::vector<std::string> figures_with(std::vector<std::string> extra) {
 }
 
 // 10: a gnuplot that fails on every figure is a failed run, and the manifest says so.
-TEST_F(FakeGnuplot, Item10AFailingGnuplotExitsOneAndTheManifestListsTheFigures) {
+TEST_F(Figures, ExitsOneWhenGnuplotFailsAndTheManifestListsTheFigures) {
   install("echo 'gnuplot: broken' >&2\nexit 1");
   const Finished r = run_cli(kOwnFigures, dir_);
   EXPECT_EQ(r.exit_code, 1) << r.err;
@@ -1285,7 +1290,7 @@ TEST_F(FakeGnuplot, Item10AFailingGnuplotExitsOneAndTheManifestListsTheFigures) 
 }
 
 // 9: a hung gnuplot is ended after --gnuplot-timeout, each figure a failure.
-TEST_F(FakeGnuplot, Item09AHungGnuplotIsEndedAfterItsTimeout) {
+TEST_F(Figures, EndsAHungGnuplotAfterItsTimeout) {
   install("exec sleep 60");
   const auto t0 = std::chrono::steady_clock::now();
   const Finished r = run_cli(figures_with({"--gnuplot-timeout", "0.2"}), dir_);
@@ -1299,7 +1304,7 @@ TEST_F(FakeGnuplot, Item09AHungGnuplotIsEndedAfterItsTimeout) {
 }
 
 // 9: SIGTERM ends the run and its gnuplot.
-TEST_F(FakeGnuplot, Item09SigtermEndsFiguresAndItsGnuplot) {
+TEST_F(Figures, SigtermEndsTheRunAndItsGnuplot) {
   install("exec sleep 60");
   CliChild child(kOwnFigures, dir_);
   ASSERT_TRUE(child.wait_until([&] { return !pids().empty(); }, 30)) << child.finish().err;
@@ -1315,7 +1320,7 @@ TEST_F(FakeGnuplot, Item09SigtermEndsFiguresAndItsGnuplot) {
 
 // 17: a recorded verified LIM replays from its configuration (every option is set there, the
 // other method's at their defaults).
-TEST_F(Scratch, Item17ARecordedVerifiedLimReplays) {
+TEST_F(RunRecord, OfAVerifiedLimReplays) {
   const Finished first =
       run_cli({"--run-dir", "r", "lim", "--method", "verified", "--resolution", "1e-3"}, dir_);
   ASSERT_EQ(first.exit_code, 0) << first.err;
