@@ -54,7 +54,10 @@ void SystemOptions::add_to(CLI::App& app) {
                ->capture_default_str();
   app.add_option("--param", params,
                  "override a Table 1 parameter, name=value (l0 m g Fmax lopt w vmax K N k mu); "
-                 "repeatable. w has no effect: c is fixed by f_l(l0) = 0.8, which cancels w")
+                 "repeatable. Ranges: l0 [0.01, 100] m, m [0.001, 1e4] kg, g [0.1, 100] m/s^2, "
+                 "Fmax [1, 1e6] N, lopt [0.01, 100] m (not l0), w [0.01, 10], vmax [-100, "
+                 "-0.01] m/s, K and N [0.01, 100], k [0.001, 1000] 1/m, mu [0, 100] s/m. w has "
+                 "no effect: c is fixed by f_l(l0) = 0.8, which cancels w")
       ->take_all();
   app.add_option("--params", config,
                  "JSON file of Table 1 parameter overrides {\"Fmax\": 2000, ...} (any option: "

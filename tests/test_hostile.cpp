@@ -508,6 +508,25 @@ INSTANTIATE_TEST_SUITE_P(
                  "[error] --run-dir: must name a folder" + kAnalyzeHelp}),
     [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
 
+// Table 1 parameters outside their physical ranges are refused before any work (the
+// dynamics would overflow and the run fail as if the muscle were too weak).
+INSTANTIATE_TEST_SUITE_P(
+    TableOneParameters, HostileInput,
+    ::testing::Values(BadInput{"symmetric_mass_1e_minus_300",
+                               {"symmetric", "--param", "m=1e-300", "--out", "o.json"},
+                               2,
+                               "[error] parameter m must lie in [0.001, 10000] kg (got 1e-300)"},
+                      BadInput{"symmetric_Fmax_1e308",
+                               {"symmetric", "--param", "Fmax=1e308", "--out", "o.json"},
+                               2,
+                               "[error] parameter Fmax must lie in [1, 1e+06] N (got 1e+308)"},
+                      BadInput{
+                          "simulate_lopt_outside_its_range",
+                          {"simulate", "--param", "lopt=1000", "--hops", "3", "--out", "o.csv"},
+                          2,
+                          "[error] parameter lopt must lie in [0.01, 100] m (got 1000)"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
+
 // Issue 18: hostile input on sweep, merge, resume, continue and ga.
 INSTANTIATE_TEST_SUITE_P(
     Issue18, HostileInput,
@@ -1061,6 +1080,18 @@ void expect_one_line(const Finished& r, int code, const std::string& line) {
   const auto lines = lines_of(r.err);
   ASSERT_EQ(lines.size(), 1u) << r.err;
   EXPECT_EQ(lines[0], line);
+}
+
+class TableOneParameters : public Scratch {};
+
+// The ends of the parameter ranges are still run.
+TEST_F(TableOneParameters, AtTheEndsOfTheirRangesStillRun) {
+  for (const char* assignment : {"Fmax=1e6", "m=1e-3", "g=0.1"}) {
+    const Finished r = run_cli({"-q", "symmetric", "--param", assignment, "--out", "o.json"}, dir_);
+    EXPECT_EQ(r.exit_code, 0) << assignment << ": " << r.err;
+    EXPECT_TRUE(fs::exists(dir_ + "/o.json")) << assignment;
+    fs::remove(dir_ + "/o.json");
+  }
 }
 
 /// Fixtures naming what the tests below exercise (all a fresh folder, as Scratch).

@@ -32,6 +32,8 @@ def test_unknown_relations_and_parameters_say_what_the_cli_says():
                          (dict(m=-1), ["--param", "m=-1"]),
                          (dict(m=0), ["--param", "m=0"]),
                          (dict(vmax=3.5), ["--param", "vmax=3.5"]),
+                         (dict(m=1e-300), ["--param", "m=1e-300"]),
+                         (dict(Fmax=1e308), ["--param", "Fmax=1e308"]),
                          (dict(Fmax=math.nan), ["--param", "Fmax=nan"])]:
         with pytest.raises(ValueError) as e:
             hopper.System(**kwargs)

@@ -69,6 +69,31 @@ void Parameters::validate() const {
     throw InputError(
         "parameter lopt must differ from l0 (the Hill f_l curvature "
         "is fixed by f_l(l0) = 0.8)");
+  // Physical ranges (docs/robustness.md, "Table 1 parameters"): outside them the dynamics
+  // overflow or underflow (m = 1e-300, Fmax = 1e308) and a run would fail for a reason that
+  // is not the model's.
+  struct Range {
+    const char* name;
+    double value, lo, hi;
+    const char* unit;
+  };
+  const Range ranges[] = {{"l0", l0, 0.01, 100, " m"},    {"m", m, 1e-3, 1e4, " kg"},
+                          {"g", g, 0.1, 100, " m/s^2"},   {"Fmax", Fmax, 1, 1e6, " N"},
+                          {"w", w, 0.01, 10, ""},         {"vmax", vmax, -100, -0.01, " m/s"},
+                          {"K", K, 0.01, 100, ""},        {"N", N, 0.01, 100, ""},
+                          {"k", k, 1e-3, 1e3, " 1/m"},    {"mu", mu, 0, 100, " s/m"},
+                          {"lopt", lopt, 0.01, 100, " m"}};
+  for (const Range& r : ranges) {
+    if (r.value >= r.lo && r.value <= r.hi) continue;
+    std::ostringstream os;
+    os << "parameter " << r.name << " must lie in [" << r.lo << ", " << r.hi << "]" << r.unit;
+    os << " (got " << r.value << ")";
+    throw InputError(os.str());
+  }
+  if (!std::isfinite(hill_curvature()))
+    throw InputError(
+        "parameter lopt is too close to l0 (the Hill f_l curvature fixed by f_l(l0) = 0.8 is "
+        "not a finite number)");
 }
 
 void Parameters::set(const std::string& name, double value) {
