@@ -70,6 +70,8 @@ int run_compare_command(CompareArgs& args) {
   Progress bar("compare", static_cast<std::size_t>(plan.controllers), !global_flags().quiet);
   plan.options.progress = [&bar](const std::string& label) { bar.step(label); };
   const Comparison result = run_comparison(plan.options);
+  if (!result.interrupted.empty())
+    throw Interrupted("compare interrupted while " + result.interrupted);
   const std::vector<std::string>& keys = plan.keys;
   for (const auto& e : result.entries) {
     if (e.score.termination == Termination::interrupted)

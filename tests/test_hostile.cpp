@@ -20,6 +20,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_child.hpp"
@@ -845,6 +846,40 @@ TEST_F(Scratch, Row08TwoComparesInOneFolder) {
             (std::set<std::string>{"table2.csv", "table2.json", "table2.md"}));
   EXPECT_TRUE(nlohmann::json::parse(read_file(dir_ + "/out/table2.json")).contains("controllers"));
   EXPECT_NE(read_file(dir_ + "/out/table2.md").find("Produced by hopper"), std::string::npos);
+}
+
+// compare --regenerate stops the GA of a missing baseline at its next generation on SIGINT:
+// exit 130 at once, no baseline file, the previous table2 files kept.
+class CompareRegenerate : public Scratch {};
+
+TEST_F(CompareRegenerate, StopsItsGaOnSigintAndWritesNoBaseline) {
+  fs::create_directories(dir_ + "/act");
+  fs::create_directories(dir_ + "/out");
+  std::ofstream(dir_ + "/out/table2.md") << "old\n";
+  CliChild child({"compare", "--systems", "constant-linear", "--regenerate", "--activations-dir",
+                  "act", "--no-lim", "--out-dir", "out"},
+                 dir_);
+  ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("regenerating it"); }, 30))
+      << child.finish().err;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside the generations
+  child.send(SIGINT);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Finished r = child.finish(30);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  const auto lines = lines_of(r.err);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back(),
+            "[error] compare interrupted while regenerating the asymmetric baseline of "
+            "constant-linear (SIGINT); unfinished outputs were not written")
+      << r.err;
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                          [](const std::string& l) { return l.rfind("[error]", 0) == 0; }),
+            1)
+      << r.err;
+  EXPECT_TRUE(fs::is_empty(dir_ + "/act"));
+  EXPECT_EQ(listing(dir_ + "/out"), std::set<std::string>{"table2.md"});
+  EXPECT_EQ(read_file(dir_ + "/out/table2.md"), "old\n");
 }
 
 // 18: compare stopped while scoring leaves the previous table2 files untouched and no

@@ -331,6 +331,8 @@ py::dict compare(const py::object& systems, const py::object& controllers,
   ComparePlan plan = plan_comparison(req);  // bad input raised before the GIL is released
   Comparison result;
   run_released(state, [&] { result = run_comparison(plan.options); });
+  if (!result.interrupted.empty())
+    throw ComputationError("compare interrupted while " + result.interrupted);
   for (const auto& e : result.entries)
     if (e.score.termination == Termination::interrupted)
       throw ComputationError("compare interrupted while scoring " + e.controller + " " + e.system);

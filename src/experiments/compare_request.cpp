@@ -77,6 +77,7 @@ ComparePlan plan_comparison(const CompareRequest& r) {
                                            short_number(kLimMaxIterations) + "] (0: Table 3)");
   if (r.lim_iterations > 0) o.scoring.lim.iterations = r.lim_iterations;
   o.scoring.lim.interrupt = r.interrupt;
+  o.interrupt = r.interrupt;
   o.scoring.lim.seed = r.seed;
   if (const std::string why = ranges::threads_problem(r.threads); !why.empty())
     throw InputError("threads", why);

@@ -10,6 +10,7 @@
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
+#include "hopper/common/termination.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/reports.hpp"
 
@@ -93,8 +94,23 @@ Comparison run_comparison(const ComparisonOptions& options) {
     if (options.asymmetric) {
       const std::string path = baseline_path(options.activations_dir, paper.fl, paper.fv);
       const bool missing = !std::filesystem::exists(path);
-      if (missing && options.regenerate_missing && options.note) {
-        options.note(path + " missing: regenerating it as `hopper baselines` does (minutes)");
+      if (missing && options.regenerate_missing) {
+        // As baseline_controller regenerates it, but stopped by the interrupt at the next
+        // generation (no file written: regenerate_baseline saves only a finished search).
+        if (options.note)
+          options.note(path + " missing: regenerating it as `hopper baselines` does (minutes)");
+        GeneticSearchOptions ga =
+            baseline_search(BaselineKind::asym, paper, GeneticSearchOptions{});
+        ga.interrupt = options.interrupt;
+        const BaselineOutcome b =
+            regenerate_baseline(system, ga, path, "hopper baselines", BaselineKind::asym);
+        if (b.result.termination == Termination::interrupted) {
+          out.interrupted = "regenerating the asymmetric baseline of " + name;
+          return out;
+        }
+        if (b.path.empty())
+          throw ComputationError("GA for " + b.name +
+                                 " found no stable orbit: " + b.result.message);
       }
       out.entries.push_back({name,
                              "asymmetric",

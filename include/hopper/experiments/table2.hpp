@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hopper/common/interrupt.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/data_dirs.hpp"
@@ -32,6 +33,8 @@ struct ComparisonOptions {
   /// A missing asym_ file: false = InputError (how to create it); true = regenerated as
   /// `hopper baselines` does (its seed and budget), written to activations_dir first.
   bool regenerate_missing = false;
+  /// Stops a regenerating GA at its next generation (nothing written, Comparison::interrupted).
+  Interrupt interrupt;
   int threads = 0;  ///< 0: one per core; results do not depend on it
   static constexpr const char* kDefaultRankBy = "P_H";
   std::string rank_by = kDefaultRankBy;
@@ -64,6 +67,8 @@ struct Comparison {
   std::string rank_by;
   bool ascending = false;
   bool rank_across = false;
+  /// Non-empty: stopped on request while doing this (a baseline's GA); entries incomplete.
+  std::string interrupted;
 };
 
 /// Measure keys a comparison can show and rank by (Table 2 order).
