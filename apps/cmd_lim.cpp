@@ -28,6 +28,7 @@ struct LimArgs {
   std::string method = to_string(LimRequest{}.method);
   double resolution = LimRequest{}.resolution;
   int min_depth = LimRequest{}.min_depth;
+  long max_samples = LimRequest{}.max_samples;
   bool wide_lanes = false;
   CLI::Option* iterations_opt = nullptr;
 };
@@ -106,6 +107,7 @@ void check_method_options(const LimArgs& args, LimMethod method) {
   const std::pair<const char*, bool> unread[] = {
       {"--resolution", !verified && args.resolution != defaults.resolution},
       {"--min-depth", !verified && args.min_depth != defaults.min_depth},
+      {"--max-samples", !verified && args.max_samples != defaults.max_samples},
       {"--iterations", verified && args.iterations_opt->count() > 0},
       {"--cells", verified && args.cells != defaults.cells},
       {"--scheme", verified && args.scheme != defaults.scheme},
@@ -127,6 +129,7 @@ int run_lim(const LimArgs& args) {
   request.scheme = args.scheme;
   request.resolution = args.resolution;
   request.min_depth = args.min_depth;
+  request.max_samples = args.max_samples;
   request.history = !args.history.empty();
   request.wide_lanes = args.wide_lanes;
   check_output_option("--history", args.history);
@@ -189,6 +192,11 @@ const CommandRegistrar register_lim(
                      "their samples' hull (fewer: faster, coarser hulls)")
           ->capture_default_str()
           ->check(CLI::Range(0, 12));
+      sub.add_option("--max-samples", args->max_samples,
+                     "verified: first-hop samples at most (~48 bytes each); when spent, the "
+                     "radius certified so far is printed as a lower bound and the run exits 1")
+          ->capture_default_str()
+          ->check(integer_in(100, kVerifiedLimMaxSamples));
       add_wide_lanes_flag(sub, args->wide_lanes);
       return [args] { return run_lim(*args); };
     });

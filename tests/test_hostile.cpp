@@ -502,6 +502,17 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --iterations: not read by --method verified (it is an option of "
                  "--method dynin)"},
+        BadInput{"lim_dynin_given_max_samples",
+                 {"lim", "--max-samples", "1000"},
+                 2,
+                 "[error] --max-samples: not read by --method dynin (it is an option of "
+                 "--method verified)"},
+        // 8: a spent sample budget prints the bound on stdout, then exactly one [error] line.
+        BadInput{"lim_verified_sample_budget_spent",
+                 {"lim", "--method", "verified", "--dim", "3", "--max-samples", "1000"},
+                 1,
+                 "[error] verified LIM3: sample budget of 1000 first hops exhausted; the value is "
+                 "the radius certified so far"},
         // 15: an empty record folder name is refused, not a run without a record.
         BadInput{"run_dir_empty_name",
                  {"--run-dir", "", "analyze"},

@@ -33,6 +33,7 @@ VerifiedLimOptions LimRequest::verified_options() const {
   opt.lim.dimension = dimension;
   opt.resolution = {resolution, resolution, resolution};
   opt.min_depth = min_depth;
+  opt.max_samples = max_samples;
   opt.lim.simulation.wide_lanes = wide_lanes;
   opt.validate();
   return opt;

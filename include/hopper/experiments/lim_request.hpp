@@ -29,13 +29,15 @@ struct LimRequest {
   std::string scheme = "bisection";                        ///< dynin: "bisection" | "random"
   double resolution = VerifiedLimOptions{}.resolution[0];  ///< verified: finest box side
   int min_depth = VerifiedLimOptions{}.min_depth;          ///< verified
+  long max_samples = VerifiedLimOptions{}.max_samples;     ///< verified: first-hop samples
   bool history = false;     ///< the caller keeps the per-trajectory history (dynin only)
   bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
 
   /// The DynIn options (dimension, cells, iterations, seed, scheme), checked: InputError
   /// naming the field ("scheme", ...) for a bad one.
   LimOptions dynin_options() const;
-  /// The verified options (dimension, resolution on every axis, min_depth), checked.
+  /// The verified options (dimension, resolution on every axis, min_depth, max_samples),
+  /// checked.
   VerifiedLimOptions verified_options() const;
   /// Every check of the method's options, before the (slower) controller design.
   void check() const;
