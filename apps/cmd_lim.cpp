@@ -28,6 +28,7 @@ struct LimArgs {
   std::string method = to_string(LimRequest{}.method);
   double resolution = LimRequest{}.resolution;
   int min_depth = LimRequest{}.min_depth;
+  long max_samples = LimRequest{}.max_samples;
   long falsify = 0;
   bool wide_lanes = false;
   CLI::Option* iterations_opt = nullptr;
@@ -38,12 +39,18 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
   const VerifiedLimResult& r = run.verified;
   if (r.termination == Termination::interrupted) throw_if_interrupted(r);
   if (r.termination == Termination::failure) throw ComputationError(r.message);
-  if (!r.ok()) spdlog::warn("{}", r.message);
+  // A spent sample budget still prints what was certified (a lower bound), then fails with
+  // its reason as the one error line.
+  const auto finished = [&r] {
+    if (r.ok()) return 0;
+    std::fflush(stdout);  // the result before the line that says why it is a bound
+    throw ComputationError(r.message);
+  };
   const std::string key = run.key();
   if (global_flags().json) {
     print_json(run.report);
     if (run.counterexample) throw ComputationError(*run.counterexample);
-    return r.ok() ? 0 : 1;
+    return finished();
   }
   const FixedPoint& fp = run.orbit;
   std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
@@ -76,7 +83,7 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
     std::printf("  falsifier: %ld starts inside the ball, %ld do not converge\n",
                 run.falsification.tried, run.falsification.failed);
   if (run.counterexample) throw ComputationError(*run.counterexample);
-  return r.ok() ? 0 : 1;
+  return finished();
 }
 
 int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& history) {
@@ -107,9 +114,29 @@ int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& h
   return 0;
 }
 
+/// Refuses an option the chosen method does not read, unless it keeps its default (a
+/// replayed configuration sets every option).
+void check_method_options(const LimArgs& args, LimMethod method) {
+  const LimArgs defaults;
+  const bool verified = method == LimMethod::verified;
+  const std::pair<const char*, bool> unread[] = {
+      {"--resolution", !verified && args.resolution != defaults.resolution},
+      {"--min-depth", !verified && args.min_depth != defaults.min_depth},
+      {"--max-samples", !verified && args.max_samples != defaults.max_samples},
+      {"--iterations", verified && args.iterations_opt->count() > 0},
+      {"--cells", verified && args.cells != defaults.cells},
+      {"--scheme", verified && args.scheme != defaults.scheme},
+      {"--seed", verified && args.seed != defaults.seed}};
+  for (const auto& [flag, given] : unread)
+    if (given)
+      throw InputError(std::string(flag) + ": not read by --method " + to_string(method) +
+                       " (it is an option of --method " + (verified ? "dynin" : "verified") + ")");
+}
+
 int run_lim(const LimArgs& args) {
   LimRequest request;
   request.method = parse_lim_method(args.method);
+  check_method_options(args, request.method);
   request.dimension = args.dim;
   request.cells = args.cells;
   if (args.iterations_opt->count() > 0) request.iterations = args.iterations;
@@ -117,6 +144,7 @@ int run_lim(const LimArgs& args) {
   request.scheme = args.scheme;
   request.resolution = args.resolution;
   request.min_depth = args.min_depth;
+  request.max_samples = args.max_samples;
   request.history = !args.history.empty();
   request.wide_lanes = args.wide_lanes;
   request.falsify = args.falsify;
@@ -180,6 +208,11 @@ const CommandRegistrar register_lim(
                      "their samples' hull (fewer: faster, coarser hulls)")
           ->capture_default_str()
           ->check(CLI::Range(0, 12));
+      sub.add_option("--max-samples", args->max_samples,
+                     "verified: first-hop samples at most (~48 bytes each); when spent, the "
+                     "radius certified so far is printed as a lower bound and the run exits 1")
+          ->capture_default_str()
+          ->check(integer_in(100, kVerifiedLimMaxSamples));
       sub.add_option("--falsify", args->falsify,
                      "verified: try this many starts inside the verified ball, where a certifier "
                      "is weakest (witness direction, l0, activation breakpoints, random); one "
