@@ -557,7 +557,7 @@ def tabulated(t: Any, a: Any, interpolation: str = ..., extension: str = ...) ->
     [t[0], t[-1]]: "hold" | "periodic". Violations raise ValueError naming the point.
     """
 
-def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
+def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ..., falsify: int = ...) -> Dict[str, Any]:
     """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
     around the fixed point whose every start converges, no failing set wider than `resolution`
     missed, with a witness; as `hopper lim --method verified --json`.
@@ -570,9 +570,15 @@ def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: fl
                    samples' hull (fewer: faster, coarser hulls), in [0, 12]
       wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
                    rounding of the default's odeint bits; "lanes" in the result says which ran
+      falsify    : starts the falsifier tries inside the verified ball (0: none, else [10, 1e7]);
+                   one that does not converge raises ComputationError with the command that
+                   reproduces it
     
     Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
     R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
     y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
-    radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes).
+    radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes; beside the
+    strict radius: LIM<dim> (DynIn's), basin_stability {dynin_ball, table3_box: {fraction,
+    lower, upper (95 % Wilson), samples, converged, region, radius, seed}}, thinnest_failing_set
+    [m] and, with falsify, falsifier {tried, failed, radius, counterexamples}).
     """

@@ -66,8 +66,11 @@ bool TrajectoryClassifier::decided_after(const Hop& hop) {
   const double e = std::abs(y - c.y_star);
   if (e <= c.tolerance || e < c.neighbourhood) return decided(TrajectoryFate::converged);
   if (y > c.escape_height) return decided(TrajectoryFate::left_box);
-  // Another fixed point or 2-cycle of P, away from y*.
-  if (std::abs(y - prev1_) < 1e-10 || std::abs(y - prev2_) < 1e-10)
+  // Another fixed point or 2-cycle of P, away from y*: an apex repeated to 1e-10 m, or to
+  // 1e-3 of its height above l0 for micro-hops (which grow or shrink by ~1e-11 m a hop at
+  // l0 + 1e-10 m and are no cycle).
+  const double repeat = std::min(1e-10, 1e-3 * (y - l0_));
+  if (std::abs(y - prev1_) < repeat || std::abs(y - prev2_) < repeat)
     return decided(TrajectoryFate::other_attractor);
   if (y < l0_ + c.dying_hop_height && y < prev1_ && prev1_ < prev2_)
     return decided(TrajectoryFate::other_attractor);  // hops dying out at the touch-down limit

@@ -92,12 +92,16 @@ Falsification falsify_lim(const HopperModel& model, const Activation& activation
     if (d >= 2)
       for (double t : {-0.2, -0.1, -0.05, -0.02, -0.01, 0.01, 0.02, 0.05, 0.1, 0.2})
         tas.push_back(t);
+    // Below l0 from 1e-10 m: a rest start closer than that has its first apex within
+    // 1e-12 m of l0, where doubles (2.2e-16 m apart at 1 m) cannot carry a micro-hop's growth
+    // and the simulation stands still (the certifier extrapolates there: docs/lim.md).
     for (double e = 1e-12; e <= 1.01e-6; e *= 10)
       for (double sign : {1.0, -1.0})
         for (double ta : tas)
-          for (double v :
-               (d == 3 ? std::vector<double>{0.0, -1e-4, 1e-4} : std::vector<double>{0.0}))
-            add(LimPoint{l0 + sign * e, ta, v}, "l0");
+          if (sign > 0 || e >= 1e-10)
+            for (double v :
+                 (d == 3 ? std::vector<double>{0.0, -1e-4, 1e-4} : std::vector<double>{0.0}))
+              add(LimPoint{l0 + sign * e, ta, v}, "l0");
   }
   // Slivers of t_a at the activation's breakpoints: a start whose stance begins at a node.
   if (d >= 2) {

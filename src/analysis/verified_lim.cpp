@@ -141,14 +141,12 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
 /// box. A fall region passing between the samples shows in the margins beside it, which
 /// shrink towards its edge (|yddot| at the reversal of robust_hill-hill's slow passage past
 /// F = m g: 0.7 m/s^2 per ms of t_a, 0 at the edge; a pad of 0.05 of the spread missed it,
-/// 0.1 found it). A margin at least `safe` at every sample of the group passes as it is: its
-/// guard is far (the rate at least g / 2, where a creep needs F ~ m g; the lowest point at
-/// least l0 / 10 above the ground; half the stuck limit left), and judging its spread there
-/// only splits boxes whose margins vary for reasons of their own (a stance that begins at
-/// another activation level). A grazing take-off is a jump of the first apex, which the hull
-/// itself handles (hull_certified).
-bool fates_alike(const std::vector<const Sample*>& box,
-                 const std::array<double, kFateMargins>& safe) {
+/// 0.1 found it). Every margin is judged, however far from its guard it seems: a floor that
+/// passed rates above g / 2 unjudged let the 3-D radius of a later robust_hill-hill profile
+/// cross a fall region (LIM3 0.18664 > LIM2 0.18579, caught by the LIM3 <= LIM2 check).
+/// A grazing take-off is a jump of the first apex, which the hull itself handles
+/// (hull_certified).
+bool fates_alike(const std::vector<const Sample*>& box) {
   constexpr double kMarginSpreadPad = 0.25;
   const std::size_t centre = box.size() - 1;
   struct Stats {
@@ -191,7 +189,6 @@ bool fates_alike(const std::vector<const Sample*>& box,
       const double dev = st.with_centre && st.corners > 0
                              ? std::abs(box[centre]->margins[m] - st.corner_sum / st.corners)
                              : 0.0;
-      if (st.lo >= safe[m]) continue;  // far from its guard everywhere it was sampled
       if (!(st.lo - 2 * dev - kMarginSpreadPad * spread > 0)) return false;
     }
   }
@@ -333,8 +330,6 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
 
   std::unordered_map<std::uint64_t, Sample> samples;
   const double max_stance_time = lo.simulation.max_stance_time;
-  const std::array<double, kFateMargins> safe_margins{0.5 * model.params().g, 0.1 * l0,
-                                                      0.5 * max_stance_time};
   auto sample_of = [&](const Hop& hop) {
     Sample s;
     s.status = hop.status;
@@ -445,8 +440,8 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
           // the hull alone (the cost of resolving a slow passage by its margins grows with
           // the cube of the depth in 3-D: 22 s instead of 4 s on a_S Hill-Hill's LIM3).
           const bool margins_judged = b.depth < rg.max_depth - kMarginDepthSlack;
-          certified = (!margins_judged || fates_alike(box_samples, safe_margins)) &&
-                      hull_certified(sb, values, dev);
+          certified =
+              (!margins_judged || fates_alike(box_samples)) && hull_certified(sb, values, dev);
         }
       }
       if (certified) {
@@ -613,7 +608,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
 
 LimMeasures compute_lim_measures(const HopperModel& model, const Activation& activation,
                                  double y_star, const std::vector<int>& dimensions,
-                                 const LimOptions& base, bool verified) {
+                                 const LimOptions& base, bool verified, bool basin_stability) {
   LimMeasures out;
   auto note = [&](const std::string& key, const std::string& why) {
     out.message += (out.message.empty() ? "" : "; ") + key + ": " + why;
@@ -648,6 +643,7 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
     } else {
       note(vkey, v.message);
     }
+    if (!basin_stability) continue;
     // Beside the strict radius, the fraction of starts that converge (basin_stability.hpp).
     const BasinStabilities bs =
         measure_basin_stabilities(model, activation, y_star, lo, r.ok() ? r.lim : 0.0,

@@ -14,7 +14,9 @@ namespace hopper {
 
 namespace {
 
-bool is_lim_key(const std::string& k) { return k.rfind("LIM", 0) == 0; }
+/// A measure of the LIM family: LIM<d>, LIM<d>_verified, and the basin stability BS<d>[_box]
+/// measured beside them (`--no-lim` leaves them all out).
+bool is_lim_key(const std::string& k) { return k.rfind("LIM", 0) == 0 || k.rfind("BS", 0) == 0; }
 
 bool selected(const std::vector<std::string>& systems, const std::string& name) {
   return systems.empty() || std::find(systems.begin(), systems.end(), name) != systems.end();

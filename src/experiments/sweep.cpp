@@ -441,7 +441,8 @@ SweepPoint compute_sweep_point(const SweepOptions& o, std::size_t k) {
     lo_opt.seed = seed;
     lo_opt.progress = nullptr;
     // DynIn (the paper's procedure) and the verified LIM (docs/lim.md) of every dimension.
-    const LimMeasures lims = compute_lim_measures(*c.model, *c.activation, fp.y, o.lim, lo_opt);
+    const LimMeasures lims = compute_lim_measures(*c.model, *c.activation, fp.y, o.lim, lo_opt,
+                                                  /*verified=*/true, /*basin_stability=*/false);
     for (const auto& [key, v] : lims.values) fp.values[key] = v;
     if (!lims.message.empty()) p.message += (p.message.empty() ? "" : "; ") + lims.message;
   }

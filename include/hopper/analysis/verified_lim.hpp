@@ -89,9 +89,12 @@ struct LimMeasures {
   bool stopped_early = false;  ///< some DynIn dimension stopped at LimOptions::stop_below
   bool interrupted = false;
 };
-/// `verified` false: DynIn only (the search's screening).
+/// `verified` false: DynIn only (the search's screening). `basin_stability` (with
+/// `verified`): also BS<d> and BS<d>_box, 2 x 1000 trajectories per dimension (the measure
+/// tables; a sweep leaves them out).
 LimMeasures compute_lim_measures(const HopperModel& model, const Activation& activation,
                                  double y_star, const std::vector<int>& dimensions,
-                                 const LimOptions& base, bool verified = true);
+                                 const LimOptions& base, bool verified = true,
+                                 bool basin_stability = true);
 
 }  // namespace hopper
