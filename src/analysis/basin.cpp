@@ -276,6 +276,17 @@ PointsClassified classify_points(const HopperModel& model, const Activation& act
   return out;
 }
 
+BasinCriteria lim_criteria(double y_star, double neighbourhood, const LimOptions& lim,
+                           int max_hops) {
+  BasinCriteria crit;
+  crit.y_star = y_star;
+  crit.neighbourhood = neighbourhood;
+  crit.escape_height = lim.y_hi;
+  crit.max_hops = max_hops;
+  crit.simulation = lim.simulation;
+  return crit;
+}
+
 BasinCriteria basin_criteria(const BasinOptions& opt, double y_star) {
   BasinCriteria crit;
   crit.y_star = y_star;

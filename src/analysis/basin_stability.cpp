@@ -92,12 +92,7 @@ BasinStability compute_basin_stability(const HopperModel& model, const Activatio
     bp.ydot = p[2];
   }
 
-  BasinCriteria crit;
-  crit.y_star = y_star;
-  crit.neighbourhood = options.neighbourhood;
-  crit.escape_height = lo.y_hi;
-  crit.max_hops = options.max_hops;
-  crit.simulation = lo.simulation;
+  const BasinCriteria crit = lim_criteria(y_star, options.neighbourhood, lo, options.max_hops);
   const PointsClassified c =
       classify_points(model, activation, points, crit, options.threads, lo.interrupt);
   out.apex_returns = c.apex_returns;

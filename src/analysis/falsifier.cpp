@@ -130,12 +130,7 @@ Falsification falsify_lim(const HopperModel& model, const Activation& activation
   std::vector<BasinPoint> points(cands.size());
   for (std::size_t k = 0; k < cands.size(); ++k)
     points[k] = BasinPoint{cands[k].p[0], cands[k].p[1], cands[k].p[2]};
-  BasinCriteria crit;
-  crit.y_star = y_star;
-  crit.neighbourhood = options.neighbourhood;
-  crit.escape_height = lo.y_hi;
-  crit.max_hops = options.max_hops;
-  crit.simulation = lo.simulation;
+  const BasinCriteria crit = lim_criteria(y_star, options.neighbourhood, lo, options.max_hops);
   const PointsClassified c =
       classify_points(model, activation, points, crit, options.threads, lo.interrupt);
   out.apex_returns = c.apex_returns;

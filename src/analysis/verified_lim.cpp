@@ -137,17 +137,16 @@ bool hull_certified(const SectionBasin& sb, std::vector<double> values, double c
 /// once, with a rate of its own: margins of different groups are not one function). Within
 /// a group each fate margin must stay positive when it may stray from the group's hull as
 /// the first apex may (twice the centre's deviation from the corners' mean plus
-/// kMarginSpreadPad of the spread); a sample alone in its group, by the spread of the whole
-/// box. A fall region passing between the samples shows in the margins beside it, which
-/// shrink towards its edge (|yddot| at the reversal of robust_hill-hill's slow passage past
-/// F = m g: 0.7 m/s^2 per ms of t_a, 0 at the edge; a pad of 0.05 of the spread missed it,
-/// 0.1 found it). Every margin is judged, however far from its guard it seems: a floor that
+/// spread_pad of the spread: a quarter in 2-D, a tenth in 3-D); a sample alone in its group,
+/// by the spread of the whole box. A fall region passing between the samples shows in the margins
+/// beside it, which shrink towards its edge (|yddot| at the reversal of robust_hill-hill's slow
+/// passage past F = m g: 0.7 m/s^2 per ms of t_a, 0 at the edge; a pad of 0.05 of the spread missed
+/// it, 0.1 found it). Every margin is judged, however far from its guard it seems: a floor that
 /// passed rates above g / 2 unjudged let the 3-D radius of a later robust_hill-hill profile
 /// cross a fall region (LIM3 0.18664 > LIM2 0.18579, caught by the LIM3 <= LIM2 check).
 /// A grazing take-off is a jump of the first apex, which the hull itself handles
 /// (hull_certified).
-bool fates_alike(const std::vector<const Sample*>& box) {
-  constexpr double kMarginSpreadPad = 0.25;
+bool fates_alike(const std::vector<const Sample*>& box, double spread_pad) {
   const std::size_t centre = box.size() - 1;
   struct Stats {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo, corner_sum = 0;
@@ -189,7 +188,7 @@ bool fates_alike(const std::vector<const Sample*>& box) {
       const double dev = st.with_centre && st.corners > 0
                              ? std::abs(box[centre]->margins[m] - st.corner_sum / st.corners)
                              : 0.0;
-      if (!(st.lo - 2 * dev - kMarginSpreadPad * spread > 0)) return false;
+      if (!(st.lo - 2 * dev - spread_pad * spread > 0)) return false;
     }
   }
   return true;
@@ -321,15 +320,16 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   for (int i = 0; i < d; ++i)
     res.resolution[i] = (rg.hi[i] - rg.lo[i]) / std::ldexp(1.0, rg.max_depth);
 
-  BasinCriteria crit;
-  crit.y_star = y_star;
-  crit.neighbourhood = sb.contraction_radius;
-  crit.escape_height = lo.y_hi;
-  crit.max_hops = options.witness_hops;
-  crit.simulation = lo.simulation;
+  const BasinCriteria crit = lim_criteria(y_star, sb.contraction_radius, lo, options.witness_hops);
 
   std::unordered_map<std::uint64_t, Sample> samples;
   const double max_stance_time = lo.simulation.max_stance_time;
+  // How far a fate margin may stray from its samples' hull, as a share of their spread: a
+  // quarter (as the first apex) in 2-D; a tenth in 3-D, where the boxes a pad splits grow
+  // with the cube of the depth (robust_constant-linear's LIM3: budget of 4e6 samples spent
+  // at a quarter, 1.6e6 samples and 22 s at a tenth). A tenth still finds robust_hill-hill's
+  // fall region between samples, a twentieth does not (docs/lim.md).
+  const double margin_pad = d == 3 ? 0.1 : 0.25;
   auto sample_of = [&](const Hop& hop) {
     Sample s;
     s.status = hop.status;
@@ -440,8 +440,8 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
           // the hull alone (the cost of resolving a slow passage by its margins grows with
           // the cube of the depth in 3-D: 22 s instead of 4 s on a_S Hill-Hill's LIM3).
           const bool margins_judged = b.depth < rg.max_depth - kMarginDepthSlack;
-          certified =
-              (!margins_judged || fates_alike(box_samples)) && hull_certified(sb, values, dev);
+          certified = (!margins_judged || fates_alike(box_samples, margin_pad)) &&
+                      hull_certified(sb, values, dev);
         }
       }
       if (certified) {

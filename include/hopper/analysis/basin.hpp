@@ -133,6 +133,12 @@ struct BasinPoint {
   int hops = 0;
 };
 
+/// The classification of starts around a LIM's fixed point: converged within `neighbourhood`
+/// of y* on the section, escaped above the LIM box, undecided after `max_hops`, with the LIM's
+/// simulation settings (the verified LIM's witnesses, basin stability, the falsifier).
+BasinCriteria lim_criteria(double y_star, double neighbourhood, const LimOptions& lim,
+                           int max_hops);
+
 /// What classify_points did.
 struct PointsClassified {
   std::size_t classified = 0;  ///< points decided (fewer when interrupted)
