@@ -67,8 +67,8 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_TRUE(doc["provenance"].contains("version"));
   EXPECT_EQ(doc["options"]["seed"].get<int>(), 1);
 
-  // Files: the same content as stdout, a tidy CSV with 4 controllers x 15 measures (TV_a, a_max
-  // and the verified LIM1-3 added).
+  // Files: the same content as stdout, a tidy CSV with 4 controllers x 21 measures (TV_a, a_max,
+  // the verified LIM1-3 and the basin stabilities BS1-3, BS1-3_box added).
   for (const char* f : {"table2.md", "table2.csv", "table2.json"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
     EXPECT_FALSE(fs::exists(dir + "/" + f + ".tmp")) << f;
@@ -81,7 +81,7 @@ TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   EXPECT_EQ(header, "rank,system,controller,measure,value,paper,difference,limited_by_box");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 60);
+  EXPECT_EQ(rows, 84);
 
   // Symmetric values equal the core analysis, and the paper columns are Table 2's.
   for (const auto& c : doc["controllers"]) {

@@ -290,7 +290,8 @@ TEST(Ga, CliRejectsBadInputWithExitTwo) {
   EXPECT_EQ(run_cli("ga --out /nonexistent_dir_hopper/a.json"), 2);
   EXPECT_EQ(run_cli("ga --pareto /nonexistent_dir_hopper/a.csv"), 2);
   EXPECT_EQ(run_cli("ga --pareto x.csv --pareto-population 10"), 2);
-  EXPECT_EQ(run_cli("baselines --out-dir /nonexistent_dir_hopper"), 2);
+  // --out-dir creates a missing folder; one under a file cannot be (exit 2 before any search).
+  EXPECT_EQ(run_cli("baselines --out-dir /dev/null/hopper_folder"), 2);
   EXPECT_EQ(run_cli("baselines --nodes 1"), 2);
 }
 
