@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "hopper/analysis/lim_box.hpp"
 #include "hopper/analysis/lim_random.hpp"
 
 namespace hopper {
@@ -58,15 +59,8 @@ BasinStability compute_basin_stability(const HopperModel& model, const Activatio
   const LimOptions& lo = options.lim;
   const int d = lo.dimension;
   const double l0 = model.params().l0;
-  const std::array<double, 3> box_lo{lo.y_lo.value_or(d == 1 ? l0 : 0.0), lo.ta_lo, lo.ydot_lo};
-  const std::array<double, 3> box_hi{lo.y_hi, lo.ta_hi, lo.ydot_hi};
-  const std::array<double, 3> w{lo.weight_y, lo.weight_ta, lo.weight_ydot};
-  const LimPoint centre{y_star, 0.0, 0.0};
-  auto inside = [&](const LimPoint& p) {
-    for (int i = 0; i < d; ++i)
-      if (!(p[i] >= box_lo[i] && p[i] <= box_hi[i])) return false;
-    return true;
-  };
+  const LimBox box(lo, l0, y_star);
+  const LimPoint& centre = box.centre;
 
   // Uniform starts: in the box directly, in the ball as radius R u^(1/d) along a uniform
   // direction of the weighted sphere (the same transforms as DynIn's random starts), those
@@ -77,13 +71,13 @@ BasinStability compute_basin_stability(const HopperModel& model, const Activatio
     LimPoint p = centre;
     for (int tries = 0; tries < 1000; ++tries) {
       if (options.region == StabilityRegion::box) {
-        for (int i = 0; i < d; ++i) p[i] = box_lo[i] + (box_hi[i] - box_lo[i]) * rng.uniform();
+        for (int i = 0; i < d; ++i) p[i] = box.lo[i] + (box.hi[i] - box.lo[i]) * rng.uniform();
       } else {
-        const auto u = rng.on_sphere(d, w);
+        const auto u = rng.on_sphere(d, box.w);
         const double r = options.radius * std::pow(rng.uniform(), 1.0 / d);
         for (int i = 0; i < d; ++i) p[i] = centre[i] + r * u[i];
       }
-      if (inside(p)) break;
+      if (box.inside(p)) break;
       p = centre;
     }
     if (d == 1 && p[0] <= l0) p[0] = std::nextafter(l0, 2 * l0);  // the section excludes l0

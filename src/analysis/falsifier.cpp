@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "hopper/analysis/lim_box.hpp"
 #include "hopper/analysis/lim_random.hpp"
 
 namespace hopper {
@@ -39,19 +40,13 @@ Falsification falsify_lim(const HopperModel& model, const Activation& activation
   const LimOptions& lo = options.lim;
   const int d = lo.dimension;
   const double l0 = model.params().l0;
-  const std::array<double, 3> box_lo{lo.y_lo.value_or(d == 1 ? l0 : 0.0), lo.ta_lo, lo.ydot_lo};
-  const std::array<double, 3> box_hi{lo.y_hi, lo.ta_hi, lo.ydot_hi};
-  const std::array<double, 3> w{lo.weight_y, lo.weight_ta, lo.weight_ydot};
-  const LimPoint centre{y_star, 0.0, 0.0};
+  const LimBox box(lo, l0, y_star);
+  const std::array<double, 3>& w = box.w;
+  const LimPoint& centre = box.centre;
   const double R = options.radius * (1 - 1e-9);
-  auto distance = [&](const LimPoint& p) {
-    double s = 0;
-    for (int i = 0; i < d; ++i) s += w[i] * (p[i] - centre[i]) * (p[i] - centre[i]);
-    return std::sqrt(s);
-  };
+  auto distance = [&](const LimPoint& p) { return box.distance(p); };
   auto admissible = [&](const LimPoint& p) {
-    for (int i = 0; i < d; ++i)
-      if (!(p[i] >= box_lo[i] && p[i] <= box_hi[i])) return false;
+    if (!box.inside(p)) return false;
     if (d == 1 && !(p[0] > l0)) return false;  // the section excludes l0
     return distance(p) < R;
   };
