@@ -643,6 +643,10 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
     } else {
       note(vkey, v.message);
     }
+    if (v.termination == Termination::interrupted) {
+      out.interrupted = true;
+      break;
+    }
     if (!basin_stability) continue;
     // Beside the strict radius, the fraction of starts that converge (basin_stability.hpp).
     const BasinStabilities bs =
@@ -661,10 +665,6 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
       }
     }
     if (out.interrupted) break;
-    if (v.termination == Termination::interrupted) {
-      out.interrupted = true;
-      break;
-    }
   }
   return out;
 }

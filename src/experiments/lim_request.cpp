@@ -115,34 +115,36 @@ void add_falsification(LimRun& run, const Controller& c, const LimRequest& reque
   }
   run.falsification = falsify_lim(*c.model, *c.activation, run.orbit.y, fo);
   const Falsification& f = run.falsification;
+  // The command that replays a counterexample (simulate takes y, ydot, t_a).
+  auto replay = [](const Counterexample& x) {
+    char text[200];
+    std::snprintf(text, sizeof text, "simulate --start %.17g %.17g %.17g --hops 300", x.start[0],
+                  x.start[2], x.start[1]);
+    return std::string(text);
+  };
   nlohmann::json found = nlohmann::json::array();
   for (const Counterexample& x : f.counterexamples) {
-    char replay[200];
-    std::snprintf(replay, sizeof replay, "simulate --start %.17g %.17g %.17g --hops 300",
-                  x.start[0], x.start[2], x.start[1]);
     found.push_back({{"y", x.start[0]},
                      {"ta", x.start[1]},
                      {"ydot", x.start[2]},
                      {"distance", x.distance},
                      {"fate", to_string(x.fate)},
                      {"target", x.target},
-                     {"reproduce", std::string(replay)}});
+                     {"reproduce", replay(x)}});
   }
   run.report["falsifier"] = {{"tried", f.tried},    {"failed", f.failed},
                              {"radius", fo.radius}, {"counterexamples", found},
                              {"ok", f.ok()},        {"message", f.message}};
   if (f.ok() && !f.counterexamples.empty()) {
     const Counterexample& x = f.counterexamples.front();
-    char text[400];
+    char text[300];
     std::snprintf(text, sizeof text,
                   "falsifier: %ld of %ld starts inside the verified ball do not converge; the "
                   "nearest (%s), y %.17g m, t_a %.17g s, ydot %.17g m/s at %.6f < %.6f, %s: "
-                  "reproduce with `hopper simulate --start %.17g %.17g %.17g --hops 300` and "
-                  "the same controller, and please report it",
+                  "reproduce with `hopper ",
                   f.failed, f.tried, x.target.c_str(), x.start[0], x.start[1], x.start[2],
-                  x.distance, fo.radius, to_string(x.fate).c_str(), x.start[0], x.start[2],
-                  x.start[1]);
-    run.counterexample = std::string(text);
+                  x.distance, fo.radius, to_string(x.fate).c_str());
+    run.counterexample = text + replay(x) + "` and the same controller, and please report it";
   }
 }
 
