@@ -53,7 +53,8 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
     return finished();
   }
   const FixedPoint& fp = run.orbit;
-  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(), fp.y);
+  std::printf("%s for %s on %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(),
+              c.model->name().c_str(), fp.y);
   if (r.limited_by_box)
     std::printf("  %s  >= %.5f (the box: every start within it converges)\n", key.c_str(), r.lim);
   else

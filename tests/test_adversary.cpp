@@ -127,6 +127,39 @@ TEST(Falsifier, FindsNothingInsideTheCommittedVerifiedBalls) {
   EXPECT_GE(claims, 40);
 }
 
+TEST(Falsifier, EveryRobustProfileRecordsItsAdversaryAndItsBasinStability) {
+  // `hopper baselines --robust` records in each profile what the falsifier (its default
+  // budget) and the basin stability found on the strict LIM2 ball it maximised: no failing
+  // start, and a fraction with its interval. The recorded radius is this tree's value.
+  for (const char* sys : {"constant-hill", "constant-linear", "hill-hill", "hill-linear",
+                          "linear-hill", "linear-linear"}) {
+    const std::string path = kSource + "/results/activations/robust_" + sys + ".json";
+    std::ifstream in(path);
+    ASSERT_TRUE(in.good()) << path;
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    ASSERT_TRUE(doc["provenance"].contains("robustness")) << path;
+    const nlohmann::json& r = doc["provenance"]["robustness"];
+    const nlohmann::json& f = r.at("falsifier");
+    EXPECT_TRUE(f.at("ok").get<bool>()) << sys;
+    EXPECT_EQ(f.at("failed").get<long>(), 0) << sys;
+    EXPECT_GE(f.at("tried").get<long>(), 1000) << sys;
+    for (const char* key : {"BS2", "BS2_box"}) {
+      const nlohmann::json& b = r.at("basin_stability").at(key);
+      ASSERT_FALSE(b.is_null()) << sys << " " << key;
+      const double fraction = b.at("fraction").get<double>();
+      EXPECT_LE(b.at("lower").get<double>(), fraction) << sys << " " << key;
+      EXPECT_GE(b.at("upper").get<double>(), fraction) << sys << " " << key;
+      EXPECT_GT(fraction, 0.0) << sys << " " << key;
+    }
+    const Orbit o = load(path);
+    VerifiedLimOptions v;
+    v.lim.dimension = 2;
+    const VerifiedLimResult now = compute_verified_lim(*o.c.model, *o.c.activation, o.y_star, v);
+    ASSERT_TRUE(now.ok()) << sys << ": " << now.message;
+    EXPECT_NEAR(r.at("LIM2_verified").get<double>(), now.lim, 1e-9) << sys;
+  }
+}
+
 TEST(BasinStability, AgreesWithAPlainMonteCarloWithinItsInterval) {
   // The fraction of the Table 3 y-t_a box that converges, a_S Hill-Hill: the tool's estimate
   // (1000 starts, its own classification rules) against 10,000 other starts simulated plainly

@@ -199,16 +199,6 @@ std::string SectionBasin::brief() const {
 
 namespace {
 
-/// Recomputes run_end: for each certified piece, the top of its run of certified pieces.
-void update_runs(SectionBasin& b) {
-  b.run_end.assign(b.pieces.size(), 0.0);
-  for (std::size_t k = b.pieces.size(); k-- > 0;) {
-    if (!b.pieces[k].certified) continue;
-    const bool next = k + 1 < b.pieces.size() && b.pieces[k + 1].certified;
-    b.run_end[k] = next ? b.run_end[k + 1] : b.pieces[k].hi;
-  }
-}
-
 SectionPiece ok_piece(double lo, double hi, const ApexReturn& a, const ApexReturn& b, double pad,
                       double error = kApexHeightError) {
   SectionPiece p;
@@ -222,20 +212,6 @@ SectionPiece ok_piece(double lo, double hi, const ApexReturn& a, const ApexRetur
   return p;
 }
 
-/// Whether an uncertified piece is certified now. Either its image lies in certified pieces,
-/// or P moves every height of it the same way, by at least the widening (P - y keeps its sign
-/// between the ends' values less the widening: P is continuous on the piece), so that every
-/// orbit leaves the piece after finitely many returns, onto the certified stretch beyond it.
-bool certifiable(const SectionBasin& b, const SectionPiece& p) {
-  if (b.certified(p.image_lo, p.image_hi)) return true;
-  const double up = std::min(p.p_lo - p.lo, p.p_hi - p.hi) - p.widening;
-  const double down = std::min(p.lo - p.p_lo, p.hi - p.p_hi) - p.widening;
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  if (up > 0) return b.certified(std::nextafter(p.hi, inf), p.image_hi);
-  if (down > 0) return b.certified(p.image_lo, std::nextafter(p.lo, -inf));
-  return false;
-}
-
 SectionPiece failed_piece(double lo, double hi, HopStatus status) {
   SectionPiece p;
   p.lo = lo;
@@ -247,219 +223,406 @@ SectionPiece failed_piece(double lo, double hi, HopStatus status) {
 
 }  // namespace
 
-SectionBasin compute_section_basin(const HopperModel& model, const Activation& activation,
-                                   double y_star, const SectionBasinOptions& options) {
-  options.validate();
+/// The state of a section grown on demand: the grid of P (bottom heights, then the regular
+/// points l0 + k h computed so far), the pieces built from it and their certification.
+struct LazySectionBasin::Grid {
+  const HopperModel& model;
+  const Activation& activation;
+  SectionBasinOptions options;
   SectionBasin b;
+  ReturnMapScan scan;
+  std::vector<double> error;   ///< integration error of each grid point's P [m]
+  std::size_t bottom_end = 0;  ///< scan index of the first regular point l0 + h
+  int cells = 0;               ///< regular points of the whole section (the last is y_hi)
+  double h = 0;
+  std::size_t cells_built = 0;  ///< scan cells (k, k+1) turned into pieces
+  /// The optimistic certification (certify()): what may be certified, and its runs.
+  std::vector<char> maybe;
+  std::vector<double> maybe_run_end;
+  bool seeded = false;
+  double seed_lo = 0, seed_hi = 0;  ///< the contraction neighbourhood certified first [m]
+  bool witness_sought = false;
+  int lo_k = 0, hi_k = 0;  ///< the pieces at the ends of the certified interval around y*
+
+  Grid(const HopperModel& m, const Activation& a, const SectionBasinOptions& o)
+      : model(m), activation(a), options(o) {}
+
+  std::size_t last_index() const { return bottom_end + static_cast<std::size_t>(cells) - 1; }
+  bool complete() const { return scan.y0.size() == last_index() + 1; }
+  bool stopped() const { return !b.ok() && b.termination != Termination::failure; }
+
+  /// Computes P at the regular points up to index k (1-based, <= cells), in parallel.
+  void compute_points(int k) {
+    const std::size_t first = scan.y0.size();
+    for (int j = static_cast<int>(first - bottom_end) + 1; j <= k; ++j)
+      scan.y0.push_back(j == cells ? b.y_hi : b.l0 + h * j);
+    if (scan.y0.size() == first) return;
+    scan.returns.resize(scan.y0.size());
+    error.resize(scan.y0.size(), kApexHeightError);
+    constexpr std::size_t kChunk = 256;
+    const std::size_t n = scan.y0.size() - first, chunks = (n + kChunk - 1) / kChunk;
+    const SimulationOptions& sim = options.criteria.simulation;
+    parallel_for(chunks, options.threads, [&](std::size_t c) {
+      if (options.interrupt.requested()) return;
+      const std::size_t begin = first + c * kChunk, end = std::min(scan.y0.size(), begin + kChunk);
+      const std::vector<double> heights(scan.y0.begin() + begin, scan.y0.begin() + end);
+      const std::vector<ApexReturn> r = apex_returns(model, activation, heights, sim);
+      std::copy(r.begin(), r.end(), scan.returns.begin() + begin);
+    });
+    b.apex_returns += static_cast<long>(n);
+  }
+
+  /// The bottom heights l0 + 1e-12 ... below the first regular point, at the default and at
+  /// tighter tolerances (their error is the difference).
+  void compute_bottom() {
+    for (int j = 0; j < 40 * kBottomPerDecade; ++j) {  // bounded: 40 decades above 1e-12
+      const double eps = kBottomLowest * std::pow(10.0, static_cast<double>(j) / kBottomPerDecade);
+      if (eps >= 0.5 * h) break;
+      scan.y0.push_back(b.l0 + eps);
+    }
+    bottom_end = scan.y0.size();
+    const SimulationOptions& sim = options.criteria.simulation;
+    scan.returns = apex_returns(model, activation, scan.y0, sim);
+    SimulationOptions tight = sim;
+    tight.tolerances.abs_tol *= kBottomTightening;
+    tight.tolerances.rel_tol *= kBottomTightening;
+    const std::vector<ApexReturn> bottom_tight = apex_returns(model, activation, scan.y0, tight);
+    b.apex_returns += 2 * static_cast<long>(bottom_end);
+    error.assign(bottom_end, kApexHeightError);
+    for (std::size_t k = 0; k < bottom_end; ++k) {
+      const ApexReturn &d = scan.returns[k], &t = bottom_tight[k];
+      error[k] = same_structure(d, t) && d.ok
+                     ? std::max(kBottomErrorFloor, 2 * std::abs(d.next_apex - t.next_apex))
+                     : std::numeric_limits<double>::infinity();
+    }
+  }
+
+  /// Twice P's deviation from the chord of its neighbours at grid point k (|P''| h^2 on the
+  /// even grid), 0 at the section's ends.
+  double second_difference(std::size_t k) const {
+    if (k == 0 || k + 1 >= scan.y0.size()) return 0.0;
+    const auto &a = scan.returns[k - 1], &m = scan.returns[k], &c = scan.returns[k + 1];
+    if (!(a.ok && m.ok && c.ok)) return 0.0;
+    if (k > bottom_end) return std::abs(a.next_apex - 2 * m.next_apex + c.next_apex);
+    const double ya = scan.y0[k - 1], ym = scan.y0[k], yc = scan.y0[k + 1];
+    const double chord = a.next_apex + (c.next_apex - a.next_apex) * (ym - ya) / (yc - ya);
+    return 2 * std::abs(m.next_apex - chord);
+  }
+
+  void add_piece(const SectionPiece& p) { b.pieces.push_back(p); }
+
+  /// Pieces for every cell whose neighbours are known (a cell's suspicion and curvature read
+  /// the points on either side): split at jumps and failure edges.
+  void build_pieces() {
+    const SimulationOptions& sim = options.criteria.simulation;
+    if (b.pieces.empty()) {  // (l0, first height]: takes the image of the height above it
+      add_piece(scan.returns[0].ok
+                    ? ok_piece(b.l0, scan.y0[0], scan.returns[0], scan.returns[0], 0.0, error[0])
+                    : failed_piece(b.l0, scan.y0[0], scan.returns[0].status));
+    }
+    const std::size_t ready = complete() ? scan.y0.size() - 1 : scan.y0.size() - 2;
+    for (std::size_t k = cells_built; k < ready; ++k) {
+      const double lo = scan.y0[k], hi = scan.y0[k + 1];
+      const ApexReturn &ra = scan.returns[k], &rb = scan.returns[k + 1];
+      const double err = std::max(error[k], error[k + 1]);
+      if (suspect_cell(scan, k)) {
+        const Bracket br = bisect_cell(model, activation, lo, hi, ra, rb, sim, b.apex_returns);
+        if (const auto jump = jump_of(br)) {
+          b.jumps.push_back(*jump);
+          const double cut = br.a;  // the lower piece ends at the bracket's left end
+          if (ra.ok && br.ra.ok)
+            add_piece(
+                ok_piece(lo, cut, ra, br.ra, 0.25 * std::abs(br.ra.next_apex - ra.next_apex), err));
+          else
+            add_piece(failed_piece(lo, cut, ra.ok ? br.ra.status : ra.status));
+          // The bracket itself (<= 1e-12 m wide) holds the jump; its heights map to one side's
+          // limit or the other, so the hull of both limits is its image.
+          if (br.ra.ok && br.rb.ok)
+            add_piece(ok_piece(br.a, br.b, br.ra, br.rb, 0.0, err));
+          else
+            add_piece(failed_piece(br.a, br.b, br.ra.ok ? br.rb.status : br.ra.status));
+          if (rb.ok && br.rb.ok)
+            add_piece(ok_piece(br.b, hi, br.rb, rb, 0.25 * std::abs(rb.next_apex - br.rb.next_apex),
+                               err));
+          else
+            add_piece(failed_piece(br.b, hi, rb.ok ? br.rb.status : rb.status));
+          continue;
+        }
+      }
+      if (ra.ok && rb.ok)
+        add_piece(ok_piece(lo, hi, ra, rb, std::max(second_difference(k), second_difference(k + 1)),
+                           err));
+      else
+        add_piece(failed_piece(lo, hi, ra.ok ? rb.status : ra.status));
+    }
+    cells_built = std::max(cells_built, ready);
+    b.covered_top = b.pieces.back().hi;
+  }
+
+  /// The symmetric neighbourhood of y* where P is a strict contraction towards y*, judged on
+  /// the grid (heights within 1e-7 m of y* are below the integration error). False when the
+  /// grid must grow to decide it.
+  bool seed() {
+    auto contracts = [&](std::size_t k) {
+      const double d = std::abs(scan.y0[k] - b.y_star);
+      return scan.returns[k].ok &&
+             std::abs(scan.returns[k].next_apex - b.y_star) < d - kApexHeightError;
+    };
+    const std::size_t kstar = static_cast<std::size_t>(
+        std::lower_bound(scan.y0.begin(), scan.y0.end(), b.y_star) - scan.y0.begin());
+    double r_down = 0, r_up = 0;
+    for (std::size_t k = kstar; k-- > 0;) {  // grid points below y*, cell (k, k+1) included
+      if (suspect_cell(scan, k) || (b.y_star - scan.y0[k] > 1e-7 && !contracts(k))) break;
+      r_down = b.y_star - scan.y0[k];
+    }
+    // Above y*, cell (k-1, k) included; its suspicion reads point k + 1.
+    const std::size_t end = complete() ? scan.y0.size() : scan.y0.size() - 1;
+    bool stopped_inside = false;
+    for (std::size_t k = kstar; k < end; ++k) {
+      if ((k > 0 && suspect_cell(scan, k - 1)) || (scan.y0[k] - b.y_star > 1e-7 && !contracts(k))) {
+        stopped_inside = true;
+        break;
+      }
+      r_up = scan.y0[k] - b.y_star;
+    }
+    if (!stopped_inside && !complete() && r_up < r_down) return false;  // r_up may grow yet
+    b.contraction_radius = std::min(r_down, r_up);
+    seed_lo = b.y_star - b.contraction_radius;
+    seed_hi = b.y_star + b.contraction_radius;
+    seeded = true;
+    return true;
+  }
+
+  /// Whether [lo, hi] lies in one run of certified pieces (flag, run_end); heights above the
+  /// covered top count as certified when optimistic, as not when pessimistic.
+  bool covers(const std::vector<char>& flag, const std::vector<double>& run_end, bool optimistic,
+              double lo, double hi) const {
+    lo = std::max(lo, b.l0);  // an apex lies above l0: a padded hull below it holds no more
+    if (lo > b.covered_top) return optimistic;
+    const int k = b.piece_index(lo);
+    if (k < 0 || !flag[k]) return false;
+    return run_end[k] >= hi || (optimistic && run_end[k] >= b.covered_top);
+  }
+
+  /// Whether piece p is certified given the others (flag): either its image lies in certified
+  /// pieces, or P moves every height of it the same way, by at least the widening (P - y
+  /// keeps its sign between the ends' values less the widening: P is continuous on the
+  /// piece), so that every orbit leaves the piece after finitely many returns, onto the
+  /// certified stretch beyond it.
+  bool certifiable(const SectionPiece& p, const std::vector<char>& flag,
+                   const std::vector<double>& run_end, bool optimistic) const {
+    if (covers(flag, run_end, optimistic, p.image_lo, p.image_hi)) return true;
+    const double up = std::min(p.p_lo - p.lo, p.p_hi - p.hi) - p.widening;
+    const double down = std::min(p.lo - p.p_lo, p.hi - p.p_hi) - p.widening;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (up > 0) return covers(flag, run_end, optimistic, std::nextafter(p.hi, inf), p.image_hi);
+    if (down > 0) return covers(flag, run_end, optimistic, p.image_lo, std::nextafter(p.lo, -inf));
+    return false;
+  }
+
+  std::vector<double> runs(const std::vector<char>& flag) const {
+    std::vector<double> run_end(flag.size(), 0.0);
+    for (std::size_t k = flag.size(); k-- > 0;)
+      if (flag[k])
+        run_end[k] = k + 1 < flag.size() && flag[k + 1] ? run_end[k + 1] : b.pieces[k].hi;
+    return run_end;
+  }
+
+  /// Certification to a fixed point from `flag`, nearest pieces first. False if interrupted.
+  bool fixed_point(std::vector<char>& flag, std::vector<double>& run_end, bool optimistic,
+                   const std::vector<std::size_t>& order) {
+    run_end = runs(flag);
+    for (b.passes = 1; b.passes <= options.max_passes; ++b.passes) {
+      bool changed = false;
+      for (std::size_t k : order) {
+        const SectionPiece& p = b.pieces[k];
+        if (flag[k] || !p.ok || k == 0) continue;
+        if (certifiable(p, flag, run_end, optimistic)) {
+          flag[k] = 1;
+          changed = true;
+        }
+      }
+      // The open end (l0, l0 + 1e-12] is certified with a whole decade of bottom pieces
+      // above it (nothing new is assumed to happen below 1e-12 m: docs/lim.md).
+      if (!flag[0] && b.pieces[0].ok && flag.size() > static_cast<std::size_t>(kBottomDecade)) {
+        bool decade = true;
+        for (int k = 1; k <= kBottomDecade; ++k) decade = decade && flag[k];
+        if (decade) {
+          flag[0] = 1;
+          changed = true;
+        }
+      }
+      run_end = runs(flag);
+      if (!changed) break;
+      if (options.interrupt.requested()) return false;
+    }
+    return true;
+  }
+
+  /// The certified pieces of the covered part, twice: pessimistic (b's own: what is certified
+  /// for sure) and optimistic (what may be). The whole section's certification lies between
+  /// the two (more pieces above can only certify more, the heights above at best all
+  /// converge), so where they agree it is known. Then the certified interval around y*.
+  /// Returns false when the grid must grow to decide the interval's ends.
+  bool certify() {
+    const std::size_t n = b.pieces.size();
+    std::vector<char> sure(n, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const SectionPiece& p = b.pieces[k];
+      sure[k] = p.certified || (p.ok && p.lo >= seed_lo && p.hi <= seed_hi);
+    }
+    std::vector<std::size_t> order(n);
+    for (std::size_t k = 0; k < n; ++k) order[k] = k;
+    auto centre = [&](std::size_t k) { return 0.5 * (b.pieces[k].lo + b.pieces[k].hi); };
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+      return std::abs(centre(i) - b.y_star) < std::abs(centre(j) - b.y_star);
+    });
+    bool done = fixed_point(sure, b.run_end, false, order);
+    maybe = sure;
+    if (done && !complete()) done = fixed_point(maybe, maybe_run_end, true, order);
+    if (complete()) maybe_run_end = b.run_end;
+    for (std::size_t k = 0; k < n; ++k) b.pieces[k].certified = sure[k];
+    if (!done) {
+      b.fail("section basin interrupted", Termination::interrupted);
+      return true;
+    }
+    const int ks = b.piece_index(b.y_star);
+    if (ks < 0 || !maybe[ks]) {
+      b.fail("no certified neighbourhood of y* at this resolution (P contracts within " +
+             std::to_string(b.contraction_radius) + " m only)");
+      return true;
+    }
+    if (!sure[ks]) return false;
+    auto end_of = [&](const std::vector<char>& flag, int dir) {
+      int k = ks;
+      while (k + dir >= 0 && k + dir < static_cast<int>(n) && flag[k + dir]) k += dir;
+      return k;
+    };
+    lo_k = end_of(sure, -1);
+    hi_k = end_of(sure, 1);
+    if (end_of(maybe, -1) != lo_k) return false;  // the lower end must be known
+    b.lower = b.pieces[lo_k].lo;
+    b.upper = b.pieces[hi_k].hi;
+    const bool bottom = lo_k == 0, top = hi_k + 1 == static_cast<int>(n);
+    b.upper_open = !complete() && (top || end_of(maybe, 1) != hi_k);
+    const double down = b.y_star - b.lower, up = b.upper - b.y_star;
+    b.radius = std::min(down, up);
+    b.limited_by_box = (down <= up) ? bottom : top;
+    b.termination = Termination::converged;
+    b.message.clear();
+    return true;
+  }
+
+  /// Whether piece k is certified, growing the grid until the two certifications agree on it.
+  bool piece_certified(int k) {
+    for (int round = 0; round < 64 && b.ok(); ++round) {
+      if (b.pieces[k].certified) return true;
+      if (complete() || !maybe[k]) return false;
+      grow(next_top());
+    }
+    return b.ok() && b.pieces[k].certified;
+  }
+
+  double next_top() const {
+    return std::max(b.l0 + 1.25 * (b.covered_top - b.l0), b.covered_top + 2 * h);
+  }
+
+  /// Grows the regular grid to cover height y, then on until the seed and the certified
+  /// interval's lower end are decided.
+  void grow(double y) {
+    if (stopped() || (b.termination == Termination::failure && seeded)) return;
+    for (int round = 0; round < 64; ++round) {  // bounded: the grid grows by a quarter each round
+      const int k = static_cast<int>(std::min<double>(cells, std::ceil((y - b.l0) / h)));
+      compute_points(std::min(cells, k + 2));
+      if (options.interrupt.requested())
+        return b.fail("section basin interrupted", Termination::interrupted);
+      build_pieces();
+      if (!seeded && !seed()) {
+        y = next_top();
+        continue;
+      }
+      if (b.contraction_radius <= 0)
+        return b.fail("P is no contraction around y* = " + std::to_string(b.y_star) +
+                      " on the grid: not a stable fixed point");
+      if (certify()) return;
+      y = next_top();
+    }
+    b.fail("section basin: undecided after 64 growths of the grid");
+  }
+};
+
+LazySectionBasin::LazySectionBasin(const HopperModel& model, const Activation& activation,
+                                   double y_star, const SectionBasinOptions& options)
+    : grid_(std::make_unique<Grid>(model, activation, options)) {
+  options.validate();
+  Grid& g = *grid_;
+  SectionBasin& b = g.b;
   b.y_star = y_star;
   b.l0 = model.params().l0;
   b.y_hi = options.y_hi;
   b.resolution = options.resolution;
-  const SimulationOptions& sim = options.criteria.simulation;
   if (!(y_star > b.l0 && y_star < b.y_hi)) {
     b.fail("the fixed point must lie on the section (l0, y_hi)");
-    return b;
+    g.seeded = true;  // nothing more to compute
+    return;
   }
-
   // The grid: the bottom's geometric heights l0 + 1e-12 ... (the section excludes l0 itself),
-  // then steps h <= resolution.
-  const int cells =
-      static_cast<int>(std::min(1e7, std::ceil((b.y_hi - b.l0) / options.resolution)));
-  const double h = (b.y_hi - b.l0) / cells;
-  ReturnMapScan scan;
-  for (int j = 0; j < 40 * kBottomPerDecade; ++j) {  // bounded: 40 decades above 1e-12
-    const double eps = kBottomLowest * std::pow(10.0, static_cast<double>(j) / kBottomPerDecade);
-    if (eps >= 0.5 * h) break;
-    scan.y0.push_back(b.l0 + eps);
-  }
-  const std::size_t bottom_heights_end = scan.y0.size();
-  for (int k = 1; k <= cells; ++k) scan.y0.push_back(b.l0 + h * k);
-  scan.y0.back() = b.y_hi;
-  scan.returns.resize(scan.y0.size());
-  constexpr std::size_t kChunk = 256;
-  const std::size_t chunks = (scan.y0.size() + kChunk - 1) / kChunk;
-  parallel_for(chunks, options.threads, [&](std::size_t c) {
-    if (options.interrupt.requested()) return;
-    const std::size_t begin = c * kChunk, end = std::min(scan.y0.size(), begin + kChunk);
-    const std::vector<double> heights(scan.y0.begin() + begin, scan.y0.begin() + end);
-    const std::vector<ApexReturn> r = apex_returns(model, activation, heights, sim);
-    std::copy(r.begin(), r.end(), scan.returns.begin() + begin);
-  });
-  b.apex_returns += static_cast<long>(scan.y0.size());
-  if (options.interrupt.requested()) {
-    b.fail("section basin interrupted", Termination::interrupted);
-    return b;
-  }
+  // then steps h <= resolution, grown from (l0, 2 y* - l0] as questions need.
+  g.cells = static_cast<int>(std::min(1e7, std::ceil((b.y_hi - b.l0) / options.resolution)));
+  g.h = (b.y_hi - b.l0) / g.cells;
+  g.compute_bottom();
+  g.grow(y_star + (y_star - b.l0));
+}
 
-  // The bottom heights again at tighter tolerances: their error is the difference (a height
-  // whose hop changes structure between the two is left to the default's value, unbounded).
-  SimulationOptions tight = sim;
-  tight.tolerances.abs_tol *= kBottomTightening;
-  tight.tolerances.rel_tol *= kBottomTightening;
-  const std::vector<double> bottom_heights(scan.y0.begin(), scan.y0.begin() + bottom_heights_end);
-  const std::vector<ApexReturn> bottom_tight =
-      apex_returns(model, activation, bottom_heights, tight);
-  b.apex_returns += static_cast<long>(bottom_heights_end);
-  std::vector<double> error(scan.y0.size(), kApexHeightError);
-  for (std::size_t k = 0; k < bottom_heights_end; ++k) {
-    const ApexReturn &d = scan.returns[k], &t = bottom_tight[k];
-    error[k] = same_structure(d, t) && d.ok
-                   ? std::max(kBottomErrorFloor, 2 * std::abs(d.next_apex - t.next_apex))
-                   : std::numeric_limits<double>::infinity();
-  }
+LazySectionBasin::~LazySectionBasin() = default;
 
-  // Pieces: one per grid cell, split at jumps and failure edges.
-  // Twice P's deviation from the chord of its neighbours at grid point k (|P''| h^2 on the
-  // even grid), 0 at the ends.
-  auto second_difference = [&](std::size_t k) {
-    if (k == 0 || k + 1 >= scan.y0.size()) return 0.0;
-    const auto &a = scan.returns[k - 1], &m = scan.returns[k], &c = scan.returns[k + 1];
-    if (!(a.ok && m.ok && c.ok)) return 0.0;
-    if (k > bottom_heights_end) return std::abs(a.next_apex - 2 * m.next_apex + c.next_apex);
-    const double ya = scan.y0[k - 1], ym = scan.y0[k], yc = scan.y0[k + 1];
-    const double chord = a.next_apex + (c.next_apex - a.next_apex) * (ym - ya) / (yc - ya);
-    return 2 * std::abs(m.next_apex - chord);
-  };
-  // The bottom piece (l0, first height]: P's limit at l0 is not sampled; it takes the image
-  // of the piece above it and is certified only with the decade above it (kBottomDecade).
-  {
-    SectionPiece open_end =
-        scan.returns[0].ok
-            ? ok_piece(b.l0, scan.y0[0], scan.returns[0], scan.returns[0], 0.0, error[0])
-            : failed_piece(b.l0, scan.y0[0], scan.returns[0].status);
-    b.pieces.push_back(open_end);
-  }
-  for (std::size_t k = 0; k + 1 < scan.y0.size(); ++k) {
-    const double lo = scan.y0[k], hi = scan.y0[k + 1];
-    const ApexReturn &ra = scan.returns[k], &rb = scan.returns[k + 1];
-    if (suspect_cell(scan, k)) {
-      const Bracket br = bisect_cell(model, activation, lo, hi, ra, rb, sim, b.apex_returns);
-      if (const auto jump = jump_of(br)) {
-        b.jumps.push_back(*jump);
-        const double cut = br.a;  // the lower piece ends at the bracket's left end
-        const double err = std::max(error[k], error[k + 1]);
-        if (ra.ok && br.ra.ok)
-          b.pieces.push_back(
-              ok_piece(lo, cut, ra, br.ra, 0.25 * std::abs(br.ra.next_apex - ra.next_apex), err));
-        else
-          b.pieces.push_back(failed_piece(lo, cut, ra.ok ? br.ra.status : ra.status));
-        // The bracket itself (<= 1e-12 m wide) holds the jump; its heights map to one side's
-        // limit or the other, so the hull of both limits is its image.
-        if (br.ra.ok && br.rb.ok)
-          b.pieces.push_back(ok_piece(br.a, br.b, br.ra, br.rb, 0.0, err));
-        else
-          b.pieces.push_back(failed_piece(br.a, br.b, br.ra.ok ? br.rb.status : br.ra.status));
-        if (rb.ok && br.rb.ok)
-          b.pieces.push_back(
-              ok_piece(br.b, hi, br.rb, rb, 0.25 * std::abs(rb.next_apex - br.rb.next_apex), err));
-        else
-          b.pieces.push_back(failed_piece(br.b, hi, rb.ok ? br.rb.status : rb.status));
-        continue;
-      }
-    }
-    if (ra.ok && rb.ok)
-      b.pieces.push_back(ok_piece(lo, hi, ra, rb,
-                                  std::max(second_difference(k), second_difference(k + 1)),
-                                  std::max(error[k], error[k + 1])));
-    else
-      b.pieces.push_back(failed_piece(lo, hi, ra.ok ? rb.status : ra.status));
-  }
+const SectionBasin& LazySectionBasin::basin() const { return grid_->b; }
+const SectionBasinOptions& LazySectionBasin::options() const { return grid_->options; }
 
-  // Seed: the symmetric neighbourhood of y* where P is a strict contraction towards y*,
-  // judged on the grid (heights within 1e-7 m of y* are below the integration error).
-  auto contracts = [&](std::size_t k) {
-    const double d = std::abs(scan.y0[k] - y_star);
-    return scan.returns[k].ok &&
-           std::abs(scan.returns[k].next_apex - y_star) < d - kApexHeightError;
-  };
-  const std::size_t kstar = static_cast<std::size_t>(
-      std::lower_bound(scan.y0.begin(), scan.y0.end(), y_star) - scan.y0.begin());
-  double r_down = 0, r_up = 0;
-  for (std::size_t k = kstar; k-- > 0;) {  // grid points below y*, cell (k, k+1) included
-    if (suspect_cell(scan, k) || (y_star - scan.y0[k] > 1e-7 && !contracts(k))) break;
-    r_down = y_star - scan.y0[k];
-  }
-  for (std::size_t k = kstar; k < scan.y0.size(); ++k) {  // above y*, cell (k-1, k) included
-    if ((k > 0 && suspect_cell(scan, k - 1)) || (scan.y0[k] - y_star > 1e-7 && !contracts(k)))
-      break;
-    r_up = scan.y0[k] - y_star;
-  }
-  b.contraction_radius = std::min(r_down, r_up);
-  const double n_lo = y_star - b.contraction_radius, n_hi = y_star + b.contraction_radius;
-  for (auto& p : b.pieces)
-    if (p.ok && p.lo >= n_lo && p.hi <= n_hi) p.certified = true;
-  if (b.contraction_radius <= 0) {
-    b.fail("P is no contraction around y* = " + std::to_string(y_star) +
-           " on the grid: not a stable fixed point");
-    return b;
-  }
+void LazySectionBasin::cover(double y) {
+  if (grid_->b.ok() && !grid_->complete() && y > grid_->b.covered_top) grid_->grow(y);
+}
 
-  // Certification to a fixed point, nearest pieces first.
-  std::vector<std::size_t> order(b.pieces.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  auto centre = [&](std::size_t k) { return 0.5 * (b.pieces[k].lo + b.pieces[k].hi); };
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
-    return std::abs(centre(i) - y_star) < std::abs(centre(j) - y_star);
-  });
-  update_runs(b);
-  for (b.passes = 1; b.passes <= options.max_passes; ++b.passes) {
-    bool changed = false;
-    for (std::size_t k : order) {
-      SectionPiece& p = b.pieces[k];
-      if (p.certified || !p.ok || k == 0) continue;
-      if (certifiable(b, p)) {
-        p.certified = true;
-        changed = true;
-      }
-    }
-    if (!b.pieces[0].certified && b.pieces[0].ok &&
-        b.pieces.size() > static_cast<std::size_t>(kBottomDecade)) {
-      bool decade = true;
-      for (int k = 1; k <= kBottomDecade; ++k) decade = decade && b.pieces[k].certified;
-      if (decade) {
-        b.pieces[0].certified = true;
-        changed = true;
-      }
-    }
-    update_runs(b);
-    if (!changed) break;
-    if (options.interrupt.requested()) {
-      b.fail("section basin interrupted", Termination::interrupted);
-      return b;
-    }
+bool LazySectionBasin::certified(double lo, double hi) {
+  cover(hi);
+  Grid& g = *grid_;
+  for (int round = 0; round < 64 && g.b.ok(); ++round) {
+    if (g.b.certified(lo, hi)) return true;
+    if (g.complete() || !g.covers(g.maybe, g.maybe_run_end, true, lo, hi)) return false;
+    g.grow(g.next_top());  // the answer depends on heights not yet computed
   }
+  return g.b.ok() && g.b.certified(lo, hi);
+}
 
-  // The certified interval around y*.
-  const int ks = b.piece_index(y_star);
-  if (ks < 0 || !b.pieces[ks].certified) {
-    b.fail("no certified neighbourhood of y* at this resolution (P contracts within " +
-           std::to_string(b.contraction_radius) + " m only)");
-    return b;
-  }
-  int lo_k = ks, hi_k = ks;
-  while (lo_k > 0 && b.pieces[lo_k - 1].certified) --lo_k;
-  while (hi_k + 1 < static_cast<int>(b.pieces.size()) && b.pieces[hi_k + 1].certified) ++hi_k;
-  b.lower = b.pieces[lo_k].lo;
-  b.upper = b.pieces[hi_k].hi;
-  const bool bottom = lo_k == 0, top = hi_k + 1 == static_cast<int>(b.pieces.size());
-  const double down = y_star - b.lower, up = b.upper - y_star;
-  b.radius = std::min(down, up);
-  b.limited_by_box = (down <= up) ? bottom : top;
+bool LazySectionBasin::piece_certified(int k) { return grid_->piece_certified(k); }
 
-  // Witness: simulate the uncertified heights nearest to y* until one is confirmed.
-  BasinCriteria crit = options.criteria;
-  crit.y_star = y_star;
+void LazySectionBasin::settle_upper(double y) {
+  const SectionBasin& b = grid_->b;
+  for (int round = 0; round < 64 && b.ok() && b.upper_open && b.upper <= y; ++round)
+    grid_->grow(grid_->next_top());  // by a quarter: the top may lie just above
+}
+
+void LazySectionBasin::find_witness() {
+  Grid& g = *grid_;
+  SectionBasin& b = g.b;
+  if (!b.ok() || g.witness_sought) return;
+  g.witness_sought = true;
+  // Which side is nearer must be known: the top, if open, lies beyond the bottom's distance.
+  settle_upper(b.y_star + (b.y_star - b.lower));
+  BasinCriteria crit = g.options.criteria;
+  crit.y_star = b.y_star;
   crit.neighbourhood = b.contraction_radius;
   crit.escape_height = b.y_hi;
+  const SimulationOptions& sim = g.options.criteria.simulation;
   auto try_height = [&](double y) {
-    const TrajectoryOutcome o = classify_trajectory(model, activation, section_state(y), crit);
+    const TrajectoryOutcome o = classify_trajectory(g.model, g.activation, section_state(y), crit);
     b.apex_returns += o.hops;
     if (converged(o.fate)) return false;
-    const ApexReturn first = apex_return(model, activation, y, sim);
+    const ApexReturn first = apex_return(g.model, g.activation, y, sim);
     ++b.apex_returns;
     b.witness.confirmed = true;
     b.witness.start = {y, 0.0, 0.0};
-    b.witness.distance = std::abs(y - y_star);
+    b.witness.distance = std::abs(y - b.y_star);
     b.witness.fate = o.fate;
     b.witness.first_hop_ok = first.ok;
     b.witness.first_apex = first.ok ? first.next_apex : 0.0;
@@ -469,25 +632,35 @@ SectionBasin compute_section_basin(const HopperModel& model, const Activation& a
   auto search_side = [&](int k, int dir) {
     for (int tried = 0; k >= 0 && k < static_cast<int>(b.pieces.size()) && tried < kWitnessPieces;
          k += dir) {
-      const SectionPiece& p = b.pieces[k];
-      if (p.certified) continue;
+      if (g.piece_certified(k)) continue;
+      const SectionPiece p = b.pieces[k];  // a copy: growing the grid may move the pieces
       ++tried;
       const double near = dir < 0 ? p.hi : p.lo, far = dir < 0 ? p.lo : p.hi;
       for (double y : {near, 0.5 * (near + far), far})
         if (y > b.l0 && try_height(y)) return true;
+      if (dir > 0 && k + 1 == static_cast<int>(b.pieces.size())) cover(b.covered_top + g.h);
     }
     return false;
   };
+  auto search_below = [&] { return g.lo_k > 0 && search_side(g.lo_k - 1, -1); };
+  auto search_above = [&] {
+    if (b.upper_open) settle_upper(b.y_hi);  // the first uncertified height above is needed
+    return b.ok() && g.hi_k + 1 < static_cast<int>(b.pieces.size()) && search_side(g.hi_k + 1, 1);
+  };
+  const double down = b.y_star - b.lower, up = b.upper - b.y_star;
   const bool down_first = down <= up;
-  if (!(down_first ? (!bottom && search_side(lo_k - 1, -1)) : (!top && search_side(hi_k + 1, 1))))
-    if (!(down_first ? (!top && search_side(hi_k + 1, 1))
-                     : (!bottom && search_side(lo_k - 1, -1)))) {
-      b.witness.confirmed = false;
-      b.witness.start = {down_first ? b.lower : b.upper, 0.0, 0.0};
-      b.witness.distance = b.radius;
-    }
-  b.termination = Termination::converged;
-  return b;
+  if (down_first ? (search_below() || search_above()) : (search_above() || search_below())) return;
+  b.witness.confirmed = false;
+  b.witness.start = {down_first ? b.lower : b.upper, 0.0, 0.0};
+  b.witness.distance = b.radius;
+}
+
+SectionBasin compute_section_basin(const HopperModel& model, const Activation& activation,
+                                   double y_star, const SectionBasinOptions& options) {
+  LazySectionBasin lazy(model, activation, y_star, options);
+  lazy.cover(options.y_hi);
+  lazy.find_witness();
+  return lazy.basin();
 }
 
 }  // namespace hopper

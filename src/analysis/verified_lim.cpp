@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <queue>
+#include <stdexcept>
 #include <unordered_map>
 #include <vector>
 
@@ -28,7 +30,7 @@ constexpr int kMarginDepthSlack = 2;
 // Boxes whose samples are computed together, per worker thread: enough to keep the threads
 // busy, few enough that a batch does not run far past the radius (the nearest failing box at
 // the resolution is known only after its batch; every box beyond it in the batch is wasted).
-constexpr std::size_t kBatchPerThread = 16;
+constexpr std::size_t kBatchPerThread = 32;
 
 /// One first hop from a start of the box, with the margins that decide its fate.
 struct Sample {
@@ -52,6 +54,23 @@ struct Box {
 };
 struct Farther {
   bool operator()(const Box& a, const Box& b) const { return a.distance > b.distance; }
+};
+
+/// A box's lattice points (2^dim corners and the centre, at most 9), without a heap
+/// allocation: the branch and bound asks for them twice per box, millions of times in 3-D.
+struct LatticePoints {
+  using Point = std::array<std::uint64_t, 3>;
+  std::array<Point, 9> points{};
+  std::size_t count = 0;
+  void push_back(const Point& p) { points[count++] = p; }
+  std::size_t size() const { return count; }
+  const Point* begin() const { return points.data(); }
+  const Point* end() const { return points.data() + count; }
+  Point* begin() { return points.data(); }
+  Point* end() { return points.data() + count; }
+  const Point& operator[](std::size_t i) const { return points[i]; }
+  const Point& front() const { return points[0]; }
+  const Point& back() const { return points[count - 1]; }
 };
 
 /// The search region (the ball's bounding box within the LIM box) and its lattice.
@@ -80,9 +99,9 @@ struct Region {
     return std::sqrt(s);
   }
   /// Lattice coordinates of the box's corners (2^dim) and centre (last).
-  std::vector<std::array<std::uint64_t, 3>> sample_points(const Box& b) const {
+  LatticePoints sample_points(const Box& b) const {
     const std::uint64_t span = std::uint64_t{1} << (level - b.depth);
-    std::vector<std::array<std::uint64_t, 3>> pts;
+    LatticePoints pts;
     for (int c = 0; c < (1 << dim); ++c) {
       std::array<std::uint64_t, 3> n{0, 0, 0};
       for (int i = 0; i < dim; ++i) n[i] = (b.index[i] + ((c >> i) & 1)) * span;
@@ -111,7 +130,7 @@ struct Region {
 /// spread, the box holds a jump of F (both sides sampled; the curvature estimate means
 /// nothing there): each side may stray by half its own spread, and the hull between them
 /// must be certified too (a steep but continuous F takes every value between).
-bool hull_certified(const SectionBasin& sb, std::vector<double> values, double centre_deviation) {
+bool hull_certified(LazySectionBasin& sb, std::vector<double> values, double centre_deviation) {
   std::sort(values.begin(), values.end());
   const double lo = values.front(), hi = values.back(), spread = hi - lo;
   double gap = 0;
@@ -235,8 +254,20 @@ std::string VerifiedLimResult::brief() const {
   return buf;
 }
 
+SectionBasinOptions section_options(const VerifiedLimOptions& options) {
+  SectionBasinOptions so;
+  so.resolution = options.resolution[0];
+  so.y_hi = options.lim.y_hi;
+  so.criteria.simulation = options.lim.simulation;
+  so.criteria.max_hops = options.witness_hops;
+  so.threads = options.threads;
+  so.interrupt = options.lim.interrupt;
+  return so;
+}
+
 VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activation& activation,
-                                       double y_star, const VerifiedLimOptions& options) {
+                                       double y_star, const VerifiedLimOptions& options,
+                                       LazySectionBasin* shared) {
   options.validate();
   const LimOptions& lo = options.lim;
   const int d = lo.dimension;
@@ -247,20 +278,30 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   res.lanes = lane_arithmetic(lo.simulation);
 
   // The section basin (the 1-D map) first: LIM1 is its radius, and it decides every start.
-  SectionBasinOptions so;
-  so.resolution = options.resolution[0];
-  so.y_hi = lo.y_hi;
-  so.criteria.simulation = lo.simulation;
-  so.criteria.max_hops = options.witness_hops;
-  so.threads = options.threads;
-  so.interrupt = lo.interrupt;
-  res.section = compute_section_basin(model, activation, y_star, so);
-  res.apex_returns += res.section.apex_returns;
-  if (!res.section.ok()) {
-    res.fail(res.section.message, res.section.termination);
-    return res;
+  // It is grown only as high as the questions below need (section_basin.hpp).
+  std::optional<LazySectionBasin> own;
+  if (shared) {
+    const SectionBasinOptions& so = shared->options();
+    if (so.resolution != options.resolution[0] || so.y_hi != lo.y_hi ||
+        shared->basin().y_star != y_star)
+      throw std::logic_error("compute_verified_lim: the shared section basin differs");
+  } else {
+    own.emplace(model, activation, y_star, section_options(options));
   }
-  const SectionBasin& sb = res.section;
+  LazySectionBasin& section = shared ? *shared : *own;
+  const long section_returns_before = section.basin().apex_returns;
+  if (options.whole_section) section.cover(lo.y_hi);
+  const SectionBasin& sb = section.basin();
+  // The result carries the section as far as it was computed, and the returns it took here.
+  auto with_section = [&](VerifiedLimResult& r) -> VerifiedLimResult& {
+    r.section = sb;
+    r.apex_returns += sb.apex_returns - section_returns_before;
+    return r;
+  };
+  if (!sb.ok()) {
+    res.fail(sb.message, sb.termination);
+    return with_section(res);
+  }
   const double sw = std::sqrt(lo.weight_y);
 
   // Box (Table 3) and the distance of the fixed point to it.
@@ -278,31 +319,45 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   }
   if (!(res.R_box > 0)) {
     res.fail("the fixed point y* = " + std::to_string(y_star) + " m lies outside the LIM box");
-    return res;
+    return with_section(res);
   }
 
   // The section line (t_a = 0, ydot = 0) lies in every ball: its failures bound the radius.
+  // An open top (a lazy section) lies beyond sw (covered_top - y*): settle_within(x) grows the
+  // section until its failures nearer than x are known, so section_failure is exact below x.
   double section_failure = std::numeric_limits<double>::infinity();
-  const bool bottom = sb.lower <= sb.pieces.front().lo, top = sb.upper >= sb.pieces.back().hi;
-  if (!bottom) section_failure = std::min(section_failure, sw * (y_star - sb.lower));
-  if (!top) section_failure = std::min(section_failure, sw * (sb.upper - y_star));
-  res.section_bound = section_failure;
-
+  auto settle_within = [&](double x) {
+    section.settle_upper(y_star + x / sw);
+    section_failure = std::numeric_limits<double>::infinity();
+    if (!sb.ok()) return;
+    const bool bottom = sb.lower <= sb.pieces.front().lo;
+    const bool top = sb.upper_open || sb.upper >= sb.pieces.back().hi;
+    if (!bottom) section_failure = std::min(section_failure, sw * (y_star - sb.lower));
+    if (!top) section_failure = std::min(section_failure, sw * (sb.upper - y_star));
+  };
   const double stop_below = lo.stop_below.value_or(-std::numeric_limits<double>::infinity());
+  settle_within(sw * (y_star - sb.lower));  // which end is nearer (LIM1)
+  if (d > 1) settle_within(std::min({section_failure, res.R_box, stop_below}));
+  res.section_bound = section_failure;
   if (d > 1 && std::min(section_failure, res.R_box) < stop_below) {  // the 1-D bound suffices
     res.lim = std::min(section_failure, res.R_box);
     res.stop_below(stop_below, "at the section's failures");
-    return res;
+    return with_section(res);
   }
 
   if (d == 1) {  // the section itself: the box is [l0, y_hi]
+    if (options.find_witness) section.find_witness();
+    if (!sb.ok()) {
+      res.fail(sb.message, sb.termination);
+      return with_section(res);
+    }
     res.lim = std::min(sw * sb.radius, res.R_box);
     res.limited_by_box = sb.limited_by_box;
     res.witness = sb.witness;
     res.witness.distance = sw * sb.witness.distance;
     res.resolution = {sb.resolution, 0, 0};
     res.termination = Termination::converged;
-    return res;
+    return with_section(res);
   }
 
   // Region: the ball's bounding box; the lattice fine enough for the resolution.
@@ -361,7 +416,8 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
     return sample_of(next_apex(model, activation, lim_state(p), lo.simulation));
   };
   auto converging_value = [&](const Sample& s) {
-    return s.ok && sb.certified(s.first_apex - kApexHeightError, s.first_apex + kApexHeightError);
+    return s.ok &&
+           section.certified(s.first_apex - kApexHeightError, s.first_apex + kApexHeightError);
   };
 
   std::priority_queue<Box, std::vector<Box>, Farther> queue;
@@ -376,36 +432,38 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   const std::size_t batch_size =
       kBatchPerThread * static_cast<std::size_t>(worker_count(options.threads, 1u << 20));
   std::vector<double> values;
-  std::vector<std::uint64_t> missing_keys;
-  std::vector<LimPoint> missing_points;
+  std::vector<Sample*> missing;  // the batch's samples not yet computed
   std::vector<State> starts;
   const HybridSystem system(model, activation);
   bool budget = false, interrupted = false, stopped = false;
-  // Boxes beyond the section's own failures cannot lower the radius: never evaluated.
+  // Boxes beyond the section's own failures cannot lower the radius: never evaluated. Before
+  // a box is taken, the section's failures nearer than it are settled (a lazy section).
   auto bound = [&] { return std::min({best, res.R_box, section_failure}); };
+  auto takes_top = [&] {
+    if (queue.empty()) return false;
+    const double x = queue.top().distance;
+    if (x < bound()) settle_within(std::min(x, bound()));
+    return x < bound();
+  };
   std::vector<const Sample*> box_samples;
-  while (!queue.empty() && queue.top().distance < bound()) {
+  while (takes_top()) {
     batch.clear();
-    while (!queue.empty() && batch.size() < batch_size && queue.top().distance < bound()) {
+    while (batch.size() < batch_size && takes_top()) {
       batch.push_back(queue.top());
       queue.pop();
     }
     // The samples this batch needs, computed in parallel (each is independent).
-    missing_keys.clear();
-    missing_points.clear();
+    missing.clear();
+    starts.clear();
     for (const Box& b : batch)
       for (const auto& n : rg.sample_points(b)) {
-        const std::uint64_t k = rg.key(n);
-        if (samples.count(k)) continue;
-        samples.emplace(k, Sample{});
-        missing_keys.push_back(k);
-        missing_points.push_back(rg.point(n));
+        const auto [it, added] = samples.try_emplace(rg.key(n));
+        if (!added) continue;
+        missing.push_back(&it->second);  // a node's address survives rehashing
+        starts.push_back(lim_state(rg.point(n)));
       }
-    starts.clear();
-    for (const LimPoint& p : missing_points) starts.push_back(lim_state(p));
     const std::vector<Hop> hops = next_apexes(system, starts, lo.simulation, options.threads);
-    for (std::size_t i = 0; i < missing_keys.size(); ++i)
-      samples[missing_keys[i]] = sample_of(hops[i]);
+    for (std::size_t i = 0; i < missing.size(); ++i) *missing[i] = sample_of(hops[i]);
     res.samples += static_cast<long>(hops.size());
     res.apex_returns += static_cast<long>(hops.size());
 
@@ -434,14 +492,14 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         const double dev = std::abs(centre - corner_sum / static_cast<double>(pts.size() - 1));
         if (b.depth >= rg.max_depth) {
           // At the resolution: the samples' hull decides (what rests on the resolution).
-          certified = sb.certified(mn - kApexHeightError, mx + kApexHeightError);
+          certified = section.certified(mn - kApexHeightError, mx + kApexHeightError);
         } else if (b.depth >= options.min_depth) {
           // The fate margins down to boxes 2^kMarginDepthSlack resolution cells wide; below,
           // the hull alone (the cost of resolving a slow passage by its margins grows with
           // the cube of the depth in 3-D: 22 s instead of 4 s on a_S Hill-Hill's LIM3).
           const bool margins_judged = b.depth < rg.max_depth - kMarginDepthSlack;
           certified = (!margins_judged || fates_alike(box_samples, margin_pad)) &&
-                      hull_certified(sb, values, dev);
+                      hull_certified(section, values, dev);
         }
       }
       if (certified) {
@@ -478,14 +536,20 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
       queue.empty() ? std::numeric_limits<double>::infinity() : queue.top().distance;
 
   // The radius: the nearest uncertified box at the resolution, the section's own failures
-  // and the box, whichever is nearest.
+  // and the box, whichever is nearest (the section's failures settled that far).
+  settle_within(
+      std::min({best, section_failure, res.R_box, budget || interrupted ? frontier : best}));
+  res.section_bound = section_failure;
   res.lim = std::min({best, section_failure, res.R_box});
   if (budget || interrupted) res.lim = std::min(res.lim, frontier);
+  // An interrupt while the section grew: what it certified so far still bounds the radius.
+  if (!sb.ok()) res.lim = std::min(res.lim, sw * std::min(y_star - sb.lower, sb.upper - y_star));
   res.limited_by_box = !(budget || interrupted) && res.lim >= res.R_box;
 
   // Witness (not for a screen, which needs only the radius): simulate the candidate starts
   // of the failing boxes, nearest first.
   if (options.find_witness && !stopped) {
+    section.find_witness();
     auto confirm = [&](const LimPoint& p) {
       const TrajectoryOutcome o = classify_trajectory(model, activation, lim_state(p), crit);
       res.apex_returns += o.hops;
@@ -511,17 +575,18 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
     }
     // A box whose samples all converge spans an uncertified first-apex value z: F continuous
     // along the segment between a sample below z and one above takes z somewhere (bisected).
-    auto bisect_towards_gap = [&](const std::vector<std::array<std::uint64_t, 3>>& pts) {
+    auto bisect_towards_gap = [&](const LatticePoints& pts) {
       std::vector<std::pair<double, LimPoint>> vp;
       for (const auto& n : pts) vp.push_back({samples[rg.key(n)].first_apex, rg.point(n)});
       std::sort(vp.begin(), vp.end(),
                 [](const auto& a, const auto& b) { return a.first < b.first; });
+      section.cover(vp.back().first);
       const int k = sb.piece_index(vp.front().first);
       if (k < 0) return false;
       for (std::size_t q = static_cast<std::size_t>(k); q < sb.pieces.size(); ++q) {
-        const SectionPiece& piece = sb.pieces[q];
-        if (piece.lo > vp.back().first) break;
-        if (piece.certified) continue;
+        if (sb.pieces[q].lo > vp.back().first) break;
+        if (section.piece_certified(static_cast<int>(q))) continue;
+        const SectionPiece piece = sb.pieces[q];  // a copy: the section may have grown
         const double z = 0.5 * (piece.lo + piece.hi);
         LimPoint a = vp.front().second, b = vp.back().second;  // F(a) < z < F(b)
         for (int step = 0; step < 60; ++step) {
@@ -569,18 +634,18 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
 
   if (stopped) {
     res.stop_below(stop_below, "at an uncertified box");
-    return res;
+    return with_section(res);
   }
   if (interrupted) {
     res.fail("verified LIM" + std::to_string(d) + " interrupted", Termination::interrupted);
-    return res;
+    return with_section(res);
   }
   if (budget) {
     res.fail("verified LIM" + std::to_string(d) + ": sample budget of " +
                  std::to_string(options.max_samples) +
                  " first hops exhausted; the value is the radius certified so far",
              Termination::no_convergence);
-    return res;
+    return with_section(res);
   }
   // Every 2-D start is a 3-D start with ydot = 0, so LIM3 <= LIM2 up to the resolution: a
   // 3-D radius beyond that is a certifier bug (a failing set missed), reported, never a value.
@@ -588,8 +653,9 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
     VerifiedLimOptions plane = options;
     plane.lim.dimension = 2;
     plane.find_witness = false;
-    const VerifiedLimResult r2 = compute_verified_lim(model, activation, y_star, plane);
-    res.apex_returns += r2.apex_returns;
+    const long section_before_plane = sb.apex_returns;
+    const VerifiedLimResult r2 = compute_verified_lim(model, activation, y_star, plane, &section);
+    res.apex_returns += r2.apex_returns - (sb.apex_returns - section_before_plane);
     const double cell = *std::max_element(res.resolution.begin(), res.resolution.end());
     if (r2.ok() && res.lim > r2.lim + cell) {
       char text[300];
@@ -599,11 +665,11 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
                     "please report this profile",
                     res.lim, r2.lim, cell);
       res.fail(text, Termination::failure);
-      return res;
+      return with_section(res);
     }
   }
   res.termination = Termination::converged;
-  return res;
+  return with_section(res);
 }
 
 LimMeasures compute_lim_measures(const HopperModel& model, const Activation& activation,
@@ -613,6 +679,7 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
   auto note = [&](const std::string& key, const std::string& why) {
     out.message += (out.message.empty() ? "" : "; ") + key + ": " + why;
   };
+  std::optional<LazySectionBasin> section;
   for (int dim : dimensions) {
     LimOptions lo = base;
     lo.dimension = dim;
@@ -633,7 +700,9 @@ LimMeasures compute_lim_measures(const HopperModel& model, const Activation& act
     if (!verified) continue;
     VerifiedLimOptions vo;
     vo.lim = lo;
-    const VerifiedLimResult v = compute_verified_lim(model, activation, y_star, vo);
+    // One section basin for every dimension: the same map, grown as far as the largest asks.
+    if (!section) section.emplace(model, activation, y_star, section_options(vo));
+    const VerifiedLimResult v = compute_verified_lim(model, activation, y_star, vo, &*section);
     out.apex_returns += v.apex_returns;
     const std::string vkey = key + "_verified";
     if (v.ok()) {

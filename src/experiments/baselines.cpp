@@ -7,6 +7,8 @@
 #include <optional>
 #include <set>
 
+#include "hopper/analysis/basin_stability.hpp"
+#include "hopper/analysis/falsifier.hpp"
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
@@ -130,6 +132,37 @@ std::string fmt(double v) {
   return buf;
 }
 
+/// What an adversary and a census say about a robust profile's strict radius, recorded in
+/// the profile: the falsifier's starts inside the LIM2_verified ball (every one must converge)
+/// and the basin stability over DynIn's ball and over the Table 3 box (docs/lim.md).
+nlohmann::json robustness_record(const HopperModel& model, const Activation& activation,
+                                 double y_star, std::optional<double> dynin_lim2) {
+  VerifiedLimOptions vo;
+  vo.lim.dimension = 2;
+  const VerifiedLimResult v = compute_verified_lim(model, activation, y_star, vo);
+  if (!v.ok()) return {{"LIM2_verified", nullptr}, {"message", v.message}};
+  FalsifierOptions fo;
+  fo.lim = vo.lim;
+  fo.radius = v.lim;
+  fo.neighbourhood = v.section.contraction_radius;
+  if (!v.limited_by_box) fo.witnesses.push_back(v.witness.start);
+  const Falsification f = falsify_lim(model, activation, y_star, fo);
+  const BasinStabilities bs = measure_basin_stabilities(
+      model, activation, y_star, vo.lim, dynin_lim2.value_or(0.0), v.section.contraction_radius);
+  auto stability = [](const BasinStability& b) {
+    return b.ok() ? basin_stability_json(b) : nlohmann::json();
+  };
+  return {{"LIM2_verified", v.lim},
+          {"falsifier",
+           {{"budget", fo.budget},
+            {"seed", fo.seed},
+            {"tried", f.tried},
+            {"failed", f.failed},
+            {"ok", f.ok()},
+            {"message", f.message}}},
+          {"basin_stability", {{"BS2", stability(bs.ball)}, {"BS2_box", stability(bs.box)}}}};
+}
+
 }  // namespace
 
 double robust_verified_bar(const SystemSpec& system, const std::string& dir) {
@@ -249,18 +282,23 @@ BaselineOutcome regenerate_baseline(const SystemSpec& system, const GeneticSearc
   if (!out.result.ok()) return out;
   nlohmann::json orbit = to_json(out.result.analysis.measures);
   orbit.update(values_json(out.result.final.values));
-  save_profile(path, *out.result.champion, system,
-               {{"generator", generator},
-                {"kind", to_string(kind)},
-                {"description", description(kind)},
-                {"seed", ga.seed},
-                {"budget", o.to_json()},
-                {"seeded_with", out.seeds},
-                {"result", to_json(out.result, true)},
-                {"check", out.check.table},
-                {"meets_bars", out.check.ok},
-                {"paper_table2_asymmetric", paper_asymmetric_json(system)}},
-               orbit);
+  nlohmann::json provenance = {{"generator", generator},
+                               {"kind", to_string(kind)},
+                               {"description", description(kind)},
+                               {"seed", ga.seed},
+                               {"budget", o.to_json()},
+                               {"seeded_with", out.seeds},
+                               {"result", to_json(out.result, true)},
+                               {"check", out.check.table},
+                               {"meets_bars", out.check.ok},
+                               {"paper_table2_asymmetric", paper_asymmetric_json(system)}};
+  if (kind == BaselineKind::robust) {
+    const auto dynin = out.result.final.values.find("LIM2");
+    provenance["robustness"] = robustness_record(
+        model, *out.result.champion, out.result.analysis.measures.y_max,
+        dynin == out.result.final.values.end() ? std::nullopt : std::optional(dynin->second));
+  }
+  save_profile(path, *out.result.champion, system, provenance, orbit);
   out.path = path;
   return out;
 }

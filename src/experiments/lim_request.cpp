@@ -35,6 +35,7 @@ VerifiedLimOptions LimRequest::verified_options() const {
   opt.min_depth = min_depth;
   opt.max_samples = max_samples;
   opt.lim.simulation.wide_lanes = wide_lanes;
+  opt.whole_section = true;  // the report shows the section basin and its failing sets
   opt.validate();
   return opt;
 }

@@ -354,11 +354,14 @@ void run_hops(const HybridSystem& system, const SimulationOptions& options, HopF
 std::vector<Hop> next_apexes(const HybridSystem& system, const std::vector<State>& starts,
                              const SimulationOptions& options, int threads) {
   std::vector<Hop> hops(starts.size());
-  // Chunks small enough to balance the threads, large enough that lanes rarely idle.
-  constexpr std::size_t kChunk = 256;
-  const std::size_t chunks = (starts.size() + kChunk - 1) / kChunk;
+  // Chunks small enough to balance the threads (four per thread: a branch and bound's batch
+  // of a few hundred starts then fills every core, not one), large enough that lanes rarely
+  // idle. A hop does not depend on its chunk: the results are the same for any chunking.
+  const std::size_t workers = static_cast<std::size_t>(worker_count(threads, starts.size()));
+  const std::size_t chunk = std::clamp<std::size_t>(starts.size() / (4 * workers), 16, 256);
+  const std::size_t chunks = (starts.size() + chunk - 1) / chunk;
   parallel_for(chunks, threads, [&](std::size_t c) {
-    RangeFeed feed(starts, hops, c * kChunk, std::min(starts.size(), (c + 1) * kChunk));
+    RangeFeed feed(starts, hops, c * chunk, std::min(starts.size(), (c + 1) * chunk));
     run_hops(system, options, feed);
   });
   return hops;

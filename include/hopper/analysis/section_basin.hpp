@@ -11,6 +11,10 @@
 // its image, padded by the local curvature, lies inside certified pieces; the seed is the
 // neighbourhood of y* on which P is a strict contraction towards y*. Certification is
 // repeated to a fixed point. What is proven and what rests on the resolution: docs/lim.md.
+//
+// The grid may be grown on demand (LazySectionBasin): it then covers (l0, covered_top] only,
+// and gives there the same answers as the whole section (docs/lim.md, "The lazy section").
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,7 +88,12 @@ struct SectionBasin : Outcome {
   double lower = 0, upper = 0;    ///< the certified interval around y* [m]
   double radius = 0;              ///< min(y* - lower, upper - y*) [m]: the verified LIM1
   bool limited_by_box = false;    ///< radius is the distance to the section's ends
-  LimWitness witness;             ///< the non-converging height nearest to y*
+  /// Top of the heights computed so far [m]: y_hi unless the section was grown on demand.
+  double covered_top = 0;
+  /// The certified interval's top is not known yet (a lazy section: it may reach above
+  /// `upper`, which with radius is then a lower bound).
+  bool upper_open = false;
+  LimWitness witness;  ///< the non-converging height nearest to y*
   int passes = 0;
   long apex_returns = 0;
 
@@ -103,7 +112,43 @@ struct SectionBasin : Outcome {
 /// the section, or one the certifier could not exclude) [m]; +inf if there is none.
 double thinnest_uncertified_run(const SectionBasin& basin, double lo, double hi);
 
-/// The certified basin of y* on the section. Throws InputError for invalid options.
+/// The section basin grown upwards on demand. The grid of P starts on (l0, 2 y* - l0] and
+/// grows (by a quarter of its height each time, at the same grid points as the whole section). The
+/// covered pieces are certified twice: pessimistic (the heights above the covered top fail)
+/// and optimistic (they all converge); the whole section's certification lies between the
+/// two, so an answer on which they agree is the whole section's, and a question on which they
+/// differ grows the grid first (docs/lim.md, "The lazy section"). Ask from one thread (the
+/// grid itself is computed in parallel). Throws InputError for invalid options.
+class LazySectionBasin {
+ public:
+  LazySectionBasin(const HopperModel& model, const Activation& activation, double y_star,
+                   const SectionBasinOptions& options);
+  ~LazySectionBasin();
+  LazySectionBasin(const LazySectionBasin&) = delete;
+  LazySectionBasin& operator=(const LazySectionBasin&) = delete;
+
+  /// The basin as grown so far (not ok() when the section fails or was interrupted).
+  const SectionBasin& basin() const;
+  const SectionBasinOptions& options() const;
+  /// Whether every height in [lo, hi] lies in certified pieces (grows the grid to hi first).
+  bool certified(double lo, double hi);
+  /// Whether piece k of basin() is certified (grows the grid until that is decided).
+  bool piece_certified(int k);
+  /// Grows the grid until it covers height y (or the whole section).
+  void cover(double y);
+  /// Grows the grid until the certified interval's top is known or lies above height y.
+  void settle_upper(double y);
+  /// Simulates the uncertified heights nearest to y* (nearer side first, 16 pieces a side)
+  /// until one is confirmed not to converge: basin().witness.
+  void find_witness();
+
+ private:
+  struct Grid;
+  std::unique_ptr<Grid> grid_;
+};
+
+/// The certified basin of y* on the whole section, with its witness. Throws InputError for
+/// invalid options.
 SectionBasin compute_section_basin(const HopperModel& model, const Activation& activation,
                                    double y_star, const SectionBasinOptions& options);
 

@@ -43,6 +43,9 @@ struct VerifiedLimOptions {
   int threads = 0;               ///< 0: the default thread count
   int witness_hops = 500;        ///< hop limit when a witness is simulated
   bool find_witness = true;      ///< false: no witness simulation (a search's screen)
+  /// Compute the section basin on the whole section (l0, y_hi], for a report of it; false:
+  /// only as high as the radius needs (the same radius, docs/lim.md "The lazy section").
+  bool whole_section = false;
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError
@@ -54,9 +57,11 @@ struct VerifiedLimResult : Outcome {
   double R_box = 0;             ///< distance of the fixed point to the box boundary
   bool limited_by_box = false;  ///< no uncertified start within the box: lim = R_box
   LimPoint fixed_point{};
-  LimWitness witness;                  ///< the nearest non-converging start found
-  double section_bound = 0;            ///< distance to the nearest failure on the section (1-D map)
-  SectionBasin section;                ///< the section basin the search relies on
+  LimWitness witness;  ///< the nearest non-converging start found
+  /// Distance to the nearest failure on the section (1-D map); +inf when there is none within
+  /// the part of the section computed (a lazy section stops above the radius' reach).
+  double section_bound = 0;
+  SectionBasin section;  ///< the section basin the search relies on (as far as computed)
   std::array<double, 3> resolution{};  ///< finest box side reached per coordinate
   long apex_returns = 0;
   std::string lanes;         ///< how the hops were computed (lane_arithmetic)
@@ -69,9 +74,15 @@ struct VerifiedLimResult : Outcome {
 
 /// The verified LIM of the fixed point (y_star, 0, 0). Throws InputError for invalid options;
 /// an interrupted run or an exhausted sample budget is a result (not ok) whose lim is the
-/// radius certified so far (a lower bound).
+/// radius certified so far (a lower bound). `section`, when given, is the section basin to
+/// use and grow (shared by the dimensions of one fixed point: section_options(options) must
+/// be what it was made with).
 VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activation& activation,
-                                       double y_star, const VerifiedLimOptions& options);
+                                       double y_star, const VerifiedLimOptions& options,
+                                       LazySectionBasin* section = nullptr);
+
+/// The section basin options a verified LIM with these options uses.
+SectionBasinOptions section_options(const VerifiedLimOptions& options);
 
 /// DynIn's LIM ("LIM<d>", the paper's procedure) and the verified one ("LIM<d>_verified") of
 /// each dimension asked for, as every measure table reports them.
