@@ -16,7 +16,7 @@ exec /usr/bin/python3 - "$build" "$@" <<'PY'
 import glob, json, os, subprocess, sys, time
 
 build, kinds = sys.argv[1], sys.argv[2:]
-TARGETS = {"robust": 900, "fronts": 1200, "verdict": 600}  # seconds, all six systems
+TARGETS = {"robust": 180, "fronts": 420, "verdict": 600}  # seconds, all six systems
 NAMES = {"robust": "robust_search", "fronts": "front_search", "verdict": "verdict_search"}
 commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                         text=True).stdout.strip()

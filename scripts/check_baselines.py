@@ -24,6 +24,19 @@ TOL = {"y_max": (0.005, "abs"), "frequency": (0.02, "abs"), "floquet": (0.1, "ab
 TV_MAX = 2.2
 
 
+def robustness_cells(record):
+    """The falsifier and basin stability columns from a profile's own record."""
+    if not record or "falsifier" not in record:
+        return "not recorded | – | –"
+    f = record["falsifier"]
+    cells = [f"{f['failed']} of {f['tried']}" + ("" if f.get("ok", True) else " (incomplete)")]
+    for key in ("BS2", "BS2_box"):
+        b = record.get("basin_stability", {}).get(key)
+        cells.append("–" if not b else
+                     f"{b['fraction']:.4f} [{b['lower']:.4f}, {b['upper']:.4f}]")
+    return " | ".join(cells)
+
+
 def paper_table():
     text = open(os.path.join(ROOT, "include/hopper/experiments/paper_reference.hpp")).read()
     rows = re.findall(r"\{ForceLength::(\w+),\s*ForceVelocity::(\w+),\s*\{([^}]*)\},\s*\{([^}]*)\}\}",
@@ -79,15 +92,20 @@ def main():
           "Bars: asymptotically stable, P_H >= paper P_H - 0.005, TV_a <= "
           f"{TV_MAX}, and LIM2_verified at least that of both the system's a_S (`hopper symmetric "
           "--lim`) and its P_H-only asym_ profile. \"≥\" marks a DynIn value that is the Table 3 "
-          "box's distance (no diverging start found inside it).", "",
+          "box's distance (no diverging start found inside it). The last columns are the "
+          "profile's own record (`provenance.robustness`, written by `hopper baselines "
+          "--robust`): the falsifier's starts inside its LIM2_verified ball that failed, of those "
+          "tried, and the basin stability (fraction of 1000 starts that converge, 95 % interval) "
+          "over DynIn's LIM2 ball and over the Table 3 box.", "",
           "| system | stable | P_H | bar | TV_a | LIM2 (DynIn) | LIM2_verified | a_S | asym_ | "
-          "above both by | LIM1_verified | LIM3_verified | generated at | meets bars |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "above both by | LIM1_verified | LIM3_verified | generated at | meets bars | "
+          "falsifier failed | BS2 (DynIn ball) | BS2_box |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     all_ok = True
     for system, p in paper.items():
         path = os.path.join(a.activations, f"robust_{system}.json")
         if not os.path.exists(path):
-            md.append(f"| {system} | missing |" + " |" * 12 + " no |")
+            md.append(f"| {system} | missing |" + " |" * 12 + " no | | | |")
             all_ok = False
             continue
         m = analyze(a.hopper, path)
@@ -106,14 +124,15 @@ def main():
                                     "LIM2_verified_a_S": sym["LIM2_verified"],
                                     "LIM2_verified_asym": asym["LIM2_verified"] if asym else None,
                                     "LIM2_verified_margin": m["LIM2_verified"] - bar,
-                                    "generated_commit": prov.get("commit")}
+                                    "generated_commit": prov.get("commit"),
+                                    "robustness": prov.get("robustness")}
         md.append(f"| {system} | {'yes' if m['stable'] else 'NO'} | {fmt(m['P_H'])} | "
                   f">= {fmt(p['P_H'] - 0.005)} | {fmt(m['TV_a'], 3)} | {lim(m, 'LIM2')} | "
                   f"{lim(m, 'LIM2_verified')} | {fmt(sym['LIM2_verified'])} | "
                   f"{fmt(asym['LIM2_verified']) if asym else '–'} | "
                   f"{m['LIM2_verified'] - bar:+.4f} | {lim(m, 'LIM1_verified')} | "
                   f"{lim(m, 'LIM3_verified')} | {prov.get('commit', '?')} | "
-                  f"{'yes' if ok else 'NO'} |")
+                  f"{'yes' if ok else 'NO'} | {robustness_cells(prov.get('robustness'))} |")
     md += ["", "## paper_<fl>-<fv>.json", "",
            "Closest regeneration of the paper's asymmetric column (stable, TV_a <= 2.2). Per "
            "measure: reached value, paper value, difference, tolerance; `MISS` marks a value "
