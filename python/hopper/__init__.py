@@ -17,6 +17,7 @@ tabulated, nodal, constant; Problem (the search problem for your own optimiser).
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
 (hopper.ComputationError). Long calls release the GIL; Ctrl-C raises KeyboardInterrupt.
+Every dict result carries "provenance": version, commit, time, the call and its arguments.
 See docs/python.md.
 """
 
@@ -81,3 +82,98 @@ __all__ = [
     "tabulated",
     "verified_lim",
 ]
+
+
+# Every result says what produced it, as every file and --json document of the CLI does: the
+# library's provenance block (tool, version, commit, written_utc) with the call and its
+# arguments, defaults included (docs/python.md, "Provenance"). The wrapper also gives each
+# call a real inspect.signature, read from the signature line pybind11 puts atop its docstring.
+import ast as _ast
+import functools as _functools
+import inspect as _inspect
+import os as _os
+
+from . import _core
+
+import types as _types
+
+# Every module-level function of the extension (not the classes, not the alias continue_).
+_RECORDED = tuple(n for n in __all__ if n != "continue_" and
+                  isinstance(getattr(_core, n), _types.BuiltinFunctionType))
+
+
+def _signature(function):
+    """inspect.Signature of a pybind11 function from its docstring's first line, or None."""
+    head = (function.__doc__ or "").split("\n", 1)[0]
+    try:
+        args = _ast.parse("def f" + head[head.index("("):head.rindex(")") + 1] + ": pass")
+        args = args.body[0].args
+        positional = args.posonlyargs + args.args
+        defaults = [None] * (len(positional) - len(args.defaults)) + list(args.defaults)
+        kind = _inspect.Parameter
+        params = []
+        for i, (a, d) in enumerate(zip(positional, defaults)):
+            params.append(kind(a.arg, kind.POSITIONAL_ONLY if i < len(args.posonlyargs)
+                               else kind.POSITIONAL_OR_KEYWORD,
+                               default=kind.empty if d is None else _ast.literal_eval(d),
+                               annotation=_ast.unparse(a.annotation) if a.annotation else
+                               kind.empty))
+        for a, d in zip(args.kwonlyargs, args.kw_defaults):
+            params.append(kind(a.arg, kind.KEYWORD_ONLY,
+                               default=kind.empty if d is None else _ast.literal_eval(d),
+                               annotation=_ast.unparse(a.annotation) if a.annotation else
+                               kind.empty))
+        returns = head[head.rindex(")") + 1:].partition("->")[2].strip()
+        return _inspect.Signature(params, return_annotation=returns or _inspect.Signature.empty)
+    except (SyntaxError, ValueError, TypeError):
+        return None
+
+
+def _describe(value):
+    """A JSON-ready account of one argument."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, _os.PathLike):
+        return _os.fspath(value)
+    if isinstance(value, (System, Profile)):
+        return value.to_dict()
+    if isinstance(value, dict):
+        return {str(k): _describe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_describe(v) for v in value]
+    if hasattr(value, "tolist"):  # NumPy arrays and scalars
+        return value.tolist()
+    if callable(value):
+        return "<callable>"
+    return repr(value)
+
+
+def _recorded(function):
+    signature = _signature(function)
+
+    @_functools.wraps(function)
+    def call(*args, **kwargs):
+        result = function(*args, **kwargs)
+        if isinstance(result, dict):
+            record = result.get("provenance")
+            record = dict(record) if isinstance(record, dict) else {}
+            record.update(_core._provenance())
+            record["call"] = "hopper." + function.__name__
+            if signature is not None:
+                bound = signature.bind(*args, **kwargs)
+                bound.apply_defaults()
+                record["arguments"] = {k: _describe(v) for k, v in bound.arguments.items()}
+            else:
+                record["arguments"] = {"args": _describe(list(args)), **_describe(kwargs)}
+            result["provenance"] = record
+        return result
+
+    if signature is not None:
+        call.__signature__ = signature
+    return call
+
+
+for _name in _RECORDED:
+    globals()[_name] = _recorded(getattr(_core, _name))
+continue_ = continuation  # noqa: F821 (the alias, recorded as its target)
+del _name

@@ -42,7 +42,9 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
                                   })});
     }
   }
+  // Without out_dir nothing is written (a notebook's folder stays as it was).
   if (!out_dir.is_none()) request.out_dir = path_string(out_dir);
+  request.write_files = !out_dir.is_none();
   request.activations_dir = activations_dir;
   request.fronts_dir = fronts_dir;
   request.seed = seed_value(seed, "seed");
@@ -63,7 +65,8 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
   nlohmann::json manifest;
   run_released(state, [&] {
     run = run_figures(request);
-    manifest = write_figures_manifest(run, false);
+    manifest =
+        request.write_files ? write_figures_manifest(run, false) : figures_manifest(run, false);
   });
   py::dict tables;
   for (const auto& [rel, table] : run.set.tables) tables[py::str(rel)] = table_dict(table);
@@ -71,8 +74,9 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
   for (const FigureController& c : run.set.controllers)
     controllers.append(py::dict("system"_a = c.system, "controller"_a = c.controller,
                                 "label"_a = c.label, "y_star"_a = c.y_star));
-  return py::dict("out_dir"_a = run.out_dir, "manifest"_a = to_python(manifest),
-                  "tables"_a = tables, "controllers"_a = controllers,
+  return py::dict("out_dir"_a = request.write_files ? py::object(py::str(run.out_dir)) : py::none(),
+                  "manifest"_a = to_python(manifest), "tables"_a = tables,
+                  "controllers"_a = controllers,
                   "lim_projection_legend"_a = run.set.lim_projection_legend);
 }
 
@@ -87,18 +91,21 @@ void bind_figures(py::module_& m) {
 The data of the analogues of the paper's figures 5-11, as `hopper figures --no-render`: for
 the twelve paper controllers (a_S designed, a_H from the baseline files; fig. 11 from the
 fronts), or with `profiles` for those profile files, each beside the a_S of its system (figs.
-5-10). The CSV files go to <out_dir>/data/ with <out_dir>/manifest.json, exactly as the CLI
-writes them; drawing them is yours (matplotlib), where the CLI runs gnuplot.
+5-10). With out_dir, the CSV files go to <out_dir>/data/ with <out_dir>/manifest.json, exactly
+as the CLI writes them; without, nothing is written. Drawing them is yours (matplotlib), where
+the CLI runs gnuplot.
 
 Parameters
   profiles        : None, a profile file (str or PathLike) or a list of them
   system          : the system a CSV profile runs on (a JSON profile runs on its own)
-  out_dir         : default results/figures, or <first profile's name>_figures
+  out_dir         : where the data files and manifest.json go; None: nowhere (the tables
+                    are returned all the same)
   activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
   seed            : of the LIM runs (figures 9 and 10)
   progress        : None or f(dict) after each step: {"step": label, "steps": total}
 
-Returns a dict: "out_dir"; "manifest" (what manifest.json records); "tables": {relative path
+Returns a dict: "out_dir" (None when nothing was written); "manifest" (what manifest.json
+records, or would); "tables": {relative path
 of the CSV: {column: NumPy array}}; "controllers": [{system, controller (the data files'
 name), label, y_star [m]}]; "lim_projection_legend" (fig. 9's "index: label system" lines).
 A missing baseline gives a UserWarning (the CLI's warning) and that controller is left out.

@@ -4,6 +4,7 @@
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/provenance.hpp"
 #include "hopper/experiments/continuation.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/experiments/search_request.hpp"
@@ -74,4 +75,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("_STOPPABLE") = py::tuple(stoppable);
   m.attr("__version__") = kVersion;
   m.attr("__commit__") = kGitCommit;
+  // The block every file the tool writes carries (tool, version, commit, written_utc): the
+  // package adds it, with the call and its arguments, to every result (hopper/__init__.py).
+  m.def("_provenance", [] { return hopper::python::to_python(hopper::provenance()); });
 }

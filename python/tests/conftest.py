@@ -75,7 +75,8 @@ class CliError(Exception):
 def run_cli(*args, json_output=True):
     """Runs the hopper CLI; returns its --json object (or stdout). Raises CliError. The
     object's "provenance" (the CLI's record of its own invocation: version, commit, command
-    line, options) is checked and removed: a Python result describes no command line."""
+    line, options) is checked and removed: a Python result records its call instead
+    (test_provenance.py)."""
     cmd = [CLI] + (["--json"] if json_output else []) + ["-q"] + [str(a) for a in args]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     if p.returncode != 0:

@@ -45,7 +45,8 @@ def test_symmetric_and_analyze_match_the_cli(name):
     cli = run_cli("analyze", *cli_system(name))  # a_S designed on the fly, as in Python
     same_multipliers(py, cli)
     assert_same(py, cli, skip=("multipliers",))
-    assert set(py) - {"multipliers"} == set(cli) - {"multipliers"}
+    # Both carry a provenance (run_cli checks and drops the CLI's; the call's is Python's own).
+    assert set(py) - {"multipliers", "provenance"} == set(cli) - {"multipliers"}
 
 
 def test_the_default_system_is_the_same():

@@ -94,3 +94,22 @@ def test_a_warning_made_an_error_stops_the_figures(tmp_path):
         with pytest.raises(UserWarning, match=r"missing \(run `hopper baselines`\)"):
             hopper.figures(out_dir=str(tmp_path / "figs"), activations_dir=empty,
                            fronts_dir=empty)
+
+
+def test_without_out_dir_the_figures_write_nothing(tmp_path, own_profile, monkeypatch):
+    # A notebook's folder stays as it was: the tables come back, no file is written anywhere
+    # (neither in the working folder nor beside the profile), and they are the written ones.
+    work = tmp_path / "notebook"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    beside = sorted(os.listdir(os.path.dirname(own_profile)))
+    quiet = hopper.figures(own_profile)
+    assert os.listdir(work) == []
+    assert sorted(os.listdir(os.path.dirname(own_profile))) == beside
+    assert quiet["out_dir"] is None and not quiet["manifest"]["rendered"]
+    written = hopper.figures(own_profile, out_dir=str(tmp_path / "written"))
+    assert quiet["manifest"]["data"] == written["manifest"]["data"]
+    assert sorted(quiet["tables"]) == sorted(written["tables"])
+    for rel, table in written["tables"].items():
+        for column, values in table.items():
+            np.testing.assert_array_equal(quiet["tables"][rel][column], values, err_msg=rel)

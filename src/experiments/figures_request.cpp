@@ -23,11 +23,13 @@ FiguresRun run_figures(const FiguresRequest& request) {
   for (const auto& own : request.profiles)
     opt.own.emplace_back(std::filesystem::path(own.file).filename().string(),
                          with_field("profiles", [&] { return own.controller.resolve(); }));
-  run.out_dir = request.output_folder();
-  with_field("out_dir", [&] {
-    ensure_writable_folder(run.out_dir);
-    ensure_writable_folder(run.out_dir + "/data");
-  });
+  if (request.write_files) {
+    run.out_dir = request.output_folder();
+    with_field("out_dir", [&] {
+      ensure_writable_folder(run.out_dir);
+      ensure_writable_folder(run.out_dir + "/data");
+    });
+  }
   run.manifest = {{"seed", request.seed}};
   if (opt.own.empty()) {
     opt.activations_dir = find_data_dir(DataKind::activations, request.activations_dir);
@@ -49,20 +51,27 @@ FiguresRun run_figures(const FiguresRequest& request) {
   run.set = compute_figure_set(opt);
   nlohmann::json& written = run.manifest["data"] = nlohmann::json::array();
   for (const auto& [rel, table] : run.set.tables) {
-    write_file_atomically(run.out_dir + "/" + rel, table.to_csv());
+    if (request.write_files) write_file_atomically(run.out_dir + "/" + rel, table.to_csv());
     written.push_back(rel);
   }
-  write_file_atomically(run.out_dir + "/data/lim_projection_legend.txt",
-                        run.set.lim_projection_legend);
+  if (request.write_files)
+    write_file_atomically(run.out_dir + "/data/lim_projection_legend.txt",
+                          run.set.lim_projection_legend);
   return run;
 }
 
-nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered,
-                                      const std::vector<std::string>& failed) {
+nlohmann::json figures_manifest(const FiguresRun& run, bool rendered,
+                                const std::vector<std::string>& failed) {
   nlohmann::json manifest = {{"provenance", provenance({{"command", "hopper figures"}})},
                              {"rendered", rendered && failed.empty()}};
   if (!failed.empty()) manifest["failed"] = failed;
   manifest.update(run.manifest);
+  return manifest;
+}
+
+nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered,
+                                      const std::vector<std::string>& failed) {
+  const nlohmann::json manifest = figures_manifest(run, rendered, failed);
   const std::string path = run.out_dir + "/manifest.json";
   if (!same_apart_from_provenance(path, manifest.dump(2) + "\n")) write_json_file(path, manifest);
   return manifest;

@@ -36,6 +36,8 @@ struct FiguresRequest {
   /// Progress after each step (label, steps done, steps in all), for display only.
   std::function<void(const std::string&, int, int)> progress;
   std::function<void(const std::string&)> note;  ///< a missing baseline, ...
+  /// False: compute the tables only and write nothing (a Python call without out_dir).
+  bool write_files = true;
 
   /// The folder the figures go to (the default rule above).
   std::string output_folder() const;
@@ -51,11 +53,16 @@ struct FiguresRun {
 };
 
 /// Resolves the controllers (InputError naming "profiles"), creates <out_dir>/data, computes
-/// the figure set and writes its data files. Throws ComputationError if an a_S design fails.
+/// the figure set and writes its data files (unless !request.write_files: then out_dir is ""
+/// and nothing is written). Throws ComputationError if an a_S design fails.
 FiguresRun run_figures(const FiguresRequest& request);
 
-/// Writes <out_dir>/manifest.json with `rendered` (whether every image was drawn) and, when
-/// gnuplot failed on some, `failed` ("<figure>: why" each), unless the file there already
+/// What <out_dir>/manifest.json records for the run: provenance, `rendered` (whether every
+/// image was drawn) and, when gnuplot failed on some, `failed` ("<figure>: why" each).
+nlohmann::json figures_manifest(const FiguresRun& run, bool rendered,
+                                const std::vector<std::string>& failed = {});
+
+/// Writes figures_manifest(...) to <out_dir>/manifest.json, unless the file there already
 /// says the same apart from its provenance (a rerun then leaves a checkout clean). Returns
 /// the manifest written or kept.
 nlohmann::json write_figures_manifest(const FiguresRun& run, bool rendered,
