@@ -11,7 +11,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libnlopt-cxx-dev libnlopt-dev libpagmo-dev libtbb-dev
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-tqdm
           openmpi-bin libopenmpi-dev
           slurm-wlm munge)
 

@@ -173,6 +173,37 @@ def _recorded(function):
     return call
 
 
+def tqdm_progress(**options):
+    """tqdm_progress(**options: Any) -> object
+
+A `progress` callable for every long call (lim, ga, pareto, sweep, compare, baselines,
+figures) that draws a tqdm bar (python3-tqdm) from the one progress payload: the bar's total
+is the payload's "total", its position "done", its postfix "stage". `options` go to
+tqdm.tqdm (desc, leave, file, ...). The bar closes when done reaches total; `.close()` closes
+it earlier. Raises ImportError without tqdm.
+"""
+    from tqdm import tqdm  # a clear ImportError when python3-tqdm is missing
+
+    state = {"bar": None}
+
+    def progress(p):
+        bar = state["bar"]
+        if bar is None:
+            bar = state["bar"] = tqdm(total=p.get("total"), **options)
+        if p.get("total") is not None and bar.total != p["total"]:
+            bar.total = p["total"]
+        bar.n = p["done"]
+        bar.set_postfix_str(str(p.get("stage", "")), refresh=False)
+        bar.refresh()
+        if p.get("total") is not None and p["done"] >= p["total"]:
+            bar.close()
+
+    progress.close = lambda: state["bar"] is not None and state["bar"].close()
+    return progress
+
+
+__all__.append("tqdm_progress")
+
 for _name in _RECORDED:
     globals()[_name] = _recorded(getattr(_core, _name))
 continue_ = continuation  # noqa: F821 (the alias, recorded as its target)

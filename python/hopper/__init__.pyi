@@ -295,7 +295,8 @@ def compare(systems: Any = ..., *, controllers: Any = ..., profiles: Any = ..., 
                     up as the CLI does: $HOPPER_DATA, ./results, the installed share, the source)
       regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
       parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
-      progress    : None or a callable receiving each controller's label once it is scored
+      progress    : None or a callable receiving {done, total, stage, elapsed, eta}
+                    (docs/python.md, "Progress") with "controller" (its label) once it is scored
     
     Returns a dict with the CLI's keys: options and controllers (rank, system, controller,
     source, ok, message, measures {key: {value, paper, difference, limited_by_box}}, witnesses),
@@ -350,7 +351,8 @@ def figures(profiles: Any = ..., system: Any = ..., *, out_dir: Any = ..., activ
                         are returned all the same)
       activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
       seed            : of the LIM runs (figures 9 and 10)
-      progress        : None or f(dict) after each step: {"step": label, "steps": total}
+      progress        : None or f(dict) after each step: {done, total, stage, elapsed, eta}
+                        (docs/python.md, "Progress"), with "step" (its label) and "steps"
     
     Returns a dict: "out_dir" (None when nothing was written); "manifest" (what manifest.json
     records, or would); "tables": {relative path
@@ -392,8 +394,9 @@ def ga(system: Any, *, seed: int = ..., population: int = ..., generations: int 
       seeds, seeds_dir : as the CLI (unless --no-seeds), also seed with the system's a_S and its
                     baseline files in seeds_dir ("" looks them up as the CLI does: $HOPPER_DATA,
                     ./results, the installed share, the source tree)
-      progress    : None or a callable receiving {generation, generations, best_fitness,
-                    evaluations, elapsed_s [s], evaluations_per_s, eta_s [s]} after every step,
+      progress    : None or a callable receiving {done, total, stage, elapsed, eta}
+                    (docs/python.md, "Progress") with generation, generations, best_fitness,
+                    evaluations, elapsed_s [s], evaluations_per_s, eta_s [s] after every step,
                     from a worker thread with the GIL held
     
     Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness,
@@ -414,7 +417,8 @@ def lim(system: Any, profile: Any = ..., dim: int = ..., seed: int = ..., iterat
       iterations : trajectories (default 500 for dim 1, else 1000)
       cells      : cells per dimension (701)
       scheme     : "bisection" or "random" initial conditions
-      progress   : None or a callable receiving {iteration, R, fate, samples} after every
+      progress   : None or a callable receiving {done, total, stage, elapsed, eta}
+                   (docs/python.md, "Progress") with iteration, R, fate, samples after every
                    trajectory (called from a worker thread with the GIL held)
     
     Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
@@ -523,7 +527,8 @@ def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., 
       seed        : master seed; GA and LIM seeds derive from (seed, point)
       threads     : worker threads (0: one per available CPU); the numbers do not depend on it
       allow_large : run grids of more than 1e6 points (the CLI's --yes)
-      progress    : None or a callable receiving {points_done, points} after every point
+      progress    : None or a callable receiving {done, total, stage, elapsed, eta} (docs/python.md,
+                    "Progress"), with points_done and points, after every point
       ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
     
     Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
@@ -558,6 +563,14 @@ def tabulated(t: Any, a: Any, interpolation: str = ..., extension: str = ...) ->
     [0, 1], at least two points, finite. interpolation: "linear" | "pchip" | "pchip-matlab"
     (MATLAB/SciPy end slopes); extension outside
     [t[0], t[-1]]: "hold" | "periodic". Violations raise ValueError naming the point.
+    """
+
+def tqdm_progress(**options: Any) -> Any:
+    """A `progress` callable for every long call (lim, ga, pareto, sweep, compare, baselines,
+    figures) that draws a tqdm bar (python3-tqdm) from the one progress payload: the bar's total
+    is the payload's "total", its position "done", its postfix "stage". `options` go to
+    tqdm.tqdm (desc, leave, file, ...). The bar closes when done reaches total; `.close()` closes
+    it earlier. Raises ImportError without tqdm.
     """
 
 def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ..., falsify: int = ...) -> Dict[str, Any]:

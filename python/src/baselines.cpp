@@ -47,7 +47,7 @@ py::dict baselines(const std::string& task, const py::object& systems, const py:
   CallState state;
   r.interrupt.flag = state.flag();
   const auto report = python_callback<SystemProgress>(progress, state, [](const SystemProgress& p) {
-    py::dict d = ga_progress_dict(p.second);
+    py::dict d = ga_progress_dict(p.second, p.first);  // stage: the system searched
     d["system"] = p.first;
     return d;
   });

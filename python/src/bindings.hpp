@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -79,8 +80,14 @@ void check_callable(const py::object& f, const char* what);  ///< callable or No
 bool is_profile_like(const py::handle& o);
 /// Table 1 overrides from a dict {name: value} (None: none), as the CLI's --param options.
 SystemOverrides parameter_overrides(const py::object& parameters);
-/// A GA progress report as the dict the progress callables receive.
-py::dict ga_progress_dict(const GaProgress& p);
+/// The one payload every progress callable receives (docs/python.md, "Progress"): `done` of
+/// `total` steps (total <= 0: unknown, given as None), the `stage` being worked on, `elapsed`
+/// seconds since the call began and `eta`, an estimate of those left (None until a step is
+/// done, or without a total); the call's own fields (`own`) beside them.
+py::dict progress_dict(long done, long total, const std::string& stage, double elapsed,
+                       py::dict own = py::dict());
+/// A GA progress report as that payload (its generations the steps; stage: what is searched).
+py::dict ga_progress_dict(const GaProgress& p, const std::string& stage = "ga");
 
 // ---- search keywords (ga, pareto, Problem) as the CLI's texts ---------------------------
 /// A str, or a list of str (the CLI's repeatable option).
@@ -96,6 +103,10 @@ std::string screen_text(const py::object& screen);
 class CallState {
  public:
   const std::atomic<bool>* flag() const { return &stop_; }
+  /// Seconds since the call began (the CallState is made at its start).
+  double elapsed_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
   bool stop_requested() const { return stop_.load(); }
   void request_stop() { stop_ = true; }
   /// Called with the GIL held from a callback that raised: remembers the first error.
@@ -106,6 +117,7 @@ class CallState {
  private:
   std::atomic<bool> stop_{false};
   std::shared_ptr<py::error_already_set> error_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 /// Runs `body` on a worker thread with the GIL released while the calling thread checks for

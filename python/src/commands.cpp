@@ -226,11 +226,14 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
   request.scheme = scheme;
   CallState state;
   LimHooks hooks;
-  const auto report = python_callback<LimIteration>(progress, state, [](const LimIteration& it) {
-    return py::dict("iteration"_a = it.iteration, "R"_a = it.R, "fate"_a = to_string(it.fate),
-                    "samples"_a = it.samples);
+  using LimStep = std::pair<LimIteration, int>;  // an iteration, and how many there will be
+  const auto report = python_callback<LimStep>(progress, state, [&state](const LimStep& step) {
+    const LimIteration& it = step.first;
+    return progress_dict(it.iteration, step.second, "lim", state.elapsed_s(),
+                         py::dict("iteration"_a = it.iteration, "R"_a = it.R,
+                                  "fate"_a = to_string(it.fate), "samples"_a = it.samples));
   });
-  if (report) hooks.progress = [report](const LimIteration& it, int) { report(it); };
+  if (report) hooks.progress = [report](const LimIteration& it, int total) { report({it, total}); };
   const LimRun run = lim_run(system, profile, y0, request, hooks, state);
   const LimResult& r = run.dynin;
   if (!r.ok()) throw ComputationError(r.message);
@@ -438,7 +441,9 @@ Result run_search(SearchRequest& req, SearchKind kind, const SearchKeywords& kw,
   o = options_of(req, o);
   CallState state;
   attach_interrupt(o, state);
-  o.progress = python_callback<GaProgress>(kw.progress, state, ga_progress_dict);
+  const std::string stage = kind == SearchKind::front ? "pareto" : "ga";
+  o.progress = python_callback<GaProgress>(
+      kw.progress, state, [stage](const GaProgress& p) { return ga_progress_dict(p, stage); });
   Result r;
   const HopperModel model = kw.spec().model();
   run_released(state, [&] { r = search(model, o); });
@@ -707,7 +712,8 @@ Parameters
   iterations : trajectories (default 500 for dim 1, else 1000)
   cells      : cells per dimension (701)
   scheme     : "bisection" or "random" initial conditions
-  progress   : None or a callable receiving {iteration, R, fate, samples} after every
+  progress   : None or a callable receiving {done, total, stage, elapsed, eta}
+               (docs/python.md, "Progress") with iteration, R, fate, samples after every
                trajectory (called from a worker thread with the GIL held)
 
 Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
@@ -820,8 +826,9 @@ Parameters (keywords)
   seeds, seeds_dir : as the CLI (unless --no-seeds), also seed with the system's a_S and its
                 baseline files in seeds_dir ("" looks them up as the CLI does: $HOPPER_DATA,
                 ./results, the installed share, the source tree)
-  progress    : None or a callable receiving {generation, generations, best_fitness,
-                evaluations, elapsed_s [s], evaluations_per_s, eta_s [s]} after every step,
+  progress    : None or a callable receiving {done, total, stage, elapsed, eta}
+                (docs/python.md, "Progress") with generation, generations, best_fitness,
+                evaluations, elapsed_s [s], evaluations_per_s, eta_s [s] after every step,
                 from a worker thread with the GIL held
 
 Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness,

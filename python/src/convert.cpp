@@ -254,11 +254,25 @@ SystemOverrides parameter_overrides(const py::object& parameters) {
   return o;
 }
 
-py::dict ga_progress_dict(const GaProgress& p) {
-  return py::dict("generation"_a = p.generation, "generations"_a = p.generations,
-                  "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
-                  "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
-                  "eta_s"_a = p.eta_s);
+py::dict progress_dict(long done, long total, const std::string& stage, double elapsed,
+                       py::dict own) {
+  own["done"] = done;
+  own["total"] = total > 0 ? py::object(py::int_(total)) : py::none();
+  own["stage"] = stage;
+  own["elapsed"] = elapsed;
+  own["eta"] =
+      total > 0 && done > 0 ? py::object(py::float_(elapsed * (total - done) / done)) : py::none();
+  return own;
+}
+
+py::dict ga_progress_dict(const GaProgress& p, const std::string& stage) {
+  py::dict own("generation"_a = p.generation, "generations"_a = p.generations,
+               "best_fitness"_a = p.best_fitness, "evaluations"_a = p.evaluations,
+               "elapsed_s"_a = p.elapsed_s, "evaluations_per_s"_a = p.evaluations_per_s,
+               "eta_s"_a = p.eta_s);
+  py::dict d = progress_dict(p.generation, p.generations, stage, p.elapsed_s, own);
+  d["eta"] = p.eta_s;  // the search's own estimate (its generations are not equally long)
+  return d;
 }
 
 }  // namespace hopper::python

@@ -10,8 +10,11 @@ namespace {
 
 using namespace pybind11::literals;
 
-/// One step of the figure set: (label, steps in all) as one argument of python_callback.
-using FigureStep = std::pair<std::string, int>;
+/// One step of the figure set: its label, steps done and steps in all.
+struct FigureStep {
+  std::string label;
+  int done = 0, total = 0;
+};
 
 py::dict table_dict(const Table& t) {
   py::dict d;
@@ -49,12 +52,13 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
   request.fronts_dir = fronts_dir;
   request.seed = seed_value(seed, "seed");
   CallState state;
-  const auto report = python_callback<FigureStep>(progress, state, [](const FigureStep& s) {
-    return py::dict("step"_a = s.first, "steps"_a = s.second);
+  const auto report = python_callback<FigureStep>(progress, state, [&state](const FigureStep& s) {
+    return progress_dict(s.done, s.total, s.label, state.elapsed_s(),
+                         py::dict("step"_a = s.label, "steps"_a = s.total));
   });
   if (report)
-    request.progress = [report](const std::string& label, int, int total) {
-      report({label, total});
+    request.progress = [report](const std::string& label, int done, int total) {
+      report({label, done, total});
     };
   // The CLI's warnings as UserWarnings, through warnings.warn like a progress callable: where
   // the filters make a warning an error (-W error), it stops the call and is raised.
@@ -102,7 +106,8 @@ Parameters
                     are returned all the same)
   activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
   seed            : of the LIM runs (figures 9 and 10)
-  progress        : None or f(dict) after each step: {"step": label, "steps": total}
+  progress        : None or f(dict) after each step: {done, total, stage, elapsed, eta}
+                    (docs/python.md, "Progress"), with "step" (its label) and "steps"
 
 Returns a dict: "out_dir" (None when nothing was written); "manifest" (what manifest.json
 records, or would); "tables": {relative path

@@ -169,8 +169,11 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
 
   CallState state;
   const auto report = python_callback<std::pair<std::size_t, std::size_t>>(
-      progress, state, [](const std::pair<std::size_t, std::size_t>& done_of) {
-        return py::dict("points_done"_a = done_of.first, "points"_a = done_of.second);
+      progress, state, [&state](const std::pair<std::size_t, std::size_t>& done_of) {
+        const auto done = static_cast<long>(done_of.first);
+        const auto total = static_cast<long>(done_of.second);
+        return progress_dict(done, total, "sweep", state.elapsed_s(),
+                             py::dict("points_done"_a = done, "points"_a = total));
       });
   std::map<std::size_t, SweepPoint> done;
   run_released(state, [&] {
@@ -326,9 +329,15 @@ py::dict compare(const py::object& systems, const py::object& controllers,
   req.overrides = parameter_overrides(parameters);
   CallState state;
   req.interrupt.flag = state.flag();
-  req.progress = python_callback<std::string>(
-      progress, state, [](const std::string& label) { return py::str(label); });
+  // After each controller scored: its label, and how many of how many (the plan's count).
+  auto scored = std::make_shared<std::pair<long, long>>(0, 0);
+  req.progress =
+      python_callback<std::string>(progress, state, [&state, scored](const std::string& label) {
+        return progress_dict(++scored->first, scored->second, label, state.elapsed_s(),
+                             py::dict("controller"_a = label));
+      });
   ComparePlan plan = plan_comparison(req);  // bad input raised before the GIL is released
+  scored->second = plan.controllers;
   Comparison result;
   run_released(state, [&] { result = run_comparison(plan.options); });
   if (!result.interrupted.empty())
@@ -391,7 +400,8 @@ Parameters
   seed        : master seed; GA and LIM seeds derive from (seed, point)
   threads     : worker threads (0: one per available CPU); the numbers do not depend on it
   allow_large : run grids of more than 1e6 points (the CLI's --yes)
-  progress    : None or a callable receiving {points_done, points} after every point
+  progress    : None or a callable receiving {done, total, stage, elapsed, eta} (docs/python.md,
+                "Progress"), with points_done and points, after every point
   ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
 
 Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
@@ -463,7 +473,8 @@ Parameters
                 up as the CLI does: $HOPPER_DATA, ./results, the installed share, the source)
   regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
   parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
-  progress    : None or a callable receiving each controller's label once it is scored
+  progress    : None or a callable receiving {done, total, stage, elapsed, eta}
+                (docs/python.md, "Progress") with "controller" (its label) once it is scored
 
 Returns a dict with the CLI's keys: options and controllers (rank, system, controller,
 source, ok, message, measures {key: {value, paper, difference, limited_by_box}}, witnesses),
