@@ -12,7 +12,7 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
     r["floquet"]                              # 0.7486...
 
 Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim,
-basin, ga, pareto, sweep, continuation (alias continue_), compare, load_profile, save_profile,
+basin, ga, pareto, sweep, merge, continuation (alias continue_), compare, load_profile, save_profile,
 tabulated, nodal, constant; Problem (the search problem for your own optimiser). Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
@@ -42,6 +42,7 @@ from ._core import (  # noqa: F401
     ga,
     lim,
     load_profile,
+    merge,
     nodal,
     pareto,
     return_map,
@@ -72,6 +73,7 @@ __all__ = [
     "ga",
     "lim",
     "load_profile",
+    "merge",
     "nodal",
     "pareto",
     "return_map",

@@ -436,6 +436,20 @@ def load_profile(path: Any) -> Profile:
     commands). Bad files raise ValueError with the CLI's message.
     """
 
+def merge(files: Any, *, out: Any) -> Dict[str, Any]:
+    """Joins the shard files of a sweep (`hopper.sweep` or `hopper sweep --shard K/N` with an output
+    file, each CSV with its manifest beside it) into one CSV and its manifest, as `hopper merge`
+    (the library's MergeRequest, experiments/merge_request.hpp): gaps, duplicate points and files
+    of different sweeps are refused (ValueError).
+    
+    Parameters
+      files : the shard CSVs (a path or a list of paths, str or os.PathLike)
+      out   : the merged CSV (its manifest is written beside it); none of the shards
+    
+    Returns a dict with the CLI's --json keys: csv, manifest, sweep (the sweep's fingerprint),
+    files, points, rows.
+    """
+
 def nodal(nodes: Any, window: float = ..., interpolation: str = ..., extension: str = ...) -> Profile:
     """The nodal profile a_H of the GA: n node values in [0, 1] at equally spaced times over the
     window [0, window] [s], interpolated by PCHIP ("pchip": Boost end slopes; "pchip-matlab":

@@ -13,6 +13,7 @@
 #include "hopper/experiments/compare_request.hpp"
 #include "hopper/experiments/continuation_request.hpp"
 #include "hopper/experiments/input_ranges.hpp"
+#include "hopper/experiments/merge_request.hpp"
 #include "hopper/experiments/profile_builders.hpp"
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/experiments/sweep.hpp"
@@ -364,9 +365,33 @@ py::dict compare(const py::object& systems, const py::object& controllers,
   return d;
 }
 
+py::dict merge(const py::object& files, const py::object& out) {
+  MergeRequest request;
+  const py::list items = py::isinstance<py::str>(files) || py::hasattr(files, "__fspath__")
+                             ? py::list(py::make_tuple(files))
+                             : py::list(files);
+  for (const auto& f : items)
+    request.files.push_back(with_field("files", [&] { return path_string(f); }));
+  request.out = with_field("out", [&] { return path_string(out); });
+  return result_dict(run_merge(request).json);
+}
+
 }  // namespace
 
 void bind_studies(py::module_& m) {
+  m.def("merge", &merge, "files"_a, py::kw_only(), "out"_a, R"doc(
+Joins the shard files of a sweep (`hopper.sweep` or `hopper sweep --shard K/N` with an output
+file, each CSV with its manifest beside it) into one CSV and its manifest, as `hopper merge`
+(the library's MergeRequest, experiments/merge_request.hpp): gaps, duplicate points and files
+of different sweeps are refused (ValueError).
+
+Parameters
+  files : the shard CSVs (a path or a list of paths, str or os.PathLike)
+  out   : the merged CSV (its manifest is written beside it); none of the shards
+
+Returns a dict with the CLI's --json keys: csv, manifest, sweep (the sweep's fingerprint),
+files, points, rows.
+)doc");
   const SweepOptions sweep_defaults;
   const ContinuationRequest continuation_defaults;
   m.def("sweep", &sweep, "system"_a, "grid"_a, py::kw_only(),

@@ -3,6 +3,9 @@
 printed digits, the JSON's to 1e-12), the same sweep fingerprint, and the same verdict on bad
 input (CLI exit 2 <=> ValueError)."""
 
+import json
+import os
+
 import numpy as np
 import pytest
 
@@ -186,3 +189,39 @@ def test_compare_refuses_what_the_cli_refuses(tmp_path, kwargs, cli_args, field)
     field_text, _, message = str(e.value).partition(": ")
     assert field_text == field, e.value
     assert message in stderr, (message, stderr)  # the library's words, after each spelling
+
+
+def test_merge_joins_the_shards_as_the_cli_does(tmp_path):
+    # Two shards of one sweep written by the CLI, joined by Python and by `hopper merge`: the
+    # same CSV and manifest, byte for byte, and the same --json keys.
+    sweep = ["sweep", "--fl", "hill", "--fv", "hill", "--grid", "Fmax=2400:2600:3"]
+    shards = []
+    for k in (0, 1):
+        path = str(tmp_path / ("part%d.csv" % k))
+        run_cli(*sweep, "--shard", "%d/2" % k, "--out", path)
+        shards.append(path)
+    py = hopper.merge(shards, out=tmp_path / "py.csv")
+    cli = run_cli("merge", *shards, "--out", str(tmp_path / "cli.csv"))
+    assert py["points"] == cli["points"] == 3 and py["files"] == 2
+    assert py["sweep"] == cli["sweep"] and py["rows"] == cli["rows"]
+    assert open(py["csv"]).read() == open(cli["csv"]).read()
+    py_manifest, cli_manifest = (json.load(open(m)) for m in (py["manifest"], cli["manifest"]))
+    for m in (py_manifest, cli_manifest):  # each names its own file and run
+        m.pop("provenance", None)
+        m.pop("csv", None)
+    assert py_manifest == cli_manifest
+    assert py["provenance"]["call"] == "hopper.merge"
+
+
+def test_merge_refuses_what_the_cli_refuses(tmp_path):
+    path = str(tmp_path / "part0.csv")
+    run_cli("sweep", "--fl", "hill", "--fv", "hill", "--grid", "Fmax=2400:2600:3",
+            "--shard", "0/2", "--out", path)
+    with pytest.raises(ValueError, match="^out: must not be one of the shard files"):
+        hopper.merge([path], out=path)
+    # A shard missing: a gap in the sweep, refused with the CLI's words.
+    status, stderr = cli_error("merge", path, "--out", str(tmp_path / "cli.csv"))
+    with pytest.raises(ValueError) as e:
+        hopper.merge(path, out=str(tmp_path / "py.csv"))
+    assert status == 2 and str(e.value) in stderr, (str(e.value), stderr)
+    assert not os.path.exists(tmp_path / "py.csv")
