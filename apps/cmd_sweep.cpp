@@ -2,7 +2,6 @@
 // every fixed point of its return map with all measures (and LIM); tidy CSV + manifest.
 // Runs on threads, under mpirun (rank 0 hands out points), or as one shard of a job array.
 #include <spdlog/spdlog.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,7 +15,6 @@
 #include "hopper/common/parallel.hpp"
 #include "hopper/experiments/sweep_store.hpp"
 #include "option_checks.hpp"
-#include "output_files.hpp"
 #include "progress_bar.hpp"
 #include "search_commands.hpp"
 #include "stop_signals.hpp"
@@ -76,13 +74,8 @@ SweepOptions build_options(const SweepArgs& a) {
 /// are regular files in an existing writable folder (a device such as /dev/null cannot take
 /// the manifest and journal beside it), and the journal is not a FIFO or device.
 void check_sweep_outputs(const SweepFiles& files) {
-  for (const std::string& path : {files.csv, files.manifest, files.journal}) {
-    check_output_option("--out", path);
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-      throw InputError("--out: cannot write " + quote_input(path) +
-                       ": a sweep writes its CSV, manifest and journal as regular files");
-  }
+  check_regular_outputs({files.csv, files.manifest, files.journal},
+                        "a sweep writes its CSV, manifest and journal as regular files");
 }
 
 /// Points one process holds in memory (every finished point until the CSV is written):

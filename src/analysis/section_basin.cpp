@@ -309,16 +309,15 @@ struct LazySectionBasin::Grid {
     return 2 * std::abs(m.next_apex - chord);
   }
 
-  void add_piece(const SectionPiece& p) { b.pieces.push_back(p); }
-
   /// Pieces for every cell whose neighbours are known (a cell's suspicion and curvature read
   /// the points on either side): split at jumps and failure edges.
   void build_pieces() {
     const SimulationOptions& sim = options.criteria.simulation;
     if (b.pieces.empty()) {  // (l0, first height]: takes the image of the height above it
-      add_piece(scan.returns[0].ok
-                    ? ok_piece(b.l0, scan.y0[0], scan.returns[0], scan.returns[0], 0.0, error[0])
-                    : failed_piece(b.l0, scan.y0[0], scan.returns[0].status));
+      b.pieces.push_back(
+          scan.returns[0].ok
+              ? ok_piece(b.l0, scan.y0[0], scan.returns[0], scan.returns[0], 0.0, error[0])
+              : failed_piece(b.l0, scan.y0[0], scan.returns[0].status));
     }
     const std::size_t ready = complete() ? scan.y0.size() - 1 : scan.y0.size() - 2;
     for (std::size_t k = cells_built; k < ready; ++k) {
@@ -331,29 +330,29 @@ struct LazySectionBasin::Grid {
           b.jumps.push_back(*jump);
           const double cut = br.a;  // the lower piece ends at the bracket's left end
           if (ra.ok && br.ra.ok)
-            add_piece(
+            b.pieces.push_back(
                 ok_piece(lo, cut, ra, br.ra, 0.25 * std::abs(br.ra.next_apex - ra.next_apex), err));
           else
-            add_piece(failed_piece(lo, cut, ra.ok ? br.ra.status : ra.status));
+            b.pieces.push_back(failed_piece(lo, cut, ra.ok ? br.ra.status : ra.status));
           // The bracket itself (<= 1e-12 m wide) holds the jump; its heights map to one side's
           // limit or the other, so the hull of both limits is its image.
           if (br.ra.ok && br.rb.ok)
-            add_piece(ok_piece(br.a, br.b, br.ra, br.rb, 0.0, err));
+            b.pieces.push_back(ok_piece(br.a, br.b, br.ra, br.rb, 0.0, err));
           else
-            add_piece(failed_piece(br.a, br.b, br.ra.ok ? br.rb.status : br.ra.status));
+            b.pieces.push_back(failed_piece(br.a, br.b, br.ra.ok ? br.rb.status : br.ra.status));
           if (rb.ok && br.rb.ok)
-            add_piece(ok_piece(br.b, hi, br.rb, rb, 0.25 * std::abs(rb.next_apex - br.rb.next_apex),
-                               err));
+            b.pieces.push_back(ok_piece(br.b, hi, br.rb, rb,
+                                        0.25 * std::abs(rb.next_apex - br.rb.next_apex), err));
           else
-            add_piece(failed_piece(br.b, hi, rb.ok ? br.rb.status : rb.status));
+            b.pieces.push_back(failed_piece(br.b, hi, rb.ok ? br.rb.status : rb.status));
           continue;
         }
       }
       if (ra.ok && rb.ok)
-        add_piece(ok_piece(lo, hi, ra, rb, std::max(second_difference(k), second_difference(k + 1)),
-                           err));
+        b.pieces.push_back(ok_piece(lo, hi, ra, rb,
+                                    std::max(second_difference(k), second_difference(k + 1)), err));
       else
-        add_piece(failed_piece(lo, hi, ra.ok ? rb.status : ra.status));
+        b.pieces.push_back(failed_piece(lo, hi, ra.ok ? rb.status : ra.status));
     }
     cells_built = std::max(cells_built, ready);
     b.covered_top = b.pieces.back().hi;

@@ -442,7 +442,7 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
   auto takes_top = [&] {
     if (queue.empty()) return false;
     const double x = queue.top().distance;
-    if (x < bound()) settle_within(std::min(x, bound()));
+    if (x < bound()) settle_within(x);
     return x < bound();
   };
   std::vector<const Sample*> box_samples;
@@ -536,12 +536,15 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
       queue.empty() ? std::numeric_limits<double>::infinity() : queue.top().distance;
 
   // The radius: the nearest uncertified box at the resolution, the section's own failures
-  // and the box, whichever is nearest (the section's failures settled that far).
-  settle_within(
-      std::min({best, section_failure, res.R_box, budget || interrupted ? frontier : best}));
+  // and the box, whichever is nearest (the section's failures settled that far); a run cut
+  // short is also bounded by the queue's nearest box.
+  auto radius = [&] {
+    const double r = std::min({best, section_failure, res.R_box});
+    return budget || interrupted ? std::min(r, frontier) : r;
+  };
+  settle_within(radius());
   res.section_bound = section_failure;
-  res.lim = std::min({best, section_failure, res.R_box});
-  if (budget || interrupted) res.lim = std::min(res.lim, frontier);
+  res.lim = radius();
   // An interrupt while the section grew: what it certified so far still bounds the radius.
   if (!sb.ok()) res.lim = std::min(res.lim, sw * std::min(y_star - sb.lower, sb.upper - y_star));
   res.limited_by_box = !(budget || interrupted) && res.lim >= res.R_box;

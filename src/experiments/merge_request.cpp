@@ -1,10 +1,6 @@
 #include "hopper/experiments/merge_request.hpp"
 
-#include <sys/stat.h>
-
-#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
-#include "hopper/common/message_text.hpp"
 
 namespace hopper {
 
@@ -14,14 +10,8 @@ void MergeRequest::check() const {
   for (const auto& f : files)
     if (f == out) throw InputError("out", "must not be one of the shard files");
   const SweepFiles f = SweepFiles::for_csv(out);
-  // A CSV and its manifest beside it, both regular files (a device has no "beside").
-  for (const std::string& path : {f.csv, f.manifest}) {
-    with_field("out", [&] { check_output_path(path); });
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-      throw InputError("out", "cannot write " + quote_input(path) +
-                                  ": a merged sweep is a CSV and a manifest, both regular files");
-  }
+  check_regular_outputs({f.csv, f.manifest},
+                        "a merged sweep is a CSV and a manifest, both regular files");
 }
 
 MergeReport run_merge(const MergeRequest& request) {

@@ -226,6 +226,15 @@ void write_sweep_outputs(const SweepFiles& files, const SweepOptions& o, const S
   write_file_atomically(files.manifest, m.dump(2) + "\n");
 }
 
+void check_regular_outputs(const std::vector<std::string>& paths, const std::string& why) {
+  for (const std::string& path : paths) {
+    with_field("out", [&] { check_output_path(path); });
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw InputError("out", "cannot write " + quote_input(path) + ": " + why);
+  }
+}
+
 MergeSummary merge_sweep_files(const std::vector<std::string>& shard_csvs,
                                const std::string& out_csv) {
   if (shard_csvs.empty()) throw InputError("no shard files to merge");

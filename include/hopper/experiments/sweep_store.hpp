@@ -72,6 +72,12 @@ void write_sweep_outputs(const SweepFiles& files, const SweepOptions& options, c
                          const std::map<std::size_t, SweepPoint>& points,
                          const nlohmann::json& extra = nlohmann::json::object());
 
+/// Refuses output paths that cannot each take a regular file, before any work and creating
+/// nothing: check_output_path, and anything already there that is not a regular file (a
+/// device such as /dev/null has no "beside" for a manifest). InputError naming "out":
+/// "cannot write '<path>': <why>".
+void check_regular_outputs(const std::vector<std::string>& paths, const std::string& why);
+
 struct MergeSummary {
   std::size_t points = 0, rows = 0, files = 0;
   std::string fingerprint;
