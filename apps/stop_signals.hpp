@@ -11,11 +11,9 @@
 
 namespace hopper::cli {
 
-/// A run stopped on request; main() turns it into exit 128 + signal and one line.
-class Interrupted : public std::runtime_error {
- public:
-  explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
-};
+/// A run stopped on request (hopper/common/interrupt.hpp); main() turns it into exit
+/// 128 + signal and one line.
+using hopper::Interrupted;
 
 void install_stop_handlers();
 /// The flag to put into the options of long computations.

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/report_table.hpp"
 #include "hopper/experiments/search_request.hpp"
 
 namespace hopper::python {
@@ -68,6 +69,8 @@ py::array strings_array(const std::vector<std::string>& v);  ///< NumPy array of
 std::vector<double> to_vector(const py::handle& o, const char* what);
 std::string path_string(const py::handle& o);   ///< str or os.PathLike
 py::dict result_dict(const nlohmann::json& j);  ///< a JSON object as a dict
+/// Every column of every table as d[column name]: one NumPy array of its table's shape.
+void add_table_arrays(py::dict& d, const std::vector<std::pair<std::string, ReportTable>>& tables);
 
 // ---- argument checks shared by the commands --------------------------------------------
 /// Seeds: integers in [0, 4294967295], as the CLI's --seed (Python ints are unbounded).

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "bindings.hpp"
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/baselines.hpp"
@@ -17,6 +18,8 @@
 #include "hopper/experiments/return_map_request.hpp"
 #include "hopper/experiments/search_request.hpp"
 #include "hopper/experiments/simulate_request.hpp"
+#include "hopper/experiments/trajectory_csv.hpp"
+#include "request_binding.hpp"
 
 namespace hopper::python {
 
@@ -110,22 +113,13 @@ py::object apex_map(const py::object& system, const py::object& profile, const p
   } else {
     const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(y);
     if (!a || a.ndim() != 1) throw InputError("y must be a number or a 1-D array of heights [m]");
-    if (a.size() > 10000000) throw InputError("y holds more than 1e7 heights");
     heights.assign(a.data(), a.data() + a.size());
   }
-  for (double h : heights)
-    if (!std::isfinite(h)) throw InputError("every height y must be a finite number [m]");
+  check_apex_map_heights(heights);  // before the controller's design
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
-  std::vector<double> next(heights.size());
-  run_released(state, [&] {
-    const Controller c = req.resolve();
-    // In lanes (the bits of one return at a time), long scans on every core.
-    const std::vector<ApexReturn> r =
-        apex_returns(*c.model, *c.activation, heights, {}, scan_threads(heights.size()));
-    for (std::size_t i = 0; i < heights.size(); ++i)
-      next[i] = r[i].ok ? r[i].next_apex : std::numeric_limits<double>::quiet_NaN();
-  });
+  std::vector<double> next;
+  run_released(state, [&] { next = apex_map_at(req.resolve(), heights); });
   if (scalar) return py::float_(next.front());
   return to_array(next);
 }
@@ -168,33 +162,38 @@ class ArraySink : public TrajectorySink {
   std::vector<std::string> phase_;
 };
 
-py::dict simulate(const py::object& system, const py::object& profile, int hops, double dt,
-                  const py::object& start, double max_stance_time, std::optional<double> y0) {
-  SimulateRequest request;
-  if (!start.is_none()) {
-    const std::vector<double> v = to_vector(start, "start");
-    if (v.size() != 3) throw InputError("start expects three numbers: y ydot ta");
-    request.start = std::array<double, 3>{v[0], v[1], v[2]};
-  }
-  request.hops = hops;
-  request.dt = dt;
-  request.max_stance_time = max_stance_time;
+py::dict simulate_call(const py::object& system, const py::object& profile,
+                       std::optional<double> y0, const py::kwargs& kw) {
+  const SimulateRequest request = request_from_kwargs(SimulateRequest::fields(), kw, "simulate");
   request.check();  // the CLI's ranges, before any work
   check_height(y0, "y0");
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   Controller c;
-  State z0;
-  ArraySink sink(dt, state);
-  Simulation sim;
+  ArraySink sink(request.dt, state);
+  SimulateRun run;
   run_released(state, [&] {
     c = req.resolve();
-    z0 = request.start_state(c);
-    request.check_samples(c, z0, ArraySink::kMaxRows);
-    sim = simulate(*c.model, *c.activation, z0, hops, request.options(), &sink);
+    if (!request.out.empty()) {  // the CLI's CSV, no arrays
+      AtomicFile file(request.out);
+      run = simulate_to_csv(c, request, file.stream(), Interrupt{state.flag()});
+      file.commit();
+      return;
+    }
+    SimulateOutput output;
+    output.interrupt.flag = state.flag();
+    output.samples = &sink;
+    output.rows = [&] { return sink.rows(); };
+    output.max_samples = ArraySink::kMaxRows;
+    run = run_simulate(c, request, output);
   });
-  py::dict d = result_dict(simulation_report(c, z0, sim, sink.rows()));
-  sink.into(d);
+  py::dict d = result_dict(run.report);
+  if (!request.out.empty())
+    d["out"] = request.out;
+  else if (request.apex_only)
+    add_table_arrays(d, run.tables);
+  else
+    sink.into(d);
   return d;
 }
 
@@ -278,84 +277,32 @@ py::dict verified_lim(const py::object& system, const py::object& profile, int d
   return result_dict(run.report);
 }
 
-// ---- basin -----------------------------------------------------------------------------
+// ---- basin: BasinRequest's table --------------------------------------------------------
 
-/// The grid as the CLI's text: (nx, ny) -> "NXxNY", an integer n -> "n" (plane y), a str as is.
-std::string grid_text(const py::object& grid) {
-  auto count = [](const py::handle& v) {
-    const long long n = v.cast<long long>();
-    if (n < 1 || n > 10000000) throw InputError("grid sizes must be positive integers");
-    return std::to_string(n);
-  };
-  if (py::isinstance<py::str>(grid)) return grid.cast<std::string>();
-  if (py::isinstance<py::int_>(grid)) return count(grid);
-  if (py::isinstance<py::sequence>(grid)) {
-    const auto seq = grid.cast<py::sequence>();
-    if (seq.size() == 2 && py::isinstance<py::int_>(seq[0]) && py::isinstance<py::int_>(seq[1]))
-      return count(seq[0]) + "x" + count(seq[1]);
-  }
-  throw InputError("grid must be (nx, ny), 'NxM' or (plane y) an integer");
-}
-
-std::optional<std::pair<double, double>> range_value(const py::object& r, const char* what) {
-  if (r.is_none()) return std::nullopt;
-  const std::vector<double> v = to_vector(r, what);
-  if (v.size() != 2 || !(v[1] > v[0]) || !(std::abs(v[0]) <= ranges::kMaxBasinRange) ||
-      !(std::abs(v[1]) <= ranges::kMaxBasinRange))
-    throw InputError(std::string(what) + " must be (lo, hi) with lo < hi, finite, within [-" +
-                     short_number(ranges::kMaxBasinRange) + ", " +
-                     short_number(ranges::kMaxBasinRange) + "]");
-  return std::pair{v[0], v[1]};
-}
-
-py::dict basin(const py::object& system, const py::object& profile, const std::string& plane,
-               const py::object& grid, const py::object& y_range, const py::object& v_range,
-               int threads, int hops, std::optional<double> y0, bool wide_lanes) {
-  BasinRequest request;
-  request.plane = plane;
-  request.grid = grid_text(grid);
-  request.y_range = range_value(y_range, "y_range");
-  request.v_range = range_value(v_range, "v_range");
-  request.threads = threads;
-  request.hops = hops;
-  request.wide_lanes = wide_lanes;
-  BasinOptions opt = request.options();
+py::dict basin(const py::object& system, const py::object& profile, std::optional<double> y0,
+               const py::object& progress, const py::kwargs& kw) {
+  check_callable(progress, "progress");
+  const BasinRequest request = request_from_kwargs(BasinRequest::fields(), kw, "basin");
+  request.options();  // every check, before the controller's design
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
-  attach_interrupt(opt, state);
-  Controller c;
-  BasinResult r;
-  run_released(state, [&] {
-    c = req.resolve();
-    const FixedPoint fp = controller_orbit(c);
-    r = compute_basin(*c.model, *c.activation, fp.y, opt);
+  BasinHooks hooks;
+  hooks.interrupt.flag = state.flag();
+  using Count = std::pair<std::size_t, std::size_t>;
+  const auto report = python_callback<Count>(progress, state, [&state](const Count& c) {
+    return progress_dict(static_cast<long>(c.first), static_cast<long>(c.second), "basin",
+                         state.elapsed_s());
   });
-  if (!r.ok()) throw ComputationError(r.message);
-  py::dict d = result_dict(basin_report(c, r));
-  const py::ssize_t rows = r.ny, cols = r.nx;
-  py::array_t<bool> conv(std::vector<py::ssize_t>{rows, cols});
-  py::array_t<int> hop_count(std::vector<py::ssize_t>{rows, cols});
-  std::vector<std::string> reason(r.points.size());
-  std::vector<double> y_axis(static_cast<std::size_t>(cols)),
-      v_axis(static_cast<std::size_t>(rows));
-  auto cv = conv.mutable_unchecked<2>();
-  auto hv = hop_count.mutable_unchecked<2>();
-  for (py::ssize_t j = 0; j < rows; ++j) {
-    for (py::ssize_t i = 0; i < cols; ++i) {
-      const BasinPoint& p = r.points[static_cast<std::size_t>(j * cols + i)];
-      cv(j, i) = converged(p.fate);
-      hv(j, i) = p.hops;
-      reason[static_cast<std::size_t>(j * cols + i)] = to_string(p.fate);
-      if (j == 0) y_axis[static_cast<std::size_t>(i)] = p.y;
-      if (i == 0)
-        v_axis[static_cast<std::size_t>(j)] = opt.plane == BasinPlane::y_ydot ? p.ydot : p.ta;
-    }
-  }
-  d["y"] = to_array(y_axis);
-  d[opt.plane == BasinPlane::y_ydot ? "ydot" : "ta"] = to_array(v_axis);
-  d["converged"] = conv;
-  d["hops"] = hop_count;
-  d["fate"] = strings_array(reason).attr("reshape")(rows, cols);
+  if (report)
+    hooks.progress = [report](std::size_t done, std::size_t total) { report({done, total}); };
+  BasinRun run;
+  run_released(state, [&] {
+    const Controller c = req.resolve();
+    run = run_basin(c, controller_orbit(c), request, hooks);
+  });
+  if (!run.result.ok()) throw ComputationError(run.result.message);
+  py::dict d = result_dict(run.report);
+  add_table_arrays(d, run.tables);
   return d;
 }
 
@@ -678,24 +625,32 @@ Example
   hopper.apex_map(s, y=[1.05, 1.10])
 )doc");
 
-  m.def("simulate", &simulate, "system"_a, "profile"_a = py::none(), "hops"_a = 5, "dt"_a = 1e-3,
-        "start"_a = py::none(), "max_stance_time"_a = 3.0, "y0"_a = py::none(), R"doc(
+  {
+    static const std::string simulate_doc =
+        "simulate(system: object, profile: object = None, *, y0: Optional[float] = None, " +
+        keyword_parameters(SimulateRequest::fields()) + R"doc() -> dict
+
 Simulates a controller apex to apex, as `hopper simulate --json --out traj.csv`.
 
 Parameters
   system, profile : as for analyze
-  hops   : number of apex-to-apex hops, 1 .. 100000
-  dt     : sampling interval of the arrays [s], (0, 0.1] (events are always sampled)
-  start  : start state (y [m], ydot [m/s], t_a [s]) instead of the apex (y0, 0, 0)
-  max_stance_time : a stance longer than this [s] ends the run as stuck_in_stance
-  y0     : start apex height [m] (default: the profile's orbit, else l0 + 0.08 m)
-
+  y0 : start apex height [m] (default: the profile's orbit, else l0 + 0.08 m)
+)doc" + keyword_docs(SimulateRequest::fields()) +
+        R"doc(
 Returns a dict with the CLI's summary keys (controller, system, start, hops, status, time [s],
 apex_heights [m], rows) and the trajectory as NumPy arrays t [s], y [m] (height = muscle
 length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and
-phase ("flight_up", "flight_down", "stance"). A run that falls or sticks is a result
-(status says why), not an error; more than 1e7 samples raise ValueError.
-)doc");
+phase ("flight_up", "flight_down", "stance"); with apex_only=True one row per apex instead
+(arrays hop, t [s], y [m], period [s], status; no apex_heights), up to 1e7 hops in memory;
+with out= the rows go to that CSV file (the CLI's, byte for byte) and no arrays are returned.
+A run that falls or sticks is a result (status says why), not an error; more than 1e7
+samples raise ValueError.
+)doc";
+    py::options manual_signature;
+    manual_signature.disable_function_signatures();
+    m.def("simulate", &simulate_call, "system"_a, "profile"_a = py::none(), py::kw_only(),
+          "y0"_a = py::none(), simulate_doc.c_str());
+  }
 
   const LimRequest lim_defaults;
   m.def("lim", &lim, "system"_a, "profile"_a = py::none(), "dim"_a = lim_defaults.dimension,
@@ -752,33 +707,42 @@ lower, upper (95 % Wilson), samples, converged, region, radius, seed}}, thinnest
 [m] and, with falsify, falsifier {tried, failed, radius, counterexamples}).
 )doc");
 
-  const BasinRequest basin_defaults;
-  m.def("basin", &basin, "system"_a, "profile"_a = py::none(), "plane"_a = basin_defaults.plane,
-        "grid"_a = py::make_tuple(BasinOptions{}.nx, BasinOptions{}.ny), "y_range"_a = py::none(),
-        "v_range"_a = py::none(), "threads"_a = basin_defaults.threads,
-        "hops"_a = basin_defaults.hops, "y0"_a = py::none(), "wide_lanes"_a = false,
-        R"doc(
+  {
+    // The signature line is written from BasinRequest's table (pybind11's would say **kwargs).
+    static const std::string basin_doc =
+        "basin(system: object, profile: object = None, *, y0: Optional[float] = None, "
+        "progress: object = None, " +
+        keyword_parameters(BasinRequest::fields()) + R"doc() -> dict
+
 Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
-the largest converging circle around the fixed point, as `hopper basin --json --out b.csv`.
+the largest converging circle around the fixed point, as `hopper basin --json`.
 
 Parameters
   system, profile, y0 : as for analyze
-  plane   : "y" (1-D, on the section), "y-ta" or "y-ydot"
-  grid    : (nx, ny) points along y and the second axis, or "NxM"; an integer for plane y
-  y_range : (lo, hi) of y [m] (default Table 3 box: plane y l0 .. 3, else 0 .. 3)
-  v_range : (lo, hi) of t_a [s] (default -2.01 .. 2.01) or ydot [m/s] (-1.1 .. 1)
-  threads : worker threads (0: all cores; the result does not depend on it)
-  hops    : hops per trajectory before it counts as diverging
-  wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
-               rounding of the default's odeint bits; "lanes" in the result says which ran
-
+  progress : None or a callable receiving {done, total, stage, elapsed, eta} (grid points)
+)doc" + keyword_docs(BasinRequest::fields()) +
+        R"doc(
 Returns a dict with the CLI's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
 converging_points, points, apex_returns, lanes, neighbourhood [m], threads, closest_nonconverging,
-interval for plane y) and NumPy arrays: axes y [m] (nx) and ta [s] or ydot [m/s] (ny);
-converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is the start
-(y[i], second axis[j]) (plane y: ny = 1, ta = [0]). The same points as the CSV of
-`hopper basin --out`. The GIL is released; Ctrl-C stops the call once the library polls it.
-)doc");
+interval for plane y, out when written) and NumPy arrays: axes y [m] (nx) and ta [s] or ydot
+[m/s] (ny); converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is the
+start (y[i], second axis[j]) (plane y: ny = 1, ta = [0]). The same points as the CSV of
+`hopper basin --out` (out= writes it). The GIL is released; Ctrl-C stops the call once the
+library polls it.
+)doc";
+    py::options manual_signature;
+    manual_signature.disable_function_signatures();
+    m.def("basin", &basin, "system"_a, "profile"_a = py::none(), py::kw_only(), "y0"_a = py::none(),
+          "progress"_a = py::none(), basin_doc.c_str());
+  }
+  // The field tables the keywords above are generated from, for the test that the CLI's
+  // options and Python's keywords are the same table (python/tests/test_request_tables.py).
+  m.def("_request_fields", [](const std::string& command) -> py::list {
+    if (command == "basin") return fields_list(BasinRequest::fields());
+    if (command == "simulate") return fields_list(SimulateRequest::fields());
+    throw InputError("no field table for " + quote_input(command));
+  });
+  m.attr("_REQUEST_TABLES") = py::make_tuple("basin", "simulate");
 
   // The defaults are the library's (SearchRequest's fields are GeneticSearchOptions',
   // FamilyOptions' and ParetoOptions' defaults), as the CLI's.

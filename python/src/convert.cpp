@@ -6,6 +6,8 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <type_traits>
+#include <variant>
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
@@ -94,6 +96,24 @@ py::array_t<long long> to_int_array(const std::vector<long long>& v) {
 
 py::array strings_array(const std::vector<std::string>& v) {
   return py::module_::import("numpy").attr("array")(py::cast(v), "dtype"_a = "str");
+}
+
+void add_table_arrays(py::dict& d, const std::vector<std::pair<std::string, ReportTable>>& tables) {
+  for (const auto& [table_name, table] : tables) {
+    std::vector<py::ssize_t> shape(table.shape.begin(), table.shape.end());
+    for (const ReportColumn& c : table.columns) {
+      const py::array flat = std::visit(
+          [](const auto& v) -> py::array {
+            using V = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<V, std::vector<double>>) return to_array(v);
+            if constexpr (std::is_same_v<V, std::vector<long long>>) return to_int_array(v);
+            if constexpr (std::is_same_v<V, std::vector<bool>>) return to_bool_array(v);
+            if constexpr (std::is_same_v<V, std::vector<std::string>>) return strings_array(v);
+          },
+          c.values);
+      d[py::str(c.name)] = flat.attr("reshape")(py::tuple(py::cast(shape)));
+    }
+  }
 }
 
 std::vector<double> to_vector(const py::handle& o, const char* what) {

@@ -1,6 +1,7 @@
 """The defaults are one: every keyword default of a Python call equals the default that
 `hopper <command> --help` shows for the same option (both read the library's structs:
-SystemSpec, GeneticSearchOptions, FamilyOptions, BasinRequest, SimulateRequest, ...)."""
+SystemSpec, GeneticSearchOptions, FamilyOptions, SimulateRequest, ...). The commands whose
+options are a request's field table are checked by test_request_tables.py instead."""
 
 import ast
 import re
@@ -31,18 +32,12 @@ def python_default(call, keyword):
 def same(cli_text, py_value):
     if isinstance(py_value, str):
         return cli_text == py_value
-    if isinstance(py_value, tuple):  # basin grid (nx, ny) vs "NXxNY"
-        return cli_text == "x".join(str(v) for v in py_value)
     return float(cli_text) == float(py_value)
 
 
 ROWS = [  # (command, CLI option, Python call, keyword)
     ("symmetric", "--fl", hopper.System, "fl"),
     ("symmetric", "--fv", hopper.System, "fv"),
-    ("basin", "--plane", hopper.basin, "plane"),
-    ("basin", "--grid", hopper.basin, "grid"),
-    ("basin", "--hops", hopper.basin, "hops"),
-    ("basin", "--threads", hopper.basin, "threads"),
     ("returnmap", "--points", hopper.return_map, "n"),
     ("simulate", "--hops", hopper.simulate, "hops"),
     ("simulate", "--dt", hopper.simulate, "dt"),

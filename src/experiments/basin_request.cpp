@@ -1,9 +1,39 @@
 #include "hopper/experiments/basin_request.hpp"
 
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/input_ranges.hpp"
+#include "hopper/experiments/reports.hpp"
 
 namespace hopper {
+
+const FieldTable<BasinRequest>& BasinRequest::fields() {
+  using R = BasinRequest;
+  using T = FieldType;
+  static const FieldTable<R> table = {
+      {"plane", "--plane", T::text, &R::plane, "y (1-D, on the section) | y-ta | y-ydot"},
+      {"grid", "--grid", T::grid, &R::grid,
+       "points NxM along y x the second axis, each >= 2, at most 5e7 in all; N for plane y"},
+      {"y_range", "--y-range", T::range, &R::y_range,
+       "heights, default the Table 3 box (l0 .. 3 on plane y, else 0 .. 3)", "m",
+       -ranges::kMaxBasinRange, ranges::kMaxBasinRange},
+      {"v_range", "--v-range", T::range, &R::v_range,
+       "second axis, t_a [s] or ydot [m/s], default the Table 3 box (t_a -2.01 .. 2.01, "
+       "ydot -1.1 .. 1)",
+       "", -ranges::kMaxBasinRange, ranges::kMaxBasinRange},
+      {"hops", "--hops", T::integer, &R::hops, "hops per trajectory before it counts as diverging",
+       "", 1, 100000},
+      {"threads", "--threads", T::integer, &R::threads,
+       "worker threads (0: all cores; the result does not depend on it)", "", 0, 1024},
+      {"wide_lanes", "--wide-lanes", T::flag, &R::wide_lanes,
+       "four returns per AVX2 operation (FMA, glibc's vector exp): faster, within rounding of "
+       "the default's odeint bits; the result's \"lanes\" says which ran"},
+      {"out", "--out", T::text, &R::out,
+       "write the grid as tidy CSV (y, ta, ydot, converged, hops, fate)"},
+  };
+  return table;
+}
 
 std::pair<int, int> parse_basin_grid(const std::string& s, bool one_d) {
   auto malformed = [&] {
@@ -24,6 +54,7 @@ std::pair<int, int> parse_basin_grid(const std::string& s, bool one_d) {
 }
 
 BasinOptions BasinRequest::options() const {
+  check_fields(*this, fields());
   BasinOptions o;
   o.plane = with_field("plane", [&] { return parse_basin_plane(plane); });
   const bool one_d = o.plane == BasinPlane::y;
@@ -37,25 +68,67 @@ BasinOptions BasinRequest::options() const {
   o.nx = nx;
   o.ny = one_d ? 1 : ny;
   if (y_range) {
-    if (!(y_range->first >= 0 && y_range->second > y_range->first))
-      throw InputError("y_range", "the heights need 0 <= lo < hi [m]");
+    if (!(y_range->first >= 0)) throw InputError("y_range", "the heights need 0 <= lo < hi [m]");
     o.y_lo = y_range->first;
     o.y_hi = y_range->second;
   }
   if (v_range) {
     if (one_d) throw InputError("v_range", "a second axis needs a 2-D plane (y-ta or y-ydot)");
-    if (!(v_range->second > v_range->first)) throw InputError("v_range", "the range needs lo < hi");
     o.v_range = v_range;
   }
-  if (hops < 1 || hops > 100000)
-    throw InputError(
-        "hops", "hops per trajectory must lie in [1, 100000] (got " + std::to_string(hops) + ")");
   o.max_hops = hops;
   o.threads = threads;
   o.simulation.wide_lanes = wide_lanes;
-  o.interrupt = interrupt;
+  if (!out.empty()) with_field("out", [&] { check_output_path(out); });
   o.validate();
   return o;
+}
+
+namespace {
+
+/// The axes and the grid of `r` as the report's tables.
+std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult& r) {
+  const auto nx = static_cast<std::size_t>(r.nx), ny = static_cast<std::size_t>(r.ny);
+  std::vector<double> y(nx), second(ny);
+  std::vector<bool> converging(r.points.size());
+  std::vector<long long> hop_count(r.points.size());
+  std::vector<std::string> fate(r.points.size());
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    const BasinPoint& p = r.points[k];
+    const std::size_t i = k % nx, j = k / nx;
+    if (j == 0) y[i] = p.y;
+    if (i == 0) second[j] = r.plane == BasinPlane::y_ydot ? p.ydot : p.ta;
+    converging[k] = converged(p.fate);
+    hop_count[k] = p.hops;
+    fate[k] = to_string(p.fate);
+  }
+  const bool ydot = r.plane == BasinPlane::y_ydot;
+  return {
+      {"y", {{nx}, {{"y", "m", y}}}},
+      {"second", {{ny}, {{ydot ? "ydot" : "ta", ydot ? "m/s" : "s", second}}}},
+      {"grid",
+       {{ny, nx}, {{"converged", "", converging}, {"hops", "", hop_count}, {"fate", "", fate}}}}};
+}
+
+}  // namespace
+
+BasinRun run_basin(const Controller& c, const FixedPoint& orbit, const BasinRequest& request,
+                   const BasinHooks& hooks) {
+  BasinOptions opt = request.options();
+  opt.interrupt = hooks.interrupt;
+  opt.progress = hooks.progress;
+  opt.map_points = hooks.map_points;
+  BasinRun run;
+  run.orbit = orbit;
+  run.result = compute_basin(*c.model, *c.activation, orbit.y, opt);
+  if (!run.result.ok()) return run;
+  run.report = basin_report(c, run.result);
+  if (!request.out.empty()) {
+    run.result.write_csv(request.out);
+    run.report["out"] = request.out;
+  }
+  run.tables = basin_tables(run.result);
+  return run;
 }
 
 }  // namespace hopper

@@ -1,5 +1,8 @@
 #include "hopper/experiments/return_map_request.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/reports.hpp"
@@ -26,6 +29,23 @@ ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request
   run.scan = scan_return_map(*c.model, *c.activation, run.lo, run.hi, request.points, simulation);
   run.report = return_map_report(c, run.scan);
   return run;
+}
+
+void check_apex_map_heights(const std::vector<double>& heights) {
+  if (heights.size() > kMaxApexMapHeights) throw InputError("y", "holds more than 1e7 heights");
+  for (double h : heights)
+    if (!std::isfinite(h)) throw InputError("y", "every height must be a finite number [m]");
+}
+
+std::vector<double> apex_map_at(const Controller& c, const std::vector<double>& heights) {
+  check_apex_map_heights(heights);
+  // In lanes (the bits of one return at a time), long scans on every core.
+  const std::vector<ApexReturn> r =
+      apex_returns(*c.model, *c.activation, heights, {}, scan_threads(heights.size()));
+  std::vector<double> next(heights.size());
+  for (std::size_t i = 0; i < heights.size(); ++i)
+    next[i] = r[i].ok ? r[i].next_apex : std::numeric_limits<double>::quiet_NaN();
+  return next;
 }
 
 }  // namespace hopper

@@ -5,6 +5,8 @@
 // sweep points) poll it between work items and end with Termination::interrupted, keeping
 // what they finished. Algorithms hold no global state, so the flag travels in their options.
 #include <atomic>
+#include <stdexcept>
+#include <string>
 
 namespace hopper {
 
@@ -12,6 +14,13 @@ struct Interrupt {
   const std::atomic<bool>* flag = nullptr;  ///< not owned; nullptr: never interrupted
 
   bool requested() const { return flag && flag->load(std::memory_order_relaxed); }
+};
+
+/// A run stopped on request where it cannot return a partial result (a file being streamed):
+/// the CLI turns it into exit 128 + signal and one line, Python into KeyboardInterrupt.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
 };
 
 }  // namespace hopper

@@ -5,6 +5,7 @@
 // bounds. One scan serves the CSV / arrays and the report.
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <vector>
 
 #include "hopper/analysis/return_map.hpp"
 #include "hopper/experiments/controller.hpp"
@@ -22,6 +23,16 @@ struct ReturnMapRun {
   ReturnMapScan scan;
   nlohmann::json report;  ///< return_map_report: fixed points, jumps, the controller
 };
+
+/// At most this many heights in one apex_map_at call.
+constexpr std::size_t kMaxApexMapHeights = 10'000'000;
+
+/// Throws InputError ("y") for a non-finite height or more than kMaxApexMapHeights of them.
+void check_apex_map_heights(const std::vector<double>& heights);
+
+/// P(y) of `c` at each height (NaN where no next apex is reached: a fall, a stuck stance, or
+/// a height at or below l0), in lanes on every core for long lists; checks the heights first.
+std::vector<double> apex_map_at(const Controller& c, const std::vector<double>& heights);
 
 /// Scans the apex map of `c` as the request asks. Throws InputError naming the field
 /// ("range", "points").

@@ -1,0 +1,89 @@
+#pragma once
+// The CLI's adapter of a request's field table (hopper/experiments/request_fields.hpp): one
+// CLI11 option per field, bound to the request's member, with the field's help, unit and
+// range — so `--help`, `--write-config`, --config files and the range checks all come from
+// the table, and a field added to it appears here with no other edit.
+#include <CLI/CLI.hpp>
+#include <list>
+#include <string>
+#include <vector>
+
+#include "hopper/experiments/request_fields.hpp"
+#include "option_checks.hpp"
+
+namespace hopper::cli {
+
+/// "help [unit]".
+inline std::string field_help(const char* help, const char* unit) {
+  return *unit ? std::string(help) + " [" + unit + "]" : std::string(help);
+}
+
+/// A request filled in by the command line. Keep it where it is once add_to ran (the options
+/// are bound to its members): commands hold it in their shared argument struct.
+template <class Request>
+class RequestOptions {
+ public:
+  /// Adds the options of every field of `table` to `app`.
+  void add_to(CLI::App& app, const FieldTable<Request>& table) {
+    for (const RequestField<Request>& f : table) add_field(app, f);
+  }
+  /// The request as parsed, range options converted (InputError naming the option).
+  Request request() const {
+    Request r = request_;
+    for (const RangeTokens& t : ranges_)
+      field_value<RangeValue>(r, *t.field) = range_option(t.tokens, t.field->cli);
+    return r;
+  }
+
+ private:
+  struct RangeTokens {
+    const RequestField<Request>* field;
+    std::vector<std::string> tokens;  // "lo:hi" or "lo hi"
+  };
+
+  void add_field(CLI::App& app, const RequestField<Request>& f) {
+    const std::string help = field_help(f.help, f.unit);
+    switch (f.type) {
+      case FieldType::integer: {
+        auto* o = app.add_option(f.cli, field_value<int>(request_, f), help)->capture_default_str();
+        if (f.bounded())
+          o->check(integer_in(static_cast<long long>(f.lo), static_cast<long long>(f.hi)));
+        break;
+      }
+      case FieldType::real: {
+        auto* o =
+            app.add_option(f.cli, field_value<double>(request_, f), help)->capture_default_str();
+        if (f.bounded()) o->check(number_in(f.lo, f.hi, f.open_low));
+        break;
+      }
+      case FieldType::numbers: {
+        auto* o = app.add_option(f.cli, field_value<std::vector<double>>(request_, f), help)
+                      ->expected(f.count);
+        if (f.bounded()) o->check(number_in(f.lo, f.hi, f.open_low));
+        break;
+      }
+      case FieldType::text:
+      case FieldType::grid: {
+        auto* o = app.add_option(f.cli, field_value<std::string>(request_, f), help);
+        if (!field_value<std::string>(request_, f).empty()) o->capture_default_str();
+        break;
+      }
+      case FieldType::flag:
+        app.add_flag(f.cli, field_value<bool>(request_, f), help);
+        break;
+      case FieldType::range: {
+        ranges_.push_back({&f, {}});
+        auto* o = app.add_option(f.cli, ranges_.back().tokens, help + ", as lo:hi or lo hi")
+                      ->expected(1, 2)
+                      ->type_name("FLOAT");
+        if (f.bounded()) o->check(range_values_in(f.lo, f.hi));
+        break;
+      }
+    }
+  }
+
+  Request request_;
+  std::list<RangeTokens> ranges_;  // a list: the options hold references to the tokens
+};
+
+}  // namespace hopper::cli

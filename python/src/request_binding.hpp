@@ -1,0 +1,236 @@
+#pragma once
+// Python's adapter of a request's field table (hopper/experiments/request_fields.hpp): the
+// keyword arguments of a call filled into the request, and the call's signature line and
+// "Parameters" section generated from the table — so the signature (inspect.signature, the
+// package parses the first docstring line), the docstring and the stub (scripts/make_stubs.py)
+// of a command come from the same table as the CLI's options, and a field added to the table
+// appears in all of them with no other edit.
+#include <climits>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "hopper/common/errors.hpp"
+#include "hopper/experiments/request_fields.hpp"
+
+namespace hopper::python {
+
+/// The Python type a field takes, as the signature and the stub spell it.
+inline const char* python_type(FieldType type, bool empty_default) {
+  switch (type) {
+    case FieldType::integer:
+      return "int";
+    case FieldType::real:
+      return "float";
+    case FieldType::text:
+      return empty_default ? "Optional[str]" : "str";
+    case FieldType::flag:
+      return "bool";
+    case FieldType::range:
+      return "Optional[Tuple[float, float]]";
+    case FieldType::grid:
+      return "Union[str, int, Tuple[int, int]]";
+    case FieldType::numbers:
+      return "Optional[Sequence[float]]";
+  }
+  return "Any";
+}
+
+/// A grid as the request's text: (nx, ny) -> "NXxNY", an integer n -> "n", a str as is.
+inline std::string grid_value(const py::handle& v, const char* name) {
+  auto count = [&](const py::handle& n) {
+    if (!py::isinstance<py::int_>(n) || py::isinstance<py::bool_>(n))
+      throw InputError(name, std::string(name) + " sizes must be integers");
+    const long long k = n.cast<long long>();
+    if (k < 1 || k > 10000000)
+      throw InputError(name, std::string(name) + " sizes must lie in [1, 1e7]");
+    return std::to_string(k);
+  };
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::isinstance<py::int_>(v)) return count(v);
+  if (py::isinstance<py::sequence>(v)) {
+    const auto seq = v.cast<py::sequence>();
+    if (seq.size() == 2) return count(seq[0]) + "x" + count(seq[1]);
+  }
+  throw InputError(name, std::string(name) + " must be (nx, ny), 'NxM' or an integer");
+}
+
+/// Sets field `f` of `r` from the Python value `v`; a value of the wrong type is an InputError
+/// naming the field (as the CLI refuses "--hops abc").
+template <class Request>
+void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) {
+  const std::string name = f.name;
+  auto wrong = [&](const char* expected) {
+    return InputError(name, name + " must be " + expected + " (got " +
+                                py::str(py::type::of(v).attr("__name__")).cast<std::string>() +
+                                ")");
+  };
+  switch (f.type) {
+    case FieldType::integer: {
+      if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) throw wrong("an integer");
+      const long long k = v.cast<long long>();  // a Python int beyond long long: OverflowError
+      if (k < INT_MIN || k > INT_MAX)
+        throw InputError(name, name + " must lie in " +
+                                   (f.bounded() ? field_range_text(f) : std::string("an int")) +
+                                   " (got " + std::to_string(k) + ")");
+      field_value<int>(r, f) = static_cast<int>(k);
+      return;
+    }
+    case FieldType::real:
+      if (!(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) ||
+          py::isinstance<py::bool_>(v))
+        throw wrong("a number");
+      field_value<double>(r, f) = v.cast<double>();
+      if (!std::isfinite(field_value<double>(r, f)))
+        throw InputError(name, name + " must be finite");
+      return;
+    case FieldType::text:
+      if (v.is_none()) {
+        field_value<std::string>(r, f).clear();
+        return;
+      }
+      field_value<std::string>(r, f) = path_string(v);  // a str or an os.PathLike
+      return;
+    case FieldType::flag:
+      if (!py::isinstance<py::bool_>(v)) throw wrong("True or False");
+      field_value<bool>(r, f) = v.cast<bool>();
+      return;
+    case FieldType::range: {
+      if (v.is_none()) {
+        field_value<RangeValue>(r, f).reset();
+        return;
+      }
+      const std::vector<double> lo_hi = to_vector(v, f.name);
+      if (lo_hi.size() != 2) throw InputError(name, name + " must be (lo, hi)");
+      field_value<RangeValue>(r, f) = std::pair{lo_hi[0], lo_hi[1]};
+      return;
+    }
+    case FieldType::grid:
+      field_value<std::string>(r, f) = grid_value(v, f.name);
+      return;
+    case FieldType::numbers:
+      if (v.is_none()) {
+        field_value<std::vector<double>>(r, f).clear();
+        return;
+      }
+      field_value<std::vector<double>>(r, f) = to_vector(v, f.name);
+      return;
+  }
+}
+
+/// The request the keyword arguments `kw` of `call` ask for: every keyword a field of
+/// `table` (another one is a TypeError, as Python says for any call), the others at their
+/// defaults. The request's own check (check_fields, options()) then judges the values.
+template <class Request>
+Request request_from_kwargs(const FieldTable<Request>& table, const py::kwargs& kw,
+                            const char* call) {
+  Request r;
+  for (const auto& [key, value] : kw) {
+    const std::string name = key.template cast<std::string>();
+    const RequestField<Request>* f = find_field(table, name);
+    if (!f)
+      throw py::type_error(std::string(call) + "() got an unexpected keyword argument '" + name +
+                           "'");
+    set_field(r, *f, value);
+  }
+  return r;
+}
+
+/// The fields as keyword parameters of a signature line: "plane: str = 'y-ta', hops: int = 500".
+template <class Request>
+std::string keyword_parameters(const FieldTable<Request>& table) {
+  const Request defaults;
+  std::string text;
+  for (const auto& f : table) {
+    const std::string value = field_text(defaults, f);
+    std::string shown;
+    switch (f.type) {
+      case FieldType::integer:
+        shown = value;
+        break;
+      case FieldType::real:
+        shown = py::repr(py::float_(field_value<double>(defaults, f))).cast<std::string>();
+        break;
+      case FieldType::flag:
+        shown = field_value<bool>(defaults, f) ? "True" : "False";
+        break;
+      case FieldType::range:
+      case FieldType::numbers:
+        shown = "None";
+        break;
+      case FieldType::text:
+      case FieldType::grid:
+        shown = value.empty() ? "None" : py::repr(py::str(value)).cast<std::string>();
+        break;
+    }
+    text += (text.empty() ? "" : ", ") + std::string(f.name) + ": " +
+            python_type(f.type, value.empty()) + " = " + shown;
+  }
+  return text;
+}
+
+/// `text` wrapped at `width` columns, the first line indented by `first`, the others by `indent`.
+inline std::string wrapped(const std::string& text, std::size_t width, std::size_t first,
+                           std::size_t indent) {
+  std::string out, line(first, ' ');
+  bool line_has_words = false;
+  for (std::size_t start = 0; start < text.size();) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(start, end - start);
+    start = end + 1;
+    if (word.empty()) continue;
+    if (line_has_words && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line.assign(indent, ' ');
+      line_has_words = false;
+    }
+    line += (line_has_words ? " " : "") + word;
+    line_has_words = true;
+  }
+  return out + line + "\n";
+}
+
+/// One "  name : help [unit], in [lo, hi]" entry per field (the docstring's Parameters),
+/// wrapped at 92 columns.
+template <class Request>
+std::string keyword_docs(const FieldTable<Request>& table) {
+  std::string text;
+  for (const auto& f : table) {
+    std::string line = std::string(f.name) + " : " + f.help;
+    if (*f.unit) line += std::string(" [") + f.unit + "]";
+    if (f.type == FieldType::range) line += ", as (lo, hi)";
+    if (f.type == FieldType::numbers) line += ", " + std::to_string(f.count) + " numbers";
+    if (f.bounded())
+      line +=
+          (f.type == FieldType::range || f.type == FieldType::numbers ? ", each in " : ", in ") +
+          field_range_text(f);
+    text += wrapped(line, 92, 2, 2 + std::string(f.name).size() + 3);
+  }
+  return text;
+}
+
+/// The table as Python sees it (hopper._core._request_fields): one dict per field with its
+/// name, CLI spelling, type, unit, help, range and default text (as --write-config shows it).
+template <class Request>
+py::list fields_list(const FieldTable<Request>& table) {
+  const Request defaults;
+  static const char* const type_names[] = {"integer", "real", "text",   "flag",
+                                           "range",   "grid", "numbers"};
+  py::list out;
+  for (const auto& f : table) {
+    py::dict d;
+    d["name"] = f.name;
+    d["cli"] = f.cli;
+    d["type"] = type_names[static_cast<int>(f.type)];
+    d["unit"] = f.unit;
+    d["help"] = f.help;
+    d["range"] = f.bounded() ? py::object(py::make_tuple(f.lo, f.hi)) : py::object(py::none());
+    d["default"] = field_text(defaults, f);
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace hopper::python

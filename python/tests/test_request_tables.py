@@ -1,0 +1,122 @@
+"""One table, two adapters: for every command whose options are a request's field table
+(hopper._core._REQUEST_TABLES), the CLI's options (`--write-config`, `--help`) and Python's
+keywords (signature, docstring, stub) expose exactly the fields of that table, with the
+same defaults and ranges. A field added to the table must show up in all of them."""
+
+import inspect
+import math
+import os
+import re
+import subprocess
+
+import pytest
+
+import hopper
+from conftest import CLI, SOURCE_DIR, cli_help
+
+TABLES = hopper._core._REQUEST_TABLES
+
+
+def write_config(command):
+    """{option: value text or None (not set)} of the command's section of --write-config."""
+    out = subprocess.run([CLI, command, "--write-config"], capture_output=True, text=True,
+                         timeout=60, check=True).stdout
+    section, values = None, {}
+    for line in out.splitlines():
+        m = re.match(r"^\[(.+)\]$", line)
+        if m:
+            section = m.group(1)
+            continue
+        if section != command:
+            continue
+        m = re.match(r"^# ([a-z0-9-]+)=\s+\(not set", line)
+        if m:
+            values[m.group(1)] = None
+            continue
+        m = re.match(r"^([a-z0-9-]+)=(.*)$", line)
+        if m:
+            values[m.group(1)] = m.group(2).strip('"')
+    return values
+
+
+def python_default(field):
+    """The Python default a field's default text stands for."""
+    text = field["default"]
+    if field["type"] == "integer":
+        return int(text)
+    if field["type"] == "real":
+        return float(text)
+    if field["type"] == "flag":
+        return text == "true"
+    if field["type"] == "range" or text == "":
+        return None
+    return text
+
+
+def test_every_table_has_fields():
+    assert "basin" in TABLES
+    for command in TABLES:
+        fields = hopper._core._request_fields(command)
+        assert len(fields) >= 5, command
+        assert len({f["name"] for f in fields}) == len(fields)
+
+
+@pytest.mark.parametrize("command", TABLES)
+def test_the_cli_options_are_the_table(command):
+    config = write_config(command)
+    helptext = cli_help(command)
+    for f in hopper._core._request_fields(command):
+        key = f["cli"][2:]
+        assert key in config, (command, f["cli"])
+        if f["default"] == "" and f["type"] in ("range", "numbers", "text"):
+            assert config[key] is None, (command, key)
+        else:
+            assert config[key] == f["default"], (command, key, config[key], f["default"])
+        line = next(l for l in helptext.splitlines() if l.strip().startswith(f["cli"] + " "))
+        if f["range"] is not None and f["type"] == "integer":
+            lo, hi = f["range"]
+            assert "[%d, %d]" % (lo, hi) in line, line
+    # ... and no option of the command's own is missing from the table: the others are the
+    # controller's (system, profile, y0), shared by every command.
+    shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
+    assert set(config) - shared == {f["cli"][2:] for f in hopper._core._request_fields(command)}
+
+
+@pytest.mark.parametrize("command", TABLES)
+def test_the_python_keywords_are_the_table(command):
+    function = getattr(hopper, command)
+    params = inspect.signature(function).parameters
+    doc = function.__doc__
+    with open(os.path.join(SOURCE_DIR, "python", "hopper", "__init__.pyi")) as f:
+        stub = next(l for l in f if l.startswith("def %s(" % command))
+    fields = hopper._core._request_fields(command)
+    for f in fields:
+        p = params[f["name"]]
+        assert p.kind == inspect.Parameter.KEYWORD_ONLY, f["name"]
+        expected = python_default(f)
+        if isinstance(expected, float):
+            assert math.isclose(p.default, expected, rel_tol=0, abs_tol=0), f["name"]
+        else:
+            assert p.default == expected, (f["name"], p.default, expected)
+        assert re.search(r"^  %s : " % f["name"], doc, re.M), f["name"]
+        assert re.search(r"\b%s: [^=]+ = \.\.\." % f["name"], stub), f["name"]
+    table_names = [f["name"] for f in fields]
+    own = [n for n in params if n in table_names]
+    assert own == table_names  # the table's order
+
+
+def test_a_field_range_is_refused_alike(hill):
+    """The range of a table field is the request's rule: the CLI and Python refuse the same
+    value with the same message."""
+    field = next(f for f in hopper._core._request_fields("basin") if f["name"] == "hops")
+    lo, hi = field["range"]
+    with pytest.raises(hopper.InputError, match=r"^hops: must lie in \[1, 100000\] \(got 0\)"):
+        hopper.basin(hill, grid=(3, 3), hops=int(lo) - 1)
+    p = subprocess.run([CLI, "basin", "--hops", str(int(hi) + 1)], capture_output=True,
+                       text=True, timeout=60)
+    assert p.returncode == 2 and "--hops" in p.stderr
+
+
+def test_an_unknown_keyword_is_a_type_error(hill):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'gird'"):
+        hopper.basin(hill, gird=(3, 3))
