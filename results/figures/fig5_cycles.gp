@@ -2,293 +2,1013 @@
 set datafile separator comma
 set terminal pngcairo size 2100,1000 font 'Sans,10'
 set output 'fig5_cycles.png'
-set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'
-set grid
+reset
+set datafile separator comma
+set multiplot title "Hopping cycle from the apex: y, F and a against t\ndashed lines in the colour of a curve mark its touch-down and take-off, the stance phase between"
+set grid back lt 1 lw 1 lc rgb '#d9d9d9'
 set xtics 0.1
+unset key
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'constant-linear' noenhanced
-set xlabel 't [s]'
+unset xlabel
 set ylabel 'y [m]'
-unset key
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'linear-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'hill-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'constant-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'linear-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'hill-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-linear' noenhanced
-set xlabel 't [s]'
+unset xlabel
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
 set ylabel 'F [kN]'
-set key top right font ',8'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-linear' noenhanced
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
 set ylabel 'a [1]'
-unset key
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-linear' noenhanced
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-linear' noenhanced
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-hill' noenhanced
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-hill' noenhanced
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-hill' noenhanced
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset title
+unset xlabel
+unset ylabel
+unset arrow
+unset object
+unset label
+unset logscale
+unset colorbox
+unset grid
+unset border
+unset tics
+unset parametric
+set size noratio
+set lmargin at screen 0
+set rmargin at screen 1
+set bmargin at screen 0
+set tmargin at screen 1
+set xrange [0:1]
+set yrange [0:1]
+set key at screen 0.5,0.018 center center horizontal maxcols 6 Left reverse samplen 3 spacing 1.2 width 2 noopaque nobox
+plot NaN with lines lw 2 lc rgb '#1f77b4' title 'a_{S}', NaN with lines lw 2 dt 2 lc rgb '#d62728' title 'a_{H} (P_{H} only)', NaN with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_{H}', NaN with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_{H}', NaN with lines lw 1.5 dt (6,4) lc rgb '#555555' title 'touch-down, take-off'
 
 unset multiplot
 set terminal svg size 2100,1000 font 'Sans,10'
 set output 'fig5_cycles.svg'
-set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'
-set grid
+reset
+set datafile separator comma
+set multiplot title "Hopping cycle from the apex: y, F and a against t\ndashed lines in the colour of a curve mark its touch-down and take-off, the stance phase between"
+set grid back lt 1 lw 1 lc rgb '#d9d9d9'
 set xtics 0.1
+unset key
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'constant-linear' noenhanced
-set xlabel 't [s]'
+unset xlabel
 set ylabel 'y [m]'
-unset key
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'linear-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'hill-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'constant-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'linear-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'hill-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-linear' noenhanced
-set xlabel 't [s]'
+unset xlabel
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
 set ylabel 'F [kN]'
-set key top right font ',8'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-linear' noenhanced
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
 set ylabel 'a [1]'
-unset key
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-linear' noenhanced
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-linear' noenhanced
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-hill' noenhanced
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-hill' noenhanced
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-hill' noenhanced
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset title
+unset xlabel
+unset ylabel
+unset arrow
+unset object
+unset label
+unset logscale
+unset colorbox
+unset grid
+unset border
+unset tics
+unset parametric
+set size noratio
+set lmargin at screen 0
+set rmargin at screen 1
+set bmargin at screen 0
+set tmargin at screen 1
+set xrange [0:1]
+set yrange [0:1]
+set key at screen 0.5,0.018 center center horizontal maxcols 6 Left reverse samplen 3 spacing 1.2 width 2 noopaque nobox
+plot NaN with lines lw 2 lc rgb '#1f77b4' title 'a_{S}', NaN with lines lw 2 dt 2 lc rgb '#d62728' title 'a_{H} (P_{H} only)', NaN with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_{H}', NaN with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_{H}', NaN with lines lw 1.5 dt (6,4) lc rgb '#555555' title 'touch-down, take-off'
 
 unset multiplot
 set terminal pdfcairo size 14in,6.66667in font 'Sans,10'
 set output 'fig5_cycles.pdf'
-set multiplot layout 3,6 title 'Hopping cycle from the apex: y, F, a against t'
-set grid
+reset
+set datafile separator comma
+set multiplot title "Hopping cycle from the apex: y, F and a against t\ndashed lines in the colour of a curve mark its touch-down and take-off, the stance phase between"
+set grid back lt 1 lw 1 lc rgb '#d9d9d9'
 set xtics 0.1
+unset key
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'constant-linear' noenhanced
-set xlabel 't [s]'
+unset xlabel
 set ylabel 'y [m]'
-unset key
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'linear-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'hill-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'constant-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'linear-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset xlabel
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.668667
+set tmargin at screen 0.92
+unset arrow
 set title 'hill-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'y [m]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-linear' noenhanced
-set xlabel 't [s]'
+unset xlabel
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:2 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:2 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
 set ylabel 'F [kN]'
-set key top right font ',8'
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-linear' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-hill' noenhanced
-set xlabel 't [s]'
-set ylabel 'F [kN]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-linear' noenhanced
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.387333
+set tmargin at screen 0.638667
+unset arrow
+unset title
+unset xlabel
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:($3/1000) with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:($3/1000) with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.0380952
+set rmargin at screen 0.177778
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
 set ylabel 'a [1]'
-unset key
-plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-linear' noenhanced
+set arrow from 0.131028, graph 0 to 0.131028, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.368972, graph 0 to 0.368972, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.151599, graph 0 to 0.151599, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.348401, graph 0 to 0.348401, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.144322, graph 0 to 0.144322, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.337455, graph 0 to 0.337455, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148739, graph 0 to 0.148739, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.352483, graph 0 to 0.352483, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.200635
+set rmargin at screen 0.340317
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-linear' noenhanced
+unset ylabel
+set arrow from 0.103431, graph 0 to 0.103431, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.396569, graph 0 to 0.396569, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.12938, graph 0 to 0.12938, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.37062, graph 0 to 0.37062, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.138574, graph 0 to 0.138574, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.391494, graph 0 to 0.391494, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.14715, graph 0 to 0.14715, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.386577, graph 0 to 0.386577, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.363175
+set rmargin at screen 0.502857
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'constant-hill' noenhanced
+unset ylabel
+set arrow from 0.127668, graph 0 to 0.127668, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.372332, graph 0 to 0.372332, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.147852, graph 0 to 0.147852, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.352148, graph 0 to 0.352148, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.136498, graph 0 to 0.136498, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.332898, graph 0 to 0.332898, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.148398, graph 0 to 0.148398, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.35801, graph 0 to 0.35801, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-linear_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-linear_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-linear_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-linear_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.525714
+set rmargin at screen 0.665397
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'linear-hill' noenhanced
+unset ylabel
+set arrow from 0.095236, graph 0 to 0.095236, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.404764, graph 0 to 0.404764, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.122858, graph 0 to 0.122858, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.377142, graph 0 to 0.377142, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.118731, graph 0 to 0.118731, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.359763, graph 0 to 0.359763, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.121468, graph 0 to 0.121468, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.376609, graph 0 to 0.376609, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_constant-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_constant-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_constant-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_constant-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.688254
+set rmargin at screen 0.827937
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
-set title 'hill-hill' noenhanced
+unset ylabel
+set arrow from 0.0494383, graph 0 to 0.0494383, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.450562, graph 0 to 0.450562, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.102037, graph 0 to 0.102037, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.397962, graph 0 to 0.397962, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.0867598, graph 0 to 0.0867598, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.421811, graph 0 to 0.421811, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.108564, graph 0 to 0.108564, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.408464, graph 0 to 0.408464, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_linear-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_linear-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_linear-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_linear-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+set lmargin at screen 0.850794
+set rmargin at screen 0.990476
+set bmargin at screen 0.106
+set tmargin at screen 0.357333
+unset arrow
+unset title
 set xlabel 't [s]'
-set ylabel 'a [1]'
-unset key
-plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' title 'a_S', 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' title 'a_H (P_H only)', 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_H', 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_H'
+unset ylabel
+set arrow from 0.0919761, graph 0 to 0.0919761, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.408024, graph 0 to 0.408024, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#1f77b4'
+set arrow from 0.119015, graph 0 to 0.119015, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.380985, graph 0 to 0.380985, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#d62728'
+set arrow from 0.115025, graph 0 to 0.115025, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.364485, graph 0 to 0.364485, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#2ca02c'
+set arrow from 0.118132, graph 0 to 0.118132, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+set arrow from 0.381868, graph 0 to 0.381868, graph 1 nohead back lw 1.5 dt (6,4) lc rgb '#9467bd'
+plot 'data/cycle_hill-hill_sym.csv' every ::1 using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle, 'data/cycle_hill-hill_asym.csv' every ::1 using 1:4 with lines lw 2 dt 2 lc rgb '#d62728' notitle, 'data/cycle_hill-hill_robust.csv' every ::1 using 1:4 with lines lw 2 dt 4 lc rgb '#2ca02c' notitle, 'data/cycle_hill-hill_paper.csv' every ::1 using 1:4 with lines lw 2 dt 3 lc rgb '#9467bd' notitle
+unset title
+unset xlabel
+unset ylabel
+unset arrow
+unset object
+unset label
+unset logscale
+unset colorbox
+unset grid
+unset border
+unset tics
+unset parametric
+set size noratio
+set lmargin at screen 0
+set rmargin at screen 1
+set bmargin at screen 0
+set tmargin at screen 1
+set xrange [0:1]
+set yrange [0:1]
+set key at screen 0.5,0.018 center center horizontal maxcols 6 Left reverse samplen 3 spacing 1.2 width 2 noopaque nobox
+plot NaN with lines lw 2 lc rgb '#1f77b4' title 'a_{S}', NaN with lines lw 2 dt 2 lc rgb '#d62728' title 'a_{H} (P_{H} only)', NaN with lines lw 2 dt 4 lc rgb '#2ca02c' title 'robust a_{H}', NaN with lines lw 2 dt 3 lc rgb '#9467bd' title 'paper-matched a_{H}', NaN with lines lw 1.5 dt (6,4) lc rgb '#555555' title 'touch-down, take-off'
 
 unset multiplot
 set output

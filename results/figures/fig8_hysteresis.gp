@@ -2,46 +2,55 @@
 set datafile separator comma
 set terminal pngcairo size 1300,550 font 'Sans,10'
 set output 'fig8_hysteresis.png'
-set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_H constant-linear' noenhanced
-set grid
-set xlabel 'contraction l_0 - y [m]'
+reset
+set datafile separator comma
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_{H} constant-linear'
+set grid back lt 1 lw 1 lc rgb '#d9d9d9'
+set xlabel 'contraction l_{0} - y [m]'
 set ylabel 'F [N]'
 set palette defined (1 '#d62728', 6 '#1f77b4')
 set cbrange [1:6]
 set cblabel 'hop'
-set title 'start 0.04 m above y*'
+set cbtics 1
+set title 'start 0.04 m above y^{*}'
 plot 'data/hysteresis_above.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
-set title 'start 0.02 m below y*'
+set title 'start 0.02 m below y^{*}'
 plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
 
 unset multiplot
 set terminal svg size 1300,550 font 'Sans,10'
 set output 'fig8_hysteresis.svg'
-set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_H constant-linear' noenhanced
-set grid
-set xlabel 'contraction l_0 - y [m]'
+reset
+set datafile separator comma
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_{H} constant-linear'
+set grid back lt 1 lw 1 lc rgb '#d9d9d9'
+set xlabel 'contraction l_{0} - y [m]'
 set ylabel 'F [N]'
 set palette defined (1 '#d62728', 6 '#1f77b4')
 set cbrange [1:6]
 set cblabel 'hop'
-set title 'start 0.04 m above y*'
+set cbtics 1
+set title 'start 0.04 m above y^{*}'
 plot 'data/hysteresis_above.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
-set title 'start 0.02 m below y*'
+set title 'start 0.02 m below y^{*}'
 plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
 
 unset multiplot
 set terminal pdfcairo size 8.66667in,3.66667in font 'Sans,10'
 set output 'fig8_hysteresis.pdf'
-set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_H constant-linear' noenhanced
-set grid
-set xlabel 'contraction l_0 - y [m]'
+reset
+set datafile separator comma
+set multiplot layout 1,2 title 'Successive cycles from a perturbed apex, a_{H} constant-linear'
+set grid back lt 1 lw 1 lc rgb '#d9d9d9'
+set xlabel 'contraction l_{0} - y [m]'
 set ylabel 'F [N]'
 set palette defined (1 '#d62728', 6 '#1f77b4')
 set cbrange [1:6]
 set cblabel 'hop'
-set title 'start 0.04 m above y*'
+set cbtics 1
+set title 'start 0.04 m above y^{*}'
 plot 'data/hysteresis_above.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
-set title 'start 0.02 m below y*'
+set title 'start 0.02 m below y^{*}'
 plot 'data/hysteresis_below.csv' every ::1 using 2:3:1 with lines lw 2 palette notitle
 
 unset multiplot
