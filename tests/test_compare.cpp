@@ -5,14 +5,17 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "hopper/activation/symmetric_design.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 
 namespace fs = std::filesystem;
 using namespace hopper;
@@ -51,6 +54,34 @@ std::string read_text(const std::string& path) {
 }
 
 }  // namespace
+
+// The data folder of the pip-installed Python package (set at import by hopper/__init__.py)
+// is looked up after ./results and before the install prefix and the source tree, and named
+// by the help line only while it is set.
+TEST(DataDirs, APackageDataDirComesAfterLocalResultsAndBeforeTheSourceTree) {
+  const std::vector<std::string> before = data_dir_candidates(DataKind::activations);
+  EXPECT_EQ(package_data_dir(), "");
+  const std::string package = fresh_dir("package_data");
+  fs::create_directories(package + "/activations");
+  set_package_data_dir(package);
+  EXPECT_EQ(package_data_dir(), package);
+  const std::vector<std::string> with = data_dir_candidates(DataKind::activations);
+  ASSERT_EQ(with.size(), before.size() + 1);
+  const char* data = std::getenv("HOPPER_DATA");
+  const std::size_t local = data && *data ? 1 : 0;
+  EXPECT_EQ(with[local], "results/activations");
+  EXPECT_EQ(with[local + 1], package + "/activations");
+  EXPECT_EQ(with.back(), std::string(HOPPER_SOURCE_DIR) + "/results/activations");
+  EXPECT_NE(data_lookup_help(DataKind::fronts).find(", " + package + "/fronts, "),
+            std::string::npos);
+  if (local == 0 && !fs::is_directory("results/activations")) {
+    EXPECT_EQ(find_data_dir(DataKind::activations),
+              fs::path(package + "/activations").lexically_normal().string());
+  }
+  set_package_data_dir("");
+  EXPECT_EQ(data_dir_candidates(DataKind::activations), before);
+  EXPECT_EQ(data_lookup_help(DataKind::fronts).find(package), std::string::npos);
+}
 
 TEST(CompareCli, TwoSystemsReducedBudgetWritesConsistentTables) {
   const std::string dir = fresh_dir("compare_two");

@@ -99,6 +99,15 @@ from . import _core
 
 import types as _types
 
+# A package installed by pip (`pip install --no-build-isolation .`, setup.py) carries the
+# committed baselines and fronts beside itself, in hopper/data/{activations,fronts}: the
+# library looks there after $HOPPER_DATA and ./results, before an install prefix and the
+# source tree (include/hopper/experiments/data_dirs.hpp; `hopper._core._data_dir()` answers
+# the lookup). The build tree's package has no data/ folder, so nothing changes there.
+_DATA = _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), "data")
+if _os.path.isdir(_DATA):
+    _core._set_package_data_dir(_DATA)
+
 # Every module-level function of the extension (not the classes, not the alias continue_).
 _RECORDED = tuple(n for n in __all__ if n != "continue_" and
                   isinstance(getattr(_core, n), _types.BuiltinFunctionType))

@@ -292,7 +292,8 @@ def compare(systems: Any = ..., *, controllers: Any = ..., profiles: Any = ..., 
       lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000)
       seed, threads  : of the LIMs (the numbers do not depend on threads)
       activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json ("": looked
-                    up as the CLI does: $HOPPER_DATA, ./results, the installed share, the source)
+                    up: $HOPPER_DATA, ./results, a pip install's hopper/data, the installed
+                    share, the source tree; docs/reproducibility.md)
       regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
       parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
       progress    : None or a callable receiving {done, total, stage, elapsed, eta}
@@ -349,7 +350,8 @@ def figures(profiles: Any = ..., system: Any = ..., *, out_dir: Any = ..., activ
       system          : the system a CSV profile runs on (a JSON profile runs on its own)
       out_dir         : where the data files and manifest.json go; None: nowhere (the tables
                         are returned all the same)
-      activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
+      activations_dir, fronts_dir : the baselines and fronts ("": looked up as compare's
+                        activations_dir is, docs/reproducibility.md)
       seed            : of the LIM runs (figures 9 and 10)
       progress        : None or f(dict) after each step: {done, total, stage, elapsed, eta}
                         (docs/python.md, "Progress"), with "step" (its label) and "steps"

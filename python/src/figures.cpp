@@ -104,7 +104,8 @@ Parameters
   system          : the system a CSV profile runs on (a JSON profile runs on its own)
   out_dir         : where the data files and manifest.json go; None: nowhere (the tables
                     are returned all the same)
-  activations_dir, fronts_dir : the baselines and fronts ("" looks them up as the CLI does)
+  activations_dir, fronts_dir : the baselines and fronts ("": looked up as compare's
+                    activations_dir is, docs/reproducibility.md)
   seed            : of the LIM runs (figures 9 and 10)
   progress        : None or f(dict) after each step: {done, total, stage, elapsed, eta}
                     (docs/python.md, "Progress"), with "step" (its label) and "steps"

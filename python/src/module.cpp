@@ -6,6 +6,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/provenance.hpp"
 #include "hopper/experiments/continuation.hpp"
+#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/experiments/search_request.hpp"
 #include "hopper/version.hpp"
@@ -78,4 +79,20 @@ PYBIND11_MODULE(_core, m) {
   // The block every file the tool writes carries (tool, version, commit, written_utc): the
   // package adds it, with the call and its arguments, to every result (hopper/__init__.py).
   m.def("_provenance", [] { return hopper::python::to_python(hopper::provenance()); });
+  // Where the committed baselines and fronts are read from (data_dirs.hpp): a package
+  // installed by pip sets its hopper/data folder at import (hopper/__init__.py), and
+  // _data_dir("activations" | "fronts") answers the lookup as every call makes it.
+  m.def(
+      "_set_package_data_dir", [](const std::string& dir) { hopper::set_package_data_dir(dir); },
+      py::arg("dir"));
+  m.def(
+      "_data_dir",
+      [](const std::string& kind) {
+        if (kind != "activations" && kind != "fronts")
+          throw hopper::InputError("kind must be \"activations\" or \"fronts\", not \"" + kind +
+                                   "\"");
+        return hopper::find_data_dir(kind == "activations" ? hopper::DataKind::activations
+                                                           : hopper::DataKind::fronts);
+      },
+      py::arg("kind") = "activations");
 }

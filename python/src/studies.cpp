@@ -495,7 +495,8 @@ Parameters
   lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000)
   seed, threads  : of the LIMs (the numbers do not depend on threads)
   activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json ("": looked
-                up as the CLI does: $HOPPER_DATA, ./results, the installed share, the source)
+                up: $HOPPER_DATA, ./results, a pip install's hopper/data, the installed
+                share, the source tree; docs/reproducibility.md)
   regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
   parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
   progress    : None or a callable receiving {done, total, stage, elapsed, eta}

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
 
 #include "hopper/common/errors.hpp"
@@ -33,7 +34,27 @@ std::string executable_dir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
+std::mutex& package_data_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string& package_data_storage() {
+  static std::string dir;
+  return dir;
+}
+
 }  // namespace
+
+void set_package_data_dir(const std::string& dir) {
+  const std::lock_guard<std::mutex> lock(package_data_mutex());
+  package_data_storage() = dir;
+}
+
+std::string package_data_dir() {
+  const std::lock_guard<std::mutex> lock(package_data_mutex());
+  return package_data_storage();
+}
 
 std::string to_string(DataKind kind) {
   return kind == DataKind::activations ? "activations" : "fronts";
@@ -47,6 +68,8 @@ std::vector<std::string> data_dir_candidates(DataKind kind) {
   if (const char* data = std::getenv("HOPPER_DATA"); data && *data)
     out.push_back(std::string(data) + "/" + sub);
   out.push_back(local_data_dir(kind));
+  if (const std::string package = package_data_dir(); !package.empty())
+    out.push_back(package + "/" + sub);
   if (const std::string exe = executable_dir(); !exe.empty())
     out.push_back(exe + "/../share/hopper/" + sub);
   if (*HOPPER_INSTALL_DATADIR) out.push_back(std::string(HOPPER_INSTALL_DATADIR) + "/" + sub);
@@ -69,7 +92,9 @@ std::string find_data_dir(DataKind kind, const std::string& explicit_dir) {
 
 std::string data_lookup_help(DataKind kind) {
   const std::string sub = to_string(kind);
+  const std::string package = package_data_dir();
   return "default: the first existing of $HOPPER_DATA/" + sub + ", ./results/" + sub +
+         (package.empty() ? std::string() : ", " + package + "/" + sub) +
          ", <prefix>/share/hopper/" + sub + ", the source tree's results/" + sub;
 }
 
