@@ -77,20 +77,18 @@ int run_ga(GaArgs& args) {
   check_output_option("--out", args.out);
   check_output_option("--pareto", args.pareto);
   check_output_option("--history", args.history);
-  o.interrupt = po.interrupt = interrupt_flag();
 
   nlohmann::json result = {{"system", to_json(system)}, {"seeded_with", seed_labels}};
   GeneticSearchResult r;
   if (!pareto_only) {
     Progress line("ga " + model.name() + " gen", !global_flags().quiet);
-    o.progress = search_progress<GaProgress>(line);
     spdlog::info("ga {}: {} family, {}, {} island(s) x {} individuals x {} generations, seed {}",
                  model.name(), to_string(o.family.family), o.search.objectives.front().label(),
                  o.islands, o.population, o.generations, o.seed);
-    r = genetic_search(model, o);
+    GaRun run = run_ga(req, system, {interrupt_flag(), search_progress<GaProgress>(line)});
+    r = std::move(run.result);
     throw_if_interrupted(r);
-    result.update(to_json(r, false));
-    result["options"] = o.to_json();
+    result.update(run.report);
     if (!args.history.empty()) {
       std::ostringstream h;
       CsvWriter csv(h, {"generation", "best_fitness", "mean_fitness", "evaluations", "elapsed"});
@@ -118,8 +116,7 @@ int run_ga(GaArgs& args) {
   ParetoResult pr;
   if (run_pareto) {
     Progress pline(po.algorithm + " " + model.name() + " gen", !global_flags().quiet);
-    po.progress = search_progress<GaProgress>(pline);
-    pr = pareto_search(model, po);
+    pr = run_front(req, system, {interrupt_flag(), search_progress<GaProgress>(pline)}).result;
     throw_if_interrupted(pr);
     if (!args.pareto.empty()) {
       write_pareto_csv(args.pareto, pr);

@@ -41,6 +41,23 @@ for f in $files; do
     esac
   done
 done
+# A front end neither includes nor *calls* an algorithm of the lower layers (it may see their
+# result types through the request headers): the functions model/, activation/, analysis/ and
+# optim/ declare whose names say they compute (compute_*, *_search, simulate*, next_apex*,
+# apex_returns, scan_*, find_*, classify_*) are called from the request layer only (run_*).
+algorithms=$(grep -ohE "\b(compute_[a-z0-9_]+|[a-z0-9_]+_search|simulate[a-z0-9_]*|next_apex[a-z0-9_]*|apex_returns|scan_[a-z0-9_]+|find_[a-z0-9_]+|classify_[a-z0-9_]+)\(" \
+  include/hopper/model/*.hpp include/hopper/activation/*.hpp include/hopper/analysis/*.hpp \
+  include/hopper/optim/*.hpp | tr -d '(' | sort -u)
+for f in $(find apps python/src -name '*.hpp' -o -name '*.cpp' | sort); do
+  for a in $algorithms; do
+    # Calls only: not a member (.f( ->f( ::f() of something else, not in a // comment or
+    # at the start of a string (a docstring's signature line).
+    if grep -vE '^\s*//' "$f" | grep -qE "(^|[^A-Za-z0-9_.>:\"])$a\("; then
+      echo "layering: $f calls $a (an algorithm: call it from a run_* of the request layer)"
+      bad=1
+    fi
+  done
+done
 [ $bad -eq 0 ] &&
-  echo "layers point one way: model <- {activation, analysis} <- optim <- experiments <- front ends"
+  echo "layers point one way: model <- {activation, analysis} <- optim <- experiments <- front ends; the front ends call no algorithm"
 exit $bad

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Shows that scripts/check_layers.sh fails where it should: on a copy of the tree, a front end
-# (apps/, python/src/) that includes a model/ or analysis/ header, and a library layer that
-# includes a layer above it, are each reported, and the untouched copy passes.
+# (apps/, python/src/) that includes a model/ or analysis/ header or calls an algorithm
+# (compute_basin, genetic_search, ...), and a library layer that includes a layer above it, are
+# each reported, and the untouched copy passes.
 set -u
 cd "$(dirname "$0")/.."
 tmp=$(mktemp -d)
@@ -30,6 +31,23 @@ python/src/commands.cpp analysis/verified_lim.hpp
 python/src/bindings.hpp optim/genetic_search.hpp
 src/analysis/lim.cpp activation/nodal_profile.hpp
 include/hopper/model/state.hpp experiments/controller.hpp
+CASES
+# Each case: a front-end file, a call of an algorithm added to it (no include needed: the
+# request headers bring the declarations), the algorithm the report must name.
+while read -r file algorithm; do
+  cp "$file" "$tmp/$file.orig"
+  echo "static void f() { (void)$algorithm(x); }" >>"$tmp/$file"
+  if check; then
+    echo "not caught: $file calling $algorithm"; fail=1
+  elif ! grep -q "$file calls $algorithm " "$tmp/out"; then
+    echo "caught but not named: $file calling $algorithm:"; cat "$tmp/out"; fail=1
+  fi
+  mv "$tmp/$file.orig" "$tmp/$file"
+done <<'CASES'
+apps/cmd_basin.cpp compute_basin
+python/src/commands.cpp compute_basin
+apps/cmd_ga.cpp genetic_search
+python/src/studies.cpp simulate
 CASES
 [ $fail -eq 0 ] && echo "check_layers.sh catches every case"
 exit $fail

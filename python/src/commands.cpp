@@ -370,31 +370,22 @@ struct SearchKeywords {
   const SystemSpec& spec() const { return system.cast<const PySystem&>().spec; }
 };
 
-GeneticSearchOptions options_of(const SearchRequest& r, const GeneticSearchOptions&) {
-  return r.ga_options();
-}
-ParetoOptions options_of(const SearchRequest& r, const ParetoOptions&) {
-  return r.pareto_options();
-}
-
-/// Runs the search of `req` as `hopper ga` does: every input checked before a seed file is
-/// read, seeded with a_S and the system's baseline files (unless seeds=False), the GIL
-/// released. `o` receives the options run.
-template <class Options, class Result>
-Result run_search(SearchRequest& req, SearchKind kind, const SearchKeywords& kw, Options& o,
-                  Result (*search)(const HopperModel&, const Options&)) {
+/// Runs the search of `req` (`run` is run_ga or run_front) as `hopper ga` does: every input
+/// checked before a seed file is read, seeded with a_S and the system's baseline files
+/// (unless seeds=False), the GIL released, progress as the one payload.
+template <class Run>
+Run run_search(SearchRequest& req, SearchKind kind, const SearchKeywords& kw,
+               Run (*run)(const SearchRequest&, const SystemSpec&, const SearchHooks&)) {
   req.validate(kind);
   if (kw.seeds) req.seeds.add_known(kw.spec(), kw.seeds_dir);
-  o = options_of(req, o);
   CallState state;
-  attach_interrupt(o, state);
   const std::string stage = kind == SearchKind::front ? "pareto" : "ga";
-  o.progress = python_callback<GaProgress>(
+  SearchHooks hooks;
+  hooks.interrupt.flag = state.flag();
+  hooks.progress = python_callback<GaProgress>(
       kw.progress, state, [stage](const GaProgress& p) { return ga_progress_dict(p, stage); });
-  Result r;
-  const HopperModel model = kw.spec().model();
-  run_released(state, [&] { r = search(model, o); });
-  o.progress = nullptr;  // it points at `state`
+  Run r;
+  run_released(state, [&] { r = run(req, kw.spec(), hooks); });
   return r;
 }
 
@@ -418,17 +409,14 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
   req.nlopt_algorithm = nlopt_algorithm;
   req.nlopt_evals = nlopt_evals;
   req.objective = objective;
-  GeneticSearchOptions o;
-  const GeneticSearchResult r = run_search(req, SearchKind::ga, kw, o, &genetic_search);
+  const GaRun run = run_search(req, SearchKind::ga, kw, &run_ga);
+  const GeneticSearchResult& r = run.result;
+  const GeneticSearchOptions& o = run.options;
   const std::vector<std::string>& seed_labels = req.seeds.labels;
   const SystemSpec& spec = kw.spec();
   const HopperModel model = spec.model();
   if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
-  nlohmann::json result = to_json(r, false);
-  result["system"] = to_json(spec);
-  result["options"] = o.to_json();
-  result["seeded_with"] = seed_labels;
-  py::dict d = result_dict(result);
+  py::dict d = result_dict(run.report);
   PyProfile p;
   p.activation = r.champion;
   p.activation_json = r.champion->to_json();
@@ -443,19 +431,9 @@ py::dict ga(const py::object& system, const py::int_& seed, int population, int 
                         {"budget", o.to_json()},
                         {"result", to_json(r, false)}};
   d["profile"] = py::cast(std::move(p));
-  const std::size_t n = r.history.size();
-  std::vector<long long> gen(n), evals(n);
-  std::vector<double> best(n), mean(n), elapsed(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    gen[i] = r.history[i].generation;
-    evals[i] = r.history[i].evaluations;
-    best[i] = r.history[i].best_fitness;
-    mean[i] = r.history[i].mean_fitness;
-    elapsed[i] = r.history[i].elapsed_s;
-  }
-  d["history"] = py::dict("generation"_a = to_int_array(gen), "best_fitness"_a = to_array(best),
-                          "mean_fitness"_a = to_array(mean), "evaluations"_a = to_int_array(evals),
-                          "elapsed_s"_a = to_array(elapsed));
+  py::dict history;
+  add_table_arrays(history, run.tables);
+  d["history"] = history;
   return d;
 }
 
@@ -486,8 +464,9 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
   req.pareto_generations = generations;
   req.pareto_algorithm = algorithm;
   req.objectives = objectives;
-  ParetoOptions o;
-  const ParetoResult r = run_search(req, SearchKind::front, kw, o, &pareto_search);
+  const FrontRun run = run_search(req, SearchKind::front, kw, &run_front);
+  const ParetoResult& r = run.result;
+  const ParetoOptions& o = run.options;
   const std::vector<std::string>& seed_labels = req.seeds.labels;
   const SystemSpec& spec = kw.spec();
   const HopperModel model = spec.model();

@@ -188,4 +188,45 @@ std::shared_ptr<const SearchProblem> SearchRequest::problem(const SystemSpec& sy
   return front ? make(pareto_options()) : make(ga_options());
 }
 
+GaRun run_ga(const SearchRequest& request, const SystemSpec& system, const SearchHooks& hooks) {
+  GaRun run;
+  run.options = request.ga_options();
+  run.options.interrupt = hooks.interrupt;
+  run.options.progress = hooks.progress;
+  run.result = genetic_search(system.model(), run.options);
+  run.options.progress = nullptr;  // the caller's hook, not part of what ran
+  run.report = {{"system", to_json(system)}, {"seeded_with", request.seeds.labels}};
+  run.report.update(to_json(run.result, false));
+  run.report["options"] = run.options.to_json();
+  const auto& h = run.result.history;
+  std::vector<long long> generation(h.size()), evaluations(h.size());
+  std::vector<double> best(h.size()), mean(h.size()), elapsed(h.size());
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    generation[i] = h[i].generation;
+    evaluations[i] = static_cast<long long>(h[i].evaluations);
+    best[i] = h[i].best_fitness;
+    mean[i] = h[i].mean_fitness;
+    elapsed[i] = h[i].elapsed_s;
+  }
+  run.tables.push_back({"history",
+                        {{h.size()},
+                         {{"generation", "", std::move(generation)},
+                          {"best_fitness", "", std::move(best)},
+                          {"mean_fitness", "", std::move(mean)},
+                          {"evaluations", "", std::move(evaluations)},
+                          {"elapsed_s", "s", std::move(elapsed)}}}});
+  return run;
+}
+
+FrontRun run_front(const SearchRequest& request, const SystemSpec& system,
+                   const SearchHooks& hooks) {
+  FrontRun run;
+  run.options = request.pareto_options();
+  run.options.interrupt = hooks.interrupt;
+  run.options.progress = hooks.progress;
+  run.result = pareto_search(system.model(), run.options);
+  run.options.progress = nullptr;
+  return run;
+}
+
 }  // namespace hopper

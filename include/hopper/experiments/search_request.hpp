@@ -7,11 +7,15 @@
 // names an input through `name` (the CLI spells "screen_iterations" "--screen-iterations").
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hopper/activation/profile_io.hpp"
+#include "hopper/common/interrupt.hpp"
+#include "hopper/experiments/report_table.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "hopper/optim/search_problem.hpp"
@@ -101,5 +105,35 @@ struct SearchRequest {
   /// front (its `objectives`, by default ParetoOptions::default_search()); throws InputError.
   SearchSpec search(bool front) const;
 };
+
+/// What a front end adds to a search: the stop flag and progress after every generation.
+struct SearchHooks {
+  Interrupt interrupt;
+  std::function<void(const GaProgress&)> progress;
+};
+
+/// A GA run: the options run, the result, the report both front ends start from (the
+/// system, the seeds' labels, the result as to_json(result, false), the options) and the
+/// "history" table (generation, best_fitness, mean_fitness, evaluations, elapsed_s [s]).
+struct GaRun {
+  GeneticSearchOptions options;
+  GeneticSearchResult result;
+  nlohmann::json report;
+  std::vector<std::pair<std::string, ReportTable>> tables;
+};
+
+/// The GA of `request` (its options validated, seeds included) on `system`. A run that ends
+/// early or fails is returned as such (result.ok()).
+GaRun run_ga(const SearchRequest& request, const SystemSpec& system, const SearchHooks& hooks = {});
+
+/// A Pareto run: the options run and the front.
+struct FrontRun {
+  ParetoOptions options;
+  ParetoResult result;
+};
+
+/// The Pareto front of `request` on `system`.
+FrontRun run_front(const SearchRequest& request, const SystemSpec& system,
+                   const SearchHooks& hooks = {});
 
 }  // namespace hopper
