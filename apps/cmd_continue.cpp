@@ -209,7 +209,8 @@ const CommandRegistrar register_continue(
           ->check(number_in(1e-6, 1));
       sub.add_flag("--lim", a->lim, "add LIM1-3 at every stable branch point");
       sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
-          ->take_all();
+          ->take_all()
+          ->check(integer_in(1, 3));
       sub.add_option("--lim-iterations", a->lim_iterations, "trajectories per LIM")
           ->check(integer_in(1, kLimMaxIterations));
       sub.add_option("--seed", a->seed, "master seed of the LIM runs")

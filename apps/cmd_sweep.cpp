@@ -228,7 +228,8 @@ const CommandRegistrar register_sweep(
           ->check(integer_in(2, 100000));
       sub.add_flag("--lim", a->lim, "add LIM1-3 of every stable fixed point (Table 3 settings)");
       sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
-          ->take_all();
+          ->take_all()
+          ->check(integer_in(1, 3));
       sub.add_option("--lim-iterations", a->lim_iterations,
                      "trajectories per LIM (default Table 3: 500 / 1000 / 1000)")
           ->check(integer_in(1, kLimMaxIterations));

@@ -82,7 +82,7 @@ one for the new system)."""
         """
     @property
     def design(self) -> Any:
-        """kappa, y0 [m], max_activation of an a_S designed by hopper.symmetric, else None
+        """kappa, y0 [m], a_max of an a_S designed by hopper.symmetric, else None
         """
     def document(self, system: Any = ...) -> Any:
         """The whole profile file as a dict (what save() writes), on ``system`` or its own.
@@ -196,7 +196,7 @@ def analyze(system: Any, profile: Any = ..., lim: bool = ..., seed: int = ..., y
     complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period [s],
     floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [1]
     (eq. 21), P_W [1] (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
-    max_activation for an a_S designed in this call or by hopper.symmetric.
+    a_max for an a_S designed in this call or by hopper.symmetric.
     
     Example
       s = hopper.System("hill", "hill")
@@ -481,10 +481,12 @@ def pareto(system: Any, *, seed: int = ..., population: int = ..., generations: 
       smoothness  : must be 0 (a front has no single objective), as for the CLI
     
     Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first
-    objective best first) with every measure key computed (y_max [m], frequency [Hz], period [s],
-    floquet, C_EL, W_CE [J], P_H, P_W, abs_floquet, TV_a, a_max, LIM1-3), plus stable, analysed,
-    seeded (bool) and nodes (k x n parameters of the family); "profiles": a hopper.Profile per
-    front point; evaluations, wall_time_s [s], system, options, seeded_with.
+    objective best first), one per column of the `hopper ga --pareto` CSV and in its order: every
+    measure key (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
+    abs_floquet, TV_a, a_max, LIM1-3; NaN where not computed), stable, feasible, seeded (bool),
+    the family's parameters by name (node_0, ...), and nodes (those parameters as one k x n
+    array); "profiles": a hopper.Profile per front point; evaluations, wall_time_s [s], system,
+    options, seeded_with.
     """
 
 def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: Optional[float] = ..., n: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
@@ -560,8 +562,8 @@ def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., 
       ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
     
     Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
-    points_without_orbit, options (the manifest's configuration), columns, and "table": NumPy
-    arrays over the rows of the CLI's CSV (one per fixed point; a point without one has one row
+    points_without_orbit, options (the manifest's configuration), columns (the CSV's header, in
+    order), and "table": NumPy arrays, in that order, over the rows of the CLI's CSV (one per fixed point; a point without one has one row
     with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
     y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
     C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status. The GIL
@@ -579,7 +581,7 @@ def symmetric(system: Any, y0: Optional[float] = ..., lim: bool = ..., seed: int
       lim    : also LIM1-3 (Table 3 settings; about a second)
       seed   : seed of the LIM runs
     
-    Returns a dict with the CLI's keys: system, kappa [1], y0 [m], max_activation [1], y_max [m],
+    Returns a dict with the CLI's keys: system, kappa [1], y0 [m], a_max [1], y_max [m],
     frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [1], P_W, stable and
     (lim) LIM1-3; plus "profile": the designed hopper.Profile (save() writes what
     `hopper symmetric --out` writes). ValueError for bad input, RuntimeError when no admissible

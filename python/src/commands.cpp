@@ -479,26 +479,12 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
   const std::size_t k = r.front.size();
   const std::size_t dim = r.parameter_names.size();
   py::dict front;
-  for (const auto& key : search_keys()) {
-    bool everywhere = k > 0;
-    for (const auto& pt : r.front) everywhere = everywhere && pt.full.values.count(key);
-    if (!everywhere) continue;
-    std::vector<double> v(k);
-    for (std::size_t i = 0; i < k; ++i) v[i] = r.front[i].full.values.at(key);
-    front[py::str(key)] = to_array(v);
-  }
-  py::array_t<bool> stable(static_cast<py::ssize_t>(k)), analysed(static_cast<py::ssize_t>(k)),
-      seeded(static_cast<py::ssize_t>(k));
+  add_table_arrays(front, run.tables);  // the CSV's columns, in its order
   py::array_t<double> node_values(
       std::vector<py::ssize_t>{static_cast<py::ssize_t>(k), static_cast<py::ssize_t>(dim)});
   py::list profiles;
   for (std::size_t i = 0; i < k; ++i) {
     const ParetoPoint& pt = r.front[i];
-    const auto mu = pt.full.values.find("floquet");
-    stable.mutable_at(static_cast<py::ssize_t>(i)) =
-        mu != pt.full.values.end() && is_asymptotically_stable(mu->second);
-    analysed.mutable_at(static_cast<py::ssize_t>(i)) = pt.full.status == FitnessStatus::ok;
-    seeded.mutable_at(static_cast<py::ssize_t>(i)) = pt.seeded;
     for (std::size_t j = 0; j < pt.x.size() && j < dim; ++j)
       node_values.mutable_at(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = pt.x[j];
     PyProfile p;
@@ -513,10 +499,7 @@ py::dict pareto(const py::object& system, const py::int_& seed, int population, 
     p.provenance_extra = {{"generator", "hopper.pareto (Python)"}, {"options", o.to_json()}};
     profiles.append(py::cast(std::move(p)));
   }
-  front["seeded"] = seeded;
-  front["stable"] = stable;
-  front["analysed"] = analysed;
-  front["nodes"] = node_values;
+  front["nodes"] = node_values;  // the parameter columns as one (k, dim) array
   d["front"] = front;
   d["profiles"] = profiles;
   return d;
@@ -537,7 +520,7 @@ Parameters
   lim    : also LIM1-3 (Table 3 settings; about a second)
   seed   : seed of the LIM runs
 
-Returns a dict with the CLI's keys: system, kappa [1], y0 [m], max_activation [1], y_max [m],
+Returns a dict with the CLI's keys: system, kappa [1], y0 [m], a_max [1], y_max [m],
 frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [1], P_W, stable and
 (lim) LIM1-3; plus "profile": the designed hopper.Profile (save() writes what
 `hopper symmetric --out` writes). ValueError for bad input, RuntimeError when no admissible
@@ -561,7 +544,7 @@ Returns a dict with the CLI's keys: controller, system, activation (kind), multi
 complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period [s],
 floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [1]
 (eq. 21), P_W [1] (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
-max_activation for an a_S designed in this call or by hopper.symmetric.
+a_max for an a_S designed in this call or by hopper.symmetric.
 
 Example
   s = hopper.System("hill", "hill")
@@ -808,10 +791,12 @@ seeds_dir, progress, seed, threads), and
   smoothness  : must be 0 (a front has no single objective), as for the CLI
 
 Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first
-objective best first) with every measure key computed (y_max [m], frequency [Hz], period [s],
-floquet, C_EL, W_CE [J], P_H, P_W, abs_floquet, TV_a, a_max, LIM1-3), plus stable, analysed,
-seeded (bool) and nodes (k x n parameters of the family); "profiles": a hopper.Profile per
-front point; evaluations, wall_time_s [s], system, options, seeded_with.
+objective best first), one per column of the `hopper ga --pareto` CSV and in its order: every
+measure key (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
+abs_floquet, TV_a, a_max, LIM1-3; NaN where not computed), stable, feasible, seeded (bool),
+the family's parameters by name (node_0, ...), and nodes (those parameters as one k x n
+array); "profiles": a hopper.Profile per front point; evaluations, wall_time_s [s], system,
+options, seeded_with.
 )doc");
 }
 

@@ -17,6 +17,7 @@
 #include "hopper/experiments/profile_builders.hpp"
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/experiments/sweep.hpp"
+#include "hopper/experiments/sweep_store.hpp"
 
 namespace hopper::python {
 
@@ -214,11 +215,14 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
   for (const auto& a : o.axes) names.push_back(a.name);
   names.push_back("y_star");
   for (const auto& c : o.measure_columns()) names.push_back(c);
-  py::dict table = number_columns(names, numbers);
-  table["point"] = to_int_array(point);
-  table["fixed_point"] = to_int_array(fixed_point);
-  table["stable"] = to_bool_array(stable);
-  table["status"] = strings_array(status);
+  py::dict numeric = number_columns(names, numbers);
+  numeric["point"] = to_int_array(point);
+  numeric["fixed_point"] = to_int_array(fixed_point);
+  numeric["stable"] = to_bool_array(stable);
+  numeric["status"] = strings_array(status);
+  const std::vector<std::string> columns = sweep_csv_columns(o);  // the CSV's, in its order
+  py::dict table;
+  for (const auto& c : columns) table[py::str(c)] = numeric[py::str(c)];
   std::size_t without_orbit = 0;
   for (const auto& [k, p] : done) without_orbit += p.status != "ok";
   py::dict d;
@@ -227,7 +231,7 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
   d["rows"] = point.size();
   d["points_without_orbit"] = without_orbit;
   d["options"] = to_python(o.to_json());
-  d["columns"] = py::cast(names);
+  d["columns"] = py::cast(columns);
   d["table"] = table;
   return d;
 }
@@ -430,8 +434,8 @@ Parameters
   ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
 
 Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
-points_without_orbit, options (the manifest's configuration), columns, and "table": NumPy
-arrays over the rows of the CLI's CSV (one per fixed point; a point without one has one row
+points_without_orbit, options (the manifest's configuration), columns (the CSV's header, in
+order), and "table": NumPy arrays, in that order, over the rows of the CLI's CSV (one per fixed point; a point without one has one row
 with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
 y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
 C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status. The GIL

@@ -343,7 +343,7 @@ one for the new system).
           "measures of its periodic orbit on ``system`` (dict), None if not known")
       .def_property_readonly(
           "design", [](const PyProfile& p) { return to_python(p.design); },
-          "kappa, y0 [m], max_activation of an a_S designed by hopper.symmetric, else None")
+          "kappa, y0 [m], a_max of an a_S designed by hopper.symmetric, else None")
       .def(
           "value", [](const PyProfile& p, const py::object& t) { return values_at(p, t, false); },
           "t_a"_a, "a(t_a) [1] for t_a [s] (a number or an array; returns the same shape)")

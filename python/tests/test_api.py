@@ -31,12 +31,12 @@ def test_acceptance_one_liner_prints_the_hill_hill_multiplier():
 
 def test_symmetric_reports_the_design_and_every_measure(hill_design):
     d = hill_design
-    for k in MEASURES + ["kappa", "y0", "max_activation", "system", "stable"]:
+    for k in MEASURES + ["kappa", "y0", "a_max", "system", "stable"]:
         assert k in d, k
     assert d["stable"] is True
     assert d["y_max"] == pytest.approx(1.0423, abs=1e-4)
     assert d["frequency"] == pytest.approx(2.0, abs=1e-3)
-    assert d["max_activation"] <= 1.0
+    assert d["a_max"] <= 1.0
     p = d["profile"]
     assert isinstance(p, hopper.Profile)
     assert p.kind == "symmetric"

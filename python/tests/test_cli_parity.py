@@ -256,6 +256,9 @@ def test_pareto_front_equals_the_cli_csv(tmp_path):
         np.testing.assert_allclose(f[key], column(rows, key), rtol=1e-9, atol=1e-12,
                                    err_msg=key)
     assert list(f["stable"]) == [r["stable"] == "1" for r in rows]
+    # The same columns, in the same order (nodes: the parameter columns as one array).
+    assert [k for k in f if k != "nodes"] == list(rows[0].keys())
+    assert list(f["feasible"]) == [r["feasible"] == "1" for r in rows]
     nodes = np.array([[float(r["node_%d" % i]) for i in range(12)] for r in rows])
     np.testing.assert_allclose(f["nodes"], nodes, rtol=1e-9, atol=1e-12)
     p = py["profiles"][0]

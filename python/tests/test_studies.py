@@ -22,10 +22,14 @@ def constant_linear():
 
 
 def assert_table_matches_csv(table, rows, columns):
-    """Every CSV column equals the array of the same name (empty cells: NaN), row by row."""
+    """Every CSV column of `columns` equals the array of the same name (empty cells: NaN), row
+    by row (status: the same words)."""
     n = len(rows)
     assert n > 0
     for key in columns:
+        if key == "status":
+            assert list(table[key]) == [r[key] for r in rows]
+            continue
         cli = np.array([float(r[key]) if r[key] != "" else np.nan for r in rows])
         py = np.asarray(table[key], dtype=float)
         assert py.shape == (n,), key
@@ -47,6 +51,8 @@ def test_sweep_of_a_s_matches_the_cli_row_for_row(tmp_path, constant_linear):
     assert py["rows"] == manifest["rows"] == len(rows)
     assert py["points"] == 5 and py["points_without_orbit"] == manifest["points_without_orbit"]
     t = py["table"]
+    # The columns are the CSV's header, in its order, and the table's keys in that order.
+    assert py["columns"] == list(rows[0].keys()) == list(t.keys())
     assert_table_matches_csv(t, rows, py["columns"])
     assert list(t["point"]) == [int(r["point"]) for r in rows]
     assert list(t["stable"]) == [r["stable"] == "1" for r in rows]

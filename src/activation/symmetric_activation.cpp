@@ -67,7 +67,7 @@ nlohmann::json SymmetricActivation::to_json() const {
   j["reference"] = {{"t_touchdown_s", ref_.t_touchdown}, {"t_bottom_s", ref_.t_bottom},
                     {"t_takeoff_s", ref_.t_takeoff},     {"period_s", ref_.period},
                     {"y_bottom_m", ref_.y_bottom},       {"v_up_max_mps", ref_.v_up_max}};
-  j["max_activation"] = max_value_;
+  j["a_max"] = max_value_;
   return j;
 }
 

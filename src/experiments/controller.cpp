@@ -43,7 +43,7 @@ Controller symmetric_controller(const SystemSpec& system, std::optional<double> 
   if (!d.ok()) throw ComputationError("symmetric design for " + model->name() + ": " + d.message);
   c.label = "symmetric " + model->name();
   c.start_height = d.y0;
-  c.design = {{"kappa", d.kappa}, {"y0", d.y0}, {"max_activation", d.activation->max_value()}};
+  c.design = {{"kappa", d.kappa}, {"y0", d.y0}, {"a_max", d.activation->max_value()}};
   c.activation = d.activation;
   c.model = std::move(model);
   return c;

@@ -71,7 +71,7 @@ OrbitReport symmetric_report(const Controller& c, bool lim, std::uint64_t seed) 
   r.json = {{"system", to_json(c.system)},
             {"kappa", c.design["kappa"]},
             {"y0", c.design["y0"]},
-            {"max_activation", c.design["max_activation"]}};
+            {"a_max", c.design["a_max"]}};
   add_measures(r.json, c, r.analysis, lim, seed);
   return r;
 }

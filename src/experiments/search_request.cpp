@@ -1,11 +1,13 @@
 #include "hopper/experiments/search_request.hpp"
 
+#include <limits>
 #include <sstream>
 
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/quantities.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 
@@ -226,6 +228,34 @@ FrontRun run_front(const SearchRequest& request, const SystemSpec& system,
   run.options.progress = hooks.progress;
   run.result = pareto_search(system.model(), run.options);
   run.options.progress = nullptr;
+  const auto& front = run.result.front;
+  const std::size_t n = front.size();
+  ReportTable table{{n}, {}};
+  for (const auto& key : search_keys()) {
+    std::vector<double> v(n, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < n; ++i)
+      if (const auto it = front[i].full.values.find(key); it != front[i].full.values.end())
+        v[i] = it->second;
+    table.columns.push_back({key, quantity_unit(key).value_or(""), std::move(v)});
+  }
+  std::vector<bool> stable(n), feasible(n), seeded(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto mu = front[i].full.values.find("floquet");
+    stable[i] = mu != front[i].full.values.end() && is_asymptotically_stable(mu->second);
+    feasible[i] = front[i].full.feasible;
+    seeded[i] = front[i].seeded;
+  }
+  table.columns.push_back({"stable", "", std::move(stable)});
+  table.columns.push_back({"feasible", "", std::move(feasible)});
+  table.columns.push_back({"seeded", "", std::move(seeded)});
+  const auto& names = run.result.parameter_names;
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    std::vector<double> v(n, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < n; ++i)
+      if (j < front[i].x.size()) v[i] = front[i].x[j];
+    table.columns.push_back({names[j], "", std::move(v)});
+  }
+  run.tables.push_back({"front", std::move(table)});
   return run;
 }
 

@@ -39,14 +39,16 @@ SweepFiles SweepFiles::for_csv(const std::string& csv_path) {
   return f;
 }
 
-std::string sweep_csv_header(const SweepOptions& o) {
+std::vector<std::string> sweep_csv_columns(const SweepOptions& o) {
   std::vector<std::string> names = {"point"};
   for (const auto& a : o.axes) names.push_back(a.name);
   for (const char* n : {"fixed_point", "y_star", "stable"}) names.emplace_back(n);
   for (const auto& c : o.measure_columns()) names.push_back(c);
   names.emplace_back("status");
-  return csv_preamble(names);
+  return names;
 }
+
+std::string sweep_csv_header(const SweepOptions& o) { return csv_preamble(sweep_csv_columns(o)); }
 
 std::string sweep_csv_rows(const SweepOptions& o, const SweepPoint& p) {
   const auto columns = o.measure_columns();

@@ -50,7 +50,7 @@ struct Controller {
   std::shared_ptr<const Activation> activation;
   std::string label;          ///< "symmetric constant-linear", or the file name
   double start_height = 0;    ///< where the periodic-orbit search starts [m]
-  nlohmann::json design;      ///< kappa, y0, max_activation of an a_S designed here
+  nlohmann::json design;      ///< kappa, y0, a_max of an a_S designed here
   nlohmann::json provenance;  ///< the file's provenance block, if loaded from a file
 };
 
@@ -84,8 +84,8 @@ struct ProfileValue {
   std::optional<SystemSpec> system;    ///< the system it was made for, if known (not for a CSV)
   std::optional<double> start_height;  ///< its recorded orbit height [m], if known
   std::string label;                   ///< a file name, "symmetric hill-hill", ...
-  nlohmann::json design;      ///< kappa, y0, max_activation of an a_S designed for `system`
-  nlohmann::json provenance;  ///< the file's provenance block, if loaded from a file
+  nlohmann::json design;               ///< kappa, y0, a_max of an a_S designed for `system`
+  nlohmann::json provenance;           ///< the file's provenance block, if loaded from a file
 };
 
 /// A profile file as a ProfileValue: JSON on its recorded system (its orbit height and

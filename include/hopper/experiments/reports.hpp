@@ -34,13 +34,13 @@ struct OrbitReport {
 };
 
 /// `hopper analyze`: {"controller", "system", "multipliers" ([re, im] of all three),
-/// "activation" (kind), the design fields of an a_S designed here (kappa, y0, max_activation),
+/// "activation" (kind), the design fields of an a_S designed here (kappa, y0, a_max),
 /// every orbit measure and "stable"; with `lim` also LIM1-3}. Throws ComputationError when no
 /// periodic orbit is found from c.start_height, or (lim) the orbit is not asymptotically stable.
 OrbitReport analyze_report(const Controller& c, bool lim = false, std::uint64_t seed = 1);
 
 /// `hopper symmetric` (without the "profile" path of --out): {"system", "kappa", "y0",
-/// "max_activation", every orbit measure, "stable"; with `lim` also LIM1-3}. `c` is an a_S
+/// "a_max", every orbit measure, "stable"; with `lim` also LIM1-3}. `c` is an a_S
 /// controller from symmetric_controller. Throws ComputationError as analyze_report.
 OrbitReport symmetric_report(const Controller& c, bool lim = false, std::uint64_t seed = 1);
 

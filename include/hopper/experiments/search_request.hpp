@@ -126,10 +126,13 @@ struct GaRun {
 /// early or fails is returned as such (result.ok()).
 GaRun run_ga(const SearchRequest& request, const SystemSpec& system, const SearchHooks& hooks = {});
 
-/// A Pareto run: the options run and the front.
+/// A Pareto run: the options run, the front, and the front as the "front" table — the
+/// columns of its CSV (pareto_csv), in its order: every search key (NaN where a profile has
+/// none), stable, feasible, seeded, then the family's parameters by name.
 struct FrontRun {
   ParetoOptions options;
   ParetoResult result;
+  std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
 /// The Pareto front of `request` on `system`.

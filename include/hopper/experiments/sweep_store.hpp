@@ -28,6 +28,10 @@ struct SweepFiles {
   static SweepFiles for_csv(const std::string& csv_path);
 };
 
+/// The sweep CSV's columns, in order: point, the axes, fixed_point, y_star, stable, the
+/// measure columns, status (Python's sweep lists them as "columns", in this order).
+std::vector<std::string> sweep_csv_columns(const SweepOptions& o);
+
 std::string sweep_csv_header(const SweepOptions& options);
 /// The CSV rows of one point (each ending in '\n'), numbers with 15 significant digits.
 std::string sweep_csv_rows(const SweepOptions& options, const SweepPoint& point);
