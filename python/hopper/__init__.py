@@ -219,3 +219,12 @@ for _name in _RECORDED:
     globals()[_name] = _recorded(getattr(_core, _name))
 continue_ = continuation  # noqa: F821 (the alias, recorded as its target)
 del _name
+
+
+def __getattr__(name):
+    # hopper.plot (matplotlib drawings of the results, docs/python.md "Plotting") is imported
+    # on first use, so `import hopper` needs no matplotlib.
+    if name == "plot":
+        import importlib
+        return importlib.import_module(".plot", __name__)
+    raise AttributeError("module 'hopper' has no attribute %r" % name)
