@@ -13,6 +13,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-tqdm
           python3-venv python3-pip python3-setuptools python3-wheel
+          python3-nbclient python3-nbformat python3-ipykernel
           openmpi-bin libopenmpi-dev
           slurm-wlm munge)
 
