@@ -2,6 +2,7 @@
 // Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "cli_common.hpp"
@@ -153,7 +154,10 @@ int run_lim(const LimArgs& args) {
   request.check();  // before the (slower) controller design
   const Controller c = resolve_controller(args.system, args.controller);
 
-  ThrottledProgress progress("LIM" + std::to_string(args.dim) + " trajectories",
+  ThrottledProgress progress("LIM" + std::to_string(args.dim) +
+                                 (request.method == LimMethod::verified ? " verified (per mille "
+                                                                          "of the radius bound)"
+                                                                        : " trajectories"),
                              !global_flags().quiet);
   LimHooks hooks;
   hooks.interrupt = interrupt_flag();
@@ -163,6 +167,16 @@ int run_lim(const LimArgs& args) {
       char r[32];
       std::snprintf(r, sizeof r, "R = %.5f", it.R);
       progress.update(static_cast<std::size_t>(it.iteration), static_cast<std::size_t>(n), r);
+    };
+  } else {
+    // The certified distance as a share of the radius' current upper bound: both close in.
+    hooks.verified_progress = [&](const VerifiedLimProgress& p) {
+      const double share = std::isfinite(p.bound) && p.bound > 0 ? p.certified / p.bound : 0.0;
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "certified %.5f, radius <= %.5f, %ld samples",
+                    p.certified, p.bound, p.samples);
+      progress.update(static_cast<std::size_t>(std::lround(1000 * std::min(share, 1.0))), 1000,
+                      detail);
     };
   }
   spdlog::debug("LIM{} ({}) of {}", args.dim, args.method, c.label);

@@ -519,6 +519,9 @@ VerifiedLimResult compute_verified_lim(const HopperModel& model, const Activatio
         if (child.distance < bound()) queue.push(child);
       }
     }
+    if (options.progress)
+      options.progress({queue.empty() ? bound() : std::min(queue.top().distance, bound()), bound(),
+                        res.samples, options.max_samples});
     if (best < stop_below) {
       stopped = true;
       break;

@@ -160,6 +160,7 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
   if (verified) {
     verified_options = request.verified_options();
     verified_options.lim.interrupt = hooks.interrupt;
+    verified_options.progress = hooks.verified_progress;
   } else {
     run.options = request.dynin_options();
     run.options.interrupt = hooks.interrupt;

@@ -13,6 +13,7 @@
 // the radius; its non-converging start is the witness. A thin failing set in the starts is
 // thus found through the values it maps to, whatever its width in the starts.
 #include <array>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -26,6 +27,16 @@ namespace hopper {
 
 /// Bounds of the branch and bound (memory: ~48 bytes per first-hop sample).
 constexpr long kVerifiedLimMaxSamples = 20'000'000;
+
+/// Where a verified LIM run stands after a batch of boxes: every start nearer than
+/// `certified` converges (the frontier of the search), and the radius is at most `bound`
+/// (the nearest failure found so far, the section's, the box).
+struct VerifiedLimProgress {
+  double certified = 0;  ///< weighted distance certified so far
+  double bound = 0;      ///< upper bound of the radius (may be +inf early on)
+  long samples = 0;      ///< first-hop samples so far
+  long max_samples = 0;  ///< the budget
+};
 
 struct VerifiedLimOptions {
   /// Dimension, box, weights, simulation settings and interrupt of the LIM (Table 3); the
@@ -46,6 +57,8 @@ struct VerifiedLimOptions {
   /// Compute the section basin on the whole section (l0, y_hi], for a report of it; false:
   /// only as high as the radius needs (the same radius, docs/lim.md "The lazy section").
   bool whole_section = false;
+  /// Called after every batch of boxes (from the calling thread), for display only.
+  std::function<void(const VerifiedLimProgress&)> progress;
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError

@@ -74,6 +74,8 @@ struct LimRun {
 struct LimHooks {
   Interrupt interrupt;
   std::function<void(const LimIteration&, int total)> progress;
+  /// The verified method's progress after every batch of boxes (for display only).
+  std::function<void(const VerifiedLimProgress&)> verified_progress;
   std::function<void(const std::string&)> warn;
 };
 
