@@ -12,6 +12,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox clang-format git ccache
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-tqdm
+          python3-xarray python3-netcdf4
           python3-venv python3-pip python3-setuptools python3-wheel
           openmpi-bin libopenmpi-dev
           slurm-wlm munge)

@@ -13,7 +13,8 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
 
 Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim,
 basin, ga, pareto, sweep, merge, continuation (alias continue_), compare, load_profile, save_profile,
-tabulated, nodal, constant; Problem (the search problem for your own optimiser). Units: SI, in the key names where they are not
+tabulated, nodal, constant, to_xarray, to_netcdf (a sweep as an xarray.Dataset / netCDF file);
+Problem (the search problem for your own optimiser). Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
 ValueError (hopper.InputError), a computation that cannot deliver RuntimeError
 (hopper.ComputationError). Long calls release the GIL; Ctrl-C raises KeyboardInterrupt.
@@ -214,6 +215,11 @@ it earlier. Raises ImportError without tqdm.
 
 
 __all__.append("tqdm_progress")
+
+# A sweep as an xarray.Dataset / netCDF file (pure Python; xarray is imported on the call).
+from .xarray_io import to_netcdf, to_xarray  # noqa: E402
+
+__all__ += ["to_netcdf", "to_xarray"]
 
 for _name in _RECORDED:
     globals()[_name] = _recorded(getattr(_core, _name))

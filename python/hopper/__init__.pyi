@@ -564,8 +564,11 @@ def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., 
     arrays over the rows of the CLI's CSV (one per fixed point; a point without one has one row
     with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
     y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
-    C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status. The GIL
-    is released; Ctrl-C stops the call (KeyboardInterrupt) after the points in progress.
+    C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status; "units":
+    each table column's unit as the CSV's "# units:" line gives it ("m", "Hz", "1"
+    dimensionless, "-" text, flag or count). hopper.to_xarray turns the result into an
+    xarray.Dataset over the grid. The GIL is released; Ctrl-C stops the call
+    (KeyboardInterrupt) after the points in progress.
     """
 
 def symmetric(system: Any, y0: Optional[float] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
@@ -591,6 +594,29 @@ def tabulated(t: Any, a: Any, interpolation: str = ..., extension: str = ...) ->
     [0, 1], at least two points, finite. interpolation: "linear" | "pchip" | "pchip-matlab"
     (MATLAB/SciPy end slopes); extension outside
     [t[0], t[-1]]: "hold" | "periodic". Violations raise ValueError naming the point.
+    """
+
+def to_netcdf(sweep_result: Dict[str, Any], path: Any, *, fixed_point: Optional[int] = ...) -> Any:
+    """Writes hopper.to_xarray(sweep_result, fixed_point=fixed_point) to the netCDF file `path`
+    (xarray with netCDF4: python3-xarray, python3-netcdf4) and returns the Dataset; read it
+    back with xarray.open_dataset(path).
+    """
+
+def to_xarray(sweep_result: Dict[str, Any], *, fixed_point: Optional[int] = ...) -> Any:
+    """The dict hopper.sweep returns as an xarray.Dataset over its grid (xarray imported on the
+    call: python3-xarray). Dimensions: the swept parameters in grid order (coordinates: their
+    values at the grid points, with the unit as attrs["units"]), then "fixed_point" (0 .. the
+    most fixed points any grid point has - 1; they are ascending in y* within a point). Data
+    variables, of shape (axis 1, [axis 2,] fixed_point): y_star [m] and every measure column
+    (float, NaN where the grid point has no such fixed point or the measure was not computed),
+    stable (bool, False there) and status (str, "" there); of the grid's shape: point (the grid
+    index k, row-major) and n_fixed_points. Units as each variable's attrs["units"] where the
+    result gives one (result["units"]). fixed_point=i keeps the i-th fixed point of every grid
+    point only (no fixed_point dimension: every variable has the grid's shape). Attrs: the
+    result's other keys (sweep fingerprint, points, rows, points_without_orbit, options,
+    columns, provenance), strings and numbers as they are, the rest as JSON text, so
+    ds.to_netcdf(path) writes it. Raises ValueError for a dict that is not a sweep's and
+    ImportError without xarray.
     """
 
 def tqdm_progress(**options: Any) -> Any:

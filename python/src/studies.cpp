@@ -10,6 +10,7 @@
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/quantities.hpp"
 #include "hopper/experiments/compare_request.hpp"
 #include "hopper/experiments/continuation_request.hpp"
 #include "hopper/experiments/input_ranges.hpp"
@@ -229,6 +230,13 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
   d["options"] = to_python(o.to_json());
   d["columns"] = py::cast(names);
   d["table"] = table;
+  // The unit of every table column, as the CSV's "# units:" line gives it (quantities.hpp).
+  py::dict units;
+  for (const auto& [key, column] : table) {
+    const std::string name = py::str(key);
+    units[py::str(name)] = quantity_unit(name).value_or("-");
+  }
+  d["units"] = units;
   return d;
 }
 
@@ -434,8 +442,11 @@ points_without_orbit, options (the manifest's configuration), columns, and "tabl
 arrays over the rows of the CLI's CSV (one per fixed point; a point without one has one row
 with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
 y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
-C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status. The GIL
-is released; Ctrl-C stops the call (KeyboardInterrupt) after the points in progress.
+C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status; "units":
+each table column's unit as the CSV's "# units:" line gives it ("m", "Hz", "1"
+dimensionless, "-" text, flag or count). hopper.to_xarray turns the result into an
+xarray.Dataset over the grid. The GIL is released; Ctrl-C stops the call
+(KeyboardInterrupt) after the points in progress.
 )doc");
 
   m.def("continuation", &continuation, "system"_a = py::none(), "profile"_a = py::none(),
