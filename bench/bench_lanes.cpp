@@ -4,7 +4,7 @@
 // (tests/test_lanes.cpp). CommandThroughput: the same comparison for the work of three
 // commands on one thread (SimulationOptions::lanes off and on), as returns per second per
 // core. Run: hopper_bench --benchmark_filter='CoreThroughput|CommandThroughput'
-// (scripts/bench_lanes.sh, tables by scripts/lanes_report.py)
+// (scripts/bench/bench_lanes.sh, tables by scripts/bench/lanes_report.py)
 #include <benchmark/benchmark.h>
 
 #include <vector>

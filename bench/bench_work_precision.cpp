@@ -4,7 +4,7 @@
 // is the largest |P(y) - P_ref(y)| over 16 start heights from y* - 0.03 m to y* + 0.15 m
 // (the returnmap range), P_ref being Dormand-Prince at rel_tol 1e-13, max step 2 ms; the
 // time is the mean over the same heights; the mean accepted and rejected steps per return are
-// counters too. Reported as counters; scripts/bench_report.py
+// counters too. Reported as counters; scripts/bench/bench_report.py
 // turns the JSON into results/bench/work_precision.csv and docs/work_precision.png.
 // Run: build/hopper_bench --benchmark_filter=WorkPrecision
 #include <benchmark/benchmark.h>

@@ -13,7 +13,7 @@ set_tests_properties(package.consumer_builds_against_install PROPERTIES TIMEOUT 
 # clang-format --dry-run -Werror over every tracked C++ file (skipped without clang-format).
 find_program(HOPPER_CLANG_FORMAT NAMES clang-format clang-format-14)
 add_test(NAME format.clang_format_clean
-         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${HOPPER_CLANG_FORMAT}
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/checks/check_format.sh ${HOPPER_CLANG_FORMAT}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(format.clang_format_clean PROPERTIES SKIP_RETURN_CODE 77)
 
@@ -47,20 +47,20 @@ if(HOPPER_SANITIZE_TEST)
   set_tests_properties(sanitize.cli_and_hostile_tests_asan_ubsan PROPERTIES
                        LABELS sanitize TIMEOUT 3600 COST 100000)
 endif()
-# The README's tables are generated from results/ (scripts/update_readme.py): fail when the
+# The README's tables are generated from results/ (scripts/generators/update_readme.py): fail when the
 # committed README and the committed results disagree.
 find_program(HOPPER_PYTHON_FOR_SCRIPTS NAMES python3)
 if(HOPPER_PYTHON_FOR_SCRIPTS)
   add_test(NAME docs.readme_tables_match_results
-           COMMAND ${HOPPER_PYTHON_FOR_SCRIPTS} ${CMAKE_SOURCE_DIR}/scripts/update_readme.py --check)
+           COMMAND ${HOPPER_PYTHON_FOR_SCRIPTS} ${CMAKE_SOURCE_DIR}/scripts/generators/update_readme.py --check)
 endif()
 
 # Library layers include only layers below them (no include cycle between src/ folders), and
 # the front ends only the request layer (experiments/, common/); the self-test shows on a copy
 # of the tree that the check fails on a front end including model/ or analysis/.
-add_test(NAME layers.include_only_lower_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh)
+add_test(NAME layers.include_only_lower_layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/checks/check_layers.sh)
 add_test(NAME layers.check_catches_a_front_end_reaching_past_requests
-         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers_selftest.sh)
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/checks/check_layers_selftest.sh)
 
 # The SLURM job-array workflow of examples/slurm/ on a throwaway one-node cluster on localhost
 # (scripts/slurm_test.sh): an array of 4 shards and a merge job that depends on it, compared
@@ -72,11 +72,11 @@ set_tests_properties(slurm.job_array_sweep_matches_one_process PROPERTIES
                      SKIP_RETURN_CODE 77 LABELS slurm TIMEOUT 300)
 
 # Every fenced shell block of README.md and docs/*.md runs in a scratch folder
-# (scripts/run_docs.py); a long one carries <!-- docs-run: skip, REASON -->. The blocks use
+# (scripts/checks/run_docs.py); a long one carries <!-- docs-run: skip, REASON -->. The blocks use
 # the Python module (with matplotlib) and hopper_bench (target defined later, hence the option).
 if(TARGET hopper_python AND HOPPER_BUILD_BENCH)
   add_test(NAME docs.fenced_commands_run
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/run_docs.py
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/checks/run_docs.py
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(docs.fenced_commands_run PROPERTIES LABELS docs TIMEOUT 600)
   # docs/python.md's >>> examples as a doctest, run as the python.test_* suites are.

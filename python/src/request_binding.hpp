@@ -2,9 +2,9 @@
 // Python's adapter of a request's field table (hopper/experiments/request_fields.hpp): the
 // keyword arguments of a call filled into the request, and the call's signature line and
 // "Parameters" section generated from the table — so the signature (inspect.signature, the
-// package parses the first docstring line), the docstring and the stub (scripts/make_stubs.py)
-// of a command come from the same table as the CLI's options, and a field added to the table
-// appears in all of them with no other edit.
+// package parses the first docstring line), the docstring and the stub
+// (scripts/generators/make_stubs.py) of a command come from the same table as the CLI's
+// options, and a field added to the table appears in all of them with no other edit.
 #include <climits>
 #include <cmath>
 #include <string>

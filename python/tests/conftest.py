@@ -42,8 +42,8 @@ def cli_help(command):
 
 
 def load_make_stubs():
-    """scripts/make_stubs.py as a module (its signature parser, split_top, and stubs())."""
-    path = os.path.join(SOURCE_DIR, "scripts", "make_stubs.py")
+    """scripts/generators/make_stubs.py as a module (its signature parser, split_top, and stubs())."""
+    path = os.path.join(SOURCE_DIR, "scripts", "generators", "make_stubs.py")
     spec = importlib.util.spec_from_file_location("make_stubs", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -15,7 +15,7 @@ def test_the_committed_stubs_are_the_modules():
         committed = f.read()
     assert committed == load_make_stubs().stubs(), (
         "python/hopper/__init__.pyi is out of date: run "
-        "PYTHONPATH=build/python /usr/bin/python3 scripts/make_stubs.py")
+        "PYTHONPATH=build/python /usr/bin/python3 scripts/generators/make_stubs.py")
 
 
 def test_the_stubs_cover_every_public_name_and_parse():

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Runs every fenced shell command of README.md and docs/*.md, so that the docs stay true.
 
-usage: scripts/run_docs.py SOURCE_DIR BUILD_DIR [--list] [--budget SECONDS]
+usage: scripts/checks/run_docs.py SOURCE_DIR BUILD_DIR [--list] [--budget SECONDS]
 
 A block is run when its info string is bash, sh, shell or console (in a console block only
 the `$ ` lines and their `\\` continuations are commands; the rest is output). A marker on the

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Fails if any tracked C++ source differs from the checked-in .clang-format.
-# Usage: scripts/check_format.sh [clang-format]   (exit 77 = skipped: no clang-format)
+# Usage: scripts/checks/check_format.sh [clang-format]   (exit 77 = skipped: no clang-format)
 set -u
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 fmt=${1:-clang-format}
 command -v "$fmt" >/dev/null 2>&1 || { echo "clang-format not found: skipped"; exit 77; }
 files=$(git ls-files '*.cpp' '*.hpp' '*.cc' '*.h' 2>/dev/null)

@@ -1,8 +1,8 @@
 # Work-precision diagram of one apex-to-apex return (docs/performance.md):
 # CPU time per return against the largest apex-height error over 16 start heights, for
 # rel_tol 1e-6 ... 1e-13, every odeint stepper, both a_S systems.
-# Data: results/bench/work_precision.csv (scripts/bench_report.py from results/bench/core.json).
-# Run from the repository root: gnuplot scripts/plot_work_precision.gp
+# Data: results/bench/work_precision.csv (scripts/bench/bench_report.py from results/bench/core.json).
+# Run from the repository root: gnuplot scripts/bench/plot_work_precision.gp
 set terminal pngcairo size 1100,480 font ",10"
 set output "docs/work_precision.png"
 set datafile separator ","

@@ -4,11 +4,11 @@
 #   robust   hopper baselines --robust  -> results/activations/robust_*.json  (robust_search.json)
 #   fronts   hopper baselines --fronts  -> results/fronts/                    (front_search.json)
 #   verdict  hopper baselines --verdict -> results/verdict.{json,md}          (verdict_search.json)
-# Usage: scripts/bench_searches.sh [build-dir] [robust] [fronts] [verdict]  (default: all, in
+# Usage: scripts/bench/bench_searches.sh [build-dir] [robust] [fronts] [verdict]  (default: all, in
 # this order: the fronts are seeded with the robust profiles, the verdict reads the fronts).
 # Release build, idle machine.
 set -eu
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=build
 if [ $# -gt 0 ] && [ -d "$1" ]; then build=$1; shift; fi
 [ $# -gt 0 ] || set -- robust fronts verdict

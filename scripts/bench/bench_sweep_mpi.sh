@@ -3,10 +3,10 @@
 # against `mpirun -np 2`, REPEATS times each (median reported). Writes
 # results/bench/sweep_mpi.json (wall and compute times, speed-ups, command lines, version,
 # commit, seed, machine load) and checks that both CSVs are identical.
-# Usage: scripts/bench_sweep_mpi.sh [build-dir]  (POINTS=200 LIM_ITERATIONS=1000 REPEATS=3
+# Usage: scripts/bench/bench_sweep_mpi.sh [build-dir]  (POINTS=200 LIM_ITERATIONS=1000 REPEATS=3
 #        SYSTEM="--fl hill --fv hill")
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=${1:-build}
 hopper="$PWD/$build/hopper"
 points=${POINTS:-200}

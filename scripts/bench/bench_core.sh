@@ -2,10 +2,10 @@
 # The core benchmarks of docs/performance.md (apex return, monodromy, LIM, field latency,
 # Floquet accuracy, work-precision) -> results/bench/core.json, Google Benchmark JSON with the
 # commit and hopper's version in its "context" (Google Benchmark records date and host itself).
-# Then `python3 scripts/bench_report.py` turns it into the tables and the work-precision CSV.
-# Usage: scripts/bench_core.sh [build-dir] [out.json]     (Release build expected)
+# Then `python3 scripts/bench/bench_report.py` turns it into the tables and the work-precision CSV.
+# Usage: scripts/bench/bench_core.sh [build-dir] [out.json]     (Release build expected)
 set -eu
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=${1:-build}
 out=${2:-results/bench/core.json}
 commit=$(git rev-parse --short HEAD)

@@ -2,9 +2,9 @@
 # Whole-process wall time of `hopper lim --method verified` (--dim 2 and --dim 3) on every
 # committed profile (results/activations/*.json): the slowest of them per dimension goes into
 # results/bench/verified_lim.json for the README's timings table, every run into "runs".
-# Usage: scripts/bench_verified_lim.sh [build-dir] [out.json]     (Release build, idle machine)
+# Usage: scripts/bench/bench_verified_lim.sh [build-dir] [out.json]     (Release build, idle machine)
 set -eu
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=${1:-build}
 out=${2:-results/bench/verified_lim.json}
 exec /usr/bin/python3 - "$build" "$out" <<'PY'

@@ -5,7 +5,7 @@ Inputs:  results/bench/lanes_core.json        (CoreThroughput, CommandThroughput
          results/bench/cli_lanes_after.json   (whole-process rows of this build)
          results/bench/cli_lanes_before.json  (the same rows of the build before)
          results/bench/cli_lanes_wide.json    (the rows that run in lanes, with --wide-lanes)
-Outputs: results/bench/lanes.md               (for the README, scripts/update_readme.py)
+Outputs: results/bench/lanes.md               (for the README, scripts/generators/update_readme.py)
          docs/performance.md                  (between the bench:lanes markers)
 """
 import json
@@ -13,7 +13,7 @@ import os
 import re
 import sys
 
-root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 bench_dir = os.path.join(root, "results", "bench")
 core = json.load(open(os.path.join(bench_dir, "lanes_core.json")))
 after = json.load(open(os.path.join(bench_dir, "cli_lanes_after.json")))
@@ -92,7 +92,7 @@ with open(os.path.join(bench_dir, "lanes.md"), "w") as f:
 
 doc = os.path.join(root, "docs", "performance.md")
 text = open(doc).read()
-begin, end = "<!-- bench:lanes begin (scripts/lanes_report.py) -->", "<!-- bench:lanes end -->"
+begin, end = "<!-- bench:lanes begin (scripts/bench/lanes_report.py) -->", "<!-- bench:lanes end -->"
 if begin not in text:
     sys.exit("docs/performance.md has no bench:lanes markers")
 text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + body + "\n" + end, text,

@@ -6,12 +6,12 @@
 # user+system of the command. Writes results/bench/cli_startup.json with the median and
 # min wall, the median peak RSS, the user+system CPU time, date, host and commit.
 # The binary's own `hopper --version` (version and commit) is recorded too, so a build of an
-# older commit can be timed by this script for a before/after table (scripts/bench_lanes.sh).
+# older commit can be timed by this script for a before/after table (scripts/bench/bench_lanes.sh).
 # With a baseline build (4th argument, its JSON the 5th) every repetition runs this build and
 # then the baseline, alternating, so that a drift in the machine's load hits both alike.
-# Usage: scripts/bench_cli.sh [build-dir] [out.json] [row,row,...] [baseline-build-dir baseline.json]
+# Usage: scripts/bench/bench_cli.sh [build-dir] [out.json] [row,row,...] [baseline-build-dir baseline.json]
 set -eu
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=${1:-build}
 out=${2:-results/bench/cli_startup.json}
 only=${3:-}

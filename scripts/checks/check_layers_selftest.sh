@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# Shows that scripts/check_layers.sh fails where it should: on a copy of the tree, a front end
+# Shows that scripts/checks/check_layers.sh fails where it should: on a copy of the tree, a front end
 # (apps/, python/src/) that includes a model/ or analysis/ header or calls an algorithm
 # (compute_basin, genetic_search, ...), and a library layer that includes a layer above it, are
 # each reported, and the untouched copy passes.
 set -u
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cp -r include src apps scripts "$tmp"/
 mkdir -p "$tmp/python" && cp -r python/src "$tmp/python/"
-check() { (cd "$tmp" && bash scripts/check_layers.sh) >"$tmp/out" 2>&1; }
+check() { (cd "$tmp" && bash scripts/checks/check_layers.sh) >"$tmp/out" 2>&1; }
 fail=0
 if ! check; then
   echo "the untouched tree fails:"; cat "$tmp/out"; fail=1

@@ -3,9 +3,9 @@
 # defaults: twelve-plus controllers with LIM1-3 at Table 3 settings, then every figure), into a
 # scratch folder so results/ is untouched. Median of N runs; writes results/bench/main_job.json
 # with the command, the runs, date and commit.
-# Usage: scripts/bench_main_job.sh [build-dir] [runs] [out.json]     (Release build expected)
+# Usage: scripts/bench/bench_main_job.sh [build-dir] [runs] [out.json]     (Release build expected)
 set -eu
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=${1:-build}
 runs=${2:-3}
 out=${3:-results/bench/main_job.json}

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The GA's champion from two builds, compared (scripts/bench_lanes.sh): the identical profile
+"""The GA's champion from two builds, compared (scripts/bench/bench_lanes.sh): the identical profile
 (its activation bit for bit), the same search and the same scores to 1e-12 relative.
 Usage: ga_champion_compare.py now.json before.json out.json version_now version_before
 (the first two: `hopper ga --out` of each build for the same seed and budget)."""

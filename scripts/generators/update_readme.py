@@ -20,8 +20,8 @@ NAME is one of
                         "target_s" (or "targets_s": {"label": seconds}) and "commit"), one row
                         each
 
-Usage: scripts/update_readme.py            rewrite README.md in place
-       scripts/update_readme.py --check    exit 1 (and name the sections) if README.md differs
+Usage: scripts/generators/update_readme.py            rewrite README.md in place
+       scripts/generators/update_readme.py --check    exit 1 (and name the sections) if README.md differs
 Standard library only, so any python3 runs it.
 """
 import csv
@@ -30,7 +30,7 @@ import os
 import re
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SYSTEMS = ["constant-linear", "linear-linear", "hill-linear",
            "constant-hill", "linear-hill", "hill-hill"]
 MEASURES = ["y_max", "frequency", "floquet", "C_EL", "W_CE", "P_H", "P_W", "LIM1", "LIM1_verified",
@@ -172,7 +172,7 @@ def main():
     if check:
         if stale:
             print("README.md is out of date in: " + ", ".join(stale) +
-                  " (run scripts/update_readme.py after regenerating results/)")
+                  " (run scripts/generators/update_readme.py after regenerating results/)")
             return 1
         print("README.md generated sections match results/")
         return 0

@@ -5,7 +5,7 @@
 # headers of every layer, sub-folders included (src/experiments/mpi), and the front ends (apps/,
 # python/src/), which see only the request layer: experiments/ and common/.
 set -u
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 # The layers each layer may include (itself included).
 allowed() {
   case $1 in

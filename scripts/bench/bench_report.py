@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Turns the committed benchmark JSON into the figures of docs/performance.md.
 
-Inputs:  results/bench/core.json         (scripts/bench_core.sh, Google Benchmark JSON)
-         results/bench/cli_startup.json  (scripts/bench_cli.sh)
+Inputs:  results/bench/core.json         (scripts/bench/bench_core.sh, Google Benchmark JSON)
+         results/bench/cli_startup.json  (scripts/bench/bench_cli.sh)
 Outputs: results/bench/work_precision.csv (time per return vs apex error, every stepper)
          results/bench/targets.json       (the issue-9 target table, now vs target)
          results/bench/targets.md          (the same table, for the README)
          results/bench/floor.json, floor.md (the latency floor of an apex return, per system)
          docs/performance.md               (the tables between the bench:targets,
                                             bench:floor and bench:steps markers)
-Then `gnuplot scripts/plot_work_precision.gp` draws docs/work_precision.png.
+Then `gnuplot scripts/bench/plot_work_precision.gp` draws docs/work_precision.png.
 Times are the median CPU time over the benchmark repetitions (the 2-core machine is shared:
 wall time there includes other processes' load); whole-process rows are median wall time.
 """
@@ -19,7 +19,7 @@ import os
 import re
 import sys
 
-root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 bench_dir = os.path.join(root, "results", "bench")
 core = json.load(open(os.path.join(bench_dir, "core.json")))
 cli = json.load(open(os.path.join(bench_dir, "cli_startup.json")))
@@ -116,7 +116,7 @@ lines.append(f"Benchmarks of {core['context']['date']} at commit "
              f"CLI timings of {cli['date']} at commit {cli['commit']} (load average "
              f"{cli['load_average_1min']:.1f}).")
 table = "\n".join(lines)
-# The same table for the README (scripts/update_readme.py, section text:bench/targets.md).
+# The same table for the README (scripts/generators/update_readme.py, section text:bench/targets.md).
 with open(os.path.join(bench_dir, "targets.md"), "w") as f:
     f.write(table + "\n")
 
@@ -196,13 +196,13 @@ for name, b in sorted(medians("CoreStanceSteps/").items(),
 steps_table = "\n".join(step_lines)
 
 
-# The same two floor tables for the README (scripts/update_readme.py, text:bench/floor.md).
+# The same two floor tables for the README (scripts/generators/update_readme.py, text:bench/floor.md).
 with open(os.path.join(bench_dir, "floor.md"), "w") as f:
     f.write(floor_table + "\n")
 
 
 def replace_section(text, name, body):
-    begin, end = f"<!-- bench:{name} begin (scripts/bench_report.py) -->", f"<!-- bench:{name} end -->"
+    begin, end = f"<!-- bench:{name} begin (scripts/bench/bench_report.py) -->", f"<!-- bench:{name} end -->"
     if begin not in text:
         sys.exit(f"docs/performance.md has no bench:{name} markers")
     return re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + body + "\n" + end,
