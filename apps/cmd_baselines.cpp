@@ -185,20 +185,20 @@ const CommandRegistrar register_baselines(
           ->capture_default_str();
       sub.add_option("--pareto-population", args->pareto_population,
                      "--fronts: nsga2 population, a multiple of 4 (default 32)")
-          ->check(integer_in(8, kGaMaxPopulation));
+          ->check(range_shown(8, kGaMaxPopulation));
       sub.add_option("--pareto-generations", args->pareto_generations,
                      "--fronts: generations (default 50)")
-          ->check(integer_in(1, kGaMaxGenerations));
+          ->check(range_shown(1, kGaMaxGenerations));
       sub.add_option("--systems", args->systems, "only these systems, e.g. hill-hill,linear-hill");
       sub.add_option("--seed", args->seed, "master seed (default 20240601)")->check(seed_range());
       sub.add_option("--population", args->population,
                      "individuals per island (default: asym 64, robust 48, paper 32)")
-          ->check(integer_in(4, kGaMaxPopulation));
+          ->check(range_shown(4, kGaMaxPopulation));
       sub.add_option("--generations", args->generations,
                      "sga generations (default: asym 200, robust 72, paper 80)")
-          ->check(integer_in(1, kGaMaxGenerations));
+          ->check(range_shown(1, kGaMaxGenerations));
       sub.add_option("--islands", args->islands, "independent islands (default 2)")
-          ->check(integer_in(1, kGaMaxIslands));
+          ->check(range_shown(1, kGaMaxIslands));
       sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
           ->check(integer_in(0, 1024));
       sub.add_option("--concurrent-systems", args->concurrent,
@@ -206,7 +206,7 @@ const CommandRegistrar register_baselines(
           ->check(integer_in(1, 6));
       sub.add_option("--nlopt-evals", args->nlopt_evals,
                      "NLopt budget per island (default: asym 1000, robust 150, paper 200)")
-          ->check(integer_in(0, kGaMaxNloptEvaluations));
+          ->check(range_shown(0, kGaMaxNloptEvaluations));
       add_family_options(sub, args->family);
       add_screening_option(sub, args->screen);
       sub.add_flag("--no-seeds", args->no_seeds, "robust/paper: do not seed with a_S and asym_");

@@ -28,6 +28,11 @@ CLI::Validator integer_in(long long lo, long long hi, long long multiple_of) {
       range);
 }
 
+CLI::Validator range_shown(long long lo, long long hi) {
+  return CLI::Validator([](std::string&) { return std::string(); },
+                        "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
 CLI::Validator number_in(double lo, double hi, bool open_low) {
   const std::string range =
       (open_low ? "(" : "[") + short_number(lo) + ", " + short_number(hi) + "]";

@@ -13,6 +13,9 @@ namespace hopper::cli {
 
 /// An integer in [lo, hi]; `multiple_of` > 1 also requires divisibility.
 CLI::Validator integer_in(long long lo, long long hi, long long multiple_of = 1);
+/// Shows the range [lo, hi] in --help without checking it: for an option whose request
+/// refuses a value with its own, fuller message (the same words from Python).
+CLI::Validator range_shown(long long lo, long long hi);
 /// A finite number in [lo, hi], or (lo, hi] with `open_low`.
 CLI::Validator number_in(double lo, double hi, bool open_low = false);
 /// Each value of a range option (range_option below): a number, or both of "lo:hi", in
