@@ -26,14 +26,6 @@ extern char** environ;
 
 namespace hopper::cli {
 
-std::string gnuplot_quoted(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '\'') out += '\'';
-    if (c != '\n') out += c;
-  }
-  return out;
-}
 namespace {
 
 /// The gnuplot lines that select the terminal and output of one format.

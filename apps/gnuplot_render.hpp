@@ -13,10 +13,6 @@ const std::vector<std::string>& figure_formats();
 /// True when an executable `gnuplot` is on PATH.
 bool gnuplot_available();
 
-/// `text` for the inside of a single-quoted gnuplot string (a quote is doubled), e.g. a file
-/// name in a title.
-std::string gnuplot_quoted(const std::string& text);
-
 /// gnuplot draws a figure in seconds; one that takes this long hangs.
 inline constexpr double kGnuplotTimeout = 300;
 

@@ -14,16 +14,22 @@ fail=0
 if ! check; then
   echo "the untouched tree fails:"; cat "$tmp/out"; fail=1
 fi
-# Each case: a file, the include added to it, what the report must name.
-while read -r file header; do
-  cp "$file" "$tmp/$file.orig"
-  echo "#include \"hopper/$header\"" >>"$tmp/$file"
+# One case: `line` appended to `file` on the copy must fail the check with a report matching
+# `expected`; the copy is restored after.
+expect_caught() {
+  local file=$1 line=$2 expected=$3
+  cp "$tmp/$file" "$tmp/$file.orig"
+  echo "$line" >>"$tmp/$file"
   if check; then
-    echo "not caught: $file including hopper/$header"; fail=1
-  elif ! grep -q "$file.*includes hopper/${header%%/*}/" "$tmp/out"; then
-    echo "caught but not named: $file including hopper/$header:"; cat "$tmp/out"; fail=1
+    echo "not caught: $file with $line"; fail=1
+  elif ! grep -q "$expected" "$tmp/out"; then
+    echo "caught but not named: $file with $line:"; cat "$tmp/out"; fail=1
   fi
   mv "$tmp/$file.orig" "$tmp/$file"
+}
+# An include of a layer the file may not see (file, header).
+while read -r file header; do
+  expect_caught "$file" "#include \"hopper/$header\"" "$file.*includes hopper/${header%%/*}/"
 done <<'CASES'
 apps/cmd_lim.cpp model/simulator.hpp
 apps/cli_common.hpp analysis/lim.hpp
@@ -32,17 +38,10 @@ python/src/bindings.hpp optim/genetic_search.hpp
 src/analysis/lim.cpp activation/nodal_profile.hpp
 include/hopper/model/state.hpp experiments/controller.hpp
 CASES
-# Each case: a front-end file, a call of an algorithm added to it (no include needed: the
-# request headers bring the declarations), the algorithm the report must name.
+# A front end calling an algorithm (no include needed: the request headers bring the
+# declarations).
 while read -r file algorithm; do
-  cp "$file" "$tmp/$file.orig"
-  echo "static void f() { (void)$algorithm(x); }" >>"$tmp/$file"
-  if check; then
-    echo "not caught: $file calling $algorithm"; fail=1
-  elif ! grep -q "$file calls $algorithm " "$tmp/out"; then
-    echo "caught but not named: $file calling $algorithm:"; cat "$tmp/out"; fail=1
-  fi
-  mv "$tmp/$file.orig" "$tmp/$file"
+  expect_caught "$file" "static void f() { (void)$algorithm(x); }" "$file calls $algorithm "
 done <<'CASES'
 apps/cmd_basin.cpp compute_basin
 python/src/commands.cpp compute_basin
