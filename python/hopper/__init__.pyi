@@ -629,7 +629,7 @@ def tqdm_progress(**options: Any) -> Any:
     it earlier. Raises ImportError without tqdm.
     """
 
-def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ..., falsify: int = ...) -> Dict[str, Any]:
+def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ..., falsify: int = ..., progress: Any = ...) -> Dict[str, Any]:
     """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
     around the fixed point whose every start converges, no failing set wider than `resolution`
     missed, with a witness; as `hopper lim --method verified --json`.
@@ -645,6 +645,10 @@ def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: fl
       falsify    : starts the falsifier tries inside the verified ball (0: none, else [10, 1e7]);
                    one that does not converge raises ComputationError with the command that
                    reproduces it
+      progress   : None or a callable receiving {done, total, stage, elapsed, eta} after every
+                   batch of boxes: done of total = 1000 is the distance certified so far as a
+                   share of the radius' current upper bound, with certified, bound, samples and
+                   max_samples beside
     
     Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
     R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,

@@ -260,7 +260,8 @@ py::dict lim(const py::object& system, const py::object& profile, int dim, const
 
 py::dict verified_lim(const py::object& system, const py::object& profile, int dim,
                       double resolution, int min_depth, std::optional<double> y0, bool wide_lanes,
-                      long falsify) {
+                      long falsify, const py::object& progress) {
+  check_callable(progress, "progress");
   LimRequest request;
   request.method = LimMethod::verified;
   request.dimension = dim;
@@ -269,7 +270,18 @@ py::dict verified_lim(const py::object& system, const py::object& profile, int d
   request.wide_lanes = wide_lanes;
   request.falsify = falsify;
   CallState state;
-  const LimRun run = lim_run(system, profile, y0, request, {}, state);
+  LimHooks hooks;
+  // done / total: the distance certified as a share (per mille) of the radius' upper bound.
+  const auto report =
+      python_callback<VerifiedLimProgress>(progress, state, [&state](const VerifiedLimProgress& p) {
+        const double share =
+            std::isfinite(p.bound) && p.bound > 0 ? std::min(p.certified / p.bound, 1.0) : 0.0;
+        return progress_dict(std::lround(1000 * share), 1000, "verified_lim", state.elapsed_s(),
+                             py::dict("certified"_a = p.certified, "bound"_a = p.bound,
+                                      "samples"_a = p.samples, "max_samples"_a = p.max_samples));
+      });
+  if (report) hooks.verified_progress = report;
+  const LimRun run = lim_run(system, profile, y0, request, hooks, state);
   const VerifiedLimResult& r = run.verified;
   if (r.termination == Termination::failure) throw ComputationError(r.message);
   if (!r.ok()) throw ComputationError(r.brief());
@@ -643,7 +655,8 @@ The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library 
 
   m.def("verified_lim", &verified_lim, "system"_a, "profile"_a = py::none(), "dim"_a = 2,
         "resolution"_a = lim_defaults.resolution, "min_depth"_a = lim_defaults.min_depth,
-        "y0"_a = py::none(), "wide_lanes"_a = false, "falsify"_a = 0, R"doc(
+        "y0"_a = py::none(), "wide_lanes"_a = false, "falsify"_a = 0, "progress"_a = py::none(),
+        R"doc(
 The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
 around the fixed point whose every start converges, no failing set wider than `resolution`
 missed, with a witness; as `hopper lim --method verified --json`.
@@ -659,6 +672,10 @@ Parameters
   falsify    : starts the falsifier tries inside the verified ball (0: none, else [10, 1e7]);
                one that does not converge raises ComputationError with the command that
                reproduces it
+  progress   : None or a callable receiving {done, total, stage, elapsed, eta} after every
+               batch of boxes: done of total = 1000 is the distance certified so far as a
+               share of the radius' current upper bound, with certified, bound, samples and
+               max_samples beside
 
 Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
 R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,

@@ -70,3 +70,22 @@ def test_a_tqdm_bar_follows_the_payload():
     hopper.lim(hopper.System("hill", "hill"), dim=2, iterations=25, progress=bar)
     text = out.getvalue()
     assert "LIM2" in text and "25/25" in text, text
+
+
+def test_basin_reports_its_grid_points():
+    seen = []
+    hopper.basin(hopper.System("hill", "hill"), grid=(12, 10), threads=2, progress=seen.append)
+    check_payloads(seen, total=120)
+    assert {p["stage"] for p in seen} == {"basin"}
+
+
+def test_verified_lim_reports_the_distance_it_has_certified():
+    seen = []
+    r = hopper.verified_lim(hopper.System("hill", "hill"), dim=2, progress=seen.append)
+    assert seen and all(KEYS <= set(p) and p["total"] == 1000 for p in seen)
+    assert all(p["certified"] <= p["bound"] for p in seen)
+    dones = [p["done"] for p in seen]
+    assert dones == sorted(dones) and dones[-1] == 1000  # certified and bound close in
+    # When the search ends, the bound it closed in on is the verified radius itself.
+    assert seen[-1]["bound"] == pytest.approx(r["LIM2_verified"], rel=1e-12)
+    assert seen[-1]["samples"] == r["samples"]
