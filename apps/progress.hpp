@@ -99,7 +99,8 @@ class Progress {
     std::snprintf(counts, sizeof counts, "%zu/%zu (%.0f %%), %.1f s", done, total,
                   100.0 * static_cast<double>(done) / static_cast<double>(total), elapsed);
     char eta_text[48] = "";
-    if (!last) std::snprintf(eta_text, sizeof eta_text, ", ETA %.0f s", eta);
+    if (!last && done > 0)  // nothing done yet: no estimate
+      std::snprintf(eta_text, sizeof eta_text, ", ETA %.0f s", eta);
     const std::string tail = detail.empty() ? "" : ", " + detail;
     if (!terminal_) return what_ + " " + counts + eta_text + tail + "\n";
     constexpr std::size_t kWidth = 30;

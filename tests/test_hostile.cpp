@@ -507,9 +507,10 @@ INSTANTIATE_TEST_SUITE_P(
                  2,
                  "[error] --max-samples: not read by --method dynin (it is an option of "
                  "--method verified)"},
-        // 8: a spent sample budget prints the bound on stdout, then exactly one [error] line.
+        // 8: a spent sample budget prints the bound on stdout, then exactly one [error] line
+        // (-q: a run slower than a second, as under the sanitizers, also shows its progress).
         BadInput{"lim_verified_sample_budget_spent",
-                 {"lim", "--method", "verified", "--dim", "3", "--max-samples", "1000"},
+                 {"-q", "lim", "--method", "verified", "--dim", "3", "--max-samples", "1000"},
                  1,
                  "[error] verified LIM3: sample budget of 1000 first hops exhausted; the value is "
                  "the radius certified so far"},

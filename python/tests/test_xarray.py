@@ -49,8 +49,8 @@ def test_the_grid_is_the_datasets_coordinates(result, ds):
     assert ds["Fmax"].attrs["units"] == "N" and ds["m"].attrs["units"] == "kg"
     assert ds["y_star"].attrs["units"] == "m" and ds["W_CE"].attrs["units"] == "J"
     assert ds["floquet"].attrs["units"] == "1" and "units" not in ds["status"].attrs
-    for name in result["columns"]:
-        if name not in ("Fmax", "m"):
+    for name in result["columns"]:  # the CSV's: the layout (point, fixed_point) aside
+        if name not in ("Fmax", "m", "point", "fixed_point"):
             assert ds[name].dims == ("Fmax", "m", "fixed_point"), name
     assert ds["point"].dims == ("Fmax", "m")
     np.testing.assert_array_equal(ds["point"].values, [[0, 1], [2, 3], [4, 5]])
@@ -58,7 +58,8 @@ def test_the_grid_is_the_datasets_coordinates(result, ds):
 
 def test_every_row_is_its_grid_cell(result, ds):
     table = result["table"]
-    numeric = [c for c in result["columns"] if c not in ("Fmax", "m")]
+    numeric = [c for c in result["columns"]
+               if c not in ("Fmax", "m", "point", "fixed_point", "stable", "status")]
     failed = 0
     for r in range(result["rows"]):
         i, j = divmod(int(table["point"][r]), MASS[2])
