@@ -2,7 +2,6 @@
 // Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
 #include <spdlog/spdlog.h>
 
-#include <cmath>
 #include <cstdio>
 
 #include "cli_common.hpp"
@@ -171,12 +170,10 @@ int run_lim(const LimArgs& args) {
   } else {
     // The certified distance as a share of the radius' current upper bound: both close in.
     hooks.verified_progress = [&](const VerifiedLimProgress& p) {
-      const double share = std::isfinite(p.bound) && p.bound > 0 ? p.certified / p.bound : 0.0;
       char detail[96];
       std::snprintf(detail, sizeof detail, "certified %.5f, radius <= %.5f, %ld samples",
                     p.certified, p.bound, p.samples);
-      progress.update(static_cast<std::size_t>(std::lround(1000 * std::min(share, 1.0))), 1000,
-                      detail);
+      progress.update(static_cast<std::size_t>(p.per_mille()), 1000, detail);
     };
   }
   spdlog::debug("LIM{} ({}) of {}", args.dim, args.method, c.label);

@@ -274,9 +274,7 @@ py::dict verified_lim(const py::object& system, const py::object& profile, int d
   // done / total: the distance certified as a share (per mille) of the radius' upper bound.
   const auto report =
       python_callback<VerifiedLimProgress>(progress, state, [&state](const VerifiedLimProgress& p) {
-        const double share =
-            std::isfinite(p.bound) && p.bound > 0 ? std::min(p.certified / p.bound, 1.0) : 0.0;
-        return progress_dict(std::lround(1000 * share), 1000, "verified_lim", state.elapsed_s(),
+        return progress_dict(p.per_mille(), 1000, "verified_lim", state.elapsed_s(),
                              py::dict("certified"_a = p.certified, "bound"_a = p.bound,
                                       "samples"_a = p.samples, "max_samples"_a = p.max_samples));
       });

@@ -41,10 +41,9 @@ inline const char* python_type(FieldType type, bool empty_default) {
 inline std::string grid_value(const py::handle& v, const char* name) {
   auto count = [&](const py::handle& n) {
     if (!py::isinstance<py::int_>(n) || py::isinstance<py::bool_>(n))
-      throw InputError(name, std::string(name) + " sizes must be integers");
+      throw InputError(name, "sizes must be integers");
     const long long k = n.cast<long long>();
-    if (k < 1 || k > 10000000)
-      throw InputError(name, std::string(name) + " sizes must lie in [1, 1e7]");
+    if (k < 1 || k > 10000000) throw InputError(name, "sizes must lie in [1, 1e7]");
     return std::to_string(k);
   };
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
@@ -53,16 +52,17 @@ inline std::string grid_value(const py::handle& v, const char* name) {
     const auto seq = v.cast<py::sequence>();
     if (seq.size() == 2) return count(seq[0]) + "x" + count(seq[1]);
   }
-  throw InputError(name, std::string(name) + " must be (nx, ny), 'NxM' or an integer");
+  throw InputError(name, "must be (nx, ny), 'NxM' or an integer");
 }
 
 /// Sets field `f` of `r` from the Python value `v`; a value of the wrong type is an InputError
-/// naming the field (as the CLI refuses "--hops abc").
+/// naming the field (as the CLI refuses "--hops abc"), whose message the module prefixes with
+/// the keyword ("hops: must be an integer (got float)").
 template <class Request>
 void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) {
   const std::string name = f.name;
   auto wrong = [&](const char* expected) {
-    return InputError(name, name + " must be " + expected + " (got " +
+    return InputError(name, std::string("must be ") + expected + " (got " +
                                 py::str(py::type::of(v).attr("__name__")).cast<std::string>() +
                                 ")");
   };
@@ -71,7 +71,7 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
       if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) throw wrong("an integer");
       const long long k = v.cast<long long>();  // a Python int beyond long long: OverflowError
       if (k < INT_MIN || k > INT_MAX)
-        throw InputError(name, name + " must lie in " +
+        throw InputError(name, "must lie in " +
                                    (f.bounded() ? field_range_text(f) : std::string("an int")) +
                                    " (got " + std::to_string(k) + ")");
       field_value<int>(r, f) = static_cast<int>(k);
@@ -82,8 +82,7 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
           py::isinstance<py::bool_>(v))
         throw wrong("a number");
       field_value<double>(r, f) = v.cast<double>();
-      if (!std::isfinite(field_value<double>(r, f)))
-        throw InputError(name, name + " must be finite");
+      if (!std::isfinite(field_value<double>(r, f))) throw InputError(name, "must be finite");
       return;
     case FieldType::text:
       if (v.is_none()) {
@@ -102,7 +101,7 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
         return;
       }
       const std::vector<double> lo_hi = to_vector(v, f.name);
-      if (lo_hi.size() != 2) throw InputError(name, name + " must be (lo, hi)");
+      if (lo_hi.size() != 2) throw InputError(name, "must be (lo, hi)");
       field_value<RangeValue>(r, f) = std::pair{lo_hi[0], lo_hi[1]};
       return;
     }

@@ -12,7 +12,9 @@
 // down to the resolution. The first box at the resolution that cannot be certified bounds
 // the radius; its non-converging start is the witness. A thin failing set in the starts is
 // thus found through the values it maps to, whatever its width in the starts.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <set>
@@ -36,6 +38,13 @@ struct VerifiedLimProgress {
   double bound = 0;      ///< upper bound of the radius (may be +inf early on)
   long samples = 0;      ///< first-hop samples so far
   long max_samples = 0;  ///< the budget
+
+  /// `certified` as a share of `bound` in per mille, 0 while the bound is unknown: a count
+  /// that closes in on 1000 as the search ends (what a progress display shows).
+  long per_mille() const {
+    const double share = std::isfinite(bound) && bound > 0 ? certified / bound : 0.0;
+    return std::lround(1000 * std::min(share, 1.0));
+  }
 };
 
 struct VerifiedLimOptions {

@@ -48,6 +48,10 @@ struct RequestField {
   int count = 0;          ///< numbers: how many
 
   bool bounded() const { return !std::isnan(lo) && !std::isnan(hi); }
+  /// A value of the field, or of each end or number of it: finite and, if bounded, in range.
+  bool admits(double x) const {
+    return std::isfinite(x) && (!bounded() || ((open_low ? x > lo : x >= lo) && x <= hi));
+  }
 };
 
 template <class Request>
@@ -125,8 +129,7 @@ void check_fields(const Request& r, const FieldTable<Request>& table) {
     if (f.type == FieldType::range) {
       const RangeValue& v = field_value<RangeValue>(r, f);
       if (!v) continue;
-      const bool inside = !f.bounded() || (v->first >= f.lo && v->second <= f.hi);
-      if (!(std::isfinite(v->first) && std::isfinite(v->second) && v->second > v->first && inside))
+      if (!(f.admits(v->first) && f.admits(v->second) && v->second > v->first))
         throw InputError(f.name, std::string("must be (lo, hi) with lo < hi, finite") +
                                      (f.bounded() ? ", within " + field_range_text(f) : "") +
                                      " (got " + short_number(v->first) + ", " +
@@ -140,7 +143,7 @@ void check_fields(const Request& r, const FieldTable<Request>& table) {
         throw InputError(f.name, "expects " + std::to_string(f.count) + " numbers (got " +
                                      std::to_string(v.size()) + ")");
       for (double x : v)
-        if (!(std::isfinite(x) && (!f.bounded() || (x >= f.lo && x <= f.hi))))
+        if (!f.admits(x))
           throw InputError(f.name, "each number must be finite" +
                                        (f.bounded() ? " and in " + field_range_text(f) : "") +
                                        " (got " + short_number(x) + ")");
@@ -154,7 +157,7 @@ void check_fields(const Request& r, const FieldTable<Request>& table) {
       v = field_value<double>(r, f);
     else
       continue;
-    if (!((f.open_low ? v > f.lo : v >= f.lo) && v <= f.hi))
+    if (!f.admits(v))
       throw InputError(f.name,
                        "must lie in " + field_range_text(f) + " (got " + short_number(v) + ")");
   }
