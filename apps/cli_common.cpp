@@ -27,7 +27,11 @@ std::vector<CommandSpec>& command_registry() {
 }
 
 CommandRegistrar::CommandRegistrar(std::string name, std::string description, Setup setup) {
-  command_registry().push_back({std::move(name), std::move(description), std::move(setup)});
+  command_registry().push_back({std::move(name), std::move(description), std::move(setup), ""});
+}
+
+CommandRegistrar::CommandRegistrar(const CommandDoc& doc, Setup setup) {
+  command_registry().push_back({doc.name, doc.brief, std::move(setup), doc.summary});
 }
 
 std::string option_names(const std::string& field) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/reports.hpp"
 
@@ -33,10 +34,14 @@ using Setup = std::function<Runner(CLI::App& sub)>;
 struct CommandSpec {
   std::string name, description;
   Setup setup;
+  std::string footer;  ///< printed under the options by --help
 };
 std::vector<CommandSpec>& command_registry();
 struct CommandRegistrar {
   CommandRegistrar(std::string name, std::string description, Setup setup);
+  /// A command described by its request (experiments/command_doc.hpp): the brief in the
+  /// command list, the summary under its options.
+  CommandRegistrar(const CommandDoc& doc, Setup setup);
 };
 
 /// The options named by a request field of the library ("from/to" -> "--from/--to",

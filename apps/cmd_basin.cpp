@@ -91,18 +91,15 @@ int run_basin_command(const BasinArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_basin("basin",
-                                      "brute-force basin of attraction on a grid and its radius",
-                                      [](CLI::App& sub) -> Runner {
-                                        auto args = std::make_shared<BasinArgs>();
-                                        args->system.add_to(sub);
-                                        args->controller.add_to(
-                                            sub,
-                                            "start apex height of the periodic-orbit search "
-                                            "(for a_S: fix the design apex height) [m]");
-                                        args->basin.add_to(sub, BasinRequest::fields());
-                                        return [args] { return run_basin_command(*args); };
-                                      });
+const CommandRegistrar register_basin(BasinRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<BasinArgs>();
+  args->system.add_to(sub);
+  args->controller.add_to(sub,
+                          "start apex height of the periodic-orbit search "
+                          "(for a_S: fix the design apex height) [m]");
+  args->basin.add_to(sub, BasinRequest::fields());
+  return [args] { return run_basin_command(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

@@ -49,15 +49,13 @@ int run_simulate_command(const SimulateArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_simulate(
-    "simulate", "simulate a controller and write the trajectory as CSV",
-    [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<SimulateArgs>();
-      args->system.add_to(sub);
-      args->controller.add_to(sub, "start apex height [m] (default: the design/profile orbit)");
-      args->simulate.add_to(sub, SimulateRequest::fields());
-      return [args] { return run_simulate_command(*args); };
-    });
+const CommandRegistrar register_simulate(SimulateRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<SimulateArgs>();
+  args->system.add_to(sub);
+  args->controller.add_to(sub, "start apex height [m] (default: the design/profile orbit)");
+  args->simulate.add_to(sub, SimulateRequest::fields());
+  return [args] { return run_simulate_command(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

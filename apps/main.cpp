@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
   for (auto& spec : cli::command_registry()) {
     CLI::App* sub = app.add_subcommand(spec.name, spec.description);
     sub->fallthrough();  // global flags may follow the subcommand
+    if (!spec.footer.empty()) sub->footer("\n" + spec.footer);
     runners.emplace_back(sub, spec.setup(*sub));
   }
 #ifdef HOPPER_DELEGATE_SEARCH

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <list>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "hopper/experiments/request_fields.hpp"
@@ -44,8 +46,21 @@ class RequestOptions {
   void add_field(CLI::App& app, const RequestField<Request>& f) {
     const std::string help = field_help(f.help, f.unit);
     switch (f.type) {
-      case FieldType::integer: {
-        auto* o = app.add_option(f.cli, field_value<int>(request_, f), help)->capture_default_str();
+      case FieldType::integer:
+      case FieldType::optional_integer: {
+        // Bound to the member whichever integer type it is (int, long, a uint64 seed, an
+        // optional int left unset unless given).
+        auto* o = std::visit(
+            [&](auto member) -> CLI::Option* {
+              using T = std::decay_t<decltype(request_.*member)>;
+              if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>)
+                return app.add_option(f.cli, request_.*member, help)->capture_default_str();
+              else if constexpr (std::is_same_v<T, std::optional<int>>)
+                return app.add_option(f.cli, request_.*member, help);
+              else
+                return nullptr;
+            },
+            f.member);
         if (f.bounded())
           o->check(integer_in(static_cast<long long>(f.lo), static_cast<long long>(f.hi)));
         break;
@@ -64,7 +79,8 @@ class RequestOptions {
       }
       case FieldType::text:
       case FieldType::grid: {
-        auto* o = app.add_option(f.cli, field_value<std::string>(request_, f), help);
+        auto* o = app.add_option(f.cli, field_value<std::string>(request_, f),
+                                 *f.choices ? help + ": " + choices_text(f) : help);
         if (!field_value<std::string>(request_, f).empty()) o->capture_default_str();
         break;
       }

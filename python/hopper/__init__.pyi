@@ -252,12 +252,19 @@ def baselines(task: str = ..., *, systems: Any = ..., parameters: Any = ..., see
     """
 
 def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., plane: str = ..., grid: Union[str, int, Tuple[int, int]] = ..., y_range: Optional[Tuple[float, float]] = ..., v_range: Optional[Tuple[float, float]] = ..., hops: int = ..., threads: int = ..., wide_lanes: bool = ..., out: Optional[str] = ...) -> Dict[str, Any]:
-    """Brute-force basin of attraction of the stable periodic orbit on a grid, and the radius of
-    the largest converging circle around the fixed point, as `hopper basin --json`.
+    """Brute-force basin of attraction of the stable periodic orbit on a grid of starts, and the
+    radius of the largest converging circle around the fixed point (Table 3 weights): the
+    truth the LIM is checked against (docs/lim.md).
+    
+    As `hopper basin --json`: the same options, defaults and numbers.
     
     Parameters
-      system, profile, y0 : as for analyze
-      progress : None or a callable receiving {done, total, stage, elapsed, eta} (grid points)
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
       plane : y (1-D, on the section) | y-ta | y-ydot
       grid : points NxM along y x the second axis, each >= 2, at most 5e7 in all; N for plane y
       y_range : heights, default the Table 3 box (l0 .. 3 on plane y, else 0 .. 3) [m], as (lo,
@@ -270,13 +277,13 @@ def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progres
                    rounding of the default's odeint bits; the result's "lanes" says which ran
       out : write the grid as tidy CSV (y, ta, ydot, converged, hops, fate)
     
-    Returns a dict with the CLI's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
-    converging_points, points, apex_returns, lanes, neighbourhood [m], threads, closest_nonconverging,
-    interval for plane y, out when written) and NumPy arrays: axes y [m] (nx) and ta [s] or ydot
-    [m/s] (ny); converged (ny, nx) bool, hops (ny, nx) int, fate (ny, nx) str, where [j, i] is the
-    start (y[i], second axis[j]) (plane y: ny = 1, ta = [0]). The same points as the CSV of
-    `hopper basin --out` (out= writes it). The GIL is released; Ctrl-C stops the call once the
-    library polls it.
+    Returns a dict with the report's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,
+    converging_points, points, apex_returns, lanes, neighbourhood [m], threads,
+    closest_nonconverging, interval for plane y, out when written) and NumPy arrays: axes
+    y [m] (nx) and ta [s] or ydot [m/s] (ny); converged (ny, nx) bool, hops (ny, nx) int,
+    fate (ny, nx) str, where [j, i] is the start (y[i], second axis[j]) (plane y: ny = 1,
+    ta = [0]): the points of the CSV that out= writes. The GIL is released; Ctrl-C stops
+    the call once the library polls it.
     """
 
 def compare(systems: Any = ..., *, controllers: Any = ..., profiles: Any = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Any = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: str = ..., regenerate: bool = ..., parameters: Any = ..., progress: Any = ...) -> Dict[str, Any]:
@@ -511,28 +518,33 @@ def save_profile(profile: Profile, path: Any, system: Any = ...) -> None:
     """
 
 def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., start: Optional[Sequence[float]] = ..., hops: int = ..., dt: float = ..., max_stance_time: float = ..., apex_only: bool = ..., out: Optional[str] = ...) -> Dict[str, Any]:
-    """Simulates a controller apex to apex, as `hopper simulate --json --out traj.csv`.
+    """Simulates a controller apex to apex from a start apex height (default: the profile's
+    orbit, else l0 + 0.08 m): every sample of the hybrid system, or one row per apex.
+    
+    As `hopper simulate --json`: the same options, defaults and numbers.
     
     Parameters
-      system, profile : as for analyze
-      y0 : start apex height [m] (default: the profile's orbit, else l0 + 0.08 m)
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
       start : start state instead of an apex: y ydot ta (y in (0, l0 + 100] m, |ydot| <= 100
               m/s, |ta| <= 100 s), 3 numbers, each in [-1000, 1000]
       hops : number of apex-to-apex hops (at most 1e5 sampled, 1e8 with one row per apex), in
-             [1, 1e+08]
+             [1, 100000000]
       dt : sampling interval of the samples (at most 5e7 CSV rows, ~4 GB) [s], in [1e-06, 0.1]
       max_stance_time : a stance longer than this ends the run as stuck [s], in (0, 100]
       apex_only : one row per apex (hop, t, y, period, status) instead of samples
       out : CSV file of the rows (CLI default: stdout)
     
-    Returns a dict with the CLI's summary keys (controller, system, start, hops, status, time [s],
+    Returns a dict with the summary's keys (controller, system, start, hops, status, time [s],
     apex_heights [m], rows) and the trajectory as NumPy arrays t [s], y [m] (height = muscle
-    length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and
-    phase ("flight_up", "flight_down", "stance"); with apex_only=True one row per apex instead
+    length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and phase
+    ("flight_up", "flight_down", "stance"); with apex_only=True one row per apex instead
     (arrays hop, t [s], y [m], period [s], status; no apex_heights), up to 1e7 hops in memory;
-    with out= the rows go to that CSV file (the CLI's, byte for byte) and no arrays are returned.
-    A run that falls or sticks is a result (status says why), not an error; more than 1e7
-    samples raise ValueError.
+    with out= the rows go to that CSV file (the CLI's, byte for byte) and no arrays are
+    returned. A run that falls or sticks is a result (status says why), not an error; more
+    than 1e7 samples raise ValueError.
     """
 
 def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Any = ..., scan_points: int = ..., lim: Any = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., progress: Any = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> Dict[str, Any]:

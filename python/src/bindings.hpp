@@ -171,7 +171,9 @@ bool attach_interrupt(Options& options, const CallState& state) {
 }
 
 void bind_types(py::module_& m);
-void bind_commands(py::module_& m);
+void bind_commands(py::module_& m);   ///< symmetric, analyze, return_map, apex_map, simulate, basin
+void bind_lim(py::module_& m);        ///< lim, verified_lim
+void bind_search(py::module_& m);     ///< ga, pareto
 void bind_studies(py::module_& m);    ///< sweep, continuation, compare
 void bind_problem(py::module_& m);    ///< hopper.Problem
 void bind_baselines(py::module_& m);  ///< baselines

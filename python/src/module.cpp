@@ -4,12 +4,14 @@
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/message_text.hpp"
 #include "hopper/common/provenance.hpp"
 #include "hopper/experiments/continuation.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/experiments/search_request.hpp"
 #include "hopper/version.hpp"
+#include "request_binding.hpp"
 
 namespace {
 
@@ -51,6 +53,8 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception_translator(&translate_field_errors);  // tried first (registered last)
   python::bind_types(m);
   python::bind_commands(m);
+  python::bind_lim(m);
+  python::bind_search(m);
   python::bind_studies(m);
   python::bind_problem(m);
   python::bind_baselines(m);
@@ -74,6 +78,19 @@ PYBIND11_MODULE(_core, m) {
   stoppable.append("compare");   // its LIMs poll the flag
   stoppable.append("simulate");  // its sample sink polls the flag (commands.cpp)
   m.attr("_STOPPABLE") = py::tuple(stoppable);
+  // The field tables the commands' keywords are generated from (def_command), for the test
+  // that the CLI's options and Python's keywords are the same table.
+  py::list tables;
+  for (const auto& [name, fields] : python::request_tables()) tables.append(name);
+  m.attr("_REQUEST_TABLES") = py::tuple(tables);
+  m.def(
+      "_request_fields",
+      [](const std::string& command) -> py::list {
+        for (const auto& [name, fields] : python::request_tables())
+          if (name == command) return fields();
+        throw InputError("no field table for " + quote_input(command));
+      },
+      py::arg("command"));
   m.attr("__version__") = kVersion;
   m.attr("__commit__") = kGitCommit;
   // The block every file the tool writes carries (tool, version, commit, written_utc): the

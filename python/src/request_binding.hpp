@@ -7,11 +7,14 @@
 // options, and a field added to the table appears in all of them with no other edit.
 #include <climits>
 #include <cmath>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/request_fields.hpp"
 
 namespace hopper::python {
@@ -21,6 +24,8 @@ inline const char* python_type(FieldType type, bool empty_default) {
   switch (type) {
     case FieldType::integer:
       return "int";
+    case FieldType::optional_integer:
+      return "Optional[int]";
     case FieldType::real:
       return "float";
     case FieldType::text:
@@ -67,14 +72,18 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
                                 ")");
   };
   switch (f.type) {
-    case FieldType::integer: {
+    case FieldType::integer:
+    case FieldType::optional_integer: {
+      if (f.type == FieldType::optional_integer && v.is_none()) {
+        field_value<std::optional<int>>(r, f).reset();
+        return;
+      }
       if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) throw wrong("an integer");
       const long long k = v.cast<long long>();  // a Python int beyond long long: OverflowError
-      if (k < INT_MIN || k > INT_MAX)
+      if (!set_integer_value(r, f, k))
         throw InputError(name, "must lie in " +
                                    (f.bounded() ? field_range_text(f) : std::string("an int")) +
                                    " (got " + std::to_string(k) + ")");
-      field_value<int>(r, f) = static_cast<int>(k);
       return;
     }
     case FieldType::real:
@@ -148,6 +157,9 @@ std::string keyword_parameters(const FieldTable<Request>& table) {
       case FieldType::integer:
         shown = value;
         break;
+      case FieldType::optional_integer:
+        shown = value.empty() ? "None" : value;
+        break;
       case FieldType::real:
         shown = py::repr(py::float_(field_value<double>(defaults, f))).cast<std::string>();
         break;
@@ -199,6 +211,7 @@ std::string keyword_docs(const FieldTable<Request>& table) {
   for (const auto& f : table) {
     std::string line = std::string(f.name) + " : " + f.help;
     if (*f.unit) line += std::string(" [") + f.unit + "]";
+    if (*f.choices) line += ": one of " + choices_text(f);
     if (f.type == FieldType::range) line += ", as (lo, hi)";
     if (f.type == FieldType::numbers) line += ", " + std::to_string(f.count) + " numbers";
     if (f.bounded())
@@ -215,8 +228,8 @@ std::string keyword_docs(const FieldTable<Request>& table) {
 template <class Request>
 py::list fields_list(const FieldTable<Request>& table) {
   const Request defaults;
-  static const char* const type_names[] = {"integer", "real", "text",   "flag",
-                                           "range",   "grid", "numbers"};
+  static const char* const type_names[] = {
+      "integer", "optional_integer", "real", "text", "flag", "range", "grid", "numbers"};
   py::list out;
   for (const auto& f : table) {
     py::dict d;
@@ -227,9 +240,49 @@ py::list fields_list(const FieldTable<Request>& table) {
     d["help"] = f.help;
     d["range"] = f.bounded() ? py::object(py::make_tuple(f.lo, f.hi)) : py::object(py::none());
     d["default"] = field_text(defaults, f);
+    d["choices"] = f.choices;
     out.append(d);
   }
   return out;
+}
+
+/// Every command registered by def_command, with its table as fields_list gives it (for
+/// hopper._core._request_fields and the test that both adapters expose the same table).
+inline std::vector<std::pair<std::string, std::function<py::list()>>>& request_tables() {
+  static std::vector<std::pair<std::string, std::function<py::list()>>> tables;
+  return tables;
+}
+
+/// The docstring parameters every controller command shares.
+inline const char* const kControllerParameters =
+    "  system  : hopper.System (None: the profile's own system)\n"
+    "  profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)\n"
+    "  y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its\n"
+    "            design apex height)\n";
+inline const char* const kProgressParameter =
+    "  progress : None or a callable receiving {done, total, stage, elapsed, eta}\n"
+    "             (docs/python.md, \"Progress\"), from a worker thread with the GIL held\n";
+
+/// Registers m.<doc.name> = fn, whose keywords beyond `head` (the parameters before the
+/// table's, "system: object, profile: object = None"; the table's are keyword-only) are the
+/// fields of `table`
+/// (fn takes them as **kwargs and fills its request with request_from_kwargs). The first
+/// docstring line is the real signature, written from `head` and the table (pybind11's own
+/// would say **kwargs; the package and the stubs read this one), then the summary, the
+/// parameters (`own`: those of `head`; then the table's) and what the result holds.
+template <class Request, class Fn, class... Extra>
+void def_command(py::module_& m, const CommandDoc& doc, const FieldTable<Request>& table,
+                 const std::string& head, const std::string& own, Fn&& fn, Extra&&... extra) {
+  // pybind11 keeps the pointer: the text lives as long as the process.
+  const std::string* text = new std::string(
+      std::string(doc.name) + "(" + head + (head.find('*') == std::string::npos ? ", *, " : ", ") +
+      keyword_parameters(table) + ") -> dict\n\n" + doc.summary + "\nAs `hopper " + doc.name +
+      " --json`: the same options, defaults and numbers.\n\nParameters\n" + own +
+      keyword_docs(table) + "\nReturns " + doc.returns);
+  py::options manual_signature;
+  manual_signature.disable_function_signatures();
+  m.def(doc.name, std::forward<Fn>(fn), std::forward<Extra>(extra)..., text->c_str());
+  request_tables().emplace_back(doc.name, [&table] { return fields_list(table); });
 }
 
 }  // namespace hopper::python

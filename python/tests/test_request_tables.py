@@ -42,7 +42,7 @@ def write_config(command):
 def python_default(field):
     """The Python default a field's default text stands for."""
     text = field["default"]
-    if field["type"] == "integer":
+    if field["type"] in ("integer", "optional_integer") and text != "":
         return int(text)
     if field["type"] == "real":
         return float(text)
@@ -68,7 +68,7 @@ def test_the_cli_options_are_the_table(command):
     for f in hopper._core._request_fields(command):
         key = f["cli"][2:]
         assert key in config, (command, f["cli"])
-        if f["default"] == "" and f["type"] in ("range", "numbers", "text"):
+        if f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
             assert config[key] is None, (command, key)
         else:
             assert config[key] == f["default"], (command, key, config[key], f["default"])

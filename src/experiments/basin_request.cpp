@@ -35,6 +35,22 @@ const FieldTable<BasinRequest>& BasinRequest::fields() {
   return table;
 }
 
+const CommandDoc& BasinRequest::doc() {
+  static const CommandDoc d{
+      "basin", "brute-force basin of attraction on a grid and its radius",
+      "Brute-force basin of attraction of the stable periodic orbit on a grid of starts, and the\n"
+      "radius of the largest converging circle around the fixed point (Table 3 weights): the\n"
+      "truth the LIM is checked against (docs/lim.md).\n",
+      "a dict with the report's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,\n"
+      "converging_points, points, apex_returns, lanes, neighbourhood [m], threads,\n"
+      "closest_nonconverging, interval for plane y, out when written) and NumPy arrays: axes\n"
+      "y [m] (nx) and ta [s] or ydot [m/s] (ny); converged (ny, nx) bool, hops (ny, nx) int,\n"
+      "fate (ny, nx) str, where [j, i] is the start (y[i], second axis[j]) (plane y: ny = 1,\n"
+      "ta = [0]): the points of the CSV that out= writes. The GIL is released; Ctrl-C stops\n"
+      "the call once the library polls it.\n"};
+  return d;
+}
+
 std::pair<int, int> parse_basin_grid(const std::string& s, bool one_d) {
   auto malformed = [&] {
     return InputError("grid", "malformed grid " + quote_input(s) + " (expected " +

@@ -8,6 +8,22 @@
 
 namespace hopper {
 
+const CommandDoc& SimulateRequest::doc() {
+  static const CommandDoc d{
+      "simulate", "simulate a controller and write the trajectory as CSV",
+      "Simulates a controller apex to apex from a start apex height (default: the profile's\n"
+      "orbit, else l0 + 0.08 m): every sample of the hybrid system, or one row per apex.\n",
+      "a dict with the summary's keys (controller, system, start, hops, status, time [s],\n"
+      "apex_heights [m], rows) and the trajectory as NumPy arrays t [s], y [m] (height = muscle\n"
+      "length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and phase\n"
+      "(\"flight_up\", \"flight_down\", \"stance\"); with apex_only=True one row per apex instead\n"
+      "(arrays hop, t [s], y [m], period [s], status; no apex_heights), up to 1e7 hops in memory;\n"
+      "with out= the rows go to that CSV file (the CLI's, byte for byte) and no arrays are\n"
+      "returned. A run that falls or sticks is a result (status says why), not an error; more\n"
+      "than 1e7 samples raise ValueError.\n"};
+  return d;
+}
+
 const FieldTable<SimulateRequest>& SimulateRequest::fields() {
   using R = SimulateRequest;
   using T = FieldType;

@@ -15,6 +15,7 @@
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/common/interrupt.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/report_table.hpp"
 #include "hopper/experiments/request_fields.hpp"
@@ -34,6 +35,7 @@ struct BasinRequest {
 
   /// Every option of the command, once: the CLI's and Python's options are built from it.
   static const FieldTable<BasinRequest>& fields();
+  static const CommandDoc& doc();  ///< what the command computes and returns
 
   /// The validated options (output path included, creating nothing); throws InputError
   /// naming the field.

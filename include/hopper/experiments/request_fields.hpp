@@ -8,8 +8,11 @@
 // keyword arguments, signature, docstring and stub). check_fields applies the ranges, so a
 // request refuses out-of-range input whichever front end (or none) filled it in.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -20,13 +23,14 @@
 namespace hopper {
 
 enum class FieldType {
-  integer,  ///< int member; range [lo, hi]
-  real,     ///< double member; range [lo, hi], finite
-  text,     ///< std::string member (a name, a path: empty means not given)
-  flag,     ///< bool member, off by default
-  range,    ///< optional (lo, hi) member: lo < hi, both in [lo, hi] of the field
-  grid,     ///< std::string "NxM" (Python also takes (nx, ny) or an integer)
-  numbers   ///< std::vector<double> member: empty (not given) or `count` numbers in [lo, hi]
+  integer,           ///< int, long or std::uint64_t member (a seed); range [lo, hi]
+  optional_integer,  ///< std::optional<int> member: unset means the library's default
+  real,              ///< double member; range [lo, hi], finite
+  text,    ///< std::string member (a name, a path: empty means not given); `choices` if a choice
+  flag,    ///< bool member, off by default
+  range,   ///< optional (lo, hi) member: lo < hi, both in [lo, hi] of the field
+  grid,    ///< std::string "NxM" (Python also takes (nx, ny) or an integer)
+  numbers  ///< std::vector<double> member: empty (not given) or `count` numbers in [lo, hi]
 };
 
 using RangeValue = std::optional<std::pair<double, double>>;
@@ -35,7 +39,8 @@ template <class Request>
 struct RequestField {
   using Member =
       std::variant<int Request::*, double Request::*, std::string Request::*, bool Request::*,
-                   RangeValue Request::*, std::vector<double> Request::*>;
+                   RangeValue Request::*, std::vector<double> Request::*, long Request::*,
+                   std::uint64_t Request::*, std::optional<int> Request::*>;
   const char* name;  ///< snake_case: the request field and the Python keyword
   const char* cli;   ///< the CLI option, "--y-range"
   FieldType type;
@@ -44,10 +49,18 @@ struct RequestField {
   const char* unit = "";  ///< "m", "s", "m/s", or "" for none
   double lo = NAN;        ///< numeric range; NaN: unbounded (text, flag, grid)
   double hi = NAN;
-  bool open_low = false;  ///< (lo, hi] instead of [lo, hi]
-  int count = 0;          ///< numbers: how many
+  bool open_low = false;     ///< (lo, hi] instead of [lo, hi]
+  int count = 0;             ///< numbers: how many
+  const char* choices = "";  ///< text: the admitted values, "a|b|c" ("": any)
 
   bool bounded() const { return !std::isnan(lo) && !std::isnan(hi); }
+  /// A text value among `choices` (any, when the field lists none).
+  bool admits_choice(const std::string& v) const {
+    if (!*choices) return true;
+    const std::string all = std::string("|") + choices + "|";
+    return !v.empty() && v.find('|') == std::string::npos &&
+           all.find("|" + v + "|") != std::string::npos;
+  }
   /// A value of the field, or of each end or number of it: finite and, if bounded, in range.
   bool admits(double x) const {
     return std::isfinite(x) && (!bounded() || ((open_low ? x > lo : x >= lo) && x <= hi));
@@ -67,13 +80,70 @@ T& field_value(Request& r, const RequestField<Request>& f) {
   return r.*std::get<T Request::*>(f.member);
 }
 
+/// An integer field's value, whichever integer member holds it (unset optional: nullopt).
+template <class Request>
+std::optional<long long> integer_value(const Request& r, const RequestField<Request>& f) {
+  return std::visit(
+      [&r](auto member) -> std::optional<long long> {
+        using T = std::decay_t<decltype(r.*member)>;
+        if constexpr (std::is_same_v<T, int> || std::is_same_v<T, long> ||
+                      std::is_same_v<T, std::uint64_t>)
+          return static_cast<long long>(r.*member);
+        else if constexpr (std::is_same_v<T, std::optional<int>>)
+          return r.*member ? std::optional<long long>(*(r.*member)) : std::nullopt;
+        else
+          return std::nullopt;
+      },
+      f.member);
+}
+
+/// Sets an integer field; false when `v` does not fit its member's type (int, long, uint64).
+template <class Request>
+bool set_integer_value(Request& r, const RequestField<Request>& f, long long v) {
+  return std::visit(
+      [&r, v](auto member) {
+        using T = std::decay_t<decltype(r.*member)>;
+        if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::optional<int>>) {
+          if (v < INT32_MIN || v > INT32_MAX) return false;
+          r.*member = static_cast<int>(v);
+          return true;
+        } else if constexpr (std::is_same_v<T, long>) {
+          r.*member = static_cast<long>(v);
+          return true;
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+          if (v < 0) return false;
+          r.*member = static_cast<std::uint64_t>(v);
+          return true;
+        } else {
+          return false;
+        }
+      },
+      f.member);
+}
+
+/// "one of a, b, c" for a choice field.
+template <class Request>
+std::string choices_text(const RequestField<Request>& f) {
+  std::string text, c = f.choices;
+  for (std::size_t start = 0; start <= c.size();) {
+    std::size_t end = c.find('|', start);
+    if (end == std::string::npos) end = c.size();
+    text += (text.empty() ? "" : ", ") + c.substr(start, end - start);
+    start = end + 1;
+  }
+  return text;
+}
+
 /// The field's value in `r` as text: the CLI's and the docstring's spelling of a default
 /// ("y-ta", "201x201", "500", "0.001", "false", "" for an unset range).
 template <class Request>
 std::string field_text(const Request& r, const RequestField<Request>& f) {
   switch (f.type) {
     case FieldType::integer:
-      return std::to_string(field_value<int>(r, f));
+    case FieldType::optional_integer: {
+      const std::optional<long long> v = integer_value(r, f);
+      return v ? std::to_string(*v) : "";
+    }
     case FieldType::real:
       return short_number(field_value<double>(r, f));
     case FieldType::text:
@@ -107,9 +177,12 @@ std::string fields_text(const Request& r, const FieldTable<Request>& table) {
 /// "[1, 100000]" for a bounded field, "" otherwise.
 template <class Request>
 std::string field_range_text(const RequestField<Request>& f) {
-  return f.bounded()
-             ? (f.open_low ? "(" : "[") + short_number(f.lo) + ", " + short_number(f.hi) + "]"
-             : "";
+  if (!f.bounded()) return "";
+  const bool whole = f.type == FieldType::integer || f.type == FieldType::optional_integer;
+  auto number = [whole](double x) {
+    return whole ? std::to_string(static_cast<long long>(x)) : short_number(x);
+  };
+  return (f.open_low ? "(" : "[") + number(f.lo) + ", " + number(f.hi) + "]";
 }
 
 /// The field of `table` called `name`, or nullptr.
@@ -149,17 +222,28 @@ void check_fields(const Request& r, const FieldTable<Request>& table) {
                                        " (got " + short_number(x) + ")");
       continue;
     }
+    if (f.type == FieldType::text) {
+      const std::string& v = field_value<std::string>(r, f);
+      if (!f.admits_choice(v))
+        throw InputError(f.name, quote_input(v) + " is not one of " + choices_text(f));
+      continue;
+    }
     if (!f.bounded()) continue;
     double v = 0;
-    if (f.type == FieldType::integer)
-      v = field_value<int>(r, f);
-    else if (f.type == FieldType::real)
+    if (f.type == FieldType::integer || f.type == FieldType::optional_integer) {
+      const std::optional<long long> k = integer_value(r, f);
+      if (!k) continue;
+      v = static_cast<double>(*k);
+    } else if (f.type == FieldType::real)
       v = field_value<double>(r, f);
     else
       continue;
     if (!f.admits(v))
       throw InputError(f.name,
-                       "must lie in " + field_range_text(f) + " (got " + short_number(v) + ")");
+                       "must lie in " + field_range_text(f) + " (got " +
+                           (f.type == FieldType::real ? short_number(v)
+                                                      : std::to_string(static_cast<long long>(v))) +
+                           ")");
   }
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hopper/common/interrupt.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/report_table.hpp"
 #include "hopper/experiments/request_fields.hpp"
@@ -29,6 +30,7 @@ struct SimulateRequest {
 
   /// Every option of the command, once: the CLI's and Python's options are built from it.
   static const FieldTable<SimulateRequest>& fields();
+  static const CommandDoc& doc();  ///< what the command computes and returns
 
   /// The checks that need no system (the table's ranges, the sampled runs' hop limit, a
   /// start state finite and within the widest box, the output path). Throws InputError
