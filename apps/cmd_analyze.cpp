@@ -3,7 +3,9 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/orbit_request.hpp"
 #include "option_checks.hpp"
+#include "request_options.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -11,13 +13,13 @@ namespace {
 struct AnalyzeArgs {
   SystemOptions system;
   ControllerOptions controller;
-  bool lim = false;
-  std::uint64_t seed = 1;
+  RequestOptions<AnalyzeRequest> request;
 };
 
-int run_analyze(const AnalyzeArgs& args) {
+int run_analyze_command(const AnalyzeArgs& args) {
+  const AnalyzeRequest request = args.request.request();
   Controller c = resolve_controller(args.system, args.controller);
-  const OrbitReport report = analyze_report(c, args.lim, args.seed);
+  const OrbitReport report = run_analyze(c, request);
   const OrbitAnalysis& an = report.analysis;
   const nlohmann::json& result = report.json;
   if (global_flags().json) {
@@ -35,24 +37,20 @@ int run_analyze(const AnalyzeArgs& args) {
   std::printf("  C_EL %.4f   W_CE %.2f J   P_H %.4f   P_W %.4f\n", m.C_EL, m.W_CE, m.P_H, m.P_W);
   std::printf("  TV_a %.4f   a_max %.4f\n", result["TV_a"].get<double>(),
               result["a_max"].get<double>());
-  if (args.lim) {
+  if (request.lim) {
     std::printf("  LIM1 %.4f   LIM2 %.4f   LIM3 %.4f\n", result["LIM1"].get<double>(),
                 result["LIM2"].get<double>(), result["LIM3"].get<double>());
   }
   return 0;
 }
 
-const CommandRegistrar register_analyze(
-    "analyze", "periodic orbit, Floquet multipliers and measures", [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<AnalyzeArgs>();
-      args->system.add_to(sub);
-      args->controller.add_to(sub, "start height of the periodic-orbit search [m]");
-      sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
-      sub.add_option("--seed", args->seed, "seed of the LIM runs")
-          ->capture_default_str()
-          ->check(seed_range());
-      return [args] { return run_analyze(*args); };
-    });
+const CommandRegistrar register_analyze(AnalyzeRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<AnalyzeArgs>();
+  args->system.add_to(sub);
+  args->controller.add_to(sub, "start height of the periodic-orbit search [m]");
+  args->request.add_to(sub, AnalyzeRequest::fields());
+  return [args] { return run_analyze_command(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

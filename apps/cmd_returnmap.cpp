@@ -11,6 +11,7 @@
 #include "hopper/experiments/return_map_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
+#include "request_options.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -18,38 +19,19 @@ namespace {
 struct ReturnMapArgs {
   SystemOptions system;
   ControllerOptions controller;
-  std::vector<std::string> range;  // "lo:hi" or "lo hi" (range_option)
-  int points = ReturnMapRequest{}.points;
-  std::string out;
-  bool wide_lanes = false;
+  RequestOptions<ReturnMapRequest> request;
 };
 
 int run_returnmap(const ReturnMapArgs& args) {
-  check_output_option("--out", args.out);
+  const ReturnMapRequest request = args.request.request();
   Controller c = resolve_controller(args.system, args.controller);
-  ReturnMapRequest request;
-  if (const auto r = range_option(args.range, "--range")) std::tie(request.lo, request.hi) = *r;
-  request.points = args.points;
-  request.wide_lanes = args.wide_lanes;
   ReturnMapRun run = run_return_map(c, request);  // one scan for the CSV and the report
   const ReturnMapScan& scan = run.scan;
   const double lo = run.lo, hi = run.hi;
-  if (!args.out.empty()) {
-    std::ostringstream f;
-    CsvWriter csv(f, {"y", "next_apex", "period", "status"}, 12);
-    for (std::size_t i = 0; i < scan.y0.size(); ++i) {
-      const auto& r = scan.returns[i];
-      csv.number(scan.y0[i]);
-      r.ok ? csv.number(r.next_apex).number(r.period) : csv.missing().missing();
-      csv.text(to_string(r.status)).end_row();
-    }
-    write_text_file(args.out, f.str());
-    spdlog::info("return map written to {}", args.out);
-  }
+  if (!request.out.empty()) spdlog::info("return map written to {}", request.out);
   nlohmann::json& report = run.report;
   const nlohmann::json& list = report["fixed_points"];
   if (global_flags().json) {
-    report["out"] = args.out;
     print_json(report);
     return 0;
   }
@@ -71,24 +53,13 @@ int run_returnmap(const ReturnMapArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_returnmap(
-    "returnmap", "scan the apex return map and list its fixed points", [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<ReturnMapArgs>();
-      args->system.add_to(sub);
-      args->controller.add_to(sub, "apex height of the controller's orbit [m]");
-      sub.add_option("--range", args->range,
-                     "heights [m] as lo:hi or lo hi (default: l0 .. y* + 0.15)")
-          ->expected(1, 2)
-          ->type_name("FLOAT")
-          ->check(range_values_in(0, 1000, true));
-      sub.add_option("--points", args->points, "grid points")
-          ->capture_default_str()
-          ->check(integer_in(2, 1000000));
-      sub.add_option("--out", args->out,
-                     "CSV file (y, next_apex, period, status; units line first)");
-      add_wide_lanes_flag(sub, args->wide_lanes);
-      return [args] { return run_returnmap(*args); };
-    });
+const CommandRegistrar register_returnmap(ReturnMapRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<ReturnMapArgs>();
+  args->system.add_to(sub);
+  args->controller.add_to(sub, "apex height of the controller's orbit [m]");
+  args->request.add_to(sub, ReturnMapRequest::fields());
+  return [args] { return run_returnmap(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

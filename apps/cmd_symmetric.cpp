@@ -6,8 +6,10 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/orbit_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
+#include "request_options.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -15,23 +17,17 @@ namespace {
 struct SymmetricArgs {
   SystemOptions system;
   ControllerOptions controller;
-  std::string out;
-  bool lim = false;
-  std::uint64_t seed = 1;
+  RequestOptions<SymmetricRequest> request;
 };
 
-int run_symmetric(const SymmetricArgs& args) {
-  check_output_option("--out", args.out);
+int run_symmetric_command(const SymmetricArgs& args) {
+  const SymmetricRequest request = args.request.request();
+  request.check();  // before the design
   Controller c = resolve_controller(args.system, args.controller);
-  OrbitReport report = symmetric_report(c, args.lim, args.seed);
+  OrbitReport report = run_symmetric(c, request);
   const OrbitAnalysis& an = report.analysis;
-  nlohmann::json& result = report.json;
-  if (!args.out.empty()) {
-    save_profile(args.out, *c.activation, c.system, {{"generator", "hopper symmetric"}},
-                 to_json(an.measures));
-    spdlog::info("profile written to {}", args.out);
-    result["profile"] = args.out;
-  }
+  const nlohmann::json& result = report.json;
+  if (!request.out.empty()) spdlog::info("profile written to {}", request.out);
   if (global_flags().json) {
     print_json(result);
     return 0;
@@ -45,7 +41,7 @@ int run_symmetric(const SymmetricArgs& args) {
   std::printf("  floquet    %.4f (%s)\n  C_EL       %.5f\n  W_CE       %.2f J\n", m.floquet,
               m.stable() ? "asymptotically stable" : "not asymptotically stable", m.C_EL, m.W_CE);
   std::printf("  P_H        %.4f\n  P_W        %.4f\n", m.P_H, m.P_W);
-  if (args.lim) {
+  if (request.lim) {
     std::printf("  LIM1       %.4f\n  LIM2       %.4f\n  LIM3       %.4f\n",
                 result["LIM1"].get<double>(), result["LIM2"].get<double>(),
                 result["LIM3"].get<double>());
@@ -53,22 +49,16 @@ int run_symmetric(const SymmetricArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_symmetric(
-    "symmetric", "design the symmetric activation a_S and report its measures",
-    [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<SymmetricArgs>();
-      args->system.add_to(sub);
-      sub.add_option("--y0", args->controller.y0,
-                     "fix the apex height of the design [m], in (l0, l0 + 100 m] (default: "
-                     "maximise P_H)")
-          ->check(number_in(0, 1000, true));
-      sub.add_option("--out", args->out, "save the profile as JSON");
-      sub.add_flag("--lim", args->lim, "add LIM1-3 (Table 3 settings)");
-      sub.add_option("--seed", args->seed, "seed of the LIM runs")
-          ->capture_default_str()
-          ->check(seed_range());
-      return [args] { return run_symmetric(*args); };
-    });
+const CommandRegistrar register_symmetric(SymmetricRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<SymmetricArgs>();
+  args->system.add_to(sub);
+  sub.add_option("--y0", args->controller.y0,
+                 "fix the apex height of the design [m], in (l0, l0 + 100 m] (default: "
+                 "maximise P_H)")
+      ->check(number_in(0, 1000, true));
+  args->request.add_to(sub, SymmetricRequest::fields());
+  return [args] { return run_symmetric_command(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

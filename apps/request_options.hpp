@@ -32,8 +32,7 @@ class RequestOptions {
   /// The request as parsed, range options converted (InputError naming the option).
   Request request() const {
     Request r = request_;
-    for (const RangeTokens& t : ranges_)
-      field_value<RangeValue>(r, *t.field) = range_option(t.tokens, t.field->cli);
+    for (const RangeTokens& t : ranges_) set_range(r, t);
     return r;
   }
 
@@ -42,6 +41,12 @@ class RequestOptions {
     const RequestField<Request>* field;
     std::vector<std::string> tokens;  // "lo:hi" or "lo hi"
   };
+
+  // Out of line and not inlined: for a request without a range member GCC's -Warray-bounds
+  // otherwise flags this never-run assignment through a member pointer of the variant.
+  [[gnu::noinline]] static void set_range(Request& r, const RangeTokens& t) {
+    field_value<RangeValue>(r, *t.field) = range_option(t.tokens, t.field->cli);
+  }
 
   void add_field(CLI::App& app, const RequestField<Request>& f) {
     const std::string help = field_help(f.help, f.unit);
@@ -92,7 +97,7 @@ class RequestOptions {
         auto* o = app.add_option(f.cli, ranges_.back().tokens, help + ", as lo:hi or lo hi")
                       ->expected(1, 2)
                       ->type_name("FLOAT");
-        if (f.bounded()) o->check(range_values_in(f.lo, f.hi));
+        if (f.bounded()) o->check(range_values_in(f.lo, f.hi, f.open_low));
         break;
       }
     }

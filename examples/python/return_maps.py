@@ -18,7 +18,7 @@ for ax, (fv, fl) in zip(axes.flat, [(v, l) for v in ("linear", "hill")
     asym = hopper.load_profile(os.path.join(baselines, "asym_%s-%s.json" % (fl, fv)))
     l0 = s.parameters["l0"]
     for profile, style, label in [(sym, "-", "$a_S$"), (asym, "--", "$a_H$")]:
-        r = hopper.return_map(s, profile, lo=l0 + 1e-4, hi=profile.start_height + 0.1, n=300)
+        r = hopper.return_map(s, profile, range=(l0 + 1e-4, profile.start_height + 0.1), points=300)
         ax.plot(r["y"], r["next_apex"], style, label=label)
         for fp in r["fixed_points"]:
             c = "blue" if fp["stable"] else "red"

@@ -179,24 +179,25 @@ Example: ``hopper.System("hill", "hill", m=90)``."""
         """{'fl', 'fv', 'parameters'}: the "system" block of profile files and --json output
         """
 
-def analyze(system: Any, profile: Any = ..., lim: bool = ..., seed: int = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
-    """The periodic orbit of a controller, its Floquet multipliers and every measure, as
-    `hopper analyze --json`.
+def analyze(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
+    """The periodic orbit of a controller (a fixed point y* of the apex return map), its Floquet
+    multipliers (monodromy with saltation at every event) and every measure of the paper.
+    
+    As `hopper analyze --json`: the same options, defaults and numbers.
     
     Parameters
-      system  : hopper.System, or None to use the profile's own system
-      profile : hopper.Profile, a profile file path (JSON or CSV), or None: the symmetric a_S
-                of `system` designed on the fly (then y0 fixes its apex height)
-      lim     : also LIM1-3 (Table 3 settings; needs an asymptotically stable orbit)
-      seed    : seed of the LIM runs
-      y0      : start height of the periodic-orbit search [m] (default: the profile's orbit, else
-                l0 + 0.08 m)
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      lim : add LIM1-3 (Table 3 settings)
+      seed : seed of the LIM runs, in [0, 4294967295]
     
-    Returns a dict with the CLI's keys: controller, system, activation (kind), multipliers (NumPy
-    complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period [s],
-    floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [1]
-    (eq. 21), P_W [1] (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
-    a_max for an a_S designed in this call or by hopper.symmetric.
+    Returns a dict with the report's keys: controller, system, activation (kind), multipliers (a
+    NumPy complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period
+    [s], floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22),
+    P_H [1] (eq. 21), P_W [1] (eq. 23), TV_a, a_max, stable (|mu| < 1 - 1e-6), LIM1-3 with
+    lim, and kappa, y0 for an a_S designed in this call or by hopper.symmetric.
     
     Example
       s = hopper.System("hill", "hill")
@@ -496,21 +497,28 @@ def pareto(system: Any, *, seed: int = ..., population: int = ..., generations: 
     options, seeded_with.
     """
 
-def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: Optional[float] = ..., n: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
-    """The apex return map P: y_n -> y_{n+1} on n equally spaced apex heights in [lo, hi] [m], and
-    every fixed point in that range, as `hopper returnmap --json --out map.csv`.
+def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
+    """The apex return map P (apex height -> next apex height) of a controller on a grid of
+    heights, every fixed point in that range with its Floquet multiplier, and the jumps of
+    the map (grazing take-off or touch-down, a failed hop).
+    
+    As `hopper returnmap --json`: the same options, defaults and numbers.
     
     Parameters
-      system, profile, y0 : as for analyze (y0: the controller's orbit height)
-      lo, hi : height range [m] (default: l0 + 1e-4 .. start height + 0.15); lo > l0
-      n      : grid points, 2 .. 1e6
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      range : heights (default: l0 .. y* + 0.15), above l0 [m], as (lo, hi), each in (0, 1000]
+      points : grid points, in [2, 1000000]
+      out : write the scan as CSV (y, next_apex, period, status; units line first)
       wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
-                   rounding of the default's odeint bits; "lanes" in the result says which ran
+                   rounding of the default's odeint bits; the result's "lanes" says which ran
     
-    Returns a dict with the CLI's keys controller, range [m], points, lanes, fixed_points (list of
-    {y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y, next_apex
-    (NaN where no next apex was reached), period, status ("apex", "fell", "stuck_in_stance",
-    "integration_failure").
+    Returns a dict with the report's keys (controller, range [m], points, lanes, fixed_points: list
+    of {y [m], period [s], floquet, stable}, jumps, out when written) and the scan as NumPy
+    arrays y [m], next_apex [m] (NaN where no next apex was reached), period [s], status
+    ("apex", "fell", "stuck_in_stance", "integration_failure").
     """
 
 def save_profile(profile: Profile, path: Any, system: Any = ...) -> None:
@@ -585,22 +593,24 @@ def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., 
     (KeyboardInterrupt) after the points in progress.
     """
 
-def symmetric(system: Any, y0: Optional[float] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
-    """Designs the symmetric controller a_S for `system` and reports its orbit, as
-    `hopper symmetric --json` (section 2.2: kappa by bracketing as the smallest kappa with
-    max a_S <= 1, y0 maximising P_H unless given).
+def symmetric(system: Any, *, y0: Optional[float] = ..., out: Optional[str] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
+    """Designs the symmetric controller a_S of a system (section 2.2: kappa by bracketing as the
+    smallest kappa with max a_S <= 1, y0 maximising P_H (eq. 21) unless given) and reports
+    its orbit; out saves the profile for the other commands.
+    
+    As `hopper symmetric --json`: the same options, defaults and numbers.
     
     Parameters
       system : hopper.System
-      y0     : fix the design apex height [m] (default: maximise P_H, eq. 21)
-      lim    : also LIM1-3 (Table 3 settings; about a second)
-      seed   : seed of the LIM runs
+      y0     : fix the design apex height [m] (default: maximise P_H)
+      out : save the profile as JSON
+      lim : add LIM1-3 (Table 3 settings)
+      seed : seed of the LIM runs, in [0, 4294967295]
     
-    Returns a dict with the CLI's keys: system, kappa [1], y0 [m], a_max [1], y_max [m],
-    frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [1], P_W, stable and
-    (lim) LIM1-3; plus "profile": the designed hopper.Profile (save() writes what
-    `hopper symmetric --out` writes). ValueError for bad input, RuntimeError when no admissible
-    design or orbit exists.
+    Returns a dict with the report's keys: system, kappa [1], y0 [m], a_max [1], y_max [m], frequency
+    [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [1], P_W, stable, LIM1-3 with lim,
+    profile (the file, when saved); and in Python "profile": the designed hopper.Profile.
+    ValueError for bad input, RuntimeError when no admissible design or orbit exists.
     """
 
 def tabulated(t: Any, a: Any, interpolation: str = ..., extension: str = ...) -> Profile:

@@ -11,7 +11,7 @@ below the panels of a figure). matplotlib is imported when a function is called,
 
     import hopper, hopper.plot
     s = hopper.System("hill", "hill")
-    hopper.plot.return_map(hopper.return_map(s, n=200))
+    hopper.plot.return_map(hopper.return_map(s, points=200))
     hopper.plot.all_figures(hopper.figures())      # {"fig5": Figure, ..., "fig11": Figure}
 """
 

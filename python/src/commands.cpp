@@ -14,6 +14,7 @@
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/lim_request.hpp"
+#include "hopper/experiments/orbit_request.hpp"
 #include "hopper/experiments/reports.hpp"
 #include "hopper/experiments/return_map_request.hpp"
 #include "hopper/experiments/search_request.hpp"
@@ -29,17 +30,17 @@ namespace {
 
 // ---- symmetric, analyze ----------------------------------------------------------------
 
-py::dict symmetric(const py::object& system, std::optional<double> y0, bool lim,
-                   const py::int_& seed) {
+py::dict symmetric(const py::object& system, std::optional<double> y0, const py::kwargs& kw) {
   if (system.is_none()) throw InputError("symmetric needs a system (hopper.System)");
+  const auto request = request_from_kwargs(SymmetricRequest::fields(), kw, "symmetric");
+  request.check();
   const ControllerRequest req = controller_request(system, py::none(), y0);
-  const std::uint64_t s = seed_value(seed, "seed");
   CallState state;
   Controller c;
   OrbitReport rep;
   run_released(state, [&] {
     c = req.resolve();
-    rep = symmetric_report(c, lim, s);
+    rep = run_symmetric(c, request);
   });
   py::dict d = result_dict(rep.json);
   PyProfile p = profile_from_controller(c);
@@ -49,13 +50,13 @@ py::dict symmetric(const py::object& system, std::optional<double> y0, bool lim,
   return d;
 }
 
-py::dict analyze(const py::object& system, const py::object& profile, bool lim,
-                 const py::int_& seed, std::optional<double> y0) {
+py::dict analyze(const py::object& system, const py::object& profile, std::optional<double> y0,
+                 const py::kwargs& kw) {
+  const auto request = request_from_kwargs(AnalyzeRequest::fields(), kw, "analyze");
   const ControllerRequest req = controller_request(system, profile, y0);
-  const std::uint64_t s = seed_value(seed, "seed");
   CallState state;
   OrbitReport rep;
-  run_released(state, [&] { rep = analyze_report(req.resolve(), lim, s); });
+  run_released(state, [&] { rep = run_analyze(req.resolve(), request); });
   py::dict d = result_dict(rep.json);
   const auto& mult = rep.analysis.monodromy.multipliers;
   py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(mult.size()));
@@ -65,40 +66,16 @@ py::dict analyze(const py::object& system, const py::object& profile, bool lim,
   return d;
 }
 
-// ---- return map ------------------------------------------------------------------------
-
-py::dict return_map(const py::object& system, const py::object& profile, std::optional<double> lo,
-                    std::optional<double> hi, int n, std::optional<double> y0, bool wide_lanes) {
-  check_height(lo, "lo");  // as returnmap --range: (0, 1000] m, then above l0
-  check_height(hi, "hi");
+py::dict return_map(const py::object& system, const py::object& profile, std::optional<double> y0,
+                    const py::kwargs& kw) {
+  const auto request = request_from_kwargs(ReturnMapRequest::fields(), kw, "return_map");
+  check_fields(request, ReturnMapRequest::fields());
   const ControllerRequest req = controller_request(system, profile, y0);
-  ReturnMapRequest request{lo, hi, n, wide_lanes};
   CallState state;
   ReturnMapRun run;
-  run_released(state, [&] {
-    try {
-      run = run_return_map(req.resolve(), request);
-    } catch (const InputError& e) {
-      if (e.field() != "points") throw;
-      throw InputError("n", e.what());  // the CLI's --points is this call's n
-    }
-  });
-  const ReturnMapScan& scan = run.scan;
-  const nlohmann::json& rep = run.report;
-  py::dict d = result_dict(rep);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> next(scan.y0.size()), period(scan.y0.size());
-  std::vector<std::string> status(scan.y0.size());
-  for (std::size_t i = 0; i < scan.y0.size(); ++i) {
-    const ApexReturn& r = scan.returns[i];
-    next[i] = r.ok ? r.next_apex : nan;
-    period[i] = r.ok ? r.period : nan;
-    status[i] = to_string(r.status);
-  }
-  d["y"] = to_array(scan.y0);
-  d["next_apex"] = to_array(next);
-  d["period"] = to_array(period);
-  d["status"] = strings_array(status);
+  run_released(state, [&] { run = run_return_map(req.resolve(), request); });
+  py::dict d = result_dict(run.report);
+  add_table_arrays(d, run.tables);
   return d;
 }
 
@@ -229,68 +206,19 @@ py::dict basin(const py::object& system, const py::object& profile, std::optiona
 }  // namespace
 
 void bind_commands(py::module_& m) {
-  m.def("symmetric", &symmetric, "system"_a, "y0"_a = py::none(), "lim"_a = false,
-        "seed"_a = py::int_(1), R"doc(
-Designs the symmetric controller a_S for `system` and reports its orbit, as
-`hopper symmetric --json` (section 2.2: kappa by bracketing as the smallest kappa with
-max a_S <= 1, y0 maximising P_H unless given).
-
-Parameters
-  system : hopper.System
-  y0     : fix the design apex height [m] (default: maximise P_H, eq. 21)
-  lim    : also LIM1-3 (Table 3 settings; about a second)
-  seed   : seed of the LIM runs
-
-Returns a dict with the CLI's keys: system, kappa [1], y0 [m], a_max [1], y_max [m],
-frequency [Hz], period [s], floquet [1], C_EL [1], W_CE [J], P_H [1], P_W, stable and
-(lim) LIM1-3; plus "profile": the designed hopper.Profile (save() writes what
-`hopper symmetric --out` writes). ValueError for bad input, RuntimeError when no admissible
-design or orbit exists.
-)doc");
-  m.def("analyze", &analyze, "system"_a, "profile"_a = py::none(), "lim"_a = false,
-        "seed"_a = py::int_(1), "y0"_a = py::none(), R"doc(
-The periodic orbit of a controller, its Floquet multipliers and every measure, as
-`hopper analyze --json`.
-
-Parameters
-  system  : hopper.System, or None to use the profile's own system
-  profile : hopper.Profile, a profile file path (JSON or CSV), or None: the symmetric a_S
-            of `system` designed on the fly (then y0 fixes its apex height)
-  lim     : also LIM1-3 (Table 3 settings; needs an asymptotically stable orbit)
-  seed    : seed of the LIM runs
-  y0      : start height of the periodic-orbit search [m] (default: the profile's orbit, else
-            l0 + 0.08 m)
-
-Returns a dict with the CLI's keys: controller, system, activation (kind), multipliers (NumPy
-complex array of all three Floquet multipliers), y_max [m], frequency [Hz], period [s],
-floquet [1] (the non-trivial multiplier mu), C_EL [1] (eq. 4), W_CE [J] (eq. 22), P_H [1]
-(eq. 21), P_W [1] (eq. 23), stable (|mu| < 1 - 1e-6), LIM1-3 with lim=True, and kappa, y0,
-a_max for an a_S designed in this call or by hopper.symmetric.
-
-Example
-  s = hopper.System("hill", "hill")
-  hopper.analyze(s, hopper.symmetric(s)["profile"])["floquet"]   # 0.7486...
-)doc");
-
-  m.def("return_map", &return_map, "system"_a, "profile"_a = py::none(), "lo"_a = py::none(),
-        "hi"_a = py::none(), "n"_a = ReturnMapRequest{}.points, "y0"_a = py::none(),
-        "wide_lanes"_a = false, R"doc(
-The apex return map P: y_n -> y_{n+1} on n equally spaced apex heights in [lo, hi] [m], and
-every fixed point in that range, as `hopper returnmap --json --out map.csv`.
-
-Parameters
-  system, profile, y0 : as for analyze (y0: the controller's orbit height)
-  lo, hi : height range [m] (default: l0 + 1e-4 .. start height + 0.15); lo > l0
-  n      : grid points, 2 .. 1e6
-  wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
-               rounding of the default's odeint bits; "lanes" in the result says which ran
-
-Returns a dict with the CLI's keys controller, range [m], points, lanes, fixed_points (list of
-{y [m], period [s], floquet, stable}) and the CSV columns as NumPy arrays: y, next_apex
-(NaN where no next apex was reached), period, status ("apex", "fell", "stuck_in_stance",
-"integration_failure").
-)doc");
-
+  const std::string controller_head =
+      "system: object, profile: object = None, *, y0: Optional[float] = None";
+  def_command(m, SymmetricRequest::doc(), SymmetricRequest::fields(),
+              "system: object, *, y0: Optional[float] = None",
+              "  system : hopper.System\n  y0     : fix the design apex height [m] (default: "
+              "maximise P_H)\n",
+              &symmetric, "system"_a, py::kw_only(), "y0"_a = py::none());
+  def_command(m, AnalyzeRequest::doc(), AnalyzeRequest::fields(), controller_head,
+              kControllerParameters, &analyze, "system"_a, "profile"_a = py::none(), py::kw_only(),
+              "y0"_a = py::none());
+  def_command(m, ReturnMapRequest::doc(), ReturnMapRequest::fields(), controller_head,
+              kControllerParameters, &return_map, "system"_a, "profile"_a = py::none(),
+              py::kw_only(), "y0"_a = py::none());
   m.def("apex_map", &apex_map, "system"_a, "profile"_a = py::none(), "y"_a = 1.08,
         "y0"_a = py::none(), R"doc(
 The apex return map P at given heights: y [m] (a number or a 1-D array) -> the next apex

@@ -80,17 +80,18 @@ PYBIND11_MODULE(_core, m) {
   m.attr("_STOPPABLE") = py::tuple(stoppable);
   // The field tables the commands' keywords are generated from (def_command), for the test
   // that the CLI's options and Python's keywords are the same table.
-  py::list tables;
-  for (const auto& [name, fields] : python::request_tables()) tables.append(name);
-  m.attr("_REQUEST_TABLES") = py::tuple(tables);
+  // _REQUEST_TABLES: {Python function: the CLI command with the same table}.
+  py::dict tables;
+  for (const auto& t : python::request_tables()) tables[py::str(t.python_name)] = t.cli_name;
+  m.attr("_REQUEST_TABLES") = tables;
   m.def(
       "_request_fields",
-      [](const std::string& command) -> py::list {
-        for (const auto& [name, fields] : python::request_tables())
-          if (name == command) return fields();
-        throw InputError("no field table for " + quote_input(command));
+      [](const std::string& function) -> py::list {
+        for (const auto& t : python::request_tables())
+          if (t.python_name == function) return t.fields();
+        throw InputError("no field table for " + quote_input(function));
       },
-      py::arg("command"));
+      py::arg("function"));
   m.attr("__version__") = kVersion;
   m.attr("__commit__") = kGitCommit;
   // The block every file the tool writes carries (tool, version, commit, written_utc): the

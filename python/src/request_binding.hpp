@@ -145,10 +145,17 @@ Request request_from_kwargs(const FieldTable<Request>& table, const py::kwargs& 
   return r;
 }
 
+/// A real field's value as Python writes it ("0.001"). Not inlined: for a request without a
+/// double member GCC otherwise warns about this never-run read through the variant.
+template <class Request>
+[[gnu::noinline]] std::string real_repr(const Request& r, const RequestField<Request>& f) {
+  return py::repr(py::float_(field_value<double>(r, f))).cast<std::string>();
+}
+
 /// The fields as keyword parameters of a signature line: "plane: str = 'y-ta', hops: int = 500".
 template <class Request>
 std::string keyword_parameters(const FieldTable<Request>& table) {
-  const Request defaults;
+  const Request defaults{};
   std::string text;
   for (const auto& f : table) {
     const std::string value = field_text(defaults, f);
@@ -161,7 +168,7 @@ std::string keyword_parameters(const FieldTable<Request>& table) {
         shown = value.empty() ? "None" : value;
         break;
       case FieldType::real:
-        shown = py::repr(py::float_(field_value<double>(defaults, f))).cast<std::string>();
+        shown = real_repr(defaults, f);
         break;
       case FieldType::flag:
         shown = field_value<bool>(defaults, f) ? "True" : "False";
@@ -227,7 +234,7 @@ std::string keyword_docs(const FieldTable<Request>& table) {
 /// name, CLI spelling, type, unit, help, range and default text (as --write-config shows it).
 template <class Request>
 py::list fields_list(const FieldTable<Request>& table) {
-  const Request defaults;
+  const Request defaults{};
   static const char* const type_names[] = {
       "integer", "optional_integer", "real", "text", "flag", "range", "grid", "numbers"};
   py::list out;
@@ -248,8 +255,12 @@ py::list fields_list(const FieldTable<Request>& table) {
 
 /// Every command registered by def_command, with its table as fields_list gives it (for
 /// hopper._core._request_fields and the test that both adapters expose the same table).
-inline std::vector<std::pair<std::string, std::function<py::list()>>>& request_tables() {
-  static std::vector<std::pair<std::string, std::function<py::list()>>> tables;
+struct RegisteredTable {
+  std::string python_name, cli_name;
+  std::function<py::list()> fields;
+};
+inline std::vector<RegisteredTable>& request_tables() {
+  static std::vector<RegisteredTable> tables;
   return tables;
 }
 
@@ -274,15 +285,16 @@ template <class Request, class Fn, class... Extra>
 void def_command(py::module_& m, const CommandDoc& doc, const FieldTable<Request>& table,
                  const std::string& head, const std::string& own, Fn&& fn, Extra&&... extra) {
   // pybind11 keeps the pointer: the text lives as long as the process.
+  const char* name = doc.python_name ? doc.python_name : doc.name;
   const std::string* text = new std::string(
-      std::string(doc.name) + "(" + head + (head.find('*') == std::string::npos ? ", *, " : ", ") +
+      std::string(name) + "(" + head + (head.find('*') == std::string::npos ? ", *, " : ", ") +
       keyword_parameters(table) + ") -> dict\n\n" + doc.summary + "\nAs `hopper " + doc.name +
       " --json`: the same options, defaults and numbers.\n\nParameters\n" + own +
       keyword_docs(table) + "\nReturns " + doc.returns);
   py::options manual_signature;
   manual_signature.disable_function_signatures();
-  m.def(doc.name, std::forward<Fn>(fn), std::forward<Extra>(extra)..., text->c_str());
-  request_tables().emplace_back(doc.name, [&table] { return fields_list(table); });
+  m.def(name, std::forward<Fn>(fn), std::forward<Extra>(extra)..., text->c_str());
+  request_tables().push_back({name, doc.name, [&table] { return fields_list(table); }});
 }
 
 }  // namespace hopper::python

@@ -67,7 +67,7 @@ def test_analyze_takes_a_path_and_lim(hill):
 
 
 def test_return_map_arrays_and_fixed_points(hill, hill_design):
-    r = hopper.return_map(hill, hill_design["profile"], n=60)
+    r = hopper.return_map(hill, hill_design["profile"], points=60)
     y, p = r["y"], r["next_apex"]
     assert y.shape == (60,) and p.shape == (60,) and r["status"].shape == (60,)
     assert r["points"] == 60 and y[0] == pytest.approx(r["range"][0])
@@ -233,7 +233,7 @@ def test_profiles_pickle_and_cross_processes(hill):
 
 def test_apex_map_is_the_return_map_at_given_heights(hill):
     profile = hopper.symmetric(hill)["profile"]
-    scan = hopper.return_map(hill, profile, lo=1.02, hi=1.12, n=11)
+    scan = hopper.return_map(hill, profile, range=(1.02, 1.12), points=11)
     ys = scan["y"]
     np.testing.assert_array_equal(hopper.apex_map(hill, profile, y=ys), scan["next_apex"])
     one = hopper.apex_map(hill, profile, y=float(ys[3]))

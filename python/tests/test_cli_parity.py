@@ -97,7 +97,7 @@ def test_return_map_matches_the_cli_and_its_csv(tmp_path):
     out = tmp_path / "map.csv"
     cli = run_cli("returnmap", "--fl", "constant", "--fv", "linear", "--points", 80,
                   "--out", out)
-    py = hopper.return_map(hopper.System("constant", "linear"), n=80)
+    py = hopper.return_map(hopper.System("constant", "linear"), points=80)
     assert_same(py, cli, skip=("out",))
     # The stable orbit and the unstable one below it (fig. 6, README).
     assert [f["stable"] for f in py["fixed_points"]] == [False, True]
@@ -117,8 +117,8 @@ def test_wide_lanes_match_the_cli_and_the_exact_lanes(tmp_path):
     cli = run_cli("returnmap", "--fl", "hill", "--fv", "hill", "--points", 60, "--out", out,
                   "--wide-lanes")
     system = hopper.System("hill", "hill")
-    py = hopper.return_map(system, n=60, wide_lanes=True)
-    exact = hopper.return_map(system, n=60)
+    py = hopper.return_map(system, points=60, wide_lanes=True)
+    exact = hopper.return_map(system, points=60)
     assert_same(py, cli, skip=("out",))
     assert exact["lanes"] == "exact"
     assert py["lanes"] in ("wide", "exact (wide lanes need AVX2 and FMA)")

@@ -38,7 +38,6 @@ def same(cli_text, py_value):
 ROWS = [  # (command, CLI option, Python call, keyword)
     ("symmetric", "--fl", hopper.System, "fl"),
     ("symmetric", "--fv", hopper.System, "fv"),
-    ("returnmap", "--points", hopper.return_map, "n"),
     ("simulate", "--hops", hopper.simulate, "hops"),
     ("simulate", "--dt", hopper.simulate, "dt"),
     ("simulate", "--max-stance-time", hopper.simulate, "max_stance_time"),

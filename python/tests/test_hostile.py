@@ -61,8 +61,8 @@ def test_ranges_of_the_other_calls(hill, hill_design):
     cases = [
         (lambda: hopper.analyze(hill, p, y0=1e300), "y0 must be a finite number in"),
         (lambda: hopper.analyze(hill, p, y0=200), r"y0 must lie in \(l0, l0 \+ 100 m\]"),
-        (lambda: hopper.return_map(hill, p, lo=1.01, hi=1e308), "hi must be a finite number"),
-        (lambda: hopper.return_map(hill, p, lo=math.nan, hi=1.2), "lo must be a finite number"),
+        (lambda: hopper.return_map(hill, p, range=(1.01, 1e308)), r"range: must be \(lo, hi\)"),
+        (lambda: hopper.return_map(hill, p, range=(math.nan, 1.2)), "range: .*finite"),
         (lambda: hopper.tabulated(np.linspace(0, 1, 2000000), np.full(2000000, 0.5)),
          "at most 1e[+]06 points"),
         (lambda: hopper.nodal(np.full(1001, 0.5)), "2 to 1000 nodes"),

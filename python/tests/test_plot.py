@@ -72,7 +72,7 @@ def test_cycles_of_the_figures(fig_data):
 
 
 def test_return_map(design, hill):
-    rm = hopper.return_map(hill, design["profile"], n=40)
+    rm = hopper.return_map(hill, design["profile"], points=40)
     ax = P.return_map(rm)
     first = ax.get_lines()[0]
     np.testing.assert_array_equal(first.get_xdata(), rm["y"])

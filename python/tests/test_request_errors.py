@@ -19,7 +19,7 @@ HILL = ["--fl", "hill", "--fv", "hill"]
     (["basin", "--plane", "y", "--grid", "51", "--v-range", "-0.1", "0.1"],
      dict(call="basin", plane="y", grid=51, v_range=(-0.1, 0.1)), "--v-range", "v_range"),
     (["basin", "--plane", "x-y"], dict(call="basin", plane="x-y"), "--plane", "plane"),
-    (["returnmap", "--range", "0.5", "1.2"], dict(call="return_map", lo=0.5, hi=1.2), "--range",
+    (["returnmap", "--range", "0.5", "1.2"], dict(call="return_map", range=(0.5, 1.2)), "--range",
      "range"),
 ])
 def test_the_cli_and_python_refuse_with_the_same_words(cli_args, kwargs, cli_field, py_field):
@@ -38,7 +38,7 @@ def test_the_cli_and_python_refuse_with_the_same_words(cli_args, kwargs, cli_fie
     # The CLI's parser refuses these first (its message shows the option's range in --help's
     # words); the class of the error is the same.
     (["basin", "--hops", "0"], dict(call="basin", hops=0)),
-    (["returnmap", "--range", "1.2", "1.1"], dict(call="return_map", lo=1.2, hi=1.1)),
+    (["returnmap", "--range", "1.2", "1.1"], dict(call="return_map", range=(1.2, 1.1))),
 ])
 def test_what_the_cli_parser_refuses_is_a_value_error(cli_args, kwargs):
     status, _ = cli_error(*cli_args, *HILL)
@@ -48,8 +48,8 @@ def test_what_the_cli_parser_refuses_is_a_value_error(cli_args, kwargs):
         call(hopper.System("hill", "hill"), **kwargs)
 
 
-def test_return_map_names_its_grid_n_as_the_cli_names_it_points():
+def test_return_map_names_its_grid_points_as_the_cli_does():
     status, stderr = cli_error("returnmap", "--points", "1", *HILL)
     assert status == 2 and "--points" in stderr
-    with pytest.raises(ValueError, match=r"^n: the grid needs 2 to 1e6 points \(got 1\)$"):
-        hopper.return_map(hopper.System("hill", "hill"), n=1)
+    with pytest.raises(ValueError, match=r"^points: must lie in \[2, 1000000\] \(got 1\)$"):
+        hopper.return_map(hopper.System("hill", "hill"), points=1)

@@ -1,5 +1,5 @@
 """One table, two adapters: for every command whose options are a request's field table
-(hopper._core._REQUEST_TABLES), the CLI's options (`--write-config`, `--help`) and Python's
+(hopper._core._REQUEST_TABLES: {Python function: CLI command}), the CLI's options (`--write-config`, `--help`) and Python's
 keywords (signature, docstring, stub) expose exactly the fields of that table, with the
 same defaults and ranges. A field added to the table must show up in all of them."""
 
@@ -15,6 +15,15 @@ import hopper
 from conftest import CLI, SOURCE_DIR, cli_help
 
 TABLES = hopper._core._REQUEST_TABLES
+FUNCTIONS = sorted(TABLES)
+COMMANDS = sorted(set(TABLES.values()))
+
+
+def command_fields(command):
+    """The fields of every Python function whose table is the CLI command's (one function, or
+    several that each take a part of its options)."""
+    return [f for function in FUNCTIONS if TABLES[function] == command
+            for f in hopper._core._request_fields(function)]
 
 
 def write_config(command):
@@ -54,18 +63,18 @@ def python_default(field):
 
 
 def test_every_table_has_fields():
-    assert "basin" in TABLES
-    for command in TABLES:
-        fields = hopper._core._request_fields(command)
-        assert len(fields) >= 5, command
+    assert {"basin", "simulate", "analyze", "symmetric", "return_map"} <= set(TABLES)
+    for function in FUNCTIONS:
+        fields = hopper._core._request_fields(function)
+        assert len(fields) >= 2, function
         assert len({f["name"] for f in fields}) == len(fields)
 
 
-@pytest.mark.parametrize("command", TABLES)
+@pytest.mark.parametrize("command", COMMANDS)
 def test_the_cli_options_are_the_table(command):
     config = write_config(command)
     helptext = cli_help(command)
-    for f in hopper._core._request_fields(command):
+    for f in command_fields(command):
         key = f["cli"][2:]
         assert key in config, (command, f["cli"])
         if f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
@@ -79,10 +88,10 @@ def test_the_cli_options_are_the_table(command):
     # ... and no option of the command's own is missing from the table: the others are the
     # controller's (system, profile, y0), shared by every command.
     shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
-    assert set(config) - shared == {f["cli"][2:] for f in hopper._core._request_fields(command)}
+    assert set(config) - shared == {f["cli"][2:] for f in command_fields(command)}
 
 
-@pytest.mark.parametrize("command", TABLES)
+@pytest.mark.parametrize("command", FUNCTIONS)
 def test_the_python_keywords_are_the_table(command):
     function = getattr(hopper, command)
     params = inspect.signature(function).parameters

@@ -10,6 +10,7 @@ struct CommandDoc {
   const char* brief;    ///< one line, lower case, no full stop
   const char* summary;  ///< what it computes and from what, in a few sentences
   const char* returns;  ///< what a result holds: its report's keys and its tables (units)
+  const char* python_name = nullptr;  ///< the Python function, when not `name` ("return_map")
 };
 
 }  // namespace hopper

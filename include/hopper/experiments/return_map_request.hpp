@@ -4,24 +4,34 @@
 // controller's orbit (default_return_map_range), that the heights lie in flight, the grid's
 // bounds. One scan serves the CSV / arrays and the report.
 #include <nlohmann/json.hpp>
-#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "hopper/analysis/return_map.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/report_table.hpp"
+#include "hopper/experiments/request_fields.hpp"
 
 namespace hopper {
 
 struct ReturnMapRequest {
-  std::optional<double> lo, hi;  ///< [m]; each defaults to default_return_map_range's
-  int points = 400;              ///< grid points, in [2, 1e6]
-  bool wide_lanes = false;       ///< SimulationOptions::wide_lanes for the scan
+  RangeValue range;         ///< heights [m]; default default_return_map_range's
+  int points = 400;         ///< grid points
+  std::string out;          ///< the scan as CSV (y, next_apex, period, status); empty: none
+  bool wide_lanes = false;  ///< SimulationOptions::wide_lanes for the scan
+
+  static const FieldTable<ReturnMapRequest>& fields();
+  static const CommandDoc& doc();
 };
 
 struct ReturnMapRun {
   double lo = 0, hi = 0;  ///< the range scanned [m]
   ReturnMapScan scan;
   nlohmann::json report;  ///< return_map_report: fixed points, jumps, the controller
+  /// "scan": y [m], next_apex [m] (NaN where no apex was reached), period [s], status.
+  std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
 /// At most this many heights in one apex_map_at call.
@@ -34,8 +44,8 @@ void check_apex_map_heights(const std::vector<double>& heights);
 /// a height at or below l0), in lanes on every core for long lists; checks the heights first.
 std::vector<double> apex_map_at(const Controller& c, const std::vector<double>& heights);
 
-/// Scans the apex map of `c` as the request asks. Throws InputError naming the field
-/// ("range", "points").
+/// Scans the apex map of `c` as the request asks and writes the CSV when it has an `out`.
+/// Throws InputError naming the field ("range", "points", "out").
 ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request);
 
 }  // namespace hopper
