@@ -14,6 +14,7 @@
 #include "config_file.hpp"
 #include "distribution.hpp"
 #include "flag_suggestion.hpp"
+#include "help_formatter.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/scheduler.hpp"
@@ -119,6 +120,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "hopper: dynamics, control and comparison of muscle-driven vertical hopping\n"
       "(Patko & Zelei 2024 model; see README.md). Every command has --help."};
+  app.formatter(std::make_shared<cli::WrappingFormatter>());  // subcommands inherit it
   app.set_version_flag("--version", std::string(kVersion) + " (" + kGitCommit + ")");
   app.require_subcommand(1, 1);
   auto& flags = cli::global_flags();
