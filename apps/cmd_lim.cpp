@@ -1,16 +1,15 @@
 // `hopper lim`: the local integrity measure LIM1/LIM2/LIM3 of the stable periodic orbit by
-// Habib's DynIn iterative algorithm (section 2.5, Table 3; docs/lim.md).
+// Habib's DynIn iterative algorithm (section 2.5, Table 3) or verified (docs/lim.md). The
+// options are LimRequest's table.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
-#include "hopper/common/message_text.hpp"
 #include "hopper/experiments/lim_request.hpp"
-#include "option_checks.hpp"
-#include "output_files.hpp"
 #include "progress_line.hpp"
+#include "request_options.hpp"
 #include "stop_signals.hpp"
 
 namespace hopper::cli {
@@ -19,19 +18,7 @@ namespace {
 struct LimArgs {
   SystemOptions system;
   ControllerOptions controller;
-  int dim = LimRequest{}.dimension;
-  int iterations = 0;
-  int cells = LimRequest{}.cells;
-  std::uint64_t seed = LimRequest{}.seed;
-  std::string scheme = LimRequest{}.scheme;
-  std::string history;
-  std::string method = to_string(LimRequest{}.method);
-  double resolution = LimRequest{}.resolution;
-  int min_depth = LimRequest{}.min_depth;
-  long max_samples = LimRequest{}.max_samples;
-  long falsify = 0;
-  bool wide_lanes = false;
-  CLI::Option* iterations_opt = nullptr;
+  RequestOptions<LimRequest> lim;
 };
 
 // --method verified: the branch and bound over the first-apex map (verified_lim.hpp).
@@ -91,14 +78,9 @@ int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& h
   const LimResult& r = run.dynin;
   throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(r.message);
-  nlohmann::json result = run.report;
-  if (!history.empty()) {
-    r.write_history_csv(history);
-    spdlog::info("LIM history written to {}", history);
-    result["history"] = history;
-  }
+  if (!history.empty()) spdlog::info("LIM history written to {}", history);
   if (global_flags().json) {
-    print_json(result);
+    print_json(run.report);
     return 0;
   }
   const std::string key = run.key();
@@ -115,53 +97,20 @@ int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& h
   return 0;
 }
 
-/// Refuses an option the chosen method does not read, unless it keeps its default (a
-/// replayed configuration sets every option).
-void check_method_options(const LimArgs& args, LimMethod method) {
-  const LimArgs defaults;
-  const bool verified = method == LimMethod::verified;
-  const std::pair<const char*, bool> unread[] = {
-      {"--resolution", !verified && args.resolution != defaults.resolution},
-      {"--min-depth", !verified && args.min_depth != defaults.min_depth},
-      {"--max-samples", !verified && args.max_samples != defaults.max_samples},
-      {"--iterations", verified && args.iterations_opt->count() > 0},
-      {"--cells", verified && args.cells != defaults.cells},
-      {"--scheme", verified && args.scheme != defaults.scheme},
-      {"--seed", verified && args.seed != defaults.seed}};
-  for (const auto& [flag, given] : unread)
-    if (given)
-      throw InputError(std::string(flag) + ": not read by --method " + to_string(method) +
-                       " (it is an option of --method " + (verified ? "dynin" : "verified") + ")");
-}
-
-int run_lim(const LimArgs& args) {
-  LimRequest request;
-  request.method = parse_lim_method(args.method);
-  check_method_options(args, request.method);
-  request.dimension = args.dim;
-  request.cells = args.cells;
-  if (args.iterations_opt->count() > 0) request.iterations = args.iterations;
-  request.seed = args.seed;
-  request.scheme = args.scheme;
-  request.resolution = args.resolution;
-  request.min_depth = args.min_depth;
-  request.max_samples = args.max_samples;
-  request.history = !args.history.empty();
-  request.wide_lanes = args.wide_lanes;
-  request.falsify = args.falsify;
-  check_output_option("--history", args.history);
+int run_lim_command(const LimArgs& args) {
+  const LimRequest request = args.lim.request();
   request.check();  // before the (slower) controller design
+  const bool verified = request.lim_method() == LimMethod::verified;
   const Controller c = resolve_controller(args.system, args.controller);
 
-  ThrottledProgress progress("LIM" + std::to_string(args.dim) +
-                                 (request.method == LimMethod::verified ? " verified (per mille "
-                                                                          "of the radius bound)"
-                                                                        : " trajectories"),
-                             !global_flags().quiet);
+  ThrottledProgress progress(
+      "LIM" + std::to_string(request.dimension) +
+          (verified ? " verified (per mille of the radius bound)" : " trajectories"),
+      !global_flags().quiet);
   LimHooks hooks;
   hooks.interrupt = interrupt_flag();
   hooks.warn = [](const std::string& text) { spdlog::warn("{}", text); };
-  if (request.method == LimMethod::dynin) {
+  if (!verified) {
     hooks.progress = [&](const LimIteration& it, int n) {
       char r[32];
       std::snprintf(r, sizeof r, "R = %.5f", it.R);
@@ -176,64 +125,27 @@ int run_lim(const LimArgs& args) {
       progress.update(static_cast<std::size_t>(p.per_mille()), 1000, detail);
     };
   }
-  spdlog::debug("LIM{} ({}) of {}", args.dim, args.method, c.label);
+  spdlog::debug("LIM{} ({}) of {}", request.dimension, request.method, c.label);
   const LimRun run = run_lim(c, request, hooks);
-  return request.method == LimMethod::verified ? print_verified_lim(c, run, args.resolution)
-                                               : print_dynin_lim(c, run, args.history);
+  return verified ? print_verified_lim(c, run, request.resolution)
+                  : print_dynin_lim(c, run, request.history);
 }
 
-const CommandRegistrar register_lim(
-    "lim", "local integrity measure LIM1/2/3 by the DynIn iterative algorithm",
-    [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<LimArgs>();
-      args->system.add_to(sub);
-      args->controller.add_to(sub,
-                              "start apex height of the periodic-orbit search "
-                              "(for a_S: fix the design apex height) [m]");
-      sub.add_option("--dim", args->dim, "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)")
-          ->capture_default_str()
-          ->check(integer_in(1, 3));
-      args->iterations_opt = sub.add_option("--iterations,--lim-iterations", args->iterations,
-                                            "trajectories (default 500 for --dim 1, else 1000)")
-                                 ->check(integer_in(1, kLimMaxIterations));
-      sub.add_option("--cells", args->cells, "cells per dimension")
-          ->capture_default_str()
-          ->check(integer_in(3, kLimMaxCells));
-      sub.add_option("--seed", args->seed, "random seed")
-          ->capture_default_str()
-          ->check(seed_range());
-      sub.add_option("--scheme", args->scheme, "initial conditions: bisection | random")
-          ->capture_default_str();
-      sub.add_option("--history", args->history, "write R per iteration as CSV (dynin)");
-      sub.add_option("--method", args->method,
-                     "dynin: Habib's sampler, the paper's procedure (an upper estimate that can "
-                     "miss thin failing sets); verified: the largest ball whose every start "
-                     "converges, no failing set wider than --resolution missed, with a witness")
-          ->capture_default_str()
-          ->check(CLI::IsMember({"dynin", "verified"}));
-      sub.add_option("--resolution", args->resolution,
-                     "verified: finest box side in y [m], t_a [s] and ydot [m/s]")
-          ->capture_default_str()
-          ->check(CLI::Range(1e-6, 0.1));
-      sub.add_option("--min-depth", args->min_depth,
-                     "verified: boxes larger than the region / 2^depth are never certified from "
-                     "their samples' hull (fewer: faster, coarser hulls)")
-          ->capture_default_str()
-          ->check(CLI::Range(0, 12));
-      sub.add_option("--max-samples", args->max_samples,
-                     "verified: first-hop samples at most (~48 bytes each); when spent, the "
-                     "radius certified so far is printed as a lower bound and the run exits 1")
-          ->capture_default_str()
-          ->check(integer_in(100, kVerifiedLimMaxSamples));
-      sub.add_option("--falsify", args->falsify,
-                     "verified: try this many starts inside the verified ball, where a certifier "
-                     "is weakest (witness direction, l0, activation breakpoints, random); one "
-                     "that does not converge is an error with the command that reproduces it")
-          ->capture_default_str()
-          ->check(CLI::Range(0L, 10'000'000L));
-      add_wide_lanes_flag(sub, args->wide_lanes);
-      return [args] { return run_lim(*args); };
-    });
+const CommandRegistrar register_lim(LimRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<LimArgs>();
+  args->system.add_to(sub);
+  args->controller.add_to(sub,
+                          "start apex height of the periodic-orbit search "
+                          "(for a_S: fix the design apex height) [m]");
+  args->lim.add_to(sub, LimRequest::fields());
+  // --help says which method reads an option (the other refuses it).
+  for (const LimMethod m : {LimMethod::dynin, LimMethod::verified})
+    for (const auto& f : LimRequest::own_fields(m)) {
+      CLI::Option* o = sub.get_option(std::string(f.cli).substr(0, std::string(f.cli).find(',')));
+      o->description(to_string(m) + ": " + o->get_description());
+    }
+  return [args] { return run_lim_command(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

@@ -227,7 +227,7 @@ TEST(WideLanes, ResultsSayWhichArithmeticRan) {
     EXPECT_EQ(e.field(), "wide_lanes");
   }
   LimRequest verified = dynin;
-  verified.method = LimMethod::verified;
+  verified.method = "verified";
   EXPECT_NO_THROW(verified.check());
   EXPECT_TRUE(verified.verified_options().lim.simulation.wide_lanes);
 }

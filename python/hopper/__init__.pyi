@@ -420,27 +420,40 @@ def ga(system: Any, *, seed: int = ..., population: int = ..., generations: int 
     Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.
     """
 
-def lim(system: Any, profile: Any = ..., dim: int = ..., seed: int = ..., iterations: Optional[int] = ..., cells: int = ..., scheme: str = ..., y0: Optional[float] = ..., progress: Any = ...) -> Dict[str, Any]:
-    """The local integrity measure LIM1/2/3 of the stable periodic orbit by Habib's DynIn iterative
-    algorithm (section 2.5, Table 3), as `hopper lim --json --history h.csv`.
+def lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., iterations: Optional[int] = ..., cells: int = ..., seed: int = ..., scheme: str = ..., history: Optional[str] = ...) -> Dict[str, Any]:
+    """The local integrity measure LIM1/2/3 of the stable periodic orbit (docs/lim.md): the
+    weighted distance (Table 3 weights and box) from the fixed point to the nearest start
+    that does not converge, by Habib's DynIn iterative algorithm (section 2.5, Table 3), an
+    upper estimate; the verified method (`hopper lim --method verified`,
+    hopper.verified_lim) certifies its ball. Each method refuses the other's options.
+    
+    As `hopper lim --json`: the same options, defaults and numbers.
     
     Parameters
-      system, profile, y0 : as for analyze
-      dim        : 1 (y), 2 (y, t_a) or 3 (y, t_a, ydot)
-      seed       : random seed (same seed, same result)
-      iterations : trajectories (default 500 for dim 1, else 1000)
-      cells      : cells per dimension (701)
-      scheme     : "bisection" or "random" initial conditions
-      progress   : None or a callable receiving {done, total, stage, elapsed, eta}
-                   (docs/python.md, "Progress") with iteration, R, fate, samples after every
-                   trajectory (called from a worker thread with the GIL held)
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+      dim : dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot), in [1, 3]
+      iterations : trajectories (default 500 for dim 1, else 1000), in [1, 100000]
+      cells : cells per dimension, in [3, 2000000]
+      seed : random seed (same seed, same result), in [0, 4294967295]
+      scheme : initial conditions: one of bisection, random
+      history : write R per trajectory as CSV (iteration, R, fate, samples, start_y, start_ta,
+                start_ydot)
     
-    Returns a dict with the CLI's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
-    y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged closer than
-    its edge: the value is the box's, an upper estimate of nothing; see verified_lim), trajectories, converging_trajectories, apex_returns,
-    converging_cells, diverging_cells, cells, seed, scheme, closest_diverging {y [m], ta [s],
-    ydot [m/s]}) and "history": NumPy arrays iteration, R, fate, samples, start_y, start_ta, start_ydot.
-    The GIL is released; Ctrl-C stops the call (KeyboardInterrupt) once the library polls it.
+    Returns a dict with the report's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],
+    y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged
+    closer than its edge: the value is the box's, an upper estimate of nothing; see
+    verified_lim), trajectories, converging_trajectories, apex_returns, converging_cells,
+    diverging_cells, cells, seed, scheme, closest_diverging {y [m], ta [s], ydot [m/s]})
+    and "history": NumPy arrays iteration, R, fate, samples,
+    start_y [m], start_ta [s], start_ydot [m/s] (the CSV history= writes). progress is
+    called after every trajectory, with its iteration, R, fate and samples beside. An orbit
+    that is not a stable fixed point gives a RuntimeWarning. The GIL is released; Ctrl-C
+    stops the call (KeyboardInterrupt) once the library polls it.
     """
 
 def load_profile(path: Any) -> Profile:
@@ -641,32 +654,44 @@ def tqdm_progress(**options: Any) -> Any:
     it earlier. Raises ImportError without tqdm.
     """
 
-def verified_lim(system: Any, profile: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ..., falsify: int = ..., progress: Any = ...) -> Dict[str, Any]:
-    """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights and box)
-    around the fixed point whose every start converges, no failing set wider than `resolution`
-    missed, with a witness; as `hopper lim --method verified --json`.
+def verified_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., max_samples: int = ..., falsify: int = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
+    """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights
+    and box) around the fixed point whose every start converges, no failing set wider than
+    `resolution` missed, with a witness. A run that cannot certify its value (a spent
+    max_samples), or whose ball the falsifier breaks, raises ComputationError.
+    
+    As `hopper lim --method verified --json`: the same options, numbers and defaults, but dim = 2 (the CLI's --dim 1).
     
     Parameters
-      system, profile, y0 : as for analyze
-      dim        : 1 (y), 2 (y, t_a) or 3 (y, t_a, ydot)
-      resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-6, 0.1]
-      min_depth  : boxes larger than the region / 2^min_depth are never certified from their
-                   samples' hull (fewer: faster, coarser hulls), in [0, 12]
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+      dim : dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot), in [1, 3]
+      resolution : finest box side in y [m], t_a [s] and ydot [m/s], in [1e-06, 0.1]
+      min_depth : boxes larger than the region / 2^depth are never certified from their samples'
+                  hull (fewer: faster, coarser hulls), in [0, 12]
+      max_samples : first-hop samples at most (~48 bytes each); when spent, the radius certified
+                    so far is the result, a lower bound, and the run fails with that reason, in
+                    [100, 20000000]
+      falsify : try this many starts (0: none, else at least 10) inside the verified ball, where
+                a certifier is weakest (witness direction, l0, activation breakpoints, random);
+                one that does not converge is an error with the command that reproduces it, in
+                [0, 10000000]
       wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
-                   rounding of the default's odeint bits; "lanes" in the result says which ran
-      falsify    : starts the falsifier tries inside the verified ball (0: none, else [10, 1e7]);
-                   one that does not converge raises ComputationError with the command that
-                   reproduces it
-      progress   : None or a callable receiving {done, total, stage, elapsed, eta} after every
-                   batch of boxes: done of total = 1000 is the distance certified so far as a
-                   share of the radius' current upper bound, with certified, bound, samples and
-                   max_samples beside
+                   rounding of the default's odeint bits; the result's "lanes" says which ran
     
-    Returns a dict with the CLI's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
-    R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness {confirmed,
-    y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower, upper,
-    radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes; beside the
-    strict radius: LIM<dim> (DynIn's), basin_stability {dynin_ball, table3_box: {fraction,
-    lower, upper (95 % Wilson), samples, converged, region, radius, seed}}, thinnest_failing_set
-    [m] and, with falsify, falsifier {tried, failed, radius, counterexamples}).
+    Returns a dict with the report's keys (LIM<dim>_verified [1, weighted distance], y_star [m],
+    R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness
+    {confirmed, y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower,
+    upper, radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes;
+    beside the strict radius: LIM<dim> (DynIn's), basin_stability {dynin_ball, table3_box:
+    {fraction, lower, upper (95 % Wilson), samples, converged, region, radius, seed}},
+    thinnest_failing_set [m] and, with falsify, falsifier {tried, failed, radius,
+    counterexamples}). progress is called after every batch of boxes: done of total =
+    1000 is the distance certified as a share of the radius' current upper bound, with
+    certified, bound, samples and max_samples beside. The GIL is released; Ctrl-C stops
+    the call once the library polls it.
     """

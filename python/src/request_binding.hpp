@@ -79,11 +79,18 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
         return;
       }
       if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) throw wrong("an integer");
-      const long long k = v.cast<long long>();  // a Python int beyond long long: OverflowError
-      if (!set_integer_value(r, f, k))
-        throw InputError(name, "must lie in " +
-                                   (f.bounded() ? field_range_text(f) : std::string("an int")) +
-                                   " (got " + std::to_string(k) + ")");
+      auto outside = [&](const std::string& got) {
+        return InputError(name, "must lie in " +
+                                    (f.bounded() ? field_range_text(f) : std::string("an int")) +
+                                    " (got " + got + ")");
+      };
+      long long k = 0;
+      try {
+        k = v.cast<long long>();
+      } catch (const py::cast_error&) {  // a Python int beyond long long
+        throw outside(py::repr(v).cast<std::string>());
+      }
+      if (!set_integer_value(r, f, k)) throw outside(std::to_string(k));
       return;
     }
     case FieldType::real:
@@ -129,11 +136,11 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
 
 /// The request the keyword arguments `kw` of `call` ask for: every keyword a field of
 /// `table` (another one is a TypeError, as Python says for any call), the others at their
-/// defaults. The request's own check (check_fields, options()) then judges the values.
+/// defaults (those of `r`: a default-constructed request unless the function has its own).
+/// The request's own check (check_fields, options()) then judges the values.
 template <class Request>
 Request request_from_kwargs(const FieldTable<Request>& table, const py::kwargs& kw,
-                            const char* call) {
-  Request r;
+                            const char* call, Request r = Request{}) {
   for (const auto& [key, value] : kw) {
     const std::string name = key.template cast<std::string>();
     const RequestField<Request>* f = find_field(table, name);
@@ -147,8 +154,8 @@ Request request_from_kwargs(const FieldTable<Request>& table, const py::kwargs& 
 
 /// The fields as keyword parameters of a signature line: "plane: str = 'y-ta', hops: int = 500".
 template <class Request>
-std::string keyword_parameters(const FieldTable<Request>& table) {
-  const Request defaults;
+std::string keyword_parameters(const FieldTable<Request>& table,
+                               const Request& defaults = Request{}) {
   std::string text;
   for (const auto& f : table) {
     const std::string value = field_text(defaults, f);
@@ -226,8 +233,7 @@ std::string keyword_docs(const FieldTable<Request>& table) {
 /// The table as Python sees it (hopper._core._request_fields): one dict per field with its
 /// name, CLI spelling, type, unit, help, range and default text (as --write-config shows it).
 template <class Request>
-py::list fields_list(const FieldTable<Request>& table) {
-  const Request defaults;
+py::list fields_list(const FieldTable<Request>& table, const Request& defaults = Request{}) {
   static const char* const type_names[] = {
       "integer", "optional_integer", "real", "text", "flag", "range", "grid", "numbers"};
   py::list out;
@@ -265,24 +271,45 @@ inline const char* const kProgressParameter =
 
 /// Registers m.<doc.name> = fn, whose keywords beyond `head` (the parameters before the
 /// table's, "system: object, profile: object = None"; the table's are keyword-only) are the
-/// fields of `table`
+/// fields of `table` with the defaults of `defaults`
 /// (fn takes them as **kwargs and fills its request with request_from_kwargs). The first
 /// docstring line is the real signature, written from `head` and the table (pybind11's own
 /// would say **kwargs; the package and the stubs read this one), then the summary, the
-/// parameters (`own`: those of `head`; then the table's) and what the result holds.
+/// CLI call it equals (and any default of its own), the parameters (`own`: those of `head`;
+/// then the table's) and what the result holds.
 template <class Request, class Fn, class... Extra>
 void def_command(py::module_& m, const CommandDoc& doc, const FieldTable<Request>& table,
-                 const std::string& head, const std::string& own, Fn&& fn, Extra&&... extra) {
+                 const Request& defaults, const std::string& head, const std::string& own, Fn&& fn,
+                 Extra&&... extra) {
+  std::string differ;  // the defaults that are not the CLI's
+  for (const auto& f : table) {
+    const std::string here = field_text(defaults, f), there = field_text(Request{}, f);
+    if (here == there) continue;
+    const std::string cli = f.cli;
+    differ += std::string(differ.empty() ? "" : ", ") + f.name + " = " + here + " (the CLI's " +
+              cli.substr(0, cli.find(',')) + " " + there + ")";
+  }
+  const std::string call = doc.cli ? doc.cli : "hopper " + std::string(doc.name) + " --json";
   // pybind11 keeps the pointer: the text lives as long as the process.
   const std::string* text = new std::string(
       std::string(doc.name) + "(" + head + (head.find('*') == std::string::npos ? ", *, " : ", ") +
-      keyword_parameters(table) + ") -> dict\n\n" + doc.summary + "\nAs `hopper " + doc.name +
-      " --json`: the same options, defaults and numbers.\n\nParameters\n" + own +
-      keyword_docs(table) + "\nReturns " + doc.returns);
+      keyword_parameters(table, defaults) + ") -> dict\n\n" + doc.summary + "\nAs `" + call +
+      "`: the same options, " +
+      (differ.empty() ? "defaults and numbers" : "numbers and defaults, but " + differ) +
+      ".\n\nParameters\n" + own + keyword_docs(table) + "\nReturns " + doc.returns);
   py::options manual_signature;
   manual_signature.disable_function_signatures();
   m.def(doc.name, std::forward<Fn>(fn), std::forward<Extra>(extra)..., text->c_str());
-  request_tables().emplace_back(doc.name, [&table] { return fields_list(table); });
+  request_tables().emplace_back(doc.name,
+                                [&table, defaults] { return fields_list(table, defaults); });
+}
+
+/// As above, the keywords' defaults those of a default-constructed request (the CLI's).
+template <class Request, class Fn, class... Extra>
+void def_command(py::module_& m, const CommandDoc& doc, const FieldTable<Request>& table,
+                 const std::string& head, const std::string& own, Fn&& fn, Extra&&... extra) {
+  def_command(m, doc, table, Request{}, head, own, std::forward<Fn>(fn),
+              std::forward<Extra>(extra)...);
 }
 
 }  // namespace hopper::python

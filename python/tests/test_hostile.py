@@ -69,7 +69,8 @@ def test_ranges_of_the_other_calls(hill, hill_design):
         (lambda: hopper.nodal(np.full(12, 0.5), window=1e308), "window must be a finite number"),
         (lambda: hopper.nodal([0.5, math.nan, 0.5]), "not finite"),
         (lambda: hopper.ga(hill, start=[math.nan] * 12, generations=1), "not finite"),
-        (lambda: hopper.lim(hill, p, seed=2**32), r"seed must be an integer in \[0, 4294967295\]"),
+        (lambda: hopper.lim(hill, p, seed=2**32), r"seed: must lie in \[0, 4294967295\]"),
+        (lambda: hopper.lim(hill, p, seed=2**64), r"seed: must lie in \[0, 4294967295\]"),
     ]
     for f, message in cases:
         with pytest.raises(ValueError, match=message):

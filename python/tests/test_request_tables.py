@@ -15,6 +15,17 @@ import hopper
 from conftest import CLI, SOURCE_DIR, cli_help
 
 TABLES = hopper._core._REQUEST_TABLES
+# A Python function for one variant of a CLI command: the command it is, and its defaults of
+# its own (field: the CLI's default), which its docstring says.
+CLI_COMMAND = {"verified_lim": "lim"}
+OWN_DEFAULTS = {("verified_lim", "dim"): "1"}
+# CLI options no Python function takes: Python chooses the LIM method by function.
+CLI_ONLY = {"lim": {"method"}}
+
+
+def cli_key(field):
+    """The option's key in --write-config: its first spelling ("--iterations,--lim-iterations")."""
+    return field["cli"].split(",")[0][2:]
 
 
 def write_config(command):
@@ -54,7 +65,7 @@ def python_default(field):
 
 
 def test_every_table_has_fields():
-    assert "basin" in TABLES
+    assert {"basin", "lim", "verified_lim"} <= set(TABLES)
     for command in TABLES:
         fields = hopper._core._request_fields(command)
         assert len(fields) >= 5, command
@@ -63,23 +74,30 @@ def test_every_table_has_fields():
 
 @pytest.mark.parametrize("command", TABLES)
 def test_the_cli_options_are_the_table(command):
-    config = write_config(command)
-    helptext = cli_help(command)
+    cli = CLI_COMMAND.get(command, command)
+    config = write_config(cli)
+    helptext = cli_help(cli)
     for f in hopper._core._request_fields(command):
-        key = f["cli"][2:]
+        key = cli_key(f)
         assert key in config, (command, f["cli"])
-        if f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
+        default = OWN_DEFAULTS.get((command, f["name"]), f["default"])
+        if default != f["default"]:  # said in the docstring
+            assert "%s = %s (the CLI's --%s %s)" % (f["name"], f["default"], key, default) in \
+                getattr(hopper, command).__doc__
+        if default == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
             assert config[key] is None, (command, key)
         else:
-            assert config[key] == f["default"], (command, key, config[key], f["default"])
+            assert config[key] == default, (command, key, config[key], default)
         line = next(l for l in helptext.splitlines() if l.strip().startswith(f["cli"] + " "))
         if f["range"] is not None and f["type"] == "integer":
             lo, hi = f["range"]
             assert "[%d, %d]" % (lo, hi) in line, line
-    # ... and no option of the command's own is missing from the table: the others are the
-    # controller's (system, profile, y0), shared by every command.
+    # ... and no option of the command's own is missing from the tables of the functions that
+    # are it: the others are the controller's (system, profile, y0), shared by every command.
     shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
-    assert set(config) - shared == {f["cli"][2:] for f in hopper._core._request_fields(command)}
+    functions = [t for t in TABLES if CLI_COMMAND.get(t, t) == cli]
+    assert set(config) - shared == CLI_ONLY.get(cli, set()) | {
+        cli_key(f) for t in functions for f in hopper._core._request_fields(t)}
 
 
 @pytest.mark.parametrize("command", TABLES)

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 
+#include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/reports.hpp"
@@ -16,6 +18,138 @@ LimMethod parse_lim_method(const std::string& name) {
   if (name == "verified") return LimMethod::verified;
   throw InputError("method", "must be dynin or verified (got " + quote_input(name) + ")");
 }
+
+// The table is written in parts, each field once: dim (both methods read it), the method,
+// and each method's own fields (own_fields), which the other method refuses.
+namespace {
+
+using R = LimRequest;
+using T = FieldType;
+
+const FieldTable<R>& dim_field() {
+  static const FieldTable<R> f = {{"dim", "--dim", T::integer, &R::dimension,
+                                   "dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)", "", 1, 3}};
+  return f;
+}
+
+const FieldTable<R>& method_field() {
+  static const FieldTable<R> f = {
+      {"method", "--method", T::text, &R::method,
+       "the algorithm (dynin: Habib's sampler, the paper's procedure, an upper estimate that "
+       "can miss thin failing sets; verified: the largest ball whose every start converges, no "
+       "failing set wider than --resolution missed, with a witness)",
+       "", NAN, NAN, false, 0, "dynin|verified"}};
+  return f;
+}
+
+FieldTable<R> joined(std::initializer_list<const FieldTable<R>*> parts) {
+  FieldTable<R> all;
+  for (const FieldTable<R>* p : parts) all.insert(all.end(), p->begin(), p->end());
+  return all;
+}
+
+}  // namespace
+
+const FieldTable<R>& LimRequest::own_fields(LimMethod method) {
+  static const FieldTable<R> dynin = {
+      // --lim-iterations: the spelling of compare, sweep and continue, accepted here too.
+      {"iterations", "--iterations,--lim-iterations", T::optional_integer, &R::iterations,
+       "trajectories (default 500 for dim 1, else 1000)", "", 1, kLimMaxIterations},
+      {"cells", "--cells", T::integer, &R::cells, "cells per dimension", "", 3, kLimMaxCells},
+      {"seed", "--seed", T::integer, &R::seed, "random seed (same seed, same result)", "", 0,
+       4294967295.0},
+      {"scheme", "--scheme", T::text, &R::scheme, "initial conditions", "", NAN, NAN, false, 0,
+       "bisection|random"},
+      {"history", "--history", T::text, &R::history,
+       "write R per trajectory as CSV (iteration, R, fate, samples, start_y, start_ta, "
+       "start_ydot)"},
+  };
+  static const FieldTable<R> verified = {
+      {"resolution", "--resolution", T::real, &R::resolution,
+       "finest box side in y [m], t_a [s] and ydot [m/s]", "", 1e-6, 0.1},
+      {"min_depth", "--min-depth", T::integer, &R::min_depth,
+       "boxes larger than the region / 2^depth are never certified from their samples' hull "
+       "(fewer: faster, coarser hulls)",
+       "", 0, 12},
+      {"max_samples", "--max-samples", T::integer, &R::max_samples,
+       "first-hop samples at most (~48 bytes each); when spent, the radius certified so far is "
+       "the result, a lower bound, and the run fails with that reason",
+       "", 100, static_cast<double>(kVerifiedLimMaxSamples)},
+      {"falsify", "--falsify", T::integer, &R::falsify,
+       "try this many starts (0: none, else at least 10) inside the verified ball, where a "
+       "certifier is weakest (witness direction, l0, activation breakpoints, random); one that "
+       "does not converge is an error with the command that reproduces it",
+       "", 0, 1e7},
+      {"wide_lanes", "--wide-lanes", T::flag, &R::wide_lanes,
+       "four returns per AVX2 operation (FMA, glibc's vector exp): faster, within rounding of "
+       "the default's odeint bits; the result's \"lanes\" says which ran"},
+  };
+  return method == LimMethod::verified ? verified : dynin;
+}
+
+const FieldTable<R>& LimRequest::method_fields(LimMethod method) {
+  static const FieldTable<R> dynin = joined({&dim_field(), &own_fields(LimMethod::dynin)});
+  static const FieldTable<R> verified = joined({&dim_field(), &own_fields(LimMethod::verified)});
+  return method == LimMethod::verified ? verified : dynin;
+}
+
+const FieldTable<R>& LimRequest::fields() {
+  static const FieldTable<R> table = joined({&dim_field(), &own_fields(LimMethod::dynin),
+                                             &method_field(), &own_fields(LimMethod::verified)});
+  return table;
+}
+
+const CommandDoc& LimRequest::doc() {
+  static const CommandDoc d{
+      "lim", "local integrity measure LIM1/2/3 by the DynIn iterative algorithm or verified",
+      "The local integrity measure LIM1/2/3 of the stable periodic orbit (docs/lim.md): the\n"
+      "weighted distance (Table 3 weights and box) from the fixed point to the nearest start\n"
+      "that does not converge, by Habib's DynIn iterative algorithm (section 2.5, Table 3), an\n"
+      "upper estimate; the verified method (`hopper lim --method verified`,\n"
+      "hopper.verified_lim) certifies its ball. Each method refuses the other's options.\n",
+      "a dict with the report's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],\n"
+      "y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged\n"
+      "closer than its edge: the value is the box's, an upper estimate of nothing; see\n"
+      "verified_lim), trajectories, converging_trajectories, apex_returns, converging_cells,\n"
+      "diverging_cells, cells, seed, scheme, closest_diverging {y [m], ta [s], ydot [m/s]})\n"
+      "and \"history\": NumPy arrays iteration, R, fate, samples,\n"
+      "start_y [m], start_ta [s], start_ydot [m/s] (the CSV history= writes). progress is\n"
+      "called after every trajectory, with its iteration, R, fate and samples beside. An orbit\n"
+      "that is not a stable fixed point gives a RuntimeWarning. The GIL is released; Ctrl-C\n"
+      "stops the call (KeyboardInterrupt) once the library polls it.\n"};
+  return d;
+}
+
+const CommandDoc& LimRequest::verified_doc() {
+  static const CommandDoc d{
+      "verified_lim", "verified local integrity measure LIM1/2/3",
+      "The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights\n"
+      "and box) around the fixed point whose every start converges, no failing set wider than\n"
+      "`resolution` missed, with a witness. A run that cannot certify its value (a spent\n"
+      "max_samples), or whose ball the falsifier breaks, raises ComputationError.\n",
+      "a dict with the report's keys (LIM<dim>_verified [1, weighted distance], y_star [m],\n"
+      "R_initial, limited_by_box (no uncertified start inside the Table 3 box), witness\n"
+      "{confirmed, y, ta, ydot, distance, fate, first_apex}, section_bound, section {lower,\n"
+      "upper, radius, contraction_radius, jumps}, resolution, samples, apex_returns, lanes;\n"
+      "beside the strict radius: LIM<dim> (DynIn's), basin_stability {dynin_ball, table3_box:\n"
+      "{fraction, lower, upper (95 % Wilson), samples, converged, region, radius, seed}},\n"
+      "thinnest_failing_set [m] and, with falsify, falsifier {tried, failed, radius,\n"
+      "counterexamples}). progress is called after every batch of boxes: done of total =\n"
+      "1000 is the distance certified as a share of the radius' current upper bound, with\n"
+      "certified, bound, samples and max_samples beside. The GIL is released; Ctrl-C stops\n"
+      "the call once the library polls it.\n",
+      "hopper lim --method verified --json"};
+  return d;
+}
+
+LimRequest LimRequest::for_method(LimMethod method) {
+  LimRequest r;
+  r.method = to_string(method);
+  if (method == LimMethod::verified) r.dimension = 2;
+  return r;
+}
+
+LimMethod LimRequest::lim_method() const { return parse_lim_method(method); }
 
 LimOptions LimRequest::dynin_options() const {
   LimOptions opt;
@@ -41,19 +175,21 @@ VerifiedLimOptions LimRequest::verified_options() const {
 }
 
 void LimRequest::check() const {
-  if (falsify != 0 && method != LimMethod::verified)
-    throw InputError("falsify", "needs the verified method (it tries to break its ball)");
-  if (falsify != 0 && (falsify < 10 || falsify > 10'000'000))
+  check_fields(*this, fields());
+  const LimMethod m = lim_method();
+  const LimMethod other = m == LimMethod::verified ? LimMethod::dynin : LimMethod::verified;
+  const LimRequest defaults;
+  for (const auto& f : own_fields(other))
+    if (field_text(*this, f) != field_text(defaults, f))
+      throw InputError(f.name, "not read by --method " + to_string(m) +
+                                   " (it is an option of --method " + to_string(other) + ")");
+  if (falsify != 0 && falsify < 10)
     throw InputError("falsify", "must be 0 or lie in [10, 1e7] starts");
-  if (method == LimMethod::verified) {
-    if (history) throw InputError("history", "needs the dynin method (the verified LIM has none)");
+  if (!history.empty()) with_field("history", [&] { check_output_path(history); });
+  if (m == LimMethod::verified)
     verified_options();
-  } else {
-    if (wide_lanes)
-      throw InputError("wide_lanes",
-                       "needs the verified method (DynIn's trajectories run one at a time)");
+  else
     dynin_options();
-  }
 }
 
 std::string LimRun::key() const {
@@ -149,13 +285,39 @@ void add_falsification(LimRun& run, const Controller& c, const LimRequest& reque
   }
 }
 
+/// The DynIn log as the report's table: one row per trajectory.
+ReportTable history_table(const std::vector<LimIteration>& history) {
+  const std::size_t n = history.size();
+  std::vector<long long> iteration(n), samples(n);
+  std::vector<double> estimate(n), y(n), ta(n), ydot(n);
+  std::vector<std::string> fate(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const LimIteration& h = history[i];
+    iteration[i] = h.iteration;
+    samples[i] = h.samples;
+    estimate[i] = h.R;
+    fate[i] = to_string(h.fate);
+    y[i] = h.start[0];
+    ta[i] = h.start[1];
+    ydot[i] = h.start[2];
+  }
+  return {{n},
+          {{"iteration", "", iteration},
+           {"R", "", estimate},
+           {"fate", "", fate},
+           {"samples", "", samples},
+           {"start_y", "m", y},
+           {"start_ta", "s", ta},
+           {"start_ydot", "m/s", ydot}}};
+}
+
 }  // namespace
 
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks) {
-  // The options are built (and so checked) once, before the orbit search.
-  const bool verified = request.method == LimMethod::verified;
+  request.check();  // before the orbit search
+  const bool verified = request.lim_method() == LimMethod::verified;
   LimRun run;
-  run.method = request.method;
+  run.method = request.lim_method();
   VerifiedLimOptions verified_options;
   if (verified) {
     verified_options = request.verified_options();
@@ -181,7 +343,13 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
     return run;
   }
   run.dynin = compute_lim(*c.model, *c.activation, run.orbit.y, run.options);
-  if (run.dynin.ok()) run.report = lim_report(c, run.orbit, run.options, run.dynin);
+  if (!run.dynin.ok()) return run;
+  run.report = lim_report(c, run.orbit, run.options, run.dynin);
+  if (!request.history.empty()) {
+    run.dynin.write_history_csv(request.history);
+    run.report["history"] = request.history;
+  }
+  run.tables = {{"history", history_table(run.dynin.history)}};
   return run;
 }
 

@@ -10,6 +10,9 @@ struct CommandDoc {
   const char* brief;    ///< one line, lower case, no full stop
   const char* summary;  ///< what it computes and from what, in a few sentences
   const char* returns;  ///< what a result holds: its report's keys and its tables (units)
+  /// The CLI call it is, when not `hopper <name> --json` (a Python function for one variant
+  /// of a command: "hopper lim --method verified --json").
+  const char* cli = nullptr;
 };
 
 }  // namespace hopper

@@ -1,19 +1,26 @@
 #pragma once
-// What `hopper lim` and Python's hopper.lim / hopper.verified_lim ask for, and the one place
+// What `hopper lim` and Python's hopper.lim / hopper.verified_lim ask for, written once
+// (LimRequest::fields: the table every front end builds its options from), and the one place
 // that decides what it means: the method (Habib's DynIn sampler or the verified branch and
-// bound), the options each takes and their checks, the periodic orbit both start from and the
-// warning when that orbit is not a stable one, and the report both front ends print.
+// bound), the options each reads (another method refuses them) and their checks, the periodic
+// orbit both start from and the warning when that orbit is not a stable one, and the report
+// and tables both front ends print.
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hopper/analysis/falsifier.hpp"
 #include "hopper/analysis/lim.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/verified_lim.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/report_table.hpp"
+#include "hopper/experiments/request_fields.hpp"
 
 namespace hopper {
 
@@ -22,27 +29,44 @@ std::string to_string(LimMethod m);                   ///< "dynin" | "verified"
 LimMethod parse_lim_method(const std::string& name);  ///< throws InputError("method", ...)
 
 struct LimRequest {
-  LimMethod method = LimMethod::dynin;
+  std::string method = "dynin";   ///< dynin | verified (parse_lim_method)
   int dimension = 1;              ///< 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)
   std::optional<int> iterations;  ///< dynin: trajectories (LimOptions::effective_iterations)
   int cells = LimOptions{}.cells;
   std::uint64_t seed = LimOptions{}.seed;
-  std::string scheme = "bisection";                        ///< dynin: "bisection" | "random"
+  std::string scheme = "bisection";  ///< dynin: "bisection" | "random"
+  std::string history;  ///< dynin: the per-trajectory history as CSV; empty: not written
   double resolution = VerifiedLimOptions{}.resolution[0];  ///< verified: finest box side
   int min_depth = VerifiedLimOptions{}.min_depth;          ///< verified
   long max_samples = VerifiedLimOptions{}.max_samples;     ///< verified: first-hop samples
-  bool history = false;     ///< the caller keeps the per-trajectory history (dynin only)
-  bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
   /// verified: starts the falsifier (falsifier.hpp) tries inside the verified ball; 0: none.
   long falsify = 0;
+  bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
 
+  /// Every option of `hopper lim`, once: dim, method and each method's own_fields.
+  static const FieldTable<LimRequest>& fields();
+  /// The options only `method` reads: the other method refuses them unless at their default
+  /// (a replayed configuration sets every option).
+  static const FieldTable<LimRequest>& own_fields(LimMethod method);
+  /// What a front end offering the one method takes: dim and own_fields(method) (Python's
+  /// hopper.lim and hopper.verified_lim, the method chosen by the function).
+  static const FieldTable<LimRequest>& method_fields(LimMethod method);
+  /// The request a front end offering the one method starts from: `method` set and, for
+  /// the verified one, LIM2 (hopper.verified_lim's default since it exists; the CLI's --dim
+  /// is 1 for both methods).
+  static LimRequest for_method(LimMethod method);
+  static const CommandDoc& doc();           ///< `hopper lim` and hopper.lim (DynIn)
+  static const CommandDoc& verified_doc();  ///< hopper.verified_lim
+
+  LimMethod lim_method() const;  ///< throws InputError("method")
   /// The DynIn options (dimension, cells, iterations, seed, scheme), checked: InputError
   /// naming the field ("scheme", ...) for a bad one.
   LimOptions dynin_options() const;
   /// The verified options (dimension, resolution on every axis, min_depth, max_samples),
   /// checked.
   VerifiedLimOptions verified_options() const;
-  /// Every check of the method's options, before the (slower) controller design.
+  /// Every check (the fields' ranges, an option the method does not read, the history path,
+  /// the method's options), before the (slower) controller design.
   void check() const;
 };
 
@@ -64,6 +88,9 @@ struct LimRun {
   /// Set when the falsifier found a start inside the ball that does not converge: the
   /// report's value is then a bug (a counterexample with the command that reproduces it).
   std::optional<std::string> counterexample;
+  /// dynin: "history" (iteration, R, fate, samples, start_y [m], start_ta [s], start_ydot
+  /// [m/s]: one row per trajectory, the CSV of LimRequest::history).
+  std::vector<std::pair<std::string, ReportTable>> tables;
   /// "LIM<d>" or "LIM<d>_verified".
   std::string key() const;
 };
@@ -79,11 +106,11 @@ struct LimHooks {
   std::function<void(const std::string&)> warn;
 };
 
-/// Finds the orbit of `c` (controller_orbit) and computes the requested LIM from it; the
-/// options are checked before the orbit search (check() also holds the history rule, and
-/// refuses before the controller is designed). A run
-/// that ends early (interrupted, or a failure) is returned as such in dynin/verified, with
-/// the report built only when the run completed or ended as a result (not ok()).
+/// Checks the request, finds the orbit of `c` (controller_orbit) and computes the requested
+/// LIM from it; a DynIn run writes the history CSV when asked (the report's "history" then
+/// names it). A run that ends early (interrupted, or a failure) is returned as such in
+/// dynin/verified, with the report built only when the run completed or ended as a result
+/// (not ok()).
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks = {});
 
 /// The warning of LimRun::orbit_warning for an orbit, or nothing when it is stable.
