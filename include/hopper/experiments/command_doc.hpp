@@ -11,6 +11,9 @@ struct CommandDoc {
   const char* summary;  ///< what it computes and from what, in a few sentences
   const char* returns;  ///< what a result holds: its report's keys and its tables (units)
   const char* python_name = nullptr;  ///< the Python function, when not `name` ("return_map")
+  /// The CLI call it is, when not `hopper <name> --json` (a Python function for one variant
+  /// of a command: "hopper lim --method verified --json").
+  const char* cli = nullptr;
 };
 
 }  // namespace hopper
