@@ -69,7 +69,7 @@ endif()
 # Not under the sanitizers: the rows that stop a long run by a signal or wait for progress
 # (ten times slower at -O0 with ASan, half the job's time, and their code paths are the
 # short rows' too); they run in the main tree like every other test.
-set(heavy "Scratch.ResumeWithoutJournalStartsFreshAndAJournalIsNeverTruncated:Row18/CompareStopped.*:Scratch.DefaultThreadsFollowTheAffinityMaskAndSlurm:Scratch.Row07BasinKilledLeavesTheOldFile:Scratch.Row19LargeBasinShowsProgressAndStopsOnSigint:Scratch.Row07GaInterruptedWritesNoHistory:Scratch.Row05LongLimShowsProgressAndStopsOnSigterm")
+set(heavy "Scratch.ResumeWithoutJournalStartsFreshAndAJournalIsNeverTruncated:BySignal/CompareStopped.*:Scratch.DefaultThreadsFollowTheAffinityMaskAndSlurm:Scratch.BasinKilledLeavesTheOldFile:Scratch.LargeBasinShowsProgressAndStopsOnSigint:Scratch.GaInterruptedWritesNoHistory:Scratch.LongLimShowsProgressAndStopsOnSigterm")
 set(script "status=0; pids=''\n")
 math(EXPR last "${JOBS} - 1")
 foreach(k RANGE ${last})

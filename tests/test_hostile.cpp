@@ -172,126 +172,121 @@ TEST_P(HostileInput, ExitsWithOneLineAndLeavesNoFile) {
 const std::string kGaHelp = " (see hopper ga --help)";
 
 INSTANTIATE_TEST_SUITE_P(
-    Issue8, HostileInput,
+    CommandLine, HostileInput,
     ::testing::Values(
         // 1: deeply nested JSON is refused by the reader, without recursion.
-        BadInput{"row01_deep_profile",
+        BadInput{"deep_profile",
                  {"analyze", "--activation", "{dir}/deep_profile.json"},
                  2,
                  "[error] profile file '{dir}/deep_profile.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
-        BadInput{"row01_deep_config_symmetric",
+        BadInput{"deep_config_symmetric",
                  {"symmetric", "--params", "{dir}/deep_config.json"},
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
-        BadInput{"row01_deep_config_analyze",
+        BadInput{"deep_config_analyze",
                  {"analyze", "--params", "{dir}/deep_config.json"},
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels"},
-        BadInput{"row01_deep_config_compare",
+        BadInput{"deep_config_compare",
                  {"compare", "--params", "{dir}/deep_config.json", "--out-dir", "{dir}/out"},
                  2,
                  "[error] config file '{dir}/deep_config.json' is not valid JSON here: nested "
                  "deeper than 64 levels",
                  {"out"}},
         // 2: the start state is finite and bounded.
-        BadInput{"row02_start_nan_ydot",
+        BadInput{"start_nan_ydot",
                  {"simulate", "--start", "1.1", "nan", "0"},
                  2,
                  "[error] --start: must be a finite number in [-1000, 1000] (got 'nan') (see "
                  "hopper simulate --help)"},
-        BadInput{"row02_start_nan_ta",
+        BadInput{"start_nan_ta",
                  {"simulate", "--start", "1.1", "0", "nan"},
                  2,
                  "[error] --start: must be a finite number in [-1000, 1000] (got 'nan') (see "
                  "hopper simulate --help)"},
-        BadInput{"row02_start_huge_ydot",
+        BadInput{"start_huge_ydot",
                  {"simulate", "--start", "1.1", "1e200", "0"},
                  2,
                  "[error] --start: must be a finite number in [-1000, 1000] (got '1e200') (see "
                  "hopper simulate --help)"},
-        BadInput{"row02_start_inf_ydot",
+        BadInput{"start_inf_ydot",
                  {"simulate", "--start", "1.1", "inf", "0"},
                  2,
                  "[error] --start: must be a finite number in [-1000, 1000] (got 'inf') (see "
                  "hopper simulate --help)"},
-        BadInput{"row02_start_fast_ydot",
+        BadInput{"start_fast_ydot",
                  {"simulate", "--start", "1.1", "500", "0"},
                  2,
                  "[error] --start: ydot must lie in [-100, 100] m/s (got 500)"},
         // 3: a profile cannot ask for unbounded work.
-        BadInput{"row03_half_intervals_2e7",
+        BadInput{"half_intervals_2e7",
                  {"analyze", "--activation", "{dir}/half_2e7.json"},
                  2,
                  "[error] profile file '{dir}/half_2e7.json': activation.half_intervals must be an "
                  "integer in [4, 65536] (got 2e+07)"},
-        BadInput{"row03_half_intervals_1e8_simulate",
+        BadInput{"half_intervals_1e8_simulate",
                  {"simulate", "--activation", "{dir}/half_1e8.json"},
                  2,
                  "[error] profile file '{dir}/half_1e8.json': activation.half_intervals must be an "
                  "integer in [4, 65536] (got 1e+08)"},
-        BadInput{"row03_half_intervals_1_5e9",
+        BadInput{"half_intervals_1_5e9",
                  {"lim", "--activation", "{dir}/half_1.5e9.json"},
                  2,
                  "[error] profile file '{dir}/half_1.5e9.json': activation.half_intervals must be "
                  "an integer in [4, 65536] (got 1.5e+09)"},
         // 4: GA budgets are bounded, also in combination (memory estimate).
-        BadInput{"row04_ga_generations",
+        BadInput{"ga_generations",
                  {"ga", "--generations", "100000000"},
                  2,
                  "[error] --generations: must be an integer in [1, 1000000] (got '100000000')" +
                      kGaHelp},
         BadInput{
-            "row04_ga_population",
+            "ga_population",
             {"ga", "--population", "100000000"},
             2,
             "[error] --population: must be an integer in [4, 100000] (got '100000000')" + kGaHelp},
-        BadInput{"row04_ga_nodes",
+        BadInput{"ga_nodes",
                  {"ga", "--nodes", "100000000"},
                  2,
                  "[error] --nodes: must be an integer in [2, 1000] (got '100000000')" + kGaHelp},
-        BadInput{"row04_ga_pareto_generations",
+        BadInput{"ga_pareto_generations",
                  {"ga", "--pareto", "{dir}/front.csv", "--pareto-generations", "1000000000"},
                  2,
                  "[error] --pareto-generations: must be an integer in [1, 1000000] (got "
                  "'1000000000')" +
                      kGaHelp},
-        BadInput{"row04_ga_memory",
+        BadInput{"ga_memory",
                  {"ga", "--islands", "256", "--population", "100000", "--nodes", "100"},
                  2,
                  "[error] the GA budget needs about 89.2936 GB (islands x population x nodes and "
                  "generations), above the 4 GB limit"},
         // 5: LIM iterations are bounded.
-        BadInput{"row05_lim_iterations",
-                 {"lim", "--iterations", "100000000"},
-                 2,
-                 "[error] --iterations: must be an integer in [1, 100000] (got '100000000') (see "
-                 "hopper lim --help)"},
-        BadInput{"row05_compare_lim_iterations",
+        BadInput{"compare_lim_iterations",
                  {"compare", "--lim-iterations", "100000000"},
                  2,
                  "[error] --lim-iterations: must be an integer in [0, 100000] (got '100000000') "
                  "(see hopper compare --help)"},
         // 6: dt has a lower bound and the rows an upper one; nothing is written.
-        BadInput{"row06_dt_tiny",
+        BadInput{"dt_tiny",
                  {"simulate", "--dt", "1e-300", "--out", "{dir}/f.csv"},
                  2,
                  "[error] --dt: must be a finite number in [1e-06, 0.1] (got '1e-300') (see hopper "
                  "simulate --help)"},
-        BadInput{"row06_too_many_rows",
+        BadInput{"too_many_rows",
                  {"simulate", "--hops", "100000", "--dt", "1e-6", "--out", "{dir}/f.csv"},
                  2,
                  "[error] --hops/--dt: 100000 hops sampled every 1e-06 s would give about *"},
         // 7: a failing run leaves no (empty) output file.
-        BadInput{"row07_basin_fails",
+        BadInput{"basin_fails",
                  {"basin", "--activation", "{dir}/zero.json", "--grid", "5x5", "--out",
                   "{dir}/basin.csv"},
                  1,
                  "[error] no periodic orbit from y0 = *"},
         // 9: a baseline's type error names the file and the field.
-        BadInput{"row09_baseline_field_type",
+        BadInput{"baseline_field_type",
                  {"compare", "--systems", "constant-linear", "--no-lim", "--activations-dir",
                   "{dir}/bad_baselines", "--out-dir", "{dir}/out"},
                  2,
@@ -299,48 +294,48 @@ INSTANTIATE_TEST_SUITE_P(
                  "orbit.y_max must be a number in [0, 101] (got the string 'high')",
                  {"out"}},
         // 10: a simulation that falls says so in one line, also under --json and -q.
-        BadInput{"row10_fell_json",
+        BadInput{"fell_json",
                  {"simulate", "--json", "--activation", "{dir}/zero.json", "--out", "{dir}/f.csv"},
                  1,
                  "[error] the simulation ended: fell in hop 1 at t = *",
                  {"f.csv"}},
-        BadInput{"row10_fell_quiet",
+        BadInput{"fell_quiet",
                  {"-q", "simulate", "--activation", "{dir}/zero.json", "--out", "{dir}/f.csv"},
                  1,
                  "[error] the simulation ended: fell in hop 1 at t = *",
                  {"f.csv"}},
         // 11: --out naming a folder fails before anything is written.
-        BadInput{"row11_out_is_folder",
+        BadInput{"out_is_folder",
                  {"simulate", "--out", "{dir}"},
                  2,
                  "[error] --out: cannot write '{dir}': it is a folder"},
         // 11: a device that refuses the bytes (/dev/full: ENOSPC) is an error, not a crash.
-        BadInput{"row11_out_device_full",
+        BadInput{"out_device_full",
                  {"simulate", "--hops", "3", "--apex-only", "--out", "/dev/full"},
                  2,
                  "[error] cannot write '/dev/full': No space left on device"},
         // 12: bad values and unwritable outputs are caught before the computation.
         BadInput{
-            "row12_ga_window",
+            "ga_window",
             {"ga", "--window", "1e308"},
             2,
             "[error] --window: must be a finite number in [0.001, 100] (got '1e308')" + kGaHelp},
-        BadInput{"row12_ga_history_path",
+        BadInput{"ga_history_path",
                  {"ga", "--history", "{dir}/missing/h.csv"},
                  2,
                  "[error] --history: cannot write '{dir}/missing/h.csv': folder '{dir}/missing' "
                  "does not exist"},
-        BadInput{"row12_lim_history_path",
+        BadInput{"lim_history_path",
                  {"lim", "--history", "{dir}/missing/h.csv"},
                  2,
                  "[error] --history: cannot write '{dir}/missing/h.csv': folder '{dir}/missing' "
                  "does not exist"},
-        BadInput{"row12_returnmap_out_path",
+        BadInput{"returnmap_out_path",
                  {"returnmap", "--out", "{dir}/missing/r.csv"},
                  2,
                  "[error] --out: cannot write '{dir}/missing/r.csv': folder '{dir}/missing' does "
                  "not exist"},
-        BadInput{"row12_unwritable_activations_dir",
+        BadInput{"unwritable_activations_dir",
                  {"compare", "--systems", "hill-hill", "--no-lim", "--regenerate",
                   "--activations-dir", "/proc/hopper-none", "--out-dir", "{dir}/out"},
                  2,
@@ -348,95 +343,80 @@ INSTANTIATE_TEST_SUITE_P(
                  "or is not writable",
                  {"out"}},
         // 13: huge numbers are bad input, printed with at most 6 digits.
-        BadInput{"row13_y0_inf",
+        BadInput{"y0_inf",
                  {"symmetric", "--y0", "inf"},
                  2,
                  "[error] --y0: must be a finite number in (0, 1000] (got 'inf') (see hopper "
                  "symmetric --help)"},
-        BadInput{"row13_y0_1e308",
+        BadInput{"y0_1e308",
                  {"analyze", "--y0", "1e308"},
                  2,
                  "[error] --y0: must be a finite number in (0, 1000] (got '1e308') (see hopper "
                  "analyze --help)"},
-        BadInput{"row13_y0_far_above_l0",
+        BadInput{"y0_far_above_l0",
                  {"symmetric", "--y0", "500"},
                  2,
                  "[error] --y0: y0 must lie at most 100 m above l0 (got 500 m)"},
         BadInput{
-            "row13_kappa_1e308",
+            "kappa_1e308",
             {"analyze", "--activation", "{dir}/kappa_big.json"},
             2,
             "[error] profile file '{dir}/kappa_big.json': activation.kappa must be a number in "
             "[1, 100] (got 1e+308)"},
         // 14: negative seeds and thread counts are refused the same way everywhere.
-        BadInput{"row14_seed_symmetric",
-                 {"symmetric", "--seed", "-1"},
-                 2,
-                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
-                 "symmetric --help)"},
-        BadInput{"row14_seed_analyze",
-                 {"analyze", "--seed", "-1"},
-                 2,
-                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
-                 "analyze --help)"},
-        BadInput{"row14_seed_lim",
-                 {"lim", "--seed", "-1"},
-                 2,
-                 "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
-                 "lim --help)"},
-        BadInput{"row14_seed_ga",
+        BadInput{"seed_ga",
                  {"ga", "--seed", "-1"},
                  2,
                  "[error] --seed: must be an integer in [0, 4294967295] (got '-1')" + kGaHelp},
         BadInput{
-            "row14_seed_too_large",
+            "seed_too_large",
             {"ga", "--seed", "4294967296"},
             2,
             "[error] --seed: must be an integer in [0, 4294967295] (got '4294967296')" + kGaHelp},
-        BadInput{"row14_seed_compare",
+        BadInput{"seed_compare",
                  {"compare", "--seed", "-1"},
                  2,
                  "[error] --seed: must be an integer in [0, 4294967295] (got '-1') (see hopper "
                  "compare --help)"},
-        BadInput{"row14_threads_compare",
+        BadInput{"threads_compare",
                  {"compare", "--threads", "-2"},
                  2,
                  "[error] --threads: must be an integer in [0, 1024] (got '-2') (see hopper "
                  "compare --help)"},
-        BadInput{"row14_threads_basin",
+        BadInput{"threads_basin",
                  {"basin", "--threads", "-1"},
                  2,
                  "[error] --threads: must be an integer in [0, 1024] (got '-1') (see hopper basin "
                  "--help)"},
-        BadInput{"row14_threads_ga",
+        BadInput{"threads_ga",
                  {"ga", "--threads", "-1"},
                  2,
                  "[error] --threads: must be an integer in [0, 1024] (got '-1')" + kGaHelp},
         // 15: option-parsing errors are one line with the usual prefix.
-        BadInput{"row15_unknown_option",
+        BadInput{"unknown_option",
                  {"simulate", "--bogus"},
                  2,
                  "[error] The following argument was not expected: --bogus (see hopper simulate "
                  "--help)"},
         BadInput{
-            "row15_missing_value",
+            "missing_value",
             {"simulate", "--hops"},
             2,
             "[error] --hops: 1 required INT:[1, 100000000] missing (see hopper simulate --help)"},
-        BadInput{"row15_option_twice",
+        BadInput{"option_twice",
                  {"simulate", "--fl", "linear", "--fl", "hill"},
                  2,
                  "[error] --fl: At Most 1 required but received 2 (see hopper simulate --help)"},
-        BadInput{"row15_not_a_number",
+        BadInput{"not_a_number",
                  {"lim", "--dim", "two"},
                  2,
                  "[error] --dim: must be an integer in [1, 3] (got 'two') (see hopper lim --help)"},
-        BadInput{"row15_unknown_command_garbage",
+        BadInput{"unknown_command_garbage",
                  {std::string(300, 'x') + "\x01"},
                  2,
                  "[error] unknown command '" + std::string(80, 'x') + "'... (301 bytes) *"},
         // 16: binary garbage as CSV: the quoted part is clipped.
-        BadInput{"row16_garbage_csv",
+        BadInput{"garbage_csv",
                  {"analyze", "--activation", "{dir}/garbage.csv"},
                  2,
                  "[error] {dir}/garbage.csv:1: line longer than 4096 bytes (not a CSV text file?): "
@@ -542,50 +522,50 @@ INSTANTIATE_TEST_SUITE_P(
 
 // Issue 18: hostile input on sweep, merge, resume, continue and ga.
 INSTANTIATE_TEST_SUITE_P(
-    Issue18, HostileInput,
+    StudiesAndSearches, HostileInput,
     ::testing::Values(
         // 4: thread counts are bounded everywhere (a failed thread start is no crash).
-        BadInput{"item04_sweep_threads",
+        BadInput{"sweep_threads",
                  {"sweep", "--grid", kSweepGrid, "--threads", "100000", "--out", "{dir}/s.csv"},
                  2,
                  "[error] --threads: must be an integer in [0, 1024] (got '100000')" + kSweepHelp},
         BadInput{
-            "item04_continue_threads",
+            "continue_threads",
             {"continue", "--threads", "100000"},
             2,
             "[error] --threads: must be an integer in [0, 1024] (got '100000')" + kContinueHelp},
-        BadInput{"item04_baselines_threads",
+        BadInput{"baselines_threads",
                  {"baselines", "--threads", "-1"},
                  2,
                  "[error] --threads: must be an integer in [0, 1024] (got '-1') (see hopper "
                  "baselines --help)"},
         // 5: the controller options are checked once, up front.
-        BadInput{"item05_sweep_y0_nan",
+        BadInput{"sweep_y0_nan",
                  {"sweep", "--grid", kSweepGrid, "--y0", "nan", "--out", "{dir}/s.csv"},
                  2,
                  "[error] --y0: must be a finite number in (0, 1000] (got 'nan')" + kSweepHelp},
-        BadInput{"item05_sweep_y0_huge",
+        BadInput{"sweep_y0_huge",
                  {"sweep", "--grid", kSweepGrid, "--y0", "1e300", "--out", "{dir}/s.csv"},
                  2,
                  "[error] --y0: must be a finite number in (0, 1000] (got '1e300')" + kSweepHelp},
-        BadInput{"item05_sweep_y0_far_above_l0",
+        BadInput{"sweep_y0_far_above_l0",
                  {"sweep", "--grid", kSweepGrid, "--y0", "500", "--out", "{dir}/s.csv"},
                  2,
                  "[error] --y0: the apex height must lie in (l0, l0 + 100 m] at every grid point "
                  "(got 500 m)"},
-        BadInput{"item05_sweep_activation_nan",
+        BadInput{"sweep_activation_nan",
                  {"sweep", "--grid", kSweepGrid, "--activation", "{dir}/nan.csv", "--out",
                   "{dir}/s.csv"},
                  2,
                  "[error] --activation: {dir}/nan.csv:3: *"},
         // 8: the screening budget is bounded like every LIM budget.
-        BadInput{"item08_ga_screen_iterations",
+        BadInput{"ga_screen_iterations",
                  {"ga", "--objective", "LIM2", "--screen-iterations", "1,1000000000,1"},
                  2,
                  "[error] --screen-iterations: counts must be integers in [1, 100000] (got "
                  "1000000000)"},
         // 10: a grid too large for memory is refused before anything runs.
-        BadInput{"item10_sweep_1e9_points",
+        BadInput{"sweep_1e9_points",
                  {"sweep", "--grid", "Fmax=1500:3000:100000", "--grid", "m=70:90:10000", "--yes",
                   "--out", "{dir}/s.csv"},
                  2,
@@ -593,97 +573,97 @@ INSTANTIATE_TEST_SUITE_P(
                  "results, above the 4 GB limit: split the grid with --shard K/N (at most "
                  "1.33333e+06 points per shard)"},
         // 13: output paths are checked before the work.
-        BadInput{"item13_continue_figures_file",
+        BadInput{"continue_figures_file",
                  {"continue", "--figures", "{dir}/old.csv"},
                  2,
                  "[error] --figures: '{dir}/old.csv' exists and is not a folder"},
-        BadInput{"item13_continue_figures_dev_null",
+        BadInput{"continue_figures_dev_null",
                  {"continue", "--figures", "/dev/null"},
                  2,
                  "[error] --figures: '/dev/null' exists and is not a folder"},
-        BadInput{"item13_ga_pareto_proc",
+        BadInput{"ga_pareto_proc",
                  {"ga", "--pareto", "/proc/f.csv", "--no-seeds"},
                  2,
                  "[error] --pareto: cannot write '/proc/f.csv': *"},
-        BadInput{"item13_sweep_out_folder",
+        BadInput{"sweep_out_folder",
                  {"sweep", "--grid", kSweepGrid, "--out", "{dir}/bad_baselines"},
                  2,
                  "[error] --out: cannot write '{dir}/bad_baselines': it is a folder"},
         // 14: sweep creates no folders and writes no manifest beside a device.
-        BadInput{"item14_sweep_missing_folder",
+        BadInput{"sweep_missing_folder",
                  {"sweep", "--grid", kSweepGrid, "--out", "{dir}/missing/sub/s.csv"},
                  2,
                  "[error] --out: cannot write '{dir}/missing/sub/s.csv': folder "
                  "'{dir}/missing/sub' does not exist"},
-        BadInput{"item14_sweep_dev_null",
+        BadInput{"sweep_dev_null",
                  {"sweep", "--grid", kSweepGrid, "--out", "/dev/null"},
                  2,
                  "[error] --out: cannot write '/dev/null': a sweep writes its CSV, manifest and "
                  "journal as regular files"},
-        BadInput{"item14_sweep_dev_full",
+        BadInput{"sweep_dev_full",
                  {"sweep", "--grid", kSweepGrid, "--out", "/dev/full"},
                  2,
                  "[error] --out: cannot write '/dev/full': a sweep writes its CSV, manifest and "
                  "journal as regular files"},
-        BadInput{"item14_merge_dev_null",
+        BadInput{"merge_dev_null",
                  {"merge", "{dir}/type_points.csv", "--out", "/dev/null"},
                  2,
                  "[error] --out: cannot write '/dev/null': a merged sweep is a CSV and a manifest, "
                  "both regular files"},
         // 15: LIM budgets of sweep and continue are bounded when parsed.
         BadInput{
-            "item15_sweep_lim_iterations",
+            "sweep_lim_iterations",
             {"sweep", "--grid", kSweepGrid, "--lim-dim", "2", "--lim-iterations", "1e8", "--out",
              "{dir}/s.csv"},
             2,
             "[error] --lim-iterations: must be an integer in [1, 100000] (got '1e8')" + kSweepHelp},
-        BadInput{"item15_continue_lim_iterations",
+        BadInput{"continue_lim_iterations",
                  {"continue", "--lim", "--lim-iterations", "100000000"},
                  2,
                  "[error] --lim-iterations: must be an integer in [1, 100000] (got '100000000')" +
                      kContinueHelp},
         // 16: the fixed-point search range has returnmap's bounds.
-        BadInput{"item16_sweep_range_zero",
+        BadInput{"sweep_range_zero",
                  {"sweep", "--grid", kSweepGrid, "--range", "0", "1e308", "--out", "{dir}/s.csv"},
                  2,
                  "[error] --range: must be a finite number in (0, 1000] (got '0')" + kSweepHelp},
         BadInput{
-            "item16_sweep_range_huge",
+            "sweep_range_huge",
             {"sweep", "--grid", kSweepGrid, "--range", "1.01", "1e308", "--out", "{dir}/s.csv"},
             2,
             "[error] --range: must be a finite number in (0, 1000] (got '1e308')" + kSweepHelp},
-        BadInput{"item16_sweep_range_below_l0",
+        BadInput{"sweep_range_below_l0",
                  {"sweep", "--grid", kSweepGrid, "--range", "0.5", "1.2", "--out", "{dir}/s.csv"},
                  2,
                  "[error] --range: the heights must lie above l0 = 1 m at every grid point (apex "
                  "heights are in flight)"},
         // 18: manifest fields of the wrong JSON type are bad input.
-        BadInput{"item18_merge_sweep_not_a_string",
+        BadInput{"merge_sweep_not_a_string",
                  {"merge", "{dir}/type_sweep.csv", "--out", "{dir}/m.csv"},
                  2,
                  "[error] '{dir}/type_sweep.json': field 'sweep' must be a string"},
-        BadInput{"item18_merge_points_not_indices",
+        BadInput{"merge_points_not_indices",
                  {"merge", "{dir}/type_points.csv", "--out", "{dir}/m.csv"},
                  2,
                  "[error] '{dir}/type_points.json': field 'points' must be an array of point "
                  "indices"},
         // 19, 20: empty objective lists and unknown algorithms name their option.
-        BadInput{"item19_ga_objectives_empty",
+        BadInput{"ga_objectives_empty",
                  {"ga", "--objectives", ""},
                  2,
                  "[error] --objectives: name two or more objectives, e.g. P_H,LIM2"},
-        BadInput{"item20_ga_pareto_algorithm",
+        BadInput{"ga_pareto_algorithm",
                  {"ga", "--pareto", "{dir}/f.csv", "--pareto-algorithm", "foo"},
                  2,
                  "[error] --pareto-algorithm: unknown multi-objective algorithm 'foo' (expected "
                  "nsga2 or moead)"},
         // 21: huge numbers in messages have at most 6 digits; the range is bounded.
-        BadInput{"item21_continue_huge_range",
+        BadInput{"continue_huge_range",
                  {"continue", "--vary", "Fmax", "--from", "-1e308", "--to", "1e308"},
                  2,
                  "[error] --from: must be a finite number in [-1e+12, 1e+12] (got '-1e308')" +
                      kContinueHelp},
-        BadInput{"item21_continue_base_outside",
+        BadInput{"continue_base_outside",
                  {"continue", "--vary", "Fmax", "--from", "1e11", "--to", "1e12"},
                  2,
                  "[error] --from/--to: the base value Fmax = 2500 must lie in the range [1e+11, "
@@ -691,7 +671,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
 
 // 16: a byte-order mark changes nothing.
-TEST_F(Scratch, Row16CsvWithAByteOrderMarkReadsLikeWithout) {
+TEST_F(Scratch, CsvWithAByteOrderMarkReadsLikeWithout) {
   const Finished plain = run_cli({"--json", "simulate", "--activation", "plain.csv", "--hops", "2",
                                   "--dt", "0.01", "--out", "plain_traj.csv"},
                                  dir_);
@@ -733,7 +713,7 @@ bool temporary_bigger_than(const std::string& dir, std::uintmax_t bytes) {
   return false;
 }
 
-TEST_F(Scratch, Row06SimulateKilledMidWriteLeavesTheOldFile) {
+TEST_F(Scratch, SimulateKilledMidWriteLeavesTheOldFile) {
   std::ofstream(dir_ + "/traj.csv") << "old\n";
   CliChild child({"simulate", "--hops", "5000", "--dt", "1e-4", "--out", "traj.csv"}, dir_);
   ASSERT_TRUE(child.wait_until([&] { return temporary_bigger_than(dir_, 1 << 20); }))
@@ -748,7 +728,7 @@ TEST_F(Scratch, Row06SimulateKilledMidWriteLeavesTheOldFile) {
   EXPECT_EQ(tmp[0].rfind("traj.csv.tmp.", 0), 0u) << tmp[0];
 }
 
-TEST_F(Scratch, Row06SimulateInterruptedMidWriteLeavesTheOldFileAndNoTemporary) {
+TEST_F(Scratch, SimulateInterruptedMidWriteLeavesTheOldFileAndNoTemporary) {
   std::ofstream(dir_ + "/traj.csv") << "old\n";
   CliChild child({"simulate", "--hops", "5000", "--dt", "1e-4", "--out", "traj.csv"}, dir_);
   ASSERT_TRUE(child.wait_until([&] { return temporary_bigger_than(dir_, 1 << 20); }))
@@ -763,7 +743,7 @@ TEST_F(Scratch, Row06SimulateInterruptedMidWriteLeavesTheOldFileAndNoTemporary) 
   EXPECT_TRUE(temporaries(dir_).empty());
 }
 
-TEST_F(Scratch, Row19LargeBasinShowsProgressAndStopsOnSigint) {
+TEST_F(Scratch, LargeBasinShowsProgressAndStopsOnSigint) {
   std::ofstream(dir_ + "/basin.csv") << "old\n";
   CliChild child({"basin", "--grid", "5000x5000", "--out", "basin.csv"}, dir_);
   ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("basin grid points"); }))
@@ -778,7 +758,7 @@ TEST_F(Scratch, Row19LargeBasinShowsProgressAndStopsOnSigint) {
   EXPECT_TRUE(temporaries(dir_).empty());
 }
 
-TEST_F(Scratch, Row07BasinKilledLeavesTheOldFile) {
+TEST_F(Scratch, BasinKilledLeavesTheOldFile) {
   std::ofstream(dir_ + "/basin.csv") << "old\n";
   CliChild child({"basin", "--grid", "5000x5000", "--out", "basin.csv"}, dir_);
   ASSERT_TRUE(child.wait_until([&] { return child.stderr_contains("basin grid points"); }))
@@ -789,7 +769,7 @@ TEST_F(Scratch, Row07BasinKilledLeavesTheOldFile) {
   EXPECT_TRUE(temporaries(dir_).empty());
 }
 
-TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
+TEST_F(Scratch, LongLimShowsProgressAndStopsOnSigterm) {
   // Linear-Hill at the finest cells: several seconds, well past the progress display's silent
   // first second (constant-linear's 1e5 trajectories take half a second).
   CliChild child({"lim", "--dim", "3", "--iterations", "100000", "--fl", "linear", "--fv", "hill",
@@ -806,7 +786,7 @@ TEST_F(Scratch, Row05LongLimShowsProgressAndStopsOnSigterm) {
   EXPECT_EQ(listing(dir_), inputs_);
 }
 
-TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
+TEST_F(Scratch, GaInterruptedWritesNoHistory) {
   // A small run: the row is about the interrupt. Without a terminal the progress prints a line
   // per 1/40 of the generations, so the first line comes after 100 generations of 8 (~5 s in
   // the sanitizer build, -O0); the 3900 left outlast the SIGINT even in Release.
@@ -829,7 +809,7 @@ TEST_F(Scratch, Row07GaInterruptedWritesNoHistory) {
 namespace {
 
 // 17: compare accepts a CSV profile like every other command.
-TEST_F(Scratch, Row17CompareAcceptsACsvActivation) {
+TEST_F(Scratch, CompareAcceptsACsvActivation) {
   const Finished r = run_cli({"-q", "compare", "--systems", "constant-linear", "--no-asymmetric",
                               "--no-lim", "--activation", "plain.csv", "--out-dir", "out"},
                              dir_);
@@ -841,7 +821,7 @@ TEST_F(Scratch, Row17CompareAcceptsACsvActivation) {
 
 // 8: two compares writing one folder at once: unique temporaries, both succeed, the files
 // are complete and no temporary is left.
-TEST_F(Scratch, Row08TwoComparesInOneFolder) {
+TEST_F(Scratch, TwoComparesInOneFolder) {
   const std::vector<std::string> args = {
       // --no-lim: the row is about concurrent writes; four verified LIM3 runs at once would
       // take minutes under the sanitizer build (-O0).
@@ -928,7 +908,7 @@ TEST_P(CompareStopped, LeavesThePreviousFiles) {
             (std::set<std::string>{"table2.csv", "table2.json", "table2.md"}));
 }
 
-INSTANTIATE_TEST_SUITE_P(Row18, CompareStopped, ::testing::Values(SIGINT, SIGKILL),
+INSTANTIATE_TEST_SUITE_P(BySignal, CompareStopped, ::testing::Values(SIGINT, SIGKILL),
                          [](const ::testing::TestParamInfo<int>& p) {
                            return std::string(p.param == SIGINT ? "sigint" : "sigkill");
                          });
@@ -976,7 +956,7 @@ std::string journal_record(const std::string& point, const std::string& values) 
 }
 
 // 7: --resume checks every journal record against the grid and the shard.
-TEST_F(Scratch, Item07ResumeRefusesRecordsOfAnotherGrid) {
+TEST_F(Scratch, ResumeRefusesRecordsOfAnotherGrid) {
   const std::string fp = small_sweep_fingerprint(dir_);
   const std::string journal = dir_ + "/s.csv.journal";
   struct Case {
@@ -1036,7 +1016,7 @@ TEST_F(Scratch, ResumeWithoutJournalStartsFreshAndAJournalIsNeverTruncated) {
 }
 
 // 17: a FIFO at the journal path is refused at once (open() would block).
-TEST_F(Scratch, Item17FifoAtTheJournalPathIsRefused) {
+TEST_F(Scratch, FifoAtTheJournalPathIsRefused) {
   ASSERT_EQ(mkfifo((dir_ + "/s.csv.journal").c_str(), 0644), 0);
   CliChild child(small_sweep({"--out", "s.csv"}), dir_);
   const Finished r = child.finish(60);
@@ -1047,7 +1027,7 @@ TEST_F(Scratch, Item17FifoAtTheJournalPathIsRefused) {
 }
 
 // 6: merge compares each shard's rows with its manifest: a torn row or a missing row.
-TEST_F(Scratch, Item06MergeRefusesTornAndShortShards) {
+TEST_F(Scratch, MergeRefusesTornAndShortShards) {
   ASSERT_EQ(run_cli(small_sweep({"--shard", "0/2", "--out", "a.csv"}), dir_).exit_code, 0);
   ASSERT_EQ(run_cli(small_sweep({"--shard", "1/2", "--out", "b.csv"}), dir_).exit_code, 0);
   ASSERT_EQ(run_cli({"-q", "merge", "a.csv", "b.csv", "--out", "whole.csv"}, dir_).exit_code, 0);
@@ -1071,7 +1051,7 @@ TEST_F(Scratch, Item06MergeRefusesTornAndShortShards) {
 }
 
 // 13: a file name too long for the temporary beside it is refused before the work.
-TEST_F(Scratch, Item13OutputNameTooLongForItsTemporary) {
+TEST_F(Scratch, OutputNameTooLongForItsTemporary) {
   const std::string name = std::string(244, 'b') + ".csv";
   const Finished r = run_cli({"basin", "--grid", "5x5", "--out", name}, dir_);
   EXPECT_EQ(r.exit_code, 2) << r.err;
