@@ -182,6 +182,9 @@ if(HOPPER_BUILD_TESTS)
   list(REMOVE_ITEM HOPPER_TEST_SOURCES ${HOPPER_CLI_TEST_SOURCES})
   add_executable(hopper_tests ${HOPPER_TEST_SOURCES})
   target_link_libraries(hopper_tests PRIVATE hopper::hopper GTest::gtest GTest::gtest_main)
+  # The lane kernels' headers are the model layer's internals (src/model, not installed);
+  # their tests read them from there.
+  target_include_directories(hopper_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
   add_executable(hopper_cli_tests ${HOPPER_CLI_TEST_SOURCES})
   target_link_libraries(hopper_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
                         GTest::gtest_main)

@@ -23,7 +23,7 @@
 #include "hopper/experiments/lim_request.hpp"
 #include "hopper/experiments/return_map_request.hpp"
 #include "hopper/model/apex_lanes.hpp"
-#include "hopper/model/dopri5_lanes_wide.hpp"
+#include "model/dopri5_lanes_wide.hpp"  // a kernel internal (src/), not installed
 #include "hopper/model/simulator.hpp"
 #include "lane_starts.hpp"
 

@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "hopper/common/parallel.hpp"
-#include "hopper/model/dopri5_lanes.hpp"
-#include "hopper/model/dopri5_lanes_wide.hpp"
+#include "dopri5_lanes.hpp"
+#include "dopri5_lanes_wide.hpp"
 #include "hopper/model/event_integrator.hpp"
 #include "hopper/model/hop_stages.hpp"
 #include "hopper/model/pi_step_adjuster.hpp"

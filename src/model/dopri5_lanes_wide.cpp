@@ -1,4 +1,4 @@
-#include "hopper/model/dopri5_lanes_wide.hpp"
+#include "dopri5_lanes_wide.hpp"
 
 namespace hopper {
 

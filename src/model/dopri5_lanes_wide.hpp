@@ -9,7 +9,7 @@
 #include <array>
 #include <cstddef>
 
-#include "hopper/model/dopri5_lanes.hpp"
+#include "dopri5_lanes.hpp"
 #include "hopper/model/hybrid_system.hpp"
 
 namespace hopper {

@@ -1,5 +1,5 @@
 #pragma once
-// Dormand-Prince 5(4) trial steps for L independent returns at once ("lanes"), with the
+// (A model-layer internal: src/model, not installed with the public headers.) Dormand-Prince 5(4) trial steps for L independent returns at once ("lanes"), with the
 // arithmetic of Boost.Odeint's runge_kutta_dopri5 (do_step_impl with the error estimate,
 // calc_state for the dense output) in the same order, so that each lane's numbers are the
 // bits odeint gives for that return alone. Why lanes: one return is a chain of dependent
