@@ -8,15 +8,12 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "ga_options.hpp"
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
-#include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/search_request.hpp"
-#include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
-#include "search_commands.hpp"
+#include "request_options.hpp"
 #include "stop_signals.hpp"
 
 namespace hopper::cli {
@@ -24,12 +21,7 @@ namespace {
 
 struct GaArgs {
   SystemOptions system;
-  SearchRequest request;  // what the options mean: experiments/search_request.hpp
-  std::string objectives;
-  std::vector<std::string> starts;
-  std::string out, pareto, history;
-  std::string seeds_dir;  // empty: looked up (data_dirs.hpp)
-  bool no_seeds = false;
+  RequestOptions<SearchRequest> search;  // what the options mean: experiments/search_request.hpp
   CLI::Option* objective_opt = nullptr;
   CLI::Option* objectives_opt = nullptr;
 };
@@ -44,39 +36,34 @@ void print_values(const MeasureValues& v) {
 int run_ga(GaArgs& args) {
   const SystemSpec system = args.system.resolve();
   const HopperModel model = system.model();
-  SearchRequest& req = args.request;
+  SearchRequest req = args.search.request();
   req.name = option_names;
   req.objective_named = args.objective_opt->count() > 0;
-  if (args.objectives_opt->count() > 0) req.objectives = args.objectives;
-  const SearchKind kind = req.kind(!args.pareto.empty());
+  req.objectives_named = args.objectives_opt->count() > 0;
+  const SearchKind kind = req.kind();
   const bool pareto_only = kind == SearchKind::front;
   const bool run_pareto = kind != SearchKind::ga;
-  if (pareto_only && (!args.out.empty() || !args.history.empty())) {
-    throw InputError("--out and --history need a single --objective (a front has no champion)");
-  }
   req.validate(kind);  // every input is checked before a seed file is read
 
   // Seeds: --start files, and unless --no-seeds the system's a_S and its baseline files.
-  for (const auto& f : args.starts) {
+  for (const auto& f : req.start) {
     ControllerOptions ctl;
     ctl.activation_file = f;
     const Controller c =
         with_option("--start", [&] { return resolve_controller(args.system, ctl); });
-    req.seeds.profiles.push_back(c.activation);
-    req.seeds.labels.push_back(f);
+    req.seeded.profiles.push_back(c.activation);
+    req.seeded.labels.push_back(f);
   }
-  if (!args.no_seeds)
-    req.seeds.add_known(system, args.seeds_dir,
-                        [](const std::string& t) { spdlog::info("{}", t); });
-  const std::vector<std::string>& seed_labels = req.seeds.labels;
+  req.add_known_seeds(system, [](const std::string& t) { spdlog::info("{}", t); });
+  const std::vector<std::string>& seed_labels = req.seeded.labels;
 
   GeneticSearchOptions o;
   if (!pareto_only) o = req.ga_options();
   ParetoOptions po;
   if (run_pareto) po = req.pareto_options();
-  check_output_option("--out", args.out);
-  check_output_option("--pareto", args.pareto);
-  check_output_option("--history", args.history);
+  check_output_option("--out", req.out);
+  check_output_option("--pareto", req.pareto);
+  check_output_option("--history", req.history);
 
   nlohmann::json result = {{"system", to_json(system)}, {"seeded_with", seed_labels}};
   GeneticSearchResult r;
@@ -89,28 +76,28 @@ int run_ga(GaArgs& args) {
     r = std::move(run.result);
     throw_if_interrupted(r);
     result.update(run.report);
-    if (!args.history.empty()) {
+    if (!req.history.empty()) {
       std::ostringstream h;
       CsvWriter csv(h, {"generation", "best_fitness", "mean_fitness", "evaluations", "elapsed"});
       for (const auto& g : r.history) {
         csv.integer(g.generation).number(g.best_fitness).number(g.mean_fitness);
         csv.integer(static_cast<std::int64_t>(g.evaluations)).number(g.elapsed_s).end_row();
       }
-      write_text_file(args.history, h.str());
-      result["history_file"] = args.history;
+      write_text_file(req.history, h.str());
+      result["history_file"] = req.history;
     }
-    if (r.ok() && !args.out.empty()) {
+    if (r.ok() && !req.out.empty()) {
       nlohmann::json orbit = to_json(r.analysis.measures);
       orbit.update(values_json(r.final.values));
-      save_profile(args.out, *r.champion, system,
+      save_profile(req.out, *r.champion, system,
                    {{"generator", "hopper ga"},
                     {"seed", o.seed},
                     {"budget", o.to_json()},
                     {"seeded_with", seed_labels},
                     {"result", to_json(r, false)}},
                    orbit);
-      spdlog::info("profile written to {}", args.out);
-      result["profile"] = args.out;
+      spdlog::info("profile written to {}", req.out);
+      result["profile"] = req.out;
     }
   }
   ParetoResult pr;
@@ -118,9 +105,9 @@ int run_ga(GaArgs& args) {
     Progress pline(po.algorithm + " " + model.name() + " gen", !global_flags().quiet);
     pr = run_front(req, system, {interrupt_flag(), search_progress<GaProgress>(pline)}).result;
     throw_if_interrupted(pr);
-    if (!args.pareto.empty()) {
-      write_pareto_csv(args.pareto, pr);
-      spdlog::info("Pareto front ({} profiles) written to {}", pr.front.size(), args.pareto);
+    if (!req.pareto.empty()) {
+      write_pareto_csv(req.pareto, pr);
+      spdlog::info("Pareto front ({} profiles) written to {}", pr.front.size(), req.pareto);
     }
     nlohmann::json front = nlohmann::json::array();
     for (const auto& p : pr.front) {
@@ -129,7 +116,7 @@ int run_ga(GaArgs& args) {
       row["parameters"] = p.x;
       front.push_back(row);
     }
-    result["pareto"] = {{"file", args.pareto},
+    result["pareto"] = {{"file", req.pareto},
                         {"profiles", pr.front.size()},
                         {"objectives", pr.objective_labels},
                         {"family", pr.family},
@@ -178,52 +165,15 @@ int run_ga(GaArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_ga(
-    "ga", search_command_description("ga"), [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<GaArgs>();
-      args->system.add_to(sub);
-      SearchRequest& r = args->request;
-      add_ga_budget_options(sub, r);
-      add_family_options(sub, r.family);
-      args->objective_opt =
-          sub.add_option("--objective", r.objective,
-                         "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: "
-                         "prefix to choose the sense), or weighted")
-              ->capture_default_str();
-      sub.add_option("--constraint", r.constraints,
-                     "constraint KEY>=VALUE or KEY<=VALUE, e.g. 'P_H>=1.07' (repeatable)");
-      sub.add_option("--weights", r.weights,
-                     "weighted objective: name=value,... over the measure keys");
-      sub.add_option("--smoothness", r.smoothness,
-                     "subtract this times TV_a from a single objective")
-          ->capture_default_str();
-      args->objectives_opt = sub.add_option(
-          "--objectives", args->objectives,
-          "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA");
-      sub.add_option("--pareto", args->pareto,
-                     "write the front as CSV (alone: the GA and a P_H / W_CE front)");
-      sub.add_option("--pareto-algorithm", r.pareto_algorithm, "nsga2 | moead")
-          ->capture_default_str();
-      sub.add_option("--pareto-population", r.pareto_population,
-                     "front population (nsga2: multiple of 4)")
-          ->capture_default_str()
-          ->check(integer_in(8, kGaMaxPopulation));
-      sub.add_option("--pareto-generations", r.pareto_generations, "front generations")
-          ->capture_default_str()
-          ->check(integer_in(1, kGaMaxGenerations));
-      add_screening_option(sub, r.screen_iterations);
-      sub.add_option("--nlopt-algorithm", r.nlopt_algorithm, "derivative-free NLopt algorithm")
-          ->capture_default_str();
-      sub.add_option("--start", args->starts,
-                     "seed the first population with this profile (any kind; repeatable)");
-      sub.add_option("--seeds-dir", args->seeds_dir,
-                     "also seed with a_S and the system's baseline files in this folder (" +
-                         data_lookup_help(DataKind::activations) + ")");
-      sub.add_flag("--no-seeds", args->no_seeds, "no a_S or baseline seeds");
-      sub.add_option("--history", args->history, "write the per-step history as CSV");
-      sub.add_option("--out", args->out, "save the champion profile as JSON");
-      return [args] { return run_ga(*args); };
-    });
+const CommandRegistrar register_ga(SearchRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<GaArgs>();
+  args->system.add_to(sub);
+  args->search.add_to(sub, SearchRequest::fields());
+  // Whether they were typed (a default --objective excludes no --objectives).
+  args->objective_opt = sub.get_option("--objective");
+  args->objectives_opt = sub.get_option("--objectives");
+  return [args] { return run_ga(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

@@ -27,27 +27,6 @@ void add_family_options(CLI::App& sub, FamilyRequest& f) {
       ->capture_default_str();
 }
 
-void add_ga_budget_options(CLI::App& sub, SearchRequest& r) {
-  sub.add_option("--seed", r.seed, "master seed (islands derive theirs)")
-      ->capture_default_str()
-      ->check(seed_range());
-  sub.add_option("--population", r.population, "individuals per island")
-      ->capture_default_str()
-      ->check(integer_in(4, kGaMaxPopulation));
-  sub.add_option("--generations", r.generations, "sga generations")
-      ->capture_default_str()
-      ->check(integer_in(1, kGaMaxGenerations));
-  sub.add_option("--islands", r.islands, "independent islands")
-      ->capture_default_str()
-      ->check(integer_in(1, kGaMaxIslands));
-  sub.add_option("--threads", r.threads, "worker threads of refinement and re-scoring (0: all)")
-      ->capture_default_str()
-      ->check(integer_in(0, kGaMaxThreads));
-  sub.add_option("--nlopt-evals", r.nlopt_evals, "NLopt refinement budget per island")
-      ->capture_default_str()
-      ->check(integer_in(0, kGaMaxNloptEvaluations));
-}
-
 void add_screening_option(CLI::App& sub, std::string& text) {
   const auto& n = ScreeningOptions{}.iterations;
   sub.add_option("--screen-iterations", text,

@@ -34,6 +34,8 @@ class RequestOptions {
     Request r = request_;
     for (const RangeTokens& t : ranges_)
       field_value<RangeValue>(r, *t.field) = range_option(t.tokens, t.field->cli);
+    for (const Negation& n : negations_)
+      if (n.given) field_value<bool>(r, *n.field) = false;
     return r;
   }
 
@@ -41,6 +43,10 @@ class RequestOptions {
   struct RangeTokens {
     const RequestField<Request>* field;
     std::vector<std::string> tokens;  // "lo:hi" or "lo hi"
+  };
+  struct Negation {  // a flag on by default, given as --no-x
+    const RequestField<Request>* field;
+    bool given = false;
   };
 
   void add_field(CLI::App& app, const RequestField<Request>& f) {
@@ -85,7 +91,17 @@ class RequestOptions {
         break;
       }
       case FieldType::flag:
-        app.add_flag(f.cli, field_value<bool>(request_, f), help);
+        if (!field_value<bool>(request_, f)) {
+          app.add_flag(f.cli, field_value<bool>(request_, f), help);
+          break;
+        }
+        // On by default: the option turns it off, and --write-config shows it off as false.
+        negations_.push_back({&f});
+        app.add_flag(f.cli, negations_.back().given, "turn off: " + help);
+        break;
+      case FieldType::texts:
+        app.add_option(f.cli, field_value<std::vector<std::string>>(request_, f),
+                       help + " (repeatable)");
         break;
       case FieldType::range: {
         ranges_.push_back({&f, {}});
@@ -100,6 +116,7 @@ class RequestOptions {
 
   Request request_;
   std::list<RangeTokens> ranges_;  // a list: the options hold references to the tokens
+  std::list<Negation> negations_;
 };
 
 }  // namespace hopper::cli

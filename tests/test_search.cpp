@@ -249,7 +249,7 @@ TEST(SearchCli, BadObjectivesAndConstraintsExitTwoWithOneClearLine) {
       {"ga --objectives P_H,height", "--objectives: unknown measure 'height'"},
       {"ga --objectives P_H", "at least two objectives"},
       {"ga --objectives P_H,LIM2 --objective LIM2", "exclude each other"},
-      {"ga --family spline", "--family: unknown profile family 'spline'"},
+      {"ga --family spline", "--family: 'spline' is not one of nodal, stimulation, bump"},
       {"ga --screen-iterations 10,20", "three counts"},
       {"baselines --robust --match-paper", "exclude each other"},
       {"baselines --fronts --robust", "exclude each other"},

@@ -36,15 +36,17 @@ TEST(SearchRequest, DefaultsAreTheLibrarysOptions) {
   const ParetoOptions p = r.pareto_options(), pd;
   EXPECT_EQ(p.to_json(), pd.to_json());
   EXPECT_EQ(r.kind(), SearchKind::ga);
-  EXPECT_EQ(r.kind(true), SearchKind::ga_and_front);
+  SearchRequest with_csv;
+  with_csv.pareto = "front.csv";
+  EXPECT_EQ(with_csv.kind(), SearchKind::ga_and_front);
 }
 
 TEST(SearchRequest, TheFamilyIsParsedAndChecked) {
   SearchRequest r;
-  r.family.family = "stimulation";
-  r.family.pulses = 3;
-  r.family.tau_act = 0.02;
-  r.family.tau_deact = 0.07;
+  r.family = "stimulation";
+  r.pulses = 3;
+  r.tau_act = 0.02;
+  r.tau_deact = 0.07;
   const FamilyOptions f = r.ga_options().family;
   EXPECT_EQ(f.family, FamilyKind::stimulation);
   EXPECT_EQ(f.pulses, 3);
@@ -52,12 +54,16 @@ TEST(SearchRequest, TheFamilyIsParsedAndChecked) {
   EXPECT_EQ(f.dynamics.tau_deact, 0.07);
   EXPECT_EQ(r.pareto_options().family.to_json(), f.to_json());  // the front shares it
   r.name = dashed;
-  r.family.family = "spline";
-  EXPECT_EQ(input_error([&] { r.ga_options(); }).rfind("--family: ", 0), 0u);
-  r.family.family = "nodal";
-  r.family.window = 1e9;
+  r.family = "spline";
   EXPECT_EQ(input_error([&] { r.ga_options(); }),
-            "--window: must be a finite number in [0.001, 100] s (got 1e+09)");
+            "--family: 'spline' is not one of nodal, stimulation, bump");
+  r.family = "nodal";
+  r.window = 1e9;  // the table's range, before FamilyRequest's own check
+  EXPECT_EQ(input_error([&] { r.ga_options(); }), "--window: must lie in [0.001, 100] (got 1e+09)");
+  r.window = 0.5;
+  r.seed = 4294967296;
+  EXPECT_EQ(input_error([&] { r.ga_options(); }),
+            "--seed: must lie in [0, 4294967295] (got 4294967296)");
 }
 
 TEST(SearchRequest, ObjectivesWeightsConstraintsAndSmoothness) {
@@ -94,13 +100,41 @@ TEST(SearchRequest, ObjectivesMakeAFrontAndExcludeAnObjective) {
   SearchRequest r;
   r.name = dashed;
   r.objectives = "P_H,LIM2";
-  EXPECT_EQ(r.kind(true), SearchKind::front);
+  EXPECT_EQ(r.kind(), SearchKind::ga);  // as the field's default: not named
+  r.objectives_named = true;
+  EXPECT_EQ(r.kind(), SearchKind::front);
   EXPECT_EQ(r.pareto_options().search.objectives.size(), 2u);
   r.objective_named = true;
   EXPECT_EQ(input_error([&] { r.kind(); }), "--objective and --objectives exclude each other");
   r.objectives = " ,";
   EXPECT_EQ(input_error([&] { r.pareto_options(); }),
             "--objectives: name two or more objectives, e.g. P_H,LIM2");
+  r.objective_named = false;
+  r.objectives = "P_H,LIM2";
+  r.out = "a.json";
+  EXPECT_EQ(input_error([&] { r.validate(r.kind()); }),
+            "--out and --history need a single --objective (a front has no champion)");
+}
+
+TEST(SearchRequest, PythonsTablesAreTheTablesFields) {
+  // hopper.ga: all but the front's fields and the CLI's files; hopper.pareto: the front's
+  // and the shared ones, pareto_* without the prefix. Each field once, its member the table's.
+  auto names = [](const FieldTable<SearchRequest>& t) {
+    std::string all;
+    for (const auto& f : t) all += std::string(" ") + f.name;
+    return all + " ";
+  };
+  const std::string ga = names(SearchRequest::ga_fields());
+  const std::string front = names(SearchRequest::pareto_fields());
+  for (const char* n : {" objectives ", " pareto ", " history ", " out ", " pareto_population "})
+    EXPECT_EQ(ga.find(n), std::string::npos) << n;
+  for (const char* n : {" population ", " generations ", " algorithm ", " objectives ", " seed "})
+    EXPECT_NE(front.find(n), std::string::npos) << n;
+  for (const char* n : {" islands ", " objective ", " nlopt_evals ", " out "})
+    EXPECT_EQ(front.find(n), std::string::npos) << n;
+  const std::size_t all = SearchRequest::fields().size();
+  EXPECT_EQ(SearchRequest::ga_fields().size(), all - 4 - 3);      // the front's, the files
+  EXPECT_EQ(SearchRequest::pareto_fields().size(), all - 6 - 3);  // the GA's, the files
 }
 
 TEST(SearchRequest, TheFrontsAlgorithmAndPopulationNameTheirInputs) {

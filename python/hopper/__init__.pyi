@@ -375,49 +375,58 @@ def figures(profiles: Any = ..., system: Any = ..., *, out_dir: Any = ..., activ
     A missing baseline gives a UserWarning (the CLI's warning) and that controller is left out.
     """
 
-def ga(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Any = ..., progress: Any = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
-    """Genetic search for an activation profile (pagmo2 sga on independent islands, then NLopt
-    refinement and a full re-analysis of the champion), as `hopper ga --json`: the keywords are
-    the CLI's options in snake_case with its defaults and meaning (docs/ga.md); an input the CLI
-    refuses (exit status 2) raises hopper.InputError (a ValueError) before any work.
+def ga(system: Any, *, progress: Any = ..., seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ...) -> Dict[str, Any]:
+    """Genetic search for an activation profile of a family (pagmo2 sga on independent islands,
+    then NLopt refinement and a full re-analysis of the champion) for one objective under
+    constraints (docs/ga.md). The first population holds the --start profiles and, unless
+    turned off, a_S and the system's baseline files. On the CLI, --objectives (or --pareto)
+    searches a Pareto front instead (or as well): hopper.pareto in Python.
     
-    Parameters (keywords)
-      seed        : master seed in [0, 4294967295] (islands derive theirs)
-      population  : individuals per island (even, >= 4); generations; islands
-      threads     : workers of the refinement and re-scoring (0: one per core)
-      family      : "nodal" (a(t) through nodes), "stimulation" (u(t) through the activation
-                    dynamics) or "bump"
-      nodes       : nodes of a(t) (nodal) or of u(t) (stimulation without pulses)
-      window      : activation window T_w [s]
-      interpolation : "pchip" | "pchip-matlab" | "linear"; extension : "hold" | "periodic"
-      pulses      : stimulation: k on/off pulses instead of nodal u(t) (0: nodal)
-      tau_act, tau_deact : stimulation: activation / deactivation time constants [s]
-      objective   : a measure key ("P_H", "P_W", "W_CE", "LIM2", "TV_a", ...; "min:" / "max:"
-                    choose the sense) or "weighted"
-      weights     : objective "weighted": a dict {"P_H": 1, "W_CE": -0.0005} or the CLI's
-                    "P_H=1,W_CE=-0.0005" (weights per unit of each measure)
-      constraint  : "KEY>=VALUE" / "KEY<=VALUE" (e.g. "P_H>=1.07", in the key's unit), or a list
-      smoothness  : subtract this times TV_a [1] from the objective
-      screen_iterations : LIM trajectories inside the search for LIM1, LIM2, LIM3: "A,B,C" or
-                    three integers (None: 100, 150, 150); reported profiles get the Table 3 LIM
-      nlopt_algorithm : derivative-free NLopt LN_* algorithm; nlopt_evals : its budget per island
-                    (0 disables)
-      start       : seeds of the first population: a Profile or a profile file (any kind, run on
-                    `system` as the CLI's --start; labelled in "seeded_with"), node values
-                    (parameters of the family), or a list of them
-      seeds, seeds_dir : as the CLI (unless --no-seeds), also seed with the system's a_S and its
-                    baseline files in seeds_dir ("" looks them up as the CLI does: $HOPPER_DATA,
-                    ./results, the installed share, the source tree)
-      progress    : None or a callable receiving {done, total, stage, elapsed, eta}
-                    (docs/python.md, "Progress") with generation, generations, best_fitness,
-                    evaluations, elapsed_s [s], evaluations_per_s, eta_s [s] after every step,
-                    from a worker thread with the GIL held
+    As `hopper ga --json`: the same options, defaults and numbers.
     
-    Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness,
-    counts, times [s], system, options, seeded_with), "profile": the champion hopper.Profile and
-    "history": NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s [s].
-    RuntimeError when the champion has no asymptotically stable orbit. The GIL is released;
-    Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.
+    Parameters
+      system   : hopper.System
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress") with generation, generations, best_fitness,
+                 evaluations, elapsed_s [s], evaluations_per_s, eta_s [s] after every step,
+                 from a worker thread with the GIL held
+      seed : master seed (islands derive theirs), in [0, 4294967295]
+      population : individuals per island, in [4, 100000]
+      generations : sga generations, in [1, 1000000]
+      islands : independent islands, in [1, 256]
+      threads : worker threads of refinement and re-scoring (0: all), in [0, 1024]
+      family : profile family (nodal: a(t) through nodes; stimulation: u(t) through the
+               dynamics): one of nodal, stimulation, bump
+      nodes : nodes of a(t) (nodal) or of u(t) (stimulation), in [2, 1000]
+      window : activation window T_w [s], in [0.001, 100]
+      interpolation : pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear
+      extension : outside the window: hold | periodic
+      pulses : stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)
+      tau_act : stimulation: activation time constant [s]
+      tau_deact : stimulation: deactivation time constant [s]
+      objective : objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: prefix
+                  to choose the sense), or weighted
+      weights : weighted objective: name=value,... over the measure keys (per unit of each
+                measure)
+      constraint : constraint KEY>=VALUE or KEY<=VALUE in the key's unit, e.g. 'P_H>=1.07'; a
+                   str or a list of them
+      smoothness : subtract this times TV_a from a single objective
+      screen_iterations : LIM trajectories inside the search for LIM1,LIM2,LIM3, as A,B,C
+                          (default 100,150,150; reported profiles always get the Table 3 LIM)
+      nlopt_algorithm : derivative-free NLopt LN_* algorithm
+      nlopt_evals : NLopt refinement budget per island (0 disables), in [0, 10000000]
+      start : seed the first population with this profile (any kind, run on the system; Python
+              also takes Profiles and node values); a str or a list of them
+      seeds : seed the first population with a_S and the system's baseline files
+      seeds_dir : where a_S's and the system's baseline files are read as seeds (default: the
+                  first existing of $HOPPER_DATA/activations, ./results/activations,
+                  <prefix>/share/hopper/activations, the source tree's results/activations)
+    
+    Returns a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness, counts,
+    times [s], system, options, seeded_with), "profile": the champion hopper.Profile and
+    "history": NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s
+    [s]. RuntimeError when the champion has no asymptotically stable orbit. The GIL is
+    released; Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.
     """
 
 def lim(system: Any, profile: Any = ..., dim: int = ..., seed: int = ..., iterations: Optional[int] = ..., cells: int = ..., scheme: str = ..., y0: Optional[float] = ..., progress: Any = ...) -> Dict[str, Any]:
@@ -470,30 +479,58 @@ def nodal(nodes: Any, window: float = ..., interpolation: str = ..., extension: 
     MATLAB/SciPy end slopes) or "linear", held outside the window.
     """
 
-def pareto(system: Any, *, seed: int = ..., population: int = ..., generations: int = ..., algorithm: str = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objectives: Optional[str] = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., start: Any = ..., progress: Any = ..., seeds: bool = ..., seeds_dir: str = ...) -> Dict[str, Any]:
-    """A Pareto front of several objectives (pagmo2 nsga2 or moead over the parameters of a profile
-    family, on each profile's asymptotically stable orbit; by default max P_H (eq. 21) and min
-    W_CE [J] (eq. 22)), as `hopper ga --objectives ... --json` (its "pareto" object), or the front
-    of `hopper ga --pareto front.csv` when objectives is None.
+def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ..., objectives: Optional[str] = ..., population: int = ..., generations: int = ..., algorithm: str = ...) -> Dict[str, Any]:
+    """A Pareto front of several objectives (pagmo2 nsga2 or moead over the parameters of a
+    profile family, on each profile's asymptotically stable orbit; by default max P_H (eq. 21)
+    and min W_CE [J] (eq. 22)): the front of `hopper ga --objectives ...` (its "pareto"
+    object), or of `hopper ga --pareto front.csv` when objectives is None. A front has no
+    single objective: smoothness must be 0.
     
-    Parameters (keywords): as ga() (family, nodes, window [s], interpolation, extension, pulses,
-    tau_act [s], tau_deact [s], weights, constraint, smoothness, screen_iterations, start, seeds,
-    seeds_dir, progress, seed, threads), and
-      population  : the front's population (the CLI's --pareto-population; nsga2: a multiple of 4
-                    in [8, 100000])
-      generations : the front's generations (--pareto-generations)
-      algorithm   : "nsga2" | "moead" (--pareto-algorithm)
-      objectives  : two or more objectives, the CLI's --objectives (e.g. "P_H,LIM2,min:W_CE");
-                    None: max P_H, min W_CE
-      smoothness  : must be 0 (a front has no single objective), as for the CLI
+    As `hopper ga --objectives --json`: the same options, defaults and numbers.
     
-    Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first
-    objective best first), one per column of the `hopper ga --pareto` CSV and in its order: every
+    Parameters
+      system   : hopper.System
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress") with generation, generations, best_fitness,
+                 evaluations, elapsed_s [s], evaluations_per_s, eta_s [s] after every step,
+                 from a worker thread with the GIL held
+      seed : master seed (islands derive theirs), in [0, 4294967295]
+      threads : worker threads of refinement and re-scoring (0: all), in [0, 1024]
+      family : profile family (nodal: a(t) through nodes; stimulation: u(t) through the
+               dynamics): one of nodal, stimulation, bump
+      nodes : nodes of a(t) (nodal) or of u(t) (stimulation), in [2, 1000]
+      window : activation window T_w [s], in [0.001, 100]
+      interpolation : pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear
+      extension : outside the window: hold | periodic
+      pulses : stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)
+      tau_act : stimulation: activation time constant [s]
+      tau_deact : stimulation: deactivation time constant [s]
+      weights : weighted objective: name=value,... over the measure keys (per unit of each
+                measure)
+      constraint : constraint KEY>=VALUE or KEY<=VALUE in the key's unit, e.g. 'P_H>=1.07'; a
+                   str or a list of them
+      smoothness : subtract this times TV_a from a single objective
+      screen_iterations : LIM trajectories inside the search for LIM1,LIM2,LIM3, as A,B,C
+                          (default 100,150,150; reported profiles always get the Table 3 LIM)
+      start : seed the first population with this profile (any kind, run on the system; Python
+              also takes Profiles and node values); a str or a list of them
+      seeds : seed the first population with a_S and the system's baseline files
+      seeds_dir : where a_S's and the system's baseline files are read as seeds (default: the
+                  first existing of $HOPPER_DATA/activations, ./results/activations,
+                  <prefix>/share/hopper/activations, the source tree's results/activations)
+      objectives : several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA
+                   (default P_H,min:W_CE)
+      population : front population (nsga2: multiple of 4), in [8, 100000]
+      generations : front generations, in [1, 1000000]
+      algorithm : nsga2 | moead
+    
+    Returns a dict: "front": NumPy arrays over the non-dominated feasible profiles (first objective
+    best first), one per column of the `hopper ga --pareto` CSV and in its order: every
     measure key (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
-    abs_floquet, TV_a, a_max, LIM1-3; NaN where not computed), stable, feasible, seeded (bool),
-    the family's parameters by name (node_0, ...), and nodes (those parameters as one k x n
-    array); "profiles": a hopper.Profile per front point; evaluations, wall_time_s [s], system,
-    options, seeded_with.
+    abs_floquet, TV_a, a_max, LIM1-3; NaN where not computed), stable, feasible, seeded
+    (bool), the family's parameters by name (node_0, ...), and nodes (those parameters as one
+    k x n array); "profiles": a hopper.Profile per front point; evaluations, wall_time_s
+    [s], system, options, seeded_with.
     """
 
 def return_map(system: Any, profile: Any = ..., lo: Optional[float] = ..., hi: Optional[float] = ..., n: int = ..., y0: Optional[float] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:

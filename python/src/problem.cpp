@@ -30,11 +30,12 @@ class PyProblem {
       throw InputError("threads " + why);
     system_ = system.cast<const PySystem&>().spec;
     SearchRequest r;
-    r.family =
+    static_cast<FamilyRequest&>(r) =
         FamilyRequest{family, interpolation, extension, nodes, pulses, window, tau_act, tau_deact};
     r.objective = objective;
     r.objective_named = objective != SearchRequest{}.objective;
-    r.objectives = objectives;
+    r.objectives = objectives.value_or("");
+    r.objectives_named = objectives.has_value();
     r.weights = weights_text(weights);
     r.constraints = strings_of(constraint, "constraint");
     r.smoothness = smoothness;
@@ -170,11 +171,10 @@ Parameters (keywords, as hopper.ga / hopper.pareto)
                     double, double, int>(),
            "system"_a, py::kw_only(), "objective"_a = d.objective, "objectives"_a = py::none(),
            "weights"_a = py::none(), "constraint"_a = py::none(), "smoothness"_a = d.smoothness,
-           "screen_iterations"_a = py::none(), "family"_a = d.family.family,
-           "nodes"_a = d.family.nodes, "window"_a = d.family.window,
-           "interpolation"_a = d.family.interpolation, "extension"_a = d.family.extension,
-           "pulses"_a = d.family.pulses, "tau_act"_a = d.family.tau_act,
-           "tau_deact"_a = d.family.tau_deact, "threads"_a = d.threads)
+           "screen_iterations"_a = py::none(), "family"_a = d.family, "nodes"_a = d.nodes,
+           "window"_a = d.window, "interpolation"_a = d.interpolation, "extension"_a = d.extension,
+           "pulses"_a = d.pulses, "tau_act"_a = d.tau_act, "tau_deact"_a = d.tau_deact,
+           "threads"_a = d.threads)
       .def("fitness", &PyProblem::fitness, "x"_a,
            "fitness(x): the minimised objective vector of parameters x (an array of get_nobj() "
            "values; >= 1e6 for an infeasible x).")

@@ -38,6 +38,8 @@ inline const char* python_type(FieldType type, bool empty_default) {
       return "Union[str, int, Tuple[int, int]]";
     case FieldType::numbers:
       return "Optional[Sequence[float]]";
+    case FieldType::texts:
+      return "Union[str, Sequence[str], None]";
   }
   return "Any";
 }
@@ -124,6 +126,22 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
       }
       field_value<std::vector<double>>(r, f) = to_vector(v, f.name);
       return;
+    case FieldType::texts: {
+      // One str is the CLI's single option, a list its repetitions.
+      std::vector<std::string>& texts = field_value<std::vector<std::string>>(r, f);
+      texts.clear();
+      if (v.is_none()) return;
+      if (py::isinstance<py::str>(v)) {
+        texts.push_back(v.cast<std::string>());
+        return;
+      }
+      if (!py::isinstance<py::sequence>(v)) throw wrong("a str or a list of str");
+      for (const auto& item : v.cast<py::sequence>()) {
+        if (!py::isinstance<py::str>(item)) throw wrong("a str or a list of str");
+        texts.push_back(item.cast<std::string>());
+      }
+      return;
+    }
   }
 }
 
@@ -168,6 +186,7 @@ std::string keyword_parameters(const FieldTable<Request>& table) {
         break;
       case FieldType::range:
       case FieldType::numbers:
+      case FieldType::texts:
         shown = "None";
         break;
       case FieldType::text:
@@ -214,6 +233,7 @@ std::string keyword_docs(const FieldTable<Request>& table) {
     if (*f.choices) line += ": one of " + choices_text(f);
     if (f.type == FieldType::range) line += ", as (lo, hi)";
     if (f.type == FieldType::numbers) line += ", " + std::to_string(f.count) + " numbers";
+    if (f.type == FieldType::texts) line += "; a str or a list of them";
     if (f.bounded())
       line +=
           (f.type == FieldType::range || f.type == FieldType::numbers ? ", each in " : ", in ") +
@@ -229,7 +249,7 @@ template <class Request>
 py::list fields_list(const FieldTable<Request>& table) {
   const Request defaults;
   static const char* const type_names[] = {
-      "integer", "optional_integer", "real", "text", "flag", "range", "grid", "numbers"};
+      "integer", "optional_integer", "real", "text", "flag", "range", "grid", "numbers", "texts"};
   py::list out;
   for (const auto& f : table) {
     py::dict d;
@@ -276,7 +296,8 @@ void def_command(py::module_& m, const CommandDoc& doc, const FieldTable<Request
   // pybind11 keeps the pointer: the text lives as long as the process.
   const std::string* text = new std::string(
       std::string(doc.name) + "(" + head + (head.find('*') == std::string::npos ? ", *, " : ", ") +
-      keyword_parameters(table) + ") -> dict\n\n" + doc.summary + "\nAs `hopper " + doc.name +
+      keyword_parameters(table) + ") -> dict\n\n" + doc.summary + "\nAs `hopper " +
+      (*doc.cli ? doc.cli : doc.name) +
       " --json`: the same options, defaults and numbers.\n\nParameters\n" + own +
       keyword_docs(table) + "\nReturns " + doc.returns);
   py::options manual_signature;

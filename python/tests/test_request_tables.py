@@ -15,6 +15,15 @@ import hopper
 from conftest import CLI, SOURCE_DIR, cli_help
 
 TABLES = hopper._core._REQUEST_TABLES
+# A Python function whose options are those of a CLI command of another name.
+CLI_COMMAND = {"pareto": "ga"}
+# The CLI's options no Python keyword takes: the files `hopper ga` writes, which Python
+# returns as objects (the champion Profile, the history and the front as arrays).
+CLI_ONLY = {"ga": {"pareto", "history", "out"}}
+
+
+def cli_command(command):
+    return CLI_COMMAND.get(command, command)
 
 
 def write_config(command):
@@ -63,13 +72,17 @@ def test_every_table_has_fields():
 
 @pytest.mark.parametrize("command", TABLES)
 def test_the_cli_options_are_the_table(command):
-    config = write_config(command)
-    helptext = cli_help(command)
+    config = write_config(cli_command(command))
+    helptext = cli_help(cli_command(command))
     for f in hopper._core._request_fields(command):
         key = f["cli"][2:]
         assert key in config, (command, f["cli"])
-        if f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
+        if f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer",
+                                                 "texts"):
             assert config[key] is None, (command, key)
+        elif f["type"] == "flag" and f["default"] == "true":
+            # On by default: the CLI's option is its negation (--no-seeds), not given.
+            assert key.startswith("no-") and config[key] == "false", (command, key)
         else:
             assert config[key] == f["default"], (command, key, config[key], f["default"])
         line = next(l for l in helptext.splitlines() if l.strip().startswith(f["cli"] + " "))
@@ -78,8 +91,12 @@ def test_the_cli_options_are_the_table(command):
             assert "[%d, %d]" % (lo, hi) in line, line
     # ... and no option of the command's own is missing from the table: the others are the
     # controller's (system, profile, y0), shared by every command.
+    # Python functions that share a CLI command together take all of its options.
     shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
-    assert set(config) - shared == {f["cli"][2:] for f in hopper._core._request_fields(command)}
+    keywords = {f["cli"][2:] for c in TABLES if cli_command(c) == cli_command(command)
+                for f in hopper._core._request_fields(c)}
+    assert keywords.isdisjoint(CLI_ONLY.get(cli_command(command), set()))
+    assert set(config) - shared == keywords | CLI_ONLY.get(cli_command(command), set())
 
 
 @pytest.mark.parametrize("command", TABLES)

@@ -1,5 +1,6 @@
 #include "hopper/experiments/search_request.hpp"
 
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -28,8 +29,8 @@ auto naming(const InputNamer& name, const char* key, F&& f) -> decltype(f()) {
 }
 
 /// A list of objectives must name some (the CLI's `--objectives ""` or `--objectives ,`).
-void check_listed(const std::optional<std::string>& objectives, const InputNamer& name) {
-  if (objectives && objectives->find_first_not_of(" ,") == std::string::npos)
+void check_listed(const std::string& objectives, const InputNamer& name) {
+  if (objectives.find_first_not_of(" ,") == std::string::npos)
     throw InputError(name("objectives") + ": name two or more objectives, e.g. P_H,LIM2");
 }
 
@@ -52,6 +53,155 @@ FamilyOptions FamilyRequest::options(const InputNamer& name) const {
   f.dynamics.tau_deact = tau_deact;
   f.validate();
   return f;
+}
+
+const FieldTable<SearchRequest>& SearchRequest::fields() {
+  using R = SearchRequest;
+  using T = FieldType;
+  const ScreeningOptions screening;
+  static const std::string screen_help =
+      "LIM trajectories inside the search for LIM1,LIM2,LIM3, as A,B,C (default " +
+      std::to_string(screening.iterations[0]) + "," + std::to_string(screening.iterations[1]) +
+      "," + std::to_string(screening.iterations[2]) +
+      "; reported profiles always get the Table 3 LIM)";
+  static const std::string seeds_help =
+      "where a_S's and the system's baseline files are read as seeds (" +
+      data_lookup_help(DataKind::activations) + ")";
+  static const FieldTable<R> table = {
+      {"seed", "--seed", T::integer, &R::seed, "master seed (islands derive theirs)", "", 0,
+       4294967295.0},
+      {"population", "--population", T::integer, &R::population, "individuals per island", "", 4,
+       kGaMaxPopulation},
+      {"generations", "--generations", T::integer, &R::generations, "sga generations", "", 1,
+       kGaMaxGenerations},
+      {"islands", "--islands", T::integer, &R::islands, "independent islands", "", 1,
+       kGaMaxIslands},
+      {"threads", "--threads", T::integer, &R::threads,
+       "worker threads of refinement and re-scoring (0: all)", "", 0, kGaMaxThreads},
+      {"family", "--family", T::text, &R::family,
+       "profile family (nodal: a(t) through nodes; stimulation: u(t) through the dynamics)", "",
+       NAN, NAN, false, 0, "nodal|stimulation|bump"},
+      {"nodes", "--nodes", T::integer, &R::nodes, "nodes of a(t) (nodal) or of u(t) (stimulation)",
+       "", 2, static_cast<double>(kMaxNodes)},
+      {"window", "--window", T::real, &R::window, "activation window T_w", "s", kMinWindow,
+       kMaxWindow},
+      {"interpolation", "--interpolation", T::text, &R::interpolation,
+       "pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear"},
+      {"extension", "--extension", T::text, &R::extension, "outside the window: hold | periodic"},
+      {"pulses", "--pulses", T::integer, &R::pulses,
+       "stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)"},
+      {"tau_act", "--tau-act", T::real, &R::tau_act, "stimulation: activation time constant", "s"},
+      {"tau_deact", "--tau-deact", T::real, &R::tau_deact,
+       "stimulation: deactivation time constant", "s"},
+      {"objective", "--objective", T::text, &R::objective,
+       "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: prefix to choose "
+       "the sense), or weighted"},
+      {"weights", "--weights", T::text, &R::weights,
+       "weighted objective: name=value,... over the measure keys (per unit of each measure)"},
+      {"constraint", "--constraint", T::texts, &R::constraints,
+       "constraint KEY>=VALUE or KEY<=VALUE in the key's unit, e.g. 'P_H>=1.07'"},
+      {"smoothness", "--smoothness", T::real, &R::smoothness,
+       "subtract this times TV_a from a single objective"},
+      {"screen_iterations", "--screen-iterations", T::text, &R::screen_iterations,
+       screen_help.c_str()},
+      {"nlopt_algorithm", "--nlopt-algorithm", T::text, &R::nlopt_algorithm,
+       "derivative-free NLopt LN_* algorithm"},
+      {"nlopt_evals", "--nlopt-evals", T::integer, &R::nlopt_evals,
+       "NLopt refinement budget per island (0 disables)", "", 0, kGaMaxNloptEvaluations},
+      {"start", "--start", T::texts, &R::start,
+       "seed the first population with this profile (any kind, run on the system; Python also "
+       "takes Profiles and node values)"},
+      {"seeds", "--no-seeds", T::flag, &R::seeds,
+       "seed the first population with a_S and the system's baseline files"},
+      {"seeds_dir", "--seeds-dir", T::text, &R::seeds_dir, seeds_help.c_str()},
+      {"objectives", "--objectives", T::text, &R::objectives,
+       "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA (default "
+       "P_H,min:W_CE)"},
+      {"pareto_population", "--pareto-population", T::integer, &R::pareto_population,
+       "front population (nsga2: multiple of 4)", "", 8, kGaMaxPopulation},
+      {"pareto_generations", "--pareto-generations", T::integer, &R::pareto_generations,
+       "front generations", "", 1, kGaMaxGenerations},
+      {"pareto_algorithm", "--pareto-algorithm", T::text, &R::pareto_algorithm, "nsga2 | moead"},
+      {"pareto", "--pareto", T::text, &R::pareto,
+       "write the front as CSV (alone: the GA and a P_H / W_CE front)"},
+      {"history", "--history", T::text, &R::history, "write the per-step history as CSV"},
+      {"out", "--out", T::text, &R::out, "save the champion profile as JSON"},
+  };
+  return table;
+}
+
+namespace {
+
+/// Which search reads a field beyond those both share: the GA its budget and objective, the
+/// front its objectives and pareto_* budget; the files only the CLI writes (Python returns the
+/// champion, the history and the front as objects).
+enum class Reader { both, ga, front, cli };
+Reader reader(const std::string& n) {
+  if (n == "pareto" || n == "history" || n == "out") return Reader::cli;
+  if (n == "objectives" || n.rfind("pareto_", 0) == 0) return Reader::front;
+  if (n == "population" || n == "generations" || n == "islands" || n == "objective" ||
+      n.rfind("nlopt_", 0) == 0)
+    return Reader::ga;
+  return Reader::both;
+}
+
+/// The fields of the table `search` reads, in its order, pareto_* named without the prefix.
+FieldTable<SearchRequest> fields_read_by(Reader search) {
+  FieldTable<SearchRequest> out;
+  for (RequestField<SearchRequest> f : SearchRequest::fields()) {
+    const Reader r = reader(f.name);
+    if (r != Reader::both && r != search) continue;
+    if (std::strncmp(f.name, "pareto_", 7) == 0) f.name += 7;
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace
+
+const FieldTable<SearchRequest>& SearchRequest::ga_fields() {
+  static const FieldTable<SearchRequest> table = fields_read_by(Reader::ga);
+  return table;
+}
+
+const FieldTable<SearchRequest>& SearchRequest::pareto_fields() {
+  static const FieldTable<SearchRequest> table = fields_read_by(Reader::front);
+  return table;
+}
+
+const CommandDoc& SearchRequest::doc() {
+  static const CommandDoc d{
+      "ga", "search an activation profile with the genetic algorithm, or a Pareto front",
+      "Genetic search for an activation profile of a family (pagmo2 sga on independent islands,\n"
+      "then NLopt refinement and a full re-analysis of the champion) for one objective under\n"
+      "constraints (docs/ga.md). The first population holds the --start profiles and, unless\n"
+      "turned off, a_S and the system's baseline files. On the CLI, --objectives (or --pareto)\n"
+      "searches a Pareto front instead (or as well): hopper.pareto in Python.\n",
+      "a dict with the CLI's keys (measures of the champion's orbit, nodes, fitness, counts,\n"
+      "times [s], system, options, seeded_with), \"profile\": the champion hopper.Profile and\n"
+      "\"history\": NumPy arrays generation, best_fitness, mean_fitness, evaluations, elapsed_s\n"
+      "[s]. RuntimeError when the champion has no asymptotically stable orbit. The GIL is\n"
+      "released; Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.\n"};
+  return d;
+}
+
+const CommandDoc& SearchRequest::pareto_doc() {
+  static const CommandDoc d{
+      "pareto", "a Pareto front of several objectives",
+      "A Pareto front of several objectives (pagmo2 nsga2 or moead over the parameters of a\n"
+      "profile family, on each profile's asymptotically stable orbit; by default max P_H (eq. 21)\n"
+      "and min W_CE [J] (eq. 22)): the front of `hopper ga --objectives ...` (its \"pareto\"\n"
+      "object), or of `hopper ga --pareto front.csv` when objectives is None. A front has no\n"
+      "single objective: smoothness must be 0.\n",
+      "a dict: \"front\": NumPy arrays over the non-dominated feasible profiles (first objective\n"
+      "best first), one per column of the `hopper ga --pareto` CSV and in its order: every\n"
+      "measure key (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,\n"
+      "abs_floquet, TV_a, a_max, LIM1-3; NaN where not computed), stable, feasible, seeded\n"
+      "(bool), the family's parameters by name (node_0, ...), and nodes (those parameters as one\n"
+      "k x n array); \"profiles\": a hopper.Profile per front point; evaluations, wall_time_s\n"
+      "[s], system, options, seeded_with.\n",
+      "ga --objectives"};
+  return d;
 }
 
 ScreeningOptions parse_screening(const std::string& text, ScreeningOptions s) {
@@ -86,26 +236,34 @@ void SearchSeeds::add_known(const SystemSpec& system, const std::string& dir,
   }
 }
 
-SearchKind SearchRequest::kind(bool front_requested) const {
-  check_listed(objectives, name);
-  if (!objectives) return front_requested ? SearchKind::ga_and_front : SearchKind::ga;
+SearchKind SearchRequest::kind() const {
+  if (objectives_named) check_listed(objectives, name);
+  if (!objectives_named) return pareto.empty() ? SearchKind::ga : SearchKind::ga_and_front;
   if (objective_named)
     throw InputError(name("objective") + " and " + name("objectives") + " exclude each other");
   return SearchKind::front;
 }
 
 void SearchRequest::validate(SearchKind k) const {
+  if (k == SearchKind::front && (!out.empty() || !history.empty()))
+    throw InputError(name("out") + " and " + name("history") + " need a single " +
+                     name("objective") + " (a front has no champion)");
   if (k != SearchKind::front) ga_options();
   if (k != SearchKind::ga) pareto_options();
+}
+
+void SearchRequest::add_known_seeds(const SystemSpec& system,
+                                    const std::function<void(const std::string&)>& note) {
+  if (seeds) seeded.add_known(system, seeds_dir, note);
 }
 
 SearchSpec SearchRequest::search(bool front) const {
   SearchSpec s;
   const char* objective_key = front ? "objectives" : "objective";
   if (front) {
-    check_listed(objectives, name);
-    s.objectives = objectives
-                       ? naming(name, "objectives", [&] { return parse_objectives(*objectives); })
+    if (objectives_named) check_listed(objectives, name);
+    s.objectives = objectives_named
+                       ? naming(name, "objectives", [&] { return parse_objectives(objectives); })
                        : ParetoOptions::default_search().objectives;
   } else {
     s.objectives = {naming(name, "objective", [&] { return ObjectiveSpec::parse(objective); })};
@@ -136,14 +294,21 @@ namespace {
 /// objectives and seeds.
 template <class Options>
 void fill_shared(const SearchRequest& r, bool front, Options& o) {
-  o.seed = r.seed;
+  // The table's ranges and choices first, named as the front end spells them.
+  try {
+    check_fields(r, SearchRequest::fields());
+  } catch (const InputError& e) {
+    if (e.field().empty()) throw;
+    throw InputError(r.name(e.field()) + ": " + e.what());
+  }
+  o.seed = static_cast<unsigned>(r.seed);  // in [0, 2^32 - 1]: checked above
   o.threads = r.threads;
-  o.family = r.family.options(r.name);
+  o.family = r.options(r.name);
   o.screening =
       naming(r.name, "screen_iterations", [&] { return parse_screening(r.screen_iterations); });
   o.search = r.search(front);
-  o.initial_guesses = r.seeds.parameters;
-  o.seed_profiles = r.seeds.profiles;
+  o.initial_guesses = r.seeded.parameters;
+  o.seed_profiles = r.seeded.profiles;
 }
 
 }  // namespace
@@ -197,7 +362,7 @@ GaRun run_ga(const SearchRequest& request, const SystemSpec& system, const Searc
   run.options.progress = hooks.progress;
   run.result = genetic_search(system.model(), run.options);
   run.options.progress = nullptr;  // the caller's hook, not part of what ran
-  run.report = {{"system", to_json(system)}, {"seeded_with", request.seeds.labels}};
+  run.report = {{"system", to_json(system)}, {"seeded_with", request.seeded.labels}};
   run.report.update(to_json(run.result, false));
   run.report["options"] = run.options.to_json();
   const auto& h = run.result.history;
@@ -256,6 +421,16 @@ FrontRun run_front(const SearchRequest& request, const SystemSpec& system,
     table.columns.push_back({names[j], "", std::move(v)});
   }
   run.tables.push_back({"front", std::move(table)});
+  std::vector<double> x(n * names.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < names.size() && j < front[i].x.size(); ++j)
+      x[i * names.size() + j] = front[i].x[j];
+  run.tables.push_back({"nodes", {{n, names.size()}, {{"nodes", "", std::move(x)}}}});
+  run.report = {{"system", to_json(system)},
+                {"options", run.options.to_json()},
+                {"evaluations", run.result.evaluations},
+                {"wall_time_s", run.result.wall_time_s},
+                {"seeded_with", request.seeded.labels}};
   return run;
 }
 

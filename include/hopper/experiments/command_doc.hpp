@@ -10,6 +10,8 @@ struct CommandDoc {
   const char* brief;    ///< one line, lower case, no full stop
   const char* summary;  ///< what it computes and from what, in a few sentences
   const char* returns;  ///< what a result holds: its report's keys and its tables (units)
+  /// The CLI command a Python function of another name runs as ("ga --objectives"); "": name.
+  const char* cli = "";
 };
 
 }  // namespace hopper

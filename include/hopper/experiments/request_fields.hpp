@@ -26,11 +26,12 @@ enum class FieldType {
   integer,           ///< int, long or std::uint64_t member (a seed); range [lo, hi]
   optional_integer,  ///< std::optional<int> member: unset means the library's default
   real,              ///< double member; range [lo, hi], finite
-  text,    ///< std::string member (a name, a path: empty means not given); `choices` if a choice
-  flag,    ///< bool member, off by default
-  range,   ///< optional (lo, hi) member: lo < hi, both in [lo, hi] of the field
-  grid,    ///< std::string "NxM" (Python also takes (nx, ny) or an integer)
-  numbers  ///< std::vector<double> member: empty (not given) or `count` numbers in [lo, hi]
+  text,     ///< std::string member (a name, a path: empty means not given); `choices` if a choice
+  flag,     ///< bool member; one on by default is spelt on the CLI as its negation (--no-x)
+  range,    ///< optional (lo, hi) member: lo < hi, both in [lo, hi] of the field
+  grid,     ///< std::string "NxM" (Python also takes (nx, ny) or an integer)
+  numbers,  ///< std::vector<double> member: empty (not given) or `count` numbers in [lo, hi]
+  texts     ///< std::vector<std::string> member: a repeatable option (Python: a str or a list)
 };
 
 using RangeValue = std::optional<std::pair<double, double>>;
@@ -40,7 +41,8 @@ struct RequestField {
   using Member =
       std::variant<int Request::*, double Request::*, std::string Request::*, bool Request::*,
                    RangeValue Request::*, std::vector<double> Request::*, long Request::*,
-                   std::uint64_t Request::*, std::optional<int> Request::*>;
+                   std::uint64_t Request::*, std::optional<int> Request::*,
+                   std::vector<std::string> Request::*>;
   const char* name;  ///< snake_case: the request field and the Python keyword
   const char* cli;   ///< the CLI option, "--y-range"
   FieldType type;
@@ -159,6 +161,12 @@ std::string field_text(const Request& r, const RequestField<Request>& f) {
       std::string text;
       for (double v : field_value<std::vector<double>>(r, f))
         text += (text.empty() ? "" : " ") + short_number(v);
+      return text;
+    }
+    case FieldType::texts: {
+      std::string text;
+      for (const std::string& v : field_value<std::vector<std::string>>(r, f))
+        text += (text.empty() ? "" : " ") + v;
       return text;
     }
   }

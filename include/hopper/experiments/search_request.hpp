@@ -5,6 +5,7 @@
 // them. The front ends only read their inputs into a SearchRequest and report what the library
 // returns, so the CLI and Python cannot mean different things by the same input. A message
 // names an input through `name` (the CLI spells "screen_iterations" "--screen-iterations").
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -15,7 +16,9 @@
 
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/common/interrupt.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/report_table.hpp"
+#include "hopper/experiments/request_fields.hpp"
 #include "hopper/optim/genetic_search.hpp"
 #include "hopper/optim/pareto_search.hpp"
 #include "hopper/optim/search_problem.hpp"
@@ -63,36 +66,59 @@ struct SearchSeeds {
 /// What runs: the GA for one objective, a Pareto front of several, or both (`ga --pareto`).
 enum class SearchKind { ga, front, ga_and_front };
 
-struct SearchRequest {
+/// The family's fields are the request's own (a base, so that the table's members reach them).
+struct SearchRequest : FamilyRequest {
   InputNamer name = keyword_name;
   // The GA's budget (the front shares seed, threads, family and screening).
-  unsigned seed = GeneticSearchOptions{}.seed;
+  std::uint64_t seed = GeneticSearchOptions{}.seed;
   int population = GeneticSearchOptions{}.population;  ///< per island
   int generations = GeneticSearchOptions{}.generations;
   int islands = GeneticSearchOptions{}.islands;
   int threads = GeneticSearchOptions{}.threads;  ///< 0: all cores
-  std::string nlopt_algorithm = GeneticSearchOptions{}.nlopt_algorithm;
-  int nlopt_evals = GeneticSearchOptions{}.nlopt_max_evaluations;  ///< per island; 0 disables
-  FamilyRequest family;
   // What is asked.
   std::string objective = GeneticSearchOptions{}.search.objectives.front().key;
-  bool objective_named = false;           ///< typed by the user (then `objectives` may not be)
-  std::optional<std::string> objectives;  ///< "P_H,LIM2": a front instead of the GA
-  std::string weights;                    ///< "P_H=1,W_CE=-0.0005" for the objective `weighted`
-  std::vector<std::string> constraints;   ///< "P_H>=1.07", ...
+  std::string weights;                   ///< "P_H=1,W_CE=-0.0005" for the objective `weighted`
+  std::vector<std::string> constraints;  ///< "P_H>=1.07", ...
   double smoothness = GeneticSearchOptions{}.search.smoothness;  ///< times TV_a, one objective
   std::string screen_iterations;                                 ///< "A,B,C"; "" the defaults
+  std::string nlopt_algorithm = GeneticSearchOptions{}.nlopt_algorithm;
+  int nlopt_evals = GeneticSearchOptions{}.nlopt_max_evaluations;  ///< per island; 0 disables
+  // The first population.
+  std::vector<std::string> start;  ///< profile files; the front end reads them into `seeded`
+  bool seeds = true;               ///< also a_S and the system's baseline files
+  std::string seeds_dir;           ///< where those are; "": looked up (data_dirs.hpp)
   // The front.
-  std::string pareto_algorithm = ParetoOptions{}.algorithm;  ///< nsga2 | moead
+  std::string objectives;  ///< "P_H,LIM2": a front instead of the GA
   int pareto_population = ParetoOptions{}.population;
   int pareto_generations = ParetoOptions{}.generations;
-  SearchSeeds seeds;
+  std::string pareto_algorithm = ParetoOptions{}.algorithm;  ///< nsga2 | moead
+  // The files `hopper ga` writes (Python returns the champion, history and front instead).
+  std::string pareto;   ///< the front as CSV (alone: the GA and a default front)
+  std::string history;  ///< the GA's history as CSV
+  std::string out;      ///< the champion profile as JSON
+  /// Typed by the user (as the field's default may be): `objective` then excludes
+  /// `objectives`, and given `objectives` (even "") ask for a front.
+  bool objective_named = false, objectives_named = false;
+  SearchSeeds seeded;  ///< what the first population holds beyond random individuals
 
-  /// The GA alone, or with a front when `front_requested` (ga --pareto); the front alone when
-  /// `objectives` are given. Throws InputError for empty objectives or both objective kinds.
-  SearchKind kind(bool front_requested = false) const;
+  /// Every option of `hopper ga`, once: the CLI's options are built from it.
+  static const FieldTable<SearchRequest>& fields();
+  /// Python's hopper.ga: the table without the front's fields and the CLI's files.
+  static const FieldTable<SearchRequest>& ga_fields();
+  /// Python's hopper.pareto: the fields the front reads, its pareto_* named without the prefix.
+  static const FieldTable<SearchRequest>& pareto_fields();
+  static const CommandDoc& doc();         ///< `hopper ga` and hopper.ga
+  static const CommandDoc& pareto_doc();  ///< hopper.pareto
+
+  /// The GA alone, or with a front when `pareto` names a CSV; the front alone when
+  /// `objectives` are named. Throws InputError for empty objectives or both objective kinds.
+  SearchKind kind() const;
   /// Every rule of ga_options() / pareto_options() for `kind`, before any seed is looked up.
   void validate(SearchKind kind) const;
+  /// Unless `seeds` is off, seeds with a_S and the system's baseline files in `seeds_dir`
+  /// (SearchSeeds::add_known).
+  void add_known_seeds(const SystemSpec& system,
+                       const std::function<void(const std::string&)>& note = {});
   /// Validated options of the GA (seeds included); throws InputError.
   GeneticSearchOptions ga_options() const;
   /// Validated options of the front (seeds included); throws InputError.
@@ -126,12 +152,14 @@ struct GaRun {
 /// early or fails is returned as such (result.ok()).
 GaRun run_ga(const SearchRequest& request, const SystemSpec& system, const SearchHooks& hooks = {});
 
-/// A Pareto run: the options run, the front, and the front as the "front" table — the
-/// columns of its CSV (pareto_csv), in its order: every search key (NaN where a profile has
-/// none), stable, feasible, seeded, then the family's parameters by name.
+/// A Pareto run: the options run, the front, its report (system, options, evaluations,
+/// wall_time_s [s], seeded_with) and two tables: "front", the columns of its CSV (pareto_csv)
+/// in its order — every search key (NaN where a profile has none), stable, feasible, seeded,
+/// then the family's parameters by name — and "nodes", those parameters as one (k, n) column.
 struct FrontRun {
   ParetoOptions options;
   ParetoResult result;
+  nlohmann::json report;
   std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
