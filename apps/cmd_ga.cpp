@@ -87,15 +87,9 @@ int run_ga(GaArgs& args) {
       result["history_file"] = req.history;
     }
     if (r.ok() && !req.out.empty()) {
-      nlohmann::json orbit = to_json(r.analysis.measures);
-      orbit.update(values_json(r.final.values));
-      save_profile(req.out, *r.champion, system,
-                   {{"generator", "hopper ga"},
-                    {"seed", o.seed},
-                    {"budget", o.to_json()},
-                    {"seeded_with", seed_labels},
-                    {"result", to_json(r, false)}},
-                   orbit);
+      nlohmann::json provenance = {{"generator", "hopper ga"}};
+      provenance.update(run.provenance);
+      save_profile(req.out, *r.champion, system, provenance, run.orbit);
       spdlog::info("profile written to {}", req.out);
       result["profile"] = req.out;
     }

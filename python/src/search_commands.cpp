@@ -12,31 +12,26 @@ using namespace pybind11::literals;
 
 namespace {
 
-/// One start: a Profile or a profile file (any kind) run on `system` as the CLI runs a --start
-/// file, labelled like it; or node values (a parameter vector of the family).
-void add_start(SearchSeeds& seeds, const py::handle& start, const py::object& system) {
-  if (!is_profile_like(start)) {
-    seeds.parameters.push_back(to_vector(start, "start"));
-    return;
-  }
-  const Controller c =
-      controller_request(system, py::reinterpret_borrow<py::object>(start), std::nullopt).resolve();
-  seeds.profiles.push_back(c.activation);
-  seeds.labels.push_back(py::isinstance<PyProfile>(start) ? start.cast<const PyProfile&>().label
-                                                          : path_string(start));
-}
-
-/// `start`: None, one start, or a list of them (a list of numbers is one start: node values).
+/// `start`: None, one start or a list of them. A start is a Profile or a profile file (any
+/// kind) run on `system` as the CLI runs a --start file and labelled like it, or node values
+/// (a parameter vector of the family; so a list of numbers is one start).
 void add_starts(SearchSeeds& seeds, const py::object& start, const py::object& system) {
   if (start.is_none()) return;
   bool several = false;
-  if (!is_profile_like(start) && py::isinstance<py::sequence>(start)) {
+  if (!is_profile_like(start) && py::isinstance<py::sequence>(start))
     for (const auto& item : start.cast<py::sequence>())
-      several = several || is_profile_like(item) || py::isinstance<py::sequence>(item) ||
-                py::hasattr(item, "__len__");
+      several = several || is_profile_like(item) || py::hasattr(item, "__len__");
+  for (const auto& item : several ? start.cast<py::list>() : py::list(py::make_tuple(start))) {
+    if (!is_profile_like(item)) {
+      seeds.parameters.push_back(to_vector(item, "start"));
+      continue;
+    }
+    const auto profile = py::reinterpret_borrow<py::object>(item);
+    seeds.profiles.push_back(
+        controller_request(system, profile, std::nullopt).resolve().activation);
+    seeds.labels.push_back(py::isinstance<PyProfile>(item) ? item.cast<const PyProfile&>().label
+                                                           : path_string(item));
   }
-  if (!several) return add_start(seeds, start, system);
-  for (const auto& item : start.cast<py::sequence>()) add_start(seeds, item, system);
 }
 
 /// The request of a search call: its keywords set the fields of `table`, once the Python-only
@@ -78,45 +73,40 @@ Run run_search(SearchRequest& req, SearchKind kind, const py::object& system,
   return r;
 }
 
+/// A profile the search found, on the system it searched.
+PyProfile found(std::shared_ptr<const Activation> a, const SystemSpec& spec, std::string label,
+                nlohmann::json provenance) {
+  PyProfile p;
+  p.activation = std::move(a);
+  p.activation_json = p.activation->to_json();
+  p.system = spec;
+  p.label = std::move(label);
+  p.provenance_extra = std::move(provenance);
+  return p;
+}
+
 py::dict ga(const py::object& system, const py::object& progress, const py::kwargs& kw) {
   SearchRequest req = search_request(SearchRequest::ga_fields(), system, kw, "ga");
   const GaRun run = run_search(req, SearchKind::ga, system, progress, &run_ga);
-  const GeneticSearchResult& r = run.result;
-  const GeneticSearchOptions& o = run.options;
-  const std::vector<std::string>& seed_labels = req.seeded.labels;
   const SystemSpec& spec = system.cast<const PySystem&>().spec;
-  const HopperModel model = spec.model();
-  if (!r.ok()) throw ComputationError("ga " + model.name() + ": " + r.message);
-  py::dict d = result_dict(run.report);
-  PyProfile p;
-  p.activation = r.champion;
-  p.activation_json = r.champion->to_json();
-  p.system = spec;
-  p.label = "ga " + model.name();
-  p.start_height = r.analysis.measures.y_max;
-  p.orbit = to_json(r.analysis.measures);
-  p.orbit.update(values_json(r.final.values));
-  p.provenance_extra = {{"generator", "hopper.ga (Python)"},
-                        {"seeded_with", seed_labels},
-                        {"seed", o.seed},
-                        {"budget", o.to_json()},
-                        {"result", to_json(r, false)}};
+  if (!run.result.ok())
+    throw ComputationError("ga " + spec.model().name() + ": " + run.result.message);
+  py::dict d = result_dict(run.report), history;
+  nlohmann::json provenance = {{"generator", "hopper.ga (Python)"}};
+  provenance.update(run.provenance);
+  PyProfile p = found(run.result.champion, spec, "ga " + spec.model().name(), provenance);
+  p.start_height = run.result.analysis.measures.y_max;
+  p.orbit = run.orbit;
   d["profile"] = py::cast(std::move(p));
-  py::dict history;
   add_table_arrays(history, run.tables);
   d["history"] = history;
   return d;
 }
 
-/// Python's pareto() names the front's budget and algorithm without the CLI's "pareto_".
-std::string pareto_keyword(const std::string& key) {
-  const std::string prefix = "pareto_";
-  return key.rfind(prefix, 0) == 0 ? key.substr(prefix.size()) : key;
-}
-
 py::dict pareto(const py::object& system, const py::object& progress, const py::kwargs& kw) {
   SearchRequest req = search_request(SearchRequest::pareto_fields(), system, kw, "pareto");
-  req.name = pareto_keyword;
+  // Python's pareto() names the front's budget and algorithm without the CLI's "pareto_".
+  req.name = [](const std::string& key) { return key.rfind("pareto_", 0) ? key : key.substr(7); };
   const FrontRun run = run_search(req, SearchKind::front, system, progress, &run_front);
   const SystemSpec& spec = system.cast<const PySystem&>().spec;
   py::dict d = result_dict(run.report), front;
@@ -124,17 +114,13 @@ py::dict pareto(const py::object& system, const py::object& progress, const py::
   py::list profiles;
   for (std::size_t i = 0; i < run.result.front.size(); ++i) {
     const ParetoPoint& pt = run.result.front[i];
-    PyProfile p;
-    p.activation_json = pt.activation->to_json();
-    p.activation = pt.activation;
-    p.system = spec;
-    p.label = "pareto " + spec.model().name() + " #" + std::to_string(i);
+    PyProfile p =
+        found(pt.activation, spec, "pareto " + spec.model().name() + " #" + std::to_string(i),
+              {{"generator", "hopper.pareto (Python)"}, {"options", run.options.to_json()}});
     if (pt.full.status == FitnessStatus::ok) {
       p.start_height = pt.full.values.at("y_max");
       p.orbit = values_json(pt.full.values);
     }
-    p.provenance_extra = {{"generator", "hopper.pareto (Python)"},
-                          {"options", run.options.to_json()}};
     profiles.append(py::cast(std::move(p)));
   }
   d["front"] = front;

@@ -365,6 +365,14 @@ GaRun run_ga(const SearchRequest& request, const SystemSpec& system, const Searc
   run.report = {{"system", to_json(system)}, {"seeded_with", request.seeded.labels}};
   run.report.update(to_json(run.result, false));
   run.report["options"] = run.options.to_json();
+  run.provenance = {{"seed", run.options.seed},
+                    {"budget", run.options.to_json()},
+                    {"seeded_with", request.seeded.labels},
+                    {"result", to_json(run.result, false)}};
+  if (run.result.ok()) {
+    run.orbit = to_json(run.result.analysis.measures);
+    run.orbit.update(values_json(run.result.final.values));
+  }
   const auto& h = run.result.history;
   std::vector<long long> generation(h.size()), evaluations(h.size());
   std::vector<double> best(h.size()), mean(h.size()), elapsed(h.size());

@@ -145,6 +145,9 @@ struct GaRun {
   GeneticSearchOptions options;
   GeneticSearchResult result;
   nlohmann::json report;
+  /// What the champion's profile file records beside its generator: seed, budget,
+  /// seeded_with, result; and its orbit (measures and values; empty when not ok()).
+  nlohmann::json provenance, orbit;
   std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
