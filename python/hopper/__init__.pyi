@@ -22,15 +22,34 @@ pygmo's user-defined-problem shape (pygmo.problem(hopper.Problem(...)) works as 
 fitness(x) is MINIMISED: a maximised measure appears negated (P_H -> -P_H), and every
 infeasible x (no stable orbit, a violated constraint) gets values at or above 1e6, ranked by
 how far it got, so any feasible x beats any infeasible one. LIM objectives are the search's
-cheap screening estimates, as inside hopper.ga.
-
-Parameters (keywords, as hopper.ga / hopper.pareto)
-  system : hopper.System
-  objective, weights, constraint, smoothness, screen_iterations : as hopper.ga
-  objectives : two or more objectives (as hopper.pareto) for a multi-objective problem
-  family, nodes, window [s], interpolation, extension, pulses, tau_act [s], tau_deact [s]
-  threads : of batch_fitness (0: one per core)"""
-    def __init__(self, system: Any, *, objective: str = ..., objectives: Optional[str] = ..., weights: Any = ..., constraint: Any = ..., smoothness: float = ..., screen_iterations: Any = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., threads: int = ...) -> None: ...
+cheap screening estimates, as inside hopper.ga. The keywords: help(hopper.Problem.__init__)."""
+    def __init__(self, system: Any, *, threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., objectives: Optional[str] = ...) -> None:
+        """The problem of these keywords, as hopper.ga's and hopper.pareto's (objectives: several, as hopper.pareto's; threads: of batch_fitness).
+        
+        Parameters
+          system : hopper.System
+          threads : worker threads of refinement and re-scoring (0: all), in [0, 1024]
+          family : profile family (nodal: a(t) through nodes; stimulation: u(t) through the
+                   dynamics): one of nodal, stimulation, bump
+          nodes : nodes of a(t) (nodal) or of u(t) (stimulation), in [2, 1000]
+          window : activation window T_w [s], in [0.001, 100]
+          interpolation : pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear
+          extension : outside the window: hold | periodic
+          pulses : stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)
+          tau_act : stimulation: activation time constant [s]
+          tau_deact : stimulation: deactivation time constant [s]
+          objective : objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: prefix
+                      to choose the sense), or weighted
+          weights : weighted objective: name=value,... over the measure keys (per unit of each
+                    measure)
+          constraint : constraint KEY>=VALUE or KEY<=VALUE in the key's unit, e.g. 'P_H>=1.07'; a
+                       str or a list of them
+          smoothness : subtract this times TV_a from a single objective
+          screen_iterations : LIM trajectories inside the search for LIM1,LIM2,LIM3, as A,B,C
+                              (default 100,150,150; reported profiles always get the Table 3 LIM)
+          objectives : several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA
+                       (default P_H,min:W_CE)
+        """
     def batch_fitness(self, dvs: handle) -> numpy.ndarray:
         """batch_fitness(dvs): the fitness of n parameter vectors, flat (n * dim, pygmo's batch shape) or rows (n, dim); returned flat or as rows (n, nobj). Runs on the problem's threads with the GIL released; equal to fitness() one at a time.
         """

@@ -7,8 +7,8 @@
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/parallel.hpp"
-#include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/search_request.hpp"
+#include "request_binding.hpp"
 
 namespace hopper::python {
 
@@ -18,32 +18,22 @@ namespace {
 
 class PyProblem {
  public:
-  PyProblem(const py::object& system, const std::string& objective,
-            const std::optional<std::string>& objectives, const py::object& weights,
-            const py::object& constraint, double smoothness, const py::object& screen_iterations,
-            const std::string& family, int nodes, double window, const std::string& interpolation,
-            const std::string& extension, int pulses, double tau_act, double tau_deact,
-            int threads) {
+  /// The problem of the keywords `kw` (SearchRequest::problem_fields, weights and
+  /// screen_iterations also in their Python forms, as for hopper.ga).
+  PyProblem(const py::object& system, py::kwargs kw) {
     if (system.is_none() || !py::isinstance<PySystem>(system))
       throw InputError("Problem needs a system (hopper.System)");
-    if (const std::string why = ranges::threads_problem(threads); !why.empty())
-      throw InputError("threads " + why);
     system_ = system.cast<const PySystem&>().spec;
-    SearchRequest r;
-    static_cast<FamilyRequest&>(r) =
-        FamilyRequest{family, interpolation, extension, nodes, pulses, window, tau_act, tau_deact};
-    r.objective = objective;
-    r.objective_named = objective != SearchRequest{}.objective;
-    r.objectives = objectives.value_or("");
-    r.objectives_named = objectives.has_value();
-    r.weights = weights_text(weights);
-    r.constraints = strings_of(constraint, "constraint");
-    r.smoothness = smoothness;
-    r.screen_iterations = screen_text(screen_iterations);
+    if (kw.contains("weights")) kw["weights"] = weights_text(kw["weights"]);
+    if (kw.contains("screen_iterations"))
+      kw["screen_iterations"] = screen_text(kw["screen_iterations"]);
+    SearchRequest r = request_from_kwargs(SearchRequest::problem_fields(), kw, "Problem");
+    r.objective_named = kw.contains("objective");
+    r.objectives_named = kw.contains("objectives") && !kw["objectives"].is_none();
     const SearchKind kind = r.kind();
     r.validate(kind);
     problem_ = r.problem(system_, kind == SearchKind::front);
-    threads_ = threads;
+    threads_ = r.threads;
   }
 
   /// The minimised objective vector of x, as the GA and the front minimise it.
@@ -147,8 +137,16 @@ class PyProblem {
 }  // namespace
 
 void bind_problem(py::module_& m) {
-  const SearchRequest d;
-  py::class_<PyProblem>(m, "Problem", R"doc(
+  // The keywords are SearchRequest::problem_fields(): the signature line and the parameters
+  // are written from it, as def_command writes a command's.
+  const auto& table = SearchRequest::problem_fields();
+  static const std::string init_doc =
+      "__init__(self, system: object, *, " + keyword_parameters(table) +
+      ") -> None\n\nThe problem of these keywords, as hopper.ga's and hopper.pareto's (objectives: "
+      "several, as hopper.pareto's; threads: of batch_fitness).\n\nParameters\n  system : "
+      "hopper.System\n" +
+      keyword_docs(table);
+  py::class_<PyProblem> problem(m, "Problem", R"doc(
 The search problem behind hopper.ga and hopper.pareto, for an optimiser of your own: profiles
 of one family on one system, judged on the same objectives, constraints and penalties, in
 pygmo's user-defined-problem shape (pygmo.problem(hopper.Problem(...)) works as is).
@@ -156,25 +154,17 @@ pygmo's user-defined-problem shape (pygmo.problem(hopper.Problem(...)) works as 
 fitness(x) is MINIMISED: a maximised measure appears negated (P_H -> -P_H), and every
 infeasible x (no stable orbit, a violated constraint) gets values at or above 1e6, ranked by
 how far it got, so any feasible x beats any infeasible one. LIM objectives are the search's
-cheap screening estimates, as inside hopper.ga.
-
-Parameters (keywords, as hopper.ga / hopper.pareto)
-  system : hopper.System
-  objective, weights, constraint, smoothness, screen_iterations : as hopper.ga
-  objectives : two or more objectives (as hopper.pareto) for a multi-objective problem
-  family, nodes, window [s], interpolation, extension, pulses, tau_act [s], tau_deact [s]
-  threads : of batch_fitness (0: one per core)
-)doc")
-      .def(py::init<const py::object&, const std::string&, const std::optional<std::string>&,
-                    const py::object&, const py::object&, double, const py::object&,
-                    const std::string&, int, double, const std::string&, const std::string&, int,
-                    double, double, int>(),
-           "system"_a, py::kw_only(), "objective"_a = d.objective, "objectives"_a = py::none(),
-           "weights"_a = py::none(), "constraint"_a = py::none(), "smoothness"_a = d.smoothness,
-           "screen_iterations"_a = py::none(), "family"_a = d.family, "nodes"_a = d.nodes,
-           "window"_a = d.window, "interpolation"_a = d.interpolation, "extension"_a = d.extension,
-           "pulses"_a = d.pulses, "tau_act"_a = d.tau_act, "tau_deact"_a = d.tau_deact,
-           "threads"_a = d.threads)
+cheap screening estimates, as inside hopper.ga. The keywords: help(hopper.Problem.__init__).
+)doc");
+  {
+    py::options manual_signature;
+    manual_signature.disable_function_signatures();
+    problem.def(py::init([](const py::object& system, const py::kwargs& kw) {
+                  return PyProblem(system, kw);
+                }),
+                "system"_a, init_doc.c_str());
+  }
+  problem
       .def("fitness", &PyProblem::fitness, "x"_a,
            "fitness(x): the minimised objective vector of parameters x (an array of get_nobj() "
            "values; >= 1e6 for an infeasible x).")

@@ -132,25 +132,32 @@ const FieldTable<SearchRequest>& SearchRequest::fields() {
 
 namespace {
 
-/// Which search reads a field beyond those both share: the GA its budget and objective, the
-/// front its objectives and pareto_* budget; the files only the CLI writes (Python returns the
-/// champion, the history and the front as objects).
-enum class Reader { both, ga, front, cli };
-Reader reader(const std::string& n) {
-  if (n == "pareto" || n == "history" || n == "out") return Reader::cli;
-  if (n == "objectives" || n.rfind("pareto_", 0) == 0) return Reader::front;
-  if (n == "population" || n == "generations" || n == "islands" || n == "objective" ||
-      n.rfind("nlopt_", 0) == 0)
-    return Reader::ga;
-  return Reader::both;
+/// Who reads a field: the GA all but the front's and the files only the CLI writes (Python
+/// returns the champion, the history and the front as objects), the front all but the GA's
+/// budget and objective, the problem the objective(s), the family, the screening and threads.
+enum class Reader { ga, front, problem };
+bool reads(Reader who, const std::string& n) {
+  if (n == "pareto" || n == "history" || n == "out") return false;
+  const bool front = n == "objectives" || n.rfind("pareto_", 0) == 0;
+  const bool ga = n == "population" || n == "generations" || n == "islands" || n == "objective" ||
+                  n.rfind("nlopt_", 0) == 0;
+  const bool seeding = n == "seed" || n == "start" || n == "seeds" || n == "seeds_dir";
+  switch (who) {
+    case Reader::ga:
+      return !front;
+    case Reader::front:
+      return !ga;
+    case Reader::problem:
+      return n == "objective" || n == "objectives" || !(ga || front || seeding);
+  }
+  return false;
 }
 
-/// The fields of the table `search` reads, in its order, pareto_* named without the prefix.
-FieldTable<SearchRequest> fields_read_by(Reader search) {
+/// The fields of the table `who` reads, in its order, pareto_* named without the prefix.
+FieldTable<SearchRequest> fields_read_by(Reader who) {
   FieldTable<SearchRequest> out;
   for (RequestField<SearchRequest> f : SearchRequest::fields()) {
-    const Reader r = reader(f.name);
-    if (r != Reader::both && r != search) continue;
+    if (!reads(who, f.name)) continue;
     if (std::strncmp(f.name, "pareto_", 7) == 0) f.name += 7;
     out.push_back(f);
   }
@@ -166,6 +173,11 @@ const FieldTable<SearchRequest>& SearchRequest::ga_fields() {
 
 const FieldTable<SearchRequest>& SearchRequest::pareto_fields() {
   static const FieldTable<SearchRequest> table = fields_read_by(Reader::front);
+  return table;
+}
+
+const FieldTable<SearchRequest>& SearchRequest::problem_fields() {
+  static const FieldTable<SearchRequest> table = fields_read_by(Reader::problem);
   return table;
 }
 

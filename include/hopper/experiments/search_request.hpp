@@ -107,6 +107,9 @@ struct SearchRequest : FamilyRequest {
   static const FieldTable<SearchRequest>& ga_fields();
   /// Python's hopper.pareto: the fields the front reads, its pareto_* named without the prefix.
   static const FieldTable<SearchRequest>& pareto_fields();
+  /// Python's hopper.Problem: the objective or objectives, weights, constraints, smoothness,
+  /// screening, the family and threads (of its batch_fitness).
+  static const FieldTable<SearchRequest>& problem_fields();
   static const CommandDoc& doc();         ///< `hopper ga` and hopper.ga
   static const CommandDoc& pareto_doc();  ///< hopper.pareto
 
