@@ -34,40 +34,37 @@ void add_starts(SearchSeeds& seeds, const py::object& start, const py::object& s
   }
 }
 
-/// The request of a search call: its keywords set the fields of `table`, once the Python-only
-/// forms (weights as a dict, screen_iterations as three integers, start as Profiles or node
-/// values) are read as the CLI's.
-SearchRequest search_request(const FieldTable<SearchRequest>& table, const py::object& system,
-                             py::kwargs kw, const char* call) {
+/// The search (`run`: run_ga or run_front) of the keywords `kw`, the fields of `table` once
+/// the Python-only forms (weights as a dict, screen_iterations as three integers, start as
+/// Profiles or node values) are read as the CLI's, run as `hopper ga` runs it: every input
+/// checked before a seed file is read, seeded with a_S and the system's baseline files (unless
+/// seeds=False), the GIL released, progress as the one payload.
+template <class Run>
+Run search(const FieldTable<SearchRequest>& table, SearchKind kind, const py::object& system,
+           const py::object& progress, py::kwargs kw,
+           Run (*run)(const SearchRequest&, const SystemSpec&, const SearchHooks&)) {
+  const std::string call = kind == SearchKind::front ? "pareto" : "ga";
   if (system.is_none() || !py::isinstance<PySystem>(system))
-    throw InputError(std::string(call) + " needs a system (hopper.System)");
+    throw InputError(call + " needs a system (hopper.System)");
+  check_callable(progress, "progress");
   const py::object start = kw.attr("pop")("start", py::none());
   if (kw.contains("weights")) kw["weights"] = weights_text(kw["weights"]);
   if (kw.contains("screen_iterations"))
     kw["screen_iterations"] = screen_text(kw["screen_iterations"]);
-  SearchRequest r = request_from_kwargs(table, kw, call);
-  r.objectives_named = kw.contains("objectives") && !kw["objectives"].is_none();
-  add_starts(r.seeded, start, system);
-  return r;
-}
-
-/// Runs the search of `req` (`run` is run_ga or run_front) as `hopper ga` does: every input
-/// checked before a seed file is read, seeded with a_S and the system's baseline files
-/// (unless seeds=False), the GIL released, progress as the one payload.
-template <class Run>
-Run run_search(SearchRequest& req, SearchKind kind, const py::object& system,
-               const py::object& progress,
-               Run (*run)(const SearchRequest&, const SystemSpec&, const SearchHooks&)) {
-  check_callable(progress, "progress");
+  SearchRequest req = request_from_kwargs(table, kw, call.c_str());
+  req.objectives_named = kw.contains("objectives") && !kw["objectives"].is_none();
+  // Python's pareto() names the front's budget and algorithm without the CLI's "pareto_".
+  if (kind == SearchKind::front)
+    req.name = [](const std::string& key) { return key.rfind("pareto_", 0) ? key : key.substr(7); };
+  add_starts(req.seeded, start, system);
   req.validate(kind);
   const SystemSpec& spec = system.cast<const PySystem&>().spec;
   req.add_known_seeds(spec);
   CallState state;
-  const std::string stage = kind == SearchKind::front ? "pareto" : "ga";
   SearchHooks hooks;
   hooks.interrupt.flag = state.flag();
   hooks.progress = python_callback<GaProgress>(
-      progress, state, [stage](const GaProgress& p) { return ga_progress_dict(p, stage); });
+      progress, state, [call](const GaProgress& p) { return ga_progress_dict(p, call); });
   Run r;
   run_released(state, [&] { r = run(req, spec, hooks); });
   return r;
@@ -86,8 +83,8 @@ PyProfile found(std::shared_ptr<const Activation> a, const SystemSpec& spec, std
 }
 
 py::dict ga(const py::object& system, const py::object& progress, const py::kwargs& kw) {
-  SearchRequest req = search_request(SearchRequest::ga_fields(), system, kw, "ga");
-  const GaRun run = run_search(req, SearchKind::ga, system, progress, &run_ga);
+  const GaRun run =
+      search(SearchRequest::ga_fields(), SearchKind::ga, system, progress, kw, &run_ga);
   const SystemSpec& spec = system.cast<const PySystem&>().spec;
   if (!run.result.ok())
     throw ComputationError("ga " + spec.model().name() + ": " + run.result.message);
@@ -104,10 +101,8 @@ py::dict ga(const py::object& system, const py::object& progress, const py::kwar
 }
 
 py::dict pareto(const py::object& system, const py::object& progress, const py::kwargs& kw) {
-  SearchRequest req = search_request(SearchRequest::pareto_fields(), system, kw, "pareto");
-  // Python's pareto() names the front's budget and algorithm without the CLI's "pareto_".
-  req.name = [](const std::string& key) { return key.rfind("pareto_", 0) ? key : key.substr(7); };
-  const FrontRun run = run_search(req, SearchKind::front, system, progress, &run_front);
+  const FrontRun run =
+      search(SearchRequest::pareto_fields(), SearchKind::front, system, progress, kw, &run_front);
   const SystemSpec& spec = system.cast<const PySystem&>().spec;
   py::dict d = result_dict(run.report), front;
   add_table_arrays(front, run.tables);  // the CSV's columns in its order, and nodes (k, dim)
