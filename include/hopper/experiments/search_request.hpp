@@ -3,8 +3,10 @@
 // the plain values typed, and the one place that decides what they mean: the objective or
 // objectives, weights, constraints, the family, the screening, the budget and the rules between
 // them. The front ends only read their inputs into a SearchRequest and report what the library
-// returns, so the CLI and Python cannot mean different things by the same input. A message
-// names an input through `name` (the CLI spells "screen_iterations" "--screen-iterations").
+// returns, so the CLI and Python cannot mean different things by the same input. Its field
+// table is every option of `hopper ga` and, filtered, the keywords of hopper.ga, hopper.pareto
+// and hopper.Problem. A message names an input through `name` (the CLI spells
+// "screen_iterations" "--screen-iterations", Python's pareto() "pareto_population" "population").
 #include <cstdint>
 #include <functional>
 #include <memory>
