@@ -19,8 +19,10 @@ FUNCTIONS = sorted(TABLES)
 # Defaults of a Python function's own (function, field): the CLI's default, which its
 # docstring says.
 OWN_DEFAULTS = {("verified_lim", "dim"): "1"}
-# CLI options no Python function takes: Python chooses the LIM method by function.
-CLI_ONLY = {"lim": {"method"}}
+# CLI options no Python function takes: Python chooses the LIM method by function, and
+# returns as objects what `hopper ga` writes as files (the champion Profile, the history and
+# the front as arrays).
+CLI_ONLY = {"lim": {"method"}, "ga": {"pareto", "history", "out"}}
 
 
 def cli_key(field):
@@ -85,8 +87,12 @@ def test_the_cli_options_are_the_table(command):
         if default != f["default"]:  # said in the docstring
             assert "%s = %s (the CLI's --%s %s)" % (f["name"], f["default"], key, default) in \
                 getattr(hopper, command).__doc__
-        if default == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
+        if default == "" and f["type"] in ("range", "numbers", "text", "optional_integer",
+                                           "texts"):
             assert config[key] is None, (command, key)
+        elif f["type"] == "flag" and f["default"] == "true":
+            # On by default: the CLI's option is its negation (--no-seeds), not given.
+            assert key.startswith("no-") and config[key] == "false", (command, key)
         else:
             assert config[key] == default, (command, key, config[key], default)
         line = next(l for l in helptext.splitlines() if l.strip().startswith(f["cli"] + " "))
@@ -96,9 +102,10 @@ def test_the_cli_options_are_the_table(command):
     # ... and no option of the command's own is missing from the tables of the functions that
     # are it: the others are the controller's (system, profile, y0), shared by every command.
     shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
-    functions = [t for t in TABLES if TABLES[t] == cli]
-    assert set(config) - shared == CLI_ONLY.get(cli, set()) | {
-        cli_key(f) for t in functions for f in hopper._core._request_fields(t)}
+    keywords = {cli_key(f) for t in TABLES if TABLES[t] == cli
+                for f in hopper._core._request_fields(t)}
+    assert keywords.isdisjoint(CLI_ONLY.get(cli, set()))
+    assert set(config) - shared == keywords | CLI_ONLY.get(cli, set())
 
 
 @pytest.mark.parametrize("command", FUNCTIONS)

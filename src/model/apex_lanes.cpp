@@ -6,9 +6,9 @@
 #include <cmath>
 #include <optional>
 
-#include "hopper/common/parallel.hpp"
 #include "dopri5_lanes.hpp"
 #include "dopri5_lanes_wide.hpp"
+#include "hopper/common/parallel.hpp"
 #include "hopper/model/event_integrator.hpp"
 #include "hopper/model/hop_stages.hpp"
 #include "hopper/model/pi_step_adjuster.hpp"

@@ -1,12 +1,12 @@
 #pragma once
-// (A model-layer internal: src/model, not installed with the public headers.) Dormand-Prince 5(4) trial steps for L independent returns at once ("lanes"), with the
-// arithmetic of Boost.Odeint's runge_kutta_dopri5 (do_step_impl with the error estimate,
-// calc_state for the dense output) in the same order, so that each lane's numbers are the
-// bits odeint gives for that return alone. Why lanes: one return is a chain of dependent
-// field evaluations (latency-bound, docs/performance.md); the stages of L returns are
-// independent, so the core overlaps them. Each lane has its own step, time and piece of the
-// field; the control around the steps (acceptance, step size, events) stays per lane
-// (apex_lanes.cpp). The build has no FMA contraction (no -march flags), so a lane's
+// (A model-layer internal: src/model, not installed with the public headers.) Dormand-Prince 5(4)
+// trial steps for L independent returns at once ("lanes"), with the arithmetic of Boost.Odeint's
+// runge_kutta_dopri5 (do_step_impl with the error estimate, calc_state for the dense output) in the
+// same order, so that each lane's numbers are the bits odeint gives for that return alone. Why
+// lanes: one return is a chain of dependent field evaluations (latency-bound, docs/performance.md);
+// the stages of L returns are independent, so the core overlaps them. Each lane has its own step,
+// time and piece of the field; the control around the steps (acceptance, step size, events) stays
+// per lane (apex_lanes.cpp). The build has no FMA contraction (no -march flags), so a lane's
 // arithmetic is the scalar one whether or not the compiler vectorises across lanes.
 #include <array>
 #include <cstddef>
