@@ -3,8 +3,6 @@
 // located; branch CSV, JSON and the figure bifurcation_<name>.png.
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -15,11 +13,9 @@
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
-#include "hopper/common/parallel.hpp"
 #include "hopper/experiments/continuation_request.hpp"
-#include "option_checks.hpp"
 #include "output_files.hpp"
-#include "search_commands.hpp"
+#include "request_options.hpp"
 #include "stop_signals.hpp"
 
 namespace hopper::cli {
@@ -28,16 +24,8 @@ namespace {
 struct ContinueArgs {
   SystemOptions system;
   ControllerOptions controller;
-  std::string vary = "Fmax";
-  std::optional<double> from, to;
-  std::vector<std::string> range;  // "lo:hi" or "lo hi" (range_option)
-  bool lim = false;
-  std::vector<int> lim_dims;
-  std::optional<int> lim_iterations;
-  unsigned seed = 1;
-  int threads = 0;
-  double max_step = 0.04;
-  std::string out, figures;
+  RequestOptions<ContinuationRequest> continuation;
+  std::string out, figures;  // the CLI's files (Python returns the table instead)
   bool no_render = false;
 };
 
@@ -126,21 +114,13 @@ int run_continue(const ContinueArgs& a) {
   check_output_folder("--figures", a.figures);
   // The continuation never redesigns: --redesign is not an option of this command.
   const Controller c = resolve_controller(a.system, a.controller);
-  ContinuationRequest request;
-  request.vary = a.vary;
-  request.from = a.from;
-  request.to = a.to;
-  request.range = range_option(a.range, "--range");
-  request.lim = selected_lim_dimensions(a.lim, a.lim_dims);
-  request.lim_iterations = a.lim_iterations;
-  request.seed = a.seed;
-  request.threads = a.threads;
-  request.max_step = a.max_step;
+  ContinuationRequest request = a.continuation.request();
   request.interrupt = interrupt_flag();
   const ContinuationOptions o = continuation_options(request, c);
+  const std::string& vary = request.vary;
 
-  spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, a.vary,
-               number(o.from), number(o.to), number(c.system.parameters.get(a.vary)));
+  spdlog::info("continuing the orbits of {} in {} over [{}, {}] (base {})", c.label, vary,
+               number(o.from), number(o.to), number(c.system.parameters.get(vary)));
   const ContinuationReport report = run_continuation(c, o);
   const ContinuationResult& r = report.result;
   throw_if_interrupted(r);
@@ -152,9 +132,9 @@ int run_continue(const ContinueArgs& a) {
     spdlog::info("branch points written to {}", a.out);
   }
   const std::string name =
-      "bifurcation_" + to_string(c.system.fl) + "-" + to_string(c.system.fv) + "_" + a.vary;
+      "bifurcation_" + to_string(c.system.fl) + "-" + to_string(c.system.fv) + "_" + vary;
   if (!a.figures.empty()) {
-    write_figure(a.figures, name, r, c.label + ": orbits of the frozen signal against " + a.vary,
+    write_figure(a.figures, name, r, c.label + ": orbits of the frozen signal against " + vary,
                  !a.no_render && gnuplot_available());
     spdlog::info("figure {}/{}.png", a.figures, name);
   }
@@ -165,7 +145,7 @@ int run_continue(const ContinueArgs& a) {
     print_json(j);
     return 0;
   }
-  std::printf("%s, frozen signal, %s in [%s, %s] (base %s)\n", c.label.c_str(), a.vary.c_str(),
+  std::printf("%s, frozen signal, %s in [%s, %s] (base %s)\n", c.label.c_str(), vary.c_str(),
               number(o.from).c_str(), number(o.to).c_str(), number(report.base_value).c_str());
   for (std::size_t i = 0; i < r.branches.size(); ++i) {
     const auto& b = r.branches[i];
@@ -173,57 +153,27 @@ int run_continue(const ContinueArgs& a) {
                 b.start_end.c_str(), b.finish_end.c_str());
   }
   for (const auto& b : r.bifurcations)
-    std::printf("  %-15s %s = %.8g  y* = %.6f m  floquet = %+.6f\n", b.type.c_str(), a.vary.c_str(),
+    std::printf("  %-15s %s = %.8g  y* = %.6f m  floquet = %+.6f\n", b.type.c_str(), vary.c_str(),
                 b.parameter, b.y, b.floquet);
   if (r.bifurcations.empty()) std::printf("  no fold or period doubling in the range\n");
   return 0;
 }
 
-const CommandRegistrar register_continue(
-    "continue", search_command_description("continue"), [](CLI::App& sub) -> Runner {
-      auto a = std::make_shared<ContinueArgs>();
-      sub.footer(
-          "The feed-forward signal a(t_a) is frozen (never redesigned): --activation FILE as "
-          "recorded (a symmetric profile is the a_S designed at its own parameters), default "
-          "the a_S designed at the base parameters (--fl/--fv/--param). Pseudo-arclength "
-          "continuation; see docs/sweeps.md.");
-      a->system.add_to(sub);
-      sub.add_option("--activation", a->controller.activation_file,
-                     "the frozen signal: a saved profile (JSON) or CSV t_s,a (default: a_S "
-                     "designed at the base parameters)");
-      sub.add_option("--y0", a->controller.y0,
-                     "a_S: fix the design apex height; a profile: start of the orbit search [m]");
-      sub.add_option("--vary", a->vary, "the Table 1 parameter continued")->capture_default_str();
-      sub.add_option("--from", a->from, "range start (default 0.5 x the base value)")
-          ->check(number_in(-1e12, 1e12));
-      sub.add_option("--to", a->to, "range end (default 1.5 x the base value)")
-          ->check(number_in(-1e12, 1e12));
-      sub.add_option("--range", a->range,
-                     "apex heights [m] searched for the starting orbits, lo:hi or lo hi, above "
-                     "l0 (default l0 .. y* + 0.15)")
-          ->expected(1, 2)
-          ->type_name("FLOAT")
-          ->check(range_values_in(0, 1000, true));
-      sub.add_option("--max-step", a->max_step, "largest scaled arclength step")
-          ->capture_default_str()
-          ->check(number_in(1e-6, 1));
-      sub.add_flag("--lim", a->lim, "add LIM1-3 at every stable branch point");
-      sub.add_option("--lim-dim", a->lim_dims, "add one LIM dimension (1, 2 or 3); repeatable")
-          ->take_all()
-          ->check(integer_in(1, 3));
-      sub.add_option("--lim-iterations", a->lim_iterations, "trajectories per LIM")
-          ->check(integer_in(1, kLimMaxIterations));
-      sub.add_option("--seed", a->seed, "master seed of the LIM runs")
-          ->capture_default_str()
-          ->check(seed_range());
-      sub.add_option("--threads", a->threads, "threads of the LIM pass (0: one per available CPU)")
-          ->capture_default_str()
-          ->check(integer_in(0, kMaxThreads));
-      sub.add_option("--out", a->out, "CSV of the branch points");
-      sub.add_option("--figures", a->figures, "folder for bifurcation_<system>_<parameter>.png");
-      sub.add_flag("--no-render", a->no_render, "write the gnuplot script and data only");
-      return [a] { return run_continue(*a); };
-    });
+const CommandRegistrar register_continue(ContinuationRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto a = std::make_shared<ContinueArgs>();
+  a->system.add_to(sub);
+  // The signal is frozen: --redesign is not an option of this command.
+  sub.add_option("--activation", a->controller.activation_file,
+                 "the frozen signal: a saved profile (JSON) or CSV t_s,a (default: a_S "
+                 "designed at the base parameters)");
+  sub.add_option("--y0", a->controller.y0,
+                 "a_S: fix the design apex height; a profile: start of the orbit search [m]");
+  a->continuation.add_to(sub, ContinuationRequest::fields());
+  sub.add_option("--out", a->out, "CSV of the branch points");
+  sub.add_option("--figures", a->figures, "folder for bifurcation_<system>_<parameter>.png");
+  sub.add_flag("--no-render", a->no_render, "write the gnuplot script and data only");
+  return [a] { return run_continue(*a); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

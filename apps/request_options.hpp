@@ -34,6 +34,14 @@ class RequestOptions {
     Request r = request_;
     for (const RangeTokens& t : ranges_)
       field_value<RangeValue>(r, *t.field) = range_option(t.tokens, t.field->cli);
+    for (const Dimensions& d : dimensions_) {
+      std::vector<int> dims = d.added;
+      if (d.all)
+        for (int k = static_cast<int>(d.field->lo); k <= static_cast<int>(d.field->hi); ++k)
+          dims.push_back(k);
+      set_dimensions(r, *d.field, dims);
+    }
+    for (const NegatedFlag& n : negated_) field_value<bool>(r, *n.field) = !n.given;
     return r;
   }
 
@@ -41,6 +49,16 @@ class RequestOptions {
   struct RangeTokens {
     const RequestField<Request>* field;
     std::vector<std::string> tokens;  // "lo:hi" or "lo hi"
+  };
+
+  struct Dimensions {
+    const RequestField<Request>* field;
+    bool all = false;        // --x: every dimension of the field's range
+    std::vector<int> added;  // --x-dim D, repeatable
+  };
+  struct NegatedFlag {
+    const RequestField<Request>* field;
+    bool given = false;  // --no-x clears a field that is on by default
   };
 
   void add_field(CLI::App& app, const RequestField<Request>& f) {
@@ -85,21 +103,51 @@ class RequestOptions {
         break;
       }
       case FieldType::flag:
-        app.add_flag(f.cli, field_value<bool>(request_, f), help);
+        // A field on by default is spelled --no-x: given, it turns the field off.
+        if (field_value<bool>(request_, f)) {
+          negated_.push_back({&f, false});
+          app.add_flag(f.cli, negated_.back().given, help);
+        } else {
+          app.add_flag(f.cli, field_value<bool>(request_, f), help);
+        }
+        break;
+      case FieldType::optional_real: {
+        auto* o = app.add_option(f.cli, field_value<std::optional<double>>(request_, f), help);
+        if (f.bounded()) o->check(number_in(f.lo, f.hi, f.open_low));
+        break;
+      }
+      case FieldType::dimensions: {
+        dimensions_.push_back({&f, false, {}});
+        const std::string all =
+            std::to_string(static_cast<int>(f.lo)) + "-" + std::to_string(static_cast<int>(f.hi));
+        app.add_flag(f.cli, dimensions_.back().all, help + ": all of " + all);
+        app.add_option(std::string(f.cli) + "-dim", dimensions_.back().added,
+                       help + ": add one (" + all + "); repeatable")
+            ->take_all()
+            ->check(integer_in(static_cast<long long>(f.lo), static_cast<long long>(f.hi)));
+        break;
+      }
+      case FieldType::texts:
+        app.add_option(f.cli, field_value<std::vector<std::string>>(request_, f),
+                       help + "; repeatable")
+            ->take_all();
         break;
       case FieldType::range: {
         ranges_.push_back({&f, {}});
         auto* o = app.add_option(f.cli, ranges_.back().tokens, help + ", as lo:hi or lo hi")
                       ->expected(1, 2)
                       ->type_name("FLOAT");
-        if (f.bounded()) o->check(range_values_in(f.lo, f.hi));
+        if (f.bounded()) o->check(range_values_in(f.lo, f.hi, f.open_low));
         break;
       }
     }
   }
 
   Request request_;
-  std::list<RangeTokens> ranges_;  // a list: the options hold references to the tokens
+  // Lists: the options hold references to their elements.
+  std::list<RangeTokens> ranges_;
+  std::list<Dimensions> dimensions_;
+  std::list<NegatedFlag> negated_;
 };
 
 }  // namespace hopper::cli

@@ -323,28 +323,41 @@ def constant(a: float) -> Profile:
     """a(t_a) = a, a in [0, 1] (a = 1/kappa is the conservative reference system).
     """
 
-def continuation(system: Any = ..., profile: Any = ..., *, vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Any = ..., lim: Any = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
-    """Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of a
-    FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and unstable
-    branches; folds (mu = 1) and period doublings (mu = -1) located, as `hopper continue --json`
-    (docs/sweeps.md).
+def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] = ..., vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ...) -> Dict[str, Any]:
+    """Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of
+    a FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and
+    unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).
+    The signal is never redesigned: a profile as recorded (a symmetric profile is the a_S
+    designed at its own parameters), default the a_S designed at the base parameters.
+    
+    As `hopper continue --json`: the same options, defaults and numbers.
     
     Parameters
-      system, profile, y0 : the signal, as for analyze (default: the a_S designed on system);
-                            it is never redesigned
-      vary      : the Table 1 parameter continued (default "Fmax")
-      from_, to : its range, in its units (default 0.5 and 1.5 x the base value)
-      range     : (lo, hi) apex heights [m] searched for the starting orbits
-      lim       : False, True (LIM1-3) or a list of dimensions at every stable branch point
-      lim_iterations, seed, threads : of that LIM pass
-      max_step  : largest scaled arclength step
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      vary : the Table 1 parameter continued
+      from_ : range start, in the parameter's units (default 0.5 x the base value), in [-1e+12,
+              1e+12]
+      to : range end, in the parameter's units (default 1.5 x the base value), in [-1e+12,
+           1e+12]
+      range : apex heights searched for the starting orbits, above l0 (default l0 .. y* + 0.15)
+              [m], as (lo, hi), each in (0, 1000]
+      lim : LIM dimensions at every stable branch point: True (all), False (none) or a list,
+            each in [1, 3]
+      lim_iterations : trajectories per LIM (default Table 3: 500 / 1000 / 1000), in [1, 100000]
+      seed : master seed of the LIM runs, in [0, 4294967295]
+      threads : threads of the LIM pass (0: one per available CPU), in [0, 1024]
+      max_step : largest scaled arclength step, in [1e-06, 1]
     
-    Returns a dict with the CLI's keys (controller, system, signal, parameter, base_value,
-    range, branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],
+    Returns a dict with the report's keys (controller, system, signal, parameter, base_value, range,
+    branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],
     bifurcations [{type, parameter, value, <vary>, y_star [m], floquet, branch, bracket}],
-    apex_returns, rejected_steps) and "table": NumPy arrays over every branch point (the CSV of
-    --out): branch, point, <vary>, y_star [m], floquet, period [s], stable, LIMd. RuntimeError
-    when no orbit can be continued. The GIL is released; Ctrl-C stops the call.
+    apex_returns, rejected_steps) and "table": NumPy arrays over every branch point in the
+    columns of the CLI's --out CSV: branch, point, <vary>, y_star [m], floquet, period [s],
+    stable, LIMd (NaN where not computed). RuntimeError when no orbit can be continued. The
+    GIL is released; Ctrl-C stops the call.
     """
 
 continue_ = continuation

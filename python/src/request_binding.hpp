@@ -38,6 +38,12 @@ inline const char* python_type(FieldType type, bool empty_default) {
       return "Union[str, int, Tuple[int, int]]";
     case FieldType::numbers:
       return "Optional[Sequence[float]]";
+    case FieldType::optional_real:
+      return "Optional[float]";
+    case FieldType::dimensions:
+      return "Union[bool, Sequence[int]]";
+    case FieldType::texts:
+      return "Union[str, Sequence[str], None]";
   }
   return "Any";
 }
@@ -58,6 +64,36 @@ inline std::string grid_value(const py::handle& v, const char* name) {
     if (seq.size() == 2) return count(seq[0]) + "x" + count(seq[1]);
   }
   throw InputError(name, "must be (nx, ny), 'NxM' or an integer");
+}
+
+/// Texts as the request's items: None -> none, a str or a path -> one, a sequence of them ->
+/// each, a dict {k: (a, b, c)} -> "k=a:b:c" each (a whole float written as an integer).
+inline std::vector<std::string> texts_value(const py::handle& v, const char* name) {
+  std::vector<std::string> items;
+  if (v.is_none()) return items;
+  auto one = [&](const py::handle& item) {
+    return with_field(name, [&] { return path_string(item); });
+  };
+  if (py::isinstance<py::str>(v) || py::hasattr(v, "__fspath__")) return {one(v)};
+  if (py::isinstance<py::dict>(v)) {
+    for (const auto& [key, spec] : v.cast<py::dict>()) {
+      std::string text = py::str(key).cast<std::string>() + "=", sep;
+      if (py::isinstance<py::str>(spec) || !py::isinstance<py::sequence>(spec))
+        throw InputError(name, "each value must be a sequence of numbers, e.g. (lo, hi, points)");
+      for (double x : to_vector(spec, name)) {
+        const bool whole = x == std::floor(x) && std::fabs(x) < 1e15;
+        text += sep + (whole ? std::to_string(static_cast<long long>(x))
+                             : py::repr(py::float_(x)).cast<std::string>());
+        sep = ":";
+      }
+      items.push_back(text);
+    }
+    return items;
+  }
+  if (!py::isinstance<py::sequence>(v))
+    throw InputError(name, "must be a str, a list of str or a dict");
+  for (const auto& item : v.cast<py::sequence>()) items.push_back(one(item));
+  return items;
 }
 
 /// Sets field `f` of `r` from the Python value `v`; a value of the wrong type is an InputError
@@ -124,6 +160,42 @@ void set_field(Request& r, const RequestField<Request>& f, const py::handle& v) 
       }
       field_value<std::vector<double>>(r, f) = to_vector(v, f.name);
       return;
+    case FieldType::optional_real:
+      if (v.is_none()) {
+        field_value<std::optional<double>>(r, f).reset();
+        return;
+      }
+      if (!(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) ||
+          py::isinstance<py::bool_>(v))
+        throw wrong("a number or None");
+      field_value<std::optional<double>>(r, f) = v.cast<double>();
+      if (!std::isfinite(*field_value<std::optional<double>>(r, f)))
+        throw InputError(name, "must be finite");
+      return;
+    case FieldType::dimensions: {
+      // True: every dimension of the field's range; False: none; else a list of them.
+      std::vector<int> dims;
+      if (py::isinstance<py::bool_>(v)) {
+        if (v.cast<bool>())
+          for (int k = static_cast<int>(f.lo); k <= static_cast<int>(f.hi); ++k) dims.push_back(k);
+      } else {
+        if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
+          throw wrong("True, False or a list of dimensions such as [1, 2]");
+        for (const auto& d : v.cast<py::sequence>()) {
+          if (!py::isinstance<py::int_>(d) || py::isinstance<py::bool_>(d))
+            throw wrong("True, False or a list of dimensions such as [1, 2]");
+          const long long k = d.cast<long long>();
+          if (k < INT32_MIN || k > INT32_MAX)
+            throw InputError(name, "each dimension must lie in " + field_range_text(f));
+          dims.push_back(static_cast<int>(k));
+        }
+      }
+      set_dimensions(r, f, dims);
+      return;
+    }
+    case FieldType::texts:
+      field_value<std::vector<std::string>>(r, f) = texts_value(v, f.name);
+      return;
   }
 }
 
@@ -146,11 +218,13 @@ Request request_from_kwargs(const FieldTable<Request>& table, const py::kwargs& 
 }
 
 /// The fields as keyword parameters of a signature line: "plane: str = 'y-ta', hops: int = 500".
+/// A field named in `skip` (one "{name}" in a signature head) is left out.
 template <class Request>
-std::string keyword_parameters(const FieldTable<Request>& table) {
+std::string keyword_parameters(const FieldTable<Request>& table, const std::string& skip = "") {
   const Request defaults;
   std::string text;
   for (const auto& f : table) {
+    if (skip.find("{" + std::string(f.name) + "}") != std::string::npos) continue;
     const std::string value = field_text(defaults, f);
     std::string shown;
     switch (f.type) {
@@ -168,7 +242,17 @@ std::string keyword_parameters(const FieldTable<Request>& table) {
         break;
       case FieldType::range:
       case FieldType::numbers:
+      case FieldType::texts:
         shown = "None";
+        break;
+      case FieldType::optional_real:
+        shown = value.empty()
+                    ? "None"
+                    : py::repr(py::float_(*field_value<std::optional<double>>(defaults, f)))
+                          .cast<std::string>();
+        break;
+      case FieldType::dimensions:
+        shown = "False";
         break;
       case FieldType::text:
       case FieldType::grid:
@@ -179,6 +263,20 @@ std::string keyword_parameters(const FieldTable<Request>& table) {
             python_type(f.type, value.empty()) + " = " + shown;
   }
   return text;
+}
+
+/// `head` with every "{name}" of a field replaced by that field's parameter, as
+/// keyword_parameters writes it (a field the call also takes by position).
+template <class Request>
+std::string with_field_parameters(std::string head, const FieldTable<Request>& table) {
+  for (const auto& f : table) {
+    const std::string mark = "{" + std::string(f.name) + "}";
+    const auto at = head.find(mark);
+    if (at == std::string::npos) continue;
+    FieldTable<Request> one = {f};
+    head.replace(at, mark.size(), keyword_parameters(one));
+  }
+  return head;
 }
 
 /// `text` wrapped at `width` columns, the first line indented by `first`, the others by `indent`.
@@ -214,10 +312,13 @@ std::string keyword_docs(const FieldTable<Request>& table) {
     if (*f.choices) line += ": one of " + choices_text(f);
     if (f.type == FieldType::range) line += ", as (lo, hi)";
     if (f.type == FieldType::numbers) line += ", " + std::to_string(f.count) + " numbers";
+    if (f.type == FieldType::dimensions) line += ": True (all), False (none) or a list";
     if (f.bounded())
-      line +=
-          (f.type == FieldType::range || f.type == FieldType::numbers ? ", each in " : ", in ") +
-          field_range_text(f);
+      line += (f.type == FieldType::range || f.type == FieldType::numbers ||
+                       f.type == FieldType::dimensions
+                   ? ", each in "
+                   : ", in ") +
+              field_range_text(f);
     text += wrapped(line, 92, 2, 2 + std::string(f.name).size() + 3);
   }
   return text;
@@ -229,7 +330,8 @@ template <class Request>
 py::list fields_list(const FieldTable<Request>& table) {
   const Request defaults;
   static const char* const type_names[] = {
-      "integer", "optional_integer", "real", "text", "flag", "range", "grid", "numbers"};
+      "integer", "optional_integer", "real",          "text",       "flag", "range",
+      "grid",    "numbers",          "optional_real", "dimensions", "texts"};
   py::list out;
   for (const auto& f : table) {
     py::dict d;
@@ -263,26 +365,43 @@ inline const char* const kProgressParameter =
     "  progress : None or a callable receiving {done, total, stage, elapsed, eta}\n"
     "             (docs/python.md, \"Progress\"), from a worker thread with the GIL held\n";
 
-/// Registers m.<doc.name> = fn, whose keywords beyond `head` (the parameters before the
+/// Registers m.<python_name> = fn, whose keywords beyond `head` (the parameters before the
 /// table's, "system: object, profile: object = None"; the table's are keyword-only) are the
-/// fields of `table`
-/// (fn takes them as **kwargs and fills its request with request_from_kwargs). The first
-/// docstring line is the real signature, written from `head` and the table (pybind11's own
-/// would say **kwargs; the package and the stubs read this one), then the summary, the
-/// parameters (`own`: those of `head`; then the table's) and what the result holds.
+/// fields of `table` (fn takes them as **kwargs and fills its request with
+/// request_from_kwargs). A "{name}" in `head` places that field there (a field the call also
+/// takes by position; fn then sets it with set_field). The first docstring line is the real
+/// signature, written from `head` and the table (pybind11's own would say **kwargs; the
+/// package and the stubs read this one), then the summary, the parameters (`own`: those of
+/// `head`; then the table's) and what the result holds.
+template <class Request, class Fn, class... Extra>
+void def_command_as(py::module_& m, const char* python_name, const CommandDoc& doc,
+                    const FieldTable<Request>& table, const std::string& head,
+                    const std::string& own, Fn&& fn, Extra&&... extra) {
+  const std::string shown_head = with_field_parameters(head, table);
+  const std::string rest = keyword_parameters(table, head);
+  // pybind11 keeps the pointer: the text lives as long as the process.
+  const std::string* text =
+      new std::string(std::string(python_name) + "(" + shown_head +
+                      (rest.empty() ? ""
+                                    : (shown_head.empty()                          ? "*, "
+                                       : shown_head.find('*') == std::string::npos ? ", *, "
+                                                                                   : ", ") +
+                                          rest) +
+                      ") -> dict\n\n" + doc.summary + "\nAs `hopper " + doc.name +
+                      " --json`: the same options, defaults and numbers.\n\nParameters\n" + own +
+                      keyword_docs(table) + "\nReturns " + doc.returns);
+  py::options manual_signature;
+  manual_signature.disable_function_signatures();
+  m.def(python_name, std::forward<Fn>(fn), std::forward<Extra>(extra)..., text->c_str());
+  request_tables().emplace_back(python_name, [&table] { return fields_list(table); });
+}
+
+/// def_command_as under the command's own name (doc.name).
 template <class Request, class Fn, class... Extra>
 void def_command(py::module_& m, const CommandDoc& doc, const FieldTable<Request>& table,
                  const std::string& head, const std::string& own, Fn&& fn, Extra&&... extra) {
-  // pybind11 keeps the pointer: the text lives as long as the process.
-  const std::string* text = new std::string(
-      std::string(doc.name) + "(" + head + (head.find('*') == std::string::npos ? ", *, " : ", ") +
-      keyword_parameters(table) + ") -> dict\n\n" + doc.summary + "\nAs `hopper " + doc.name +
-      " --json`: the same options, defaults and numbers.\n\nParameters\n" + own +
-      keyword_docs(table) + "\nReturns " + doc.returns);
-  py::options manual_signature;
-  manual_signature.disable_function_signatures();
-  m.def(doc.name, std::forward<Fn>(fn), std::forward<Extra>(extra)..., text->c_str());
-  request_tables().emplace_back(doc.name, [&table] { return fields_list(table); });
+  def_command_as(m, doc.name, doc, table, head, own, std::forward<Fn>(fn),
+                 std::forward<Extra>(extra)...);
 }
 
 }  // namespace hopper::python

@@ -19,6 +19,7 @@
 #include "hopper/experiments/scheduler.hpp"
 #include "hopper/experiments/sweep.hpp"
 #include "hopper/experiments/sweep_store.hpp"
+#include "request_binding.hpp"
 
 namespace hopper::python {
 
@@ -244,26 +245,13 @@ py::dict sweep(const py::object& system, const py::object& grid, const std::stri
   return d;
 }
 
-// ---- continuation ----------------------------------------------------------------------
+// ---- continuation: ContinuationRequest's table -----------------------------------------
 
-py::dict continuation(const py::object& system, const py::object& profile, const std::string& vary,
-                      std::optional<double> from, std::optional<double> to, const py::object& range,
-                      const py::object& lim, std::optional<int> lim_iterations,
-                      const py::int_& seed, int threads, double max_step,
-                      std::optional<double> y0) {
+py::dict continuation(const py::object& system, const py::object& profile, std::optional<double> y0,
+                      const py::kwargs& kw) {
+  ContinuationRequest req = request_from_kwargs(ContinuationRequest::fields(), kw, "continuation");
+  check_fields(req, ContinuationRequest::fields());  // before the controller's design
   const ControllerRequest controller = controller_request(system, profile, y0);
-  ContinuationRequest req;
-  req.vary = vary;
-  req.from = from;
-  req.to = to;
-  req.range = height_range(range);
-  req.lim = lim_dimensions(lim);
-  req.lim_iterations = lim_iterations;
-  req.seed = static_cast<unsigned>(seed_value(seed, "seed"));
-  if (const std::string why = ranges::threads_problem(threads); !why.empty())
-    throw InputError("threads " + why);
-  req.threads = threads;
-  req.max_step = max_step;
   CallState state;
   req.interrupt.flag = state.flag();
   ContinuationReport rep;
@@ -272,31 +260,8 @@ py::dict continuation(const py::object& system, const py::object& profile, const
     rep = run_continuation(c, continuation_options(req, c));
   });
   if (!rep.result.ok()) throw ComputationError(rep.controller.label + ": " + rep.result.message);
-  py::dict d = result_dict(rep.to_json());
-  // The branch table of `hopper continue --out`: one row per branch point.
-  std::vector<std::map<std::string, double>> rows;
-  std::vector<long long> branch, point;
-  std::vector<bool> stable;
-  for (std::size_t b = 0; b < rep.result.branches.size(); ++b) {
-    const auto& pts = rep.result.branches[b].points;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      std::map<std::string, double> row(pts[i].lim.begin(), pts[i].lim.end());
-      row[vary] = pts[i].parameter;
-      row["y_star"] = pts[i].y;
-      row["floquet"] = pts[i].floquet;
-      row["period"] = pts[i].period;
-      rows.push_back(std::move(row));
-      branch.push_back(static_cast<long long>(b));
-      point.push_back(static_cast<long long>(i));
-      stable.push_back(pts[i].stable);
-    }
-  }
-  std::vector<std::string> names = {vary, "y_star", "floquet", "period"};
-  for (int dim : rep.options.lim) names.push_back("LIM" + std::to_string(dim));
-  py::dict table = number_columns(names, rows);
-  table["branch"] = to_int_array(branch);
-  table["point"] = to_int_array(point);
-  table["stable"] = to_bool_array(stable);
+  py::dict d = result_dict(rep.to_json()), table;
+  add_table_arrays(table, rep.tables());
   d["table"] = table;
   return d;
 }
@@ -405,7 +370,6 @@ Returns a dict with the CLI's --json keys: csv, manifest, sweep (the sweep's fin
 files, points, rows.
 )doc");
   const SweepOptions sweep_defaults;
-  const ContinuationRequest continuation_defaults;
   m.def("sweep", &sweep, "system"_a, "grid"_a, py::kw_only(),
         "controller"_a = to_string(sweep_defaults.controller), "profile"_a = py::none(),
         "redesign"_a = false, "y0"_a = py::none(), "range"_a = py::none(),
@@ -453,34 +417,10 @@ xarray.Dataset over the grid. The GIL is released; Ctrl-C stops the call
 (KeyboardInterrupt) after the points in progress.
 )doc");
 
-  m.def("continuation", &continuation, "system"_a = py::none(), "profile"_a = py::none(),
-        py::kw_only(), "vary"_a = continuation_defaults.vary, "from_"_a = py::none(),
-        "to"_a = py::none(), "range"_a = py::none(), "lim"_a = false,
-        "lim_iterations"_a = py::none(), "seed"_a = py::int_(continuation_defaults.seed),
-        "threads"_a = continuation_defaults.threads, "max_step"_a = continuation_defaults.max_step,
-        "y0"_a = py::none(), R"doc(
-Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of a
-FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and unstable
-branches; folds (mu = 1) and period doublings (mu = -1) located, as `hopper continue --json`
-(docs/sweeps.md).
-
-Parameters
-  system, profile, y0 : the signal, as for analyze (default: the a_S designed on system);
-                        it is never redesigned
-  vary      : the Table 1 parameter continued (default "Fmax")
-  from_, to : its range, in its units (default 0.5 and 1.5 x the base value)
-  range     : (lo, hi) apex heights [m] searched for the starting orbits
-  lim       : False, True (LIM1-3) or a list of dimensions at every stable branch point
-  lim_iterations, seed, threads : of that LIM pass
-  max_step  : largest scaled arclength step
-
-Returns a dict with the CLI's keys (controller, system, signal, parameter, base_value,
-range, branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],
-bifurcations [{type, parameter, value, <vary>, y_star [m], floquet, branch, bracket}],
-apex_returns, rejected_steps) and "table": NumPy arrays over every branch point (the CSV of
---out): branch, point, <vary>, y_star [m], floquet, period [s], stable, LIMd. RuntimeError
-when no orbit can be continued. The GIL is released; Ctrl-C stops the call.
-)doc");
+  def_command_as(m, "continuation", ContinuationRequest::doc(), ContinuationRequest::fields(),
+                 "system: object = None, profile: object = None, *, y0: Optional[float] = None",
+                 kControllerParameters, &continuation, "system"_a = py::none(),
+                 "profile"_a = py::none(), py::kw_only(), "y0"_a = py::none());
   m.attr("continue_") = m.attr("continuation");
 
   const CompareRequest compare_defaults;

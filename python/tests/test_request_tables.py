@@ -16,6 +16,23 @@ from conftest import CLI, SOURCE_DIR, cli_help
 
 TABLES = hopper._core._REQUEST_TABLES
 
+# A Python function whose CLI command is spelled differently.
+CLI_NAME = {"continuation": "continue"}
+# The CLI's own files, where Python returns the arrays instead: options of no table field.
+CLI_ONLY = {
+    "continue": {"out", "figures", "no-render"},
+    "compare": {"out-dir", "no-files"},
+    "sweep": {"out", "shard", "resume", "force"},
+}
+# Fields Python also takes by position (before the keyword-only ones).
+POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}}
+
+
+def cli_keys(field):
+    """The CLI options of a field: a dimensions field is --x (all) and --x-dim D."""
+    key = field["cli"][2:]
+    return {key, key + "-dim"} if field["type"] == "dimensions" else {key}
+
 
 def write_config(command):
     """{option: value text or None (not set)} of the command's section of --write-config."""
@@ -48,6 +65,8 @@ def python_default(field):
         return float(text)
     if field["type"] == "flag":
         return text == "true"
+    if field["type"] == "dimensions":
+        return False
     if field["type"] == "range" or text == "":
         return None
     return text
@@ -63,12 +82,21 @@ def test_every_table_has_fields():
 
 @pytest.mark.parametrize("command", TABLES)
 def test_the_cli_options_are_the_table(command):
-    config = write_config(command)
-    helptext = cli_help(command)
-    for f in hopper._core._request_fields(command):
+    cli = CLI_NAME.get(command, command)
+    config = write_config(cli)
+    helptext = cli_help(cli)
+    fields = hopper._core._request_fields(command)
+    for f in fields:
         key = f["cli"][2:]
         assert key in config, (command, f["cli"])
-        if f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer"):
+        if f["type"] == "dimensions":
+            assert f["default"] == "" and config[key] == "false", (command, key)
+            assert config[key + "-dim"] is None, (command, key)
+        elif f["type"] == "flag" and f["default"] == "true":
+            # On by default: the CLI's --no-x turns it off.
+            assert key.startswith("no-") and config[key] == "false", (command, key)
+        elif f["default"] == "" and f["type"] in ("range", "numbers", "text", "optional_integer",
+                                                  "optional_real", "texts"):
             assert config[key] is None, (command, key)
         else:
             assert config[key] == f["default"], (command, key, config[key], f["default"])
@@ -77,9 +105,12 @@ def test_the_cli_options_are_the_table(command):
             lo, hi = f["range"]
             assert "[%d, %d]" % (lo, hi) in line, line
     # ... and no option of the command's own is missing from the table: the others are the
-    # controller's (system, profile, y0), shared by every command.
-    shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
-    assert set(config) - shared == {f["cli"][2:] for f in hopper._core._request_fields(command)}
+    # controller's (system, profile, y0), shared by every command, unless the table holds
+    # them, and the CLI's own files (CLI_ONLY).
+    table = set().union(*(cli_keys(f) for f in fields))
+    shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"} - table
+    assert set(config) - shared - CLI_ONLY.get(cli, set()) == table
+    assert CLI_ONLY.get(cli, set()) <= set(config)
 
 
 @pytest.mark.parametrize("command", TABLES)
@@ -90,9 +121,12 @@ def test_the_python_keywords_are_the_table(command):
     with open(os.path.join(SOURCE_DIR, "python", "hopper", "__init__.pyi")) as f:
         stub = next(l for l in f if l.startswith("def %s(" % command))
     fields = hopper._core._request_fields(command)
+    positional = POSITIONAL.get(command, set())
     for f in fields:
         p = params[f["name"]]
-        assert p.kind == inspect.Parameter.KEYWORD_ONLY, f["name"]
+        kind = (inspect.Parameter.POSITIONAL_OR_KEYWORD if f["name"] in positional
+                else inspect.Parameter.KEYWORD_ONLY)
+        assert p.kind == kind, f["name"]
         expected = python_default(f)
         if isinstance(expected, float):
             assert math.isclose(p.default, expected, rel_tol=0, abs_tol=0), f["name"]

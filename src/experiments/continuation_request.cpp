@@ -6,10 +6,56 @@
 #include "hopper/analysis/lim.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
+#include "hopper/common/quantities.hpp"
 
 namespace hopper {
 
+const FieldTable<ContinuationRequest>& ContinuationRequest::fields() {
+  using R = ContinuationRequest;
+  using T = FieldType;
+  static const FieldTable<R> table = {
+      {"vary", "--vary", T::text, &R::vary, "the Table 1 parameter continued"},
+      {"from_", "--from", T::optional_real, &R::from,
+       "range start, in the parameter's units (default 0.5 x the base value)", "", -1e12, 1e12},
+      {"to", "--to", T::optional_real, &R::to,
+       "range end, in the parameter's units (default 1.5 x the base value)", "", -1e12, 1e12},
+      {"range", "--range", T::range, &R::range,
+       "apex heights searched for the starting orbits, above l0 (default l0 .. y* + 0.15)", "m", 0,
+       1000, true},
+      {"lim", "--lim", T::dimensions, &R::lim, "LIM dimensions at every stable branch point", "", 1,
+       3},
+      {"lim_iterations", "--lim-iterations", T::optional_integer, &R::lim_iterations,
+       "trajectories per LIM (default Table 3: 500 / 1000 / 1000)", "", 1, kLimMaxIterations},
+      {"seed", "--seed", T::integer, &R::seed, "master seed of the LIM runs", "", 0, 4294967295.0},
+      {"threads", "--threads", T::integer, &R::threads,
+       "threads of the LIM pass (0: one per available CPU)", "", 0, kMaxThreads},
+      {"max_step", "--max-step", T::real, &R::max_step, "largest scaled arclength step", "", 1e-6,
+       1},
+  };
+  return table;
+}
+
+const CommandDoc& ContinuationRequest::doc() {
+  static const CommandDoc d{
+      "continue", "continue the periodic orbits of a fixed signal in one parameter (folds, PD)",
+      "Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of\n"
+      "a FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and\n"
+      "unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).\n"
+      "The signal is never redesigned: a profile as recorded (a symmetric profile is the a_S\n"
+      "designed at its own parameters), default the a_S designed at the base parameters.\n",
+      "a dict with the report's keys (controller, system, signal, parameter, base_value, range,\n"
+      "branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],\n"
+      "bifurcations [{type, parameter, value, <vary>, y_star [m], floquet, branch, bracket}],\n"
+      "apex_returns, rejected_steps) and \"table\": NumPy arrays over every branch point in the\n"
+      "columns of the CLI's --out CSV: branch, point, <vary>, y_star [m], floquet, period [s],\n"
+      "stable, LIMd (NaN where not computed). RuntimeError when no orbit can be continued. The\n"
+      "GIL is released; Ctrl-C stops the call.\n"};
+  return d;
+}
+
 ContinuationOptions continuation_options(const ContinuationRequest& request, const Controller& c) {
+  check_fields(request, ContinuationRequest::fields());
   ContinuationOptions o;
   o.parameter = request.vary;
   const double base = with_field("vary", [&] { return c.system.parameters.get(request.vary); });
@@ -33,22 +79,12 @@ ContinuationOptions continuation_options(const ContinuationRequest& request, con
                        " m (apex heights are in flight)");
     o.start_range = request.range;
   }
-  for (int d : request.lim)
-    if (d < 1 || d > 3) throw InputError("lim", "LIM dimensions are 1, 2 or 3");
-  o.lim = request.lim;
+  o.lim = request.lim;  // in [1, 3], sorted (check_fields, set_dimensions)
   std::sort(o.lim.begin(), o.lim.end());
   o.lim.erase(std::unique(o.lim.begin(), o.lim.end()), o.lim.end());
-  if (request.lim_iterations) {
-    if (*request.lim_iterations < 1 || *request.lim_iterations > kLimMaxIterations)
-      throw InputError("lim_iterations", "trajectories per LIM must lie in [1, " +
-                                             short_number(kLimMaxIterations) + "]");
-    o.lim_options.iterations = request.lim_iterations;
-  }
-  o.seed = request.seed;
+  o.lim_options.iterations = request.lim_iterations;
+  o.seed = static_cast<unsigned>(request.seed);
   o.threads = request.threads;
-  if (!(request.max_step >= 1e-6 && request.max_step <= 1))
-    throw InputError("max_step", "the largest scaled step must lie in [1e-06, 1] (got " +
-                                     short_number(request.max_step) + ")");
   // A smaller largest step lowers the first and the smallest step with it.
   o.max_step = request.max_step;
   o.initial_step = std::min(o.initial_step, o.max_step);
@@ -65,6 +101,41 @@ ContinuationReport run_continuation(const Controller& c, const ContinuationOptio
   report.controller = c;
   report.result = continue_fixed_points(c.system, *c.activation, c.start_height, report.options);
   return report;
+}
+
+std::vector<std::pair<std::string, ReportTable>> ContinuationReport::tables() const {
+  std::vector<long long> branch, point;
+  std::vector<double> parameter, y, floquet, period;
+  std::vector<bool> stable;
+  std::vector<std::vector<double>> lims(options.lim.size());
+  for (std::size_t b = 0; b < result.branches.size(); ++b) {
+    const auto& pts = result.branches[b].points;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      branch.push_back(static_cast<long long>(b));
+      point.push_back(static_cast<long long>(i));
+      parameter.push_back(pts[i].parameter);
+      y.push_back(pts[i].y);
+      floquet.push_back(pts[i].floquet);
+      period.push_back(pts[i].period);
+      stable.push_back(pts[i].stable);
+      for (std::size_t d = 0; d < options.lim.size(); ++d) {
+        const auto it = pts[i].lim.find("LIM" + std::to_string(options.lim[d]));
+        lims[d].push_back(it != pts[i].lim.end() ? it->second : NAN);
+      }
+    }
+  }
+  const std::string& p = options.parameter;
+  ReportTable t{{branch.size()},
+                {{"branch", "", branch},
+                 {"point", "", point},
+                 {p, quantity_unit(p).value_or(""), parameter},
+                 {"y_star", "m", y},
+                 {"floquet", "", floquet},
+                 {"period", "s", period},
+                 {"stable", "", stable}}};
+  for (std::size_t d = 0; d < options.lim.size(); ++d)
+    t.columns.push_back({"LIM" + std::to_string(options.lim[d]), "", lims[d]});
+  return {{"branches", t}};
 }
 
 nlohmann::json ContinuationReport::to_json() const {

@@ -7,6 +7,7 @@
 // options, hence --help and --write-config) and Python's (python/src/request_binding.hpp:
 // keyword arguments, signature, docstring and stub). check_fields applies the ranges, so a
 // request refuses out-of-range input whichever front end (or none) filled it in.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -26,11 +27,19 @@ enum class FieldType {
   integer,           ///< int, long or std::uint64_t member (a seed); range [lo, hi]
   optional_integer,  ///< std::optional<int> member: unset means the library's default
   real,              ///< double member; range [lo, hi], finite
-  text,    ///< std::string member (a name, a path: empty means not given); `choices` if a choice
-  flag,    ///< bool member, off by default
-  range,   ///< optional (lo, hi) member: lo < hi, both in [lo, hi] of the field
-  grid,    ///< std::string "NxM" (Python also takes (nx, ny) or an integer)
-  numbers  ///< std::vector<double> member: empty (not given) or `count` numbers in [lo, hi]
+  text,     ///< std::string member (a name, a path: empty means not given); `choices` if a choice
+  flag,     ///< bool member, off by default
+  range,    ///< optional (lo, hi) member: lo < hi, both in [lo, hi] of the field
+  grid,     ///< std::string "NxM" (Python also takes (nx, ny) or an integer)
+  numbers,  ///< std::vector<double> member: empty (not given) or `count` numbers in [lo, hi]
+  optional_real,  ///< std::optional<double> member: unset means the library's default
+  /// std::vector<int> member: a set of dimensions in [lo, hi] (the CLI's --x flag takes all
+  /// of them and --x-dim D adds one; Python takes True, False or a list), stored sorted, each once
+  /// (set_dimensions)
+  dimensions,
+  /// std::vector<std::string> member: items as given (the CLI's repeatable option; Python a
+  /// str, a path or a list; a dict {k: (a, b, c)} gives "k=a:b:c"), which the request reads
+  texts
 };
 
 using RangeValue = std::optional<std::pair<double, double>>;
@@ -40,7 +49,9 @@ struct RequestField {
   using Member =
       std::variant<int Request::*, double Request::*, std::string Request::*, bool Request::*,
                    RangeValue Request::*, std::vector<double> Request::*, long Request::*,
-                   std::uint64_t Request::*, std::optional<int> Request::*>;
+                   std::uint64_t Request::*, std::optional<int> Request::*,
+                   std::optional<double> Request::*, std::vector<int> Request::*,
+                   std::vector<std::string> Request::*>;
   const char* name;  ///< snake_case: the request field and the Python keyword
   const char* cli;   ///< the CLI option, "--y-range"
   FieldType type;
@@ -121,6 +132,14 @@ bool set_integer_value(Request& r, const RequestField<Request>& f, long long v) 
       f.member);
 }
 
+/// Sets a dimensions field to `dims`, sorted, each once (as both front ends store them).
+template <class Request>
+void set_dimensions(Request& r, const RequestField<Request>& f, std::vector<int> dims) {
+  std::sort(dims.begin(), dims.end());
+  dims.erase(std::unique(dims.begin(), dims.end()), dims.end());
+  field_value<std::vector<int>>(r, f) = std::move(dims);
+}
+
 /// "one of a, b, c" for a choice field.
 template <class Request>
 std::string choices_text(const RequestField<Request>& f) {
@@ -161,6 +180,22 @@ std::string field_text(const Request& r, const RequestField<Request>& f) {
         text += (text.empty() ? "" : " ") + short_number(v);
       return text;
     }
+    case FieldType::optional_real: {
+      const std::optional<double>& v = field_value<std::optional<double>>(r, f);
+      return v ? short_number(*v) : "";
+    }
+    case FieldType::dimensions: {
+      std::string text;
+      for (int v : field_value<std::vector<int>>(r, f))
+        text += (text.empty() ? "" : " ") + std::to_string(v);
+      return text;
+    }
+    case FieldType::texts: {
+      std::string text;
+      for (const std::string& v : field_value<std::vector<std::string>>(r, f))
+        text += (text.empty() ? "" : " ") + v;
+      return text;
+    }
   }
   return "";
 }
@@ -178,7 +213,8 @@ std::string fields_text(const Request& r, const FieldTable<Request>& table) {
 template <class Request>
 std::string field_range_text(const RequestField<Request>& f) {
   if (!f.bounded()) return "";
-  const bool whole = f.type == FieldType::integer || f.type == FieldType::optional_integer;
+  const bool whole = f.type == FieldType::integer || f.type == FieldType::optional_integer ||
+                     f.type == FieldType::dimensions;
   auto number = [whole](double x) {
     return whole ? std::to_string(static_cast<long long>(x)) : short_number(x);
   };
@@ -222,6 +258,13 @@ void check_fields(const Request& r, const FieldTable<Request>& table) {
                                        " (got " + short_number(x) + ")");
       continue;
     }
+    if (f.type == FieldType::dimensions) {
+      for (int d : field_value<std::vector<int>>(r, f))
+        if (!f.admits(d))
+          throw InputError(f.name, "each dimension must lie in " + field_range_text(f) + " (got " +
+                                       std::to_string(d) + ")");
+      continue;
+    }
     if (f.type == FieldType::text) {
       const std::string& v = field_value<std::string>(r, f);
       if (!f.admits_choice(v))
@@ -236,14 +279,18 @@ void check_fields(const Request& r, const FieldTable<Request>& table) {
       v = static_cast<double>(*k);
     } else if (f.type == FieldType::real)
       v = field_value<double>(r, f);
-    else
+    else if (f.type == FieldType::optional_real) {
+      const std::optional<double>& x = field_value<std::optional<double>>(r, f);
+      if (!x) continue;
+      v = *x;
+    } else
       continue;
     if (!f.admits(v))
-      throw InputError(f.name,
-                       "must lie in " + field_range_text(f) + " (got " +
-                           (f.type == FieldType::real ? short_number(v)
-                                                      : std::to_string(static_cast<long long>(v))) +
-                           ")");
+      throw InputError(f.name, "must lie in " + field_range_text(f) + " (got " +
+                                   (f.type == FieldType::real || f.type == FieldType::optional_real
+                                        ? short_number(v)
+                                        : std::to_string(static_cast<long long>(v))) +
+                                   ")");
   }
 }
 
