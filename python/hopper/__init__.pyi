@@ -286,37 +286,48 @@ def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progres
     the call once the library polls it.
     """
 
-def compare(systems: Any = ..., *, controllers: Any = ..., profiles: Any = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Any = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: str = ..., regenerate: bool = ..., parameters: Any = ..., progress: Any = ...) -> Dict[str, Any]:
+def compare(systems: Union[str, Sequence[str], None] = ..., *, parameters: Any = ..., progress: Any = ..., controllers: Union[str, Sequence[str], None] = ..., profiles: Union[str, Sequence[str], None] = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Union[str, Sequence[str], None] = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: Optional[str] = ..., regenerate: bool = ..., asymmetric: bool = ...) -> Dict[str, Any]:
     """Table 2 regenerated: the controllers of the paper's systems (the designed a_S, the asym_
-    baseline a_H and every robust_/paper_ baseline file present, plus any profile files) scored
-    on every measure and ranked, as `hopper compare --json --no-files` (nothing is written).
+    baseline a_H and every robust_/paper_ baseline file present, plus any profile files)
+    scored on every measure (y_max ... P_W, LIM1-3, TV_a) and ranked, each value beside the
+    paper's. The CLI prints them and writes table2.{md,csv,json}; Python writes nothing.
+    
+    As `hopper compare --json`: the same options, defaults and numbers.
     
     Parameters
-      systems     : "constant-linear,hill-hill" or a list (default: all six)
-      controllers : which controllers: "sym,asym,robust,paper" or a list (default: a_S, asym_
-                    and every robust_/paper_ file present)
-      profiles    : further profile files (a path or a list): a JSON on the system it records
-                    (which systems must select), a CSV on each selected system
-      rank_by     : the measure ranked by (a measure key, default "P_H"); ascending: smallest first
-      rank_across : one ranking of all systems (default: ranks within each system)
-      only        : the measures shown, e.g. "P_H,W_CE,LIM2" (default: every computed one)
-      lim         : compute LIM1-3 and their verified values (False: the orbit measures only)
-      lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000)
-      seed, threads  : of the LIMs (the numbers do not depend on threads)
-      activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json ("": looked
-                    up: $HOPPER_DATA, ./results, a pip install's hopper/data, the installed
-                    share, the source tree; docs/reproducibility.md)
-      regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
-      parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
-      progress    : None or a callable receiving {done, total, stage, elapsed, eta}
-                    (docs/python.md, "Progress") with "controller" (its label) once it is scored
+      parameters : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+                 with "controller" (its label) once it is scored
+      systems : only these of the six systems, e.g. constant-linear,hill-hill (default: all six)
+      controllers : which controllers: sym,asym,robust,paper (default: a_S, asym_ and every
+                    robust_/paper_ file present)
+      profiles : further profile files: a JSON on the system it records (which systems must
+                 select), a CSV on each selected system
+      rank_by : the measure ranked by (a measure key)
+      ascending : rank smallest first
+      rank_across : one ranking of all systems (default: ranks within each system, whose scales
+                    differ)
+      only : the measures shown, e.g. P_H,W_CE,LIM2 (default: every computed one)
+      lim : compute LIM1-3 and their verified values (off: the orbit measures only)
+      lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000), in [0,
+                       100000]
+      seed : seed of the LIMs, in [0, 4294967295]
+      threads : worker threads (0: all cores; the numbers do not depend on it), in [0, 1024]
+      activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (empty: the
+                        first existing of $HOPPER_DATA/activations, ./results/activations, a pip
+                        install's hopper/data, <prefix>/share/hopper/activations, the source
+                        tree's results/activations; docs/reproducibility.md)
+      regenerate : rebuild a missing asym_ baseline as `hopper baselines` would (its seed and
+                   budget; minutes per system) instead of stopping
+      asymmetric : the baselines beside a_S (off: only the symmetric controllers)
     
-    Returns a dict with the CLI's keys: options and controllers (rank, system, controller,
-    source, ok, message, measures {key: {value, paper, difference, limited_by_box}}, witnesses),
-    and "table": NumPy arrays over the ranked controllers: rank, system, controller and every
-    shown measure (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
-    TV_a, a_max, LIMd, LIMd_verified; NaN where not computed). The GIL is released; Ctrl-C
-    stops the LIMs (KeyboardInterrupt).
+    Returns a dict with the report's keys: options and controllers (rank, system, controller,
+    source, ok, message, measures {key: {value, paper, difference, limited_by_box}},
+    witnesses), and "table": NumPy arrays over the ranked controllers: rank, system,
+    controller and every shown measure (y_max [m], frequency [Hz], period [s], floquet,
+    C_EL, W_CE [J], P_H, P_W, TV_a, a_max, LIMd, LIMd_verified; NaN where not computed).
+    The GIL is released; Ctrl-C stops the LIMs (KeyboardInterrupt).
     """
 
 def constant(a: float) -> Profile:

@@ -266,44 +266,14 @@ py::dict continuation(const py::object& system, const py::object& profile, std::
   return d;
 }
 
-// ---- compare ---------------------------------------------------------------------------
+// ---- compare: CompareRequest's table --------------------------------------------------
 
-/// Names as a list: None (none), "a,b" (the CLI's comma list) or a sequence of str.
-std::vector<std::string> names_list(const py::object& o, const char* what) {
-  std::vector<std::string> names;
-  for (const auto& item : strings_of(o, what)) {
-    std::stringstream ss(item);
-    for (std::string k; std::getline(ss, k, ',');)
-      if (!k.empty()) names.push_back(k);
-  }
-  return names;
-}
-
-py::dict compare(const py::object& systems, const py::object& controllers,
-                 const py::object& profiles, const std::string& rank_by, bool ascending,
-                 bool rank_across, const py::object& only, bool lim, int lim_iterations,
-                 const py::int_& seed, int threads, const std::string& activations_dir,
-                 bool regenerate, const py::object& parameters, const py::object& progress) {
+py::dict compare(const py::object& systems, const py::object& parameters,
+                 const py::object& progress, const py::kwargs& kw) {
   check_callable(progress, "progress");
-  CompareRequest req;
-  req.systems = names_list(systems, "systems");
-  req.controllers = names_list(controllers, "controllers");
-  if (!profiles.is_none()) {
-    const py::list files = py::isinstance<py::str>(profiles) || py::hasattr(profiles, "__fspath__")
-                               ? py::list(py::make_tuple(profiles))
-                               : py::list(profiles);
-    for (const auto& f : files) req.profiles.push_back(path_string(f));
-  }
-  req.rank_by = rank_by;
-  req.ascending = ascending;
-  req.rank_across = rank_across;
-  req.only = names_list(only, "only");
-  req.lim = lim;
-  req.lim_iterations = lim_iterations;
-  req.seed = seed_value(seed, "seed");
-  req.threads = threads;
-  req.activations_dir = activations_dir;
-  req.regenerate = regenerate;
+  const auto& table = CompareRequest::fields();
+  CompareRequest req = request_from_kwargs(table, kw, "compare");
+  set_field(req, *find_field(table, "systems"), systems);
   req.overrides = parameter_overrides(parameters);
   CallState state;
   req.interrupt.flag = state.flag();
@@ -314,31 +284,15 @@ py::dict compare(const py::object& systems, const py::object& controllers,
         return progress_dict(++scored->first, scored->second, label, state.elapsed_s(),
                              py::dict("controller"_a = label));
       });
-  ComparePlan plan = plan_comparison(req);  // bad input raised before the GIL is released
+  const ComparePlan plan = plan_comparison(req);  // bad input raised before the GIL is released
   scored->second = plan.controllers;
-  Comparison result;
-  run_released(state, [&] { result = run_comparison(plan.options); });
-  if (!result.interrupted.empty())
-    throw ComputationError("compare interrupted while " + result.interrupted);
-  for (const auto& e : result.entries)
-    if (e.score.termination == Termination::interrupted)
-      throw ComputationError("compare interrupted while scoring " + e.controller + " " + e.system);
-  py::dict d = result_dict(compare_report(plan, result));
-  // One row per controller, ranked: the measures as arrays (NaN where not computed).
-  std::vector<std::map<std::string, double>> rows;
-  std::vector<long long> rank;
-  std::vector<std::string> system, controller;
-  for (const auto& e : result.entries) {
-    rows.emplace_back(e.score.values.begin(), e.score.values.end());
-    rank.push_back(e.rank);
-    system.push_back(e.system);
-    controller.push_back(e.controller);
-  }
-  py::dict table = number_columns(plan.keys, rows);
-  table["rank"] = to_int_array(rank);
-  table["system"] = strings_array(system);
-  table["controller"] = strings_array(controller);
-  d["table"] = table;
+  CompareRun run;
+  run_released(state, [&] { run = run_compare(plan); });
+  if (!run.interrupted.empty())
+    throw ComputationError("compare interrupted while " + run.interrupted);
+  py::dict d = result_dict(run.report), ranked;
+  add_table_arrays(ranked, run.tables);
+  d["table"] = ranked;
   return d;
 }
 
@@ -423,47 +377,14 @@ xarray.Dataset over the grid. The GIL is released; Ctrl-C stops the call
                  "profile"_a = py::none(), py::kw_only(), "y0"_a = py::none());
   m.attr("continue_") = m.attr("continuation");
 
-  const CompareRequest compare_defaults;
-  m.def("compare", &compare, "systems"_a = py::none(), py::kw_only(), "controllers"_a = py::none(),
-        "profiles"_a = py::none(), "rank_by"_a = compare_defaults.rank_by,
-        "ascending"_a = compare_defaults.ascending, "rank_across"_a = compare_defaults.rank_across,
-        "only"_a = py::none(), "lim"_a = compare_defaults.lim,
-        "lim_iterations"_a = compare_defaults.lim_iterations,
-        "seed"_a = py::int_(compare_defaults.seed), "threads"_a = compare_defaults.threads,
-        "activations_dir"_a = compare_defaults.activations_dir,
-        "regenerate"_a = compare_defaults.regenerate, "parameters"_a = py::none(),
-        "progress"_a = py::none(), R"doc(
-Table 2 regenerated: the controllers of the paper's systems (the designed a_S, the asym_
-baseline a_H and every robust_/paper_ baseline file present, plus any profile files) scored
-on every measure and ranked, as `hopper compare --json --no-files` (nothing is written).
-
-Parameters
-  systems     : "constant-linear,hill-hill" or a list (default: all six)
-  controllers : which controllers: "sym,asym,robust,paper" or a list (default: a_S, asym_
-                and every robust_/paper_ file present)
-  profiles    : further profile files (a path or a list): a JSON on the system it records
-                (which systems must select), a CSV on each selected system
-  rank_by     : the measure ranked by (a measure key, default "P_H"); ascending: smallest first
-  rank_across : one ranking of all systems (default: ranks within each system)
-  only        : the measures shown, e.g. "P_H,W_CE,LIM2" (default: every computed one)
-  lim         : compute LIM1-3 and their verified values (False: the orbit measures only)
-  lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000)
-  seed, threads  : of the LIMs (the numbers do not depend on threads)
-  activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json ("": looked
-                up: $HOPPER_DATA, ./results, a pip install's hopper/data, the installed
-                share, the source tree; docs/reproducibility.md)
-  regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
-  parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
-  progress    : None or a callable receiving {done, total, stage, elapsed, eta}
-                (docs/python.md, "Progress") with "controller" (its label) once it is scored
-
-Returns a dict with the CLI's keys: options and controllers (rank, system, controller,
-source, ok, message, measures {key: {value, paper, difference, limited_by_box}}, witnesses),
-and "table": NumPy arrays over the ranked controllers: rank, system, controller and every
-shown measure (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
-TV_a, a_max, LIMd, LIMd_verified; NaN where not computed). The GIL is released; Ctrl-C
-stops the LIMs (KeyboardInterrupt).
-)doc");
+  def_command(
+      m, CompareRequest::doc(), CompareRequest::fields(),
+      "{systems}, *, parameters: object = None, progress: object = None",
+      "  parameters : Table 1 overrides for every system, e.g. {\"Fmax\": 2000} [SI units]\n" +
+          std::string(kProgressParameter) +
+          "             with \"controller\" (its label) once it is scored\n",
+      &compare, "systems"_a = py::none(), py::kw_only(), "parameters"_a = py::none(),
+      "progress"_a = py::none());
 }
 
 }  // namespace hopper::python
