@@ -27,7 +27,22 @@ class RequestOptions {
  public:
   /// Adds the options of every field of `table` to `app`.
   void add_to(CLI::App& app, const FieldTable<Request>& table) {
+    table_ = &table;
     for (const RequestField<Request>& f : table) add_field(app, f);
+  }
+  /// Runs `f` (the request's check or run), an InputError naming a field of the table
+  /// prefixed with the field's CLI spelling (which may differ from its name: allow_large is
+  /// --yes, a field on by default --no-x); returns what `f` returns.
+  template <class F>
+  auto spelled(F&& f) const -> decltype(f()) {
+    try {
+      return f();
+    } catch (const InputError& e) {
+      if (table_)
+        if (const RequestField<Request>* field = find_field(*table_, e.field()))
+          throw InputError(std::string(field->cli) + ": " + e.what());
+      throw;
+    }
   }
   /// The request as parsed, range options converted (InputError naming the option).
   Request request() const {
@@ -144,6 +159,7 @@ class RequestOptions {
   }
 
   Request request_;
+  const FieldTable<Request>* table_ = nullptr;
   // Lists: the options hold references to their elements.
   std::list<RangeTokens> ranges_;
   std::list<Dimensions> dimensions_;

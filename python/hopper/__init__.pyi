@@ -571,42 +571,61 @@ def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., star
     than 1e7 samples raise ValueError.
     """
 
-def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Any = ..., scan_points: int = ..., lim: Any = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., progress: Any = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> Dict[str, Any]:
-    """A grid over one or two Table 1 parameters; at every grid point a controller and every fixed
-    point of its apex return map with all measures, as `hopper sweep` (same options, defaults
-    and numbers; docs/sweeps.md). Runs the points on threads in this process; nothing is written.
+def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress: Any = ..., controller: str = ..., profile: Optional[str] = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., scan_points: int = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> Dict[str, Any]:
+    """A grid over one or two Table 1 parameters; at every grid point a controller and every
+    fixed point of its apex return map with all measures (docs/sweeps.md). The CLI runs on
+    threads, under `mpirun -np N hopper sweep ...` (rank 0 hands out grid points; output
+    identical for any N) or as one shard of a job array (--shard K/N, then `hopper merge`),
+    and writes a tidy CSV and its manifest (a killed sweep continues with --resume); Python
+    runs the points on threads in this process and writes nothing.
+    
+    As `hopper sweep --json`: the same options, defaults and numbers.
     
     Parameters
-      system      : hopper.System the grid varies (None: hopper.System()); a profile file
-                    without it runs on the system the file records
-      grid        : "Fmax=1500:3000:31", a list of one or two such texts, or a dict
-                    {"Fmax": (1500, 3000, 31)} (name: (lo, hi, points))
-      controller  : "symmetric" (a_S designed at every point) | "profile" | "ga" (a GA baseline
-                    regenerated at every point, seed from the point index)
-      profile     : a profile file (JSON or CSV t_s,a) run at every point; its signal is frozen
-                    unless redesign=True (a symmetric profile's a_S rebuilt at every point)
-      y0          : a_S: fixed design apex [m]; profile: start of the orbit search [m]
-      range       : (lo, hi) apex heights [m] searched for fixed points (default l0 .. y* + 0.15)
-      scan_points : return-map grid of that search
-      lim         : False, True (LIM1-3) or a list of dimensions, at every stable fixed point
-      lim_iterations : trajectories per LIM (default Table 3)
-      seed        : master seed; GA and LIM seeds derive from (seed, point)
-      threads     : worker threads (0: one per available CPU); the numbers do not depend on it
-      allow_large : run grids of more than 1e6 points (the CLI's --yes)
-      progress    : None or a callable receiving {done, total, stage, elapsed, eta} (docs/python.md,
-                    "Progress"), with points_done and points, after every point
-      ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
+      system : hopper.System the grid varies (None: hopper.System()); a profile file
+               without it runs on the system the file records
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), with points_done and points, after
+                 every point
+      grid : one or two grid axes name=lo:hi:points, e.g. Fmax=1500:3000:31 (Python also a dict
+             {"Fmax": (1500, 3000, 31)})
+      controller : the controller at every point: symmetric (a_S designed there), profile (the
+                   profile file), ga (a GA baseline regenerated there, seed from the point
+                   index): one of symmetric, profile, ga
+      profile : one profile file (JSON or CSV t_s,a) for every point; its signal is frozen (a
+                symmetric profile is the a_S designed at its own recorded parameters) unless
+                redesign
+      redesign : with a symmetric profile: rebuild a_S from its kappa and y0 at every point
+                 instead of freezing the signal
+      y0 : a_S: fix the design apex height; profile: start of the orbit search; in (l0, l0 + 100
+           m] [m], in (0, 1000]
+      range : apex heights searched for fixed points, above l0 (default l0 .. y* + 0.15) [m], as
+              (lo, hi), each in (0, 1000]
+      scan_points : return-map grid of that search, in [2, 100000]
+      lim : LIM dimensions of every stable fixed point (Table 3 settings): True (all), False
+            (none) or a list, each in [1, 3]
+      lim_iterations : trajectories per LIM (default Table 3: 500 / 1000 / 1000), in [1, 100000]
+      seed : master seed; GA and LIM seeds derive from (seed, point), in [0, 4294967295]
+      threads : worker threads without MPI (0: one per available CPU: the affinity mask,
+                SLURM_CPUS_PER_TASK or OMP_NUM_THREADS); the numbers do not depend on it, in [0,
+                1024]
+      allow_large : run grids of more than 1e6 points
+      ga_population : controller ga: individuals per island, in [4, 100000]
+      ga_generations : controller ga: generations, in [1, 1000000]
+      ga_islands : controller ga: islands, in [1, 256]
+      ga_nodes : controller ga: profile nodes, in [2, 1000]
+      ga_nlopt_evals : controller ga: NLopt refinement budget per island, in [0, 10000000]
     
     Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
-    points_without_orbit, options (the manifest's configuration), columns (the CSV's header, in
-    order), and "table": NumPy arrays, in that order, over the rows of the CLI's CSV (one per fixed point; a point without one has one row
-    with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
-    y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
-    C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status; "units":
-    each table column's unit as the CSV's "# units:" line gives it ("m", "Hz", "1"
-    dimensionless, "-" text, flag or count). hopper.to_xarray turns the result into an
-    xarray.Dataset over the grid. The GIL is released; Ctrl-C stops the call
-    (KeyboardInterrupt) after the points in progress.
+    points_without_orbit, options (the manifest's configuration), columns (the CSV's header,
+    in order), units (each column's unit as the CSV's "# units:" line gives it: "m", "Hz",
+    "1" dimensionless, "-" text, flag or count) and "table": NumPy arrays, in that order,
+    over the rows of the CLI's CSV (one per fixed point; a point without one has one row with
+    fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point, y_star
+    [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet, C_EL,
+    W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status.
+    hopper.to_xarray turns the result into an xarray.Dataset over the grid. The GIL is
+    released; Ctrl-C stops the call (KeyboardInterrupt) after the points in progress.
     """
 
 def symmetric(system: Any, y0: Optional[float] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
