@@ -6,20 +6,16 @@
 
 #include "cli_common.hpp"
 #include "hopper/experiments/merge_request.hpp"
-#include "search_commands.hpp"
+#include "request_options.hpp"
 
 namespace hopper::cli {
 namespace {
 
-struct MergeArgs {
-  std::vector<std::string> inputs;
-  std::string out;
-};
-
-int run_merge(const MergeArgs& a) {
-  const MergeReport r = hopper::run_merge(MergeRequest{a.inputs, a.out});
+int run_merge_command(const RequestOptions<MergeRequest>& options) {
+  const MergeRequest request = options.request();
+  const MergeReport r = options.spelled([&] { return run_merge(request); });
   spdlog::info("merged {} file(s) of sweep {} into {}", r.summary.files, r.summary.fingerprint,
-               a.out);
+               request.out);
   if (global_flags().json) {
     print_json(r.json);
   } else {
@@ -29,14 +25,11 @@ int run_merge(const MergeArgs& a) {
   return 0;
 }
 
-const CommandRegistrar register_merge(
-    "merge", search_command_description("merge"), [](CLI::App& sub) -> Runner {
-      auto a = std::make_shared<MergeArgs>();
-      sub.add_option("files", a->inputs, "shard CSV files (their manifests .json beside them)")
-          ->required();
-      sub.add_option("--out", a->out, "merged CSV (its manifest is written beside it)")->required();
-      return [a] { return run_merge(*a); };
-    });
+const CommandRegistrar register_merge(MergeRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto options = std::make_shared<RequestOptions<MergeRequest>>();
+  options->add_to(sub, MergeRequest::fields());
+  return [options] { return run_merge_command(*options); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

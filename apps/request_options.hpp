@@ -143,8 +143,9 @@ class RequestOptions {
         break;
       }
       case FieldType::texts:
+        // An option is repeatable; a positional (no dashes) takes every remaining argument.
         app.add_option(f.cli, field_value<std::vector<std::string>>(request_, f),
-                       help + "; repeatable")
+                       f.cli[0] == '-' ? help + "; repeatable" : help)
             ->take_all();
         break;
       case FieldType::range: {

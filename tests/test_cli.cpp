@@ -228,7 +228,7 @@ TEST(CliSplit, HopperListsEveryCommandOfHopperSearch) {
   EXPECT_GE(listed.size(), 13u);
   EXPECT_EQ(listed, commands(search_help));
   expect_input_error("ga --no-such-option", "(see hopper ga --help)");
-  expect_input_error("-q merge", "(see hopper merge --help)");
+  expect_input_error("-q merge --no-such-option", "(see hopper merge --help)");
 }
 
 // The point of the split (docs/performance.md "Start-up"): `hopper` itself loads neither

@@ -474,18 +474,19 @@ def load_profile(path: Any) -> Profile:
     commands). Bad files raise ValueError with the CLI's message.
     """
 
-def merge(files: Any, *, out: Any) -> Dict[str, Any]:
-    """Joins the shard files of a sweep (`hopper.sweep` or `hopper sweep --shard K/N` with an output
-    file, each CSV with its manifest beside it) into one CSV and its manifest, as `hopper merge`
-    (the library's MergeRequest, experiments/merge_request.hpp): gaps, duplicate points and files
-    of different sweeps are refused (ValueError).
+def merge(files: Union[str, Sequence[str], None] = ..., *, out: Optional[str] = ...) -> Dict[str, Any]:
+    """Joins the shard files of a sweep (`hopper sweep --shard K/N` with an output file, each
+    CSV with its manifest beside it) into one CSV and its manifest: gaps, duplicate points
+    and files of different sweeps are refused.
+    
+    As `hopper merge --json`: the same options, defaults and numbers.
     
     Parameters
-      files : the shard CSVs (a path or a list of paths, str or os.PathLike)
-      out   : the merged CSV (its manifest is written beside it); none of the shards
+      files : the shard CSVs (Python: a path or a list), their manifests (.json) beside them
+      out : the merged CSV, none of the shards (its manifest is written beside it)
     
-    Returns a dict with the CLI's --json keys: csv, manifest, sweep (the sweep's fingerprint),
-    files, points, rows.
+    Returns a dict with the report's keys: csv, manifest, sweep (the sweep's fingerprint), files,
+    points, rows.
     """
 
 def nodal(nodes: Any, window: float = ..., interpolation: str = ..., extension: str = ...) -> Profile:

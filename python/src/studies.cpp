@@ -102,33 +102,18 @@ py::dict compare(const py::object& systems, const py::object& parameters,
   return d;
 }
 
-py::dict merge(const py::object& files, const py::object& out) {
-  MergeRequest request;
-  const py::list items = py::isinstance<py::str>(files) || py::hasattr(files, "__fspath__")
-                             ? py::list(py::make_tuple(files))
-                             : py::list(files);
-  for (const auto& f : items)
-    request.files.push_back(with_field("files", [&] { return path_string(f); }));
-  request.out = with_field("out", [&] { return path_string(out); });
+py::dict merge(const py::object& files, const py::kwargs& kw) {
+  const auto& table = MergeRequest::fields();
+  MergeRequest request = request_from_kwargs(table, kw, "merge");
+  set_field(request, *find_field(table, "files"), files);
   return result_dict(run_merge(request).json);
 }
 
 }  // namespace
 
 void bind_studies(py::module_& m) {
-  m.def("merge", &merge, "files"_a, py::kw_only(), "out"_a, R"doc(
-Joins the shard files of a sweep (`hopper.sweep` or `hopper sweep --shard K/N` with an output
-file, each CSV with its manifest beside it) into one CSV and its manifest, as `hopper merge`
-(the library's MergeRequest, experiments/merge_request.hpp): gaps, duplicate points and files
-of different sweeps are refused (ValueError).
-
-Parameters
-  files : the shard CSVs (a path or a list of paths, str or os.PathLike)
-  out   : the merged CSV (its manifest is written beside it); none of the shards
-
-Returns a dict with the CLI's --json keys: csv, manifest, sweep (the sweep's fingerprint),
-files, points, rows.
-)doc");
+  def_command(m, MergeRequest::doc(), MergeRequest::fields(), "{files}", "", &merge,
+              "files"_a = py::none());
   def_command(m, SweepRequest::doc(), SweepRequest::fields(),
               "system: object, {grid}, *, progress: object = None",
               "  system : hopper.System the grid varies (None: hopper.System()); a profile file\n"

@@ -25,12 +25,17 @@ CLI_ONLY = {
     "sweep": {"out", "shard", "resume", "force"},
 }
 # Fields Python also takes by position (before the keyword-only ones).
-POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}}
+POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}, "merge": {"files"}}
+
+
+# Tables of fewer fields than test_every_table_has_fields expects.
+MIN_FIELDS = {"merge": 2}
 
 
 def cli_keys(field):
-    """The CLI options of a field: a dimensions field is --x (all) and --x-dim D."""
-    key = field["cli"][2:]
+    """The CLI options of a field: a dimensions field is --x (all) and --x-dim D; a
+    positional (no dashes) is its name."""
+    key = field["cli"].lstrip("-")
     return {key, key + "-dim"} if field["type"] == "dimensions" else {key}
 
 
@@ -76,7 +81,7 @@ def test_every_table_has_fields():
     assert "basin" in TABLES
     for command in TABLES:
         fields = hopper._core._request_fields(command)
-        assert len(fields) >= 5, command
+        assert len(fields) >= MIN_FIELDS.get(command, 5), command
         assert len({f["name"] for f in fields}) == len(fields)
 
 
@@ -87,7 +92,7 @@ def test_the_cli_options_are_the_table(command):
     helptext = cli_help(cli)
     fields = hopper._core._request_fields(command)
     for f in fields:
-        key = f["cli"][2:]
+        key = f["cli"].lstrip("-")
         assert key in config, (command, f["cli"])
         if f["type"] == "dimensions":
             assert f["default"] == "" and config[key] == "false", (command, key)
