@@ -168,18 +168,4 @@ std::vector<std::string> split_keys(const std::vector<std::string>& items) {
   return out;
 }
 
-std::vector<int> selected_lim_dimensions(bool all, const std::vector<int>& added) {
-  std::vector<int> dims = all ? std::vector<int>{1, 2, 3} : std::vector<int>{};
-  for (int d : added)
-    if (std::find(dims.begin(), dims.end(), d) == dims.end()) dims.push_back(d);
-  std::sort(dims.begin(), dims.end());
-  return dims;
-}
-
-void apply_lim_iterations(const std::optional<int>& iterations, LimOptions& options) {
-  if (!iterations) return;
-  if (*iterations < 1) throw InputError("--lim-iterations must be >= 1");
-  options.iterations = iterations;
-}
-
 }  // namespace hopper::cli

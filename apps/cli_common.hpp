@@ -105,9 +105,4 @@ void add_wide_lanes_flag(CLI::App& app, bool& wide_lanes);
 /// The names of a repeatable comma-list option ("a,b" "c" -> a b c; empty items dropped).
 std::vector<std::string> split_keys(const std::vector<std::string>& items);
 
-/// The LIM dimensions of `--lim` (all three) and `--lim-dim` (repeatable), sorted, each once.
-std::vector<int> selected_lim_dimensions(bool all, const std::vector<int>& added);
-/// `--lim-iterations` (if given, >= 1) into the LIM options of a sweep or continuation.
-void apply_lim_iterations(const std::optional<int>& iterations, LimOptions& options);
-
 }  // namespace hopper::cli

@@ -123,7 +123,8 @@ TEST(SweepCli, BadInputExitsTwoWithOneLine) {
   expect_input_error("sweep --grid nope=1:2:3" + out, "unknown parameter 'nope'");
   expect_input_error("sweep --grid Fmax=3000:1500:5" + out, "lo must be below hi");
   expect_input_error("sweep --grid Fmax=1500:3000:1" + out, "at least 2 points");
-  expect_input_error("sweep --grid Fmax=1:2:1001 --grid m=1:2:1001" + out, "add --yes");
+  expect_input_error("sweep --grid Fmax=1:2:1001 --grid m=1:2:1001" + out,
+                     "--yes: the grid has 1002001 points (more than 1000000): set it to run them");
   expect_input_error("sweep --grid Fmax=1500:3000:3 --shard 3/3" + out, "out of range");
   expect_input_error("continue --vary nope", "unknown parameter 'nope'");
   expect_input_error("continue --vary Fmax --from 3000 --to 2000", "from < to");

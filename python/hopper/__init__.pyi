@@ -590,9 +590,9 @@ def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress:
                  every point
       grid : one or two grid axes name=lo:hi:points, e.g. Fmax=1500:3000:31 (Python also a dict
              {"Fmax": (1500, 3000, 31)})
-      controller : the controller at every point: symmetric (a_S designed there), profile (the
-                   profile file), ga (a GA baseline regenerated there, seed from the point
-                   index): one of symmetric, profile, ga
+      controller : the controller at every point (a_S designed there, the profile file, or a GA
+                   baseline regenerated there, seed from the point index): one of symmetric,
+                   profile, ga
       profile : one profile file (JSON or CSV t_s,a) for every point; its signal is frozen (a
                 symmetric profile is the a_S designed at its own recorded parameters) unless
                 redesign

@@ -22,8 +22,8 @@ const FieldTable<SweepRequest>& SweepRequest::fields() {
        "one or two grid axes name=lo:hi:points, e.g. Fmax=1500:3000:31 (Python also a dict "
        "{\"Fmax\": (1500, 3000, 31)})"},
       {"controller", "--controller", T::text, &R::controller,
-       "the controller at every point: symmetric (a_S designed there), profile (the profile "
-       "file), ga (a GA baseline regenerated there, seed from the point index)",
+       "the controller at every point (a_S designed there, the profile file, or a GA baseline "
+       "regenerated there, seed from the point index)",
        "", NAN, NAN, false, 0, "symmetric|profile|ga"},
       {"profile", "--activation", T::text, &R::profile,
        "one profile file (JSON or CSV t_s,a) for every point; its signal is frozen (a "
@@ -121,7 +121,7 @@ SweepOptions sweep_options(const SweepRequest& r, const SystemSpec& base,
   o.check_heights();  // first: its errors name y0 or range
   const std::string e = o.check();
   if (e.find("confirm to run it") != std::string::npos)
-    throw InputError("allow_large", e.substr(0, e.find("; confirm")) + ": confirm to run them");
+    throw InputError("allow_large", e.substr(0, e.find("; confirm")) + ": set it to run them");
   if (!e.empty()) throw InputError(e);
   // Read once here (a NaN in a CSV would otherwise make every point `no_controller`).
   with_field("profile", [&] { o.check_profile_file(); });
