@@ -27,14 +27,35 @@ class RequestOptions {
  public:
   /// Adds the options of every field of `table` to `app`.
   void add_to(CLI::App& app, const FieldTable<Request>& table) {
+    table_ = &table;
     for (const RequestField<Request>& f : table) add_field(app, f);
+  }
+  /// Runs `f` (the request's check or run), an InputError naming a field of the table
+  /// prefixed with the field's CLI spelling (which may differ from its name: allow_large is
+  /// --yes, a field on by default --no-x); returns what `f` returns.
+  template <class F>
+  auto spelled(F&& f) const -> decltype(f()) {
+    try {
+      return f();
+    } catch (const InputError& e) {
+      if (table_)
+        if (const RequestField<Request>* field = find_field(*table_, e.field()))
+          throw InputError(std::string(field->cli) + ": " + e.what());
+      throw;
+    }
   }
   /// The request as parsed, range options converted (InputError naming the option).
   Request request() const {
     Request r = request_;
     for (const RangeTokens& t : ranges_) set_range(r, t);
-    for (const Negation& n : negations_)
-      if (n.given) field_value<bool>(r, *n.field) = false;
+    for (const Dimensions& d : dimensions_) {
+      std::vector<int> dims = d.added;
+      if (d.all)
+        for (int k = static_cast<int>(d.field->lo); k <= static_cast<int>(d.field->hi); ++k)
+          dims.push_back(k);
+      set_dimensions(r, *d.field, dims);
+    }
+    for (const NegatedFlag& n : negated_) field_value<bool>(r, *n.field) = !n.given;
     return r;
   }
 
@@ -43,16 +64,21 @@ class RequestOptions {
     const RequestField<Request>* field;
     std::vector<std::string> tokens;  // "lo:hi" or "lo hi"
   };
-  struct Negation {  // a flag on by default, given as --no-x
-    const RequestField<Request>* field;
-    bool given = false;
-  };
-
   // Out of line and not inlined: for a request without a range member GCC's -Warray-bounds
   // otherwise flags this never-run assignment through a member pointer of the variant.
   [[gnu::noinline]] static void set_range(Request& r, const RangeTokens& t) {
     field_value<RangeValue>(r, *t.field) = range_option(t.tokens, t.field->cli);
   }
+
+  struct Dimensions {
+    const RequestField<Request>* field;
+    bool all = false;        // --x: every dimension of the field's range
+    std::vector<int> added;  // --x-dim D, repeatable
+  };
+  struct NegatedFlag {
+    const RequestField<Request>* field;
+    bool given = false;  // --no-x clears a field that is on by default
+  };
 
   void add_field(CLI::App& app, const RequestField<Request>& f) {
     const std::string help = field_help(f.help, f.unit);
@@ -96,17 +122,35 @@ class RequestOptions {
         break;
       }
       case FieldType::flag:
-        if (!field_value<bool>(request_, f)) {
+        // A field on by default is spelled --no-x: given, it turns the field off.
+        if (field_value<bool>(request_, f)) {
+          negated_.push_back({&f, false});
+          app.add_flag(f.cli, negated_.back().given, "turn off: " + help);
+        } else {
           app.add_flag(f.cli, field_value<bool>(request_, f), help);
-          break;
         }
-        // On by default: the option turns it off, and --write-config shows it off as false.
-        negations_.push_back({&f});
-        app.add_flag(f.cli, negations_.back().given, "turn off: " + help);
         break;
+      case FieldType::optional_real: {
+        auto* o = app.add_option(f.cli, field_value<std::optional<double>>(request_, f), help);
+        if (f.bounded()) o->check(number_in(f.lo, f.hi, f.open_low));
+        break;
+      }
+      case FieldType::dimensions: {
+        dimensions_.push_back({&f, false, {}});
+        const std::string all =
+            std::to_string(static_cast<int>(f.lo)) + "-" + std::to_string(static_cast<int>(f.hi));
+        app.add_flag(f.cli, dimensions_.back().all, help + ": all of " + all);
+        app.add_option(std::string(f.cli) + "-dim", dimensions_.back().added,
+                       help + ": add one (" + all + "); repeatable")
+            ->take_all()
+            ->check(integer_in(static_cast<long long>(f.lo), static_cast<long long>(f.hi)));
+        break;
+      }
       case FieldType::texts:
+        // An option is repeatable; a positional (no dashes) takes every remaining argument.
         app.add_option(f.cli, field_value<std::vector<std::string>>(request_, f),
-                       help + " (repeatable)");
+                       f.cli[0] == '-' ? help + "; repeatable" : help)
+            ->take_all();
         break;
       case FieldType::range: {
         ranges_.push_back({&f, {}});
@@ -120,8 +164,11 @@ class RequestOptions {
   }
 
   Request request_;
-  std::list<RangeTokens> ranges_;  // a list: the options hold references to the tokens
-  std::list<Negation> negations_;
+  const FieldTable<Request>* table_ = nullptr;
+  // Lists: the options hold references to their elements.
+  std::list<RangeTokens> ranges_;
+  std::list<Dimensions> dimensions_;
+  std::list<NegatedFlag> negated_;
 };
 
 }  // namespace hopper::cli

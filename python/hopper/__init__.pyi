@@ -306,65 +306,91 @@ def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progres
     the call once the library polls it.
     """
 
-def compare(systems: Any = ..., *, controllers: Any = ..., profiles: Any = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Any = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: str = ..., regenerate: bool = ..., parameters: Any = ..., progress: Any = ...) -> Dict[str, Any]:
+def compare(systems: Union[str, Sequence[str], None] = ..., *, parameters: Any = ..., progress: Any = ..., controllers: Union[str, Sequence[str], None] = ..., profiles: Union[str, Sequence[str], None] = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Union[str, Sequence[str], None] = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: Optional[str] = ..., regenerate: bool = ..., asymmetric: bool = ...) -> Dict[str, Any]:
     """Table 2 regenerated: the controllers of the paper's systems (the designed a_S, the asym_
-    baseline a_H and every robust_/paper_ baseline file present, plus any profile files) scored
-    on every measure and ranked, as `hopper compare --json --no-files` (nothing is written).
+    baseline a_H and every robust_/paper_ baseline file present, plus any profile files)
+    scored on every measure (y_max ... P_W, LIM1-3, TV_a) and ranked, each value beside the
+    paper's. The CLI prints them and writes table2.{md,csv,json}; Python writes nothing.
+    
+    As `hopper compare --json`: the same options, defaults and numbers.
     
     Parameters
-      systems     : "constant-linear,hill-hill" or a list (default: all six)
-      controllers : which controllers: "sym,asym,robust,paper" or a list (default: a_S, asym_
-                    and every robust_/paper_ file present)
-      profiles    : further profile files (a path or a list): a JSON on the system it records
-                    (which systems must select), a CSV on each selected system
-      rank_by     : the measure ranked by (a measure key, default "P_H"); ascending: smallest first
-      rank_across : one ranking of all systems (default: ranks within each system)
-      only        : the measures shown, e.g. "P_H,W_CE,LIM2" (default: every computed one)
-      lim         : compute LIM1-3 and their verified values (False: the orbit measures only)
-      lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000)
-      seed, threads  : of the LIMs (the numbers do not depend on threads)
-      activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json ("": looked
-                    up: $HOPPER_DATA, ./results, a pip install's hopper/data, the installed
-                    share, the source tree; docs/reproducibility.md)
-      regenerate  : rebuild a missing asym_ baseline (minutes per system) instead of raising
-      parameters  : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
-      progress    : None or a callable receiving {done, total, stage, elapsed, eta}
-                    (docs/python.md, "Progress") with "controller" (its label) once it is scored
+      parameters : Table 1 overrides for every system, e.g. {"Fmax": 2000} [SI units]
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+                 with "controller" (its label) once it is scored
+      systems : only these of the six systems, e.g. constant-linear,hill-hill (default: all
+                six); a str or a list of them
+      controllers : which controllers: sym,asym,robust,paper (default: a_S, asym_ and every
+                    robust_/paper_ file present); a str or a list of them
+      profiles : further profile files: a JSON on the system it records (which systems must
+                 select), a CSV on each selected system; a str or a list of them
+      rank_by : the measure ranked by (a measure key)
+      ascending : rank smallest first
+      rank_across : one ranking of all systems (default: ranks within each system, whose scales
+                    differ)
+      only : the measures shown, e.g. P_H,W_CE,LIM2 (default: every computed one); a str or a
+             list of them
+      lim : compute LIM1-3 and their verified values (off: the orbit measures only)
+      lim_iterations : LIM trajectories per dimension (0: Table 3, 500/1000/1000), in [0,
+                       100000]
+      seed : seed of the LIMs, in [0, 4294967295]
+      threads : worker threads (0: all cores; the numbers do not depend on it), in [0, 1024]
+      activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (empty: the
+                        first existing of $HOPPER_DATA/activations, ./results/activations, a pip
+                        install's hopper/data, <prefix>/share/hopper/activations, the source
+                        tree's results/activations; docs/reproducibility.md)
+      regenerate : rebuild a missing asym_ baseline as `hopper baselines` would (its seed and
+                   budget; minutes per system) instead of stopping
+      asymmetric : the baselines beside a_S (off: only the symmetric controllers)
     
-    Returns a dict with the CLI's keys: options and controllers (rank, system, controller,
-    source, ok, message, measures {key: {value, paper, difference, limited_by_box}}, witnesses),
-    and "table": NumPy arrays over the ranked controllers: rank, system, controller and every
-    shown measure (y_max [m], frequency [Hz], period [s], floquet, C_EL, W_CE [J], P_H, P_W,
-    TV_a, a_max, LIMd, LIMd_verified; NaN where not computed). The GIL is released; Ctrl-C
-    stops the LIMs (KeyboardInterrupt).
+    Returns a dict with the report's keys: options and controllers (rank, system, controller,
+    source, ok, message, measures {key: {value, paper, difference, limited_by_box}},
+    witnesses), and "table": NumPy arrays over the ranked controllers: rank, system,
+    controller and every shown measure (y_max [m], frequency [Hz], period [s], floquet,
+    C_EL, W_CE [J], P_H, P_W, TV_a, a_max, LIMd, LIMd_verified; NaN where not computed).
+    The GIL is released; Ctrl-C stops the LIMs (KeyboardInterrupt).
     """
 
 def constant(a: float) -> Profile:
     """a(t_a) = a, a in [0, 1] (a = 1/kappa is the conservative reference system).
     """
 
-def continuation(system: Any = ..., profile: Any = ..., *, vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Any = ..., lim: Any = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ..., y0: Optional[float] = ...) -> Dict[str, Any]:
-    """Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of a
-    FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and unstable
-    branches; folds (mu = 1) and period doublings (mu = -1) located, as `hopper continue --json`
-    (docs/sweeps.md).
+def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] = ..., vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ...) -> Dict[str, Any]:
+    """Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of
+    a FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and
+    unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).
+    The signal is never redesigned: a profile as recorded (a symmetric profile is the a_S
+    designed at its own parameters), default the a_S designed at the base parameters.
+    
+    As `hopper continue --json`: the same options, defaults and numbers.
     
     Parameters
-      system, profile, y0 : the signal, as for analyze (default: the a_S designed on system);
-                            it is never redesigned
-      vary      : the Table 1 parameter continued (default "Fmax")
-      from_, to : its range, in its units (default 0.5 and 1.5 x the base value)
-      range     : (lo, hi) apex heights [m] searched for the starting orbits
-      lim       : False, True (LIM1-3) or a list of dimensions at every stable branch point
-      lim_iterations, seed, threads : of that LIM pass
-      max_step  : largest scaled arclength step
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      vary : the Table 1 parameter continued
+      from_ : range start, in the parameter's units (default 0.5 x the base value), in [-1e+12,
+              1e+12]
+      to : range end, in the parameter's units (default 1.5 x the base value), in [-1e+12,
+           1e+12]
+      range : apex heights searched for the starting orbits, above l0 (default l0 .. y* + 0.15)
+              [m], as (lo, hi), each in (0, 1000]
+      lim : LIM dimensions at every stable branch point: True (all), False (none) or a list,
+            each in [1, 3]
+      lim_iterations : trajectories per LIM (default Table 3: 500 / 1000 / 1000), in [1, 100000]
+      seed : master seed of the LIM runs, in [0, 4294967295]
+      threads : threads of the LIM pass (0: one per available CPU), in [0, 1024]
+      max_step : largest scaled arclength step, in [1e-06, 1]
     
-    Returns a dict with the CLI's keys (controller, system, signal, parameter, base_value,
-    range, branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],
+    Returns a dict with the report's keys (controller, system, signal, parameter, base_value, range,
+    branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],
     bifurcations [{type, parameter, value, <vary>, y_star [m], floquet, branch, bracket}],
-    apex_returns, rejected_steps) and "table": NumPy arrays over every branch point (the CSV of
-    --out): branch, point, <vary>, y_star [m], floquet, period [s], stable, LIMd. RuntimeError
-    when no orbit can be continued. The GIL is released; Ctrl-C stops the call.
+    apex_returns, rejected_steps) and "table": NumPy arrays over every branch point in the
+    columns of the CLI's --out CSV: branch, point, <vary>, y_star [m], floquet, period [s],
+    stable, LIMd (NaN where not computed). RuntimeError when no orbit can be continued. The
+    GIL is released; Ctrl-C stops the call.
     """
 
 continue_ = continuation
@@ -492,18 +518,20 @@ def load_profile(path: Any) -> Profile:
     commands). Bad files raise ValueError with the CLI's message.
     """
 
-def merge(files: Any, *, out: Any) -> Dict[str, Any]:
-    """Joins the shard files of a sweep (`hopper.sweep` or `hopper sweep --shard K/N` with an output
-    file, each CSV with its manifest beside it) into one CSV and its manifest, as `hopper merge`
-    (the library's MergeRequest, experiments/merge_request.hpp): gaps, duplicate points and files
-    of different sweeps are refused (ValueError).
+def merge(files: Union[str, Sequence[str], None] = ..., *, out: Optional[str] = ...) -> Dict[str, Any]:
+    """Joins the shard files of a sweep (`hopper sweep --shard K/N` with an output file, each
+    CSV with its manifest beside it) into one CSV and its manifest: gaps, duplicate points
+    and files of different sweeps are refused.
+    
+    As `hopper merge --json`: the same options, defaults and numbers.
     
     Parameters
-      files : the shard CSVs (a path or a list of paths, str or os.PathLike)
-      out   : the merged CSV (its manifest is written beside it); none of the shards
+      files : the shard CSVs (Python: a path or a list), their manifests (.json) beside them; a
+              str or a list of them
+      out : the merged CSV, none of the shards (its manifest is written beside it)
     
-    Returns a dict with the CLI's --json keys: csv, manifest, sweep (the sweep's fingerprint),
-    files, points, rows.
+    Returns a dict with the report's keys: csv, manifest, sweep (the sweep's fingerprint), files,
+    points, rows.
     """
 
 def nodal(nodes: Any, window: float = ..., interpolation: str = ..., extension: str = ...) -> Profile:
@@ -624,42 +652,61 @@ def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., star
     than 1e7 samples raise ValueError.
     """
 
-def sweep(system: Any, grid: Any, *, controller: str = ..., profile: Any = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Any = ..., scan_points: int = ..., lim: Any = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., progress: Any = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> Dict[str, Any]:
-    """A grid over one or two Table 1 parameters; at every grid point a controller and every fixed
-    point of its apex return map with all measures, as `hopper sweep` (same options, defaults
-    and numbers; docs/sweeps.md). Runs the points on threads in this process; nothing is written.
+def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress: Any = ..., controller: str = ..., profile: Optional[str] = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., scan_points: int = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> Dict[str, Any]:
+    """A grid over one or two Table 1 parameters; at every grid point a controller and every
+    fixed point of its apex return map with all measures (docs/sweeps.md). The CLI runs on
+    threads, under `mpirun -np N hopper sweep ...` (rank 0 hands out grid points; output
+    identical for any N) or as one shard of a job array (--shard K/N, then `hopper merge`),
+    and writes a tidy CSV and its manifest (a killed sweep continues with --resume); Python
+    runs the points on threads in this process and writes nothing.
+    
+    As `hopper sweep --json`: the same options, defaults and numbers.
     
     Parameters
-      system      : hopper.System the grid varies (None: hopper.System()); a profile file
-                    without it runs on the system the file records
-      grid        : "Fmax=1500:3000:31", a list of one or two such texts, or a dict
-                    {"Fmax": (1500, 3000, 31)} (name: (lo, hi, points))
-      controller  : "symmetric" (a_S designed at every point) | "profile" | "ga" (a GA baseline
-                    regenerated at every point, seed from the point index)
-      profile     : a profile file (JSON or CSV t_s,a) run at every point; its signal is frozen
-                    unless redesign=True (a symmetric profile's a_S rebuilt at every point)
-      y0          : a_S: fixed design apex [m]; profile: start of the orbit search [m]
-      range       : (lo, hi) apex heights [m] searched for fixed points (default l0 .. y* + 0.15)
-      scan_points : return-map grid of that search
-      lim         : False, True (LIM1-3) or a list of dimensions, at every stable fixed point
-      lim_iterations : trajectories per LIM (default Table 3)
-      seed        : master seed; GA and LIM seeds derive from (seed, point)
-      threads     : worker threads (0: one per available CPU); the numbers do not depend on it
-      allow_large : run grids of more than 1e6 points (the CLI's --yes)
-      progress    : None or a callable receiving {done, total, stage, elapsed, eta} (docs/python.md,
-                    "Progress"), with points_done and points, after every point
-      ga_*        : controller="ga": population, generations, islands, nodes, NLopt budget
+      system : hopper.System the grid varies (None: hopper.System()); a profile file
+               without it runs on the system the file records
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), with points_done and points, after
+                 every point
+      grid : one or two grid axes name=lo:hi:points, e.g. Fmax=1500:3000:31 (Python also a dict
+             {"Fmax": (1500, 3000, 31)}); a str or a list of them
+      controller : the controller at every point (a_S designed there, the profile file, or a GA
+                   baseline regenerated there, seed from the point index): one of symmetric,
+                   profile, ga
+      profile : one profile file (JSON or CSV t_s,a) for every point; its signal is frozen (a
+                symmetric profile is the a_S designed at its own recorded parameters) unless
+                redesign
+      redesign : with a symmetric profile: rebuild a_S from its kappa and y0 at every point
+                 instead of freezing the signal
+      y0 : a_S: fix the design apex height; profile: start of the orbit search; in (l0, l0 + 100
+           m] [m], in (0, 1000]
+      range : apex heights searched for fixed points, above l0 (default l0 .. y* + 0.15) [m], as
+              (lo, hi), each in (0, 1000]
+      scan_points : return-map grid of that search, in [2, 100000]
+      lim : LIM dimensions of every stable fixed point (Table 3 settings): True (all), False
+            (none) or a list, each in [1, 3]
+      lim_iterations : trajectories per LIM (default Table 3: 500 / 1000 / 1000), in [1, 100000]
+      seed : master seed; GA and LIM seeds derive from (seed, point), in [0, 4294967295]
+      threads : worker threads without MPI (0: one per available CPU: the affinity mask,
+                SLURM_CPUS_PER_TASK or OMP_NUM_THREADS); the numbers do not depend on it, in [0,
+                1024]
+      allow_large : run grids of more than 1e6 points
+      ga_population : controller ga: individuals per island, in [4, 100000]
+      ga_generations : controller ga: generations, in [1, 1000000]
+      ga_islands : controller ga: islands, in [1, 256]
+      ga_nodes : controller ga: profile nodes, in [2, 1000]
+      ga_nlopt_evals : controller ga: NLopt refinement budget per island, in [0, 10000000]
     
     Returns a dict: sweep (the fingerprint the CLI's manifest records), points, rows,
-    points_without_orbit, options (the manifest's configuration), columns (the CSV's header, in
-    order), and "table": NumPy arrays, in that order, over the rows of the CLI's CSV (one per fixed point; a point without one has one row
-    with fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point,
-    y_star [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet,
-    C_EL, W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status; "units":
-    each table column's unit as the CSV's "# units:" line gives it ("m", "Hz", "1"
-    dimensionless, "-" text, flag or count). hopper.to_xarray turns the result into an
-    xarray.Dataset over the grid. The GIL is released; Ctrl-C stops the call
-    (KeyboardInterrupt) after the points in progress.
+    points_without_orbit, options (the manifest's configuration), columns (the CSV's header,
+    in order), units (each column's unit as the CSV's "# units:" line gives it: "m", "Hz",
+    "1" dimensionless, "-" text, flag or count) and "table": NumPy arrays, in that order,
+    over the rows of the CLI's CSV (one per fixed point; a point without one has one row with
+    fixed_point -1 and NaN measures): point, the axes' parameter values, fixed_point, y_star
+    [m], stable, every measure column (y_max [m], frequency [Hz], period [s], floquet, C_EL,
+    W_CE [J], P_H, P_W, kappa and y0 for a_S, LIMd, LIMd_verified) and status.
+    hopper.to_xarray turns the result into an xarray.Dataset over the grid. The GIL is
+    released; Ctrl-C stops the call (KeyboardInterrupt) after the points in progress.
     """
 
 def symmetric(system: Any, *, y0: Optional[float] = ..., out: Optional[str] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:

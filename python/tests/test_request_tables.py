@@ -1,6 +1,6 @@
 """One table, two adapters: for every command whose options are a request's field table
-(hopper._core._REQUEST_TABLES: {Python function: CLI command}), the CLI's options (`--write-config`, `--help`) and Python's
-keywords (signature, docstring, stub) expose exactly the fields of that table, with the
+(hopper._core._REQUEST_TABLES: {Python function: CLI command}), the CLI's options
+(`--write-config`, `--help`) and Python's keywords (signature, docstring, stub) expose exactly the fields of that table, with the
 same defaults and ranges. A field added to the table must show up in all of them."""
 
 import inspect
@@ -20,14 +20,28 @@ FUNCTIONS = sorted(TABLES)
 # docstring says.
 OWN_DEFAULTS = {("verified_lim", "dim"): "1"}
 # CLI options no Python function takes: Python chooses the LIM method by function, and
-# returns as objects what `hopper ga` writes as files (the champion Profile, the history and
-# the front as arrays).
-CLI_ONLY = {"lim": {"method"}, "ga": {"pareto", "history", "out"}}
+# returns as objects or arrays what the CLI writes as files.
+CLI_ONLY = {
+    "lim": {"method"},
+    "ga": {"pareto", "history", "out"},
+    "continue": {"out", "figures", "no-render"},
+    "compare": {"out-dir", "no-files"},
+    "sweep": {"out", "shard", "resume", "force"},
+}
+# Fields Python also takes by position (before the keyword-only ones).
+POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}, "merge": {"files"}}
 
 
 def cli_key(field):
-    """The option's key in --write-config: its first spelling ("--iterations,--lim-iterations")."""
-    return field["cli"].split(",")[0][2:]
+    """The option's key in --write-config: its first spelling ("--iterations,--lim-iterations";
+    a positional, without dashes, is its name)."""
+    return field["cli"].split(",")[0].lstrip("-")
+
+
+def cli_keys(field):
+    """The CLI options of a field: a dimensions field is --x (all) and --x-dim D."""
+    key = cli_key(field)
+    return {key, key + "-dim"} if field["type"] == "dimensions" else {key}
 
 
 def write_config(command):
@@ -61,14 +75,16 @@ def python_default(field):
         return float(text)
     if field["type"] == "flag":
         return text == "true"
+    if field["type"] == "dimensions":
+        return False
     if field["type"] == "range" or text == "":
         return None
     return text
 
 
 def test_every_table_has_fields():
-    assert {"basin", "simulate", "analyze", "symmetric", "return_map", "lim",
-            "verified_lim"} <= set(TABLES)
+    assert {"basin", "simulate", "analyze", "symmetric", "return_map", "lim", "verified_lim",
+            "ga", "pareto", "sweep", "continuation", "compare", "merge"} <= set(TABLES)
     for function in FUNCTIONS:
         fields = hopper._core._request_fields(function)
         assert len(fields) >= 2, function
@@ -87,8 +103,11 @@ def test_the_cli_options_are_the_table(command):
         if default != f["default"]:  # said in the docstring
             assert "%s = %s (the CLI's --%s %s)" % (f["name"], f["default"], key, default) in \
                 getattr(hopper, command).__doc__
-        if default == "" and f["type"] in ("range", "numbers", "text", "optional_integer",
-                                           "texts"):
+        if f["type"] == "dimensions":
+            assert f["default"] == "" and config[key] == "false", (command, key)
+            assert config[key + "-dim"] is None, (command, key)
+        elif default == "" and f["type"] in ("range", "numbers", "text", "optional_integer",
+                                             "optional_real", "texts"):
             assert config[key] is None, (command, key)
         elif f["type"] == "flag" and f["default"] == "true":
             # On by default: the CLI's option is its negation (--no-seeds), not given.
@@ -100,11 +119,13 @@ def test_the_cli_options_are_the_table(command):
             lo, hi = f["range"]
             assert "[%d, %d]" % (lo, hi) in line, line
     # ... and no option of the command's own is missing from the tables of the functions that
-    # are it: the others are the controller's (system, profile, y0), shared by every command.
-    shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"}
-    keywords = {cli_key(f) for t in TABLES if TABLES[t] == cli
-                for f in hopper._core._request_fields(t)}
+    # are it: the others are the controller's (system, profile, y0), shared by every command
+    # unless a table holds them, and the CLI's own files (CLI_ONLY).
+    keywords = set().union(*(cli_keys(f) for t in TABLES if TABLES[t] == cli
+                             for f in hopper._core._request_fields(t)))
+    shared = {"fl", "fv", "param", "params", "activation", "redesign", "y0"} - keywords
     assert keywords.isdisjoint(CLI_ONLY.get(cli, set()))
+    assert CLI_ONLY.get(cli, set()) <= set(config)
     assert set(config) - shared == keywords | CLI_ONLY.get(cli, set())
 
 
@@ -116,9 +137,12 @@ def test_the_python_keywords_are_the_table(command):
     with open(os.path.join(SOURCE_DIR, "python", "hopper", "__init__.pyi")) as f:
         stub = next(l for l in f if l.startswith("def %s(" % command))
     fields = hopper._core._request_fields(command)
+    positional = POSITIONAL.get(command, set())
     for f in fields:
         p = params[f["name"]]
-        assert p.kind == inspect.Parameter.KEYWORD_ONLY, f["name"]
+        kind = (inspect.Parameter.POSITIONAL_OR_KEYWORD if f["name"] in positional
+                else inspect.Parameter.KEYWORD_ONLY)
+        assert p.kind == kind, f["name"]
         expected = python_default(f)
         if isinstance(expected, float):
             assert math.isclose(p.default, expected, rel_tol=0, abs_tol=0), f["name"]
