@@ -27,18 +27,16 @@
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
+#include "request_options.hpp"
 #include "search_commands.hpp"
 
 namespace hopper::cli {
 namespace {
 
 struct FiguresArgs {
-  std::string out_dir;   // empty: results/figures, or <first profile>_figures with --activation
+  RequestOptions<FiguresRequest> request;
   SystemOptions system;  // of a CSV --activation (a JSON records its own)
-  std::vector<std::string> activation_files;
-  std::string activations_dir, fronts_dir;  // empty: looked up (data_dirs.hpp)
   bool no_render = false;
-  std::uint64_t seed = 1;
   std::vector<std::string> formats;  // empty: all of figure_formats()
   double gnuplot_timeout = kGnuplotTimeout;
 };
@@ -49,15 +47,11 @@ int run_figures(FiguresArgs& args) {
   for (const std::string& f : formats)
     if (std::find(figure_formats().begin(), figure_formats().end(), f) == figure_formats().end())
       throw InputError("--format: " + quote_input(f) + " is not one of png, svg, pdf");
-  FiguresRequest request;
-  request.out_dir = args.out_dir;
+  FiguresRequest request = args.request.request();
   // Each --activation as --activation alone would read it (cli_common's profile_request).
-  for (const std::string& f : args.activation_files)
+  for (const std::string& f : request.profile_files)
     request.profiles.push_back(
         {f, with_option("--activation", [&] { return profile_request(args.system, f); })});
-  request.activations_dir = args.activations_dir;
-  request.fronts_dir = args.fronts_dir;
-  request.seed = args.seed;
   const bool render = !args.no_render && gnuplot_available();
   if (!args.no_render && !render) {
     spdlog::warn(
@@ -98,36 +92,19 @@ int run_figures(FiguresArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_figures(
-    "figures", search_command_description("figures"), [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<FiguresArgs>();
-      sub.add_option("--out-dir", args->out_dir,
-                     "folder for the figures (default: results/figures; with --activation "
-                     "<first profile's name>_figures)");
-      sub.add_option("--activation", args->activation_files,
-                     "draw figs. 5-10 for these profiles (repeatable), each beside the a_S of "
-                     "its system, instead of the paper's controllers");
-      args->system.add_to(sub);
-      sub.add_option("--activations-dir", args->activations_dir,
-                     "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (" +
-                         data_lookup_help(DataKind::activations) + ")");
-      sub.add_option("--fronts-dir", args->fronts_dir,
-                     "folder of the fronts front_<fl>-<fv>.csv (fig. 11; `hopper baselines "
-                     "--fronts`; " +
-                         data_lookup_help(DataKind::fronts) + ")");
-      sub.add_flag("--no-render", args->no_render, "write data and scripts, do not run gnuplot");
-      sub.add_option("--format", args->formats,
-                     "image formats, e.g. png,pdf (default: png,svg,pdf; PDF by pdfcairo)");
-      sub.add_option("--gnuplot-timeout", args->gnuplot_timeout,
-                     "seconds gnuplot may take for one figure before it is ended (a failed "
-                     "figure)")
-          ->capture_default_str()
-          ->check(number_in(0.01, 86400));
-      sub.add_option("--seed", args->seed, "seed of the LIM runs")
-          ->capture_default_str()
-          ->check(seed_range());
-      return [args] { return run_figures(*args); };
-    });
+const CommandRegistrar register_figures(FiguresRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<FiguresArgs>();
+  args->request.add_to(sub, FiguresRequest::fields());
+  args->system.add_to(sub);
+  sub.add_flag("--no-render", args->no_render, "write data and scripts, do not run gnuplot");
+  sub.add_option("--format", args->formats,
+                 "image formats, e.g. png,pdf (default: png,svg,pdf; PDF by pdfcairo)");
+  sub.add_option("--gnuplot-timeout", args->gnuplot_timeout,
+                 "seconds gnuplot may take for one figure before it is ended (a failed figure)")
+      ->capture_default_str()
+      ->check(number_in(0.01, 86400));
+  return [args] { return run_figures(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

@@ -395,30 +395,39 @@ def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] =
 
 continue_ = continuation
 
-def figures(profiles: Any = ..., system: Any = ..., *, out_dir: Any = ..., activations_dir: str = ..., fronts_dir: str = ..., seed: int = ..., progress: Any = ...) -> Dict[str, Any]:
-    """The data of the analogues of the paper's figures 5-11, as `hopper figures --no-render`: for
-    the twelve paper controllers (a_S designed, a_H from the baseline files; fig. 11 from the
-    fronts), or with `profiles` for those profile files, each beside the a_S of its system (figs.
-    5-10). With out_dir, the CSV files go to <out_dir>/data/ with <out_dir>/manifest.json, exactly
-    as the CLI writes them; without, nothing is written. Drawing them is yours (matplotlib), where
-    the CLI runs gnuplot.
+def figures(profiles: Union[str, Sequence[str], None] = ..., system: Any = ..., *, progress: Any = ..., out_dir: Optional[str] = ..., activations_dir: Optional[str] = ..., fronts_dir: Optional[str] = ..., seed: int = ...) -> Dict[str, Any]:
+    """The analogues of the paper's figures 5-11: for the twelve paper controllers (a_S
+    designed, a_H from the baseline files; fig. 11 from the fronts), or with profiles for
+    those files, each beside the a_S of its system (figs. 5-10). The CSV data behind every
+    figure goes to <out_dir>/data/ with <out_dir>/manifest.json; the CLI draws them with
+    gnuplot, Python returns them for matplotlib (hopper.plot).
+    
+    As `hopper figures --no-render`: the same options, defaults and numbers.
     
     Parameters
-      profiles        : None, a profile file (str or PathLike) or a list of them
-      system          : the system a CSV profile runs on (a JSON profile runs on its own)
-      out_dir         : where the data files and manifest.json go; None: nowhere (the tables
-                        are returned all the same)
-      activations_dir, fronts_dir : the baselines and fronts ("": looked up as compare's
-                        activations_dir is, docs/reproducibility.md)
-      seed            : of the LIM runs (figures 9 and 10)
-      progress        : None or f(dict) after each step: {done, total, stage, elapsed, eta}
-                        (docs/python.md, "Progress"), with "step" (its label) and "steps"
+      system   : the system a CSV profile runs on (a JSON profile runs on its own)
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+                 after each step, with "step" (its label) and "steps"
+      profiles : draw figs. 5-10 for these profile files, each beside the a_S of its system,
+                 instead of the paper's controllers; a str or a list of them
+      out_dir : folder for the figures and their data (the CLI's default: results/figures, or
+                <first profile's name>_figures; Python's: nowhere, the tables are returned)
+      activations_dir : folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (default: the
+                        first existing of $HOPPER_DATA/activations, ./results/activations,
+                        <prefix>/share/hopper/activations, the source tree's
+                        results/activations)
+      fronts_dir : folder of the fronts front_<fl>-<fv>.csv (fig. 11; `hopper baselines
+                   --fronts`; default: the first existing of $HOPPER_DATA/fronts,
+                   ./results/fronts, <prefix>/share/hopper/fronts, the source tree's
+                   results/fronts)
+      seed : seed of the LIM runs (figures 9 and 10), in [0, 4294967295]
     
     Returns a dict: "out_dir" (None when nothing was written); "manifest" (what manifest.json
-    records, or would); "tables": {relative path
-    of the CSV: {column: NumPy array}}; "controllers": [{system, controller (the data files'
-    name), label, y_star [m]}]; "lim_projection_legend" (fig. 9's "index: label system" lines).
-    A missing baseline gives a UserWarning (the CLI's warning) and that controller is left out.
+    records, or would); "tables": {relative path of the CSV: {column: NumPy array}};
+    "controllers": [{system, controller (the data files' name), label, y_star [m]}];
+    "lim_projection_legend" (fig. 9's "index: label system" lines). A missing baseline
+    gives a UserWarning (the CLI's warning) and that controller is left out.
     """
 
 def ga(system: Any, *, progress: Any = ..., seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ...) -> Dict[str, Any]:

@@ -4,6 +4,7 @@
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/figures_request.hpp"
+#include "request_binding.hpp"
 
 namespace hopper::python {
 namespace {
@@ -26,31 +27,26 @@ py::dict table_dict(const Table& t) {
   return d;
 }
 
-py::dict figures(const py::object& profiles, const py::object& system, const py::object& out_dir,
-                 const std::string& activations_dir, const std::string& fronts_dir,
-                 const py::int_& seed, const py::object& progress) {
+py::dict figures(const py::object& profiles, const py::object& system, const py::object& progress,
+                 const py::kwargs& kw) {
   check_callable(progress, "progress");
-  FiguresRequest request;
+  FiguresRequest request = request_from_kwargs(FiguresRequest::fields(), kw, "figures");
   if (!profiles.is_none()) {
     const py::list items =
         is_profile_like(profiles) ? py::list(py::make_tuple(profiles)) : py::list(profiles);
-    for (const auto& f : items) {
+    for (const auto& f : items)
       if (py::isinstance<PyProfile>(f))
         throw InputError("profiles",
                          "the figures name each profile by its file: save() the Profile and "
                          "pass the path");
-      const py::object path = py::reinterpret_borrow<py::object>(f);
-      request.profiles.push_back({path_string(path), with_field("profiles", [&] {
-                                    return controller_request(system, path, {});
-                                  })});
-    }
+    set_field(request, *find_field(FiguresRequest::fields(), "profiles"), items);
   }
+  for (const std::string& file : request.profile_files)
+    request.profiles.push_back({file, with_field("profiles", [&] {
+                                  return controller_request(system, py::str(file), {});
+                                })});
   // Without out_dir nothing is written (a notebook's folder stays as it was).
-  if (!out_dir.is_none()) request.out_dir = path_string(out_dir);
-  request.write_files = !out_dir.is_none();
-  request.activations_dir = activations_dir;
-  request.fronts_dir = fronts_dir;
-  request.seed = seed_value(seed, "seed");
+  request.write_files = !request.out_dir.empty();
   CallState state;
   const auto report = python_callback<FigureStep>(progress, state, [&state](const FigureStep& s) {
     return progress_dict(s.done, s.total, s.label, state.elapsed_s(),
@@ -87,35 +83,13 @@ py::dict figures(const py::object& profiles, const py::object& system, const py:
 }  // namespace
 
 void bind_figures(py::module_& m) {
-  const FiguresRequest d;
-  m.def("figures", &figures, "profiles"_a = py::none(), "system"_a = py::none(), py::kw_only(),
-        "out_dir"_a = py::none(), "activations_dir"_a = d.activations_dir,
-        "fronts_dir"_a = d.fronts_dir, "seed"_a = py::int_(d.seed), "progress"_a = py::none(),
-        R"doc(
-The data of the analogues of the paper's figures 5-11, as `hopper figures --no-render`: for
-the twelve paper controllers (a_S designed, a_H from the baseline files; fig. 11 from the
-fronts), or with `profiles` for those profile files, each beside the a_S of its system (figs.
-5-10). With out_dir, the CSV files go to <out_dir>/data/ with <out_dir>/manifest.json, exactly
-as the CLI writes them; without, nothing is written. Drawing them is yours (matplotlib), where
-the CLI runs gnuplot.
-
-Parameters
-  profiles        : None, a profile file (str or PathLike) or a list of them
-  system          : the system a CSV profile runs on (a JSON profile runs on its own)
-  out_dir         : where the data files and manifest.json go; None: nowhere (the tables
-                    are returned all the same)
-  activations_dir, fronts_dir : the baselines and fronts ("": looked up as compare's
-                    activations_dir is, docs/reproducibility.md)
-  seed            : of the LIM runs (figures 9 and 10)
-  progress        : None or f(dict) after each step: {done, total, stage, elapsed, eta}
-                    (docs/python.md, "Progress"), with "step" (its label) and "steps"
-
-Returns a dict: "out_dir" (None when nothing was written); "manifest" (what manifest.json
-records, or would); "tables": {relative path
-of the CSV: {column: NumPy array}}; "controllers": [{system, controller (the data files'
-name), label, y_star [m]}]; "lim_projection_legend" (fig. 9's "index: label system" lines).
-A missing baseline gives a UserWarning (the CLI's warning) and that controller is left out.
-)doc");
+  def_command(m, FiguresRequest::doc(), FiguresRequest::fields(),
+              "{profiles}, system: object = None, *, progress: object = None",
+              "  system   : the system a CSV profile runs on (a JSON profile runs on its own)\n" +
+                  std::string(kProgressParameter) +
+                  "             after each step, with \"step\" (its label) and \"steps\"\n",
+              &figures, "profiles"_a = py::none(), "system"_a = py::none(), py::kw_only(),
+              "progress"_a = py::none());
 }
 
 }  // namespace hopper::python

@@ -47,7 +47,6 @@ ROWS = [  # (command, CLI option, Python call, keyword)
     ("lim", "--scheme", hopper.lim, "scheme"),
     ("lim", "--resolution", hopper.verified_lim, "resolution"),
     ("lim", "--min-depth", hopper.verified_lim, "min_depth"),
-    ("figures", "--seed", hopper.figures, "seed"),
     ("baselines", "--out-dir", hopper.baselines, "out_dir"),
     ("baselines", "--fronts-dir", hopper.baselines, "fronts_dir"),
     ("baselines", "--verdict-out", hopper.baselines, "verdict_out"),

@@ -27,9 +27,11 @@ CLI_ONLY = {
     "continue": {"out", "figures", "no-render"},
     "compare": {"out-dir", "no-files"},
     "sweep": {"out", "shard", "resume", "force"},
+    "figures": {"no-render", "format", "gnuplot-timeout"},
 }
 # Fields Python also takes by position (before the keyword-only ones).
-POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}, "merge": {"files"}}
+POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}, "merge": {"files"},
+              "figures": {"profiles"}}
 
 
 def cli_key(field):
@@ -84,7 +86,7 @@ def python_default(field):
 
 def test_every_table_has_fields():
     assert {"basin", "simulate", "analyze", "symmetric", "return_map", "lim", "verified_lim",
-            "ga", "pareto", "sweep", "continuation", "compare", "merge"} <= set(TABLES)
+            "ga", "pareto", "sweep", "continuation", "compare", "merge", "figures"} <= set(TABLES)
     for function in FUNCTIONS:
         fields = hopper._core._request_fields(function)
         assert len(fields) >= 2, function

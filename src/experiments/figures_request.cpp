@@ -11,6 +11,50 @@
 
 namespace hopper {
 
+const FieldTable<FiguresRequest>& FiguresRequest::fields() {
+  using R = FiguresRequest;
+  using T = FieldType;
+  static const std::string activations_help =
+      "folder of the baselines {asym,robust,paper}_<fl>-<fv>.json (" +
+      data_lookup_help(DataKind::activations) + ")";
+  static const std::string fronts_help =
+      "folder of the fronts front_<fl>-<fv>.csv (fig. 11; `hopper baselines --fronts`; " +
+      data_lookup_help(DataKind::fronts) + ")";
+  static const FieldTable<R> table = {
+      {"profiles", "--activation", T::texts, &R::profile_files,
+       "draw figs. 5-10 for these profile files, each beside the a_S of its system, instead of "
+       "the paper's controllers"},
+      {"out_dir", "--out-dir", T::text, &R::out_dir,
+       "folder for the figures and their data (the CLI's default: results/figures, or <first "
+       "profile's name>_figures; Python's: nowhere, the tables are returned)"},
+      {"activations_dir", "--activations-dir", T::text, &R::activations_dir,
+       activations_help.c_str()},
+      {"fronts_dir", "--fronts-dir", T::text, &R::fronts_dir, fronts_help.c_str()},
+      {"seed", "--seed", T::integer, &R::seed, "seed of the LIM runs (figures 9 and 10)", "", 0,
+       4294967295.0},
+  };
+  return table;
+}
+
+const CommandDoc& FiguresRequest::doc() {
+  static const CommandDoc d{
+      "figures",
+      "render the analogues of the paper's figures 5-10 and fig. 11 (gnuplot, CSV data)",
+      "The analogues of the paper's figures 5-11: for the twelve paper controllers (a_S\n"
+      "designed, a_H from the baseline files; fig. 11 from the fronts), or with profiles for\n"
+      "those files, each beside the a_S of its system (figs. 5-10). The CSV data behind every\n"
+      "figure goes to <out_dir>/data/ with <out_dir>/manifest.json; the CLI draws them with\n"
+      "gnuplot, Python returns them for matplotlib (hopper.plot).\n",
+      "a dict: \"out_dir\" (None when nothing was written); \"manifest\" (what manifest.json\n"
+      "records, or would); \"tables\": {relative path of the CSV: {column: NumPy array}};\n"
+      "\"controllers\": [{system, controller (the data files' name), label, y_star [m]}];\n"
+      "\"lim_projection_legend\" (fig. 9's \"index: label system\" lines). A missing baseline\n"
+      "gives a UserWarning (the CLI's warning) and that controller is left out.\n",
+      nullptr,
+      "hopper figures --no-render"};
+  return d;
+}
+
 std::string FiguresRequest::output_folder() const {
   if (!out_dir.empty()) return out_dir;
   if (profiles.empty()) return "results/figures";
@@ -18,6 +62,7 @@ std::string FiguresRequest::output_folder() const {
 }
 
 FiguresRun run_figures(const FiguresRequest& request) {
+  check_fields(request, FiguresRequest::fields());
   FiguresRun run;
   FigureSetOptions opt;
   for (const auto& own : request.profiles)

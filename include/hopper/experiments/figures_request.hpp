@@ -11,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/controller.hpp"
 #include "hopper/experiments/figure_set.hpp"
+#include "hopper/experiments/request_fields.hpp"
 
 namespace hopper {
 
@@ -39,8 +41,15 @@ struct FiguresRequest {
   /// False: compute the tables only and write nothing (a Python call without out_dir).
   bool write_files = true;
 
+  /// The own profiles' files as given (the field "profiles", the CLI's --activation): each
+  /// front end turns them into `profiles` with the system it reads a CSV profile on.
+  std::vector<std::string> profile_files;
+
   /// The folder the figures go to (the default rule above).
   std::string output_folder() const;
+  /// The options both front ends take (the CLI adds its rendering options).
+  static const FieldTable<FiguresRequest>& fields();
+  static const CommandDoc& doc();
 };
 
 struct FiguresRun {
