@@ -29,6 +29,7 @@
 #include "option_checks.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
+#include "request_options.hpp"
 #include "search_commands.hpp"
 #include "stop_signals.hpp"
 
@@ -36,16 +37,9 @@ namespace hopper::cli {
 namespace {
 
 struct BaselineArgs {
+  RequestOptions<BaselinesRequest> request;
   SystemOptions system;  // only --param / --params are used (the six systems are fixed)
-  FamilyRequest family;
-  std::optional<unsigned> seed;
-  std::optional<int> population, generations, islands, threads, nlopt_evals, concurrent;
-  std::string out_dir = BaselinesRequest{}.out_dir, screen;
-  std::vector<std::string> systems;
-  bool robust = false, match_paper = false, no_seeds = false, fronts = false, verdict = false;
-  std::string fronts_dir = BaselinesRequest{}.fronts_dir;
-  std::string verdict_out = BaselinesRequest{}.verdict_out;
-  std::optional<int> pareto_population, pareto_generations;
+  bool robust = false, match_paper = false, fronts = false, verdict = false;
 };
 
 /// Progress of the per-system GA runs on stderr, one display per system ("<what> <system>"),
@@ -71,28 +65,18 @@ std::function<void(const std::string&, const GaProgress&)> per_system_progress(c
   };
 }
 
-/// The request the options make; errors name the options.
+/// The request the options make; errors name the options. A task flag names the task as
+/// --task does (both given, they must agree).
 BaselinesRequest baselines_request(const BaselineArgs& args) {
-  BaselinesRequest r;
-  r.task =
+  BaselinesRequest r = args.request.request();
+  const std::string flagged =
       BaselinesRequest::task_of_flags(args.robust, args.match_paper, args.fronts, args.verdict);
-  r.systems = split_keys(args.systems);
+  if (flagged != BaselinesRequest{}.task) {
+    if (r.task != BaselinesRequest{}.task && r.task != flagged)
+      throw InputError("--task " + r.task + " and the flag of task " + flagged + " disagree");
+    r.task = flagged;
+  }
   r.parameters = args.system.resolve().parameters;
-  r.seed = args.seed;
-  r.population = args.population;
-  r.generations = args.generations;
-  r.islands = args.islands;
-  r.threads = args.threads;
-  r.nlopt_evals = args.nlopt_evals;
-  r.concurrent_systems = args.concurrent;
-  r.pareto_population = args.pareto_population;
-  r.pareto_generations = args.pareto_generations;
-  r.family = args.family;
-  r.screen_iterations = args.screen;
-  r.seed_known = !args.no_seeds;
-  r.out_dir = args.out_dir;
-  r.fronts_dir = args.fronts_dir;
-  r.verdict_out = args.verdict_out;
   r.name = option_names;
   r.note = [](const std::string& t) { spdlog::info("{}", t); };
   r.interrupt = interrupt_flag();
@@ -149,9 +133,9 @@ int run_baselines(BaselineArgs& args) {
   else if (rep.task == "fronts")
     print_fronts(rep);
   else if (rep.task == "verdict")
-    print_verdict(rep, args.verdict_out);
+    print_verdict(rep, request.verdict_out);
   else
-    print_baselines(rep, args.out_dir);
+    print_baselines(rep, request.out_dir);
   if (!rep.failures.empty()) {
     std::string all;
     for (const auto& f : rep.failures) all += (all.empty() ? "" : "; ") + f;
@@ -160,62 +144,25 @@ int run_baselines(BaselineArgs& args) {
   return 0;
 }
 
-const CommandRegistrar register_baselines(
-    "baselines", search_command_description("baselines"), [](CLI::App& sub) -> Runner {
-      auto args = std::make_shared<BaselineArgs>();
-      sub.add_option("--out-dir", args->out_dir,
-                     "folder of the baselines <kind>_<fl>-<fv>.json: written there; the asym_ "
-                     "files there seed the robust and paper searches (and set the robust bars); "
-                     "--fronts and --verdict read the baselines from it")
-          ->capture_default_str();
-      sub.add_flag("--robust", args->robust,
-                   "robust_: max LIM2_verified with P_H >= paper - 0.005 and TV_a <= 2.2");
-      sub.add_flag("--match-paper", args->match_paper,
-                   "paper_: closest to the paper's asymmetric Table 2 column, TV_a <= 2.2");
-      sub.add_flag("--fronts", args->fronts,
-                   "the Pareto front of max P_H, max LIM2_verified, min W_CE of each system into "
-                   "--fronts-dir (fig. 11, the verdict)");
-      sub.add_flag("--verdict", args->verdict,
-                   "whether a_S is dominated on P_H, LIM2_verified and W_CE by a front member, a "
-                   "baseline or a dominance search aimed at it: --verdict-out .json and .md");
-      sub.add_option("--verdict-out", args->verdict_out,
-                     "--verdict: <path>.json, <path>.md and <path>/dominance_<fl>-<fv>.json")
-          ->capture_default_str();
-      sub.add_option("--fronts-dir", args->fronts_dir, "folder for front_<fl>-<fv>.csv")
-          ->capture_default_str();
-      sub.add_option("--pareto-population", args->pareto_population,
-                     "--fronts: nsga2 population, a multiple of 4 (default 32)")
-          ->check(range_shown(8, kGaMaxPopulation));
-      sub.add_option("--pareto-generations", args->pareto_generations,
-                     "--fronts: generations (default 50)")
-          ->check(range_shown(1, kGaMaxGenerations));
-      sub.add_option("--systems", args->systems, "only these systems, e.g. hill-hill,linear-hill");
-      sub.add_option("--seed", args->seed, "master seed (default 20240601)")->check(seed_range());
-      sub.add_option("--population", args->population,
-                     "individuals per island (default: asym 64, robust 48, paper 32)")
-          ->check(range_shown(4, kGaMaxPopulation));
-      sub.add_option("--generations", args->generations,
-                     "sga generations (default: asym 200, robust 72, paper 80)")
-          ->check(range_shown(1, kGaMaxGenerations));
-      sub.add_option("--islands", args->islands, "independent islands (default 2)")
-          ->check(range_shown(1, kGaMaxIslands));
-      sub.add_option("--threads", args->threads, "worker threads (0: all cores)")
-          ->check(integer_in(0, 1024));
-      sub.add_option("--concurrent-systems", args->concurrent,
-                     "systems searched at once (default 6: all; the results do not depend on it)")
-          ->check(integer_in(1, 6));
-      sub.add_option("--nlopt-evals", args->nlopt_evals,
-                     "NLopt budget per island (default: asym 1000, robust 150, paper 200)")
-          ->check(range_shown(0, kGaMaxNloptEvaluations));
-      add_family_options(sub, args->family);
-      add_screening_option(sub, args->screen);
-      sub.add_flag("--no-seeds", args->no_seeds, "robust/paper: do not seed with a_S and asym_");
-      sub.add_option("--param", args->system.params,
-                     "override a Table 1 parameter for all six systems, name=value")
-          ->take_all();
-      sub.add_option("--params", args->system.config, "JSON file of Table 1 parameter overrides");
-      return [args] { return run_baselines(*args); };
-    });
+const CommandRegistrar register_baselines(BaselinesRequest::doc(), [](CLI::App& sub) -> Runner {
+  auto args = std::make_shared<BaselineArgs>();
+  args->request.add_to(sub, BaselinesRequest::fields());
+  sub.add_flag("--robust", args->robust,
+               "--task robust: max LIM2_verified with P_H >= paper - 0.005 and TV_a <= 2.2");
+  sub.add_flag("--match-paper", args->match_paper,
+               "--task paper: closest to the paper's asymmetric Table 2 column, TV_a <= 2.2");
+  sub.add_flag("--fronts", args->fronts,
+               "--task fronts: the Pareto front of max P_H, max LIM2_verified, min W_CE of each "
+               "system into --fronts-dir (fig. 11, the verdict)");
+  sub.add_flag("--verdict", args->verdict,
+               "--task verdict: whether a_S is dominated on P_H, LIM2_verified and W_CE by a front "
+               "member, a baseline or a dominance search aimed at it: --verdict-out .json and .md");
+  sub.add_option("--param", args->system.params,
+                 "override a Table 1 parameter for all six systems, name=value")
+      ->take_all();
+  sub.add_option("--params", args->system.config, "JSON file of Table 1 parameter overrides");
+  return [args] { return run_baselines(*args); };
+});
 
 }  // namespace
 }  // namespace hopper::cli

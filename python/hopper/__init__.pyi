@@ -239,36 +239,60 @@ def apex_map(system: Any, profile: Any = ..., y: Any = ..., y0: Optional[float] 
       hopper.apex_map(s, y=[1.05, 1.10])
     """
 
-def baselines(task: str = ..., *, systems: Any = ..., parameters: Any = ..., seed: Optional[int] = ..., population: Optional[int] = ..., generations: Optional[int] = ..., islands: Optional[int] = ..., threads: Optional[int] = ..., nlopt_evals: Optional[int] = ..., concurrent_systems: Optional[int] = ..., pareto_population: Optional[int] = ..., pareto_generations: Optional[int] = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., screen_iterations: Any = ..., seeds: bool = ..., out_dir: Any = ..., fronts_dir: Any = ..., verdict_out: Any = ..., progress: Any = ...) -> Dict[str, Any]:
-    """Regenerates baseline controllers of the paper's six systems with the GA and writes them as
-    <out_dir>/<task>_<fl>-<fv>.json with full provenance, as `hopper baselines --json`: the
-    asymmetric a_H under P_H alone ("asym"), the robust a_H ("robust": max LIM2_verified at the
-    paper's P_H, TV_a <= 2.2), the closest regeneration of the paper's asymmetric controllers
-    ("paper"); or "fronts" (the P_H - LIM2_verified - W_CE front of each system into fronts_dir)
-    or "verdict" (is a_S dominated? verdict_out.json, .md and verdict_out/). Bad input raises
-    hopper.InputError (a ValueError) before any work; a system without a feasible champion raises
-    hopper.ComputationError (the CLI's exit status 1) after the others are written.
+def baselines(task: str = ..., *, parameters: Any = ..., progress: Any = ..., systems: Union[str, Sequence[str], None] = ..., seed: int = ..., population: Optional[int] = ..., generations: Optional[int] = ..., islands: Optional[int] = ..., threads: Optional[int] = ..., concurrent_systems: Optional[int] = ..., nlopt_evals: Optional[int] = ..., pareto_population: Optional[int] = ..., pareto_generations: Optional[int] = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., screen_iterations: Optional[str] = ..., seeds: bool = ..., out_dir: str = ..., fronts_dir: str = ..., verdict_out: str = ...) -> Dict[str, Any]:
+    """Regenerates baseline controllers of the paper's six systems with the GA and writes them
+    as <out_dir>/<task>_<fl>-<fv>.json with full provenance: the asymmetric a_H under P_H
+    alone (asym), the robust a_H (robust: max LIM2_verified at the paper's P_H, TV_a <= 2.2),
+    the closest regeneration of the paper's asymmetric controllers (paper); or the
+    P_H - LIM2_verified - W_CE front of each system into fronts_dir (fronts), or whether a_S
+    is dominated (verdict). A GA setting left unset keeps the task's committed value. A
+    system without a feasible champion is an error after the others are written.
     
-    Parameters (keywords; None keeps the task's committed value, as the CLI's unset options)
-      task        : asym | robust | paper | fronts | verdict
-      systems     : "fl-fv" names (str or list), e.g. "hill-hill"; None: all six
-      parameters  : Table 1 overrides for all six systems, {name: value}
-      seed, population, generations, islands, threads, nlopt_evals, concurrent_systems (1-6),
-      pareto_population, pareto_generations (fronts): the GA's settings
-      family, nodes, window [s], interpolation, extension, pulses, tau_act [s], tau_deact [s]:
-                    the profile family, as ga()
-      screen_iterations : LIM1,LIM2,LIM3 screening trajectories ("A,B,C" or a list)
-      seeds       : robust/paper: seed with a_S and the asym_ file
-      out_dir     : folder of the baseline files (created if needed): written there; its
-                    asym_ files seed the robust and paper searches (and set the robust bars);
-                    fronts and verdict read the baselines from it
-      fronts_dir, verdict_out : where fronts and the verdict are written
-      progress    : None or f(dict) per generation, with "system" and the ga() progress keys
+    As `hopper baselines --json`: the same options, defaults and numbers.
     
-    Returns the CLI's --json document as a dict: "systems" (one row per system: its measures,
-    nodes, meets_bars, check, seeded_with, profile path), "kind", "wall_time_s", "options",
-    "out_dir", "ok"; for fronts "fronts" rows; for the verdict the verdict document.
-    Ctrl-C stops the searches (KeyboardInterrupt) once the library polls it.
+    Parameters
+      parameters : Table 1 overrides for all six systems, {name: value}
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+                 per generation, with "system" and the ga() progress keys
+      task : what to regenerate (the flags below name it too): one of asym, robust, paper,
+             fronts, verdict
+      systems : only these systems, e.g. hill-hill,linear-hill (default: all six); a str or a
+                list of them
+      seed : master seed, in [0, 4294967295]
+      population : individuals per island (default: asym 64, robust 48, paper 32), in [4,
+                   100000]
+      generations : sga generations (default: asym 200, robust 72, paper 80), in [1, 1000000]
+      islands : independent islands (default 2), in [1, 256]
+      threads : worker threads (default 0: all cores), in [0, 1024]
+      concurrent_systems : systems searched at once (default 6: all; the results do not depend
+                           on it), in [1, 6]
+      nlopt_evals : NLopt budget per island (default: asym 1000, robust 150, paper 200), in [0,
+                    10000000]
+      pareto_population : fronts: nsga2 population, a multiple of 4 (default 32), in [8, 100000]
+      pareto_generations : fronts: generations (default 50), in [1, 1000000]
+      family : profile family (nodal: a(t) through nodes; stimulation: u(t) through the
+               dynamics): one of nodal, stimulation, bump
+      nodes : nodes of a(t) (nodal) or of u(t) (stimulation), in [2, 1000]
+      window : activation window T_w [s], in [0.001, 100]
+      interpolation : pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear
+      extension : outside the window: hold | periodic
+      pulses : stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)
+      tau_act : stimulation: activation time constant [s]
+      tau_deact : stimulation: deactivation time constant [s]
+      screen_iterations : LIM trajectories inside the searches for LIM1,LIM2,LIM3, as A,B,C
+                          (default: the task's)
+      seeds : robust/paper: seed with a_S and the asym_ file
+      out_dir : folder of the baselines <kind>_<fl>-<fv>.json: written there; the asym_ files
+                there seed the robust and paper searches (and set the robust bars); fronts and
+                verdict read the baselines from it
+      fronts_dir : folder for front_<fl>-<fv>.csv
+      verdict_out : verdict: <path>.json, <path>.md and <path>/dominance_<fl>-<fv>.json
+    
+    Returns a dict of the report: "systems" (one row per system: its measures, nodes, meets_bars,
+    check, seeded_with, profile path), "kind", "wall_time_s", "options", "out_dir",
+    "ok"; for fronts "fronts" rows; for the verdict the verdict document. Ctrl-C stops the
+    searches (KeyboardInterrupt) once the library polls it.
     """
 
 def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., plane: str = ..., grid: Union[str, int, Tuple[int, int]] = ..., y_range: Optional[Tuple[float, float]] = ..., v_range: Optional[Tuple[float, float]] = ..., hops: int = ..., threads: int = ..., wide_lanes: bool = ..., out: Optional[str] = ...) -> Dict[str, Any]:

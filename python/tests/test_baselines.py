@@ -62,7 +62,6 @@ def test_baselines_match_the_cli_document_and_files(tmp_path):
 @pytest.mark.parametrize("kwargs,cli_args,field", [
     (dict(systems="hill-bogus"), ["--systems", "hill-bogus"], "systems"),
     (dict(screen_iterations="1,2"), ["--screen-iterations", "1,2"], "screen_iterations"),
-    (dict(population=1), ["--population", "1"], "population"),
     (dict(out_dir="/dev/null/folder"), ["--out-dir", "/dev/null/folder"], "out_dir"),
 ])
 def test_baselines_refuse_what_the_cli_refuses(kwargs, cli_args, field):
@@ -77,7 +76,8 @@ def test_baselines_refuse_what_the_cli_refuses(kwargs, cli_args, field):
 
 
 def test_an_unknown_task_is_bad_input():
-    with pytest.raises(ValueError, match="task: must be asym, robust, paper, fronts or verdict"):
+    with pytest.raises(ValueError,
+                       match="task: 'best' is not one of asym, robust, paper, fronts, verdict"):
         hopper.baselines("best")
 
 

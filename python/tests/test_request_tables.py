@@ -28,10 +28,11 @@ CLI_ONLY = {
     "compare": {"out-dir", "no-files"},
     "sweep": {"out", "shard", "resume", "force"},
     "figures": {"no-render", "format", "gnuplot-timeout"},
+    "baselines": {"robust", "match-paper", "fronts", "verdict"},  # spellings of --task
 }
 # Fields Python also takes by position (before the keyword-only ones).
 POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}, "merge": {"files"},
-              "figures": {"profiles"}}
+              "figures": {"profiles"}, "baselines": {"task"}}
 
 
 def cli_key(field):
@@ -86,7 +87,7 @@ def python_default(field):
 
 def test_every_table_has_fields():
     assert {"basin", "simulate", "analyze", "symmetric", "return_map", "lim", "verified_lim",
-            "ga", "pareto", "sweep", "continuation", "compare", "merge", "figures"} <= set(TABLES)
+            "ga", "pareto", "sweep", "continuation", "compare", "merge", "figures", "baselines"} <= set(TABLES)
     for function in FUNCTIONS:
         fields = hopper._core._request_fields(function)
         assert len(fields) >= 2, function

@@ -14,11 +14,6 @@
 namespace hopper {
 namespace {
 
-const std::vector<std::string>& task_names() {
-  static const std::vector<std::string> names = {"asym", "robust", "paper", "fronts", "verdict"};
-  return names;
-}
-
 bool is_baseline_task(const std::string& task) {
   return task == "asym" || task == "robust" || task == "paper";
 }
@@ -36,9 +31,9 @@ void check_systems(const std::vector<std::string>& systems) {
 /// given over its defaults.
 template <class Options>
 void apply_shared(const BaselinesRequest& r, Options& o) {
-  if (r.seed) o.seed = *r.seed;
+  o.seed = static_cast<unsigned>(r.seed);  // in [0, 2^32 - 1]: checked by check_fields
   if (r.threads) o.threads = *r.threads;
-  o.family = r.family.options(r.name);
+  o.family = r.options(r.name);
   o.interrupt = r.interrupt;
 }
 
@@ -95,7 +90,7 @@ BaselinesReport run_baseline_set(const BaselinesRequest& r) {
   rep.task = r.task;
   rep.ga = baseline_options(r);
   BaselineSetOptions set;
-  set.systems = r.systems;
+  set.systems = listed_names(r.systems);
   set.parameters = r.parameters;
   set.ga = rep.ga;
   set.kind = parse_baseline_kind(r.task);
@@ -136,7 +131,7 @@ BaselinesReport run_front_set(const BaselinesRequest& r) {
   rep.task = r.task;
   FrontSetOptions set;
   set.pareto = rep.pareto = front_options(r);
-  set.systems = r.systems;
+  set.systems = listed_names(r.systems);
   set.out_dir = r.fronts_dir;
   set.activations_dir = r.out_dir;
   set.parameters = r.parameters;
@@ -166,7 +161,7 @@ BaselinesReport run_verdict(const BaselinesRequest& r) {
   rep.task = r.task;
   VerdictOptions set;
   set.dominance = verdict_options(r);
-  set.systems = r.systems;
+  set.systems = listed_names(r.systems);
   set.activations_dir = r.out_dir;
   set.fronts_dir = r.fronts_dir;
   set.out_dir = r.verdict_out;
@@ -199,14 +194,95 @@ std::string BaselinesRequest::task_of_flags(bool robust, bool match_paper, bool 
                        : "asym";
 }
 
+const FieldTable<BaselinesRequest>& BaselinesRequest::fields() {
+  using R = BaselinesRequest;
+  using T = FieldType;
+  static const FieldTable<R> table = [] {
+    const GeneticSearchOptions asym = baseline_budget(BaselineKind::asym),
+                               robust = baseline_budget(BaselineKind::robust),
+                               paper = baseline_budget(BaselineKind::paper);
+    static const std::string population_help =
+        "individuals per island (default: asym " + std::to_string(asym.population) + ", robust " +
+        std::to_string(robust.population) + ", paper " + std::to_string(paper.population) + ")";
+    static const std::string generations_help =
+        "sga generations (default: asym " + std::to_string(asym.generations) + ", robust " +
+        std::to_string(robust.generations) + ", paper " + std::to_string(paper.generations) + ")";
+    static const std::string nlopt_help =
+        "NLopt budget per island (default: asym " + std::to_string(asym.nlopt_max_evaluations) +
+        ", robust " + std::to_string(robust.nlopt_max_evaluations) + ", paper " +
+        std::to_string(paper.nlopt_max_evaluations) + ")";
+    FieldTable<R> t = {
+        {"task", "--task", T::text, &R::task, "what to regenerate (the flags below name it too)",
+         "", NAN, NAN, false, 0, "asym|robust|paper|fronts|verdict"},
+        {"systems", "--systems", T::texts, &R::systems,
+         "only these systems, e.g. hill-hill,linear-hill (default: all six)"},
+        {"seed", "--seed", T::integer, &R::seed, "master seed", "", 0, 4294967295.0},
+        {"population", "--population", T::optional_integer, &R::population, population_help.c_str(),
+         "", 4, kGaMaxPopulation},
+        {"generations", "--generations", T::optional_integer, &R::generations,
+         generations_help.c_str(), "", 1, kGaMaxGenerations},
+        {"islands", "--islands", T::optional_integer, &R::islands,
+         "independent islands (default 2)", "", 1, kGaMaxIslands},
+        {"threads", "--threads", T::optional_integer, &R::threads,
+         "worker threads (default 0: all cores)", "", 0, kGaMaxThreads},
+        {"concurrent_systems", "--concurrent-systems", T::optional_integer, &R::concurrent_systems,
+         "systems searched at once (default 6: all; the results do not depend on it)", "", 1, 6},
+        {"nlopt_evals", "--nlopt-evals", T::optional_integer, &R::nlopt_evals, nlopt_help.c_str(),
+         "", 0, kGaMaxNloptEvaluations},
+        {"pareto_population", "--pareto-population", T::optional_integer, &R::pareto_population,
+         "fronts: nsga2 population, a multiple of 4 (default 32)", "", 8, kGaMaxPopulation},
+        {"pareto_generations", "--pareto-generations", T::optional_integer, &R::pareto_generations,
+         "fronts: generations (default 50)", "", 1, kGaMaxGenerations},
+    };
+    const FieldTable<R> family = family_fields<R>();
+    t.insert(t.end(), family.begin(), family.end());
+    const FieldTable<R> rest = {
+        {"screen_iterations", "--screen-iterations", T::text, &R::screen_iterations,
+         "LIM trajectories inside the searches for LIM1,LIM2,LIM3, as A,B,C (default: the "
+         "task's)"},
+        {"seeds", "--no-seeds", T::flag, &R::seed_known,
+         "robust/paper: seed with a_S and the asym_ file"},
+        {"out_dir", "--out-dir", T::text, &R::out_dir,
+         "folder of the baselines <kind>_<fl>-<fv>.json: written there; the asym_ files there "
+         "seed the robust and paper searches (and set the robust bars); fronts and verdict read "
+         "the baselines from it"},
+        {"fronts_dir", "--fronts-dir", T::text, &R::fronts_dir, "folder for front_<fl>-<fv>.csv"},
+        {"verdict_out", "--verdict-out", T::text, &R::verdict_out,
+         "verdict: <path>.json, <path>.md and <path>/dominance_<fl>-<fv>.json"},
+    };
+    t.insert(t.end(), rest.begin(), rest.end());
+    return t;
+  }();
+  return table;
+}
+
+const CommandDoc& BaselinesRequest::doc() {
+  static const CommandDoc d{
+      "baselines",
+      "regenerate the six baseline controllers a_H (Table 2) by GA: asym_ (P_H), --robust, "
+      "--match-paper",
+      "Regenerates baseline controllers of the paper's six systems with the GA and writes them\n"
+      "as <out_dir>/<task>_<fl>-<fv>.json with full provenance: the asymmetric a_H under P_H\n"
+      "alone (asym), the robust a_H (robust: max LIM2_verified at the paper's P_H, TV_a <= 2.2),\n"
+      "the closest regeneration of the paper's asymmetric controllers (paper); or the\n"
+      "P_H - LIM2_verified - W_CE front of each system into fronts_dir (fronts), or whether a_S\n"
+      "is dominated (verdict). A GA setting left unset keeps the task's committed value. A\n"
+      "system without a feasible champion is an error after the others are written.\n",
+      "a dict of the report: \"systems\" (one row per system: its measures, nodes, meets_bars,\n"
+      "check, seeded_with, profile path), \"kind\", \"wall_time_s\", \"options\", \"out_dir\",\n"
+      "\"ok\"; for fronts \"fronts\" rows; for the verdict the verdict document. Ctrl-C stops the\n"
+      "searches (KeyboardInterrupt) once the library polls it.\n"};
+  return d;
+}
+
 void BaselinesRequest::check() const {
-  if (std::find(task_names().begin(), task_names().end(), task) == task_names().end())
-    throw InputError(
-        "task", "must be asym, robust, paper, fronts or verdict (got " + quote_input(task) + ")");
-  check_systems(systems);
-  if (concurrent_systems && (*concurrent_systems < 1 || *concurrent_systems > 6))
-    throw InputError("concurrent_systems",
-                     "must lie in [1, 6] (got " + std::to_string(*concurrent_systems) + ")");
+  try {
+    check_fields(*this, fields());
+  } catch (const InputError& e) {
+    if (e.field().empty()) throw;
+    throw InputError(name(e.field()) + ": " + e.what());
+  }
+  check_systems(listed_names(systems));
   if (is_baseline_task(task)) {
     baseline_options(*this);
     ensure_folder("out_dir", out_dir);

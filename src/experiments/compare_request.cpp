@@ -71,19 +71,6 @@ const CommandDoc& CompareRequest::doc() {
 
 namespace {
 
-/// Items as names: each item a name or a comma list ("a,b"), empty names dropped.
-std::vector<std::string> names_of(const std::vector<std::string>& items) {
-  std::vector<std::string> names;
-  for (const std::string& item : items)
-    for (std::size_t start = 0; start <= item.size();) {
-      std::size_t end = item.find(',', start);
-      if (end == std::string::npos) end = item.size();
-      if (end > start) names.push_back(item.substr(start, end - start));
-      start = end + 1;
-    }
-  return names;
-}
-
 /// A measure of the LIM family: LIM<d>, LIM<d>_verified, and the basin stability BS<d>[_box]
 /// measured beside them (`--no-lim` leaves them all out).
 bool is_lim_key(const std::string& k) { return k.rfind("LIM", 0) == 0 || k.rfind("BS", 0) == 0; }
@@ -93,7 +80,7 @@ bool selected(const std::vector<std::string>& systems, const std::string& name) 
 }
 
 std::vector<std::string> shown_keys(const CompareRequest& r) {
-  std::vector<std::string> keys = names_of(r.only);
+  std::vector<std::string> keys = listed_names(r.only);
   for (const auto& k : keys) {
     with_field("only", [&] { check_comparison_key(k); });
     if (!r.lim && is_lim_key(k))
@@ -131,11 +118,12 @@ ComparePlan plan_comparison(const CompareRequest& r) {
   o.rank_by = r.rank_by;
   o.ascending = r.ascending;
   o.rank_across = r.rank_across;
-  o.systems = names_of(r.systems);
+  o.systems = listed_names(r.systems);
   for (const auto& name : o.systems) with_field("systems", [&] { check_paper_system(name); });
   o.asymmetric = r.asymmetric;
   if (!r.asymmetric) o.other_baselines = std::vector<BaselineKind>{};
-  if (const std::vector<std::string> controllers = names_of(r.controllers); !controllers.empty()) {
+  if (const std::vector<std::string> controllers = listed_names(r.controllers);
+      !controllers.empty()) {
     if (!r.asymmetric)
       throw InputError("controllers",
                        "a controller selection and the symmetric controllers alone exclude each "

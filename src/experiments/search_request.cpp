@@ -67,66 +67,59 @@ const FieldTable<SearchRequest>& SearchRequest::fields() {
   static const std::string seeds_help =
       "where a_S's and the system's baseline files are read as seeds (" +
       data_lookup_help(DataKind::activations) + ")";
-  static const FieldTable<R> table = {
-      {"seed", "--seed", T::integer, &R::seed, "master seed (islands derive theirs)", "", 0,
-       4294967295.0},
-      {"population", "--population", T::integer, &R::population, "individuals per island", "", 4,
-       kGaMaxPopulation},
-      {"generations", "--generations", T::integer, &R::generations, "sga generations", "", 1,
-       kGaMaxGenerations},
-      {"islands", "--islands", T::integer, &R::islands, "independent islands", "", 1,
-       kGaMaxIslands},
-      {"threads", "--threads", T::integer, &R::threads,
-       "worker threads of refinement and re-scoring (0: all)", "", 0, kGaMaxThreads},
-      {"family", "--family", T::text, &R::family,
-       "profile family (nodal: a(t) through nodes; stimulation: u(t) through the dynamics)", "",
-       NAN, NAN, false, 0, "nodal|stimulation|bump"},
-      {"nodes", "--nodes", T::integer, &R::nodes, "nodes of a(t) (nodal) or of u(t) (stimulation)",
-       "", 2, static_cast<double>(kMaxNodes)},
-      {"window", "--window", T::real, &R::window, "activation window T_w", "s", kMinWindow,
-       kMaxWindow},
-      {"interpolation", "--interpolation", T::text, &R::interpolation,
-       "pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear"},
-      {"extension", "--extension", T::text, &R::extension, "outside the window: hold | periodic"},
-      {"pulses", "--pulses", T::integer, &R::pulses,
-       "stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)"},
-      {"tau_act", "--tau-act", T::real, &R::tau_act, "stimulation: activation time constant", "s"},
-      {"tau_deact", "--tau-deact", T::real, &R::tau_deact,
-       "stimulation: deactivation time constant", "s"},
-      {"objective", "--objective", T::text, &R::objective,
-       "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: prefix to choose "
-       "the sense), or weighted"},
-      {"weights", "--weights", T::text, &R::weights,
-       "weighted objective: name=value,... over the measure keys (per unit of each measure)"},
-      {"constraint", "--constraint", T::texts, &R::constraints,
-       "constraint KEY>=VALUE or KEY<=VALUE in the key's unit, e.g. 'P_H>=1.07'"},
-      {"smoothness", "--smoothness", T::real, &R::smoothness,
-       "subtract this times TV_a from a single objective"},
-      {"screen_iterations", "--screen-iterations", T::text, &R::screen_iterations,
-       screen_help.c_str()},
-      {"nlopt_algorithm", "--nlopt-algorithm", T::text, &R::nlopt_algorithm,
-       "derivative-free NLopt LN_* algorithm"},
-      {"nlopt_evals", "--nlopt-evals", T::integer, &R::nlopt_evals,
-       "NLopt refinement budget per island (0 disables)", "", 0, kGaMaxNloptEvaluations},
-      {"start", "--start", T::texts, &R::start,
-       "seed the first population with this profile (any kind, run on the system; Python also "
-       "takes Profiles and node values)"},
-      {"seeds", "--no-seeds", T::flag, &R::seeds,
-       "seed the first population with a_S and the system's baseline files"},
-      {"seeds_dir", "--seeds-dir", T::text, &R::seeds_dir, seeds_help.c_str()},
-      {"objectives", "--objectives", T::text, &R::objectives,
-       "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA (default "
-       "P_H,min:W_CE)"},
-      {"pareto_population", "--pareto-population", T::integer, &R::pareto_population,
-       "front population (nsga2: multiple of 4)", "", 8, kGaMaxPopulation},
-      {"pareto_generations", "--pareto-generations", T::integer, &R::pareto_generations,
-       "front generations", "", 1, kGaMaxGenerations},
-      {"pareto_algorithm", "--pareto-algorithm", T::text, &R::pareto_algorithm, "nsga2 | moead"},
-      {"pareto", "--pareto", T::text, &R::pareto,
-       "write the front as CSV (alone: the GA and a P_H / W_CE front)"},
-      {"history", "--history", T::text, &R::history, "write the per-step history as CSV"},
-      {"out", "--out", T::text, &R::out, "save the champion profile as JSON"},
-  };
+  static const FieldTable<R> table = [] {
+    FieldTable<R> t = {
+        {"seed", "--seed", T::integer, &R::seed, "master seed (islands derive theirs)", "", 0,
+         4294967295.0},
+        {"population", "--population", T::integer, &R::population, "individuals per island", "", 4,
+         kGaMaxPopulation},
+        {"generations", "--generations", T::integer, &R::generations, "sga generations", "", 1,
+         kGaMaxGenerations},
+        {"islands", "--islands", T::integer, &R::islands, "independent islands", "", 1,
+         kGaMaxIslands},
+        {"threads", "--threads", T::integer, &R::threads,
+         "worker threads of refinement and re-scoring (0: all)", "", 0, kGaMaxThreads},
+    };
+    const FieldTable<R> family = family_fields<R>();  // after the budget, as ga --help lists
+    t.insert(t.end(), family.begin(), family.end());
+    const FieldTable<R> rest = {
+        {"objective", "--objective", T::text, &R::objective,
+         "objective: P_H P_W W_CE LIM1 LIM2 LIM3 abs_floquet TV_a ... (min:/max: prefix to choose "
+         "the sense), or weighted"},
+        {"weights", "--weights", T::text, &R::weights,
+         "weighted objective: name=value,... over the measure keys (per unit of each measure)"},
+        {"constraint", "--constraint", T::texts, &R::constraints,
+         "constraint KEY>=VALUE or KEY<=VALUE in the key's unit, e.g. 'P_H>=1.07'"},
+        {"smoothness", "--smoothness", T::real, &R::smoothness,
+         "subtract this times TV_a from a single objective"},
+        {"screen_iterations", "--screen-iterations", T::text, &R::screen_iterations,
+         screen_help.c_str()},
+        {"nlopt_algorithm", "--nlopt-algorithm", T::text, &R::nlopt_algorithm,
+         "derivative-free NLopt LN_* algorithm"},
+        {"nlopt_evals", "--nlopt-evals", T::integer, &R::nlopt_evals,
+         "NLopt refinement budget per island (0 disables)", "", 0, kGaMaxNloptEvaluations},
+        {"start", "--start", T::texts, &R::start,
+         "seed the first population with this profile (any kind, run on the system; Python also "
+         "takes Profiles and node values)"},
+        {"seeds", "--no-seeds", T::flag, &R::seeds,
+         "seed the first population with a_S and the system's baseline files"},
+        {"seeds_dir", "--seeds-dir", T::text, &R::seeds_dir, seeds_help.c_str()},
+        {"objectives", "--objectives", T::text, &R::objectives,
+         "several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA (default "
+         "P_H,min:W_CE)"},
+        {"pareto_population", "--pareto-population", T::integer, &R::pareto_population,
+         "front population (nsga2: multiple of 4)", "", 8, kGaMaxPopulation},
+        {"pareto_generations", "--pareto-generations", T::integer, &R::pareto_generations,
+         "front generations", "", 1, kGaMaxGenerations},
+        {"pareto_algorithm", "--pareto-algorithm", T::text, &R::pareto_algorithm, "nsga2 | moead"},
+        {"pareto", "--pareto", T::text, &R::pareto,
+         "write the front as CSV (alone: the GA and a P_H / W_CE front)"},
+        {"history", "--history", T::text, &R::history, "write the per-step history as CSV"},
+        {"out", "--out", T::text, &R::out, "save the champion profile as JSON"},
+    };
+    t.insert(t.end(), rest.begin(), rest.end());
+    return t;
+  }();
   return table;
 }
 

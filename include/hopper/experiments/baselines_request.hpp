@@ -11,14 +11,16 @@
 #include <vector>
 
 #include "hopper/experiments/baselines.hpp"
+#include "hopper/experiments/command_doc.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/fronts.hpp"
+#include "hopper/experiments/request_fields.hpp"
 #include "hopper/experiments/search_request.hpp"
 #include "hopper/experiments/verdict.hpp"
 
 namespace hopper {
 
-struct BaselinesRequest {
+struct BaselinesRequest : FamilyRequest {
   /// "asym" | "robust" | "paper" (a baseline kind, baselines.hpp), "fronts" (the P_H -
   /// LIM2_verified - W_CE front of each system) or "verdict" (is a_S dominated?).
   std::string task = "asym";
@@ -26,11 +28,10 @@ struct BaselinesRequest {
   Parameters parameters;             ///< Table 1 values for all six systems
   /// Given GA settings; each unset one keeps the task's committed value (baseline_budget,
   /// the fronts' and the verdict's defaults).
-  std::optional<unsigned> seed;
+  std::uint64_t seed = GeneticSearchOptions{}.seed;  ///< every task's committed seed
   std::optional<int> population, generations, islands, threads, nlopt_evals;
   std::optional<int> concurrent_systems;                     ///< baselines: 1-6
   std::optional<int> pareto_population, pareto_generations;  ///< fronts
-  FamilyRequest family;
   std::string screen_iterations;  ///< "A,B,C" (parse_screening); "" keeps the task's
   bool seed_known = true;         ///< robust and paper: seed with a_S and the asym_ file
   std::string out_dir = local_data_dir(DataKind::activations);  ///< created if needed
@@ -43,6 +44,11 @@ struct BaselinesRequest {
   std::function<void(const std::string& system, const GaProgress&)> progress;
   std::function<void(const std::string&)> note;
   Interrupt interrupt;
+
+  /// Every option both front ends take (the CLI adds --robust, --match-paper, --fronts and
+  /// --verdict as spellings of the task, and --param/--params for the parameters).
+  static const FieldTable<BaselinesRequest>& fields();
+  static const CommandDoc& doc();
 
   /// The task the command line's flags name: "robust", "paper" (match-paper), "fronts",
   /// "verdict" or "asym" when none is set. Throws InputError when more than one is.

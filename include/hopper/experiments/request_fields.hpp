@@ -140,6 +140,20 @@ void set_dimensions(Request& r, const RequestField<Request>& f, std::vector<int>
   field_value<std::vector<int>>(r, f) = std::move(dims);
 }
 
+/// A texts field's items as names: each item a name or a comma list ("a,b", as the CLI's
+/// --systems a,b), empty names dropped.
+inline std::vector<std::string> listed_names(const std::vector<std::string>& items) {
+  std::vector<std::string> names;
+  for (const std::string& item : items)
+    for (std::size_t start = 0; start <= item.size();) {
+      std::size_t end = item.find(',', start);
+      if (end == std::string::npos) end = item.size();
+      if (end > start) names.push_back(item.substr(start, end - start));
+      start = end + 1;
+    }
+  return names;
+}
+
 /// "one of a, b, c" for a choice field.
 template <class Request>
 std::string choices_text(const RequestField<Request>& f) {

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/common/interrupt.hpp"
 #include "hopper/experiments/command_doc.hpp"
@@ -48,6 +49,30 @@ struct FamilyRequest {
   /// Validated; throws InputError (a name or the window that is wrong names its input).
   FamilyOptions options(const InputNamer& name = keyword_name) const;
 };
+
+/// The family's fields of a request that is a FamilyRequest (ga's, baselines'): the same rows
+/// in every table that takes a profile family.
+template <class R>
+FieldTable<R> family_fields() {
+  using T = FieldType;
+  return {
+      {"family", "--family", T::text, &R::family,
+       "profile family (nodal: a(t) through nodes; stimulation: u(t) through the dynamics)", "",
+       NAN, NAN, false, 0, "nodal|stimulation|bump"},
+      {"nodes", "--nodes", T::integer, &R::nodes, "nodes of a(t) (nodal) or of u(t) (stimulation)",
+       "", 2, static_cast<double>(kMaxNodes)},
+      {"window", "--window", T::real, &R::window, "activation window T_w", "s", kMinWindow,
+       kMaxWindow},
+      {"interpolation", "--interpolation", T::text, &R::interpolation,
+       "pchip (Boost end slopes) | pchip-matlab (MATLAB/SciPy end slopes) | linear"},
+      {"extension", "--extension", T::text, &R::extension, "outside the window: hold | periodic"},
+      {"pulses", "--pulses", T::integer, &R::pulses,
+       "stimulation: k on/off pulses instead of a nodal u(t) (0: nodal)"},
+      {"tau_act", "--tau-act", T::real, &R::tau_act, "stimulation: activation time constant", "s"},
+      {"tau_deact", "--tau-deact", T::real, &R::tau_deact,
+       "stimulation: deactivation time constant", "s"},
+  };
+}
 
 /// "A,B,C": the trajectories of the LIM1, LIM2, LIM3 screening inside a search, each in
 /// [1, kLimMaxIterations]; "" keeps those of `s`. Throws InputError.
