@@ -15,6 +15,7 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/continuation_request.hpp"
 #include "output_files.hpp"
+#include "progress.hpp"
 #include "request_options.hpp"
 #include "stop_signals.hpp"
 
@@ -116,6 +117,11 @@ int run_continue(const ContinueArgs& a) {
   const Controller c = resolve_controller(a.system, a.controller);
   ContinuationRequest request = a.continuation.request();
   request.interrupt = interrupt_flag();
+  // Branch points as they are accepted (how many there will be is not known), then the LIMs.
+  Progress progress("continuation", !global_flags().quiet);
+  request.progress = [&progress](const std::string& stage, long done, long total) {
+    progress.update(static_cast<std::size_t>(done), static_cast<std::size_t>(total), stage);
+  };
   const ContinuationOptions o = continuation_options(request, c);
   const std::string& vary = request.vary;
 

@@ -380,7 +380,7 @@ def constant(a: float) -> Profile:
     """a(t_a) = a, a in [0, 1] (a = 1/kappa is the conservative reference system).
     """
 
-def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] = ..., vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ...) -> Dict[str, Any]:
+def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ...) -> Dict[str, Any]:
     """Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of
     a FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and
     unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).
@@ -394,6 +394,10 @@ def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] =
       profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
       y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
                 design apex height)
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+                 at every branch point (stage "branches", total None), then
+                 at every stable point's LIM (stage "lim")
       vary : the Table 1 parameter continued
       from_ : range start, in the parameter's units (default 0.5 x the base value), in [-1e+12,
               1e+12]

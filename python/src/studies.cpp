@@ -4,6 +4,8 @@
 // plus its ranked table) and hopper.merge. Each fills the library's request from its field
 // table (SweepRequest, ContinuationRequest, CompareRequest) and runs it, so every rule on
 // what an input means is the CLI's; the tables come back as data (add_table_arrays).
+#include <tuple>
+
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/compare_request.hpp"
@@ -54,12 +56,21 @@ py::dict sweep(const py::object& system, const py::object& grid, const py::objec
 // ---- continuation: ContinuationRequest's table -----------------------------------------
 
 py::dict continuation(const py::object& system, const py::object& profile, std::optional<double> y0,
-                      const py::kwargs& kw) {
+                      const py::object& progress, const py::kwargs& kw) {
+  check_callable(progress, "progress");
   ContinuationRequest req = request_from_kwargs(ContinuationRequest::fields(), kw, "continuation");
   check_fields(req, ContinuationRequest::fields());  // before the controller's design
   const ControllerRequest controller = controller_request(system, profile, y0);
   CallState state;
   req.interrupt.flag = state.flag();
+  using Step = std::tuple<std::string, long, long>;  // stage, done, total (0: unknown)
+  const auto report = python_callback<Step>(progress, state, [&state](const Step& p) {
+    return progress_dict(std::get<1>(p), std::get<2>(p), std::get<0>(p), state.elapsed_s());
+  });
+  if (report)
+    req.progress = [report](const std::string& stage, long done, long total) {
+      report({stage, done, total});
+    };
   ContinuationReport rep;
   run_released(state, [&] {
     const Controller c = controller.resolve();
@@ -124,9 +135,13 @@ void bind_studies(py::module_& m) {
               &sweep, "system"_a, "grid"_a = py::none(), py::kw_only(), "progress"_a = py::none());
 
   def_command(m, ContinuationRequest::doc(), ContinuationRequest::fields(),
-              "system: object = None, profile: object = None, *, y0: Optional[float] = None",
-              kControllerParameters, &continuation, "system"_a = py::none(),
-              "profile"_a = py::none(), py::kw_only(), "y0"_a = py::none());
+              "system: object = None, profile: object = None, *, y0: Optional[float] = None, "
+              "progress: object = None",
+              std::string(kControllerParameters) + kProgressParameter +
+                  "             at every branch point (stage \"branches\", total None), then\n"
+                  "             at every stable point's LIM (stage \"lim\")\n",
+              &continuation, "system"_a = py::none(), "profile"_a = py::none(), py::kw_only(),
+              "y0"_a = py::none(), "progress"_a = py::none());
   m.attr("continue_") = m.attr("continuation");
 
   def_command(

@@ -89,3 +89,22 @@ def test_verified_lim_reports_the_distance_it_has_certified():
     # When the search ends, the bound it closed in on is the verified radius itself.
     assert seen[-1]["bound"] == pytest.approx(r["LIM2_verified"], rel=1e-12)
     assert seen[-1]["samples"] == r["samples"]
+
+
+def test_continuation_reports_its_branch_points_then_its_lims():
+    seen = []
+    r = hopper.continuation(hopper.System("hill", "hill"), from_=2500, to=3500, lim=[1],
+                            lim_iterations=20, progress=seen.append)
+    branches = [p for p in seen if p["stage"] == "branches"]
+    lims = [p for p in seen if p["stage"] == "lim"]
+    assert seen == branches + lims  # the branches are traced before their LIMs
+    check_payloads(branches)
+    assert all(p["total"] is None and p["eta"] is None for p in branches)  # not known ahead
+    # Every accepted step is a branch point of the result (its starts and range ends are not
+    # steps): the count lies between the table's rows less three per branch and the rows.
+    rows, n_branches = len(r["table"]["point"]), len(r["branches"])
+    assert rows - 3 * n_branches <= branches[-1]["done"] <= rows
+    # One LIM per stable branch point, each once (threads report in any order).
+    stable = int(r["table"]["stable"].sum())
+    assert stable > 0 and sorted(p["done"] for p in lims) == list(range(1, stable + 1))
+    assert all(p["total"] == stable for p in lims)

@@ -1,8 +1,10 @@
 #include "hopper/experiments/continuation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "hopper/analysis/monodromy.hpp"
@@ -268,7 +270,8 @@ std::optional<Bifurcation> locate(Curve& curve, const ContinuationOptions& o, co
   return bif;
 }
 
-Trace trace(Curve& curve, const ContinuationOptions& o, CurvePoint start, double dir) {
+Trace trace(Curve& curve, const ContinuationOptions& o, CurvePoint start, double dir,
+            const std::function<void()>& on_step) {
   Trace t;
   CurvePoint cur = start;
   cur.tu *= dir;
@@ -322,6 +325,7 @@ Trace trace(Curve& curve, const ContinuationOptions& o, CurvePoint start, double
       return t;
     }
     t.points.push_back(next);
+    on_step();
     if (curve.y(next) <= curve.l0() + o.min_rise) {
       t.end = "touch-down limit";
       return t;
@@ -403,6 +407,10 @@ ContinuationResult continue_fixed_points(const SystemSpec& base, const Activatio
   double separation = 1e-2;
   for (std::size_t i = 0; i + 1 < starts.size(); ++i)
     separation = std::min(separation, 0.25 * (starts[i + 1] - starts[i]));
+  long points = 0;
+  const auto on_step = [&] {
+    if (o.progress) o.progress("branches", ++points, 0);
+  };
   for (double y0 : starts) {
     bool covered = false;
     for (const auto& b : res.branches)
@@ -412,7 +420,7 @@ ContinuationResult continue_fixed_points(const SystemSpec& base, const Activatio
     s.u = curve.u_of(y0);
     s.v = curve.v_of(res.base_value);
     if (!curve.tangent(s, 0.0, 1.0) || !curve.multiplier(s)) continue;  // tangent towards +p
-    Trace back = trace(curve, o, s, -1.0), ahead = trace(curve, o, s, +1.0);
+    Trace back = trace(curve, o, s, -1.0, on_step), ahead = trace(curve, o, s, +1.0, on_step);
     res.rejected_steps += back.rejected + ahead.rejected;
     OrbitBranch br;
     for (auto it = back.points.rbegin(); it != back.points.rend(); ++it)
@@ -439,6 +447,7 @@ ContinuationResult continue_fixed_points(const SystemSpec& base, const Activatio
     for (auto& b : res.branches)
       for (auto& p : b.points)
         if (p.stable) stable.push_back(&p);
+    std::atomic<long> done{0};
     parallel_for(stable.size(), o.threads, [&](std::size_t i) {
       if (o.interrupt.requested()) return;
       LimOptions lo_opt = o.lim_options;
@@ -447,6 +456,7 @@ ContinuationResult continue_fixed_points(const SystemSpec& base, const Activatio
       const LimValues v = compute_lims(curve.model_at(stable[i]->parameter), activation,
                                        stable[i]->y, o.lim, lo_opt);
       stable[i]->lim = v.values;
+      if (o.progress) o.progress("lim", ++done, static_cast<long>(stable.size()));
     });
   }
   res.apex_returns = curve.evaluations();

@@ -91,6 +91,7 @@ ContinuationOptions continuation_options(const ContinuationRequest& request, con
   o.initial_step = std::min(o.initial_step, o.max_step);
   o.min_step = std::min(o.min_step, o.initial_step);
   o.interrupt = request.interrupt;
+  o.progress = request.progress;
   o.validate();
   return o;
 }

@@ -8,6 +8,7 @@
 // between accepted points (mu from the monodromy with saltation matrices) and located by
 // Illinois regula falsi on the arclength. The activation a(t_a) is frozen: the same signal
 // runs at every parameter value.
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -58,6 +59,10 @@ struct ContinuationOptions {
   unsigned seed = 1;
   int threads = 0;  ///< for the LIM pass (0: one per core)
   Interrupt interrupt;
+  /// Progress (for display only): `stage` "branches" after every accepted step (done: branch
+  /// points so far, total 0: unknown) and "lim" after every stable point's LIM (done of total);
+  /// the LIM pass may call it from several threads at once.
+  std::function<void(const std::string& stage, long done, long total)> progress;
 
   std::string check() const;  ///< empty if valid
   void validate() const;      ///< throws InputError

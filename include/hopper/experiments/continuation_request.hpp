@@ -34,6 +34,7 @@ struct ContinuationRequest {
   int threads = ContinuationOptions{}.threads;       ///< threads of the LIM pass (0: all)
   double max_step = ContinuationOptions{}.max_step;  ///< largest scaled arclength step
   Interrupt interrupt;
+  decltype(ContinuationOptions::progress) progress;  ///< ContinuationOptions::progress
 
   /// Every option of the command, once: the CLI's and Python's options are built from it.
   static const FieldTable<ContinuationRequest>& fields();
