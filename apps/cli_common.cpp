@@ -158,14 +158,4 @@ void print_json(const nlohmann::json& j) {
   std::cout << doc.dump(2) << std::endl;
 }
 
-std::vector<std::string> split_keys(const std::vector<std::string>& items) {
-  std::vector<std::string> out;
-  for (const auto& item : items) {
-    std::stringstream ss(item);
-    for (std::string k; std::getline(ss, k, ',');)
-      if (!k.empty()) out.push_back(k);
-  }
-  return out;
-}
-
 }  // namespace hopper::cli

@@ -102,7 +102,4 @@ void print_json(const nlohmann::json& j);
 /// --wide-lanes (SimulationOptions::wide_lanes) on a command whose returns run in lanes.
 void add_wide_lanes_flag(CLI::App& app, bool& wide_lanes);
 
-/// The names of a repeatable comma-list option ("a,b" "c" -> a b c; empty items dropped).
-std::vector<std::string> split_keys(const std::vector<std::string>& items);
-
 }  // namespace hopper::cli

@@ -42,7 +42,7 @@ struct FiguresArgs {
 };
 
 int run_figures(FiguresArgs& args) {
-  std::vector<std::string> formats = split_keys(args.formats);
+  std::vector<std::string> formats = listed_names(args.formats);
   if (formats.empty()) formats = figure_formats();
   for (const std::string& f : formats)
     if (std::find(figure_formats().begin(), figure_formats().end(), f) == figure_formats().end())

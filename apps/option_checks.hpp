@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "hopper/common/seeds.hpp"
+
 namespace hopper::cli {
 
 /// An integer in [lo, hi]; `multiple_of` > 1 also requires divisibility.
@@ -23,8 +25,6 @@ CLI::Validator number_in(double lo, double hi, bool open_low = false);
 CLI::Validator range_values_in(double lo, double hi, bool open_low = false);
 /// Seeds: an integer in [0, 4294967295] (the same range for every command).
 CLI::Validator seed_range();
-
-constexpr unsigned long long kMaxSeed = 4294967295ULL;
 
 /// A range option, the same spelling for every command: "lo:hi" or two values "lo hi"
 /// (attach with ->expected(1, 2)); finite, lo < hi, |lo| and |hi| at most 1000. No tokens:

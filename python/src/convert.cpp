@@ -12,6 +12,7 @@
 #include "bindings.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 
 namespace hopper::python {
@@ -202,7 +203,7 @@ void run_released(CallState& state, const std::function<void()>& body) {
 py::dict result_dict(const nlohmann::json& j) { return to_python(j).cast<py::dict>(); }
 
 std::uint64_t seed_value(const py::int_& seed, const char* what) {
-  if (py::int_(0) > seed || seed > py::int_(4294967295ULL))
+  if (py::int_(0) > seed || seed > py::int_(kMaxSeed))
     throw InputError(std::string(what) + " must be an integer in [0, 4294967295] (got " +
                      std::string(py::repr(seed)) + ")");
   return seed.cast<std::uint64_t>();

@@ -9,6 +9,7 @@
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/paper_reference.hpp"
 
 namespace hopper {
@@ -216,7 +217,8 @@ const FieldTable<BaselinesRequest>& BaselinesRequest::fields() {
          "", NAN, NAN, false, 0, "asym|robust|paper|fronts|verdict"},
         {"systems", "--systems", T::texts, &R::systems,
          "only these systems, e.g. hill-hill,linear-hill (default: all six)"},
-        {"seed", "--seed", T::integer, &R::seed, "master seed", "", 0, 4294967295.0},
+        {"seed", "--seed", T::integer, &R::seed, "master seed", "", 0,
+         static_cast<double>(kMaxSeed)},
         {"population", "--population", T::optional_integer, &R::population, population_help.c_str(),
          "", 4, kGaMaxPopulation},
         {"generations", "--generations", T::optional_integer, &R::generations,
@@ -276,12 +278,7 @@ const CommandDoc& BaselinesRequest::doc() {
 }
 
 void BaselinesRequest::check() const {
-  try {
-    check_fields(*this, fields());
-  } catch (const InputError& e) {
-    if (e.field().empty()) throw;
-    throw InputError(name(e.field()) + ": " + e.what());
-  }
+  check_fields_named(*this, fields(), name);
   check_systems(listed_names(systems));
   if (is_baseline_task(task)) {
     baseline_options(*this);

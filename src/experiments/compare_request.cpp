@@ -10,6 +10,7 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/common/quantities.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 
 namespace hopper {
@@ -36,7 +37,8 @@ const FieldTable<CompareRequest>& CompareRequest::fields() {
        "compute LIM1-3 and their verified values (off: the orbit measures only)"},
       {"lim_iterations", "--lim-iterations", T::integer, &R::lim_iterations,
        "LIM trajectories per dimension (0: Table 3, 500/1000/1000)", "", 0, kLimMaxIterations},
-      {"seed", "--seed", T::integer, &R::seed, "seed of the LIMs", "", 0, 4294967295.0},
+      {"seed", "--seed", T::integer, &R::seed, "seed of the LIMs", "", 0,
+       static_cast<double>(kMaxSeed)},
       {"threads", "--threads", T::integer, &R::threads,
        "worker threads (0: all cores; the numbers do not depend on it)", "", 0, kMaxThreads},
       {"activations_dir", "--activations-dir", T::text, &R::activations_dir,

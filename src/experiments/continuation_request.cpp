@@ -8,6 +8,7 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/common/quantities.hpp"
+#include "hopper/common/seeds.hpp"
 
 namespace hopper {
 
@@ -27,7 +28,8 @@ const FieldTable<ContinuationRequest>& ContinuationRequest::fields() {
        3},
       {"lim_iterations", "--lim-iterations", T::optional_integer, &R::lim_iterations,
        "trajectories per LIM (default Table 3: 500 / 1000 / 1000)", "", 1, kLimMaxIterations},
-      {"seed", "--seed", T::integer, &R::seed, "master seed of the LIM runs", "", 0, 4294967295.0},
+      {"seed", "--seed", T::integer, &R::seed, "master seed of the LIM runs", "", 0,
+       static_cast<double>(kMaxSeed)},
       {"threads", "--threads", T::integer, &R::threads,
        "threads of the LIM pass (0: one per available CPU)", "", 0, kMaxThreads},
       {"max_step", "--max-step", T::real, &R::max_step, "largest scaled arclength step", "", 1e-6,

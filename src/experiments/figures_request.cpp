@@ -7,6 +7,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
 #include "hopper/common/provenance.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 
 namespace hopper {
@@ -31,7 +32,7 @@ const FieldTable<FiguresRequest>& FiguresRequest::fields() {
        activations_help.c_str()},
       {"fronts_dir", "--fronts-dir", T::text, &R::fronts_dir, fronts_help.c_str()},
       {"seed", "--seed", T::integer, &R::seed, "seed of the LIM runs (figures 9 and 10)", "", 0,
-       4294967295.0},
+       static_cast<double>(kMaxSeed)},
   };
   return table;
 }

@@ -7,6 +7,7 @@
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/reports.hpp"
 
 namespace hopper {
@@ -57,7 +58,7 @@ const FieldTable<R>& LimRequest::own_fields(LimMethod method) {
        "trajectories (default 500 for dim 1, else 1000)", "", 1, kLimMaxIterations},
       {"cells", "--cells", T::integer, &R::cells, "cells per dimension", "", 3, kLimMaxCells},
       {"seed", "--seed", T::integer, &R::seed, "random seed (same seed, same result)", "", 0,
-       4294967295.0},
+       static_cast<double>(kMaxSeed)},
       {"scheme", "--scheme", T::text, &R::scheme, "initial conditions", "", NAN, NAN, false, 0,
        "bisection|random"},
       {"history", "--history", T::text, &R::history,

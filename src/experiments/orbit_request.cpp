@@ -3,19 +3,15 @@
 #include "hopper/activation/profile_io.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/common/seeds.hpp"
 
 namespace hopper {
-namespace {
-
-constexpr double kMaxSeed = 4294967295.0;
-
-}  // namespace
-
 const FieldTable<AnalyzeRequest>& AnalyzeRequest::fields() {
   using R = AnalyzeRequest;
   static const FieldTable<R> table = {
       {"lim", "--lim", FieldType::flag, &R::lim, "add LIM1-3 (Table 3 settings)"},
-      {"seed", "--seed", FieldType::integer, &R::seed, "seed of the LIM runs", "", 0, kMaxSeed},
+      {"seed", "--seed", FieldType::integer, &R::seed, "seed of the LIM runs", "", 0,
+       static_cast<double>(kMaxSeed)},
   };
   return table;
 }
@@ -40,7 +36,8 @@ const FieldTable<SymmetricRequest>& SymmetricRequest::fields() {
   static const FieldTable<R> table = {
       {"out", "--out", FieldType::text, &R::out, "save the profile as JSON"},
       {"lim", "--lim", FieldType::flag, &R::lim, "add LIM1-3 (Table 3 settings)"},
-      {"seed", "--seed", FieldType::integer, &R::seed, "seed of the LIM runs", "", 0, kMaxSeed},
+      {"seed", "--seed", FieldType::integer, &R::seed, "seed of the LIM runs", "", 0,
+       static_cast<double>(kMaxSeed)},
   };
   return table;
 }

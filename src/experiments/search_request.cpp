@@ -9,6 +9,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/quantities.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 
@@ -70,7 +71,7 @@ const FieldTable<SearchRequest>& SearchRequest::fields() {
   static const FieldTable<R> table = [] {
     FieldTable<R> t = {
         {"seed", "--seed", T::integer, &R::seed, "master seed (islands derive theirs)", "", 0,
-         4294967295.0},
+         static_cast<double>(kMaxSeed)},
         {"population", "--population", T::integer, &R::population, "individuals per island", "", 4,
          kGaMaxPopulation},
         {"generations", "--generations", T::integer, &R::generations, "sga generations", "", 1,
@@ -302,12 +303,7 @@ namespace {
 template <class Options>
 void fill_shared(const SearchRequest& r, bool front, Options& o) {
   // The table's ranges and choices first, named as the front end spells them.
-  try {
-    check_fields(r, SearchRequest::fields());
-  } catch (const InputError& e) {
-    if (e.field().empty()) throw;
-    throw InputError(r.name(e.field()) + ": " + e.what());
-  }
+  check_fields_named(r, SearchRequest::fields(), r.name);
   o.seed = static_cast<unsigned>(r.seed);  // in [0, 2^32 - 1]: checked above
   o.threads = r.threads;
   o.family = r.options(r.name);

@@ -9,6 +9,7 @@
 #include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 #include "hopper/common/quantities.hpp"
+#include "hopper/common/seeds.hpp"
 #include "hopper/experiments/profile_builders.hpp"
 #include "hopper/experiments/sweep_store.hpp"
 
@@ -44,7 +45,8 @@ const FieldTable<SweepRequest>& SweepRequest::fields() {
       {"lim_iterations", "--lim-iterations", T::optional_integer, &R::lim_iterations,
        "trajectories per LIM (default Table 3: 500 / 1000 / 1000)", "", 1, kLimMaxIterations},
       {"seed", "--seed", T::integer, &R::seed,
-       "master seed; GA and LIM seeds derive from (seed, point)", "", 0, 4294967295.0},
+       "master seed; GA and LIM seeds derive from (seed, point)", "", 0,
+       static_cast<double>(kMaxSeed)},
       {"threads", "--threads", T::integer, &R::threads,
        "worker threads without MPI (0: one per available CPU: the affinity mask, "
        "SLURM_CPUS_PER_TASK or OMP_NUM_THREADS); the numbers do not depend on it",

@@ -34,6 +34,19 @@ using InputNamer = std::function<std::string(const std::string& key)>;
 /// The key itself (Python's keywords).
 std::string keyword_name(const std::string& key);
 
+/// check_fields, an error's field spelled by `name` ("--population: must lie in ...") for a
+/// request whose messages name its inputs as its front end does.
+template <class Request>
+void check_fields_named(const Request& r, const FieldTable<Request>& table,
+                        const InputNamer& name) {
+  try {
+    check_fields(r, table);
+  } catch (const InputError& e) {
+    if (e.field().empty()) throw;
+    throw InputError(name(e.field()) + ": " + e.what());
+  }
+}
+
 /// A profile family as typed: the names as text until options() parses them (family: nodal |
 /// stimulation | bump; interpolation: pchip | pchip-matlab | linear; extension: hold | periodic).
 struct FamilyRequest {
