@@ -4,7 +4,7 @@ the extension hopper._core, setuptools packages it with python/hopper/ and the c
     /usr/bin/python3 -m pip install --no-build-isolation .
 
 works offline with Debian's setuptools, wheel and pip. The wheel holds hopper/__init__.py,
-__init__.pyi, py.typed, plot.py, the extension _core, and hopper/data/{activations,fronts} (the
+__init__.pyi, py.typed, plot.py, results.py, the extension _core, and hopper/data/{activations,fronts} (the
 committed baselines and fronts, copied from results/ as `cmake --install` copies them to
 share/hopper); the installed package reads its data from there (docs/python.md).
 

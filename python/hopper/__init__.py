@@ -97,6 +97,7 @@ import inspect as _inspect
 import os as _os
 
 from . import _core
+from . import results  # noqa: E402 (the TypedDicts of the dict results)
 
 import types as _types
 
@@ -181,6 +182,9 @@ def _recorded(function):
         return result
 
     if signature is not None:
+        result_type = results.RESULT_TYPES.get(function.__name__)
+        if result_type is not None:  # the TypedDict of its keys (hopper/results.py)
+            signature = signature.replace(return_annotation=result_type)
         call.__signature__ = signature
     return call
 

@@ -4,6 +4,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy
 
+from .results import (AnalyzeResult, BaselinesResult, BasinResult, CompareResult, ContinuationResult, EvaluationResult, FiguresResult, GaResult, LimResult, MergeResult, ParetoResult, ReturnMapResult, SimulateResult, SweepResult, SymmetricResult, VerifiedLimResult)
+
 __version__: str
 __commit__: str
 MEASURE_KEYS: Tuple[str, ...]
@@ -50,13 +52,13 @@ cheap screening estimates, as inside hopper.ga. The keywords: help(hopper.Proble
           objectives : several objectives, e.g. P_H,LIM2[,W_CE]: a Pareto front instead of the GA
                        (default P_H,min:W_CE)
         """
-    def batch_fitness(self, dvs: handle) -> numpy.ndarray:
+    def batch_fitness(self, dvs: Any) -> numpy.ndarray:
         """batch_fitness(dvs): the fitness of n parameter vectors, flat (n * dim, pygmo's batch shape) or rows (n, dim); returned flat or as rows (n, nobj). Runs on the problem's threads with the GIL released; equal to fitness() one at a time.
         """
-    def evaluate(self, x: handle) -> Dict[str, Any]:
+    def evaluate(self, x: Any) -> EvaluationResult:
         """evaluate(x): {status, message, feasible, violation, values (every measure computed: y_max [m], period [s], W_CE [J], ...), objectives (natural values), minimised, x}.
         """
-    def fitness(self, x: handle) -> numpy.ndarray:
+    def fitness(self, x: Any) -> numpy.ndarray:
         """fitness(x): the minimised objective vector of parameters x (an array of get_nobj() values; >= 1e6 for an infeasible x).
         """
     def get_bounds(self) -> tuple:
@@ -74,7 +76,7 @@ cheap screening estimates, as inside hopper.ga. The keywords: help(hopper.Proble
     def parameter_names(self) -> Any:
         """names of the family's parameters, in the order of x
         """
-    def profile(self, x: handle) -> Profile:
+    def profile(self, x: Any) -> Profile:
         """profile(x): the hopper.Profile of parameters x on the problem's system.
         """
     @property
@@ -198,7 +200,7 @@ Example: ``hopper.System("hill", "hill", m=90)``."""
         """{'fl', 'fv', 'parameters'}: the "system" block of profile files and --json output
         """
 
-def analyze(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
+def analyze(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., lim: bool = ..., seed: int = ...) -> AnalyzeResult:
     """The periodic orbit of a controller (a fixed point y* of the apex return map), its Floquet
     multipliers (monodromy with saltation at every event) and every measure of the paper.
     
@@ -239,7 +241,7 @@ def apex_map(system: Any, profile: Any = ..., y: Any = ..., y0: Optional[float] 
       hopper.apex_map(s, y=[1.05, 1.10])
     """
 
-def baselines(task: str = ..., *, parameters: Any = ..., progress: Any = ..., systems: Union[str, Sequence[str], None] = ..., seed: int = ..., population: Optional[int] = ..., generations: Optional[int] = ..., islands: Optional[int] = ..., threads: Optional[int] = ..., concurrent_systems: Optional[int] = ..., nlopt_evals: Optional[int] = ..., pareto_population: Optional[int] = ..., pareto_generations: Optional[int] = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., screen_iterations: Optional[str] = ..., seeds: bool = ..., out_dir: str = ..., fronts_dir: str = ..., verdict_out: str = ...) -> Dict[str, Any]:
+def baselines(task: str = ..., *, parameters: Any = ..., progress: Any = ..., systems: Union[str, Sequence[str], None] = ..., seed: int = ..., population: Optional[int] = ..., generations: Optional[int] = ..., islands: Optional[int] = ..., threads: Optional[int] = ..., concurrent_systems: Optional[int] = ..., nlopt_evals: Optional[int] = ..., pareto_population: Optional[int] = ..., pareto_generations: Optional[int] = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., screen_iterations: Optional[str] = ..., seeds: bool = ..., out_dir: str = ..., fronts_dir: str = ..., verdict_out: str = ...) -> BaselinesResult:
     """Regenerates baseline controllers of the paper's six systems with the GA and writes them
     as <out_dir>/<task>_<fl>-<fv>.json with full provenance: the asymmetric a_H under P_H
     alone (asym), the robust a_H (robust: max LIM2_verified at the paper's P_H, TV_a <= 2.2),
@@ -295,7 +297,7 @@ def baselines(task: str = ..., *, parameters: Any = ..., progress: Any = ..., sy
     searches (KeyboardInterrupt) once the library polls it.
     """
 
-def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., plane: str = ..., grid: Union[str, int, Tuple[int, int]] = ..., y_range: Optional[Tuple[float, float]] = ..., v_range: Optional[Tuple[float, float]] = ..., hops: int = ..., threads: int = ..., wide_lanes: bool = ..., out: Optional[str] = ...) -> Dict[str, Any]:
+def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., plane: str = ..., grid: Union[str, int, Tuple[int, int]] = ..., y_range: Optional[Tuple[float, float]] = ..., v_range: Optional[Tuple[float, float]] = ..., hops: int = ..., threads: int = ..., wide_lanes: bool = ..., out: Optional[str] = ...) -> BasinResult:
     """Brute-force basin of attraction of the stable periodic orbit on a grid of starts, and the
     radius of the largest converging circle around the fixed point (Table 3 weights): the
     truth the LIM is checked against (docs/lim.md).
@@ -330,7 +332,7 @@ def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progres
     the call once the library polls it.
     """
 
-def compare(systems: Union[str, Sequence[str], None] = ..., *, parameters: Any = ..., progress: Any = ..., controllers: Union[str, Sequence[str], None] = ..., profiles: Union[str, Sequence[str], None] = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Union[str, Sequence[str], None] = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: Optional[str] = ..., regenerate: bool = ..., asymmetric: bool = ...) -> Dict[str, Any]:
+def compare(systems: Union[str, Sequence[str], None] = ..., *, parameters: Any = ..., progress: Any = ..., controllers: Union[str, Sequence[str], None] = ..., profiles: Union[str, Sequence[str], None] = ..., rank_by: str = ..., ascending: bool = ..., rank_across: bool = ..., only: Union[str, Sequence[str], None] = ..., lim: bool = ..., lim_iterations: int = ..., seed: int = ..., threads: int = ..., activations_dir: Optional[str] = ..., regenerate: bool = ..., asymmetric: bool = ...) -> CompareResult:
     """Table 2 regenerated: the controllers of the paper's systems (the designed a_S, the asym_
     baseline a_H and every robust_/paper_ baseline file present, plus any profile files)
     scored on every measure (y_max ... P_W, LIM1-3, TV_a) and ranked, each value beside the
@@ -380,7 +382,7 @@ def constant(a: float) -> Profile:
     """a(t_a) = a, a in [0, 1] (a = 1/kappa is the conservative reference system).
     """
 
-def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ...) -> Dict[str, Any]:
+def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., vary: str = ..., from_: Optional[float] = ..., to: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., max_step: float = ...) -> ContinuationResult:
     """Pseudo-arclength continuation of the periodic orbits (fixed points y* of the apex map) of
     a FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and
     unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).
@@ -423,7 +425,7 @@ def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] =
 
 continue_ = continuation
 
-def figures(profiles: Union[str, Sequence[str], None] = ..., system: Any = ..., *, progress: Any = ..., out_dir: Optional[str] = ..., activations_dir: Optional[str] = ..., fronts_dir: Optional[str] = ..., seed: int = ...) -> Dict[str, Any]:
+def figures(profiles: Union[str, Sequence[str], None] = ..., system: Any = ..., *, progress: Any = ..., out_dir: Optional[str] = ..., activations_dir: Optional[str] = ..., fronts_dir: Optional[str] = ..., seed: int = ...) -> FiguresResult:
     """The analogues of the paper's figures 5-11: for the twelve paper controllers (a_S
     designed, a_H from the baseline files; fig. 11 from the fronts), or with profiles for
     those files, each beside the a_S of its system (figs. 5-10). The CSV data behind every
@@ -458,7 +460,7 @@ def figures(profiles: Union[str, Sequence[str], None] = ..., system: Any = ..., 
     gives a UserWarning (the CLI's warning) and that controller is left out.
     """
 
-def ga(system: Any, *, progress: Any = ..., seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ...) -> Dict[str, Any]:
+def ga(system: Any, *, progress: Any = ..., seed: int = ..., population: int = ..., generations: int = ..., islands: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., objective: str = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., nlopt_algorithm: str = ..., nlopt_evals: int = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ...) -> GaResult:
     """Genetic search for an activation profile of a family (pagmo2 sga on independent islands,
     then NLopt refinement and a full re-analysis of the champion) for one objective under
     constraints (docs/ga.md). The first population holds the --start profiles and, unless
@@ -512,7 +514,7 @@ def ga(system: Any, *, progress: Any = ..., seed: int = ..., population: int = .
     released; Ctrl-C stops the search (KeyboardInterrupt) once the library polls it.
     """
 
-def lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., iterations: Optional[int] = ..., cells: int = ..., seed: int = ..., scheme: str = ..., history: Optional[str] = ...) -> Dict[str, Any]:
+def lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., iterations: Optional[int] = ..., cells: int = ..., seed: int = ..., scheme: str = ..., history: Optional[str] = ...) -> LimResult:
     """The local integrity measure LIM1/2/3 of the stable periodic orbit (docs/lim.md): the
     weighted distance (Table 3 weights and box) from the fixed point to the nearest start
     that does not converge, by Habib's DynIn iterative algorithm (section 2.5, Table 3), an
@@ -555,7 +557,7 @@ def load_profile(path: Any) -> Profile:
     commands). Bad files raise ValueError with the CLI's message.
     """
 
-def merge(files: Union[str, Sequence[str], None] = ..., *, out: Optional[str] = ...) -> Dict[str, Any]:
+def merge(files: Union[str, Sequence[str], None] = ..., *, out: Optional[str] = ...) -> MergeResult:
     """Joins the shard files of a sweep (`hopper sweep --shard K/N` with an output file, each
     CSV with its manifest beside it) into one CSV and its manifest: gaps, duplicate points
     and files of different sweeps are refused.
@@ -577,7 +579,7 @@ def nodal(nodes: Any, window: float = ..., interpolation: str = ..., extension: 
     MATLAB/SciPy end slopes) or "linear", held outside the window.
     """
 
-def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ..., objectives: Optional[str] = ..., population: int = ..., generations: int = ..., algorithm: str = ...) -> Dict[str, Any]:
+def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = ..., family: str = ..., nodes: int = ..., window: float = ..., interpolation: str = ..., extension: str = ..., pulses: int = ..., tau_act: float = ..., tau_deact: float = ..., weights: Optional[str] = ..., constraint: Union[str, Sequence[str], None] = ..., smoothness: float = ..., screen_iterations: Optional[str] = ..., start: Union[str, Sequence[str], None] = ..., seeds: bool = ..., seeds_dir: Optional[str] = ..., objectives: Optional[str] = ..., population: int = ..., generations: int = ..., algorithm: str = ...) -> ParetoResult:
     """A Pareto front of several objectives (pagmo2 nsga2 or moead over the parameters of a
     profile family, on each profile's asymptotically stable orbit; by default max P_H (eq. 21)
     and min W_CE [J] (eq. 22)): the front of `hopper ga --objectives ...` (its "pareto"
@@ -631,7 +633,7 @@ def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = 
     [s], system, options, seeded_with.
     """
 
-def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
+def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ...) -> ReturnMapResult:
     """The apex return map P (apex height -> next apex height) of a controller on a grid of
     heights, every fixed point in that range with its Floquet multiplier, and the jumps of
     the map (grazing take-off or touch-down, a failed hop).
@@ -659,7 +661,7 @@ def save_profile(profile: Profile, path: Any, system: Any = ...) -> None:
     """Profile.save(path, system) as a function.
     """
 
-def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., start: Optional[Sequence[float]] = ..., hops: int = ..., dt: float = ..., max_stance_time: float = ..., apex_only: bool = ..., out: Optional[str] = ...) -> Dict[str, Any]:
+def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., start: Optional[Sequence[float]] = ..., hops: int = ..., dt: float = ..., max_stance_time: float = ..., apex_only: bool = ..., out: Optional[str] = ...) -> SimulateResult:
     """Simulates a controller apex to apex from a start apex height (default: the profile's
     orbit, else l0 + 0.08 m): every sample of the hybrid system, or one row per apex.
     
@@ -689,7 +691,7 @@ def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., star
     than 1e7 samples raise ValueError.
     """
 
-def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress: Any = ..., controller: str = ..., profile: Optional[str] = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., scan_points: int = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> Dict[str, Any]:
+def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress: Any = ..., controller: str = ..., profile: Optional[str] = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., scan_points: int = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> SweepResult:
     """A grid over one or two Table 1 parameters; at every grid point a controller and every
     fixed point of its apex return map with all measures (docs/sweeps.md). The CLI runs on
     threads, under `mpirun -np N hopper sweep ...` (rank 0 hands out grid points; output
@@ -746,7 +748,7 @@ def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress:
     released; Ctrl-C stops the call (KeyboardInterrupt) after the points in progress.
     """
 
-def symmetric(system: Any, *, y0: Optional[float] = ..., out: Optional[str] = ..., lim: bool = ..., seed: int = ...) -> Dict[str, Any]:
+def symmetric(system: Any, *, y0: Optional[float] = ..., out: Optional[str] = ..., lim: bool = ..., seed: int = ...) -> SymmetricResult:
     """Designs the symmetric controller a_S of a system (section 2.2: kappa by bracketing as the
     smallest kappa with max a_S <= 1, y0 maximising P_H (eq. 21) unless given) and reports
     its orbit; out saves the profile for the other commands.
@@ -804,7 +806,7 @@ def tqdm_progress(**options: Any) -> Any:
     it earlier. Raises ImportError without tqdm.
     """
 
-def verified_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., max_samples: int = ..., falsify: int = ..., wide_lanes: bool = ...) -> Dict[str, Any]:
+def verified_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., resolution: float = ..., min_depth: int = ..., max_samples: int = ..., falsify: int = ..., wide_lanes: bool = ...) -> VerifiedLimResult:
     """The verified LIM1/2/3 (docs/lim.md): the radius of the largest ball (Table 3 weights
     and box) around the fixed point whose every start converges, no failing set wider than
     `resolution` missed, with a witness. A run that cannot certify its value (a spent

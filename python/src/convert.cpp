@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <type_traits>
 #include <variant>
@@ -112,6 +113,11 @@ void add_table_arrays(py::dict& d, const std::vector<std::pair<std::string, Repo
             if constexpr (std::is_same_v<V, std::vector<std::string>>) return strings_array(v);
           },
           c.values);
+      // A column never hides a report key (simulate's run status vs each hop's): one name,
+      // one quantity.
+      if (d.contains(c.name))
+        throw std::logic_error("table " + table_name + ": column '" + c.name +
+                               "' would overwrite the report's key of that name");
       d[py::str(c.name)] = flat.attr("reshape")(py::tuple(py::cast(shape)));
     }
   }

@@ -20,8 +20,19 @@ TYPES = [  # pybind11's spelling -> the stub's
     (r"hopper\._core\.", ""),
     (r"numpy\.ndarray\[[^\]]*\]", "numpy.ndarray"),
     (r"\bobject\b", "Any"),
+    (r"\bhandle\b", "Any"),
     (r"\bdict\b", "Dict[str, Any]"),
 ]
+
+
+# Methods returning a dict of a known shape (module-level functions: results.RESULT_TYPES).
+METHOD_RESULTS = {("Problem", "evaluate"): "EvaluationResult"}
+
+
+def result_names():
+    """The TypedDicts the stubs name, as hopper/results.py defines them."""
+    names = {t.__name__ for t in hopper.results.RESULT_TYPES.values()}
+    return sorted(names | set(METHOD_RESULTS.values()))
 
 
 def split_top(text):
@@ -52,8 +63,9 @@ def stub_type(t):
     return t
 
 
-def signature(doc, name):
-    """'name(a: int = 1, *, b: object = None) -> dict' -> '(a: int = ..., *, b: Any = ...) -> ...'."""
+def signature(doc, name, result=None):
+    """'name(a: int = 1, *, b: object = None) -> dict' -> '(a: int = ..., *, b: Any = ...) -> ...',
+    the returned dict typed `result` (a TypedDict of hopper/results.py) when given."""
     first = doc.strip().splitlines()[0]
     m = re.match(re.escape(name) + r"\((.*)\) -> (.*)$", first)
     if not m:
@@ -69,7 +81,8 @@ def signature(doc, name):
             args.append("self")
             continue
         args.append(arg + (": " + stub_type(typ) if typ else "") + (" = ..." if default else ""))
-    return "(%s) -> %s" % (", ".join(args), stub_type(m.group(2)))
+    returns = result if result and m.group(2) == "dict" else stub_type(m.group(2))
+    return "(%s) -> %s" % (", ".join(args), returns)
 
 
 def body(doc, indent):
@@ -87,6 +100,7 @@ def stubs():
            'built module (do not edit: regenerate). Units are in each docstring."""',
            "from typing import Any, Dict, List, Optional, Sequence, Tuple, Union",
            "", "import numpy", "",
+           "from .results import (%s)" % ", ".join(result_names()), "",
            "__version__: str", "__commit__: str", "MEASURE_KEYS: Tuple[str, ...]", "",
            "class InputError(ValueError):",
            '    """%s"""' % hopper.InputError.__doc__.strip(), "",
@@ -118,14 +132,19 @@ def stubs():
                     first = doc.strip().splitlines()[0]
                     if not first.startswith(attr + "("):
                         continue
-                    out.append("    def %s%s:%s" % (attr, signature(doc, attr), body(doc, 8)))
+                    result = METHOD_RESULTS.get((name, attr))
+                    out.append("    def %s%s:%s" % (attr, signature(doc, attr, result),
+                                                   body(doc, 8)))
             out.append("")
         elif callable(obj):
             if obj.__name__ != name:  # an alias (continue_ = continuation)
                 out.append("%s = %s" % (name, obj.__name__))
                 out.append("")
                 continue
-            out.append("def %s%s:%s" % (name, signature(obj.__doc__, name), body(obj.__doc__, 4)))
+            result = hopper.results.RESULT_TYPES.get(name)
+            out.append("def %s%s:%s" % (name, signature(obj.__doc__, name,
+                                                        result.__name__ if result else None),
+                                        body(obj.__doc__, 4)))
             out.append("")
     return "\n".join(out).rstrip() + "\n"
 

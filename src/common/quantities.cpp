@@ -25,6 +25,7 @@ constexpr NamedUnit kQuantities[] = {
     {"stance", "-"},
     {"hop", "-"},
     {"status", "-"},
+    {"hop_status", "-"},  // how one hop ended (simulate --apex-only); status: the run
     {"fate", "-"},
     {"converged", "-"},
     {"hops", "-"},

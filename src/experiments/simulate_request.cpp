@@ -115,7 +115,7 @@ struct ApexTable {
              {"t", "s", std::move(t)},
              {"y", "m", std::move(y)},
              {"period", "s", std::move(period)},
-             {"status", "", std::move(status)}}};
+             {"hop_status", "", std::move(status)}}};
   }
 };
 

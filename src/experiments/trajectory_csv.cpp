@@ -26,7 +26,7 @@ void TrajectoryCsv::add(double t, const State& z, Phase phase, double a, double 
 }
 
 ApexCsv::ApexCsv(std::ostream& os) : os_(os) {
-  os_ << csv_preamble(std::vector<std::string>{"hop", "t", "y", "period", "status"});
+  os_ << csv_preamble(std::vector<std::string>{"hop", "t", "y", "period", "hop_status"});
 }
 
 void ApexCsv::add(long hop, double t_end, const Hop& h) {
