@@ -78,7 +78,7 @@ int run_ga(GaArgs& args) {
     result.update(run.report);
     if (!req.history.empty()) {
       std::ostringstream h;
-      CsvWriter csv(h, {"generation", "best_fitness", "mean_fitness", "evaluations", "elapsed"});
+      CsvWriter csv(h, {"generation", "best_fitness", "mean_fitness", "evaluations", "elapsed_s"});
       for (const auto& g : r.history) {
         csv.integer(g.generation).number(g.best_fitness).number(g.mean_fitness);
         csv.integer(static_cast<std::int64_t>(g.evaluations)).number(g.elapsed_s).end_row();

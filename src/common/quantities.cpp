@@ -85,7 +85,7 @@ constexpr NamedUnit kQuantities[] = {
     {"best_fitness", "1"},
     {"mean_fitness", "1"},
     {"evaluations", "-"},
-    {"elapsed", "s"},
+    {"elapsed_s", "s"},  // the history's key in JSON and Python too
     // Table 1 parameters.
     {"l0", "m"},
     {"m", "kg"},
