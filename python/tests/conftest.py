@@ -41,13 +41,18 @@ def cli_help(command):
                           timeout=60).stdout
 
 
-def load_make_stubs():
-    """scripts/generators/make_stubs.py as a module (its signature parser, split_top, and stubs())."""
-    path = os.path.join(SOURCE_DIR, "scripts", "generators", "make_stubs.py")
-    spec = importlib.util.spec_from_file_location("make_stubs", path)
+def load_generator(name):
+    """scripts/generators/<name>.py as a module."""
+    path = os.path.join(SOURCE_DIR, "scripts", "generators", name + ".py")
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def load_make_stubs():
+    """scripts/generators/make_stubs.py as a module (its signature parser, split_top, and stubs())."""
+    return load_generator("make_stubs")
 
 
 def signature_parameters(obj):

@@ -2,27 +2,18 @@
 real results they must equal the committed file, every dict-returning function has one, and its
 signature and stub name it."""
 
-import importlib.util
 import inspect
 import os
 import typing
 
 import hopper
-from conftest import CLI, SOURCE_DIR, load_make_stubs
-
-
-def load_generator():
-    path = os.path.join(SOURCE_DIR, "scripts", "generators", "make_result_types.py")
-    spec = importlib.util.spec_from_file_location("make_result_types", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from conftest import CLI, SOURCE_DIR, load_generator, load_make_stubs
 
 
 def test_the_committed_result_types_are_the_results():
     with open(os.path.join(SOURCE_DIR, "python", "hopper", "results.py")) as f:
         committed = f.read()
-    assert committed == load_generator().text(CLI), (
+    assert committed == load_generator("make_result_types").text(CLI), (
         "python/hopper/results.py is out of date: run PYTHONPATH=build/python /usr/bin/python3 "
         "scripts/generators/make_result_types.py")
 
