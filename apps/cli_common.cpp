@@ -81,14 +81,7 @@ SystemOverrides SystemOptions::overrides() const {
   for (const auto& a : params) {
     o.parameters.push_back(with_option("--param", [&] { return Parameters::parse_assignment(a); }));
   }
-  for (const auto& [name, value] : o.parameters) {
-    if (name == "w") {
-      spdlog::warn(
-          "parameter w has no effect: the Hill f_l curvature c is fixed by f_l(l0) = 0.8, "
-          "which makes f_l independent of w");
-      break;
-    }
-  }
+  for (const auto& warning : o.warnings()) spdlog::warn("{}", warning);
   return o;
 }
 

@@ -106,16 +106,11 @@ ControllerRequest controller_request(const py::object& system, const py::object&
       throw InputError("system must be a hopper.System (e.g. hopper.System('hill', 'hill'))");
     r.system = system.cast<const PySystem&>().spec;
   }
-  if (profile.is_none()) {
-    if (!r.system) throw InputError("give a system (hopper.System) or a profile");
-  } else if (py::isinstance<PyProfile>(profile)) {
+  // A missing system or profile is refused by ControllerRequest::resolve, as for the CLI.
+  if (py::isinstance<PyProfile>(profile))
     r.profile = static_cast<const ProfileValue&>(profile.cast<const PyProfile&>());
-  } else {
+  else if (!profile.is_none())
     r.profile = static_cast<const ProfileValue&>(load_profile(path_string(profile)));
-  }
-  if (r.profile && !r.system && !r.profile->system)
-    throw InputError("the profile '" + r.profile->label +
-                     "' records no system: pass one, e.g. hopper.System('hill', 'hill')");
   return r;
 }
 
@@ -137,16 +132,8 @@ SystemSpec apply_parameters(SystemSpec base, const py::object& config, const py:
     base.parameters.get(name);  // unknown names fail here, before anything else
     o.parameters.emplace_back(name, v);
   }
-  for (const auto& [name, value] : o.parameters) {
-    if (name == "w") {  // as the CLI's --param w
-      if (PyErr_WarnEx(PyExc_UserWarning,
-                       "parameter w has no effect: the Hill f_l curvature c is fixed by "
-                       "f_l(l0) = 0.8, which makes f_l independent of w",
-                       1) < 0)
-        throw py::error_already_set();
-      break;
-    }
-  }
+  for (const auto& warning : o.warnings())  // as the CLI logs them
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) < 0) throw py::error_already_set();
   return o.apply(base);
 }
 

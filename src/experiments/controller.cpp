@@ -16,6 +16,14 @@ SystemSpec SystemOverrides::apply(SystemSpec base) const {
   return base;
 }
 
+std::vector<std::string> SystemOverrides::warnings() const {
+  for (const auto& [name, value] : parameters)
+    if (name == "w")
+      return {"parameter w has no effect: the Hill f_l curvature c is fixed by f_l(l0) = 0.8, "
+              "which makes f_l independent of w"};
+  return {};
+}
+
 std::vector<std::pair<std::string, double>> read_parameter_config(const std::string& path) {
   const nlohmann::json j = read_json_file(path, "config file");  // depth-limited
   try {

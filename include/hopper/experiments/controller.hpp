@@ -25,6 +25,9 @@ struct SystemOverrides {
   std::vector<std::pair<std::string, double>> parameters;
 
   bool empty() const { return !fl && !fv && parameters.empty(); }
+  /// What a front end should tell the user about these overrides (as data: the CLI logs each,
+  /// Python raises a UserWarning): setting w, which has no effect.
+  std::vector<std::string> warnings() const;
   /// `base` with the overrides applied and validated; throws InputError.
   SystemSpec apply(SystemSpec base) const;
 };
