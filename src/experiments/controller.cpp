@@ -19,8 +19,9 @@ SystemSpec SystemOverrides::apply(SystemSpec base) const {
 std::vector<std::string> SystemOverrides::warnings() const {
   for (const auto& [name, value] : parameters)
     if (name == "w")
-      return {"parameter w has no effect: the Hill f_l curvature c is fixed by f_l(l0) = 0.8, "
-              "which makes f_l independent of w"};
+      return {
+          "parameter w has no effect: the Hill f_l curvature c is fixed by f_l(l0) = 0.8, "
+          "which makes f_l independent of w"};
   return {};
 }
 
