@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "hopper/activation/activation_dynamics.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/activation/bump_profile.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/profile_family.hpp"

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "hopper/activation/activation_dynamics.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
 

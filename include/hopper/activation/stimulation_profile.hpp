@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "hopper/activation/activation_dynamics.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
 #include "hopper/model/piecewise_cubic.hpp"

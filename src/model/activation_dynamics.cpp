@@ -1,4 +1,4 @@
-#include "hopper/activation/activation_dynamics.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 
 #include <cmath>
 
