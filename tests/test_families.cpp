@@ -6,7 +6,6 @@
 #include <cmath>
 #include <random>
 
-#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/activation/bump_profile.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/activation/profile_family.hpp"
@@ -14,6 +13,7 @@
 #include "hopper/activation/profile_measures.hpp"
 #include "hopper/activation/stimulation_profile.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 
 namespace hopper {
 namespace {

@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 
 namespace hopper {
 

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/activation/nodal_profile.hpp"
 #include "hopper/model/activation.hpp"
+#include "hopper/model/activation_dynamics.hpp"
 #include "hopper/model/piecewise_cubic.hpp"
 
 namespace hopper {
