@@ -1,0 +1,56 @@
+#pragma once
+// The stance of a hopper under a feedback controller (feedback_controller.hpp): a delay
+// differential equation, integrated by the method of steps with dopri5 (dopri5_dense_step.hpp)
+// over x = [y, ydot] (a = u) or x = [y, ydot, a] (activation dynamics), as MATLAB's dde23 does:
+//
+// - History: every accepted step's continuous extension is kept; y, ydot and the force at
+//   t - D are read from it (for t - D before touch-down: the flight's arc, F = 0). Without
+//   activation dynamics the activation of a step is a function of time only (its feedback is
+//   delayed), so its values at the six distinct stage abscissae are kept and interpolated.
+// - Steps never exceed D, so a stage never reads the step it is in.
+// - Breaking points: touch-down + kD (where the delayed force jumps) and every event + kD
+//   (k <= 5: past the method's order the kink is smooth enough) are stepped to exactly, never
+//   across; between touch-down + (k-1)D and + kD a stage reads only that window's history.
+// - Guards as in StanceWalk (stance_phase.hpp): take-off y = l0 rising, fall y = 0, the
+//   velocity reversal ydot = 0 (the Hill f_v branch switch), y = lopt for the Hill f_l; located
+//   on the dense output, the state there re-computed by one step of the method.
+// - D = 0: no history. With force feedback and no dynamics a = clip(c + G_F a f_l f_v) is an
+//   algebraic loop, solved in closed form (solve_force_loop), not lagged.
+// Every loop is bounded (IntegratorTolerances::max_steps, kMaxStanceReversals, the stance time);
+// a failure is a StanceEnd, never an exception.
+#include <cstddef>
+
+#include "hopper/model/feedback_controller.hpp"
+#include "hopper/model/hopper_model.hpp"
+#include "hopper/model/simulator.hpp"
+#include "hopper/model/stance_phase.hpp"
+#include "hopper/model/state.hpp"
+
+namespace hopper {
+
+/// a = clip(c + g a, 0, 1) with the loop gain g = G_F f_l f_v (D = 0, no dynamics): for g < 1
+/// the one solution clip(c / (1 - g)); for g >= 1 (1 - g <= 0, the loop latches) a = 1 when
+/// c + g >= 1, else 0.
+double solve_force_loop(double c, double loop_gain);
+
+struct DelayedStanceOutcome {
+  StanceEnd end = StanceEnd::failure;
+  double ta = 0;    ///< controller time at the end [s]
+  double y = 0;     ///< [m]
+  double ydot = 0;  ///< [m/s]
+  double a = 0;     ///< activation at the end
+  double work = 0;  ///< integral of |F ydot| over the stance [J]
+  int reversals = 0;
+  double min_y = 0;
+  std::size_t steps = 0, rejected = 0;
+};
+
+/// The stance from `touch_down` (y = l0 falling, at controller time touch_down.ta) with the
+/// activation a0 there (used with dynamics; without, a follows u), until take-off, a fall,
+/// `max_time` seconds of stance or more than kMaxStanceReversals reversals.
+DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
+                                        const FeedbackController& controller,
+                                        const State& touch_down, double a0, double max_time,
+                                        const IntegratorTolerances& tol);
+
+}  // namespace hopper
