@@ -21,6 +21,8 @@ namespace {
 constexpr int kEventBreakingOrders = 5;
 /// Trial steps rejected in a row before the stance counts as an integration failure.
 constexpr int kMaxRejectionsInARow = 60;
+/// History steps reserved up front (a stance at the default tolerances takes about 70).
+constexpr std::size_t kHistoryReserve = 128;
 /// Iterations of the root finder on one step's dense output.
 constexpr int kMaxRootIterations = 60;
 
@@ -52,7 +54,9 @@ double interpolate_nodes(const std::array<double, 6>& values, double theta) {
 enum class StanceGuard { take_off, fall, velocity_zero, optimal_length };
 constexpr std::size_t kGuards = 4;
 
-template <std::size_t N>
+/// N = 2 ([y, ydot]) or 3 ([y, ydot, a]); Laws: f_l and f_v fixed at compile time
+/// (hopper_model.hpp), as the feed-forward stance reads them.
+template <std::size_t N, class Laws>
 class DelayedStance {
   using Vector = std::array<double, N>;
   static constexpr bool kDynamics = N == 3;
@@ -77,7 +81,9 @@ class DelayedStance {
         ta_end_(td.ta + max_time),
         tol_(tol),
         delay_(c.delay),
-        max_step_(c.delay > 0 ? std::min(tol.max_step, c.delay) : tol.max_step) {}
+        max_step_(c.delay > 0 ? std::min(tol.max_step, c.delay) : tol.max_step) {
+    if (delay_ > 0) history_.reserve(kHistoryReserve);
+  }
 
   DelayedStanceOutcome run() {
     Vector x{};
@@ -247,8 +253,8 @@ class DelayedStance {
       a = kDynamics ? x[N - 1] : u;
     } else if (kDynamics) {
       a = x[N - 1];
-      u = c_.stance_stimulation(t, model_.stance_force(y, ydot, a, mode_.branch, mode_.side), y,
-                                ydot, p_);
+      u = c_.stance_stimulation(
+          t, model_.template stance_force<Laws>(y, ydot, a, mode_.branch, mode_.side), y, ydot, p_);
     } else {
       const double open = c_.open_loop_stance(t) + c_.proprioceptive_terms(y, ydot, p_);
       const double product =
@@ -261,7 +267,7 @@ class DelayedStance {
     }
     stage_a_[static_cast<std::size_t>(stage)] = a;
     dx[0] = ydot;
-    dx[1] = model_.stance_force(y, ydot, a, mode_.branch, mode_.side) / p_.m - p_.g;
+    dx[1] = model_.template stance_force<Laws>(y, ydot, a, mode_.branch, mode_.side) / p_.m - p_.g;
     if constexpr (kDynamics) dx[N - 1] = c_.activation_dynamics.rate(u, a);
   }
 
@@ -277,16 +283,18 @@ class DelayedStance {
     q = std::min(std::max(q, lo), hi);
     // The last step starting at or before q, but not at the window's end (that step belongs to
     // the next window).
-    auto it = std::upper_bound(history_.begin(), history_.end(), q,
-                               [](double v, const HistoryStep& s) { return v < s.dense.t0; });
-    if (it != history_.begin()) --it;
-    while (it != history_.begin() && it->dense.t0 >= hi) --it;
-    const HistoryStep& s = *it;
+    // The stages ask in increasing time, so a cursor from the last answer walks a step or two.
+    std::size_t i = std::min(cursor_, history_.size() - 1);
+    while (i + 1 < history_.size() && history_[i + 1].dense.t0 <= q) ++i;
+    while (i > 0 && history_[i].dense.t0 > q) --i;
+    while (i > 0 && history_[i].dense.t0 >= hi) --i;
+    cursor_ = i;
+    const HistoryStep& s = history_[i];
     const double theta = std::min(std::max((q - s.dense.t0) / s.dense.h, 0.0), 1.0);
     const double yq = s.dense.component(0, theta), ydq = s.dense.component(1, theta);
     const double aq =
         kDynamics ? s.dense.component(N - 1, theta) : interpolate_nodes(s.a_nodes, theta);
-    return {yq, ydq, model_.stance_force(yq, ydq, aq, s.mode.branch, s.mode.side)};
+    return {yq, ydq, model_.template stance_force<Laws>(yq, ydq, aq, s.mode.branch, s.mode.side)};
   }
 
   bool guard_active(std::size_t g) const {
@@ -358,9 +366,53 @@ class DelayedStance {
   std::vector<double> event_breaks_;
   std::array<bool, kGuards> armed_{};
   mutable std::array<double, 7> stage_a_{};
+  mutable std::size_t cursor_ = 0;  ///< the history step the last delayed read used
   double a_start_ = 0;
   DelayedStanceOutcome out_;
 };
+
+}  // namespace
+
+namespace {
+
+struct StanceArgs {
+  const HopperModel& model;
+  const FeedbackController& controller;
+  const State& touch_down;
+  double a0, max_time;
+  const IntegratorTolerances& tol;
+};
+
+template <std::size_t N, class Laws>
+DelayedStanceOutcome run_with(const StanceArgs& s) {
+  return DelayedStance<N, Laws>(s.model, s.controller, s.touch_down, s.a0, s.max_time, s.tol).run();
+}
+
+template <std::size_t N, ForceLength FL>
+DelayedStanceOutcome run_with_fv(const StanceArgs& s) {
+  switch (s.model.fv_kind()) {
+    case ForceVelocity::constant:
+      return run_with<N, FixedLaws<FL, ForceVelocity::constant>>(s);
+    case ForceVelocity::linear:
+      return run_with<N, FixedLaws<FL, ForceVelocity::linear>>(s);
+    case ForceVelocity::hill:
+      break;
+  }
+  return run_with<N, FixedLaws<FL, ForceVelocity::hill>>(s);
+}
+
+template <std::size_t N>
+DelayedStanceOutcome run_with_laws(const StanceArgs& s) {
+  switch (s.model.fl_kind()) {
+    case ForceLength::constant:
+      return run_with_fv<N, ForceLength::constant>(s);
+    case ForceLength::linear:
+      return run_with_fv<N, ForceLength::linear>(s);
+    case ForceLength::hill:
+      break;
+  }
+  return run_with_fv<N, ForceLength::hill>(s);
+}
 
 }  // namespace
 
@@ -368,9 +420,8 @@ DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
                                         const FeedbackController& controller,
                                         const State& touch_down, double a0, double max_time,
                                         const IntegratorTolerances& tol) {
-  if (controller.dynamics)
-    return DelayedStance<3>(model, controller, touch_down, a0, max_time, tol).run();
-  return DelayedStance<2>(model, controller, touch_down, a0, max_time, tol).run();
+  const StanceArgs args{model, controller, touch_down, a0, max_time, tol};
+  return controller.dynamics ? run_with_laws<3>(args) : run_with_laws<2>(args);
 }
 
 }  // namespace hopper
