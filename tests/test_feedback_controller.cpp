@@ -354,6 +354,8 @@ std::vector<DelayedCase> delayed_cases() {
   comb.kind = FeedbackKind::combined;
   comb.feed_forward = bump();
   cases.push_back({"combined", comb, {1.014, 0.72}});
+  // Without dynamics a = u jumps at every touch-down + kD: the window logic's hardest case.
+  cases.push_back({"force-only, no dynamics", reflex(0.2, 1.0, 0, 0, 0.015, false), {1.02, 0}});
   return cases;
 }
 
@@ -371,24 +373,27 @@ TEST(FeedbackDelayed, OrbitMatchesRk4MethodOfSteps) {
     ASSERT_TRUE(orbit.ok()) << dc.name << ": " << orbit.message;
     // Newton on the reference map, with the library's Jacobian (it sets the rate only).
     Rk4MethodOfSteps ref(model, c, h, k);
-    Eigen::Vector2d x(orbit.apex.y, orbit.apex.a);
-    const Eigen::Matrix2d step = (orbit.jacobian - Eigen::Matrix2d::Identity()).inverse();
+    const auto n = orbit.jacobian.rows();
+    Eigen::VectorXd x(n);
+    x[0] = orbit.apex.y;
+    if (n > 1) x[1] = orbit.apex.a;
+    const Eigen::MatrixXd step = (orbit.jacobian - Eigen::MatrixXd::Identity(n, n)).inverse();
     double residual = 0;
     for (int it = 0; it < 3; ++it) {
       FeedbackApex next;
-      ASSERT_TRUE(ref.apex_return({x[0], x[1]}, next)) << dc.name;
-      const Eigen::Vector2d r(next.y - x[0], next.a - x[1]);
+      ASSERT_TRUE(ref.apex_return({x[0], n > 1 ? x[1] : 0.0}, next)) << dc.name;
+      Eigen::VectorXd r(n);
+      r[0] = next.y - x[0];
+      if (n > 1) r[1] = next.a - x[1];
       residual = r.lpNorm<Eigen::Infinity>();
       x -= step * r;
     }
-    std::printf(
-        "[%s] y* %.12f (RK4 %.12f, diff %.2e m), a* %.10f (RK4 %.10f), RK4 residual %.1e,"
-        " max |mu| %.4f\n",
-        dc.name, orbit.apex.y, x[0], orbit.apex.y - x[0], orbit.apex.a, x[1], residual,
-        orbit.spectral_radius());
+    std::printf("[%s] y* %.12f (RK4 %.12f, diff %.2e m), RK4 residual %.1e, max |mu| %.4f\n",
+                dc.name, orbit.apex.y, x[0], orbit.apex.y - x[0], residual,
+                orbit.spectral_radius());
     EXPECT_LT(residual, 1e-9) << dc.name;
     EXPECT_NEAR(orbit.apex.y, x[0], 1e-8) << dc.name;
-    EXPECT_NEAR(orbit.apex.a, x[1], 1e-8) << dc.name;
+    if (n > 1) EXPECT_NEAR(orbit.apex.a, x[1], 1e-8) << dc.name;
   }
 }
 
