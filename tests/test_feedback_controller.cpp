@@ -4,7 +4,9 @@
 // apex map's Jacobian and a stable reflex orbit at the documented defaults.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <vector>
 
 #include "hopper/activation/bump_profile.hpp"
@@ -409,8 +411,9 @@ TEST(FeedbackOrbit, DefaultReflexHasAStableOrbit) {
               orbit.multipliers[0].real(), orbit.multipliers[0].imag(), orbit.multipliers[1].real(),
               orbit.multipliers[1].imag());
   EXPECT_LT(orbit.spectral_radius(), 1.0);
-  // The finite-difference Jacobian does not depend on its step: Richardson at 1e-5 against
-  // Richardson at 2e-6 (no variational equations yet: this is the check FD can give itself).
+  // At the default tolerances the variational Jacobian (what Newton used) against finite
+  // differences (Richardson-extrapolated central differences at 2e-6).
+  EXPECT_TRUE(orbit.variational);
   FeedbackOrbitOptions other;
   other.fd_step = 2e-6;
   Eigen::MatrixXd jac;
@@ -463,4 +466,35 @@ TEST(FeedbackFile, RoundTripAndErrors) {
             std::string::npos);
   EXPECT_NE(message({{"kind", "combined"}}).find("feed_forward"), std::string::npos);
   EXPECT_NE(message({{"kind", "reflex"}, {"tau_act_s", 0.1}}).find("tau_act"), std::string::npos);
+}
+
+TEST(FeedbackOrbit, VariationalJacobianMatchesFiniteDifferences) {
+  const HopperModel model = hill_hill();
+  for (const DelayedCase& dc : delayed_cases()) {
+    const FeedbackController& c = dc.controller;
+    if (!c.dynamics) continue;
+    FeedbackOrbitOptions opt;
+    opt.simulation = tight();
+    const FeedbackOrbit orbit = find_feedback_orbit(model, c, dc.start, opt);
+    ASSERT_TRUE(orbit.ok()) << dc.name;
+    EXPECT_TRUE(orbit.variational);
+    Eigen::MatrixXd fd;
+    ASSERT_TRUE(feedback_apex_jacobian(model, c, orbit.apex, opt, fd));
+    const double diff = (fd - orbit.jacobian).lpNorm<Eigen::Infinity>();
+    std::printf("[%s] variational J = [%.8f %.8f; %.8f %.8f], |J - J_FD| = %.2e\n", dc.name,
+                orbit.jacobian(0, 0), orbit.jacobian(0, 1), orbit.jacobian(1, 0),
+                orbit.jacobian(1, 1), diff);
+    EXPECT_LT(diff, 1e-6) << dc.name;
+    // The multipliers of both (the eigenvalues, sorted by modulus).
+    auto sorted_eigenvalues = [](const Eigen::MatrixXd& m) {
+      const Eigen::EigenSolver<Eigen::MatrixXd> eig(m, false);
+      std::vector<std::complex<double>> v(eig.eigenvalues().data(),
+                                          eig.eigenvalues().data() + eig.eigenvalues().size());
+      std::sort(v.begin(), v.end(), [](auto a, auto b) { return std::abs(a) < std::abs(b); });
+      return v;
+    };
+    const auto mu_var = sorted_eigenvalues(orbit.jacobian), mu_fd = sorted_eigenvalues(fd);
+    for (std::size_t i = 0; i < mu_var.size(); ++i)
+      EXPECT_LT(std::abs(mu_var[i] - mu_fd[i]), 1e-6) << dc.name;
+  }
 }

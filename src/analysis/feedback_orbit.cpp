@@ -18,26 +18,30 @@ constexpr int kMaxFlightActivationSteps = 100000;
 
 /// a after the flight from controller time t0 to t1 from a0: exact for a constant u (reflex),
 /// integrated under u_ff(t_a) (combined) with dopri5 to the stance's tolerances, stepping to the
-/// profile's kinks. False if the integration did not finish.
+/// profile's kinks, with w = da1/da0 (w' = -decay(u) w, riding on a's steps). False if the
+/// integration did not finish.
 bool flight_activation(const FeedbackController& c, double a0, double t0, double t1,
-                       const IntegratorTolerances& tol, double& a1) {
+                       const IntegratorTolerances& tol, double& a1, double* w = nullptr) {
   const ActivationDynamics& dyn = c.activation_dynamics;
   if (c.kind == FeedbackKind::reflex) {
     a1 = dyn.hold(a0, c.u_flight, t1 - t0);
+    if (w) *w = std::exp(-dyn.decay(c.u_flight) * (t1 - t0));
     return true;
   }
-  auto field = [&](const std::array<double, 1>& x, std::array<double, 1>& dx, double t, int) {
-    dx[0] = dyn.rate(c.flight_stimulation(t), x[0]);
+  auto field = [&](const std::array<double, 2>& x, std::array<double, 2>& dx, double t, int) {
+    const double u = c.flight_stimulation(t);
+    dx[0] = dyn.rate(u, x[0]);
+    dx[1] = -dyn.decay(u) * x[1];
   };
-  std::array<double, 1> x{a0}, dxdt{};
+  std::array<double, 2> x{a0, 1.0}, dxdt{};
   double t = t0, h = std::min(tol.initial_step, tol.max_step);
   field(x, dxdt, t, 0);
   for (int n = 0; n < kMaxFlightActivationSteps && t < t1; ++n) {
     const double stop = std::min(t1, c.feed_forward->next_kink(t));
     const bool cut = h >= stop - t;
     const double step = cut ? stop - t : h;
-    const auto r = dopri5_step<1>(field, x, dxdt, t, step);
-    const double ratio = dopri5_error_ratio<1>(r.err, x, r.x, tol.abs_tol, tol.rel_tol);
+    const auto r = dopri5_step<2>(field, x, dxdt, t, step);
+    const double ratio = dopri5_error_ratio<2>(r.err, x, r.x, tol.abs_tol, tol.rel_tol, 1);
     if (!(ratio <= 1)) {
       h = dopri5_next_step(step, std::isfinite(ratio) ? ratio : 1e10);
       if (h < 1e-14) return false;
@@ -49,6 +53,7 @@ bool flight_activation(const FeedbackController& c, double a0, double t0, double
     field(x, dxdt, t, 0);  // restart: u_ff may have a kink here
   }
   a1 = x[0];
+  if (w) *w = x[1];
   return t >= t1;
 }
 
@@ -181,6 +186,51 @@ Eigen::VectorXd as_vector(const FeedbackController& c, const FeedbackApex& x) {
 
 }  // namespace
 
+bool variational_apex_jacobian(const HopperModel& model, const FeedbackController& c,
+                               const FeedbackApex& x, const SimulationOptions& options,
+                               Eigen::MatrixXd& jacobian) {
+  if (!c.dynamics) return false;
+  const Parameters& p = model.params();
+  const IntegratorTolerances& tol = options.tolerances;
+  const ActivationDynamics& dyn = c.activation_dynamics;
+  if (!(x.y > p.l0)) return false;
+  // Falling flight: t_td = sqrt(2 (y0 - l0) / g), v_td = -g t_td, a_td = Phi(a0; 0, t_td).
+  const double t_td = std::sqrt(2 * (x.y - p.l0) / p.g);
+  double a_td, w_down;
+  if (!flight_activation(c, x.a, 0.0, t_td, tol, a_td, &w_down)) return false;
+  TouchDownSensitivity td_sens;
+  td_sens.time = {1.0 / (p.g * t_td), 0.0};
+  td_sens.speed = {-p.g * td_sens.time[0], 0.0};
+  const double rate_td = dyn.rate(c.flight_stimulation(t_td), a_td);
+  td_sens.activation = {rate_td * td_sens.time[0], w_down};
+  const State td{p.l0, -p.g * t_td, t_td};
+  const DelayedStanceOutcome st =
+      run_delayed_stance(model, c, td, a_td, options.max_stance_time, tol, &td_sens);
+  if (st.end != StanceEnd::take_off || !st.has_sensitivity || !(st.ydot > 0)) return false;
+  // Take-off at y = l0: d t_to = -s_y / ydot; the state there moves along the stance field.
+  const double v = st.ydot;
+  std::array<double, 2> dt_to{}, dv_to{}, da_to{};
+  for (std::size_t j = 0; j < 2; ++j) {
+    dt_to[j] = -st.sensitivity[0][j] / v;
+    dv_to[j] = st.sensitivity[1][j] + st.field_at_end[1] * dt_to[j];
+    da_to[j] = st.sensitivity[2][j] + st.field_at_end[2] * dt_to[j];
+  }
+  // Rising flight for v / g: y' = l0 + v^2 / 2g, a' = Phi(a_to; t_to, t_to + v / g).
+  const double t_apex = st.ta + v / p.g;
+  double a_apex, w_up;
+  if (!flight_activation(c, st.a, st.ta, t_apex, tol, a_apex, &w_up)) return false;
+  const double rate_start = dyn.rate(c.flight_stimulation(st.ta), st.a);
+  const double rate_end = dyn.rate(c.flight_stimulation(t_apex), a_apex);
+  jacobian.resize(2, 2);
+  for (Eigen::Index j = 0; j < 2; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    jacobian(0, j) = v * dv_to[k] / p.g;
+    jacobian(1, j) =
+        w_up * da_to[k] - w_up * rate_start * dt_to[k] + rate_end * (dt_to[k] + dv_to[k] / p.g);
+  }
+  return true;
+}
+
 bool feedback_apex_jacobian(const HopperModel& model, const FeedbackController& c,
                             const FeedbackApex& x, const FeedbackOrbitOptions& options,
                             Eigen::MatrixXd& jacobian) {
@@ -228,7 +278,9 @@ FeedbackOrbit find_feedback_orbit(const HopperModel& model, const FeedbackContro
     orbit.residual = r.lpNorm<Eigen::Infinity>();
     Eigen::MatrixXd jac;
     const FeedbackApex here{x[0], n > 1 ? x[1] : 0.0};
-    if (!feedback_apex_jacobian(model, c, here, options, jac)) {
+    orbit.variational = options.variational && c.dynamics &&
+                        variational_apex_jacobian(model, c, here, options.simulation, jac);
+    if (!orbit.variational && !feedback_apex_jacobian(model, c, here, options, jac)) {
       orbit.fail("a neighbouring return failed at y = " + std::to_string(x[0]) + " m");
       return orbit;
     }

@@ -54,12 +54,18 @@ double interpolate_nodes(const std::array<double, 6>& values, double theta) {
 enum class StanceGuard { take_off, fall, velocity_zero, optimal_length };
 constexpr std::size_t kGuards = 4;
 
-/// N = 2 ([y, ydot]) or 3 ([y, ydot, a]); Laws: f_l and f_v fixed at compile time
-/// (hopper_model.hpp), as the feed-forward stance reads them.
-template <std::size_t N, class Laws>
+/// S = 2 ([y, ydot]) or 3 ([y, ydot, a]) state components, then P columns of their
+/// sensitivities to the apex (y0, a0) (P = 0 or 2, with dynamics only); Laws: f_l and f_v fixed
+/// at compile time (hopper_model.hpp), as the feed-forward stance reads them.
+template <std::size_t S, std::size_t P, class Laws>
 class DelayedStance {
+  static constexpr std::size_t N = S * (1 + P);
   using Vector = std::array<double, N>;
-  static constexpr bool kDynamics = N == 3;
+  static constexpr bool kDynamics = S == 3;
+  static constexpr std::size_t kA = 2;  ///< the activation's index (with dynamics)
+  static_assert(P == 0 || kDynamics, "sensitivities with activation dynamics only");
+  /// The index of d x_i / d p_j.
+  static constexpr std::size_t sens(std::size_t i, std::size_t j) { return S + j * S + i; }
 
   struct HistoryStep {
     Dopri5Dense<N> dense;
@@ -68,11 +74,13 @@ class DelayedStance {
   };
   struct Delayed {
     double y, ydot, force;
+    std::array<double, P> dy{}, dydot{}, dforce{};  ///< their sensitivities
   };
 
  public:
   DelayedStance(const HopperModel& model, const FeedbackController& c, const State& td, double a0,
-                double max_time, const IntegratorTolerances& tol)
+                double max_time, const IntegratorTolerances& tol,
+                const TouchDownSensitivity* td_sens = nullptr)
       : model_(model),
         p_(model.params()),
         c_(c),
@@ -83,28 +91,44 @@ class DelayedStance {
         delay_(c.delay),
         max_step_(c.delay > 0 ? std::min(tol.max_step, c.delay) : tol.max_step) {
     if (delay_ > 0) history_.reserve(kHistoryReserve);
+    if (td_sens) td_sens_ = *td_sens;
   }
 
   DelayedStanceOutcome run() {
     Vector x{};
     x[0] = p_.l0;
     x[1] = td_.ydot;
-    if constexpr (kDynamics) x[2] = a0_;
+    if constexpr (kDynamics) x[kA] = a0_;
     double t = td_.ta;
     mode_ = {td_.ydot > 0 ? Branch::extension : Branch::compression, model_.fl().side_of(p_.l0)};
     out_.min_y = x[0];
     double e_start = energy(x);
     Vector dxdt;
     restart(x, t, dxdt);
+    if constexpr (P > 0) {
+      // Touch-down at t_td(p): s(t_td+) = d x_td / dp - f(t_td+) d t_td / dp.
+      for (std::size_t j = 0; j < P; ++j) {
+        const std::array<double, 3> dx_td = {0.0, td_sens_.speed[j], td_sens_.activation[j]};
+        for (std::size_t i = 0; i < S; ++i) x[sens(i, j)] = dx_td[i] - dxdt[i] * td_sens_.time[j];
+      }
+      restart(x, t, dxdt);
+    }
     double h = std::min(tol_.initial_step, max_step_);
     int rejections = 0;
+    Vector field_end = dxdt;  // the field at the state `finish` is given
     auto finish = [&](StanceEnd how, const Vector& xe, double te) {
       out_.end = how;
       out_.ta = te;
       out_.y = xe[0];
       out_.ydot = xe[1];
-      out_.a = kDynamics ? xe[N - 1] : a_start_;
+      out_.a = kDynamics ? xe[kA] : a_start_;
       out_.work += std::abs(energy(xe) - e_start);
+      if constexpr (P > 0) {
+        out_.has_sensitivity = true;
+        for (std::size_t i = 0; i < S; ++i)
+          for (std::size_t j = 0; j < P; ++j) out_.sensitivity[i][j] = xe[sens(i, j)];
+        for (std::size_t i = 0; i < S; ++i) out_.field_at_end[i] = field_end[i];
+      }
       return out_;
     };
     while (out_.steps < tol_.max_steps) {
@@ -113,7 +137,8 @@ class DelayedStance {
       const bool cut = h >= room;
       const double step = cut ? room : h;
       const auto res = dopri5_step<N>(field(), x, dxdt, t, step);
-      const double ratio = dopri5_error_ratio<N>(res.err, x, res.x, tol_.abs_tol, tol_.rel_tol);
+      const double ratio = dopri5_error_ratio<N>(res.err, x, res.x, tol_.abs_tol, tol_.rel_tol, S,
+                                                 tol_.variational_factor);
       if (!(ratio <= 1)) {
         ++out_.rejected;
         h = dopri5_next_step(step, std::isfinite(ratio) ? ratio : 1e10);
@@ -148,10 +173,22 @@ class DelayedStance {
         dxdt = res.dxdt;
         a_start_ = stage_a_[6];
         t = t_new;
+        field_end = dxdt;
         if (cut) {
           if (t >= ta_end_ - 1e-13 * std::max(1.0, ta_end_))
             return finish(StanceEnd::timeout, x, t);
+          const bool at_break = delay_ > 0 && t == breaking_point(window_ + 1);
           restart(x, t, dxdt);  // a new window, an event's breaking point or a kink of u_ff
+          if constexpr (P > 0) {
+            if (at_break) {
+              // The field jumps at touch-down + kD, a time that moves with t_td:
+              // s+ = s- + (f- - f+) d t_td / dp.
+              for (std::size_t j = 0; j < P; ++j)
+                for (std::size_t i = 0; i < S; ++i)
+                  x[sens(i, j)] += (res.dxdt[i] - dxdt[i]) * td_sens_.time[j];
+              evaluate(x, dxdt, t, 0);
+            }
+          }
         }
         continue;
       }
@@ -169,6 +206,7 @@ class DelayedStance {
         te += dt;
       }
       a_start_ = stage_a_[6];
+      field_end = ev.dxdt;
       if (g == StanceGuard::take_off) {
         xe[0] = p_.l0;
         return finish(StanceEnd::take_off, xe, te);
@@ -247,18 +285,19 @@ class DelayedStance {
   void evaluate(const Vector& x, Vector& dx, double t, int stage) const {
     const double y = x[0], ydot = x[1];
     double a, u;
+    [[maybe_unused]] Delayed d{};
     if (delay_ > 0) {
-      const Delayed d = delayed(t - delay_);
+      d = delayed(t - delay_);
       u = c_.stance_stimulation(t, d.force, d.y, d.ydot, p_);
-      a = kDynamics ? x[N - 1] : u;
+      a = kDynamics ? x[kA] : u;
     } else if (kDynamics) {
-      a = x[N - 1];
+      a = x[kA];
       u = c_.stance_stimulation(
           t, model_.template stance_force<Laws>(y, ydot, a, mode_.branch, mode_.side), y, ydot, p_);
     } else {
       const double open = c_.open_loop_stance(t) + c_.proprioceptive_terms(y, ydot, p_);
       const double product =
-          model_.fl().value(y, mode_.side) * model_.fv().value(ydot, mode_.branch);
+          Laws::fl(model_.fl(), y, mode_.side) * Laws::fv(model_.fv(), ydot, mode_.branch);
       // The force is clipped at 0 inside the stance: no loop where f_l f_v <= 0.
       const bool clipped = !(product > 0) && y < p_.l0;
       u = clipped ? FeedbackController::clip_unit(open)
@@ -268,7 +307,45 @@ class DelayedStance {
     stage_a_[static_cast<std::size_t>(stage)] = a;
     dx[0] = ydot;
     dx[1] = model_.template stance_force<Laws>(y, ydot, a, mode_.branch, mode_.side) / p_.m - p_.g;
-    if constexpr (kDynamics) dx[N - 1] = c_.activation_dynamics.rate(u, a);
+    if constexpr (kDynamics) dx[kA] = c_.activation_dynamics.rate(u, a);
+    if constexpr (P > 0) sensitivity_field(x, dx, t, u, a, d);
+  }
+
+  /// The variational equation: s' = f_x s + f_u du/dp, du/dp from the delayed sensitivities
+  /// (or, with D = 0, the current ones); zero where u is clipped.
+  void sensitivity_field(const Vector& x, Vector& dx, double t, double u, double a,
+                         const Delayed& d) const {
+    const double y = x[0], ydot = x[1];
+    const auto fg =
+        model_.template stance_force_and_gradient<Laws>(y, ydot, a, mode_.branch, mode_.side);
+    const ActivationDynamics& dyn = c_.activation_dynamics;
+    const double rate_a = -dyn.decay(u), rate_u = (1 - a * (1 - dyn.beta())) / dyn.tau_act;
+    double raw;
+    if (delay_ > 0) {
+      raw = c_.open_loop_stance(t) + c_.gain_force * d.force / p_.Fmax +
+            c_.proprioceptive_terms(d.y, d.ydot, p_);
+    } else {
+      raw = c_.open_loop_stance(t) + c_.gain_force * fg.force / p_.Fmax +
+            c_.proprioceptive_terms(y, ydot, p_);
+    }
+    const bool clipped = raw < 0 || raw > 1;
+    const double kf = c_.gain_force / p_.Fmax, kl = c_.gain_length / p_.l0,
+                 kv = c_.gain_velocity / std::abs(p_.vmax);
+    for (std::size_t j = 0; j < P; ++j) {
+      const double sy = x[sens(0, j)], sv = x[sens(1, j)], sa = x[sens(kA, j)];
+      double du = 0;
+      if (!clipped) {
+        if (delay_ > 0) {
+          du = kf * d.dforce[j] + kl * d.dy[j] + kv * d.dydot[j];
+        } else {
+          const double dforce = fg.gradient.dy * sy + fg.gradient.dydot * sv + fg.gradient.da * sa;
+          du = kf * dforce + kl * sy + kv * sv;
+        }
+      }
+      dx[sens(0, j)] = sv;
+      dx[sens(1, j)] = (fg.gradient.dy * sy + fg.gradient.dydot * sv + fg.gradient.da * sa) / p_.m;
+      dx[sens(kA, j)] = rate_a * sa + rate_u * du;
+    }
   }
 
   /// y, ydot and F at time q (< the current step's start): the flight's arc before touch-down,
@@ -277,7 +354,13 @@ class DelayedStance {
   Delayed delayed(double q) const {
     if (window_ == 0 || history_.empty()) {
       const double tau = std::min(q - td_.ta, 0.0);
-      return {p_.l0 + td_.ydot * tau - 0.5 * p_.g * tau * tau, td_.ydot - p_.g * tau, 0.0};
+      Delayed d{p_.l0 + td_.ydot * tau - 0.5 * p_.g * tau * tau, td_.ydot - p_.g * tau, 0.0};
+      // The arc moves with the touch-down: y_d = l0 + v_td tau - g tau^2 / 2, tau = q - t_td.
+      for (std::size_t j = 0; j < P; ++j) {
+        d.dy[j] = td_sens_.speed[j] * tau + (p_.g * tau - td_.ydot) * td_sens_.time[j];
+        d.dydot[j] = td_sens_.speed[j] + p_.g * td_sens_.time[j];
+      }
+      return d;
     }
     const double lo = breaking_point(window_ - 1), hi = breaking_point(window_);
     q = std::min(std::max(q, lo), hi);
@@ -293,8 +376,20 @@ class DelayedStance {
     const double theta = std::min(std::max((q - s.dense.t0) / s.dense.h, 0.0), 1.0);
     const double yq = s.dense.component(0, theta), ydq = s.dense.component(1, theta);
     const double aq =
-        kDynamics ? s.dense.component(N - 1, theta) : interpolate_nodes(s.a_nodes, theta);
-    return {yq, ydq, model_.template stance_force<Laws>(yq, ydq, aq, s.mode.branch, s.mode.side)};
+        kDynamics ? s.dense.component(kA, theta) : interpolate_nodes(s.a_nodes, theta);
+    Delayed d{yq, ydq, model_.template stance_force<Laws>(yq, ydq, aq, s.mode.branch, s.mode.side)};
+    if constexpr (P > 0) {
+      const auto fg =
+          model_.template stance_force_and_gradient<Laws>(yq, ydq, aq, s.mode.branch, s.mode.side);
+      for (std::size_t j = 0; j < P; ++j) {
+        d.dy[j] = s.dense.component(sens(0, j), theta);
+        d.dydot[j] = s.dense.component(sens(1, j), theta);
+        const double da = s.dense.component(sens(kA, j), theta);
+        d.dforce[j] =
+            fg.gradient.dy * d.dy[j] + fg.gradient.dydot * d.dydot[j] + fg.gradient.da * da;
+      }
+    }
+    return d;
   }
 
   bool guard_active(std::size_t g) const {
@@ -360,6 +455,7 @@ class DelayedStance {
   double a0_, ta_end_;
   IntegratorTolerances tol_;
   double delay_, max_step_;
+  TouchDownSensitivity td_sens_;
   StanceMode mode_;
   long window_ = 0;  ///< the current step lies in [touch-down + window_ D, + (window_ + 1) D]
   std::vector<HistoryStep> history_;
@@ -381,11 +477,19 @@ struct StanceArgs {
   const State& touch_down;
   double a0, max_time;
   const IntegratorTolerances& tol;
+  const TouchDownSensitivity* sensitivity;
 };
 
 template <std::size_t N, class Laws>
 DelayedStanceOutcome run_with(const StanceArgs& s) {
-  return DelayedStance<N, Laws>(s.model, s.controller, s.touch_down, s.a0, s.max_time, s.tol).run();
+  if constexpr (N == 3) {
+    if (s.sensitivity)
+      return DelayedStance<3, 2, Laws>(s.model, s.controller, s.touch_down, s.a0, s.max_time, s.tol,
+                                       s.sensitivity)
+          .run();
+  }
+  return DelayedStance<N, 0, Laws>(s.model, s.controller, s.touch_down, s.a0, s.max_time, s.tol)
+      .run();
 }
 
 template <std::size_t N, ForceLength FL>
@@ -419,8 +523,9 @@ DelayedStanceOutcome run_with_laws(const StanceArgs& s) {
 DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
                                         const FeedbackController& controller,
                                         const State& touch_down, double a0, double max_time,
-                                        const IntegratorTolerances& tol) {
-  const StanceArgs args{model, controller, touch_down, a0, max_time, tol};
+                                        const IntegratorTolerances& tol,
+                                        const TouchDownSensitivity* sensitivity) {
+  const StanceArgs args{model, controller, touch_down, a0, max_time, tol, sensitivity};
   return controller.dynamics ? run_with_laws<3>(args) : run_with_laws<2>(args);
 }
 

@@ -60,6 +60,9 @@ struct FeedbackOrbitOptions {
   double tolerance = 1e-10;  ///< |P(x) - x| accepted (max norm; m and activation units)
   double fd_step = 1e-5;     ///< central-difference step of the Jacobian (y in m, a in 1)
   bool richardson = true;    ///< Richardson-extrapolate the central differences (h, h/2)
+  /// With activation dynamics: the Jacobian from the variational equations
+  /// (variational_apex_jacobian); otherwise, and without dynamics, finite differences.
+  bool variational = true;
 };
 
 /// The Jacobian of the apex map at x by central differences (Richardson-extrapolated when
@@ -68,6 +71,15 @@ bool feedback_apex_jacobian(const HopperModel& model, const FeedbackController& 
                             const FeedbackApex& x, const FeedbackOrbitOptions& options,
                             Eigen::MatrixXd& jacobian);
 
+/// The 2x2 Jacobian d(y', a')/d(y, a) of the apex map from the variational equations of the
+/// delayed system (activation dynamics only): the flights' closed forms (and, under u_ff, the
+/// flight activation's variational equation), the touch-down's saltation, the stance's
+/// sensitivities with their history and the saltation at touch-down + D
+/// (run_delayed_stance), the take-off's. False without dynamics or if the return failed.
+bool variational_apex_jacobian(const HopperModel& model, const FeedbackController& c,
+                               const FeedbackApex& x, const SimulationOptions& options,
+                               Eigen::MatrixXd& jacobian);
+
 /// A periodic orbit x* = P(x*) of the apex map or why none was found.
 struct FeedbackOrbit : Outcome {
   FeedbackApex apex;                              ///< x*
@@ -75,7 +87,8 @@ struct FeedbackOrbit : Outcome {
   Eigen::MatrixXd jacobian;                       ///< dP/dx at x* (1x1 or 2x2)
   std::vector<std::complex<double>> multipliers;  ///< its eigenvalues (complex pairs kept)
   int iterations = 0;
-  double residual = 0;  ///< |P(x*) - x*| (max norm)
+  double residual = 0;       ///< |P(x*) - x*| (max norm)
+  bool variational = false;  ///< the Jacobian from the variational equations (else FD)
   /// The largest |multiplier| (< 1: asymptotically stable).
   double spectral_radius() const;
   std::string brief() const;

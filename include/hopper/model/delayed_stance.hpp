@@ -18,6 +18,7 @@
 //   algebraic loop, solved in closed form (solve_force_loop), not lagged.
 // Every loop is bounded (IntegratorTolerances::max_steps, kMaxStanceReversals, the stance time);
 // a failure is a StanceEnd, never an exception.
+#include <array>
 #include <cstddef>
 
 #include "hopper/model/feedback_controller.hpp"
@@ -33,6 +34,12 @@ namespace hopper {
 /// c + g >= 1, else 0.
 double solve_force_loop(double c, double loop_gain);
 
+/// The derivatives of the touch-down (its time, speed and activation) with respect to the
+/// apex (y0, a0): what starts the variational equation of the stance.
+struct TouchDownSensitivity {
+  std::array<double, 2> time{}, speed{}, activation{};
+};
+
 struct DelayedStanceOutcome {
   StanceEnd end = StanceEnd::failure;
   double ta = 0;    ///< controller time at the end [s]
@@ -43,14 +50,25 @@ struct DelayedStanceOutcome {
   int reversals = 0;
   double min_y = 0;
   std::size_t steps = 0, rejected = 0;
+  /// With a TouchDownSensitivity: d(y, ydot, a)/d(y0, a0) at the end, the end time held fixed
+  /// ([component][parameter]), and the stance field (ydot, yddot, adot) there.
+  bool has_sensitivity = false;
+  std::array<std::array<double, 2>, 3> sensitivity{};
+  std::array<double, 3> field_at_end{};
 };
 
 /// The stance from `touch_down` (y = l0 falling, at controller time touch_down.ta) with the
 /// activation a0 there (used with dynamics; without, a follows u), until take-off, a fall,
 /// `max_time` seconds of stance or more than kMaxStanceReversals reversals.
+/// With `sensitivity` (activation dynamics only; ignored without) the variational equation of
+/// the delayed system is integrated along: the sensitivities' history is read at t - D like
+/// the state's, the flight's arc gives them before touch-down, and the field's jump at
+/// touch-down + D (u jumps there) adds its saltation (f- - f+) dt_td/dp. The state's steps are
+/// the same (the error control sees the state only).
 DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
                                         const FeedbackController& controller,
                                         const State& touch_down, double a0, double max_time,
-                                        const IntegratorTolerances& tol);
+                                        const IntegratorTolerances& tol,
+                                        const TouchDownSensitivity* sensitivity = nullptr);
 
 }  // namespace hopper

@@ -98,14 +98,19 @@ Dopri5StepResult<N> dopri5_step(const Field& field, const std::array<double, N>&
   return out;
 }
 
-/// The largest |err_i| / (abs_tol + rel_tol max(|x_i|, 1)) over the components (the error
-/// measure of IntegratorTolerances): <= 1 accepts the step.
+/// The largest |err_i| / (abs_tol + rel_tol max(|x_i|, 1)) over the leading `state` components
+/// (the error measure of IntegratorTolerances) and over the rest (sensitivities) against
+/// `variational_factor` times that bound (0: the rest ride on the state's steps): <= 1 accepts.
 template <std::size_t N>
 double dopri5_error_ratio(const std::array<double, N>& err, const std::array<double, N>& x0,
-                          const std::array<double, N>& x1, double abs_tol, double rel_tol) {
+                          const std::array<double, N>& x1, double abs_tol, double rel_tol,
+                          std::size_t state = N, double variational_factor = 0) {
   double worst = 0;
   for (std::size_t i = 0; i < N; ++i) {
-    const double scale = abs_tol + rel_tol * std::max({std::abs(x0[i]), std::abs(x1[i]), 1.0});
+    const double factor = i < state ? 1.0 : variational_factor;
+    if (!(factor > 0)) continue;
+    const double scale =
+        factor * (abs_tol + rel_tol * std::max({std::abs(x0[i]), std::abs(x1[i]), 1.0}));
     worst = std::max(worst, std::abs(err[i]) / scale);
   }
   return worst;
