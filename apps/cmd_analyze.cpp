@@ -3,6 +3,7 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/feedback_request.hpp"
 #include "hopper/experiments/orbit_request.hpp"
 #include "option_checks.hpp"
 #include "request_options.hpp"
@@ -16,8 +17,38 @@ struct AnalyzeArgs {
   RequestOptions<AnalyzeRequest> request;
 };
 
+/// A feedback controller file (feedback_request.hpp): its orbit in (y, a) and measures.
+int run_feedback_command(const AnalyzeArgs& args, const AnalyzeRequest& request) {
+  const FeedbackSetup setup =
+      load_controller_file(args.controller.activation_file, args.system.overrides(),
+                           args.system.base(), args.controller.y0);
+  const nlohmann::json r = run_feedback_analyze(setup, request);
+  if (global_flags().json) {
+    print_json(r);
+    return 0;
+  }
+  std::printf("%s (%s) on %s (f_l-f_v)\n", setup.label.c_str(),
+              r["kind"].get<std::string>().c_str(), setup.model->name().c_str());
+  std::printf("  periodic orbit  y* = %.6f m", r["y_star"].get<double>());
+  if (r.contains("a_star")) std::printf(", a* = %.6f", r["a_star"].get<double>());
+  std::printf(", T = %.6f s (f = %.4f Hz)\n", r["period"].get<double>(),
+              r["frequency"].get<double>());
+  std::printf("  multipliers    ");
+  for (const auto& z : r["multipliers"])
+    std::printf(" %.5f%+.5fi", z[0].get<double>(), z[1].get<double>());
+  std::printf("\n  max |mu|        %.5f (%s; %s Jacobian)\n", r["abs_floquet"].get<double>(),
+              r["stable"].get<bool>() ? "asymptotically stable" : "not asymptotically stable",
+              r["jacobian"].get<std::string>().c_str());
+  std::printf("  W_CE %.2f J   P_H %.4f   P_W %.4f\n", r["W_CE"].get<double>(),
+              r["P_H"].get<double>(), r["P_W"].get<double>());
+  return 0;
+}
+
 int run_analyze_command(const AnalyzeArgs& args) {
   const AnalyzeRequest request = args.request.request();
+  if (!args.controller.activation_file.empty() &&
+      is_controller_file(args.controller.activation_file))
+    return run_feedback_command(args, request);
   Controller c = resolve_controller(args.system, args.controller);
   const OrbitReport report = run_analyze(c, request);
   const OrbitAnalysis& an = report.analysis;

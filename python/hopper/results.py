@@ -29,26 +29,40 @@ class SymmetricResult(TypedDict):
     provenance: Dict[str, Any]
 
 
-class AnalyzeResult(TypedDict):
-    """What hopper.analyze returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
-    C_EL: float
+class _AnalyzeResultKeys(TypedDict):
     P_H: float
     P_W: float
-    TV_a: float
     W_CE: float
-    a_max: float
-    activation: str
     controller: str
-    floquet: float
     frequency: float
-    kappa: float
     multipliers: numpy.ndarray  # complex128, 1-D
     period: float
     stable: bool
     system: Dict[str, Any]
-    y0: float
     y_max: float
     provenance: Dict[str, Any]
+
+
+class AnalyzeResult(_AnalyzeResultKeys, total=False):
+    """What hopper.analyze returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+    C_EL: float
+    TV_a: float
+    a_max: float
+    activation: str
+    floquet: float
+    kappa: float
+    y0: float
+    a_star: float
+    abs_floquet: float
+    feedback: Dict[str, Any]
+    jacobian: str
+    kind: str
+    newton_iterations: int
+    residual: float
+    section_dimension: int
+    takeoff_time_s: float
+    touchdown_time_s: float
+    y_star: float
 
 
 class ReturnMapResult(TypedDict):

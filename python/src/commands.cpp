@@ -12,6 +12,7 @@
 #include "hopper/experiments/baselines.hpp"
 #include "hopper/experiments/basin_request.hpp"
 #include "hopper/experiments/data_dirs.hpp"
+#include "hopper/experiments/feedback_request.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/lim_request.hpp"
 #include "hopper/experiments/orbit_request.hpp"
@@ -50,9 +51,35 @@ py::dict symmetric(const py::object& system, std::optional<double> y0, const py:
   return d;
 }
 
+/// hopper.analyze of a feedback controller file (feedback_request.hpp), as the CLI's.
+py::dict analyze_feedback(const std::string& path, const py::object& system,
+                          std::optional<double> y0, const AnalyzeRequest& request) {
+  std::optional<SystemSpec> spec;
+  if (!system.is_none()) {
+    if (!py::isinstance<PySystem>(system)) throw InputError("system must be a hopper.System");
+    spec = system.cast<const PySystem&>().spec;
+  }
+  CallState state;
+  nlohmann::json report;
+  run_released(state, [&] {
+    report = run_feedback_analyze(load_controller_file(path, {}, SystemSpec{}, y0, spec), request);
+  });
+  py::dict d = result_dict(report);
+  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(report["multipliers"].size()));
+  for (std::size_t i = 0; i < report["multipliers"].size(); ++i)
+    mu.mutable_at(static_cast<py::ssize_t>(i)) = {report["multipliers"][i][0].get<double>(),
+                                                  report["multipliers"][i][1].get<double>()};
+  d["multipliers"] = mu;  // complex, as a feed-forward analyze's
+  return d;
+}
+
 py::dict analyze(const py::object& system, const py::object& profile, std::optional<double> y0,
                  const py::kwargs& kw) {
   const auto request = request_from_kwargs(AnalyzeRequest::fields(), kw, "analyze");
+  if (is_profile_like(profile) && !py::isinstance<PyProfile>(profile)) {
+    const std::string path = path_string(profile);
+    if (is_controller_file(path)) return analyze_feedback(path, system, y0, request);
+  }
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   OrbitReport rep;

@@ -10,6 +10,7 @@ annotates each function with its result type) without an edit here.
 Usage: PYTHONPATH=build/python /usr/bin/python3 scripts/generators/make_result_types.py
        [--check] [--cli build/hopper]
 """
+import json
 import os
 import subprocess
 import sys
@@ -49,7 +50,8 @@ def samples(cli, tmp):
     problem = hopper.Problem(hill, nodes=4)
     return {
         "symmetric": [lambda: design, lambda: hopper.symmetric(hill, y0=1.03)],
-        "analyze": [lambda: hopper.analyze(hill, profile)],
+        "analyze": [lambda: hopper.analyze(hill, profile),
+                    lambda: hopper.analyze(None, controller_file(tmp))],
         "return_map": [lambda: hopper.return_map(hill, profile, points=5),
                        lambda: hopper.return_map(hill, profile, points=5,
                                                  out=os.path.join(tmp, "map.csv"))],
@@ -82,6 +84,16 @@ def samples(cli, tmp):
             fronts_dir=os.path.join(tmp, "fronts"), verdict_out=os.path.join(tmp, "verdict"))],
         "evaluation": [lambda: problem.evaluate(numpy.full(4, 0.5))],
     }
+
+
+def controller_file(tmp):
+    """A reflex controller file (docs/controllers.md) with the documented defaults."""
+    path = os.path.join(tmp, "reflex.json")
+    with open(path, "w") as f:
+        json.dump({"format": "hopper-controller", "format_version": 1,
+                   "system": hopper.System("hill", "hill").to_dict(),
+                   "controller": {"kind": "reflex"}, "start": {"y": 1.05, "a": 0.3}}, f)
+    return path
 
 
 def profile_file(profile, system, tmp):

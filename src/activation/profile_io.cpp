@@ -82,6 +82,10 @@ LoadedProfile profile_from_document(nlohmann::json document, const std::string& 
   out.document = std::move(document);
   const auto& d = out.document;
   try {
+    if (d.is_object() && d.value("format", nlohmann::json()) == "hopper-controller")
+      throw InputError(
+          "a feedback controller (\"format\": \"hopper-controller\"), not a profile: only "
+          "analyze reads one so far");
     if (!d.is_object() || !d.contains("format") || d["format"] != "hopper-profile") {
       throw InputError("not a hopper profile (\"format\": \"hopper-profile\" missing)");
     }

@@ -1,0 +1,83 @@
+"""Feedback controllers at the front door: `hopper analyze --activation CONTROLLER.json` and
+hopper.analyze(system, "CONTROLLER.json") read one controller file the same way; a reflex without
+feedback terms is the feed-forward constant profile (an independent path through the library);
+every other command refuses a controller file with one clear message."""
+
+import json
+
+import numpy
+import pytest
+
+import hopper
+from conftest import cli_error, run_cli
+
+HILL = {"fl": "hill", "fv": "hill"}
+
+
+def controller_file(tmp_path, name, controller, system=HILL, start=None):
+    doc = {"format": "hopper-controller", "format_version": 1,
+           "system": hopper.System(system["fl"], system["fv"]).to_dict(),
+           "controller": controller}
+    if start:
+        doc["start"] = start
+    path = tmp_path / name
+    path.write_text(json.dumps(doc))
+    return str(path)
+
+
+def test_the_default_reflex_has_a_stable_orbit_alike_in_both_front_ends(tmp_path):
+    path = controller_file(tmp_path, "reflex.json", {"kind": "reflex"}, start={"y": 1.05, "a": 0.3})
+    py = hopper.analyze(None, path)
+    cli = run_cli("analyze", "--activation", path)
+    assert py["kind"] == cli["kind"] == "reflex"
+    assert py["section_dimension"] == 2 and len(py["multipliers"]) == 2
+    assert py["y_star"] == cli["y_star"] and py["a_star"] == cli["a_star"]
+    assert numpy.allclose(py["multipliers"], [complex(*m) for m in cli["multipliers"]], 0, 0)
+    assert py["abs_floquet"] == max(abs(m) for m in py["multipliers"]) and py["abs_floquet"] < 1
+    assert py["stable"] and py["jacobian"] == "variational"
+    assert py["provenance"]["call"] == "hopper.analyze"
+    # The apex is the orbit's highest point; P_H is eq. (21) of it.
+    assert py["y_max"] == py["y_star"] > 1.0
+    assert py["P_H"] == (py["y_max"] if py["period"] <= 0.5
+                         else 2 * py["y_max"] * (1 - py["period"]))
+
+
+def test_a_combined_controller_without_feedback_is_its_feed_forward_part(tmp_path, hill,
+                                                                        hill_design):
+    # No gains, no dynamics, u0 = 0: the controller is its feed-forward a_S, which the
+    # feed-forward path analyses on its own (secant on the apex map, not the feedback Newton).
+    a_s = hill_design["profile"]
+    path = controller_file(tmp_path, "flat.json", {
+        "kind": "combined", "u0": 0, "G_F": 0, "G_L": 0, "G_V": 0, "dynamics": False,
+        "feed_forward": a_s.to_dict()}, start={"y": hill_design["y_max"] + 1e-3})
+    feedback = hopper.analyze(hill, path)
+    forward = hopper.analyze(hill, a_s)
+    assert feedback["section_dimension"] == 1 and "a_star" not in feedback
+    # Both orbit searches stop within 1e-10 m of the fixed point.
+    assert abs(feedback["y_star"] - forward["y_max"]) < 1e-9
+    assert abs(feedback["period"] - forward["period"]) < 1e-9
+    # Without dynamics the multiplier is a central difference of returns computed to the
+    # default tolerances (1e-10 m over a 1e-5 m step: ~1e-5), the feed-forward one a monodromy
+    # with saltation matrices.
+    assert feedback["jacobian"] == "finite_differences"
+    assert abs(feedback["multipliers"][0] - forward["floquet"]) < 2e-5
+    assert abs(feedback["W_CE"] - forward["W_CE"]) < 1e-6
+
+
+def test_a_controller_file_is_refused_where_it_is_not_read_yet(tmp_path, hill):
+    path = controller_file(tmp_path, "reflex.json", {"kind": "reflex"})
+    message = "a feedback controller"
+    status, stderr = cli_error("lim", "--activation", path)
+    assert status == 2 and message in stderr, stderr
+    with pytest.raises(ValueError, match=message):
+        hopper.lim(hill, path)
+    with pytest.raises(ValueError, match="the LIM of a feedback controller is not computed yet"):
+        hopper.analyze(hill, path, lim=True)
+
+
+def test_a_bad_controller_file_names_the_field(tmp_path):
+    path = controller_file(tmp_path, "bad.json", {"kind": "reflex", "delay_s": 0.5})
+    with pytest.raises(ValueError, match="delay"):
+        hopper.analyze(None, path)
+    status, stderr = cli_error("analyze", "--activation", path)
+    assert status == 2 and "delay" in stderr, stderr
