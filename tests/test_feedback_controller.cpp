@@ -395,7 +395,9 @@ TEST(FeedbackDelayed, OrbitMatchesRk4MethodOfSteps) {
                 orbit.spectral_radius());
     EXPECT_LT(residual, 1e-9) << dc.name;
     EXPECT_NEAR(orbit.apex.y, x[0], 1e-8) << dc.name;
-    if (n > 1) EXPECT_NEAR(orbit.apex.a, x[1], 1e-8) << dc.name;
+    if (n > 1) {
+      EXPECT_NEAR(orbit.apex.a, x[1], 1e-8) << dc.name;
+    }
   }
 }
 
@@ -460,6 +462,8 @@ TEST(FeedbackFile, RoundTripAndErrors) {
   EXPECT_NE(message({{"u0", 0.1}}).find("\"kind\""), std::string::npos);
   EXPECT_NE(message({{"kind", "spring"}}).find("unknown controller kind"), std::string::npos);
   EXPECT_NE(message({{"kind", "reflex"}, {"delay_s", 0.2}}).find("delay_s"), std::string::npos);
+  EXPECT_NE(message({{"kind", "reflex"}, {"delay_s", 1e-9}}).find("delay_s"), std::string::npos);
+  EXPECT_EQ(message({{"kind", "reflex"}, {"delay_s", 0}}), "no error");
   EXPECT_NE(message({{"kind", "reflex"}, {"G_F", "big"}}).find("\"G_F\" must be a number"),
             std::string::npos);
   EXPECT_NE(message({{"kind", "reflex"}, {"gain", 1}}).find("unknown controller field \"gain\""),

@@ -85,6 +85,7 @@ bool runs_feed_forward(const FeedbackController& c) {
 FeedbackHop feedback_apex_return(const HopperModel& model, const FeedbackController& c,
                                  const FeedbackApex& start, const SimulationOptions& options) {
   const Parameters& p = model.params();
+  c.validate(p);
   if (runs_feed_forward(c)) {
     if (c.kind == FeedbackKind::reflex) {
       const ConstantActivation level(c.u0);

@@ -525,6 +525,7 @@ DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
                                         const State& touch_down, double a0, double max_time,
                                         const IntegratorTolerances& tol,
                                         const TouchDownSensitivity* sensitivity) {
+  controller.validate(model.params());  // bad input is an InputError, before any work
   const StanceArgs args{model, controller, touch_down, a0, max_time, tol, sensitivity};
   return controller.dynamics ? run_with_laws<3>(args) : run_with_laws<2>(args);
 }

@@ -21,8 +21,8 @@ std::string FeedbackController::check(const Parameters& p) const {
       {"l_ref_m", l_ref}, {"delay_s", delay},  {"u_flight", u_flight}};
   for (const auto& [name, v] : finite)
     if (!std::isfinite(v)) return std::string("\"") + name + "\" must be a finite number";
-  if (!(delay >= 0 && delay <= kMaxNeuralDelay))
-    return "\"delay_s\" must be in [0, 0.1] s (got " + std::to_string(delay) + ")";
+  if (!(delay == 0 || (delay >= kMinNeuralDelay && delay <= kMaxNeuralDelay)))
+    return "\"delay_s\" must be 0 or in [1e-4, 0.1] s (got " + std::to_string(delay) + ")";
   if (!(l_ref > 0 && l_ref <= 2 * p.l0))
     return "\"l_ref_m\" must be in (0, 2 l0] (got " + std::to_string(l_ref) + " m)";
   if (!(u_flight >= 0 && u_flight <= 1)) return "\"u_flight\" must be in [0, 1]";

@@ -47,7 +47,8 @@ struct FeedbackHop {
 /// True when the controller's hop is a feed-forward one (see the file comment).
 bool runs_feed_forward(const FeedbackController& c);
 
-/// The return from the apex `start` (y > l0; an apex at or below l0 is `fell`).
+/// The return from the apex `start` (y > l0; an apex at or below l0 is `fell`). An invalid
+/// controller is an InputError (FeedbackController::validate); a failed return is a status.
 FeedbackHop feedback_apex_return(const HopperModel& model, const FeedbackController& c,
                                  const FeedbackApex& start, const SimulationOptions& options = {});
 

@@ -59,7 +59,8 @@ struct DelayedStanceOutcome {
 
 /// The stance from `touch_down` (y = l0 falling, at controller time touch_down.ta) with the
 /// activation a0 there (used with dynamics; without, a follows u), until take-off, a fall,
-/// `max_time` seconds of stance or more than kMaxStanceReversals reversals.
+/// `max_time` seconds of stance or more than kMaxStanceReversals reversals. An invalid
+/// controller (FeedbackController::check) is an InputError; everything after is a StanceEnd.
 /// With `sensitivity` (activation dynamics only; ignored without) the variational equation of
 /// the delayed system is integrated along: the sensitivities' history is read at t - D like
 /// the state's, the flight's arc gives them before touch-down, and the field's jump at

@@ -10,9 +10,9 @@
 //
 // Sign convention: "stretch" is y - l_ref (the muscle, of length y, longer than l_ref) and the
 // stretch speed is ydot; a positive G_L or G_V excites the muscle when it is stretched or being
-// stretched. D in [0, 0.1] s; before touch-down the delayed signals are the flight's (F = 0, y and
-// ydot of the ballistic arc), so the apex section stays finite-dimensional.
-// The activation is a = u ("dynamics": false) or follows u through the first-order dynamics of
+// stretched. D = 0 or in [1e-4, 0.1] s; before touch-down the delayed signals are the flight's (F =
+// 0, y and ydot of the ballistic arc), so the apex section stays finite-dimensional. The activation
+// is a = u ("dynamics": false) or follows u through the first-order dynamics of
 // activation_dynamics.hpp (Zajac 1989).
 //
 // Defaults (docs/controllers.md gives their sources): delay 0.015 s (the default; a
@@ -37,6 +37,10 @@ FeedbackKind parse_feedback_kind(const std::string& name);  ///< throws InputErr
 
 /// Largest neural delay accepted [s].
 inline constexpr double kMaxNeuralDelay = 0.1;
+/// Smallest positive delay accepted [s]: the delayed stance steps at most D at a time (and to
+/// every touch-down + kD), so a shorter one would cost more than stance / D steps; D = 0 is the
+/// undelayed loop.
+inline constexpr double kMinNeuralDelay = 1e-4;
 
 /// Reads a feed-forward profile object (the model layer does not know the concrete profiles:
 /// the activation layer's activation_from_json is the reader a caller passes).
@@ -49,7 +53,7 @@ struct FeedbackController {
   double gain_length = 0.0;    ///< G_L, per (y - l_ref) / l0 [1]
   double gain_velocity = 0.0;  ///< G_V, per ydot / |vmax| [1]
   double l_ref = 1.0;          ///< reference length of the length feedback [m] (default l0)
-  double delay = 0.015;        ///< neural delay D [s], in [0, kMaxNeuralDelay]
+  double delay = 0.015;        ///< neural delay D [s]: 0 or in [kMinNeuralDelay, kMaxNeuralDelay]
   double u_flight = 0.1;       ///< stimulation in flight (reflex only) [1]
   bool dynamics = true;        ///< a follows u through `activation_dynamics`; false: a = u
   ActivationDynamics activation_dynamics;
