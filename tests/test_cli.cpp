@@ -196,7 +196,7 @@ TEST(CliSimulate, WritesToDevicesDirectly) {
   const RunResult stdout_run = run("-q simulate --hops 2 --apex-only --out /dev/stdout");
   ASSERT_EQ(stdout_run.status, 0) << stdout_run.err;
   EXPECT_EQ(stdout_run.out.substr(0, stdout_run.out.find('\n')),
-            "# units: hop=-, t=s, y=m, period=s, status=-");
+            "# units: hop=-, t=s, y=m, period=s, hop_status=-");
   EXPECT_NE(stdout_run.out.find("\nhop,t,y,period,hop_status\n"), std::string::npos);
   EXPECT_EQ(std::count(stdout_run.out.begin(), stdout_run.out.end(), '\n'), 4);
 }

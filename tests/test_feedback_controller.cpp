@@ -164,7 +164,7 @@ class Rk4MethodOfSteps {
   Eval eval(long n, double c, double t, double y, double v, double a) const {
     const Parameters& p = model_.params();
     const Delayed d = delayed(n, c);
-    double u = c_.u0 + c_.gain_force * d.force / p.Fmax + c_.gain_length * (d.y - c_.l_ref) / p.l0 +
+    double u = c_.u0 + c_.gain_force * d.force / p.Fmax + c_.gain_length * (c_.l_ref - d.y) / p.l0 -
                c_.gain_velocity * d.v / std::abs(p.vmax);
     if (c_.kind == FeedbackKind::combined) u += c_.feed_forward->value(t);
     u = std::min(std::max(u, 0.0), 1.0);
@@ -349,7 +349,7 @@ struct DelayedCase {
 std::vector<DelayedCase> delayed_cases() {
   std::vector<DelayedCase> cases;
   cases.push_back({"force-only", reflex(0.1, 0.8, 0, 0, 0.015, true), {1.02, 0.37}});
-  FeedbackController lv = reflex(0.3, 0, -2.0, 0.5, 0.012, true);
+  FeedbackController lv = reflex(0.3, 0, 2.0, -0.5, 0.012, true);
   lv.l_ref = 0.9;
   cases.push_back({"length+velocity", lv, {1.0012, 0.46}});
   FeedbackController comb = reflex(0.1, 0.6, 0, 0, 0.02, true);

@@ -329,8 +329,9 @@ class DelayedStance {
             c_.proprioceptive_terms(y, ydot, p_);
     }
     const bool clipped = raw < 0 || raw > 1;
-    const double kf = c_.gain_force / p_.Fmax, kl = c_.gain_length / p_.l0,
-                 kv = c_.gain_velocity / std::abs(p_.vmax);
+    // d u / d(y, ydot) of the stretch terms (l_ref - y, -ydot: feedback_controller.hpp).
+    const double kf = c_.gain_force / p_.Fmax, kl = -c_.gain_length / p_.l0,
+                 kv = -c_.gain_velocity / std::abs(p_.vmax);
     for (std::size_t j = 0; j < P; ++j) {
       const double sy = x[sens(0, j)], sv = x[sens(1, j)], sa = x[sens(kA, j)];
       double du = 0;

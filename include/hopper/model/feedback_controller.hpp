@@ -2,15 +2,17 @@
 // A feedback controller: the stimulation u of the one muscle computed from proprioceptive
 // signals delayed by one neural delay (issue 36; docs/controllers.md). Two kinds:
 //
-//   reflex:   stance  u(t) = clip(u0 + G_F F(t-D)/Fmax + G_L (y(t-D) - l_ref)/l0
-//                                   + G_V ydot(t-D)/|vmax|, 0, 1)
+//   reflex:   stance  u(t) = clip(u0 + G_F F(t-D)/Fmax + G_L (l_ref - y(t-D))/l0
+//                                   - G_V ydot(t-D)/|vmax|, 0, 1)
 //             flight  u(t) = u_flight
 //   combined: stance  the same with the feed-forward stimulation u_ff(t_a) added inside the clip
 //             flight  u(t) = u_ff(t_a)
 //
-// Sign convention: "stretch" is y - l_ref (the muscle, of length y, longer than l_ref) and the
-// stretch speed is ydot; a positive G_L or G_V excites the muscle when it is stretched or being
-// stretched. D = 0 or in [1e-4, 0.1] s; before touch-down the delayed signals are the flight's (F =
+// Sign convention: the model's muscle is "inverted" (force_velocity.hpp): the leg's compression,
+// ydot < 0, is the muscle's eccentric side (f_v > 1), i.e. the muscle lengthens as y falls. So
+// "stretch" is l_ref - y (the leg shorter than l_ref) and the stretch speed is -ydot; a positive
+// G_L or G_V excites the muscle when it is stretched or being stretched, as the reflexes of the
+// literature (Geyer et al. 2003) are stated. D = 0 or in [1e-4, 0.1] s; before touch-down the delayed signals are the flight's (F =
 // 0, y and ydot of the ballistic arc), so the apex section stays finite-dimensional. The activation
 // is a = u ("dynamics": false) or follows u through the first-order dynamics of
 // activation_dynamics.hpp (Zajac 1989).
@@ -50,8 +52,8 @@ struct FeedbackController {
   FeedbackKind kind = FeedbackKind::reflex;
   double u0 = 0.1;             ///< baseline stimulation in stance [1]
   double gain_force = 0.5;     ///< G_F, per F / Fmax [1]
-  double gain_length = 0.0;    ///< G_L, per (y - l_ref) / l0 [1]
-  double gain_velocity = 0.0;  ///< G_V, per ydot / |vmax| [1]
+  double gain_length = 0.0;    ///< G_L, per stretch (l_ref - y) / l0 [1]
+  double gain_velocity = 0.0;  ///< G_V, per stretch speed -ydot / |vmax| [1]
   double l_ref = 1.0;          ///< reference length of the length feedback [m] (default l0)
   double delay = 0.015;        ///< neural delay D [s]: 0 or in [kMinNeuralDelay, kMaxNeuralDelay]
   double u_flight = 0.1;       ///< stimulation in flight (reflex only) [1]
@@ -73,7 +75,7 @@ struct FeedbackController {
   }
   /// The length and velocity terms for delayed y and ydot (unclipped).
   double proprioceptive_terms(double y, double ydot, const Parameters& p) const {
-    return gain_length * (y - l_ref) / p.l0 + gain_velocity * ydot / std::abs(p.vmax);
+    return gain_length * (l_ref - y) / p.l0 - gain_velocity * ydot / std::abs(p.vmax);
   }
   /// The stance stimulation from the delayed signals (clipped to [0, 1]).
   double stance_stimulation(double ta, double force, double y, double ydot,
