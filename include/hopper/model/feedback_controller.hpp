@@ -12,10 +12,10 @@
 // ydot < 0, is the muscle's eccentric side (f_v > 1), i.e. the muscle lengthens as y falls. So
 // "stretch" is l_ref - y (the leg shorter than l_ref) and the stretch speed is -ydot; a positive
 // G_L or G_V excites the muscle when it is stretched or being stretched, as the reflexes of the
-// literature (Geyer et al. 2003) are stated. D = 0 or in [1e-4, 0.1] s; before touch-down the delayed signals are the flight's (F =
-// 0, y and ydot of the ballistic arc), so the apex section stays finite-dimensional. The activation
-// is a = u ("dynamics": false) or follows u through the first-order dynamics of
-// activation_dynamics.hpp (Zajac 1989).
+// literature (Geyer et al. 2003) are stated. D = 0 or in [1e-4, 0.1] s; before touch-down the
+// delayed signals are the flight's (F = 0, y and ydot of the ballistic arc), so the apex section
+// stays finite-dimensional. The activation is a = u ("dynamics": false) or follows u through the
+// first-order dynamics of activation_dynamics.hpp (Zajac 1989).
 //
 // Defaults (docs/controllers.md gives their sources): delay 0.015 s (the default; a
 // short-latency spinal reflex, the order Geyer, Seyfarth & Blickhan 2003 and Haeufle et al. 2012
