@@ -81,8 +81,19 @@ hopper_layer(model SOURCES ${HOPPER_MODEL_SOURCES}
              PUBLIC Boost::boost Eigen3::Eigen nlohmann_json::nlohmann_json)
 hopper_layer(activation SOURCES ${HOPPER_ACTIVATION_SOURCES} PUBLIC hopper_model)
 # analysis needs only the Activation interface of model; optim builds concrete profiles.
+# The validated apex map's exp is MPFR's (analysis/interval.hpp): mpfr and gmp, private.
+find_library(HOPPER_MPFR_LIBRARY mpfr REQUIRED)
+find_library(HOPPER_GMP_LIBRARY gmp REQUIRED)
 hopper_layer(analysis SOURCES ${HOPPER_ANALYSIS_SOURCES}
-             PUBLIC hopper_model PRIVATE Threads::Threads)
+             PUBLIC hopper_model
+             PRIVATE Threads::Threads ${HOPPER_MPFR_LIBRARY} ${HOPPER_GMP_LIBRARY})
+# Interval arithmetic runs under directed rounding: these sources must not have the compiler
+# assume round-to-nearest (constant folding, reordering across fesetround). Kept out of unity
+# translation units so that the flag stays on them alone.
+set(HOPPER_ROUNDING_SOURCES src/analysis/interval.cpp src/analysis/stance_taylor.cpp
+    src/analysis/activation_pieces.cpp src/analysis/apex_enclosure.cpp tests/test_enclosure.cpp)
+set_source_files_properties(${HOPPER_ROUNDING_SOURCES} PROPERTIES
+  COMPILE_OPTIONS "-frounding-math" SKIP_UNITY_BUILD_INCLUSION ON)
 hopper_layer(optim SOURCES ${HOPPER_OPTIM_SOURCES}
              PUBLIC hopper_analysis hopper_activation
              PRIVATE Pagmo::pagmo NLopt::nlopt Threads::Threads)
@@ -181,7 +192,8 @@ if(HOPPER_BUILD_TESTS)
   file(GLOB HOPPER_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   list(REMOVE_ITEM HOPPER_TEST_SOURCES ${HOPPER_CLI_TEST_SOURCES})
   add_executable(hopper_tests ${HOPPER_TEST_SOURCES})
-  target_link_libraries(hopper_tests PRIVATE hopper::hopper GTest::gtest GTest::gtest_main)
+  target_link_libraries(hopper_tests PRIVATE hopper::hopper GTest::gtest GTest::gtest_main
+                        ${HOPPER_MPFR_LIBRARY} ${HOPPER_GMP_LIBRARY})
   # The lane kernels' headers are the model layer's internals (src/model, not installed);
   # their tests read them from there.
   target_include_directories(hopper_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
