@@ -55,6 +55,12 @@ class Activation {
   /// restart and are not kinks.
   double next_kink(double ta) const { return next_of(ta, interior_kinks()); }
 
+  /// The piecewise cubic the profile is inside its window (nullptr for a profile without one),
+  /// and whether its values are clamped to [0, 1]: what a validated integrator needs to take
+  /// a(t_a) as exact polynomials piece by piece.
+  const PiecewiseCubic* curve() const { return has_curve_ ? &curve_ : nullptr; }
+  bool clamps_curve() const { return clamp_; }
+
   double window_start() const { return t_start_; }
   double window_end() const { return t_end_; }
   double window() const { return t_end_ - t_start_; }  ///< the window's length [s]

@@ -38,6 +38,8 @@ class PiecewiseCubic {
   double end() const { return knots_.back(); }
   const std::vector<double>& knots() const { return knots_; }
   bool uniform() const { return uniform_; }
+  /// Piece i is c0 + c1 s + c2 s^2 + c3 s^3 with s = (t - t_i) / (t_{i+1} - t_i) in [0, 1].
+  const std::vector<std::array<double, 4>>& coefficients() const { return coef_; }
 
   /// Value at t; t is clamped to [start, end].
   double value(double t) const { return value_within(t < t0_ ? t0_ : (t > t1_ ? t1_ : t)); }
