@@ -36,6 +36,7 @@ struct Case {
   HopperModel model;
   std::shared_ptr<const Activation> activation;
   double y_lo, y_hi;  ///< where the random heights are drawn [m]
+  double y_star = 0;  ///< the design height of a_S [m] (0 for a profile)
 };
 
 const std::vector<Case>& symmetric_cases() {
@@ -46,7 +47,7 @@ const std::vector<Case>& symmetric_cases() {
       SymmetricDesign d = design_symmetric(model);
       if (!d.ok()) continue;
       v.push_back({"a_S " + model.name(), model, d.activation,
-                   std::max(model.params().l0 + 0.005, d.y0 - 0.05), d.y0 + 0.1});
+                   std::max(model.params().l0 + 0.005, d.y0 - 0.05), d.y0 + 0.1, d.y0});
     }
     return v;
   }();
@@ -232,20 +233,47 @@ TEST(EnclosureStatus, FallsAndGrazesReportTheirStatusNotABand) {
   const ApexEnclosure none = enclose_apex_return(model, UncurvedActivation(), 1.2);
   EXPECT_EQ(none.status, EnclosureStatus::unproven);
   EXPECT_EQ(none.reason, "no piecewise-cubic form");
-  // At the design height of a_S the touch-down and take-off fall on the window's ends (the
-  // reference orbit defines them): the time enclosure straddles the breakpoint, or the take-off
-  // is not separated from it. Unproven, with the reason, never a band.
-  int unproven = 0;
-  for (const Case& c : symmetric_cases()) {
-    const double y_star = c.y_lo == c.model.params().l0 + 0.005 ? c.y_hi - 0.1 : c.y_lo + 0.05;
-    const ApexEnclosure e = enclose_apex_return(c.model, *c.activation, y_star);
-    if (e.proven()) continue;
-    ++unproven;
-    EXPECT_EQ(e.status, EnclosureStatus::unproven) << c.name;
-    EXPECT_FALSE(e.reason.empty()) << c.name;
-    EXPECT_EQ(e.next_apex_lo, 0.0) << c.name;
-    EXPECT_EQ(e.next_apex_hi, 0.0) << c.name;
-    std::printf("%-22s at y* %.6f: %s\n", c.name.c_str(), y_star, e.reason.c_str());
+  // Grazing take-off: a constant activation between one that leaves the mass stuck in the
+  // stance and one that lets it take off, bisected until the extension's top meets l0. Near
+  // the boundary the proof must say unproven (with the reason), not give a band.
+  double stuck = 0.3, takes_off = 1.0;
+  ASSERT_FALSE(enclose_apex_return(model, ConstantActivation(stuck), 1.2).proven());
+  ASSERT_TRUE(enclose_apex_return(model, ConstantActivation(takes_off), 1.2).proven());
+  std::string graze;
+  for (int it = 0; it < 60 && graze.empty(); ++it) {
+    const double mid = 0.5 * (stuck + takes_off);
+    const ConstantActivation a(mid);
+    const ApexEnclosure e = enclose_apex_return(model, a, 1.2);
+    if (e.proven()) {
+      takes_off = mid;
+      const auto ref = hopper::testing::LongDoubleApex(model, a).next_apex(1.2);
+      ASSERT_TRUE(ref.has_value());
+      EXPECT_TRUE(*ref >= e.next_apex_lo && *ref <= e.next_apex_hi) << mid;
+    } else {
+      stuck = mid;
+      EXPECT_NE(e.status, EnclosureStatus::proven);  // stuck in the stance, fell, or grazed
+      EXPECT_EQ(e.next_apex_lo, 0.0);
+      EXPECT_EQ(e.next_apex_hi, 0.0);
+      if (e.reason.find("grazed") != std::string::npos) graze = e.reason;
+    }
   }
-  EXPECT_GT(unproven, 0);
+  std::printf("grazing take-off between a = %.17g and %.17g: %s\n", stuck, takes_off,
+              graze.c_str());
+  EXPECT_FALSE(graze.empty());
+}
+
+TEST(EnclosureBridge, TheDesignHeightOfEveryASIsProven) {
+  // At y* of a_S the touch-down falls on the window start and the take-off on its end (the
+  // reference orbit defines them): first-order bridges across those breakpoints.
+  for (const Case& c : symmetric_cases()) {
+    const double y_star = c.y_star;
+    const ApexEnclosure e = enclose_apex_return(c.model, *c.activation, y_star);
+    ASSERT_TRUE(e.proven()) << c.name << ": " << e.reason;
+    const auto ref = hopper::testing::LongDoubleApex(c.model, *c.activation).next_apex(y_star);
+    ASSERT_TRUE(ref.has_value());
+    EXPECT_TRUE(*ref >= e.next_apex_lo && *ref <= e.next_apex_hi) << c.name;
+    EXPECT_LE(e.width(), 1e-9) << c.name;
+    std::printf("%-22s y* %.15f: P in [%.15f, %.15f], width %.2e\n", c.name.c_str(), y_star,
+                e.next_apex_lo, e.next_apex_hi, e.width());
+  }
 }

@@ -68,6 +68,11 @@ int ActivationPieces::find(double lo, double hi) const {
   return static_cast<int>(i);
 }
 
+int ActivationPieces::at(double t) const {
+  return static_cast<int>(std::upper_bound(starts_.begin(), starts_.end(), t) - starts_.begin() -
+                          1);
+}
+
 Interval ActivationPieces::cubic_at(const Piece& p, double t) const {
   const Interval s = (Interval(t) - p.origin) / p.width;
   return ((Interval(p.coef[3]) * s + p.coef[2]) * s + p.coef[1]) * s + p.coef[0];

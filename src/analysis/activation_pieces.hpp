@@ -20,6 +20,8 @@ class ActivationPieces {
   /// The piece holding every time of [lo, hi]: >= 0; -1 if a breakpoint lies in (lo, hi];
   /// -2 if the times leave the window of a periodic profile (not handled).
   int find(double lo, double hi) const;
+  /// The piece holding time t (t_start <= t < t_end of the piece).
+  int at(double t) const;
   /// The first breakpoint after piece i (+inf for the last).
   double end_of(int i) const { return ends_[static_cast<std::size_t>(i)]; }
   /// The series of a about a base time in [lo, hi] on piece i: enclosures, over the base time,

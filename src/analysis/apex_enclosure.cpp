@@ -38,6 +38,8 @@ Interval horner(const Series& c, int n, const Interval& tau) {
 /// The largest excursion of a profile's cubic outside [0, 1] taken as rounding of its
 /// coefficients (and bounded as a perturbation); a larger one is unproven.
 constexpr double kMaxClampExcess = 1e-12;
+/// How close to a breakpoint an undecided guard is bridged with a first-order step [s].
+constexpr double kBridgeReach = 1e-9;
 
 /// A guard of the stance: the quantity (y or ydot) reaching `level` while rising (+1) or
 /// falling (-1). "Before" means quantity < level for a rising guard, > level for a falling one.
@@ -108,11 +110,17 @@ class StanceEnclosure {
     for (int step = 0; step < opt_.max_steps; ++step) {
       if (time_.upper() - start_ > opt_.max_stance_time) return fail("the stance lasts too long");
       const int piece = pieces_.find(time_.lower(), time_.upper());
-      if (piece == -1) return fail("the time enclosure straddles an activation breakpoint");
       if (piece == -2) return fail("the hop leaves the window of a periodic profile");
-      GuardKind fired;
+      GuardKind fired = GuardKind::reversal;
       bool crossed = false;
-      if (!advance(piece, h, fired, crossed)) return false;
+      if (piece == -1) {
+        // The time enclosure holds a breakpoint (the touch-down of a_S's design orbit is its
+        // window start): bridge it.
+        const int before = pieces_.at(time_.lower());
+        if (!bridge(before, pieces_.end_of(before), fired, crossed)) return false;
+      } else if (!advance(piece, h, fired, crossed)) {
+        return false;
+      }
       ++out_.steps;
       if (opt_.narrow_ulps_per_step > 0 || opt_.collapse_each_step) {
         y_ = narrowed(y_, opt_.narrow_ulps_per_step, opt_.collapse_each_step);
@@ -354,26 +362,16 @@ class StanceEnclosure {
       time_ = t_new;
       crossed = any;
       fired = first_kind;
-      if (any) {
-        const Parameters& p = model_.params();
-        switch (first_kind) {
-          case GuardKind::reversal:
-            v_ = Interval(0.0);
-            break;
-          case GuardKind::take_off:
-            y_ = Interval(p.l0);
-            break;
-          case GuardKind::optimal_length:
-            y_ = Interval(p.lopt);
-            break;
-          case GuardKind::fall:
-            y_ = Interval(0.0);
-            break;
-        }
-      }
+      if (any) set_on_guard(first_kind);
       h = at_break && !any ? h_try : hh;
       last_ambiguous_ = false;
       return true;
+    }
+    // A guard undecided right at a breakpoint (the take-off of a_S's design orbit is its
+    // window end): bridge the breakpoint with a first-order step.
+    if (last_ambiguous_ && t_break - time_.upper() < kBridgeReach) {
+      last_ambiguous_ = false;
+      return bridge(piece, t_break, fired, crossed);
     }
     if (last_ambiguous_) {
       std::string names;
@@ -383,6 +381,99 @@ class StanceEnclosure {
     }
     if (last_check_ != FieldCheck::ok) return fail(to_reason(last_check_));
     return fail("no a-priori enclosure for any step size");
+  }
+
+  /// A first-order step across the breakpoint t_break (just after time_, or inside it) from
+  /// piece `before` into the next: a is only continuous there, so no Taylor expansion; the
+  /// Picard box B over the bridge (a over both pieces) gives x(t) in X + [0, t - t*] f(B), and a
+  /// guard crossing in it at tau in distance / slope. Short (a few times the gap to the
+  /// breakpoint), so its first-order width stays small.
+  bool bridge(int before, double t_break, GuardKind& fired, bool& crossed) {
+    const int after = pieces_.at(t_break);
+    const double gap = std::max(0.0, (Interval(t_break) - Interval(time_.lower())).upper());
+    double reach = std::max(4 * gap, 1e-14);
+    const std::vector<StanceGuard> gs = guards();
+    for (int attempt = 0; attempt < 8; ++attempt, reach *= 4) {
+      const double t_end = (Interval(t_break) + Interval(reach)).upper();
+      if (pieces_.find(t_break, t_end) != after)
+        return fail("two activation breakpoints too close");
+      const ActivationSeries a1 = pieces_.series(before, time_.lower(), t_break);
+      const ActivationSeries a2 = pieces_.series(after, t_break, t_end);
+      const ActivationSeries act{hull(a1[0], a2[0]), Interval(0.0), Interval(0.0), Interval(0.0)};
+      const double excess = clamp_excess(hull(pieces_.values(before, time_.lower(), t_break),
+                                              pieces_.values(after, t_break, t_end)),
+                                         pieces_.clamped());
+      if (excess > kMaxClampExcess) return fail(to_reason(FieldCheck::activation_range));
+      const Interval duration = Interval(t_end) - time_;  // t_end - t* for the true t*
+      Interval by, bv;
+      double rho = 0;
+      FieldCheck check;
+      if (!a_priori(Interval(0.0, duration.upper()), act, excess, by, bv, rho, check)) continue;
+      Series sy, sv;
+      if (stance_series(law_, by, bv, act, 1, sy, sv) != FieldCheck::ok) continue;
+      const Interval speed = sy[1], acc = sv[1] + Interval(-rho, rho);
+      bool any = false, undecided = false;
+      Interval hit;
+      GuardKind kind = GuardKind::reversal;
+      for (const StanceGuard& g : gs) {
+        if (past(g, g.on_velocity ? bv : by).upper() < 0) continue;
+        const Interval slope =
+            Interval(static_cast<double>(g.direction)) * (g.on_velocity ? acc : speed);
+        if (slope.upper() < 0) continue;
+        if (!(slope.lower() > 0))
+          return fail(std::string("grazing ") + guard_name(g.kind) +
+                      " at an activation breakpoint");
+        // Distance still to go (>= 0: the state is before the guard) over the slope.
+        const Interval distance = -past(g, g.on_velocity ? v_ : y_);
+        const Interval to_go(std::max(0.0, distance.lower()), std::max(0.0, distance.upper()));
+        const Interval when = to_go / slope;
+        if (when.lower() >= duration.upper()) continue;  // not within the bridge
+        if (!(when.upper() <= duration.lower())) {
+          undecided = true;
+          break;
+        }
+        if (any && !(when.upper() < hit.lower() || hit.upper() < when.lower())) {
+          return fail("two guards too close at an activation breakpoint");
+        }
+        if (!any || when.upper() < hit.lower()) {
+          hit = when;
+          kind = g.kind;
+        }
+        any = true;
+      }
+      if (undecided) continue;
+      const Interval span = any ? Interval(0.0, hit.upper()) : duration;
+      const Interval y_new = intersect(y_ + span * speed, by);
+      const Interval v_new = intersect(v_ + span * acc, bv);
+      if (empty(y_new) || empty(v_new)) return fail("internal: disjoint enclosures of one state");
+      y_ = y_new;
+      v_ = v_new;
+      time_ = any ? time_ + hit : Interval(t_end);
+      crossed = any;
+      fired = kind;
+      if (any) set_on_guard(kind);
+      return true;
+    }
+    return fail("no bridge across an activation breakpoint");
+  }
+
+  /// The guard's own coordinate, exactly, once it is crossed.
+  void set_on_guard(GuardKind kind) {
+    const Parameters& p = model_.params();
+    switch (kind) {
+      case GuardKind::reversal:
+        v_ = Interval(0.0);
+        break;
+      case GuardKind::take_off:
+        y_ = Interval(p.l0);
+        break;
+      case GuardKind::optimal_length:
+        y_ = Interval(p.lopt);
+        break;
+      case GuardKind::fall:
+        y_ = Interval(0.0);
+        break;
+    }
   }
 
   const HopperModel& model_;
