@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -23,8 +24,14 @@ using namespace hopper;
 
 namespace {
 
-/// Random heights per controller (the issue asks 1,000; 200 keep the suite within its budget).
+/// Random heights per controller: 200 keep the suite within its budget; the environment
+/// variable HOPPER_ENCLOSURE_HEIGHTS raises it (the issue's 1,000: docs/proof.md).
 constexpr int kHeightsPerCase = 200;
+int heights_per_case() {
+  const char* env = std::getenv("HOPPER_ENCLOSURE_HEIGHTS");
+  const int n = env != nullptr ? std::atoi(env) : 0;
+  return n > 0 ? n : kHeightsPerCase;
+}
 /// The project's dopri5 at abs/rel 1e-13 is not tight enough to test a band of 1e-13: it
 /// differs from the long-double reference by up to 4e-9 m on a few heights (asym linear-hill
 /// near 1.0404 m; the proof and the long-double reference agree there to 1e-13). The
@@ -130,15 +137,15 @@ Tally run_case(const Case& c, int heights, const EnclosureOptions& options, unsi
 void expect_contained(const std::vector<Case>& cases) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
-    const Tally t = run_case(c, kHeightsPerCase, {}, 1000 + static_cast<unsigned>(i));
+    const int n = heights_per_case();
+    const Tally t = run_case(c, n, {}, 1000 + static_cast<unsigned>(i));
     std::printf("%-22s proven %3d fell %3d unproven %3d outside %d widest %.2e m  %.2f ms/height\n",
                 c.name.c_str(), t.proven, t.fell, t.unproven, t.outside_tight, t.widest,
-                1e3 * t.seconds / kHeightsPerCase);
+                1e3 * t.seconds / n);
     EXPECT_EQ(t.outside_tight, 0) << c.name << ": " << t.first_outside;
     EXPECT_EQ(t.outside_project, 0) << c.name;
     EXPECT_EQ(t.no_reference, 0) << c.name;
-    EXPECT_GE(t.proven, kHeightsPerCase * 9 / 10)
-        << c.name << ", first unproven " << t.first_unproven;
+    EXPECT_GE(t.proven, n * 9 / 10) << c.name << ", first unproven " << t.first_unproven;
     EXPECT_LE(t.widest, 1e-9) << c.name;
   }
 }

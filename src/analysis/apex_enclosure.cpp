@@ -500,9 +500,9 @@ ApexEnclosure enclose_apex_return(const HopperModel& model, const Activation& ac
     out.reason = "at or below l0: not on the section";
     return out;
   }
+  UpwardRounding upward;  // before any interval operation (the pieces' widths, held values)
   ActivationPieces pieces;
   if (!pieces.build(activation, out.reason)) return out;
-  UpwardRounding upward;
   const Interval g(p.g), l0(p.l0);
   // Falling flight from the apex (eqs. 15-17): t = sqrt(2 (y - l0) / g), ydot = -sqrt(2 g (y -
   // l0)).
