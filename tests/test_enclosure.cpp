@@ -261,7 +261,7 @@ TEST(EnclosureStatus, FallsAndGrazesReportTheirStatusNotABand) {
       EXPECT_NE(e.status, EnclosureStatus::proven);  // stuck in the stance, fell, or grazed
       EXPECT_EQ(e.next_apex_lo, 0.0);
       EXPECT_EQ(e.next_apex_hi, 0.0);
-      if (e.reason.find("grazed") != std::string::npos) graze = e.reason;
+      if (e.reason.find("grazing the take-off") != std::string::npos) graze = e.reason;
     }
   }
   std::printf("grazing take-off between a = %.17g and %.17g: %s\n", stuck, takes_off,

@@ -282,7 +282,7 @@ class StanceEnclosure {
       bool ambiguous = false;
       bool any = false;
       Interval first_hit;
-      GuardKind first_kind = GuardKind::reversal;
+      GuardKind first_kind = GuardKind::reversal, second_kind = GuardKind::reversal;
       double second_lo = std::numeric_limits<double>::infinity();
       for (const StanceGuard& g : gs) {
         const Interval& q = g.on_velocity ? range_v : range_y;
@@ -292,6 +292,7 @@ class StanceEnclosure {
         if (slope.upper() < 0) continue;  // moving away from it all step (it starts before/on)
         if (!(slope.lower() > 0)) {
           ambiguous = true;  // not transversal on this step: a shorter one may be
+          ambiguous_what_ = std::string("grazing ") + guard_name(g.kind);
           break;
         }
         auto value_at = [&](double t) {
@@ -301,12 +302,12 @@ class StanceEnclosure {
         if (end.upper() < 0) continue;  // monotone and still before at the end
         if (!(end.lower() > 0)) {
           ambiguous = true;
+          ambiguous_what_ = std::string("grazing ") + guard_name(g.kind);
           break;
         }
-        // Monotone, before at 0 (by induction), past at hh: one crossing, bracketed by
-        // bisection (every point certainly before / past bounds it, whatever the overestimate).
-        // Every point certainly before bounds the crossing from below, every point certainly
-        // past from above, whatever the overestimate: two bisections.
+        // Monotone, before at 0 (by induction), past at hh: one crossing. Every point
+        // certainly before bounds it from below, every point certainly past from above,
+        // whatever the overestimate: two bisections.
         double lo = 0, hi = hh;
         for (double top = hh, it = 0; it < 80; ++it) {
           const double mid = lo + 0.5 * (top - lo);
@@ -328,11 +329,12 @@ class StanceEnclosure {
         }
         const Interval hit(lo, hi);
         if (!any || hit.upper() < first_hit.lower()) {
-          second_lo = any ? first_hit.lower() : second_lo;
+          if (any) second_lo = std::min(second_lo, first_hit.lower());
           first_hit = hit;
           first_kind = g.kind;
         } else {
           second_lo = std::min(second_lo, hit.lower());
+          second_kind = g.kind;
         }
         any = true;
       }
@@ -341,8 +343,9 @@ class StanceEnclosure {
         continue;
       }
       if (any && !(first_hit.upper() < second_lo)) {
-        ambiguous = true;
         last_ambiguous_ = true;
+        ambiguous_what_ = std::string("two guards too close: ") + guard_name(first_kind) + " and " +
+                          guard_name(second_kind);
         continue;
       }
       Interval tau_end, t_new;
@@ -373,12 +376,7 @@ class StanceEnclosure {
       last_ambiguous_ = false;
       return bridge(piece, t_break, fired, crossed);
     }
-    if (last_ambiguous_) {
-      std::string names;
-      for (const StanceGuard& g : gs)
-        names += std::string(names.empty() ? "" : ", ") + guard_name(g.kind);
-      return fail("a guard is grazed or two are too close (" + names + ")");
-    }
+    if (last_ambiguous_) return fail(ambiguous_what_ + " (undecided at every step size)");
     if (last_check_ != FieldCheck::ok) return fail(to_reason(last_check_));
     return fail("no a-priori enclosure for any step size");
   }
@@ -486,6 +484,7 @@ class StanceEnclosure {
   Interval time_, y_, v_;
   double start_ = 0;
   bool last_ambiguous_ = false;
+  std::string ambiguous_what_;  ///< which guard (or pair) left the last attempt undecided
   FieldCheck last_check_ = FieldCheck::ok;
 };
 
