@@ -50,6 +50,14 @@ int run_returnmap(const ReturnMapArgs& args) {
                 side(j["left"]).c_str(), side(j["right"]).c_str(),
                 j["cause"].get<std::string>().c_str());
   }
+  if (report.contains("enclosure_summary")) {
+    const nlohmann::json& e = report["enclosure_summary"];
+    std::printf(
+        "  enclosure: %ld proven (widest band %.2e m), %ld fell, %ld unproven; %ld scan "
+        "value(s) outside their band\n",
+        e["proven"].get<long>(), e["widest_band_m"].get<double>(), e["fell"].get<long>(),
+        e["unproven"].get<long>(), e["scan_outside_band"].get<long>());
+  }
   return 0;
 }
 

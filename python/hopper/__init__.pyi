@@ -633,7 +633,7 @@ def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = 
     [s], system, options, seeded_with.
     """
 
-def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ...) -> ReturnMapResult:
+def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ..., enclose: bool = ...) -> ReturnMapResult:
     """The apex return map P (apex height -> next apex height) of a controller on a grid of
     heights, every fixed point in that range with its Floquet multiplier, and the jumps of
     the map (grazing take-off or touch-down, a failed hop).
@@ -650,11 +650,16 @@ def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., ra
       out : write the scan as CSV (y, next_apex, period, status; units line first)
       wide_lanes : four returns per AVX2 operation (FMA, glibc's vector exp): faster, within
                    rounding of the default's odeint bits; the result's "lanes" says which ran
+      enclose : also a proven band [next_apex_lo, next_apex_hi] around P at every height
+                (validated interval Taylor method, docs/proof.md); enclosure: proven | fell |
+                unproven
     
     Returns a dict with the report's keys (controller, range [m], points, lanes, fixed_points: list
     of {y [m], period [s], floquet, stable}, jumps, out when written) and the scan as NumPy
     arrays y [m], next_apex [m] (NaN where no next apex was reached), period [s], status
-    ("apex", "fell", "stuck_in_stance", "integration_failure").
+    ("apex", "fell", "stuck_in_stance", "integration_failure"); with enclose also
+    next_apex_lo, next_apex_hi [m] (a proven band, NaN where not proven), enclosure
+    ("proven", "fell", "unproven") and the report's "enclosure_summary".
     """
 
 def save_profile(profile: Profile, path: Any, system: Any = ...) -> None:

@@ -65,8 +65,7 @@ class AnalyzeResult(_AnalyzeResultKeys, total=False):
     y_star: float
 
 
-class ReturnMapResult(TypedDict):
-    """What hopper.return_map returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+class _ReturnMapResultKeys(TypedDict):
     controller: str
     fixed_points: List[Dict[str, Any]]
     jumps: List[Any]
@@ -79,6 +78,14 @@ class ReturnMapResult(TypedDict):
     period: numpy.ndarray  # float64, 1-D
     status: numpy.ndarray  # str, 1-D
     provenance: Dict[str, Any]
+
+
+class ReturnMapResult(_ReturnMapResultKeys, total=False):
+    """What hopper.return_map returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+    enclosure_summary: Dict[str, Any]
+    next_apex_lo: numpy.ndarray  # float64, 1-D
+    next_apex_hi: numpy.ndarray  # float64, 1-D
+    enclosure: numpy.ndarray  # str, 1-D
 
 
 class _SimulateResultKeys(TypedDict):

@@ -53,6 +53,7 @@ def samples(cli, tmp):
         "analyze": [lambda: hopper.analyze(hill, profile),
                     lambda: hopper.analyze(None, controller_file(tmp))],
         "return_map": [lambda: hopper.return_map(hill, profile, points=5),
+                       lambda: hopper.return_map(hill, profile, points=5, enclose=True),
                        lambda: hopper.return_map(hill, profile, points=5,
                                                  out=os.path.join(tmp, "map.csv"))],
         "simulate": [lambda: hopper.simulate(hill, profile, hops=1),

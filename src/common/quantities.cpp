@@ -30,6 +30,9 @@ constexpr NamedUnit kQuantities[] = {
     {"converged", "-"},
     {"hops", "-"},
     {"next_apex", "m"},
+    {"next_apex_lo", "m"},  // a proven band around next_apex (returnmap --enclose)
+    {"next_apex_hi", "m"},
+    {"enclosure", "-"},
     // Periodic orbits and their measures (orbit_measures.hpp, scorecard.hpp).
     {"y_star", "m"},  // a fixed point of the apex map
     {"y_max", "m"},   // the apex of the periodic orbit

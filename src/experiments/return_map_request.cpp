@@ -1,13 +1,16 @@
 #include "hopper/experiments/return_map_request.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include "hopper/analysis/apex_enclosure.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/common/parallel.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/reports.hpp"
 
@@ -25,6 +28,9 @@ const FieldTable<ReturnMapRequest>& ReturnMapRequest::fields() {
       {"wide_lanes", "--wide-lanes", T::flag, &R::wide_lanes,
        "four returns per AVX2 operation (FMA, glibc's vector exp): faster, within rounding of "
        "the default's odeint bits; the result's \"lanes\" says which ran"},
+      {"enclose", "--enclose", T::flag, &R::enclose,
+       "also a proven band [next_apex_lo, next_apex_hi] around P at every height (validated "
+       "interval Taylor method, docs/proof.md); enclosure: proven | fell | unproven"},
   };
   return table;
 }
@@ -38,10 +44,65 @@ const CommandDoc& ReturnMapRequest::doc() {
       "a dict with the report's keys (controller, range [m], points, lanes, fixed_points: list\n"
       "of {y [m], period [s], floquet, stable}, jumps, out when written) and the scan as NumPy\n"
       "arrays y [m], next_apex [m] (NaN where no next apex was reached), period [s], status\n"
-      "(\"apex\", \"fell\", \"stuck_in_stance\", \"integration_failure\").\n",
+      "(\"apex\", \"fell\", \"stuck_in_stance\", \"integration_failure\"); with enclose also\n"
+      "next_apex_lo, next_apex_hi [m] (a proven band, NaN where not proven), enclosure\n"
+      "(\"proven\", \"fell\", \"unproven\") and the report's \"enclosure_summary\".\n",
       "return_map"};
   return d;
 }
+
+namespace {
+
+struct Enclosures {
+  std::vector<double> lo, hi;       ///< [m], NaN where not proven
+  std::vector<std::string> status;  ///< proven | fell | unproven
+  nlohmann::json summary;
+};
+
+/// The proven band of P at every scanned height, on every core, and what it says of the scan:
+/// how many heights were proven, fell or stayed unproven (the first reasons), the widest band,
+/// and how many non-validated returns lie outside their band by more than the scan's own
+/// tolerance (a sign of trouble in one of the two: it should be 0).
+Enclosures enclose_scan(const Controller& c, const ReturnMapScan& scan,
+                        const std::vector<double>& next) {
+  const std::size_t n = scan.y0.size();
+  std::vector<ApexEnclosure> e(n);
+  parallel_for(n, 0, [&](std::size_t i) {
+    e[i] = enclose_apex_return(*c.model, *c.activation, scan.y0[i]);
+  });
+  Enclosures out;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  long proven = 0, fell = 0, unproven = 0, outside = 0;
+  double widest = 0;
+  nlohmann::json reasons = nlohmann::json::array();
+  constexpr double kScanTolerance = 1e-8;  // the default integrator's apex error is ~1e-10 m
+  for (std::size_t i = 0; i < n; ++i) {
+    out.status.push_back(to_string(e[i].status));
+    out.lo.push_back(e[i].proven() ? e[i].next_apex_lo : nan);
+    out.hi.push_back(e[i].proven() ? e[i].next_apex_hi : nan);
+    if (e[i].proven()) {
+      ++proven;
+      widest = std::max(widest, e[i].width());
+      if (scan.returns[i].ok && (next[i] < e[i].next_apex_lo - kScanTolerance ||
+                                 next[i] > e[i].next_apex_hi + kScanTolerance))
+        ++outside;
+    } else if (e[i].status == EnclosureStatus::fell) {
+      ++fell;
+    } else {
+      ++unproven;
+      if (reasons.size() < 5) reasons.push_back({{"y", scan.y0[i]}, {"reason", e[i].reason}});
+    }
+  }
+  out.summary = {{"proven", proven},
+                 {"fell", fell},
+                 {"unproven", unproven},
+                 {"widest_band_m", widest},
+                 {"scan_outside_band", outside},
+                 {"unproven_examples", reasons}};
+  return out;
+}
+
+}  // namespace
 
 ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request) {
   check_fields(request, ReturnMapRequest::fields());
@@ -72,23 +133,40 @@ ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request
     period[i] = r.ok ? r.period : nan;
     status[i] = to_string(r.status);
   }
+  Enclosures bands;
+  if (request.enclose) bands = enclose_scan(c, scan, next);
   if (!request.out.empty()) {
     std::ostringstream f;
-    CsvWriter csv(f, {"y", "next_apex", "period", "status"}, 12);
+    std::vector<std::string> columns = {"y", "next_apex", "period", "status"};
+    if (request.enclose)
+      columns.insert(columns.end(), {"next_apex_lo", "next_apex_hi", "enclosure"});
+    CsvWriter csv(f, columns, 12);
     for (std::size_t i = 0; i < n; ++i) {
       csv.number(scan.y0[i]);
       scan.returns[i].ok ? csv.number(next[i]).number(period[i]) : csv.missing().missing();
-      csv.text(status[i]).end_row();
+      csv.text(status[i]);
+      if (request.enclose) {
+        std::isnan(bands.lo[i]) ? csv.missing().missing()
+                                : csv.number(bands.lo[i]).number(bands.hi[i]);
+        csv.text(bands.status[i]);
+      }
+      csv.end_row();
     }
     write_file_atomically(request.out, f.str());
   }
   run.report["out"] = request.out;
-  run.tables.push_back({"scan",
-                        {{n},
-                         {{"y", "m", scan.y0},
-                          {"next_apex", "m", std::move(next)},
-                          {"period", "s", std::move(period)},
-                          {"status", "", std::move(status)}}}});
+  ReportTable table{{n},
+                    {{"y", "m", scan.y0},
+                     {"next_apex", "m", std::move(next)},
+                     {"period", "s", std::move(period)},
+                     {"status", "", std::move(status)}}};
+  if (request.enclose) {
+    run.report["enclosure_summary"] = bands.summary;
+    table.columns.push_back({"next_apex_lo", "m", std::move(bands.lo)});
+    table.columns.push_back({"next_apex_hi", "m", std::move(bands.hi)});
+    table.columns.push_back({"enclosure", "", std::move(bands.status)});
+  }
+  run.tables.push_back({"scan", std::move(table)});
   return run;
 }
 

@@ -21,6 +21,9 @@ struct ReturnMapRequest {
   int points = 400;         ///< grid points
   std::string out;          ///< the scan as CSV (y, next_apex, period, status); empty: none
   bool wide_lanes = false;  ///< SimulationOptions::wide_lanes for the scan
+  /// Also a proven enclosure [P_lo, P_hi] of P at every height (enclose_apex_return,
+  /// docs/proof.md): columns next_apex_lo, next_apex_hi, enclosure and an "enclosure_summary".
+  bool enclose = false;
 
   static const FieldTable<ReturnMapRequest>& fields();
   static const CommandDoc& doc();
@@ -30,7 +33,8 @@ struct ReturnMapRun {
   double lo = 0, hi = 0;  ///< the range scanned [m]
   ReturnMapScan scan;
   nlohmann::json report;  ///< return_map_report: fixed points, jumps, the controller
-  /// "scan": y [m], next_apex [m] (NaN where no apex was reached), period [s], status.
+  /// "scan": y [m], next_apex [m] (NaN where no apex was reached), period [s], status; with
+  /// enclose also next_apex_lo, next_apex_hi [m] (NaN where not proven) and enclosure.
   std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
