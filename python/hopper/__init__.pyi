@@ -690,10 +690,10 @@ def simulate(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., star
     apex_heights [m], rows) and the trajectory as NumPy arrays t [s], y [m] (height = muscle
     length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and phase
     ("flight_up", "flight_down", "stance"); with apex_only=True one row per apex instead
-    (arrays hop, t [s], y [m], period [s], status; no apex_heights), up to 1e7 hops in memory;
-    with out= the rows go to that CSV file (the CLI's, byte for byte) and no arrays are
-    returned. A run that falls or sticks is a result (status says why), not an error; more
-    than 1e7 samples raise ValueError.
+    (arrays hop, t [s], y [m], period [s], hop_status; no apex_heights), up to 1e7 hops
+    in memory; with out= the rows go to that CSV file (the CLI's, byte for byte) and no
+    arrays are returned. A run that falls or sticks is a result (status says why), not an
+    error; more than 1e7 samples raise ValueError.
     """
 
 def sweep(system: Any, grid: Union[str, Sequence[str], None] = ..., *, progress: Any = ..., controller: str = ..., profile: Optional[str] = ..., redesign: bool = ..., y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., scan_points: int = ..., lim: Union[bool, Sequence[int]] = ..., lim_iterations: Optional[int] = ..., seed: int = ..., threads: int = ..., allow_large: bool = ..., ga_population: int = ..., ga_generations: int = ..., ga_islands: int = ..., ga_nodes: int = ..., ga_nlopt_evals: int = ...) -> SweepResult:

@@ -51,25 +51,28 @@ py::dict symmetric(const py::object& system, std::optional<double> y0, const py:
   return d;
 }
 
-/// hopper.analyze of a feedback controller file (feedback_request.hpp), as the CLI's.
+/// A report's "multipliers" ([re, im] pairs) as a NumPy complex array, as every analyze returns
+/// them.
+py::array_t<std::complex<double>> complex_multipliers(const nlohmann::json& pairs) {
+  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(pairs.size()));
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    mu.mutable_at(static_cast<py::ssize_t>(i)) = {pairs[i][0].get<double>(),
+                                                  pairs[i][1].get<double>()};
+  return mu;
+}
+
+/// hopper.analyze of a feedback controller file (feedback_request.hpp), as the CLI's: on
+/// `system` if given (checked as for a profile), else on the system the file records.
 py::dict analyze_feedback(const std::string& path, const py::object& system,
                           std::optional<double> y0, const AnalyzeRequest& request) {
-  std::optional<SystemSpec> spec;
-  if (!system.is_none()) {
-    if (!py::isinstance<PySystem>(system)) throw InputError("system must be a hopper.System");
-    spec = system.cast<const PySystem&>().spec;
-  }
+  const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
   CallState state;
   nlohmann::json report;
   run_released(state, [&] {
     report = run_feedback_analyze(load_controller_file(path, {}, SystemSpec{}, y0, spec), request);
   });
   py::dict d = result_dict(report);
-  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(report["multipliers"].size()));
-  for (std::size_t i = 0; i < report["multipliers"].size(); ++i)
-    mu.mutable_at(static_cast<py::ssize_t>(i)) = {report["multipliers"][i][0].get<double>(),
-                                                  report["multipliers"][i][1].get<double>()};
-  d["multipliers"] = mu;  // complex, as a feed-forward analyze's
+  d["multipliers"] = complex_multipliers(report["multipliers"]);
   return d;
 }
 
@@ -85,11 +88,7 @@ py::dict analyze(const py::object& system, const py::object& profile, std::optio
   OrbitReport rep;
   run_released(state, [&] { rep = run_analyze(req.resolve(), request); });
   py::dict d = result_dict(rep.json);
-  const auto& mult = rep.analysis.monodromy.multipliers;
-  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(mult.size()));
-  for (std::size_t i = 0; i < mult.size(); ++i)
-    mu.mutable_at(static_cast<py::ssize_t>(i)) = mult[i];
-  d["multipliers"] = mu;
+  d["multipliers"] = complex_multipliers(rep.json["multipliers"]);
   return d;
 }
 

@@ -7,7 +7,6 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
 #include "hopper/common/message_text.hpp"
-#include "hopper/common/provenance.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
@@ -85,22 +84,6 @@ FeedbackSetup load_controller_file(const std::string& path, const SystemOverride
   s.label = path;
   if (d.contains("provenance")) s.provenance = d["provenance"];
   return s;
-}
-
-nlohmann::json controller_document(const FeedbackController& c, const SystemSpec& system,
-                                   const std::optional<FeedbackApex>& start,
-                                   const nlohmann::json& provenance_extra) {
-  nlohmann::json d = {{"format", kFormat},
-                      {"format_version", 1},
-                      {"system", to_json(system)},
-                      {"controller", c.to_json()}};
-  if (start) {
-    d["start"] = {{"y", start->y}};
-    if (c.dynamics) d["start"]["a"] = start->a;
-  }
-  d["provenance"] =
-      provenance(provenance_extra.is_object() ? provenance_extra : nlohmann::json::object());
-  return d;
 }
 
 nlohmann::json run_feedback_analyze(const FeedbackSetup& setup, const AnalyzeRequest& request) {

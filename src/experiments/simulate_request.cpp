@@ -17,10 +17,10 @@ const CommandDoc& SimulateRequest::doc() {
       "apex_heights [m], rows) and the trajectory as NumPy arrays t [s], y [m] (height = muscle\n"
       "length), ydot [m/s] (> 0 upward), ta [s] (controller time), a [1], force [N] and phase\n"
       "(\"flight_up\", \"flight_down\", \"stance\"); with apex_only=True one row per apex instead\n"
-      "(arrays hop, t [s], y [m], period [s], status; no apex_heights), up to 1e7 hops in memory;\n"
-      "with out= the rows go to that CSV file (the CLI's, byte for byte) and no arrays are\n"
-      "returned. A run that falls or sticks is a result (status says why), not an error; more\n"
-      "than 1e7 samples raise ValueError.\n"};
+      "(arrays hop, t [s], y [m], period [s], hop_status; no apex_heights), up to 1e7 hops\n"
+      "in memory; with out= the rows go to that CSV file (the CLI's, byte for byte) and no\n"
+      "arrays are returned. A run that falls or sticks is a result (status says why), not an\n"
+      "error; more than 1e7 samples raise ValueError.\n"};
   return d;
 }
 

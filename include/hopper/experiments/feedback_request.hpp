@@ -49,11 +49,6 @@ FeedbackSetup load_controller_file(const std::string& path, const SystemOverride
                                    const SystemSpec& default_system, std::optional<double> y0 = {},
                                    const std::optional<SystemSpec>& system = {});
 
-/// The controller file's document (what load_controller_file reads back).
-nlohmann::json controller_document(const FeedbackController& c, const SystemSpec& system,
-                                   const std::optional<FeedbackApex>& start = {},
-                                   const nlohmann::json& provenance_extra = {});
-
 /// `hopper analyze` of a feedback controller: {"controller", "kind", "system", "feedback" (the
 /// controller's parameters), "y_star" [m], "a_star" (with dynamics), "section_dimension",
 /// "multipliers" ([re, im] of the apex map's), "abs_floquet" (the largest |multiplier|),
