@@ -14,6 +14,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
 #include "hopper/experiments/continuation_request.hpp"
+#include "hopper/experiments/feedback_continuation_request.hpp"
 #include "output_files.hpp"
 #include "progress.hpp"
 #include "request_options.hpp"
@@ -109,10 +110,63 @@ void write_figure(const std::string& dir, const std::string& name, const Continu
   render_figure(dir, name, b.str(), 1000, 900, render);
 }
 
+/// A controller file (feedback_continuation_request.hpp): its one branch in (y, a), folds,
+/// period doublings and Neimark-Sacker points.
+int run_feedback_continue(const ContinueArgs& a) {
+  if (!a.figures.empty())
+    throw InputError("figures",
+                     "the bifurcation figure is drawn for a feed-forward signal only "
+                     "so far (write the branch with --out)");
+  const FeedbackSetup setup = load_controller_file(
+      a.controller.activation_file, a.system.overrides(), a.system.base(), a.controller.y0);
+  ContinuationRequest request = a.continuation.request();
+  request.interrupt = interrupt_flag();
+  Progress progress("continuation", !global_flags().quiet);
+  request.progress = [&progress](const std::string& stage, long done, long total) {
+    progress.update(static_cast<std::size_t>(done), static_cast<std::size_t>(total), stage);
+  };
+  const FeedbackContinuationOptions o = feedback_continuation_options(request, setup);
+  spdlog::info("continuing the orbit of {} in {} over [{}, {}]", setup.label, o.parameter,
+               number(o.from), number(o.to));
+  const FeedbackContinuationReport report = run_feedback_continuation(setup, o);
+  const FeedbackContinuationResult& r = report.result;
+  throw_if_interrupted(r);
+  if (!r.ok()) throw ComputationError(setup.label + ": " + r.message);
+  spdlog::info("{}", r.brief());
+  if (!a.out.empty()) {
+    std::ostringstream csv;
+    write_report_table_csv(csv, report.tables().front().second, 15);
+    write_text_file(a.out, csv.str());
+    spdlog::info("branch points written to {}", a.out);
+  }
+  if (global_flags().json) {
+    nlohmann::json j = report.to_json();
+    if (!a.out.empty()) j["out"] = a.out;
+    print_json(j);
+    return 0;
+  }
+  std::printf("%s (%s), %s in [%s, %s] (base %s), section (%s)\n", setup.label.c_str(),
+              to_string(setup.controller.kind).c_str(), o.parameter.c_str(), number(o.from).c_str(),
+              number(o.to).c_str(), number(r.base_value).c_str(), r.dimension > 1 ? "y, a" : "y");
+  std::printf("  branch: %zu points, ends: %s / %s\n", r.points.size(), r.start_end.c_str(),
+              r.finish_end.c_str());
+  for (const auto& b : r.bifurcations) {
+    std::printf("  %-15s %s = %.8g  y* = %.6f m  multipliers", b.type.c_str(), o.parameter.c_str(),
+                b.parameter, b.y);
+    for (const auto& m : b.multipliers) std::printf(" %.5f%+.5fi", m.real(), m.imag());
+    std::printf("\n");
+  }
+  if (r.bifurcations.empty())
+    std::printf("  no fold, period doubling or Neimark-Sacker point in the range\n");
+  return 0;
+}
+
 int run_continue(const ContinueArgs& a) {
   // Outputs first, creating nothing: a run of minutes must not fail at its end.
   check_output_option("--out", a.out);
   check_output_folder("--figures", a.figures);
+  if (!a.controller.activation_file.empty() && is_controller_file(a.controller.activation_file))
+    return run_feedback_continue(a);
   // The continuation never redesigns: --redesign is not an option of this command.
   const Controller c = resolve_controller(a.system, a.controller);
   ContinuationRequest request = a.continuation.request();
@@ -171,7 +225,9 @@ const CommandRegistrar register_continue(ContinuationRequest::doc(), [](CLI::App
   // The signal is frozen: --redesign is not an option of this command.
   sub.add_option("--activation", a->controller.activation_file,
                  "the frozen signal: a saved profile (JSON) or CSV t_s,a (default: a_S "
-                 "designed at the base parameters)");
+                 "designed at the base parameters), or a feedback controller file (--vary: "
+                 "one of its parameters u0 G_F G_L G_V l_ref delay u_flight tau_act tau_deact, "
+                 "or a Table 1 one)");
   sub.add_option("--y0", a->controller.y0,
                  "a_S: fix the design apex height; a profile: start of the orbit search [m]");
   a->continuation.add_to(sub, ContinuationRequest::fields());

@@ -388,6 +388,11 @@ def continuation(system: Any = ..., profile: Any = ..., *, y0: Optional[float] =
     unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).
     The signal is never redesigned: a profile as recorded (a symmetric profile is the a_S
     designed at its own parameters), default the a_S designed at the base parameters.
+    A feedback controller file (docs/controllers.md) continues its own orbit on the (y, a)
+    section in one of its parameters (u0 G_F G_L G_V l_ref delay u_flight tau_act
+    tau_deact) or a Table 1 one, and also locates Neimark-Sacker points (a complex pair
+    crossing |mu| = 1); its report lists points (y_star, a_star, multipliers, abs_floquet)
+    and its table has the columns a_star, abs_floquet, mu1_re, mu1_im, mu2_re, mu2_im.
     
     As `hopper continue --json`: the same options, defaults and numbers.
     

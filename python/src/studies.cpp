@@ -10,6 +10,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/compare_request.hpp"
 #include "hopper/experiments/continuation_request.hpp"
+#include "hopper/experiments/feedback_continuation_request.hpp"
 #include "hopper/experiments/merge_request.hpp"
 #include "hopper/experiments/sweep_request.hpp"
 #include "request_binding.hpp"
@@ -60,7 +61,6 @@ py::dict continuation(const py::object& system, const py::object& profile, std::
   check_callable(progress, "progress");
   ContinuationRequest req = request_from_kwargs(ContinuationRequest::fields(), kw, "continuation");
   check_fields(req, ContinuationRequest::fields());  // before the controller's design
-  const ControllerRequest controller = controller_request(system, profile, y0);
   CallState state;
   req.interrupt.flag = state.flag();
   using Step = std::tuple<std::string, long, long>;  // stage, done, total (0: unknown)
@@ -71,6 +71,23 @@ py::dict continuation(const py::object& system, const py::object& profile, std::
     req.progress = [report](const std::string& stage, long done, long total) {
       report({stage, done, total});
     };
+  if (is_profile_like(profile) && !py::isinstance<PyProfile>(profile)) {
+    const std::string path = path_string(profile);
+    if (is_controller_file(path)) {  // a feedback controller (feedback_continuation_request.hpp)
+      const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
+      FeedbackContinuationReport fb;
+      run_released(state, [&] {
+        const FeedbackSetup setup = load_controller_file(path, {}, SystemSpec{}, y0, spec);
+        fb = run_feedback_continuation(setup, feedback_continuation_options(req, setup));
+      });
+      if (!fb.result.ok()) throw ComputationError(fb.setup.label + ": " + fb.result.message);
+      py::dict d = result_dict(fb.to_json()), table;
+      add_table_arrays(table, fb.tables());
+      d["table"] = table;
+      return d;
+    }
+  }
+  const ControllerRequest controller = controller_request(system, profile, y0);
   ContinuationReport rep;
   run_released(state, [&] {
     const Controller c = controller.resolve();

@@ -81,3 +81,32 @@ def test_a_bad_controller_file_names_the_field(tmp_path):
         hopper.analyze(None, path)
     status, stderr = cli_error("analyze", "--activation", path)
     assert status == 2 and "delay" in stderr, stderr
+
+
+def test_continuation_of_a_reflex_alike_in_both_front_ends(tmp_path):
+    # The fold where raising the flight stimulation ends the stable hops (the stable and the
+    # unstable orbit meet): both front ends locate it from the same request.
+    path = controller_file(tmp_path, "reflex.json", {"kind": "reflex"}, start={"y": 1.01, "a": 0.39})
+    args = dict(vary="u_flight", from_=0.05, to=0.4)
+    py = hopper.continuation(None, path, **args)
+    out = tmp_path / "branch.csv"
+    cli = run_cli("continue", "--activation", path, "--vary", "u_flight", "--from", "0.05",
+                  "--to", "0.4", "--out", str(out))
+    assert py["parameter"] == cli["parameter"] == "u_flight"
+    assert py["section_dimension"] == 2
+    assert [b["type"] for b in py["bifurcations"]] == ["fold"]
+    assert py["bifurcations"][0]["value"] == cli["bifurcations"][0]["value"]
+    assert 0.2 < py["bifurcations"][0]["value"] < 0.23
+    table = py["table"]
+    assert len(table["u_flight"]) == len(py["points"]) == len(cli["points"])
+    assert numpy.all(table["abs_floquet"] == [p["abs_floquet"] for p in cli["points"]])
+    # The CSV is the table: one record per branch point, the multipliers' parts as columns.
+    rows = numpy.genfromtxt(out, delimiter=",", names=True, skip_header=1)
+    assert rows.dtype.names == ("branch", "point", "u_flight", "y_star", "a_star", "abs_floquet",
+                                "mu1_re", "mu1_im", "mu2_re", "mu2_im", "period", "stable")
+    assert numpy.allclose(rows["y_star"], table["y_star"], rtol=0, atol=1e-14)
+    # Options a controller's branch does not read are refused, not ignored.
+    with pytest.raises(ValueError, match="LIM of a feedback controller"):
+        hopper.continuation(None, path, vary="G_F", lim=[1])
+    status, stderr = cli_error("continue", "--activation", path, "--vary", "gain")
+    assert status == 2 and "unknown parameter" in stderr, stderr

@@ -101,6 +101,22 @@ constexpr NamedUnit kQuantities[] = {
     {"N", "1"},
     {"k", "1/m"},
     {"mu", "s/m"},
+    // Feedback controllers (feedback_controller.hpp): parameters a continuation varies, the
+    // apex activation of an orbit on the (y, a) section and the multipliers' parts.
+    {"u0", "1"},
+    {"G_F", "1"},
+    {"G_L", "1"},
+    {"G_V", "1"},
+    {"l_ref", "m"},
+    {"delay", "s"},
+    {"u_flight", "1"},
+    {"tau_act", "s"},
+    {"tau_deact", "s"},
+    {"a_star", "1"},
+    {"mu1_re", "1"},
+    {"mu1_im", "1"},
+    {"mu2_re", "1"},
+    {"mu2_im", "1"},
 };
 
 /// "node_3": the value of a nodal profile's node k.

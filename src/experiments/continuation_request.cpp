@@ -45,7 +45,12 @@ const CommandDoc& ContinuationRequest::doc() {
       "a FROZEN feed-forward signal in one Table 1 parameter, through folds, on stable and\n"
       "unstable branches; folds (mu = 1) and period doublings (mu = -1) located (docs/sweeps.md).\n"
       "The signal is never redesigned: a profile as recorded (a symmetric profile is the a_S\n"
-      "designed at its own parameters), default the a_S designed at the base parameters.\n",
+      "designed at its own parameters), default the a_S designed at the base parameters.\n"
+      "A feedback controller file (docs/controllers.md) continues its own orbit on the (y, a)\n"
+      "section in one of its parameters (u0 G_F G_L G_V l_ref delay u_flight tau_act\n"
+      "tau_deact) or a Table 1 one, and also locates Neimark-Sacker points (a complex pair\n"
+      "crossing |mu| = 1); its report lists points (y_star, a_star, multipliers, abs_floquet)\n"
+      "and its table has the columns a_star, abs_floquet, mu1_re, mu1_im, mu2_re, mu2_im.\n",
       "a dict with the report's keys (controller, system, signal, parameter, base_value, range,\n"
       "branches [{points [{<vary>, y_star [m], floquet, period [s], stable, LIMd}], ends}],\n"
       "bifurcations [{type, parameter, value, <vary>, y_star [m], floquet, branch, bracket}],\n"

@@ -4,6 +4,7 @@
 // turns each column into one NumPy array of the table's shape (python/src/convert.cpp,
 // table_arrays) — so a result's arrays are built in one place, not field by field.
 #include <cstddef>
+#include <ostream>
 #include <string>
 #include <variant>
 #include <vector>
@@ -22,5 +23,9 @@ struct ReportTable {
   std::vector<std::size_t> shape;  ///< the product is every column's size
   std::vector<ReportColumn> columns;
 };
+
+/// A one-dimensional table as CSV (csv.hpp: the units line from the vocabulary, then the
+/// header and one record per row; NaN as an empty field, booleans as 1 / 0).
+void write_report_table_csv(std::ostream& out, const ReportTable& table, int digits = 12);
 
 }  // namespace hopper
