@@ -152,3 +152,37 @@ TEST(FeedbackContinuation, BadOptionsAreInputErrors) {
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.message.find("no periodic orbit"), std::string::npos);
 }
+
+TEST(FeedbackContinuation, PeriodDoublingInTheVelocityGainHasMultiplierMinusOne) {
+  // Force and velocity feedback with a slow activation (found by a scan of reflexes): below
+  // G_V ~ 0.24 the apex map's real multiplier lies beyond -1, above it the orbit is stable.
+  const SystemSpec s = hill_hill();
+  FeedbackController c;
+  c.gain_force = 1;
+  c.gain_velocity = 1;
+  c.delay = 0.03;
+  c.u0 = c.u_flight = 0.05;
+  c.activation_dynamics.tau_act = 0.05;
+  const auto r = continue_feedback_orbit(s, c, FeedbackApex{1.01, 0.2}, options("G_V", 0, 2));
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.bifurcations.size(), 1u) << r.brief();
+  const auto& pd = r.bifurcations.front();
+  EXPECT_EQ(pd.type, "period_doubling");
+  EXPECT_LT(pd.bracket, 1e-6);
+  // The branch changes stability there: unstable below, stable above.
+  for (const auto& p : r.points) {
+    if (std::abs(p.parameter - pd.parameter) < 1e-3) continue;
+    EXPECT_EQ(p.stable, p.parameter > pd.parameter) << "G_V = " << p.parameter;
+  }
+  // The multiplier -1, from the finite-difference Jacobian at the located point.
+  FeedbackController at = c;
+  at.gain_velocity = pd.parameter;
+  FeedbackOrbitOptions fo;
+  fo.simulation = FeedbackContinuationOptions::default_simulation();
+  Eigen::MatrixXd jac;
+  ASSERT_TRUE(feedback_apex_jacobian(s.model(), at, {pd.y, pd.a}, fo, jac));
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(jac, false);
+  double nearest = 10;
+  for (int k = 0; k < 2; ++k) nearest = std::min(nearest, std::abs(eig.eigenvalues()[k] + 1.0));
+  EXPECT_LT(nearest, 1e-4);
+}
