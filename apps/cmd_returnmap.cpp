@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "hopper/common/csv.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/feedback_return_map.hpp"
 #include "hopper/experiments/return_map_request.hpp"
 #include "option_checks.hpp"
 #include "output_files.hpp"
@@ -22,8 +23,35 @@ struct ReturnMapArgs {
   RequestOptions<ReturnMapRequest> request;
 };
 
+/// A feedback controller file (feedback_return_map.hpp): the map, or its slice at a = a*.
+int run_feedback_returnmap(const ReturnMapArgs& args, const ReturnMapRequest& request) {
+  const FeedbackSetup setup =
+      load_controller_file(args.controller.activation_file, args.system.overrides(),
+                           args.system.base(), args.controller.y0);
+  const ReturnMapRun run = run_feedback_return_map(setup, request);
+  if (!request.out.empty()) spdlog::info("return map written to {}", request.out);
+  const nlohmann::json& r = run.report;
+  if (global_flags().json) {
+    print_json(r);
+    return 0;
+  }
+  std::printf("%s (%s): apex map over [%.5f, %.5f] m, section %s\n", setup.label.c_str(),
+              r["kind"].get<std::string>().c_str(), run.lo, run.hi,
+              r["section"].get<std::string>().c_str());
+  std::printf("  orbit y* = %.6f m", r["y_star"].get<double>());
+  if (r.contains("a_star")) std::printf(", a* = %.6f", r["a_star"].get<double>());
+  std::printf(", max |mu| = %.5f (%s)\n", r["abs_floquet"].get<double>(),
+              r["stable"].get<bool>() ? "stable" : "not stable");
+  for (const auto& y : r["crossings"])
+    std::printf("  P(y) = y on the scan at y = %.9f m\n", y.get<double>());
+  return 0;
+}
+
 int run_returnmap(const ReturnMapArgs& args) {
   const ReturnMapRequest request = args.request.request();
+  if (!args.controller.activation_file.empty() &&
+      is_controller_file(args.controller.activation_file))
+    return run_feedback_returnmap(args, request);
   Controller c = resolve_controller(args.system, args.controller);
   ReturnMapRun run = run_return_map(c, request);  // one scan for the CSV and the report
   const ReturnMapScan& scan = run.scan;

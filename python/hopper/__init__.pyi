@@ -641,7 +641,10 @@ def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = 
 def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ..., enclose: bool = ...) -> ReturnMapResult:
     """The apex return map P (apex height -> next apex height) of a controller on a grid of
     heights, every fixed point in that range with its Floquet multiplier, and the jumps of
-    the map (grazing take-off or touch-down, a failed hop).
+    the map (grazing take-off or touch-down, a failed hop). A feedback controller file
+    (docs/controllers.md) scans its map, or with activation dynamics the slice at the orbit's
+    apex activation a*: the report holds the orbit (y_star, a_star, multipliers, abs_floquet)
+    and the crossings of P(y) = y, the scan also next_a.
     
     As `hopper returnmap --json`: the same options, defaults and numbers.
     

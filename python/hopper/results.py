@@ -67,9 +67,6 @@ class AnalyzeResult(_AnalyzeResultKeys, total=False):
 
 class _ReturnMapResultKeys(TypedDict):
     controller: str
-    fixed_points: List[Dict[str, Any]]
-    jumps: List[Any]
-    lanes: str
     out: str
     points: int
     range: List[float]
@@ -82,10 +79,24 @@ class _ReturnMapResultKeys(TypedDict):
 
 class ReturnMapResult(_ReturnMapResultKeys, total=False):
     """What hopper.return_map returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+    fixed_points: List[Dict[str, Any]]
+    jumps: List[Any]
+    lanes: str
     enclosure_summary: Dict[str, Any]
     next_apex_lo: numpy.ndarray  # float64, 1-D
     next_apex_hi: numpy.ndarray  # float64, 1-D
     enclosure: numpy.ndarray  # str, 1-D
+    a_star: float
+    abs_floquet: float
+    crossings: List[float]
+    feedback: Dict[str, Any]
+    kind: str
+    multipliers: numpy.ndarray  # complex128, 1-D
+    section: str
+    stable: bool
+    system: Dict[str, Any]
+    y_star: float
+    next_a: numpy.ndarray  # float64, 1-D
 
 
 class _SimulateResultKeys(TypedDict):
@@ -275,20 +286,28 @@ class MergeResult(TypedDict):
     provenance: Dict[str, Any]
 
 
-class ContinuationResult(TypedDict):
-    """What hopper.continuation returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+class _ContinuationResultKeys(TypedDict):
     apex_returns: int
     base_value: float
     bifurcations: List[Any]
-    branches: List[Dict[str, Any]]
     controller: str
     parameter: str
     range: List[float]
     rejected_steps: int
-    signal: str
     system: Dict[str, Any]
     table: Dict[str, Any]
     provenance: Dict[str, Any]
+
+
+class ContinuationResult(_ContinuationResultKeys, total=False):
+    """What hopper.continuation returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+    branches: List[Dict[str, Any]]
+    signal: str
+    ends: List[str]
+    feedback: Dict[str, Any]
+    kind: str
+    points: List[Dict[str, Any]]
+    section_dimension: int
 
 
 class CompareResult(TypedDict):

@@ -13,6 +13,7 @@
 #include "hopper/experiments/basin_request.hpp"
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/feedback_request.hpp"
+#include "hopper/experiments/feedback_return_map.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/lim_request.hpp"
 #include "hopper/experiments/orbit_request.hpp"
@@ -96,6 +97,22 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
                     const py::kwargs& kw) {
   const auto request = request_from_kwargs(ReturnMapRequest::fields(), kw, "return_map");
   check_fields(request, ReturnMapRequest::fields());
+  if (is_profile_like(profile) && !py::isinstance<PyProfile>(profile)) {
+    const std::string path = path_string(profile);
+    if (is_controller_file(path)) {  // a feedback controller (feedback_return_map.hpp)
+      const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
+      CallState state;
+      ReturnMapRun run;
+      run_released(state, [&] {
+        run = run_feedback_return_map(load_controller_file(path, {}, SystemSpec{}, y0, spec),
+                                      request);
+      });
+      py::dict d = result_dict(run.report);
+      d["multipliers"] = complex_multipliers(run.report["multipliers"]);
+      add_table_arrays(d, run.tables);
+      return d;
+    }
+  }
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   ReturnMapRun run;

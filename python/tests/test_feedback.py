@@ -110,3 +110,27 @@ def test_continuation_of_a_reflex_alike_in_both_front_ends(tmp_path):
         hopper.continuation(None, path, vary="G_F", lim=[1])
     status, stderr = cli_error("continue", "--activation", path, "--vary", "gain")
     assert status == 2 and "unknown parameter" in stderr, stderr
+
+
+def test_return_map_of_a_controller_crosses_the_diagonal_at_its_orbit(tmp_path):
+    # Without activation dynamics the scan is the whole 1-D map: the bisected sign change of
+    # P(y) - y is the fixed point analyze's Newton finds (two methods on one map).
+    path = controller_file(tmp_path, "flat.json", {
+        "kind": "reflex", "u0": 0.2, "u_flight": 0.2, "G_F": 1.0, "dynamics": False},
+        start={"y": 1.02})
+    orbit = hopper.analyze(None, path)
+    scan = hopper.return_map(None, path, range=(1.001, 1.1), points=60)
+    assert scan["section"] == "y" and "next_a" not in scan
+    assert len(scan["crossings"]) == 1
+    assert abs(scan["crossings"][0] - orbit["y_star"]) < 1e-9
+    assert scan["y"].shape == scan["next_apex"].shape == (60,)
+    # With dynamics: the slice at a = a*, and the CLI's report is Python's.
+    path = controller_file(tmp_path, "reflex.json", {"kind": "reflex"}, start={"y": 1.01, "a": 0.39})
+    py = hopper.return_map(None, path, points=40)
+    cli = run_cli("returnmap", "--activation", path, "--points", "40")
+    assert py["section"] == cli["section"] == "y at a = a*"
+    assert py["a_star"] == cli["a_star"] and py["crossings"] == cli["crossings"]
+    assert numpy.allclose(py["multipliers"], [complex(*m) for m in cli["multipliers"]], 0, 0)
+    assert py["next_a"].shape == (40,)
+    with pytest.raises(ValueError, match="feed-forward profiles only"):
+        hopper.return_map(None, path, enclose=True)

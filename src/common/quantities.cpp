@@ -113,6 +113,7 @@ constexpr NamedUnit kQuantities[] = {
     {"tau_act", "s"},
     {"tau_deact", "s"},
     {"a_star", "1"},
+    {"next_a", "1"},  // the next apex's activation (returnmap of a feedback controller)
     {"mu1_re", "1"},
     {"mu1_im", "1"},
     {"mu2_re", "1"},

@@ -86,18 +86,28 @@ FeedbackSetup load_controller_file(const std::string& path, const SystemOverride
   return s;
 }
 
+FeedbackOrbit setup_orbit(const FeedbackSetup& setup) {
+  FeedbackOrbit orbit = find_feedback_orbit(*setup.model, setup.controller, setup.start);
+  if (!orbit.ok())
+    throw ComputationError("no periodic orbit of " + setup.label +
+                           " from y = " + short_number(setup.start.y) + " m: " + orbit.message);
+  return orbit;
+}
+
+nlohmann::json multipliers_json(const std::vector<std::complex<double>>& multipliers) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& mu : multipliers) j.push_back({mu.real(), mu.imag()});
+  return j;
+}
+
 nlohmann::json run_feedback_analyze(const FeedbackSetup& setup, const AnalyzeRequest& request) {
   check_fields(request, AnalyzeRequest::fields());
   if (request.lim)
     throw InputError("lim", "the LIM of a feedback controller is not computed yet (issue 36)");
-  const FeedbackOrbit orbit = find_feedback_orbit(*setup.model, setup.controller, setup.start);
-  if (!orbit.ok())
-    throw ComputationError("no periodic orbit of " + setup.label +
-                           " from y = " + short_number(setup.start.y) + " m: " + orbit.message);
+  const FeedbackOrbit orbit = setup_orbit(setup);
   const Parameters& p = setup.model->params();
   const FeedbackHop& hop = orbit.hop;
-  nlohmann::json multipliers = nlohmann::json::array();
-  for (const auto& mu : orbit.multipliers) multipliers.push_back({mu.real(), mu.imag()});
+  const nlohmann::json multipliers = multipliers_json(orbit.multipliers);
   const double y_max = orbit.apex.y, period = hop.duration;
   nlohmann::json j = {{"controller", setup.label},
                       {"kind", to_string(setup.controller.kind)},

@@ -40,7 +40,10 @@ const CommandDoc& ReturnMapRequest::doc() {
       "returnmap", "scan the apex return map and list its fixed points",
       "The apex return map P (apex height -> next apex height) of a controller on a grid of\n"
       "heights, every fixed point in that range with its Floquet multiplier, and the jumps of\n"
-      "the map (grazing take-off or touch-down, a failed hop).\n",
+      "the map (grazing take-off or touch-down, a failed hop). A feedback controller file\n"
+      "(docs/controllers.md) scans its map, or with activation dynamics the slice at the orbit's\n"
+      "apex activation a*: the report holds the orbit (y_star, a_star, multipliers, abs_floquet)\n"
+      "and the crossings of P(y) = y, the scan also next_a.\n",
       "a dict with the report's keys (controller, range [m], points, lanes, fixed_points: list\n"
       "of {y [m], period [s], floquet, stable}, jumps, out when written) and the scan as NumPy\n"
       "arrays y [m], next_apex [m] (NaN where no next apex was reached), period [s], status\n"

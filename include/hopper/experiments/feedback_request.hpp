@@ -12,10 +12,12 @@
 // so that a feed-forward profile file ("format": "hopper-profile") stays valid as it is and the
 // two cannot be confused. Commands other than analyze refuse a controller file with a clear
 // message (profile_io.cpp) until they measure feedback controllers too.
+#include <complex>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hopper/analysis/feedback_orbit.hpp"
 #include "hopper/experiments/controller.hpp"
@@ -48,6 +50,13 @@ bool is_controller_file(const std::string& path);
 FeedbackSetup load_controller_file(const std::string& path, const SystemOverrides& overrides,
                                    const SystemSpec& default_system, std::optional<double> y0 = {},
                                    const std::optional<SystemSpec>& system = {});
+
+/// The controller's periodic orbit from the setup's start (find_feedback_orbit); throws
+/// ComputationError naming the file when there is none.
+FeedbackOrbit setup_orbit(const FeedbackSetup& setup);
+
+/// Multipliers as the reports write them: [[re, im], ...].
+nlohmann::json multipliers_json(const std::vector<std::complex<double>>& multipliers);
 
 /// `hopper analyze` of a feedback controller: {"controller", "kind", "system", "feedback" (the
 /// controller's parameters), "y_star" [m], "a_star" (with dynamics), "section_dimension",
