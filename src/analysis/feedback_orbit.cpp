@@ -5,77 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hopper/analysis/feedback_start.hpp"
 #include "hopper/model/delayed_stance.hpp"
-#include "hopper/model/dopri5_dense_step.hpp"
-#include "hopper/model/flight.hpp"
 
 namespace hopper {
-
-namespace {
-
-/// Accepted plus rejected steps of one flight's activation before it counts as a failure.
-constexpr int kMaxFlightActivationSteps = 100000;
-
-/// a after the flight from controller time t0 to t1 from a0: exact for a constant u (reflex),
-/// integrated under u_ff(t_a) (combined) with dopri5 to the stance's tolerances, stepping to the
-/// profile's kinks, with w = da1/da0 (w' = -decay(u) w, riding on a's steps). False if the
-/// integration did not finish.
-bool flight_activation(const FeedbackController& c, double a0, double t0, double t1,
-                       const IntegratorTolerances& tol, double& a1, double* w = nullptr) {
-  const ActivationDynamics& dyn = c.activation_dynamics;
-  if (c.kind == FeedbackKind::reflex) {
-    a1 = dyn.hold(a0, c.u_flight, t1 - t0);
-    if (w) *w = std::exp(-dyn.decay(c.u_flight) * (t1 - t0));
-    return true;
-  }
-  auto field = [&](const std::array<double, 2>& x, std::array<double, 2>& dx, double t, int) {
-    const double u = c.flight_stimulation(t);
-    dx[0] = dyn.rate(u, x[0]);
-    dx[1] = -dyn.decay(u) * x[1];
-  };
-  std::array<double, 2> x{a0, 1.0}, dxdt{};
-  double t = t0, h = std::min(tol.initial_step, tol.max_step);
-  field(x, dxdt, t, 0);
-  for (int n = 0; n < kMaxFlightActivationSteps && t < t1; ++n) {
-    const double stop = std::min(t1, c.feed_forward->next_kink(t));
-    const bool cut = h >= stop - t;
-    const double step = cut ? stop - t : h;
-    const auto r = dopri5_step<2>(field, x, dxdt, t, step);
-    const double ratio = dopri5_error_ratio<2>(r.err, x, r.x, tol.abs_tol, tol.rel_tol, 1);
-    if (!(ratio <= 1)) {
-      h = dopri5_next_step(step, std::isfinite(ratio) ? ratio : 1e10);
-      if (h < 1e-14) return false;
-      continue;
-    }
-    x = r.x;
-    t = cut ? stop : t + step;
-    h = std::min(dopri5_next_step(step, ratio), tol.max_step);
-    field(x, dxdt, t, 0);  // restart: u_ff may have a kink here
-  }
-  a1 = x[0];
-  if (w) *w = x[1];
-  return t >= t1;
-}
-
-FeedbackHop from_feed_forward_hop(const Hop& hop, const FeedbackApex& start, double a) {
-  FeedbackHop out;
-  out.status = hop.status;
-  out.start = start;
-  out.next = {hop.end.y, a};
-  out.duration = hop.duration;
-  out.touchdown_time = hop.touchdown_time;
-  out.takeoff_time = hop.takeoff_time;
-  out.work_ce = hop.work_ce;
-  out.a_touchdown = out.a_takeoff = a;
-  out.reversals = hop.reversals;
-  out.min_y = hop.min_y;
-  out.steps = hop.steps;
-  out.rejected = hop.rejected;
-  out.feed_forward_path = true;
-  return out;
-}
-
-}  // namespace
 
 bool runs_feed_forward(const FeedbackController& c) {
   if (c.has_feedback() || c.dynamics) return false;
@@ -84,67 +17,15 @@ bool runs_feed_forward(const FeedbackController& c) {
 
 FeedbackHop feedback_apex_return(const HopperModel& model, const FeedbackController& c,
                                  const FeedbackApex& start, const SimulationOptions& options) {
-  const Parameters& p = model.params();
-  c.validate(p);
-  if (runs_feed_forward(c)) {
-    if (c.kind == FeedbackKind::reflex) {
-      const ConstantActivation level(c.u0);
-      return from_feed_forward_hop(next_apex(model, level, section_state(start.y), options), start,
-                                   c.u0);
-    }
-    const Hop hop = next_apex(model, *c.feed_forward, section_state(start.y), options);
-    FeedbackHop out = from_feed_forward_hop(hop, start, 0.0);
-    out.a_touchdown = hop.touchdown_time ? c.feed_forward->value(*hop.touchdown_time) : 0.0;
-    out.a_takeoff = hop.takeoff_time ? c.feed_forward->value(*hop.takeoff_time) : 0.0;
-    out.next.a = c.feed_forward->value(hop.duration);
-    return out;
-  }
-  FeedbackHop hop;
-  hop.start = start;
-  hop.min_y = start.y;
-  if (!(start.y > p.l0)) {
+  c.validate(model.params());
+  if (!runs_feed_forward(c) && !(start.y > model.params().l0)) {
+    FeedbackHop hop;
+    hop.start = start;
+    hop.min_y = start.y;
     hop.status = HopStatus::fell;  // an apex must be in flight
     return hop;
   }
-  const State apex = section_state(start.y);
-  const double t_td = flight_time_to_touchdown(apex, p.l0, p.g);
-  State td = flight_state(apex, t_td, p.g);
-  td.y = p.l0;
-  hop.touchdown_time = t_td;
-  double a_td = c.flight_stimulation(t_td);
-  if (c.dynamics && !flight_activation(c, start.a, 0.0, t_td, options.tolerances, a_td)) {
-    hop.status = HopStatus::integration_failure;
-    return hop;
-  }
-  hop.a_touchdown = a_td;
-  const DelayedStanceOutcome st =
-      run_delayed_stance(model, c, td, a_td, options.max_stance_time, options.tolerances);
-  hop.steps = st.steps;
-  hop.rejected = st.rejected;
-  hop.work_ce = st.work;
-  hop.reversals = st.reversals;
-  hop.min_y = std::min(st.min_y, st.y);
-  hop.duration = st.ta;
-  if (st.end != StanceEnd::take_off) {
-    hop.status = st.end == StanceEnd::fell      ? HopStatus::fell
-                 : st.end == StanceEnd::timeout ? HopStatus::stuck_in_stance
-                                                : HopStatus::integration_failure;
-    hop.next = {st.y, st.a};
-    return hop;
-  }
-  hop.takeoff_time = st.ta;
-  hop.a_takeoff = st.a;
-  const State take_off{p.l0, st.ydot, st.ta};
-  const State next = flight_apex(take_off, p.g);
-  hop.duration = next.ta;
-  double a_next = c.flight_stimulation(next.ta);
-  if (c.dynamics && !flight_activation(c, st.a, st.ta, next.ta, options.tolerances, a_next)) {
-    hop.status = HopStatus::integration_failure;
-    return hop;
-  }
-  hop.next = {next.y, a_next};
-  hop.status = HopStatus::apex;
-  return hop;
+  return feedback_hop_from(model, c, section_state(start.y), start.a, options);
 }
 
 namespace {
@@ -198,7 +79,7 @@ bool variational_apex_jacobian(const HopperModel& model, const FeedbackControlle
   // Falling flight: t_td = sqrt(2 (y0 - l0) / g), v_td = -g t_td, a_td = Phi(a0; 0, t_td).
   const double t_td = std::sqrt(2 * (x.y - p.l0) / p.g);
   double a_td, w_down;
-  if (!flight_activation(c, x.a, 0.0, t_td, tol, a_td, &w_down)) return false;
+  if (!feedback_flight_activation(c, x.a, 0.0, t_td, tol, a_td, &w_down)) return false;
   TouchDownSensitivity td_sens;
   td_sens.time = {1.0 / (p.g * t_td), 0.0};
   td_sens.speed = {-p.g * td_sens.time[0], 0.0};
@@ -219,7 +100,7 @@ bool variational_apex_jacobian(const HopperModel& model, const FeedbackControlle
   // Rising flight for v / g: y' = l0 + v^2 / 2g, a' = Phi(a_to; t_to, t_to + v / g).
   const double t_apex = st.ta + v / p.g;
   double a_apex, w_up;
-  if (!flight_activation(c, st.a, st.ta, t_apex, tol, a_apex, &w_up)) return false;
+  if (!feedback_flight_activation(c, st.a, st.ta, t_apex, tol, a_apex, &w_up)) return false;
   const double rate_start = dyn.rate(c.flight_stimulation(st.ta), st.a);
   const double rate_end = dyn.rate(c.flight_stimulation(t_apex), a_apex);
   jacobian.resize(2, 2);

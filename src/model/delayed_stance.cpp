@@ -78,10 +78,13 @@ class DelayedStance {
   };
 
  public:
+  /// `held`: td is any stance state (not a touch-down) and the history before it is that state
+  /// held constant (run_delayed_stance_held), instead of the falling flight's arc.
   DelayedStance(const HopperModel& model, const FeedbackController& c, const State& td, double a0,
                 double max_time, const IntegratorTolerances& tol,
-                const TouchDownSensitivity* td_sens = nullptr)
-      : model_(model),
+                const TouchDownSensitivity* td_sens = nullptr, bool held = false)
+      : held_(held),
+        model_(model),
         p_(model.params()),
         c_(c),
         td_(td),
@@ -96,15 +99,22 @@ class DelayedStance {
 
   DelayedStanceOutcome run() {
     Vector x{};
-    x[0] = p_.l0;
+    x[0] = held_ ? td_.y : p_.l0;
     x[1] = td_.ydot;
     if constexpr (kDynamics) x[kA] = a0_;
     double t = td_.ta;
-    mode_ = {td_.ydot > 0 ? Branch::extension : Branch::compression, model_.fl().side_of(p_.l0)};
+    mode_ = {td_.ydot > 0 ? Branch::extension : Branch::compression, model_.fl().side_of(x[0])};
     out_.min_y = x[0];
     double e_start = energy(x);
     Vector dxdt;
+    if (held_) hold_start(x, t);
     restart(x, t, dxdt);
+    if (held_ && x[1] == 0 && dxdt[1] > 0) {
+      // At rest and pushed upwards: the extension branch (f_v(0) = 1 on both, so the held
+      // force does not change), as HybridSystem::stance_mode decides for a feed-forward stance.
+      mode_.branch = Branch::extension;
+      restart(x, t, dxdt);
+    }
     if constexpr (P > 0) {
       // Touch-down at t_td(p): s(t_td+) = d x_td / dp - f(t_td+) d t_td / dp.
       for (std::size_t j = 0; j < P; ++j) {
@@ -240,6 +250,24 @@ class DelayedStance {
  private:
   double energy(const Vector& x) const { return 0.5 * p_.m * x[1] * x[1] + p_.m * p_.g * x[0]; }
 
+  /// The held history's signals: y, ydot of the start and its force, with the activation a0
+  /// (dynamics) or, without, the activation the held signals give themselves (a = u(a), the
+  /// loop solve_force_loop solves; where f_l f_v <= 0 the force is 0 and u is the open loop).
+  void hold_start(const Vector& x, double t) {
+    const double y = x[0], ydot = x[1];
+    double a = a0_;
+    if constexpr (!kDynamics) {
+      const double open = c_.open_loop_stance(t) + c_.proprioceptive_terms(y, ydot, p_);
+      const double product =
+          Laws::fl(model_.fl(), y, mode_.side) * Laws::fv(model_.fv(), ydot, mode_.branch);
+      a = product > 0 ? solve_force_loop(open, c_.gain_force * product)
+                      : FeedbackController::clip_unit(open);
+    }
+    held_signals_ =
+        Delayed{y,  ydot, model_.template stance_force<Laws>(y, ydot, a, mode_.branch, mode_.side),
+                {}, {},   {}};
+  }
+
   /// touch-down + k D.
   double breaking_point(long k) const { return td_.ta + static_cast<double>(k) * delay_; }
 
@@ -354,6 +382,7 @@ class DelayedStance {
   /// reads (k = window_).
   Delayed delayed(double q) const {
     if (window_ == 0 || history_.empty()) {
+      if (held_) return held_signals_;
       const double tau = std::min(q - td_.ta, 0.0);
       Delayed d{p_.l0 + td_.ydot * tau - 0.5 * p_.g * tau * tau, td_.ydot - p_.g * tau, 0.0};
       // The arc moves with the touch-down: y_d = l0 + v_td tau - g tau^2 / 2, tau = q - t_td.
@@ -449,6 +478,8 @@ class DelayedStance {
     return hi;
   }
 
+  bool held_;
+  Delayed held_signals_{};
   HopperModel model_;
   Parameters p_;
   const FeedbackController& c_;
@@ -479,6 +510,7 @@ struct StanceArgs {
   double a0, max_time;
   const IntegratorTolerances& tol;
   const TouchDownSensitivity* sensitivity;
+  bool held = false;
 };
 
 template <std::size_t N, class Laws>
@@ -489,7 +521,8 @@ DelayedStanceOutcome run_with(const StanceArgs& s) {
                                        s.sensitivity)
           .run();
   }
-  return DelayedStance<N, 0, Laws>(s.model, s.controller, s.touch_down, s.a0, s.max_time, s.tol)
+  return DelayedStance<N, 0, Laws>(s.model, s.controller, s.touch_down, s.a0, s.max_time, s.tol,
+                                   nullptr, s.held)
       .run();
 }
 
@@ -528,6 +561,16 @@ DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
                                         const TouchDownSensitivity* sensitivity) {
   controller.validate(model.params());  // bad input is an InputError, before any work
   const StanceArgs args{model, controller, touch_down, a0, max_time, tol, sensitivity};
+  return controller.dynamics ? run_with_laws<3>(args) : run_with_laws<2>(args);
+}
+
+DelayedStanceOutcome run_delayed_stance_held(const HopperModel& model,
+                                             const FeedbackController& controller,
+                                             const State& start, double a0, double max_time,
+                                             const IntegratorTolerances& tol) {
+  controller.validate(model.params());
+  StanceArgs args{model, controller, start, a0, max_time, tol, nullptr};
+  args.held = true;
   return controller.dynamics ? run_with_laws<3>(args) : run_with_laws<2>(args);
 }
 

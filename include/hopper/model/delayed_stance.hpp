@@ -72,4 +72,17 @@ DelayedStanceOutcome run_delayed_stance(const HopperModel& model,
                                         const IntegratorTolerances& tol,
                                         const TouchDownSensitivity* sensitivity = nullptr);
 
+/// The stance from any stance state `start` (0 < y < l0, any ydot, controller time start.ta)
+/// with the activation a0 there (with dynamics), for starts that did not come from a flight
+/// (the LIM's and the basins' perturbed starts). A DDE needs its history before the start: here
+/// the start's values held constant (dde23's default initial function): y, ydot as at the
+/// start, and the force of that state with a0 (with dynamics) or, without, with the activation
+/// the held signals give themselves (the algebraic loop a = u(a)). It is the history of a
+/// hopper held still at the start, the one choice that needs no signals the start does not have;
+/// the breaking points are then start + kD. Otherwise as run_delayed_stance (no sensitivities).
+DelayedStanceOutcome run_delayed_stance_held(const HopperModel& model,
+                                             const FeedbackController& controller,
+                                             const State& start, double a0, double max_time,
+                                             const IntegratorTolerances& tol);
+
 }  // namespace hopper
