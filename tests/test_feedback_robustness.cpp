@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "hopper/activation/bump_profile.hpp"
 #include "hopper/analysis/basin.hpp"
+#include "hopper/analysis/feedback_basin.hpp"
 #include "hopper/analysis/feedback_lim.hpp"
 #include "hopper/analysis/feedback_orbit.hpp"
 #include "hopper/analysis/feedback_start.hpp"
@@ -236,6 +238,92 @@ TEST(FeedbackLim, BadInputIsReportedNotThrown) {
   EXPECT_NO_THROW(r = compute_feedback_lim(model, invalid, orbit, LimOptions{}));
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.message.find("invalid controller"), std::string::npos) << r.message;
+}
+
+// --- brute-force basins ---------------------------------------------------------------------
+
+const FeedbackController& no_dynamics_reflex() {
+  static const FeedbackController c = reflex(0.2, 1.0, 0.015, false);
+  return c;
+}
+
+const FeedbackOrbit& no_dynamics_orbit() {
+  static const FeedbackOrbit orbit =
+      find_feedback_orbit(hill_hill(), no_dynamics_reflex(), {1.02, 0});
+  return orbit;
+}
+
+// LIM1 against the section's basin interval, within one LIM1 cell (as Lim1's test).
+TEST(FeedbackBasin, Lim1MatchesTheBasinInterval) {
+  const double cell = (3.0 - Parameters{}.l0) / 701;
+  struct Item {
+    const char* name;
+    FeedbackController c;
+    FeedbackOrbit orbit;
+  };
+  for (const Item& it : {Item{"default reflex", FeedbackController{}, default_orbit()},
+                         Item{"no dynamics", no_dynamics_reflex(), no_dynamics_orbit()}}) {
+    ASSERT_TRUE(it.orbit.ok()) << it.name << ": " << it.orbit.message;
+    const LimResult lim = feedback_lim(it.c, it.orbit, 1);
+    const BasinInterval iv = feedback_basin_interval(hill_hill(), it.c, it.orbit);
+    ASSERT_TRUE(lim.ok()) << lim.message;
+    ASSERT_TRUE(iv.ok()) << iv.message;
+    std::printf("[%s] %s; LIM1 %.5f; %s\n", it.name, it.orbit.brief().c_str(), lim.lim,
+                iv.brief().c_str());
+    EXPECT_NEAR(lim.lim, iv.radius, cell) << it.name;
+  }
+}
+
+// LIM2 against the brute-force y-t_a basin radius, within 10 % (as Lim2's test).
+TEST(FeedbackBasin, Lim2MatchesTheBruteForceRadius) {
+  const FeedbackOrbit& orbit = default_orbit();
+  const LimResult lim = feedback_lim(FeedbackController{}, orbit, 2);
+  ASSERT_TRUE(lim.ok()) << lim.message;
+  BasinOptions o;
+  o.plane = BasinPlane::y_ta;
+  o.nx = o.ny = 61;
+  const double w = 0.3;
+  o.y_lo = orbit.apex.y - w;
+  o.y_hi = orbit.apex.y + w;
+  o.v_range = std::pair{-w, w};
+  const BasinResult basin = compute_feedback_basin(hill_hill(), FeedbackController{}, orbit, o);
+  ASSERT_TRUE(basin.ok()) << basin.message;
+  std::printf("[default reflex] LIM2 %.5f; %s, closest (%.4f, %.4f) %s\n", lim.lim,
+              basin.brief().c_str(), basin.closest_nonconverging.y, basin.closest_nonconverging.ta,
+              to_string(basin.closest_nonconverging.fate).c_str());
+  EXPECT_FALSE(basin.radius_limited_by_grid);
+  EXPECT_NEAR(lim.lim, basin.radius, 0.1 * basin.radius);
+}
+
+// The a tolerance matters: an apex at y* whose activation is off by more than it has not
+// converged yet; the same trajectory converges a few hops later.
+TEST(FeedbackBasin, ConvergenceNeedsTheActivationToo) {
+  const FeedbackOrbit& orbit = default_orbit();
+  const BasinCriteria crit = feedback_criteria(FeedbackController{}, orbit, BasinCriteria{});
+  ASSERT_TRUE(crit.a_star.has_value());
+  const TrajectoryOutcome at_star = classify_feedback_trajectory(
+      hill_hill(), FeedbackController{}, State{orbit.apex.y, 0, 0}, orbit.apex.a, crit);
+  EXPECT_TRUE(converged(at_star.fate));
+  EXPECT_EQ(at_star.hops, 1);
+  const TrajectoryOutcome off = classify_feedback_trajectory(
+      hill_hill(), FeedbackController{}, State{orbit.apex.y, 0, 0}, orbit.apex.a + 0.05, crit);
+  EXPECT_TRUE(converged(off.fate));
+  EXPECT_GT(off.hops, 3);
+}
+
+TEST(FeedbackBasin, BadInputIsReportedNotThrown) {
+  FeedbackOrbit unstable = default_orbit();
+  unstable.multipliers = {1.5, 0.1};
+  BasinResult r;
+  EXPECT_NO_THROW(r = compute_feedback_basin(hill_hill(), FeedbackController{}, unstable, {}));
+  EXPECT_FALSE(r.ok());
+  BasinOptions bad;
+  bad.nx = 1;
+  EXPECT_NO_THROW(
+      r = compute_feedback_basin(hill_hill(), FeedbackController{}, default_orbit(), bad));
+  EXPECT_FALSE(r.ok());
+  const BasinInterval iv = feedback_basin_interval(hill_hill(), FeedbackController{}, unstable);
+  EXPECT_FALSE(iv.ok());
 }
 
 }  // namespace

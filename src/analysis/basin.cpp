@@ -54,17 +54,22 @@ std::string BasinResult::brief() const {
 }
 
 bool TrajectoryClassifier::decided_after(const Hop& hop) {
+  return decided_after(hop.status, hop.end.y, 0.0);
+}
+
+bool TrajectoryClassifier::decided_after(HopStatus status, double y, double a) {
   const BasinCriteria& c = *c_;
   ++out_.hops;
-  out_.last_y = hop.end.y;
+  out_.last_y = y;
   auto decided = [&](TrajectoryFate fate) {
     out_.fate = fate;
     return true;
   };
-  if (hop.status != HopStatus::apex) return decided(failed_hop_fate(hop.status));
-  const double y = hop.end.y;
+  if (status != HopStatus::apex) return decided(failed_hop_fate(status));
   const double e = std::abs(y - c.y_star);
-  if (e <= c.tolerance || e < c.neighbourhood) return decided(TrajectoryFate::converged);
+  const bool a_close = !c.a_star || std::abs(a - *c.a_star) <= c.activation_tolerance;
+  if ((e <= c.tolerance || e < c.neighbourhood) && a_close)
+    return decided(TrajectoryFate::converged);
   if (y > c.escape_height) return decided(TrajectoryFate::left_box);
   // Another fixed point or 2-cycle of P, away from y*: an apex repeated to 1e-10 m, or to
   // 1e-3 of its height above l0 for micro-hops (which grow or shrink by ~1e-11 m a hop at
@@ -96,18 +101,39 @@ TrajectoryOutcome classify_trajectory(const HopperModel& model, const Activation
 
 BasinInterval basin_interval(const HopperModel& model, const Activation& activation, double y_star,
                              const BasinIntervalOptions& options) {
+  const double l0 = model.params().l0;
+  BasinCriteria c = options.criteria;
+  c.y_star = y_star;
+  c.neighbourhood = 0;
+  BasinInterval r = basin_interval_by(
+      [&](double y) { return classify_trajectory(model, activation, section_state(y), c); }, y_star,
+      l0, options);
+  if (!r.ok()) return r;
+
+  FixedPointOptions fpo;
+  fpo.simulation = c.simulation;
+  const auto fps = find_fixed_points(model, activation, l0 + 1e-6, options.y_hi, 600, fpo);
+  for (const auto& fp : fps) {
+    if (!fp.ok()) continue;
+    r.fixed_points.push_back(fp.y);
+    if (r.lower_limit == "diverging point" && std::abs(fp.y - r.lower) < 1e-6)
+      r.lower_limit = "unstable fixed point";
+    if (r.upper_limit == "diverging point" && std::abs(fp.y - r.upper) < 1e-6)
+      r.upper_limit = "unstable fixed point";
+  }
+  return r;
+}
+
+BasinInterval basin_interval_by(const std::function<TrajectoryOutcome(double y)>& classify,
+                                double y_star, double l0, const BasinIntervalOptions& options) {
   BasinInterval r;
   r.y_star = y_star;
-  const double l0 = model.params().l0;
   if (options.cells < 3 || !(options.y_hi > y_star) || !(y_star > l0)) {
     r.fail("basin interval needs l0 < y* < y_hi and cells >= 3");
     return r;
   }
-  BasinCriteria c = options.criteria;
-  c.y_star = y_star;
-  c.neighbourhood = 0;
   auto converges = [&](double y) {
-    const TrajectoryOutcome o = classify_trajectory(model, activation, section_state(y), c);
+    const TrajectoryOutcome o = classify(y);
     r.apex_returns += o.hops;
     return converged(o.fate);
   };
@@ -145,18 +171,6 @@ BasinInterval basin_interval(const HopperModel& model, const Activation& activat
   r.lower = walk(-1.0, l0, r.lower_limit);
   r.upper = walk(+1.0, options.y_hi, r.upper_limit);
   r.radius = std::min(y_star - r.lower, r.upper - y_star);
-
-  FixedPointOptions fpo;
-  fpo.simulation = c.simulation;
-  const auto fps = find_fixed_points(model, activation, l0 + 1e-6, options.y_hi, 600, fpo);
-  for (const auto& fp : fps) {
-    if (!fp.ok()) continue;
-    r.fixed_points.push_back(fp.y);
-    if (r.lower_limit == "diverging point" && std::abs(fp.y - r.lower) < 1e-6)
-      r.lower_limit = "unstable fixed point";
-    if (r.upper_limit == "diverging point" && std::abs(fp.y - r.upper) < 1e-6)
-      r.upper_limit = "unstable fixed point";
-  }
   r.termination = Termination::converged;
   return r;
 }
@@ -301,10 +315,66 @@ BasinCriteria basin_criteria(const BasinOptions& opt, double y_star) {
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& opt) {
   opt.validate();
+  BasinHops hops;
+  hops.interval = [&](const BasinIntervalOptions& io) {
+    return basin_interval(model, activation, y_star, io);
+  };
+  hops.classify = [&](const BasinPoint& p, const BasinCriteria& crit) {
+    return classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
+  };
+  hops.classify_all = [&](std::vector<BasinPoint>& points, const BasinCriteria& crit) {
+    return classify_points(model, activation, points, crit, opt.threads, opt.interrupt,
+                           opt.progress);
+  };
+  return compute_basin_with(opt, y_star, model.params().l0, hops, basin_criteria(opt, y_star));
+}
+
+namespace {
+
+/// Each point's fate by `classify`, in chunks on `threads` workers (0: every core); the same
+/// result for any thread count.
+PointsClassified classify_each(
+    std::vector<BasinPoint>& points, const BasinCriteria& criteria,
+    const std::function<TrajectoryOutcome(const BasinPoint&, const BasinCriteria&)>& classify,
+    int threads, const Interrupt& interrupt,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
+  constexpr std::size_t chunk = 64;
+  const std::size_t chunks = (points.size() + chunk - 1) / chunk;
+  PointsClassified out;
+  out.threads = worker_count(threads, chunks);
+  std::atomic<long> apex{0};
+  std::atomic<std::size_t> finished{0};
+  std::mutex progress_mutex;
+  parallel_for(chunks, out.threads, [&](std::size_t c) {
+    if (interrupt.requested()) return;
+    const std::size_t begin = c * chunk, end = std::min(begin + chunk, points.size());
+    long hops = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const TrajectoryOutcome o = classify(points[k], criteria);
+      points[k].fate = o.fate;
+      points[k].hops = o.hops;
+      hops += o.hops;
+    }
+    apex += hops;
+    const std::size_t done = finished += end - begin;
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(done, points.size());
+    }
+  });
+  out.apex_returns = apex.load();
+  out.classified = finished.load();
+  return out;
+}
+
+}  // namespace
+
+BasinResult compute_basin_with(const BasinOptions& opt, double y_star, double l0,
+                               const BasinHops& hops, const BasinCriteria& criteria) {
+  opt.validate();
   BasinResult res;
   res.plane = opt.plane;
   res.y_star = y_star;
-  const double l0 = model.params().l0;
   const bool one_d = opt.plane == BasinPlane::y;
   res.nx = opt.nx;
   res.ny = one_d ? 1 : opt.ny;
@@ -314,13 +384,13 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
                           : std::pair{Table3Box::ta_lo, Table3Box::ta_hi};
   auto [v_lo, v_hi] = one_d ? std::pair{0.0, 0.0} : opt.v_range.value_or(table3);
 
-  BasinCriteria crit = basin_criteria(opt, y_star);
+  BasinCriteria crit = criteria;
 
   if (one_d || !opt.neighbourhood) {
     BasinIntervalOptions io;
     io.criteria = crit;
     io.y_hi = opt.escape_height;
-    res.interval = basin_interval(model, activation, y_star, io);
+    res.interval = hops.interval(io);
     res.apex_returns += res.interval.apex_returns;
     res.has_interval = one_d && res.interval.ok();
   }
@@ -342,10 +412,7 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     }
 
   // Parallel classification: every point is independent, so any thread count gives the same.
-  auto classify = [&](std::size_t k) {
-    const BasinPoint& p = res.points[k];
-    return classify_trajectory(model, activation, State{p.y, p.ydot, p.ta}, crit);
-  };
+  auto classify = [&](std::size_t k) { return hops.classify(res.points[k], crit); };
   std::atomic<long> apex{0};
   std::atomic<std::size_t> finished{0};
   if (opt.map_points) {
@@ -361,10 +428,12 @@ BasinResult compute_basin(const HopperModel& model, const Activation& activation
     res.lanes =
         crit.simulation.wide_lanes ? "exact (under MPI the points run one at a time)" : "exact";
   } else {
-    const PointsClassified c = classify_points(model, activation, res.points, crit, opt.threads,
-                                               opt.interrupt, opt.progress);
+    const PointsClassified c = hops.classify_all
+                                   ? hops.classify_all(res.points, crit)
+                                   : classify_each(res.points, crit, hops.classify, opt.threads,
+                                                   opt.interrupt, opt.progress);
     res.threads = c.threads;
-    res.lanes = lane_arithmetic(crit.simulation);
+    res.lanes = hops.classify_all ? lane_arithmetic(crit.simulation) : "exact";
     apex += c.apex_returns;
     finished = c.classified;
   }

@@ -35,6 +35,11 @@ struct BasinCriteria {
   /// limit (P(y) -> l0, a slow approach that never falls) -> other_attractor [m].
   double dying_hop_height = 1e-3;
   SimulationOptions simulation;
+  /// The (y, a) section of a feedback controller with activation dynamics: the orbit's apex
+  /// activation; an apex converges only when also |a - a*| <= activation_tolerance (the max
+  /// norm over (y [m], a [1])). Empty: the section is y alone.
+  std::optional<double> a_star;
+  double activation_tolerance = 1e-4;
 };
 
 struct TrajectoryOutcome {
@@ -57,6 +62,9 @@ class TrajectoryClassifier {
   /// Takes in the next hop. True: the fate is decided (outcome()); false: the trajectory
   /// goes on from apex_reset(hop.end).
   bool decided_after(const Hop& hop);
+  /// The same from a hop's status, apex height and apex activation (feedback hops; `a` is
+  /// read only when the criteria have an a_star).
+  bool decided_after(HopStatus status, double y, double a);
   const TrajectoryOutcome& outcome() const { return out_; }
 
  private:
@@ -89,6 +97,10 @@ struct BasinInterval : Outcome {
 };
 BasinInterval basin_interval(const HopperModel& model, const Activation& activation, double y_star,
                              const BasinIntervalOptions& options = {});
+/// The walk and refinement of basin_interval with `classify(y)` deciding a section start y
+/// (criteria without a neighbourhood); no fixed points are listed.
+BasinInterval basin_interval_by(const std::function<TrajectoryOutcome(double y)>& classify,
+                                double y_star, double l0, const BasinIntervalOptions& options);
 
 struct BasinOptions {
   BasinPlane plane = BasinPlane::y_ta;
@@ -188,5 +200,19 @@ BasinCriteria basin_criteria(const BasinOptions& options, double y_star);
 
 BasinResult compute_basin(const HopperModel& model, const Activation& activation, double y_star,
                           const BasinOptions& options);
+
+/// How compute_basin_with runs the hops: compute_basin's feed-forward ones or a feedback
+/// controller's (feedback_basin.hpp).
+struct BasinHops {
+  /// The basin interval on the section (criteria as compute_basin sets them).
+  std::function<BasinInterval(const BasinIntervalOptions&)> interval;
+  /// One grid point's fate (its start (y, t_a, ydot)).
+  std::function<TrajectoryOutcome(const BasinPoint&, const BasinCriteria&)> classify;
+  /// Every point at once (the feed-forward lanes); empty: `classify` on opt.threads workers.
+  std::function<PointsClassified(std::vector<BasinPoint>&, const BasinCriteria&)> classify_all;
+};
+/// compute_basin over any hop: the grid, the neighbourhood, the classification, the radius.
+BasinResult compute_basin_with(const BasinOptions& options, double y_star, double l0,
+                               const BasinHops& hops, const BasinCriteria& criteria);
 
 }  // namespace hopper
