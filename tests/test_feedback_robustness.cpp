@@ -261,8 +261,12 @@ TEST(FeedbackBasin, Lim1MatchesTheBasinInterval) {
     FeedbackController c;
     FeedbackOrbit orbit;
   };
+  // G_F 0.8, u0 0.2: the interval's lower end is a diverging point above l0, not l0 itself.
+  const FeedbackController strong = reflex(0.2, 0.8, 0.015, true);
+  const FeedbackOrbit strong_orbit = find_feedback_orbit(hill_hill(), strong, {1.05, 0.4});
   for (const Item& it : {Item{"default reflex", FeedbackController{}, default_orbit()},
-                         Item{"no dynamics", no_dynamics_reflex(), no_dynamics_orbit()}}) {
+                         Item{"no dynamics", no_dynamics_reflex(), no_dynamics_orbit()},
+                         Item{"G_F 0.8, u0 0.2", strong, strong_orbit}}) {
     ASSERT_TRUE(it.orbit.ok()) << it.name << ": " << it.orbit.message;
     const LimResult lim = feedback_lim(it.c, it.orbit, 1);
     const BasinInterval iv = feedback_basin_interval(hill_hill(), it.c, it.orbit);
