@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -212,6 +213,19 @@ TEST(FeedbackLim, DefaultReflex) {
     EXPECT_GT(r.lim, 0.0);
     EXPECT_LE(r.lim, r.R_initial);
   }
+}
+
+// Interrupted after the first trajectory: the run ends with what it finished, its hops counted.
+TEST(FeedbackLim, InterruptIsHonoured) {
+  std::atomic<bool> stop{true};
+  LimOptions o;
+  o.dimension = 2;
+  o.interrupt.flag = &stop;
+  const LimResult r = compute_feedback_lim(hill_hill(), FeedbackController{}, default_orbit(), o);
+  EXPECT_EQ(r.termination, Termination::interrupted);
+  EXPECT_EQ(r.trajectories, 1);
+  EXPECT_EQ(r.history.size(), 1u);
+  EXPECT_GE(r.apex_returns, 1);
 }
 
 TEST(FeedbackLim, BadInputIsReportedNotThrown) {
