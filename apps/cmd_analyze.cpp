@@ -41,6 +41,9 @@ int run_feedback_command(const AnalyzeArgs& args, const AnalyzeRequest& request)
               r["jacobian"].get<std::string>().c_str());
   std::printf("  W_CE %.2f J   P_H %.4f   P_W %.4f\n", r["W_CE"].get<double>(),
               r["P_H"].get<double>(), r["P_W"].get<double>());
+  if (r.contains("LIM1"))
+    std::printf("  LIM1 %.4f   LIM2 %.4f   LIM3 %.4f\n", r["LIM1"].get<double>(),
+                r["LIM2"].get<double>(), r["LIM3"].get<double>());
   return 0;
 }
 

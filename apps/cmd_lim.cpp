@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
+#include "hopper/experiments/feedback_robustness_request.hpp"
 #include "hopper/experiments/lim_request.hpp"
 #include "progress_line.hpp"
 #include "request_options.hpp"
@@ -74,7 +75,7 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
   return finished();
 }
 
-int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& history) {
+int print_dynin_lim(const std::string& label, const LimRun& run, const std::string& history) {
   const LimResult& r = run.dynin;
   throw_if_interrupted(r);
   if (!r.ok()) throw ComputationError(r.message);
@@ -84,7 +85,7 @@ int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& h
     return 0;
   }
   const std::string key = run.key();
-  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), c.label.c_str(),
+  std::printf("%s for %s (f_l-f_v), fixed point y* = %.6f m\n", key.c_str(), label.c_str(),
               run.orbit.y);
   std::printf("  %s       %.5f\n", key.c_str(), r.lim);
   std::printf("  trajectories %d (%d converging), %ld apex returns\n", r.trajectories,
@@ -97,9 +98,29 @@ int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& h
   return 0;
 }
 
+/// A feedback controller file (feedback_robustness_request.hpp): DynIn on its orbit.
+int run_feedback_lim_command(const LimArgs& args, const LimRequest& request) {
+  const FeedbackSetup setup =
+      load_controller_file(args.controller.activation_file, args.system.overrides(),
+                           args.system.base(), args.controller.y0);
+  ThrottledProgress progress("LIM" + std::to_string(request.dimension) + " trajectories",
+                             !global_flags().quiet);
+  LimHooks hooks;
+  hooks.interrupt = interrupt_flag();
+  hooks.progress = [&](const LimIteration& it, int n) {
+    char r[32];
+    std::snprintf(r, sizeof r, "R = %.5f", it.R);
+    progress.update(static_cast<std::size_t>(it.iteration), static_cast<std::size_t>(n), r);
+  };
+  return print_dynin_lim(setup.label, run_feedback_lim(setup, request, hooks), request.history);
+}
+
 int run_lim_command(const LimArgs& args) {
   const LimRequest request = args.lim.request();
   request.check();  // before the (slower) controller design
+  if (!args.controller.activation_file.empty() &&
+      is_controller_file(args.controller.activation_file))
+    return run_feedback_lim_command(args, request);
   const bool verified = request.lim_method() == LimMethod::verified;
   const Controller c = resolve_controller(args.system, args.controller);
 
@@ -128,7 +149,7 @@ int run_lim_command(const LimArgs& args) {
   spdlog::debug("LIM{} ({}) of {}", request.dimension, request.method, c.label);
   const LimRun run = run_lim(c, request, hooks);
   return verified ? print_verified_lim(c, run, request.resolution)
-                  : print_dynin_lim(c, run, request.history);
+                  : print_dynin_lim(c.label, run, request.history);
 }
 
 const CommandRegistrar register_lim(LimRequest::doc(), [](CLI::App& sub) -> Runner {

@@ -300,7 +300,10 @@ def baselines(task: str = ..., *, parameters: Any = ..., progress: Any = ..., sy
 def basin(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., plane: str = ..., grid: Union[str, int, Tuple[int, int]] = ..., y_range: Optional[Tuple[float, float]] = ..., v_range: Optional[Tuple[float, float]] = ..., hops: int = ..., threads: int = ..., wide_lanes: bool = ..., out: Optional[str] = ...) -> BasinResult:
     """Brute-force basin of attraction of the stable periodic orbit on a grid of starts, and the
     radius of the largest converging circle around the fixed point (Table 3 weights): the
-    truth the LIM is checked against (docs/lim.md).
+    truth the LIM is checked against (docs/lim.md). A feedback controller file
+    (docs/controllers.md) starts every point with the orbit's apex activation a* and
+    converges on (y, a); its report adds kind, feedback, a_star, multipliers and
+    abs_floquet.
     
     As `hopper basin --json`: the same options, defaults and numbers.
     
@@ -524,7 +527,10 @@ def lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress:
     weighted distance (Table 3 weights and box) from the fixed point to the nearest start
     that does not converge, by Habib's DynIn iterative algorithm (section 2.5, Table 3), an
     upper estimate; the verified method (`hopper lim --method verified`,
-    hopper.verified_lim) certifies its ball. Each method refuses the other's options.
+    hopper.verified_lim) certifies its ball. Each method refuses the other's options. A
+    feedback controller file (docs/controllers.md) takes the DynIn method: its starts begin
+    with the orbit's apex activation a* (docs/lim.md, "Feedback controllers"); the report
+    adds kind, feedback, a_star, multipliers and abs_floquet.
     
     As `hopper lim --json`: the same options, defaults and numbers.
     

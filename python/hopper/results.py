@@ -63,6 +63,10 @@ class AnalyzeResult(_AnalyzeResultKeys, total=False):
     takeoff_time_s: float
     touchdown_time_s: float
     y_star: float
+    LIM1: float
+    LIM2: float
+    LIM3: float
+    limited_by_box: List[str]
 
 
 class _ReturnMapResultKeys(TypedDict):
@@ -148,6 +152,11 @@ class _LimResultKeys(TypedDict):
 class LimResult(_LimResultKeys, total=False):
     """What hopper.lim returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
     LIM1: float
+    a_star: float
+    abs_floquet: float
+    feedback: Dict[str, Any]
+    kind: str
+    multipliers: numpy.ndarray  # complex128, 1-D
     LIM2: float
     closest_diverging: Dict[str, Any]
     LIM3: float
@@ -208,6 +217,11 @@ class BasinResult(_BasinResultKeys, total=False):
     ta: numpy.ndarray  # float64, 1-D
     ydot: numpy.ndarray  # float64, 1-D
     interval: Dict[str, Any]
+    a_star: float
+    abs_floquet: float
+    feedback: Dict[str, Any]
+    kind: str
+    multipliers: numpy.ndarray  # complex128, 1-D
 
 
 class GaResult(TypedDict):

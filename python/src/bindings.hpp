@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hopper/experiments/controller.hpp"
+#include "hopper/experiments/feedback_request.hpp"
 #include "hopper/experiments/report_table.hpp"
 #include "hopper/experiments/search_request.hpp"
 
@@ -55,6 +56,12 @@ PyProfile profile_from_state(const nlohmann::json& state);
 ControllerRequest controller_request(const py::object& system, const py::object& profile,
                                      std::optional<double> y0);
 
+/// When `profile` is the path of a feedback controller file (feedback_request.hpp), that
+/// controller on `system` (None: the file's own system), its orbit search starting at y0 if
+/// given: what every command that reads one runs on. Otherwise nothing.
+std::optional<FeedbackSetup> feedback_setup(const py::object& system, const py::object& profile,
+                                            std::optional<double> y0);
+
 /// Loads a profile file (JSON with its system, or CSV t_s,a). Throws InputError.
 PyProfile load_profile(const std::string& path);
 
@@ -79,6 +86,9 @@ std::uint64_t seed_value(const py::int_& seed, const char* what);
 /// (0, 1000] m; against l0 once the system is known.
 void check_height(const std::optional<double>& h, const char* what);
 void check_callable(const py::object& f, const char* what);  ///< callable or None
+/// A report's "multipliers" ([re, im] pairs) as a NumPy complex array, as every result that has
+/// them returns them.
+py::array_t<std::complex<double>> complex_multipliers(const nlohmann::json& pairs);
 /// One profile (a Profile, a path str or an os.PathLike), as opposed to a list of them.
 bool is_profile_like(const py::handle& o);
 /// Table 1 overrides from a dict {name: value} (None: none), as the CLI's --param options.

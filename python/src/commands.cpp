@@ -14,6 +14,7 @@
 #include "hopper/experiments/data_dirs.hpp"
 #include "hopper/experiments/feedback_request.hpp"
 #include "hopper/experiments/feedback_return_map.hpp"
+#include "hopper/experiments/feedback_robustness_request.hpp"
 #include "hopper/experiments/input_ranges.hpp"
 #include "hopper/experiments/lim_request.hpp"
 #include "hopper/experiments/orbit_request.hpp"
@@ -52,40 +53,18 @@ py::dict symmetric(const py::object& system, std::optional<double> y0, const py:
   return d;
 }
 
-/// A report's "multipliers" ([re, im] pairs) as a NumPy complex array, as every analyze returns
-/// them.
-py::array_t<std::complex<double>> complex_multipliers(const nlohmann::json& pairs) {
-  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(pairs.size()));
-  for (std::size_t i = 0; i < pairs.size(); ++i)
-    mu.mutable_at(static_cast<py::ssize_t>(i)) = {pairs[i][0].get<double>(),
-                                                  pairs[i][1].get<double>()};
-  return mu;
-}
-
-/// hopper.analyze of a feedback controller file (feedback_request.hpp), as the CLI's: on
-/// `system` if given (checked as for a profile), else on the system the file records.
-py::dict analyze_feedback(const std::string& path, const py::object& system,
-                          std::optional<double> y0, const AnalyzeRequest& request) {
-  const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
-  CallState state;
-  nlohmann::json report;
-  run_released(state, [&] {
-    report = run_feedback_analyze(load_controller_file(path, {}, SystemSpec{}, y0, spec), request);
-  });
-  py::dict d = result_dict(report);
-  d["multipliers"] = complex_multipliers(report["multipliers"]);
-  return d;
-}
-
 py::dict analyze(const py::object& system, const py::object& profile, std::optional<double> y0,
                  const py::kwargs& kw) {
   const auto request = request_from_kwargs(AnalyzeRequest::fields(), kw, "analyze");
-  if (is_profile_like(profile) && !py::isinstance<PyProfile>(profile)) {
-    const std::string path = path_string(profile);
-    if (is_controller_file(path)) return analyze_feedback(path, system, y0, request);
+  CallState state;
+  if (const auto setup = feedback_setup(system, profile, y0)) {  // a feedback controller
+    nlohmann::json report;
+    run_released(state, [&] { report = run_feedback_analyze(*setup, request); });
+    py::dict d = result_dict(report);
+    d["multipliers"] = complex_multipliers(report["multipliers"]);
+    return d;
   }
   const ControllerRequest req = controller_request(system, profile, y0);
-  CallState state;
   OrbitReport rep;
   run_released(state, [&] { rep = run_analyze(req.resolve(), request); });
   py::dict d = result_dict(rep.json);
@@ -97,21 +76,14 @@ py::dict return_map(const py::object& system, const py::object& profile, std::op
                     const py::kwargs& kw) {
   const auto request = request_from_kwargs(ReturnMapRequest::fields(), kw, "return_map");
   check_fields(request, ReturnMapRequest::fields());
-  if (is_profile_like(profile) && !py::isinstance<PyProfile>(profile)) {
-    const std::string path = path_string(profile);
-    if (is_controller_file(path)) {  // a feedback controller (feedback_return_map.hpp)
-      const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
-      CallState state;
-      ReturnMapRun run;
-      run_released(state, [&] {
-        run = run_feedback_return_map(load_controller_file(path, {}, SystemSpec{}, y0, spec),
-                                      request);
-      });
-      py::dict d = result_dict(run.report);
-      d["multipliers"] = complex_multipliers(run.report["multipliers"]);
-      add_table_arrays(d, run.tables);
-      return d;
-    }
+  if (const auto setup = feedback_setup(system, profile, y0)) {  // feedback_return_map.hpp
+    CallState state;
+    ReturnMapRun run;
+    run_released(state, [&] { run = run_feedback_return_map(*setup, request); });
+    py::dict d = result_dict(run.report);
+    d["multipliers"] = complex_multipliers(run.report["multipliers"]);
+    add_table_arrays(d, run.tables);
+    return d;
   }
   const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
@@ -224,7 +196,6 @@ py::dict basin(const py::object& system, const py::object& profile, std::optiona
   check_callable(progress, "progress");
   const BasinRequest request = request_from_kwargs(BasinRequest::fields(), kw, "basin");
   request.options();  // every check, before the controller's design
-  const ControllerRequest req = controller_request(system, profile, y0);
   CallState state;
   BasinHooks hooks;
   hooks.interrupt.flag = state.flag();
@@ -236,12 +207,19 @@ py::dict basin(const py::object& system, const py::object& profile, std::optiona
   if (report)
     hooks.progress = [report](std::size_t done, std::size_t total) { report({done, total}); };
   BasinRun run;
-  run_released(state, [&] {
-    const Controller c = req.resolve();
-    run = run_basin(c, controller_orbit(c), request, hooks);
-  });
+  if (const auto setup = feedback_setup(system, profile, y0)) {  // a feedback controller
+    run_released(state, [&] { run = run_feedback_basin(*setup, request, hooks); });
+  } else {
+    const ControllerRequest req = controller_request(system, profile, y0);
+    run_released(state, [&] {
+      const Controller c = req.resolve();
+      run = run_basin(c, controller_orbit(c), request, hooks);
+    });
+  }
   if (!run.result.ok()) throw ComputationError(run.result.message);
   py::dict d = result_dict(run.report);
+  if (run.report.contains("multipliers"))  // a feedback controller's orbit
+    d["multipliers"] = complex_multipliers(run.report["multipliers"]);
   add_table_arrays(d, run.tables);
   return d;
 }

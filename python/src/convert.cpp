@@ -267,6 +267,14 @@ std::string screen_text(const py::object& screen) {
   return text;
 }
 
+py::array_t<std::complex<double>> complex_multipliers(const nlohmann::json& pairs) {
+  py::array_t<std::complex<double>> mu(static_cast<py::ssize_t>(pairs.size()));
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    mu.mutable_at(static_cast<py::ssize_t>(i)) = {pairs[i][0].get<double>(),
+                                                  pairs[i][1].get<double>()};
+  return mu;
+}
+
 bool is_profile_like(const py::handle& o) {
   return py::isinstance<PyProfile>(o) || py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
 }

@@ -1,6 +1,7 @@
 // hopper.lim and hopper.verified_lim, as `hopper lim [--method verified] --json`: their keywords
 // are LimRequest's fields of that method (experiments/lim_request.hpp).
 #include "bindings.hpp"
+#include "hopper/experiments/feedback_robustness_request.hpp"
 #include "hopper/experiments/lim_request.hpp"
 #include "request_binding.hpp"
 
@@ -19,7 +20,9 @@ LimRun run(LimMethod method, const py::object& system, const py::object& profile
   const LimRequest request = request_from_kwargs(LimRequest::method_fields(method), kw,
                                                  name.c_str(), LimRequest::for_method(method));
   request.check();  // before the (slower) controller design, as the CLI
-  const ControllerRequest req = controller_request(system, profile, y0);
+  const auto setup = feedback_setup(system, profile, y0);  // a feedback controller file?
+  const ControllerRequest req =
+      setup ? ControllerRequest{} : controller_request(system, profile, y0);
   CallState state;
   LimHooks hooks;
   attach_interrupt(hooks, state);
@@ -41,7 +44,9 @@ LimRun run(LimMethod method, const py::object& system, const py::object& profile
         });
   }
   LimRun r;
-  run_released(state, [&] { r = run_lim(req.resolve(), request, hooks); });
+  run_released(state, [&] {
+    r = setup ? run_feedback_lim(*setup, request, hooks) : run_lim(req.resolve(), request, hooks);
+  });
   if (r.orbit_warning && PyErr_WarnEx(PyExc_RuntimeWarning, r.orbit_warning->c_str(), 1) < 0)
     throw py::error_already_set();
   return r;
@@ -52,6 +57,8 @@ py::dict lim(const py::object& system, const py::object& profile, std::optional<
   const LimRun r = run(LimMethod::dynin, system, profile, y0, progress, kw);
   if (!r.dynin.ok()) throw ComputationError(r.dynin.message);
   py::dict d = result_dict(r.report), history;
+  if (r.report.contains("multipliers"))  // a feedback controller's orbit
+    d["multipliers"] = complex_multipliers(r.report["multipliers"]);
   add_table_arrays(history, r.tables);
   d["history"] = history;
   return d;

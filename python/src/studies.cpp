@@ -71,21 +71,16 @@ py::dict continuation(const py::object& system, const py::object& profile, std::
     req.progress = [report](const std::string& stage, long done, long total) {
       report({stage, done, total});
     };
-  if (is_profile_like(profile) && !py::isinstance<PyProfile>(profile)) {
-    const std::string path = path_string(profile);
-    if (is_controller_file(path)) {  // a feedback controller (feedback_continuation_request.hpp)
-      const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
-      FeedbackContinuationReport fb;
-      run_released(state, [&] {
-        const FeedbackSetup setup = load_controller_file(path, {}, SystemSpec{}, y0, spec);
-        fb = run_feedback_continuation(setup, feedback_continuation_options(req, setup));
-      });
-      if (!fb.result.ok()) throw ComputationError(fb.setup.label + ": " + fb.result.message);
-      py::dict d = result_dict(fb.to_json()), table;
-      add_table_arrays(table, fb.tables());
-      d["table"] = table;
-      return d;
-    }
+  if (const auto setup = feedback_setup(system, profile, y0)) {  // a feedback controller
+    FeedbackContinuationReport fb;
+    run_released(state, [&] {
+      fb = run_feedback_continuation(*setup, feedback_continuation_options(req, *setup));
+    });
+    if (!fb.result.ok()) throw ComputationError(fb.setup.label + ": " + fb.result.message);
+    py::dict d = result_dict(fb.to_json()), table;
+    add_table_arrays(table, fb.tables());
+    d["table"] = table;
+    return d;
   }
   const ControllerRequest controller = controller_request(system, profile, y0);
   ContinuationReport rep;

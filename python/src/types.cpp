@@ -114,6 +114,16 @@ ControllerRequest controller_request(const py::object& system, const py::object&
   return r;
 }
 
+std::optional<FeedbackSetup> feedback_setup(const py::object& system, const py::object& profile,
+                                            std::optional<double> y0) {
+  if (!is_profile_like(profile) || py::isinstance<PyProfile>(profile)) return std::nullopt;
+  const std::string path = path_string(profile);
+  if (!is_controller_file(path)) return std::nullopt;
+  // The system and y0 checked as for a profile.
+  const std::optional<SystemSpec> spec = controller_request(system, py::none(), y0).system;
+  return load_controller_file(path, {}, SystemSpec{}, y0, spec);
+}
+
 namespace {
 
 /// `base` with a config file's overrides and then the keyword overrides applied, validated.

@@ -67,12 +67,38 @@ def test_a_combined_controller_without_feedback_is_its_feed_forward_part(tmp_pat
 def test_a_controller_file_is_refused_where_it_is_not_read_yet(tmp_path, hill):
     path = controller_file(tmp_path, "reflex.json", {"kind": "reflex"})
     message = "a feedback controller"
-    status, stderr = cli_error("lim", "--activation", path)
+    status, stderr = cli_error("simulate", "--activation", path)
     assert status == 2 and message in stderr, stderr
     with pytest.raises(ValueError, match=message):
-        hopper.lim(hill, path)
-    with pytest.raises(ValueError, match="the LIM of a feedback controller is not computed yet"):
-        hopper.analyze(hill, path, lim=True)
+        hopper.simulate(hill, path)
+    verified = "the verified LIM of a feedback controller is not computed yet"
+    with pytest.raises(ValueError, match=verified):
+        hopper.verified_lim(None, path)
+    status, stderr = cli_error("lim", "--activation", path, "--method", "verified")
+    assert status == 2 and verified in stderr, stderr
+
+
+def test_lim_and_basin_of_a_reflex_alike_in_both_front_ends(tmp_path):
+    # The default reflex's orbit sits 9 mm above l0: LIM1 is the distance to the box (y >= l0);
+    # LIM2 is set by stance starts near y = 0.77 m that fall. DynIn's LIM2 lies within the
+    # brute-force basin's radius plus two grid cells (the truth DynIn is checked against).
+    path = controller_file(tmp_path, "reflex.json", {"kind": "reflex"}, start={"y": 1.01, "a": 0.39})
+    py = hopper.lim(None, path, dim=2)
+    cli = run_cli("lim", "--activation", path, "--dim", "2")
+    assert py["LIM2"] == cli["LIM2"] and py["kind"] == cli["kind"] == "reflex"
+    assert py["a_star"] == cli["a_star"] and py["y_star"] == cli["y_star"]
+    assert numpy.allclose(py["multipliers"], [complex(*m) for m in cli["multipliers"]], 0, 0)
+    assert len(py["history"]["R"]) == py["trajectories"] == 1000
+    basin = hopper.basin(None, path, grid="41x41")
+    assert basin["kind"] == "reflex" and basin["a_star"] == py["a_star"]
+    assert basin["converged"].shape == (41, 41)
+    cell = (basin["y"][1] - basin["y"][0])
+    assert py["LIM2"] <= basin["radius"] + 2 * cell
+    assert py["LIM2"] >= 0.9 * basin["radius"] - 2 * cell
+    analyzed = hopper.analyze(None, path, lim=True)
+    assert analyzed["LIM2"] == py["LIM2"]  # the same DynIn run (seed 1, Table 3)
+    assert analyzed["LIM1"] == pytest.approx(analyzed["y_star"] - 1.0, abs=1e-9)
+    assert analyzed["limited_by_box"] == ["LIM1"]
 
 
 def test_a_bad_controller_file_names_the_field(tmp_path):

@@ -85,7 +85,7 @@ LoadedProfile profile_from_document(nlohmann::json document, const std::string& 
     if (d.is_object() && d.value("format", nlohmann::json()) == "hopper-controller")
       throw InputError(
           "a feedback controller (\"format\": \"hopper-controller\"), not a profile: only "
-          "analyze, continue and returnmap read one so far");
+          "analyze, lim, basin, returnmap and continue read one so far");
     if (!d.is_object() || !d.contains("format") || d["format"] != "hopper-profile") {
       throw InputError("not a hopper profile (\"format\": \"hopper-profile\" missing)");
     }

@@ -40,7 +40,10 @@ const CommandDoc& BasinRequest::doc() {
       "basin", "brute-force basin of attraction on a grid and its radius",
       "Brute-force basin of attraction of the stable periodic orbit on a grid of starts, and the\n"
       "radius of the largest converging circle around the fixed point (Table 3 weights): the\n"
-      "truth the LIM is checked against (docs/lim.md).\n",
+      "truth the LIM is checked against (docs/lim.md). A feedback controller file\n"
+      "(docs/controllers.md) starts every point with the orbit's apex activation a* and\n"
+      "converges on (y, a); its report adds kind, feedback, a_star, multipliers and\n"
+      "abs_floquet.\n",
       "a dict with the report's keys (plane, grid, y_star [m], radius, radius_limited_by_grid,\n"
       "converging_points, points, apex_returns, lanes, neighbourhood [m], threads,\n"
       "closest_nonconverging, interval for plane y, out when written) and NumPy arrays: axes\n"
@@ -100,9 +103,6 @@ BasinOptions BasinRequest::options() const {
   return o;
 }
 
-namespace {
-
-/// The axes and the grid of `r` as the report's tables.
 std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult& r) {
   const auto nx = static_cast<std::size_t>(r.nx), ny = static_cast<std::size_t>(r.ny);
   std::vector<double> y(nx), second(ny);
@@ -125,8 +125,6 @@ std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult&
       {"grid",
        {{ny, nx}, {{"converged", "", converging}, {"hops", "", hop_count}, {"fate", "", fate}}}}};
 }
-
-}  // namespace
 
 BasinRun run_basin(const Controller& c, const FixedPoint& orbit, const BasinRequest& request,
                    const BasinHooks& hooks) {

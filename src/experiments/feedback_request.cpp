@@ -7,6 +7,7 @@
 #include "hopper/common/errors.hpp"
 #include "hopper/common/json_file.hpp"
 #include "hopper/common/message_text.hpp"
+#include "hopper/experiments/feedback_robustness_request.hpp"
 #include "hopper/model/performance.hpp"
 
 namespace hopper {
@@ -102,8 +103,6 @@ nlohmann::json multipliers_json(const std::vector<std::complex<double>>& multipl
 
 nlohmann::json run_feedback_analyze(const FeedbackSetup& setup, const AnalyzeRequest& request) {
   check_fields(request, AnalyzeRequest::fields());
-  if (request.lim)
-    throw InputError("lim", "the LIM of a feedback controller is not computed yet (issue 36)");
   const FeedbackOrbit orbit = setup_orbit(setup);
   const Parameters& p = setup.model->params();
   const FeedbackHop& hop = orbit.hop;
@@ -130,6 +129,7 @@ nlohmann::json run_feedback_analyze(const FeedbackSetup& setup, const AnalyzeReq
                       {"newton_iterations", orbit.iterations},
                       {"residual", orbit.residual}};
   if (setup.controller.dynamics) j["a_star"] = orbit.apex.a;
+  if (request.lim) j.update(feedback_lim_measures(setup, orbit, request.seed));
   return j;
 }
 

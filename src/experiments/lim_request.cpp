@@ -107,7 +107,10 @@ const CommandDoc& LimRequest::doc() {
       "weighted distance (Table 3 weights and box) from the fixed point to the nearest start\n"
       "that does not converge, by Habib's DynIn iterative algorithm (section 2.5, Table 3), an\n"
       "upper estimate; the verified method (`hopper lim --method verified`,\n"
-      "hopper.verified_lim) certifies its ball. Each method refuses the other's options.\n",
+      "hopper.verified_lim) certifies its ball. Each method refuses the other's options. A\n"
+      "feedback controller file (docs/controllers.md) takes the DynIn method: its starts begin\n"
+      "with the orbit's apex activation a* (docs/lim.md, \"Feedback controllers\"); the report\n"
+      "adds kind, feedback, a_star, multipliers and abs_floquet.\n",
       "a dict with the report's keys (LIM<dim> [1, weighted distance: 1/m^2, 1/s^2, s^2/m^2],\n"
       "y_star [m], dimension, R_initial, limited_by_box (no start inside the box diverged\n"
       "closer than its edge: the value is the box's, an upper estimate of nothing; see\n"
@@ -288,8 +291,9 @@ void add_falsification(LimRun& run, const Controller& c, const LimRequest& reque
   }
 }
 
-/// The DynIn log as the report's table: one row per trajectory.
-ReportTable history_table(const std::vector<LimIteration>& history) {
+}  // namespace
+
+ReportTable lim_history_table(const std::vector<LimIteration>& history) {
   const std::size_t n = history.size();
   std::vector<long long> iteration(n), samples(n);
   std::vector<double> estimate(n), y(n), ta(n), ydot(n);
@@ -313,8 +317,6 @@ ReportTable history_table(const std::vector<LimIteration>& history) {
            {"start_ta", "s", ta},
            {"start_ydot", "m/s", ydot}}};
 }
-
-}  // namespace
 
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks) {
   request.check();  // before the orbit search
@@ -352,7 +354,7 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
     run.dynin.write_history_csv(request.history);
     run.report["history"] = request.history;
   }
-  run.tables = {{"history", history_table(run.dynin.history)}};
+  run.tables = {{"history", lim_history_table(run.dynin.history)}};
   return run;
 }
 

@@ -141,10 +141,15 @@ LimScheme parse_lim_scheme(const std::string& name) {
 
 nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const LimOptions& options,
                           const LimResult& r) {
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"controller", c.label},
+  return lim_report(to_json(c.system), c.label, orbit.y, options, r);
+}
+
+nlohmann::json lim_report(const nlohmann::json& system, const std::string& label, double y_star,
+                          const LimOptions& options, const LimResult& r) {
+  nlohmann::json result = {{"system", system},
+                           {"controller", label},
                            {"LIM" + std::to_string(options.dimension), r.lim},
-                           {"y_star", orbit.y},
+                           {"y_star", y_star},
                            {"dimension", options.dimension},
                            {"R_initial", r.R_initial},
                            // R never shrank below the box distance: the LIM is the Table 3
@@ -219,8 +224,13 @@ nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
 }
 
 nlohmann::json basin_report(const Controller& c, const BasinResult& r) {
-  nlohmann::json result = {{"system", to_json(c.system)},
-                           {"controller", c.label},
+  return basin_report(to_json(c.system), c.label, r);
+}
+
+nlohmann::json basin_report(const nlohmann::json& system, const std::string& label,
+                            const BasinResult& r) {
+  nlohmann::json result = {{"system", system},
+                           {"controller", label},
                            {"plane", to_string(r.plane)},
                            {"grid", {r.nx, r.ny}},
                            {"y_star", r.y_star},

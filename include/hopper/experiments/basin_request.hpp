@@ -63,6 +63,9 @@ struct BasinRun {
   std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
+/// The axes and the grid of `r` as BasinRun's tables.
+std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult& r);
+
 /// Checks the request, computes the basin of the orbit `orbit` of `c` and, when the request
 /// has an `out`, writes the CSV. A run that ends early (interrupted) or fails is returned as
 /// such in `result` (no report, nothing written).

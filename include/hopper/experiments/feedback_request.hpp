@@ -63,9 +63,9 @@ nlohmann::json multipliers_json(const std::vector<std::complex<double>>& multipl
 /// "multipliers" ([re, im] of the apex map's), "abs_floquet" (the largest |multiplier|),
 /// "stable", "jacobian" (variational | finite_differences), "y_max" [m], "period" [s],
 /// "frequency" [Hz], "W_CE" [J], "P_H", "P_W", "touchdown_time_s", "takeoff_time_s",
-/// "newton_iterations", "residual"}. The measures a feed-forward analyze adds (C_EL, TV_a, a_max,
-/// LIM) are not defined here yet: lim=true is refused. Throws ComputationError when no periodic
-/// orbit is found from the start.
+/// "newton_iterations", "residual"}; with lim also LIM1-3 (DynIn, Table 3: feedback_lim_measures).
+/// The measures a feed-forward analyze adds besides (C_EL, TV_a, a_max, the verified LIM) are not
+/// defined here yet. Throws ComputationError when no periodic orbit is found from the start.
 nlohmann::json run_feedback_analyze(const FeedbackSetup& setup, const AnalyzeRequest& request);
 
 }  // namespace hopper

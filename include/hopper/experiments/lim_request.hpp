@@ -113,6 +113,10 @@ struct LimHooks {
 /// (not ok()).
 LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& hooks = {});
 
+/// The DynIn log as a report's table: one row per trajectory (iteration, R, fate, samples,
+/// start_y [m], start_ta [s], start_ydot [m/s]).
+ReportTable lim_history_table(const std::vector<LimIteration>& history);
+
 /// The warning of LimRun::orbit_warning for an orbit, or nothing when it is stable.
 std::optional<std::string> unstable_orbit_warning(const FixedPoint& orbit);
 

@@ -79,6 +79,9 @@ LimScheme parse_lim_scheme(const std::string& name);
 /// diverged "closest_diverging": {y_m, ta_s, ydot_mps}}.
 nlohmann::json lim_report(const Controller& c, const FixedPoint& orbit, const LimOptions& options,
                           const LimResult& r);
+/// The same for any controller (a feedback controller file's): its system's JSON and label.
+nlohmann::json lim_report(const nlohmann::json& system, const std::string& label, double y_star,
+                          const LimOptions& options, const LimResult& r);
 
 /// The witness of a verified LIM: {"confirmed", "y", "ta", "ydot", "distance", "fate",
 /// "first_apex" (null when the first hop failed)}.
@@ -103,5 +106,8 @@ nlohmann::json jumps_json(const std::vector<MapJump>& jumps);
 /// "neighbourhood", "threads", "closest_nonconverging" (unless limited by the grid),
 /// "interval" (plane y)}.
 nlohmann::json basin_report(const Controller& c, const BasinResult& r);
+/// The same for any controller (a feedback controller file's): its system's JSON and label.
+nlohmann::json basin_report(const nlohmann::json& system, const std::string& label,
+                            const BasinResult& r);
 
 }  // namespace hopper
