@@ -40,8 +40,9 @@ const char* to_reason(FieldCheck c) {
 namespace {
 
 /// Order k of the product p q.
-Interval product_at(const Series& p, const Series& q, int k) {
-  Interval s(0.0);
+template <class S>
+S product_at(const SeriesOf<S>& p, const SeriesOf<S>& q, int k) {
+  S s = Interval(0.0);
   for (int j = 0; j <= k; ++j) s += p[j] * q[k - j];
   return s;
 }
@@ -100,12 +101,13 @@ double lipschitz_bound(const StanceLaw& law, const Interval& y, const Interval& 
   return std::max(1.0, row);
 }
 
-FieldCheck stance_series(const StanceLaw& law, const Interval& y0, const Interval& ydot0,
-                         const ActivationSeries& act, int order, Series& y, Series& ydot,
-                         Interval* shape) {
+template <class S>
+FieldCheck stance_series(const StanceLaw& law, const S& y0, const S& ydot0,
+                         const ActivationSeriesOf<S>& act, int order, SeriesOf<S>& y,
+                         SeriesOf<S>& ydot, Interval* shape) {
   const bool above = law.mode.side == LengthSide::above_optimum;
   const bool extension = law.mode.branch == Branch::extension;
-  Series fl, fv, s, s2, cube, e, num, den, quot, a_fl;
+  SeriesOf<S> fl, fv, s, s2, cube, e, num, den, quot, a_fl;
   y[0] = y0;
   ydot[0] = ydot0;
   for (int k = 0; k < order; ++k) {
@@ -126,7 +128,7 @@ FieldCheck stance_series(const StanceLaw& law, const Interval& y0, const Interva
         if (k == 0) {
           fl[0] = exp(e[0]);
         } else {
-          Interval sum(0.0);
+          S sum = Interval(0.0);
           for (int j = 1; j <= k; ++j) sum += Interval(static_cast<double>(j)) * e[j] * fl[k - j];
           fl[k] = sum / Interval(static_cast<double>(k));
         }
@@ -151,8 +153,8 @@ FieldCheck stance_series(const StanceLaw& law, const Interval& y0, const Interva
           num[k] = k == 0 ? n1 * (law.vmax - ydot[0]) : -(n1 * ydot[k]);
           den[k] = k == 0 ? law.hill_slope * ydot[0] - law.vmax : law.hill_slope * ydot[k];
         }
-        if (k == 0 && zero_in(den[0])) return FieldCheck::pole;
-        Interval sum = num[k];
+        if (k == 0 && zero_in(value_of(den[0]))) return FieldCheck::pole;
+        S sum = num[k];
         for (int j = 1; j <= k; ++j) sum -= den[j] * quot[k - j];
         quot[k] = sum / den[0];
         fv[k] = k == 0 && !extension ? law.N + quot[0] : quot[k];
@@ -160,13 +162,13 @@ FieldCheck stance_series(const StanceLaw& law, const Interval& y0, const Interva
       }
     }
     // f_l >= 0 wherever the clip applies (y < l0), so F >= 0 there once a, f_v >= 0.
-    if (k == 0 && !(fv[0].lower() >= 0)) return FieldCheck::clip;
-    if (k == 0 && shape != nullptr) *shape = fl[0] * fv[0];
+    if (k == 0 && !(value_of(fv[0]).lower() >= 0)) return FieldCheck::clip;
+    if (k == 0 && shape != nullptr) *shape = value_of(fl[0]) * value_of(fv[0]);
     // F / m - g = (Fmax / m) (a f_l) f_v - g; a is a cubic (act_j = 0 for j > 3).
-    Interval afl(0.0);
+    S afl = Interval(0.0);
     for (int j = 0; j <= k && j <= 3; ++j) afl += act[j] * fl[k - j];
     a_fl[k] = afl;
-    Interval acc = law.force_per_mass * product_at(a_fl, fv, k);
+    S acc = law.force_per_mass * product_at(a_fl, fv, k);
     if (k == 0) acc -= law.g;
     const Interval next(static_cast<double>(k + 1));
     y[k + 1] = ydot[k] / next;
@@ -174,5 +176,12 @@ FieldCheck stance_series(const StanceLaw& law, const Interval& y0, const Interva
   }
   return FieldCheck::ok;
 }
+
+template FieldCheck stance_series<Interval>(const StanceLaw&, const Interval&, const Interval&,
+                                            const ActivationSeries&, int, Series&, Series&,
+                                            Interval*);
+template FieldCheck stance_series<Jet>(const StanceLaw&, const Jet&, const Jet&,
+                                       const ActivationSeriesOf<Jet>&, int, SeriesOf<Jet>&,
+                                       SeriesOf<Jet>&, Interval*);
 
 }  // namespace hopper

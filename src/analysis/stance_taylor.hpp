@@ -9,14 +9,20 @@
 #include "hopper/analysis/interval.hpp"
 #include "hopper/model/hopper_model.hpp"
 #include "hopper/model/hybrid_system.hpp"
+#include "interval_jet.hpp"
 
 namespace hopper {
 
 inline constexpr int kMaxTaylorOrder = 24;
-/// Normalised Taylor coefficients x_k = x^(k)(t0) / k!, k = 0 .. kMaxTaylorOrder + 1.
-using Series = std::array<Interval, kMaxTaylorOrder + 2>;
+/// Normalised Taylor coefficients x_k = x^(k)(t0) / k!, k = 0 .. kMaxTaylorOrder + 1, over
+/// intervals or over jets (interval_jet.hpp: the solution and its sensitivity).
+template <class S>
+using SeriesOf = std::array<S, kMaxTaylorOrder + 2>;
+using Series = SeriesOf<Interval>;
 /// a(t0 + tau) = act[0] + act[1] tau + act[2] tau^2 + act[3] tau^3 (exact on a piece).
-using ActivationSeries = std::array<Interval, 4>;
+template <class S>
+using ActivationSeriesOf = std::array<S, 4>;
+using ActivationSeries = ActivationSeriesOf<Interval>;
 
 /// The constants of eq. (8) on one smooth piece as point intervals (the model's doubles taken
 /// as exact reals).
@@ -41,10 +47,11 @@ const char* to_reason(FieldCheck c);
 /// base time whose activation series is `act` (an interval base time: the series enclose the
 /// coefficients over it), for the smooth field with a = the cubic itself (no clamp, no clip
 /// from a < 0: the caller bounds those, see clamp_excess). `shape`, if given, receives
-/// f_l f_v over the box.
-FieldCheck stance_series(const StanceLaw& law, const Interval& y0, const Interval& ydot0,
-                         const ActivationSeries& act, int order, Series& y, Series& ydot,
-                         Interval* shape = nullptr);
+/// f_l f_v over the box. S is Interval or Jet (instantiated for both).
+template <class S>
+FieldCheck stance_series(const StanceLaw& law, const S& y0, const S& ydot0,
+                         const ActivationSeriesOf<S>& act, int order, SeriesOf<S>& y,
+                         SeriesOf<S>& ydot, Interval* shape = nullptr);
 
 /// How far the cubic's values `a` leave the range where the model uses them unchanged: [0, 1]
 /// for a clamped profile, [0, inf) otherwise (below 0 the clip F >= 0 acts). The model's a then

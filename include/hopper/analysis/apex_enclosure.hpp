@@ -52,4 +52,32 @@ struct ApexEnclosure {
 ApexEnclosure enclose_apex_return(const HopperModel& model, const Activation& activation,
                                   double y_apex, const EnclosureOptions& options = {});
 
+/// The validated apex map of a whole interval of starts [start_lo, start_hi] (docs/proof.md,
+/// "Sets of starts"): one stance in interval jets carries the set and its sensitivity dP/dy
+/// (the variational equation, with the guards' time corrections); the image is the direct
+/// set enclosure intersected with the mean-value form P(c) + P'([y]) ([y] - c) about the
+/// midpoint c (a point enclosure).
+struct ApexSetEnclosure {
+  EnclosureStatus status = EnclosureStatus::unproven;
+  std::string reason;  ///< why unproven (or how it fell); empty if proven
+  double start_lo = 0, start_hi = 0;
+  double image_lo = 0, image_hi = 0;  ///< P([start]) lies inside [image_lo, image_hi] [m]
+  double slope_lo = 0, slope_hi = 0;  ///< P'(y) lies inside [slope_lo, slope_hi] for every start
+  double direct_width = 0;  ///< width of the direct set image (before the mean-value form)
+  int steps = 0;            ///< stance Taylor steps (both runs)
+  int reversals = 0;        ///< ydot sign changes in the set's stance
+  double widest = 0;        ///< widest enclosure of y or ydot of the set at a step's end
+  bool proven() const { return status == EnclosureStatus::proven; }
+  double width() const { return image_hi - image_lo; }
+  double slope_bound() const;  ///< sup |P'| over the starts (proven only)
+};
+
+/// [image_lo, image_hi] and [slope_lo, slope_hi] for every start z = [y, 0, 0], y in [y_lo,
+/// y_hi] (l0 < y_lo <= y_hi). Unproven when the set straddles a guard it cannot resolve (e.g.
+/// different numbers of reversals), when the clamp of a may act, or as enclose_apex_return:
+/// the caller splits.
+ApexSetEnclosure enclose_apex_return_set(const HopperModel& model, const Activation& activation,
+                                         double y_lo, double y_hi,
+                                         const EnclosureOptions& options = {});
+
 }  // namespace hopper
