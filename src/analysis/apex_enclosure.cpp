@@ -123,11 +123,11 @@ class StanceEnclosure {
         law_(model, {}) {}
 
   /// From (T, y, ydot) at touch-down. True: took off, (time, ydot) at y = l0 in out-params.
-  bool run(S time, S y, S ydot, S& t_off, S& v_off) {
-    time_ = time;
+  bool run(S touch_down, S y, S ydot, S& t_off, S& v_off) {
+    time_ = touch_down;
     y_ = y;
     v_ = ydot;
-    start_ = value_of(time).lower();
+    start_ = value_of(touch_down).lower();
     mode_ = {Branch::compression, model_.fl().side_of(value_of(y).lower())};
     if (model_.fl().side_of(value_of(y).lower()) != model_.fl().side_of(value_of(y).upper())) {
       return fail("the touch-down height straddles lopt");
@@ -249,6 +249,10 @@ class StanceEnclosure {
   /// One step from (time_, y_, v_) on `piece`, at most h long (h adapts). Sets the new state;
   /// `crossed`: it ends on guard `fired`.
   bool advance(int piece, double& h, GuardKind& fired, bool& crossed) {
+    if (kJet && bridge_next_) {
+      bridge_next_ = false;
+      return bridge(piece, pieces_.end_of(piece), fired, crossed);
+    }
     const int K = order_;
     const Interval time = value_of(time_);
     const ActivationSeriesOf<S> act0 = activation_series(piece, time.lower(), time.upper());
@@ -265,12 +269,15 @@ class StanceEnclosure {
     // A set reaches a guard at a spread of times: a step that ends with the set straddling it
     // is lengthened (up to h_cap) until the whole set is past, never shortened into a Zeno
     // approach; a point's steps only shorten (as before sets existed).
-    bool end_straddles = false, straddles_at_break = false;
+    bool end_straddles = false, straddles_at_break = false, approaching = false;
+    double approach_tau = 0;
     int lengthenings = 0;
     const double t_break = pieces_.end_of(piece);
     const std::vector<StanceGuard> gs = guards();
     for (int attempt = 0; attempt < 40; ++attempt) {
-      if (attempt > 0) {
+      if (attempt > 0 && approach_tau > 0) {
+        h_try = approach_tau;  // up to just before the set's earliest crossing
+      } else if (attempt > 0) {
         const bool lengthen = kJet && end_straddles && lengthenings < 30 && 2 * h_try <= h_cap;
         lengthenings += lengthen ? 1 : 0;
         h_try *= lengthen ? 2.0 : 0.5;
@@ -357,6 +364,22 @@ class StanceEnclosure {
           ambiguous = true;
           end_straddles = true;
           straddles_at_break = straddles_at_break || at_break;
+          if (kJet && at_break && !approaching) {
+            // The set crosses the guard about the breakpoint: step to just before its
+            // earliest crossing (a bisection on the certainly-before side), then bridge.
+            double before = 0;
+            for (double top = hh, it = 0; it < 60; ++it) {
+              const double mid = before + 0.5 * (top - before);
+              if (mid <= before || mid >= top) break;
+              if (value_at(mid).upper() < 0) {
+                before = mid;
+              } else {
+                top = mid;
+              }
+            }
+            approach_tau = before;
+            approaching = true;
+          }
           ambiguous_what_ = std::string("grazing ") + guard_name(g.kind);
           break;
         }
@@ -421,15 +444,20 @@ class StanceEnclosure {
       const S v_end = intersect(v_at(tau_end), bv);
       if (empty(y_end) || empty(v_end)) return fail("internal: disjoint enclosures of one state");
       Interval acc_end;
-      if (kJet && arrival != Arrival::fixed_duration &&
-          !acceleration(value_of(y_end), value_of(v_end), act_value, excess, acc_end)) {
-        return fail("no bound of the acceleration at the end of a step");
+      if (kJet && arrival != Arrival::fixed_duration) {
+        // a at the end alone (not over the step): the end correction's acceleration.
+        const ActivationSeries act_end{pieces_.values(piece, std::max(t_new.lower(), time.lower()),
+                                                      std::min(t_new.upper(), t_hi)),
+                                       Interval(0.0), Interval(0.0), Interval(0.0)};
+        if (!acceleration(value_of(y_end), value_of(v_end), act_end, excess, acc_end))
+          return fail("no bound of the acceleration at the end of a step");
       }
       arrive(arrival, first_kind, t_new, y_end, v_end, acc_end);
       crossed = any;
       fired = first_kind;
       h = at_break && !any ? h_try : hh;
       last_ambiguous_ = false;
+      if (approaching && !any) bridge_next_ = true;
       return true;
     }
     // A guard undecided right at a breakpoint (the take-off of a_S's design orbit is its
@@ -629,6 +657,7 @@ class StanceEnclosure {
   S time_, y_, v_;
   double start_ = 0;
   bool last_ambiguous_ = false;
+  bool bridge_next_ = false;    ///< a set stands just before a guard it crosses at a breakpoint
   std::string ambiguous_what_;  ///< which guard (or pair) left the last attempt undecided
   FieldCheck last_check_ = FieldCheck::ok;
 };
