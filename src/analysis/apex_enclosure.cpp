@@ -484,12 +484,17 @@ class StanceEnclosure {
     double reach = std::max(4 * gap, 1e-14);
     // A set of starts straddling the breakpoint: the bridge ends past all of it (and before
     // the next breakpoint, else the caller splits).
-    if (kJet) {
-      const double room = 0.5 * (pieces_.end_of(after) - t_break);
-      reach = std::min(std::max(reach, 2 * (time.upper() - t_break)), room);
-    }
+    const double room = 0.5 * (pieces_.end_of(after) - t_break);
+    const double past_all = time.upper() - t_break;  // > 0: the set straddles the breakpoint
+    if (kJet) reach = std::min(std::max(reach, 2 * past_all), room);
     const std::vector<StanceGuard> gs = guards();
-    for (int attempt = 0; attempt < 8; ++attempt, reach *= 4) {
+    double next_reach = 0;  // a set's undecided crossing: a bridge ending before or past it
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      if (attempt > 0) reach = next_reach > 0 ? next_reach : 4 * reach;
+      next_reach = 0;
+      if (kJet && reach > room) {
+        return fail("a guard crossed too close to an activation breakpoint for this set");
+      }
       const double t_end = (Interval(t_break) + Interval(reach)).upper();
       if (pieces_.find(t_break, t_end) != after)
         return fail("two activation breakpoints too close");
@@ -532,6 +537,17 @@ class StanceEnclosure {
         if (when.lower() >= duration.upper()) continue;  // not within the bridge
         if (!(when.upper() <= duration.lower())) {
           undecided = true;
+          if (kJet) {
+            // End before the set's earliest crossing if the whole set is then past the
+            // breakpoint, else past its latest one (with a margin: B grows with the reach).
+            const double short_reach =
+                (Interval(time.lower()) + Interval(when.lower()) - Interval(t_break)).lower();
+            const double long_reach =
+                (Interval(time.upper()) + Interval(when.upper()) - Interval(t_break)).upper();
+            next_reach = short_reach > 1.01 * std::max(past_all, 0.0) && short_reach < reach
+                             ? 0.99 * short_reach
+                             : std::max(1.2 * long_reach, 1.5 * reach);
+          }
           break;
         }
         if (any && !(when.upper() < hit.lower() || hit.upper() < when.lower())) {
