@@ -74,6 +74,36 @@ int print_verified_lim(const Controller& c, const LimRun& run, double resolution
   return finished();
 }
 
+// --method proof: the proven lower bound of LIM1 (lim_proof.hpp).
+int print_lim_proof(const Controller& c, const LimRun& run) {
+  const LimProofResult& r = run.proof;
+  if (global_flags().json) {
+    print_json(run.report);
+  } else {
+    std::printf("proven LIM1 for %s on %s (f_l-f_v), fixed point y* = %.6f m\n", c.label.c_str(),
+                c.model->name().c_str(), run.orbit.y);
+    std::printf("  r_proof  %.6f (every start within it converges, proven)\n", r.r_proof);
+    if (r.proven) {
+      std::printf("  T [%.9f, %.9f] m, |P'| <= %.4f on T\n", r.trap_lo, r.trap_hi, r.contraction);
+      std::printf("  proven starts [%.6f, %.6f] m (%.4g m above l0 unproven)\n", r.proven_lo,
+                  r.proven_hi, r.lower_gap);
+    }
+    std::printf(
+        "  %ld boxes proven of %ld enclosures, %ld Taylor steps, widest image %.3g m, "
+        "%.1f s\n",
+        r.boxes, r.enclosures, r.steps, r.widest_image, r.seconds);
+    for (const std::string& why : r.unproven) std::printf("  stopped: %s\n", why.c_str());
+    const nlohmann::json& cert = run.report["certificate"];
+    if (!cert.is_null()) std::printf("  certificate %s\n", cert.get<std::string>().c_str());
+  }
+  if (!r.proven) {
+    std::fflush(stdout);
+    throw ComputationError("no trapping interval could be proven: " +
+                           (r.unproven.empty() ? std::string("?") : r.unproven.back()));
+  }
+  return 0;
+}
+
 int print_dynin_lim(const Controller& c, const LimRun& run, const std::string& history) {
   const LimResult& r = run.dynin;
   throw_if_interrupted(r);
@@ -127,6 +157,7 @@ int run_lim_command(const LimArgs& args) {
   }
   spdlog::debug("LIM{} ({}) of {}", request.dimension, request.method, c.label);
   const LimRun run = run_lim(c, request, hooks);
+  if (run.method == LimMethod::proof) return print_lim_proof(c, run);
   return verified ? print_verified_lim(c, run, request.resolution)
                   : print_dynin_lim(c, run, request.history);
 }
@@ -139,7 +170,7 @@ const CommandRegistrar register_lim(LimRequest::doc(), [](CLI::App& sub) -> Runn
                           "(for a_S: fix the design apex height) [m]");
   args->lim.add_to(sub, LimRequest::fields());
   // --help says which method reads an option (the other refuses it).
-  for (const LimMethod m : {LimMethod::dynin, LimMethod::verified})
+  for (const LimMethod m : {LimMethod::dynin, LimMethod::verified, LimMethod::proof})
     for (const auto& f : LimRequest::own_fields(m)) {
       CLI::Option* o = sub.get_option(std::string(f.cli).substr(0, std::string(f.cli).find(',')));
       o->description(to_string(m) + ": " + o->get_description());

@@ -3,9 +3,12 @@
 // verified LIM1 and reaches most of it; its certificate passes the checker and a tampered one
 // does not; a start inside the proven ball converges.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 #include "hopper/activation/symmetric_design.hpp"
@@ -99,7 +102,10 @@ TEST(LimProof, StaysBelowTheVerifiedLimAndItsCertificateIsAccepted) {
         r.contraction, r.boxes, r.enclosures, r.seconds, r.lower_gap);
     for (const std::string& why : r.unproven) std::printf("    %s\n", why.c_str());
     if (!r.proven) continue;                          // reported above; r_proof = 0 is no claim
-    EXPECT_LE(r.r_proof, verified + 1e-9) << s.name;  // a proof above the truth is a bug
+    // A proof above the truth is a bug. The verified radius is certified to its resolution
+    // (1e-4 m) only: on constant-linear, bounded by the unstable orbit near 1.02794 m, a long
+    // proof reaches 0.05790 against a verified 0.05784 (docs/proof.md).
+    EXPECT_LE(r.r_proof, verified + v.resolution[0]) << s.name;
     EXPECT_GT(r.contraction, 0.0);
     EXPECT_LT(r.contraction, 1.0);
     const LimProofCheck c = check_lim_proof_certificate(r.certificate, s.model, *s.activation);
@@ -152,4 +158,49 @@ TEST(LimProof, AStartInsideTheProvenBallConverges) {
     }
     EXPECT_NEAR(y, s.y_star, 1e-6) << "start y* + " << f << " r_proof";
   }
+}
+
+namespace {
+
+/// Exit status and stdout of `hopper ARGS` (stderr to a file beside).
+std::pair<int, std::string> run_cli(const std::string& args) {
+  const std::string cmd = std::string(HOPPER_CLI_PATH) + " " + args + " 2>" + ::testing::TempDir() +
+                          "lim_proof_stderr.txt";
+  std::string out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return {-1, out};
+  char buf[4096];
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  const int raw = pclose(pipe);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
+}
+
+}  // namespace
+
+TEST(LimProofCli, TheCertificateOfLimProofPassesProofCheck) {
+  const std::string cert =
+      ::testing::TempDir() + "lim_proof_cli_" + std::to_string(getpid()) + ".json";
+  const auto [status, out] = run_cli(
+      "--json lim --method proof --fl constant --fv linear --proof-seconds 1 --certificate " +
+      cert);
+  ASSERT_EQ(status, 0) << out;
+  const nlohmann::json report = nlohmann::json::parse(out);
+  EXPECT_EQ(report.at("method"), "proof");
+  EXPECT_GT(report.at("r_proof").get<double>(), 0.0);
+  EXPECT_EQ(report.at("certificate"), cert);
+  EXPECT_EQ(run_cli("proof-check " + cert).first, 0);
+  // Tampered: T widened, rejected (exit 1); not a certificate (exit 2).
+  nlohmann::json doc;
+  std::ifstream(cert) >> doc;
+  doc["trap"]["interval"][1] = doc["trap"]["interval"][1].get<double>() + 1e-3;
+  const std::string bad = cert + ".tampered.json";
+  std::ofstream(bad) << doc.dump();
+  EXPECT_EQ(run_cli("proof-check " + bad).first, 1);
+  std::ofstream(bad) << "{\"format\": \"something else\"}";
+  EXPECT_EQ(run_cli("proof-check " + bad).first, 2);
+  EXPECT_EQ(run_cli("proof-check " + cert + ".missing").first, 2);
+  // LIM2 is not proven yet: refused as bad input.
+  EXPECT_EQ(run_cli("lim --method proof --dim 2").first, 2);
+  // A method's options are refused by the others.
+  EXPECT_EQ(run_cli("lim --method verified --certificate " + cert).first, 2);
 }

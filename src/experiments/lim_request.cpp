@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <initializer_list>
 
+#include "hopper/activation/profile_io.hpp"
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/common/message_text.hpp"
@@ -12,12 +13,23 @@
 
 namespace hopper {
 
-std::string to_string(LimMethod m) { return m == LimMethod::verified ? "verified" : "dynin"; }
+std::string to_string(LimMethod m) {
+  switch (m) {
+    case LimMethod::dynin:
+      return "dynin";
+    case LimMethod::verified:
+      return "verified";
+    case LimMethod::proof:
+      return "proof";
+  }
+  return "?";
+}
 
 LimMethod parse_lim_method(const std::string& name) {
   if (name == "dynin") return LimMethod::dynin;
   if (name == "verified") return LimMethod::verified;
-  throw InputError("method", "must be dynin or verified (got " + quote_input(name) + ")");
+  if (name == "proof") return LimMethod::proof;
+  throw InputError("method", "must be dynin, verified or proof (got " + quote_input(name) + ")");
 }
 
 // The table is written in parts, each field once: dim (both methods read it), the method,
@@ -38,8 +50,10 @@ const FieldTable<R>& method_field() {
       {"method", "--method", T::text, &R::method,
        "the algorithm (dynin: Habib's sampler, the paper's procedure, an upper estimate that "
        "can miss thin failing sets; verified: the largest ball whose every start converges, no "
-       "failing set wider than --resolution missed, with a witness)",
-       "", NAN, NAN, false, 0, "dynin|verified"}};
+       "failing set wider than --resolution missed, with a witness; proof: a computer-assisted "
+       "lower "
+       "bound of LIM1 by interval enclosures, with a certificate for hopper proof-check)",
+       "", NAN, NAN, false, 0, "dynin|verified|proof"}};
   return f;
 }
 
@@ -85,18 +99,29 @@ const FieldTable<R>& LimRequest::own_fields(LimMethod method) {
        "four returns per AVX2 operation (FMA, glibc's vector exp): faster, within rounding of "
        "the default's odeint bits; the result's \"lanes\" says which ran"},
   };
+  static const FieldTable<R> proof = {
+      {"certificate", "--certificate", T::text, &R::certificate,
+       "write the proof's certificate (JSON, format hopper-lim-proof) here, for hopper "
+       "proof-check"},
+      {"proof_seconds", "--proof-seconds", T::real, &R::proof_seconds,
+       "wall time of the proof at most (what is proven by then is the result) [s]", "", 0.1, 86400},
+  };
+  if (method == LimMethod::proof) return proof;
   return method == LimMethod::verified ? verified : dynin;
 }
 
 const FieldTable<R>& LimRequest::method_fields(LimMethod method) {
   static const FieldTable<R> dynin = joined({&dim_field(), &own_fields(LimMethod::dynin)});
   static const FieldTable<R> verified = joined({&dim_field(), &own_fields(LimMethod::verified)});
+  static const FieldTable<R> proof = joined({&dim_field(), &own_fields(LimMethod::proof)});
+  if (method == LimMethod::proof) return proof;
   return method == LimMethod::verified ? verified : dynin;
 }
 
 const FieldTable<R>& LimRequest::fields() {
-  static const FieldTable<R> table = joined({&dim_field(), &own_fields(LimMethod::dynin),
-                                             &method_field(), &own_fields(LimMethod::verified)});
+  static const FieldTable<R> table =
+      joined({&dim_field(), &own_fields(LimMethod::dynin), &method_field(),
+              &own_fields(LimMethod::verified), &own_fields(LimMethod::proof)});
   return table;
 }
 
@@ -177,25 +202,42 @@ VerifiedLimOptions LimRequest::verified_options() const {
   return opt;
 }
 
+LimProofOptions LimRequest::proof_options() const {
+  if (dimension != 1)
+    throw InputError("dim", "--method proof proves LIM1 only: --dim " + std::to_string(dimension) +
+                                " is not yet supported");
+  LimProofOptions opt;
+  opt.max_seconds = proof_seconds;
+  const std::string bad = opt.check();
+  if (!bad.empty()) throw InputError("method", bad);
+  return opt;
+}
+
 void LimRequest::check() const {
   check_fields(*this, fields());
   const LimMethod m = lim_method();
-  const LimMethod other = m == LimMethod::verified ? LimMethod::dynin : LimMethod::verified;
   const LimRequest defaults;
-  for (const auto& f : own_fields(other))
-    if (field_text(*this, f) != field_text(defaults, f))
-      throw InputError(f.name, "not read by --method " + to_string(m) +
-                                   " (it is an option of --method " + to_string(other) + ")");
+  for (const LimMethod other : {LimMethod::dynin, LimMethod::verified, LimMethod::proof}) {
+    if (other == m) continue;
+    for (const auto& f : own_fields(other))
+      if (field_text(*this, f) != field_text(defaults, f))
+        throw InputError(f.name, "not read by --method " + to_string(m) +
+                                     " (it is an option of --method " + to_string(other) + ")");
+  }
   if (falsify != 0 && falsify < 10)
     throw InputError("falsify", "must be 0 or lie in [10, 1e7] starts");
   if (!history.empty()) with_field("history", [&] { check_output_path(history); });
+  if (!certificate.empty()) with_field("certificate", [&] { check_output_path(certificate); });
   if (m == LimMethod::verified)
     verified_options();
+  else if (m == LimMethod::proof)
+    proof_options();
   else
     dynin_options();
 }
 
 std::string LimRun::key() const {
+  if (method == LimMethod::proof) return "r_proof";
   const int d = method == LimMethod::verified ? verified.dimension : options.dimension;
   return "LIM" + std::to_string(d) + (method == LimMethod::verified ? "_verified" : "");
 }
@@ -321,6 +363,17 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
   const bool verified = request.lim_method() == LimMethod::verified;
   LimRun run;
   run.method = request.lim_method();
+  if (run.method == LimMethod::proof) {
+    const LimProofOptions proof_options = request.proof_options();
+    run.orbit = controller_orbit(c);
+    run.orbit_warning = unstable_orbit_warning(run.orbit);
+    if (run.orbit_warning && hooks.warn) hooks.warn(*run.orbit_warning);
+    run.proof = prove_lim1(*c.model, *c.activation, run.orbit.y, proof_options);
+    if (!request.certificate.empty() && run.proof.proven)
+      write_json_file(request.certificate, run.proof.certificate);
+    run.report = lim_proof_report(c, run.orbit, run.proof, request.certificate);
+    return run;
+  }
   VerifiedLimOptions verified_options;
   if (verified) {
     verified_options = request.verified_options();

@@ -218,6 +218,29 @@ nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
   return result;
 }
 
+nlohmann::json lim_proof_report(const Controller& c, const FixedPoint& orbit,
+                                const LimProofResult& r, const std::string& certificate) {
+  return {{"system", to_json(c.system)},
+          {"controller", c.label},
+          {"method", "proof"},
+          {"dimension", 1},
+          {"r_proof", r.r_proof},
+          {"y_star", orbit.y},
+          {"proven", r.proven},
+          {"trap", {r.trap_lo, r.trap_hi}},
+          {"derivative_bound", r.contraction},
+          {"proven_interval", {r.proven_lo, r.proven_hi}},
+          {"lower_gap", r.lower_gap},
+          {"boxes", r.boxes},
+          {"enclosures", r.enclosures},
+          {"steps", r.steps},
+          {"widest_image", r.widest_image},
+          {"seconds", r.seconds},
+          {"unproven", r.unproven},
+          {"certificate",
+           certificate.empty() || !r.proven ? nlohmann::json() : nlohmann::json(certificate)}};
+}
+
 nlohmann::json basin_report(const Controller& c, const BasinResult& r) {
   nlohmann::json result = {{"system", to_json(c.system)},
                            {"controller", c.label},

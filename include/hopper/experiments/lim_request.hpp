@@ -15,6 +15,7 @@
 
 #include "hopper/analysis/falsifier.hpp"
 #include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/lim_proof.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/verified_lim.hpp"
 #include "hopper/experiments/command_doc.hpp"
@@ -24,12 +25,12 @@
 
 namespace hopper {
 
-enum class LimMethod { dynin, verified };
-std::string to_string(LimMethod m);                   ///< "dynin" | "verified"
+enum class LimMethod { dynin, verified, proof };
+std::string to_string(LimMethod m);                   ///< "dynin" | "verified" | "proof"
 LimMethod parse_lim_method(const std::string& name);  ///< throws InputError("method", ...)
 
 struct LimRequest {
-  std::string method = "dynin";   ///< dynin | verified (parse_lim_method)
+  std::string method = "dynin";   ///< dynin | verified | proof (parse_lim_method)
   int dimension = 1;              ///< 1 (y), 2 (y, t_a), 3 (y, t_a, ydot)
   std::optional<int> iterations;  ///< dynin: trajectories (LimOptions::effective_iterations)
   int cells = LimOptions{}.cells;
@@ -42,6 +43,8 @@ struct LimRequest {
   /// verified: starts the falsifier (falsifier.hpp) tries inside the verified ball; 0: none.
   long falsify = 0;
   bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
+  std::string certificate;  ///< proof: where the certificate is written; empty: not written
+  double proof_seconds = LimProofOptions{}.max_seconds;  ///< proof: wall time at most [s]
 
   /// Every option of `hopper lim`, once: dim, method and each method's own_fields.
   static const FieldTable<LimRequest>& fields();
@@ -65,6 +68,8 @@ struct LimRequest {
   /// The verified options (dimension, resolution on every axis, min_depth, max_samples),
   /// checked.
   VerifiedLimOptions verified_options() const;
+  /// The proof's options (lim_proof.hpp), checked; --dim 2 and 3 are refused ("not yet").
+  LimProofOptions proof_options() const;
   /// Every check (the fields' ranges, an option the method does not read, the history path,
   /// the method's options), before the (slower) controller design.
   void check() const;
@@ -80,6 +85,7 @@ struct LimRun {
   LimOptions options;          ///< dynin: the options run (with the effective iterations)
   LimResult dynin;             ///< method dynin
   VerifiedLimResult verified;  ///< method verified
+  LimProofResult proof;        ///< method proof
   /// lim_report / verified_lim_report; a verified report also holds DynIn's value, the basin
   /// stability of its ball and of the Table 3 box, and the thinnest failing set found.
   nlohmann::json report;
@@ -91,7 +97,7 @@ struct LimRun {
   /// dynin: "history" (iteration, R, fate, samples, start_y [m], start_ta [s], start_ydot
   /// [m/s]: one row per trajectory, the CSV of LimRequest::history).
   std::vector<std::pair<std::string, ReportTable>> tables;
-  /// "LIM<d>" or "LIM<d>_verified".
+  /// "LIM<d>", "LIM<d>_verified" or "r_proof".
   std::string key() const;
 };
 

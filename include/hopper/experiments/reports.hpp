@@ -12,6 +12,7 @@
 
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/lim.hpp"
+#include "hopper/analysis/lim_proof.hpp"
 #include "hopper/analysis/orbit_measures.hpp"
 #include "hopper/analysis/periodic_orbit.hpp"
 #include "hopper/analysis/verified_lim.hpp"
@@ -93,6 +94,14 @@ nlohmann::json basin_stability_json(const BasinStability& b);
 /// "samples", "apex_returns"}.
 nlohmann::json verified_lim_report(const Controller& c, const FixedPoint& orbit,
                                    const VerifiedLimResult& r);
+
+/// `hopper lim --method proof` (report lim_proof): {"system", "controller", "method": "proof",
+/// "dimension": 1, "r_proof", "y_star", "proven" (a trapping interval was proven), "trap": [lo,
+/// hi], "derivative_bound" (sup_T |P'|), "proven_interval": [lo, hi], "lower_gap" (the part
+/// above l0 left unproven), "boxes", "enclosures", "steps", "widest_image", "seconds",
+/// "unproven" (why each side stopped), "certificate" (its path, null when not written)}.
+nlohmann::json lim_proof_report(const Controller& c, const FixedPoint& orbit,
+                                const LimProofResult& r, const std::string& certificate);
 
 /// The jumps of the apex map as JSON: [{"y", "left", "right", "left_ok", "right_ok",
 /// "cause"}] (a side whose hop fails has null as its limit).
