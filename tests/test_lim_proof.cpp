@@ -101,7 +101,7 @@ TEST(LimProof, StaysBelowTheVerifiedLimAndItsCertificateIsAccepted) {
         s.name.c_str(), r.r_proof, verified, 100 * r.r_proof / verified, r.trap_lo, r.trap_hi,
         r.contraction, r.boxes, r.enclosures, r.seconds, r.lower_gap);
     for (const std::string& why : r.unproven) std::printf("    %s\n", why.c_str());
-    if (!r.proven) continue;                          // reported above; r_proof = 0 is no claim
+    if (!r.proven) continue;  // reported above; r_proof = 0 is no claim
     // A proof above the truth is a bug. The verified radius is certified to its resolution
     // (1e-4 m) only: on constant-linear, bounded by the unstable orbit near 1.02794 m, a long
     // proof reaches 0.05790 against a verified 0.05784 (docs/proof.md).

@@ -55,8 +55,8 @@ constexpr NamedUnit kQuantities[] = {
     {"LIM1_verified", "1"},
     {"LIM2_verified", "1"},
     {"LIM3_verified", "1"},
-    {"r_proof", "1"},     // a proven lower bound of LIM1 (lim --method proof)
-    {"lower_gap", "m"},   // the starts above l0 the proof leaves unproven
+    {"r_proof", "1"},    // a proven lower bound of LIM1 (lim --method proof)
+    {"lower_gap", "m"},  // the starts above l0 the proof leaves unproven
     {"feasible", "-"},
     {"seeded", "-"},
     // LIM history (lim.hpp): the iteration's radius and the start it tried.
