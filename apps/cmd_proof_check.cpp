@@ -5,6 +5,7 @@
 #include "cli_common.hpp"
 #include "hopper/common/errors.hpp"
 #include "hopper/experiments/proof_check_request.hpp"
+#include "request_options.hpp"
 
 namespace hopper::cli {
 namespace {
@@ -28,11 +29,9 @@ int run_proof_check_command(const ProofCheckRequest& request) {
 }
 
 const CommandRegistrar register_proof_check(ProofCheckRequest::doc(), [](CLI::App& sub) -> Runner {
-  auto request = std::make_shared<ProofCheckRequest>();
-  sub.add_option("certificate", request->certificate,
-                 "the certificate (JSON) written by hopper lim --method proof --certificate")
-      ->required();
-  return [request] { return run_proof_check_command(*request); };
+  auto options = std::make_shared<RequestOptions<ProofCheckRequest>>();
+  options->add_to(sub, ProofCheckRequest::fields());
+  return [options] { return run_proof_check_command(options->request()); };
 });
 
 }  // namespace

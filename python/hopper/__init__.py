@@ -12,7 +12,7 @@ each command's ``--json`` output, with NumPy arrays for what the CLI writes as C
     r["floquet"]                              # 0.7486...
 
 Functions: System, symmetric, analyze, apex_map, return_map, simulate, lim, verified_lim,
-basin, ga, pareto, sweep, merge, continuation (alias continue_), compare, load_profile, save_profile,
+proven_lim, proof_check, basin, ga, pareto, sweep, merge, continuation (alias continue_), compare, load_profile, save_profile,
 tabulated, nodal, constant, to_xarray, to_netcdf (a sweep as an xarray.Dataset / netCDF file);
 Problem (the search problem for your own optimiser). Units: SI, in the key names where they are not
 the measure keys (y_max [m], frequency [Hz], period [s], W_CE [J]). Bad input raises
@@ -46,6 +46,8 @@ from ._core import (  # noqa: F401
     merge,
     nodal,
     pareto,
+    proof_check,
+    proven_lim,
     return_map,
     save_profile,
     simulate,
@@ -77,6 +79,8 @@ __all__ = [
     "merge",
     "nodal",
     "pareto",
+    "proof_check",
+    "proven_lim",
     "return_map",
     "save_profile",
     "simulate",

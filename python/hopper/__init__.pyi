@@ -644,6 +644,51 @@ def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = 
     [s], system, options, seeded_with.
     """
 
+def proof_check(certificate: Optional[str] = ...) -> Dict[str, Any]:
+    """Re-verifies a certificate written by `hopper lim --method proof --certificate FILE`
+    (docs/proof.md): every box's enclosure of the apex map is recomputed and must lie in the
+    interval it claims, T must map into itself with |P'| < 1, and the boxes must cover the
+    proven ball. Exit 0: accepted; 1: rejected (the first failed check is the error line);
+    2: not a readable certificate.
+    
+    As `hopper proof-check --json`: the same options, defaults and numbers.
+    
+    Parameters
+      certificate : the certificate (JSON) written by hopper lim --method proof --certificate
+    
+    Returns a dict {certificate, accepted, reason (the first failed check, empty when accepted),
+    boxes, seconds, r_proof, y_star}; a rejected certificate is a result (accepted False),
+    not an exception; a file that is not a certificate raises ValueError.
+    """
+
+def proven_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., certificate: Optional[str] = ..., proof_seconds: float = ...) -> Dict[str, Any]:
+    """A proven lower bound r_proof of LIM1 (docs/proof.md): every start of [y* - r_proof,
+    y* + r_proof] (within the box y >= l0) is enclosed, with every rounding error accounted
+    for, until it enters a trapping interval T around y* on which the apex map is a proven
+    contraction (P(T) inside T, |P'| < 1). Bounded by proof_seconds: what is proven by then
+    is the result. With certificate a file is written that hopper.proof_check re-verifies.
+    
+    As `hopper lim --method proof --json`: the same options, defaults and numbers.
+    
+    Parameters
+      system  : hopper.System (None: the profile's own system)
+      profile : a Profile, a profile file (JSON or CSV t_s,a) or None (the a_S of system)
+      y0      : start apex height of the periodic-orbit search [m] (for a_S: fixes its
+                design apex height)
+      progress : None or a callable receiving {done, total, stage, elapsed, eta}
+                 (docs/python.md, "Progress"), from a worker thread with the GIL held
+      dim : dimension: 1 (y), 2 (y, t_a), 3 (y, t_a, ydot), in [1, 3]
+      certificate : write the proof's certificate (JSON, format hopper-lim-proof) here, for
+                    hopper proof-check
+      proof_seconds : wall time of the proof at most (what is proven by then is the result) [s],
+                      in [0.1, 86400]
+    
+    Returns a dict with the report's keys (method "proof", dimension 1, r_proof [1, m], y_star [m],
+    proven, trap [lo, hi] [m], derivative_bound, proven_interval [lo, hi] [m], lower_gap [m],
+    boxes, enclosures, steps, widest_image [m], seconds, unproven (why each side stopped),
+    certificate (its path or None)). RuntimeError when no trapping interval is proven.
+    """
+
 def return_map(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., range: Optional[Tuple[float, float]] = ..., points: int = ..., out: Optional[str] = ..., wide_lanes: bool = ..., enclose: bool = ...) -> ReturnMapResult:
     """The apex return map P (apex height -> next apex height) of a controller on a grid of
     heights, every fixed point in that range with its Floquet multiplier, and the jumps of

@@ -190,6 +190,41 @@ class VerifiedLimResult(_VerifiedLimResultKeys, total=False):
     LIM2_verified: float
 
 
+class ProvenLimResult(TypedDict):
+    """What hopper.proven_lim returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+    boxes: int
+    certificate: str
+    controller: str
+    derivative_bound: float
+    dimension: int
+    enclosures: int
+    lower_gap: float
+    method: str
+    proven: bool
+    proven_interval: List[float]
+    r_proof: float
+    seconds: float
+    steps: int
+    system: Dict[str, Any]
+    trap: List[float]
+    unproven: List[str]
+    widest_image: float
+    y_star: float
+    provenance: Dict[str, Any]
+
+
+class ProofCheckResult(TypedDict):
+    """What hopper.proof_check returns: the keys of its report (the CLI's --json) and its NumPy arrays."""
+    accepted: bool
+    boxes: int
+    certificate: str
+    r_proof: float
+    reason: str
+    seconds: float
+    y_star: float
+    provenance: Dict[str, Any]
+
+
 class _BasinResultKeys(TypedDict):
     apex_returns: int
     controller: str
@@ -373,6 +408,8 @@ RESULT_TYPES = {
     'simulate': SimulateResult,
     'lim': LimResult,
     'verified_lim': VerifiedLimResult,
+    'proven_lim': ProvenLimResult,
+    'proof_check': ProofCheckResult,
     'basin': BasinResult,
     'ga': GaResult,
     'pareto': ParetoResult,

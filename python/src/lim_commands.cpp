@@ -3,6 +3,7 @@
 #include "bindings.hpp"
 #include "hopper/experiments/feedback_robustness_request.hpp"
 #include "hopper/experiments/lim_request.hpp"
+#include "hopper/experiments/proof_check_request.hpp"
 #include "request_binding.hpp"
 
 namespace hopper::python {
@@ -16,7 +17,9 @@ namespace {
 LimRun run(LimMethod method, const py::object& system, const py::object& profile,
            std::optional<double> y0, const py::object& progress, const py::kwargs& kw) {
   check_callable(progress, "progress");
-  const std::string name = method == LimMethod::verified ? "verified_lim" : "lim";
+  const std::string name = method == LimMethod::verified ? "verified_lim"
+                           : method == LimMethod::proof  ? "proven_lim"
+                                                         : "lim";
   const LimRequest request = request_from_kwargs(LimRequest::method_fields(method), kw,
                                                  name.c_str(), LimRequest::for_method(method));
   request.check();  // before the (slower) controller design, as the CLI
@@ -35,7 +38,7 @@ LimRun run(LimMethod method, const py::object& system, const py::object& profile
                                     "fate"_a = to_string(it.fate), "samples"_a = it.samples));
     });
     if (report) hooks.progress = [report](const LimIteration& it, int n) { report({it, n}); };
-  } else {
+  } else if (method == LimMethod::verified) {
     hooks.verified_progress = python_callback<VerifiedLimProgress>(
         progress, state, [&state](const VerifiedLimProgress& p) {
           return progress_dict(p.per_mille(), 1000, "verified_lim", state.elapsed_s(),
@@ -73,6 +76,25 @@ py::dict verified_lim(const py::object& system, const py::object& profile, std::
   return result_dict(r.report);
 }
 
+py::dict proven_lim(const py::object& system, const py::object& profile, std::optional<double> y0,
+                    const py::object& progress, const py::kwargs& kw) {
+  const LimRun r = run(LimMethod::proof, system, profile, y0, progress, kw);
+  if (!r.proof.proven)
+    throw ComputationError("no trapping interval could be proven: " +
+                           (r.proof.unproven.empty() ? std::string("?") : r.proof.unproven.back()));
+  return result_dict(r.report);
+}
+
+py::dict proof_check(const py::object& certificate, const py::kwargs& kw) {
+  const auto& table = ProofCheckRequest::fields();
+  ProofCheckRequest request = request_from_kwargs(table, kw, "proof_check");
+  set_field(request, *find_field(table, "certificate"), certificate);
+  CallState state;
+  ProofCheckRun run;
+  run_released(state, [&] { run = run_proof_check(request); });
+  return result_dict(run.report);
+}
+
 }  // namespace
 
 void bind_lim(py::module_& m) {
@@ -87,6 +109,12 @@ void bind_lim(py::module_& m) {
               LimRequest::for_method(LimMethod::verified), head, own, &verified_lim, "system"_a,
               "profile"_a = py::none(), py::kw_only(), "y0"_a = py::none(),
               "progress"_a = py::none());
+  def_command(m, LimRequest::proof_doc(), LimRequest::method_fields(LimMethod::proof),
+              LimRequest::for_method(LimMethod::proof), head, own, &proven_lim, "system"_a,
+              "profile"_a = py::none(), py::kw_only(), "y0"_a = py::none(),
+              "progress"_a = py::none());
+  def_command(m, ProofCheckRequest::doc(), ProofCheckRequest::fields(), "{certificate}", "",
+              &proof_check, "certificate"_a = py::none());
 }
 
 }  // namespace hopper::python

@@ -2,10 +2,12 @@
 apex map at every height (docs/proof.md). The non-validated scan lies in it; the band of a
 point start is narrow; both front ends give the same bands."""
 
+import json
+
 import numpy
 
 import hopper
-from conftest import run_cli
+from conftest import cli_error, run_cli
 
 
 def test_the_scan_lies_in_its_proven_band_on_every_system():
@@ -29,3 +31,29 @@ def test_the_cli_gives_the_same_bands(hill):
     py = hopper.return_map(hill, points=8, enclose=True)
     cli = run_cli("returnmap", "--fl", "hill", "--fv", "hill", "--points", "8", "--enclose")
     assert cli["enclosure_summary"] == py["enclosure_summary"]
+
+
+def test_a_proven_lim_certificate_is_checked_alike_by_both_front_ends(tmp_path):
+    # A short proof on constant-linear: whatever it proved in its budget, its certificate must
+    # pass the independent re-check in Python and in the CLI, and a tampered copy must fail.
+    system = hopper.System("constant", "linear")
+    cert = tmp_path / "cert.json"
+    proof = hopper.proven_lim(system, certificate=str(cert), proof_seconds=1.0)
+    assert proof["proven"] and proof["r_proof"] > 0 and proof["certificate"] == str(cert)
+    lo, hi = proof["trap"]
+    assert lo < proof["y_star"] < hi and proof["derivative_bound"] < 1
+    check = hopper.proof_check(str(cert))
+    assert check["accepted"] and check["r_proof"] == proof["r_proof"]
+    cli = run_cli("proof-check", str(cert))
+    assert cli["accepted"] and cli["boxes"] == check["boxes"]
+    # Widen the trapping interval: T no longer maps into itself as claimed.
+    doc = json.loads(cert.read_text())
+    t = doc["trap"]["interval"]
+    doc["trap"]["interval"] = [t[0] - 1e-3, t[1] + 1e-3]
+    bad = tmp_path / "tampered.json"
+    bad.write_text(json.dumps(doc))
+    assert not hopper.proof_check(str(bad))["accepted"]
+    status, stderr = cli_error("proof-check", str(bad))
+    assert status == 1 and "rejected" in stderr, stderr
+    status, stderr = cli_error("proof-check", str(tmp_path / "missing.json"))
+    assert status == 2

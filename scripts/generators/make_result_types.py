@@ -68,6 +68,10 @@ def samples(cli, tmp):
                 lambda: hopper.lim(hill, profile, dim=3, iterations=20)],
         "verified_lim": [lambda: hopper.verified_lim(hill, profile, dim=1),
                          lambda: hopper.verified_lim(hill, profile, dim=2)],
+        "proven_lim": [lambda: hopper.proven_lim(
+            hopper.System("constant", "linear"), proof_seconds=0.5,
+            certificate=os.path.join(tmp, "certificate.json"))],
+        "proof_check": [lambda: hopper.proof_check(os.path.join(tmp, "certificate.json"))],
         "basin": [lambda: hopper.basin(hill, profile, grid="5x5"),
                   lambda: hopper.basin(hill, profile, grid="5x5", plane="y-ydot"),
                   lambda: hopper.basin(hill, profile, grid=5, plane="y"),

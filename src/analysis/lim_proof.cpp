@@ -66,7 +66,8 @@ LimProofResult prove_lim1(const HopperModel& model, const Activation& activation
   r.y_star = y_star;
   const double l0 = model.params().l0;
   auto budget_left = [&] {
-    return r.enclosures < options.max_boxes && seconds_since(t0) < options.max_seconds;
+    return r.enclosures < options.max_boxes && seconds_since(t0) < options.max_seconds &&
+           !options.interrupt.requested();
   };
   auto enclose = [&](double lo, double hi) {
     ++r.enclosures;
@@ -147,7 +148,8 @@ LimProofResult prove_lim1(const HopperModel& model, const Activation& activation
   bool up_done = proven_hi >= options.y_max, down_done = false;
   while (!(up_done && down_done)) {
     if (!budget_left()) {
-      r.unproven.push_back("the budget (boxes or time) ran out");
+      r.unproven.push_back(options.interrupt.requested() ? "interrupted"
+                                                         : "the budget (boxes or time) ran out");
       break;
     }
     const double reach_down = y_star - proven_lo, reach_up = proven_hi - y_star;

@@ -35,9 +35,9 @@ LimRun run_feedback_lim(const FeedbackSetup& setup, const LimRequest& request,
                         const LimHooks& hooks) {
   request.check();
   if (request.lim_method() != LimMethod::dynin)
-    throw InputError("method",
-                     "the verified LIM of a feedback controller is not computed yet "
-                     "(the DynIn LIM is: --method dynin)");
+    throw InputError("method", "the " + request.method +
+                                   " LIM of a feedback controller is not computed yet (the DynIn "
+                                   "LIM is: --method dynin)");
   LimRun run;
   run.method = LimMethod::dynin;
   run.options = request.dynin_options();

@@ -173,6 +173,24 @@ const CommandDoc& LimRequest::verified_doc() {
   return d;
 }
 
+const CommandDoc& LimRequest::proof_doc() {
+  static const CommandDoc d{
+      "lim",
+      "proven lower bound of LIM1",
+      "A proven lower bound r_proof of LIM1 (docs/proof.md): every start of [y* - r_proof,\n"
+      "y* + r_proof] (within the box y >= l0) is enclosed, with every rounding error accounted\n"
+      "for, until it enters a trapping interval T around y* on which the apex map is a proven\n"
+      "contraction (P(T) inside T, |P'| < 1). Bounded by proof_seconds: what is proven by then\n"
+      "is the result. With certificate a file is written that hopper.proof_check re-verifies.\n",
+      "a dict with the report's keys (method \"proof\", dimension 1, r_proof [1, m], y_star [m],\n"
+      "proven, trap [lo, hi] [m], derivative_bound, proven_interval [lo, hi] [m], lower_gap [m],\n"
+      "boxes, enclosures, steps, widest_image [m], seconds, unproven (why each side stopped),\n"
+      "certificate (its path or None)). RuntimeError when no trapping interval is proven.\n",
+      "proven_lim",
+      "hopper lim --method proof --json"};
+  return d;
+}
+
 LimRequest LimRequest::for_method(LimMethod method) {
   LimRequest r;
   r.method = to_string(method);
@@ -366,7 +384,8 @@ LimRun run_lim(const Controller& c, const LimRequest& request, const LimHooks& h
   LimRun run;
   run.method = request.lim_method();
   if (run.method == LimMethod::proof) {
-    const LimProofOptions proof_options = request.proof_options();
+    LimProofOptions proof_options = request.proof_options();
+    proof_options.interrupt = hooks.interrupt;
     run.orbit = controller_orbit(c);
     run.orbit_warning = unstable_orbit_warning(run.orbit);
     if (run.orbit_warning && hooks.warn) hooks.warn(*run.orbit_warning);

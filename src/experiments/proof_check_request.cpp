@@ -9,6 +9,15 @@
 
 namespace hopper {
 
+const FieldTable<ProofCheckRequest>& ProofCheckRequest::fields() {
+  // "certificate" without dashes: the CLI takes it as its positional argument.
+  static const FieldTable<ProofCheckRequest> table = {
+      {"certificate", "certificate", FieldType::text, &ProofCheckRequest::certificate,
+       "the certificate (JSON) written by hopper lim --method proof --certificate"},
+  };
+  return table;
+}
+
 const CommandDoc& ProofCheckRequest::doc() {
   static const CommandDoc d{
       "proof-check", "re-verify a LIM1 proof certificate (hopper lim --method proof)",
@@ -17,11 +26,16 @@ const CommandDoc& ProofCheckRequest::doc() {
       "interval it claims, T must map into itself with |P'| < 1, and the boxes must cover the\n"
       "proven ball. Exit 0: accepted; 1: rejected (the first failed check is the error line);\n"
       "2: not a readable certificate.\n",
-      "{certificate, accepted, reason, boxes, seconds, r_proof, y_star}"};
+      "a dict {certificate, accepted, reason (the first failed check, empty when accepted),\n"
+      "boxes, seconds, r_proof, y_star}; a rejected certificate is a result (accepted False),\n"
+      "not an exception; a file that is not a certificate raises ValueError.\n",
+      "proof_check"};
   return d;
 }
 
 ProofCheckRun run_proof_check(const ProofCheckRequest& request) {
+  check_fields(request, ProofCheckRequest::fields());
+  if (request.certificate.empty()) throw InputError("certificate", "give the certificate file");
   std::ifstream in(request.certificate);
   if (!in) throw InputError("certificate", "cannot read " + request.certificate);
   nlohmann::json cert;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hopper/analysis/apex_enclosure.hpp"
+#include "hopper/common/interrupt.hpp"
 
 namespace hopper {
 
@@ -28,6 +29,7 @@ struct LimProofOptions {
   double min_width = 1e-7;      ///< a box this narrow that cannot be proven ends its side [m]
   long max_boxes = 20000;       ///< enclosures at most (proven or not)
   double max_seconds = 60;      ///< wall time at most
+  Interrupt interrupt;          ///< polled between boxes: what is proven by then is the result
   std::string check() const;    ///< empty if valid
 };
 

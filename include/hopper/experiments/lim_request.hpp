@@ -60,6 +60,7 @@ struct LimRequest {
   static LimRequest for_method(LimMethod method);
   static const CommandDoc& doc();           ///< `hopper lim` and hopper.lim (DynIn)
   static const CommandDoc& verified_doc();  ///< hopper.verified_lim
+  static const CommandDoc& proof_doc();     ///< hopper.proven_lim
 
   LimMethod lim_method() const;  ///< throws InputError("method")
   /// The DynIn options (dimension, cells, iterations, seed, scheme), checked: InputError

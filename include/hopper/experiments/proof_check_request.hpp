@@ -7,11 +7,14 @@
 
 #include "hopper/analysis/lim_proof.hpp"
 #include "hopper/experiments/command_doc.hpp"
+#include "hopper/experiments/request_fields.hpp"
 
 namespace hopper {
 
 struct ProofCheckRequest {
   std::string certificate;  ///< the certificate file (JSON, format hopper-lim-proof)
+  /// The command's one option (positional in the CLI), as both front ends read it.
+  static const FieldTable<ProofCheckRequest>& fields();
   static const CommandDoc& doc();
 };
 
