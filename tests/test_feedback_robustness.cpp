@@ -10,6 +10,7 @@
 #include <memory>
 #include <utility>
 
+#include "feedback_cases.hpp"
 #include "hopper/activation/bump_profile.hpp"
 #include "hopper/analysis/basin.hpp"
 #include "hopper/analysis/feedback_basin.hpp"
@@ -22,28 +23,9 @@
 namespace hopper {
 namespace {
 
-HopperModel hill_hill() {
-  return HopperModel(Parameters{}, ForceLength::hill, ForceVelocity::hill);
-}
-
-FeedbackController reflex(double u0, double gf, double delay, bool dynamics) {
-  FeedbackController c;
-  c.u0 = c.u_flight = u0;
-  c.gain_force = gf;
-  c.delay = delay;
-  c.dynamics = dynamics;
-  return c;
-}
-
-std::shared_ptr<const Activation> bump() {
-  BumpShape s;
-  s.baseline = 0.15;
-  s.onset = 0.05;
-  s.peak_time = 0.25;
-  s.width = 0.35;
-  s.peak = 0.45;
-  return std::make_shared<BumpProfile>(s, 0.6);
-}
+using feedback_cases::bump;
+using feedback_cases::hill_hill;
+using feedback_cases::reflex;
 
 FeedbackController combined() {
   FeedbackController c = reflex(0.1, 0.6, 0.02, true);

@@ -4,7 +4,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy
 
-from .results import (AnalyzeResult, BaselinesResult, BasinResult, CompareResult, ContinuationResult, EvaluationResult, FiguresResult, GaResult, LimResult, MergeResult, ParetoResult, ReturnMapResult, SimulateResult, SweepResult, SymmetricResult, VerifiedLimResult)
+from .results import (AnalyzeResult, BaselinesResult, BasinResult, CompareResult, ContinuationResult, EvaluationResult, FiguresResult, GaResult, LimResult, MergeResult, ParetoResult, ProofCheckResult, ProvenLimResult, ReturnMapResult, SimulateResult, SweepResult, SymmetricResult, VerifiedLimResult)
 
 __version__: str
 __commit__: str
@@ -644,7 +644,7 @@ def pareto(system: Any, *, progress: Any = ..., seed: int = ..., threads: int = 
     [s], system, options, seeded_with.
     """
 
-def proof_check(certificate: Optional[str] = ...) -> Dict[str, Any]:
+def proof_check(certificate: Optional[str] = ...) -> ProofCheckResult:
     """Re-verifies a certificate written by `hopper lim --method proof --certificate FILE`
     (docs/proof.md): every box's enclosure of the apex map is recomputed and must lie in the
     interval it claims, T must map into itself with |P'| < 1, and the boxes must cover the
@@ -661,7 +661,7 @@ def proof_check(certificate: Optional[str] = ...) -> Dict[str, Any]:
     not an exception; a file that is not a certificate raises ValueError.
     """
 
-def proven_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., certificate: Optional[str] = ..., proof_seconds: float = ...) -> Dict[str, Any]:
+def proven_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., certificate: Optional[str] = ..., proof_seconds: float = ...) -> ProvenLimResult:
     """A proven lower bound r_proof of LIM1 (docs/proof.md): every start of [y* - r_proof,
     y* + r_proof] (within the box y >= l0) is enclosed, with every rounding error accounted
     for, until it enters a trapping interval T around y* on which the apex map is a proven

@@ -32,7 +32,7 @@ CLI_ONLY = {
 }
 # Fields Python also takes by position (before the keyword-only ones).
 POSITIONAL = {"sweep": {"grid"}, "compare": {"systems"}, "merge": {"files"},
-              "figures": {"profiles"}, "baselines": {"task"}}
+              "figures": {"profiles"}, "baselines": {"task"}, "proof_check": {"certificate"}}
 
 
 def cli_key(field):
@@ -87,10 +87,12 @@ def python_default(field):
 
 def test_every_table_has_fields():
     assert {"basin", "simulate", "analyze", "symmetric", "return_map", "lim", "verified_lim",
-            "ga", "pareto", "sweep", "continuation", "compare", "merge", "figures", "baselines"} <= set(TABLES)
+            "ga", "pareto", "sweep", "continuation", "compare", "merge", "figures", "baselines",
+            "proven_lim", "proof_check"} <= set(TABLES)
     for function in FUNCTIONS:
         fields = hopper._core._request_fields(function)
-        assert len(fields) >= 2, function
+        # proof_check's one option is its certificate; every other command has more.
+        assert len(fields) >= (1 if function == "proof_check" else 2), function
         assert len({f["name"] for f in fields}) == len(fields)
 
 
