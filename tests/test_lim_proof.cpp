@@ -79,17 +79,20 @@ TEST(LimProofSet, TheSetEnclosureHoldsItsEndsAndItsSlope) {
 
 namespace {
 
-/// The proof's budget in the suite (the suite is near its 5-minute limit): a few seconds per
-/// system; the benchmark (bench/bench_lim_proof.cpp) runs it longer.
+/// The proof's budget in the suite (the suite is near its 5-minute limit): a number of boxes,
+/// not seconds, so that the result is the same on any machine (the time bound is only a safety
+/// net); the benchmark (bench/bench_lim_proof.cpp) runs it longer.
 LimProofOptions suite_options() {
   LimProofOptions o;
-  o.max_seconds = 3;
+  o.max_boxes = 60;
+  o.max_seconds = 120;
   return o;
 }
 
 }  // namespace
 
 TEST(LimProof, StaysBelowTheVerifiedLimAndItsCertificateIsAccepted) {
+  std::size_t proven = 0;
   for (const System& s : systems()) {
     const LimProofResult r = prove_lim1(s.model, *s.activation, s.y_star, suite_options());
     VerifiedLimOptions v;
@@ -102,6 +105,7 @@ TEST(LimProof, StaysBelowTheVerifiedLimAndItsCertificateIsAccepted) {
         r.contraction, r.boxes, r.enclosures, r.seconds, r.lower_gap);
     for (const std::string& why : r.unproven) std::printf("    %s\n", why.c_str());
     if (!r.proven) continue;  // reported above; r_proof = 0 is no claim
+    ++proven;
     // A proof above the truth is a bug. The verified radius is certified to its resolution
     // (1e-4 m) only: on constant-linear, bounded by the unstable orbit near 1.02794 m, a long
     // proof reaches 0.05790 against a verified 0.05784 (docs/proof.md).
@@ -113,12 +117,13 @@ TEST(LimProof, StaysBelowTheVerifiedLimAndItsCertificateIsAccepted) {
     std::printf("    proof-check: %s in %.2f s (%ld boxes)\n", c.accepted ? "accepted" : "rejected",
                 c.seconds, c.boxes);
   }
+  // Within the suite's 60 boxes every a_S proves its trapping interval (measured: 26-44 boxes).
+  EXPECT_EQ(proven, systems().size());
 }
 
 TEST(LimProof, ATamperedCertificateIsRejected) {
   const System& s = systems().front();
-  LimProofOptions o = suite_options();
-  o.max_seconds = 1;
+  const LimProofOptions o = suite_options();
   const LimProofResult r = prove_lim1(s.model, *s.activation, s.y_star, o);
   ASSERT_TRUE(r.proven);
   ASSERT_GT(r.certificate.at("boxes").size(), 2u);
