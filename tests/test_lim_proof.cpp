@@ -186,8 +186,7 @@ TEST(LimProofCli, TheCertificateOfLimProofPassesProofCheck) {
   const std::string cert =
       ::testing::TempDir() + "lim_proof_cli_" + std::to_string(getpid()) + ".json";
   const auto [status, out] = run_cli(
-      "--json lim --method proof --fl constant --fv linear --proof-seconds 1 --certificate " +
-      cert);
+      "--json lim --method proof --fl constant --fv linear --proof-boxes 60 --certificate " + cert);
   ASSERT_EQ(status, 0) << out;
   const nlohmann::json report = nlohmann::json::parse(out);
   EXPECT_EQ(report.at("method"), "proof");

@@ -661,7 +661,7 @@ def proof_check(certificate: Optional[str] = ...) -> ProofCheckResult:
     not an exception; a file that is not a certificate raises ValueError.
     """
 
-def proven_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., certificate: Optional[str] = ..., proof_seconds: float = ...) -> ProvenLimResult:
+def proven_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., progress: Any = ..., dim: int = ..., certificate: Optional[str] = ..., proof_seconds: float = ..., proof_boxes: int = ...) -> ProvenLimResult:
     """A proven lower bound r_proof of LIM1 (docs/proof.md): every start of [y* - r_proof,
     y* + r_proof] (within the box y >= l0) is enclosed, with every rounding error accounted
     for, until it enters a trapping interval T around y* on which the apex map is a proven
@@ -682,6 +682,8 @@ def proven_lim(system: Any, profile: Any = ..., *, y0: Optional[float] = ..., pr
                     hopper proof-check
       proof_seconds : wall time of the proof at most (what is proven by then is the result) [s],
                       in [0.1, 86400]
+      proof_boxes : set enclosures of the proof at most: a budget that gives the same result on
+                    any machine (with --proof-seconds as large as it needs), in [1, 10000000]
     
     Returns a dict with the report's keys (method "proof", dimension 1, r_proof [1, m], y_star [m],
     proven, trap [lo, hi] [m], derivative_bound, proven_interval [lo, hi] [m], lower_gap [m],

@@ -38,10 +38,14 @@ def test_a_proven_lim_certificate_is_checked_alike_by_both_front_ends(tmp_path):
     # pass the independent re-check in Python and in the CLI, and a tampered copy must fail.
     system = hopper.System("constant", "linear")
     cert = tmp_path / "cert.json"
-    proof = hopper.proven_lim(system, certificate=str(cert), proof_seconds=1.0)
+    proof = hopper.proven_lim(system, certificate=str(cert), proof_boxes=60)
     assert proof["proven"] and proof["r_proof"] > 0 and proof["certificate"] == str(cert)
     lo, hi = proof["trap"]
     assert lo < proof["y_star"] < hi and proof["derivative_bound"] < 1
+    # A budget in boxes gives the same proof again (a budget in seconds would not, on another
+    # machine or under load).
+    again = hopper.proven_lim(system, proof_boxes=60)
+    assert (again["r_proof"], again["boxes"]) == (proof["r_proof"], proof["boxes"])
     check = hopper.proof_check(str(cert))
     assert check["accepted"] and check["r_proof"] == proof["r_proof"]
     cli = run_cli("proof-check", str(cert))

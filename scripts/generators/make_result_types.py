@@ -69,7 +69,7 @@ def samples(cli, tmp):
         "verified_lim": [lambda: hopper.verified_lim(hill, profile, dim=1),
                          lambda: hopper.verified_lim(hill, profile, dim=2)],
         "proven_lim": [lambda: hopper.proven_lim(
-            hopper.System("constant", "linear"), proof_seconds=0.5,
+            hopper.System("constant", "linear"), proof_boxes=30,
             certificate=os.path.join(tmp, "certificate.json"))],
         "proof_check": [lambda: hopper.proof_check(os.path.join(tmp, "certificate.json"))],
         "basin": [lambda: hopper.basin(hill, profile, grid="5x5"),

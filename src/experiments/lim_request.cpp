@@ -105,6 +105,10 @@ const FieldTable<R>& LimRequest::own_fields(LimMethod method) {
        "proof-check"},
       {"proof_seconds", "--proof-seconds", T::real, &R::proof_seconds,
        "wall time of the proof at most (what is proven by then is the result) [s]", "", 0.1, 86400},
+      {"proof_boxes", "--proof-boxes", T::integer, &R::proof_boxes,
+       "set enclosures of the proof at most: a budget that gives the same result on any machine "
+       "(with --proof-seconds as large as it needs)",
+       "", 1, 10000000},
   };
   if (method == LimMethod::proof) return proof;
   return method == LimMethod::verified ? verified : dynin;
@@ -229,6 +233,7 @@ LimProofOptions LimRequest::proof_options() const {
                                 " is not yet supported");
   LimProofOptions opt;
   opt.max_seconds = proof_seconds;
+  opt.max_boxes = proof_boxes;
   const std::string bad = opt.check();
   if (!bad.empty()) throw InputError("method", bad);
   return opt;

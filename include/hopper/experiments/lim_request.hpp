@@ -45,6 +45,7 @@ struct LimRequest {
   bool wide_lanes = false;  ///< verified: SimulationOptions::wide_lanes for its samples
   std::string certificate;  ///< proof: where the certificate is written; empty: not written
   double proof_seconds = LimProofOptions{}.max_seconds;  ///< proof: wall time at most [s]
+  long proof_boxes = LimProofOptions{}.max_boxes;        ///< proof: set enclosures at most
 
   /// Every option of `hopper lim`, once: dim, method and each method's own_fields.
   static const FieldTable<LimRequest>& fields();
