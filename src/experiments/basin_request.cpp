@@ -103,6 +103,9 @@ BasinOptions BasinRequest::options() const {
   return o;
 }
 
+namespace {
+
+/// The axes and the grid of `r` as the report's tables.
 std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult& r) {
   const auto nx = static_cast<std::size_t>(r.nx), ny = static_cast<std::size_t>(r.ny);
   std::vector<double> y(nx), second(ny);
@@ -126,6 +129,16 @@ std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult&
        {{ny, nx}, {{"converged", "", converging}, {"hops", "", hop_count}, {"fate", "", fate}}}}};
 }
 
+}  // namespace
+
+void finish_basin_run(BasinRun& run, const BasinRequest& request) {
+  if (!request.out.empty()) {
+    run.result.write_csv(request.out);
+    run.report["out"] = request.out;
+  }
+  run.tables = basin_tables(run.result);
+}
+
 BasinRun run_basin(const Controller& c, const FixedPoint& orbit, const BasinRequest& request,
                    const BasinHooks& hooks) {
   BasinOptions opt = request.options();
@@ -137,11 +150,7 @@ BasinRun run_basin(const Controller& c, const FixedPoint& orbit, const BasinRequ
   run.result = compute_basin(*c.model, *c.activation, orbit.y, opt);
   if (!run.result.ok()) return run;
   run.report = basin_report(c, run.result);
-  if (!request.out.empty()) {
-    run.result.write_csv(request.out);
-    run.report["out"] = request.out;
-  }
-  run.tables = basin_tables(run.result);
+  finish_basin_run(run, request);
   return run;
 }
 

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "hopper/common/atomic_file.hpp"
 #include "hopper/common/errors.hpp"
-#include "hopper/common/message_text.hpp"
 #include "hopper/common/parallel.hpp"
 
 namespace hopper {
@@ -27,17 +27,8 @@ ReturnMapRun run_feedback_return_map(const FeedbackSetup& setup, const ReturnMap
   if (request.wide_lanes) throw InputError("wide_lanes", "lanes run feed-forward returns only");
   if (!request.out.empty()) with_field("out", [&] { check_output_path(request.out); });
   const FeedbackOrbit orbit = setup_orbit(setup);
-  const Parameters& p = setup.model->params();
-  const auto range = default_return_map_range(p, orbit.apex.y);
   ReturnMapRun run;
-  run.lo = request.range ? request.range->first : range.first;
-  run.hi = request.range ? request.range->second : range.second;
-  if (!(run.hi > run.lo))
-    throw InputError("range", "the heights need lo < hi (got " + short_number(run.lo) + ", " +
-                                  short_number(run.hi) + " m)");
-  if (!(run.lo > p.l0))
-    throw InputError("range", "the heights must lie above l0 = " + short_number(p.l0) +
-                                  " m (apex heights are in flight)");
+  std::tie(run.lo, run.hi) = return_map_heights(request, setup.model->params(), orbit.apex.y);
   const bool two = setup.controller.dynamics;
   const double a_slice = orbit.apex.a;
   const std::size_t n = static_cast<std::size_t>(request.points);

@@ -88,11 +88,7 @@ BasinRun run_feedback_basin(const FeedbackSetup& setup, const BasinRequest& requ
   if (!run.result.ok()) return run;
   run.report = basin_report(to_json(setup.system), setup.label, run.result);
   add_controller_keys(run.report, setup, orbit);
-  if (!request.out.empty()) {
-    run.result.write_csv(request.out);
-    run.report["out"] = request.out;
-  }
-  run.tables = basin_tables(run.result);
+  finish_basin_run(run, request);
   return run;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "hopper/analysis/apex_enclosure.hpp"
 #include "hopper/common/atomic_file.hpp"
@@ -107,20 +108,25 @@ Enclosures enclose_scan(const Controller& c, const ReturnMapScan& scan,
 
 }  // namespace
 
+std::pair<double, double> return_map_heights(const ReturnMapRequest& request, const Parameters& p,
+                                             double orbit_height) {
+  const auto range = default_return_map_range(p, orbit_height);
+  const double lo = request.range ? request.range->first : range.first;
+  const double hi = request.range ? request.range->second : range.second;
+  if (!(hi > lo))
+    throw InputError("range", "the heights need lo < hi (got " + short_number(lo) + ", " +
+                                  short_number(hi) + " m)");
+  if (!(lo > p.l0))
+    throw InputError("range", "the heights must lie above l0 = " + short_number(p.l0) +
+                                  " m (apex heights are in flight)");
+  return {lo, hi};
+}
+
 ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request) {
   check_fields(request, ReturnMapRequest::fields());
   if (!request.out.empty()) with_field("out", [&] { check_output_path(request.out); });
-  const double l0 = c.system.parameters.l0;
-  const auto range = default_return_map_range(c.system.parameters, c.start_height);
   ReturnMapRun run;
-  run.lo = request.range ? request.range->first : range.first;
-  run.hi = request.range ? request.range->second : range.second;
-  if (!(run.hi > run.lo))
-    throw InputError("range", "the heights need lo < hi (got " + short_number(run.lo) + ", " +
-                                  short_number(run.hi) + " m)");
-  if (!(run.lo > l0))
-    throw InputError("range", "the heights must lie above l0 = " + short_number(l0) +
-                                  " m (apex heights are in flight)");
+  std::tie(run.lo, run.hi) = return_map_heights(request, c.system.parameters, c.start_height);
   SimulationOptions simulation;
   simulation.wide_lanes = request.wide_lanes;
   run.scan = scan_return_map(*c.model, *c.activation, run.lo, run.hi, request.points, simulation);

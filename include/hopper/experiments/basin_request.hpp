@@ -63,8 +63,9 @@ struct BasinRun {
   std::vector<std::pair<std::string, ReportTable>> tables;
 };
 
-/// The axes and the grid of `r` as BasinRun's tables.
-std::vector<std::pair<std::string, ReportTable>> basin_tables(const BasinResult& r);
+/// The end of every basin run that has a result and its report: the CSV written when the request
+/// has an `out` (the report then names it), and the tables.
+void finish_basin_run(BasinRun& run, const BasinRequest& request);
 
 /// Checks the request, computes the basin of the orbit `orbit` of `c` and, when the request
 /// has an `out`, writes the CSV. A run that ends early (interrupted) or fails is returned as

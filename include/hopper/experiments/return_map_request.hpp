@@ -48,6 +48,12 @@ void check_apex_map_heights(const std::vector<double>& heights);
 /// a height at or below l0), in lanes on every core for long lists; checks the heights first.
 std::vector<double> apex_map_at(const Controller& c, const std::vector<double>& heights);
 
+/// The heights a scan covers: the request's range, or by default the range around the orbit at
+/// `orbit_height` (default_return_map_range). Throws InputError ("range") unless lo < hi and
+/// both lie above l0 (in flight).
+std::pair<double, double> return_map_heights(const ReturnMapRequest& request, const Parameters& p,
+                                             double orbit_height);
+
 /// Scans the apex map of `c` as the request asks and writes the CSV when it has an `out`.
 /// Throws InputError naming the field ("range", "points", "out").
 ReturnMapRun run_return_map(const Controller& c, const ReturnMapRequest& request);
